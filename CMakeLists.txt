@@ -1,0 +1,43 @@
+cmake_minimum_required(VERSION 3.22)
+project(sensei VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "SENSitivity Estimation from Expert Insertions")
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(SENSEI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SENSEI_BUILD_TESTS "Build the test suite and benchmarks" ON)
+
+add_compile_options(-Wall -Wextra -Wpedantic)
+if(SENSEI_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+include(GNUInstallDirs)
+# Where the installed binary finds its assets, relative to the install prefix.
+set(SENSEI_INSTALL_ASSETS_DIR "${CMAKE_INSTALL_DATADIR}/sensei/assets")
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(assimp REQUIRED)
+find_package(TBB REQUIRED)
+find_package(CLI11 REQUIRED)
+
+# Modules, in dependency order: engine <- planning, learning <- app.
+add_subdirectory(engine)
+add_subdirectory(learning)
+add_subdirectory(planning)
+add_subdirectory(app)
+
+install(DIRECTORY assets/ DESTINATION "${SENSEI_INSTALL_ASSETS_DIR}")
+
+if(SENSEI_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

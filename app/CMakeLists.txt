@@ -1,0 +1,18 @@
+# The `sensei` command-line application.
+configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sensei/app/version.hpp @ONLY)
+
+add_library(sensei_app_lib
+  src/assets.cpp
+  src/cli.cpp
+  src/scene_commands.cpp
+)
+target_include_directories(sensei_app_lib
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_compile_definitions(sensei_app_lib PRIVATE
+  SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
+target_link_libraries(sensei_app_lib PUBLIC sensei::engine sensei::learning sensei::planning CLI11::CLI11)
+
+add_executable(sensei src/main.cpp)
+target_link_libraries(sensei PRIVATE sensei_app_lib)
+install(TARGETS sensei RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,46 @@
+#include "cli.hpp"
+
+#include <CLI/CLI.hpp>
+#include <exception>
+#include <iostream>
+#include <new>
+
+#include "scene_commands.hpp"
+#include "sensei/app/version.hpp"
+#include "sensei/engine/error.hpp"
+
+namespace sensei::app {
+
+int run_cli(int argc, char** argv) {
+  CLI::App app{
+      "Sensei: learn object sensitivities from expert probe insertions, then plan like the expert."};
+  app.name("sensei");
+  app.set_version_flag("--version", std::string("sensei ") + kVersion);
+  app.require_subcommand(1);
+  app.footer(
+      "Exit codes: 0 ok, 1 unexpected failure, 2 bad command line, 3 bad input file, "
+      "4 the checked thing is invalid.");
+
+  int exit_code = kExitOk;
+  add_scene_commands(app, exit_code);
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "sensei: error: " << e.what() << " (see 'sensei --help')\n";
+    return kExitUsage;
+  } catch (const engine::InputError& e) {
+    std::cerr << "sensei: error: " << e.what() << "\n";
+    return kExitBadInput;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "sensei: error: out of memory\n";
+    return kExitFailure;
+  } catch (const std::exception& e) {
+    std::cerr << "sensei: error: " << e.what() << "\n";
+    return kExitFailure;
+  }
+  return exit_code;
+}
+
+}  // namespace sensei::app

@@ -1,0 +1,22 @@
+# sensei::engine — scene model, voxels and SDF, deformation cost. Knows no planner, learner or screen.
+add_library(sensei_engine
+  src/error.cpp
+  src/json_reader.cpp
+  src/geometry.cpp
+  src/mesh.cpp
+  src/scene.cpp
+  src/scene_loader.cpp
+  src/voxel_grid.cpp
+  src/distance_transform.cpp
+  src/voxelizer.cpp
+  src/voxel_model.cpp
+  src/probe_rasterizer.cpp
+  src/deformation_cost.cpp
+  src/path.cpp
+  src/sensitivities.cpp
+)
+add_library(sensei::engine ALIAS sensei_engine)
+target_include_directories(sensei_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sensei_engine
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp TBB::tbb)

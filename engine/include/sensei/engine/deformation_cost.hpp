@@ -1,0 +1,98 @@
+#pragma once
+/// \file
+/// \brief The voxel deformation cost (seed Sec. 3 on the DVXL model, REFERENCE.md): configuration
+/// cost, motion cost that counts each displaced voxel once, path cost and the per-object feature
+/// vector V_i(path).
+///
+/// A cell is displaced by the probe when its centre lies inside the probe (ProbeRasterizer).
+/// Feature V_i = sum over displaced cells of object i of D(cell) * cell volume (m^3); the cost under
+/// sensitivities S is sum_i S_i * V_i (the seed's C = sum D_i S_i V_i). Overlapping a rigid cell
+/// makes a configuration or motion invalid, not expensive.
+
+#include <cstdint>
+#include <vector>
+
+#include "sensei/engine/geometry.hpp"
+#include "sensei/engine/probe_rasterizer.hpp"
+#include "sensei/engine/voxel_model.hpp"
+
+namespace sensei::engine {
+
+/// Per-object features V_i (m^3), indexed like Scene::objects.
+using Features = std::vector<double>;
+
+/// \brief The outcome of a cost evaluation.
+struct CostEvaluation {
+  bool valid = true;        ///< false when the probe overlapped rigid material
+  int rigid_obstacle = -1;  ///< index of the obstacle hit when invalid, else -1
+  Features features;        ///< V_i (m^3); for invalid results, what was counted up to the hit
+};
+
+/// sum_i S_i V_i. `sensitivities` has one entry per object (same order as the features).
+double weighted_cost(const Features& features, const std::vector<double>& sensitivities);
+
+/// \brief The set of cells a motion has displaced so far, so that each is counted once.
+/// Memory: one bit per grid cell plus 4 bytes per displaced cell; clear() costs O(displaced).
+class DisplacedVoxels {
+ public:
+  explicit DisplacedVoxels(const GridGeometry& grid);
+  /// Marks `cell`; true when it was not displaced before.
+  bool mark(std::size_t cell) {
+    std::uint64_t& word = bits_[cell >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
+    if (word & bit) return false;
+    word |= bit;
+    order_.push_back(static_cast<std::uint32_t>(cell));
+    return true;
+  }
+  bool contains(std::size_t cell) const { return (bits_[cell >> 6] >> (cell & 63)) & 1; }
+  /// Displaced cells in the order they were first displaced.
+  const std::vector<std::uint32_t>& cells() const { return order_; }
+  void clear();
+
+ private:
+  std::vector<std::uint64_t> bits_;
+  std::vector<std::uint32_t> order_;
+};
+
+/// \brief Evaluates the deformation cost of probe configurations, motions and paths on a voxel
+/// model. Thread-safe for concurrent const use (each thread brings its own DisplacedVoxels).
+class DeformationCost {
+ public:
+  /// \param model must outlive this object
+  explicit DeformationCost(const VoxelModel& model);
+
+  const VoxelModel& model() const { return model_; }
+  const ProbeRasterizer& rasterizer() const { return rasterizer_; }
+
+  /// Configuration cost features: the material inside the probe at `pose`.
+  CostEvaluation configuration(const Pose& pose) const;
+
+  /// Adds the cells inside the probe at `pose` to `displaced`; returns the features of the
+  /// newly displaced ones.
+  CostEvaluation displace(const Pose& pose, DisplacedVoxels& displaced) const;
+
+  /// Motion cost from `a` to `b`: walks the motion in steps_between(a, b) equal steps
+  /// (interpolate()), each moving no probe point more than half a voxel, and returns the features
+  /// of cells newly displaced at the poses after `a` (the caller has displaced `a` already).
+  /// Stops at the first rigid overlap (valid = false).
+  CostEvaluation motion(const Pose& a, const Pose& b, DisplacedVoxels& displaced) const;
+
+  /// Path cost: displace(poses[0]), then motion() along each segment, one displaced set for the
+  /// whole path. An empty path costs nothing.
+  CostEvaluation path(const std::vector<Pose>& poses) const;
+
+  /// Number of interpolation steps (>= 1) motion() takes from `a` to `b`.
+  int steps_between(const Pose& a, const Pose& b) const;
+
+ private:
+  template <class Count>
+  bool accumulate(const Pose& pose, int& rigid_obstacle, Count&& count) const;
+  Features to_features(const std::vector<std::uint32_t>& counts) const;
+
+  const VoxelModel& model_;
+  const Grid3<float>& clearance_;  // the model's environment SDF, for culling
+  ProbeRasterizer rasterizer_;
+};
+
+}  // namespace sensei::engine

@@ -1,0 +1,19 @@
+#pragma once
+/// \file
+/// \brief Reading scene files (`docs/formats.md`, "Scene").
+
+#include <string>
+
+#include "sensei/engine/scene.hpp"
+
+namespace sensei::engine {
+
+/// Loads and validates a scene file (JSON, `"format": "sensei-scene"`, `"version": 1`). Mesh
+/// files are resolved relative to the scene file's folder and loaded.
+///
+/// Throws InputError naming the file, the field, what was expected and what was found for every
+/// problem: syntax, a missing or unknown field, a wrong type or range, duplicate names, a mesh
+/// that cannot be loaded. Nothing is returned half-loaded.
+Scene load_scene(const std::string& file);
+
+}  // namespace sensei::engine

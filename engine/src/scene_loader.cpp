@@ -1,0 +1,217 @@
+#include "sensei/engine/scene_loader.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <set>
+
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/json_reader.hpp"
+
+namespace sensei::engine {
+namespace {
+
+constexpr double kDegToRad = M_PI / 180.0;
+// Owner ids are stored in one byte per voxel: 0 is free space.
+constexpr std::size_t kMaxBodies = 254;
+
+bool valid_name(const std::string& name) {
+  return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.';
+  });
+}
+
+std::vector<Eigen::Vector2d> read_polygon(const JsonReader& r) {
+  std::vector<Eigen::Vector2d> vertices;
+  for (const auto& v : r.array(3)) vertices.push_back(v.vector2());
+  if (std::abs(polygon_area(vertices)) <= 1e-12) r.fail("expected a polygon with non-zero area");
+  if (polygon_self_intersects(vertices)) r.fail("expected a simple polygon, got one whose edges cross");
+  return vertices;
+}
+
+Shape read_shape(const JsonReader& r, const std::filesystem::path& scene_dir) {
+  const std::string type = r.at("type").string();
+  if (type == "box") {
+    r.check_keys({"type", "size"});
+    const auto size_reader = r.at("size");
+    const Eigen::Vector3d size = size_reader.vector3();
+    if ((size.array() <= 0).any()) size_reader.fail("expected 3 positive numbers, got " + size_reader.describe());
+    return BoxShape{size};
+  }
+  if (type == "mesh") {
+    r.check_keys({"type", "file", "scale"});
+    const auto file_reader = r.at("file");
+    std::filesystem::path file = file_reader.string();
+    if (file.is_relative()) file = scene_dir / file;
+    Eigen::Vector3d scale = Eigen::Vector3d::Ones();
+    if (auto s = r.maybe("scale")) {
+      scale = s->vector3();
+      if ((scale.array() <= 0).any()) s->fail("expected 3 positive numbers, got " + s->describe());
+    }
+    if (!std::filesystem::exists(file)) {
+      file_reader.fail("mesh file not found: " + file.string());
+    }
+    try {
+      return MeshShape{file.string(), load_mesh(file.string(), scale)};
+    } catch (const InputError& e) {
+      file_reader.fail(e.what());
+    }
+  }
+  if (type == "extruded_polygon") {
+    r.check_keys({"type", "vertices", "height"});
+    return ExtrudedPolygonShape{read_polygon(r.at("vertices")), r.at("height").positive_number()};
+  }
+  r.at("type").fail("expected one of \"box\", \"mesh\", \"extruded_polygon\", got \"" + type + "\"");
+}
+
+Pose read_pose(const std::optional<JsonReader>& r) {
+  Pose pose;
+  if (!r) return pose;
+  r->check_keys({"position", "rpy_deg"});
+  if (auto p = r->maybe("position")) pose.position = p->vector3();
+  if (auto a = r->maybe("rpy_deg")) pose.rotation = rotation_from_rpy(a->vector3() * kDegToRad);
+  return pose;
+}
+
+Eigen::Vector3f read_color(const JsonReader& r) {
+  const Eigen::Vector3d c = r.vector3();
+  if ((c.array() < 0).any() || (c.array() > 1).any()) {
+    r.fail("expected 3 numbers in [0, 1] (RGB), got " + r.describe());
+  }
+  return c.cast<float>();
+}
+
+}  // namespace
+
+Scene load_scene(const std::string& file) {
+  const nlohmann::json document = JsonReader::parse_file(file);
+  const JsonReader root(document, file);
+  root.check_keys({"format", "version", "name", "description", "workspace", "voxel_size",
+                   "grid_margin", "adjacency_gap", "probe", "start", "objects", "obstacles"});
+  if (const auto f = root.at("format"); f.string() != "sensei-scene") {
+    f.fail("expected \"sensei-scene\", got " + f.describe());
+  }
+  if (const auto v = root.at("version"); v.integer() != Scene::kFormatVersion) {
+    v.fail("expected " + std::to_string(Scene::kFormatVersion) + " (this build reads version " +
+           std::to_string(Scene::kFormatVersion) + "), got " + v.describe());
+  }
+  const std::filesystem::path scene_dir = std::filesystem::path(file).parent_path();
+
+  Scene scene;
+  scene.source_file = file;
+  scene.name = root.at("name").string();
+  if (auto d = root.maybe("description")) scene.description = d->string(false);
+
+  const auto ws = root.at("workspace");
+  ws.check_keys({"min", "max"});
+  const Eigen::Vector3d ws_min = ws.at("min").vector3(), ws_max = ws.at("max").vector3();
+  if ((ws_min.array() >= ws_max.array()).any()) {
+    ws.fail("expected min < max on every axis, got " + ws.describe());
+  }
+  scene.workspace = Eigen::AlignedBox3d(ws_min, ws_max);
+  scene.voxel_size = root.at("voxel_size").positive_number();
+  if (auto m = root.maybe("grid_margin")) scene.grid_margin = m->number_in(0.0, 10.0);
+
+  // The probe.
+  const auto probe = root.at("probe");
+  const std::string probe_type = probe.at("type").string();
+  double probe_width = 0.0;
+  if (probe_type == "cylinder") {
+    probe.check_keys({"type", "radius", "length"});
+    CylinderProbe c{probe.at("radius").positive_number(), probe.at("length").positive_number()};
+    probe_width = 2.0 * c.radius;
+    scene.probe = c;
+  } else if (probe_type == "polygon") {
+    probe.check_keys({"type", "vertices"});
+    PolygonProbe p{read_polygon(probe.at("vertices"))};
+    Eigen::AlignedBox2d box;
+    for (const auto& v : p.vertices) box.extend(v);
+    probe_width = box.sizes().minCoeff();
+    scene.probe = p;
+  } else {
+    probe.at("type").fail("expected \"cylinder\" or \"polygon\", got \"" + probe_type + "\"");
+  }
+  scene.adjacency_gap = probe_width;
+  if (auto g = root.maybe("adjacency_gap")) scene.adjacency_gap = g->positive_number();
+
+  // The start pose, in the parametrisation of the probe.
+  const auto start = root.at("start");
+  if (scene.probe_kind() == ProbeKind::kFiveDof) {
+    start.check_keys({"position", "axis"});
+    const auto axis = start.at("axis");
+    const Eigen::Vector3d a = axis.vector3();
+    if (a.norm() < 1e-9) axis.fail("expected a non-zero direction, got " + axis.describe());
+    scene.start = pose_from_axis(start.at("position").vector3(), a);
+  } else {
+    start.check_keys({"position", "theta_deg"});
+    const Eigen::Vector2d p = start.at("position").vector2();
+    const double theta = start.has("theta_deg") ? start.at("theta_deg").number() * kDegToRad : 0.0;
+    scene.start = planar_pose(p.x(), p.y(), theta);
+  }
+  // Planar probes span the whole z range, so only x and y of their start must be in bounds.
+  const Eigen::Vector3d start_check =
+      scene.probe_kind() == ProbeKind::kPlanar
+          ? Eigen::Vector3d(scene.start.position.x(), scene.start.position.y(),
+                            scene.workspace.center().z())
+          : scene.start.position;
+  if (!scene.workspace.contains(start_check)) {
+    start.at("position").fail("expected a position inside the workspace, got " +
+                              start.at("position").describe());
+  }
+
+  std::set<std::string> names;
+  auto claim_name = [&](const JsonReader& r) {
+    const std::string name = r.string();
+    if (!valid_name(name)) r.fail("expected a name of letters, digits, '_', '-' or '.', got " + r.describe());
+    if (!names.insert(name).second) r.fail("duplicate name \"" + name + "\"");
+    return name;
+  };
+
+  for (const auto& o : root.at("objects").array(1)) {
+    o.check_keys({"name", "class", "shape", "pose", "deformability", "sensitivity", "color",
+                  "fixed"});
+    DeformableObject object;
+    object.name = claim_name(o.at("name"));
+    object.class_label = o.has("class") ? o.at("class").string() : object.name;
+    object.shape = read_shape(o.at("shape"), scene_dir);
+    object.pose = read_pose(o.maybe("pose"));
+    if (auto d = o.maybe("deformability")) {
+      object.deformability = d->number_in(0.0, 1.0);
+      if (object.deformability == 0.0) {
+        d->fail("expected a number in (0, 1], got 0 (use an obstacle for rigid material)");
+      }
+    }
+    if (auto s = o.maybe("sensitivity")) object.sensitivity = s->positive_number();
+    if (auto c = o.maybe("color")) object.color = read_color(*c);
+    if (auto f = o.maybe("fixed")) {
+      for (const auto& region : f->array()) {
+        region.check_keys({"min", "max"});
+        FixedRegion fr{region.at("min").vector3(), region.at("max").vector3()};
+        if ((fr.min.array() > fr.max.array()).any()) {
+          region.fail("expected min <= max on every axis, got " + region.describe());
+        }
+        object.fixed.push_back(fr);
+      }
+    }
+    scene.objects.push_back(std::move(object));
+  }
+  if (auto obstacles = root.maybe("obstacles")) {
+    for (const auto& o : obstacles->array()) {
+      o.check_keys({"name", "shape", "pose", "color"});
+      RigidObstacle obstacle;
+      obstacle.name = claim_name(o.at("name"));
+      obstacle.shape = read_shape(o.at("shape"), scene_dir);
+      obstacle.pose = read_pose(o.maybe("pose"));
+      if (auto c = o.maybe("color")) obstacle.color = read_color(*c);
+      scene.obstacles.push_back(std::move(obstacle));
+    }
+  }
+  if (scene.objects.size() + scene.obstacles.size() > kMaxBodies) {
+    root.at("objects").fail("expected at most " + std::to_string(kMaxBodies) +
+                            " objects and obstacles together, got " +
+                            std::to_string(scene.objects.size() + scene.obstacles.size()));
+  }
+  return scene;
+}
+
+}  // namespace sensei::engine

@@ -1,0 +1,99 @@
+#!/usr/bin/env bash
+# Sensei's one entry point for set-up, build, demo, tests and benchmarks.
+#
+#   ./run.sh demo          install missing Debian packages, build Release, run the main job
+#   ./run.sh test          same set-up, then the whole test suite through ctest
+#   ./run.sh test asan     the same suite built with AddressSanitizer + UBSan (build-asan/)
+#   ./run.sh bench         build Release, run the benchmarks, write JSON to build/bench/
+#   ./run.sh build         set-up and build only
+set -euo pipefail
+cd "$(dirname "$0")"
+ROOT=$(pwd)
+JOBS=${JOBS:-$(nproc)}
+
+log() { printf '[run.sh] %s\n' "$*" >&2; }
+
+install_packages() {
+  local list="$ROOT/.ci/debian-packages.txt" missing=()
+  while read -r pkg; do
+    pkg=${pkg%%#*}; pkg=${pkg//[[:space:]]/}
+    [ -n "$pkg" ] || continue
+    dpkg-query -W -f='${Status}' "$pkg" 2>/dev/null | grep -q "install ok installed" || missing+=("$pkg")
+  done <"$list"
+  if [ ${#missing[@]} -gt 0 ]; then
+    log "installing missing Debian packages: ${missing[*]}"
+    local sudo=""
+    [ "$(id -u)" -eq 0 ] || sudo="sudo"
+    export DEBIAN_FRONTEND=noninteractive
+    $sudo apt-get update -qq
+    $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+  fi
+}
+
+configure_and_build() {  # $1 = build dir, $2.. = extra cmake args
+  local dir=$1; shift
+  cmake -S "$ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
+  cmake --build "$dir" --parallel "$JOBS"
+}
+
+# The main job. Until the capture, learning and planning stages exist this runs the most complete
+# real pipeline there is: both bundled scenes voxelised and the bundled probe paths costed.
+run_demo() {
+  local sensei=$1
+  "$sensei" --version
+  for scene in cube6 planar5; do
+    log "sensei scene info $scene"
+    "$sensei" scene info "$scene"
+    echo
+  done
+  for path in cube6-face-push cube6-seam-push; do
+    log "sensei scene cost cube6 --path $path"
+    "$sensei" scene cost cube6 --path "$path"
+    echo
+  done
+  for path in planar5-upper planar5-lower; do
+    log "sensei scene cost planar5 --path $path"
+    "$sensei" scene cost planar5 --path "$path"
+    echo
+  done
+}
+
+cmd=${1:-demo}
+shift || true
+case "$cmd" in
+  build)
+    install_packages
+    configure_and_build build
+    ;;
+  demo)
+    install_packages
+    configure_and_build build
+    run_demo "$ROOT/build/app/sensei"
+    ;;
+  test)
+    install_packages
+    if [ "${1:-}" = asan ]; then
+      configure_and_build build-asan -DSENSEI_SANITIZE=ON
+      cd build-asan
+    else
+      configure_and_build build
+      cd build
+    fi
+    ctest --output-on-failure --parallel "$JOBS"
+    ;;
+  bench)
+    install_packages
+    configure_and_build build
+    mkdir -p build/bench
+    for b in build/tests/bench/*_bench; do
+      name=$(basename "$b")
+      log "running $name (pinned to one core)"
+      taskset -c 0 "$b" --benchmark_out="build/bench/$name.json" --benchmark_out_format=json "$@"
+    done
+    log "results in build/bench/*.json"
+    ;;
+  *)
+    echo "usage: ./run.sh demo | test [asan] | bench | build" >&2
+    exit 2
+    ;;
+esac

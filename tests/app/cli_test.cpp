@@ -1,0 +1,166 @@
+// Runs the real `sensei` binary as a user would and checks output, JSON and exit codes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string scratch() {
+  static const std::string dir = [] {
+    const auto d = std::filesystem::temp_directory_path() / ("sensei-cli-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d.string();
+  }();
+  return dir;
+}
+
+// Runs `binary args` from `cwd` with stdout and stderr captured.
+RunResult run(const std::string& args, const std::string& binary = SENSEI_BINARY,
+        const std::string& cwd = ".", const std::string& env = "") {
+  static int counter = 0;
+  const std::string base = scratch() + "/run" + std::to_string(++counter);
+  const std::string command = "cd '" + cwd + "' && " + env + " '" + binary + "' " + args + " >'" +
+                              base + ".out' 2>'" + base + ".err' </dev/null";
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(base + ".out");
+  r.err = slurp(base + ".err");
+  return r;
+}
+
+std::string assets(const std::string& relative) { return std::string(SENSEI_ASSETS_DIR) + "/" + relative; }
+
+TEST(Cli, VersionAndHelp) {
+  const RunResult v = run("--version");
+  EXPECT_EQ(v.exit_code, 0);
+  EXPECT_NE(v.out.find("sensei 0."), std::string::npos) << v.out;
+  const RunResult h = run("--help");
+  EXPECT_EQ(h.exit_code, 0);
+  EXPECT_NE(h.out.find("scene"), std::string::npos);
+  EXPECT_NE(h.out.find("Exit codes"), std::string::npos);
+  for (const std::string sub : {"scene --help", "scene info --help", "scene cost --help"}) {
+    const RunResult s = run(sub);
+    EXPECT_EQ(s.exit_code, 0) << sub;
+    EXPECT_NE(s.out.find("Usage"), std::string::npos) << sub << ": " << s.out;
+  }
+}
+
+TEST(Cli, SceneInfoJsonOnCube6) {
+  const RunResult r = run("scene info cube6 --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  ASSERT_EQ(j["objects"].size(), 6u);
+  EXPECT_EQ(j["objects"][0]["name"], "L1");
+  EXPECT_EQ(j["adjacency"].size(), 12u);
+  for (const auto& pair : j["adjacency"]) {
+    EXPECT_NE(pair[0].get<std::string>()[0], pair[1].get<std::string>()[0]);  // never opposite
+  }
+  EXPECT_DOUBLE_EQ(j["resolution"].get<double>(), 0.005);
+}
+
+TEST(Cli, SceneInfoOnPlanar5AndFromAFilePath) {
+  const RunResult r = run("scene info " + assets("scenes/planar5.json") + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GE(j["objects"].size(), 5u);
+  EXPECT_EQ(j["probe"]["type"], "polygon");
+  const RunResult text = run("scene info planar5");
+  EXPECT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("adjacency"), std::string::npos);
+}
+
+TEST(Cli, SceneCostJsonHasFeaturesAndCost) {
+  const RunResult r = run("scene cost cube6 --path cube6-face-push --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["valid"].get<bool>());
+  EXPECT_GT(j["features"]["L1"].get<double>(), 0.0);
+  EXPECT_EQ(j["features"]["M1"].get<double>(), 0.0);
+  EXPECT_NEAR(j["cost"].get<double>(), 0.2 * j["features"]["L1"].get<double>(), 1e-15);
+}
+
+TEST(Cli, PlanarPassagesCostAsDesigned) {
+  // Under the ground truth the narrow low-sensitivity passage is cheaper; with uniform
+  // sensitivities the wide one is (the seed's Sec. 5.3 situation).
+  const std::string uniform = scratch() + "/uniform.json";
+  std::ofstream(uniform) << R"({"format": "sensei-sensitivities", "version": 1, "sensitivities":
+      {"O1": 1, "O2": 1, "O3": 1, "O4": 1, "O5": 1}})";
+  auto cost = [&](const std::string& path, const std::string& extra) {
+    const RunResult r = run("scene cost planar5 --path " + path + " --json " + extra);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return nlohmann::json::parse(r.out)["cost"].get<double>();
+  };
+  EXPECT_LT(cost("planar5-upper", ""), cost("planar5-lower", ""));
+  EXPECT_GT(cost("planar5-upper", "--sensitivities " + uniform),
+            cost("planar5-lower", "--sensitivities " + uniform));
+}
+
+TEST(Cli, BadCommandLineIsExitTwoWithOneLine) {
+  for (const std::string args : {"", "scene", "scene info", "scene info cube6 --bogus",
+                                 "nonsense", "scene cost cube6"}) {
+    const RunResult r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(r.err.find("sensei: error: "), 0u) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+  }
+}
+
+TEST(Cli, BadInputFileIsExitThreeNamingFileAndField) {
+  const std::string bad = scratch() + "/bad-scene.json";
+  std::ofstream(bad) << R"({"format": "sensei-scene", "version": 1, "name": "x"})";
+  const RunResult r = run("scene info " + bad);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find(bad + ": workspace: missing required field"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+
+  const RunResult missing = run("scene info no-such-scene");
+  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_NE(missing.err.find("bundled: cube6, planar5"), std::string::npos) << missing.err;
+
+  const RunResult wrong_kind = run("scene cost cube6 --path planar5-upper");
+  EXPECT_EQ(wrong_kind.exit_code, 3);
+  EXPECT_NE(wrong_kind.err.find("planar5-upper.csv: header"), std::string::npos) << wrong_kind.err;
+}
+
+TEST(Cli, PathThroughARigidObstacleIsExitFour) {
+  const std::string path = scratch() + "/into-divider.csv";
+  std::ofstream(path) << "# sensei-path 1\nx,y,theta\n0.2,0.4,0\n0.6,0.45,0\n";
+  const RunResult r = run("scene cost planar5 --path " + path + " --json");
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_FALSE(j["valid"].get<bool>());
+  EXPECT_NE(j["invalid_reason"].get<std::string>().find("divider"), std::string::npos);
+}
+
+TEST(Cli, InstalledBinaryFindsItsAssetsFromAnyDirectory) {
+  const std::string prefix = scratch() + "/prefix";
+  const std::string install = std::string("'") + SENSEI_CMAKE_COMMAND + "' --install '" +
+                              SENSEI_BUILD_DIR + "' --prefix '" + prefix + "' >/dev/null";
+  ASSERT_EQ(std::system(install.c_str()), 0);
+  const RunResult r = run("scene info cube6 --json", prefix + "/bin/sensei", "/", "env -u SENSEI_ASSETS");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["file"].get<std::string>().rfind(prefix, 0), 0u) << j["file"];  // the installed copy
+}
+
+}  // namespace

@@ -1,0 +1,4 @@
+# Google Benchmark programs; `./run.sh bench` runs them pinned to one core and writes JSON.
+add_executable(cost_bench cost_bench.cpp)
+target_link_libraries(cost_bench PRIVATE sensei::engine benchmark::benchmark)
+target_compile_definitions(cost_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -1,0 +1,100 @@
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/path.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "test_scenes.hpp"
+
+namespace sensei::engine {
+namespace {
+
+TEST(Path, FiveDofRoundTrips) {
+  ProbePath path;
+  path.poses = {pose_from_axis({0.1, 0.2, 0.3}, {1, 2, 3}), pose_from_axis({-1e-3, 0, 7}, {0, 0, -1})};
+  const std::string file = testing::write_temp_file("rt.csv", format_path(path));
+  const ProbePath back = read_path(file);
+  ASSERT_EQ(back.poses.size(), 2u);
+  EXPECT_EQ(back.kind, ProbeKind::kFiveDof);
+  for (std::size_t i = 0; i < 2; ++i) {
+    EXPECT_EQ(back.poses[i].position, path.poses[i].position);
+    EXPECT_NEAR((back.poses[i].rotation * Eigen::Vector3d::UnitZ() -
+                 path.poses[i].rotation * Eigen::Vector3d::UnitZ()).norm(), 0, 1e-15);
+  }
+}
+
+TEST(Path, PlanarRoundTrips) {
+  ProbePath path;
+  path.kind = ProbeKind::kPlanar;
+  path.poses = {planar_pose(0.1, 0.2, 0.3), planar_pose(1, 2, -3)};
+  const ProbePath back = read_path(testing::write_temp_file("planar.csv", format_path(path)));
+  ASSERT_EQ(back.kind, ProbeKind::kPlanar);
+  EXPECT_NEAR(planar_angle(back.poses[1]), -3, 1e-12);
+}
+
+TEST(Path, BundledPathsFitTheirScenes) {
+  for (const auto& [scene, path] : std::vector<std::pair<std::string, std::string>>{
+           {"cube6", "cube6-seam-push"}, {"cube6", "cube6-face-push"},
+           {"planar5", "planar5-upper"}, {"planar5", "planar5-lower"}}) {
+    const std::string file = testing::bundled("paths/" + path + ".csv");
+    EXPECT_NO_THROW(check_path_fits_scene(read_path(file), file,
+                                          load_scene(testing::bundled("scenes/" + scene + ".json"))))
+        << path;
+  }
+}
+
+struct BadPath {
+  std::string label, content, expected;
+};
+
+void PrintTo(const BadPath& c, std::ostream* os) { *os << c.label; }
+
+class PathRejects : public ::testing::TestWithParam<BadPath> {};
+
+TEST_P(PathRejects, NamingFileLineAndProblem) {
+  const std::string file = testing::write_temp_file("bad-" + GetParam().label + ".csv", GetParam().content);
+  try {
+    read_path(file);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(GetParam().expected), std::string::npos) << e.what();
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadPaths, PathRejects,
+    ::testing::Values(
+        BadPath{"empty", "", "empty file"},
+        BadPath{"version", "# sensei-path 9\nx,y,theta\n0,0,0\n", "version 1, got 9"},
+        BadPath{"noversion", "x,y,theta\n0,0,0\n", "line 1: expected the version line"},
+        BadPath{"header", "# sensei-path 1\na,b,c\n", "line 2: expected the header"},
+        BadPath{"fields", "# sensei-path 1\nx,y,theta\n0,0\n", "line 3: expected 3 comma-separated numbers, got 2"},
+        BadPath{"number", "# sensei-path 1\nx,y,theta\n0,zero,0\n", "line 3 column 2: expected a finite number, got \"zero\""},
+        BadPath{"nan", "# sensei-path 1\nx,y,theta\n0,nan,0\n", "expected a finite number"},
+        BadPath{"axis", "# sensei-path 1\nx,y,z,dx,dy,dz\n0,0,0,0,0,0\n", "non-zero axis"},
+        BadPath{"noposes", "# sensei-path 1\nx,y,theta\n", "no poses"}),
+    [](const auto& info) { return info.param.label; });
+
+TEST(Path, WrongKindForTheSceneIsRejected) {
+  ProbePath planar;
+  planar.kind = ProbeKind::kPlanar;
+  planar.poses = {planar_pose(0, 0, 0)};
+  const Scene cube = load_scene(testing::bundled("scenes/cube6.json"));
+  EXPECT_THROW(check_path_fits_scene(planar, "p.csv", cube), InputError);
+}
+
+TEST(Path, AtomicWriteLeavesNoTemporary) {
+  const std::string file = testing::temp_dir() + "/atomic.txt";
+  write_file_atomically(file, "one");
+  write_file_atomically(file, "two");
+  std::ifstream in(file);
+  std::string text;
+  in >> text;
+  EXPECT_EQ(text, "two");
+  EXPECT_FALSE(std::ifstream(file + ".tmp").good());
+}
+
+}  // namespace
+}  // namespace sensei::engine

@@ -1,0 +1,159 @@
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "test_scenes.hpp"
+
+namespace sensei::engine {
+namespace {
+
+using testing::bundled;
+using testing::load_scene_json;
+using testing::minimal_scene_json;
+using testing::write_temp_file;
+
+TEST(SceneLoader, Cube6HasSixFacesInThreeClassesWithTheSeedSensitivities) {
+  const Scene scene = load_scene(bundled("scenes/cube6.json"));
+  EXPECT_EQ(scene.name, "cube6");
+  ASSERT_EQ(scene.objects.size(), 6u);
+  EXPECT_EQ(scene.probe_kind(), ProbeKind::kFiveDof);
+  const std::vector<std::pair<std::string, double>> expected = {
+      {"L1", 0.2}, {"L2", 0.2}, {"M1", 0.4}, {"M2", 0.4}, {"H1", 0.8}, {"H2", 0.8}};
+  for (const auto& [name, s] : expected) {
+    const int i = scene.object_index(name);
+    ASSERT_GE(i, 0) << name;
+    EXPECT_EQ(scene.objects[i].class_label, name.substr(0, 1));
+    ASSERT_TRUE(scene.objects[i].sensitivity.has_value());
+    EXPECT_DOUBLE_EQ(*scene.objects[i].sensitivity, s);
+    EXPECT_FALSE(scene.objects[i].fixed.empty());
+  }
+  EXPECT_EQ(scene.class_labels(), (std::vector<std::string>{"L", "M", "H"}));
+}
+
+TEST(SceneLoader, Planar5HasAnLBlockFiveObjectsAndRigidWalls) {
+  const Scene scene = load_scene(bundled("scenes/planar5.json"));
+  EXPECT_EQ(scene.probe_kind(), ProbeKind::kPlanar);
+  EXPECT_GE(scene.objects.size(), 5u);
+  EXPECT_GE(scene.obstacles.size(), 4u);
+  EXPECT_EQ(std::get<PolygonProbe>(scene.probe).vertices.size(), 6u);  // an L has 6 corners
+}
+
+TEST(SceneLoader, ReadsEveryShapeKindPoseAndDefaults) {
+  nlohmann::json j = minimal_scene_json();
+  j["objects"].push_back({{"name", "P"},
+                          {"shape",
+                           {{"type", "extruded_polygon"},
+                            {"height", 0.1},
+                            {"vertices", {{0, 0}, {0.1, 0}, {0, 0.1}}}}},
+                          {"pose", {{"position", {0.5, 0.5, 0}}, {"rpy_deg", {0, 0, 90}}}},
+                          {"deformability", 0.5},
+                          {"color", {1, 0, 0}}});
+  const Scene scene = load_scene_json(j);
+  ASSERT_EQ(scene.objects.size(), 2u);
+  const auto& p = scene.objects[1];
+  EXPECT_EQ(p.class_label, "P");  // defaults to the name
+  EXPECT_FALSE(p.sensitivity.has_value());
+  EXPECT_DOUBLE_EQ(p.deformability, 0.5);
+  EXPECT_NEAR((p.pose.rotation * Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitY()).norm(), 0,
+              1e-12);
+  EXPECT_NEAR(shape_volume(p.shape), 0.5 * 0.1 * 0.1 * 0.1, 1e-12);
+  EXPECT_DOUBLE_EQ(scene.adjacency_gap, 0.02);  // defaults to the probe's diameter
+}
+
+struct BadCase {
+  std::string label;
+  std::function<void(nlohmann::json&)> mutate;
+  std::string field;    // expected in the message
+  std::string problem;  // expected in the message
+};
+
+void PrintTo(const BadCase& c, std::ostream* os) { *os << c.label; }
+
+class SceneLoaderRejects : public ::testing::TestWithParam<BadCase> {};
+
+TEST_P(SceneLoaderRejects, WithOneLineNamingFileFieldAndProblem) {
+  const BadCase& c = GetParam();
+  nlohmann::json j = minimal_scene_json();
+  c.mutate(j);
+  const std::string file = write_temp_file("bad-" + c.label + ".json", j.dump(2));
+  try {
+    load_scene(file);
+    FAIL() << "accepted a bad scene: " << c.label;
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(file), std::string::npos) << message;
+    EXPECT_NE(message.find(c.field), std::string::npos) << message;
+    EXPECT_NE(message.find(c.problem), std::string::npos) << message;
+    EXPECT_EQ(message.find('\n'), std::string::npos) << message;
+  }
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    BadScenes, SceneLoaderRejects,
+    ::testing::Values(
+        BadCase{"format", [](auto& j) { j["format"] = "other"; }, "format", "expected \"sensei-scene\""},
+        BadCase{"version", [](auto& j) { j["version"] = 2; }, "version", "got 2"},
+        BadCase{"missing", [](auto& j) { j.erase("voxel_size"); }, "voxel_size", "missing required field"},
+        BadCase{"unknown", [](auto& j) { j["voxel_sise"] = 1; }, "voxel_sise", "unknown field"},
+        BadCase{"type", [](auto& j) { j["voxel_size"] = "fine"; }, "voxel_size", "expected a number, got \"fine\""},
+        BadCase{"negative", [](auto& j) { j["voxel_size"] = -0.1; }, "voxel_size", "expected a positive number"},
+        BadCase{"size", [](auto& j) { j["objects"][0]["shape"]["size"] = {0.1, -1, 1}; },
+                "objects[0].shape.size", "expected 3 positive numbers"},
+        BadCase{"size_count", [](auto& j) { j["objects"][0]["shape"]["size"] = {0.1, 1}; },
+                "objects[0].shape.size", "expected an array of 3 numbers"},
+        BadCase{"shape", [](auto& j) { j["objects"][0]["shape"]["type"] = "sphere"; },
+                "objects[0].shape.type", "expected one of"},
+        BadCase{"duplicate", [](auto& j) { j["objects"].push_back(j["objects"][0]); },
+                "objects[1].name", "duplicate name \"A\""},
+        BadCase{"color", [](auto& j) { j["objects"][0]["color"] = {2, 0, 0}; },
+                "objects[0].color", "expected 3 numbers in [0, 1]"},
+        BadCase{"deformability", [](auto& j) { j["objects"][0]["deformability"] = 0; },
+                "objects[0].deformability", "use an obstacle"},
+        BadCase{"sensitivity", [](auto& j) { j["objects"][0]["sensitivity"] = -1; },
+                "objects[0].sensitivity", "expected a positive number"},
+        BadCase{"no_objects", [](auto& j) { j["objects"] = nlohmann::json::array(); },
+                "objects", "at least 1"},
+        BadCase{"probe", [](auto& j) { j["probe"]["type"] = "sphere"; }, "probe.type",
+                "expected \"cylinder\" or \"polygon\""},
+        BadCase{"start", [](auto& j) { j["start"]["position"] = {5, 0, 0}; }, "start.position",
+                "inside the workspace"},
+        BadCase{"axis", [](auto& j) { j["start"]["axis"] = {0, 0, 0}; }, "start.axis",
+                "non-zero direction"},
+        BadCase{"workspace", [](auto& j) { j["workspace"]["max"] = {1, -2, 1}; }, "workspace",
+                "min < max"},
+        BadCase{"polygon",
+                [](auto& j) {
+                  j["objects"][0]["shape"] = {{"type", "extruded_polygon"},
+                                              {"height", 0.1},
+                                              {"vertices", {{0, 0}, {2, 0}, {0, 1}, {1, 3}}}};
+                },
+                "objects[0].shape.vertices", "edges cross"},
+        BadCase{"mesh_missing",
+                [](auto& j) {
+                  j["objects"][0]["shape"] = {{"type", "mesh"}, {"file", "no-such-mesh.obj"}};
+                },
+                "objects[0].shape.file", "mesh file not found"},
+        BadCase{"fixed", [](auto& j) { j["objects"][0]["fixed"] = {{{"min", {1, 0, 0}}, {"max", {0, 1, 1}}}}; },
+                "objects[0].fixed[0]", "min <= max"}),
+    [](const auto& info) { return info.param.label; });
+
+TEST(SceneLoader, SyntaxErrorNamesLineAndColumn) {
+  const std::string file = write_temp_file("syntax.json", "{\n  \"format\": \"sensei-scene\",\n  oops\n}");
+  try {
+    load_scene(file);
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("invalid JSON"), std::string::npos) << e.what();
+  }
+}
+
+TEST(SceneLoader, MissingFileIsAnInputError) {
+  EXPECT_THROW(load_scene("/nonexistent/scene.json"), InputError);
+}
+
+}  // namespace
+}  // namespace sensei::engine

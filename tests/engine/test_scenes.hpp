@@ -1,0 +1,26 @@
+#pragma once
+// Helpers shared by the engine tests: temporary files and small scenes built from JSON.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "sensei/engine/scene.hpp"
+
+namespace sensei::engine::testing {
+
+/// A fresh temporary folder for this test process (created on first use).
+std::string temp_dir();
+/// Writes `content` to `temp_dir()/name` and returns the full path.
+std::string write_temp_file(const std::string& name, const std::string& content);
+/// A minimal valid scene document: one 0.2 m box object "A" at the origin, a cylinder probe of
+/// radius 0.01 and length 0.3, workspace [-1, 1]^3, 1 cm voxels.
+nlohmann::json minimal_scene_json();
+/// Writes `scene` as JSON to a temporary file and loads it.
+Scene load_scene_json(const nlohmann::json& scene, const std::string& name = "scene.json");
+/// The path of a bundled asset, e.g. bundled("scenes/cube6.json").
+std::string bundled(const std::string& relative);
+/// A box object entry for scene JSON.
+nlohmann::json box_object(const std::string& name, const Eigen::Vector3d& centre,
+                          const Eigen::Vector3d& size, double sensitivity);
+
+}  // namespace sensei::engine::testing
