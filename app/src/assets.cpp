@@ -44,11 +44,10 @@ std::string resolve_asset(const std::string& argument, const std::string& folder
   std::sort(names.begin(), names.end());
   std::string list;
   for (const auto& n : names) list += (list.empty() ? "" : ", ") + n;
-  throw engine::InputError(argument, flag,
-                           "no such file, and no bundled " + folder + " of that name (bundled: " +
-                               (list.empty() ? "none found in " + (assets_dir() / folder).string()
-                                             : list) +
-                               ")");
+  throw engine::InputError(
+      argument, flag,
+      "no such file, and no bundled " + folder + " of that name (bundled: " +
+          (list.empty() ? "none found in " + (assets_dir() / folder).string() : list) + ")");
 }
 
 }  // namespace sensei::app

@@ -13,7 +13,8 @@ namespace sensei::app {
 
 int run_cli(int argc, char** argv) {
   CLI::App app{
-      "Sensei: learn object sensitivities from expert probe insertions, then plan like the expert."};
+      "Sensei: learn object sensitivities from expert probe insertions, then plan like the "
+      "expert."};
   app.name("sensei");
   app.set_version_flag("--version", std::string("sensei ") + kVersion);
   app.require_subcommand(1);

@@ -27,7 +27,9 @@ std::string fmt(const char* format, double value) {
   return buffer;
 }
 
-json vec_json(const Eigen::Vector3d& v) { return json::array({v.x(), v.y(), v.z()}); }
+json vec_json(const Eigen::Vector3d& v) {
+  return json::array({v.x(), v.y(), v.z()});
+}
 
 std::string vec_text(const Eigen::Vector3d& v) {
   return "[" + fmt("%.4g", v.x()) + ", " + fmt("%.4g", v.y()) + ", " + fmt("%.4g", v.z()) + "]";
@@ -86,7 +88,8 @@ void run_info(const InfoOptions& options) {
         {"file", file},
         {"format_version", engine::Scene::kFormatVersion},
         {"probe", probe_json(scene)},
-        {"bounds", {{"min", vec_json(scene.workspace.min())}, {"max", vec_json(scene.workspace.max())}}},
+        {"bounds",
+         {{"min", vec_json(scene.workspace.min())}, {"max", vec_json(scene.workspace.max())}}},
         {"resolution", scene.voxel_size},
         {"grid",
          {{"origin", vec_json(grid.origin())},
@@ -114,8 +117,8 @@ void run_info(const InfoOptions& options) {
   s << "workspace  " << vec_text(scene.workspace.min()) << " .. " << vec_text(scene.workspace.max())
     << " m\n";
   s << "voxels     " << scene.voxel_size << " m; grid " << grid.dims().x() << " x "
-    << grid.dims().y() << " x " << grid.dims().z() << " = " << grid.cell_count()
-    << " cells from " << vec_text(grid.origin()) << "\n\n";
+    << grid.dims().y() << " x " << grid.dims().z() << " = " << grid.cell_count() << " cells from "
+    << vec_text(grid.origin()) << "\n\n";
   char line[256];
   std::snprintf(line, sizeof line, "%-12s %-6s %5s %8s %10s %12s %12s\n", "object", "class", "D",
                 "S", "voxels", "volume m^3", "analytic m^3");
@@ -181,15 +184,15 @@ int run_cost(const CostOptions& options) {
       s_values[i] = *s[i];
     } else if (result.features[i] > 0) {
       throw InputError(options.sensitivities.empty() ? scene_file : options.sensitivities,
-                       options.sensitivities.empty() ? "objects[" + std::to_string(i) + "].sensitivity"
-                                                     : "sensitivities." + scene.objects[i].name,
+                       options.sensitivities.empty()
+                           ? "objects[" + std::to_string(i) + "].sensitivity"
+                           : "sensitivities." + scene.objects[i].name,
                        "the path deforms \"" + scene.objects[i].name +
                            "\" but no sensitivity is given for it (pass --sensitivities)");
     }
   }
   const double total = engine::weighted_cost(result.features, s_values);
-  const std::string rigid_name =
-      result.valid ? "" : scene.obstacles[result.rigid_obstacle].name;
+  const std::string rigid_name = result.valid ? "" : scene.obstacles[result.rigid_obstacle].name;
 
   if (options.as_json) {
     json features = json::object(), per_object_cost = json::object(), s_json = json::object();

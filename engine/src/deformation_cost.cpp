@@ -23,7 +23,7 @@ void DisplacedVoxels::clear() {
 
 DeformationCost::DeformationCost(const VoxelModel& model)
     : model_(model),
-      clearance_(model.environment_sdf()),
+      clearance_(model.environment_sdf()),  // builds the compact culling grids
       rasterizer_(model.scene().probe, model.grid()) {}
 
 // Visits the material cells inside the probe at `pose`, calling count(cell, owner) for deformable
@@ -46,7 +46,7 @@ bool DeformationCost::accumulate(const Pose& pose, int& rigid_obstacle, Count&& 
   return valid;
 }
 
-Features DeformationCost::to_features(const std::vector<std::uint32_t>& counts) const {
+Features DeformationCost::to_features(const CellCounts& counts) const {
   const double volume = model_.grid().cell_volume();
   const auto& d = model_.owner_deformability();
   Features features(model_.object_count(), 0.0);
@@ -55,7 +55,8 @@ Features DeformationCost::to_features(const std::vector<std::uint32_t>& counts) 
 }
 
 CostEvaluation DeformationCost::configuration(const Pose& pose) const {
-  std::vector<std::uint32_t> counts(model_.object_count() + 1, 0);
+  CellCounts counts;  // only owner ids 0..n are touched (rigid ids end the count)
+  std::fill_n(counts.begin(), model_.object_count() + 1, 0u);
   CostEvaluation out;
   out.valid = accumulate(pose, out.rigid_obstacle,
                          [&](std::size_t, std::uint8_t owner) { ++counts[owner]; });
@@ -64,7 +65,8 @@ CostEvaluation DeformationCost::configuration(const Pose& pose) const {
 }
 
 CostEvaluation DeformationCost::displace(const Pose& pose, DisplacedVoxels& displaced) const {
-  std::vector<std::uint32_t> counts(model_.object_count() + 1, 0);
+  CellCounts counts;  // only owner ids 0..n are touched (rigid ids end the count)
+  std::fill_n(counts.begin(), model_.object_count() + 1, 0u);
   CostEvaluation out;
   out.valid = accumulate(pose, out.rigid_obstacle, [&](std::size_t cell, std::uint8_t owner) {
     if (displaced.mark(cell)) ++counts[owner];
@@ -82,7 +84,8 @@ int DeformationCost::steps_between(const Pose& a, const Pose& b) const {
 
 CostEvaluation DeformationCost::motion(const Pose& a, const Pose& b,
                                        DisplacedVoxels& displaced) const {
-  std::vector<std::uint32_t> counts(model_.object_count() + 1, 0);
+  CellCounts counts;  // only owner ids 0..n are touched (rigid ids end the count)
+  std::fill_n(counts.begin(), model_.object_count() + 1, 0u);
   CostEvaluation out;
   const int steps = steps_between(a, b);
   for (int i = 1; i <= steps && out.valid; ++i) {

@@ -55,7 +55,8 @@ void transform_axis(std::vector<float>& values, const Eigen::Vector3i& dims, int
                         const std::size_t base = i1 * stride[a1] + i2 * stride[a2];
                         for (int q = 0; q < n; ++q) f[q] = values[base + q * stride[axis]];
                         transform_line(f.data(), d.data(), n, v.data(), z.data());
-                        for (int q = 0; q < n; ++q) values[base + q * stride[axis]] = static_cast<float>(d[q]);
+                        for (int q = 0; q < n; ++q)
+                          values[base + q * stride[axis]] = static_cast<float>(d[q]);
                       }
                     });
 }

@@ -5,8 +5,7 @@
 namespace sensei::engine {
 namespace {
 
-std::string compose(const std::string& file, const std::string& field,
-                    const std::string& problem) {
+std::string compose(const std::string& file, const std::string& field, const std::string& problem) {
   std::string line = file;
   if (!field.empty()) line += ": " + field;
   line += ": " + problem;

@@ -22,8 +22,8 @@ Eigen::Quaterniond rotation_from_rpy(const Eigen::Vector3d& rpy) {
 Pose pose_from_axis(const Eigen::Vector3d& position, const Eigen::Vector3d& axis) {
   Pose pose;
   pose.position = position;
-  pose.rotation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized())
-                      .normalized();
+  pose.rotation =
+      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized()).normalized();
   return pose;
 }
 

@@ -150,7 +150,9 @@ Eigen::Vector3d JsonReader::vector3() const {
   return {v[0], v[1], v[2]};
 }
 
-void JsonReader::fail(const std::string& problem) const { throw InputError(file_, path_, problem); }
+void JsonReader::fail(const std::string& problem) const {
+  throw InputError(file_, path_, problem);
+}
 
 std::string JsonReader::describe() const {
   std::string text;

@@ -35,8 +35,7 @@ std::size_t TriangleMesh::open_edge_count() const {
 TriangleMesh load_mesh(const std::string& file, const Eigen::Vector3d& scale) {
   Assimp::Importer importer;
   // Drop normals and UVs before welding so that vertices split only for shading are joined again.
-  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS |
-                                                          aiComponent_TEXCOORDS |
+  importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS |
                                                           aiComponent_COLORS |
                                                           aiComponent_TANGENTS_AND_BITANGENTS);
   const aiScene* scene = importer.ReadFile(

@@ -70,7 +70,8 @@ ProbePath read_path(const std::string& file) {
       } else {
         throw InputError(file, where(),
                          "expected the header \"x,y,z,dx,dy,dz\" (5DoF) or \"x,y,theta\" (SE(2)), "
-                         "got \"" + line + "\"");
+                         "got \"" +
+                             line + "\"");
       }
       header_seen = true;
       continue;
@@ -128,8 +129,8 @@ std::string format_path(const ProbePath& path) {
     out << "x,y,z,dx,dy,dz\n";
     for (const Pose& p : path.poses) {
       const Eigen::Vector3d a = p.rotation * Eigen::Vector3d::UnitZ();
-      out << p.position.x() << ',' << p.position.y() << ',' << p.position.z() << ',' << a.x()
-          << ',' << a.y() << ',' << a.z() << '\n';
+      out << p.position.x() << ',' << p.position.y() << ',' << p.position.z() << ',' << a.x() << ','
+          << a.y() << ',' << a.z() << '\n';
     }
   } else {
     out << "x,y,theta\n";

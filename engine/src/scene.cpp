@@ -85,7 +85,8 @@ bool polygon_contains(const std::vector<Eigen::Vector2d>& v, const Eigen::Vector
   bool inside = false;
   for (std::size_t i = 0, j = v.size() - 1; i < v.size(); j = i++) {
     if ((v[i].y() > p.y()) != (v[j].y() > p.y())) {
-      const double x = v[j].x() + (p.y() - v[j].y()) * (v[i].x() - v[j].x()) / (v[i].y() - v[j].y());
+      const double x =
+          v[j].x() + (p.y() - v[j].y()) * (v[i].x() - v[j].x()) / (v[i].y() - v[j].y());
       if (p.x() < x) inside = !inside;
     }
   }
@@ -105,13 +106,12 @@ bool polygon_self_intersects(const std::vector<Eigen::Vector2d>& v) {
 }
 
 double shape_volume(const Shape& shape) {
-  return std::visit(
-      Overloaded{[](const BoxShape& b) { return b.size.prod(); },
-                 [](const MeshShape& m) { return m.mesh.signed_volume(); },
-                 [](const ExtrudedPolygonShape& p) {
-                   return std::abs(polygon_area(p.vertices)) * p.height;
-                 }},
-      shape);
+  return std::visit(Overloaded{[](const BoxShape& b) { return b.size.prod(); },
+                               [](const MeshShape& m) { return m.mesh.signed_volume(); },
+                               [](const ExtrudedPolygonShape& p) {
+                                 return std::abs(polygon_area(p.vertices)) * p.height;
+                               }},
+                    shape);
 }
 
 Eigen::AlignedBox3d shape_bounds(const Shape& shape, const Pose& pose) {
@@ -138,9 +138,7 @@ Eigen::AlignedBox3d shape_bounds(const Shape& shape, const Pose& pose) {
 
 bool shape_contains(const Shape& shape, const Eigen::Vector3d& p) {
   return std::visit(
-      Overloaded{[&](const BoxShape& b) {
-                   return (p.array().abs() <= 0.5 * b.size.array()).all();
-                 },
+      Overloaded{[&](const BoxShape& b) { return (p.array().abs() <= 0.5 * b.size.array()).all(); },
                  [&](const MeshShape& m) { return mesh_contains(m.mesh, p); },
                  [&](const ExtrudedPolygonShape& poly) {
                    return std::abs(p.z()) <= 0.5 * poly.height &&
@@ -150,15 +148,14 @@ bool shape_contains(const Shape& shape, const Eigen::Vector3d& p) {
 }
 
 double probe_bounding_radius(const ProbeShape& probe, double z_extent) {
-  return std::visit(Overloaded{[](const CylinderProbe& c) {
-                                 return std::hypot(c.radius, 0.5 * c.length);
-                               },
-                               [&](const PolygonProbe& p) {
-                                 double r = 0.0;
-                                 for (const auto& v : p.vertices) r = std::max(r, v.norm());
-                                 return std::hypot(r, 0.5 * z_extent);
-                               }},
-                    probe);
+  return std::visit(
+      Overloaded{[](const CylinderProbe& c) { return std::hypot(c.radius, 0.5 * c.length); },
+                 [&](const PolygonProbe& p) {
+                   double r = 0.0;
+                   for (const auto& v : p.vertices) r = std::max(r, v.norm());
+                   return std::hypot(r, 0.5 * z_extent);
+                 }},
+      probe);
 }
 
 }  // namespace sensei::engine

@@ -25,7 +25,8 @@ std::vector<Eigen::Vector2d> read_polygon(const JsonReader& r) {
   std::vector<Eigen::Vector2d> vertices;
   for (const auto& v : r.array(3)) vertices.push_back(v.vector2());
   if (std::abs(polygon_area(vertices)) <= 1e-12) r.fail("expected a polygon with non-zero area");
-  if (polygon_self_intersects(vertices)) r.fail("expected a simple polygon, got one whose edges cross");
+  if (polygon_self_intersects(vertices))
+    r.fail("expected a simple polygon, got one whose edges cross");
   return vertices;
 }
 
@@ -35,7 +36,8 @@ Shape read_shape(const JsonReader& r, const std::filesystem::path& scene_dir) {
     r.check_keys({"type", "size"});
     const auto size_reader = r.at("size");
     const Eigen::Vector3d size = size_reader.vector3();
-    if ((size.array() <= 0).any()) size_reader.fail("expected 3 positive numbers, got " + size_reader.describe());
+    if ((size.array() <= 0).any())
+      size_reader.fail("expected 3 positive numbers, got " + size_reader.describe());
     return BoxShape{size};
   }
   if (type == "mesh") {
@@ -61,7 +63,8 @@ Shape read_shape(const JsonReader& r, const std::filesystem::path& scene_dir) {
     r.check_keys({"type", "vertices", "height"});
     return ExtrudedPolygonShape{read_polygon(r.at("vertices")), r.at("height").positive_number()};
   }
-  r.at("type").fail("expected one of \"box\", \"mesh\", \"extruded_polygon\", got \"" + type + "\"");
+  r.at("type").fail("expected one of \"box\", \"mesh\", \"extruded_polygon\", got \"" + type +
+                    "\"");
 }
 
 Pose read_pose(const std::optional<JsonReader>& r) {
@@ -155,21 +158,22 @@ Scene load_scene(const std::string& file) {
                             scene.workspace.center().z())
           : scene.start.position;
   if (!scene.workspace.contains(start_check)) {
-    start.at("position").fail("expected a position inside the workspace, got " +
-                              start.at("position").describe());
+    start.at("position")
+        .fail("expected a position inside the workspace, got " + start.at("position").describe());
   }
 
   std::set<std::string> names;
   auto claim_name = [&](const JsonReader& r) {
     const std::string name = r.string();
-    if (!valid_name(name)) r.fail("expected a name of letters, digits, '_', '-' or '.', got " + r.describe());
+    if (!valid_name(name))
+      r.fail("expected a name of letters, digits, '_', '-' or '.', got " + r.describe());
     if (!names.insert(name).second) r.fail("duplicate name \"" + name + "\"");
     return name;
   };
 
   for (const auto& o : root.at("objects").array(1)) {
-    o.check_keys({"name", "class", "shape", "pose", "deformability", "sensitivity", "color",
-                  "fixed"});
+    o.check_keys(
+        {"name", "class", "shape", "pose", "deformability", "sensitivity", "color", "fixed"});
     DeformableObject object;
     object.name = claim_name(o.at("name"));
     object.class_label = o.has("class") ? o.at("class").string() : object.name;

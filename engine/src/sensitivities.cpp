@@ -17,7 +17,8 @@ SensitivityTable read_sensitivities(const std::string& file) {
   SensitivityTable table;
   table.source_file = file;
   const auto values = root.at("sensitivities");
-  if (!values.json().is_object()) values.fail("expected an object of name -> number, got " + values.describe());
+  if (!values.json().is_object())
+    values.fail("expected an object of name -> number, got " + values.describe());
   for (auto it = values.json().begin(); it != values.json().end(); ++it) {
     table.values[it.key()] = values.at(it.key()).positive_number();
   }

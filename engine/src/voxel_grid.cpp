@@ -24,7 +24,8 @@ Eigen::AlignedBox3d GridGeometry::bounds() const {
 CellBox CellBox::covering(const GridGeometry& geometry, const Eigen::AlignedBox3d& box) {
   CellBox out;
   const double r = geometry.resolution();
-  // Cell i's centre is origin + (i + 0.5) r; it lies in [lo, hi] for i in [ceil(lo/r - 0.5), floor(hi/r - 0.5)].
+  // Cell i's centre is origin + (i + 0.5) r; it lies in [lo, hi] for i in [ceil(lo/r - 0.5),
+  // floor(hi/r - 0.5)].
   const Eigen::Vector3d lo = (box.min() - geometry.origin()) / r;
   const Eigen::Vector3d hi = (box.max() - geometry.origin()) / r;
   for (int a = 0; a < 3; ++a) {

@@ -38,8 +38,7 @@ GridGeometry grid_for(const Scene& scene) {
 
 }  // namespace
 
-VoxelModel::VoxelModel(const Scene& scene)
-    : scene_(scene), owners_(grid_for(scene), 0) {
+VoxelModel::VoxelModel(const Scene& scene) : scene_(scene), owners_(grid_for(scene), 0) {
   const GridGeometry& g = owners_.geometry();
   const std::size_t n = scene_.objects.size();
   owner_deformability_.fill(0.0);
@@ -72,8 +71,8 @@ VoxelModel::VoxelModel(const Scene& scene)
       body.box.max = body.box.max.cwiseMax(xyz);
     }
     if (clashes > 0) {
-      const std::string other_name = other <= n ? scene_.objects[other - 1].name
-                                                : scene_.obstacles[other - n - 1].name;
+      const std::string other_name =
+          other <= n ? scene_.objects[other - 1].name : scene_.obstacles[other - n - 1].name;
       throw InputError(scene_.source_file, field,
                        "\"" + name + "\" overlaps \"" + other_name + "\" in " +
                            std::to_string(clashes) + " voxels (bodies must not overlap)");
@@ -133,7 +132,8 @@ void VoxelModel::compute_adjacency() {
     auto local_index = [&](const Eigen::Vector3i& c) {
       const Eigen::Vector3i l = c - local.min;
       return static_cast<std::size_t>(l.x()) +
-             static_cast<std::size_t>(dims.x()) * (l.y() + static_cast<std::size_t>(dims.y()) * l.z());
+             static_cast<std::size_t>(dims.x()) *
+                 (l.y() + static_cast<std::size_t>(dims.y()) * l.z());
     };
     std::vector<std::uint8_t> seeds(static_cast<std::size_t>(dims.prod()), 0);
     for (std::uint32_t c : bodies_[a].cells) seeds[local_index(g.coordinates(c))] = 1;

@@ -47,8 +47,10 @@ std::vector<std::uint32_t> voxelize_mesh(const TriangleMesh& mesh, const Pose& p
     tb.min().z() = bounds.min().z();
     tb.max().z() = bounds.max().z();
     const CellBox cover = CellBox::covering(geometry, tb);
-    for (int j = std::max(cover.min.y(), box.min.y()); j <= std::min(cover.max.y(), box.max.y()); ++j) {
-      for (int i = std::max(cover.min.x(), box.min.x()); i <= std::min(cover.max.x(), box.max.x()); ++i) {
+    for (int j = std::max(cover.min.y(), box.min.y()); j <= std::min(cover.max.y(), box.max.y());
+         ++j) {
+      for (int i = std::max(cover.min.x(), box.min.x()); i <= std::min(cover.max.x(), box.max.x());
+           ++i) {
         bins[(j - box.min.y()) * nx + (i - box.min.x())].push_back(static_cast<int>(t));
       }
     }

@@ -25,7 +25,8 @@ TopologyCounts count_topology(const Eigen::Vector3i& dims,
   const int nx = dims.x(), ny = dims.y(), nz = dims.z();
   auto cell = [&](int x, int y, int z) -> int {
     if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return 0;
-    return occupied[x + static_cast<std::size_t>(nx) * (y + static_cast<std::size_t>(ny) * z)] ? 1 : 0;
+    return occupied[x + static_cast<std::size_t>(nx) * (y + static_cast<std::size_t>(ny) * z)] ? 1
+                                                                                               : 0;
   };
   // Lattice points (x, y, z) in [0, n] per axis; point index in the (n+1)^3 lattice.
   const int px = nx + 1, py = ny + 1, pz = nz + 1;
@@ -80,7 +81,8 @@ TopologyCounts count_topology(const Eigen::Vector3i& dims,
     for (int y = 0; y < ny; ++y) {
       for (int x = 0; x < nx; ++x) {
         if (!cell(x, y, z)) continue;
-        const std::size_t c = x + static_cast<std::size_t>(nx) * (y + static_cast<std::size_t>(ny) * z);
+        const std::size_t c =
+            x + static_cast<std::size_t>(nx) * (y + static_cast<std::size_t>(ny) * z);
         if (cell(x + 1, y, z)) cells.unite(c, c + 1);
         if (cell(x, y + 1, z)) cells.unite(c, c + nx);
         if (cell(x, y, z + 1)) cells.unite(c, c + static_cast<std::size_t>(nx) * ny);

@@ -26,7 +26,8 @@ std::string slurp(const std::string& file) {
 
 std::string scratch() {
   static const std::string dir = [] {
-    const auto d = std::filesystem::temp_directory_path() / ("sensei-cli-" + std::to_string(::getpid()));
+    const auto d =
+        std::filesystem::temp_directory_path() / ("sensei-cli-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d.string();
   }();
@@ -35,7 +36,7 @@ std::string scratch() {
 
 // Runs `binary args` from `cwd` with stdout and stderr captured.
 RunResult run(const std::string& args, const std::string& binary = SENSEI_BINARY,
-        const std::string& cwd = ".", const std::string& env = "") {
+              const std::string& cwd = ".", const std::string& env = "") {
   static int counter = 0;
   const std::string base = scratch() + "/run" + std::to_string(++counter);
   const std::string command = "cd '" + cwd + "' && " + env + " '" + binary + "' " + args + " >'" +
@@ -48,7 +49,9 @@ RunResult run(const std::string& args, const std::string& binary = SENSEI_BINARY
   return r;
 }
 
-std::string assets(const std::string& relative) { return std::string(SENSEI_ASSETS_DIR) + "/" + relative; }
+std::string assets(const std::string& relative) {
+  return std::string(SENSEI_ASSETS_DIR) + "/" + relative;
+}
 
 TEST(Cli, VersionAndHelp) {
   const RunResult v = run("--version");
@@ -116,8 +119,8 @@ TEST(Cli, PlanarPassagesCostAsDesigned) {
 }
 
 TEST(Cli, BadCommandLineIsExitTwoWithOneLine) {
-  for (const std::string args : {"", "scene", "scene info", "scene info cube6 --bogus",
-                                 "nonsense", "scene cost cube6"}) {
+  for (const std::string args :
+       {"", "scene", "scene info", "scene info cube6 --bogus", "nonsense", "scene cost cube6"}) {
     const RunResult r = run(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_EQ(r.err.find("sensei: error: "), 0u) << args << ": " << r.err;
@@ -157,7 +160,8 @@ TEST(Cli, InstalledBinaryFindsItsAssetsFromAnyDirectory) {
   const std::string install = std::string("'") + SENSEI_CMAKE_COMMAND + "' --install '" +
                               SENSEI_BUILD_DIR + "' --prefix '" + prefix + "' >/dev/null";
   ASSERT_EQ(std::system(install.c_str()), 0);
-  const RunResult r = run("scene info cube6 --json", prefix + "/bin/sensei", "/", "env -u SENSEI_ASSETS");
+  const RunResult r =
+      run("scene info cube6 --json", prefix + "/bin/sensei", "/", "env -u SENSEI_ASSETS");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["file"].get<std::string>().rfind(prefix, 0), 0u) << j["file"];  // the installed copy

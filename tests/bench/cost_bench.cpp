@@ -24,7 +24,8 @@ std::vector<Pose> seam_poses(int count, double depth, unsigned seed) {
       tilt(-0.2, 0.2);
   std::vector<Pose> poses;
   for (int k = 0; k < count; ++k) {
-    const Eigen::Vector3d axis = Eigen::Vector3d(-1 + tilt(rng), -1 + tilt(rng), tilt(rng)).normalized();
+    const Eigen::Vector3d axis =
+        Eigen::Vector3d(-1 + tilt(rng), -1 + tilt(rng), tilt(rng)).normalized();
     const Eigen::Vector3d tip(0.505 + jitter(rng), 0.505 - jitter(rng), z(rng));
     const Eigen::Vector3d t = tip + axis * d(rng);
     poses.push_back(pose_from_axis(t - 0.3 * axis, axis));
@@ -49,7 +50,9 @@ void run_configurations(benchmark::State& state, const std::vector<Pose>& poses)
   for (auto _ : state) {
     const CostEvaluation c = cost.configuration(poses[i++ % poses.size()]);
     benchmark::DoNotOptimize(c.features.data());
-    touching += c.features[0] + c.features[2] > 0;
+    double total = 0;
+    for (double f : c.features) total += f;
+    touching += total > 0 || !c.valid;
   }
   state.SetItemsProcessed(state.iterations());
   state.counters["evaluations_per_s"] =
@@ -59,6 +62,18 @@ void run_configurations(benchmark::State& state, const std::vector<Pose>& poses)
 
 void BM_ConfigurationCost_RandomWorkspace(benchmark::State& state) {
   run_configurations(state, random_poses(4096, 1));
+}
+// Random workspace poses that touch no material: what culling alone costs.
+void BM_ConfigurationCost_FreeSpace(benchmark::State& state) {
+  const DeformationCost cost(cube6());
+  std::vector<Pose> free_poses;
+  for (const Pose& p : random_poses(20000, 3)) {
+    const CostEvaluation c = cost.configuration(p);
+    double total = 0;
+    for (double f : c.features) total += f;
+    if (c.valid && total == 0) free_poses.push_back(p);
+  }
+  run_configurations(state, free_poses);
 }
 void BM_ConfigurationCost_SeamContact(benchmark::State& state) {
   run_configurations(state, seam_poses(4096, 0.3, 2));
@@ -79,8 +94,8 @@ void BM_MotionCost_SeamPush(benchmark::State& state) {
     const CostEvaluation m = cost.motion(a, b, displaced);
     benchmark::DoNotOptimize(m.features.data());
   }
-  state.counters["metres_per_s"] =
-      benchmark::Counter(travel * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+  state.counters["metres_per_s"] = benchmark::Counter(
+      travel * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
   state.counters["steps_per_motion"] = cost.steps_between(a, b);
 }
 
@@ -94,6 +109,7 @@ void BM_VoxelModel_Cube6(benchmark::State& state) {
 }
 
 BENCHMARK(BM_ConfigurationCost_RandomWorkspace);
+BENCHMARK(BM_ConfigurationCost_FreeSpace);
 BENCHMARK(BM_ConfigurationCost_SeamContact);
 BENCHMARK(BM_MotionCost_SeamPush)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_VoxelModel_Cube6)->Unit(benchmark::kMillisecond)->Iterations(3);

@@ -41,8 +41,8 @@ TEST_F(DeformationCostTest, ZeroInFreeSpace) {
   const auto c = cost_.configuration(pose_from_axis({0.5, 0.5, 0.5}, {1, 0, 0}));
   EXPECT_TRUE(c.valid);
   for (double f : c.features) EXPECT_EQ(f, 0.0);
-  const auto path = cost_.path({pose_from_axis({0.5, -0.5, 0.5}, {1, 0, 0}),
-                                pose_from_axis({-0.5, -0.5, 0.5}, {1, 0, 0})});
+  const auto path = cost_.path(
+      {pose_from_axis({0.5, -0.5, 0.5}, {1, 0, 0}), pose_from_axis({-0.5, -0.5, 0.5}, {1, 0, 0})});
   EXPECT_TRUE(path.valid);
   for (double f : path.features) EXPECT_EQ(f, 0.0);
 }

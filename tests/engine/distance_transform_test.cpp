@@ -21,8 +21,10 @@ TEST(DistanceTransform, MatchesBruteForceOnRandomSeeds) {
         double best = kNoSeedDistance;
         for (int c = 0; c < dims.prod(); ++c) {
           if (!seeds[c]) continue;
-          const int cx = c % dims.x(), cy = (c / dims.x()) % dims.y(), cz = c / (dims.x() * dims.y());
-          best = std::min<double>(best, (cx - x) * (cx - x) + (cy - y) * (cy - y) + (cz - z) * (cz - z));
+          const int cx = c % dims.x(), cy = (c / dims.x()) % dims.y(),
+                    cz = c / (dims.x() * dims.y());
+          best = std::min<double>(best,
+                                  (cx - x) * (cx - x) + (cy - y) * (cy - y) + (cz - z) * (cz - z));
         }
         ASSERT_EQ(d2[x + dims.x() * (y + dims.y() * z)], best) << x << "," << y << "," << z;
       }
@@ -64,7 +66,8 @@ TEST(SignedDistanceField, SphereAgreesWithAnalyticDistancesWithinOneCell) {
   const double res = 0.01, radius = 0.15;
   const GridGeometry g(Eigen::Vector3d::Constant(-0.3), res, Eigen::Vector3i::Constant(60));
   std::vector<std::uint8_t> filled(g.cell_count(), 0);
-  for (std::size_t c = 0; c < g.cell_count(); ++c) filled[c] = g.centre(g.coordinates(c)).norm() <= radius;
+  for (std::size_t c = 0; c < g.cell_count(); ++c)
+    filled[c] = g.centre(g.coordinates(c)).norm() <= radius;
   const Grid3<float> sdf = signed_distance_field(g, filled);
   for (std::size_t c = 0; c < g.cell_count(); ++c) {
     ASSERT_NEAR(sdf[c], g.centre(g.coordinates(c)).norm() - radius, res) << c;

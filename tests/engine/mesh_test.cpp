@@ -30,7 +30,8 @@ std::string sphere_obj(double radius, int rings, int segments) {
   s << "v 0 0 " << -radius << "\n";
   auto ring_vertex = [&](int r, int k) { return 2 + (r - 1) * segments + (k % segments); };
   const int south = 2 + (rings - 1) * segments;
-  for (int k = 0; k < segments; ++k) s << "f 1 " << ring_vertex(1, k) << " " << ring_vertex(1, k + 1) << "\n";
+  for (int k = 0; k < segments; ++k)
+    s << "f 1 " << ring_vertex(1, k) << " " << ring_vertex(1, k + 1) << "\n";
   for (int r = 1; r < rings - 1; ++r) {
     for (int k = 0; k < segments; ++k) {
       s << "f " << ring_vertex(r, k) << " " << ring_vertex(r + 1, k) << " "
@@ -40,7 +41,8 @@ std::string sphere_obj(double radius, int rings, int segments) {
     }
   }
   for (int k = 0; k < segments; ++k) {
-    s << "f " << south << " " << ring_vertex(rings - 1, k + 1) << " " << ring_vertex(rings - 1, k) << "\n";
+    s << "f " << south << " " << ring_vertex(rings - 1, k + 1) << " " << ring_vertex(rings - 1, k)
+      << "\n";
   }
   return s.str();
 }

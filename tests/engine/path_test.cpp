@@ -12,7 +12,8 @@ namespace {
 
 TEST(Path, FiveDofRoundTrips) {
   ProbePath path;
-  path.poses = {pose_from_axis({0.1, 0.2, 0.3}, {1, 2, 3}), pose_from_axis({-1e-3, 0, 7}, {0, 0, -1})};
+  path.poses = {pose_from_axis({0.1, 0.2, 0.3}, {1, 2, 3}),
+                pose_from_axis({-1e-3, 0, 7}, {0, 0, -1})};
   const std::string file = testing::write_temp_file("rt.csv", format_path(path));
   const ProbePath back = read_path(file);
   ASSERT_EQ(back.poses.size(), 2u);
@@ -20,7 +21,9 @@ TEST(Path, FiveDofRoundTrips) {
   for (std::size_t i = 0; i < 2; ++i) {
     EXPECT_EQ(back.poses[i].position, path.poses[i].position);
     EXPECT_NEAR((back.poses[i].rotation * Eigen::Vector3d::UnitZ() -
-                 path.poses[i].rotation * Eigen::Vector3d::UnitZ()).norm(), 0, 1e-15);
+                 path.poses[i].rotation * Eigen::Vector3d::UnitZ())
+                    .norm(),
+                0, 1e-15);
   }
 }
 
@@ -34,12 +37,14 @@ TEST(Path, PlanarRoundTrips) {
 }
 
 TEST(Path, BundledPathsFitTheirScenes) {
-  for (const auto& [scene, path] : std::vector<std::pair<std::string, std::string>>{
-           {"cube6", "cube6-seam-push"}, {"cube6", "cube6-face-push"},
-           {"planar5", "planar5-upper"}, {"planar5", "planar5-lower"}}) {
+  for (const auto& [scene, path] :
+       std::vector<std::pair<std::string, std::string>>{{"cube6", "cube6-seam-push"},
+                                                        {"cube6", "cube6-face-push"},
+                                                        {"planar5", "planar5-upper"},
+                                                        {"planar5", "planar5-lower"}}) {
     const std::string file = testing::bundled("paths/" + path + ".csv");
-    EXPECT_NO_THROW(check_path_fits_scene(read_path(file), file,
-                                          load_scene(testing::bundled("scenes/" + scene + ".json"))))
+    EXPECT_NO_THROW(check_path_fits_scene(
+        read_path(file), file, load_scene(testing::bundled("scenes/" + scene + ".json"))))
         << path;
   }
 }
@@ -48,12 +53,15 @@ struct BadPath {
   std::string label, content, expected;
 };
 
-void PrintTo(const BadPath& c, std::ostream* os) { *os << c.label; }
+void PrintTo(const BadPath& c, std::ostream* os) {
+  *os << c.label;
+}
 
 class PathRejects : public ::testing::TestWithParam<BadPath> {};
 
 TEST_P(PathRejects, NamingFileLineAndProblem) {
-  const std::string file = testing::write_temp_file("bad-" + GetParam().label + ".csv", GetParam().content);
+  const std::string file =
+      testing::write_temp_file("bad-" + GetParam().label + ".csv", GetParam().content);
   try {
     read_path(file);
     FAIL();
@@ -70,8 +78,10 @@ INSTANTIATE_TEST_SUITE_P(
         BadPath{"version", "# sensei-path 9\nx,y,theta\n0,0,0\n", "version 1, got 9"},
         BadPath{"noversion", "x,y,theta\n0,0,0\n", "line 1: expected the version line"},
         BadPath{"header", "# sensei-path 1\na,b,c\n", "line 2: expected the header"},
-        BadPath{"fields", "# sensei-path 1\nx,y,theta\n0,0\n", "line 3: expected 3 comma-separated numbers, got 2"},
-        BadPath{"number", "# sensei-path 1\nx,y,theta\n0,zero,0\n", "line 3 column 2: expected a finite number, got \"zero\""},
+        BadPath{"fields", "# sensei-path 1\nx,y,theta\n0,0\n",
+                "line 3: expected 3 comma-separated numbers, got 2"},
+        BadPath{"number", "# sensei-path 1\nx,y,theta\n0,zero,0\n",
+                "line 3 column 2: expected a finite number, got \"zero\""},
         BadPath{"nan", "# sensei-path 1\nx,y,theta\n0,nan,0\n", "expected a finite number"},
         BadPath{"axis", "# sensei-path 1\nx,y,z,dx,dy,dz\n0,0,0,0,0,0\n", "non-zero axis"},
         BadPath{"noposes", "# sensei-path 1\nx,y,theta\n", "no poses"}),

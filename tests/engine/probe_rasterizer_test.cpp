@@ -75,13 +75,13 @@ TEST(ProbeRasterizer, CullingNeverDropsAFilledCell) {
       if ((kGrid.centre(kGrid.coordinates(c)) - centre).norm() < 0.025) filled[c] = 1;
     }
   }
-  const Grid3<float> sdf = signed_distance_field(kGrid, filled);
+  const Clearance clearance(signed_distance_field(kGrid, filled));
   const ProbeRasterizer rasterizer(CylinderProbe{0.015, 0.35}, kGrid);
   std::size_t culled_total = 0, full_total = 0;
   for (int trial = 0; trial < 60; ++trial) {
     const Pose pose = random_pose(rng);
     std::vector<std::size_t> with, without;
-    rasterizer.rasterize(pose, &sdf, [&](std::size_t c) {
+    rasterizer.rasterize(pose, &clearance, [&](std::size_t c) {
       if (filled[c]) with.push_back(c);
       ++culled_total;
     });
@@ -97,8 +97,8 @@ TEST(ProbeRasterizer, CullingNeverDropsAFilledCell) {
 }
 
 TEST(ProbeRasterizer, PolygonVisitsTheCellsInsideOnEveryLayer) {
-  const PolygonProbe l_block{{{-0.06, -0.05}, {0.08, -0.05}, {0.08, 0.0}, {-0.01, 0.0},
-                              {-0.01, 0.07}, {-0.06, 0.07}}};
+  const PolygonProbe l_block{
+      {{-0.06, -0.05}, {0.08, -0.05}, {0.08, 0.0}, {-0.01, 0.0}, {-0.01, 0.07}, {-0.06, 0.07}}};
   const ProbeRasterizer rasterizer(l_block, kGrid);
   const Pose pose = planar_pose(0.031, -0.017, 0.7);
   std::vector<std::size_t> expected;

@@ -70,7 +70,9 @@ struct BadCase {
   std::string problem;  // expected in the message
 };
 
-void PrintTo(const BadCase& c, std::ostream* os) { *os << c.label; }
+void PrintTo(const BadCase& c, std::ostream* os) {
+  *os << c.label;
+}
 
 class SceneLoaderRejects : public ::testing::TestWithParam<BadCase> {};
 
@@ -94,36 +96,58 @@ TEST_P(SceneLoaderRejects, WithOneLineNamingFileFieldAndProblem) {
 INSTANTIATE_TEST_SUITE_P(
     BadScenes, SceneLoaderRejects,
     ::testing::Values(
-        BadCase{"format", [](auto& j) { j["format"] = "other"; }, "format", "expected \"sensei-scene\""},
+        BadCase{"format", [](auto& j) { j["format"] = "other"; }, "format",
+                "expected \"sensei-scene\""},
         BadCase{"version", [](auto& j) { j["version"] = 2; }, "version", "got 2"},
-        BadCase{"missing", [](auto& j) { j.erase("voxel_size"); }, "voxel_size", "missing required field"},
+        BadCase{"missing", [](auto& j) { j.erase("voxel_size"); }, "voxel_size",
+                "missing required field"},
         BadCase{"unknown", [](auto& j) { j["voxel_sise"] = 1; }, "voxel_sise", "unknown field"},
-        BadCase{"type", [](auto& j) { j["voxel_size"] = "fine"; }, "voxel_size", "expected a number, got \"fine\""},
-        BadCase{"negative", [](auto& j) { j["voxel_size"] = -0.1; }, "voxel_size", "expected a positive number"},
-        BadCase{"size", [](auto& j) { j["objects"][0]["shape"]["size"] = {0.1, -1, 1}; },
+        BadCase{"type", [](auto& j) { j["voxel_size"] = "fine"; }, "voxel_size",
+                "expected a number, got \"fine\""},
+        BadCase{"negative", [](auto& j) { j["voxel_size"] = -0.1; }, "voxel_size",
+                "expected a positive number"},
+        BadCase{"size",
+                [](auto& j) {
+                  j["objects"][0]["shape"]["size"] = {0.1, -1, 1};
+                },
                 "objects[0].shape.size", "expected 3 positive numbers"},
-        BadCase{"size_count", [](auto& j) { j["objects"][0]["shape"]["size"] = {0.1, 1}; },
+        BadCase{"size_count",
+                [](auto& j) {
+                  j["objects"][0]["shape"]["size"] = {0.1, 1};
+                },
                 "objects[0].shape.size", "expected an array of 3 numbers"},
         BadCase{"shape", [](auto& j) { j["objects"][0]["shape"]["type"] = "sphere"; },
                 "objects[0].shape.type", "expected one of"},
         BadCase{"duplicate", [](auto& j) { j["objects"].push_back(j["objects"][0]); },
                 "objects[1].name", "duplicate name \"A\""},
-        BadCase{"color", [](auto& j) { j["objects"][0]["color"] = {2, 0, 0}; },
+        BadCase{"color",
+                [](auto& j) {
+                  j["objects"][0]["color"] = {2, 0, 0};
+                },
                 "objects[0].color", "expected 3 numbers in [0, 1]"},
         BadCase{"deformability", [](auto& j) { j["objects"][0]["deformability"] = 0; },
                 "objects[0].deformability", "use an obstacle"},
         BadCase{"sensitivity", [](auto& j) { j["objects"][0]["sensitivity"] = -1; },
                 "objects[0].sensitivity", "expected a positive number"},
-        BadCase{"no_objects", [](auto& j) { j["objects"] = nlohmann::json::array(); },
-                "objects", "at least 1"},
+        BadCase{"no_objects", [](auto& j) { j["objects"] = nlohmann::json::array(); }, "objects",
+                "at least 1"},
         BadCase{"probe", [](auto& j) { j["probe"]["type"] = "sphere"; }, "probe.type",
                 "expected \"cylinder\" or \"polygon\""},
-        BadCase{"start", [](auto& j) { j["start"]["position"] = {5, 0, 0}; }, "start.position",
-                "inside the workspace"},
-        BadCase{"axis", [](auto& j) { j["start"]["axis"] = {0, 0, 0}; }, "start.axis",
-                "non-zero direction"},
-        BadCase{"workspace", [](auto& j) { j["workspace"]["max"] = {1, -2, 1}; }, "workspace",
-                "min < max"},
+        BadCase{"start",
+                [](auto& j) {
+                  j["start"]["position"] = {5, 0, 0};
+                },
+                "start.position", "inside the workspace"},
+        BadCase{"axis",
+                [](auto& j) {
+                  j["start"]["axis"] = {0, 0, 0};
+                },
+                "start.axis", "non-zero direction"},
+        BadCase{"workspace",
+                [](auto& j) {
+                  j["workspace"]["max"] = {1, -2, 1};
+                },
+                "workspace", "min < max"},
         BadCase{"polygon",
                 [](auto& j) {
                   j["objects"][0]["shape"] = {{"type", "extruded_polygon"},
@@ -136,12 +160,16 @@ INSTANTIATE_TEST_SUITE_P(
                   j["objects"][0]["shape"] = {{"type", "mesh"}, {"file", "no-such-mesh.obj"}};
                 },
                 "objects[0].shape.file", "mesh file not found"},
-        BadCase{"fixed", [](auto& j) { j["objects"][0]["fixed"] = {{{"min", {1, 0, 0}}, {"max", {0, 1, 1}}}}; },
+        BadCase{"fixed",
+                [](auto& j) {
+                  j["objects"][0]["fixed"] = {{{"min", {1, 0, 0}}, {"max", {0, 1, 1}}}};
+                },
                 "objects[0].fixed[0]", "min <= max"}),
     [](const auto& info) { return info.param.label; });
 
 TEST(SceneLoader, SyntaxErrorNamesLineAndColumn) {
-  const std::string file = write_temp_file("syntax.json", "{\n  \"format\": \"sensei-scene\",\n  oops\n}");
+  const std::string file =
+      write_temp_file("syntax.json", "{\n  \"format\": \"sensei-scene\",\n  oops\n}");
   try {
     load_scene(file);
     FAIL();

@@ -21,18 +21,22 @@ TEST(Sensitivities, ReadsByNameIntoSceneOrder) {
 TEST(Sensitivities, RejectsUnknownObjectsAndBadValues) {
   const Scene scene = testing::load_scene_json(testing::minimal_scene_json());
   const std::string unknown = testing::write_temp_file(
-      "s-unknown.json", R"({"format": "sensei-sensitivities", "version": 1, "sensitivities": {"Z": 1}})");
+      "s-unknown.json",
+      R"({"format": "sensei-sensitivities", "version": 1, "sensitivities": {"Z": 1}})");
   EXPECT_THROW(sensitivities_for_scene(read_sensitivities(unknown), scene), InputError);
   const std::string negative = testing::write_temp_file(
-      "s-neg.json", R"({"format": "sensei-sensitivities", "version": 1, "sensitivities": {"A": -1}})");
+      "s-neg.json",
+      R"({"format": "sensei-sensitivities", "version": 1, "sensitivities": {"A": -1}})");
   try {
     read_sensitivities(negative);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("sensitivities.A: expected a positive number"), std::string::npos)
+    EXPECT_NE(std::string(e.what()).find("sensitivities.A: expected a positive number"),
+              std::string::npos)
         << e.what();
   }
-  const std::string wrong = testing::write_temp_file("s-fmt.json", R"({"format": "x", "version": 1})");
+  const std::string wrong =
+      testing::write_temp_file("s-fmt.json", R"({"format": "x", "version": 1})");
   EXPECT_THROW(read_sensitivities(wrong), InputError);
 }
 

@@ -11,8 +11,8 @@ namespace sensei::engine::testing {
 
 std::string temp_dir() {
   static const std::string dir = [] {
-    const auto d = std::filesystem::temp_directory_path() /
-                   ("sensei-test-" + std::to_string(::getpid()));
+    const auto d =
+        std::filesystem::temp_directory_path() / ("sensei-test-" + std::to_string(::getpid()));
     std::filesystem::create_directories(d);
     return d.string();
   }();

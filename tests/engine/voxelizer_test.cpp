@@ -43,7 +43,8 @@ TEST(Voxelizer, RotatedBoxIsWithinOneLayer) {
 
 TEST(Voxelizer, ExtrudedPolygonIsWithinOneLayer) {
   const GridGeometry g = grid_around(0.5);
-  ExtrudedPolygonShape l_shape{{{0, 0}, {0.3, 0}, {0.3, 0.1}, {0.1, 0.1}, {0.1, 0.3}, {0, 0.3}}, 0.2};
+  ExtrudedPolygonShape l_shape{{{0, 0}, {0.3, 0}, {0.3, 0.1}, {0.1, 0.1}, {0.1, 0.3}, {0, 0.3}},
+                               0.2};
   Pose pose;
   pose.rotation = rotation_from_rpy({0.0, 0.0, 0.4});
   const auto cells = voxelize(l_shape, pose, g);
@@ -76,7 +77,8 @@ TEST(Voxelizer, MeshSphereIsWithinOneLayerOfItsPolyhedron) {
       obj += "f " + v(r, k) + " " + v(r + 1, k + 1) + " " + v(r, k + 1) + "\n";
     }
   }
-  for (int k = 0; k < segments; ++k) obj += "f " + south + " " + v(rings - 1, k + 1) + " " + v(rings - 1, k) + "\n";
+  for (int k = 0; k < segments; ++k)
+    obj += "f " + south + " " + v(rings - 1, k + 1) + " " + v(rings - 1, k) + "\n";
   const std::string file = testing::write_temp_file("ball.obj", obj);
   j["objects"][0]["shape"] = {{"type", "mesh"}, {"file", file}};
   j["objects"][0]["pose"] = {{"position", {0.0123, 0.0456, -0.0078}}, {"rpy_deg", {10, 20, 30}}};

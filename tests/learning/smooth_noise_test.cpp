@@ -16,7 +16,8 @@ double roughness(const Eigen::VectorXd& v) {  // sum of squared second differenc
 TEST(SmoothNoise, EndpointsStayFixedAndTheSeedDecides) {
   const SmoothNoise noise(30);
   std::mt19937_64 a(42), b(42), c(43);
-  const Eigen::VectorXd va = noise.sample(a, 0.1), vb = noise.sample(b, 0.1), vc = noise.sample(c, 0.1);
+  const Eigen::VectorXd va = noise.sample(a, 0.1), vb = noise.sample(b, 0.1),
+                        vc = noise.sample(c, 0.1);
   EXPECT_EQ(va[0], 0.0);
   EXPECT_EQ(va[29], 0.0);
   EXPECT_EQ(va, vb);
@@ -51,7 +52,9 @@ TEST(SmoothNoise, IsSmootherThanWhiteNoiseOfTheSameSize) {
   EXPECT_LT(smooth, 0.1 * white);
 }
 
-TEST(SmoothNoise, RejectsTooFewWaypoints) { EXPECT_THROW(SmoothNoise(2), std::invalid_argument); }
+TEST(SmoothNoise, RejectsTooFewWaypoints) {
+  EXPECT_THROW(SmoothNoise(2), std::invalid_argument);
+}
 
 }  // namespace
 }  // namespace sensei::learning

@@ -5,10 +5,11 @@
 /// vector V_i(path).
 ///
 /// A cell is displaced by the probe when its centre lies inside the probe (ProbeRasterizer).
-/// Feature V_i = sum over displaced cells of object i of D(cell) * cell volume (m^3); the cost under
-/// sensitivities S is sum_i S_i * V_i (the seed's C = sum D_i S_i V_i). Overlapping a rigid cell
-/// makes a configuration or motion invalid, not expensive.
+/// Feature V_i = sum over displaced cells of object i of D(cell) * cell volume (m^3); the cost
+/// under sensitivities S is sum_i S_i * V_i (the seed's C = sum D_i S_i V_i). Overlapping a rigid
+/// cell makes a configuration or motion invalid, not expensive.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -88,10 +89,11 @@ class DeformationCost {
  private:
   template <class Count>
   bool accumulate(const Pose& pose, int& rigid_obstacle, Count&& count) const;
-  Features to_features(const std::vector<std::uint32_t>& counts) const;
+  using CellCounts = std::array<std::uint32_t, 256>;  // displaced cells per owner id
+  Features to_features(const CellCounts& counts) const;
 
   const VoxelModel& model_;
-  const Grid3<float>& clearance_;  // the model's environment SDF, for culling
+  Clearance clearance_;  // from the model's environment SDF, for culling
   ProbeRasterizer rasterizer_;
 };
 

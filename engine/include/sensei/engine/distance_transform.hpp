@@ -23,7 +23,8 @@ std::vector<float> squared_distance_transform(const Eigen::Vector3i& dims,
 /// space: a free cell holds (distance to the nearest filled cell centre - half a cell), a filled
 /// cell -(distance to the nearest free cell centre - half a cell). So the zero level lies on the
 /// voxelised boundary, and |value| is within sqrt(3)/2 cell of the distance from the cell centre to
-/// that boundary. With nothing filled every cell holds +infinity; with everything filled, -infinity.
+/// that boundary. With nothing filled every cell holds +infinity; with everything filled,
+/// -infinity.
 Grid3<float> signed_distance_field(const GridGeometry& geometry,
                                    const std::vector<std::uint8_t>& filled);
 

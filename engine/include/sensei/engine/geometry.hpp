@@ -22,7 +22,8 @@ struct Pose {
   }
 };
 
-/// Rotation from roll, pitch, yaw (radians, extrinsic x then y then z: R = Rz(yaw) Ry(pitch) Rx(roll)).
+/// Rotation from roll, pitch, yaw (radians, extrinsic x then y then z: R = Rz(yaw) Ry(pitch)
+/// Rx(roll)).
 Eigen::Quaterniond rotation_from_rpy(const Eigen::Vector3d& rpy);
 
 /// The 5DoF pose of an axially symmetric probe: centre `position`, local +z along `axis` (need not

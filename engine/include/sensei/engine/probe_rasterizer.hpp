@@ -14,6 +14,44 @@
 
 namespace sensei::engine {
 
+/// \brief Lower bounds on the distance from any point to the nearest filled cell centre, kept
+/// small so that culling stays in cache: one byte per cell (quarter cells, saturating at 255) and
+/// a coarse float grid of 8^3-cell blocks (each block's minimum). Built from an SDF of
+/// signed_distance_field().
+class Clearance {
+ public:
+  static constexpr int kBlock = 8;
+  Clearance() = default;
+  explicit Clearance(const Grid3<float>& sdf);
+
+  /// A radius (m) about `p` that provably holds no filled cell centre; 0 near or in material.
+  /// Uses the coarse level, and the fine one only when the coarse bound is below `wanted` (m).
+  double free_radius(const Eigen::Vector3d& p, double wanted) const {
+    const double res = fine_.resolution();
+    const Eigen::Vector3i c = fine_.cell_of(p);
+    if (!fine_.in_bounds(c)) return fine_.bounds().exteriorDistance(p);
+    // p lies within res*sqrt(3)/2 of the centre of the fine cell c, and of some fine cell centre
+    // of its block.
+    const Eigen::Vector3i b = c / kBlock;
+    const double coarse =
+        blocks_[b.x() + block_dims_.x() * (b.y() + block_dims_.y() * b.z())] - kHalfDiagonal * res;
+    if (coarse >= wanted) return coarse;
+    return std::max(coarse, (0.25 * cells_[fine_.index(c)] - kHalfDiagonal) * res);
+  }
+  /// The fine bound only, for a point known to lie in cell `cell` (linear index) of the grid.
+  double free_radius_in_cell(std::size_t cell) const {
+    return (0.25 * cells_[cell] - kHalfDiagonal) * fine_.resolution();
+  }
+  const GridGeometry& grid() const { return fine_; }
+
+ private:
+  static constexpr double kHalfDiagonal = 0.8660254037844386;
+  GridGeometry fine_;
+  std::vector<std::uint8_t> cells_;  // floor(4 * distance to nearest filled centre / res), <= 255
+  Eigen::Vector3i block_dims_ = Eigen::Vector3i::Zero();
+  std::vector<float> blocks_;  // min over the block of the distance to the nearest filled centre
+};
+
 /// \brief Visits the cells of a grid whose centres lie inside the probe placed at a pose.
 ///
 /// Cylinder: the probe is split along its axis into segments about one diameter long; each
@@ -22,9 +60,9 @@ namespace sensei::engine {
 /// every cell is visited exactly once and exactly the cells with centre inside are visited.
 /// Polygon (SE(2)): the polygon's scanline intervals per y-row, repeated on every z layer.
 ///
-/// With a `clearance` SDF (from signed_distance_field on the same grid), parts of the probe that
-/// the SDF proves are more than their bounding radius away from every filled cell are skipped:
-/// then only the cells that could be filled are guaranteed to be visited.
+/// With a `clearance` (built on the same grid), parts of the probe that it proves are clear of
+/// every filled cell are skipped: then only the cells that could be filled are guaranteed to be
+/// visited.
 class ProbeRasterizer {
  public:
   /// \param probe the probe's shape; \param grid the grid whose cells are visited
@@ -33,7 +71,7 @@ class ProbeRasterizer {
   /// Calls `visit(std::size_t cell)` once per cell inside the probe at `pose`. A cylinder's
   /// pose may be any 3D pose; a polygon probe's pose must rotate about +z only.
   template <class Visit>
-  void rasterize(const Pose& pose, const Grid3<float>* clearance, Visit&& visit) const;
+  void rasterize(const Pose& pose, const Clearance* clearance, Visit&& visit) const;
 
   /// All cells inside the probe at `pose`, ascending (no culling).
   std::vector<std::size_t> cells(const Pose& pose) const;
@@ -44,10 +82,8 @@ class ProbeRasterizer {
   double bounding_radius() const { return bounding_radius_; }
 
  private:
-  // True when the sphere (centre, radius) provably holds no filled cell centre.
-  bool clear(const Grid3<float>* clearance, const Eigen::Vector3d& centre, double radius) const;
   template <class Visit>
-  void rasterize_cylinder(const Pose& pose, const Grid3<float>* clearance, Visit& visit) const;
+  void rasterize_cylinder(const Pose& pose, const Clearance* clearance, Visit& visit) const;
   template <class Visit>
   void rasterize_polygon(const Pose& pose, Visit& visit) const;
 
@@ -61,26 +97,13 @@ class ProbeRasterizer {
 
 // ---- implementation ---------------------------------------------------------------------------
 
-inline bool ProbeRasterizer::clear(const Grid3<float>* clearance, const Eigen::Vector3d& centre,
-                                   double radius) const {
-  if (clearance == nullptr) return false;
-  const double res = grid_.resolution();
-  const Eigen::Vector3i c = grid_.cell_of(centre);
-  if (!grid_.in_bounds(c)) {
-    // Every filled centre lies inside the grid box, so a sphere that misses the box is clear.
-    return grid_.bounds().exteriorDistance(centre) > radius;
-  }
-  // sdf + res/2 is the distance from the centre of cell c to the nearest filled cell centre, and
-  // `centre` is within res*sqrt(3)/2 of cell c's centre.
-  return (*clearance)[grid_.index(c)] + 0.5 * res > radius + 0.8660254037844386 * res;
-}
-
 template <class Visit>
-void ProbeRasterizer::rasterize(const Pose& pose, const Grid3<float>* clearance,
-                                Visit&& visit) const {
+void ProbeRasterizer::rasterize(const Pose& pose, const Clearance* clearance, Visit&& visit) const {
   Eigen::Vector3d centre = pose.position;
   if (!is_cylinder_) centre.z() = grid_.bounds().center().z();
-  if (clear(clearance, centre, bounding_radius_)) return;
+  if (clearance != nullptr && clearance->free_radius(centre, bounding_radius_) > bounding_radius_) {
+    return;
+  }
   if (is_cylinder_) {
     rasterize_cylinder(pose, clearance, visit);
   } else {
@@ -89,28 +112,45 @@ void ProbeRasterizer::rasterize(const Pose& pose, const Grid3<float>* clearance,
 }
 
 template <class Visit>
-void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Grid3<float>* clearance,
+void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clearance,
                                          Visit& visit) const {
   const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d& p = pose.position;
   const double r2 = radius_ * radius_;
   const double res = grid_.resolution();
   const Eigen::Vector3d& origin = grid_.origin();
-  const int nx = grid_.dims().x();
+  const double nx = grid_.dims().x();
   const double seg_len = length_ / segments_;
-  const double half_seg = 0.5 * seg_len;
-  const double seg_radius = std::sqrt(r2 + half_seg * half_seg);
   // Per-axis half-extent of a disc of the cylinder: r * sqrt(1 - d_a^2).
-  const Eigen::Vector3d disc =
-      (radius_ * (1.0 - d.array().square()).max(0.0).sqrt()).matrix();
+  const Eigen::Vector3d disc = (radius_ * (1.0 - d.array().square()).max(0.0).sqrt()).matrix();
   const double a_coef = 1.0 - d.x() * d.x();
+  const double inv_a = a_coef < 1e-12 ? 0.0 : 1.0 / a_coef;
+  const bool axial_rows = std::abs(d.x()) < 1e-12;  // rows perpendicular to the axis
+  const double inv_dx = axial_rows ? 0.0 : 1.0 / d.x();
+  const double inv_res = 1.0 / res;
+  const double base = (p.x() - origin.x()) * inv_res - 0.5;  // fractional cell of u = 0
 
-  for (int s = 0; s < segments_; ++s) {
-    const double t0 = -0.5 * length_ + s * seg_len;
-    const double t1 = (s + 1 == segments_) ? 0.5 * length_ : t0 + seg_len;
-    const bool last = s + 1 == segments_;
-    if (clear(clearance, p + d * (t0 + half_seg), seg_radius)) continue;
-
+  // Walk the axis in segments of at most seg_len. Where the clearance SDF proves a ball around a
+  // segment free of material, jump past the whole stretch of probe inside that ball (sphere
+  // tracing), so a probe in free space costs a few look-ups. Segments partition the axis into
+  // half-open intervals [t0, t1) (the last closed), so every cell is visited once.
+  const double t_end = 0.5 * length_;
+  double t0 = -0.5 * length_;
+  while (t0 < t_end) {
+    const bool last = t0 + seg_len >= t_end - 1e-12 * length_;
+    const double t1 = last ? t_end : t0 + seg_len;
+    if (clearance != nullptr) {
+      const double tc = 0.5 * (t0 + t1);
+      const double half = 0.5 * (t1 - t0);
+      const double needed = std::sqrt(r2 + half * half);
+      const double free_radius = clearance->free_radius(p + d * tc, needed);
+      if (free_radius > needed) {
+        // The ball of free_radius about the axis point tc holds the probe for |t - tc| < reach.
+        const double reach = std::sqrt(free_radius * free_radius - r2) * (1.0 - 1e-9);
+        t0 = std::max(t1, tc + reach);
+        continue;
+      }
+    }
     // Exact membership of a cell centre in this segment: axial t in [t0, t1) ([t0, t1] for the
     // last segment) and radial distance <= r.
     auto inside = [&](const Eigen::Vector3d& centre) {
@@ -123,7 +163,10 @@ void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Grid3<float>* c
     const Eigen::Vector3d e0 = p + d * t0, e1 = p + d * t1;
     const Eigen::AlignedBox3d box(e0.cwiseMin(e1) - disc, e0.cwiseMax(e1) + disc);
     const CellBox cells = CellBox::covering(grid_, box);
-    if (cells.empty()) continue;
+    if (cells.empty()) {
+      t0 = t1;
+      continue;
+    }
     for (int k = cells.min.z(); k <= cells.max.z(); ++k) {
       const double bz = origin.z() + (k + 0.5) * res - p.z();
       for (int j = cells.min.y(); j <= cells.max.y(); ++j) {
@@ -135,40 +178,56 @@ void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Grid3<float>* c
         if (a_coef < 1e-12) {
           if (c_coef > 0) continue;
         } else {
-          const double b_coef = -2.0 * d.x() * bd;
-          const double disc2 = b_coef * b_coef - 4.0 * a_coef * c_coef;
+          const double half_b = -d.x() * bd;
+          const double disc2 = half_b * half_b - a_coef * c_coef;
           if (disc2 < 0) continue;
           const double root = std::sqrt(disc2);
-          u_lo = (-b_coef - root) / (2.0 * a_coef);
-          u_hi = (-b_coef + root) / (2.0 * a_coef);
+          u_lo = (-half_b - root) * inv_a;
+          u_hi = (-half_b + root) * inv_a;
         }
         // Axial range t = u d.x + bd in [t0, t1].
-        if (std::abs(d.x()) < 1e-12) {
+        if (axial_rows) {
           if (bd < t0 || bd > t1) continue;
         } else {
-          double v0 = (t0 - bd) / d.x(), v1 = (t1 - bd) / d.x();
+          double v0 = (t0 - bd) * inv_dx, v1 = (t1 - bd) * inv_dx;
           if (v0 > v1) std::swap(v0, v1);
           u_lo = std::max(u_lo, v0);
           u_hi = std::min(u_hi, v1);
         }
         if (u_lo > u_hi) continue;
-        // Candidate cells one wider than the interval, then trimmed with the exact test; by
-        // convexity every cell between two inside cells is inside.
-        const double base = (p.x() - origin.x()) / res - 0.5;
-        int i0 = static_cast<int>(std::max(-1.0, std::ceil(base + u_lo / res))) - 1;
-        int i1 = static_cast<int>(std::min(double(nx), std::floor(base + u_hi / res))) + 1;
-        i0 = std::max(i0, cells.min.x());
-        i1 = std::min(i1, cells.max.x());
+        // Cells whose centres lie in [u_lo, u_hi]; an end within rounding of a cell centre, or on
+        // a half-open segment boundary, is settled with the exact membership test.
+        const double f_lo = base + std::max(-2.0 * nx, u_lo * inv_res);
+        const double f_hi = base + std::min(2.0 * nx, u_hi * inv_res);
+        int i0 = static_cast<int>(std::ceil(f_lo));
+        int i1 = static_cast<int>(std::floor(f_hi));
         auto centre_of = [&](int i) {
           return Eigen::Vector3d(origin.x() + (i + 0.5) * res, by + p.y(), bz + p.z());
         };
-        while (i0 <= i1 && !inside(centre_of(i0))) ++i0;
-        while (i1 >= i0 && !inside(centre_of(i1))) --i1;
+        // Near a cell centre when within 1e-7 cell of an integer.
+        auto near_integer = [](double f) { return std::abs(f - std::nearbyint(f)) < 1e-7; };
+        if (near_integer(f_lo)) {
+          if (i0 - 1 >= cells.min.x() && inside(centre_of(i0 - 1))) --i0;
+          if (!inside(centre_of(i0))) ++i0;
+        }
+        if (near_integer(f_hi)) {
+          if (i1 + 1 <= cells.max.x() && inside(centre_of(i1 + 1))) ++i1;
+          if (i1 >= i0 && !inside(centre_of(i1))) --i1;
+        }
+        i0 = std::max(i0, cells.min.x());
+        i1 = std::min(i1, cells.max.x());
         if (i0 > i1) continue;
         const std::size_t row = grid_.index(0, j, k);
+        // Skip a row whose middle cell's clearance covers the whole row.
+        if (clearance != nullptr &&
+            clearance->free_radius_in_cell(row + static_cast<std::size_t>((i0 + i1) / 2)) >
+                0.5 * (i1 - i0 + 1) * res) {
+          continue;
+        }
         for (int i = i0; i <= i1; ++i) visit(row + static_cast<std::size_t>(i));
       }
     }
+    t0 = t1;
   }
 }
 
@@ -198,7 +257,8 @@ void ProbeRasterizer::rasterize_polygon(const Pose& pose, Visit& visit) const {
     y_max = std::max(y_max, w[i].y());
   }
   const int j0 = std::max(0, static_cast<int>(std::ceil((y_min - origin.y()) / res - 0.5)));
-  const int j1 = std::min(dims.y() - 1, static_cast<int>(std::floor((y_max - origin.y()) / res - 0.5)));
+  const int j1 =
+      std::min(dims.y() - 1, static_cast<int>(std::floor((y_max - origin.y()) / res - 0.5)));
   double xs[64];
   std::vector<double> xs_heap;
   for (int j = j0; j <= j1; ++j) {

@@ -48,8 +48,8 @@ struct DeformableObject {
   std::string class_label;  ///< e.g. "L", "M", "H"; used to group costs and colour renders
   Shape shape;
   Pose pose;
-  double deformability = 1.0;        ///< D in (0, 1]; the seed assumes 1
-  std::optional<double> sensitivity; ///< ground-truth S > 0, absent when unknown
+  double deformability = 1.0;               ///< D in (0, 1]; the seed assumes 1
+  std::optional<double> sensitivity;        ///< ground-truth S > 0, absent when unknown
   Eigen::Vector3f color{0.7f, 0.7f, 0.7f};  ///< display colour, RGB in [0, 1]
   std::vector<FixedRegion> fixed;           ///< pinned material for the simulator (may be empty)
 };
@@ -86,7 +86,7 @@ struct Scene {
 
   std::string name;
   std::string description;
-  std::string source_file;  ///< the file it was loaded from ("" when built in code)
+  std::string source_file;        ///< the file it was loaded from ("" when built in code)
   Eigen::AlignedBox3d workspace;  ///< where the probe's centre may go (m)
   double voxel_size = 0.005;      ///< edge of one voxel (m)
   double grid_margin = 0.05;      ///< free margin around all material in the voxel grid (m)

@@ -29,8 +29,8 @@ struct BodyVoxels {
 
 /// \brief Two deformable objects whose voxels come within the scene's adjacency gap.
 struct AdjacentPair {
-  int a = 0, b = 0;   ///< object indices, a < b
-  double gap = 0.0;   ///< smallest distance between their voxel centres (m)
+  int a = 0, b = 0;  ///< object indices, a < b
+  double gap = 0.0;  ///< smallest distance between their voxel centres (m)
 };
 
 /// \brief A scene voxelised at its `voxel_size`. Immutable once built; safe to share between

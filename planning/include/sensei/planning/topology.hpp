@@ -27,6 +27,7 @@ struct TopologyCounts {
 /// number of surface edges. Per closed surface, genus = 1 + (M5 + 2 M6 - M3) / 8; summed over
 /// `surfaces` surfaces the formula gives holes - (surfaces - 1), which is corrected here.
 /// Cells outside the grid count as empty. Time and memory linear in the cell count.
-TopologyCounts count_topology(const Eigen::Vector3i& dims, const std::vector<std::uint8_t>& occupied);
+TopologyCounts count_topology(const Eigen::Vector3i& dims,
+                              const std::vector<std::uint8_t>& occupied);
 
 }  // namespace sensei::planning
