@@ -118,24 +118,119 @@ void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clea
   const Eigen::Vector3d& p = pose.position;
   const double r2 = radius_ * radius_;
   const double res = grid_.resolution();
+  const double inv_res = 1.0 / res;
   const Eigen::Vector3d& origin = grid_.origin();
-  const double nx = grid_.dims().x();
-  const double seg_len = length_ / segments_;
+  const Eigen::Vector3i& dims = grid_.dims();
+  const std::size_t strides[3] = {1, static_cast<std::size_t>(dims.x()),
+                                  static_cast<std::size_t>(dims.x()) * dims.y()};
+  // Rows run along the grid axis most aligned with the probe (a0), so they are few and long.
+  int a0 = 0;
+  for (int a = 1; a < 3; ++a) {
+    if (std::abs(d[a]) > std::abs(d[a0])) a0 = a;
+  }
+  const int a1 = (a0 + 1) % 3, a2 = (a0 + 2) % 3;
+  const double d0 = d[a0];  // |d0| >= 1/sqrt(3)
+  const double a_coef = 1.0 - d0 * d0;
+  const bool parallel = a_coef < 1e-12;  // rows parallel to the axis: radial test is per row
+  const double inv_a = parallel ? 0.0 : 1.0 / a_coef;
+  const double inv_d0 = 1.0 / d0;
+  const double base = (p[a0] - origin[a0]) * inv_res - 0.5;  // fractional cell index of u = 0
+  const double n0 = dims[a0];
   // Per-axis half-extent of a disc of the cylinder: r * sqrt(1 - d_a^2).
   const Eigen::Vector3d disc = (radius_ * (1.0 - d.array().square()).max(0.0).sqrt()).matrix();
-  const double a_coef = 1.0 - d.x() * d.x();
-  const double inv_a = a_coef < 1e-12 ? 0.0 : 1.0 / a_coef;
-  const bool axial_rows = std::abs(d.x()) < 1e-12;  // rows perpendicular to the axis
-  const double inv_dx = axial_rows ? 0.0 : 1.0 / d.x();
-  const double inv_res = 1.0 / res;
-  const double base = (p.x() - origin.x()) * inv_res - 0.5;  // fractional cell of u = 0
-
-  // Walk the axis in segments of at most seg_len. Where the clearance SDF proves a ball around a
-  // segment free of material, jump past the whole stretch of probe inside that ball (sphere
-  // tracing), so a probe in free space costs a few look-ups. Segments partition the axis into
-  // half-open intervals [t0, t1) (the last closed), so every cell is visited once.
+  const double seg_len = length_ / segments_;
   const double t_end = 0.5 * length_;
-  double t0 = -0.5 * length_;
+
+  // Rasterises the stretch [t0, t1) of the axis ([t0, t1] when `closed`).
+  auto stretch = [&](double t0, double t1, bool closed) {
+    // Exact membership of a cell centre: axial t in the stretch and radial distance <= r.
+    auto inside = [&](const Eigen::Vector3d& centre) {
+      const Eigen::Vector3d w = centre - p;
+      const double t = w.dot(d);
+      if (t < t0 || (closed ? t > t1 : t >= t1)) return false;
+      return w.squaredNorm() - t * t <= r2;
+    };
+    const Eigen::Vector3d e0 = p + d * t0, e1 = p + d * t1;
+    const CellBox cells = CellBox::covering(
+        grid_, Eigen::AlignedBox3d(e0.cwiseMin(e1) - disc, e0.cwiseMax(e1) + disc));
+    if (cells.empty()) return;
+    for (int k = cells.min[a2]; k <= cells.max[a2]; ++k) {
+      const double bz = origin[a2] + (k + 0.5) * res - p[a2];
+      for (int j = cells.min[a1]; j <= cells.max[a1]; ++j) {
+        const double by = origin[a1] + (j + 0.5) * res - p[a1];
+        const double bd = by * d[a1] + bz * d[a2];
+        const double c_coef = by * by + bz * bz - bd * bd - r2;
+        // Row range (as u along a0 from p) from the radial quadratic A u^2 + 2 B' u + C <= 0,
+        // then the axial range t = u d0 + bd in [t0, t1].
+        double u_lo, u_hi;
+        {
+          double v0 = (t0 - bd) * inv_d0, v1 = (t1 - bd) * inv_d0;
+          if (v0 > v1) std::swap(v0, v1);
+          u_lo = v0;
+          u_hi = v1;
+        }
+        if (parallel) {
+          if (c_coef > 0) continue;
+        } else {
+          const double half_b = -d0 * bd;
+          const double disc2 = half_b * half_b - a_coef * c_coef;
+          if (disc2 < 0) continue;
+          const double root = std::sqrt(disc2);
+          u_lo = std::max(u_lo, (-half_b - root) * inv_a);
+          u_hi = std::min(u_hi, (-half_b + root) * inv_a);
+        }
+        if (u_lo > u_hi) continue;
+        // Cells whose centres lie in [u_lo, u_hi]; an end within rounding of a cell centre is
+        // settled with the exact membership test.
+        const double f_lo = base + std::max(-2.0 * n0, u_lo * inv_res);
+        const double f_hi = base + std::min(2.0 * n0, u_hi * inv_res);
+        int i0 = static_cast<int>(std::ceil(f_lo));
+        int i1 = static_cast<int>(std::floor(f_hi));
+        auto centre_of = [&](int i) {
+          Eigen::Vector3d c;
+          c[a0] = origin[a0] + (i + 0.5) * res;
+          c[a1] = by + p[a1];
+          c[a2] = bz + p[a2];
+          return c;
+        };
+        // Near a cell centre when within 1e-7 cell of an integer.
+        auto near_integer = [](double f) { return std::abs(f - std::nearbyint(f)) < 1e-7; };
+        if (near_integer(f_lo)) {
+          if (i0 - 1 >= cells.min[a0] && inside(centre_of(i0 - 1))) --i0;
+          if (!inside(centre_of(i0))) ++i0;
+        }
+        if (near_integer(f_hi)) {
+          if (i1 + 1 <= cells.max[a0] && inside(centre_of(i1 + 1))) ++i1;
+          if (i1 >= i0 && !inside(centre_of(i1))) --i1;
+        }
+        i0 = std::max(i0, cells.min[a0]);
+        i1 = std::min(i1, cells.max[a0]);
+        if (i0 > i1) continue;
+        const std::size_t row = j * strides[a1] + k * strides[a2];
+        const std::size_t step = strides[a0];
+        // Skip a row whose middle cell's clearance covers the whole row.
+        if (clearance != nullptr &&
+            clearance->free_radius_in_cell(row + static_cast<std::size_t>((i0 + i1) / 2) * step) >
+                0.5 * (i1 - i0 + 1) * res) {
+          continue;
+        }
+        for (std::size_t c = row + static_cast<std::size_t>(i0) * step,
+                         last = row + static_cast<std::size_t>(i1) * step;
+             c <= last; c += step) {
+          visit(c);
+        }
+      }
+    }
+  };
+
+  // Walk the axis in pieces of at most seg_len. Where the clearance proves a ball around a piece
+  // free of material, jump past the whole stretch of probe inside that ball (sphere tracing), so a
+  // probe in free space costs a few look-ups. Consecutive pieces that are not clear are merged
+  // into one stretch before rasterising (fewer, longer rows). Stretches partition the axis into
+  // half-open intervals (the last closed), so every cell is visited once.
+  double t0 = -t_end;
+  double pending = t0;  // start of the not-yet-rasterised stretch
+  bool have_pending = false;
   while (t0 < t_end) {
     const bool last = t0 + seg_len >= t_end - 1e-12 * length_;
     const double t1 = last ? t_end : t0 + seg_len;
@@ -145,90 +240,19 @@ void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clea
       const double needed = std::sqrt(r2 + half * half);
       const double free_radius = clearance->free_radius(p + d * tc, needed);
       if (free_radius > needed) {
+        if (have_pending) stretch(pending, t0, false);
+        have_pending = false;
         // The ball of free_radius about the axis point tc holds the probe for |t - tc| < reach.
         const double reach = std::sqrt(free_radius * free_radius - r2) * (1.0 - 1e-9);
         t0 = std::max(t1, tc + reach);
         continue;
       }
     }
-    // Exact membership of a cell centre in this segment: axial t in [t0, t1) ([t0, t1] for the
-    // last segment) and radial distance <= r.
-    auto inside = [&](const Eigen::Vector3d& centre) {
-      const Eigen::Vector3d w = centre - p;
-      const double t = w.dot(d);
-      if (t < t0 || (last ? t > t1 : t >= t1)) return false;
-      return w.squaredNorm() - t * t <= r2;
-    };
-
-    const Eigen::Vector3d e0 = p + d * t0, e1 = p + d * t1;
-    const Eigen::AlignedBox3d box(e0.cwiseMin(e1) - disc, e0.cwiseMax(e1) + disc);
-    const CellBox cells = CellBox::covering(grid_, box);
-    if (cells.empty()) {
-      t0 = t1;
-      continue;
-    }
-    for (int k = cells.min.z(); k <= cells.max.z(); ++k) {
-      const double bz = origin.z() + (k + 0.5) * res - p.z();
-      for (int j = cells.min.y(); j <= cells.max.y(); ++j) {
-        const double by = origin.y() + (j + 0.5) * res - p.y();
-        const double bd = by * d.y() + bz * d.z();
-        const double c_coef = by * by + bz * bz - bd * bd - r2;
-        // Row x-range (as u = x - p.x) from the radial quadratic A u^2 + B u + C <= 0.
-        double u_lo = -1e300, u_hi = 1e300;
-        if (a_coef < 1e-12) {
-          if (c_coef > 0) continue;
-        } else {
-          const double half_b = -d.x() * bd;
-          const double disc2 = half_b * half_b - a_coef * c_coef;
-          if (disc2 < 0) continue;
-          const double root = std::sqrt(disc2);
-          u_lo = (-half_b - root) * inv_a;
-          u_hi = (-half_b + root) * inv_a;
-        }
-        // Axial range t = u d.x + bd in [t0, t1].
-        if (axial_rows) {
-          if (bd < t0 || bd > t1) continue;
-        } else {
-          double v0 = (t0 - bd) * inv_dx, v1 = (t1 - bd) * inv_dx;
-          if (v0 > v1) std::swap(v0, v1);
-          u_lo = std::max(u_lo, v0);
-          u_hi = std::min(u_hi, v1);
-        }
-        if (u_lo > u_hi) continue;
-        // Cells whose centres lie in [u_lo, u_hi]; an end within rounding of a cell centre, or on
-        // a half-open segment boundary, is settled with the exact membership test.
-        const double f_lo = base + std::max(-2.0 * nx, u_lo * inv_res);
-        const double f_hi = base + std::min(2.0 * nx, u_hi * inv_res);
-        int i0 = static_cast<int>(std::ceil(f_lo));
-        int i1 = static_cast<int>(std::floor(f_hi));
-        auto centre_of = [&](int i) {
-          return Eigen::Vector3d(origin.x() + (i + 0.5) * res, by + p.y(), bz + p.z());
-        };
-        // Near a cell centre when within 1e-7 cell of an integer.
-        auto near_integer = [](double f) { return std::abs(f - std::nearbyint(f)) < 1e-7; };
-        if (near_integer(f_lo)) {
-          if (i0 - 1 >= cells.min.x() && inside(centre_of(i0 - 1))) --i0;
-          if (!inside(centre_of(i0))) ++i0;
-        }
-        if (near_integer(f_hi)) {
-          if (i1 + 1 <= cells.max.x() && inside(centre_of(i1 + 1))) ++i1;
-          if (i1 >= i0 && !inside(centre_of(i1))) --i1;
-        }
-        i0 = std::max(i0, cells.min.x());
-        i1 = std::min(i1, cells.max.x());
-        if (i0 > i1) continue;
-        const std::size_t row = grid_.index(0, j, k);
-        // Skip a row whose middle cell's clearance covers the whole row.
-        if (clearance != nullptr &&
-            clearance->free_radius_in_cell(row + static_cast<std::size_t>((i0 + i1) / 2)) >
-                0.5 * (i1 - i0 + 1) * res) {
-          continue;
-        }
-        for (int i = i0; i <= i1; ++i) visit(row + static_cast<std::size_t>(i));
-      }
-    }
+    if (!have_pending) pending = t0;
+    have_pending = true;
     t0 = t1;
   }
+  if (have_pending) stretch(pending, t_end, true);
 }
 
 template <class Visit>
