@@ -14,6 +14,9 @@ add_library(sensei_engine
   src/deformation_cost.cpp
   src/path.cpp
   src/sensitivities.cpp
+  src/simulation_settings.cpp
+  src/tet_mesh.cpp
+  src/feature_extractor.cpp
 )
 add_library(sensei::engine ALIAS sensei_engine)
 target_include_directories(sensei_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

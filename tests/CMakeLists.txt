@@ -29,6 +29,9 @@ sensei_test(engine_tests
     engine/deformation_cost_test.cpp
     engine/path_test.cpp
     engine/sensitivities_test.cpp
+    engine/simulation_settings_test.cpp
+    engine/tet_mesh_test.cpp
+    engine/feature_extractor_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
 

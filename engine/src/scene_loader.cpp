@@ -90,7 +90,8 @@ Scene load_scene(const std::string& file) {
   const nlohmann::json document = JsonReader::parse_file(file);
   const JsonReader root(document, file);
   root.check_keys({"format", "version", "name", "description", "workspace", "voxel_size",
-                   "grid_margin", "adjacency_gap", "probe", "start", "objects", "obstacles"});
+                   "grid_margin", "adjacency_gap", "probe", "start", "objects", "obstacles",
+                   "simulation"});
   if (const auto f = root.at("format"); f.string() != "sensei-scene") {
     f.fail("expected \"sensei-scene\", got " + f.describe());
   }
@@ -210,6 +211,7 @@ Scene load_scene(const std::string& file) {
       scene.obstacles.push_back(std::move(obstacle));
     }
   }
+  scene.simulation = read_simulation_settings(root.maybe("simulation"));
   if (scene.objects.size() + scene.obstacles.size() > kMaxBodies) {
     root.at("objects").fail("expected at most " + std::to_string(kMaxBodies) +
                             " objects and obstacles together, got " +

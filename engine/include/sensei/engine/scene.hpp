@@ -13,6 +13,7 @@
 
 #include "sensei/engine/geometry.hpp"
 #include "sensei/engine/mesh.hpp"
+#include "sensei/engine/simulation_settings.hpp"
 
 namespace sensei::engine {
 
@@ -95,6 +96,7 @@ struct Scene {
   Pose start;  ///< the probe's start pose
   std::vector<DeformableObject> objects;
   std::vector<RigidObstacle> obstacles;
+  SimulationSettings simulation;  ///< the soft-body simulation's settings (defaults if absent)
 
   ProbeKind probe_kind() const;
   /// Index of the deformable object called `name`, or -1.

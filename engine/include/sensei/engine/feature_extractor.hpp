@@ -1,0 +1,56 @@
+#pragma once
+/// \file
+/// \brief One interface for the per-object feature vector V_i(path) (seed Sec. 3, 4.1), with
+/// implementations chosen by name. "voxel" is the planner's deformation cost model; "sim" (the
+/// soft-body simulation's volume change) joins it with issue 3's simulator.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sensei/engine/deformation_cost.hpp"
+
+namespace sensei::engine {
+
+/// \brief Per-object features of one probe path as one extractor measured them.
+struct PathFeatures {
+  std::string extractor;              ///< the extractor's name
+  Features features;                  ///< one value per scene object (units: see extractor)
+  bool valid = true;                  ///< false when the path overlaps rigid material
+  std::vector<std::string> warnings;  ///< problems met on the way (one line each)
+};
+
+/// \brief Computes the features of probe paths in one scene. Implementations are const and
+/// thread-safe: one extractor may serve several threads.
+class FeatureExtractor {
+ public:
+  virtual ~FeatureExtractor() = default;
+  /// The name it is chosen by.
+  virtual std::string name() const = 0;
+  /// Features of the path through `poses` (at least one pose).
+  virtual PathFeatures extract(const std::vector<Pose>& poses) const = 0;
+};
+
+/// \brief The voxel extractor: V_i = D-weighted displaced volume (m^3), each voxel once
+/// (DeformationCost::path).
+class VoxelFeatureExtractor : public FeatureExtractor {
+ public:
+  /// \param model must outlive the extractor
+  explicit VoxelFeatureExtractor(const VoxelModel& model) : cost_(model) {}
+  std::string name() const override { return "voxel"; }
+  PathFeatures extract(const std::vector<Pose>& poses) const override;
+
+ private:
+  DeformationCost cost_;
+};
+
+/// The extractor names this build provides.
+std::vector<std::string> feature_extractor_names();
+
+/// The extractor called `name` for `model`'s scene. Throws InputError (naming `flag`, the option
+/// the name came from) for an unknown name.
+std::unique_ptr<FeatureExtractor> make_feature_extractor(const std::string& name,
+                                                         const VoxelModel& model,
+                                                         const std::string& flag = "--features");
+
+}  // namespace sensei::engine

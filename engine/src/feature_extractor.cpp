@@ -1,0 +1,34 @@
+#include "sensei/engine/feature_extractor.hpp"
+
+#include "sensei/engine/error.hpp"
+
+namespace sensei::engine {
+
+PathFeatures VoxelFeatureExtractor::extract(const std::vector<Pose>& poses) const {
+  const CostEvaluation result = cost_.path(poses);
+  PathFeatures out;
+  out.extractor = name();
+  out.features = result.features;
+  out.valid = result.valid;
+  if (!result.valid) {
+    out.warnings.push_back("the path overlaps rigid obstacle \"" +
+                           cost_.model().scene().obstacles[result.rigid_obstacle].name + "\"");
+  }
+  return out;
+}
+
+std::vector<std::string> feature_extractor_names() {
+  return {"voxel"};
+}
+
+std::unique_ptr<FeatureExtractor> make_feature_extractor(const std::string& name,
+                                                         const VoxelModel& model,
+                                                         const std::string& flag) {
+  if (name == "voxel") return std::make_unique<VoxelFeatureExtractor>(model);
+  std::string known;
+  for (const auto& n : feature_extractor_names()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError(flag, "",
+                   "unknown feature extractor \"" + name + "\" (this build has: " + known + ")");
+}
+
+}  // namespace sensei::engine
