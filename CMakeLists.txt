@@ -28,6 +28,10 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(TBB REQUIRED)
 find_package(CLI11 REQUIRED)
+# Bullet: its CMake config lists a library Debian does not ship and gives relative paths, so use
+# pkg-config, double precision (the define and the libraries must match).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 # Modules, in dependency order: engine <- planning, learning <- app.
 add_subdirectory(engine)

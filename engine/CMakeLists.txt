@@ -17,9 +17,10 @@ add_library(sensei_engine
   src/simulation_settings.cpp
   src/tet_mesh.cpp
   src/feature_extractor.cpp
+  src/soft_body_simulation.cpp
 )
 add_library(sensei::engine ALIAS sensei_engine)
 target_include_directories(sensei_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensei_engine
   PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp TBB::tbb)
+  PRIVATE assimp::assimp TBB::tbb PkgConfig::BULLET)

@@ -1,6 +1,7 @@
 #include "sensei/engine/feature_extractor.hpp"
 
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/soft_body_simulation.hpp"
 
 namespace sensei::engine {
 
@@ -17,14 +18,24 @@ PathFeatures VoxelFeatureExtractor::extract(const std::vector<Pose>& poses) cons
   return out;
 }
 
+PathFeatures SimulatedFeatureExtractor::extract(const std::vector<Pose>& poses) const {
+  const SimulatedPath result = simulate_path(scene_, poses);
+  PathFeatures out;
+  out.extractor = name();
+  out.features = result.features;
+  out.warnings = result.warnings;
+  return out;
+}
+
 std::vector<std::string> feature_extractor_names() {
-  return {"voxel"};
+  return {"voxel", "sim"};
 }
 
 std::unique_ptr<FeatureExtractor> make_feature_extractor(const std::string& name,
                                                          const VoxelModel& model,
                                                          const std::string& flag) {
   if (name == "voxel") return std::make_unique<VoxelFeatureExtractor>(model);
+  if (name == "sim") return std::make_unique<SimulatedFeatureExtractor>(model.scene());
   std::string known;
   for (const auto& n : feature_extractor_names()) known += (known.empty() ? "" : ", ") + n;
   throw InputError(flag, "",

@@ -28,7 +28,7 @@ TEST(FeatureExtractor, UnknownNameIsAnInputError) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("--features"), std::string::npos);
-    EXPECT_NE(std::string(e.what()).find("this build has: voxel"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("this build has: voxel, sim"), std::string::npos);
   }
 }
 

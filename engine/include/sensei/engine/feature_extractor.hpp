@@ -2,7 +2,7 @@
 /// \file
 /// \brief One interface for the per-object feature vector V_i(path) (seed Sec. 3, 4.1), with
 /// implementations chosen by name. "voxel" is the planner's deformation cost model; "sim" (the
-/// soft-body simulation's volume change) joins it with issue 3's simulator.
+/// soft-body simulation's volume change) executes the path in the simulator.
 
 #include <memory>
 #include <string>
@@ -42,6 +42,19 @@ class VoxelFeatureExtractor : public FeatureExtractor {
 
  private:
   DeformationCost cost_;
+};
+
+/// \brief The simulated extractor: executes the path in the soft-body simulation
+/// (simulate_path) and returns each object's simulated feature (m^3, docs/design.md).
+class SimulatedFeatureExtractor : public FeatureExtractor {
+ public:
+  /// \param scene copied; the simulation is built afresh for every path
+  explicit SimulatedFeatureExtractor(const Scene& scene) : scene_(scene) {}
+  std::string name() const override { return "sim"; }
+  PathFeatures extract(const std::vector<Pose>& poses) const override;
+
+ private:
+  Scene scene_;
 };
 
 /// The extractor names this build provides.

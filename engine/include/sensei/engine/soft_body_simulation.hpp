@@ -1,0 +1,95 @@
+#pragma once
+/// \file
+/// \brief The deformable simulation of the capture application (seed Sec. 4.1, 5.1): every
+/// deformable object a Bullet 3.24 tetrahedral soft body (double precision), the probe kinematic,
+/// and Sensei's own probe contact on top of Bullet (its own contact does not hold, REFERENCE.md).
+///
+/// Stepping: each step moves the kinematic probe to the next pose; each of `substeps` substeps runs
+/// Bullet's position solver on every awake body, then projects the body's nodes that lie inside
+/// the probe (plus `contact_margin`) to its surface the shortest way (radially out, or ahead of the
+/// tip) and gives them the probe's velocity. Pinned nodes (the scene's `fixed` boxes) never move.
+/// A body is awake while the probe is near it or any of its nodes still moves.
+///
+/// Not modelled yet: contact of soft bodies with rigid obstacles and with each other.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sensei/engine/geometry.hpp"
+#include "sensei/engine/scene.hpp"
+#include "sensei/engine/tet_mesh.hpp"
+
+namespace sensei::engine {
+
+/// \brief What one step found wrong (empty `problem` when all is well).
+struct StepReport {
+  int step = 0;         ///< index of the step (0-based)
+  int object = -1;      ///< object concerned, -1 when none
+  std::string problem;  ///< e.g. "blow-up: node 12 is not finite"; empty when fine
+};
+
+/// \brief A running soft-body simulation of one scene (mutable state; not thread-safe).
+class SoftBodySimulation {
+ public:
+  /// Meshes every deformable object at the scene's `simulation.node_spacing` and builds its
+  /// soft body, probe at the scene's start pose. Throws InputError (naming the scene file and the
+  /// object) when an object is too small for one lattice cube.
+  explicit SoftBodySimulation(const Scene& scene);
+  ~SoftBodySimulation();
+  SoftBodySimulation(const SoftBodySimulation&) = delete;
+  SoftBodySimulation& operator=(const SoftBodySimulation&) = delete;
+
+  const Scene& scene() const;
+  /// Simulated time (s) and steps so far.
+  double time() const;
+  int steps() const;
+
+  /// Moves the probe to `pose` over one time step and advances the bodies. Detects blow-ups
+  /// (non-finite or runaway nodes), which freeze the body concerned and are reported.
+  StepReport step(const Pose& probe_pose);
+
+  /// The rest mesh of object `i` (node order = Bullet node order).
+  const TetMesh& rest_mesh(int i) const;
+  /// Current node positions of object `i` (m).
+  std::vector<Eigen::Vector3d> node_positions(int i) const;
+  /// Per object: sum over its tetrahedra of |current volume - rest volume| (m^3).
+  std::vector<double> deformation_volumes() const;
+  /// Number of nodes of object `i`, and how many of them are pinned.
+  std::size_t node_count(int i) const;
+  /// Whether object `i` was stepped in the last step.
+  bool awake(int i) const;
+
+  /// The deepest point of the probe axis (at `pose`) inside deformed material: its distance (m)
+  /// to the nearest boundary face of the body containing it; 0 when the axis is in free space.
+  /// Also names the object (or -1).
+  double axis_depth(const Pose& pose, int* object = nullptr) const;
+
+  /// FNV-1a hash of the bits of every node position: equal hashes mean bit-identical states.
+  std::uint64_t state_hash() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+/// \brief The outcome of executing a probe path in the simulation.
+struct SimulatedPath {
+  std::vector<double> features;  ///< per object: the simulated feature (docs/design.md), m^3
+  std::vector<double> final_deformation;  ///< per object: deformation volume at the end, m^3
+  double max_axis_depth = 0.0;            ///< deepest the probe axis went inside material, m
+  int deepest_object = -1;                ///< where that was
+  int steps = 0;                          ///< simulation steps taken
+  double simulated_seconds = 0.0;
+  std::vector<std::string> warnings;  ///< blow-ups and pass-throughs, with step and object
+  std::uint64_t state_hash = 0;       ///< of the final node positions
+};
+
+/// Executes `poses` in a fresh simulation of `scene`: the probe moves along the path at
+/// `simulation.probe_speed` (linear position, slerped orientation; rotation counted at the
+/// probe's half length), one pose per time step, ending exactly on the last pose. The simulated
+/// feature of object i is the sum over steps of the increases of its deformation volume.
+SimulatedPath simulate_path(const Scene& scene, const std::vector<Pose>& poses);
+
+}  // namespace sensei::engine

@@ -1,0 +1,516 @@
+#include "sensei/engine/soft_body_simulation.hpp"
+
+#include <BulletSoftBody/btSoftBody.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "sensei/engine/error.hpp"
+
+namespace sensei::engine {
+namespace {
+
+btVector3 to_bt(const Eigen::Vector3d& v) {
+  return btVector3(v.x(), v.y(), v.z());
+}
+Eigen::Vector3d to_eigen(const btVector3& v) {
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
+}
+
+// Closest distance from p to triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return ap.norm();
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return bp.norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).norm();
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return cp.norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).norm();
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+}
+
+bool tet_contains(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                  const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
+  auto side = [&](const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                  const Eigen::Vector3d& x3) {
+    const Eigen::Vector3d n = (x1 - x0).cross(x2 - x0);
+    return n.dot(x3 - x0) * n.dot(p - x0) >= 0;
+  };
+  return side(a, b, c, d) && side(a, b, d, c) && side(a, c, d, b) && side(b, c, d, a);
+}
+
+}  // namespace
+
+struct SoftBodySimulation::Impl {
+  struct Body {
+    TetMesh mesh;
+    std::unique_ptr<btSoftBody> soft;
+    std::vector<double> rest_volumes;
+    Eigen::AlignedBox3d rest_bounds;
+    bool awake = false;
+    bool frozen = false;  // after a blow-up
+  };
+
+  Scene scene;
+  SimulationSettings settings;
+  btSoftBodyWorldInfo info;
+  std::vector<Body> bodies;
+  Pose probe;
+  int steps = 0;
+  bool cylinder = true;
+  double radius = 0, half_length = 0;
+  std::vector<Eigen::Vector2d> polygon;
+  double probe_reach = 0;  // bounding radius of the probe about its pose
+
+  Eigen::AlignedBox3d probe_bounds(const Pose& pose) const {
+    Eigen::AlignedBox3d box;
+    if (cylinder) {
+      const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
+      box.extend(pose.position + d * half_length);
+      box.extend(pose.position - d * half_length);
+      box.min().array() -= radius;
+      box.max().array() += radius;
+    } else {
+      box.extend(pose.position - Eigen::Vector3d::Constant(probe_reach));
+      box.extend(pose.position + Eigen::Vector3d::Constant(probe_reach));
+      box.min().z() = -1e300;
+      box.max().z() = 1e300;
+    }
+    return box;
+  }
+
+  // Contact of a node with the probe at `pose`: none, at the tip (pushed ahead) or at the side
+  // (pushed radially). A node inside the probe grown by `margin` is moved out the shortest way;
+  // a node within a second `margin` of it is in contact but stays where it is (so contact does not
+  // flicker from substep to substep). `normal` is the push direction.
+  enum class Contact { kNone, kTip, kSide };
+  Contact project(Eigen::Vector3d& x, const Pose& pose, double margin,
+                  Eigen::Vector3d& normal) const {
+    if (cylinder) {
+      const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
+      const Eigen::Vector3d w = x - pose.position;
+      const double t = w.dot(d);
+      const double outer = radius + margin;
+      if (t < -half_length || t > half_length + 2 * margin) return Contact::kNone;
+      Eigen::Vector3d q = w - t * d;
+      const double rho = q.norm();
+      if (rho >= outer + margin) return Contact::kNone;
+      const double axial = half_length + margin - t, radial = outer - rho;
+      if (axial < radial) {
+        normal = d;
+        if (axial > 0) x += axial * d;
+        return Contact::kTip;
+      }
+      q = rho < 1e-12 ? d.unitOrthogonal() : Eigen::Vector3d(q / rho);  // fixed choice on the axis
+      normal = q;
+      if (radial > 0) x = pose.position + t * d + outer * q;
+      return Contact::kSide;
+    }
+    return project_planar(x, pose, margin, normal) ? Contact::kSide : Contact::kNone;
+  }
+
+  bool project_planar(Eigen::Vector3d& x, const Pose& pose, double margin,
+                      Eigen::Vector3d& normal) const {
+    // Planar probe: push out of the polygon in its plane, to the nearest edge.
+    const Eigen::Vector3d local3 = pose.inverse_apply(x);
+    const Eigen::Vector2d local = local3.head<2>();
+    if (!polygon_contains(polygon, local)) return false;
+    double best = 1e300;
+    Eigen::Vector2d target = local;
+    for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+      const Eigen::Vector2d a = polygon[j], b = polygon[i], ab = b - a;
+      const double s = std::clamp((local - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      const Eigen::Vector2d c = a + s * ab;
+      const double dist = (local - c).norm();
+      if (dist < best) {
+        best = dist;
+        const Eigen::Vector2d out = (c - local).norm() > 1e-12
+                                        ? Eigen::Vector2d((c - local).normalized())
+                                        : Eigen::Vector2d(-ab.y(), ab.x()).normalized();
+        target = c + margin * out;
+        normal = pose.rotation * Eigen::Vector3d(out.x(), out.y(), 0.0);
+      }
+    }
+    x = pose.apply(Eigen::Vector3d(target.x(), target.y(), local3.z()));
+    return true;
+  }
+};
+
+SoftBodySimulation::SoftBodySimulation(const Scene& scene) : impl_(std::make_unique<Impl>()) {
+  Impl& m = *impl_;
+  m.scene = scene;
+  m.settings = scene.simulation;
+  m.info.m_gravity.setZero();
+  m.info.air_density = 0;
+  // A node may move at most this far per substep from forces (a guard against explosions).
+  m.info.m_maxDisplacement = 0.05;
+  m.probe = scene.start;
+  if (const auto* c = std::get_if<CylinderProbe>(&scene.probe)) {
+    m.cylinder = true;
+    m.radius = c->radius;
+    m.half_length = 0.5 * c->length;
+    m.probe_reach = probe_bounding_radius(scene.probe, 0.0);
+  } else {
+    m.cylinder = false;
+    m.polygon = std::get<PolygonProbe>(scene.probe).vertices;
+    m.probe_reach = probe_bounding_radius(scene.probe, 0.0);
+  }
+
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const DeformableObject& object = scene.objects[i];
+    Impl::Body body;
+    body.mesh = tetrahedralize(object.shape, object.pose, m.settings.node_spacing, object.fixed);
+    if (body.mesh.tets.empty()) {
+      std::ostringstream s;
+      s << "\"" << object.name << "\" holds no lattice cube at simulation.node_spacing "
+        << m.settings.node_spacing << " m (use a smaller node_spacing)";
+      throw InputError(scene.source_file, "objects[" + std::to_string(i) + "]", s.str());
+    }
+    const TetMesh& mesh = body.mesh;
+    // Lumped masses: a quarter of each tetrahedron's mass to each of its nodes; pinned nodes 0.
+    std::vector<btScalar> masses(mesh.nodes.size(), 0.0);
+    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+      const double v = mesh.tet_volume(t, mesh.nodes);
+      body.rest_volumes.push_back(v);
+      for (int k = 0; k < 4; ++k) masses[mesh.tets[t][k]] += 0.25 * v * m.settings.density;
+    }
+    std::vector<btVector3> positions;
+    for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
+      positions.push_back(to_bt(mesh.nodes[n]));
+      body.rest_bounds.extend(mesh.nodes[n]);
+      if (mesh.fixed[n]) masses[n] = 0;
+    }
+    body.soft = std::make_unique<btSoftBody>(&m.info, static_cast<int>(positions.size()),
+                                             positions.data(), masses.data());
+    btSoftBody& soft = *body.soft;
+    btSoftBody::Material* material = soft.m_materials[0];
+    material->m_kLST = m.settings.stiffness * object.deformability;
+    // All stiffness in Bullet's classic solver comes from links: the unique edges of the tets.
+    std::vector<std::pair<int, int>> edges;
+    for (const auto& tet : mesh.tets) {
+      for (int a = 0; a < 4; ++a) {
+        for (int b = a + 1; b < 4; ++b)
+          edges.emplace_back(std::min(tet[a], tet[b]), std::max(tet[a], tet[b]));
+      }
+    }
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    for (const auto& [a, b] : edges) soft.appendLink(a, b, material, false);
+    for (const auto& f : mesh.boundary_faces) soft.appendFace(f[0], f[1], f[2], material);
+    for (const auto& t : mesh.tets) soft.appendTetra(t[0], t[1], t[2], t[3], material);
+    soft.m_cfg.piterations = m.settings.solver_iterations;
+    soft.m_cfg.kDP = m.settings.damping;
+    soft.m_cfg.collisions = 0;  // Sensei's own probe contact replaces Bullet's
+    soft.getCollisionShape()->setMargin(m.settings.contact_margin);
+    m.bodies.push_back(std::move(body));
+  }
+}
+
+SoftBodySimulation::~SoftBodySimulation() = default;
+
+const Scene& SoftBodySimulation::scene() const {
+  return impl_->scene;
+}
+double SoftBodySimulation::time() const {
+  return impl_->steps * impl_->settings.time_step;
+}
+int SoftBodySimulation::steps() const {
+  return impl_->steps;
+}
+const TetMesh& SoftBodySimulation::rest_mesh(int i) const {
+  return impl_->bodies[i].mesh;
+}
+std::size_t SoftBodySimulation::node_count(int i) const {
+  return impl_->bodies[i].mesh.nodes.size();
+}
+bool SoftBodySimulation::awake(int i) const {
+  return impl_->bodies[i].awake;
+}
+
+std::vector<Eigen::Vector3d> SoftBodySimulation::node_positions(int i) const {
+  const btSoftBody& soft = *impl_->bodies[i].soft;
+  std::vector<Eigen::Vector3d> out;
+  out.reserve(soft.m_nodes.size());
+  for (int n = 0; n < soft.m_nodes.size(); ++n) out.push_back(to_eigen(soft.m_nodes[n].m_x));
+  return out;
+}
+
+StepReport SoftBodySimulation::step(const Pose& probe_pose) {
+  Impl& m = *impl_;
+  StepReport report;
+  report.step = m.steps;
+  const double dt = m.settings.time_step;
+  const int substeps = m.settings.substeps;
+  const double h = dt / substeps;
+  const Pose from = m.probe;
+  const Eigen::Vector3d probe_velocity = (probe_pose.position - from.position) / dt;
+  const btVector3 node_velocity = to_bt(probe_velocity);
+  const double margin = m.settings.contact_margin;
+  Eigen::AlignedBox3d reach = m.probe_bounds(from);
+  reach.extend(m.probe_bounds(probe_pose));
+
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    Impl::Body& body = m.bodies[b];
+    if (body.frozen) {
+      body.awake = false;
+      continue;
+    }
+    btSoftBody& soft = *body.soft;
+    // Awake when the probe is near, or while the body still moves.
+    Eigen::AlignedBox3d bounds;
+    double max_speed = 0;
+    for (int n = 0; n < soft.m_nodes.size(); ++n) {
+      bounds.extend(to_eigen(soft.m_nodes[n].m_x));
+      max_speed = std::max(max_speed, static_cast<double>(soft.m_nodes[n].m_v.length2()));
+    }
+    bounds.min().array() -= margin;
+    bounds.max().array() += margin;
+    body.awake = bounds.intersects(reach) || (body.awake && max_speed > 1e-10);
+    if (!body.awake) {
+      for (int n = 0; n < soft.m_nodes.size(); ++n) soft.m_nodes[n].m_v.setZero();
+      continue;
+    }
+    std::vector<int> contact;          // nodes held by the probe during the solve
+    std::vector<btScalar> contact_im;  // their inverse masses, restored after it
+    std::vector<Eigen::Vector3d> contact_normal;
+    std::vector<Impl::Contact> contact_kind;
+    Eigen::Vector3d normal;
+    for (int s = 1; s <= substeps; ++s) {
+      const Pose pose =
+          s == substeps ? probe_pose : interpolate(from, probe_pose, double(s) / substeps);
+      soft.predictMotion(static_cast<btScalar>(h));
+      // Contact before the solve: nodes in contact go to the probe's surface and are held there
+      // (inverse mass 0) while the links relax around them, so the solver cannot pull them back
+      // into the probe.
+      contact.clear();
+      contact_im.clear();
+      contact_normal.clear();
+      contact_kind.clear();
+      for (int n = 0; n < soft.m_nodes.size(); ++n) {
+        btSoftBody::Node& node = soft.m_nodes[n];
+        if (node.m_im == 0) continue;  // pinned
+        Eigen::Vector3d x = to_eigen(node.m_x);
+        const Impl::Contact kind = m.project(x, pose, margin, normal);
+        if (kind == Impl::Contact::kNone) continue;
+        node.m_x = to_bt(x);
+        contact.push_back(n);
+        contact_im.push_back(node.m_im);
+        contact_normal.push_back(normal);
+        contact_kind.push_back(kind);
+        node.m_im = 0;
+      }
+      if (!contact.empty()) soft.updateLinkConstants();
+      soft.solveConstraints();
+      // The probe carries what its tip pushes; along its side, material slides freely.
+      for (std::size_t c = 0; c < contact.size(); ++c) {
+        btSoftBody::Node& node = soft.m_nodes[contact[c]];
+        node.m_im = contact_im[c];
+        if (contact_kind[c] == Impl::Contact::kTip) {
+          node.m_v = node_velocity;
+        } else {
+          const Eigen::Vector3d v = to_eigen(node.m_v), nrm = contact_normal[c];
+          node.m_v = to_bt(v - v.dot(nrm) * nrm + probe_velocity.dot(nrm) * nrm);
+        }
+      }
+      if (!contact.empty()) soft.updateLinkConstants();
+      // Contact after the solve: neighbours the links pulled in are pushed out as well.
+      for (int n = 0; n < soft.m_nodes.size(); ++n) {
+        btSoftBody::Node& node = soft.m_nodes[n];
+        if (node.m_im == 0) continue;
+        Eigen::Vector3d x = to_eigen(node.m_x);
+        const Eigen::Vector3d before = x;
+        if (m.project(x, pose, margin, normal) != Impl::Contact::kNone && x != before) {
+          node.m_x = to_bt(x);
+          const Eigen::Vector3d v = to_eigen(node.m_v);
+          node.m_v = to_bt(v - v.dot(normal) * normal + probe_velocity.dot(normal) * normal);
+        }
+      }
+      soft.integrateMotion();
+    }
+    // Blow-up: a node that is not finite, or has run far from the body's rest bounds.
+    Eigen::AlignedBox3d allowed = body.rest_bounds;
+    allowed.min().array() -= 1.0;
+    allowed.max().array() += 1.0;
+    for (int n = 0; n < soft.m_nodes.size() && report.problem.empty(); ++n) {
+      const Eigen::Vector3d x = to_eigen(soft.m_nodes[n].m_x);
+      const Eigen::Vector3d v = to_eigen(soft.m_nodes[n].m_v);
+      if (!x.allFinite() || !v.allFinite()) {
+        report.problem = "blow-up: node " + std::to_string(n) + " of \"" + m.scene.objects[b].name +
+                         "\" is not finite";
+      } else if (!allowed.contains(x)) {
+        report.problem = "blow-up: node " + std::to_string(n) + " of \"" + m.scene.objects[b].name +
+                         "\" ran more than 1 m from its body";
+      }
+      if (!report.problem.empty()) {
+        report.object = static_cast<int>(b);
+        body.frozen = true;
+      }
+    }
+  }
+  m.probe = probe_pose;
+  ++m.steps;
+  return report;
+}
+
+std::vector<double> SoftBodySimulation::deformation_volumes() const {
+  std::vector<double> out;
+  for (const auto& body : impl_->bodies) {
+    std::vector<Eigen::Vector3d> x;
+    x.reserve(body.soft->m_nodes.size());
+    for (int n = 0; n < body.soft->m_nodes.size(); ++n)
+      x.push_back(to_eigen(body.soft->m_nodes[n].m_x));
+    double total = 0;
+    for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
+      total += std::abs(body.mesh.tet_volume(t, x) - body.rest_volumes[t]);
+    }
+    out.push_back(total);
+  }
+  return out;
+}
+
+double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
+  const Impl& m = *impl_;
+  if (object != nullptr) *object = -1;
+  if (!m.cylinder) return 0.0;
+  const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d a = pose.position - d * m.half_length,
+                        b = pose.position + d * m.half_length;
+  Eigen::AlignedBox3d axis_box(a.cwiseMin(b), a.cwiseMax(b));
+  const int samples =
+      std::max(2, static_cast<int>(std::ceil(2 * m.half_length / (0.25 * m.radius))));
+  double deepest = 0.0;
+  for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
+    const auto& body = m.bodies[bi];
+    std::vector<Eigen::Vector3d> x;
+    x.reserve(body.soft->m_nodes.size());
+    Eigen::AlignedBox3d bounds;
+    for (int n = 0; n < body.soft->m_nodes.size(); ++n) {
+      x.push_back(to_eigen(body.soft->m_nodes[n].m_x));
+      bounds.extend(x.back());
+    }
+    if (!bounds.intersects(axis_box)) continue;
+    // Tetrahedra whose boxes meet the axis segment's box.
+    std::vector<int> candidates;
+    for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
+      Eigen::AlignedBox3d tb;
+      for (int k = 0; k < 4; ++k) tb.extend(x[body.mesh.tets[t][k]]);
+      if (tb.intersects(axis_box)) candidates.push_back(static_cast<int>(t));
+    }
+    if (candidates.empty()) continue;
+    for (int s = 0; s < samples; ++s) {
+      const Eigen::Vector3d p = a + (b - a) * (double(s) / (samples - 1));
+      bool inside = false;
+      for (int t : candidates) {
+        const auto& q = body.mesh.tets[t];
+        if (tet_contains(p, x[q[0]], x[q[1]], x[q[2]], x[q[3]])) {
+          inside = true;
+          break;
+        }
+      }
+      if (!inside) continue;
+      double depth = 1e300;
+      for (const auto& f : body.mesh.boundary_faces) {
+        depth = std::min(depth, point_triangle_distance(p, x[f[0]], x[f[1]], x[f[2]]));
+      }
+      if (depth > deepest) {
+        deepest = depth;
+        if (object != nullptr) *object = static_cast<int>(bi);
+      }
+    }
+  }
+  return deepest;
+}
+
+std::uint64_t SoftBodySimulation::state_hash() const {
+  std::uint64_t hash = 1469598103934665603ull;
+  for (const auto& body : impl_->bodies) {
+    for (int n = 0; n < body.soft->m_nodes.size(); ++n) {
+      const btVector3& x = body.soft->m_nodes[n].m_x;
+      for (int k = 0; k < 3; ++k) {
+        double v = x[k];
+        std::uint64_t bits;
+        std::memcpy(&bits, &v, sizeof bits);
+        for (int byte = 0; byte < 8; ++byte) {
+          hash ^= (bits >> (8 * byte)) & 0xff;
+          hash *= 1099511628211ull;
+        }
+      }
+    }
+  }
+  return hash;
+}
+
+SimulatedPath simulate_path(const Scene& scene, const std::vector<Pose>& poses) {
+  SimulatedPath out;
+  if (poses.empty()) return out;
+  Scene start_here = scene;
+  start_here.start = poses.front();
+  SoftBodySimulation sim(start_here);
+  const std::size_t n = scene.objects.size();
+  out.features.assign(n, 0.0);
+  std::vector<double> previous(n, 0.0);
+  std::vector<bool> warned(n, false);
+  const double step_length = scene.simulation.probe_speed * scene.simulation.time_step;
+  const double lever = std::holds_alternative<CylinderProbe>(scene.probe)
+                           ? 0.5 * std::get<CylinderProbe>(scene.probe).length
+                           : probe_bounding_radius(scene.probe, 0.0);
+  const double pass_through_depth = std::holds_alternative<CylinderProbe>(scene.probe)
+                                        ? std::get<CylinderProbe>(scene.probe).radius
+                                        : 1e300;
+  auto after_step = [&](const Pose& pose, const StepReport& report) {
+    if (!report.problem.empty()) {
+      out.warnings.push_back("step " + std::to_string(report.step) + ": " + report.problem);
+    }
+    const std::vector<double> now = sim.deformation_volumes();
+    for (std::size_t i = 0; i < n; ++i) {
+      out.features[i] += std::max(0.0, now[i] - previous[i]);
+      previous[i] = now[i];
+    }
+    int object = -1;
+    const double depth = sim.axis_depth(pose, &object);
+    if (depth > out.max_axis_depth) {
+      out.max_axis_depth = depth;
+      out.deepest_object = object;
+    }
+    if (object >= 0 && depth > pass_through_depth && !warned[object]) {
+      warned[object] = true;
+      std::ostringstream s;
+      s << "step " << report.step << ": pass-through: the probe axis is " << depth << " m inside \""
+        << scene.objects[object].name << "\" (more than the probe radius)";
+      out.warnings.push_back(s.str());
+    }
+  };
+  for (std::size_t k = 1; k < poses.size(); ++k) {
+    const Pose& a = poses[k - 1];
+    const Pose& b = poses[k];
+    const double travel =
+        (b.position - a.position).norm() + lever * rotation_distance(a.rotation, b.rotation);
+    const int steps = std::max(1, static_cast<int>(std::ceil(travel / step_length)));
+    for (int i = 1; i <= steps; ++i) {
+      const Pose pose = i == steps ? b : interpolate(a, b, double(i) / steps);
+      after_step(pose, sim.step(pose));
+    }
+  }
+  if (poses.size() == 1) after_step(poses.front(), sim.step(poses.front()));
+  out.final_deformation = sim.deformation_volumes();
+  out.steps = sim.steps();
+  out.simulated_seconds = sim.time();
+  out.state_hash = sim.state_hash();
+  return out;
+}
+
+}  // namespace sensei::engine

@@ -1,0 +1,121 @@
+#include <gtest/gtest.h>
+
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/feature_extractor.hpp"
+#include "sensei/engine/soft_body_simulation.hpp"
+#include "test_scenes.hpp"
+
+namespace sensei::engine {
+namespace {
+
+// Two slabs side by side (A at x < 0, B at x > 0), 2.5 cm lattice, a 1 cm probe pushed along -z
+// into the middle of A by `depth` (tip starts 5 cm above the slabs' top at z = 0.05).
+nlohmann::json two_slabs() {
+  nlohmann::json j = testing::minimal_scene_json();
+  j["objects"] = {testing::box_object("A", {-0.16, 0, 0}, {0.3, 0.3, 0.1}, 0.2),
+                  testing::box_object("B", {0.16, 0, 0}, {0.3, 0.3, 0.1}, 0.8)};
+  for (auto& o : j["objects"])
+    o["fixed"] = {{{"min", {-0.15, -0.15, -0.05}}, {"max", {0.15, 0.15, -0.04}}}};
+  j["simulation"] = {{"node_spacing", 0.025}, {"contact_margin", 0.004}, {"probe_speed", 0.2}};
+  return j;
+}
+
+std::vector<Pose> push(double depth, double x = -0.16) {
+  const double top = 0.05;
+  return {pose_from_axis({x, 0.0, top + 0.05 + 0.15}, {0, 0, -1}),
+          pose_from_axis({x, 0.0, top - depth + 0.15}, {0, 0, -1})};
+}
+
+class SoftBodySimulationTest : public ::testing::Test {
+ protected:
+  SoftBodySimulationTest() : scene_(testing::load_scene_json(two_slabs(), "two-slabs-sim.json")) {}
+  Scene scene_;
+};
+
+TEST_F(SoftBodySimulationTest, IndentingAFaceRaisesItsFeatureAndNoOther) {
+  const SimulatedPath shallow = simulate_path(scene_, push(0.02));
+  const SimulatedPath deep = simulate_path(scene_, push(0.04));
+  EXPECT_GT(shallow.features[0], 0.0);
+  EXPECT_EQ(shallow.features[1], 0.0);
+  EXPECT_EQ(deep.features[1], 0.0);
+  EXPECT_GT(deep.features[0], shallow.features[0]);
+  EXPECT_TRUE(deep.warnings.empty()) << deep.warnings.front();
+}
+
+TEST_F(SoftBodySimulationTest, ContactKeepsTheProbeAxisOutOfTheMaterialOnThisLattice) {
+  // 2.5 cm lattice, 4 mm margin: the axis stays out. (At the 2 mm default margin it ends 3.1 mm
+  // inside; docs/results.md has the figures, including where contact does not hold yet.)
+  const SimulatedPath deep = simulate_path(scene_, push(0.04));
+  EXPECT_LE(deep.max_axis_depth, 0.25 * 0.01);  // a quarter of the probe radius
+}
+
+TEST_F(SoftBodySimulationTest, APassThroughIsReportedWithStepAndObject) {
+  // On a 2 cm lattice the 2 cm probe fits between four nodes: node contact misses it and the
+  // probe goes through A. That must be reported, never silent.
+  Scene coarse = scene_;
+  coarse.simulation.node_spacing = 0.02;
+  coarse.simulation.contact_margin = 0.002;
+  const SimulatedPath through = simulate_path(coarse, push(0.04));
+  ASSERT_FALSE(through.warnings.empty());
+  EXPECT_NE(through.warnings.front().find("pass-through"), std::string::npos)
+      << through.warnings.front();
+  EXPECT_NE(through.warnings.front().find("\"A\""), std::string::npos) << through.warnings.front();
+  EXPECT_EQ(through.warnings.front().rfind("step ", 0), 0u) << through.warnings.front();
+  EXPECT_GT(through.max_axis_depth, 0.01);
+}
+
+TEST_F(SoftBodySimulationTest, SamePathTwiceIsBitIdentical) {
+  const SimulatedPath a = simulate_path(scene_, push(0.03));
+  const SimulatedPath b = simulate_path(scene_, push(0.03));
+  EXPECT_EQ(a.state_hash, b.state_hash);
+  EXPECT_EQ(a.features, b.features);
+  EXPECT_EQ(a.steps, b.steps);
+  EXPECT_GT(a.steps, 10);
+}
+
+TEST_F(SoftBodySimulationTest, PinnedNodesNeverMoveAndFarBodiesSleep) {
+  const auto path = push(0.04);
+  scene_.start = path[0];
+  SoftBodySimulation sim(scene_);
+  for (int i = 1; i <= 200; ++i) sim.step(interpolate(path[0], path[1], i / 200.0));
+  const auto x = sim.node_positions(0);
+  const TetMesh& rest = sim.rest_mesh(0);
+  std::size_t pinned = 0;
+  for (std::size_t n = 0; n < x.size(); ++n) {
+    if (!rest.fixed[n]) continue;
+    ++pinned;
+    EXPECT_EQ(x[n], rest.nodes[n]);
+  }
+  EXPECT_GT(pinned, 0u);
+  EXPECT_TRUE(sim.awake(0));
+  EXPECT_FALSE(sim.awake(1));  // the probe never came near B
+  EXPECT_EQ(sim.node_positions(1), sim.rest_mesh(1).nodes);
+}
+
+TEST_F(SoftBodySimulationTest, SimulatedExtractorIsChosenByName) {
+  const VoxelModel model(scene_);
+  const auto sim = make_feature_extractor("sim", model);
+  EXPECT_EQ(sim->name(), "sim");
+  const PathFeatures f = sim->extract(push(0.02));
+  EXPECT_EQ(f.features, simulate_path(scene_, push(0.02)).features);
+}
+
+TEST(SoftBodySimulation, ObjectTooSmallForTheLatticeIsAnInputError) {
+  nlohmann::json j = testing::minimal_scene_json();
+  j["simulation"] = {{"node_spacing", 0.5}};
+  j["objects"][0]["shape"]["size"] = {0.2, 0.2, 0.2};
+  // One cube of 0.2 m still fits (round(0.2 / 0.5) is clamped to 1), so shrink a polygon instead.
+  j["objects"][0]["shape"] = {
+      {"type", "extruded_polygon"},
+      {"height", 0.1},
+      {"vertices", {{0, 0}, {0.2, 0}, {0.2, 0.01}, {0.01, 0.01}, {0.01, 0.2}, {0, 0.2}}}};
+  try {
+    SoftBodySimulation sim(testing::load_scene_json(j, "tiny.json"));
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no lattice cube"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace sensei::engine
