@@ -5,6 +5,7 @@ add_library(sensei_app_lib
   src/assets.cpp
   src/cli.cpp
   src/scene_commands.cpp
+  src/simulate_command.cpp
 )
 target_include_directories(sensei_app_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)

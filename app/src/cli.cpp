@@ -6,6 +6,7 @@
 #include <new>
 
 #include "scene_commands.hpp"
+#include "simulate_command.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
 
@@ -24,6 +25,7 @@ int run_cli(int argc, char** argv) {
 
   int exit_code = kExitOk;
   add_scene_commands(app, exit_code);
+  add_simulate_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

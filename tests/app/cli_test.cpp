@@ -155,6 +155,22 @@ TEST(Cli, PathThroughARigidObstacleIsExitFour) {
   EXPECT_NE(j["invalid_reason"].get<std::string>().find("divider"), std::string::npos);
 }
 
+TEST(Cli, SimulateIsBitIdenticalAcrossProcessesAndReportsBothExtractors) {
+  const RunResult a = run("simulate cube6 --path cube6-face-push --json");
+  const RunResult b = run("simulate cube6 --path cube6-face-push --json");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(ja["state_hash"], jb["state_hash"]);
+  EXPECT_EQ(ja["sim_features"], jb["sim_features"]);
+  EXPECT_GT(ja["sim_features"]["L1"].get<double>(), 0.0);
+  EXPECT_EQ(ja["sim_features"]["M1"].get<double>(), 0.0);
+  EXPECT_GT(ja["voxel_features"]["L1"].get<double>(), 0.0);
+  EXPECT_TRUE(ja["warnings"].is_array());
+  EXPECT_TRUE(ja["axis_depth"].is_number());
+  EXPECT_EQ(ja["settings"]["node_spacing"], 0.05);
+}
+
 TEST(Cli, InstalledBinaryFindsItsAssetsFromAnyDirectory) {
   const std::string prefix = scratch() + "/prefix";
   const std::string install = std::string("'") + SENSEI_CMAKE_COMMAND + "' --install '" +

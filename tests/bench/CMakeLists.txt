@@ -2,3 +2,7 @@
 add_executable(cost_bench cost_bench.cpp)
 target_link_libraries(cost_bench PRIVATE sensei::engine benchmark::benchmark)
 target_compile_definitions(cost_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+add_executable(sim_bench sim_bench.cpp)
+target_link_libraries(sim_bench PRIVATE sensei::engine benchmark::benchmark)
+target_compile_definitions(sim_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
