@@ -6,9 +6,9 @@
 #include <new>
 
 #include "scene_commands.hpp"
-#include "simulate_command.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
+#include "simulate_command.hpp"
 
 namespace sensei::app {
 

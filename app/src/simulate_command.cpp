@@ -35,7 +35,8 @@ int run_simulate(const SimulateOptions& options) {
   const engine::PathFeatures voxel = engine::VoxelFeatureExtractor(model).extract(path.poses);
   const auto start = std::chrono::steady_clock::now();
   const engine::SimulatedPath sim = engine::simulate_path(scene, path.poses);
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double wall =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 
   std::vector<std::string> warnings = voxel.warnings;
   warnings.insert(warnings.end(), sim.warnings.begin(), sim.warnings.end());
@@ -43,7 +44,8 @@ int run_simulate(const SimulateOptions& options) {
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim.state_hash));
 
   if (options.as_json) {
-    nlohmann::json sim_features = nlohmann::json::object(), voxel_features = nlohmann::json::object();
+    nlohmann::json sim_features = nlohmann::json::object(),
+                   voxel_features = nlohmann::json::object();
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
       sim_features[scene.objects[i].name] = sim.features[i];
       voxel_features[scene.objects[i].name] = voxel.features[i];
@@ -55,8 +57,9 @@ int run_simulate(const SimulateOptions& options) {
         {"voxel_features", voxel_features},
         {"warnings", warnings},
         {"axis_depth", sim.max_axis_depth},
-        {"axis_depth_object", sim.deepest_object >= 0 ? nlohmann::json(scene.objects[sim.deepest_object].name)
-                                                      : nlohmann::json(nullptr)},
+        {"axis_depth_object", sim.deepest_object >= 0
+                                  ? nlohmann::json(scene.objects[sim.deepest_object].name)
+                                  : nlohmann::json(nullptr)},
         {"steps", sim.steps},
         {"simulated_seconds", sim.simulated_seconds},
         {"wall_seconds", wall},
@@ -91,9 +94,12 @@ int run_simulate(const SimulateOptions& options) {
 void add_simulate_command(CLI::App& parent, int& exit_code) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* simulate = parent.add_subcommand(
-      "simulate", "Execute a probe path in the soft-body simulation; features from both extractors");
-  simulate->add_option("SCENE", options->scene, "Scene file, or the name of a bundled scene")->required();
-  simulate->add_option("--path", options->path, "Path CSV, or the name of a bundled path")->required();
+      "simulate",
+      "Execute a probe path in the soft-body simulation; features from both extractors");
+  simulate->add_option("SCENE", options->scene, "Scene file, or the name of a bundled scene")
+      ->required();
+  simulate->add_option("--path", options->path, "Path CSV, or the name of a bundled path")
+      ->required();
   simulate->add_flag("--json", options->as_json, "Print JSON instead of a table");
   simulate->callback([options, &exit_code] { exit_code = run_simulate(*options); });
 }

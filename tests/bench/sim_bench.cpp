@@ -21,13 +21,18 @@ void run_path(benchmark::State& state, const char* path_name) {
   }
   state.counters["steps"] = result.steps;
   state.counters["simulated_s"] = result.simulated_seconds;
-  state.counters["ms_per_step"] = benchmark::Counter(
-      1e-3 * result.steps * state.iterations(), benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ms_per_step"] =
+      benchmark::Counter(1e-3 * result.steps * state.iterations(),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["axis_depth_mm"] = 1e3 * result.max_axis_depth;
 }
 
-void BM_Simulate_Cube6SeamPush(benchmark::State& state) { run_path(state, "cube6-seam-push"); }
-void BM_Simulate_Cube6FacePush(benchmark::State& state) { run_path(state, "cube6-face-push"); }
+void BM_Simulate_Cube6SeamPush(benchmark::State& state) {
+  run_path(state, "cube6-seam-push");
+}
+void BM_Simulate_Cube6FacePush(benchmark::State& state) {
+  run_path(state, "cube6-face-push");
+}
 
 BENCHMARK(BM_Simulate_Cube6SeamPush)->Unit(benchmark::kSecond)->Iterations(2);
 BENCHMARK(BM_Simulate_Cube6FacePush)->Unit(benchmark::kSecond)->Iterations(2);
