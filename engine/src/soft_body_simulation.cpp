@@ -366,19 +366,23 @@ StepReport SoftBodySimulation::step(const Pose& probe_pose) {
   return report;
 }
 
+double SoftBodySimulation::deformation_volume(int i) const {
+  const auto& body = impl_->bodies[i];
+  std::vector<Eigen::Vector3d> x;
+  x.reserve(body.soft->m_nodes.size());
+  for (int n = 0; n < body.soft->m_nodes.size(); ++n)
+    x.push_back(to_eigen(body.soft->m_nodes[n].m_x));
+  double total = 0;
+  for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
+    total += std::abs(body.mesh.tet_volume(t, x) - body.rest_volumes[t]);
+  }
+  return total;
+}
+
 std::vector<double> SoftBodySimulation::deformation_volumes() const {
   std::vector<double> out;
-  for (const auto& body : impl_->bodies) {
-    std::vector<Eigen::Vector3d> x;
-    x.reserve(body.soft->m_nodes.size());
-    for (int n = 0; n < body.soft->m_nodes.size(); ++n)
-      x.push_back(to_eigen(body.soft->m_nodes[n].m_x));
-    double total = 0;
-    for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
-      total += std::abs(body.mesh.tet_volume(t, x) - body.rest_volumes[t]);
-    }
-    out.push_back(total);
-  }
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i)
+    out.push_back(deformation_volume(static_cast<int>(i)));
   return out;
 }
 
@@ -475,10 +479,12 @@ SimulatedPath simulate_path(const Scene& scene, const std::vector<Pose>& poses) 
     if (!report.problem.empty()) {
       out.warnings.push_back("step " + std::to_string(report.step) + ": " + report.problem);
     }
-    const std::vector<double> now = sim.deformation_volumes();
+    // Only bodies stepped this step can have changed.
     for (std::size_t i = 0; i < n; ++i) {
-      out.features[i] += std::max(0.0, now[i] - previous[i]);
-      previous[i] = now[i];
+      if (!sim.awake(static_cast<int>(i))) continue;
+      const double now = sim.deformation_volume(static_cast<int>(i));
+      out.features[i] += std::max(0.0, now - previous[i]);
+      previous[i] = now;
     }
     int object = -1;
     const double depth = sim.axis_depth(pose, &object);

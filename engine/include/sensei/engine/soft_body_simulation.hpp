@@ -56,6 +56,8 @@ class SoftBodySimulation {
   std::vector<Eigen::Vector3d> node_positions(int i) const;
   /// Per object: sum over its tetrahedra of |current volume - rest volume| (m^3).
   std::vector<double> deformation_volumes() const;
+  /// The same for object `i` alone.
+  double deformation_volume(int i) const;
   /// Number of nodes of object `i`, and how many of them are pinned.
   std::size_t node_count(int i) const;
   /// Whether object `i` was stepped in the last step.
