@@ -37,7 +37,8 @@ configure_and_build() {  # $1 = build dir, $2.. = extra cmake args
 }
 
 # The main job. Until the capture, learning and planning stages exist this runs the most complete
-# real pipeline there is: both bundled scenes voxelised and the bundled probe paths costed.
+# real pipeline there is: both bundled scenes voxelised, the bundled probe paths costed, and one
+# path executed in the soft-body simulation.
 run_demo() {
   local sensei=$1
   "$sensei" --version
@@ -56,6 +57,8 @@ run_demo() {
     "$sensei" scene cost planar5 --path "$path"
     echo
   done
+  log "sensei simulate cube6 --path cube6-face-push"
+  "$sensei" simulate cube6 --path cube6-face-push
 }
 
 cmd=${1:-demo}
