@@ -18,6 +18,7 @@ add_library(sensei_engine
   src/tet_mesh.cpp
   src/feature_extractor.cpp
   src/soft_body_simulation.cpp
+  src/collision_planes.cpp
 )
 add_library(sensei::engine ALIAS sensei_engine)
 target_include_directories(sensei_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

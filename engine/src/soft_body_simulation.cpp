@@ -7,7 +7,9 @@
 #include <cstring>
 #include <sstream>
 
+#include "sensei/engine/distance_transform.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/voxel_model.hpp"
 
 namespace sensei::engine {
 namespace {
@@ -62,7 +64,8 @@ struct SoftBodySimulation::Impl {
     std::vector<double> rest_volumes;
     Eigen::AlignedBox3d rest_bounds;
     bool awake = false;
-    bool frozen = false;  // after a blow-up
+    bool frozen = false;               // after a blow-up
+    std::vector<int> axis_candidates;  // scratch for push_tets_off_axis
   };
 
   Scene scene;
@@ -75,6 +78,62 @@ struct SoftBodySimulation::Impl {
   double radius = 0, half_length = 0;
   std::vector<Eigen::Vector2d> polygon;
   double probe_reach = 0;  // bounding radius of the probe about its pose
+  std::vector<CollisionPlane> planes;
+  bool has_rigid = false;
+  Grid3<float> rigid_sdf;  // SDF of the rigid obstacles (m), when there are any
+
+  // Trilinear interpolation of the rigid SDF between cell centres, and its gradient.
+  double rigid_distance(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
+    const GridGeometry& g = rigid_sdf.geometry();
+    const Eigen::Vector3d f = (x - g.origin()) / g.resolution() - Eigen::Vector3d::Constant(0.5);
+    Eigen::Vector3i c;
+    Eigen::Vector3d w;
+    for (int a = 0; a < 3; ++a) {
+      const int n = g.dims()[a];
+      const double clamped = std::clamp(f[a], 0.0, std::max(0.0, n - 1.000001));
+      c[a] = std::min(static_cast<int>(std::floor(clamped)), std::max(0, n - 2));
+      w[a] = n == 1 ? 0.0 : clamped - c[a];
+    }
+    auto value = [&](int dx, int dy, int dz) {
+      const Eigen::Vector3i q =
+          (c + Eigen::Vector3i(dx, dy, dz)).cwiseMin(g.dims() - Eigen::Vector3i::Ones());
+      return static_cast<double>(rigid_sdf.at(q));
+    };
+    double v[2][2][2];
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k) v[i][j][k] = value(i, j, k);
+    auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
+    auto sample = [&](double tx, double ty, double tz) {
+      return lerp(lerp(lerp(v[0][0][0], v[1][0][0], tx), lerp(v[0][1][0], v[1][1][0], tx), ty),
+                  lerp(lerp(v[0][0][1], v[1][0][1], tx), lerp(v[0][1][1], v[1][1][1], tx), ty), tz);
+    };
+    if (gradient != nullptr) {
+      const double h = 1e-3;
+      *gradient =
+          Eigen::Vector3d(sample(w.x() + h, w.y(), w.z()) - sample(w.x() - h, w.y(), w.z()),
+                          sample(w.x(), w.y() + h, w.z()) - sample(w.x(), w.y() - h, w.z()),
+                          sample(w.x(), w.y(), w.z() + h) - sample(w.x(), w.y(), w.z() - h));
+    }
+    return sample(w.x(), w.y(), w.z());
+  }
+
+  // Pushes the free nodes of `soft` that entered a rigid obstacle back to its surface and stops
+  // their motion into it.
+  void push_out_of_obstacles(btSoftBody& soft) const {
+    for (int n = 0; n < soft.m_nodes.size(); ++n) {
+      btSoftBody::Node& node = soft.m_nodes[n];
+      if (node.m_im == 0) continue;
+      const Eigen::Vector3d x = to_eigen(node.m_x);
+      Eigen::Vector3d grad;
+      const double dist = rigid_distance(x, &grad);
+      if (dist >= 0 || grad.norm() < 1e-12) continue;
+      const Eigen::Vector3d nrm = grad.normalized();
+      node.m_x = to_bt(x - dist * nrm);
+      const Eigen::Vector3d v = to_eigen(node.m_v);
+      if (v.dot(nrm) < 0) node.m_v = to_bt(v - v.dot(nrm) * nrm);
+    }
+  }
 
   Eigen::AlignedBox3d probe_bounds(const Pose& pose) const {
     Eigen::AlignedBox3d box;
@@ -123,6 +182,87 @@ struct SoftBodySimulation::Impl {
     return project_planar(x, pose, margin, normal) ? Contact::kSide : Contact::kNone;
   }
 
+  // Moves every tetrahedron of `body` that the probe axis at `pose` passes through off the axis:
+  // sideways (away from the axis, towards the tetrahedron's centroid) or, for one ahead of the
+  // tip, forwards, by just enough that all its nodes clear the axis by `margin`. Pinned nodes stay.
+  // A few passes, since moving one tetrahedron moves its neighbours' shared nodes.
+  void push_tets_off_axis(Body& body, const Pose& pose, double margin,
+                          const Eigen::Vector3d& probe_velocity) const {
+    btSoftBody& soft = *body.soft;
+    const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d tail = pose.position - d * half_length;
+    const Eigen::Vector3d tip = pose.position + d * half_length;
+    const Eigen::Vector3d seg = tip - tail;
+    const Eigen::AlignedBox3d axis_box(tail.cwiseMin(tip), tail.cwiseMax(tip));
+    auto at = [&](int n) { return to_eigen(soft.m_nodes[n].m_x); };
+    static constexpr int kFace[4][4] = {{1, 2, 3, 0}, {0, 3, 2, 1}, {0, 1, 3, 2}, {0, 2, 1, 3}};
+    // Candidates: tetrahedra near the axis (their box grown by the largest push a pass can make).
+    std::vector<int>& candidates = body.axis_candidates;
+    candidates.clear();
+    const double slack = 2.0 * (radius + margin);
+    for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
+      const auto& tet = body.mesh.tets[t];
+      Eigen::AlignedBox3d box;
+      for (int k = 0; k < 4; ++k) box.extend(at(tet[k]));
+      box.min().array() -= slack;
+      box.max().array() += slack;
+      if (box.intersects(axis_box)) candidates.push_back(static_cast<int>(t));
+    }
+    for (int pass = 0; pass < 3 && !candidates.empty(); ++pass) {
+      bool moved = false;
+      for (int t : candidates) {
+        const auto& tet = body.mesh.tets[t];
+        const Eigen::Vector3d x[4] = {at(tet[0]), at(tet[1]), at(tet[2]), at(tet[3])};
+        Eigen::AlignedBox3d box;
+        for (const auto& v : x) box.extend(v);
+        if (!box.intersects(axis_box)) continue;
+        // Clip the axis segment s in [0, 1] by the tetrahedron's four faces.
+        double lo = 0.0, hi = 1.0;
+        for (const auto& f : kFace) {
+          Eigen::Vector3d nrm = (x[f[1]] - x[f[0]]).cross(x[f[2]] - x[f[0]]);
+          if (nrm.dot(x[f[3]] - x[f[0]]) > 0) nrm = -nrm;  // outward, even if inverted
+          const double c0 = nrm.dot(tail - x[f[0]]), c1 = nrm.dot(seg);
+          if (std::abs(c1) < 1e-300) {
+            if (c0 > 0) hi = -1.0;
+            continue;
+          }
+          const double s_cross = -c0 / c1;
+          if (c1 > 0) {
+            hi = std::min(hi, s_cross);
+          } else {
+            lo = std::max(lo, s_cross);
+          }
+          if (lo > hi) break;
+        }
+        if (lo > hi) continue;
+        const Eigen::Vector3d centroid = 0.25 * (x[0] + x[1] + x[2] + x[3]);
+        Eigen::Vector3d push;
+        double needed;
+        if ((centroid - tip).dot(d) > 0) {  // ahead of the tip: forwards
+          push = d;
+          needed = margin - ((x[0] - tip).dot(d));
+          for (const auto& v : x) needed = std::max(needed, margin - (v - tip).dot(d));
+        } else {
+          const Eigen::Vector3d p = tail + seg * (0.5 * (lo + hi));
+          Eigen::Vector3d radial = centroid - p - (centroid - p).dot(d) * d;
+          push = radial.norm() > 1e-12 ? Eigen::Vector3d(radial.normalized()) : d.unitOrthogonal();
+          needed = 0.0;
+          for (const auto& v : x) needed = std::max(needed, margin - (v - p).dot(push));
+        }
+        if (needed <= 0) continue;
+        for (int k = 0; k < 4; ++k) {
+          btSoftBody::Node& node = soft.m_nodes[tet[k]];
+          if (node.m_im == 0) continue;
+          node.m_x = to_bt(x[k] + needed * push);
+          const Eigen::Vector3d v = to_eigen(node.m_v);
+          node.m_v = to_bt(v - v.dot(push) * push + probe_velocity.dot(push) * push);
+        }
+        moved = true;
+      }
+      if (!moved) break;
+    }
+  }
+
   bool project_planar(Eigen::Vector3d& x, const Pose& pose, double margin,
                       Eigen::Vector3d& normal) const {
     // Planar probe: push out of the polygon in its plane, to the nearest edge.
@@ -168,6 +308,16 @@ SoftBodySimulation::SoftBodySimulation(const Scene& scene) : impl_(std::make_uni
     m.cylinder = false;
     m.polygon = std::get<PolygonProbe>(scene.probe).vertices;
     m.probe_reach = probe_bounding_radius(scene.probe, 0.0);
+  }
+
+  if (!scene.obstacles.empty()) {
+    const VoxelModel voxels(scene);
+    std::vector<std::uint8_t> rigid(voxels.grid().cell_count(), 0);
+    for (std::size_t c = 0; c < rigid.size(); ++c) {
+      rigid[c] = voxels.material_of_owner(voxels.owners()[c]) == Material::kRigid;
+    }
+    m.rigid_sdf = signed_distance_field(voxels.grid(), rigid);
+    m.has_rigid = true;
   }
 
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
@@ -234,6 +384,12 @@ int SoftBodySimulation::steps() const {
 const TetMesh& SoftBodySimulation::rest_mesh(int i) const {
   return impl_->bodies[i].mesh;
 }
+void SoftBodySimulation::set_collision_planes(std::vector<CollisionPlane> planes) {
+  impl_->planes = std::move(planes);
+}
+const Pose& SoftBodySimulation::probe_pose() const {
+  return impl_->probe;
+}
 std::size_t SoftBodySimulation::node_count(int i) const {
   return impl_->bodies[i].mesh.nodes.size();
 }
@@ -249,10 +405,14 @@ std::vector<Eigen::Vector3d> SoftBodySimulation::node_positions(int i) const {
   return out;
 }
 
-StepReport SoftBodySimulation::step(const Pose& probe_pose) {
+StepReport SoftBodySimulation::step(const Pose& commanded) {
   Impl& m = *impl_;
   StepReport report;
   report.step = m.steps;
+  // The probe cannot cross a collision plane: a commanded pose beyond one is cut short.
+  const Pose probe_pose = constrain_motion(m.scene.probe, m.probe, commanded, m.planes);
+  report.blocked = probe_pose.position != commanded.position ||
+                   !probe_pose.rotation.isApprox(commanded.rotation, 0.0);
   const double dt = m.settings.time_step;
   const int substeps = m.settings.substeps;
   const double h = dt / substeps;
@@ -339,6 +499,10 @@ StepReport SoftBodySimulation::step(const Pose& probe_pose) {
           node.m_v = to_bt(v - v.dot(normal) * normal + probe_velocity.dot(normal) * normal);
         }
       }
+      // Element contact: nodes alone miss a probe that fits between them, so every tetrahedron
+      // the probe's axis still runs through is moved off it.
+      if (m.cylinder) m.push_tets_off_axis(body, pose, margin, probe_velocity);
+      if (m.has_rigid) m.push_out_of_obstacles(soft);
       soft.integrateMotion();
     }
     // Blow-up: a node that is not finite, or has run far from the body's rest bounds.

@@ -11,7 +11,7 @@ TEST(SimulationSettings, DefaultsWhenTheSceneHasNoBlock) {
   const Scene scene = testing::load_scene_json(testing::minimal_scene_json());
   EXPECT_DOUBLE_EQ(scene.simulation.time_step, 1.0 / 240.0);
   EXPECT_DOUBLE_EQ(scene.simulation.node_spacing, 0.05);
-  EXPECT_EQ(scene.simulation.to_json()["substeps"], 4);
+  EXPECT_EQ(scene.simulation.to_json()["substeps"], 3);
 }
 
 TEST(SimulationSettings, ReadsTheBlock) {

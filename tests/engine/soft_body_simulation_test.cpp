@@ -2,6 +2,8 @@
 
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/feature_extractor.hpp"
+#include "sensei/engine/path.hpp"
+#include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
 #include "test_scenes.hpp"
 
@@ -16,7 +18,7 @@ nlohmann::json two_slabs() {
                   testing::box_object("B", {0.16, 0, 0}, {0.3, 0.3, 0.1}, 0.8)};
   for (auto& o : j["objects"])
     o["fixed"] = {{{"min", {-0.15, -0.15, -0.05}}, {"max", {0.15, 0.15, -0.04}}}};
-  j["simulation"] = {{"node_spacing", 0.025}, {"contact_margin", 0.004}, {"probe_speed", 0.2}};
+  j["simulation"] = {{"node_spacing", 0.025}, {"probe_speed", 0.2}};
   return j;
 }
 
@@ -42,26 +44,81 @@ TEST_F(SoftBodySimulationTest, IndentingAFaceRaisesItsFeatureAndNoOther) {
   EXPECT_TRUE(deep.warnings.empty()) << deep.warnings.front();
 }
 
-TEST_F(SoftBodySimulationTest, ContactKeepsTheProbeAxisOutOfTheMaterialOnThisLattice) {
-  // 2.5 cm lattice, 4 mm margin: the axis stays out. (At the 2 mm default margin it ends 3.1 mm
-  // inside; docs/results.md has the figures, including where contact does not hold yet.)
-  const SimulatedPath deep = simulate_path(scene_, push(0.04));
-  EXPECT_LE(deep.max_axis_depth, 0.25 * 0.01);  // a quarter of the probe radius
+TEST_F(SoftBodySimulationTest, ContactKeepsTheProbeAxisOutOfTheMaterialOnAnyLattice) {
+  // Including 2 cm, where the 2 cm probe fits between four nodes and node contact alone misses it.
+  for (const double spacing : {0.05, 0.025, 0.02}) {
+    Scene scene = scene_;
+    scene.simulation.node_spacing = spacing;
+    const SimulatedPath deep = simulate_path(scene, push(0.04));
+    EXPECT_LE(deep.max_axis_depth, 0.25 * 0.01) << spacing;  // a quarter of the probe radius
+    EXPECT_GT(deep.features[0], 0.0) << spacing;
+    EXPECT_TRUE(deep.warnings.empty()) << spacing << ": " << deep.warnings.front();
+  }
 }
 
 TEST_F(SoftBodySimulationTest, APassThroughIsReportedWithStepAndObject) {
-  // On a 2 cm lattice the 2 cm probe fits between four nodes: node contact misses it and the
-  // probe goes through A. That must be reported, never silent.
-  Scene coarse = scene_;
-  coarse.simulation.node_spacing = 0.02;
-  coarse.simulation.contact_margin = 0.002;
-  const SimulatedPath through = simulate_path(coarse, push(0.04));
+  // Material pinned everywhere cannot move aside, so the probe goes through it: reported, never
+  // silent.
+  nlohmann::json j = two_slabs();
+  j["objects"][0]["fixed"] = {{{"min", {-1, -1, -1}}, {"max", {1, 1, 1}}}};
+  const Scene pinned = testing::load_scene_json(j, "pinned-slab.json");
+  const SimulatedPath through = simulate_path(pinned, push(0.04));
   ASSERT_FALSE(through.warnings.empty());
   EXPECT_NE(through.warnings.front().find("pass-through"), std::string::npos)
       << through.warnings.front();
   EXPECT_NE(through.warnings.front().find("\"A\""), std::string::npos) << through.warnings.front();
   EXPECT_EQ(through.warnings.front().rfind("step ", 0), 0u) << through.warnings.front();
   EXPECT_GT(through.max_axis_depth, 0.01);
+}
+
+TEST_F(SoftBodySimulationTest, TheProbeCannotCrossACollisionPlane) {
+  const auto path = push(0.04);
+  scene_.start = path[0];
+  SoftBodySimulation sim(scene_);
+  // Allowed side: z >= 0.07, so the tip may not go below 7 cm.
+  sim.set_collision_planes({{Eigen::Vector3d(0, 0, 0.07), Eigen::Vector3d::UnitZ()}});
+  bool blocked = false;
+  for (int i = 1; i <= 100; ++i)
+    blocked = sim.step(interpolate(path[0], path[1], i / 100.0)).blocked || blocked;
+  EXPECT_TRUE(blocked);
+  const Eigen::Vector3d tip =
+      sim.probe_pose().position + 0.15 * (sim.probe_pose().rotation * Eigen::Vector3d::UnitZ());
+  EXPECT_GE(tip.z(), 0.07 - 1e-9);
+  EXPECT_LE(tip.z(), 0.07 + 0.01);               // it got as far as the plane lets it
+  EXPECT_EQ(sim.deformation_volumes()[0], 0.0);  // and never reached the slab (top at 5 cm)
+}
+
+TEST(SoftBodySimulation, MaterialPushedAgainstARigidWallStaysOutOfIt) {
+  // A slab resting against a rigid wall on its -x side; the probe pushes it from +x.
+  nlohmann::json j = testing::minimal_scene_json();
+  j["objects"] = {testing::box_object("A", {0.0, 0, 0}, {0.1, 0.3, 0.3}, 0.5)};
+  j["obstacles"] = {{{"name", "wall"},
+                     {"shape", {{"type", "box"}, {"size", {0.05, 0.4, 0.4}}}},
+                     {"pose", {{"position", {-0.075, 0, 0}}}}}};
+  j["simulation"] = {{"node_spacing", 0.025}, {"probe_speed", 0.2}};
+  const Scene scene = testing::load_scene_json(j, "wall.json");
+  const std::vector<Pose> path = {
+      pose_from_axis({0.2, 0.0, 0.0}, {-1, 0, 0}),
+      pose_from_axis({0.12, 0.0, 0.0}, {-1, 0, 0})};  // tip 8 cm in, 2 cm short of the wall
+  Scene start_here = scene;
+  start_here.start = path[0];
+  SoftBodySimulation sim(start_here);
+  for (int i = 1; i <= 150; ++i) sim.step(interpolate(path[0], path[1], i / 150.0));
+  EXPECT_GT(sim.deformation_volumes()[0], 0.0);
+  for (const auto& x : sim.node_positions(0))
+    EXPECT_GE(x.x(), -0.05 - 0.003);  // wall face at -0.05
+}
+
+TEST(SoftBodySimulation, Cube6PushesKeepTheAxisOutAtDefaultSettings) {
+  const Scene scene = load_scene(testing::bundled("scenes/cube6.json"));
+  for (const std::string name : {"cube6-seam-push", "cube6-face-push"}) {
+    const ProbePath path = read_path(testing::bundled("paths/" + name + ".csv"));
+    const SimulatedPath result = simulate_path(scene, path.poses);
+    EXPECT_LE(result.max_axis_depth, 0.25 * 0.01) << name;
+    EXPECT_GT(result.features[scene.object_index("L1")], 0.0) << name;
+    EXPECT_EQ(result.features[scene.object_index("H1")], 0.0) << name;
+    EXPECT_TRUE(result.warnings.empty()) << name << ": " << result.warnings.front();
+  }
 }
 
 TEST_F(SoftBodySimulationTest, SamePathTwiceIsBitIdentical) {

@@ -14,7 +14,7 @@ namespace sensei::engine {
 /// those of the seed's capture set-up as measured on Debian 12's Bullet 3.24 (REFERENCE.md).
 struct SimulationSettings {
   double time_step = 1.0 / 240.0;  ///< s per simulation step (> 0, <= 0.1)
-  int substeps = 4;                ///< contact projections per step (1..64)
+  int substeps = 3;                ///< contact projections per step (1..64)
   int solver_iterations = 4;       ///< Bullet position-solver iterations (1..100)
   double node_spacing = 0.05;      ///< tetrahedral lattice spacing of soft bodies (m, > 0)
   double contact_margin = 0.002;   ///< gap kept between the probe surface and nodes (m, >= 0)

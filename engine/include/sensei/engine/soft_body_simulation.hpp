@@ -8,15 +8,20 @@
 /// Bullet's position solver on every awake body, then projects the body's nodes that lie inside
 /// the probe (plus `contact_margin`) to its surface the shortest way (radially out, or ahead of the
 /// tip) and gives them the probe's velocity. Pinned nodes (the scene's `fixed` boxes) never move.
-/// A body is awake while the probe is near it or any of its nodes still moves.
+/// A body is awake while the probe is near it or any of its nodes still moves. Then every
+/// tetrahedron the probe's axis still runs through is moved off it (nodes alone miss a probe that
+/// fits between them). Nodes that enter a rigid obstacle are pushed back out along the obstacles'
+/// SDF. The probe never crosses the task's collision planes: a commanded pose beyond one is cut
+/// short.
 ///
-/// Not modelled yet: contact of soft bodies with rigid obstacles and with each other.
+/// Not modelled yet: contact of soft bodies with each other.
 
 #include <cstdint>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "sensei/engine/collision_planes.hpp"
 #include "sensei/engine/geometry.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/tet_mesh.hpp"
@@ -25,9 +30,10 @@ namespace sensei::engine {
 
 /// \brief What one step found wrong (empty `problem` when all is well).
 struct StepReport {
-  int step = 0;         ///< index of the step (0-based)
-  int object = -1;      ///< object concerned, -1 when none
-  std::string problem;  ///< e.g. "blow-up: node 12 is not finite"; empty when fine
+  int step = 0;          ///< index of the step (0-based)
+  int object = -1;       ///< object concerned, -1 when none
+  std::string problem;   ///< e.g. "blow-up: node 12 is not finite"; empty when fine
+  bool blocked = false;  ///< the commanded pose crossed a collision plane; the probe stopped short
 };
 
 /// \brief A running soft-body simulation of one scene (mutable state; not thread-safe).
@@ -45,6 +51,11 @@ class SoftBodySimulation {
   /// Simulated time (s) and steps so far.
   double time() const;
   int steps() const;
+
+  /// The task's collision planes (empty: none). The probe's current pose must respect them.
+  void set_collision_planes(std::vector<CollisionPlane> planes);
+  /// Where the probe is now.
+  const Pose& probe_pose() const;
 
   /// Moves the probe to `pose` over one time step and advances the bodies. Detects blow-ups
   /// (non-finite or runaway nodes), which freeze the body concerned and are reported.
