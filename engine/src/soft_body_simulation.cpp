@@ -414,7 +414,13 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   report.blocked = probe_pose.position != commanded.position ||
                    !probe_pose.rotation.isApprox(commanded.rotation, 0.0);
   const double dt = m.settings.time_step;
-  const int substeps = m.settings.substeps;
+  // Substeps: as configured, or more when the probe moves far in this step, so that it never
+  // moves more than half its radius per substep and cannot tunnel through material.
+  const double travel = (commanded.position - m.probe.position).norm() +
+                        m.probe_reach * rotation_distance(m.probe.rotation, commanded.rotation);
+  const double max_move = 0.5 * (m.cylinder ? m.radius : 0.1 * m.probe_reach);
+  const int substeps =
+      std::max(m.settings.substeps, static_cast<int>(std::ceil(travel / max_move)));
   const double h = dt / substeps;
   const Pose from = m.probe;
   const Eigen::Vector3d probe_velocity = (probe_pose.position - from.position) / dt;

@@ -71,6 +71,27 @@ TEST_F(SoftBodySimulationTest, APassThroughIsReportedWithStepAndObject) {
   EXPECT_GT(through.max_axis_depth, 0.01);
 }
 
+TEST_F(SoftBodySimulationTest, ABlowUpIsReportedWithStepAndObjectAndFreezesTheBody) {
+  // Inside the slab, the probe is rammed 5 m on in one step: the material at its tip is flung
+  // away with it. That must be caught, named, and the body frozen.
+  const auto path = push(0.02);
+  scene_.start = path[0];
+  SoftBodySimulation sim(scene_);
+  for (int i = 1; i <= 50; ++i)
+    EXPECT_TRUE(sim.step(interpolate(path[0], path[1], i / 50.0)).problem.empty());
+  Pose yanked = path[1];
+  yanked.position.z() -= 5.0;
+  const StepReport report = sim.step(yanked);
+  EXPECT_EQ(report.step, 50);
+  EXPECT_EQ(report.object, 0);
+  EXPECT_NE(report.problem.find("blow-up"), std::string::npos) << report.problem;
+  EXPECT_NE(report.problem.find("\"A\""), std::string::npos) << report.problem;
+  const auto frozen = sim.node_positions(0);
+  sim.step(path[1]);
+  EXPECT_EQ(sim.node_positions(0), frozen);
+  EXPECT_FALSE(sim.awake(0));
+}
+
 TEST_F(SoftBodySimulationTest, TheProbeCannotCrossACollisionPlane) {
   const auto path = push(0.04);
   scene_.start = path[0];
@@ -116,7 +137,12 @@ TEST(SoftBodySimulation, Cube6PushesKeepTheAxisOutAtDefaultSettings) {
     const SimulatedPath result = simulate_path(scene, path.poses);
     EXPECT_LE(result.max_axis_depth, 0.25 * 0.01) << name;
     EXPECT_GT(result.features[scene.object_index("L1")], 0.0) << name;
-    EXPECT_EQ(result.features[scene.object_index("H1")], 0.0) << name;
+    for (const std::string other : {"L2", "M2", "H1", "H2"}) {
+      EXPECT_EQ(result.features[scene.object_index(other)], 0.0) << name << " " << other;
+    }
+    if (name == "cube6-face-push") {
+      EXPECT_EQ(result.features[scene.object_index("M1")], 0.0);  // only the indented face
+    }
     EXPECT_TRUE(result.warnings.empty()) << name << ": " << result.warnings.front();
   }
 }
