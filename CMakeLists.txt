@@ -31,6 +31,7 @@ find_package(CLI11 REQUIRED)
 # Bullet: its CMake config lists a library Debian does not ship and gives relative paths, so use
 # pkg-config, double precision (the define and the libraries must match).
 find_package(PkgConfig REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 
 # Modules, in dependency order: engine <- planning, learning <- app.

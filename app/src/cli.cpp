@@ -8,6 +8,7 @@
 #include "scene_commands.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/renderer.hpp"
 #include "simulate_command.hpp"
 
 namespace sensei::app {
@@ -33,6 +34,9 @@ int run_cli(int argc, char** argv) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
     std::cerr << "sensei: error: " << e.what() << " (see 'sensei --help')\n";
     return kExitUsage;
+  } catch (const engine::RenderError& e) {
+    std::cerr << "sensei: error: rendering: " << e.what() << "\n";
+    return kExitFailure;
   } catch (const engine::InputError& e) {
     std::cerr << "sensei: error: " << e.what() << "\n";
     return kExitBadInput;

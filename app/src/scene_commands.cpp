@@ -8,10 +8,12 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
+#include "render_options.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
 #include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/engine/voxel_model.hpp"
 
@@ -241,6 +243,33 @@ int run_cost(const CostOptions& options) {
   return result.valid ? kExitOk : kExitInvalidResult;
 }
 
+struct RenderOptions {
+  std::string scene;
+  std::string out;
+  std::string camera;
+  std::string size = "640x480";
+};
+
+void run_render(const RenderOptions& options) {
+  const std::string file = resolve_asset(options.scene, "scenes", ".json", "SCENE");
+  const cv::Size size = parse_frame_size(options.size, "--size");
+  const engine::Scene scene = engine::load_scene(file);
+  const engine::Camera camera = engine::make_camera(
+      scene, options.camera.empty() ? engine::default_camera(scene) : options.camera);
+  std::vector<engine::RenderMesh> meshes = engine::scene_meshes(scene);
+  meshes.push_back(engine::probe_mesh(scene, scene.start));
+  engine::OffscreenRenderer renderer(size.width, size.height);
+  cv::Mat frame = renderer.render(meshes, camera);
+  std::vector<std::string> lines = {"scene " + scene.name + ", probe at its start pose"};
+  std::string classes;
+  for (const auto& label : scene.class_labels()) classes += (classes.empty() ? "" : "  ") + label;
+  if (!classes.empty()) lines.push_back("classes: " + classes);
+  engine::draw_hud(frame, lines, {});
+  write_png(options.out, frame);
+  std::cout << "wrote " << options.out << " (" << size.width << "x" << size.height << ", camera "
+            << (options.camera.empty() ? engine::default_camera(scene) : options.camera) << ")\n";
+}
+
 }  // namespace
 
 void add_scene_commands(CLI::App& parent, int& exit_code) {
@@ -270,6 +299,20 @@ void add_scene_commands(CLI::App& parent, int& exit_code) {
                    "Sensitivities JSON (default: the scene's ground truth)");
   cost->add_flag("--json", cost_options->as_json, "Print JSON instead of a table");
   cost->callback([cost_options, &exit_code] { exit_code = run_cost(*cost_options); });
+
+  auto render_options = std::make_shared<RenderOptions>();
+  CLI::App* render =
+      scene->add_subcommand("render", "Render the scene offscreen to a PNG (no display needed)");
+  render->add_option("SCENE", render_options->scene, "Scene file, or the name of a bundled scene")
+      ->required();
+  render->add_option("--out", render_options->out, "PNG file to write")->required();
+  render->add_option("--camera", render_options->camera,
+                     "Camera preset (iso, front, side, top) or free camera ex,ey,ez:tx,ty,tz");
+  render->add_option("--size", render_options->size, "Frame size WxH (default 640x480)");
+  render->callback([render_options, &exit_code] {
+    run_render(*render_options);
+    exit_code = kExitOk;
+  });
 }
 
 }  // namespace sensei::app

@@ -1,6 +1,7 @@
 #include "simulate_command.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -9,10 +10,12 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
+#include "render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/feature_extractor.hpp"
 #include "sensei/engine/path.hpp"
 #include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
 
 namespace sensei::app {
@@ -22,6 +25,61 @@ struct SimulateOptions {
   std::string scene;
   std::string path;
   bool as_json = false;
+  std::string video;
+  std::string camera;
+  std::string size = "640x480";
+};
+
+// Renders a video of the run: one frame every `every` steps, with a HUD of time and per-object
+// deformation bars.
+class RunVideo {
+ public:
+  RunVideo(const engine::Scene& scene, const SimulateOptions& options)
+      : scene_(scene),
+        size_(parse_frame_size(options.size, "--size")),
+        camera_(engine::make_camera(
+            scene, options.camera.empty() ? engine::default_camera(scene) : options.camera)),
+        renderer_(size_.width, size_.height),
+        every_(
+            std::max(1, static_cast<int>(std::lround(1.0 / (30.0 * scene.simulation.time_step))))),
+        recorder_(options.video, 1.0 / (every_ * scene.simulation.time_step), size_) {}
+
+  void on_step(const engine::SoftBodySimulation& sim, const engine::Pose& pose) {
+    if (sim.steps() % every_ != 0) return;
+    std::vector<engine::RenderMesh> meshes;
+    std::vector<engine::HudBar> bars;
+    for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
+      const auto& o = scene_.objects[i];
+      meshes.push_back(engine::deformed_mesh(
+          sim.rest_mesh(static_cast<int>(i)), sim.node_positions(static_cast<int>(i)),
+          Eigen::Vector4f(o.color.x(), o.color.y(), o.color.z(), 1.0f)));
+      const double volume = sim.deformation_volume(static_cast<int>(i));
+      full_scale_ = std::max(full_scale_, volume);
+      bars.push_back({o.name, volume, 0.0, o.color});
+    }
+    for (auto& bar : bars) bar.full_scale = std::max(full_scale_, 1e-9);
+    for (const auto& o : scene_.obstacles) {
+      meshes.push_back(engine::shape_mesh(
+          o.shape, o.pose, Eigen::Vector4f(o.color.x(), o.color.y(), o.color.z(), 1.0f)));
+    }
+    meshes.push_back(engine::probe_mesh(scene_, pose));
+    cv::Mat frame = renderer_.render(meshes, camera_);
+    char time_line[64];
+    std::snprintf(time_line, sizeof time_line, "t = %.2f s  (step %d)", sim.time(), sim.steps());
+    engine::draw_hud(frame, {scene_.name, time_line, "bars: deformation volume per object"}, bars);
+    recorder_.write(frame);
+  }
+
+  int finish() { return recorder_.finish(); }
+
+ private:
+  const engine::Scene& scene_;
+  cv::Size size_;
+  engine::Camera camera_;
+  engine::OffscreenRenderer renderer_;
+  int every_;
+  engine::VideoRecorder recorder_;
+  double full_scale_ = 0.0;
 };
 
 int run_simulate(const SimulateOptions& options) {
@@ -33,10 +91,16 @@ int run_simulate(const SimulateOptions& options) {
 
   const engine::VoxelModel model(scene);
   const engine::PathFeatures voxel = engine::VoxelFeatureExtractor(model).extract(path.poses);
+  std::unique_ptr<RunVideo> video;
+  if (!options.video.empty()) video = std::make_unique<RunVideo>(scene, options);
   const auto start = std::chrono::steady_clock::now();
-  const engine::SimulatedPath sim = engine::simulate_path(scene, path.poses);
+  const engine::SimulatedPath sim = engine::simulate_path(
+      scene, path.poses, [&](const engine::SoftBodySimulation& s, const engine::Pose& pose) {
+        if (video) video->on_step(s, pose);
+      });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const int frames = video ? video->finish() : 0;
 
   std::vector<std::string> warnings = voxel.warnings;
   warnings.insert(warnings.end(), sim.warnings.begin(), sim.warnings.end());
@@ -66,6 +130,8 @@ int run_simulate(const SimulateOptions& options) {
         {"state_hash", hash},
         {"settings", scene.simulation.to_json()},
         {"software_version", kVersion},
+        {"video", options.video.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.video)},
+        {"video_frames", frames},
         {"units", {{"sim_features", "m^3"}, {"voxel_features", "m^3"}, {"axis_depth", "m"}}}};
     std::cout << out.dump(2) << "\n";
   } else {
@@ -83,6 +149,7 @@ int run_simulate(const SimulateOptions& options) {
     }
     o << "\naxis depth (deepest point of the probe axis inside material): " << sim.max_axis_depth
       << " m\nstate hash " << hash << "\n";
+    if (video) o << "video " << options.video << ": " << frames << " frames\n";
     for (const auto& w : warnings) o << "WARNING: " << w << "\n";
     std::cout << o.str();
   }
@@ -101,6 +168,10 @@ void add_simulate_command(CLI::App& parent, int& exit_code) {
   simulate->add_option("--path", options->path, "Path CSV, or the name of a bundled path")
       ->required();
   simulate->add_flag("--json", options->as_json, "Print JSON instead of a table");
+  simulate->add_option("--video", options->video, "Also render the run to this MP4 (30 frames/s)");
+  simulate->add_option("--camera", options->camera,
+                       "Camera preset or ex,ey,ez:tx,ty,tz for --video");
+  simulate->add_option("--size", options->size, "Video frame size WxH (default 640x480)");
   simulate->callback([options, &exit_code] { exit_code = run_simulate(*options); });
 }
 

@@ -628,7 +628,9 @@ std::uint64_t SoftBodySimulation::state_hash() const {
   return hash;
 }
 
-SimulatedPath simulate_path(const Scene& scene, const std::vector<Pose>& poses) {
+SimulatedPath simulate_path(
+    const Scene& scene, const std::vector<Pose>& poses,
+    const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step) {
   SimulatedPath out;
   if (poses.empty()) return out;
   Scene start_here = scene;
@@ -656,6 +658,7 @@ SimulatedPath simulate_path(const Scene& scene, const std::vector<Pose>& poses) 
       out.features[i] += std::max(0.0, now - previous[i]);
       previous[i] = now;
     }
+    if (on_step) on_step(sim, pose);
     int object = -1;
     const double depth = sim.axis_depth(pose, &object);
     if (depth > out.max_axis_depth) {

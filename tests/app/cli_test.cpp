@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -169,6 +170,35 @@ TEST(Cli, SimulateIsBitIdenticalAcrossProcessesAndReportsBothExtractors) {
   EXPECT_TRUE(ja["warnings"].is_array());
   EXPECT_TRUE(ja["axis_depth"].is_number());
   EXPECT_EQ(ja["settings"]["node_spacing"], 0.05);
+}
+
+TEST(Cli, SceneRenderWritesAPngWithoutADisplay) {
+  const std::string png = scratch() + "/cube6.png";
+  const RunResult r = run("scene render cube6 --out " + png + " --size 320x240", SENSEI_BINARY, ".",
+                          "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string bytes = slurp(png);
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+  const RunResult bad = run("scene render cube6 --out " + png + " --camera nowhere");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.err.find("--camera"), std::string::npos) << bad.err;
+  const RunResult no_gl = run("scene render cube6 --out " + scratch() + "/never.png", SENSEI_BINARY,
+                              ".", "SENSEI_OSMESA_LIBRARY=/nonexistent.so");
+  EXPECT_EQ(no_gl.exit_code, 1);
+  EXPECT_NE(no_gl.err.find("libosmesa6"), std::string::npos) << no_gl.err;
+  EXPECT_EQ(std::count(no_gl.err.begin(), no_gl.err.end(), '\n'), 1);
+  EXPECT_FALSE(std::ifstream(scratch() + "/never.png").good());
+}
+
+TEST(Cli, SimulateRendersAVideoOfTheRun) {
+  const std::string mp4 = scratch() + "/push.mp4";
+  const RunResult r =
+      run("simulate cube6 --path cube6-face-push --json --size 160x120 --video " + mp4);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_GT(j["video_frames"].get<int>(), 10);  // 433 steps at 240 Hz, 30 frames/s
+  EXPECT_GT(slurp(mp4).size(), 1000u);
 }
 
 TEST(Cli, InstalledBinaryFindsItsAssetsFromAnyDirectory) {

@@ -6,3 +6,7 @@ target_compile_definitions(cost_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURC
 add_executable(sim_bench sim_bench.cpp)
 target_link_libraries(sim_bench PRIVATE sensei::engine benchmark::benchmark)
 target_compile_definitions(sim_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE sensei::engine benchmark::benchmark)
+target_compile_definitions(render_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -17,6 +17,7 @@
 /// Not modelled yet: contact of soft bodies with each other.
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -103,6 +104,9 @@ struct SimulatedPath {
 /// `simulation.probe_speed` (linear position, slerped orientation; rotation counted at the
 /// probe's half length), one pose per time step, ending exactly on the last pose. The simulated
 /// feature of object i is the sum over steps of the increases of its deformation volume.
-SimulatedPath simulate_path(const Scene& scene, const std::vector<Pose>& poses);
+/// `on_step`, when given, is called after every step with the simulation and the probe's pose.
+SimulatedPath simulate_path(
+    const Scene& scene, const std::vector<Pose>& poses,
+    const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step = nullptr);
 
 }  // namespace sensei::engine

@@ -1,0 +1,17 @@
+#pragma once
+/// \file
+/// \brief Command-line helpers for pictures and videos.
+
+#include <opencv2/core.hpp>
+#include <string>
+
+namespace sensei::app {
+
+/// Parses "WxH" (each 16..4096); throws InputError naming `flag` otherwise.
+cv::Size parse_frame_size(const std::string& text, const std::string& flag);
+
+/// Writes `image` as PNG through a temporary file and a rename (never half-written). Throws
+/// std::runtime_error on failure.
+void write_png(const std::string& file, const cv::Mat& image);
+
+}  // namespace sensei::app
