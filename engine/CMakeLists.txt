@@ -21,6 +21,7 @@ add_library(sensei_engine
   src/collision_planes.cpp
   src/renderer.cpp
   src/scene_view.cpp
+  src/task.cpp
 )
 add_library(sensei::engine ALIAS sensei_engine)
 target_include_directories(sensei_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

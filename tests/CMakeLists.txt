@@ -35,6 +35,7 @@ sensei_test(engine_tests
     engine/soft_body_simulation_test.cpp
     engine/collision_planes_test.cpp
     engine/renderer_test.cpp
+    engine/task_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
 
