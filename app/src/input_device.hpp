@@ -1,0 +1,69 @@
+#pragma once
+/// \file
+/// \brief Input devices for teleoperating the probe: one interface that yields, per simulation
+/// step, a probe velocity command and events (finish, discard, pause, speed, view).
+
+#include <Eigen/Core>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "sensei/engine/geometry.hpp"
+#include "sensei/engine/scene.hpp"
+
+namespace sensei::app {
+
+/// \brief What a device asks for during one simulation step.
+struct InputCommand {
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();  ///< probe centre, m/s, world frame
+  Eigen::Vector3d angular = Eigen::Vector3d::Zero();   ///< rad/s, world frame (SE(2): z only)
+  bool finish = false;                                 ///< the demonstration is done
+  bool discard = false;                                ///< throw this take away and start again
+  bool pause = false;                                  ///< toggle pause
+  bool speed_up = false;                               ///< replay/teleoperation speed up
+  bool speed_down = false;                             ///< ... and down
+  bool reset_view = false;                             ///< camera back to its preset
+};
+
+/// \brief A source of probe commands, polled once per simulation step.
+class InputDevice {
+ public:
+  virtual ~InputDevice() = default;
+  /// The spec it was opened with, e.g. "script:assets/inputs/cube6-L1-M1.json".
+  virtual std::string name() const = 0;
+  /// The command for the step that starts at simulated time `time` (s) and lasts `dt` (s).
+  virtual InputCommand poll(double time, double dt) = 0;
+};
+
+/// Opens a device by spec: `script:FILE` (docs/formats.md, "Input script"). `keyboard`,
+/// `gamepad` and `spacemouse` are named but not available in this build yet; they, and unknown
+/// specs, throw InputError naming the spec (flag `--input`) and what to use instead.
+std::unique_ptr<InputDevice> open_input_device(const std::string& spec);
+
+/// The pose after applying `command` for `dt` seconds: position += velocity dt, rotation turned by
+/// angular dt (world frame). SE(2) probes keep z = 0 and turn about +z only.
+engine::Pose apply_command(const engine::Pose& pose, const InputCommand& command, double dt,
+                           engine::ProbeKind kind);
+
+/// \brief The scripted device: timed segments of constant velocity, then events.
+class ScriptDevice : public InputDevice {
+ public:
+  /// Reads a script file (`"format": "sensei-input-script"`, `"version": 1`). Throws InputError
+  /// naming file and field.
+  explicit ScriptDevice(const std::string& file);
+  std::string name() const override { return "script:" + file_; }
+  InputCommand poll(double time, double dt) override;
+  /// Total duration of the timed segments (s).
+  double duration() const;
+
+ private:
+  struct Segment {
+    double start = 0, duration = 0;
+    Eigen::Vector3d velocity = Eigen::Vector3d::Zero(), angular = Eigen::Vector3d::Zero();
+    std::string event;  // "" or "finish", "discard", "pause"
+  };
+  std::string file_;
+  std::vector<Segment> segments_;
+};
+
+}  // namespace sensei::app
