@@ -5,6 +5,7 @@
 #include <iostream>
 #include <new>
 
+#include "demo_commands.hpp"
 #include "scene_commands.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -27,6 +28,7 @@ int run_cli(int argc, char** argv) {
   int exit_code = kExitOk;
   add_scene_commands(app, exit_code);
   add_simulate_command(app, exit_code);
+  add_demo_commands(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -628,6 +628,16 @@ std::uint64_t SoftBodySimulation::state_hash() const {
   return hash;
 }
 
+void SimulatedFeatureTracker::update(const SoftBodySimulation& sim) {
+  // Only bodies stepped this step can have changed.
+  for (std::size_t i = 0; i < features_.size(); ++i) {
+    if (!sim.awake(static_cast<int>(i))) continue;
+    const double now = sim.deformation_volume(static_cast<int>(i));
+    features_[i] += std::max(0.0, now - last_[i]);
+    last_[i] = now;
+  }
+}
+
 SimulatedPath simulate_path(
     const Scene& scene, const std::vector<Pose>& poses,
     const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step) {
@@ -637,8 +647,7 @@ SimulatedPath simulate_path(
   start_here.start = poses.front();
   SoftBodySimulation sim(start_here);
   const std::size_t n = scene.objects.size();
-  out.features.assign(n, 0.0);
-  std::vector<double> previous(n, 0.0);
+  SimulatedFeatureTracker tracker(n);
   std::vector<bool> warned(n, false);
   const double step_length = scene.simulation.probe_speed * scene.simulation.time_step;
   const double lever = std::holds_alternative<CylinderProbe>(scene.probe)
@@ -651,13 +660,7 @@ SimulatedPath simulate_path(
     if (!report.problem.empty()) {
       out.warnings.push_back("step " + std::to_string(report.step) + ": " + report.problem);
     }
-    // Only bodies stepped this step can have changed.
-    for (std::size_t i = 0; i < n; ++i) {
-      if (!sim.awake(static_cast<int>(i))) continue;
-      const double now = sim.deformation_volume(static_cast<int>(i));
-      out.features[i] += std::max(0.0, now - previous[i]);
-      previous[i] = now;
-    }
+    tracker.update(sim);
     if (on_step) on_step(sim, pose);
     int object = -1;
     const double depth = sim.axis_depth(pose, &object);
@@ -685,6 +688,7 @@ SimulatedPath simulate_path(
     }
   }
   if (poses.size() == 1) after_step(poses.front(), sim.step(poses.front()));
+  out.features = tracker.features();
   out.final_deformation = sim.deformation_volumes();
   out.steps = sim.steps();
   out.simulated_seconds = sim.time();

@@ -29,7 +29,11 @@ bool target_reached(const Scene& scene, const DemonstrationTask& task, const Pos
 }
 
 DemonstrationTask read_task(const std::string& file, const Scene& scene) {
-  const nlohmann::json document = JsonReader::parse_file(file);
+  return task_from_json(JsonReader::parse_file(file), file, scene);
+}
+
+DemonstrationTask task_from_json(const nlohmann::json& document, const std::string& file,
+                                 const Scene& scene) {
   const JsonReader root(document, file);
   root.check_keys({"format", "version", "name", "scene", "pair", "start", "target", "tolerance",
                    "collision_planes"});

@@ -201,6 +201,87 @@ TEST(Cli, SimulateRendersAVideoOfTheRun) {
   EXPECT_GT(slurp(mp4).size(), 1000u);
 }
 
+TEST(Cli, RecordThenReplayCheckIsBitIdentical) {
+  const std::string a = scratch() + "/a.demo", b = scratch() + "/b.demo";
+  const std::string record =
+      "record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out ";
+  const RunResult ra = run(record + a);
+  ASSERT_EQ(ra.exit_code, 0) << ra.err;
+  const RunResult again = run(record + a);  // never overwrites without --force
+  EXPECT_EQ(again.exit_code, 3);
+  EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
+  const RunResult rb = run(record + b + " --force");
+  ASSERT_EQ(rb.exit_code, 0) << rb.err;
+  // Two recordings of the same script are byte-identical apart from the date.
+  auto without_date = [](std::string text) {
+    const auto at = text.find("\"date\":\"");
+    if (at != std::string::npos) text.erase(at, text.find('"', at + 8) - at + 1);
+    return text;
+  };
+  EXPECT_EQ(without_date(slurp(a)), without_date(slurp(b)));
+
+  const RunResult check = run("replay " + a + " --check --json");
+  ASSERT_EQ(check.exit_code, 0) << check.err;
+  const auto j = nlohmann::json::parse(check.out);
+  EXPECT_TRUE(j["identical"].get<bool>());
+  EXPECT_EQ(j["first_divergence"], -1);
+  EXPECT_GT(j["sim_features"]["O1"].get<double>(), 0.0);  // the narrow passage deforms O1 and O2
+  EXPECT_GT(j["sim_features"]["O2"].get<double>(), 0.0);
+  EXPECT_EQ(j["sim_features"]["O3"].get<double>(), 0.0);
+}
+
+TEST(Cli, TamperedTruncatedAndForeignRecordingsAreCaught) {
+  const std::string good = scratch() + "/good.demo";
+  ASSERT_EQ(run("record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out " + good)
+                .exit_code,
+            0);
+  std::string text = slurp(good);
+  // A changed pose in step 5: --check names that step.
+  {
+    std::istringstream lines(text);
+    std::string line, out;
+    int n = 0;
+    while (std::getline(lines, line)) {
+      if (n == 6) {  // header is line 0, so step 5 is line 6
+        auto j = nlohmann::json::parse(line);
+        j["p"][0] = j["p"][0].get<double>() + 1e-9;
+        line = j.dump();
+      }
+      out += line + "\n";
+      ++n;
+    }
+    const std::string file = scratch() + "/tampered.demo";
+    std::ofstream(file) << out;
+    const RunResult r = run("replay " + file + " --check");
+    EXPECT_EQ(r.exit_code, 4) << r.err;
+    EXPECT_NE(r.err.find("step 5"), std::string::npos) << r.err;
+  }
+  // Cut mid-line: a clear error that points to repair.
+  {
+    const std::string file = scratch() + "/cut.demo";
+    std::ofstream(file) << text.substr(0, text.size() / 2);
+    const RunResult r = run("replay " + file);
+    EXPECT_EQ(r.exit_code, 3);
+    EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+  }
+  // Wrong version.
+  {
+    const std::string file = scratch() + "/v9.demo";
+    std::string v9 = text;
+    v9.replace(v9.find("\"version\":1"), 11, "\"version\":9");
+    std::ofstream(file) << v9;
+    const RunResult r = run("replay " + file);
+    EXPECT_EQ(r.exit_code, 3);
+    EXPECT_NE(r.err.find("version"), std::string::npos) << r.err;
+  }
+  // Replayed against another scene.
+  {
+    const RunResult r = run("replay " + good + " --scene cube6");
+    EXPECT_EQ(r.exit_code, 3);
+    EXPECT_NE(r.err.find("recorded in scene \"planar5\""), std::string::npos) << r.err;
+  }
+}
+
 TEST(Cli, InstalledBinaryFindsItsAssetsFromAnyDirectory) {
   const std::string prefix = scratch() + "/prefix";
   const std::string install = std::string("'") + SENSEI_CMAKE_COMMAND + "' --install '" +

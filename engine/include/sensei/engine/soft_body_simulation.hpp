@@ -88,6 +88,19 @@ class SoftBodySimulation {
   std::unique_ptr<Impl> impl_;
 };
 
+/// \brief Accumulates the simulated feature of every object as a simulation runs: the sum over
+/// steps of the increases of its deformation volume (docs/design.md).
+class SimulatedFeatureTracker {
+ public:
+  explicit SimulatedFeatureTracker(std::size_t objects) : features_(objects, 0.0), last_(objects, 0.0) {}
+  /// Call after every step.
+  void update(const SoftBodySimulation& sim);
+  const std::vector<double>& features() const { return features_; }
+
+ private:
+  std::vector<double> features_, last_;
+};
+
 /// \brief The outcome of executing a probe path in the simulation.
 struct SimulatedPath {
   std::vector<double> features;  ///< per object: the simulated feature (docs/design.md), m^3

@@ -5,6 +5,7 @@
 /// (`docs/formats.md`, "Task").
 
 #include <Eigen/Core>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
 #include <vector>
@@ -33,6 +34,10 @@ struct DemonstrationTask {
 /// lacks, has a zero normal or axis, a non-positive tolerance, a target outside the workspace, or a
 /// start pose on the wrong side of a collision plane.
 DemonstrationTask read_task(const std::string& file, const Scene& scene);
+
+/// The same from an already parsed document; `origin` names it in messages.
+DemonstrationTask task_from_json(const nlohmann::json& document, const std::string& origin,
+                                 const Scene& scene);
 
 /// The task as JSON text in the task format (planar tasks in x, y, theta_deg).
 std::string format_task(const DemonstrationTask& task, const Scene& scene);

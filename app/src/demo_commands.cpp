@@ -1,0 +1,127 @@
+#include "demo_commands.hpp"
+
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "assets.hpp"
+#include "cli.hpp"
+#include "input_device.hpp"
+#include "recording.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/task.hpp"
+
+namespace sensei::app {
+namespace {
+
+struct RecordOptions {
+  std::string scene, task, input, out;
+  bool force = false, as_json = false;
+};
+
+// "script:NAME" may name a bundled input script.
+std::string resolve_device(const std::string& spec) {
+  if (spec.rfind("script:", 0) != 0) return spec;
+  return "script:" + resolve_asset(spec.substr(7), "inputs", ".json", "--input");
+}
+
+nlohmann::json summary(const Demonstration& demo) {
+  return {{"file", demo.file},
+          {"scene", demo.scene_name},
+          {"device", demo.device},
+          {"steps", demo.steps.size()},
+          {"seconds", demo.steps.size() * demo.time_step},
+          {"status", demo.status},
+          {"sim_features", demo.sim_features},
+          {"voxel_features", demo.voxel_features}};
+}
+
+int run_record(const RecordOptions& options) {
+  const engine::Scene scene =
+      engine::load_scene(resolve_asset(options.scene, "scenes", ".json", "SCENE"));
+  const engine::DemonstrationTask task =
+      engine::read_task(resolve_asset(options.task, "tasks", ".json", "--task"), scene);
+  auto device = open_input_device(resolve_device(options.input));
+  const Demonstration demo = record_demonstration(scene, task, *device, options.out, options.force);
+  if (options.as_json) {
+    std::cout << summary(demo).dump(2) << "\n";
+  } else {
+    std::cout << "recorded " << demo.file << ": task " << task.name << ", " << demo.steps.size()
+              << " steps (" << demo.steps.size() * demo.time_step << " s), " << demo.status << "\n";
+  }
+  return kExitOk;
+}
+
+struct ReplayOptions {
+  std::string demo, scene;
+  bool check = false, as_json = false;
+};
+
+int run_replay(const ReplayOptions& options) {
+  const Demonstration demo = read_demonstration(options.demo);
+  const std::string scene_file = resolve_asset(
+      options.scene.empty() ? demo.scene_name : options.scene, "scenes", ".json", "--scene");
+  const engine::Scene scene = engine::load_scene(scene_file);
+  const ReplayResult r = replay_demonstration(scene, demo);
+  const bool ok = r.first_divergence < 0 && r.features_match &&
+                  static_cast<std::size_t>(r.steps) == demo.steps.size();
+  if (options.as_json) {
+    std::cout << nlohmann::json({{"demo", demo.file},
+                                 {"steps", r.steps},
+                                 {"first_divergence", r.first_divergence},
+                                 {"features_match", r.features_match},
+                                 {"identical", ok},
+                                 {"sim_features", r.sim_features},
+                                 {"voxel_features", r.voxel_features}})
+                     .dump(2)
+              << "\n";
+  } else {
+    std::cout << "replayed " << demo.file << ": " << r.steps << " steps; "
+              << (ok ? "identical to the recording, bit for bit"
+                  : r.first_divergence >= 0
+                      ? "first diverges at step " + std::to_string(r.first_divergence)
+                      : std::string("poses match, final features differ"))
+              << "\n";
+  }
+  if (options.check && !ok) {
+    std::cerr << "sensei: error: " << demo.file << ": replay diverges"
+              << (r.first_divergence >= 0 ? " at step " + std::to_string(r.first_divergence)
+                                          : " in its features")
+              << "\n";
+    return kExitInvalidResult;
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+void add_demo_commands(CLI::App& parent, int& exit_code) {
+  auto record_options = std::make_shared<RecordOptions>();
+  CLI::App* record =
+      parent.add_subcommand("record", "Record a demonstration of a task with an input device");
+  record->add_option("SCENE", record_options->scene, "Scene file, or the name of a bundled scene")
+      ->required();
+  record->add_option("--task", record_options->task, "Task file, or the name of a bundled task")
+      ->required();
+  record
+      ->add_option("--input", record_options->input,
+                   "Input device: script:FILE (or script:NAME of a bundled script)")
+      ->required();
+  record->add_option("--out", record_options->out, "Demonstration file to write")->required();
+  record->add_flag("--force", record_options->force, "Overwrite an existing demonstration");
+  record->add_flag("--json", record_options->as_json, "Print a JSON summary");
+  record->callback([record_options, &exit_code] { exit_code = run_record(*record_options); });
+
+  auto replay_options = std::make_shared<ReplayOptions>();
+  CLI::App* replay =
+      parent.add_subcommand("replay", "Re-run a demonstration headless from its raw commands");
+  replay->add_option("DEMO", replay_options->demo, "Demonstration file")->required();
+  replay->add_option("--scene", replay_options->scene, "Scene (default: the one it names)");
+  replay->add_flag("--check", replay_options->check,
+                   "Exit 4 unless every pose and the features match the recording bit for bit");
+  replay->add_flag("--json", replay_options->as_json, "Print JSON");
+  replay->callback([replay_options, &exit_code] { exit_code = run_replay(*replay_options); });
+}
+
+}  // namespace sensei::app

@@ -1,0 +1,293 @@
+#include "recording.hpp"
+
+#include <chrono>
+#include <cstdio>
+#include <cstring>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+
+#include "sensei/app/version.hpp"
+#include "sensei/engine/deformation_cost.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/soft_body_simulation.hpp"
+
+namespace sensei::app {
+namespace {
+
+using engine::InputError;
+using nlohmann::json;
+
+int flags_of(const InputCommand& c) {
+  return (c.finish ? 1 : 0) | (c.discard ? 2 : 0) | (c.pause ? 4 : 0) | (c.speed_up ? 8 : 0) |
+         (c.speed_down ? 16 : 0) | (c.reset_view ? 32 : 0);
+}
+
+json step_json(int step, const InputCommand& c, const engine::Pose& p) {
+  return {{"s", step},
+          {"c",
+           {c.velocity.x(), c.velocity.y(), c.velocity.z(), c.angular.x(), c.angular.y(),
+            c.angular.z()}},
+          {"e", flags_of(c)},
+          {"p",
+           {p.position.x(), p.position.y(), p.position.z(), p.rotation.w(), p.rotation.x(),
+            p.rotation.y(), p.rotation.z()}}};
+}
+
+bool same_bits(const engine::Pose& a, const engine::Pose& b) {
+  const double x[7] = {a.position.x(), a.position.y(), a.position.z(), a.rotation.w(),
+                       a.rotation.x(), a.rotation.y(), a.rotation.z()};
+  const double y[7] = {b.position.x(), b.position.y(), b.position.z(), b.rotation.w(),
+                       b.rotation.x(), b.rotation.y(), b.rotation.z()};
+  return std::memcmp(x, y, sizeof x) == 0;
+}
+
+std::map<std::string, double> by_name(const engine::Scene& scene, const std::vector<double>& f) {
+  std::map<std::string, double> out;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) out[scene.objects[i].name] = f[i];
+  return out;
+}
+
+std::vector<double> voxel_features(const engine::Scene& scene,
+                                   const std::vector<RecordedStep>& steps,
+                                   const engine::Pose& start) {
+  std::vector<engine::Pose> poses = {start};
+  for (const auto& s : steps) poses.push_back(s.pose);
+  const engine::VoxelModel model(scene);
+  return engine::DeformationCost(model).path(poses).features;
+}
+
+// Runs the simulation over `commands` from the task's start; calls `after(step, pose)`.
+template <class After>
+std::vector<double> run(const engine::Scene& scene, const engine::DemonstrationTask& task,
+                        const std::vector<InputCommand>& commands, After after) {
+  engine::Scene start_here = scene;
+  start_here.start = task.start;
+  engine::SoftBodySimulation sim(start_here);
+  sim.set_collision_planes(task.planes);
+  engine::SimulatedFeatureTracker tracker(scene.objects.size());
+  const double dt = scene.simulation.time_step;
+  for (std::size_t k = 0; k < commands.size(); ++k) {
+    sim.step(apply_command(sim.probe_pose(), commands[k], dt, scene.probe_kind()));
+    tracker.update(sim);
+    after(static_cast<int>(k), sim.probe_pose());
+  }
+  return tracker.features();
+}
+
+}  // namespace
+
+std::string scene_hash(const engine::Scene& scene) {
+  std::ifstream in(scene.source_file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::uint64_t h = 1469598103934665603ull;
+  for (unsigned char c : bytes) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
+  return text;
+}
+
+Demonstration record_demonstration(const engine::Scene& scene,
+                                   const engine::DemonstrationTask& task, InputDevice& device,
+                                   const std::string& out, bool force, double max_seconds) {
+  if (std::filesystem::exists(out) && !force) {
+    throw InputError(out, "", "a demonstration already exists here (pass --force to overwrite it)");
+  }
+  Demonstration demo;
+  demo.file = out;
+  demo.scene_name = scene.name;
+  demo.scene_hash = scene_hash(scene);
+  demo.task_json = engine::format_task(task, scene);
+  demo.device = device.name();
+  demo.time_step = scene.simulation.time_step;
+  demo.software_version = kVersion;
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  demo.date = date;
+
+  std::FILE* file = std::fopen(out.c_str(), "w");
+  if (file == nullptr) throw std::runtime_error(out + ": cannot open for writing");
+  auto write_line = [&](const json& j) {
+    const std::string line = j.dump() + "\n";
+    if (std::fwrite(line.data(), 1, line.size(), file) != line.size()) {
+      std::fclose(file);
+      throw std::runtime_error(out + ": write failed");
+    }
+  };
+  write_line({{"format", "sensei-demo"},
+              {"version", Demonstration::kFormatVersion},
+              {"scene", demo.scene_name},
+              {"scene_hash", demo.scene_hash},
+              {"task", json::parse(demo.task_json)},
+              {"device", demo.device},
+              {"seed", 0},
+              {"time_step", demo.time_step},
+              {"simulation", scene.simulation.to_json()},
+              {"software_version", demo.software_version},
+              {"date", demo.date}});
+  std::fflush(file);
+
+  engine::Scene start_here = scene;
+  start_here.start = task.start;
+  engine::SoftBodySimulation sim(start_here);
+  sim.set_collision_planes(task.planes);
+  engine::SimulatedFeatureTracker tracker(scene.objects.size());
+  const double dt = scene.simulation.time_step;
+  auto last_flush = std::chrono::steady_clock::now();
+  demo.status = "finished";
+  for (int k = 0; k * dt < max_seconds; ++k) {
+    const InputCommand command = device.poll(k * dt, dt);
+    if (command.discard) {
+      demo.status = "discarded";
+      break;
+    }
+    sim.step(apply_command(sim.probe_pose(), command, dt, scene.probe_kind()));
+    tracker.update(sim);
+    demo.steps.push_back({command, sim.probe_pose()});
+    write_line(step_json(k, command, sim.probe_pose()));
+    // Flush at least every 100 ms of wall time: a kill loses no more than that.
+    if (std::chrono::steady_clock::now() - last_flush >= std::chrono::milliseconds(50)) {
+      std::fflush(file);
+      last_flush = std::chrono::steady_clock::now();
+    }
+    if (command.finish || engine::target_reached(scene, task, sim.probe_pose())) break;
+  }
+  demo.sim_features = by_name(scene, tracker.features());
+  demo.voxel_features = by_name(scene, voxel_features(scene, demo.steps, task.start));
+  write_line({{"end",
+               {{"status", demo.status},
+                {"steps", demo.steps.size()},
+                {"reached", !demo.steps.empty() &&
+                                engine::target_reached(scene, task, demo.steps.back().pose)},
+                {"sim_features", demo.sim_features},
+                {"voxel_features", demo.voxel_features}}}});
+  std::fflush(file);
+  std::fclose(file);
+  demo.complete = true;
+  return demo;
+}
+
+Demonstration read_demonstration(const std::string& file, bool allow_truncated_tail) {
+  std::ifstream in(file);
+  if (!in) throw InputError(file, "", "cannot open file for reading");
+  Demonstration demo;
+  demo.file = file;
+  std::string line;
+  int line_no = 0;
+  std::vector<std::string> lines;
+  while (std::getline(in, line)) lines.push_back(line);
+  const bool ends_with_newline = [&] {
+    std::ifstream raw(file, std::ios::binary | std::ios::ate);
+    if (raw.tellg() <= 0) return true;
+    raw.seekg(-1, std::ios::end);
+    char c = 0;
+    raw.get(c);
+    return c == '\n';
+  }();
+  for (std::size_t i = 0; i < lines.size(); ++i) {
+    line_no = static_cast<int>(i + 1);
+    const std::string where = "line " + std::to_string(line_no);
+    json j;
+    try {
+      j = json::parse(lines[i]);
+    } catch (const json::parse_error&) {
+      const bool last = i + 1 == lines.size();
+      if (last && (allow_truncated_tail || !ends_with_newline)) {
+        if (allow_truncated_tail) break;
+        throw InputError(
+            file, where,
+            "truncated record (the recording was interrupted; run 'sensei demos repair')");
+      }
+      throw InputError(file, where, "invalid JSON record");
+    }
+    try {
+      if (i == 0) {
+        if (j.value("format", "") != "sensei-demo") {
+          throw InputError(file, where + ": format", "expected \"sensei-demo\"");
+        }
+        if (j.value("version", 0) != Demonstration::kFormatVersion) {
+          throw InputError(file, where + ": version", "expected 1, got " + j["version"].dump());
+        }
+        demo.scene_name = j.at("scene").get<std::string>();
+        demo.scene_hash = j.at("scene_hash").get<std::string>();
+        demo.task_json = j.at("task").dump(2) + "\n";
+        demo.device = j.at("device").get<std::string>();
+        demo.time_step = j.at("time_step").get<double>();
+        demo.software_version = j.at("software_version").get<std::string>();
+        demo.date = j.at("date").get<std::string>();
+        continue;
+      }
+      if (j.contains("end")) {
+        const json& e = j["end"];
+        demo.complete = true;
+        demo.status = e.at("status").get<std::string>();
+        for (const auto& [name, value] : e.at("sim_features").items())
+          demo.sim_features[name] = value.get<double>();
+        for (const auto& [name, value] : e.at("voxel_features").items())
+          demo.voxel_features[name] = value.get<double>();
+        continue;
+      }
+      if (demo.complete) throw InputError(file, where, "record after the end record");
+      if (j.at("s").get<int>() != static_cast<int>(demo.steps.size())) {
+        throw InputError(file, where + ": s", "expected step " + std::to_string(demo.steps.size()));
+      }
+      const auto& c = j.at("c");
+      const auto& p = j.at("p");
+      if (c.size() != 6 || p.size() != 7)
+        throw InputError(file, where, "expected 6 command and 7 pose numbers");
+      RecordedStep step;
+      step.command.velocity = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
+      step.command.angular = {c[3].get<double>(), c[4].get<double>(), c[5].get<double>()};
+      const int e = j.at("e").get<int>();
+      step.command.finish = e & 1;
+      step.command.discard = e & 2;
+      step.command.pause = e & 4;
+      step.command.speed_up = e & 8;
+      step.command.speed_down = e & 16;
+      step.command.reset_view = e & 32;
+      step.pose.position = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+      step.pose.rotation = Eigen::Quaterniond(p[3].get<double>(), p[4].get<double>(),
+                                              p[5].get<double>(), p[6].get<double>());
+      demo.steps.push_back(step);
+    } catch (const json::exception& ex) {
+      throw InputError(file, where, std::string("malformed record: ") + ex.what());
+    }
+  }
+  if (lines.empty()) throw InputError(file, "", "empty file (expected a sensei-demo header)");
+  return demo;
+}
+
+ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstration& demo) {
+  if (demo.scene_name != scene.name || demo.scene_hash != scene_hash(scene)) {
+    throw InputError(demo.file, "scene_hash",
+                     "recorded in scene \"" + demo.scene_name + "\" (" + demo.scene_hash +
+                         "), not in this one \"" + scene.name + "\" (" + scene_hash(scene) + ")");
+  }
+  const engine::DemonstrationTask task =
+      engine::task_from_json(json::parse(demo.task_json), demo.file + ": task", scene);
+  std::vector<InputCommand> commands;
+  for (const auto& s : demo.steps) commands.push_back(s.command);
+  ReplayResult result;
+  std::vector<RecordedStep> replayed;
+  const std::vector<double> sim = run(scene, task, commands, [&](int k, const engine::Pose& pose) {
+    replayed.push_back({commands[k], pose});
+    if (result.first_divergence < 0 && !same_bits(pose, demo.steps[k].pose))
+      result.first_divergence = k;
+  });
+  result.steps = static_cast<int>(replayed.size());
+  result.sim_features = by_name(scene, sim);
+  result.voxel_features = by_name(scene, voxel_features(scene, replayed, task.start));
+  if (demo.complete) {
+    result.features_match =
+        result.sim_features == demo.sim_features && result.voxel_features == demo.voxel_features;
+  }
+  return result;
+}
+
+}  // namespace sensei::app

@@ -1,0 +1,69 @@
+#pragma once
+/// \file
+/// \brief Demonstration recordings (`docs/formats.md`, "Demonstration"): capture a task with an
+/// input device in the soft-body simulation, written append-only and flushed at least every
+/// 100 ms, and replay them headless, bit for bit.
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "input_device.hpp"
+#include "sensei/engine/scene.hpp"
+#include "sensei/engine/task.hpp"
+
+namespace sensei::app {
+
+/// \brief One recorded simulation step: the raw device command and the probe pose after it.
+struct RecordedStep {
+  InputCommand command;
+  engine::Pose pose;
+};
+
+/// \brief A demonstration as read from its file.
+struct Demonstration {
+  static constexpr int kFormatVersion = 1;
+  std::string file;
+  std::string scene_name;
+  std::string scene_hash;  ///< FNV-1a of the scene's JSON as loaded (16 hex digits)
+  std::string task_json;   ///< the task, embedded
+  std::string device;
+  double time_step = 0.0;
+  std::string software_version;
+  std::string date;
+  std::vector<RecordedStep> steps;
+  bool complete = false;  ///< has its end record
+  std::string status;     ///< "finished" or "discarded" when complete
+  std::map<std::string, double> sim_features, voxel_features;  ///< object -> value, when complete
+};
+
+/// The hash Sensei records for a scene (FNV-1a over the scene file's bytes, 16 hex digits).
+std::string scene_hash(const engine::Scene& scene);
+
+/// Records `task` in `scene` from `device` into `out` (append-only, flushed every 100 ms of wall
+/// time and at the end) until the device finishes or discards, or the tip reaches the target
+/// (`max_seconds` of simulated time at most). Refuses to overwrite an existing file unless `force`.
+/// Returns the demonstration as written.
+Demonstration record_demonstration(const engine::Scene& scene,
+                                   const engine::DemonstrationTask& task, InputDevice& device,
+                                   const std::string& out, bool force, double max_seconds = 120.0);
+
+/// Reads a demonstration; a missing end record leaves `complete` false. Throws InputError naming
+/// file and line for a wrong format or version and for any malformed line but a truncated last one
+/// (which `allow_truncated_tail` tolerates, for repair).
+Demonstration read_demonstration(const std::string& file, bool allow_truncated_tail = false);
+
+/// \brief The outcome of replaying a demonstration.
+struct ReplayResult {
+  int steps = 0;
+  int first_divergence = -1;  ///< first step whose pose differs bit for bit, -1 when none
+  bool features_match = true;
+  std::map<std::string, double> sim_features, voxel_features;
+};
+
+/// Re-runs the recorded commands headless in `scene` and compares every pose bit for bit and the
+/// final features. Throws InputError when the demonstration was recorded in another scene.
+ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstration& demo);
+
+}  // namespace sensei::app
