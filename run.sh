@@ -37,8 +37,9 @@ configure_and_build() {  # $1 = build dir, $2.. = extra cmake args
 }
 
 # The main job. Until the capture, learning and planning stages exist this runs the most complete
-# real pipeline there is: both bundled scenes voxelised, the bundled probe paths costed, and one
-# path executed in the soft-body simulation.
+# real pipeline there is: both bundled scenes voxelised, the bundled probe paths costed, one path
+# executed in the soft-body simulation, one task demonstrated by script, recorded and replayed bit
+# for bit, and a picture of cube6 rendered (outputs in build/demo/).
 run_demo() {
   local sensei=$1
   "$sensei" --version
@@ -59,6 +60,14 @@ run_demo() {
   done
   log "sensei simulate cube6 --path cube6-face-push"
   "$sensei" simulate cube6 --path cube6-face-push
+  echo
+  mkdir -p "$ROOT/build/demo"
+  log "sensei record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 (then replay --check)"
+  "$sensei" record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 \
+    --out "$ROOT/build/demo/cube6-L1-M1.demo" --force
+  "$sensei" replay "$ROOT/build/demo/cube6-L1-M1.demo" --check
+  log "sensei scene render cube6 --out build/demo/cube6.png"
+  "$sensei" scene render cube6 --out "$ROOT/build/demo/cube6.png"
 }
 
 cmd=${1:-demo}
