@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <memory>
 #include <nlohmann/json.hpp>
 
 #include "sensei/app/version.hpp"
@@ -59,14 +60,22 @@ std::vector<double> voxel_features(const engine::Scene& scene,
   return engine::DeformationCost(model).path(poses).features;
 }
 
+// A simulation of `scene` with the probe at the task's start, constrained by its planes.
+std::unique_ptr<engine::SoftBodySimulation> task_simulation(const engine::Scene& scene,
+                                                            const engine::DemonstrationTask& task) {
+  engine::Scene start_here = scene;
+  start_here.start = task.start;
+  auto sim = std::make_unique<engine::SoftBodySimulation>(start_here);
+  sim->set_collision_planes(task.planes);
+  return sim;
+}
+
 // Runs the simulation over `commands` from the task's start; calls `after(step, pose)`.
 template <class After>
 std::vector<double> run(const engine::Scene& scene, const engine::DemonstrationTask& task,
                         const std::vector<InputCommand>& commands, After after) {
-  engine::Scene start_here = scene;
-  start_here.start = task.start;
-  engine::SoftBodySimulation sim(start_here);
-  sim.set_collision_planes(task.planes);
+  const auto simulation = task_simulation(scene, task);
+  engine::SoftBodySimulation& sim = *simulation;
   engine::SimulatedFeatureTracker tracker(scene.objects.size());
   const double dt = scene.simulation.time_step;
   for (std::size_t k = 0; k < commands.size(); ++k) {
@@ -133,10 +142,8 @@ Demonstration record_demonstration(const engine::Scene& scene,
               {"date", demo.date}});
   std::fflush(file);
 
-  engine::Scene start_here = scene;
-  start_here.start = task.start;
-  engine::SoftBodySimulation sim(start_here);
-  sim.set_collision_planes(task.planes);
+  const auto simulation = task_simulation(scene, task);
+  engine::SoftBodySimulation& sim = *simulation;
   engine::SimulatedFeatureTracker tracker(scene.objects.size());
   const double dt = scene.simulation.time_step;
   auto last_flush = std::chrono::steady_clock::now();

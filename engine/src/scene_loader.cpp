@@ -86,6 +86,20 @@ Eigen::Vector3f read_color(const JsonReader& r) {
 
 }  // namespace
 
+Pose read_probe_pose(const JsonReader& reader, ProbeKind kind) {
+  if (kind == ProbeKind::kFiveDof) {
+    reader.check_keys({"position", "axis"});
+    const auto axis = reader.at("axis");
+    const Eigen::Vector3d a = axis.vector3();
+    if (a.norm() < 1e-9) axis.fail("expected a non-zero direction, got " + axis.describe());
+    return pose_from_axis(reader.at("position").vector3(), a);
+  }
+  reader.check_keys({"position", "theta_deg"});
+  const Eigen::Vector2d p = reader.at("position").vector2();
+  const double theta = reader.has("theta_deg") ? reader.at("theta_deg").number() * kDegToRad : 0.0;
+  return planar_pose(p.x(), p.y(), theta);
+}
+
 Scene load_scene(const std::string& file) {
   const nlohmann::json document = JsonReader::parse_file(file);
   const JsonReader root(document, file);
@@ -140,18 +154,7 @@ Scene load_scene(const std::string& file) {
 
   // The start pose, in the parametrisation of the probe.
   const auto start = root.at("start");
-  if (scene.probe_kind() == ProbeKind::kFiveDof) {
-    start.check_keys({"position", "axis"});
-    const auto axis = start.at("axis");
-    const Eigen::Vector3d a = axis.vector3();
-    if (a.norm() < 1e-9) axis.fail("expected a non-zero direction, got " + axis.describe());
-    scene.start = pose_from_axis(start.at("position").vector3(), a);
-  } else {
-    start.check_keys({"position", "theta_deg"});
-    const Eigen::Vector2d p = start.at("position").vector2();
-    const double theta = start.has("theta_deg") ? start.at("theta_deg").number() * kDegToRad : 0.0;
-    scene.start = planar_pose(p.x(), p.y(), theta);
-  }
+  scene.start = read_probe_pose(start, scene.probe_kind());
   // Planar probes span the whole z range, so only x and y of their start must be in bounds.
   const Eigen::Vector3d start_check =
       scene.probe_kind() == ProbeKind::kPlanar

@@ -5,6 +5,7 @@
 
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/json_reader.hpp"
+#include "sensei/engine/scene_loader.hpp"
 
 namespace sensei::engine {
 namespace {
@@ -64,18 +65,7 @@ DemonstrationTask task_from_json(const nlohmann::json& document, const std::stri
 
   const bool planar = scene.probe_kind() == ProbeKind::kPlanar;
   const auto start = root.at("start");
-  if (!planar) {
-    start.check_keys({"position", "axis"});
-    const auto axis = start.at("axis");
-    const Eigen::Vector3d a = axis.vector3();
-    if (a.norm() < 1e-9) axis.fail("expected a non-zero direction, got " + axis.describe());
-    task.start = pose_from_axis(start.at("position").vector3(), a);
-  } else {
-    start.check_keys({"position", "theta_deg"});
-    const Eigen::Vector2d p = start.at("position").vector2();
-    const double theta = start.has("theta_deg") ? start.at("theta_deg").number() * kDegToRad : 0.0;
-    task.start = planar_pose(p.x(), p.y(), theta);
-  }
+  task.start = read_probe_pose(start, scene.probe_kind());
   const auto target = root.at("target");
   if (planar) {
     const Eigen::Vector2d t = target.vector2();

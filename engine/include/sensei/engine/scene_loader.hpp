@@ -4,6 +4,7 @@
 
 #include <string>
 
+#include "sensei/engine/json_reader.hpp"
 #include "sensei/engine/scene.hpp"
 
 namespace sensei::engine {
@@ -15,5 +16,10 @@ namespace sensei::engine {
 /// problem: syntax, a missing or unknown field, a wrong type or range, duplicate names, a mesh
 /// that cannot be loaded. Nothing is returned half-loaded.
 Scene load_scene(const std::string& file);
+
+/// Reads a probe pose in the parametrisation of `kind` (as the scene's `start`): 5DoF
+/// `{"position": [x, y, z], "axis": [dx, dy, dz]}` (axis non-zero), SE(2)
+/// `{"position": [x, y], "theta_deg": t}`. Throws InputError naming file and field.
+Pose read_probe_pose(const JsonReader& reader, ProbeKind kind);
 
 }  // namespace sensei::engine
