@@ -15,11 +15,7 @@ ScriptDevice::ScriptDevice(const std::string& file) : file_(file) {
   const nlohmann::json document = JsonReader::parse_file(file);
   const JsonReader root(document, file);
   root.check_keys({"format", "version", "description", "commands"});
-  if (const auto f = root.at("format"); f.string() != "sensei-input-script") {
-    f.fail("expected \"sensei-input-script\", got " + f.describe());
-  }
-  if (const auto v = root.at("version"); v.integer() != 1)
-    v.fail("expected 1, got " + v.describe());
+  root.expect_format("sensei-input-script", 1);
   double t = 0.0;
   for (const auto& c : root.at("commands").array(1)) {
     c.check_keys({"duration", "velocity", "angular", "event"});

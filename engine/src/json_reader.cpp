@@ -82,6 +82,16 @@ void JsonReader::check_keys(std::initializer_list<const char*> allowed) const {
   }
 }
 
+void JsonReader::expect_format(const std::string& format, long version) const {
+  if (const auto f = at("format"); f.string() != format) {
+    f.fail("expected \"" + format + "\", got " + f.describe());
+  }
+  if (const auto v = at("version"); v.integer() != version) {
+    v.fail("expected " + std::to_string(version) + " (this build reads version " +
+           std::to_string(version) + "), got " + v.describe());
+  }
+}
+
 std::vector<JsonReader> JsonReader::array(std::size_t min_size) const {
   if (!value_->is_array()) fail("expected an array, got " + describe());
   if (value_->size() < min_size) {

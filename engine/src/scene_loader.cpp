@@ -106,13 +106,7 @@ Scene load_scene(const std::string& file) {
   root.check_keys({"format", "version", "name", "description", "workspace", "voxel_size",
                    "grid_margin", "adjacency_gap", "probe", "start", "objects", "obstacles",
                    "simulation"});
-  if (const auto f = root.at("format"); f.string() != "sensei-scene") {
-    f.fail("expected \"sensei-scene\", got " + f.describe());
-  }
-  if (const auto v = root.at("version"); v.integer() != Scene::kFormatVersion) {
-    v.fail("expected " + std::to_string(Scene::kFormatVersion) + " (this build reads version " +
-           std::to_string(Scene::kFormatVersion) + "), got " + v.describe());
-  }
+  root.expect_format("sensei-scene", Scene::kFormatVersion);
   const std::filesystem::path scene_dir = std::filesystem::path(file).parent_path();
 
   Scene scene;

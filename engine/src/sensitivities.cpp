@@ -8,12 +8,7 @@ namespace sensei::engine {
 SensitivityTable read_sensitivities(const std::string& file) {
   const nlohmann::json document = JsonReader::parse_file(file);
   const JsonReader root(document, file);
-  if (const auto f = root.at("format"); f.string() != "sensei-sensitivities") {
-    f.fail("expected \"sensei-sensitivities\", got " + f.describe());
-  }
-  if (const auto v = root.at("version"); v.integer() != SensitivityTable::kFormatVersion) {
-    v.fail("expected 1, got " + v.describe());
-  }
+  root.expect_format("sensei-sensitivities", SensitivityTable::kFormatVersion);
   SensitivityTable table;
   table.source_file = file;
   const auto values = root.at("sensitivities");

@@ -38,12 +38,7 @@ DemonstrationTask task_from_json(const nlohmann::json& document, const std::stri
   const JsonReader root(document, file);
   root.check_keys({"format", "version", "name", "scene", "pair", "start", "target", "tolerance",
                    "collision_planes"});
-  if (const auto f = root.at("format"); f.string() != "sensei-task") {
-    f.fail("expected \"sensei-task\", got " + f.describe());
-  }
-  if (const auto v = root.at("version"); v.integer() != DemonstrationTask::kFormatVersion) {
-    v.fail("expected 1, got " + v.describe());
-  }
+  root.expect_format("sensei-task", DemonstrationTask::kFormatVersion);
   DemonstrationTask task;
   task.source_file = file;
   task.name = root.at("name").string();

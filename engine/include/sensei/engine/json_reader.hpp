@@ -40,6 +40,10 @@ class JsonReader {
   /// Errors on any member not in `allowed`, naming it (catches misspelt fields).
   void check_keys(std::initializer_list<const char*> allowed) const;
 
+  /// Checks the `format` and `version` fields every Sensei file starts with; errors name the
+  /// field, what this build reads and what was found.
+  void expect_format(const std::string& format, long version) const;
+
   /// The elements of an array (error when not an array); `min_size` is checked.
   std::vector<JsonReader> array(std::size_t min_size = 0) const;
 
