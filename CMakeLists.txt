@@ -33,6 +33,15 @@ find_package(CLI11 REQUIRED)
 find_package(PkgConfig REQUIRED)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
+# Planning: OMPL ships variables, not targets (sensei_ompl wraps them). Learning: NLopt.
+find_package(ompl 1.5 REQUIRED)
+add_library(sensei_ompl INTERFACE)
+target_include_directories(sensei_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(sensei_ompl INTERFACE ${OMPL_LIBRARIES})
+find_package(NLopt 2.7 REQUIRED CONFIG)  # target NLopt::nlopt; nlopt.hpp is a header over it
+# Live window, gamepad (SDL2) and 3D mouse (libspnav, talks to spacenavd).
+find_package(SDL2 REQUIRED)
+pkg_check_modules(SPNAV REQUIRED IMPORTED_TARGET spnav)
 
 # Modules, in dependency order: engine <- planning, learning <- app.
 add_subdirectory(engine)
