@@ -13,6 +13,7 @@
 #include "sensei/app/version.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/path.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
 
 namespace sensei::app {
@@ -57,7 +58,9 @@ std::vector<double> voxel_features(const engine::Scene& scene,
   std::vector<engine::Pose> poses = {start};
   for (const auto& s : steps) poses.push_back(s.pose);
   const engine::VoxelModel model(scene);
-  return engine::DeformationCost(model).path(poses).features;
+  return engine::DeformationCost(model, engine::DeformationCost::Culling::kNone)
+      .path(poses)
+      .features;
 }
 
 // A simulation of `scene` with the probe at the task's start, constrained by its planes.
@@ -177,6 +180,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
   std::fflush(file);
   std::fclose(file);
   demo.complete = true;
+  demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
   return demo;
 }
 
@@ -204,9 +208,10 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
     try {
       j = json::parse(lines[i]);
     } catch (const json::parse_error&) {
-      const bool last = i + 1 == lines.size();
-      if (last && (allow_truncated_tail || !ends_with_newline)) {
-        if (allow_truncated_tail) break;
+      // A kill cuts the last record before its newline; a bad line that ends in one is corrupt.
+      const bool cut = i + 1 == lines.size() && !ends_with_newline;
+      if (cut && allow_truncated_tail) break;
+      if (cut) {
         throw InputError(
             file, where,
             "truncated record (the recording was interrupted; run 'sensei demos repair')");
@@ -234,6 +239,12 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
         const json& e = j["end"];
         demo.complete = true;
         demo.status = e.at("status").get<std::string>();
+        if (demo.status != "finished" && demo.status != "discarded" &&
+            demo.status != "interrupted") {
+          throw InputError(file, where + ": end.status",
+                           "expected \"finished\", \"discarded\" or \"interrupted\"");
+        }
+        demo.reached = e.at("reached").get<bool>();
         for (const auto& [name, value] : e.at("sim_features").items())
           demo.sim_features[name] = value.get<double>();
         for (const auto& [name, value] : e.at("voxel_features").items())
@@ -267,6 +278,9 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
     }
   }
   if (lines.empty()) throw InputError(file, "", "empty file (expected a sensei-demo header)");
+  if (demo.scene_hash.empty()) {
+    throw InputError(file, "line 1", "the header was cut off: nothing to recover");
+  }
   return demo;
 }
 
@@ -294,6 +308,53 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
     result.features_match =
         result.sim_features == demo.sim_features && result.voxel_features == demo.voxel_features;
   }
+  return result;
+}
+
+RepairResult repair_demonstration(const engine::Scene& scene, const std::string& file,
+                                  const std::string& out) {
+  RepairResult result;
+  result.demo = read_demonstration(file, /*allow_truncated_tail=*/true);
+  Demonstration& demo = result.demo;
+  if (demo.complete) {
+    result.was_complete = true;
+    result.recovered_steps = static_cast<int>(demo.steps.size());
+    return result;
+  }
+  const ReplayResult replay = replay_demonstration(scene, demo);
+  if (replay.first_divergence >= 0) {
+    throw InputError(file, "line " + std::to_string(replay.first_divergence + 2) + ": p",
+                     "the replay does not reproduce this pose: the recording is corrupt, not "
+                     "just interrupted");
+  }
+  // Keep the header and the complete step records byte for byte.
+  std::ifstream in(file, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  std::size_t keep = 0;
+  for (std::size_t line = 0; line < demo.steps.size() + 1; ++line) {
+    keep = bytes.find('\n', keep);
+    if (keep == std::string::npos) {
+      throw InputError(file, "line " + std::to_string(line + 1), "record without its newline");
+    }
+    ++keep;
+  }
+  result.dropped_bytes = bytes.size() - keep;
+  result.recovered_steps = static_cast<int>(demo.steps.size());
+  const engine::DemonstrationTask task =
+      engine::task_from_json(json::parse(demo.task_json), file + ": task", scene);
+  demo.complete = true;
+  demo.status = "interrupted";
+  demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
+  demo.sim_features = replay.sim_features;
+  demo.voxel_features = replay.voxel_features;
+  demo.file = out;
+  const json end = {{"end",
+                     {{"status", demo.status},
+                      {"steps", demo.steps.size()},
+                      {"reached", demo.reached},
+                      {"sim_features", demo.sim_features},
+                      {"voxel_features", demo.voxel_features}}}};
+  engine::write_file_atomically(out, bytes.substr(0, keep) + end.dump() + "\n");
   return result;
 }
 

@@ -34,7 +34,8 @@ struct Demonstration {
   std::string date;
   std::vector<RecordedStep> steps;
   bool complete = false;  ///< has its end record
-  std::string status;     ///< "finished" or "discarded" when complete
+  std::string status;     ///< "finished", "discarded" or "interrupted" (repaired) when complete
+  bool reached = false;   ///< the end record says the tip reached the target
   std::map<std::string, double> sim_features, voxel_features;  ///< object -> value, when complete
 };
 
@@ -53,6 +54,23 @@ Demonstration record_demonstration(const engine::Scene& scene,
 /// file and line for a wrong format or version and for any malformed line but a truncated last one
 /// (which `allow_truncated_tail` tolerates, for repair).
 Demonstration read_demonstration(const std::string& file, bool allow_truncated_tail = false);
+
+/// \brief The outcome of `repair_demonstration`.
+struct RepairResult {
+  bool was_complete = false;      ///< the file had its end record: nothing was written
+  int recovered_steps = 0;        ///< steps kept (every complete step record)
+  std::size_t dropped_bytes = 0;  ///< bytes of a cut last record that were dropped
+  Demonstration demo;             ///< the demonstration as written (or as read, if complete)
+};
+
+/// Recovers an interrupted recording (killed, crashed, out of disk): keeps the header and every
+/// complete step record byte for byte, drops a cut last record, re-runs the recovered commands in
+/// `scene` to check every pose bit for bit and compute both extractors' features, and appends an
+/// end record with status "interrupted". Writes `out` atomically (`out` may be `file`). Throws
+/// InputError for anything but an interrupted tail: no header, a corrupt record in the middle, a
+/// pose the replay does not reproduce, or another scene.
+RepairResult repair_demonstration(const engine::Scene& scene, const std::string& file,
+                                  const std::string& out);
 
 /// \brief The outcome of replaying a demonstration.
 struct ReplayResult {

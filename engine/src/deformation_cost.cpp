@@ -21,9 +21,11 @@ void DisplacedVoxels::clear() {
   order_.clear();
 }
 
-DeformationCost::DeformationCost(const VoxelModel& model)
+DeformationCost::DeformationCost(const VoxelModel& model, Culling culling)
     : model_(model),
-      clearance_(model.environment_sdf()),  // builds the compact culling grids
+      clearance_(culling == Culling::kEnvironmentSdf ? Clearance(model.environment_sdf())
+                                                     : Clearance()),
+      cull_(culling == Culling::kEnvironmentSdf),
       rasterizer_(model.scene().probe, model.grid()) {}
 
 // Visits the material cells inside the probe at `pose`, calling count(cell, owner) for deformable
@@ -33,7 +35,7 @@ bool DeformationCost::accumulate(const Pose& pose, int& rigid_obstacle, Count&& 
   const std::uint8_t* owners = model_.owners().values().data();
   const std::uint8_t first_rigid = static_cast<std::uint8_t>(model_.object_count() + 1);
   bool valid = true;
-  rasterizer_.rasterize(pose, &clearance_, [&](std::size_t cell) {
+  rasterizer_.rasterize(pose, cull_ ? &clearance_ : nullptr, [&](std::size_t cell) {
     const std::uint8_t owner = owners[cell];
     if (owner == 0) return;
     if (owner >= first_rigid) {

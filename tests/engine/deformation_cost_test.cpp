@@ -100,6 +100,18 @@ TEST_F(DeformationCostTest, AdditiveOverObjectsAndLinearInSensitivity) {
   EXPECT_DOUBLE_EQ(weighted_cost(both.features, s_a) + weighted_cost(both.features, s_b), cost);
 }
 
+TEST_F(DeformationCostTest, CullingChangesNoResult) {
+  // Free-space culling is an optimisation only: with and without it, every feature is identical.
+  const DeformationCost unculled(model_, DeformationCost::Culling::kNone);
+  const std::vector<Pose> through = {pose_from_axis({-0.3, 0.002, 0.003}, {1, 0, 0}),
+                                     pose_from_axis({0.3, 0.002, 0.003}, {1, 0, 0})};
+  for (const auto& path : {through, push_along_z(-0.05, 0.0, 2), push_along_z(0.04, 0.01, 7)}) {
+    EXPECT_EQ(unculled.path(path).features, cost_.path(path).features);
+  }
+  const Pose in_wall = pose_from_axis({0.0, 0.5, 0.0}, {0, 0, 1});
+  EXPECT_FALSE(unculled.configuration(in_wall).valid);
+}
+
 TEST_F(DeformationCostTest, DeformabilityScalesTheFeature) {
   nlohmann::json soft = two_slab_json();
   soft["objects"][0]["deformability"] = 0.5;

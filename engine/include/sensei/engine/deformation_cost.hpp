@@ -60,8 +60,14 @@ class DisplacedVoxels {
 /// model. Thread-safe for concurrent const use (each thread brings its own DisplacedVoxels).
 class DeformationCost {
  public:
+  /// How free space is skipped. kEnvironmentSdf builds the model's environment SDF once (about a
+  /// second on an 18.8 M-cell grid) and pays off over many evaluations (planning, sampling);
+  /// kNone rasterises every probe cell and suits a single path (a replay's features). Both give
+  /// identical results.
+  enum class Culling { kEnvironmentSdf, kNone };
+
   /// \param model must outlive this object
-  explicit DeformationCost(const VoxelModel& model);
+  explicit DeformationCost(const VoxelModel& model, Culling culling = Culling::kEnvironmentSdf);
 
   const VoxelModel& model() const { return model_; }
   const ProbeRasterizer& rasterizer() const { return rasterizer_; }
@@ -93,7 +99,8 @@ class DeformationCost {
   Features to_features(const CellCounts& counts) const;
 
   const VoxelModel& model_;
-  Clearance clearance_;  // from the model's environment SDF, for culling
+  Clearance clearance_;  // from the model's environment SDF, for culling (kEnvironmentSdf)
+  bool cull_ = true;
   ProbeRasterizer rasterizer_;
 };
 
