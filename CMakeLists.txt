@@ -12,8 +12,13 @@ endif()
 
 option(SENSEI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SENSEI_BUILD_TESTS "Build the test suite and benchmarks" ON)
+option(SENSEI_FUZZ "Build the libFuzzer targets (clang only; everything instrumented)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+if(SENSEI_FUZZ)
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
 if(SENSEI_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=all)
   add_link_options(-fsanitize=address,undefined)
@@ -51,6 +56,9 @@ add_subdirectory(app)
 
 install(DIRECTORY assets/ DESTINATION "${SENSEI_INSTALL_ASSETS_DIR}")
 
+if(SENSEI_FUZZ)
+  add_subdirectory(tests/fuzz)
+endif()
 if(SENSEI_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)

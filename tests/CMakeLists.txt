@@ -52,4 +52,26 @@ add_dependencies(app_demos_tests sensei)
 # Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
 sensei_test(app_kill_tests SOURCES app/kill_test.cpp LIBS sensei_app_lib)
 
+# libFuzzer targets, one per parser (recording, task, input script): when clang is installed, the
+# `fuzz_build` test builds the instrumented configuration in <build>/fuzz, then each target runs
+# for a bounded time from a fixed seed, starting from the corpus in tests/fuzz/corpus/.
+find_program(SENSEI_CLANGXX NAMES clang++-14 clang++)
+if(SENSEI_CLANGXX)
+  set(fuzz_dir ${PROJECT_BINARY_DIR}/fuzz)
+  add_test(NAME fuzz_build
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DFUZZ_DIR=${fuzz_dir}
+            -DCLANGXX=${SENSEI_CLANGXX} -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/build_fuzzers.cmake)
+  set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzzers TIMEOUT 1800 LABELS fuzz)
+  foreach(target demo task script)
+    add_test(NAME fuzz_${target}
+      COMMAND ${fuzz_dir}/tests/fuzz/${target}_fuzz -seed=1 -max_total_time=20 -timeout=10
+              -rss_limit_mb=2048 -artifact_prefix=${fuzz_dir}/artifacts/${target}-
+              ${fuzz_dir}/corpus/${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+    set_tests_properties(fuzz_${target} PROPERTIES FIXTURES_REQUIRED fuzzers TIMEOUT 120
+      LABELS fuzz ENVIRONMENT "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+  endforeach()
+else()
+  message(STATUS "clang++ not found: the libFuzzer tests are not run")
+endif()
+
 add_subdirectory(bench)

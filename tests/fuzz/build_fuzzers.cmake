@@ -1,0 +1,26 @@
+# cmake -P script run by the `fuzz_build` test: configures and builds the clang + libFuzzer
+# configuration of this source tree in FUZZ_DIR (incremental on later runs).
+foreach(var SOURCE_DIR FUZZ_DIR CLANGXX)
+  if(NOT DEFINED ${var})
+    message(FATAL_ERROR "build_fuzzers.cmake: -D${var}=... is required")
+  endif()
+endforeach()
+execute_process(
+  COMMAND ${CMAKE_COMMAND} -S ${SOURCE_DIR} -B ${FUZZ_DIR} -DCMAKE_CXX_COMPILER=${CLANGXX}
+          -DCMAKE_BUILD_TYPE=RelWithDebInfo -DSENSEI_FUZZ=ON -DSENSEI_BUILD_TESTS=OFF
+  RESULT_VARIABLE configured)
+if(NOT configured EQUAL 0)
+  message(FATAL_ERROR "configuring the fuzz build failed")
+endif()
+include(ProcessorCount)
+ProcessorCount(jobs)
+execute_process(
+  COMMAND ${CMAKE_COMMAND} --build ${FUZZ_DIR} --parallel ${jobs}
+          --target demo_fuzz task_fuzz script_fuzz
+  RESULT_VARIABLE built)
+if(NOT built EQUAL 0)
+  message(FATAL_ERROR "building the fuzz targets failed")
+endif()
+foreach(target demo task script)
+  file(MAKE_DIRECTORY ${FUZZ_DIR}/corpus/${target} ${FUZZ_DIR}/artifacts)
+endforeach()
