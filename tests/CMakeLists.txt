@@ -39,6 +39,7 @@ sensei_test(engine_tests
     engine/collision_planes_test.cpp
     engine/renderer_test.cpp
     engine/task_test.cpp
+    engine/json_reader_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
 

@@ -207,7 +207,7 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
     json j;
     try {
       j = json::parse(lines[i]);
-    } catch (const json::parse_error&) {
+    } catch (const json::exception&) {  // parse_error, or out_of_range for a huge number
       // A kill cuts the last record before its newline; a bad line that ends in one is corrupt.
       const bool cut = i + 1 == lines.size() && !ends_with_newline;
       if (cut && allow_truncated_tail) break;

@@ -46,6 +46,9 @@ nlohmann::json JsonReader::parse_file(const std::string& file) {
     }
     throw InputError(file, "line " + std::to_string(line) + " column " + std::to_string(column),
                      "invalid JSON (expected a complete JSON document)");
+  } catch (const nlohmann::json::exception& e) {
+    // Found by tests/fuzz: a number too large for a double (out_of_range.406) is no parse_error.
+    throw InputError(file, "", std::string("invalid JSON: ") + e.what());
   }
 }
 

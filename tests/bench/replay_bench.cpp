@@ -60,8 +60,8 @@ void BM_Replay_Cube6L1M1_Whole(benchmark::State& state) {
 
 void BM_Replay_Cube6L1M1_SimulationOnly(benchmark::State& state) {
   const Recorded& r = recorded();
-  const auto task = engine::task_from_json(nlohmann::json::parse(r.demo.task_json), "bench",
-                                           r.scene);
+  const auto task =
+      engine::task_from_json(nlohmann::json::parse(r.demo.task_json), "bench", r.scene);
   for (auto _ : state) {
     engine::Scene start_here = r.scene;
     start_here.start = task.start;

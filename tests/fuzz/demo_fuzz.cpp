@@ -3,9 +3,10 @@
 #include "recording.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  return sensei::fuzz::parse_bytes("demo", data, size, [](const std::string& file) {
-    sensei::app::read_demonstration(file);
-  }) + sensei::fuzz::parse_bytes("demo", data, size, [](const std::string& file) {
-    sensei::app::read_demonstration(file, /*allow_truncated_tail=*/true);
-  });
+  return sensei::fuzz::parse_bytes(
+             "demo", data, size,
+             [](const std::string& file) { sensei::app::read_demonstration(file); }) +
+         sensei::fuzz::parse_bytes("demo", data, size, [](const std::string& file) {
+           sensei::app::read_demonstration(file, /*allow_truncated_tail=*/true);
+         });
 }

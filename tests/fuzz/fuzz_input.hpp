@@ -16,8 +16,8 @@
 namespace sensei::fuzz {
 
 inline std::string input_file(const char* kind) {
-  static const std::string dir = std::getenv("SENSEI_FUZZ_DIR") ? std::getenv("SENSEI_FUZZ_DIR")
-                                                                : "/dev/shm";
+  static const std::string dir =
+      std::getenv("SENSEI_FUZZ_DIR") ? std::getenv("SENSEI_FUZZ_DIR") : "/dev/shm";
   return dir + "/sensei-fuzz-" + kind + "-" + std::to_string(::getpid());
 }
 
