@@ -1,5 +1,7 @@
 #include "sensei/engine/soft_body_simulation.hpp"
 
+#include <tbb/parallel_for.h>
+
 #include <BulletSoftBody/btSoftBody.h>
 
 #include <algorithm>
@@ -429,11 +431,14 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   Eigen::AlignedBox3d reach = m.probe_bounds(from);
   reach.extend(m.probe_bounds(probe_pose));
 
-  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+  // Bodies do not touch each other (no soft-soft contact), so they step in parallel; each body's
+  // arithmetic is the same whatever the thread count, and problems are reported in body order.
+  std::vector<std::string> problems(m.bodies.size());
+  auto step_body = [&](std::size_t b) {
     Impl::Body& body = m.bodies[b];
     if (body.frozen) {
       body.awake = false;
-      continue;
+      return;
     }
     btSoftBody& soft = *body.soft;
     // Awake when the probe is near, or while the body still moves.
@@ -448,7 +453,7 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
     body.awake = bounds.intersects(reach) || (body.awake && max_speed > 1e-10);
     if (!body.awake) {
       for (int n = 0; n < soft.m_nodes.size(); ++n) soft.m_nodes[n].m_v.setZero();
-      continue;
+      return;
     }
     std::vector<int> contact;          // nodes held by the probe during the solve
     std::vector<btScalar> contact_im;  // their inverse masses, restored after it
@@ -515,21 +520,26 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
     Eigen::AlignedBox3d allowed = body.rest_bounds;
     allowed.min().array() -= 1.0;
     allowed.max().array() += 1.0;
-    for (int n = 0; n < soft.m_nodes.size() && report.problem.empty(); ++n) {
+    std::string& problem = problems[b];
+    for (int n = 0; n < soft.m_nodes.size() && problem.empty(); ++n) {
       const Eigen::Vector3d x = to_eigen(soft.m_nodes[n].m_x);
       const Eigen::Vector3d v = to_eigen(soft.m_nodes[n].m_v);
       if (!x.allFinite() || !v.allFinite()) {
-        report.problem = "blow-up: node " + std::to_string(n) + " of \"" + m.scene.objects[b].name +
-                         "\" is not finite";
+        problem = "blow-up: node " + std::to_string(n) + " of \"" + m.scene.objects[b].name +
+                  "\" is not finite";
       } else if (!allowed.contains(x)) {
-        report.problem = "blow-up: node " + std::to_string(n) + " of \"" + m.scene.objects[b].name +
-                         "\" ran more than 1 m from its body";
-      }
-      if (!report.problem.empty()) {
-        report.object = static_cast<int>(b);
-        body.frozen = true;
+        problem = "blow-up: node " + std::to_string(n) + " of \"" + m.scene.objects[b].name +
+                  "\" ran more than 1 m from its body";
       }
     }
+  };
+  tbb::parallel_for(std::size_t{0}, m.bodies.size(), step_body);
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    if (problems[b].empty()) continue;
+    report.problem = problems[b];
+    report.object = static_cast<int>(b);
+    m.bodies[b].frozen = true;
+    break;
   }
   m.probe = probe_pose;
   ++m.steps;

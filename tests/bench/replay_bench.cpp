@@ -76,8 +76,8 @@ void BM_Replay_Cube6L1M1_SimulationOnly(benchmark::State& state) {
   report(state, r.demo);
 }
 
-BENCHMARK(BM_Replay_Cube6L1M1_Whole)->Unit(benchmark::kSecond)->Iterations(3);
-BENCHMARK(BM_Replay_Cube6L1M1_SimulationOnly)->Unit(benchmark::kSecond)->Iterations(3);
+BENCHMARK(BM_Replay_Cube6L1M1_Whole)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+BENCHMARK(BM_Replay_Cube6L1M1_SimulationOnly)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
 
 }  // namespace
 
