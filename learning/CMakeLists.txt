@@ -1,6 +1,7 @@
 # sensei::learning — trajectory sampling, demonstration optimizer, PIIRL, active learning.
 add_library(sensei_learning
   src/smooth_noise.cpp
+  src/preference_graph.cpp
 )
 add_library(sensei::learning ALIAS sensei_learning)
 target_include_directories(sensei_learning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

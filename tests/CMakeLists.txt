@@ -43,6 +43,12 @@ sensei_test(engine_tests
   LIBS sensei::engine assimp::assimp)
 
 sensei_test(learning_tests SOURCES learning/smooth_noise_test.cpp LIBS sensei::learning)
+# Active learning (issue 8): Algorithm 1 and Algorithm 2.
+sensei_test(learning_active_tests
+  SOURCES
+    learning/preference_graph_test.cpp
+    engine/test_scenes.cpp
+  LIBS sensei::learning)
 sensei_test(planning_tests SOURCES planning/topology_test.cpp LIBS sensei::planning)
 sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)
