@@ -2,6 +2,7 @@
 add_library(sensei_learning
   src/smooth_noise.cpp
   src/preference_graph.cpp
+  src/task_generation.cpp
 )
 add_library(sensei::learning ALIAS sensei_learning)
 target_include_directories(sensei_learning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -47,6 +47,7 @@ sensei_test(learning_tests SOURCES learning/smooth_noise_test.cpp LIBS sensei::l
 sensei_test(learning_active_tests
   SOURCES
     learning/preference_graph_test.cpp
+    learning/task_generation_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::learning)
 sensei_test(planning_tests SOURCES planning/topology_test.cpp LIBS sensei::planning)

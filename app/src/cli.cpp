@@ -11,6 +11,7 @@
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/renderer.hpp"
 #include "simulate_command.hpp"
+#include "task_commands.hpp"
 
 namespace sensei::app {
 
@@ -29,6 +30,7 @@ int run_cli(int argc, char** argv) {
   add_scene_commands(app, exit_code);
   add_simulate_command(app, exit_code);
   add_demo_commands(app, exit_code);
+  add_task_commands(app, exit_code);
 
   try {
     app.parse(argc, argv);

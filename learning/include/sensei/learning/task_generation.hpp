@@ -1,0 +1,124 @@
+#pragma once
+/// \file
+/// \brief Active learning, automatic demonstration tasks (seed Sec. 4.2, Algorithm 2, Fig. 3):
+/// for two adjacent objects O1, O2, a target point inside the environment behind the seam between
+/// them, a start pose outside, and collision planes forming a funnel from the start to the target
+/// that keeps the probe away from every other object.
+///
+/// Geometry comes from the engine's voxel model: the environment SDF (clearance, "inside"), the
+/// per-object SDFs (the medial surface between O1 and O2). Cylinder-probe (5DoF) scenes only.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "sensei/engine/deformation_cost.hpp"
+#include "sensei/engine/task.hpp"
+#include "sensei/engine/voxel_model.hpp"
+
+namespace sensei::learning {
+
+/// \brief The "inside" test of Algorithm 2's footnote (REFERENCE.md): from a free cell, follow the
+/// environment SDF uphill one cell at a time (to the largest of the 26 neighbours while it is
+/// strictly larger) until it flattens. A walk that reaches the grid's border leaves the grid:
+/// "outside"; one that stops at a local maximum inside the grid: "inside" (e.g. the hollow of
+/// cube6, whose 1 cm seams are too thin to lead the walk out).
+///
+/// Evaluated lazily: each query walks only until it meets a cell already labelled, and labels its
+/// whole walk. Memory: one byte per grid cell. Not thread-safe (queries write labels).
+class InsideMap {
+ public:
+  /// \param sdf the environment SDF (m, positive in free space); must outlive the map
+  explicit InsideMap(const engine::Grid3<float>& sdf);
+  /// True when the free cell `cell` is inside; false for a cell outside the grid, in material, or
+  /// outside.
+  bool inside(const Eigen::Vector3i& cell);
+  /// The same for the cell containing `p` (m).
+  bool inside(const Eigen::Vector3d& p) { return inside(sdf_.geometry().cell_of(p)); }
+
+ private:
+  const engine::Grid3<float>& sdf_;
+  std::vector<std::uint8_t> labels_;  // 0 unknown, 1 inside, 2 outside
+};
+
+/// \brief Settings of Algorithm 2. Lengths in metres, angles in degrees.
+struct TaskGenerationSettings {
+  double range_min = 0.15;          ///< T_range: the target lies this far from the edge point...
+  double range_max = 0.30;          ///< ...at most this far
+  double clearance = 0.10;          ///< T_clearance: environment SDF at the target >= this
+  double tolerance = 0.02;          ///< the task's tolerance: the tip must come this close
+  double funnel_half_width = 0.04;  ///< side planes' distance from the insertion axis at the target
+  double funnel_half_angle_deg = 10.0;  ///< how fast the funnel widens towards the entrance
+  int funnel_sides = 4;                 ///< side planes (>= 3) around the insertion axis
+  /// The start tip lies outside, where the environment SDF is >= probe radius + this.
+  double start_clearance = 0.03;
+  double back_margin = 0.05;  ///< the back plane lies this far behind the start pose's tail
+  int max_tries = 2000;       ///< targets sampled before giving up
+};
+
+/// \brief A generated task and how it was found.
+struct GeneratedTask {
+  engine::DemonstrationTask task;
+  Eigen::Vector3d edge_point = Eigen::Vector3d::Zero();  ///< P_edge (m)
+  Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  ///< insertion axis, unit, edge -> target
+  int tries = 0;                                         ///< targets sampled (1..max_tries)
+  int edge_candidates = 0;  ///< cells of the medial seam the edge point was drawn from
+};
+
+/// \brief Whether a task is demonstrable: the straight insertion from its start pose along the
+/// start axis until the tip reaches the target.
+struct TaskCheck {
+  bool start_free = false;       ///< the probe at the start overlaps no material
+  bool respects_planes = false;  ///< every pose of the straight insertion keeps to the planes
+  bool rigid_free = false;       ///< the straight insertion overlaps no rigid voxel
+  bool excludes_others = false;  ///< every voxel of every object but the pair lies further
+                                 ///< than the probe radius outside some plane
+  bool reaches_target = false;   ///< the insertion's end pose has the tip on the target
+  engine::Features features;     ///< V_i of the straight insertion (m^3)
+  std::string problem;           ///< the first failed check, "" when all pass
+  bool ok() const { return problem.empty(); }
+};
+
+/// Checks `task` in `model` (its pair names two objects of the scene). Cylinder probes only.
+TaskCheck check_task(const engine::VoxelModel& model, const engine::DemonstrationTask& task);
+
+/// True when every voxel of deformable object `object` lies more than `margin` (m) plus half a
+/// cell diagonal outside at least one of `planes`: the probe axis, which the planes keep inside
+/// their intersection, cannot come within `margin` of it.
+bool planes_exclude_object(const engine::VoxelModel& model, int object,
+                           const std::vector<engine::CollisionPlane>& planes, double margin);
+
+/// \brief Algorithm 2 (GENERATEDEMONSTRATIONTASK) on one voxel model. Holds the inside map, so
+/// reuse one generator for several tasks of a scene. Not thread-safe.
+class TaskGenerator {
+ public:
+  /// \param model must outlive the generator. Throws InputError naming the scene file when the
+  /// scene's probe is not a cylinder or a setting is out of range.
+  TaskGenerator(const engine::VoxelModel& model, TaskGenerationSettings settings = {});
+
+  /// A task for objects o1 != o2 (indices), drawn with `seed` (the same seed gives the same task):
+  /// 1. P_edge: a random cell of the medial surface between o1 and o2 (both object SDFs >= 0,
+  ///    |d1 - d2| <= one cell, free) among those with the smallest min(d1, d2) (within one cell):
+  ///    the seam.
+  /// 2. P_target: random points at a distance in [range_min, range_max] from P_edge (uniform
+  ///    direction and distance) until one is in the grid, has environment SDF >= clearance and is
+  ///    inside (InsideMap), and the task built on it passes check_task().
+  /// 3. The insertion axis runs from P_edge to P_target; the start tip lies on it outside the
+  ///    material, the start pose's axis along it. Collision planes: `funnel_sides` side planes
+  ///    around the axis (half-width funnel_half_width at the target, opening by
+  ///    funnel_half_angle_deg towards the start), a cap just past the target (tolerance) and a back
+  ///    plane behind the start pose.
+  /// Throws InputError naming the scene file and both objects when they have no seam (not
+  /// adjacent) or no target passed within max_tries (with the count of each rejection).
+  GeneratedTask generate(int o1, int o2, std::uint64_t seed);
+
+  const TaskGenerationSettings& settings() const { return settings_; }
+
+ private:
+  const engine::VoxelModel& model_;
+  TaskGenerationSettings settings_;
+  InsideMap inside_;
+};
+
+}  // namespace sensei::learning

@@ -1,0 +1,351 @@
+#include "sensei/learning/task_generation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <random>
+#include <sstream>
+
+#include "sensei/engine/collision_planes.hpp"
+#include "sensei/engine/deformation_cost.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/learning/smooth_noise.hpp"
+
+namespace sensei::learning {
+
+using engine::CollisionPlane;
+using engine::InputError;
+using engine::Pose;
+
+namespace {
+
+constexpr double kHalfDiagonal = 0.8660254037844386;  // sqrt(3) / 2
+constexpr double kPi = 3.14159265358979323846;
+
+std::string scene_file(const engine::Scene& scene) {
+  return scene.source_file.empty() ? scene.name : scene.source_file;
+}
+
+double uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
+}
+
+const engine::CylinderProbe& cylinder_of(const engine::Scene& scene) {
+  const auto* c = std::get_if<engine::CylinderProbe>(&scene.probe);
+  if (!c) {
+    throw InputError(scene_file(scene), "probe",
+                     "automatic task generation needs a cylinder probe (5DoF scene); planar "
+                     "(polygon probe) scenes are not supported yet");
+  }
+  return *c;
+}
+
+// The pose with the orientation of `start` whose tip is at `target`: the end of the straight
+// insertion.
+Pose insertion_end(const engine::Scene& scene, const Pose& start, const Eigen::Vector3d& target) {
+  Pose end = start;
+  end.position += target - engine::probe_tip(scene, start);
+  return end;
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------------------------
+// InsideMap
+
+InsideMap::InsideMap(const engine::Grid3<float>& sdf)
+    : sdf_(sdf), labels_(sdf.geometry().cell_count(), 0) {}
+
+bool InsideMap::inside(const Eigen::Vector3i& start) {
+  const auto& g = sdf_.geometry();
+  if (!g.in_bounds(start) || sdf_.at(start) <= 0.0f) return false;
+  const Eigen::Vector3i last = g.dims() - Eigen::Vector3i::Ones();
+  std::vector<std::size_t> walk;
+  Eigen::Vector3i c = start;
+  std::uint8_t label = 0;
+  while (true) {
+    const std::size_t index = g.index(c);
+    if (labels_[index] != 0) {
+      label = labels_[index];
+      break;
+    }
+    walk.push_back(index);
+    if ((c.array() == 0).any() || (c.array() == last.array()).any()) {
+      label = 2;  // at the border: the walk leaves the grid
+      break;
+    }
+    // Steepest neighbour (first of equals in a fixed order), strictly uphill.
+    float best = sdf_[index];
+    Eigen::Vector3i next = c;
+    for (int dz = -1; dz <= 1; ++dz) {
+      for (int dy = -1; dy <= 1; ++dy) {
+        for (int dx = -1; dx <= 1; ++dx) {
+          const Eigen::Vector3i n = c + Eigen::Vector3i(dx, dy, dz);
+          const float v = sdf_.at(n);
+          if (v > best) {
+            best = v;
+            next = n;
+          }
+        }
+      }
+    }
+    if (next == c) {
+      label = 1;  // flat: a local maximum inside the grid
+      break;
+    }
+    c = next;
+  }
+  for (std::size_t index : walk) labels_[index] = label;
+  return label == 1;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Checks
+
+bool planes_exclude_object(const engine::VoxelModel& model, int object,
+                           const std::vector<CollisionPlane>& planes, double margin) {
+  const auto& grid = model.grid();
+  const auto& voxels = model.object_voxels(object);
+  if (voxels.cells.empty()) return true;
+  const double limit = margin + kHalfDiagonal * grid.resolution();
+  auto outside = [&](const Eigen::Vector3d& p) {
+    for (const auto& plane : planes) {
+      if ((p - plane.point).dot(plane.normal) < -limit) return true;
+    }
+    return false;
+  };
+  // The whole box of cell centres beyond one plane settles it at once.
+  const Eigen::Vector3d lo = grid.centre(voxels.box.min), hi = grid.centre(voxels.box.max);
+  for (const auto& plane : planes) {
+    bool all = true;
+    for (int corner = 0; corner < 8 && all; ++corner) {
+      const Eigen::Vector3d p((corner & 1) ? hi.x() : lo.x(), (corner & 2) ? hi.y() : lo.y(),
+                              (corner & 4) ? hi.z() : lo.z());
+      all = (p - plane.point).dot(plane.normal) < -limit;
+    }
+    if (all) return true;
+  }
+  for (std::uint32_t cell : voxels.cells) {
+    if (!outside(grid.centre(grid.coordinates(cell)))) return false;
+  }
+  return true;
+}
+
+TaskCheck check_task(const engine::VoxelModel& model, const engine::DemonstrationTask& task) {
+  const engine::Scene& scene = model.scene();
+  const auto& probe = cylinder_of(scene);
+  const int o1 = scene.object_index(task.pair.first), o2 = scene.object_index(task.pair.second);
+  TaskCheck check;
+  auto fail = [&](const std::string& problem) {
+    if (check.problem.empty()) check.problem = problem;
+  };
+  const engine::DeformationCost cost(model);
+
+  const auto at_start = cost.configuration(task.start);
+  check.start_free = at_start.valid;
+  for (double v : at_start.features) check.start_free = check.start_free && v == 0.0;
+  if (!check.start_free) fail("the probe at the start pose overlaps material");
+
+  const Pose end = insertion_end(scene, task.start, task.target);
+  const int steps = std::max(64, cost.steps_between(task.start, end));
+  check.respects_planes = true;
+  for (int i = 0; i <= steps && check.respects_planes; ++i) {
+    const Pose pose = engine::interpolate(task.start, end, static_cast<double>(i) / steps);
+    check.respects_planes = engine::probe_respects_planes(scene.probe, pose, task.planes);
+  }
+  if (!check.respects_planes) fail("the straight insertion crosses a collision plane");
+
+  const auto insertion = cost.path({task.start, end});
+  check.rigid_free = insertion.valid;
+  check.features = insertion.features;
+  if (!check.rigid_free) fail("the straight insertion overlaps a rigid obstacle");
+
+  check.excludes_others = true;
+  for (int j = 0; j < static_cast<int>(scene.objects.size()); ++j) {
+    if (j == o1 || j == o2) continue;
+    if (!planes_exclude_object(model, j, task.planes, probe.radius)) {
+      check.excludes_others = false;
+      fail("the funnel does not keep the probe away from \"" + scene.objects[j].name + "\"");
+    }
+  }
+  check.reaches_target = engine::target_reached(scene, task, end);
+  if (!check.reaches_target) fail("the straight insertion does not reach the target");
+  return check;
+}
+
+// ---------------------------------------------------------------------------------------------
+// TaskGenerator
+
+TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSettings settings)
+    : model_(model), settings_(settings), inside_(model.environment_sdf()) {
+  const engine::Scene& scene = model.scene();
+  cylinder_of(scene);
+  const auto& s = settings_;
+  std::string problem;
+  if (!(s.range_min > 0 && s.range_max >= s.range_min)) {
+    problem = "target range: expected 0 < min <= max";
+  } else if (!(s.clearance >= 0)) {
+    problem = "target clearance: expected >= 0";
+  } else if (!(s.tolerance > 0)) {
+    problem = "tolerance: expected > 0";
+  } else if (!(s.funnel_half_width > 0) || !(s.funnel_half_angle_deg >= 0) ||
+             !(s.funnel_half_angle_deg < 80) || s.funnel_sides < 3) {
+    problem = "funnel: expected half-width > 0, half-angle in [0, 80) degrees, >= 3 sides";
+  } else if (s.max_tries < 1) {
+    problem = "max tries: expected >= 1";
+  }
+  if (!problem.empty()) throw InputError(scene_file(scene), "task generation settings", problem);
+}
+
+GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
+  const engine::Scene& scene = model_.scene();
+  const auto& probe = cylinder_of(scene);
+  const int n = static_cast<int>(scene.objects.size());
+  if (o1 < 0 || o2 < 0 || o1 >= n || o2 >= n || o1 == o2) {
+    throw InputError(scene_file(scene), "pair", "expected two different objects of the scene");
+  }
+  const std::string pair_name = scene.objects[o1].name + ", " + scene.objects[o2].name;
+  auto fail = [&](const std::string& problem) -> InputError {
+    return InputError(scene_file(scene), "objects " + pair_name,
+                      "cannot generate a demonstration task: " + problem);
+  };
+  const auto& grid = model_.grid();
+  const double res = grid.resolution();
+  const auto& env = model_.environment_sdf();
+  const auto& d1 = model_.object_sdf(o1);
+  const auto& d2 = model_.object_sdf(o2);
+
+  // 1. The seam: cells of the medial surface between the two objects, smallest min(d1, d2).
+  const int grow = static_cast<int>(std::ceil(std::max(scene.adjacency_gap, res) / res)) + 2;
+  const engine::CellBox b1 = model_.object_voxels(o1).box.grown(grow, grid);
+  const engine::CellBox b2 = model_.object_voxels(o2).box.grown(grow, grid);
+  engine::CellBox box;
+  box.min = b1.min.cwiseMax(b2.min);
+  box.max = b1.max.cwiseMin(b2.max);
+  std::vector<std::pair<std::size_t, float>> medial;
+  if (!box.empty()) {
+    for (int z = box.min.z(); z <= box.max.z(); ++z) {
+      for (int y = box.min.y(); y <= box.max.y(); ++y) {
+        for (int x = box.min.x(); x <= box.max.x(); ++x) {
+          const std::size_t i = grid.index(x, y, z);
+          const float a = d1[i], b = d2[i];
+          if (env[i] > 0 && a >= 0 && b >= 0 && std::abs(a - b) <= res) {
+            medial.emplace_back(i, std::min(a, b));
+          }
+        }
+      }
+    }
+  }
+  float closest = std::numeric_limits<float>::infinity();
+  for (const auto& [i, m] : medial) closest = std::min(closest, m);
+  std::vector<std::size_t> seam;
+  for (const auto& [i, m] : medial) {
+    if (m <= closest + res && m <= std::max(scene.adjacency_gap, 2 * res)) seam.push_back(i);
+  }
+  if (seam.empty()) throw fail("the objects share no seam (they are not adjacent)");
+
+  const auto& s = settings_;
+  const double tan_angle = std::tan(s.funnel_half_angle_deg * kPi / 180.0);
+  const double start_sdf = probe.radius + s.start_clearance;
+  const double walk_limit = grid.bounds().diagonal().norm();
+  std::mt19937_64 rng(seed);
+  std::map<std::string, int> rejected;
+
+  for (int attempt = 1; attempt <= s.max_tries; ++attempt) {
+    // 2. A target at a distance in T_range from a random edge point.
+    const Eigen::Vector3d edge = grid.centre(grid.coordinates(seam[rng() % seam.size()]));
+    Eigen::Vector3d dir(standard_normal(rng), standard_normal(rng), standard_normal(rng));
+    if (dir.norm() < 1e-9) continue;
+    dir.normalize();
+    const double distance = s.range_min + uniform01(rng) * (s.range_max - s.range_min);
+    const Eigen::Vector3d target = edge + dir * distance;
+    const Eigen::Vector3i cell = grid.cell_of(target);
+    if (!grid.in_bounds(cell)) {
+      ++rejected["target outside the grid"];
+      continue;
+    }
+    if (env.at(cell) < s.clearance) {
+      ++rejected["target closer than T_clearance to material"];
+      continue;
+    }
+    if (!inside_.inside(cell)) {
+      ++rejected["target not inside"];
+      continue;
+    }
+
+    // 3. Start pose: back along the axis from the edge point until the tip is outside, clear.
+    const Eigen::Vector3d& axis = dir;
+    Eigen::Vector3d tip = edge;
+    bool found = false;
+    for (double back = res; back <= walk_limit; back += res) {
+      tip = edge - axis * back;
+      const Eigen::Vector3i c = grid.cell_of(tip);
+      if (!grid.in_bounds(c) || (env.at(c) >= start_sdf && !inside_.inside(c))) {
+        found = true;
+        break;
+      }
+    }
+    if (!found) {
+      ++rejected["no clear start outside"];
+      continue;
+    }
+    const Pose start = engine::pose_from_axis(tip - axis * (probe.length / 2), axis);
+    const Eigen::Vector3d end_centre = target - axis * (probe.length / 2);
+    if (!scene.workspace.contains(start.position) || !scene.workspace.contains(end_centre)) {
+      ++rejected["probe centre leaves the workspace"];
+      continue;
+    }
+
+    // The funnel: side planes around the axis, a cap past the target, a back plane.
+    const Eigen::Vector3d least =
+        std::abs(axis.x()) <= std::min(std::abs(axis.y()), std::abs(axis.z()))
+            ? Eigen::Vector3d::UnitX()
+            : (std::abs(axis.y()) <= std::abs(axis.z()) ? Eigen::Vector3d::UnitY()
+                                                        : Eigen::Vector3d::UnitZ());
+    const Eigen::Vector3d u = axis.cross(least).normalized();
+    const Eigen::Vector3d v = axis.cross(u);
+    std::vector<CollisionPlane> planes;
+    for (int k = 0; k < s.funnel_sides; ++k) {
+      const double angle = 2 * kPi * k / s.funnel_sides;
+      const Eigen::Vector3d e = std::cos(angle) * u + std::sin(angle) * v;
+      planes.push_back({target + s.funnel_half_width * e, -(e + tan_angle * axis).normalized()});
+    }
+    planes.push_back({target + axis * s.tolerance, -axis});
+    const Eigen::Vector3d tail = start.position - axis * (probe.length / 2);
+    planes.push_back({tail - axis * s.back_margin, axis});
+
+    engine::DemonstrationTask task;
+    task.name = scene.name + "-" + scene.objects[o1].name + "-" + scene.objects[o2].name;
+    task.scene = scene.name;
+    task.pair = {scene.objects[o1].name, scene.objects[o2].name};
+    task.start = start;
+    task.target = target;
+    task.tolerance = s.tolerance;
+    task.planes = planes;
+
+    const TaskCheck check = check_task(model_, task);
+    if (!check.ok()) {
+      ++rejected[check.problem];
+      continue;
+    }
+    GeneratedTask out;
+    out.task = std::move(task);
+    out.edge_point = edge;
+    out.direction = axis;
+    out.tries = attempt;
+    out.edge_candidates = static_cast<int>(seam.size());
+    return out;
+  }
+  std::ostringstream why;
+  why << "no target passed in " << s.max_tries << " tries (";
+  bool first = true;
+  for (const auto& [reason, count] : rejected) {
+    why << (first ? "" : "; ") << reason << ": " << count;
+    first = false;
+  }
+  why << ")";
+  throw fail(why.str());
+}
+
+}  // namespace sensei::learning

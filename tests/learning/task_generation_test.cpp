@@ -1,0 +1,170 @@
+// Algorithm 2 (seed Sec. 4.2) on cube6: generated targets are inside, clear and reachable, the
+// funnel planes exclude third objects, the same seed gives the same task.
+
+#include "sensei/learning/task_generation.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "../engine/test_scenes.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/scene_loader.hpp"
+
+namespace sensei::learning {
+namespace {
+
+using engine::testing::bundled;
+
+// One cube6 model for the whole suite (voxelising and the SDFs take a few seconds).
+class Cube6 : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scene_ = std::make_unique<engine::Scene>(engine::load_scene(bundled("scenes/cube6.json")));
+    model_ = std::make_unique<engine::VoxelModel>(*scene_);
+    generator_ = std::make_unique<TaskGenerator>(*model_);
+  }
+  static void TearDownTestSuite() {
+    generator_.reset();
+    model_.reset();
+    scene_.reset();
+  }
+  static int index(const std::string& name) { return scene_->object_index(name); }
+
+  static std::unique_ptr<engine::Scene> scene_;
+  static std::unique_ptr<engine::VoxelModel> model_;
+  static std::unique_ptr<TaskGenerator> generator_;
+};
+std::unique_ptr<engine::Scene> Cube6::scene_;
+std::unique_ptr<engine::VoxelModel> Cube6::model_;
+std::unique_ptr<TaskGenerator> Cube6::generator_;
+
+TEST_F(Cube6, InsideMapSeparatesTheHollowFromTheOutside) {
+  InsideMap map(model_->environment_sdf());
+  EXPECT_TRUE(map.inside(Eigen::Vector3d(0, 0, 0)));
+  EXPECT_TRUE(map.inside(Eigen::Vector3d(0.3, -0.35, 0.4)));
+  EXPECT_FALSE(map.inside(Eigen::Vector3d(0.8, 0.8, 0.8)));
+  EXPECT_FALSE(map.inside(Eigen::Vector3d(0.0, 0.0, 0.7)));
+  EXPECT_FALSE(map.inside(Eigen::Vector3d(0.56, 0.0, 0.0)));  // in L1's material
+  EXPECT_FALSE(map.inside(Eigen::Vector3d(5, 5, 5)));         // outside the grid
+  // Labels are cached: asking again gives the same answers.
+  EXPECT_TRUE(map.inside(Eigen::Vector3d(0, 0, 0)));
+  EXPECT_FALSE(map.inside(Eigen::Vector3d(0.8, 0.8, 0.8)));
+}
+
+TEST_F(Cube6, GeneratedTasksAreInsideClearReachableAndFunnelled) {
+  const auto& settings = generator_->settings();
+  InsideMap map(model_->environment_sdf());
+  const auto& grid = model_->grid();
+  for (const auto& [a, b] : std::vector<std::pair<std::string, std::string>>{
+           {"L1", "M1"}, {"M1", "H1"}, {"L2", "H2"}, {"M2", "L1"}}) {
+    SCOPED_TRACE(a + "-" + b);
+    const int o1 = index(a), o2 = index(b);
+    const GeneratedTask g = generator_->generate(o1, o2, 11);
+    const auto& task = g.task;
+    EXPECT_EQ(task.pair.first, a);
+    EXPECT_EQ(task.pair.second, b);
+    EXPECT_GT(g.edge_candidates, 0);
+    // The edge point lies on the seam: about as far from both objects, and close to both.
+    const std::size_t edge_cell = grid.index(grid.cell_of(g.edge_point));
+    const double e1 = model_->object_sdf(o1)[edge_cell], e2 = model_->object_sdf(o2)[edge_cell];
+    EXPECT_LE(std::abs(e1 - e2), grid.resolution() + 1e-9);
+    EXPECT_LT(std::max(e1, e2), scene_->adjacency_gap);
+    // Target: T_range from the edge point, inside, at least T_clearance from every object.
+    const double distance = (task.target - g.edge_point).norm();
+    EXPECT_GE(distance, settings.range_min - 1e-9);
+    EXPECT_LE(distance, settings.range_max + 1e-9);
+    EXPECT_TRUE(map.inside(task.target));
+    EXPECT_GE(model_->environment_sdf().at(grid.cell_of(task.target)), settings.clearance);
+    // The start is outside.
+    EXPECT_FALSE(map.inside(engine::probe_tip(*scene_, task.start)));
+    // Demonstrable: the straight insertion keeps to the funnel, touches no rigid voxel, reaches
+    // the target and deforms no third object.
+    const TaskCheck check = check_task(*model_, task);
+    EXPECT_TRUE(check.ok()) << check.problem;
+    EXPECT_TRUE(check.start_free && check.respects_planes && check.rigid_free &&
+                check.reaches_target && check.excludes_others);
+    for (int j = 0; j < static_cast<int>(scene_->objects.size()); ++j) {
+      if (j == o1 || j == o2) continue;
+      EXPECT_EQ(check.features[j], 0.0) << scene_->objects[j].name;
+      EXPECT_TRUE(planes_exclude_object(*model_, j, task.planes, 0.01));
+    }
+    EXPECT_GT(check.features[o1] + check.features[o2], 0.0);
+    // The pair's objects are reachable inside the funnel (the planes do not exclude them).
+    EXPECT_FALSE(planes_exclude_object(*model_, o1, task.planes, 0.0));
+    EXPECT_FALSE(planes_exclude_object(*model_, o2, task.planes, 0.0));
+    // It is a valid sensei-task v1 file that reads back as written (to rounding).
+    const std::string text = engine::format_task(task, *scene_);
+    const auto reread = engine::task_from_json(nlohmann::json::parse(text), "generated", *scene_);
+    EXPECT_LT((reread.target - task.target).norm(), 1e-12);
+    EXPECT_LT((reread.start.position - task.start.position).norm(), 1e-12);
+    EXPECT_LT(engine::rotation_distance(reread.start.rotation, task.start.rotation), 1e-7);
+    ASSERT_EQ(reread.planes.size(), task.planes.size());
+    for (std::size_t k = 0; k < task.planes.size(); ++k) {
+      EXPECT_LT((reread.planes[k].point - task.planes[k].point).norm(), 1e-12);
+      EXPECT_LT((reread.planes[k].normal - task.planes[k].normal).norm(), 1e-12);
+    }
+  }
+}
+
+TEST_F(Cube6, SameSeedSameTaskOtherSeedOtherTask) {
+  const int l1 = index("L1"), h1 = index("H1");
+  const std::string first = engine::format_task(generator_->generate(l1, h1, 5).task, *scene_);
+  // A fresh generator (fresh inside labels) gives the same text.
+  TaskGenerator other(*model_);
+  EXPECT_EQ(engine::format_task(other.generate(l1, h1, 5).task, *scene_), first);
+  EXPECT_EQ(engine::format_task(generator_->generate(l1, h1, 5).task, *scene_), first);
+  EXPECT_NE(engine::format_task(generator_->generate(l1, h1, 6).task, *scene_), first);
+}
+
+TEST_F(Cube6, OppositeFacesHaveNoSeam) {
+  try {
+    generator_->generate(index("L1"), index("L2"), 1);
+    FAIL() << "expected InputError";
+  } catch (const engine::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("L1, L2"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("not adjacent"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(Cube6, ImpossibleClearanceGivesUpAfterBoundedTriesNamingThePair) {
+  TaskGenerationSettings settings;
+  settings.clearance = 0.6;  // more than the hollow's half-width
+  settings.max_tries = 50;
+  TaskGenerator generator(*model_, settings);
+  try {
+    generator.generate(index("M2"), index("H1"), 1);
+    FAIL() << "expected InputError";
+  } catch (const engine::InputError& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("M2, H1"), std::string::npos) << what;
+    EXPECT_NE(what.find("50 tries"), std::string::npos) << what;
+  }
+}
+
+TEST_F(Cube6, BadSettingsAndPairsAreInputErrors) {
+  TaskGenerationSettings settings;
+  settings.range_min = 0.3;
+  settings.range_max = 0.1;
+  EXPECT_THROW(TaskGenerator(*model_, settings), engine::InputError);
+  EXPECT_THROW(generator_->generate(0, 0, 1), engine::InputError);
+  EXPECT_THROW(generator_->generate(0, 17, 1), engine::InputError);
+}
+
+TEST_F(Cube6, NoPlanesExcludeNothing) {
+  EXPECT_FALSE(planes_exclude_object(*model_, 0, {}, 0.01));
+  // A plane whose allowed side is far from H1 (z < 0.2) excludes it but not H2.
+  const std::vector<engine::CollisionPlane> below = {
+      {Eigen::Vector3d(0, 0, 0.2), Eigen::Vector3d(0, 0, -1)}};
+  EXPECT_TRUE(planes_exclude_object(*model_, index("H1"), below, 0.01));
+  EXPECT_FALSE(planes_exclude_object(*model_, index("H2"), below, 0.01));
+}
+
+TEST(TaskGeneration, PlanarScenesAreRejectedClearly) {
+  const engine::Scene scene = engine::load_scene(bundled("scenes/planar5.json"));
+  const engine::VoxelModel model(scene);
+  EXPECT_THROW(TaskGenerator generator(model), engine::InputError);
+}
+
+}  // namespace
+}  // namespace sensei::learning
