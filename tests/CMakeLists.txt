@@ -54,5 +54,7 @@ sensei_test(planning_tests SOURCES planning/topology_test.cpp LIBS sensei::plann
 sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
+sensei_test(app_task_tests SOURCES app/task_commands_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_task_tests sensei)
 
 add_subdirectory(bench)

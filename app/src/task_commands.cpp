@@ -1,9 +1,11 @@
 #include "task_commands.hpp"
 
 #include <cstdint>
+#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgproc.hpp>
 #include <sstream>
 
 #include "assets.hpp"
@@ -84,9 +86,26 @@ nlohmann::json vec_json(const Eigen::Vector3d& v) {
 void render_task(const GenerateOptions& options, const engine::Scene& scene,
                  const learning::GeneratedTask& generated) {
   const cv::Size size = parse_frame_size(options.size, "--size");
-  const std::string camera_name =
-      options.camera.empty() ? engine::default_camera(scene) : options.camera;
-  const engine::Camera camera = engine::make_camera(scene, camera_name);
+  // By default look along the insertion from outside, a little off the axis.
+  engine::Camera camera;
+  std::string camera_name = options.camera;
+  if (camera_name.empty()) {
+    const Eigen::Vector3d d = generated.direction;
+    Eigen::Vector3d side = d.cross(Eigen::Vector3d::UnitZ());
+    if (side.norm() < 1e-6) side = d.cross(Eigen::Vector3d::UnitX());
+    const Eigen::Vector3d up = side.normalized().cross(d).normalized();
+    const Eigen::Vector3d eye =
+        generated.edge_point - 1.8 * d + 0.35 * up + 0.25 * side.normalized();
+    const Eigen::Vector3d& t = generated.task.target;
+    char spec[160];
+    std::snprintf(spec, sizeof spec, "%.6f,%.6f,%.6f:%.6f,%.6f,%.6f", eye.x(), eye.y(), eye.z(),
+                  t.x(), t.y(), t.z());
+    camera = engine::make_camera(scene, spec);
+    camera.up = up;
+    camera_name = "along the insertion";
+  } else {
+    camera = engine::make_camera(scene, camera_name);
+  }
   const auto& task = generated.task;
   std::vector<engine::RenderMesh> meshes = engine::scene_meshes(scene);
   meshes.push_back(engine::probe_mesh(scene, task.start));
@@ -98,6 +117,16 @@ void render_task(const GenerateOptions& options, const engine::Scene& scene,
   }
   engine::OffscreenRenderer renderer(size.width, size.height);
   cv::Mat frame = renderer.render(meshes, camera);
+  // The target lies inside the material's hollow: circle it (and the edge point) over the image.
+  Eigen::Vector2d pixel;
+  if (camera.project(task.target, size.width, size.height, &pixel)) {
+    cv::circle(frame, cv::Point(static_cast<int>(pixel.x()), static_cast<int>(pixel.y())), 9,
+               cv::Scalar(217, 26, 217), 2, cv::LINE_AA);
+  }
+  if (camera.project(generated.edge_point, size.width, size.height, &pixel)) {
+    cv::circle(frame, cv::Point(static_cast<int>(pixel.x()), static_cast<int>(pixel.y())), 5,
+               cv::Scalar(255, 255, 255), 2, cv::LINE_AA);
+  }
   engine::draw_hud(frame,
                    {"task " + task.name + " (seed " + std::to_string(options.seed) + ")",
                     "target (magenta), edge point (white), " + std::to_string(task.planes.size()) +

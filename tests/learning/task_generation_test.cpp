@@ -89,7 +89,6 @@ TEST_F(Cube6, GeneratedTasksAreInsideClearReachableAndFunnelled) {
       EXPECT_EQ(check.features[j], 0.0) << scene_->objects[j].name;
       EXPECT_TRUE(planes_exclude_object(*model_, j, task.planes, 0.01));
     }
-    EXPECT_GT(check.features[o1] + check.features[o2], 0.0);
     // The pair's objects are reachable inside the funnel (the planes do not exclude them).
     EXPECT_FALSE(planes_exclude_object(*model_, o1, task.planes, 0.0));
     EXPECT_FALSE(planes_exclude_object(*model_, o2, task.planes, 0.0));

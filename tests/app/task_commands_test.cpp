@@ -1,0 +1,97 @@
+// `sensei tasks generate` run as a user would: task file, JSON summary, PNG, errors and exit codes.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string scratch() {
+  static const std::string dir = [] {
+    const auto d =
+        std::filesystem::temp_directory_path() / ("sensei-tasks-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d.string();
+  }();
+  return dir;
+}
+
+RunResult run(const std::string& args, const std::string& env = "") {
+  static int counter = 0;
+  const std::string base = scratch() + "/run" + std::to_string(++counter);
+  const std::string command = env + " '" + std::string(SENSEI_BINARY) + "' " + args + " >'" + base +
+                              ".out' 2>'" + base + ".err' </dev/null";
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(base + ".out");
+  r.err = slurp(base + ".err");
+  return r;
+}
+
+TEST(TasksGenerate, WritesADemonstrableTaskAndPictureDeterministically) {
+  const std::string task = scratch() + "/l1-h1.json", again = scratch() + "/l1-h1-again.json";
+  const std::string png = scratch() + "/l1-h1.png";
+  const RunResult r = run("tasks generate cube6 --pair L1,H1 --seed 4 --out " + task + " --png " +
+                              png + " --size 320x240 --json",
+                          "env -u DISPLAY");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto summary = nlohmann::json::parse(r.out);
+  EXPECT_EQ(summary["pair"], nlohmann::json::array({"L1", "H1"}));
+  EXPECT_EQ(summary["seed"], 4);
+  EXPECT_TRUE(summary["demonstrable"].get<bool>());
+  for (const char* other : {"L2", "M1", "M2", "H2"}) {
+    EXPECT_EQ(summary["straight_insertion_features"][other], 0.0) << other;
+  }
+  const auto file = nlohmann::json::parse(slurp(task));
+  EXPECT_EQ(file["format"], "sensei-task");
+  EXPECT_EQ(file["version"], 1);
+  EXPECT_EQ(file["scene"], "cube6");
+  EXPECT_EQ(file["collision_planes"].size(), 6u);
+  EXPECT_NE(r.err.find("generating a task"), std::string::npos) << r.err;  // progress on stderr
+  const std::string bytes = slurp(png);
+  ASSERT_GT(bytes.size(), 1000u);
+  EXPECT_EQ(bytes.substr(1, 3), "PNG");
+
+  const RunResult second = run("tasks generate cube6 --pair L1,H1 --seed 4 --out " + again);
+  ASSERT_EQ(second.exit_code, 0) << second.err;
+  EXPECT_EQ(slurp(again), slurp(task));
+  EXPECT_NE(second.out.find("wrote " + again), std::string::npos) << second.out;
+}
+
+TEST(TasksGenerate, BadPairsAreExitThreeAndWriteNothing) {
+  const std::string out = scratch() + "/never.json";
+  const RunResult opposite = run("tasks generate cube6 --pair L1,L2 --out " + out);
+  EXPECT_EQ(opposite.exit_code, 3);
+  EXPECT_NE(opposite.err.find("L1, L2"), std::string::npos) << opposite.err;
+  EXPECT_NE(opposite.err.find("not adjacent"), std::string::npos) << opposite.err;
+  const RunResult unknown = run("tasks generate cube6 --pair L1,Q7 --out " + out);
+  EXPECT_EQ(unknown.exit_code, 3);
+  EXPECT_NE(unknown.err.find("--pair"), std::string::npos) << unknown.err;
+  EXPECT_NE(unknown.err.find("Q7"), std::string::npos) << unknown.err;
+  const RunResult same = run("tasks generate cube6 --pair M1,M1 --out " + out);
+  EXPECT_EQ(same.exit_code, 3);
+  const RunResult usage = run("tasks generate cube6 --out " + out);
+  EXPECT_EQ(usage.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
