@@ -106,6 +106,19 @@ TEST_F(Cube6, GeneratedTasksAreInsideClearReachableAndFunnelled) {
   }
 }
 
+TEST_F(Cube6, EveryAdjacentPairGetsADemonstrableTask) {
+  // Active learning may ask for any of the 12 adjacent pairs, in either order.
+  ASSERT_EQ(model_->adjacency().size(), 12u);
+  for (const auto& pair : model_->adjacency()) {
+    for (const auto& [o1, o2] : {std::pair<int, int>{pair.a, pair.b}, {pair.b, pair.a}}) {
+      SCOPED_TRACE(scene_->objects[o1].name + "-" + scene_->objects[o2].name);
+      const GeneratedTask g = generator_->generate(o1, o2, 1);
+      EXPECT_TRUE(check_task(*model_, g.task).ok());
+      EXPECT_LE(g.tries, generator_->settings().max_tries);
+    }
+  }
+}
+
 TEST_F(Cube6, SameSeedSameTaskOtherSeedOtherTask) {
   const int l1 = index("L1"), h1 = index("H1");
   const std::string first = engine::format_task(generator_->generate(l1, h1, 5).task, *scene_);
