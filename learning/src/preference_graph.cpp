@@ -410,4 +410,45 @@ std::string preference_graph_dot(const PreferenceGraph& graph,
   return dot.str();
 }
 
+// ---------------------------------------------------------------------------------------------
+// JSON
+
+nlohmann::json collection_json(const CollectionResult& result,
+                               const std::vector<std::string>& names) {
+  if (static_cast<int>(names.size()) != result.graph.object_count()) {
+    throw std::invalid_argument("collection_json: one name per object expected");
+  }
+  using nlohmann::json;
+  auto name_list = [&](const std::vector<int>& objects) {
+    json out = json::array();
+    for (int o : objects) out.push_back(names[o]);
+    return out;
+  };
+  json pairs = json::array();
+  for (const auto& q : result.asked) {
+    const PreferenceEdge e{q.a, q.b, q.outcome};
+    const bool tie = q.outcome == Preferred::kTie;
+    pairs.push_back({{"a", names[q.a]},
+                     {"b", names[q.b]},
+                     {"reason", ask_reason_name(q.reason)},
+                     {"preferred", preferred_name(q.outcome)},
+                     {"less", tie ? json(nullptr) : json(names[e.less()])},
+                     {"more", tie ? json(nullptr) : json(names[e.more()])}});
+  }
+  const Ranking& r = result.ranking;
+  json levels = json::array(), components = json::array(), unranked = json::array();
+  for (const auto& level : r.levels) levels.push_back(name_list(level));
+  for (const auto& c : r.components) components.push_back(name_list(c));
+  for (const auto& [a, b] : r.unranked) unranked.push_back({names[a], names[b]});
+  return {{"demonstrations", result.asked.size()},
+          {"pairs", pairs},
+          {"ranking",
+           {{"levels", levels},
+            {"complete", r.complete},
+            {"consistent", r.consistent},
+            {"components", components},
+            {"missing", name_list(r.missing)},
+            {"unranked", unranked}}}};
+}
+
 }  // namespace sensei::learning

@@ -249,5 +249,25 @@ TEST(PreferenceGraphDot, EdgesPointFromLessToMoreSensitive) {
   EXPECT_THROW(preference_graph_dot(r.graph, {"A"}), std::invalid_argument);
 }
 
+TEST(CollectionJson, NamesPairsInOrderAndTheRanking) {
+  const AdjacencyGraph a(4, {{0, 1}, {1, 2}});
+  const auto r = collect_demonstrations(a, {}, sensitivity_oracle({0.3, 0.1, 0.1, 1.0}));
+  const auto j = collection_json(r, {"A", "B", "C", "D"});
+  EXPECT_EQ(j["demonstrations"], 2);
+  ASSERT_EQ(j["pairs"].size(), 2u);
+  EXPECT_EQ(j["pairs"][0]["reason"], "first");
+  for (const auto& p : j["pairs"]) {
+    if (p["preferred"] == "tie") {
+      EXPECT_TRUE(p["less"].is_null());
+    } else {
+      EXPECT_EQ(p["less"], "B");  // B is below A and tied with C
+    }
+  }
+  EXPECT_EQ(j["ranking"]["missing"], nlohmann::json::array({"D"}));
+  EXPECT_FALSE(j["ranking"]["complete"].get<bool>());
+  EXPECT_EQ(j["ranking"]["levels"][0], nlohmann::json::array({"B", "C"}));
+  EXPECT_EQ(j["ranking"]["levels"][1], nlohmann::json::array({"A"}));
+}
+
 }  // namespace
 }  // namespace sensei::learning

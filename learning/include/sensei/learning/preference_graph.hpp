@@ -14,6 +14,7 @@
 
 #include <cstdint>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <random>
 #include <string>
@@ -234,5 +235,13 @@ std::function<Preferred(int, int)> sensitivity_oracle(std::vector<double> sensit
 std::string preference_graph_dot(const PreferenceGraph& graph,
                                  const std::vector<std::string>& names,
                                  const std::string& title = "preferences");
+
+/// The collection as JSON for run summaries (e.g. `active.json`), objects named by `names` (one per
+/// object): `demonstrations` (count); `pairs` in the order asked, each `{a, b, reason,
+/// preferred ("A", "B" or "tie"), less, more}` (less/more null for a tie); `ranking` with `levels`
+/// (lists of names by depth), `complete`, `consistent`, `components`, `missing`, `unranked`
+/// (name pairs).
+nlohmann::json collection_json(const CollectionResult& result,
+                               const std::vector<std::string>& names);
 
 }  // namespace sensei::learning
