@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -47,6 +48,23 @@ Pose insertion_end(const engine::Scene& scene, const Pose& start, const Eigen::V
   Pose end = start;
   end.position += target - engine::probe_tip(scene, start);
   return end;
+}
+
+// The task as a reader of its file gets it: format_task and task_from_json, repeated until the
+// text no longer changes (reading normalises axes and normals, which can move their last bits).
+// Only such a task reads back bit for bit, so that a recording of it (which embeds the task as
+// format_task writes it) replays from the very start pose it was recorded from. Some directions
+// never settle (the last bits alternate); those return nothing.
+std::optional<engine::DemonstrationTask> settle(engine::DemonstrationTask task,
+                                                const engine::Scene& scene) {
+  std::string text = engine::format_task(task, scene);
+  for (int round = 0; round < 4; ++round) {
+    task = engine::task_from_json(nlohmann::json::parse(text), "generated task", scene);
+    std::string again = engine::format_task(task, scene);
+    if (again == text) return task;
+    text = std::move(again);
+  }
+  return std::nullopt;
 }
 
 }  // namespace
@@ -323,6 +341,17 @@ GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
     task.target = target;
     task.tolerance = s.tolerance;
     task.planes = planes;
+    try {
+      auto settled = settle(std::move(task), scene);
+      if (!settled) {
+        ++rejected["task does not read back bit for bit"];
+        continue;
+      }
+      task = std::move(*settled);
+    } catch (const InputError& e) {
+      ++rejected["task file rejected (" + e.problem() + ")"];
+      continue;
+    }
 
     const TaskCheck check = check_task(model_, task);
     if (!check.ok()) {

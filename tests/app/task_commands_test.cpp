@@ -3,6 +3,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -75,6 +76,45 @@ TEST(TasksGenerate, WritesADemonstrableTaskAndPictureDeterministically) {
   ASSERT_EQ(second.exit_code, 0) << second.err;
   EXPECT_EQ(slurp(again), slurp(task));
   EXPECT_NE(second.out.find("wrote " + again), std::string::npos) << second.out;
+}
+
+TEST(TasksGenerate, AGeneratedTaskRecordsAndReplaysBitForBit) {
+  const std::string task = scratch() + "/m1-h2.json", script = scratch() + "/m1-h2-script.json";
+  const std::string demo = scratch() + "/m1-h2.demo";
+  const RunResult g = run("tasks generate cube6 --pair M1,H2 --seed 9 --out " + task);
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  // A script that pushes straight along the start axis at 0.1 m/s until the tip is on the target
+  // (cube6's probe is 0.6 m long: the tip is 0.3 m ahead of the centre).
+  const auto t = nlohmann::json::parse(slurp(task));
+  double distance2 = 0;
+  nlohmann::json velocity = nlohmann::json::array();
+  for (int i = 0; i < 3; ++i) {
+    const double axis = t["start"]["axis"][i].get<double>();
+    const double tip = t["start"]["position"][i].get<double>() + 0.3 * axis;
+    distance2 += std::pow(t["target"][i].get<double>() - tip, 2);
+    velocity.push_back(0.1 * axis);
+  }
+  const nlohmann::json commands = {
+      {{"duration", std::sqrt(distance2) / 0.1 + 0.2}, {"velocity", velocity}},
+      {{"event", "finish"}}};
+  std::ofstream(script) << nlohmann::json{
+      {"format", "sensei-input-script"},
+      {"version", 1},
+      {"description", "straight insertion"},
+      {"commands", commands}}.dump(2);
+  const RunResult rec = run("record cube6 --task " + task + " --input script:" + script +
+                            " --out " + demo + " --json");
+  ASSERT_EQ(rec.exit_code, 0) << rec.err;
+  const auto summary = nlohmann::json::parse(rec.out);
+  EXPECT_EQ(summary["status"], "finished");
+  for (const char* other : {"L1", "L2", "M2", "H1"}) {
+    // The funnel kept the probe off them: no deformation beyond rounding (a 5 mm voxel is
+    // 1.25e-7 m^3).
+    EXPECT_LT(std::abs(summary["sim_features"][other].get<double>()), 1e-12) << other;
+  }
+  const RunResult replay = run("replay " + demo + " --check");
+  EXPECT_EQ(replay.exit_code, 0) << replay.out << replay.err;
+  EXPECT_NE(replay.out.find("bit for bit"), std::string::npos) << replay.out;
 }
 
 TEST(TasksGenerate, BadPairsAreExitThreeAndWriteNothing) {

@@ -92,17 +92,13 @@ TEST_F(Cube6, GeneratedTasksAreInsideClearReachableAndFunnelled) {
     // The pair's objects are reachable inside the funnel (the planes do not exclude them).
     EXPECT_FALSE(planes_exclude_object(*model_, o1, task.planes, 0.0));
     EXPECT_FALSE(planes_exclude_object(*model_, o2, task.planes, 0.0));
-    // It is a valid sensei-task v1 file that reads back as written (to rounding).
+    // It is a valid sensei-task v1 file that reads back exactly as written (so a recording of it
+    // replays from the same start pose, bit for bit).
     const std::string text = engine::format_task(task, *scene_);
     const auto reread = engine::task_from_json(nlohmann::json::parse(text), "generated", *scene_);
-    EXPECT_LT((reread.target - task.target).norm(), 1e-12);
-    EXPECT_LT((reread.start.position - task.start.position).norm(), 1e-12);
-    EXPECT_LT(engine::rotation_distance(reread.start.rotation, task.start.rotation), 1e-7);
-    ASSERT_EQ(reread.planes.size(), task.planes.size());
-    for (std::size_t k = 0; k < task.planes.size(); ++k) {
-      EXPECT_LT((reread.planes[k].point - task.planes[k].point).norm(), 1e-12);
-      EXPECT_LT((reread.planes[k].normal - task.planes[k].normal).norm(), 1e-12);
-    }
+    EXPECT_EQ(engine::format_task(reread, *scene_), text);
+    EXPECT_EQ(reread.start.position, task.start.position);
+    EXPECT_EQ(reread.start.rotation.coeffs(), task.start.rotation.coeffs());
   }
 }
 
