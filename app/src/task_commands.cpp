@@ -112,8 +112,13 @@ void render_task(const GenerateOptions& options, const engine::Scene& scene,
   meshes.push_back(engine::marker_mesh(task.target, 0.03, engine::kTargetColor));
   meshes.push_back(
       engine::marker_mesh(generated.edge_point, 0.015, Eigen::Vector4f(1.0f, 1.0f, 1.0f, 1.0f)));
-  for (const auto& plane : task.planes) {
-    meshes.push_back(engine::plane_mesh(plane, 0.25, engine::kPlaneColor));
+  // The side planes, drawn where they pass the entrance (the target end lies inside the hollow);
+  // the cap and the back plane are left out so that they hide nothing.
+  const Eigen::Vector3d entrance = generated.edge_point - 0.1 * generated.direction;
+  for (std::size_t k = 0; k + 2 < task.planes.size(); ++k) {
+    engine::CollisionPlane shown = task.planes[k];
+    shown.point = entrance - (entrance - shown.point).dot(shown.normal) * shown.normal;
+    meshes.push_back(engine::plane_mesh(shown, 0.12, engine::kPlaneColor));
   }
   engine::OffscreenRenderer renderer(size.width, size.height);
   cv::Mat frame = renderer.render(meshes, camera);
@@ -129,8 +134,7 @@ void render_task(const GenerateOptions& options, const engine::Scene& scene,
   }
   engine::draw_hud(frame,
                    {"task " + task.name + " (seed " + std::to_string(options.seed) + ")",
-                    "target (magenta), edge point (white), " + std::to_string(task.planes.size()) +
-                        " collision planes"},
+                    "target (magenta), edge point (white), funnel side planes (grey)"},
                    {});
   write_png(options.png, frame);
 }
