@@ -109,6 +109,9 @@ class TaskGenerator {
   ///    around the axis (half-width funnel_half_width at the target, opening by
   ///    funnel_half_angle_deg towards the start), a cap just past the target (tolerance) and a back
   ///    plane behind the start pose.
+  /// 4. The task is returned as its own file reads back (format_task then task_from_json, to a
+  ///    fixed point), so a recording of it replays bit for bit; candidates without a fixed point
+  ///    are drawn again.
   /// Throws InputError naming the scene file and both objects when they have no seam (not
   /// adjacent) or no target passed within max_tries (with the count of each rejection).
   GeneratedTask generate(int o1, int o2, std::uint64_t seed);
