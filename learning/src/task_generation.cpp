@@ -69,6 +69,12 @@ std::optional<engine::DemonstrationTask> settle(engine::DemonstrationTask task,
 
 }  // namespace
 
+AdjacencyGraph adjacency_graph(const engine::VoxelModel& model) {
+  std::vector<std::pair<int, int>> pairs;
+  for (const auto& p : model.adjacency()) pairs.emplace_back(p.a, p.b);
+  return AdjacencyGraph(static_cast<int>(model.object_count()), pairs);
+}
+
 // ---------------------------------------------------------------------------------------------
 // InsideMap
 

@@ -115,6 +115,34 @@ TEST_F(Cube6, EveryAdjacentPairGetsADemonstrableTask) {
   }
 }
 
+TEST_F(Cube6, ActiveLearningWithAGroundTruthOracleGetsATaskForEveryQuestion) {
+  // Algorithm 1 on cube6's own adjacency, answered from the scene's ground truth, each question
+  // turned into a task by Algorithm 2 (one seed per question): the pipeline of `sensei active`
+  // without the expert.
+  const AdjacencyGraph adjacency = adjacency_graph(*model_);
+  ASSERT_EQ(adjacency.pairs().size(), 12u);
+  std::vector<double> truth;
+  for (const auto& o : scene_->objects) truth.push_back(*o.sensitivity);
+  const auto oracle = sensitivity_oracle(truth);
+  DemonstrationCollector collector(adjacency, {false, 2});
+  std::uint64_t question = 0;
+  while (const auto pair = collector.next()) {
+    const GeneratedTask g = generator_->generate(pair->a, pair->b, 100 + question++);
+    EXPECT_EQ(g.task.pair.first, scene_->objects[pair->a].name);
+    EXPECT_TRUE(check_task(*model_, g.task).ok());
+    collector.record(oracle(pair->a, pair->b));
+  }
+  EXPECT_GE(collector.asked().size(), 8u);
+  EXPECT_LE(collector.asked().size(), 10u);
+  const Ranking ranking = collector.ranking();
+  EXPECT_TRUE(ranking.complete);
+  ASSERT_EQ(ranking.levels.size(), 3u);
+  for (int d = 0; d < 3; ++d) {
+    for (int o : ranking.levels[d])
+      EXPECT_EQ(scene_->objects[o].class_label, "LMH"[d] + std::string());
+  }
+}
+
 TEST_F(Cube6, SameSeedSameTaskOtherSeedOtherTask) {
   const int l1 = index("L1"), h1 = index("H1");
   const std::string first = engine::format_task(generator_->generate(l1, h1, 5).task, *scene_);

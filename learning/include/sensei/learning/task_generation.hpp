@@ -16,6 +16,7 @@
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
+#include "sensei/learning/preference_graph.hpp"
 
 namespace sensei::learning {
 
@@ -41,6 +42,9 @@ class InsideMap {
   const engine::Grid3<float>& sdf_;
   std::vector<std::uint8_t> labels_;  // 0 unknown, 1 inside, 2 outside
 };
+
+/// The scene's adjacency graph A (VoxelModel::adjacency()) for Algorithm 1.
+AdjacencyGraph adjacency_graph(const engine::VoxelModel& model);
 
 /// \brief Settings of Algorithm 2. Lengths in metres, angles in degrees.
 struct TaskGenerationSettings {
