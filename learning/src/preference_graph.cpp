@@ -252,6 +252,7 @@ DemonstrationCollector::DemonstrationCollector(AdjacencyGraph adjacency, Collect
 
 int DemonstrationCollector::argmax(const std::vector<int>& candidates,
                                    const std::function<int(int)>& key) {
+  if (candidates.empty()) throw std::logic_error("DemonstrationCollector: argmax over nothing");
   int best = std::numeric_limits<int>::min();
   std::vector<int> ties;
   for (int o : candidates) {
