@@ -44,6 +44,13 @@ sensei_test(engine_tests
   LIBS sensei::engine assimp::assimp)
 
 sensei_test(learning_tests SOURCES learning/smooth_noise_test.cpp LIBS sensei::learning)
+# Active learning (issue 8): Algorithm 1 and Algorithm 2.
+sensei_test(learning_active_tests
+  SOURCES
+    learning/preference_graph_test.cpp
+    learning/task_generation_test.cpp
+    engine/test_scenes.cpp
+  LIBS sensei::learning)
 sensei_test(planning_tests SOURCES planning/topology_test.cpp LIBS sensei::planning)
 sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)
@@ -74,5 +81,7 @@ if(SENSEI_CLANGXX)
 else()
   message(STATUS "clang++ not found: the libFuzzer tests are not run")
 endif()
+sensei_test(app_task_tests SOURCES app/task_commands_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_task_tests sensei)
 
 add_subdirectory(bench)

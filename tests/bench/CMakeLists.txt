@@ -14,3 +14,6 @@ target_compile_definitions(render_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOU
 add_executable(replay_bench replay_bench.cpp)
 target_link_libraries(replay_bench PRIVATE sensei_app_lib benchmark::benchmark)
 target_compile_definitions(replay_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+add_executable(active_bench active_bench.cpp)
+target_link_libraries(active_bench PRIVATE sensei::learning benchmark::benchmark)
+target_compile_definitions(active_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
