@@ -10,6 +10,9 @@ add_library(sensei_app_lib
   src/input_device.cpp
   src/recording.cpp
   src/demo_commands.cpp
+  src/input_config.cpp
+  src/live_view.cpp
+  src/live_devices.cpp
 )
 target_include_directories(sensei_app_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
@@ -17,6 +20,8 @@ target_compile_definitions(sensei_app_lib PRIVATE
   SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
 target_link_libraries(sensei_app_lib PUBLIC sensei::engine sensei::learning sensei::planning CLI11::CLI11)
+# The live window, game controllers (SDL2) and 3D mice (libspnav, through spacenavd).
+target_link_libraries(sensei_app_lib PRIVATE SDL2::SDL2 PkgConfig::SPNAV)
 
 add_executable(sensei src/main.cpp)
 target_link_libraries(sensei PRIVATE sensei_app_lib)

@@ -7,7 +7,10 @@
 #include "assets.hpp"
 #include "cli.hpp"
 #include "input_device.hpp"
+#include "live_devices.hpp"
+#include "live_view.hpp"
 #include "recording.hpp"
+#include "render_options.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/task.hpp"
@@ -18,6 +21,7 @@ namespace {
 struct RecordOptions {
   std::string scene, task, input, out;
   bool force = false, as_json = false;
+  std::string input_config, camera, size = "960x720";  // live devices only
 };
 
 // "script:NAME" may name a bundled input script.
@@ -42,8 +46,28 @@ int run_record(const RecordOptions& options) {
       engine::load_scene(resolve_asset(options.scene, "scenes", ".json", "SCENE"));
   const engine::DemonstrationTask task =
       engine::read_task(resolve_asset(options.task, "tasks", ".json", "--task"), scene);
-  auto device = open_input_device(resolve_device(options.input));
-  const Demonstration demo = record_demonstration(scene, task, *device, options.out, options.force);
+  Demonstration demo;
+  if (is_live_device(options.input)) {
+    LiveOptions live;
+    if (!options.input_config.empty()) live.config = read_input_config(options.input_config);
+    live.camera = options.camera;
+    live.size = parse_frame_size(options.size, "--size");
+    auto device = open_live_device(options.input, scene, task, live);
+    // Discard (and redo) records the take again into the same file.
+    for (int take = 1;; ++take) {
+      demo = record_demonstration(scene, task, *device, options.out, options.force || take > 1);
+      if (demo.status != "discarded" || !device->redo_requested()) break;
+      std::cerr << "take " << take << " discarded; recording again into " << options.out << "\n";
+    }
+  } else {
+    if (!options.input_config.empty()) {
+      throw engine::InputError(
+          "--input-config", "",
+          "only the live devices (keyboard, gamepad, spacemouse) read an input config");
+    }
+    auto device = open_input_device(resolve_device(options.input));
+    demo = record_demonstration(scene, task, *device, options.out, options.force);
+  }
   if (options.as_json) {
     std::cout << summary(demo).dump(2) << "\n";
   } else {
@@ -55,7 +79,8 @@ int run_record(const RecordOptions& options) {
 
 struct ReplayOptions {
   std::string demo, scene;
-  bool check = false, as_json = false;
+  bool check = false, as_json = false, view = false;
+  std::string video, camera, size;
 };
 
 int run_replay(const ReplayOptions& options) {
@@ -63,7 +88,19 @@ int run_replay(const ReplayOptions& options) {
   const std::string scene_file = resolve_asset(
       options.scene.empty() ? demo.scene_name : options.scene, "scenes", ".json", "--scene");
   const engine::Scene scene = engine::load_scene(scene_file);
-  const ReplayResult r = replay_demonstration(scene, demo);
+  ReplayViewOptions view;
+  view.camera = options.camera;
+  if (!options.size.empty()) view.size = parse_frame_size(options.size, "--size");
+  if (options.view) {
+    const int step = view_replay(scene, demo, view);
+    std::cout << "viewed " << demo.file << ": closed at step " << step << " of "
+              << demo.steps.size() << "\n";
+    if (!options.check && options.video.empty()) return kExitOk;
+  }
+  int frames = 0;
+  const ReplayResult r = options.video.empty()
+                             ? replay_demonstration(scene, demo)
+                             : replay_to_video(scene, demo, options.video, view, &frames);
   const bool ok = r.first_divergence < 0 && r.features_match &&
                   static_cast<std::size_t>(r.steps) == demo.steps.size();
   if (options.as_json) {
@@ -72,6 +109,9 @@ int run_replay(const ReplayOptions& options) {
                                  {"first_divergence", r.first_divergence},
                                  {"features_match", r.features_match},
                                  {"identical", ok},
+                                 {"video", options.video.empty() ? nlohmann::json(nullptr)
+                                                                 : nlohmann::json(options.video)},
+                                 {"video_frames", frames},
                                  {"sim_features", r.sim_features},
                                  {"voxel_features", r.voxel_features}})
                      .dump(2)
@@ -83,6 +123,8 @@ int run_replay(const ReplayOptions& options) {
                       ? "first diverges at step " + std::to_string(r.first_divergence)
                       : std::string("poses match, final features differ"))
               << "\n";
+    if (!options.video.empty())
+      std::cout << "video " << options.video << ": " << frames << " frames\n";
   }
   if (options.check && !ok) {
     std::cerr << "sensei: error: " << demo.file << ": replay diverges"
@@ -106,8 +148,14 @@ void add_demo_commands(CLI::App& parent, int& exit_code) {
       ->required();
   record
       ->add_option("--input", record_options->input,
-                   "Input device: script:FILE (or script:NAME of a bundled script)")
+                   "Input device: script:FILE (or script:NAME of a bundled script), or a live "
+                   "device in a window: keyboard, gamepad, spacemouse")
       ->required();
+  record->add_option("--input-config", record_options->input_config,
+                     "Gains and mappings of the live devices (sensei-input-config JSON)");
+  record->add_option("--camera", record_options->camera,
+                     "Live window camera: preset or ex,ey,ez:tx,ty,tz");
+  record->add_option("--size", record_options->size, "Live window size WxH (default 960x720)");
   record->add_option("--out", record_options->out, "Demonstration file to write")->required();
   record->add_flag("--force", record_options->force, "Overwrite an existing demonstration");
   record->add_flag("--json", record_options->as_json, "Print a JSON summary");
@@ -121,6 +169,14 @@ void add_demo_commands(CLI::App& parent, int& exit_code) {
   replay->add_flag("--check", replay_options->check,
                    "Exit 4 unless every pose and the features match the recording bit for bit");
   replay->add_flag("--json", replay_options->as_json, "Print JSON");
+  replay->add_flag("--view", replay_options->view,
+                   "Play it in the live window: pause, single frame, scrub, speed");
+  replay->add_option("--video", replay_options->video,
+                     "Also render the replay to this MP4 (30 frames per simulated second)");
+  replay->add_option("--camera", replay_options->camera,
+                     "Camera preset or ex,ey,ez:tx,ty,tz for --view and --video");
+  replay->add_option("--size", replay_options->size,
+                     "Frame size WxH for --view and --video (default 960x720)");
   replay->callback([replay_options, &exit_code] { exit_code = run_replay(*replay_options); });
 }
 

@@ -74,8 +74,9 @@ std::unique_ptr<InputDevice> open_input_device(const std::string& spec) {
     return std::make_unique<ScriptDevice>(file);
   }
   if (spec == "keyboard" || spec == "gamepad" || spec == "spacemouse") {
-    throw InputError("--input", "",
-                     "the " + spec + " device is not available in this build yet; use script:FILE");
+    throw InputError(
+        "--input", "",
+        "the " + spec + " device drives the live window: open it with open_live_device");
   }
   throw InputError("--input", "",
                    "unknown input device \"" + spec +

@@ -11,6 +11,10 @@
 #include "sensei/engine/geometry.hpp"
 #include "sensei/engine/scene.hpp"
 
+namespace sensei::engine {
+class SoftBodySimulation;
+}
+
 namespace sensei::app {
 
 /// \brief What a device asks for during one simulation step.
@@ -33,11 +37,15 @@ class InputDevice {
   virtual std::string name() const = 0;
   /// The command for the step that starts at simulated time `time` (s) and lasts `dt` (s).
   virtual InputCommand poll(double time, double dt) = 0;
+  /// Called after every simulation step with the simulation (live devices draw the window from
+  /// it); the default does nothing.
+  virtual void after_step(const engine::SoftBodySimulation& /*simulation*/) {}
 };
 
-/// Opens a device by spec: `script:FILE` (docs/formats.md, "Input script"). `keyboard`,
-/// `gamepad` and `spacemouse` are named but not available in this build yet; they, and unknown
-/// specs, throw InputError naming the spec (flag `--input`) and what to use instead.
+/// Opens a device by spec: `script:FILE` (docs/formats.md, "Input script"). The live devices
+/// `keyboard`, `gamepad` and `spacemouse` need a scene and a window: open them with
+/// open_live_device (live_devices.hpp); here they, and unknown specs, throw InputError naming the
+/// spec (flag `--input`).
 std::unique_ptr<InputDevice> open_input_device(const std::string& spec);
 
 /// The pose after applying `command` for `dt` seconds: position += velocity dt, rotation turned by

@@ -60,16 +60,6 @@ std::vector<double> voxel_features(const engine::Scene& scene,
   return engine::DeformationCost(model).path(poses).features;
 }
 
-// A simulation of `scene` with the probe at the task's start, constrained by its planes.
-std::unique_ptr<engine::SoftBodySimulation> task_simulation(const engine::Scene& scene,
-                                                            const engine::DemonstrationTask& task) {
-  engine::Scene start_here = scene;
-  start_here.start = task.start;
-  auto sim = std::make_unique<engine::SoftBodySimulation>(start_here);
-  sim->set_collision_planes(task.planes);
-  return sim;
-}
-
 // Runs the simulation over `commands` from the task's start; calls `after(step, pose)`.
 template <class After>
 std::vector<double> run(const engine::Scene& scene, const engine::DemonstrationTask& task,
@@ -81,12 +71,21 @@ std::vector<double> run(const engine::Scene& scene, const engine::DemonstrationT
   for (std::size_t k = 0; k < commands.size(); ++k) {
     sim.step(apply_command(sim.probe_pose(), commands[k], dt, scene.probe_kind()));
     tracker.update(sim);
-    after(static_cast<int>(k), sim.probe_pose());
+    after(static_cast<int>(k), sim);
   }
   return tracker.features();
 }
 
 }  // namespace
+
+std::unique_ptr<engine::SoftBodySimulation> task_simulation(const engine::Scene& scene,
+                                                            const engine::DemonstrationTask& task) {
+  engine::Scene start_here = scene;
+  start_here.start = task.start;
+  auto sim = std::make_unique<engine::SoftBodySimulation>(start_here);
+  sim->set_collision_planes(task.planes);
+  return sim;
+}
 
 std::string scene_hash(const engine::Scene& scene) {
   std::ifstream in(scene.source_file, std::ios::binary);
@@ -156,10 +155,13 @@ Demonstration record_demonstration(const engine::Scene& scene,
     }
     sim.step(apply_command(sim.probe_pose(), command, dt, scene.probe_kind()));
     tracker.update(sim);
+    device.after_step(sim);
     demo.steps.push_back({command, sim.probe_pose()});
     write_line(step_json(k, command, sim.probe_pose()));
-    // Flush at least every 100 ms of wall time: a kill loses no more than that.
-    if (std::chrono::steady_clock::now() - last_flush >= std::chrono::milliseconds(50)) {
+    // Flush at least every 100 ms of wall time: a kill loses no more than that. A pause event
+    // flushes too (a live device holds the next step back while paused).
+    if (command.pause ||
+        std::chrono::steady_clock::now() - last_flush >= std::chrono::milliseconds(50)) {
       std::fflush(file);
       last_flush = std::chrono::steady_clock::now();
     }
@@ -270,7 +272,8 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
   return demo;
 }
 
-ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstration& demo) {
+ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstration& demo,
+                                  const StepObserver& observer) {
   if (demo.scene_name != scene.name || demo.scene_hash != scene_hash(scene)) {
     throw InputError(demo.file, "scene_hash",
                      "recorded in scene \"" + demo.scene_name + "\" (" + demo.scene_hash +
@@ -282,7 +285,9 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
   for (const auto& s : demo.steps) commands.push_back(s.command);
   ReplayResult result;
   std::vector<RecordedStep> replayed;
-  const std::vector<double> sim = run(scene, task, commands, [&](int k, const engine::Pose& pose) {
+  const std::vector<double> sim = run(scene, task, commands, [&](int k, const auto& simulation) {
+    const engine::Pose pose = simulation.probe_pose();
+    if (observer) observer(simulation);
     replayed.push_back({commands[k], pose});
     if (result.first_divergence < 0 && !same_bits(pose, demo.steps[k].pose))
       result.first_divergence = k;

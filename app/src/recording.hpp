@@ -4,7 +4,9 @@
 /// input device in the soft-body simulation, written append-only and flushed at least every
 /// 100 ms, and replay them headless, bit for bit.
 
+#include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -63,7 +65,17 @@ struct ReplayResult {
 };
 
 /// Re-runs the recorded commands headless in `scene` and compares every pose bit for bit and the
-/// final features. Throws InputError when the demonstration was recorded in another scene.
-ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstration& demo);
+/// final features; `observer`, when set, sees the simulation after every step. Throws InputError
+/// when the demonstration was recorded in another scene.
+/// Called after every replayed step with the simulation (e.g. to render a video).
+using StepObserver = std::function<void(const engine::SoftBodySimulation&)>;
+
+ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstration& demo,
+                                  const StepObserver& observer = {});
+
+/// A simulation of `scene` with the probe at the task's start, constrained by the task's planes:
+/// the one set-up that record and replay share.
+std::unique_ptr<engine::SoftBodySimulation> task_simulation(const engine::Scene& scene,
+                                                            const engine::DemonstrationTask& task);
 
 }  // namespace sensei::app

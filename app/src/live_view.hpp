@@ -1,0 +1,110 @@
+#pragma once
+/// \file
+/// \brief The live window (SDL2): shows frames of the offscreen renderer (the engine stays
+/// screen-free) with a HUD of the task's target and funnel, per-object deformation bars, elapsed
+/// time and key help; orbit with the mouse. Also the frame rendering shared by the live recording,
+/// `sensei replay --view` and `sensei replay --video`.
+
+#include <Eigen/Core>
+#include <memory>
+#include <opencv2/core.hpp>
+#include <string>
+#include <vector>
+
+#include "recording.hpp"
+#include "sensei/engine/renderer.hpp"
+#include "sensei/engine/scene.hpp"
+#include "sensei/engine/task.hpp"
+#include "sensei/engine/tet_mesh.hpp"
+
+namespace sensei::app {
+
+/// \brief What a frame shows of one simulation state (copied, so it can be kept and re-drawn).
+struct SimSnapshot {
+  int step = 0;                                     ///< steps done
+  double time = 0.0;                                ///< simulated s
+  engine::Pose probe;                               ///< probe pose
+  std::vector<std::vector<Eigen::Vector3d>> nodes;  ///< per object, current node positions (m)
+  std::vector<double> volumes;                      ///< per object, deformation volume (m^3)
+  /// Copies the state of `simulation`.
+  static SimSnapshot of(const engine::SoftBodySimulation& simulation);
+};
+
+/// \brief Renders frames of a task: deformed objects, obstacles, the probe, the target marker and
+/// the funnel's collision planes, with a HUD (given text lines; bars of deformation volume per
+/// object, full scale the largest seen so far).
+class TaskFrameRenderer {
+ public:
+  /// `simulation` gives the rest meshes (copied). Throws RenderError when OSMesa is missing.
+  TaskFrameRenderer(const engine::Scene& scene, const engine::DemonstrationTask& task,
+                    const engine::SoftBodySimulation& simulation, cv::Size size);
+  /// 8-bit BGR frame of `size`.
+  cv::Mat render(const SimSnapshot& state, const engine::Camera& camera,
+                 const std::vector<std::string>& hud_lines);
+  /// Distance (m) from the probe tip at `pose` to the target (x, y only for planar scenes).
+  double distance_to_target(const engine::Pose& pose) const;
+  cv::Size size() const { return size_; }
+
+ private:
+  const engine::Scene& scene_;
+  const engine::DemonstrationTask& task_;
+  std::vector<engine::TetMesh> rest_;
+  cv::Size size_;
+  engine::OffscreenRenderer renderer_;
+  double full_scale_ = 0.0;
+};
+
+/// \brief A key press, controller button press or window close seen by the live window.
+struct WindowEvent {
+  enum Kind { kKey, kControllerButton, kQuit } kind = kKey;
+  int code = 0;  ///< SDL_Keycode for kKey, SDL_GameControllerButton for kControllerButton
+};
+
+/// \brief An SDL2 window showing rendered frames; left-drag orbits the camera, the wheel zooms.
+class LiveWindow {
+ public:
+  /// Opens the window (`device` names what needs it in errors). Throws InputError (flag
+  /// `--input` / `--view`) naming SDL's message and what to check when there is no display.
+  LiveWindow(const std::string& title, cv::Size size, const engine::Camera& camera,
+             const std::string& device);
+  ~LiveWindow();
+  LiveWindow(const LiveWindow&) = delete;
+  LiveWindow& operator=(const LiveWindow&) = delete;
+
+  /// Handles pending window events (camera orbit/zoom, close); returns key and button presses.
+  std::vector<WindowEvent> pump();
+  /// True while the key with SDL scancode `scancode` is held.
+  bool key_held(int scancode) const;
+  /// Shows an 8-bit BGR frame (scaled to the window).
+  void show(const cv::Mat& frame);
+  const engine::Camera& camera() const { return camera_; }
+  void reset_camera() { camera_ = preset_; }
+  /// Where in the window (x in [0, 1]) the left button was last clicked without dragging, or
+  /// -1; cleared by reading.
+  double take_click();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+  engine::Camera camera_, preset_;
+};
+
+/// Options of `sensei replay --view` and `--video`.
+struct ReplayViewOptions {
+  std::string camera;  ///< preset or free camera; "" for the scene's default
+  cv::Size size{960, 720};
+};
+
+/// Plays `demo` in the live window: Space pause, . and , (or Right/Left) one frame forward/back,
+/// PageUp/PageDown 1 s, Home/End, click the timeline to scrub, = and - speed, R reset view, Esc or
+/// Q quit. Returns the number of distinct frames shown. Throws InputError when there is no display.
+int view_replay(const engine::Scene& scene, const Demonstration& demo,
+                const ReplayViewOptions& options);
+
+/// Renders `demo`'s replay at 30 frames per simulated second into `video` (MP4, via a temporary
+/// file: never half-written) while checking it; returns the replay result and sets `frames`.
+ReplayResult replay_to_video(const engine::Scene& scene, const Demonstration& demo,
+                             const std::string& video, const ReplayViewOptions& options,
+                             int* frames);
+
+}  // namespace sensei::app
