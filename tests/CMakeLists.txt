@@ -49,3 +49,12 @@ sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp
 add_dependencies(app_tests sensei)
 
 add_subdirectory(bench)
+
+# The live window under Xvfb, driven by xdotool (skipped when either is missing).
+find_package(X11 REQUIRED)
+add_executable(x11_grab app/x11_grab.cpp)
+target_link_libraries(x11_grab PRIVATE X11::X11 opencv_core opencv_imgcodecs)
+sensei_test(live_tests SOURCES app/live_test.cpp app/input_config_test.cpp
+  LIBS sensei_app_lib nlohmann_json::nlohmann_json)
+target_compile_definitions(live_tests PRIVATE X11_GRAB_BINARY="$<TARGET_FILE:x11_grab>")
+add_dependencies(live_tests sensei x11_grab)

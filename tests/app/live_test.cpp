@@ -1,0 +1,365 @@
+// The live window for real: an Xvfb display per test suite, xdotool holding keys in the window
+// while `sensei record --input keyboard` runs, then the recording read back and replay-checked.
+// Also the clear errors of missing devices and displays, and replay --video / --view.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
+#include <sstream>
+#include <string>
+#include <thread>
+
+#include "recording.hpp"
+
+namespace sensei::app {
+namespace {
+
+std::string slurp(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string scratch() {
+  static const std::string dir = [] {
+    const auto d =
+        std::filesystem::temp_directory_path() / ("sensei-live-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d.string();
+  }();
+  return dir;
+}
+
+bool have(const std::string& program) {
+  return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;
+}
+
+struct Result {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+// A child running `command` under /bin/sh with stdout and stderr to files.
+class Child {
+ public:
+  explicit Child(const std::string& command) {
+    static int counter = 0;
+    base_ = scratch() + "/child" + std::to_string(++counter);
+    const std::string full = command + " >'" + base_ + ".out' 2>'" + base_ + ".err' </dev/null";
+    pid_ = ::fork();
+    if (pid_ == 0) {
+      ::setpgid(0, 0);
+      ::execl("/bin/sh", "sh", "-c", full.c_str(), static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+  }
+  ~Child() {
+    if (pid_ > 0 && !done_) {
+      ::kill(-pid_, SIGKILL);
+      ::waitpid(pid_, nullptr, 0);
+    }
+  }
+  // Waits up to `seconds`; kills the child (and its group) when it takes longer.
+  Result wait(double seconds) {
+    Result r;
+    int status = 0;
+    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+    while (::waitpid(pid_, &status, WNOHANG) == 0) {
+      if (std::chrono::steady_clock::now() > until) {
+        ::kill(-pid_, SIGKILL);
+        ::waitpid(pid_, &status, 0);
+        done_ = true;
+        r.err = "timed out after " + std::to_string(seconds) + " s; " + slurp(base_ + ".err");
+        return r;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(50));
+    }
+    done_ = true;
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = slurp(base_ + ".out");
+    r.err = slurp(base_ + ".err");
+    return r;
+  }
+
+ private:
+  pid_t pid_ = -1;
+  bool done_ = false;
+  std::string base_;
+};
+
+Result run(const std::string& command, double seconds = 300) {
+  return Child(command).wait(seconds);
+}
+
+const std::string kSensei = std::string("'") + SENSEI_BINARY + "'";
+
+class LiveWindowTest : public ::testing::Test {
+ protected:
+  // One Xvfb for the suite; it picks a free display number and writes it to a pipe when ready.
+  static void SetUpTestSuite() {
+    if (!have("Xvfb") || !have("xdotool")) return;
+    int fds[2];
+    if (::pipe(fds) != 0) return;
+    xvfb_ = ::fork();
+    if (xvfb_ == 0) {
+      ::close(fds[0]);
+      ::dup2(fds[1], 1);  // Xvfb writes the display number to stdout when it is ready
+      ::close(fds[1]);
+      const int log = ::open((scratch() + "/xvfb.log").c_str(), O_WRONLY | O_CREAT, 0644);
+      ::dup2(log, 2);
+      ::execlp("Xvfb", "Xvfb", "-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten",
+               "tcp", static_cast<char*>(nullptr));
+      ::_exit(127);
+    }
+    ::close(fds[1]);
+    pollfd p{fds[0], POLLIN, 0};
+    char text[32] = {0};
+    // Read up to the newline, and keep the pipe open: Xvfb exits when it cannot write it all.
+    std::size_t got = 0;
+    while (got < sizeof text - 1 && ::poll(&p, 1, 30000) == 1) {
+      const ssize_t n = ::read(fds[0], text + got, sizeof text - 1 - got);
+      if (n <= 0) break;
+      got += static_cast<std::size_t>(n);
+      if (std::string(text, got).find('\n') != std::string::npos) {
+        display_ = ":" + std::to_string(std::atoi(text));
+        break;
+      }
+    }
+    pipe_ = fds[0];
+  }
+  static void TearDownTestSuite() {
+    if (xvfb_ > 0) {
+      ::kill(xvfb_, SIGTERM);
+      ::waitpid(xvfb_, nullptr, 0);
+    }
+    if (pipe_ >= 0) ::close(pipe_);
+  }
+  void SetUp() override {
+    if (display_.empty()) GTEST_SKIP() << "needs Xvfb and xdotool";
+  }
+  std::string env() const { return "DISPLAY=" + display_ + " "; }
+  // Runs xdotool on the test display; true on success.
+  bool xdotool(const std::string& args) const {
+    return std::system((env() + "xdotool " + args + " >/dev/null 2>&1").c_str()) == 0;
+  }
+  // The id of the window whose title contains `title`, waiting up to a minute.
+  std::string window(const std::string& title) const {
+    const Result r =
+        run(env() + "timeout 60 xdotool search --sync --onlyvisible --name '" + title + "'", 70);
+    std::string id = r.out.substr(0, r.out.find('\n'));
+    return id;
+  }
+  static std::string display_;
+  static pid_t xvfb_;
+  static int pipe_;
+};
+int LiveWindowTest::pipe_ = -1;
+std::string LiveWindowTest::display_;
+pid_t LiveWindowTest::xvfb_ = -1;
+
+TEST_F(LiveWindowTest, HeldKeysMoveTheProbeAndTheRecordingReplaysBitForBit) {
+  const std::string demo = scratch() + "/keys.demo";
+  Child record(env() + kSensei +
+               " record cube6 --task cube6-L1-M1 --input keyboard --size 480x360 --out '" + demo +
+               "'");
+  const std::string id = window("sensei record");
+  ASSERT_FALSE(id.empty()) << record.wait(5).err;
+  ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+  ASSERT_TRUE(xdotool("keydown Left"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  ASSERT_TRUE(xdotool("keyup Left"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ASSERT_TRUE(xdotool("keydown Next"));  // Page Down: -z
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  ASSERT_TRUE(xdotool("keyup Next"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  const std::string shot = scratch() + "/live.png";
+  const bool grabbed =
+      std::system(("'" + std::string(X11_GRAB_BINARY) + "' " + display_ + " '" + shot + "' " + id)
+                      .c_str()) == 0;
+  ASSERT_TRUE(xdotool("key Return"));  // finish
+  const Result r = record.wait(60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("finished"), std::string::npos) << r.out;
+
+  const Demonstration d = read_demonstration(demo);
+  EXPECT_EQ(d.device, "keyboard");
+  ASSERT_TRUE(d.complete);
+  EXPECT_EQ(d.status, "finished");
+  ASSERT_GT(d.steps.size(), 10u);
+  EXPECT_TRUE(d.steps.back().command.finish);
+  // Left (-x) first, then Page Down (-z), never together, nothing else.
+  int left = 0, down = 0, last_left = -1, first_down = -1;
+  for (std::size_t k = 0; k < d.steps.size(); ++k) {
+    const InputCommand& c = d.steps[k].command;
+    EXPECT_EQ(c.velocity.y(), 0.0) << k;
+    EXPECT_EQ(c.angular, Eigen::Vector3d::Zero()) << k;
+    EXPECT_FALSE(c.velocity.x() != 0 && c.velocity.z() != 0) << k;
+    EXPECT_LE(c.velocity.x(), 0.0) << k;
+    EXPECT_LE(c.velocity.z(), 0.0) << k;
+    if (c.velocity.x() < 0) ++left, last_left = static_cast<int>(k);
+    if (c.velocity.z() < 0) {
+      ++down;
+      if (first_down < 0) first_down = static_cast<int>(k);
+    }
+  }
+  EXPECT_GT(left, 0);
+  EXPECT_GT(down, 0);
+  EXPECT_LT(last_left, first_down);
+  const engine::Pose start = d.steps.front().pose, end = d.steps.back().pose;
+  const double gain = 0.05, dt = d.time_step;  // default linear gain, m/s
+  EXPECT_NEAR(end.position.x() - start.position.x(), -gain * dt * (left - 1), 1e-9);
+  EXPECT_NEAR(end.position.z() - start.position.z(), -gain * dt * down, 1e-9);
+  EXPECT_EQ(end.position.y(), start.position.y());
+  EXPECT_LT(end.position.x(), start.position.x() - 0.01);  // held ~1 s at 0.05 m/s
+
+  const Result check = run(kSensei + " replay '" + demo + "' --check");
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_NE(check.out.find("identical"), std::string::npos) << check.out;
+
+  // The window showed rendered frames (not a blank surface).
+  ASSERT_TRUE(grabbed);
+  const cv::Mat image = cv::imread(shot);
+  ASSERT_FALSE(image.empty());
+  EXPECT_EQ(image.cols, 480);
+  cv::Scalar mean, deviation;
+  cv::meanStdDev(image, mean, deviation);
+  EXPECT_GT(deviation[0] + deviation[1] + deviation[2], 20.0);
+}
+
+TEST_F(LiveWindowTest, DiscardRecordsTheTakeAgainAndEscapeEndsItDiscarded) {
+  const std::string demo = scratch() + "/redo.demo";
+  Child record(env() + kSensei +
+               " record cube6 --task cube6-L1-M1 --input keyboard --size 320x240 --out '" + demo +
+               "'");
+  const std::string id = window("sensei record");
+  ASSERT_FALSE(id.empty()) << record.wait(5).err;
+  ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(xdotool("key BackSpace"));  // discard and redo
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(xdotool("key Escape"));  // quit: discarded, no redo
+  const Result r = record.wait(60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("take 1 discarded; recording again"), std::string::npos) << r.err;
+  const Demonstration d = read_demonstration(demo);
+  EXPECT_TRUE(d.complete);
+  EXPECT_EQ(d.status, "discarded");
+}
+
+TEST_F(LiveWindowTest, ReplayViewScrubsToTheEnd) {
+  const std::string demo = scratch() + "/view.demo";
+  ASSERT_EQ(
+      run(kSensei + " record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out '" +
+          demo + "'")
+          .exit_code,
+      0);
+  const std::size_t steps = read_demonstration(demo).steps.size();
+  Child view(env() + kSensei + " replay '" + demo + "' --view --size 320x240");
+  const std::string id = window("sensei replay");
+  ASSERT_FALSE(id.empty()) << view.wait(5).err;
+  ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+  ASSERT_TRUE(xdotool("key space period period comma End"));  // pause, steps, scrub
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_TRUE(xdotool("key Escape"));
+  const Result r = view.wait(60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("closed at step " + std::to_string(steps) + " of " + std::to_string(steps)),
+            std::string::npos)
+      << r.out;
+}
+
+TEST(LiveDevices, MissingDisplayAndDevicesAreClearErrors) {
+  const std::string out = scratch() + "/never.demo";
+  const std::string record = " record cube6 --task cube6-L1-M1 --out '" + out + "' --input ";
+  const Result keyboard = run("env -u DISPLAY -u WAYLAND_DISPLAY " + kSensei + record + "keyboard");
+  EXPECT_EQ(keyboard.exit_code, 3);
+  EXPECT_NE(keyboard.err.find("--input keyboard: cannot open the live window"), std::string::npos)
+      << keyboard.err;
+  EXPECT_NE(keyboard.err.find("DISPLAY"), std::string::npos) << keyboard.err;
+  const Result gamepad = run(kSensei + record + "gamepad");
+  EXPECT_EQ(gamepad.exit_code, 3);
+  EXPECT_NE(gamepad.err.find("--input gamepad: SDL finds no game controller"), std::string::npos)
+      << gamepad.err;
+  if (!std::filesystem::exists("/var/run/spnav.sock")) {
+    const Result spacemouse = run(kSensei + record + "spacemouse");
+    EXPECT_EQ(spacemouse.exit_code, 3);
+    EXPECT_NE(spacemouse.err.find("--input spacemouse: cannot connect to spacenavd"),
+              std::string::npos)
+        << spacemouse.err;
+  }
+  const Result view =
+      run("env -u DISPLAY -u WAYLAND_DISPLAY " + kSensei + " replay '" + out + "' --view");
+  EXPECT_EQ(view.exit_code, 3);  // the demo does not exist: named before any window
+  for (const Result& r : {keyboard, gamepad})
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
+  EXPECT_FALSE(std::filesystem::exists(out));
+
+  // A bad input config is a bad input file (exit 3), named with its field, before any window.
+  const std::string config = scratch() + "/bad-config.json";
+  std::ofstream(config) << R"({"format": "sensei-input-config", "version": 1,
+                              "keyboard": {"events": {"finish": "Enterr"}}})";
+  const Result bad =
+      run("env -u DISPLAY " + kSensei + record + "keyboard --input-config '" + config + "'");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.err.find(config + ": keyboard.events.finish: unknown key name \"Enterr\""),
+            std::string::npos)
+      << bad.err;
+  const Result script =
+      run(kSensei + record + "script:cube6-L1-M1 --input-config '" + config + "'");
+  EXPECT_EQ(script.exit_code, 3);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+TEST(ReplayVideo, WritesAValidMp4AndNeverAHalfWrittenOne) {
+  const std::string demo = scratch() + "/video.demo", mp4 = scratch() + "/replay.mp4";
+  ASSERT_EQ(
+      run(kSensei + " record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out '" +
+          demo + "'")
+          .exit_code,
+      0);
+  const Result r = run("env -u DISPLAY " + kSensei + " replay '" + demo +
+                       "' --check --json --size 320x240 --video '" + mp4 + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["identical"].get<bool>());
+  const int frames = j["video_frames"].get<int>();
+  EXPECT_GT(frames, 10);
+  cv::VideoCapture capture(mp4);
+  ASSERT_TRUE(capture.isOpened());
+  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT)), frames);
+  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH)), 320);
+  cv::Mat first;
+  EXPECT_TRUE(capture.read(first));
+  EXPECT_FALSE(std::filesystem::exists(mp4 + ".partial.mp4"));
+
+  // A replay that fails (recorded in another scene) leaves no video and no temporary file.
+  const std::string never = scratch() + "/never.mp4";
+  const Result foreign =
+      run(kSensei + " replay '" + demo + "' --scene cube6 --video '" + never + "'");
+  EXPECT_EQ(foreign.exit_code, 3) << foreign.err;
+  EXPECT_FALSE(std::filesystem::exists(never));
+  EXPECT_FALSE(std::filesystem::exists(never + ".partial.mp4"));
+  // An interrupted render leaves no video either: kill it while it renders.
+  Child slow(kSensei + " replay '" + demo + "' --size 1280x960 --video '" + never + "'");
+  for (int i = 0; i < 200 && !std::filesystem::exists(never + ".partial.mp4"); ++i)
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  const Result killed = slow.wait(0.05);
+  (void)killed;
+  EXPECT_FALSE(std::filesystem::exists(never)) << "a killed render left " << never;
+}
+
+}  // namespace
+}  // namespace sensei::app
