@@ -214,8 +214,9 @@ class Live : public LiveDevice {
     help_ = {"keys: x " + pair(0) + "  y " + pair(1) + "  z " + pair(2) + "  turn " + pair(3) +
                  " " + pair(4) + " " + pair(5),
              key("finish") + " finish  " + key("discard") + " redo  " + key("pause") + " pause  " +
-                 key("speed_up") + " " + key("speed_down") + " speed  " + key("reset_view") +
-                 " view  " + key("quit") + " quit  mouse: orbit, zoom"};
+                 key("speed_up") + " " + key("speed_down") + " speed",
+             key("reset_view") + " reset view  " + key("quit") +
+                 " quit  mouse: drag to orbit, wheel to zoom"};
   }
 
   std::string name() const override { return spec_; }
@@ -261,7 +262,9 @@ class Live : public LiveDevice {
     if (!renderer_) {
       renderer_ = std::make_unique<TaskFrameRenderer>(scene_, task_, sim, options_.size);
     }
-    if (state_ && seconds_since(last_frame_) < 1.0 / 30) return;
+    // 30 frames/s; when the simulation falls behind real time, 5 frames/s until it catches up.
+    const bool behind = seconds_since(anchor_wall_) > (sim.time() - anchor_sim_) / speed_ + 0.02;
+    if (state_ && seconds_since(last_frame_) < (behind ? 0.2 : 1.0 / 30)) return;
     state_ = SimSnapshot::of(sim);
     draw();
   }
