@@ -259,6 +259,47 @@ TEST_F(LiveWindowTest, DiscardRecordsTheTakeAgainAndEscapeEndsItDiscarded) {
   EXPECT_EQ(d.status, "discarded");
 }
 
+std::size_t line_count(const std::string& file) {
+  const std::string text = slurp(file);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+TEST_F(LiveWindowTest, PauseHoldsTheSimulationAndIsFlushedAndRecorded) {
+  const std::string demo = scratch() + "/pause.demo";
+  Child record(env() + kSensei +
+               " record cube6 --task cube6-L1-M1 --input keyboard --size 320x240 --out '" + demo +
+               "'");
+  const std::string id = window("sensei record");
+  ASSERT_FALSE(id.empty()) << record.wait(5).err;
+  ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  ASSERT_TRUE(xdotool("key equal"));  // speed up
+  ASSERT_TRUE(xdotool("key space"));  // pause
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const std::size_t paused_lines = line_count(demo);
+  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  EXPECT_EQ(line_count(demo), paused_lines);  // nothing stepped while paused
+  ASSERT_TRUE(xdotool("key space"));          // resume
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(xdotool("key Return"));
+  const Result r = record.wait(60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const Demonstration d = read_demonstration(demo);
+  std::vector<int> pauses;
+  int speed_ups = 0;
+  for (std::size_t k = 0; k < d.steps.size(); ++k) {
+    if (d.steps[k].command.pause) pauses.push_back(static_cast<int>(k));
+    if (d.steps[k].command.speed_up) ++speed_ups;
+  }
+  EXPECT_EQ(speed_ups, 1);
+  ASSERT_EQ(pauses.size(), 2u);
+  // The pause step was flushed before the hold: the file had it (header + steps up to it).
+  EXPECT_EQ(paused_lines, static_cast<std::size_t>(pauses[0]) + 2);
+  EXPECT_EQ(pauses[1], pauses[0] + 1);  // resumed right after: nothing stepped in between
+  EXPECT_GT(d.steps.size(), static_cast<std::size_t>(pauses[1]) + 10);
+  EXPECT_EQ(run(kSensei + " replay '" + demo + "' --check").exit_code, 0);
+}
+
 TEST_F(LiveWindowTest, ReplayViewScrubsToTheEnd) {
   const std::string demo = scratch() + "/view.demo";
   ASSERT_EQ(
