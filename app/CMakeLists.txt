@@ -10,6 +10,7 @@ add_library(sensei_app_lib
   src/input_device.cpp
   src/recording.cpp
   src/demo_commands.cpp
+  src/demos_commands.cpp
   src/input_config.cpp
   src/live_view.cpp
   src/live_devices.cpp
