@@ -20,7 +20,12 @@
 #include <string>
 #include <thread>
 
+#include <SDL.h>
+
+#include "live_devices.hpp"
 #include "recording.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/scene_loader.hpp"
 
 namespace sensei::app {
 namespace {
@@ -219,9 +224,17 @@ TEST_F(LiveWindowTest, HeldKeysMoveTheProbeAndTheRecordingReplaysBitForBit) {
   EXPECT_GT(down, 0);
   EXPECT_LT(last_left, first_down);
   const engine::Pose start = d.steps.front().pose, end = d.steps.back().pose;
-  const double gain = 0.05, dt = d.time_step;  // default linear gain, m/s
-  EXPECT_NEAR(end.position.x() - start.position.x(), -gain * dt * (left - 1), 1e-9);
-  EXPECT_NEAR(end.position.z() - start.position.z(), -gain * dt * down, 1e-9);
+  // Each step moved the probe by its command (the default gain, 0.05 m/s per held key).
+  double dx = 0, dz = 0;
+  for (std::size_t k = 1; k < d.steps.size(); ++k) {
+    dx += d.steps[k].command.velocity.x() * d.time_step;
+    dz += d.steps[k].command.velocity.z() * d.time_step;
+    if (d.steps[k].command.velocity.x() != 0) {
+      EXPECT_EQ(d.steps[k].command.velocity.x(), -0.05) << k;
+    }
+  }
+  EXPECT_NEAR(end.position.x() - start.position.x(), dx, 1e-9);
+  EXPECT_NEAR(end.position.z() - start.position.z(), dz, 1e-9);
   EXPECT_EQ(end.position.y(), start.position.y());
   EXPECT_LT(end.position.x(), start.position.x() - 0.01);  // held ~1 s at 0.05 m/s
 
@@ -320,6 +333,55 @@ TEST_F(LiveWindowTest, ReplayViewScrubsToTheEnd) {
   EXPECT_NE(r.out.find("closed at step " + std::to_string(steps) + " of " + std::to_string(steps)),
             std::string::npos)
       << r.out;
+}
+
+// The gamepad device in this process, fed by an SDL virtual game controller.
+TEST_F(LiveWindowTest, GamepadSticksAndButtonsDriveTheCommand) {
+  ::setenv("DISPLAY", display_.c_str(), 1);
+  ASSERT_EQ(SDL_InitSubSystem(SDL_INIT_GAMECONTROLLER), 0) << SDL_GetError();
+  const int index = SDL_JoystickAttachVirtual(
+      SDL_JOYSTICK_TYPE_GAMECONTROLLER, SDL_CONTROLLER_AXIS_MAX, SDL_CONTROLLER_BUTTON_MAX, 0);
+  ASSERT_GE(index, 0) << SDL_GetError();
+  SDL_Joystick* joystick = SDL_JoystickOpen(index);
+  ASSERT_NE(joystick, nullptr) << SDL_GetError();
+  const engine::Scene scene =
+      engine::load_scene(std::string(SENSEI_ASSETS_DIR) + "/scenes/cube6.json");
+  const engine::DemonstrationTask task =
+      engine::read_task(std::string(SENSEI_ASSETS_DIR) + "/tasks/cube6-L1-M1.json", scene);
+  LiveOptions options;
+  options.size = {160, 120};
+  {
+    auto device = open_live_device("gamepad", scene, task, options);
+    EXPECT_EQ(device->name(), "gamepad");
+    const double dt = scene.simulation.time_step;
+    SDL_JoystickSetVirtualAxis(joystick, SDL_CONTROLLER_AXIS_LEFTX, 32767);    // full right
+    SDL_JoystickSetVirtualAxis(joystick, SDL_CONTROLLER_AXIS_LEFTY, 2000);     // in the dead zone
+    SDL_JoystickSetVirtualAxis(joystick, SDL_CONTROLLER_AXIS_RIGHTX, -16384);  // half left
+    InputCommand c = device->poll(0.0, dt);
+    EXPECT_NEAR(c.velocity.x(), 0.05, 1e-12);  // default gain at full deflection
+    EXPECT_EQ(c.velocity.y(), 0.0);
+    EXPECT_NEAR(c.angular.z(), -0.5 * (0.5 - 0.15) / 0.85, 1e-3);
+    EXPECT_FALSE(c.finish);
+    SDL_JoystickSetVirtualButton(joystick, SDL_CONTROLLER_BUTTON_A, 1);  // finish
+    c = device->poll(dt, dt);
+    EXPECT_TRUE(c.finish);
+    SDL_JoystickSetVirtualButton(joystick, SDL_CONTROLLER_BUTTON_A, 0);
+    SDL_JoystickSetVirtualButton(joystick, SDL_CONTROLLER_BUTTON_B, 1);  // discard and redo
+    c = device->poll(2 * dt, dt);
+    EXPECT_TRUE(c.discard);
+    EXPECT_TRUE(device->redo_requested());
+  }
+  SDL_JoystickClose(joystick);
+  SDL_JoystickDetachVirtual(index);
+  // Asking for a controller index that does not exist names it.
+  options.config.gamepad_index = 7;
+  try {
+    open_live_device("gamepad", scene, task, options);
+    ADD_FAILURE() << "opened controller 7";
+  } catch (const engine::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("no game controller 7"), std::string::npos) << e.what();
+  }
+  SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
 }
 
 TEST(LiveDevices, MissingDisplayAndDevicesAreClearErrors) {
