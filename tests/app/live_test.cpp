@@ -5,12 +5,16 @@
 #include <gtest/gtest.h>
 #include <poll.h>
 #include <signal.h>
+#include <sys/socket.h>
+#include <sys/un.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <chrono>
+#include <cstddef>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -45,6 +49,21 @@ std::string scratch() {
     return d.string();
   }();
   return dir;
+}
+
+std::size_t line_count(const std::string& file) {
+  const std::string text = slurp(file);
+  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
+}
+
+// Waits (up to a minute) until the recording in `file` has `steps` step records on disk: the
+// simulation is built and stepping, so keys from now on act on it.
+bool wait_for_steps(const std::string& file, std::size_t steps) {
+  for (int i = 0; i < 1200; ++i) {
+    if (line_count(file) >= steps + 1) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
 }
 
 bool have(const std::string& program) {
@@ -112,9 +131,26 @@ const std::string kSensei = std::string("'") + SENSEI_BINARY + "'";
 
 class LiveWindowTest : public ::testing::Test {
  protected:
-  // One Xvfb for the suite; it picks a free display number and writes it to a pipe when ready.
+  // True when display `n` is taken here or by anyone sharing this network namespace (X servers
+  // also listen on the abstract socket "@/tmp/.X11-unix/X<n>", which clients try first).
+  static bool display_taken(int n) {
+    if (std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock")) return true;
+    const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
+    sockaddr_un address{};
+    address.sun_family = AF_UNIX;
+    const std::string name = "/tmp/.X11-unix/X" + std::to_string(n);
+    std::memcpy(address.sun_path + 1, name.data(), name.size());
+    const bool taken =
+        ::connect(fd, reinterpret_cast<const sockaddr*>(&address),
+                  static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name.size())) == 0;
+    ::close(fd);
+    return taken;
+  }
+  // One Xvfb for the suite on a display nobody uses; it writes the number to a pipe when ready.
   static void SetUpTestSuite() {
     if (!have("Xvfb") || !have("xdotool")) return;
+    int number = 200 + static_cast<int>(::getpid() % 3000);
+    while (display_taken(number)) ++number;
     int fds[2];
     if (::pipe(fds) != 0) return;
     xvfb_ = ::fork();
@@ -124,8 +160,9 @@ class LiveWindowTest : public ::testing::Test {
       ::close(fds[1]);
       const int log = ::open((scratch() + "/xvfb.log").c_str(), O_WRONLY | O_CREAT, 0644);
       ::dup2(log, 2);
-      ::execlp("Xvfb", "Xvfb", "-displayfd", "1", "-screen", "0", "1280x1024x24", "-nolisten",
-               "tcp", static_cast<char*>(nullptr));
+      const std::string display = ":" + std::to_string(number);
+      ::execlp("Xvfb", "Xvfb", display.c_str(), "-displayfd", "1", "-screen", "0", "1280x1024x24",
+               "-nolisten", "tcp", static_cast<char*>(nullptr));
       ::_exit(127);
     }
     ::close(fds[1]);
@@ -182,6 +219,7 @@ TEST_F(LiveWindowTest, HeldKeysMoveTheProbeAndTheRecordingReplaysBitForBit) {
   const std::string id = window("sensei record");
   ASSERT_FALSE(id.empty()) << record.wait(5).err;
   ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+  ASSERT_TRUE(wait_for_steps(demo, 5));
   ASSERT_TRUE(xdotool("keydown Left"));
   std::this_thread::sleep_for(std::chrono::milliseconds(1200));
   ASSERT_TRUE(xdotool("keyup Left"));
@@ -260,7 +298,7 @@ TEST_F(LiveWindowTest, DiscardRecordsTheTakeAgainAndEscapeEndsItDiscarded) {
   const std::string id = window("sensei record");
   ASSERT_FALSE(id.empty()) << record.wait(5).err;
   ASSERT_TRUE(xdotool("windowfocus --sync " + id));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(wait_for_steps(demo, 5));
   ASSERT_TRUE(xdotool("key BackSpace"));  // discard and redo
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_TRUE(xdotool("key Escape"));  // quit: discarded, no redo
@@ -272,11 +310,6 @@ TEST_F(LiveWindowTest, DiscardRecordsTheTakeAgainAndEscapeEndsItDiscarded) {
   EXPECT_EQ(d.status, "discarded");
 }
 
-std::size_t line_count(const std::string& file) {
-  const std::string text = slurp(file);
-  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
-}
-
 TEST_F(LiveWindowTest, PauseHoldsTheSimulationAndIsFlushedAndRecorded) {
   const std::string demo = scratch() + "/pause.demo";
   Child record(env() + kSensei +
@@ -285,7 +318,7 @@ TEST_F(LiveWindowTest, PauseHoldsTheSimulationAndIsFlushedAndRecorded) {
   const std::string id = window("sensei record");
   ASSERT_FALSE(id.empty()) << record.wait(5).err;
   ASSERT_TRUE(xdotool("windowfocus --sync " + id));
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  ASSERT_TRUE(wait_for_steps(demo, 5));
   ASSERT_TRUE(xdotool("key equal"));  // speed up
   ASSERT_TRUE(xdotool("key space"));  // pause
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
