@@ -85,3 +85,12 @@ sensei_test(app_task_tests SOURCES app/task_commands_test.cpp LIBS nlohmann_json
 add_dependencies(app_task_tests sensei)
 
 add_subdirectory(bench)
+
+# The live window under Xvfb, driven by xdotool (skipped when either is missing).
+find_package(X11 REQUIRED)
+add_executable(x11_grab app/x11_grab.cpp)
+target_link_libraries(x11_grab PRIVATE X11::X11 opencv_core opencv_imgcodecs)
+sensei_test(live_tests SOURCES app/live_test.cpp app/input_config_test.cpp
+  LIBS sensei_app_lib nlohmann_json::nlohmann_json SDL2::SDL2)
+target_compile_definitions(live_tests PRIVATE X11_GRAB_BINARY="$<TARGET_FILE:x11_grab>")
+add_dependencies(live_tests sensei x11_grab)
