@@ -104,7 +104,7 @@ std::string scene_hash(const engine::Scene& scene) {
 }
 
 Demonstration record_demonstration(const engine::Scene& scene,
-                                   const engine::DemonstrationTask& task, InputDevice& device,
+                                   const engine::DemonstrationTask& given_task, InputDevice& device,
                                    const std::string& out, bool force, double max_seconds) {
   if (std::filesystem::exists(out) && !force) {
     throw InputError(out, "", "a demonstration already exists here (pass --force to overwrite it)");
@@ -113,7 +113,12 @@ Demonstration record_demonstration(const engine::Scene& scene,
   demo.file = out;
   demo.scene_name = scene.name;
   demo.scene_hash = scene_hash(scene);
-  demo.task_json = engine::format_task(task, scene);
+  demo.task_json = engine::format_task(given_task, scene);
+  // Simulate the task exactly as a replay will read it back from the file: reading normalises
+  // axes and normals, which can change their last bits, so the task given and the task written
+  // may differ in the last digit.
+  const engine::DemonstrationTask task =
+      engine::task_from_json(json::parse(demo.task_json), out + ": task", scene);
   demo.device = device.name();
   demo.time_step = scene.simulation.time_step;
   demo.software_version = kVersion;

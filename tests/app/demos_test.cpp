@@ -88,6 +88,23 @@ TEST_F(DemosTest, RepairRefusesCorruptionAndSaysWhere) {
   EXPECT_NE(s.err.find("scene_hash"), std::string::npos) << s.err;
 }
 
+TEST(Recording, ATaskWhoseAxesReadBackDifferentlyStillReplaysBitForBit) {
+  // Reading a task normalises its axis and normals, so the task as given and as written to the
+  // recording can differ in the last bits; the recorder must simulate the one a replay reads.
+  auto task = nlohmann::json::parse(slurp(asset_path("tasks/cube6-L1-M1.json")));
+  task["name"] = "awkward";
+  task["start"]["axis"] = {-0.3, -0.29999999999999993, 0.0012345678901234567};
+  task["collision_planes"][0]["normal"] = {1.234567e-7, 9.87e-8, -0.3333333333333333};
+  const std::string dir = scratch() + "/awkward";
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir + "/task.json") << task.dump();
+  const RunResult r = run_sensei("record cube6 --task " + dir + "/task.json --input " +
+                                 "script:cube6-L1-M1 --out " + dir + "/a.demo");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const RunResult check = run_sensei("replay " + dir + "/a.demo --check");
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+}
+
 TEST_F(DemosTest, ListAndShowDescribeEveryFile) {
   const std::string list_dir = dir_ + "/list";
   std::filesystem::create_directories(list_dir);
