@@ -1,7 +1,11 @@
 # sensei::learning — trajectory sampling, demonstration optimizer, PIIRL, active learning.
 add_library(sensei_learning
   src/smooth_noise.cpp
+  src/path_sampler.cpp
+  src/demonstration_samples.cpp
+  src/recovery.cpp
 )
 add_library(sensei::learning ALIAS sensei_learning)
 target_include_directories(sensei_learning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(sensei_learning PUBLIC sensei::engine Eigen3::Eigen)
+target_link_libraries(sensei_learning PUBLIC sensei::engine Eigen3::Eigen
+  PRIVATE NLopt::nlopt TBB::tbb)

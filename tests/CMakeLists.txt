@@ -42,7 +42,14 @@ sensei_test(engine_tests
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
 
-sensei_test(learning_tests SOURCES learning/smooth_noise_test.cpp LIBS sensei::learning)
+sensei_test(learning_tests
+  SOURCES
+    learning/smooth_noise_test.cpp
+    learning/path_sampler_test.cpp
+    learning/demonstration_samples_test.cpp
+    learning/recovery_test.cpp
+    engine/test_scenes.cpp
+  LIBS sensei::learning TBB::tbb)
 sensei_test(planning_tests SOURCES planning/topology_test.cpp LIBS sensei::planning)
 sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)

@@ -1,0 +1,114 @@
+#pragma once
+/// \file
+/// \brief Sensitivity recovery from demonstrations and their samples (seed Sec. 4.3, Eq. 1; PIIRL,
+/// Kalakrishnan et al., ICRA 2013), solved with NLopt using analytic gradients.
+///
+/// Features are first divided by the largest feature value of all demonstrations and samples
+/// (seed Sec. 5.1), so recovery does not depend on their units. A demonstration whose features are
+/// all zero carries no information and is dropped with a note (seed Sec. 4.3), as is one whose
+/// samples are all free of deformation or that has no samples. An object with no feature in any
+/// remaining demonstration or sample is unidentifiable (seed Sec. 4.2): it is left out of the
+/// optimisation and gets no value.
+///
+/// Forms (S: sensitivities of the identifiable objects, V_k demonstration k, V_kl its sample l):
+/// - ratio (the seed's Eq. 1): minimise sum_k S.V_k / sum_l S.V_kl.
+/// - loglik (PIIRL proper): minimise sum_k -log P_k + l1 * sum_i S_i, where
+///   P_k = exp(-S.V_k) / (exp(-S.V_k) + sum_l exp(-S.V_kl)) (the demonstration is one of the
+///   alternatives, so P_k <= 1 and the objective is bounded below).
+/// Both over the box [lower, upper]^n from S = start.
+
+#include <optional>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "sensei/learning/demonstration_samples.hpp"
+
+namespace sensei::learning {
+
+enum class RecoveryForm { kRatio, kLogLikelihood };
+
+/// "ratio" / "loglik".
+std::string form_name(RecoveryForm form);
+
+/// \brief Settings of recover().
+struct RecoverySettings {
+  RecoveryForm form = RecoveryForm::kRatio;
+  double lower = 0.1;                  ///< lower bound of every S (> 0)
+  double upper = 1000;                 ///< upper bound (> lower)
+  double start = 500;                  ///< initial S of every object (clamped into the bounds)
+  double l1 = 0.0;                     ///< loglik only: L1 weight on S (PIIRL's regulariser), >= 0
+  std::string algorithm = "LD_SLSQP";  ///< an NLopt gradient algorithm: LD_SLSQP, LD_MMA, LD_LBFGS
+  double xtol_rel = 1e-10;             ///< NLopt relative tolerance on S
+  double ftol_rel = 1e-14;             ///< NLopt relative tolerance on the objective
+  int max_evaluations = 20000;         ///< NLopt evaluation limit
+};
+
+/// \brief The normalised, filtered problem recovery solves.
+struct RecoveryProblem {
+  double normalisation = 0.0;             ///< the largest feature value the inputs were divided by
+  std::vector<int> objects;               ///< identifiable object indices (the variables, in order)
+  std::vector<int> demos;                 ///< indices of the demonstrations kept
+  std::vector<std::vector<double>> demo;  ///< per kept demo: V_k over `objects`
+  std::vector<std::vector<std::vector<double>>> samples;  ///< per kept demo: V_kl over `objects`
+  std::vector<std::string> notes;                         ///< why demonstrations were dropped, etc.
+};
+
+/// Normalises and filters `sets` (features for `object_count` objects each).
+/// Throws std::invalid_argument when a feature vector has the wrong size or a negative or
+/// non-finite value.
+RecoveryProblem make_problem(const std::vector<FeatureSet>& sets, std::size_t object_count);
+
+/// The ratio objective at `s` (one value per problem object); fills `gradient` when non-null.
+double ratio_objective(const RecoveryProblem& problem, const std::vector<double>& s,
+                       std::vector<double>* gradient);
+/// The loglik objective at `s`, with L1 weight `l1`; fills `gradient` when non-null.
+double loglik_objective(const RecoveryProblem& problem, const std::vector<double>& s, double l1,
+                        std::vector<double>* gradient);
+
+/// \brief Per demonstration, under the recovered S and normalised features.
+struct DemoMargin {
+  int demo = 0;
+  bool used = false;  ///< false when dropped (see `note`)
+  std::string note;
+  int samples = 0;               ///< samples compared against
+  double demo_cost = 0.0;        ///< S.V_k
+  double min_sample_cost = 0.0;  ///< min_l S.V_kl
+  double mean_sample_cost = 0.0;
+  double margin = 0.0;      ///< min_sample_cost - demo_cost: > 0 when the demo beats all
+  int cheaper_samples = 0;  ///< samples with S.V_kl < S.V_k
+};
+
+/// \brief A preference a demonstration shows between its task's two objects (seed Sec. 4.2:
+/// the preferentially deformed object ranks below the avoided one).
+struct Preference {
+  int demo = 0;
+  int deformed = -1, avoided = -1;  ///< object indices
+  /// S[deformed] < S[avoided] under the recovered values; empty when either has no value.
+  std::optional<bool> consistent;
+};
+
+/// \brief The outcome of recover().
+struct RecoveryResult {
+  std::vector<std::optional<double>> sensitivities;  ///< per object; empty when unidentifiable
+  std::vector<int> unidentifiable;                   ///< object indices without a value
+  std::vector<int> ranking;  ///< identifiable objects, ascending S (ties: lower index first)
+  std::vector<Preference> preferences;  ///< from demonstrations with a known pair
+  double objective = 0.0;               ///< at the result
+  double start_objective = 0.0;         ///< at the start point
+  int evaluations = 0;                  ///< objective evaluations NLopt made
+  int nlopt_code = 0;                   ///< nlopt_result
+  std::string status;                   ///< e.g. "NLOPT_XTOL_REACHED"; "not run" when no variables
+  double normalisation = 0.0;
+  std::vector<DemoMargin> margins;  ///< one per input demonstration
+  std::vector<std::string> notes;
+};
+
+/// Recovers sensitivities from `sets` (one per demonstration). `pairs`, when not empty, gives
+/// each demonstration's task pair (object indices, -1 when unknown) for the preferences.
+/// Throws std::invalid_argument for bad settings (bounds, unknown algorithm) or bad features.
+RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_count,
+                       const RecoverySettings& settings,
+                       const std::vector<std::pair<int, int>>& pairs = {});
+
+}  // namespace sensei::learning

@@ -1,0 +1,287 @@
+#include "sensei/learning/recovery.hpp"
+
+#include <nlopt.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <stdexcept>
+
+namespace sensei::learning {
+namespace {
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+  double s = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+  return s;
+}
+
+bool all_zero(const std::vector<double>& v) {
+  return std::all_of(v.begin(), v.end(), [](double x) { return x == 0.0; });
+}
+
+void check_features(const std::vector<double>& f, std::size_t n, const std::string& what) {
+  if (f.size() != n) {
+    throw std::invalid_argument(what + ": expected " + std::to_string(n) + " features, got " +
+                                std::to_string(f.size()));
+  }
+  for (double x : f) {
+    if (!std::isfinite(x) || x < 0.0) {
+      throw std::invalid_argument(what + ": features must be finite and >= 0");
+    }
+  }
+}
+
+struct Callback {
+  const RecoveryProblem* problem;
+  const RecoverySettings* settings;
+  int evaluations = 0;
+};
+
+double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
+  auto* c = static_cast<Callback*>(data);
+  ++c->evaluations;
+  const std::vector<double> s(x, x + n);
+  std::vector<double> g;
+  const double f = c->settings->form == RecoveryForm::kRatio
+                       ? ratio_objective(*c->problem, s, grad ? &g : nullptr)
+                       : loglik_objective(*c->problem, s, c->settings->l1, grad ? &g : nullptr);
+  if (grad) std::copy(g.begin(), g.end(), grad);
+  return f;
+}
+
+}  // namespace
+
+std::string form_name(RecoveryForm form) {
+  return form == RecoveryForm::kRatio ? "ratio" : "loglik";
+}
+
+RecoveryProblem make_problem(const std::vector<FeatureSet>& sets, std::size_t object_count) {
+  RecoveryProblem p;
+  // The largest feature value over everything given.
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    check_features(sets[k].demo, object_count, "demonstration " + std::to_string(k));
+    for (const auto& s : sets[k].samples) {
+      check_features(s, object_count, "demonstration " + std::to_string(k) + " sample");
+      for (double x : s) p.normalisation = std::max(p.normalisation, x);
+    }
+    for (double x : sets[k].demo) p.normalisation = std::max(p.normalisation, x);
+  }
+  // Keep the demonstrations that carry information.
+  std::vector<int> kept;
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    const std::string name = "demonstration " + std::to_string(k);
+    if (all_zero(sets[k].demo)) {
+      p.notes.push_back(name + " dropped: it deforms nothing (V_k = 0 carries no information)");
+      continue;
+    }
+    if (sets[k].samples.empty()) {
+      p.notes.push_back(name + " dropped: it has no valid samples");
+      continue;
+    }
+    const bool samples_free = std::all_of(sets[k].samples.begin(), sets[k].samples.end(),
+                                          [](const std::vector<double>& s) { return all_zero(s); });
+    if (samples_free) {
+      p.notes.push_back(name +
+                        " dropped: none of its samples deforms anything, so it is no optimum");
+      continue;
+    }
+    kept.push_back(static_cast<int>(k));
+  }
+  // Identifiable objects: a feature somewhere in a kept demonstration or its samples.
+  std::vector<bool> seen(object_count, false);
+  for (int k : kept) {
+    for (std::size_t i = 0; i < object_count; ++i) seen[i] = seen[i] || sets[k].demo[i] > 0.0;
+    for (const auto& s : sets[k].samples) {
+      for (std::size_t i = 0; i < object_count; ++i) seen[i] = seen[i] || s[i] > 0.0;
+    }
+  }
+  for (std::size_t i = 0; i < object_count; ++i) {
+    if (seen[i]) p.objects.push_back(static_cast<int>(i));
+  }
+  auto restrict = [&](const std::vector<double>& f) {
+    std::vector<double> out;
+    out.reserve(p.objects.size());
+    for (int i : p.objects) out.push_back(f[i] / p.normalisation);
+    return out;
+  };
+  for (int k : kept) {
+    p.demos.push_back(k);
+    p.demo.push_back(restrict(sets[k].demo));
+    std::vector<std::vector<double>> samples;
+    samples.reserve(sets[k].samples.size());
+    for (const auto& s : sets[k].samples) samples.push_back(restrict(s));
+    p.samples.push_back(std::move(samples));
+  }
+  return p;
+}
+
+double ratio_objective(const RecoveryProblem& problem, const std::vector<double>& s,
+                       std::vector<double>* gradient) {
+  const std::size_t n = problem.objects.size();
+  if (gradient) gradient->assign(n, 0.0);
+  double f = 0.0;
+  std::vector<double> w(n);
+  for (std::size_t k = 0; k < problem.demo.size(); ++k) {
+    // sum_l S.V_kl = S.W_k with W_k = sum_l V_kl.
+    std::fill(w.begin(), w.end(), 0.0);
+    for (const auto& v : problem.samples[k]) {
+      for (std::size_t i = 0; i < n; ++i) w[i] += v[i];
+    }
+    const double num = dot(s, problem.demo[k]);
+    const double den = dot(s, w);
+    f += num / den;
+    if (gradient) {
+      for (std::size_t i = 0; i < n; ++i) {
+        (*gradient)[i] += (problem.demo[k][i] * den - num * w[i]) / (den * den);
+      }
+    }
+  }
+  return f;
+}
+
+double loglik_objective(const RecoveryProblem& problem, const std::vector<double>& s, double l1,
+                        std::vector<double>* gradient) {
+  const std::size_t n = problem.objects.size();
+  if (gradient) gradient->assign(n, 0.0);
+  double f = 0.0;
+  std::vector<double> costs;
+  for (std::size_t k = 0; k < problem.demo.size(); ++k) {
+    // Alternatives: the demonstration itself (j = 0) and its samples.
+    const auto& samples = problem.samples[k];
+    costs.assign(samples.size() + 1, 0.0);
+    costs[0] = dot(s, problem.demo[k]);
+    for (std::size_t l = 0; l < samples.size(); ++l) costs[l + 1] = dot(s, samples[l]);
+    // -log P_k = c_0 + log sum_j exp(-c_j), stably about the smallest cost.
+    const double c_min = *std::min_element(costs.begin(), costs.end());
+    double z = 0.0;
+    for (double c : costs) z += std::exp(-(c - c_min));
+    f += costs[0] - c_min + std::log(z);
+    if (gradient) {
+      for (std::size_t i = 0; i < n; ++i) (*gradient)[i] += problem.demo[k][i];
+      for (std::size_t j = 0; j < costs.size(); ++j) {
+        const double p = std::exp(-(costs[j] - c_min)) / z;
+        const auto& v = j == 0 ? problem.demo[k] : samples[j - 1];
+        for (std::size_t i = 0; i < n; ++i) (*gradient)[i] -= p * v[i];
+      }
+    }
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    f += l1 * s[i];
+    if (gradient) (*gradient)[i] += l1;
+  }
+  return f;
+}
+
+RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_count,
+                       const RecoverySettings& settings,
+                       const std::vector<std::pair<int, int>>& pairs) {
+  if (!(settings.lower > 0.0) || !(settings.upper > settings.lower) ||
+      !std::isfinite(settings.upper)) {
+    throw std::invalid_argument("bounds must satisfy 0 < lower < upper < infinity");
+  }
+  if (!std::isfinite(settings.start)) throw std::invalid_argument("start must be finite");
+  if (!(settings.l1 >= 0.0)) throw std::invalid_argument("l1 must be >= 0");
+  if (settings.max_evaluations < 1) throw std::invalid_argument("max_evaluations must be >= 1");
+  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(settings.algorithm.c_str());
+  if (static_cast<int>(algorithm) < 0 || settings.algorithm.rfind("LD_", 0) != 0) {
+    throw std::invalid_argument("unknown NLopt gradient algorithm \"" + settings.algorithm +
+                                "\" (e.g. LD_SLSQP, LD_MMA, LD_LBFGS)");
+  }
+  if (!pairs.empty() && pairs.size() != sets.size()) {
+    throw std::invalid_argument("pairs: expected one per demonstration");
+  }
+
+  const RecoveryProblem problem = make_problem(sets, object_count);
+  RecoveryResult result;
+  result.normalisation = problem.normalisation;
+  result.notes = problem.notes;
+  result.sensitivities.assign(object_count, std::nullopt);
+  const unsigned n = static_cast<unsigned>(problem.objects.size());
+  std::vector<double> s(n, std::clamp(settings.start, settings.lower, settings.upper));
+
+  if (n == 0 || problem.demos.empty()) {
+    result.status = "not run";
+    result.notes.push_back("nothing to optimise: no demonstration deforms any object");
+  } else {
+    Callback callback{&problem, &settings};
+    result.start_objective = nlopt_objective(n, s.data(), nullptr, &callback);
+    callback.evaluations = 0;
+    nlopt_opt opt = nlopt_create(algorithm, n);
+    if (opt == nullptr) throw std::runtime_error("NLopt: cannot create the optimiser");
+    nlopt_set_lower_bounds1(opt, settings.lower);
+    nlopt_set_upper_bounds1(opt, settings.upper);
+    nlopt_set_min_objective(opt, nlopt_objective, &callback);
+    nlopt_set_xtol_rel(opt, settings.xtol_rel);
+    nlopt_set_ftol_rel(opt, settings.ftol_rel);
+    nlopt_set_maxeval(opt, settings.max_evaluations);
+    double f = 0.0;
+    const nlopt_result code = nlopt_optimize(opt, s.data(), &f);
+    nlopt_destroy(opt);
+    result.nlopt_code = static_cast<int>(code);
+    result.status = std::string("NLOPT_") + nlopt_result_to_string(code);
+    result.evaluations = callback.evaluations;
+    // NLopt keeps the best point it found, also on roundoff-limited stops; recompute f there and
+    // hold the bounds exactly.
+    for (double& x : s) x = std::clamp(x, settings.lower, settings.upper);
+    result.objective = nlopt_objective(n, s.data(), nullptr, &callback);
+    for (unsigned j = 0; j < n; ++j) result.sensitivities[problem.objects[j]] = s[j];
+  }
+  for (std::size_t i = 0; i < object_count; ++i) {
+    if (!result.sensitivities[i]) result.unidentifiable.push_back(static_cast<int>(i));
+  }
+  result.ranking = problem.objects;
+  std::stable_sort(result.ranking.begin(), result.ranking.end(), [&](int a, int b) {
+    return *result.sensitivities[a] < *result.sensitivities[b];
+  });
+
+  // Margins, one per input demonstration.
+  std::vector<double> full(object_count, 0.0);
+  for (std::size_t i = 0; i < object_count; ++i) full[i] = result.sensitivities[i].value_or(0.0);
+  const double scale = problem.normalisation > 0.0 ? problem.normalisation : 1.0;
+  std::size_t next_kept = 0;
+  for (std::size_t k = 0; k < sets.size(); ++k) {
+    DemoMargin m;
+    m.demo = static_cast<int>(k);
+    m.used = next_kept < problem.demos.size() && problem.demos[next_kept] == static_cast<int>(k);
+    if (m.used) ++next_kept;
+    for (const auto& note : problem.notes) {
+      if (note.rfind("demonstration " + std::to_string(k) + " ", 0) == 0) m.note = note;
+    }
+    m.samples = static_cast<int>(sets[k].samples.size());
+    m.demo_cost = dot(full, sets[k].demo) / scale;
+    m.min_sample_cost = std::numeric_limits<double>::infinity();
+    double total = 0.0;
+    for (const auto& v : sets[k].samples) {
+      const double c = dot(full, v) / scale;
+      m.min_sample_cost = std::min(m.min_sample_cost, c);
+      total += c;
+      if (c < m.demo_cost) ++m.cheaper_samples;
+    }
+    if (sets[k].samples.empty()) m.min_sample_cost = 0.0;
+    m.mean_sample_cost = sets[k].samples.empty() ? 0.0 : total / sets[k].samples.size();
+    m.margin = m.min_sample_cost - m.demo_cost;
+    result.margins.push_back(m);
+  }
+
+  // Preferences the demonstrations show between their pair.
+  for (std::size_t k = 0; k < pairs.size(); ++k) {
+    const auto [a, b] = pairs[k];
+    if (a < 0 || b < 0 || a >= static_cast<int>(object_count) ||
+        b >= static_cast<int>(object_count) || sets[k].demo[a] == sets[k].demo[b]) {
+      continue;
+    }
+    Preference p;
+    p.demo = static_cast<int>(k);
+    p.deformed = sets[k].demo[a] > sets[k].demo[b] ? a : b;
+    p.avoided = p.deformed == a ? b : a;
+    if (result.sensitivities[p.deformed] && result.sensitivities[p.avoided]) {
+      p.consistent = *result.sensitivities[p.deformed] < *result.sensitivities[p.avoided];
+    }
+    result.preferences.push_back(p);
+  }
+  return result;
+}
+
+}  // namespace sensei::learning
