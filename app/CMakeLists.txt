@@ -10,13 +10,15 @@ add_library(sensei_app_lib
   src/input_device.cpp
   src/recording.cpp
   src/demo_commands.cpp
+  src/learn_command.cpp
 )
 target_include_directories(sensei_app_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_compile_definitions(sensei_app_lib PRIVATE
   SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
-target_link_libraries(sensei_app_lib PUBLIC sensei::engine sensei::learning sensei::planning CLI11::CLI11)
+target_link_libraries(sensei_app_lib PUBLIC sensei::engine sensei::learning sensei::planning CLI11::CLI11
+  PRIVATE TBB::tbb)
 
 add_executable(sensei src/main.cpp)
 target_link_libraries(sensei PRIVATE sensei_app_lib)

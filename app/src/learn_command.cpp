@@ -1,0 +1,308 @@
+#include "learn_command.hpp"
+
+#include <tbb/global_control.h>
+
+#include <chrono>
+#include <iostream>
+#include <memory>
+#include <optional>
+
+#include "assets.hpp"
+#include "cli.hpp"
+#include "recording.hpp"
+#include "sensei/app/version.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/feature_extractor.hpp"
+#include "sensei/engine/path.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/sensitivities.hpp"
+#include "sensei/engine/task.hpp"
+#include "sensei/engine/voxel_model.hpp"
+#include "sensei/learning/demonstration_samples.hpp"
+#include "sensei/learning/path_sampler.hpp"
+#include "sensei/learning/recovery.hpp"
+
+namespace sensei::app {
+namespace {
+
+using engine::InputError;
+using nlohmann::json;
+
+double half_length(const engine::Scene& scene) {
+  if (const auto* c = std::get_if<engine::CylinderProbe>(&scene.probe)) return 0.5 * c->length;
+  double r = 0.0;
+  if (const auto* p = std::get_if<engine::PolygonProbe>(&scene.probe)) {
+    for (const auto& v : p->vertices) r = std::max(r, v.norm());
+  }
+  return r;
+}
+
+json by_name(const engine::Scene& scene, const std::vector<double>& values) {
+  json out = json::object();
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) out[scene.objects[i].name] = values[i];
+  return out;
+}
+
+json names(const engine::Scene& scene, const std::vector<int>& indices) {
+  json out = json::array();
+  for (int i : indices) out.push_back(scene.objects[i].name);
+  return out;
+}
+
+void check_options(const LearnOptions& o) {
+  auto bad = [](const std::string& flag, const std::string& problem) {
+    throw InputError(flag, "", problem);
+  };
+  if (o.samples < 1) bad("--samples", "expected at least 1, got " + std::to_string(o.samples));
+  if (o.waypoints < 3)
+    bad("--waypoints", "expected at least 3, got " + std::to_string(o.waypoints));
+  if (o.rounds < 0) bad("--rounds", "expected 0 or more, got " + std::to_string(o.rounds));
+  if (o.threads < 0) bad("--threads", "expected 0 (all cores) or more");
+  if (o.form != "ratio" && o.form != "loglik") {
+    bad("--form", "expected \"ratio\" or \"loglik\", got \"" + o.form + "\"");
+  }
+  if (!(o.lower > 0.0)) bad("--lower", "expected a positive number");
+  if (!(o.upper > o.lower) || !std::isfinite(o.upper)) {
+    bad("--upper", "expected a finite number above --lower");
+  }
+  if (!std::isfinite(o.start)) bad("--start", "expected a finite number");
+  if (!(o.l1 >= 0.0)) bad("--l1", "expected a number >= 0");
+  for (double s : o.noise) {
+    if (!(s >= 0.0) || !std::isfinite(s)) bad("--noise", "expected numbers >= 0");
+  }
+}
+
+}  // namespace
+
+json learn_sensitivities(const LearnOptions& options) {
+  check_options(options);
+  auto progress = [&](const std::string& line) {
+    if (!options.quiet) std::cerr << "sensei learn: " << line << "\n" << std::flush;
+  };
+  std::optional<tbb::global_control> threads;
+  if (options.threads > 0) {
+    threads.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
+  }
+
+  // The demonstrations, all of one scene.
+  std::vector<Demonstration> recordings;
+  for (const auto& file : options.demos) {
+    Demonstration d = read_demonstration(file);
+    if (!d.complete) throw InputError(file, "", "incomplete recording (no end record)");
+    if (d.status != "finished") {
+      throw InputError(file, "end.status", "expected \"finished\", got \"" + d.status + "\"");
+    }
+    if (!recordings.empty() && d.scene_name != recordings.front().scene_name) {
+      throw InputError(file, "scene",
+                       "expected \"" + recordings.front().scene_name + "\" like " +
+                           recordings.front().file + ", got \"" + d.scene_name + "\"");
+    }
+    recordings.push_back(std::move(d));
+  }
+  if (recordings.empty()) throw InputError("DEMO", "", "expected at least one demonstration");
+  const std::string scene_file =
+      resolve_asset(options.scene.empty() ? recordings.front().scene_name : options.scene, "scenes",
+                    ".json", "--scene");
+  const engine::Scene scene = engine::load_scene(scene_file);
+  const std::string hash = scene_hash(scene);
+  std::vector<learning::DemonstrationPath> demos;
+  std::vector<std::pair<int, int>> pairs;
+  json demo_info = json::array();
+  for (const auto& d : recordings) {
+    if (d.scene_name != scene.name || d.scene_hash != hash) {
+      throw InputError(d.file, "scene_hash",
+                       "recorded in scene \"" + d.scene_name + "\" (" + d.scene_hash +
+                           "), not in this one \"" + scene.name + "\" (" + hash + ")");
+    }
+    const engine::DemonstrationTask task =
+        engine::task_from_json(json::parse(d.task_json), d.file + ": task", scene);
+    std::vector<engine::Pose> poses = {task.start};
+    for (const auto& s : d.steps) poses.push_back(s.pose);
+    learning::DemonstrationPath path;
+    path.name = d.file;
+    path.waypoints = learning::resample_path(poses, options.waypoints, half_length(scene));
+    path.planes = task.planes;
+    path.pair_a = scene.object_index(task.pair.first);
+    path.pair_b = scene.object_index(task.pair.second);
+    pairs.emplace_back(path.pair_a, path.pair_b);
+    demos.push_back(std::move(path));
+    demo_info.push_back({{"file", d.file}, {"task", task.name}, {"steps", d.steps.size()}});
+  }
+  progress("scene " + scene.name + ", " + std::to_string(demos.size()) + " demonstrations, " +
+           std::to_string(options.samples) + " samples each, " + options.features + " features");
+
+  // Samples and features.
+  const engine::VoxelModel model(scene);
+  const auto extractor = engine::make_feature_extractor(options.features, model, "--features");
+  learning::SamplerSettings sampler_settings;
+  sampler_settings.samples = options.samples;
+  sampler_settings.waypoints = options.waypoints;
+  sampler_settings.seed = options.seed;
+  sampler_settings.stddev = options.noise;
+  const auto dofs = learning::SamplerSettings::dof_names(scene.probe_kind());
+  if (!options.noise.empty() && options.noise.size() != dofs.size()) {
+    throw InputError("--noise", "",
+                     "expected " + std::to_string(dofs.size()) + " numbers for this probe, got " +
+                         std::to_string(options.noise.size()));
+  }
+  const learning::PathSampler sampler(scene, sampler_settings, &model);
+  learning::SamplingOptions sampling_options;
+  sampling_options.optimizer_rounds = options.rounds;
+  sampling_options.progress = progress;
+  const auto t0 = std::chrono::steady_clock::now();
+  const learning::SamplingReport report =
+      learning::sample_demonstrations(demos, sampler, *extractor, sampling_options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress(std::to_string(report.paths_evaluated) + " paths evaluated in " +
+           std::to_string(seconds) + " s; " + std::to_string(report.redraws) + " redraws, " +
+           std::to_string(report.failed) + " samples given up, " +
+           std::to_string(report.replacements.size()) + " demonstrations replaced");
+
+  // Recovery.
+  learning::RecoverySettings settings;
+  settings.form = options.form == "ratio" ? learning::RecoveryForm::kRatio
+                                          : learning::RecoveryForm::kLogLikelihood;
+  settings.lower = options.lower;
+  settings.upper = options.upper;
+  settings.start = options.start;
+  settings.l1 = options.l1;
+  settings.algorithm = options.algorithm;
+  learning::RecoveryResult result;
+  try {
+    result =
+        learning::recover(learning::feature_sets(report), scene.objects.size(), settings, pairs);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--algorithm", "", e.what());
+  }
+  progress("recovered with " + result.status + " after " + std::to_string(result.evaluations) +
+           " evaluations, objective " + std::to_string(result.objective));
+  for (const auto& note : result.notes) progress("note: " + note);
+
+  // The document.
+  json sensitivities = json::object();
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    if (result.sensitivities[i]) sensitivities[scene.objects[i].name] = *result.sensitivities[i];
+  }
+  json margins = json::array();
+  for (const auto& m : result.margins) {
+    margins.push_back({{"demo", demos[m.demo].name},
+                       {"used", m.used},
+                       {"note", m.note},
+                       {"samples", m.samples},
+                       {"demo_cost", m.demo_cost},
+                       {"min_sample_cost", m.min_sample_cost},
+                       {"mean_sample_cost", m.mean_sample_cost},
+                       {"margin", m.margin},
+                       {"cheaper_samples", m.cheaper_samples}});
+  }
+  json preferences = json::array();
+  for (const auto& p : result.preferences) {
+    preferences.push_back({{"demo", demos[p.demo].name},
+                           {"deformed", scene.objects[p.deformed].name},
+                           {"avoided", scene.objects[p.avoided].name},
+                           {"consistent", p.consistent ? json(*p.consistent) : json(nullptr)}});
+  }
+  json replacements = json::array();
+  for (const auto& r : report.replacements) {
+    replacements.push_back({{"round", r.round},
+                            {"demo", demos[r.demo].name},
+                            {"sample", r.sample},
+                            {"before", by_name(scene, r.before)},
+                            {"after", by_name(scene, r.after)}});
+  }
+  for (std::size_t k = 0; k < demos.size(); ++k) {
+    demo_info[k]["features"] = by_name(scene, report.demos[k].demo.features);
+    demo_info[k]["redraws"] = report.demos[k].redraws;
+    demo_info[k]["failed_samples"] = report.demos[k].failed;
+  }
+  json noise = json::object();
+  for (std::size_t d = 0; d < dofs.size(); ++d) noise[dofs[d]] = sampler.stddev()[d];
+  return {{"format", "sensei-sensitivities"},
+          {"version", engine::SensitivityTable::kFormatVersion},
+          {"sensitivities", sensitivities},
+          {"scene", scene.name},
+          {"scene_hash", hash},
+          {"bounds", {{"lower", options.lower}, {"upper", options.upper}}},
+          {"objective", result.objective},
+          {"start_objective", result.start_objective},
+          {"evaluations", result.evaluations},
+          {"status", result.status},
+          {"normalisation", result.normalisation},
+          {"unidentifiable", names(scene, result.unidentifiable)},
+          {"ranking", names(scene, result.ranking)},
+          {"preferences", preferences},
+          {"margins", margins},
+          {"notes", result.notes},
+          {"demonstrations", demo_info},
+          {"optimizer", {{"rounds_run", report.rounds}, {"replacements", replacements}}},
+          {"sampling",
+           {{"redraws", report.redraws},
+            {"failed_samples", report.failed},
+            {"paths_evaluated", report.paths_evaluated}}},
+          {"warnings", report.warnings},
+          {"settings",
+           {{"features", options.features},
+            {"form", options.form},
+            {"samples", options.samples},
+            {"waypoints", options.waypoints},
+            {"noise", noise},
+            {"seed", options.seed},
+            {"rounds", options.rounds},
+            {"start", options.start},
+            {"l1", options.l1},
+            {"algorithm", options.algorithm}}},
+          {"software_version", kVersion}};
+}
+
+void add_learn_command(CLI::App& parent, int& exit_code) {
+  auto o = std::make_shared<LearnOptions>();
+  CLI::App* learn = parent.add_subcommand(
+      "learn", "Recover object sensitivities from demonstrations (seed Eq. 1 or PIIRL)");
+  learn->add_option("DEMO", o->demos, "Demonstration files (sensei-demo), all of one scene")
+      ->required();
+  learn->add_option("--out", o->out, "Sensitivities file to write")->required();
+  learn->add_option("--scene", o->scene, "Scene (default: the one the demonstrations name)");
+  learn->add_option("--samples", o->samples, "Noisy samples per demonstration")
+      ->capture_default_str();
+  learn->add_option("--features", o->features, "Feature extractor: voxel or sim")
+      ->capture_default_str();
+  learn->add_option("--form", o->form, "Objective: ratio (seed Eq. 1) or loglik (PIIRL)")
+      ->capture_default_str();
+  learn->add_option("--seed", o->seed, "Seed of the sample noise")->capture_default_str();
+  learn->add_option("--threads", o->threads, "Worker threads (0: all cores)")
+      ->capture_default_str();
+  learn->add_option("--waypoints", o->waypoints, "Waypoints per path")->capture_default_str();
+  learn
+      ->add_option("--noise", o->noise,
+                   "Per-DOF noise stddev, comma separated: x,y,z,rx,ry (m, rad; planar: x,y,theta)")
+      ->delimiter(',');
+  learn->add_option("--rounds", o->rounds, "Demonstration optimizer rounds (0: off)")
+      ->capture_default_str();
+  learn->add_option("--lower", o->lower, "Lower bound of every sensitivity")->capture_default_str();
+  learn->add_option("--upper", o->upper, "Upper bound of every sensitivity")->capture_default_str();
+  learn->add_option("--start", o->start, "Initial sensitivity of every object")
+      ->capture_default_str();
+  learn->add_option("--l1", o->l1, "L1 weight (loglik form only)")->capture_default_str();
+  learn->add_option("--algorithm", o->algorithm, "NLopt gradient algorithm")->capture_default_str();
+  learn->add_flag("--quiet", o->quiet, "No progress lines on stderr");
+  learn->callback([o, &exit_code] {
+    const json document = learn_sensitivities(*o);
+    engine::write_file_atomically(o->out, document.dump(2) + "\n");
+    if (!o->quiet) std::cerr << "sensei learn: wrote " << o->out << "\n";
+    std::cout << "sensitivities:";
+    for (const auto& name : document["ranking"]) {
+      std::cout << " " << name.get<std::string>() << "="
+                << document["sensitivities"][name.get<std::string>()].get<double>();
+    }
+    if (!document["unidentifiable"].empty()) {
+      std::cout << "; unidentifiable:";
+      for (const auto& name : document["unidentifiable"])
+        std::cout << " " << name.get<std::string>();
+    }
+    std::cout << "\n";
+    exit_code = kExitOk;
+  });
+}
+
+}  // namespace sensei::app
