@@ -51,7 +51,7 @@ sensei_test(learning_tests
     engine/test_scenes.cpp
   LIBS sensei::learning TBB::tbb)
 sensei_test(planning_tests SOURCES planning/topology_test.cpp LIBS sensei::planning)
-sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp
+sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp app/learn_command_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
 

@@ -2,6 +2,7 @@
 
 #include <tbb/global_control.h>
 
+#include <algorithm>
 #include <chrono>
 #include <iostream>
 #include <memory>
@@ -79,6 +80,27 @@ json learn_sensitivities(const LearnOptions& options) {
   auto progress = [&](const std::string& line) {
     if (!options.quiet) std::cerr << "sensei learn: " << line << "\n" << std::flush;
   };
+  learning::RecoverySettings settings;
+  settings.form = options.form == "ratio" ? learning::RecoveryForm::kRatio
+                                          : learning::RecoveryForm::kLogLikelihood;
+  settings.lower = options.lower;
+  settings.upper = options.upper;
+  settings.start = options.start;
+  settings.l1 = options.l1;
+  settings.algorithm = options.algorithm;
+  try {
+    learning::check_settings(settings);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--algorithm", "", e.what());
+  }
+  const auto extractors = engine::feature_extractor_names();
+  if (std::find(extractors.begin(), extractors.end(), options.features) == extractors.end()) {
+    std::string known;
+    for (const auto& n : extractors) known += (known.empty() ? "" : ", ") + n;
+    throw InputError(
+        "--features", "",
+        "unknown feature extractor \"" + options.features + "\" (this build has: " + known + ")");
+  }
   std::optional<tbb::global_control> threads;
   if (options.threads > 0) {
     threads.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
@@ -131,6 +153,12 @@ json learn_sensitivities(const LearnOptions& options) {
   progress("scene " + scene.name + ", " + std::to_string(demos.size()) + " demonstrations, " +
            std::to_string(options.samples) + " samples each, " + options.features + " features");
 
+  const auto dofs = learning::SamplerSettings::dof_names(scene.probe_kind());
+  if (!options.noise.empty() && options.noise.size() != dofs.size()) {
+    throw InputError("--noise", "",
+                     "expected " + std::to_string(dofs.size()) + " numbers for this probe, got " +
+                         std::to_string(options.noise.size()));
+  }
   // Samples and features.
   const engine::VoxelModel model(scene);
   const auto extractor = engine::make_feature_extractor(options.features, model, "--features");
@@ -139,12 +167,6 @@ json learn_sensitivities(const LearnOptions& options) {
   sampler_settings.waypoints = options.waypoints;
   sampler_settings.seed = options.seed;
   sampler_settings.stddev = options.noise;
-  const auto dofs = learning::SamplerSettings::dof_names(scene.probe_kind());
-  if (!options.noise.empty() && options.noise.size() != dofs.size()) {
-    throw InputError("--noise", "",
-                     "expected " + std::to_string(dofs.size()) + " numbers for this probe, got " +
-                         std::to_string(options.noise.size()));
-  }
   const learning::PathSampler sampler(scene, sampler_settings, &model);
   learning::SamplingOptions sampling_options;
   sampling_options.optimizer_rounds = options.rounds;
@@ -160,14 +182,6 @@ json learn_sensitivities(const LearnOptions& options) {
            std::to_string(report.replacements.size()) + " demonstrations replaced");
 
   // Recovery.
-  learning::RecoverySettings settings;
-  settings.form = options.form == "ratio" ? learning::RecoveryForm::kRatio
-                                          : learning::RecoveryForm::kLogLikelihood;
-  settings.lower = options.lower;
-  settings.upper = options.upper;
-  settings.start = options.start;
-  settings.l1 = options.l1;
-  settings.algorithm = options.algorithm;
   learning::RecoveryResult result;
   try {
     result =

@@ -174,9 +174,7 @@ double loglik_objective(const RecoveryProblem& problem, const std::vector<double
   return f;
 }
 
-RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_count,
-                       const RecoverySettings& settings,
-                       const std::vector<std::pair<int, int>>& pairs) {
+void check_settings(const RecoverySettings& settings) {
   if (!(settings.lower > 0.0) || !(settings.upper > settings.lower) ||
       !std::isfinite(settings.upper)) {
     throw std::invalid_argument("bounds must satisfy 0 < lower < upper < infinity");
@@ -189,6 +187,13 @@ RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_c
     throw std::invalid_argument("unknown NLopt gradient algorithm \"" + settings.algorithm +
                                 "\" (e.g. LD_SLSQP, LD_MMA, LD_LBFGS)");
   }
+}
+
+RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_count,
+                       const RecoverySettings& settings,
+                       const std::vector<std::pair<int, int>>& pairs) {
+  check_settings(settings);
+  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(settings.algorithm.c_str());
   if (!pairs.empty() && pairs.size() != sets.size()) {
     throw std::invalid_argument("pairs: expected one per demonstration");
   }

@@ -44,6 +44,10 @@ struct RecoverySettings {
   int max_evaluations = 20000;         ///< NLopt evaluation limit
 };
 
+/// Throws std::invalid_argument naming the problem when `settings` are out of range (bounds,
+/// start, l1, evaluations) or name no NLopt gradient ("LD_") algorithm.
+void check_settings(const RecoverySettings& settings);
+
 /// \brief The normalised, filtered problem recovery solves.
 struct RecoveryProblem {
   double normalisation = 0.0;             ///< the largest feature value the inputs were divided by

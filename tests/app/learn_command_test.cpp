@@ -1,0 +1,124 @@
+// Runs `sensei learn` as a user would: on recorded cube6 demonstrations, with few samples.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+struct RunResult {
+  int exit_code = -1;
+  std::string out, err;
+};
+
+std::string slurp(const std::string& file) {
+  std::ifstream in(file);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::string scratch() {
+  static const std::string dir = [] {
+    const auto d =
+        std::filesystem::temp_directory_path() / ("sensei-learn-" + std::to_string(::getpid()));
+    std::filesystem::create_directories(d);
+    return d.string();
+  }();
+  return dir;
+}
+
+// Runs `binary args` from `cwd` with stdout and stderr captured.
+RunResult run(const std::string& args, const std::string& binary = SENSEI_BINARY,
+              const std::string& cwd = ".", const std::string& env = "") {
+  static int counter = 0;
+  const std::string base = scratch() + "/run" + std::to_string(++counter);
+  const std::string command = "cd '" + cwd + "' && " + env + " '" + binary + "' " + args + " >'" +
+                              base + ".out' 2>'" + base + ".err' </dev/null";
+  const int status = std::system(command.c_str());
+  RunResult r;
+  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  r.out = slurp(base + ".out");
+  r.err = slurp(base + ".err");
+  return r;
+}
+
+std::string assets(const std::string& relative) {
+  return std::string(SENSEI_ASSETS_DIR) + "/" + relative;
+}
+
+// Records the bundled scripted demonstration of `task` once per test process.
+std::string demo(const std::string& task) {
+  const std::string file = scratch() + "/" + task + ".demo";
+  if (!std::filesystem::exists(file)) {
+    const RunResult r =
+        run("record cube6 --task " + task + " --input script:" + task + " --out " + file);
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+  }
+  return file;
+}
+
+TEST(LearnCommand, Cube6DemonstrationsRankLBelowMBelowHWithIdenticalFilesForAnyThreadCount) {
+  const std::string demos = demo("cube6-L1-M1") + " " + demo("cube6-M1-H1");
+  const std::string one = scratch() + "/one.json", two = scratch() + "/two.json";
+  const RunResult r1 = run("learn " + demos + " --samples 20 --threads 1 --out " + one);
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  EXPECT_NE(r1.err.find("sensei learn: "), std::string::npos);  // progress on stderr
+  const RunResult r2 = run("learn " + demos + " --samples 20 --threads 2 --out " + two);
+  ASSERT_EQ(r2.exit_code, 0) << r2.err;
+  EXPECT_EQ(slurp(one), slurp(two));
+
+  const auto j = nlohmann::json::parse(slurp(one));
+  EXPECT_EQ(j["format"], "sensei-sensitivities");
+  const auto& s = j["sensitivities"];
+  ASSERT_TRUE(s.contains("L1") && s.contains("M1") && s.contains("H1")) << s.dump();
+  EXPECT_LT(s["L1"].get<double>(), s["M1"].get<double>());
+  EXPECT_LT(s["M1"].get<double>(), s["H1"].get<double>());
+  for (const auto& [name, value] : s.items()) {
+    EXPECT_GE(value.get<double>(), 0.1) << name;
+    EXPECT_LE(value.get<double>(), 1000.0) << name;
+  }
+  // Objects no demonstration or sample touches get no value.
+  EXPECT_EQ(j["unidentifiable"], nlohmann::json({"L2", "M2", "H2"}));
+  EXPECT_FALSE(s.contains("H2"));
+  EXPECT_EQ(j["ranking"], nlohmann::json({"L1", "M1", "H1"}));
+  EXPECT_EQ(j["margins"].size(), 2u);
+  EXPECT_EQ(j["settings"]["samples"], 20);
+  EXPECT_EQ(j["settings"]["features"], "voxel");
+  EXPECT_EQ(j["status"].get<std::string>().rfind("NLOPT_", 0), 0u);
+  for (const auto& p : j["preferences"]) EXPECT_EQ(p["consistent"], true) << p.dump();
+
+  // The file is what `sensei scene cost` reads.
+  const RunResult cost =
+      run("scene cost cube6 --path cube6-seam-push --json --sensitivities " + one);
+  ASSERT_EQ(cost.exit_code, 0) << cost.err;
+  EXPECT_EQ(nlohmann::json::parse(cost.out)["sensitivities"]["M1"], s["M1"]);
+
+  // Another seed draws other samples.
+  const std::string other = scratch() + "/other.json";
+  ASSERT_EQ(run("learn " + demos + " --samples 20 --seed 9 --quiet --out " + other).exit_code, 0);
+  EXPECT_NE(slurp(other), slurp(one));
+}
+
+TEST(LearnCommand, BadOptionsAndInputsAreReportedNotCrashed) {
+  const std::string d = demo("cube6-L1-M1"), out = scratch() + "/never.json";
+  const RunResult form = run("learn " + d + " --form bogus --out " + out);
+  EXPECT_EQ(form.exit_code, 3);
+  EXPECT_NE(form.err.find("--form"), std::string::npos) << form.err;
+  EXPECT_EQ(run("learn " + d + " --features nope --out " + out).exit_code, 3);
+  EXPECT_EQ(run("learn " + d + " --noise 0.1,0.1 --out " + out).exit_code, 3);
+  EXPECT_EQ(run("learn " + d + " --algorithm LN_COBYLA --out " + out).exit_code, 3);
+  EXPECT_EQ(run("learn " + d).exit_code, 2);  // --out missing
+  const RunResult not_demo =
+      run("learn " + std::string(SENSEI_ASSETS_DIR) + "/tasks/cube6-L1-M1.json --out " + out);
+  EXPECT_EQ(not_demo.exit_code, 3);
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace
