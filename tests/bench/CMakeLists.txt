@@ -10,3 +10,7 @@ target_compile_definitions(sim_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE sensei::engine benchmark::benchmark)
 target_compile_definitions(render_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+add_executable(learn_bench learn_bench.cpp)
+target_link_libraries(learn_bench PRIVATE sensei::learning benchmark::benchmark)
+target_compile_definitions(learn_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
