@@ -25,7 +25,7 @@ struct LearnOptions {
   int threads = 0;  ///< 0: all cores
   int rounds = 1;   ///< demonstration optimizer rounds
   double lower = 0.1, upper = 1000, start = 500, l1 = 0.0;
-  std::string algorithm = "LD_SLSQP";
+  std::string algorithm = "LD_MMA";
   bool quiet = false;  ///< no progress lines
 };
 

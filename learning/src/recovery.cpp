@@ -232,6 +232,14 @@ RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_c
     for (double& x : s) x = std::clamp(x, settings.lower, settings.upper);
     result.objective = nlopt_objective(n, s.data(), nullptr, &callback);
     for (unsigned j = 0; j < n; ++j) result.sensitivities[problem.objects[j]] = s[j];
+    // Every value the same (often all on a bound, or all at the start where the objective is
+    // flat): the objective did not tell the objects apart.
+    const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
+    if (n > 1 && *hi - *lo <= 1e-6 * *hi) {
+      result.notes.push_back("every sensitivity came out equal (" + std::to_string(*lo) +
+                             "): under this form and these bounds the demonstrations do not rank "
+                             "the objects");
+    }
   }
   for (std::size_t i = 0; i < object_count; ++i) {
     if (!result.sensitivities[i]) result.unidentifiable.push_back(static_cast<int>(i));

@@ -100,6 +100,50 @@ TEST(Recovery, DemonstrationsAlwaysDeformingAInsteadOfBGiveALowerThanB) {
   }
 }
 
+TEST(Recovery, TheDefaultAlgorithmReachesTheMinimumWhenDemonstrationsBarelyDeform) {
+  // Like the scripted cube6 demonstrations: each deforms a sliver of one object of its pair,
+  // its samples deform both a lot.
+  std::mt19937_64 rng(3);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::vector<FeatureSet> sets(3);
+  const int a[3] = {0, 1, 0}, b[3] = {1, 2, 2};
+  for (int k = 0; k < 3; ++k) {
+    sets[k].demo = {0, 0, 0};
+    sets[k].demo[a[k]] = 0.0025;
+    for (int l = 0; l < 100; ++l) {
+      std::vector<double> v(3, 0.0);
+      v[a[k]] = u(rng) * u(rng);
+      v[b[k]] = u(rng) * u(rng);
+      sets[k].samples.push_back(v);
+    }
+  }
+  const RecoveryResult r = recover(sets, 3, RecoverySettings{});
+  double best = r.objective;
+  for (auto algorithm : {"LD_LBFGS", "LD_SLSQP"}) {
+    RecoverySettings other;
+    other.algorithm = algorithm;
+    best = std::min(best, recover(sets, 3, other).objective);
+  }
+  EXPECT_LE(r.objective, best * (1 + 1e-3));
+  EXPECT_EQ(r.ranking, (std::vector<int>{0, 1, 2}));
+  EXPECT_LT(*r.sensitivities[1], 100.0);  // far from the start (500), where a stalled solver stays
+}
+
+TEST(Recovery, AllValuesEqualAreNoted) {
+  // The demonstration beats every sample in every object: the log-likelihood without L1 is flat
+  // (at the start, samples are e^-400 as likely as the demonstration) or rises towards the upper
+  // bound for every S alike, which says nothing about their order.
+  std::vector<FeatureSet> sets(1);
+  sets[0].demo = {0.01, 0.01};
+  sets[0].samples = {{0.5, 0.4}, {0.3, 0.6}};
+  RecoverySettings settings;
+  settings.form = RecoveryForm::kLogLikelihood;
+  const RecoveryResult r = recover(sets, 2, settings);
+  EXPECT_NEAR(*r.sensitivities[0], *r.sensitivities[1], 1e-6 * *r.sensitivities[0]);
+  ASSERT_FALSE(r.notes.empty());
+  EXPECT_NE(r.notes.back().find("do not rank"), std::string::npos);
+}
+
 TEST(Recovery, GradientsMatchFiniteDifferences) {
   const auto sets = optimal_demos({0.2, 0.4, 0.8, 1.6}, kChain, 3);
   const RecoveryProblem problem = make_problem(sets, 4);

@@ -34,14 +34,17 @@ std::string form_name(RecoveryForm form);
 /// \brief Settings of recover().
 struct RecoverySettings {
   RecoveryForm form = RecoveryForm::kRatio;
-  double lower = 0.1;                  ///< lower bound of every S (> 0)
-  double upper = 1000;                 ///< upper bound (> lower)
-  double start = 500;                  ///< initial S of every object (clamped into the bounds)
-  double l1 = 0.0;                     ///< loglik only: L1 weight on S (PIIRL's regulariser), >= 0
-  std::string algorithm = "LD_SLSQP";  ///< an NLopt gradient algorithm: LD_SLSQP, LD_MMA, LD_LBFGS
-  double xtol_rel = 1e-10;             ///< NLopt relative tolerance on S
-  double ftol_rel = 1e-14;             ///< NLopt relative tolerance on the objective
-  int max_evaluations = 20000;         ///< NLopt evaluation limit
+  double lower = 0.1;   ///< lower bound of every S (> 0)
+  double upper = 1000;  ///< upper bound (> lower)
+  double start = 500;   ///< initial S of every object (clamped into the bounds)
+  double l1 = 0.0;      ///< loglik only: L1 weight on S (PIIRL's regulariser), >= 0
+  /// An NLopt gradient algorithm: LD_MMA (default), LD_LBFGS, LD_SLSQP. On cube6 demonstrations
+  /// that barely deform anything, LD_SLSQP stopped after 17 evaluations far from the minimum
+  /// (objective 16x the others'), so it is not the default.
+  std::string algorithm = "LD_MMA";
+  double xtol_rel = 1e-10;      ///< NLopt relative tolerance on S
+  double ftol_rel = 1e-14;      ///< NLopt relative tolerance on the objective
+  int max_evaluations = 20000;  ///< NLopt evaluation limit
 };
 
 /// Throws std::invalid_argument naming the problem when `settings` are out of range (bounds,
