@@ -118,6 +118,14 @@ TEST(LearnCommand, BadOptionsAndInputsAreReportedNotCrashed) {
   const RunResult not_demo =
       run("learn " + std::string(SENSEI_ASSETS_DIR) + "/tasks/cube6-L1-M1.json --out " + out);
   EXPECT_EQ(not_demo.exit_code, 3);
+  // Demonstrations of two scenes cannot be learned from together.
+  const std::string planar = scratch() + "/planar.demo";
+  ASSERT_EQ(run("record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out " + planar)
+                .exit_code,
+            0);
+  const RunResult mixed = run("learn " + d + " " + planar + " --out " + out);
+  EXPECT_EQ(mixed.exit_code, 3);
+  EXPECT_NE(mixed.err.find("planar5"), std::string::npos) << mixed.err;
   EXPECT_FALSE(std::filesystem::exists(out));
 }
 
