@@ -192,6 +192,10 @@ json learn_sensitivities(const LearnOptions& options) {
   progress("recovered with " + result.status + " after " + std::to_string(result.evaluations) +
            " evaluations, objective " + std::to_string(result.objective));
   for (const auto& note : result.notes) progress("note: " + note);
+  if (result.nlopt_code < 0) {
+    progress("warning: NLopt stopped with " + result.status +
+             "; the values written are the best point it reached");
+  }
 
   // The document.
   json sensitivities = json::object();
