@@ -43,7 +43,14 @@ sensei_test(engine_tests
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
 
-sensei_test(learning_tests SOURCES learning/smooth_noise_test.cpp LIBS sensei::learning)
+sensei_test(learning_tests
+  SOURCES
+    learning/smooth_noise_test.cpp
+    learning/path_sampler_test.cpp
+    learning/demonstration_samples_test.cpp
+    learning/recovery_test.cpp
+    engine/test_scenes.cpp
+  LIBS sensei::learning TBB::tbb)
 # Active learning (issue 8): Algorithm 1 and Algorithm 2.
 sensei_test(learning_active_tests
   SOURCES
@@ -52,7 +59,7 @@ sensei_test(learning_active_tests
     engine/test_scenes.cpp
   LIBS sensei::learning)
 sensei_test(planning_tests SOURCES planning/topology_test.cpp LIBS sensei::planning)
-sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp
+sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp app/learn_command_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
 sensei_test(app_demos_tests SOURCES app/demos_test.cpp LIBS nlohmann_json::nlohmann_json)

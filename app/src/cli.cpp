@@ -7,6 +7,7 @@
 
 #include "demo_commands.hpp"
 #include "demos_commands.hpp"
+#include "learn_command.hpp"
 #include "scene_commands.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -33,6 +34,7 @@ int run_cli(int argc, char** argv) {
   add_demo_commands(app, exit_code);
   add_demos_commands(app, exit_code);
   add_task_commands(app, exit_code);
+  add_learn_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -17,3 +17,6 @@ target_compile_definitions(replay_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOU
 add_executable(active_bench active_bench.cpp)
 target_link_libraries(active_bench PRIVATE sensei::learning benchmark::benchmark)
 target_compile_definitions(active_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+add_executable(learn_bench learn_bench.cpp)
+target_link_libraries(learn_bench PRIVATE sensei::learning benchmark::benchmark)
+target_compile_definitions(learn_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
