@@ -1,6 +1,7 @@
 # sensei::planning — OMPL spaces, objectives, goal regions, puncture/cut checks.
 add_library(sensei_planning
   src/topology.cpp
+  src/incremental_topology.cpp
 )
 add_library(sensei::planning ALIAS sensei_planning)
 target_include_directories(sensei_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -1,0 +1,134 @@
+#pragma once
+/// \file
+/// \brief Incremental topological invariants of voxel objects while material is removed (seed
+/// Sec. 4.4, REFERENCE.md "Puncture and cut checks"): the planner's puncture (new hole), cut (new
+/// component) and void checks, updated per removed cell instead of recounted per object.
+///
+/// - The Euler part is exact and local: a lattice point's degree depends only on the 8 cells
+///   around it, so removing a cell changes M3, M5, M6 only at its 8 corners (O(1) per cell).
+/// - Components and voids are global. They are settled by bounded local tests where those are
+///   conclusive (the usual case in planning): the material left next to the removed cells is
+///   connected within 2 cells of them, and every removed cell reaches old background through
+///   removed cells. Otherwise the object is recounted inside its box (exact, O(box)).
+/// - holes = (M5 + 2 M6 - M3) / 8 + components + voids, as in count_topology().
+///
+/// Components are 6-connected; voids are enclosed 6-connected components of the object's
+/// complement. On well-composed sets (no two cells meeting only along an edge or at a corner)
+/// these equal count_topology()'s components and surfaces - components; the tests check that.
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "sensei/planning/topology.hpp"
+
+namespace sensei::planning {
+
+/// \brief A set of cell indices below a fixed bound: one bit per possible cell plus the list of
+/// marked cells, so clear() costs O(marked) rather than O(bound).
+class CellSet {
+ public:
+  CellSet() = default;
+  explicit CellSet(std::size_t cell_count) : bits_((cell_count + 63) / 64, 0) {}
+  /// Marks `cell`; true when it was not marked before.
+  bool mark(std::size_t cell) {
+    std::uint64_t& word = bits_[cell >> 6];
+    const std::uint64_t bit = std::uint64_t{1} << (cell & 63);
+    if (word & bit) return false;
+    word |= bit;
+    list_.push_back(static_cast<std::uint32_t>(cell));
+    return true;
+  }
+  /// Unmarks `cell` (the list keeps a stale entry until clear()).
+  void unmark(std::size_t cell) { bits_[cell >> 6] &= ~(std::uint64_t{1} << (cell & 63)); }
+  bool contains(std::size_t cell) const { return (bits_[cell >> 6] >> (cell & 63)) & 1; }
+  void clear() {
+    for (std::uint32_t c : list_) bits_[c >> 6] = 0;
+    list_.clear();
+  }
+  /// Cells marked since the last clear() (may include unmarked ones).
+  const std::vector<std::uint32_t>& marked() const { return list_; }
+
+ private:
+  std::vector<std::uint64_t> bits_;
+  std::vector<std::uint32_t> list_;
+};
+
+/// \brief Tracks the topology of the objects of a labelled grid as cells are removed.
+///
+/// The grid has `dims` cells (x fastest); object o (0-based) is the cells with label o + 1.
+/// The tracker holds one removed-cell set shared by all objects (the "current state"); the caller
+/// brings it to a base state with mark_removed(), then removes more with remove(), which returns
+/// the new counts from the base counts. Memory: 1 bit per grid cell for each of 4 scratch sets
+/// plus the removed lists. Not thread-safe (one tracker per thread).
+class TopologyTracker {
+ public:
+  /// \param labels one byte per cell, must outlive the tracker; \param object_count objects
+  /// 1..object_count are tracked (other labels count as background). Computes each object's
+  /// from-scratch counts (count_topology over the object's box), O(grid).
+  TopologyTracker(const Eigen::Vector3i& dims, const std::uint8_t* labels, int object_count);
+
+  int object_count() const { return static_cast<int>(original_.size()); }
+  /// From-scratch counts of object `o` with nothing removed.
+  const TopologyCounts& original(int o) const { return original_[o]; }
+
+  /// Forgets every removed cell, O(removed).
+  void reset() { removed_.clear(); }
+  /// Marks `cell` removed without updating any count (to rebuild a base state).
+  void mark_removed(std::size_t cell) { removed_.mark(cell); }
+  /// Puts a removed cell back without updating any count (to undo a remove()).
+  void unmark_removed(std::size_t cell) { removed_.unmark(cell); }
+  bool removed(std::size_t cell) const { return removed_.contains(cell); }
+  /// True when the cell belongs to object `o` and is not removed.
+  bool occupied(int o, std::size_t cell) const {
+    return labels_[cell] == o + 1 && !removed_.contains(cell);
+  }
+
+  /// Removes `cells` of object `o` (cells of other objects or already removed are skipped) from
+  /// the current state, whose counts for `o` are `base`, and returns the counts afterwards.
+  /// Time O(|cells|) when the local tests settle components and voids, else O(object box).
+  TopologyCounts remove(int o, const std::vector<std::uint32_t>& cells, const TopologyCounts& base);
+
+  /// From-scratch counts of object `o` in the current state (count_topology over its box).
+  TopologyCounts recount(int o) const;
+
+  /// How often remove() had to recount globally (components, voids) since construction.
+  long global_component_counts() const { return global_components_; }
+  long global_void_counts() const { return global_voids_; }
+
+ private:
+  struct Box {
+    Eigen::Vector3i min, max;  // inclusive; the object's cells grown by one (may leave the grid)
+  };
+  bool occupied_at(int o, int x, int y, int z) const {
+    if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) return false;
+    return occupied(o, index(x, y, z));
+  }
+  std::size_t index(int x, int y, int z) const {
+    return static_cast<std::size_t>(x) +
+           static_cast<std::size_t>(dims_.x()) *
+               (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_.y()) * z);
+  }
+  Eigen::Vector3i coordinates(std::size_t c) const;
+  int point_degree(int o, int px, int py, int pz) const;
+  int count_components(int o) const;
+  int count_voids(int o) const;
+  bool local_components_unchanged(int o, const std::vector<std::uint32_t>& cells, bool& empty);
+  bool local_no_void(int o, const std::vector<std::uint32_t>& cells);
+
+  Eigen::Vector3i dims_;
+  const std::uint8_t* labels_;
+  std::vector<Box> boxes_;
+  std::vector<TopologyCounts> original_;
+  CellSet removed_, edge_, rim_, band_;
+  long global_components_ = 0, global_voids_ = 0;
+};
+
+/// True when going from `before` to `after` adds a hole, a void or a component (a puncture, an
+/// enclosed cavity or a cut).
+inline bool topology_violated(const TopologyCounts& before, const TopologyCounts& after) {
+  return after.holes > before.holes || after.voids > before.voids ||
+         after.components > before.components;
+}
+
+}  // namespace sensei::planning

@@ -1,0 +1,300 @@
+#include "sensei/planning/incremental_topology.hpp"
+
+#include <algorithm>
+#include <cassert>
+
+namespace sensei::planning {
+namespace {
+
+constexpr int kNeighbours[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                   {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
+
+// Adds a point's degree to the M3/M5/M6 counts with sign `s`.
+void add_degree(TopologyCounts& t, int degree, int s) {
+  if (degree == 3) t.m3 += s;
+  if (degree == 5) t.m5 += s;
+  if (degree == 6) t.m6 += s;
+}
+
+void finish_counts(TopologyCounts& t) {
+  t.surfaces = t.components + t.voids;
+  const long raw8 = t.m5 + 2 * t.m6 - t.m3;
+  t.holes = t.surfaces == 0 ? 0 : static_cast<int>(raw8 / 8) + t.surfaces;
+}
+
+}  // namespace
+
+TopologyTracker::TopologyTracker(const Eigen::Vector3i& dims, const std::uint8_t* labels,
+                                 int object_count)
+    : dims_(dims), labels_(labels) {
+  const std::size_t n = static_cast<std::size_t>(dims.prod());
+  removed_ = CellSet(n);
+  edge_ = CellSet(n);
+  rim_ = CellSet(n);
+  band_ = CellSet(n);
+  boxes_.assign(object_count,
+                Box{Eigen::Vector3i::Constant(1 << 30), Eigen::Vector3i::Constant(-(1 << 30))});
+  for (int z = 0; z < dims.z(); ++z) {
+    for (int y = 0; y < dims.y(); ++y) {
+      for (int x = 0; x < dims.x(); ++x) {
+        const int label = labels[index(x, y, z)];
+        if (label == 0 || label > object_count) continue;
+        Box& b = boxes_[label - 1];
+        b.min = b.min.cwiseMin(Eigen::Vector3i(x, y, z));
+        b.max = b.max.cwiseMax(Eigen::Vector3i(x, y, z));
+      }
+    }
+  }
+  for (Box& b : boxes_) {
+    if ((b.min.array() > b.max.array()).any()) {
+      b.min = b.max = Eigen::Vector3i::Zero();  // empty object: a 3^3 box of background
+    }
+    b.min -= Eigen::Vector3i::Ones();
+    b.max += Eigen::Vector3i::Ones();
+  }
+  original_.resize(object_count);
+  for (int o = 0; o < object_count; ++o) {
+    // Components as count_topology; voids by this class's own definition, so that remove()
+    // continues consistently from them (they agree on well-composed objects).
+    original_[o] = recount(o);
+    original_[o].voids = count_voids(o);
+    finish_counts(original_[o]);
+  }
+}
+
+Eigen::Vector3i TopologyTracker::coordinates(std::size_t c) const {
+  const std::size_t nx = dims_.x(), nxy = nx * dims_.y();
+  return {static_cast<int>(c % nx), static_cast<int>((c / nx) % dims_.y()),
+          static_cast<int>(c / nxy)};
+}
+
+// Number of surface edges at lattice point (px, py, pz): the cells around it are
+// (px-1..px, py-1..py, pz-1..pz); the edge towards +x is surrounded by the 4 cells with x = px.
+int TopologyTracker::point_degree(int o, int px, int py, int pz) const {
+  int b[2][2][2];
+  for (int i = 0; i < 2; ++i)
+    for (int j = 0; j < 2; ++j)
+      for (int k = 0; k < 2; ++k) b[i][j][k] = occupied_at(o, px - 1 + i, py - 1 + j, pz - 1 + k);
+  int degree = 0;
+  for (int side = 0; side < 2; ++side) {
+    const int sx = b[side][0][0] + b[side][0][1] + b[side][1][0] + b[side][1][1];
+    const int sy = b[0][side][0] + b[0][side][1] + b[1][side][0] + b[1][side][1];
+    const int sz = b[0][0][side] + b[0][1][side] + b[1][0][side] + b[1][1][side];
+    degree += (sx != 0 && sx != 4) + (sy != 0 && sy != 4) + (sz != 0 && sz != 4);
+  }
+  return degree;
+}
+
+TopologyCounts TopologyTracker::remove(int o, const std::vector<std::uint32_t>& cells,
+                                       const TopologyCounts& base) {
+  TopologyCounts out = base;
+  // The cells actually removed now, in order; Euler part cell by cell.
+  edge_.clear();
+  std::vector<std::uint32_t> removed_now;
+  removed_now.reserve(cells.size());
+  for (std::uint32_t c : cells) {
+    if (!occupied(o, c)) continue;
+    const Eigen::Vector3i p = coordinates(c);
+    int before[8];
+    for (int k = 0; k < 8; ++k) {
+      before[k] = point_degree(o, p.x() + (k & 1), p.y() + ((k >> 1) & 1), p.z() + (k >> 2));
+    }
+    removed_.mark(c);
+    edge_.mark(c);
+    removed_now.push_back(c);
+    for (int k = 0; k < 8; ++k) {
+      add_degree(out, before[k], -1);
+      add_degree(out, point_degree(o, p.x() + (k & 1), p.y() + ((k >> 1) & 1), p.z() + (k >> 2)),
+                 +1);
+    }
+  }
+  if (removed_now.empty()) return base;
+
+  // Components: bounded test when the object was one piece, else recount.
+  bool empty = false;
+  if (base.components == 1 && local_components_unchanged(o, removed_now, empty)) {
+    out.components = empty ? 0 : 1;
+  } else {
+    ++global_components_;
+    out.components = count_components(o);
+  }
+  // Voids: removed cells reaching old background through removed cells make none.
+  if (base.voids == 0 && local_no_void(o, removed_now)) {
+    out.voids = 0;
+  } else {
+    ++global_voids_;
+    out.voids = count_voids(o);
+  }
+  finish_counts(out);
+  return out;
+}
+
+// True when the material left 6-adjacent to the removed cells (the rim) is connected within the
+// band of cells at most 2 away from them; then a one-piece object stays one piece (any piece of it
+// contains a rim cell). Sets `empty` when no rim is left (the object is gone).
+bool TopologyTracker::local_components_unchanged(int o, const std::vector<std::uint32_t>& cells,
+                                                 bool& empty) {
+  rim_.clear();
+  band_.clear();
+  std::vector<std::uint32_t> rim;
+  for (std::uint32_t c : cells) {
+    const Eigen::Vector3i p = coordinates(c);
+    for (const auto& d : kNeighbours) {
+      const int x = p.x() + d[0], y = p.y() + d[1], z = p.z() + d[2];
+      if (!occupied_at(o, x, y, z)) continue;
+      const std::size_t q = index(x, y, z);
+      if (rim_.mark(q)) rim.push_back(static_cast<std::uint32_t>(q));
+    }
+  }
+  empty = rim.empty();
+  if (empty) return true;
+  for (std::uint32_t c : cells) {
+    const Eigen::Vector3i p = coordinates(c);
+    for (int dz = -2; dz <= 2; ++dz)
+      for (int dy = -2; dy <= 2; ++dy)
+        for (int dx = -2; dx <= 2; ++dx) {
+          const int x = p.x() + dx, y = p.y() + dy, z = p.z() + dz;
+          if (occupied_at(o, x, y, z)) band_.mark(index(x, y, z));
+        }
+  }
+  // Breadth-first search from the first rim cell through band material; band_ bits are cleared
+  // as cells are visited.
+  std::vector<std::uint32_t> queue{rim[0]};
+  band_.unmark(rim[0]);
+  std::size_t reached = 0;
+  for (std::size_t head = 0; head < queue.size() && reached < rim.size(); ++head) {
+    const std::uint32_t c = queue[head];
+    if (rim_.contains(c)) ++reached;
+    const Eigen::Vector3i p = coordinates(c);
+    for (const auto& d : kNeighbours) {
+      const int x = p.x() + d[0], y = p.y() + d[1], z = p.z() + d[2];
+      if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) continue;
+      const std::size_t q = index(x, y, z);
+      if (!band_.contains(q)) continue;
+      band_.unmark(q);
+      queue.push_back(static_cast<std::uint32_t>(q));
+    }
+  }
+  return reached == rim.size();
+}
+
+// True when every cell removed now reaches, through cells removed now, a cell that was background
+// before (not the object's, removed earlier, or outside the grid). With no void before, that
+// background all reaches the outside, so no void is made; a removed cell that does not reach it
+// lies in a new enclosed cavity.
+bool TopologyTracker::local_no_void(int o, const std::vector<std::uint32_t>& cells) {
+  auto old_background = [&](int x, int y, int z) {
+    if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) return true;
+    const std::size_t q = index(x, y, z);
+    return labels_[q] != o + 1 || (removed_.contains(q) && !edge_.contains(q));
+  };
+  // rim_ is reused as the "reached" set here.
+  rim_.clear();
+  std::vector<std::uint32_t> queue;
+  for (std::uint32_t c : cells) {
+    const Eigen::Vector3i p = coordinates(c);
+    for (const auto& d : kNeighbours) {
+      if (old_background(p.x() + d[0], p.y() + d[1], p.z() + d[2])) {
+        if (rim_.mark(c)) queue.push_back(c);
+        break;
+      }
+    }
+  }
+  for (std::size_t head = 0; head < queue.size(); ++head) {
+    const Eigen::Vector3i p = coordinates(queue[head]);
+    for (const auto& d : kNeighbours) {
+      const int x = p.x() + d[0], y = p.y() + d[1], z = p.z() + d[2];
+      if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) continue;
+      const std::size_t q = index(x, y, z);
+      if (edge_.contains(q) && rim_.mark(q)) queue.push_back(static_cast<std::uint32_t>(q));
+    }
+  }
+  return queue.size() == cells.size();
+}
+
+int TopologyTracker::count_components(int o) const {
+  const Box& b = boxes_[o];
+  const Eigen::Vector3i ext = b.max - b.min + Eigen::Vector3i::Ones();
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(ext.prod()), 0);
+  auto local = [&](int x, int y, int z) {
+    return (x - b.min.x()) +
+           static_cast<std::size_t>(ext.x()) *
+               ((y - b.min.y()) + static_cast<std::size_t>(ext.y()) * (z - b.min.z()));
+  };
+  int components = 0;
+  std::vector<Eigen::Vector3i> stack;
+  for (int z = b.min.z(); z <= b.max.z(); ++z)
+    for (int y = b.min.y(); y <= b.max.y(); ++y)
+      for (int x = b.min.x(); x <= b.max.x(); ++x) {
+        if (seen[local(x, y, z)] || !occupied_at(o, x, y, z)) continue;
+        ++components;
+        seen[local(x, y, z)] = 1;
+        stack.assign(1, Eigen::Vector3i(x, y, z));
+        while (!stack.empty()) {
+          const Eigen::Vector3i p = stack.back();
+          stack.pop_back();
+          for (const auto& d : kNeighbours) {
+            const Eigen::Vector3i q(p.x() + d[0], p.y() + d[1], p.z() + d[2]);
+            if (!occupied_at(o, q.x(), q.y(), q.z()) || seen[local(q.x(), q.y(), q.z())]) continue;
+            seen[local(q.x(), q.y(), q.z())] = 1;
+            stack.push_back(q);
+          }
+        }
+      }
+  return components;
+}
+
+// Enclosed 6-connected components of the complement inside the object's box: the box border is
+// all background and reaches the outside.
+int TopologyTracker::count_voids(int o) const {
+  const Box& b = boxes_[o];
+  const Eigen::Vector3i ext = b.max - b.min + Eigen::Vector3i::Ones();
+  std::vector<std::uint8_t> seen(static_cast<std::size_t>(ext.prod()), 0);
+  auto local = [&](const Eigen::Vector3i& p) {
+    const Eigen::Vector3i l = p - b.min;
+    return l.x() +
+           static_cast<std::size_t>(ext.x()) * (l.y() + static_cast<std::size_t>(ext.y()) * l.z());
+  };
+  auto inside = [&](const Eigen::Vector3i& p) {
+    return (p.array() >= b.min.array()).all() && (p.array() <= b.max.array()).all();
+  };
+  std::vector<Eigen::Vector3i> stack;
+  auto flood = [&](const Eigen::Vector3i& start) {
+    seen[local(start)] = 1;
+    stack.assign(1, start);
+    while (!stack.empty()) {
+      const Eigen::Vector3i p = stack.back();
+      stack.pop_back();
+      for (const auto& d : kNeighbours) {
+        const Eigen::Vector3i q(p.x() + d[0], p.y() + d[1], p.z() + d[2]);
+        if (!inside(q) || seen[local(q)] || occupied_at(o, q.x(), q.y(), q.z())) continue;
+        seen[local(q)] = 1;
+        stack.push_back(q);
+      }
+    }
+  };
+  flood(b.min);  // a corner of the box: background by construction, connected to the whole border
+  int voids = 0;
+  for (int z = b.min.z(); z <= b.max.z(); ++z)
+    for (int y = b.min.y(); y <= b.max.y(); ++y)
+      for (int x = b.min.x(); x <= b.max.x(); ++x) {
+        const Eigen::Vector3i p(x, y, z);
+        if (seen[local(p)] || occupied_at(o, x, y, z)) continue;
+        ++voids;
+        flood(p);
+      }
+  return voids;
+}
+
+TopologyCounts TopologyTracker::recount(int o) const {
+  const Box& b = boxes_[o];
+  const Eigen::Vector3i ext = b.max - b.min + Eigen::Vector3i::Ones();
+  std::vector<std::uint8_t> occupancy(static_cast<std::size_t>(ext.prod()), 0);
+  std::size_t i = 0;
+  for (int z = b.min.z(); z <= b.max.z(); ++z)
+    for (int y = b.min.y(); y <= b.max.y(); ++y)
+      for (int x = b.min.x(); x <= b.max.x(); ++x, ++i) occupancy[i] = occupied_at(o, x, y, z);
+  return count_topology(ext, occupancy);
+}
+
+}  // namespace sensei::planning

@@ -1,0 +1,190 @@
+#include "sensei/planning/incremental_topology.hpp"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+namespace sensei::planning {
+namespace {
+
+struct Labels {
+  explicit Labels(Eigen::Vector3i d) : dims(d), cells(d.prod(), 0) {}
+  std::uint32_t at(int x, int y, int z) const {
+    return static_cast<std::uint32_t>(x + dims.x() * (y + dims.y() * z));
+  }
+  void fill(Eigen::Vector3i lo, Eigen::Vector3i hi, std::uint8_t v) {  // inclusive
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) cells[at(x, y, z)] = v;
+  }
+  std::vector<std::uint32_t> box(Eigen::Vector3i lo, Eigen::Vector3i hi) const {
+    std::vector<std::uint32_t> out;
+    for (int z = lo.z(); z <= hi.z(); ++z)
+      for (int y = lo.y(); y <= hi.y(); ++y)
+        for (int x = lo.x(); x <= hi.x(); ++x) out.push_back(at(x, y, z));
+    return out;
+  }
+  Eigen::Vector3i dims;
+  std::vector<std::uint8_t> cells;
+};
+
+// The occupancy of object o in the tracker's current state, for count_topology.
+std::vector<std::uint8_t> current(const TopologyTracker& t, const Labels& l, int o) {
+  std::vector<std::uint8_t> occ(l.cells.size());
+  for (std::size_t c = 0; c < occ.size(); ++c) occ[c] = t.occupied(o, c);
+  return occ;
+}
+
+// No two cells meet only along an edge or at a corner (then both counts agree).
+bool well_composed(const Eigen::Vector3i& d, const std::vector<std::uint8_t>& occ) {
+  auto cell = [&](int x, int y, int z) -> int {
+    if (x < 0 || y < 0 || z < 0 || x >= d.x() || y >= d.y() || z >= d.z()) return 0;
+    return occ[x + d.x() * (y + d.y() * z)] != 0;
+  };
+  for (int z = -1; z < d.z(); ++z)
+    for (int y = -1; y < d.y(); ++y)
+      for (int x = -1; x < d.x(); ++x) {
+        int b[8];
+        for (int k = 0; k < 8; ++k) b[k] = cell(x + (k & 1), y + ((k >> 1) & 1), z + (k >> 2));
+        // 2x2 faces of the 2x2x2 block in the three planes
+        const int faces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 4, 5},
+                                 {2, 3, 6, 7}, {0, 2, 4, 6}, {1, 3, 5, 7}};
+        for (const auto& f : faces) {
+          if (b[f[0]] == b[f[3]] && b[f[1]] == b[f[2]] && b[f[0]] != b[f[1]]) return false;
+        }
+        int n = 0;
+        for (int v : b) n += v;
+        for (int k = 0; k < 8; ++k) {
+          const int opposite = 7 - k;
+          if (n == 2 && b[k] && b[opposite]) return false;
+          if (n == 6 && !b[k] && !b[opposite]) return false;
+        }
+      }
+  return true;
+}
+
+TEST(IncrementalTopology, OriginalCountsMatchFromScratch) {
+  Labels l({12, 12, 12});
+  l.fill({2, 2, 2}, {9, 9, 9}, 1);
+  l.fill({5, 5, 5}, {6, 6, 6}, 0);  // a cavity
+  TopologyTracker t(l.dims, l.cells.data(), 1);
+  const TopologyCounts scratch = count_topology(l.dims, l.cells);
+  EXPECT_EQ(t.original(0).components, 1);
+  EXPECT_EQ(t.original(0).voids, 1);
+  EXPECT_EQ(t.original(0).holes, 0);
+  EXPECT_EQ(t.original(0).voids, scratch.voids);
+  EXPECT_EQ(t.original(0).m3, scratch.m3);
+}
+
+TEST(IncrementalTopology, DrillingOneThenTwoTunnelsAddsHoles) {
+  Labels l({12, 12, 12});
+  l.fill({2, 2, 2}, {9, 9, 9}, 1);
+  TopologyTracker t(l.dims, l.cells.data(), 1);
+  TopologyCounts c = t.original(0);
+  EXPECT_EQ(c.holes, 0);
+  // Drill cell by cell along z; the hole appears only when the drill comes out.
+  for (int z = 2; z <= 9; ++z) {
+    const TopologyCounts next = t.remove(0, {l.at(5, 5, z)}, c);
+    EXPECT_EQ(next.holes, z == 9 ? 1 : 0) << "z " << z;
+    EXPECT_EQ(topology_violated(c, next), z == 9);
+    c = next;
+  }
+  c = t.remove(0, l.box({2, 3, 7}, {9, 3, 7}), c);
+  EXPECT_EQ(c.holes, 2);
+  EXPECT_EQ(c.voids, 0);
+  EXPECT_EQ(c.components, 1);
+}
+
+TEST(IncrementalTopology, BlindBoreAndGrooveAreNoHole) {
+  Labels l({12, 12, 12});
+  l.fill({2, 2, 2}, {9, 9, 9}, 1);
+  TopologyTracker t(l.dims, l.cells.data(), 1);
+  TopologyCounts c = t.remove(0, l.box({5, 5, 2}, {6, 6, 6}), t.original(0));
+  EXPECT_FALSE(topology_violated(t.original(0), c));
+  c = t.remove(0, l.box({2, 2, 4}, {9, 3, 5}), c);  // a groove along an edge, open on the side
+  EXPECT_EQ(c.holes, 0);
+  EXPECT_EQ(c.components, 1);
+}
+
+TEST(IncrementalTopology, EnclosedCavityIsAVoid) {
+  Labels l({12, 12, 12});
+  l.fill({2, 2, 2}, {9, 9, 9}, 1);
+  TopologyTracker t(l.dims, l.cells.data(), 1);
+  const TopologyCounts c = t.remove(0, l.box({5, 5, 5}, {6, 6, 6}), t.original(0));
+  EXPECT_EQ(c.voids, 1);
+  EXPECT_EQ(c.holes, 0);
+  EXPECT_TRUE(topology_violated(t.original(0), c));
+}
+
+TEST(IncrementalTopology, SplitInTwoIsACut) {
+  Labels l({12, 12, 12});
+  l.fill({2, 2, 2}, {9, 9, 9}, 1);
+  TopologyTracker t(l.dims, l.cells.data(), 1);
+  const TopologyCounts c = t.remove(0, l.box({0, 0, 5}, {11, 11, 5}), t.original(0));
+  EXPECT_EQ(c.components, 2);
+  EXPECT_EQ(c.holes, 0);
+  EXPECT_TRUE(topology_violated(t.original(0), c));
+}
+
+TEST(IncrementalTopology, ObjectsAreTrackedSeparately) {
+  Labels l({16, 8, 8});
+  l.fill({1, 1, 1}, {6, 6, 6}, 1);
+  l.fill({8, 1, 1}, {13, 6, 6}, 2);
+  TopologyTracker t(l.dims, l.cells.data(), 2);
+  // A tunnel along x through both: cells of object 1 passed for object 0 are skipped.
+  const auto tunnel = l.box({0, 3, 3}, {15, 3, 3});
+  const TopologyCounts a = t.remove(0, tunnel, t.original(0));
+  EXPECT_EQ(a.holes, 1);
+  EXPECT_FALSE(t.removed(l.at(10, 3, 3)));
+  const TopologyCounts b = t.remove(1, tunnel, t.original(1));
+  EXPECT_EQ(b.holes, 1);
+}
+
+// Random removal sequences: the incremental counts equal the from-scratch counts after every step
+// (the Euler part and components always; holes and voids on well-composed states).
+TEST(IncrementalTopology, EqualsFromScratchOnRandomRemovalSequences) {
+  std::mt19937 rng(12345);
+  int compared_all = 0;
+  for (int trial = 0; trial < 40; ++trial) {
+    Labels l({12, 11, 10});
+    l.fill({1, 1, 1}, {10, 9, 8}, 1);
+    if (trial % 2 == 1) l.fill({4, 4, 4}, {5, 5, 5}, 0);  // start with a cavity half the time
+    TopologyTracker t(l.dims, l.cells.data(), 1);
+    TopologyCounts c = t.original(0);
+    for (int step = 0; step < 25; ++step) {
+      std::uniform_int_distribution<int> pos(0, 11), size(0, 2), kind(0, 2);
+      const Eigen::Vector3i lo(pos(rng) % 12, pos(rng) % 11, pos(rng) % 10);
+      std::vector<std::uint32_t> cells;
+      if (kind(rng) == 0) {  // a probe-like line along a random axis
+        const int axis = pos(rng) % 3;
+        Eigen::Vector3i hi = lo;
+        hi[axis] = std::min(l.dims[axis] - 1, lo[axis] + 2 + pos(rng) % 8);
+        cells = l.box(lo, hi);
+      } else {
+        const Eigen::Vector3i hi = (lo + Eigen::Vector3i(size(rng), size(rng), size(rng)))
+                                       .cwiseMin(l.dims - Eigen::Vector3i::Ones());
+        cells = l.box(lo, hi);
+      }
+      c = t.remove(0, cells, c);
+      const auto occ = current(t, l, 0);
+      const TopologyCounts s = count_topology(l.dims, occ);
+      ASSERT_EQ(c.m3, s.m3) << trial << "/" << step;
+      ASSERT_EQ(c.m5, s.m5) << trial << "/" << step;
+      ASSERT_EQ(c.m6, s.m6) << trial << "/" << step;
+      ASSERT_EQ(c.components, s.components) << trial << "/" << step;
+      if (well_composed(l.dims, occ)) {
+        ASSERT_EQ(c.voids, s.voids) << trial << "/" << step;
+        ASSERT_EQ(c.holes, s.holes) << trial << "/" << step;
+        ++compared_all;
+      }
+      // The tracker's own recount agrees too.
+      const TopologyCounts r = t.recount(0);
+      ASSERT_EQ(r.components, c.components);
+    }
+  }
+  EXPECT_GT(compared_all, 100);  // enough well-composed states were compared in full
+  std::printf("compared holes/voids on %d well-composed states\n", compared_all);
+}
+
+}  // namespace
+}  // namespace sensei::planning
