@@ -37,7 +37,15 @@ pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 find_package(ompl 1.5 REQUIRED)
 add_library(sensei_ompl INTERFACE)
 target_include_directories(sensei_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(sensei_ompl INTERFACE ${OMPL_LIBRARIES})
+# Debian's omplConfig also lists unversioned Boost .so files that only Boost's -dev packages ship;
+# libompl.so records its own dependencies, so link the listed files that exist.
+set(SENSEI_OMPL_LIBRARIES "")
+foreach(_lib ${OMPL_LIBRARIES})
+  if(IS_ABSOLUTE "${_lib}" AND EXISTS "${_lib}")
+    list(APPEND SENSEI_OMPL_LIBRARIES "${_lib}")
+  endif()
+endforeach()
+target_link_libraries(sensei_ompl INTERFACE ${SENSEI_OMPL_LIBRARIES})
 find_package(NLopt 2.7 REQUIRED CONFIG)  # target NLopt::nlopt; nlopt.hpp is a header over it
 # Live window, gamepad (SDL2) and 3D mouse (libspnav, talks to spacenavd).
 find_package(SDL2 REQUIRED)

@@ -1,0 +1,72 @@
+#pragma once
+/// \file
+/// \brief Planning with recovered sensitivities (seed Sec. 4.4): OMPL's RRT* over the probe's
+/// space (5DoF cylinder: R^3 x SO(3) with the roll about the axis ignored; polygon probe: SE(2))
+/// under the voxel deformation cost, towards a task-space goal region for the probe tip, with
+/// incremental puncture, cut and void checks on every edge and a recheck of the returned path.
+///
+/// Costs are sum_i S_i V_i (DeformationCost; V in m^3, so a cost is S x m^3) plus an optional
+/// `length_weight` per unit of state-space distance (m; rotations count as the probe's half
+/// length times the angle). RRT* needs additive edge costs: an edge's cost counts the cells its
+/// sweep newly displaces beyond those of its start configuration. The returned path's `cost` is
+/// the path cost proper (every cell once along the whole path, DeformationCost::path).
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sensei/engine/deformation_cost.hpp"
+#include "sensei/engine/path.hpp"
+#include "sensei/engine/task.hpp"
+
+namespace sensei::planning {
+
+/// \brief Knobs of one planning query.
+struct PlanSettings {
+  double time_limit = 10.0;     ///< wall-clock seconds of RRT* (> 0)
+  std::uint32_t seed = 1;       ///< seeds every random choice of the query
+  double length_weight = 1e-7;  ///< cost per metre of path length, >= 0 (the authors' (1-p)/p)
+  double range = 0.0;           ///< RRT* maximum edge length (state-space distance); 0 = automatic
+  double goal_bias = 0.05;      ///< fraction of RRT* samples drawn from the goal region
+  bool progress = false;        ///< print a progress line on stderr about once a second
+};
+
+/// \brief How a planning query ended.
+enum class PlanStatus {
+  kSolved,         ///< a path reaching the goal region, rechecked as a whole
+  kNoSolution,     ///< no path reached the goal region in the time
+  kInvalidStart,   ///< the task's start pose is invalid (bounds, planes, rigid overlap)
+  kRecheckFailed,  ///< paths were found but none survived the whole-path recheck
+};
+const char* to_string(PlanStatus status);
+
+/// \brief The outcome of a planning query.
+struct PlanResult {
+  PlanStatus status = PlanStatus::kNoSolution;
+  engine::ProbePath path;           ///< start to goal; empty unless kSolved
+  double cost = 0.0;                ///< path cost under the planning sensitivities (S x m^3)
+  double planner_cost = 0.0;        ///< RRT*'s objective value of its best path (edge sum + length)
+  std::optional<double> true_cost;  ///< path cost under the scene's ground truth, when it has one
+  engine::Features features;        ///< V_i of the path (m^3), scene object order
+  double length = 0.0;              ///< distance travelled by the probe's centre (m)
+  bool used_record_chain = false;   ///< the tree path failed the recheck; the checked chain is used
+  unsigned iterations = 0;          ///< RRT* iterations
+  double time = 0.0;                ///< seconds spent in RRT*
+  std::uint32_t seed = 0;
+  std::size_t tree_nodes = 0;    ///< RRT* tree vertices at the end
+  std::size_t edge_records = 0;  ///< per-edge topology records made (valid edges, rewires)
+  double bytes_per_node = 0.0;   ///< edge-record bytes per tree node (planner state excluded)
+  long edges_checked = 0;        ///< motions checked by the puncture checker
+  long edges_rejected = 0;       ///< of which rejected (rigid, puncture, cut, void)
+  std::string failure;           ///< for kRecheckFailed/kInvalidStart: what failed
+};
+
+/// Plans the probe from `task.start` until its tip is within `task.tolerance` of `task.target`,
+/// minimising the deformation cost under `sensitivities` (one S > 0 per scene object, object
+/// order) for `settings.time_limit` seconds. Throws std::invalid_argument on a sensitivity count
+/// that does not match the scene or a non-positive time limit.
+PlanResult plan(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
+                const std::vector<double>& sensitivities, const PlanSettings& settings);
+
+}  // namespace sensei::planning

@@ -1,0 +1,571 @@
+#include "sensei/planning/planner.hpp"
+
+#include <ompl/base/OptimizationObjective.h>
+#include <ompl/base/PlannerData.h>
+#include <ompl/base/PlannerTerminationCondition.h>
+#include <ompl/base/ProblemDefinition.h>
+#include <ompl/base/SpaceInformation.h>
+#include <ompl/base/goals/GoalSampleableRegion.h>
+#include <ompl/base/spaces/SE2StateSpace.h>
+#include <ompl/base/spaces/SE3StateSpace.h>
+#include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/rrt/RRTstar.h>
+#include <ompl/util/Console.h>
+#include <ompl/util/RandomNumbers.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <mutex>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "sensei/engine/collision_planes.hpp"
+#include "sensei/engine/sensitivities.hpp"
+#include "sensei/planning/puncture_checker.hpp"
+
+namespace sensei::planning {
+namespace ob = ompl::base;
+namespace og = ompl::geometric;
+
+const char* to_string(PlanStatus status) {
+  switch (status) {
+    case PlanStatus::kSolved:
+      return "solved";
+    case PlanStatus::kNoSolution:
+      return "no_solution";
+    case PlanStatus::kInvalidStart:
+      return "invalid_start";
+    case PlanStatus::kRecheckFailed:
+      return "recheck_failed";
+  }
+  return "?";
+}
+
+namespace {
+
+// A state space whose states also carry the index of the puncture checker's record for the path
+// that reached them. copyState() carries it along, so RRT*'s copies of a checked state keep it.
+struct RecordHolder {
+  mutable int record = -1;
+};
+template <class Base>
+class TrackedSpace : public Base {
+ public:
+  class StateType : public Base::StateType, public RecordHolder {};
+  ob::State* allocState() const override {
+    auto* state = new StateType();
+    this->allocStateComponents(state);
+    return state;
+  }
+  void copyState(ob::State* destination, const ob::State* source) const override {
+    Base::copyState(destination, source);
+    dynamic_cast<RecordHolder&>(*destination).record =
+        dynamic_cast<const RecordHolder&>(*source).record;
+  }
+};
+using Space5 = TrackedSpace<ob::SE3StateSpace>;
+using Space2 = TrackedSpace<ob::SE2StateSpace>;
+
+int& record_of(const ob::State* s) {
+  return dynamic_cast<const RecordHolder&>(*s).record;
+}
+
+class SweepCache;
+
+// What every OMPL callback needs.
+struct Context {
+  const engine::DeformationCost* cost = nullptr;
+  const engine::Scene* scene = nullptr;
+  const engine::DemonstrationTask* task = nullptr;
+  SweepCache* sweeps = nullptr;
+  bool five_dof = true;
+  double half_length = 0.0;                          // cylinder: tip offset from the centre (m)
+  Eigen::Vector3d prior = Eigen::Vector3d::UnitZ();  // start tip -> target direction (unit)
+  Eigen::AlignedBox3d bounds;
+
+  engine::Pose pose(const ob::State* s) const {
+    if (five_dof) {
+      const auto* st = static_cast<const ob::SE3StateSpace::StateType*>(s);
+      const auto& r = st->rotation();
+      Eigen::Quaterniond q(r.w, r.x, r.y, r.z);
+      q.normalize();
+      engine::Pose p;
+      p.position = {st->getX(), st->getY(), st->getZ()};
+      p.rotation = q;
+      return p;
+    }
+    const auto* st = static_cast<const ob::SE2StateSpace::StateType*>(s);
+    return engine::planar_pose(st->getX(), st->getY(), st->getYaw());
+  }
+  void set(ob::State* s, const engine::Pose& p) const {
+    if (five_dof) {
+      auto* st = static_cast<ob::SE3StateSpace::StateType*>(s);
+      st->setXYZ(p.position.x(), p.position.y(), p.position.z());
+      st->rotation().x = p.rotation.x();
+      st->rotation().y = p.rotation.y();
+      st->rotation().z = p.rotation.z();
+      st->rotation().w = p.rotation.w();
+    } else {
+      auto* st = static_cast<ob::SE2StateSpace::StateType*>(s);
+      st->setXY(p.position.x(), p.position.y());
+      st->setYaw(engine::planar_angle(p));
+    }
+  }
+  bool planes_ok(const engine::Pose& p) const {
+    return engine::probe_respects_planes(scene->probe, p, task->planes);
+  }
+};
+
+// Sweeps of recent motions, keyed by their two poses and shared by the objective and the motion
+// validator (RRT* asks for the cost of a motion and then checks it): the cells the motion newly
+// displaces beyond its start configuration, their features, and whether it hit rigid material.
+class SweepCache {
+ public:
+  struct Sweep {
+    bool valid = true;
+    engine::Features features;
+    std::vector<std::uint32_t> cells;
+  };
+  explicit SweepCache(const engine::DeformationCost& cost)
+      : cost_(cost), displaced_(cost.model().grid()) {}
+  const Sweep& get(const engine::Pose& a, const engine::Pose& b) {
+    Key key;
+    const engine::Pose* poses[2] = {&a, &b};
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 3; ++j) key.v[7 * i + j] = poses[i]->position[j];
+      const auto& q = poses[i]->rotation.coeffs();
+      for (int j = 0; j < 4; ++j) key.v[7 * i + 3 + j] = q[j];
+    }
+    auto it = map_.find(key);
+    if (it != map_.end()) {
+      ++hits_;
+      return it->second;
+    }
+    if (map_.size() >= 1024) map_.clear();
+    displaced_.clear();
+    cost_.displace(a, displaced_);
+    const std::size_t before = displaced_.cells().size();
+    const engine::CostEvaluation e = cost_.motion(a, b, displaced_);
+    Sweep& sweep = map_[key];
+    sweep.valid = e.valid;
+    sweep.features = e.features;
+    sweep.cells.assign(displaced_.cells().begin() + static_cast<std::ptrdiff_t>(before),
+                       displaced_.cells().end());
+    return sweep;
+  }
+  long hits() const { return hits_; }
+
+ private:
+  struct Key {
+    double v[14];
+    bool operator==(const Key& o) const { return std::equal(v, v + 14, o.v); }
+  };
+  struct Hash {
+    std::size_t operator()(const Key& k) const {
+      std::uint64_t h = 1469598103934665603ull;  // FNV-1a over the bytes
+      const auto* bytes = reinterpret_cast<const unsigned char*>(k.v);
+      for (std::size_t i = 0; i < sizeof(k.v); ++i) h = (h ^ bytes[i]) * 1099511628211ull;
+      return static_cast<std::size_t>(h);
+    }
+  };
+  const engine::DeformationCost& cost_;
+  engine::DisplacedVoxels displaced_;
+  std::unordered_map<Key, Sweep, Hash> map_;
+  long hits_ = 0;
+};
+
+// Validity: inside the workspace bounds, on the allowed side of every collision plane, no rigid
+// overlap (REFERENCE.md, "Task-space goal").
+class ProbeValidity : public ob::StateValidityChecker {
+ public:
+  ProbeValidity(const ob::SpaceInformationPtr& si, const Context& ctx)
+      : ob::StateValidityChecker(si), ctx_(ctx) {}
+  bool isValid(const ob::State* s) const override {
+    if (!si_->satisfiesBounds(s)) return false;
+    const engine::Pose p = ctx_.pose(s);
+    return ctx_.planes_ok(p) && ctx_.cost->configuration(p).valid;
+  }
+
+ private:
+  const Context& ctx_;
+};
+
+// Motions: planes respected at every half-voxel step, end state valid, and the puncture checker's
+// extension of the start state's record (rigid, puncture, cut, void). A valid motion gives the end
+// state its new record.
+class ProbeMotionValidator : public ob::MotionValidator {
+ public:
+  ProbeMotionValidator(const ob::SpaceInformationPtr& si, const Context& ctx,
+                       PunctureChecker& checker)
+      : ob::MotionValidator(si), ctx_(ctx), checker_(checker) {}
+
+  bool checkMotion(const ob::State* s1, const ob::State* s2) const override {
+    const int parent = record_of(s1);
+    if (parent < 0 || !si_->isValid(s2)) {
+      ++invalid_;
+      return false;
+    }
+    const engine::Pose a = ctx_.pose(s1), b = ctx_.pose(s2);
+    const int steps = ctx_.cost->steps_between(a, b);
+    for (int i = 1; i < steps; ++i) {
+      if (!ctx_.planes_ok(engine::interpolate(a, b, static_cast<double>(i) / steps))) {
+        ++invalid_;
+        return false;
+      }
+    }
+    const SweepCache::Sweep& sweep = ctx_.sweeps->get(a, b);
+    if (!sweep.valid) {
+      ++invalid_;
+      return false;
+    }
+    const Extension e = checker_.extend(parent, b, sweep.cells);
+    if (!e.valid()) {
+      ++invalid_;
+      return false;
+    }
+    record_of(s2) = e.record;
+    ++valid_;
+    return true;
+  }
+  bool checkMotion(const ob::State* s1, const ob::State* s2,
+                   std::pair<ob::State*, double>& last_valid) const override {
+    if (checkMotion(s1, s2)) return true;
+    if (last_valid.first != nullptr) si_->copyState(last_valid.first, s1);
+    last_valid.second = 0.0;
+    return false;
+  }
+
+ private:
+  const Context& ctx_;
+  PunctureChecker& checker_;
+};
+
+// Edge cost: the cells the sweep from s1 to s2 displaces beyond s1's own, weighted by S, plus the
+// length term. Not symmetric.
+class DeformationObjective : public ob::OptimizationObjective {
+ public:
+  DeformationObjective(const ob::SpaceInformationPtr& si, const Context& ctx,
+                       std::vector<double> sensitivities, double length_weight, double max_edge)
+      : ob::OptimizationObjective(si),
+        max_edge_(max_edge),
+        ctx_(ctx),
+        sensitivities_(std::move(sensitivities)),
+        length_weight_(length_weight) {
+    description_ = "Sensei deformation cost";
+    setCostThreshold(ob::Cost(-std::numeric_limits<double>::infinity()));  // use the whole time
+  }
+  ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
+  ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
+    // RRT*'s k nearest neighbours can lie far away in a sparse tree; it would never connect
+    // them (they exceed its range), so do not sweep them.
+    const double d = si_->distance(s1, s2);
+    if (d > max_edge_) return infiniteCost();
+    const SweepCache::Sweep& e = ctx_.sweeps->get(ctx_.pose(s1), ctx_.pose(s2));
+    if (!e.valid) return infiniteCost();
+    return ob::Cost(engine::weighted_cost(e.features, sensitivities_) + length_weight_ * d);
+  }
+  bool isSymmetric() const override { return false; }
+
+ private:
+  const Context& ctx_;
+  double max_edge_;
+  std::vector<double> sensitivities_;
+  double length_weight_;
+};
+
+// Uniform samples over the workspace with any orientation that respect the collision planes (the
+// task's funnel), by rejection: the centre first (the midpoint of tip and tail must be allowed
+// too, and axis-aligned planes shrink the box it is drawn from), then the orientation. After
+// 1000 rejections of either the last draw is returned (and later found invalid).
+class FunnelSampler : public ob::StateSampler {
+ public:
+  FunnelSampler(const ob::StateSpace* space, const Context& ctx, std::uint32_t seed)
+      : ob::StateSampler(space), ctx_(ctx), fallback_(space->allocDefaultStateSampler()) {
+    rng_.setLocalSeed(seed);
+    box_ = ctx.bounds;
+    for (const auto& plane : ctx.task->planes) {
+      for (int i = 0; i < 3; ++i) {
+        if (std::abs(std::abs(plane.normal[i]) - 1.0) > 1e-12) continue;
+        if (plane.normal[i] > 0) box_.min()[i] = std::max(box_.min()[i], plane.point[i]);
+        if (plane.normal[i] < 0) box_.max()[i] = std::min(box_.max()[i], plane.point[i]);
+      }
+    }
+    if (box_.isEmpty()) box_ = ctx.bounds;
+    if (!ctx.five_dof) {  // a polygon probe's planes hold for all vertices: use the full box
+      box_ = ctx.bounds;
+    }
+  }
+  void sampleUniform(ob::State* s) override {
+    const Eigen::Vector3d& lo = box_.min();
+    const Eigen::Vector3d& hi = box_.max();
+    Eigen::Vector3d centre;
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+      centre = {rng_.uniformReal(lo.x(), hi.x()), rng_.uniformReal(lo.y(), hi.y()),
+                rng_.uniformReal(lo.z(), hi.z())};
+      bool ok = true;
+      for (const auto& plane : ctx_.task->planes)
+        ok = ok && (centre - plane.point).dot(plane.normal) >= 0;
+      if (ok || !ctx_.five_dof) break;
+    }
+    engine::Pose p;
+    for (int attempt = 0; attempt < 1000; ++attempt) {
+      if (ctx_.five_dof && rng_.uniform01() < 0.5) {
+        const Eigen::Vector3d axis =
+            ctx_.prior +
+            0.15 * Eigen::Vector3d(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
+        if (axis.norm() < 1e-9) continue;
+        p = engine::pose_from_axis(centre, axis);
+      } else if (ctx_.five_dof) {
+        double q[4];
+        rng_.quaternion(q);
+        p.position = centre;
+        p.rotation = Eigen::Quaterniond(q[3], q[0], q[1], q[2]);
+      } else {
+        p = engine::planar_pose(centre.x(), centre.y(), rng_.uniformReal(-M_PI, M_PI));
+      }
+      if (ctx_.planes_ok(p)) break;
+    }
+    ctx_.set(s, p);
+  }
+  void sampleUniformNear(ob::State* s, const ob::State* near, double distance) override {
+    fallback_->sampleUniformNear(s, near, distance);
+  }
+  void sampleGaussian(ob::State* s, const ob::State* mean, double stddev) override {
+    fallback_->sampleGaussian(s, mean, stddev);
+  }
+
+ private:
+  const Context& ctx_;
+  ob::StateSamplerPtr fallback_;
+  Eigen::AlignedBox3d box_;
+};
+
+// The task-space goal: the tip within `tolerance` of the target (REFERENCE.md). Samples: tip
+// uniform in the tolerance ball (disc for SE(2)), orientation random, the probe backed off along
+// its axis; redrawn until valid (bounds, planes, rigid). For the cylinder, half of the axis draws
+// are uniform on the sphere and half scatter (0.3 rad) about the start-tip-to-target direction,
+// so that goals the funnel admits are found in seconds.
+class TipGoal : public ob::GoalSampleableRegion {
+ public:
+  TipGoal(const ob::SpaceInformationPtr& si, const Context& ctx, std::uint32_t seed)
+      : ob::GoalSampleableRegion(si), ctx_(ctx) {
+    rng_.setLocalSeed(seed);
+    setThreshold(1e-9);  // distanceGoal is already 0 inside the tolerance; OMPL needs > 0
+  }
+  double distanceGoal(const ob::State* s) const override {
+    Eigen::Vector3d d = engine::probe_tip(*ctx_.scene, ctx_.pose(s)) - ctx_.task->target;
+    if (!ctx_.five_dof) d.z() = 0.0;
+    return std::max(0.0, d.norm() - ctx_.task->tolerance);
+  }
+  void sampleGoal(ob::State* s) const override {
+    const double tol = ctx_.task->tolerance;
+    for (int attempt = 0; attempt < 100; ++attempt) {
+      Eigen::Vector3d offset;
+      do {
+        offset = {rng_.uniformReal(-1, 1), rng_.uniformReal(-1, 1),
+                  ctx_.five_dof ? rng_.uniformReal(-1, 1) : 0.0};
+      } while (offset.squaredNorm() > 1.0);
+      const Eigen::Vector3d tip = ctx_.task->target + tol * offset;
+      engine::Pose p;
+      if (ctx_.five_dof) {
+        Eigen::Vector3d axis(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
+        if (rng_.uniform01() < 0.5) axis = ctx_.prior + 0.3 * axis;
+        if (axis.norm() < 1e-9) continue;
+        axis.normalize();
+        p = engine::pose_from_axis(tip - ctx_.half_length * axis, axis);
+      } else {
+        p = engine::planar_pose(tip.x(), tip.y(), rng_.uniformReal(-M_PI, M_PI));
+      }
+      ctx_.set(s, p);
+      if (si_->isValid(s)) return;
+    }
+  }
+  unsigned int maxSampleCount() const override { return std::numeric_limits<unsigned>::max(); }
+
+ private:
+  const Context& ctx_;
+  mutable ompl::RNG rng_;
+};
+
+// RRT* with its own RNG seeded per query (goal-bias draws).
+class SeededRRTstar : public og::RRTstar {
+ public:
+  SeededRRTstar(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::RRTstar(si) {
+    rng_.setLocalSeed(seed);
+  }
+};
+
+}  // namespace
+
+PlanResult plan(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
+                const std::vector<double>& sensitivities, const PlanSettings& settings) {
+  const engine::Scene& scene = cost.model().scene();
+  if (sensitivities.size() != scene.objects.size()) {
+    throw std::invalid_argument("plan: one sensitivity per scene object expected");
+  }
+  if (!(settings.time_limit > 0.0)) throw std::invalid_argument("plan: time limit must be > 0");
+
+  // OMPL's global seed only takes effect before its first RNG; every RNG this query uses is also
+  // seeded locally from settings.seed, so results do not depend on earlier queries.
+  static std::once_flag seeded;
+  std::call_once(seeded, [&] { ompl::RNG::setSeed(settings.seed); });
+  ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+
+  Context ctx;
+  ctx.cost = &cost;
+  ctx.scene = &scene;
+  ctx.task = &task;
+  ctx.five_dof = scene.probe_kind() == engine::ProbeKind::kFiveDof;
+  ctx.bounds = scene.workspace;
+  SweepCache sweeps(cost);
+  ctx.sweeps = &sweeps;
+  {
+    const Eigen::Vector3d to_target = task.target - engine::probe_tip(scene, task.start);
+    ctx.prior = to_target.norm() > 1e-9 ? to_target.normalized()
+                                        : task.start.rotation * Eigen::Vector3d::UnitZ();
+  }
+  ob::StateSpacePtr space;
+  if (ctx.five_dof) {
+    const auto& cyl = std::get<engine::CylinderProbe>(scene.probe);
+    ctx.half_length = 0.5 * cyl.length;
+    auto s = std::make_shared<Space5>();
+    ob::RealVectorBounds b(3);
+    for (int i = 0; i < 3; ++i) {
+      b.setLow(i, scene.workspace.min()[i]);
+      b.setHigh(i, scene.workspace.max()[i]);
+    }
+    s->setBounds(b);
+    // SO(3) distance is half the rotation angle: weighting it by the length makes a rotation
+    // about the centre count as the tip's travel.
+    s->setSubspaceWeight(1, cyl.length);
+    space = s;
+  } else {
+    auto s = std::make_shared<Space2>();
+    ob::RealVectorBounds b(2);
+    for (int i = 0; i < 2; ++i) {
+      b.setLow(i, scene.workspace.min()[i]);
+      b.setHigh(i, scene.workspace.max()[i]);
+    }
+    s->setBounds(b);
+    s->setSubspaceWeight(1, cost.rasterizer().bounding_radius());
+    space = s;
+  }
+  space->setStateSamplerAllocator([&ctx, seed = settings.seed](const ob::StateSpace* sp) {
+    return std::make_shared<FunnelSampler>(sp, ctx, seed * 4 + 1);
+  });
+
+  PunctureChecker checker(cost);
+  auto si = std::make_shared<ob::SpaceInformation>(space);
+  si->setStateValidityChecker(std::make_shared<ProbeValidity>(si, ctx));
+  si->setMotionValidator(std::make_shared<ProbeMotionValidator>(si, ctx, checker));
+  si->setup();
+
+  PlanResult result;
+  result.seed = settings.seed;
+  ob::ScopedState<> start(space);
+  ctx.set(start.get(), task.start);
+  record_of(start.get()) = checker.reset(task.start);
+  if (!si->isValid(start.get())) {
+    result.status = PlanStatus::kInvalidStart;
+    result.failure =
+        "start pose outside the workspace, across a collision plane or in rigid material";
+    return result;
+  }
+
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->addStartState(start);
+  pdef->setGoal(std::make_shared<TipGoal>(si, ctx, settings.seed * 4 + 2));
+  const double range =
+      settings.range > 0.0 ? settings.range : 0.05 * scene.workspace.diagonal().norm();
+  pdef->setOptimizationObjective(std::make_shared<DeformationObjective>(
+      si, ctx, sensitivities, settings.length_weight, range * (1.0 + 1e-9)));
+
+  auto planner = std::make_shared<SeededRRTstar>(si, settings.seed * 4 + 3);
+  planner->setGoalBias(settings.goal_bias);
+  planner->setRange(range);
+  planner->setProblemDefinition(pdef);
+  planner->setup();
+
+  // Stop at the time limit; print progress about once a second.
+  const auto t0 = std::chrono::steady_clock::now();
+  double next_report = 1.0;
+  auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  ob::PlannerTerminationCondition ptc([&] {
+    const double t = elapsed();
+    if (settings.progress && t >= next_report) {
+      next_report += 1.0;
+      const double best = planner->bestCost().value();
+      std::fprintf(stderr, "plan: %.0f s, %.0f s left, %u iterations, best cost %s\n", t,
+                   std::max(0.0, settings.time_limit - t), planner->numIterations(),
+                   std::isfinite(best) ? std::to_string(best).c_str() : "none yet");
+    }
+    return t >= settings.time_limit;
+  });
+  planner->solve(ptc);
+  result.time = elapsed();
+  result.iterations = planner->numIterations();
+  {
+    ob::PlannerData data(si);
+    planner->getPlannerData(data);
+    result.tree_nodes = data.numVertices();
+  }
+  result.edge_records = checker.records().size();
+  result.bytes_per_node = result.tree_nodes == 0 ? 0.0
+                                                 : static_cast<double>(checker.record_bytes()) /
+                                                       static_cast<double>(result.tree_nodes);
+  result.edges_checked = checker.extensions();
+  result.edges_rejected = checker.rejected();
+  if (!pdef->hasExactSolution()) {
+    result.status = PlanStatus::kNoSolution;
+    return result;
+  }
+
+  // Recheck the tree's path as a whole; when a rewire left it unchecked somewhere, fall back to
+  // the chain of records that reached the same goal state (checked edge by edge).
+  auto solution = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
+  result.planner_cost = planner->bestCost().value();
+  std::vector<engine::Pose> poses;
+  for (std::size_t i = 0; i < solution->getStateCount(); ++i) {
+    poses.push_back(ctx.pose(solution->getState(i)));
+  }
+  PathCheck check = checker.check_path(poses, true);
+  if (!check.valid()) {
+    const int last = record_of(solution->getState(solution->getStateCount() - 1));
+    std::vector<engine::Pose> chain = checker.chain_poses(last);
+    chain.front() = task.start;
+    PathCheck chain_check = checker.check_path(chain, true);
+    result.failure = std::string("tree path: ") + to_string(check.failure) +
+                     (check.matches_from_scratch ? "" : ", counts differ from scratch");
+    if (!chain_check.valid()) {
+      result.status = PlanStatus::kRecheckFailed;
+      result.failure += std::string("; record chain: ") + to_string(chain_check.failure);
+      return result;
+    }
+    poses = std::move(chain);
+    result.used_record_chain = true;
+  }
+  result.status = PlanStatus::kSolved;
+  result.path.kind = scene.probe_kind();
+  result.path.poses = poses;
+  const engine::CostEvaluation e = cost.path(poses);
+  result.features = e.features;
+  result.cost = engine::weighted_cost(e.features, sensitivities);
+  for (std::size_t i = 1; i < poses.size(); ++i) {
+    result.length += (poses[i].position - poses[i - 1].position).norm();
+  }
+  const auto truth = engine::ground_truth_sensitivities(scene);
+  bool have_truth = !truth.empty();
+  std::vector<double> s_true;
+  for (const auto& t : truth) {
+    if (!t) have_truth = false;
+    s_true.push_back(t.value_or(0.0));
+  }
+  if (have_truth) result.true_cost = engine::weighted_cost(e.features, s_true);
+  return result;
+}
+
+}  // namespace sensei::planning

@@ -1,0 +1,207 @@
+#include "sensei/planning/planner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <memory>
+
+#include "../engine/test_scenes.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/sensitivities.hpp"
+#include "sensei/planning/puncture_checker.hpp"
+
+namespace sensei::planning {
+namespace {
+
+using engine::testing::box_object;
+
+// Two walls A (y < 0) and B (y > 0), 0.1 m thick along x, with a 1 cm seam at y = 0. The probe
+// (r = 1 cm, 0.3 m) starts at x = 0.35 pointing along -x; the target lies behind the walls, and
+// collision planes keep its tip and tail within 5 cm of the x axis, so it must pass the seam:
+// deforming A, B or both. Going through a wall away from the seam punctures it.
+struct TwoWalls {
+  TwoWalls() {
+    nlohmann::json scene = engine::testing::minimal_scene_json();
+    scene["name"] = "two-walls";
+    scene["workspace"] = {{"min", {-0.5, -0.5, -0.5}}, {"max", {0.5, 0.5, 0.5}}};
+    scene["voxel_size"] = 0.005;
+    scene["grid_margin"] = 0.05;
+    scene["start"] = {{"position", {0.35, 0, 0}}, {"axis", {-1, 0, 0}}};
+    scene["objects"] = {box_object("A", {0, -0.155, 0}, {0.1, 0.3, 0.4}, 1.0),
+                        box_object("B", {0, 0.155, 0}, {0.1, 0.3, 0.4}, 10.0)};
+    model =
+        std::make_unique<engine::VoxelModel>(engine::testing::load_scene_json(scene, "two.json"));
+    cost = std::make_unique<engine::DeformationCost>(*model);
+    task.name = "two-walls";
+    task.scene = "two-walls";
+    task.pair = {"A", "B"};
+    task.start = model->scene().start;
+    task.target = {-0.15, 0, 0};
+    task.tolerance = 0.02;
+    for (int axis = 1; axis < 3; ++axis) {
+      for (double side : {-1.0, 1.0}) {
+        engine::CollisionPlane p;
+        p.point = Eigen::Vector3d::Zero();
+        p.point[axis] = 0.05 * side;
+        p.normal = Eigen::Vector3d::Zero();
+        p.normal[axis] = -side;
+        task.planes.push_back(p);
+      }
+    }
+  }
+  std::unique_ptr<engine::VoxelModel> model;
+  std::unique_ptr<engine::DeformationCost> cost;
+  engine::DemonstrationTask task;
+};
+
+TwoWalls& two_walls() {
+  static TwoWalls w;
+  return w;
+}
+
+PlanSettings quick(std::uint32_t seed) {
+  PlanSettings s;
+  s.time_limit = 3.0;
+  s.seed = seed;
+  return s;
+}
+
+TEST(PunctureChecker, PushThroughAWallIsAPunctureThroughTheSeamIsNot) {
+  TwoWalls& w = two_walls();
+  PunctureChecker checker(*w.cost);
+  const engine::Pose start = engine::pose_from_axis({0.35, -0.15, 0}, {-1, 0, 0});
+  const int root = checker.reset(start);
+  // Into the middle of A and stopping inside: a blind bore.
+  const engine::Pose inside = engine::pose_from_axis({0.17, -0.15, 0}, {-1, 0, 0});
+  const Extension bore = checker.extend(root, start, inside);
+  ASSERT_TRUE(bore.valid());
+  // On from there through A: a tunnel.
+  const engine::Pose through = engine::pose_from_axis({0.0, -0.15, 0}, {-1, 0, 0});
+  const Extension tunnel = checker.extend(bore.record, inside, through);
+  EXPECT_EQ(tunnel.failure, TopologyFailure::kPuncture);
+  EXPECT_EQ(tunnel.object, 0);
+  // The whole straight push at once is the same puncture.
+  EXPECT_EQ(checker.extend(root, start, through).failure, TopologyFailure::kPuncture);
+  // Along the seam, a groove open to the side: valid.
+  const engine::Pose s0 = engine::pose_from_axis({0.35, -0.003, 0}, {-1, 0, 0});
+  const engine::Pose s1 = engine::pose_from_axis({0.0, -0.003, 0}, {-1, 0, 0});
+  const int root2 = checker.reset(s0);
+  const Extension seam = checker.extend(root2, s0, s1);
+  EXPECT_TRUE(seam.valid());
+  EXPECT_FALSE(checker.records()[seam.record].cells.empty());
+  const PathCheck whole = checker.check_path({s0, s1}, true);
+  EXPECT_TRUE(whole.valid());
+  EXPECT_TRUE(whole.matches_from_scratch);
+  EXPECT_FALSE(checker.check_path({start, through}, true).valid());
+}
+
+TEST(PunctureChecker, CuttingAWallInTwoIsACut) {
+  TwoWalls& w = two_walls();
+  PunctureChecker checker(*w.cost);
+  // Sweep the probe, lying along z, through A's full height at mid-y: A falls in two.
+  const engine::Pose a = engine::pose_from_axis({0.2, -0.15, 0}, {0, 0, 1});
+  const engine::Pose b = engine::pose_from_axis({-0.2, -0.15, 0}, {0, 0, 1});
+  const int root = checker.reset(a);
+  // The probe (0.3 m) is shorter than A's height (0.4 m): a window through A, a hole.
+  EXPECT_EQ(checker.extend(root, a, b).failure, TopologyFailure::kPuncture);
+  // A slot from A's top edge down past the middle is open at the top: valid. A second one from
+  // the bottom edge that meets it cuts A in two.
+  const engine::Pose up_a = engine::pose_from_axis({0.2, -0.15, 0.12}, {0, 0, 1});
+  const engine::Pose up_b = engine::pose_from_axis({-0.2, -0.15, 0.12}, {0, 0, 1});
+  const engine::Pose down_b = engine::pose_from_axis({-0.2, -0.15, -0.12}, {0, 0, 1});
+  const engine::Pose down_a = engine::pose_from_axis({0.2, -0.15, -0.12}, {0, 0, 1});
+  EXPECT_TRUE(checker.check_path({up_a, up_b, down_b}, true).valid());
+  const PathCheck cut = checker.check_path({up_a, up_b, down_b, down_a}, false);
+  EXPECT_EQ(cut.failure, TopologyFailure::kCut);
+  EXPECT_EQ(cut.segment, 2);
+}
+
+void expect_rechecks(const TwoWalls& w, const PlanResult& r) {
+  PunctureChecker fresh(*w.cost);
+  const PathCheck check = fresh.check_path(r.path.poses, true);
+  EXPECT_TRUE(check.valid()) << to_string(check.failure) << " at segment " << check.segment;
+  EXPECT_TRUE(engine::target_reached(w.model->scene(), w.task, r.path.poses.back()));
+  EXPECT_EQ(r.path.poses.front().position, w.task.start.position);
+}
+
+TEST(Planner, TwoWallsDeformsTheLowerSensitivityWall) {
+  TwoWalls& w = two_walls();
+  const PlanResult r = plan(*w.cost, w.task, {1.0, 10.0}, quick(1));
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.failure;
+  std::printf("iterations %u nodes %zu records %zu cost %g planner %g V %g %g chain %d\n",
+              r.iterations, r.tree_nodes, r.edge_records, r.cost, r.planner_cost, r.features[0],
+              r.features[1], r.used_record_chain);
+  for (const auto& p : r.path.poses) {
+    const Eigen::Vector3d d = p.rotation * Eigen::Vector3d::UnitZ();
+    std::printf("  %.4f %.4f %.4f  %.3f %.3f %.3f\n", p.position.x(), p.position.y(),
+                p.position.z(), d.x(), d.y(), d.z());
+  }
+  ASSERT_EQ(r.features.size(), 2u);
+  EXPECT_GT(r.features[0], 0.0);
+  EXPECT_LT(r.features[1], 0.5 * r.features[0]);
+  ASSERT_TRUE(r.true_cost.has_value());
+  EXPECT_GT(r.iterations, 0u);
+  EXPECT_GT(r.bytes_per_node, 0.0);
+  expect_rechecks(w, r);
+}
+
+TEST(Planner, TwoWallsSwappedSensitivitiesSwapTheWall) {
+  TwoWalls& w = two_walls();
+  const PlanResult r = plan(*w.cost, w.task, {10.0, 1.0}, quick(2));
+  ASSERT_EQ(r.status, PlanStatus::kSolved) << r.failure;
+  EXPECT_GT(r.features[1], 0.0);
+  EXPECT_LT(r.features[0], 0.5 * r.features[1]);
+  expect_rechecks(w, r);
+}
+
+TEST(Planner, ReturnedPathsNeverPunctureOrCut) {
+  TwoWalls& w = two_walls();
+  for (std::uint32_t seed : {3u, 4u, 5u}) {
+    PlanSettings s = quick(seed);
+    s.time_limit = 1.5;
+    const PlanResult r = plan(*w.cost, w.task, {1.0, 1.0}, s);
+    if (r.status != PlanStatus::kSolved) {
+      EXPECT_EQ(r.status, PlanStatus::kNoSolution) << r.failure;
+      continue;
+    }
+    expect_rechecks(w, r);
+  }
+}
+
+TEST(Planner, RejectsBadArguments) {
+  TwoWalls& w = two_walls();
+  EXPECT_THROW(plan(*w.cost, w.task, {1.0}, quick(1)), std::invalid_argument);
+  PlanSettings s = quick(1);
+  s.time_limit = 0.0;
+  EXPECT_THROW(plan(*w.cost, w.task, {1.0, 1.0}, s), std::invalid_argument);
+  engine::DemonstrationTask bad = w.task;
+  bad.start = engine::pose_from_axis({0.35, 0.2, 0}, {-1, 0, 0});  // across a plane
+  EXPECT_EQ(plan(*w.cost, bad, {1.0, 1.0}, quick(1)).status, PlanStatus::kInvalidStart);
+}
+
+// Seed Sec. 5.1: with the true values (L 0.2, M 0.4, H 0.8) the planned paths deform no H face.
+TEST(Planner, Cube6WithTrueValuesDeformsNoHFace) {
+  const engine::Scene scene = engine::load_scene(engine::testing::bundled("scenes/cube6.json"));
+  const engine::VoxelModel model(scene);
+  const engine::DeformationCost cost(model);
+  std::vector<double> truth;
+  for (const auto& s : engine::ground_truth_sensitivities(scene)) truth.push_back(*s);
+  for (const char* name : {"cube6-L1-H1", "cube6-M1-H1"}) {
+    const engine::DemonstrationTask task =
+        engine::read_task(engine::testing::bundled(std::string("tasks/") + name + ".json"), scene);
+    PlanSettings s;
+    s.time_limit = 5.0;
+    s.seed = 7;
+    const PlanResult r = plan(cost, task, truth, s);
+    ASSERT_EQ(r.status, PlanStatus::kSolved) << name << ": " << r.failure;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      if (scene.objects[i].class_label == "H") {
+        EXPECT_EQ(r.features[i], 0.0) << name << " deforms " << scene.objects[i].name;
+      }
+    }
+    PunctureChecker fresh(cost);
+    EXPECT_TRUE(fresh.check_path(r.path.poses, true).valid()) << name;
+  }
+}
+
+}  // namespace
+}  // namespace sensei::planning
