@@ -10,6 +10,7 @@ add_library(sensei_app_lib
   src/input_device.cpp
   src/recording.cpp
   src/demo_commands.cpp
+  src/plan_command.cpp
 )
 target_include_directories(sensei_app_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)

@@ -6,6 +6,7 @@
 #include <new>
 
 #include "demo_commands.hpp"
+#include "plan_command.hpp"
 #include "scene_commands.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -29,6 +30,7 @@ int run_cli(int argc, char** argv) {
   add_scene_commands(app, exit_code);
   add_simulate_command(app, exit_code);
   add_demo_commands(app, exit_code);
+  add_plan_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -116,6 +116,35 @@ struct Context {
   bool planes_ok(const engine::Pose& p) const {
     return engine::probe_respects_planes(scene->probe, p, task->planes);
   }
+  // A scale drawn log-uniformly in [lo, hi].
+  static double log_uniform(ompl::RNG& rng, double lo, double hi) {
+    return std::exp(rng.uniformReal(std::log(lo), std::log(hi)));
+  }
+  // The straight insertion's axis (cylinder) scattered by an angle scale drawn log-uniformly in
+  // [0.005, 0.3] rad.
+  Eigen::Vector3d scattered_axis(ompl::RNG& rng) const {
+    const double spread = log_uniform(rng, 0.005, 0.3);
+    return prior + spread * Eigen::Vector3d(rng.gaussian01(), rng.gaussian01(), rng.gaussian01());
+  }
+  // A pose near the straight insertion from the start to the target: the centre on the segment
+  // from the start's centre to the centre of the probe with its tip on the target along the
+  // insertion axis, offset by a scale drawn log-uniformly in [1 mm, 0.1 m]; the orientation
+  // scattered about the insertion's.
+  engine::Pose corridor_sample(ompl::RNG& rng) const {
+    const double t = rng.uniform01();
+    const double spread = log_uniform(rng, 0.001, 0.1);
+    Eigen::Vector3d offset(rng.gaussian01(), rng.gaussian01(), rng.gaussian01());
+    if (five_dof) {
+      const Eigen::Vector3d end = task->target - half_length * prior;
+      const Eigen::Vector3d centre = (1 - t) * task->start.position + t * end + spread * offset;
+      return engine::pose_from_axis(centre, scattered_axis(rng));
+    }
+    const Eigen::Vector3d centre = (1 - t) * task->start.position + t * task->target;
+    const double theta =
+        engine::planar_angle(task->start) + log_uniform(rng, 0.005, 0.3) * rng.gaussian01();
+    return engine::planar_pose(centre.x() + spread * offset.x(), centre.y() + spread * offset.y(),
+                               theta);
+  }
 };
 
 // Sweeps of recent motions, keyed by their two poses and shared by the objective and the motion
@@ -298,6 +327,16 @@ class FunnelSampler : public ob::StateSampler {
     }
   }
   void sampleUniform(ob::State* s) override {
+    // Half the samples near the straight insertion (a positive density everywhere remains, so
+    // RRT*'s guarantees hold), half uniform.
+    if (rng_.uniform01() < 0.5) {
+      for (int attempt = 0; attempt < 100; ++attempt) {
+        const engine::Pose p = ctx_.corridor_sample(rng_);
+        if (!ctx_.bounds.contains(p.position) || !ctx_.planes_ok(p)) continue;
+        ctx_.set(s, p);
+        return;
+      }
+    }
     const Eigen::Vector3d& lo = box_.min();
     const Eigen::Vector3d& hi = box_.max();
     Eigen::Vector3d centre;
@@ -311,13 +350,7 @@ class FunnelSampler : public ob::StateSampler {
     }
     engine::Pose p;
     for (int attempt = 0; attempt < 1000; ++attempt) {
-      if (ctx_.five_dof && rng_.uniform01() < 0.5) {
-        const Eigen::Vector3d axis =
-            ctx_.prior +
-            0.15 * Eigen::Vector3d(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
-        if (axis.norm() < 1e-9) continue;
-        p = engine::pose_from_axis(centre, axis);
-      } else if (ctx_.five_dof) {
+      if (ctx_.five_dof) {
         double q[4];
         rng_.quaternion(q);
         p.position = centre;
@@ -371,7 +404,7 @@ class TipGoal : public ob::GoalSampleableRegion {
       engine::Pose p;
       if (ctx_.five_dof) {
         Eigen::Vector3d axis(rng_.gaussian01(), rng_.gaussian01(), rng_.gaussian01());
-        if (rng_.uniform01() < 0.5) axis = ctx_.prior + 0.3 * axis;
+        if (rng_.uniform01() < 0.5) axis = ctx_.scattered_axis(rng_);
         if (axis.norm() < 1e-9) continue;
         axis.normalize();
         p = engine::pose_from_axis(tip - ctx_.half_length * axis, axis);

@@ -1,0 +1,185 @@
+#include "plan_command.hpp"
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+
+#include "assets.hpp"
+#include "cli.hpp"
+#include "sensei/app/version.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/path.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/sensitivities.hpp"
+#include "sensei/engine/task.hpp"
+#include "sensei/planning/planner.hpp"
+
+namespace sensei::app {
+namespace {
+
+struct PlanOptions {
+  std::string scene;
+  std::string task;
+  std::string sensitivities;
+  double time = 10.0;
+  std::uint32_t seed = 1;
+  double length_weight = planning::PlanSettings{}.length_weight;
+  double range = 0.0;
+  std::string out;
+  bool as_json = false;
+};
+
+// S per object in scene order: from a sensitivities file, or the scene's own ground truth for
+// the word `truth`. Every object needs one.
+std::vector<double> planning_sensitivities(const std::string& argument,
+                                           const engine::Scene& scene) {
+  std::vector<std::optional<double>> values;
+  std::string origin = argument;
+  if (argument == "truth") {
+    values = engine::ground_truth_sensitivities(scene);
+    origin = scene.source_file;
+  } else {
+    values = engine::sensitivities_for_scene(engine::read_sensitivities(argument), scene);
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!values[i]) {
+      throw engine::InputError(origin, "sensitivities." + scene.objects[i].name,
+                               "no sensitivity for this object; planning needs one per object");
+    }
+    out.push_back(*values[i]);
+  }
+  return out;
+}
+
+std::string format_plan(const planning::PlanResult& r, const engine::Scene& scene,
+                        const engine::DemonstrationTask& task, const std::string& s_file) {
+  std::string csv = engine::format_path(r.path);
+  // Plan metadata as comment lines right after the version line (read_path skips them).
+  std::ostringstream meta;
+  char number[64];
+  auto num = [&](double v) {
+    std::snprintf(number, sizeof number, "%.9g", v);
+    return std::string(number);
+  };
+  meta << "# plan scene=" << scene.name << " task=" << task.name << " sensitivities=" << s_file
+       << "\n# plan status=" << planning::to_string(r.status) << " seed=" << r.seed
+       << " time_s=" << num(r.time) << " iterations=" << r.iterations
+       << "\n# plan cost=" << num(r.cost)
+       << " true_cost=" << (r.true_cost ? num(*r.true_cost) : "none") << "\n";
+  meta << "# plan features_m3";
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    meta << " " << scene.objects[i].name << "=" << num(r.features[i]);
+  }
+  meta << "\n# plan software=sensei " << kVersion << "\n";
+  const std::size_t first_line = csv.find('\n') + 1;
+  csv.insert(first_line, meta.str());
+  return csv;
+}
+
+int run_plan(const PlanOptions& options) {
+  const std::string scene_file = resolve_asset(options.scene, "scenes", ".json", "SCENE");
+  const std::string task_file = resolve_asset(options.task, "tasks", ".json", "--task");
+  const engine::Scene scene = engine::load_scene(scene_file);
+  const engine::DemonstrationTask task = engine::read_task(task_file, scene);
+  const std::vector<double> s = planning_sensitivities(options.sensitivities, scene);
+
+  const engine::VoxelModel model(scene);
+  const engine::DeformationCost cost(model);
+  planning::PlanSettings settings;
+  settings.time_limit = options.time;
+  settings.seed = options.seed;
+  settings.length_weight = options.length_weight;
+  settings.range = options.range;
+  settings.progress = true;
+  std::fprintf(stderr, "plan: %s on %s, %.1f s, seed %u\n", task.name.c_str(), scene.name.c_str(),
+               options.time, options.seed);
+  const planning::PlanResult r = planning::plan(cost, task, s, settings);
+  const bool solved = r.status == planning::PlanStatus::kSolved;
+  if (solved) {
+    engine::write_file_atomically(options.out, format_plan(r, scene, task, options.sensitivities));
+  }
+
+  nlohmann::json features = nlohmann::json::object();
+  for (std::size_t i = 0; i < scene.objects.size() && solved; ++i) {
+    features[scene.objects[i].name] = r.features[i];
+  }
+  if (options.as_json) {
+    const nlohmann::json out = {
+        {"status", planning::to_string(r.status)},
+        {"scene", scene.name},
+        {"task", task.name},
+        {"plan", solved ? nlohmann::json(options.out) : nlohmann::json(nullptr)},
+        {"cost", solved ? nlohmann::json(r.cost) : nlohmann::json(nullptr)},
+        {"planner_cost", solved ? nlohmann::json(r.planner_cost) : nlohmann::json(nullptr)},
+        {"true_cost", r.true_cost ? nlohmann::json(*r.true_cost) : nlohmann::json(nullptr)},
+        {"features", features},
+        {"poses", r.path.poses.size()},
+        {"length_m", r.length},
+        {"used_record_chain", r.used_record_chain},
+        {"failure", r.failure},
+        {"iterations", r.iterations},
+        {"time_s", r.time},
+        {"seed", r.seed},
+        {"tree_nodes", r.tree_nodes},
+        {"edge_records", r.edge_records},
+        {"bytes_per_node", r.bytes_per_node},
+        {"edges_checked", r.edges_checked},
+        {"edges_rejected", r.edges_rejected},
+        {"software_version", kVersion},
+        {"units", {{"features", "m^3"}, {"cost", "S x m^3 (+ length weight x m)"}}}};
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::ostringstream o;
+    o << "plan " << task.name << " on " << scene.name << ": " << planning::to_string(r.status)
+      << " after " << r.iterations << " iterations in " << r.time << " s (seed " << r.seed << ")\n";
+    if (solved) {
+      o << "cost " << r.cost;
+      if (r.true_cost) o << ", true cost " << *r.true_cost;
+      o << "; " << r.path.poses.size() << " poses written to " << options.out << "\n";
+      char line[128];
+      for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+        std::snprintf(line, sizeof line, "  %-12s %14.6e m^3\n", scene.objects[i].name.c_str(),
+                      r.features[i]);
+        o << line;
+      }
+    } else if (!r.failure.empty()) {
+      o << "failure: " << r.failure << "\n";
+    }
+    o << "tree " << r.tree_nodes << " nodes, " << r.bytes_per_node
+      << " bytes of edge state per node\n";
+    std::cout << o.str();
+  }
+  return solved ? kExitOk : kExitInvalidResult;
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& parent, int& exit_code) {
+  auto options = std::make_shared<PlanOptions>();
+  CLI::App* plan = parent.add_subcommand(
+      "plan", "Plan a task with RRT* under the deformation cost (puncture and cut checked)");
+  plan->add_option("SCENE", options->scene, "Scene file, or the name of a bundled scene")
+      ->required();
+  plan->add_option("--task", options->task, "Task file, or the name of a bundled task")->required();
+  plan->add_option("--sensitivities", options->sensitivities,
+                   "Sensitivities file, or 'truth' for the scene's own values")
+      ->required();
+  plan->add_option("--time", options->time, "Planning time in seconds")
+      ->required()
+      ->check(CLI::PositiveNumber);
+  plan->add_option("--seed", options->seed, "Random seed (default 1)");
+  plan->add_option("--length-weight", options->length_weight,
+                   "Cost per metre of path length (default 1e-7)")
+      ->check(CLI::NonNegativeNumber);
+  plan->add_option("--range", options->range,
+                   "RRT* maximum edge length (default 5% of the workspace diagonal)")
+      ->check(CLI::NonNegativeNumber);
+  plan->add_option("--out", options->out, "Plan file to write (a sensei-path CSV)")->required();
+  plan->add_flag("--json", options->as_json, "Print the result summary as JSON");
+  plan->callback([options, &exit_code] { exit_code = run_plan(*options); });
+}
+
+}  // namespace sensei::app
