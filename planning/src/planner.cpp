@@ -116,6 +116,13 @@ struct Context {
   bool planes_ok(const engine::Pose& p) const {
     return engine::probe_respects_planes(scene->probe, p, task->planes);
   }
+  // The pose's centre within the workspace (x, y only for SE(2)).
+  bool in_bounds(const engine::Pose& p) const {
+    for (int i = 0; i < (five_dof ? 3 : 2); ++i) {
+      if (p.position[i] < bounds.min()[i] || p.position[i] > bounds.max()[i]) return false;
+    }
+    return true;
+  }
   // A scale drawn log-uniformly in [lo, hi].
   static double log_uniform(ompl::RNG& rng, double lo, double hi) {
     return std::exp(rng.uniformReal(std::log(lo), std::log(hi)));
@@ -332,7 +339,7 @@ class FunnelSampler : public ob::StateSampler {
     if (rng_.uniform01() < 0.5) {
       for (int attempt = 0; attempt < 100; ++attempt) {
         const engine::Pose p = ctx_.corridor_sample(rng_);
-        if (!ctx_.bounds.contains(p.position) || !ctx_.planes_ok(p)) continue;
+        if (!ctx_.in_bounds(p) || !ctx_.planes_ok(p)) continue;
         ctx_.set(s, p);
         return;
       }

@@ -127,14 +127,6 @@ TEST(Planner, TwoWallsDeformsTheLowerSensitivityWall) {
   TwoWalls& w = two_walls();
   const PlanResult r = plan(*w.cost, w.task, {1.0, 10.0}, quick(1));
   ASSERT_EQ(r.status, PlanStatus::kSolved) << r.failure;
-  std::printf("iterations %u nodes %zu records %zu cost %g planner %g V %g %g chain %d\n",
-              r.iterations, r.tree_nodes, r.edge_records, r.cost, r.planner_cost, r.features[0],
-              r.features[1], r.used_record_chain);
-  for (const auto& p : r.path.poses) {
-    const Eigen::Vector3d d = p.rotation * Eigen::Vector3d::UnitZ();
-    std::printf("  %.4f %.4f %.4f  %.3f %.3f %.3f\n", p.position.x(), p.position.y(),
-                p.position.z(), d.x(), d.y(), d.z());
-  }
   ASSERT_EQ(r.features.size(), 2u);
   EXPECT_GT(r.features[0], 0.0);
   EXPECT_LT(r.features[1], 0.5 * r.features[0]);
