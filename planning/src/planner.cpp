@@ -536,6 +536,11 @@ PlanResult plan(const engine::DeformationCost& cost, const engine::Demonstration
   };
   ob::PlannerTerminationCondition ptc([&] {
     const double t = elapsed();
+    const double now_best = planner->bestCost().value();
+    if (std::isfinite(now_best) &&
+        (result.best_cost_trace.empty() || now_best < result.best_cost_trace.back().second)) {
+      result.best_cost_trace.emplace_back(t, now_best);
+    }
     if (settings.progress && t >= next_report) {
       next_report += 1.0;
       const double best = planner->bestCost().value();

@@ -10,3 +10,7 @@ target_compile_definitions(sim_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE
 add_executable(render_bench render_bench.cpp)
 target_link_libraries(render_bench PRIVATE sensei::engine benchmark::benchmark)
 target_compile_definitions(render_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+
+add_executable(plan_bench plan_bench.cpp)
+target_link_libraries(plan_bench PRIVATE sensei::planning benchmark::benchmark)
+target_compile_definitions(plan_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -14,6 +14,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "sensei/engine/deformation_cost.hpp"
@@ -60,6 +61,8 @@ struct PlanResult {
   long edges_checked = 0;        ///< motions checked by the puncture checker
   long edges_rejected = 0;       ///< of which rejected (rigid, puncture, cut, void)
   std::string failure;           ///< for kRecheckFailed/kInvalidStart: what failed
+  /// (seconds, RRT*'s best objective value) each time it improved, checked every iteration
+  std::vector<std::pair<double, double>> best_cost_trace;
 };
 
 /// Plans the probe from `task.start` until its tip is within `task.tolerance` of `task.target`,
