@@ -32,6 +32,7 @@ TopologyTracker::TopologyTracker(const Eigen::Vector3i& dims, const std::uint8_t
   edge_ = CellSet(n);
   rim_ = CellSet(n);
   band_ = CellSet(n);
+  cluster_ = CellSet(n);
   boxes_.assign(object_count,
                 Box{Eigen::Vector3i::Constant(1 << 30), Eigen::Vector3i::Constant(-(1 << 30))});
   for (int z = 0; z < dims.z(); ++z) {
@@ -110,10 +111,26 @@ TopologyCounts TopologyTracker::remove(int o, const std::vector<std::uint32_t>& 
   }
   if (removed_now.empty()) return base;
 
-  // Components: bounded test when the object was one piece, else recount.
-  bool empty = false;
-  if (base.components == 1 && local_components_unchanged(o, removed_now, empty)) {
-    out.components = empty ? 0 : 1;
+  // Components: when the object was one piece, a bounded test per 26-connected cluster of the
+  // removed cells (as if the clusters were removed one after another; a connection found with
+  // all of them removed also holds with fewer removed), else an exact recount.
+  bool one_piece = base.components == 1;
+  int emptied = 0;
+  if (one_piece) {
+    const std::vector<std::vector<std::uint32_t>> clusters = clusters_of(removed_now);
+    for (const auto& cluster : clusters) {
+      bool empty = false;
+      if (!local_components_unchanged(o, cluster, empty)) {
+        one_piece = false;
+        break;
+      }
+      emptied += empty;
+    }
+    // A cluster with no material left beside it was the whole object.
+    if (emptied > 0 && clusters.size() > 1) one_piece = false;
+  }
+  if (one_piece) {
+    out.components = emptied > 0 ? 0 : 1;
   } else {
     ++global_components_;
     out.components = count_components(o);
@@ -127,6 +144,32 @@ TopologyCounts TopologyTracker::remove(int o, const std::vector<std::uint32_t>& 
   }
   finish_counts(out);
   return out;
+}
+
+// The removed cells (all in edge_) grouped into 26-connected clusters.
+std::vector<std::vector<std::uint32_t>> TopologyTracker::clusters_of(
+    const std::vector<std::uint32_t>& cells) {
+  std::vector<std::vector<std::uint32_t>> clusters;
+  cluster_.clear();
+  for (std::uint32_t seed : cells) {
+    if (!cluster_.mark(seed)) continue;
+    std::vector<std::uint32_t> cluster{seed};
+    for (std::size_t head = 0; head < cluster.size(); ++head) {
+      const Eigen::Vector3i p = coordinates(cluster[head]);
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int x = p.x() + dx, y = p.y() + dy, z = p.z() + dz;
+            if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z())
+              continue;
+            const std::size_t q = index(x, y, z);
+            if (edge_.contains(q) && cluster_.mark(q))
+              cluster.push_back(static_cast<std::uint32_t>(q));
+          }
+    }
+    clusters.push_back(std::move(cluster));
+  }
+  return clusters;
 }
 
 // True when the material left 6-adjacent to the removed cells (the rim) is connected within the

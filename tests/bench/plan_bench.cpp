@@ -151,8 +151,9 @@ BENCHMARK(BM_RRTstar)
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
 
-// Over seeds: seconds until RRT*'s best cost first comes within 10% of the best final cost of
-// all seeds (the median and the worst over seeds are reported), on one cube6 task.
+// Over seeds: seconds until RRT*'s best cost (deformation only, length weight 0) first comes
+// within 10% of the best final cost of all seeds (median and worst over seeds; a seed that never
+// does counts as 10x the time limit), on one cube6 task with the true values.
 void BM_TimeToWithin10Percent(benchmark::State& state) {
   const Cube6& c = cube6(0.005);
   static const char* tasks[] = {"cube6-L1-H1", "cube6-L1-M1", "cube6-M1-H1"};
@@ -160,6 +161,7 @@ void BM_TimeToWithin10Percent(benchmark::State& state) {
   const int seeds = static_cast<int>(state.range(1));
   planning::PlanSettings s;
   s.time_limit = static_cast<double>(state.range(2));
+  s.length_weight = 0.0;  // pure deformation: with a length term, "10%" would measure the length
   std::vector<planning::PlanResult> results;
   for (auto _ : state) {
     for (int k = 0; k < seeds; ++k) {
@@ -176,7 +178,7 @@ void BM_TimeToWithin10Percent(benchmark::State& state) {
   for (const auto& r : results) {
     double t = s.time_limit * 10;  // never within 10%
     for (const auto& [when, cost] : r.best_cost_trace) {
-      if (cost <= 1.1 * best) {
+      if (cost <= 1.1 * best + 1e-12) {  // a best of 0 must be reached
         t = when;
         break;
       }

@@ -60,7 +60,7 @@ class CellSet {
 /// The tracker holds one removed-cell set shared by all objects (the "current state"); the caller
 /// brings it to a base state with mark_removed(), then removes more with remove(), which returns
 /// the new counts from the base counts. Memory: 1 bit per grid cell for each of 4 scratch sets
-/// plus the removed lists. Not thread-safe (one tracker per thread).
+/// plus the removed lists (5 with the cluster set). Not thread-safe (one tracker per thread).
 class TopologyTracker {
  public:
   /// \param labels one byte per cell, must outlive the tracker; \param object_count objects
@@ -113,6 +113,7 @@ class TopologyTracker {
   int point_degree(int o, int px, int py, int pz) const;
   int count_components(int o) const;
   int count_voids(int o) const;
+  std::vector<std::vector<std::uint32_t>> clusters_of(const std::vector<std::uint32_t>& cells);
   bool local_components_unchanged(int o, const std::vector<std::uint32_t>& cells, bool& empty);
   bool local_no_void(int o, const std::vector<std::uint32_t>& cells);
 
@@ -120,7 +121,7 @@ class TopologyTracker {
   const std::uint8_t* labels_;
   std::vector<Box> boxes_;
   std::vector<TopologyCounts> original_;
-  CellSet removed_, edge_, rim_, band_;
+  CellSet removed_, edge_, rim_, band_, cluster_;
   long global_components_ = 0, global_voids_ = 0;
 };
 
