@@ -24,6 +24,7 @@ struct PlanOptions {
   std::string task;
   std::string sensitivities;
   double time = 10.0;
+  unsigned iterations = 0;
   std::uint32_t seed = 1;
   double length_weight = planning::PlanSettings{}.length_weight;
   double range = 0.0;
@@ -91,6 +92,7 @@ int run_plan(const PlanOptions& options) {
   planning::PlanSettings settings;
   settings.time_limit = options.time;
   settings.seed = options.seed;
+  settings.max_iterations = options.iterations;
   settings.length_weight = options.length_weight;
   settings.range = options.range;
   settings.progress = true;
@@ -171,6 +173,8 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
       ->required()
       ->check(CLI::PositiveNumber);
   plan->add_option("--seed", options->seed, "Random seed (default 1)");
+  plan->add_option("--iterations", options->iterations,
+                   "Also stop after this many RRT* iterations (reproducible plans)");
   plan->add_option("--length-weight", options->length_weight,
                    "Cost per metre of path length (default 1e-7)")
       ->check(CLI::NonNegativeNumber);

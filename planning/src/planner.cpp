@@ -548,7 +548,8 @@ PlanResult plan(const engine::DeformationCost& cost, const engine::Demonstration
                    std::max(0.0, settings.time_limit - t), planner->numIterations(),
                    std::isfinite(best) ? std::to_string(best).c_str() : "none yet");
     }
-    return t >= settings.time_limit;
+    return t >= settings.time_limit ||
+           (settings.max_iterations > 0 && planner->numIterations() >= settings.max_iterations);
   });
   planner->solve(ptc);
   result.time = elapsed();

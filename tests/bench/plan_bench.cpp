@@ -174,12 +174,13 @@ void BM_TimeToWithin10Percent(benchmark::State& state) {
     if (!r.best_cost_trace.empty()) best = std::min(best, r.best_cost_trace.back().second);
   }
   std::vector<double> times;
-  int no_h = 0;
+  int no_h = 0, reaching = 0;
   for (const auto& r : results) {
     double t = s.time_limit * 10;  // never within 10%
     for (const auto& [when, cost] : r.best_cost_trace) {
       if (cost <= 1.1 * best + 1e-12) {  // a best of 0 must be reached
         t = when;
+        ++reaching;
         break;
       }
     }
@@ -197,6 +198,7 @@ void BM_TimeToWithin10Percent(benchmark::State& state) {
   state.counters["best_planner_cost"] = best;
   state.counters["plans_without_H"] = no_h;
   state.counters["seeds"] = seeds;
+  state.counters["seeds_reaching"] = reaching;
 }
 BENCHMARK(BM_TimeToWithin10Percent)
     ->Args({0, 10, 10})

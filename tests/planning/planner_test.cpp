@@ -58,9 +58,12 @@ TwoWalls& two_walls() {
   return w;
 }
 
-PlanSettings quick(std::uint32_t seed) {
+// Iteration budgets (a second or two on an idle machine) with a generous time, so that results do not
+// depend on the machine's load.
+PlanSettings quick(std::uint32_t seed, unsigned iterations = 600) {
   PlanSettings s;
-  s.time_limit = 3.0;
+  s.time_limit = 120.0;
+  s.max_iterations = iterations;
   s.seed = seed;
   return s;
 }
@@ -148,8 +151,7 @@ TEST(Planner, TwoWallsSwappedSensitivitiesSwapTheWall) {
 TEST(Planner, ReturnedPathsNeverPunctureOrCut) {
   TwoWalls& w = two_walls();
   for (std::uint32_t seed : {3u, 4u, 5u}) {
-    PlanSettings s = quick(seed);
-    s.time_limit = 1.5;
+    PlanSettings s = quick(seed, 400);
     const PlanResult r = plan(*w.cost, w.task, {1.0, 1.0}, s);
     if (r.status != PlanStatus::kSolved) {
       EXPECT_EQ(r.status, PlanStatus::kNoSolution) << r.failure;
@@ -157,6 +159,23 @@ TEST(Planner, ReturnedPathsNeverPunctureOrCut) {
     }
     expect_rechecks(w, r);
   }
+}
+
+TEST(Planner, SameSeedAndIterationBudgetGiveTheSamePlanBitForBit) {
+  TwoWalls& w = two_walls();
+  const PlanResult a = plan(*w.cost, w.task, {1.0, 10.0}, quick(11, 300));
+  const PlanResult b = plan(*w.cost, w.task, {1.0, 10.0}, quick(11, 300));
+  ASSERT_EQ(a.status, b.status);
+  EXPECT_EQ(a.iterations, 300u);
+  ASSERT_EQ(a.path.poses.size(), b.path.poses.size());
+  for (std::size_t i = 0; i < a.path.poses.size(); ++i) {
+    EXPECT_EQ(a.path.poses[i].position, b.path.poses[i].position);
+    EXPECT_EQ(a.path.poses[i].rotation.coeffs(), b.path.poses[i].rotation.coeffs());
+  }
+  EXPECT_EQ(a.cost, b.cost);
+  const PlanResult c = plan(*w.cost, w.task, {1.0, 10.0}, quick(12, 300));
+  EXPECT_TRUE(c.path.poses.size() != a.path.poses.size() ||
+              c.path.poses.back().position != a.path.poses.back().position);
 }
 
 TEST(Planner, RejectsBadArguments) {
@@ -180,9 +199,7 @@ TEST(Planner, Cube6WithTrueValuesDeformsNoHFace) {
   for (const char* name : {"cube6-L1-H1", "cube6-M1-H1"}) {
     const engine::DemonstrationTask task =
         engine::read_task(engine::testing::bundled(std::string("tasks/") + name + ".json"), scene);
-    PlanSettings s;
-    s.time_limit = 5.0;
-    s.seed = 7;
+    PlanSettings s = quick(7, 600);
     const PlanResult r = plan(cost, task, truth, s);
     ASSERT_EQ(r.status, PlanStatus::kSolved) << name << ": " << r.failure;
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {

@@ -25,7 +25,10 @@ namespace sensei::planning {
 
 /// \brief Knobs of one planning query.
 struct PlanSettings {
-  double time_limit = 10.0;     ///< wall-clock seconds of RRT* (> 0)
+  double time_limit = 10.0;  ///< wall-clock seconds of RRT* (> 0)
+  /// Stop after this many RRT* iterations as well (0: no limit). With a limit and a generous
+  /// time, a plan depends only on its inputs and seed, not on the machine's load.
+  unsigned max_iterations = 0;
   std::uint32_t seed = 1;       ///< seeds every random choice of the query
   double length_weight = 1e-7;  ///< cost per metre of path length, >= 0 (the authors' (1-p)/p)
   double range = 0.0;           ///< RRT* maximum edge length (state-space distance); 0 = automatic
