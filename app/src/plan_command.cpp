@@ -1,5 +1,6 @@
 #include "plan_command.hpp"
 
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <memory>
@@ -8,10 +9,13 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
+#include "render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
+#include "sensei/engine/renderer.hpp"
 #include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/planning/planner.hpp"
@@ -30,7 +34,65 @@ struct PlanOptions {
   double range = 0.0;
   std::string out;
   bool as_json = false;
+  std::string video;
+  std::string camera;
+  std::string size = "640x480";
 };
+
+// Renders the plan: the probe moving along the path (about 1 cm of centre travel, or 1/60 rad of
+// turn, per frame, 30 frames/s) through the objects at rest, the target and the collision planes;
+// the HUD shows each object's displaced volume V_i so far. Returns the frames written.
+int render_plan_video(const PlanOptions& options, const engine::DeformationCost& cost,
+                      const engine::DemonstrationTask& task, const planning::PlanResult& r) {
+  const engine::Scene& scene = cost.model().scene();
+  const cv::Size size = parse_frame_size(options.size, "--size");
+  const engine::Camera camera = engine::make_camera(
+      scene, options.camera.empty() ? engine::default_camera(scene) : options.camera);
+  engine::OffscreenRenderer renderer(size.width, size.height);
+  engine::VideoRecorder recorder(options.video, 30.0, size);
+  std::vector<engine::RenderMesh> still = engine::scene_meshes(scene);
+  still.push_back(
+      engine::marker_mesh(task.target, std::max(task.tolerance, 0.005), engine::kTargetColor));
+  const double half = 0.5 * scene.workspace.diagonal().norm();
+  for (const auto& plane : task.planes) {
+    still.push_back(engine::plane_mesh(plane, 0.5 * half, engine::kPlaneColor));
+  }
+  engine::DisplacedVoxels displaced(cost.model().grid());
+  engine::Features so_far = cost.displace(r.path.poses.front(), displaced).features;
+  double full_scale = 1e-12;
+  for (double v : r.features) full_scale = std::max(full_scale, v);
+  auto frame_at = [&](const engine::Pose& pose, std::size_t segment) {
+    std::vector<engine::RenderMesh> meshes = still;
+    meshes.push_back(engine::probe_mesh(scene, pose));
+    cv::Mat frame = renderer.render(meshes, camera);
+    std::vector<engine::HudBar> bars;
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      bars.push_back({scene.objects[i].name, so_far[i], full_scale, scene.objects[i].color});
+    }
+    char line[96];
+    std::snprintf(line, sizeof line, "segment %zu of %zu, cost %.3g", segment,
+                  r.path.poses.size() - 1, r.cost);
+    engine::draw_hud(frame, {scene.name + " / " + task.name + " (plan)", line}, bars);
+    recorder.write(frame);
+  };
+  frame_at(r.path.poses.front(), 0);
+  for (std::size_t k = 1; k < r.path.poses.size(); ++k) {
+    const engine::Pose& a = r.path.poses[k - 1];
+    const engine::Pose& b = r.path.poses[k];
+    const engine::CostEvaluation part = cost.motion(a, b, displaced);
+    const double travel = (b.position - a.position).norm();
+    const int frames =
+        std::max(1, static_cast<int>(std::ceil(std::max(
+                        travel / 0.01, engine::rotation_distance(a.rotation, b.rotation) * 60.0))));
+    for (int f = 1; f <= frames; ++f) {
+      if (f == frames) {
+        for (std::size_t i = 0; i < so_far.size(); ++i) so_far[i] += part.features[i];
+      }
+      frame_at(engine::interpolate(a, b, static_cast<double>(f) / frames), k);
+    }
+  }
+  return recorder.finish();
+}
 
 // S per object in scene order: from a sensitivities file, or the scene's own ground truth for
 // the word `truth`. Every object needs one.
@@ -100,8 +162,10 @@ int run_plan(const PlanOptions& options) {
                options.time, options.seed);
   const planning::PlanResult r = planning::plan(cost, task, s, settings);
   const bool solved = r.status == planning::PlanStatus::kSolved;
+  int frames = 0;
   if (solved) {
     engine::write_file_atomically(options.out, format_plan(r, scene, task, options.sensitivities));
+    if (!options.video.empty()) frames = render_plan_video(options, cost, task, r);
   }
 
   nlohmann::json features = nlohmann::json::object();
@@ -130,6 +194,9 @@ int run_plan(const PlanOptions& options) {
         {"bytes_per_node", r.bytes_per_node},
         {"edges_checked", r.edges_checked},
         {"edges_rejected", r.edges_rejected},
+        {"video", options.video.empty() || !solved ? nlohmann::json(nullptr)
+                                                   : nlohmann::json(options.video)},
+        {"video_frames", frames},
         {"software_version", kVersion},
         {"units", {{"features", "m^3"}, {"cost", "S x m^3 (+ length weight x m)"}}}};
     std::cout << out.dump(2) << "\n";
@@ -150,6 +217,7 @@ int run_plan(const PlanOptions& options) {
     } else if (!r.failure.empty()) {
       o << "failure: " << r.failure << "\n";
     }
+    if (frames > 0) o << "video " << options.video << ": " << frames << " frames\n";
     o << "tree " << r.tree_nodes << " nodes, " << r.bytes_per_node
       << " bytes of edge state per node\n";
     std::cout << o.str();
@@ -183,6 +251,10 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   plan->add_option("--out", options->out, "Plan file to write (a sensei-path CSV)")->required();
   plan->add_flag("--json", options->as_json, "Print the result summary as JSON");
+  plan->add_option("--video", options->video,
+                   "Also render the plan to this MP4 (30 frames/s), when one is found");
+  plan->add_option("--camera", options->camera, "Camera preset or ex,ey,ez:tx,ty,tz for --video");
+  plan->add_option("--size", options->size, "Video frame size WxH (default 640x480)");
   plan->callback([options, &exit_code] { exit_code = run_plan(*options); });
 }
 

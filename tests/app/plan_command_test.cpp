@@ -52,9 +52,9 @@ RunResult run(const std::string& args) {
 TEST(PlanCommand, PlanarPlanWritesAReadablePathWithTheReportedFeatures) {
   const std::string plan = scratch() + "/p5.csv";
   const RunResult r =
-      run("plan planar5 --task planar5-O1-O2 --sensitivities truth --time 2 --seed 3 "
-          "--out '" +
-          plan + "' --json");
+      run("plan planar5 --task planar5-O1-O2 --sensitivities truth --time 60 --iterations 400 "
+          "--seed 3 --out '" +
+          plan + "' --video '" + plan + ".mp4' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const nlohmann::json j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["status"], "solved");
@@ -62,6 +62,9 @@ TEST(PlanCommand, PlanarPlanWritesAReadablePathWithTheReportedFeatures) {
   ASSERT_TRUE(j["true_cost"].is_number());
   EXPECT_TRUE(j["features"].contains("O1"));
   EXPECT_NE(r.err.find("plan: "), std::string::npos);  // progress lines on stderr
+  EXPECT_EQ(j["iterations"], 400);
+  EXPECT_GT(j["video_frames"].get<int>(), 1);
+  EXPECT_GT(std::filesystem::file_size(plan + ".mp4"), 1000u);
   const sensei::engine::ProbePath path = sensei::engine::read_path(plan);
   EXPECT_EQ(path.kind, sensei::engine::ProbeKind::kPlanar);
   EXPECT_EQ(path.poses.size(), j["poses"].get<std::size_t>());
