@@ -9,6 +9,9 @@
 #include <memory>
 #include <random>
 
+#include <nlohmann/json.hpp>
+
+#include "sensei/engine/path.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/engine/task.hpp"
@@ -45,8 +48,8 @@ const Cube6& cube6(double voxel) {
 
 // Edges of the planner's length (0.05 x workspace diagonal = 0.225 m at most; here 0.1 m) near
 // the straight L1/H1 seam insertion: the start moved 0..0.25 m along the axis, then a step with
-// the axis tilted up to 0.05 rad and the centre offset up to 3 cm per axis (into the faces). The parent is the record at the
-// edge's start, reached by one straight edge from the task start.
+// the axis tilted up to 0.05 rad and the centre offset up to 3 cm per axis (into the faces). The
+// parent is the record at the edge's start, reached by one straight edge from the task start.
 struct EdgeSet {
   std::vector<engine::Pose> from, to;
 };
@@ -150,6 +153,60 @@ BENCHMARK(BM_RRTstar)
     ->Args({50, 10})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
+
+// Growth with the number of objects: `n` walls 0.1 m thick in a row along y (0.1 m wide each,
+// 1 cm seams), 5 mm voxels, the probe pushed 0.3 m along -x through a random seam or wall
+// offset; edges of 0.1 m from a fresh root. Reports the same per-edge time as BM_EdgeCheck.
+void BM_EdgeCheckWalls(benchmark::State& state) {
+  const int n = static_cast<int>(state.range(0));
+  nlohmann::json objects = nlohmann::json::array();
+  const double pitch = 0.11, width = 0.1;
+  const double y0 = -0.5 * pitch * (n - 1);
+  for (int i = 0; i < n; ++i) {
+    objects.push_back({{"name", "W" + std::to_string(i)},
+                       {"class", "W"},
+                       {"shape", {{"type", "box"}, {"size", {0.1, width, 0.4}}}},
+                       {"pose", {{"position", {0.0, y0 + pitch * i, 0.0}}}},
+                       {"sensitivity", 1.0}});
+  }
+  const double half_y = 0.5 * pitch * n + 0.1;
+  const nlohmann::json doc = {
+      {"format", "sensei-scene"},
+      {"version", 1},
+      {"name", "walls"},
+      {"workspace", {{"min", {-0.5, -half_y, -0.5}}, {"max", {0.5, half_y, 0.5}}}},
+      {"voxel_size", 0.005},
+      {"probe", {{"type", "cylinder"}, {"radius", 0.01}, {"length", 0.3}}},
+      {"start", {{"position", {0.35, 0, 0}}, {"axis", {-1, 0, 0}}}},
+      {"objects", objects}};
+  const std::string file = "/tmp/sensei-plan-bench-walls-" + std::to_string(n) + ".json";
+  engine::write_file_atomically(file, doc.dump());
+  const engine::VoxelModel model(engine::load_scene(file));
+  const engine::DeformationCost cost(model);
+  planning::PunctureChecker checker(cost);
+  std::mt19937 rng(1);
+  std::uniform_real_distribution<double> y(y0 - 0.5 * pitch, y0 + pitch * (n - 0.5)),
+      depth(0.0, 0.2);
+  std::vector<std::pair<engine::Pose, engine::Pose>> edges;
+  for (int k = 0; k < 256; ++k) {
+    const double x = 0.35 - depth(rng), yy = y(rng);
+    edges.emplace_back(engine::pose_from_axis({x, yy, 0}, {-1, 0, 0}),
+                       engine::pose_from_axis({x - 0.1, yy, 0}, {-1, 0, 0}));
+  }
+  std::size_t i = 0;
+  long valid = 0;
+  for (auto _ : state) {
+    const auto& [a, b] = edges[i++ % edges.size()];
+    state.PauseTiming();
+    const int root = checker.reset(a);
+    state.ResumeTiming();
+    valid += checker.extend(root, a, b).valid();
+  }
+  state.counters["objects"] = n;
+  state.counters["valid_fraction"] = static_cast<double>(valid) / state.iterations();
+  state.counters["grid_cells"] = static_cast<double>(model.grid().cell_count());
+}
+BENCHMARK(BM_EdgeCheckWalls)->Arg(2)->Arg(4)->Arg(8)->Unit(benchmark::kMicrosecond);
 
 // Over seeds: seconds until RRT*'s best cost (deformation only, length weight 0) first comes
 // within 10% of the best final cost of all seeds (median and worst over seeds; a seed that never
