@@ -39,14 +39,59 @@ sensei_test(engine_tests
     engine/collision_planes_test.cpp
     engine/renderer_test.cpp
     engine/task_test.cpp
+    engine/json_reader_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
 
 sensei_test(learning_tests SOURCES learning/smooth_noise_test.cpp LIBS sensei::learning)
+# Active learning (issue 8): Algorithm 1 and Algorithm 2.
+sensei_test(learning_active_tests
+  SOURCES
+    learning/preference_graph_test.cpp
+    learning/task_generation_test.cpp
+    engine/test_scenes.cpp
+  LIBS sensei::learning)
 sensei_test(planning_tests SOURCES planning/topology_test.cpp planning/incremental_topology_test.cpp
   planning/planner_test.cpp engine/test_scenes.cpp LIBS sensei::planning)
 sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp app/plan_command_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
+sensei_test(app_demos_tests SOURCES app/demos_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_demos_tests sensei)
+# Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
+sensei_test(app_kill_tests SOURCES app/kill_test.cpp LIBS sensei_app_lib)
+
+# libFuzzer targets, one per parser (recording, task, input script): when clang is installed, the
+# `fuzz_build` test builds the instrumented configuration in <build>/fuzz, then each target runs
+# for a bounded time from a fixed seed, starting from the corpus in tests/fuzz/corpus/.
+find_program(SENSEI_CLANGXX NAMES clang++-14 clang++)
+if(SENSEI_CLANGXX)
+  set(fuzz_dir ${PROJECT_BINARY_DIR}/fuzz)
+  add_test(NAME fuzz_build
+    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DFUZZ_DIR=${fuzz_dir}
+            -DCLANGXX=${SENSEI_CLANGXX} -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/build_fuzzers.cmake)
+  set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzzers TIMEOUT 1800 LABELS fuzz)
+  foreach(target demo task script)
+    add_test(NAME fuzz_${target}
+      COMMAND ${fuzz_dir}/tests/fuzz/${target}_fuzz -seed=1 -max_total_time=20 -timeout=10
+              -rss_limit_mb=2048 -artifact_prefix=${fuzz_dir}/artifacts/${target}-
+              ${fuzz_dir}/corpus/${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
+    set_tests_properties(fuzz_${target} PROPERTIES FIXTURES_REQUIRED fuzzers TIMEOUT 120
+      LABELS fuzz ENVIRONMENT "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+  endforeach()
+else()
+  message(STATUS "clang++ not found: the libFuzzer tests are not run")
+endif()
+sensei_test(app_task_tests SOURCES app/task_commands_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_task_tests sensei)
 
 add_subdirectory(bench)
+
+# The live window under Xvfb, driven by xdotool (skipped when either is missing).
+find_package(X11 REQUIRED)
+add_executable(x11_grab app/x11_grab.cpp)
+target_link_libraries(x11_grab PRIVATE X11::X11 opencv_core opencv_imgcodecs)
+sensei_test(live_tests SOURCES app/live_test.cpp app/input_config_test.cpp
+  LIBS sensei_app_lib nlohmann_json::nlohmann_json SDL2::SDL2)
+target_compile_definitions(live_tests PRIVATE X11_GRAB_BINARY="$<TARGET_FILE:x11_grab>")
+add_dependencies(live_tests sensei x11_grab)

@@ -6,12 +6,14 @@
 #include <new>
 
 #include "demo_commands.hpp"
+#include "demos_commands.hpp"
 #include "plan_command.hpp"
 #include "scene_commands.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/renderer.hpp"
 #include "simulate_command.hpp"
+#include "task_commands.hpp"
 
 namespace sensei::app {
 
@@ -30,6 +32,8 @@ int run_cli(int argc, char** argv) {
   add_scene_commands(app, exit_code);
   add_simulate_command(app, exit_code);
   add_demo_commands(app, exit_code);
+  add_demos_commands(app, exit_code);
+  add_task_commands(app, exit_code);
   add_plan_command(app, exit_code);
 
   try {

@@ -4,7 +4,9 @@
 /// input device in the soft-body simulation, written append-only and flushed at least every
 /// 100 ms, and replay them headless, bit for bit.
 
+#include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -34,7 +36,8 @@ struct Demonstration {
   std::string date;
   std::vector<RecordedStep> steps;
   bool complete = false;  ///< has its end record
-  std::string status;     ///< "finished" or "discarded" when complete
+  std::string status;     ///< "finished", "discarded" or "interrupted" (repaired) when complete
+  bool reached = false;   ///< the end record says the tip reached the target
   std::map<std::string, double> sim_features, voxel_features;  ///< object -> value, when complete
 };
 
@@ -54,6 +57,23 @@ Demonstration record_demonstration(const engine::Scene& scene,
 /// (which `allow_truncated_tail` tolerates, for repair).
 Demonstration read_demonstration(const std::string& file, bool allow_truncated_tail = false);
 
+/// \brief The outcome of `repair_demonstration`.
+struct RepairResult {
+  bool was_complete = false;      ///< the file had its end record: nothing was written
+  int recovered_steps = 0;        ///< steps kept (every complete step record)
+  std::size_t dropped_bytes = 0;  ///< bytes of a cut last record that were dropped
+  Demonstration demo;             ///< the demonstration as written (or as read, if complete)
+};
+
+/// Recovers an interrupted recording (killed, crashed, out of disk): keeps the header and every
+/// complete step record byte for byte, drops a cut last record, re-runs the recovered commands in
+/// `scene` to check every pose bit for bit and compute both extractors' features, and appends an
+/// end record with status "interrupted". Writes `out` atomically (`out` may be `file`). Throws
+/// InputError for anything but an interrupted tail: no header, a corrupt record in the middle, a
+/// pose the replay does not reproduce, or another scene.
+RepairResult repair_demonstration(const engine::Scene& scene, const std::string& file,
+                                  const std::string& out);
+
 /// \brief The outcome of replaying a demonstration.
 struct ReplayResult {
   int steps = 0;
@@ -63,7 +83,17 @@ struct ReplayResult {
 };
 
 /// Re-runs the recorded commands headless in `scene` and compares every pose bit for bit and the
-/// final features. Throws InputError when the demonstration was recorded in another scene.
-ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstration& demo);
+/// final features; `observer`, when set, sees the simulation after every step. Throws InputError
+/// when the demonstration was recorded in another scene.
+/// Called after every replayed step with the simulation (e.g. to render a video).
+using StepObserver = std::function<void(const engine::SoftBodySimulation&)>;
+
+ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstration& demo,
+                                  const StepObserver& observer = {});
+
+/// A simulation of `scene` with the probe at the task's start, constrained by the task's planes:
+/// the one set-up that record and replay share.
+std::unique_ptr<engine::SoftBodySimulation> task_simulation(const engine::Scene& scene,
+                                                            const engine::DemonstrationTask& task);
 
 }  // namespace sensei::app
