@@ -58,8 +58,8 @@ TwoWalls& two_walls() {
   return w;
 }
 
-// Iteration budgets (a second or two on an idle machine) with a generous time, so that results do not
-// depend on the machine's load.
+// Iteration budgets (a second or two on an idle machine) with a generous time, so that results do
+// not depend on the machine's load.
 PlanSettings quick(std::uint32_t seed, unsigned iterations = 600) {
   PlanSettings s;
   s.time_limit = 120.0;
@@ -176,6 +176,42 @@ TEST(Planner, SameSeedAndIterationBudgetGiveTheSamePlanBitForBit) {
   const PlanResult c = plan(*w.cost, w.task, {1.0, 10.0}, quick(12, 300));
   EXPECT_TRUE(c.path.poses.size() != a.path.poses.size() ||
               c.path.poses.back().position != a.path.poses.back().position);
+}
+
+// A rigid block beside the seam on A's side, in front of the walls: plans must never overlap it.
+TEST(Planner, PlansNeverOverlapRigidObstacles) {
+  nlohmann::json scene = engine::testing::minimal_scene_json();
+  scene["name"] = "two-walls-block";
+  scene["workspace"] = {{"min", {-0.5, -0.5, -0.5}}, {"max", {0.5, 0.5, 0.5}}};
+  scene["voxel_size"] = 0.005;
+  scene["start"] = {{"position", {0.35, 0, 0}}, {"axis", {-1, 0, 0}}};
+  scene["objects"] = {box_object("A", {0, -0.155, 0}, {0.1, 0.3, 0.4}, 1.0),
+                      box_object("B", {0, 0.155, 0}, {0.1, 0.3, 0.4}, 10.0)};
+  scene["obstacles"] = {{{"name", "R"},
+                         {"shape", {{"type", "box"}, {"size", {0.04, 0.03, 0.2}}}},
+                         {"pose", {{"position", {0.15, -0.02, 0}}}}}};
+  const engine::VoxelModel model(engine::testing::load_scene_json(scene, "block.json"));
+  ASSERT_EQ(model.scene().obstacles.size(), 1u);
+  const engine::DeformationCost cost(model);
+  engine::DemonstrationTask task = two_walls().task;
+  task.start = model.scene().start;
+  const PlanResult r = plan(cost, task, {1.0, 10.0}, quick(5));
+  ASSERT_NE(r.status, PlanStatus::kInvalidStart);
+  if (r.status == PlanStatus::kSolved) {
+    EXPECT_TRUE(cost.path(r.path.poses).valid);
+    PunctureChecker fresh(cost);
+    EXPECT_TRUE(fresh.check_path(r.path.poses, true).valid());
+  } else {
+    EXPECT_EQ(r.status, PlanStatus::kNoSolution) << r.failure;
+  }
+  // A start inside the block is invalid.
+  task.start = engine::pose_from_axis({0.15, -0.02, 0}, {-1, 0, 0});
+  EXPECT_EQ(plan(cost, task, {1.0, 10.0}, quick(5)).status, PlanStatus::kInvalidStart);
+  // And the checker rejects a motion through it as rigid.
+  PunctureChecker checker(cost);
+  const engine::Pose a = engine::pose_from_axis({0.15, -0.2, 0}, {0, 1, 0});
+  const engine::Pose b = engine::pose_from_axis({0.15, 0.2, 0}, {0, 1, 0});
+  EXPECT_EQ(checker.extend(checker.reset(a), a, b).failure, TopologyFailure::kRigid);
 }
 
 TEST(Planner, RejectsBadArguments) {
