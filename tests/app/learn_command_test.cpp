@@ -10,47 +10,17 @@
 #include <sstream>
 #include <string>
 
+#include "run_sensei.hpp"
+
 namespace {
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using sensei::testing::RunResult;
+using sensei::testing::scratch;
+using sensei::testing::slurp;
 
-std::string slurp(const std::string& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string scratch() {
-  static const std::string dir = [] {
-    const auto d =
-        std::filesystem::temp_directory_path() / ("sensei-learn-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d.string();
-  }();
-  return dir;
-}
-
-// Runs `binary args` from `cwd` with stdout and stderr captured.
 RunResult run(const std::string& args, const std::string& binary = SENSEI_BINARY,
               const std::string& cwd = ".", const std::string& env = "") {
-  static int counter = 0;
-  const std::string base = scratch() + "/run" + std::to_string(++counter);
-  const std::string command = "cd '" + cwd + "' && " + env + " '" + binary + "' " + args + " >'" +
-                              base + ".out' 2>'" + base + ".err' </dev/null";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
-  return r;
-}
-
-std::string assets(const std::string& relative) {
-  return std::string(SENSEI_ASSETS_DIR) + "/" + relative;
+  return sensei::testing::run_sensei(args, binary, cwd, env);
 }
 
 // Records the bundled scripted demonstration of `task` once per test process.

@@ -31,25 +31,13 @@
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
+#include "run_sensei.hpp"
+
 namespace sensei::app {
 namespace {
 
-std::string slurp(const std::string& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string scratch() {
-  static const std::string dir = [] {
-    const auto d =
-        std::filesystem::temp_directory_path() / ("sensei-live-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d.string();
-  }();
-  return dir;
-}
+using sensei::testing::scratch;
+using sensei::testing::slurp;
 
 std::size_t line_count(const std::string& file) {
   const std::string text = slurp(file);

@@ -11,41 +11,16 @@
 #include <sstream>
 #include <string>
 
+#include "run_sensei.hpp"
+
 namespace {
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-std::string slurp(const std::string& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string scratch() {
-  static const std::string dir = [] {
-    const auto d =
-        std::filesystem::temp_directory_path() / ("sensei-tasks-" + std::to_string(::getpid()));
-    std::filesystem::create_directories(d);
-    return d.string();
-  }();
-  return dir;
-}
+using sensei::testing::RunResult;
+using sensei::testing::scratch;
+using sensei::testing::slurp;
 
 RunResult run(const std::string& args, const std::string& env = "") {
-  static int counter = 0;
-  const std::string base = scratch() + "/run" + std::to_string(++counter);
-  const std::string command = env + " '" + std::string(SENSEI_BINARY) + "' " + args + " >'" + base +
-                              ".out' 2>'" + base + ".err' </dev/null";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
-  return r;
+  return sensei::testing::run_sensei(args, SENSEI_BINARY, ".", env);
 }
 
 TEST(TasksGenerate, WritesADemonstrableTaskAndPictureDeterministically) {
