@@ -68,7 +68,145 @@ struct SoftBodySimulation::Impl {
     bool awake = false;
     bool frozen = false;               // after a blow-up
     std::vector<int> axis_candidates;  // scratch for push_tets_off_axis
+    // The link solver's compact copy of Bullet's links (filled after Bullet's first
+    // predictMotion has set the rest lengths): end nodes, c0 = (im_a + im_b) / kLST, c1 = rest
+    // length squared, and per node the links that end on it (CSR).
+    bool solver_ready = false;
+    std::vector<int> link_a, link_b;
+    std::vector<double> link_c0, link_c1, link_klst;
+    std::vector<int> node_link_start, node_links;
+    std::vector<double> x, im;  // scratch: node positions (3 per node) and inverse masses
+    // Scratch for the contact of one substep.
+    std::vector<int> contact;
+    std::vector<btScalar> contact_im;
+    std::vector<Eigen::Vector3d> contact_normal;
+    std::vector<int> contact_kind;
   };
+
+  // Bullet's btSoftBody::predictMotion (3.24) without what Sensei's manual stepping never reads:
+  // bounds, node DBVT, clusters, pose, aerodynamics (kLF = kDG = 0: no force). The arithmetic on
+  // m_q, m_v and m_x is Bullet's, in Bullet's order, so node states are bit-identical. The first
+  // call goes to Bullet itself, which also sets the runtime constants (rest lengths, c0).
+  static void predict_motion(btSoftBody& soft, btScalar dt) {
+    if (soft.m_bUpdateRtCst) {
+      soft.predictMotion(dt);
+      return;
+    }
+    btSoftBody::SolverState& sst = soft.m_sst;
+    sst.sdt = dt * soft.m_cfg.timescale;
+    sst.isdt = 1 / sst.sdt;
+    sst.velmrg = sst.sdt * 3;
+    sst.radmrg = soft.getCollisionShape()->getMargin();
+    sst.updmrg = sst.radmrg * (btScalar)0.25;
+    const btVector3 gravity_dv = soft.m_worldInfo->m_gravity * sst.sdt;
+    const btScalar clamp_dv = soft.m_worldInfo->m_maxDisplacement / sst.sdt;
+    for (int i = 0, ni = soft.m_nodes.size(); i < ni; ++i) {
+      btSoftBody::Node& n = soft.m_nodes[i];
+      if (n.m_im > 0) n.m_v += gravity_dv;  // addVelocity
+      n.m_q = n.m_x;
+      btVector3 dv = n.m_f * n.m_im * sst.sdt;
+      for (int c = 0; c < 3; ++c) {
+        if (dv[c] > clamp_dv) dv[c] = clamp_dv;
+        if (dv[c] < -clamp_dv) dv[c] = -clamp_dv;
+      }
+      n.m_v += dv;
+      n.m_x += n.m_v * sst.sdt;
+      n.m_f = btVector3(0, 0, 0);
+    }
+  }
+
+  static void prepare_solver(Body& body) {
+    btSoftBody& soft = *body.soft;
+    const int links = soft.m_links.size(), nodes = soft.m_nodes.size();
+    const btSoftBody::Node* base = &soft.m_nodes[0];
+    body.link_a.resize(links);
+    body.link_b.resize(links);
+    body.link_c0.resize(links);
+    body.link_c1.resize(links);
+    body.link_klst.resize(links);
+    body.node_link_start.assign(nodes + 1, 0);
+    for (int l = 0; l < links; ++l) {
+      const btSoftBody::Link& link = soft.m_links[l];
+      body.link_a[l] = static_cast<int>(link.m_n[0] - base);
+      body.link_b[l] = static_cast<int>(link.m_n[1] - base);
+      body.link_c0[l] = link.m_c0;
+      body.link_c1[l] = link.m_c1;
+      body.link_klst[l] = link.m_material->m_kLST;
+      ++body.node_link_start[body.link_a[l] + 1];
+      ++body.node_link_start[body.link_b[l] + 1];
+    }
+    for (int n = 0; n < nodes; ++n) body.node_link_start[n + 1] += body.node_link_start[n];
+    body.node_links.resize(body.node_link_start[nodes]);
+    std::vector<int> fill(body.node_link_start.begin(), body.node_link_start.end() - 1);
+    for (int l = 0; l < links; ++l) {
+      body.node_links[fill[body.link_a[l]]++] = l;
+      body.node_links[fill[body.link_b[l]]++] = l;
+    }
+    body.x.resize(3 * static_cast<std::size_t>(nodes));
+    body.im.resize(nodes);
+    body.solver_ready = true;
+  }
+
+  // updateLinkConstants for the links ending on `nodes` only (the others' c0 cannot change).
+  static void update_link_constants(Body& body, const std::vector<int>& nodes) {
+    const btSoftBody& soft = *body.soft;
+    for (int n : nodes) {
+      for (int k = body.node_link_start[n]; k < body.node_link_start[n + 1]; ++k) {
+        const int l = body.node_links[k];
+        body.link_c0[l] = (soft.m_nodes[body.link_a[l]].m_im + soft.m_nodes[body.link_b[l]].m_im) /
+                          body.link_klst[l];
+      }
+    }
+  }
+
+  // Bullet's btSoftBody::solveConstraints (3.24) for a body with links only (no clusters,
+  // anchors, contacts, velocity or drift iterations): piterations x PSolve_Links, then
+  // v = (x - q) / dt * (1 - kDP). Same arithmetic in the same order, on compact arrays.
+  static void solve_constraints(Body& body) {
+    btSoftBody& soft = *body.soft;
+    const int nodes = soft.m_nodes.size(), links = static_cast<int>(body.link_a.size());
+    double* x = body.x.data();
+    double* im = body.im.data();
+    for (int i = 0; i < nodes; ++i) {
+      const btSoftBody::Node& n = soft.m_nodes[i];
+      x[3 * i] = n.m_x.x();
+      x[3 * i + 1] = n.m_x.y();
+      x[3 * i + 2] = n.m_x.z();
+      im[i] = n.m_im;
+    }
+    const int* la = body.link_a.data();
+    const int* lb = body.link_b.data();
+    const double* c0 = body.link_c0.data();
+    const double* c1 = body.link_c1.data();
+    const btScalar kst = 1;
+    for (int iteration = 0; iteration < soft.m_cfg.piterations; ++iteration) {
+      for (int l = 0; l < links; ++l) {
+        if (!(c0[l] > 0)) continue;
+        double* a = x + 3 * la[l];
+        double* b = x + 3 * lb[l];
+        const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
+        const double len = dx * dx + dy * dy + dz * dz;
+        if (c1[l] + len > SIMD_EPSILON) {
+          const double k = ((c1[l] - len) / (c0[l] * (c1[l] + len))) * kst;
+          const double ka = k * im[la[l]];
+          a[0] -= dx * ka;
+          a[1] -= dy * ka;
+          a[2] -= dz * ka;
+          const double kb = k * im[lb[l]];
+          b[0] += dx * kb;
+          b[1] += dy * kb;
+          b[2] += dz * kb;
+        }
+      }
+    }
+    const btScalar vc = soft.m_sst.isdt * (1 - soft.m_cfg.kDP);
+    for (int i = 0; i < nodes; ++i) {
+      btSoftBody::Node& n = soft.m_nodes[i];
+      n.m_x = btVector3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+      n.m_v = (n.m_x - n.m_q) * vc;
+      n.m_f = btVector3(0, 0, 0);
+    }
+  }
 
   Scene scene;
   SimulationSettings settings;
@@ -161,8 +299,12 @@ struct SoftBodySimulation::Impl {
   enum class Contact { kNone, kTip, kSide };
   Contact project(Eigen::Vector3d& x, const Pose& pose, double margin,
                   Eigen::Vector3d& normal) const {
+    return project(x, pose, pose.rotation * Eigen::Vector3d::UnitZ(), margin, normal);
+  }
+  // The same with the probe's axis direction `d` (= pose.rotation * z) computed once by the caller.
+  Contact project(Eigen::Vector3d& x, const Pose& pose, const Eigen::Vector3d& d, double margin,
+                  Eigen::Vector3d& normal) const {
     if (cylinder) {
-      const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
       const Eigen::Vector3d w = x - pose.position;
       const double t = w.dot(d);
       const double outer = radius + margin;
@@ -455,15 +597,17 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
       for (int n = 0; n < soft.m_nodes.size(); ++n) soft.m_nodes[n].m_v.setZero();
       return;
     }
-    std::vector<int> contact;          // nodes held by the probe during the solve
-    std::vector<btScalar> contact_im;  // their inverse masses, restored after it
-    std::vector<Eigen::Vector3d> contact_normal;
-    std::vector<Impl::Contact> contact_kind;
+    std::vector<int>& contact = body.contact;  // nodes held by the probe during the solve
+    std::vector<btScalar>& contact_im = body.contact_im;  // their inverse masses, restored after
+    std::vector<Eigen::Vector3d>& contact_normal = body.contact_normal;
+    std::vector<int>& contact_kind = body.contact_kind;
     Eigen::Vector3d normal;
     for (int s = 1; s <= substeps; ++s) {
       const Pose pose =
           s == substeps ? probe_pose : interpolate(from, probe_pose, double(s) / substeps);
-      soft.predictMotion(static_cast<btScalar>(h));
+      const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
+      Impl::predict_motion(soft, static_cast<btScalar>(h));
+      if (!body.solver_ready) Impl::prepare_solver(body);
       // Contact before the solve: nodes in contact go to the probe's surface and are held there
       // (inverse mass 0) while the links relax around them, so the solver cannot pull them back
       // into the probe.
@@ -475,36 +619,38 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
         btSoftBody::Node& node = soft.m_nodes[n];
         if (node.m_im == 0) continue;  // pinned
         Eigen::Vector3d x = to_eigen(node.m_x);
-        const Impl::Contact kind = m.project(x, pose, margin, normal);
+        const Impl::Contact kind = m.project(x, pose, axis, margin, normal);
         if (kind == Impl::Contact::kNone) continue;
         node.m_x = to_bt(x);
         contact.push_back(n);
         contact_im.push_back(node.m_im);
         contact_normal.push_back(normal);
-        contact_kind.push_back(kind);
+        contact_kind.push_back(static_cast<int>(kind));
         node.m_im = 0;
       }
-      if (!contact.empty()) soft.updateLinkConstants();
-      soft.solveConstraints();
+      // Only the links ending on contact nodes change their constants (Bullet's
+      // updateLinkConstants recomputes all, to the same values for the others).
+      if (!contact.empty()) Impl::update_link_constants(body, contact);
+      Impl::solve_constraints(body);
       // The probe carries what its tip pushes; along its side, material slides freely.
       for (std::size_t c = 0; c < contact.size(); ++c) {
         btSoftBody::Node& node = soft.m_nodes[contact[c]];
         node.m_im = contact_im[c];
-        if (contact_kind[c] == Impl::Contact::kTip) {
+        if (contact_kind[c] == static_cast<int>(Impl::Contact::kTip)) {
           node.m_v = node_velocity;
         } else {
           const Eigen::Vector3d v = to_eigen(node.m_v), nrm = contact_normal[c];
           node.m_v = to_bt(v - v.dot(nrm) * nrm + probe_velocity.dot(nrm) * nrm);
         }
       }
-      if (!contact.empty()) soft.updateLinkConstants();
+      if (!contact.empty()) Impl::update_link_constants(body, contact);
       // Contact after the solve: neighbours the links pulled in are pushed out as well.
       for (int n = 0; n < soft.m_nodes.size(); ++n) {
         btSoftBody::Node& node = soft.m_nodes[n];
         if (node.m_im == 0) continue;
         Eigen::Vector3d x = to_eigen(node.m_x);
         const Eigen::Vector3d before = x;
-        if (m.project(x, pose, margin, normal) != Impl::Contact::kNone && x != before) {
+        if (m.project(x, pose, axis, margin, normal) != Impl::Contact::kNone && x != before) {
           node.m_x = to_bt(x);
           const Eigen::Vector3d v = to_eigen(node.m_v);
           node.m_v = to_bt(v - v.dot(normal) * normal + probe_velocity.dot(normal) * normal);
@@ -514,7 +660,8 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
       // the probe's axis still runs through is moved off it.
       if (m.cylinder) m.push_tets_off_axis(body, pose, margin, probe_velocity);
       if (m.has_rigid) m.push_out_of_obstacles(soft);
-      soft.integrateMotion();
+      // No integrateMotion: it only updates node and face normals, which nothing here reads
+      // (no Bullet collision, aerodynamics, pressure or volume force).
     }
     // Blow-up: a node that is not finite, or has run far from the body's rest bounds.
     Eigen::AlignedBox3d allowed = body.rest_bounds;
@@ -579,14 +726,14 @@ double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
   double deepest = 0.0;
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
     const auto& body = m.bodies[bi];
+    Eigen::AlignedBox3d bounds;
+    for (int n = 0; n < body.soft->m_nodes.size(); ++n)
+      bounds.extend(to_eigen(body.soft->m_nodes[n].m_x));
+    if (!bounds.intersects(axis_box)) continue;
     std::vector<Eigen::Vector3d> x;
     x.reserve(body.soft->m_nodes.size());
-    Eigen::AlignedBox3d bounds;
-    for (int n = 0; n < body.soft->m_nodes.size(); ++n) {
+    for (int n = 0; n < body.soft->m_nodes.size(); ++n)
       x.push_back(to_eigen(body.soft->m_nodes[n].m_x));
-      bounds.extend(x.back());
-    }
-    if (!bounds.intersects(axis_box)) continue;
     // Tetrahedra whose boxes meet the axis segment's box.
     std::vector<int> candidates;
     for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
