@@ -125,8 +125,28 @@ struct SoftBodySimulation::Impl {
     body.link_c1.resize(links);
     body.link_klst.resize(links);
     body.node_link_start.assign(nodes + 1, 0);
+    // Gauss-Seidel order without the waiting: a link's wave is one more than the latest wave of
+    // an earlier link sharing a node with it. Links of one wave share no node, so solving wave
+    // after wave (Bullet's order within a wave) gives every node the same updates in the same
+    // order, reading the same values: bit-identical, but independent links follow each other
+    // instead of chains that wait on the previous link's division.
+    std::vector<int> wave(links), node_wave(nodes, 0);
+    int waves = 0;
     for (int l = 0; l < links; ++l) {
-      const btSoftBody::Link& link = soft.m_links[l];
+      const int a = static_cast<int>(soft.m_links[l].m_n[0] - base);
+      const int b = static_cast<int>(soft.m_links[l].m_n[1] - base);
+      wave[l] = std::max(node_wave[a], node_wave[b]) + 1;
+      node_wave[a] = node_wave[b] = wave[l];
+      waves = std::max(waves, wave[l]);
+    }
+    std::vector<int> wave_start(waves + 2, 0);
+    for (int l = 0; l < links; ++l) ++wave_start[wave[l] + 1];
+    for (int w = 0; w <= waves; ++w) wave_start[w + 1] += wave_start[w];
+    std::vector<int> order(links);
+    for (int l = 0; l < links; ++l) order[wave_start[wave[l]]++] = l;  // stable within a wave
+    for (int k = 0; k < links; ++k) {
+      const btSoftBody::Link& link = soft.m_links[order[k]];
+      const int l = k;
       body.link_a[l] = static_cast<int>(link.m_n[0] - base);
       body.link_b[l] = static_cast<int>(link.m_n[1] - base);
       body.link_c0[l] = link.m_c0;
