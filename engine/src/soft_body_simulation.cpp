@@ -65,6 +65,7 @@ struct SoftBodySimulation::Impl {
     std::unique_ptr<btSoftBody> soft;
     std::vector<double> rest_volumes;
     Eigen::AlignedBox3d rest_bounds;
+    Eigen::AlignedBox3d bounds;  // of the current node positions (refreshed after each step)
     bool awake = false;
     bool frozen = false;               // after a blow-up
     std::vector<int> axis_candidates;  // scratch for push_tets_off_axis
@@ -506,6 +507,7 @@ SoftBodySimulation::SoftBodySimulation(const Scene& scene) : impl_(std::make_uni
     for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
       positions.push_back(to_bt(mesh.nodes[n]));
       body.rest_bounds.extend(mesh.nodes[n]);
+      body.bounds.extend(to_eigen(positions.back()));
       if (mesh.fixed[n]) masses[n] = 0;
     }
     body.soft = std::make_unique<btSoftBody>(&m.info, static_cast<int>(positions.size()),
@@ -603,18 +605,22 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
       return;
     }
     btSoftBody& soft = *body.soft;
-    // Awake when the probe is near, or while the body still moves.
-    Eigen::AlignedBox3d bounds;
+    // Awake when the probe is near, or while the body still moves. A sleeping body's nodes do
+    // not move and have zero velocity, so only an awake one needs its speeds read.
+    Eigen::AlignedBox3d bounds = body.bounds;
     double max_speed = 0;
-    for (int n = 0; n < soft.m_nodes.size(); ++n) {
-      bounds.extend(to_eigen(soft.m_nodes[n].m_x));
-      max_speed = std::max(max_speed, static_cast<double>(soft.m_nodes[n].m_v.length2()));
+    const bool was_awake = body.awake;
+    if (was_awake) {
+      for (int n = 0; n < soft.m_nodes.size(); ++n)
+        max_speed = std::max(max_speed, static_cast<double>(soft.m_nodes[n].m_v.length2()));
     }
     bounds.min().array() -= margin;
     bounds.max().array() += margin;
-    body.awake = bounds.intersects(reach) || (body.awake && max_speed > 1e-10);
+    body.awake = bounds.intersects(reach) || (was_awake && max_speed > 1e-10);
     if (!body.awake) {
-      for (int n = 0; n < soft.m_nodes.size(); ++n) soft.m_nodes[n].m_v.setZero();
+      if (was_awake) {
+        for (int n = 0; n < soft.m_nodes.size(); ++n) soft.m_nodes[n].m_v.setZero();
+      }
       return;
     }
     std::vector<int>& contact = body.contact;  // nodes held by the probe during the solve
@@ -683,6 +689,8 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
       // No integrateMotion: it only updates node and face normals, which nothing here reads
       // (no Bullet collision, aerodynamics, pressure or volume force).
     }
+    body.bounds.setEmpty();
+    for (int n = 0; n < soft.m_nodes.size(); ++n) body.bounds.extend(to_eigen(soft.m_nodes[n].m_x));
     // Blow-up: a node that is not finite, or has run far from the body's rest bounds.
     Eigen::AlignedBox3d allowed = body.rest_bounds;
     allowed.min().array() -= 1.0;
@@ -746,27 +754,45 @@ double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
   double deepest = 0.0;
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
     const auto& body = m.bodies[bi];
-    Eigen::AlignedBox3d bounds;
-    for (int n = 0; n < body.soft->m_nodes.size(); ++n)
-      bounds.extend(to_eigen(body.soft->m_nodes[n].m_x));
-    if (!bounds.intersects(axis_box)) continue;
+    if (!body.bounds.intersects(axis_box)) continue;
     std::vector<Eigen::Vector3d> x;
     x.reserve(body.soft->m_nodes.size());
     for (int n = 0; n < body.soft->m_nodes.size(); ++n)
       x.push_back(to_eigen(body.soft->m_nodes[n].m_x));
-    // Tetrahedra whose boxes meet the axis segment's box.
+    // Tetrahedra whose boxes meet the axis segment's box. A sample can lie in a tetrahedron only
+    // inside its box: each box, grown by 1 um against rounding, rules out the rest before the
+    // exact test. A flat tetrahedron (some face through the fourth node) passes tet_contains'
+    // sign test for more points, so it is always tested.
     std::vector<int> candidates;
+    std::vector<Eigen::AlignedBox3d> boxes;
     for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
       Eigen::AlignedBox3d tb;
       for (int k = 0; k < 4; ++k) tb.extend(x[body.mesh.tets[t][k]]);
-      if (tb.intersects(axis_box)) candidates.push_back(static_cast<int>(t));
+      if (!tb.intersects(axis_box)) continue;
+      candidates.push_back(static_cast<int>(t));
+      const auto& q = body.mesh.tets[t];
+      const Eigen::Vector3d& x0 = x[q[0]];
+      const Eigen::Vector3d &x1 = x[q[1]], &x2 = x[q[2]], &x3 = x[q[3]];
+      const bool flat = (x1 - x0).cross(x2 - x0).dot(x3 - x0) == 0 ||
+                        (x1 - x0).cross(x3 - x0).dot(x2 - x0) == 0 ||
+                        (x2 - x0).cross(x3 - x0).dot(x1 - x0) == 0 ||
+                        (x2 - x1).cross(x3 - x1).dot(x0 - x1) == 0;
+      if (flat) {
+        tb = Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1e300),
+                                 Eigen::Vector3d::Constant(1e300));
+      } else {
+        tb.min().array() -= 1e-6;
+        tb.max().array() += 1e-6;
+      }
+      boxes.push_back(tb);
     }
     if (candidates.empty()) continue;
     for (int s = 0; s < samples; ++s) {
       const Eigen::Vector3d p = a + (b - a) * (double(s) / (samples - 1));
       bool inside = false;
-      for (int t : candidates) {
-        const auto& q = body.mesh.tets[t];
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        if (!boxes[c].contains(p)) continue;
+        const auto& q = body.mesh.tets[candidates[c]];
         if (tet_contains(p, x[q[0]], x[q[1]], x[q[2]], x[q[3]])) {
           inside = true;
           break;
