@@ -14,6 +14,10 @@
 /// SDF. The probe never crosses the task's collision planes: a commanded pose beyond one is cut
 /// short.
 ///
+/// Bullet's prediction and position solve are re-done here with Bullet's arithmetic in Bullet's
+/// order (docs/bullet-notes.md, section 6): node states are bit-identical to stepping through
+/// btSoftBody::predictMotion / solveConstraints / integrateMotion, only cheaper.
+///
 /// Not modelled yet: contact of soft bodies with each other.
 
 #include <cstdint>
@@ -92,7 +96,8 @@ class SoftBodySimulation {
 /// steps of the increases of its deformation volume (docs/design.md).
 class SimulatedFeatureTracker {
  public:
-  explicit SimulatedFeatureTracker(std::size_t objects) : features_(objects, 0.0), last_(objects, 0.0) {}
+  explicit SimulatedFeatureTracker(std::size_t objects)
+      : features_(objects, 0.0), last_(objects, 0.0) {}
   /// Call after every step.
   void update(const SoftBodySimulation& sim);
   const std::vector<double>& features() const { return features_; }
