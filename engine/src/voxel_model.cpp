@@ -90,7 +90,11 @@ VoxelModel::VoxelModel(const Scene& scene) : scene_(scene), owners_(grid_for(sce
   }
 
   object_sdfs_.resize(n);
-  compute_adjacency();
+}
+
+const std::vector<AdjacentPair>& VoxelModel::adjacency() const {
+  std::call_once(adjacency_once_, [this] { compute_adjacency(); });
+  return adjacency_;
 }
 
 std::optional<double> VoxelModel::sensitivity_at(std::size_t cell) const {
@@ -120,7 +124,7 @@ const Grid3<float>& VoxelModel::object_sdf(int i) const {
   return *object_sdfs_[i];
 }
 
-void VoxelModel::compute_adjacency() {
+void VoxelModel::compute_adjacency() const {
   const GridGeometry& g = grid();
   const int n = static_cast<int>(scene_.objects.size());
   const int reach = static_cast<int>(std::ceil(scene_.adjacency_gap / g.resolution())) + 1;

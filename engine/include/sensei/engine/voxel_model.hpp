@@ -81,11 +81,12 @@ class VoxelModel {
   /// SDF (m) of deformable object `i` alone; computed on first use, then cached.
   const Grid3<float>& object_sdf(int i) const;
 
-  /// Adjacent object pairs, sorted by (a, b).
-  const std::vector<AdjacentPair>& adjacency() const { return adjacency_; }
+  /// Adjacent object pairs, sorted by (a, b); computed on first use (local distance transforms
+  /// around each object, a fraction of a second on cube6), then cached. Thread-safe.
+  const std::vector<AdjacentPair>& adjacency() const;
 
  private:
-  void compute_adjacency();
+  void compute_adjacency() const;
 
   Scene scene_;
   Grid3<std::uint8_t> owners_;
@@ -93,7 +94,8 @@ class VoxelModel {
   std::vector<BodyVoxels> bodies_;  // objects, then obstacles
   mutable std::once_flag environment_sdf_once_;
   mutable Grid3<float> environment_sdf_;
-  std::vector<AdjacentPair> adjacency_;
+  mutable std::once_flag adjacency_once_;
+  mutable std::vector<AdjacentPair> adjacency_;
   mutable std::mutex object_sdf_mutex_;
   mutable std::vector<std::unique_ptr<Grid3<float>>> object_sdfs_;
 };
