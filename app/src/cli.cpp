@@ -8,6 +8,7 @@
 #include "demo_commands.hpp"
 #include "demos_commands.hpp"
 #include "learn_command.hpp"
+#include "plan_command.hpp"
 #include "scene_commands.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -35,6 +36,7 @@ int run_cli(int argc, char** argv) {
   add_demos_commands(app, exit_code);
   add_task_commands(app, exit_code);
   add_learn_command(app, exit_code);
+  add_plan_command(app, exit_code);
 
   try {
     app.parse(argc, argv);
