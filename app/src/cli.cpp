@@ -5,6 +5,7 @@
 #include <iostream>
 #include <new>
 
+#include "active_command.hpp"
 #include "demo_commands.hpp"
 #include "demos_commands.hpp"
 #include "learn_command.hpp"
@@ -37,6 +38,7 @@ int run_cli(int argc, char** argv) {
   add_task_commands(app, exit_code);
   add_learn_command(app, exit_code);
   add_plan_command(app, exit_code);
+  add_active_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,469 @@
+#include "active_command.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <tuple>
+
+#include "assets.hpp"
+#include "cli.hpp"
+#include "experts.hpp"
+#include "input_config.hpp"
+#include "learn_command.hpp"
+#include "recording.hpp"
+#include "render_options.hpp"
+#include "sensei/app/version.hpp"
+#include "sensei/engine/deformation_cost.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/path.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/sensitivities.hpp"
+#include "sensei/engine/task.hpp"
+#include "sensei/engine/voxel_model.hpp"
+#include "sensei/learning/preference_graph.hpp"
+#include "sensei/learning/task_generation.hpp"
+
+namespace sensei::app {
+namespace {
+
+namespace fs = std::filesystem;
+using engine::InputError;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+struct ActiveOptions {
+  std::string scene, expert, out, features = "voxel", input = "keyboard", input_config, camera;
+  std::string size = "960x720";
+  bool conservative = false, fresh = false;
+  std::uint64_t seed = 1;
+  int samples = 100;
+  double plan_time = 600.0;
+  unsigned plan_iterations = 600;
+  double oracle_noise = 0.0;
+  double relative_tie = 0.1, absolute_tie = 0.0;
+};
+
+double seconds_since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::string two_digits(int k) {
+  char b[16];
+  std::snprintf(b, sizeof b, "%02d", k);
+  return b;
+}
+
+std::vector<double> features_of(const engine::Scene& scene, const Demonstration& demo,
+                                const std::string& kind) {
+  const auto& by_name = kind == "sim" ? demo.sim_features : demo.voxel_features;
+  std::vector<double> v;
+  for (const auto& o : scene.objects) {
+    const auto it = by_name.find(o.name);
+    v.push_back(it == by_name.end() ? 0.0 : it->second);
+  }
+  return v;
+}
+
+// A demonstration from an earlier run of the same folder, when it is complete, finished and of
+// exactly this task in this scene.
+bool reusable(const std::string& file, const engine::Scene& scene,
+              const engine::DemonstrationTask& task, Demonstration* demo) {
+  if (!fs::exists(file)) return false;
+  try {
+    Demonstration d = read_demonstration(file);
+    if (!d.complete || d.status != "finished" || d.scene_hash != scene_hash(scene)) return false;
+    if (json::parse(d.task_json) != json::parse(engine::format_task(task, scene))) return false;
+    *demo = std::move(d);
+    return true;
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
+void write_png_via_dot(const std::string& dot_file, const std::string& png, const cv::Mat& own) {
+  // Graphviz when installed; else our own drawing.
+  if (std::system("command -v dot >/dev/null 2>&1") == 0) {
+    const std::string tmp = png + ".tmp.png";
+    const std::string command = "dot -Tpng '" + dot_file + "' -o '" + tmp + "' 2>/dev/null";
+    if (std::system(command.c_str()) == 0 && fs::exists(tmp)) {
+      fs::rename(tmp, png);
+      return;
+    }
+    fs::remove(tmp);
+  }
+  write_png(png, own);
+}
+
+int run_active(const ActiveOptions& o) {
+  const auto t_start = Clock::now();
+  if (o.expert != "oracle" && o.expert != "interactive") {
+    throw InputError("--expert", "", "expected oracle or interactive, got \"" + o.expert + "\"");
+  }
+  if (o.features != "voxel" && o.features != "sim") {
+    throw InputError("--features", "", "expected voxel or sim, got \"" + o.features + "\"");
+  }
+  if (o.samples < 1) throw InputError("--samples", "", "expected at least 1");
+  if (!(o.relative_tie >= 0 && o.relative_tie < 1)) {
+    throw InputError("--tie-relative", "", "expected a fraction in [0, 1)");
+  }
+  if (!(o.absolute_tie >= 0)) throw InputError("--tie-absolute", "", "expected m^3 >= 0");
+  LiveOptions live;
+  if (o.expert == "interactive") {
+    require_display("--expert", "the interactive expert");
+    if (!o.input_config.empty()) live.config = read_input_config(o.input_config);
+    live.camera = o.camera;
+    live.size = parse_frame_size(o.size, "--size");
+  }
+  const std::string scene_file = resolve_asset(o.scene, "scenes", ".json", "SCENE");
+  const engine::Scene scene = engine::load_scene(scene_file);
+  std::vector<std::string> names;
+  for (const auto& ob : scene.objects) names.push_back(ob.name);
+
+  const fs::path dir(o.out);
+  const fs::path tasks_dir = dir / "tasks", demos_dir = dir / "demos";
+  const bool existed = fs::exists(demos_dir) && !fs::is_empty(demos_dir);
+  fs::create_directories(tasks_dir);
+  fs::create_directories(demos_dir);
+  auto progress = [](const std::string& line) {
+    std::cerr << "sensei active: " << line << "\n" << std::flush;
+  };
+  if (existed && !o.fresh) {
+    progress(o.out + " already holds demonstrations: reusing those of the same tasks");
+  }
+
+  progress("voxelising " + scene.name + " and computing its distance fields...");
+  auto t0 = Clock::now();
+  const engine::VoxelModel model(scene);
+  const engine::DeformationCost cost(model);
+  learning::TaskGenerator generator(model);
+  const learning::AdjacencyGraph adjacency = learning::adjacency_graph(model);
+  std::map<std::string, double> stage_seconds = {
+      {"model", seconds_since(t0)}, {"tasks", 0.0}, {"expert", 0.0}, {"learning", 0.0}};
+
+  std::unique_ptr<Expert> expert;
+  if (o.expert == "oracle") {
+    OracleSettings settings;
+    settings.time_limit = o.plan_time;
+    settings.max_iterations = o.plan_iterations;
+    settings.seed = o.seed;
+    settings.noise = o.oracle_noise;
+    expert = std::make_unique<OracleExpert>(cost, settings);
+  } else {
+    expert = std::make_unique<InteractiveExpert>(scene, o.input, live);
+  }
+
+  learning::CollectionOptions collection;
+  collection.conservative = o.conservative;
+  collection.seed = o.seed;
+  learning::DemonstrationCollector collector(adjacency, collection);
+  learning::PreferenceThresholds thresholds;
+  thresholds.relative = o.relative_tie;
+  thresholds.absolute = o.absolute_tie;
+
+  json questions = json::array();
+  std::vector<std::string> demo_files;
+  int reused = 0;
+  for (int q = 1;; ++q) {
+    const auto asked = collector.next();
+    if (!asked) break;
+    const int a = asked->a, b = asked->b;
+    const std::uint64_t task_seed = question_seed(o.seed ^ 0x7461736bULL, q);
+    const std::string stem = two_digits(q) + "-" + names[a] + "-" + names[b];
+    progress("question " + std::to_string(q) + ": " + names[a] + " or " + names[b] + " (" +
+             learning::ask_reason_name(asked->reason) + "), generating the task...");
+    t0 = Clock::now();
+    const learning::GeneratedTask generated = generator.generate(a, b, task_seed);
+    const std::string task_file = (tasks_dir / (stem + ".json")).string();
+    engine::write_file_atomically(task_file, engine::format_task(generated.task, scene));
+    stage_seconds["tasks"] += seconds_since(t0);
+
+    const std::string demo_file = (demos_dir / (stem + ".demo")).string();
+    t0 = Clock::now();
+    ExpertResult result;
+    const bool again = !o.fresh && reusable(demo_file, scene, generated.task, &result.demo);
+    if (again) {
+      ++reused;
+      result.demo_file = demo_file;
+      progress("question " + std::to_string(q) + ": reusing " + demo_file);
+    } else {
+      progress("question " + std::to_string(q) + ": task " + generated.task.name + " (" +
+               std::to_string(generated.tries) + " tries), asking the " + expert->name() + "...");
+      result = expert->demonstrate(generated.task, demo_file, demos_dir.string(), q);
+    }
+    const double expert_seconds = seconds_since(t0);
+    stage_seconds["expert"] += expert_seconds;
+    const std::vector<double> v = features_of(scene, result.demo, o.features);
+    const learning::Preferred preferred = learning::preferred_from_features(v, a, b, thresholds);
+    collector.record(preferred);
+    demo_files.push_back(demo_file);
+    std::ostringstream line;
+    line << "question " << q << ": " << names[a] << " " << v[a] << " m^3, " << names[b] << " "
+         << v[b] << " m^3 (" << o.features << ") -> "
+         << (preferred == learning::Preferred::kTie
+                 ? std::string("tie")
+                 : (preferred == learning::Preferred::kA ? names[a] : names[b]) +
+                       " deformed (less sensitive)")
+         << (result.demo.reached ? "" : "; did NOT reach the target") << " ["
+         << static_cast<int>(expert_seconds) << " s]";
+    progress(line.str());
+    for (const auto& note : result.notes) progress("question " + std::to_string(q) + ": " + note);
+    json features = json::object();
+    for (std::size_t i = 0; i < names.size(); ++i) features[names[i]] = v[i];
+    questions.push_back({{"question", q},
+                         {"a", names[a]},
+                         {"b", names[b]},
+                         {"reason", learning::ask_reason_name(asked->reason)},
+                         {"task_seed", task_seed},
+                         {"task", task_file},
+                         {"task_tries", generated.tries},
+                         {"demo", demo_file},
+                         {"reused", again},
+                         {"steps", result.demo.steps.size()},
+                         {"reached", result.demo.reached},
+                         {"features", features},
+                         {"preferred", learning::preferred_name(preferred)},
+                         {"notes", result.notes},
+                         {"expert", result.details},
+                         {"seconds", expert_seconds}});
+  }
+  if (reused > 0)
+    progress("reused " + std::to_string(reused) + " demonstrations of an earlier run");
+
+  const learning::CollectionResult collected{collector.asked(), collector.graph(),
+                                             collector.ranking()};
+  json document = learning::collection_json(collected, names);
+  progress(std::to_string(collected.asked.size()) + " demonstrations; ranking " +
+           (collected.ranking.complete ? "complete" : "INCOMPLETE"));
+
+  // The graph, as DOT and as a picture.
+  const std::string dot_file = (dir / "preference.dot").string();
+  const std::string png_file = (dir / "preference.png").string();
+  engine::write_file_atomically(dot_file, learning::preference_graph_dot(
+                                              collected.graph, names, scene.name + " preferences"));
+  std::vector<std::tuple<int, int, bool>> edges;
+  for (const auto& e : collected.graph.edges()) {
+    edges.emplace_back(e.less(), e.more(), e.outcome == learning::Preferred::kTie);
+  }
+  write_png_via_dot(
+      dot_file, png_file,
+      draw_preference_graph(names, collected.ranking.depth, edges,
+                            scene.name + ": " + std::to_string(edges.size()) + " demonstrations"));
+
+  // Learning from every demonstration.
+  t0 = Clock::now();
+  json sensitivities = nullptr, ordered = nullptr;
+  std::string learning_error;
+  LearnOptions learn;
+  learn.demos = demo_files;
+  learn.scene = scene_file;
+  learn.samples = o.samples;
+  learn.features = o.features;
+  learn.seed = o.seed;
+  const std::string sens_file = (dir / "sensitivities.json").string();
+  try {
+    const json learned = learn_sensitivities(learn);
+    engine::write_file_atomically(sens_file, learned.dump(2) + "\n");
+    sensitivities = learned["sensitivities"];
+    // Whether the recovered values order the objects as the ground truth does.
+    const auto truth = engine::ground_truth_sensitivities(scene);
+    bool ok = true, known = true;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      for (std::size_t j = 0; j < names.size(); ++j) {
+        if (!truth[i] || !truth[j]) {
+          known = false;
+          continue;
+        }
+        if (*truth[i] < *truth[j]) {
+          if (!sensitivities.contains(names[i]) || !sensitivities.contains(names[j]) ||
+              !(sensitivities[names[i]].get<double>() < sensitivities[names[j]].get<double>())) {
+            ok = false;
+          }
+        }
+      }
+    }
+    if (known) ordered = ok;
+  } catch (const InputError& e) {
+    learning_error = e.what();
+    progress("learning failed: " + learning_error);
+  }
+  stage_seconds["learning"] = seconds_since(t0);
+  stage_seconds["total"] = seconds_since(t_start);
+
+  json seconds = json::object();
+  for (const auto& [k, s] : stage_seconds) seconds[k] = s;
+  document["format"] = "sensei-active";
+  document["version"] = 1;
+  document["scene"] = scene.name;
+  document["scene_hash"] = scene_hash(scene);
+  document["expert"] = expert->name();
+  document["conservative"] = o.conservative;
+  document["seed"] = o.seed;
+  document["sensitivities"] = sensitivities;
+  document["sensitivities_file"] = sensitivities.is_null() ? json(nullptr) : json(sens_file);
+  document["ordered_like_truth"] = ordered;
+  document["learning_error"] = learning_error.empty() ? json(nullptr) : json(learning_error);
+  document["questions"] = questions;
+  document["reused"] = reused;
+  document["graph"] = {{"dot", dot_file}, {"png", png_file}};
+  document["seconds"] = seconds;
+  document["settings"] = {{"features", o.features},         {"samples", o.samples},
+                          {"plan_time", o.plan_time},       {"plan_iterations", o.plan_iterations},
+                          {"oracle_noise", o.oracle_noise}, {"tie_relative", o.relative_tie},
+                          {"tie_absolute", o.absolute_tie}};
+  document["software_version"] = kVersion;
+  // Keys in a fixed, readable order is not needed: nlohmann sorts them.
+  engine::write_file_atomically((dir / "active.json").string(), document.dump(2) + "\n");
+  progress("wrote " + (dir / "active.json").string());
+
+  std::ostringstream s;
+  s << "active learning on " << scene.name << " (" << expert->name()
+    << "): " << collected.asked.size() << " demonstrations, ranking "
+    << (collected.ranking.complete ? "complete" : "incomplete") << ":";
+  for (const auto& level : collected.ranking.levels) {
+    s << " {";
+    for (std::size_t k = 0; k < level.size(); ++k) s << (k ? " " : "") << names[level[k]];
+    s << "}";
+  }
+  s << "\n";
+  if (!sensitivities.is_null()) {
+    s << "sensitivities:";
+    for (const auto& n : names) {
+      if (sensitivities.contains(n)) s << " " << n << "=" << sensitivities[n].get<double>();
+    }
+    s << "\n";
+  }
+  std::cout << s.str();
+  return collected.ranking.complete && learning_error.empty() ? kExitOk : kExitInvalidResult;
+}
+
+void dashed_line(cv::Mat& image, cv::Point a, cv::Point b, const cv::Scalar& colour) {
+  const double length = std::hypot(b.x - a.x, b.y - a.y);
+  const int dashes = std::max(1, static_cast<int>(length / 10));
+  for (int k = 0; k < dashes; k += 2) {
+    const double s0 = static_cast<double>(k) / dashes, s1 = std::min(1.0, (k + 1.0) / dashes);
+    cv::line(image, a + (b - a) * s0, a + (b - a) * s1, colour, 2, cv::LINE_AA);
+  }
+}
+
+}  // namespace
+
+cv::Mat draw_preference_graph(const std::vector<std::string>& names, const std::vector<int>& depth,
+                              const std::vector<std::tuple<int, int, bool>>& edges,
+                              const std::string& title) {
+  const int n = static_cast<int>(names.size());
+  int columns = 0;
+  bool missing = false;
+  for (int d : depth) {
+    columns = std::max(columns, d + 1);
+    missing = missing || d < 0;
+  }
+  const int total_columns = std::max(1, columns + (missing ? 1 : 0));
+  std::vector<std::vector<int>> column(total_columns);
+  for (int o = 0; o < n; ++o) column[depth[o] >= 0 ? depth[o] : total_columns - 1].push_back(o);
+  std::size_t rows = 1;
+  for (const auto& c : column) rows = std::max(rows, c.size());
+  const int radius = 30, dx = 200, dy = 110, margin = 70, top = 60;
+  cv::Mat image(top + margin + static_cast<int>(rows - 1) * dy + margin,
+                2 * margin + (total_columns - 1) * dx, CV_8UC3, cv::Scalar(255, 255, 255));
+  std::vector<cv::Point> at(n);
+  for (int c = 0; c < total_columns; ++c) {
+    const int height = static_cast<int>(column[c].size() - 1) * dy;
+    const int y0 = top + margin + (static_cast<int>(rows - 1) * dy - height) / 2;
+    for (std::size_t k = 0; k < column[c].size(); ++k) {
+      at[column[c][k]] = cv::Point(margin + c * dx, y0 + static_cast<int>(k) * dy);
+    }
+  }
+  cv::putText(image, title, cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0),
+              1, cv::LINE_AA);
+  cv::putText(image, "arrows: less -> more sensitive", cv::Point(10, 48), cv::FONT_HERSHEY_SIMPLEX,
+              0.45, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
+  for (std::size_t k = 0; k < edges.size(); ++k) {
+    const auto [from, to, tie] = edges[k];
+    const cv::Point2d a = at[from], b = at[to];
+    const cv::Point2d d = b - a;
+    const double length = std::max(1.0, std::hypot(d.x, d.y));
+    const cv::Point2d u = d / length;
+    const cv::Point p = a + u * radius, q = b - u * (radius + 2);
+    const cv::Scalar colour = tie ? cv::Scalar(120, 120, 120) : cv::Scalar(40, 40, 40);
+    if (tie) {
+      dashed_line(image, p, q, colour);
+    } else {
+      cv::arrowedLine(image, p, q, colour, 2, cv::LINE_AA, 0, 14.0 / length);
+    }
+    // The label a little off the middle, on the edge's left.
+    const cv::Point2d normal(-u.y, u.x);
+    const cv::Point label = (a + b) * 0.5 + normal * 14 - cv::Point2d(10, -5);
+    cv::putText(image, "#" + std::to_string(k + 1), label, cv::FONT_HERSHEY_SIMPLEX, 0.5,
+                cv::Scalar(30, 30, 200), 1, cv::LINE_AA);
+  }
+  for (int o = 0; o < n; ++o) {
+    const bool in = depth[o] >= 0;
+    cv::circle(image, at[o], radius, in ? cv::Scalar(250, 225, 200) : cv::Scalar(235, 235, 235),
+               cv::FILLED, cv::LINE_AA);
+    cv::circle(image, at[o], radius, in ? cv::Scalar(120, 60, 20) : cv::Scalar(160, 160, 160), 2,
+               cv::LINE_AA);
+    int base = 0;
+    const cv::Size text = cv::getTextSize(names[o], cv::FONT_HERSHEY_SIMPLEX, 0.55, 1, &base);
+    cv::putText(image, names[o], at[o] + cv::Point(-text.width / 2, text.height / 2),
+                cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+  }
+  return image;
+}
+
+void add_active_command(CLI::App& parent, int& exit_code) {
+  auto o = std::make_shared<ActiveOptions>();
+  CLI::App* active = parent.add_subcommand(
+      "active",
+      "Active learning: ask an expert for the demonstrations that rank the objects, "
+      "then learn their sensitivities");
+  active->add_option("SCENE", o->scene, "Scene file, or the name of a bundled scene")->required();
+  active->add_option("--expert", o->expert, "oracle (plans under the scene's truth) or interactive")
+      ->required();
+  active->add_option("--out", o->out, "Run folder to write (tasks, demos, graph, results)")
+      ->required();
+  active->add_flag("--conservative", o->conservative, "Ask every adjacent pair once");
+  active->add_option("--seed", o->seed, "Seed of tie-breaks, tasks, plans and samples")
+      ->capture_default_str();
+  active->add_option("--samples", o->samples, "Noisy samples per demonstration for learning")
+      ->capture_default_str();
+  active
+      ->add_option("--features", o->features, "Features for preferences and learning: voxel or sim")
+      ->capture_default_str();
+  active->add_option("--plan-time", o->plan_time, "Oracle: RRT* seconds per task at most")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  active
+      ->add_option("--plan-iterations", o->plan_iterations,
+                   "Oracle: RRT* iterations per task (0: time only)")
+      ->capture_default_str();
+  active
+      ->add_option("--oracle-noise", o->oracle_noise,
+                   "Oracle: log-normal noise on the truth it plans under (imperfect expert)")
+      ->capture_default_str();
+  active
+      ->add_option("--tie-relative", o->relative_tie,
+                   "A tie when the two objects' features differ by at most this fraction")
+      ->capture_default_str();
+  active
+      ->add_option("--tie-absolute", o->absolute_tie,
+                   "A tie when both features are at most this (m^3)")
+      ->capture_default_str();
+  active->add_flag("--fresh", o->fresh, "Do not reuse demonstrations found in the run folder");
+  active->add_option("--input", o->input, "Interactive: keyboard, gamepad or spacemouse")
+      ->capture_default_str();
+  active->add_option("--input-config", o->input_config, "Interactive: input config file");
+  active->add_option("--camera", o->camera, "Interactive: camera preset");
+  active->add_option("--size", o->size, "Interactive: window size WxH")->capture_default_str();
+  active->callback([o, &exit_code] { exit_code = run_active(*o); });
+}
+
+}  // namespace sensei::app

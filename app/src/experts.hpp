@@ -1,0 +1,119 @@
+#pragma once
+/// \file
+/// \brief Experts for active learning (seed Sec. 4.2, issue 8): given a demonstration task, an
+/// expert returns a `sensei-demo` recording of it (recording.hpp). `oracle` is a simulated
+/// expert that knows the scene's ground-truth sensitivities: it plans under them (RRT*,
+/// planning/planner.hpp) and plays the plan as an input script through the same
+/// record_demonstration as a person's, so its recordings replay with `sensei replay --check`.
+/// `interactive` asks a person in the live window (keyboard, gamepad or 3D mouse).
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "live_devices.hpp"
+#include "recording.hpp"
+#include "sensei/engine/deformation_cost.hpp"
+#include "sensei/engine/scene.hpp"
+#include "sensei/engine/task.hpp"
+
+namespace sensei::app {
+
+/// \brief What an expert delivered for one task.
+struct ExpertResult {
+  std::string demo_file;  ///< the sensei-demo recording written
+  Demonstration demo;     ///< the recording as written (complete, with both features)
+  /// Distance (m) from the recording's last tip position to the target; <= task.tolerance when
+  /// demo.reached.
+  double distance_to_target = 0.0;
+  /// Human-readable remarks, e.g. "stopped short: ..." or the planner's status; may be empty.
+  std::vector<std::string> notes;
+  /// Expert-specific facts for run summaries (the oracle: plan status, iterations, seconds,
+  /// planned features).
+  nlohmann::json details = nlohmann::json::object();
+};
+
+/// \brief A source of demonstrations.
+class Expert {
+ public:
+  virtual ~Expert() = default;
+  /// "oracle" or "interactive".
+  virtual std::string name() const = 0;
+  /// Demonstrates `task` into the file `out` (overwritten), `question` counting from 1 (seeds
+  /// and window titles). `work_dir` may receive side files (the oracle's plan and input script).
+  /// Throws InputError when the task cannot be demonstrated at all (the oracle found no plan; the
+  /// person quit).
+  virtual ExpertResult demonstrate(const engine::DemonstrationTask& task, const std::string& out,
+                                   const std::string& work_dir, int question) = 0;
+};
+
+/// \brief Settings of the oracle. Prefer an iteration limit with a generous time: then a plan,
+/// and so the whole run, depends only on the inputs and seeds, not on the machine's load.
+struct OracleSettings {
+  double time_limit = 600.0;      ///< RRT* wall seconds per task (> 0), a safety net
+  unsigned max_iterations = 600;  ///< RRT* iterations per task (0: time only)
+  std::uint64_t seed = 1;         ///< with the question number, seeds every plan and the noise
+  /// Imperfect expert: the sensitivities it plans under are the ground truth times
+  /// exp(noise * z_i), z_i standard normal per object and question (0: the exact truth).
+  double noise = 0.0;
+  double length_weight = 1e-7;  ///< as PlanSettings::length_weight
+};
+
+/// A plan (poses from start to goal) as a sensei-input-script v1 document (docs/formats.md):
+/// per plan segment one timed constant-velocity segment at the scene's simulation.probe_speed
+/// (centre travel plus the probe's half length times the turn, as simulate_path counts it),
+/// rounded up to whole simulation steps so that the script device replays the segment exactly,
+/// then a finish event. Cylinder probes turn by the smallest rotation taking one axis to the next
+/// (the roll is immaterial); planar probes turn about +z.
+nlohmann::json path_to_input_script(const engine::Scene& scene,
+                                    const std::vector<engine::Pose>& poses,
+                                    const std::string& description);
+
+/// The oracle. `cost` (and its model and scene) must outlive it. Throws InputError naming the
+/// scene file when an object has no ground-truth sensitivity.
+class OracleExpert : public Expert {
+ public:
+  OracleExpert(const engine::DeformationCost& cost, OracleSettings settings);
+  std::string name() const override { return "oracle"; }
+  /// Plans under the (noisy) truth with seed derived from settings.seed and `question`, writes
+  /// `work_dir/<stem>.plan.csv` and `<stem>.input.json` (stem: out's file name without
+  /// extension), records the script with a ScriptDevice into `out`, and checks the recording
+  /// reaches the target (a note otherwise: the funnel stopped it short). Throws InputError
+  /// naming the task when no plan is found.
+  ExpertResult demonstrate(const engine::DemonstrationTask& task, const std::string& out,
+                           const std::string& work_dir, int question) override;
+  /// The sensitivities planned under for `question` (the truth when noise is 0).
+  std::vector<double> planning_sensitivities(int question) const;
+
+ private:
+  const engine::DeformationCost& cost_;
+  OracleSettings settings_;
+  std::vector<double> truth_;
+};
+
+/// The interactive expert: opens the live window with `device` (keyboard, gamepad, spacemouse)
+/// on each task; discard records the take again, quit gives up the run. Throws InputError (flag
+/// `--expert`) at construction when there is no display.
+class InteractiveExpert : public Expert {
+ public:
+  InteractiveExpert(const engine::Scene& scene, std::string device, LiveOptions options);
+  std::string name() const override { return "interactive"; }
+  ExpertResult demonstrate(const engine::DemonstrationTask& task, const std::string& out,
+                           const std::string& work_dir, int question) override;
+
+ private:
+  const engine::Scene& scene_;
+  std::string device_;
+  LiveOptions options_;
+};
+
+/// Throws InputError(flag, "", ...) when no display is available for the live window (DISPLAY,
+/// WAYLAND_DISPLAY and SDL_VIDEODRIVER all unset), saying how to get one or what to use instead.
+void require_display(const std::string& flag, const std::string& what);
+
+/// A per-question seed from a run seed: splitmix64 of seed and question (never 0).
+std::uint64_t question_seed(std::uint64_t seed, int question);
+
+}  // namespace sensei::app
