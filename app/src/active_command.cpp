@@ -49,6 +49,7 @@ struct ActiveOptions {
   double plan_time = 600.0;
   unsigned plan_iterations = 600;
   double oracle_noise = 0.0;
+  double oracle_margin = -1.0;
   double relative_tie = 0.1, absolute_tie = 0.0;
 };
 
@@ -156,6 +157,7 @@ int run_active(const ActiveOptions& o) {
     settings.max_iterations = o.plan_iterations;
     settings.seed = o.seed;
     settings.noise = o.oracle_noise;
+    settings.margin = o.oracle_margin;
     expert = std::make_unique<OracleExpert>(cost, settings);
   } else {
     expert = std::make_unique<InteractiveExpert>(scene, o.input, live);
@@ -273,6 +275,12 @@ int run_active(const ActiveOptions& o) {
     const json learned = learn_sensitivities(learn);
     engine::write_file_atomically(sens_file, learned.dump(2) + "\n");
     sensitivities = learned["sensitivities"];
+    if (sensitivities.empty()) {
+      learning_error =
+          "no demonstration deformed any object (every feature 0), so no sensitivity is "
+          "identifiable";
+      progress("learning: " + learning_error);
+    }
     // Whether the recovered values order the objects as the ground truth does.
     const auto truth = engine::ground_truth_sensitivities(scene);
     bool ok = true, known = true;
@@ -317,8 +325,8 @@ int run_active(const ActiveOptions& o) {
   document["seconds"] = seconds;
   document["settings"] = {{"features", o.features},         {"samples", o.samples},
                           {"plan_time", o.plan_time},       {"plan_iterations", o.plan_iterations},
-                          {"oracle_noise", o.oracle_noise}, {"tie_relative", o.relative_tie},
-                          {"tie_absolute", o.absolute_tie}};
+                          {"oracle_noise", o.oracle_noise}, {"oracle_margin", o.oracle_margin},
+                          {"tie_relative", o.relative_tie}, {"tie_absolute", o.absolute_tie}};
   document["software_version"] = kVersion;
   // Keys in a fixed, readable order is not needed: nlohmann sorts them.
   engine::write_file_atomically((dir / "active.json").string(), document.dump(2) + "\n");
@@ -373,13 +381,17 @@ cv::Mat draw_preference_graph(const std::vector<std::string>& names, const std::
   for (const auto& c : column) rows = std::max(rows, c.size());
   const int radius = 30, dx = 200, dy = 110, margin = 70, top = 60;
   cv::Mat image(top + margin + static_cast<int>(rows - 1) * dy + margin,
-                2 * margin + (total_columns - 1) * dx, CV_8UC3, cv::Scalar(255, 255, 255));
+                std::max(460, 2 * margin + (total_columns - 1) * dx), CV_8UC3,
+                cv::Scalar(255, 255, 255));
   std::vector<cv::Point> at(n);
+  const int x0 = std::max(margin, (460 - (total_columns - 1) * dx) / 2);
   for (int c = 0; c < total_columns; ++c) {
     const int height = static_cast<int>(column[c].size() - 1) * dy;
     const int y0 = top + margin + (static_cast<int>(rows - 1) * dy - height) / 2;
     for (std::size_t k = 0; k < column[c].size(); ++k) {
-      at[column[c][k]] = cv::Point(margin + c * dx, y0 + static_cast<int>(k) * dy);
+      // Objects of one column alternate a little left and right, so ties inside it stay apart.
+      const int wiggle = column[c].size() > 1 ? (k % 2 == 0 ? -25 : 25) : 0;
+      at[column[c][k]] = cv::Point(x0 + c * dx + wiggle, y0 + static_cast<int>(k) * dy);
     }
   }
   cv::putText(image, title, cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0),

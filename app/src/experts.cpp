@@ -132,6 +132,19 @@ OracleExpert::OracleExpert(const engine::DeformationCost& cost, OracleSettings s
   if (!(settings_.noise >= 0) || !std::isfinite(settings_.noise)) {
     throw InputError("--oracle-noise", "", "expected a number >= 0");
   }
+  margin_ = settings_.margin < 0 ? scene.voxel_size : settings_.margin;
+  if (!std::isfinite(margin_)) throw InputError("--oracle-margin", "", "expected metres");
+  if (margin_ > 0) {
+    auto* cylinder = std::get_if<engine::CylinderProbe>(&scene.probe);
+    if (cylinder == nullptr) {
+      margin_ = 0;  // planar probes: no margin
+    } else {
+      thick_scene_ = std::make_unique<engine::Scene>(scene);
+      std::get<engine::CylinderProbe>(thick_scene_->probe).radius += margin_;
+      thick_model_ = std::make_unique<engine::VoxelModel>(*thick_scene_);
+      thick_cost_ = std::make_unique<engine::DeformationCost>(*thick_model_);
+    }
+  }
 }
 
 std::vector<double> OracleExpert::planning_sensitivities(int question) const {
@@ -157,7 +170,8 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
   plan_settings.seed = static_cast<std::uint32_t>(question_seed(settings_.seed, question));
   plan_settings.length_weight = settings_.length_weight;
   const std::vector<double> s = planning_sensitivities(question);
-  const planning::PlanResult plan = planning::plan(cost_, task, s, plan_settings);
+  const planning::PlanResult plan =
+      planning::plan(thick_cost_ ? *thick_cost_ : cost_, task, s, plan_settings);
   if (plan.status != planning::PlanStatus::kSolved) {
     throw InputError(task.name, "",
                      std::string("the oracle found no plan (") + planning::to_string(plan.status) +
@@ -210,7 +224,8 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
                     {"plan_poses", plan.path.poses.size()},
                     {"planned_features", planned},
                     {"planning_sensitivities", used},
-                    {"blocked_steps", blocked}};
+                    {"blocked_steps", blocked},
+                    {"planning_margin", margin_}};
   return result;
 }
 

@@ -18,6 +18,7 @@
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
+#include "sensei/engine/voxel_model.hpp"
 
 namespace sensei::app {
 
@@ -59,6 +60,12 @@ struct OracleSettings {
   /// exp(noise * z_i), z_i standard normal per object and question (0: the exact truth).
   double noise = 0.0;
   double length_weight = 1e-7;  ///< as PlanSettings::length_weight
+  /// The oracle plans as if the cylinder probe were this much thicker (m; < 0: one voxel of the
+  /// scene, 0: the true probe). On cube6 a 2 cm probe threads a 1 cm seam without displacing a
+  /// single 5 mm voxel centre, so the cheapest true-probe plan deforms neither object and every
+  /// answer is a tie; a careful expert keeps a margin, and with it the cheapest plan pushes into
+  /// the less sensitive face. The recording is always made and measured with the true probe.
+  double margin = -1.0;
 };
 
 /// A plan (poses from start to goal) as a sensei-input-script v1 document (docs/formats.md):
@@ -88,9 +95,13 @@ class OracleExpert : public Expert {
   std::vector<double> planning_sensitivities(int question) const;
 
  private:
-  const engine::DeformationCost& cost_;
+  const engine::DeformationCost& cost_;  // the true scene's (recording, features)
   OracleSettings settings_;
   std::vector<double> truth_;
+  double margin_ = 0.0;
+  std::unique_ptr<engine::Scene> thick_scene_;  // with the margin: the scene planned in
+  std::unique_ptr<engine::VoxelModel> thick_model_;
+  std::unique_ptr<engine::DeformationCost> thick_cost_;
 };
 
 /// The interactive expert: opens the live window with `device` (keyboard, gamepad, spacemouse)
