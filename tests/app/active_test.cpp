@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -97,11 +98,15 @@ TEST(ActiveCommand, RejectsAnUnknownExpert) {
   EXPECT_NE(r.err.find("oracle or interactive"), std::string::npos) << r.err;
 }
 
-// Long (minutes): the whole loop on cube6 with the oracle at small budgets.
+// Long (4-6 minutes on a loaded 2-core machine): the whole loop on cube6 with the oracle at small
+// budgets. Runs only with SENSEI_LONG_TESTS=1 (skipped otherwise, keeping the suite short).
 TEST(ActiveCommandLong, OracleOnCube6WritesEveryOutputAndACompleteRankingAndReplays) {
+  if (std::getenv("SENSEI_LONG_TESTS") == nullptr) {
+    GTEST_SKIP() << "long: set SENSEI_LONG_TESTS=1 to run sensei active on cube6";
+  }
   const std::string dir = scratch() + "/active-cube6";
   const auto r = run_sensei(
-      "active cube6 --expert oracle --seed 1 --plan-iterations 40 "
+      "active cube6 --expert oracle --seed 1 --plan-iterations 150 "
       "--samples 10 --out '" +
       dir + "'");
   ASSERT_TRUE(fs::exists(dir + "/active.json")) << r.err;
