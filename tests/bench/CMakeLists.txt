@@ -20,3 +20,6 @@ target_compile_definitions(active_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOU
 add_executable(learn_bench learn_bench.cpp)
 target_link_libraries(learn_bench PRIVATE sensei::learning benchmark::benchmark)
 target_compile_definitions(learn_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+add_executable(plan_bench plan_bench.cpp)
+target_link_libraries(plan_bench PRIVATE sensei::planning benchmark::benchmark)
+target_compile_definitions(plan_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
