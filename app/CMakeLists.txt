@@ -17,6 +17,8 @@ add_library(sensei_app_lib
   src/live_devices.cpp
   src/learn_command.cpp
   src/plan_command.cpp
+  src/compare_command.cpp
+  src/experiment_command.cpp
 )
 target_include_directories(sensei_app_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)

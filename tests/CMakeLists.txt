@@ -66,6 +66,9 @@ sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp app/lea
 add_dependencies(app_tests sensei)
 sensei_test(app_demos_tests SOURCES app/demos_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_demos_tests sensei)
+# `sensei experiment` and `sensei compare` (issue 9): runs the binary on short budgets.
+sensei_test(app_experiment_tests SOURCES app/experiment_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_experiment_tests sensei)
 # Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
 sensei_test(app_kill_tests SOURCES app/kill_test.cpp LIBS sensei_app_lib)
 

@@ -5,8 +5,10 @@
 #include <iostream>
 #include <new>
 
+#include "compare_command.hpp"
 #include "demo_commands.hpp"
 #include "demos_commands.hpp"
+#include "experiment_command.hpp"
 #include "learn_command.hpp"
 #include "plan_command.hpp"
 #include "scene_commands.hpp"
@@ -37,6 +39,8 @@ int run_cli(int argc, char** argv) {
   add_task_commands(app, exit_code);
   add_learn_command(app, exit_code);
   add_plan_command(app, exit_code);
+  add_compare_command(app, exit_code);
+  add_experiment_command(app, exit_code);
 
   try {
     app.parse(argc, argv);
