@@ -359,7 +359,7 @@ cv::Mat class_bar_plot(const json& header, const json& rows) {
   const int bar = 26, gap = 14, group = static_cast<int>(variants.size() + 1) * bar + gap;
   const int left = 70, top = 40, height = 300;
   const int width = left + static_cast<int>(demos.size()) * group + 40;
-  cv::Mat m(top + height + 90, std::max(width, 520), CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat m(top + height + 90, std::max(width, 760), CV_8UC3, cv::Scalar(255, 255, 255));
   double full = 1e-12;
   std::vector<std::vector<std::vector<double>>> values;  // task, bar, class
   for (const auto& d : demos) {
