@@ -101,6 +101,9 @@ std::pair<double, double> mean_std(const std::vector<double>& v) {
   double m = 0.0;
   for (double x : v) m += x;
   m /= static_cast<double>(v.size());
+  if (std::all_of(v.begin(), v.end(), [&](double x) { return x == v.front(); })) {
+    return {v.front(), 0.0};  // no rounding residue for equal values
+  }
   double s = 0.0;
   for (double x : v) s += (x - m) * (x - m);
   return {m, v.size() > 1 ? std::sqrt(s / static_cast<double>(v.size() - 1)) : 0.0};
