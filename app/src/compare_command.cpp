@@ -263,10 +263,12 @@ class HalfVideo {
   std::vector<cv::Mat> frames_;
 };
 
-int write_video(const std::string& file, const engine::Scene& scene,
-                const engine::DemonstrationTask& task, const Demonstration& demo,
-                const std::vector<engine::Pose>& plan, const std::vector<double>& truth,
-                const std::string& camera_spec, cv::Size view) {
+}  // namespace
+
+int write_comparison_video(const std::string& file, const engine::Scene& scene,
+                           const engine::DemonstrationTask& task, const Demonstration& demo,
+                           const std::vector<engine::Pose>& plan, const std::vector<double>& truth,
+                           const std::string& camera_spec, cv::Size view) {
   const engine::Camera camera =
       engine::make_camera(scene, camera_spec.empty() ? engine::default_camera(scene) : camera_spec);
   engine::OffscreenRenderer renderer(view.width, view.height);
@@ -308,6 +310,8 @@ int write_video(const std::string& file, const engine::Scene& scene,
   }
   return recorder.finish();
 }
+
+namespace {
 
 json evaluation_json(const engine::Scene& scene, const TruthEvaluation& e) {
   json objects = json::object(), classes = json::object();
@@ -351,7 +355,8 @@ int run_compare(const CompareOptions& options) {
   }
   int frames = 0;
   if (!options.video.empty()) {
-    frames = write_video(options.video, scene, task, demo, plan.poses, truth, options.camera, view);
+    frames = write_comparison_video(options.video, scene, task, demo, plan.poses, truth,
+                                    options.camera, view);
   }
 
   json sim = json::object();

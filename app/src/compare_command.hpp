@@ -54,6 +54,14 @@ cv::Mat comparison_picture(const engine::Scene& scene, const engine::Demonstrati
                            const TruthEvaluation& plan_eval, const std::string& camera,
                            cv::Size view);
 
+/// Writes the side-by-side video: `demo` replayed in the simulation (left) and `plan` executed
+/// with engine::simulate_path (right), each half `view` pixels, about 30 frames per simulated
+/// second, the shorter half holding its last frame. Returns the frames written.
+int write_comparison_video(const std::string& file, const engine::Scene& scene,
+                           const engine::DemonstrationTask& task, const Demonstration& demo,
+                           const std::vector<engine::Pose>& plan, const std::vector<double>& truth,
+                           const std::string& camera, cv::Size view);
+
 /// Adds `compare` under `parent`; `exit_code` receives the run's result.
 void add_compare_command(CLI::App& parent, int& exit_code);
 

@@ -787,6 +787,13 @@ int run_experiment(const ExperimentOptions& o) {
                       comparison_picture(scene, tasks[k], demo_poses[k], r.path.poses,
                                          demo_evals[k], e, "", cv::Size(400, 300)));
           }
+          if (trial == 0 && o.videos) {
+            fs::create_directories(dir / "compare");
+            progress("rendering the side-by-side video of " + tasks[k].name);
+            write_comparison_video(
+                (dir / "compare" / (variants[v].id + "-" + tasks[k].name + ".mp4")).string(), scene,
+                tasks[k], demos[k], r.path.poses, truth, "", cv::Size(400, 300));
+          }
         }
         json trace = json::array();
         for (const auto& [t, c] : r.best_cost_trace) trace.push_back({t, c});
@@ -926,6 +933,8 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
   e->add_option("--samples", o->samples, "Samples per demonstration when learning")
       ->capture_default_str();
   e->add_flag("!--no-pictures", o->pictures, "No side-by-side pictures in compare/");
+  e->add_flag("--videos", o->videos,
+              "Also write side-by-side videos (trial 0 of each variant and task) to compare/");
   auto merge_dirs = std::make_shared<std::vector<std::string>>();
   auto merge_out = std::make_shared<std::string>();
   CLI::App* m = e->add_subcommand("merge", "Combine shard directories into the tables of one run");

@@ -202,8 +202,8 @@ TEST_F(Table1Runs, CompareJsonOfTheDemonstrationAndAPlan) {
 TEST(Experiment, PlanarTable2WithLearnedSensitivities) {
   const std::string dir = scratch() + "/planar";
   const RunResult r =
-      run("experiment planar --trials 1 --time 120 --iterations 150 --samples 10 "
-          "--out '" +
+      run("experiment planar --trials 2 --time 120 --iterations 1500 --samples 10 "
+          "--videos --out '" +
           dir + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json t = json::parse(slurp(fs::path(dir) / "table2.json"));
@@ -217,6 +217,17 @@ TEST(Experiment, PlanarTable2WithLearnedSensitivities) {
       EXPECT_GE(v["mean"].get<double>(), 0.0) << o;
       EXPECT_GE(v["std"].get<double>(), 0.0) << o;
     }
+  }
+  EXPECT_EQ(t["rows"][0]["solved"], 2);  // 1500 iterations reach the target from these seeds
+  EXPECT_EQ(t["rows"][1]["solved"], 1);
+  EXPECT_EQ(t["rows"][2]["solved"], 2);
+  // The scripted demonstration takes the O1-O2 passage and leaves the sensitive O3 alone.
+  EXPECT_EQ(t["rows"][1]["volumes_m3"]["O3"]["mean"].get<double>(), 0.0);
+  EXPECT_GT(t["rows"][1]["volumes_m3"]["O1"]["mean"].get<double>(), 0.0);
+  for (const char* f :
+       {"compare/recovered-planar5-O1-O2.png", "compare/recovered-planar5-O1-O2.mp4",
+        "compare/uniform-planar5-O1-O2.mp4", "cost_vs_time.png"}) {
+    EXPECT_GT(fs::file_size(fs::path(dir) / f), 1000u) << f;
   }
   EXPECT_TRUE(fs::exists(fs::path(dir) / "sensitivities.json"));
   EXPECT_TRUE(fs::exists(fs::path(dir) / "report.md"));
