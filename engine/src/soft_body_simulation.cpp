@@ -65,10 +65,169 @@ struct SoftBodySimulation::Impl {
     std::unique_ptr<btSoftBody> soft;
     std::vector<double> rest_volumes;
     Eigen::AlignedBox3d rest_bounds;
+    Eigen::AlignedBox3d bounds;  // of the current node positions (refreshed after each step)
     bool awake = false;
     bool frozen = false;               // after a blow-up
     std::vector<int> axis_candidates;  // scratch for push_tets_off_axis
+    // The link solver's compact copy of Bullet's links (filled after Bullet's first
+    // predictMotion has set the rest lengths): end nodes, c0 = (im_a + im_b) / kLST, c1 = rest
+    // length squared, and per node the links that end on it (CSR).
+    bool solver_ready = false;
+    std::vector<int> link_a, link_b;
+    std::vector<double> link_c0, link_c1, link_klst;
+    std::vector<int> node_link_start, node_links;
+    std::vector<double> x, im;  // scratch: node positions (3 per node) and inverse masses
+    // Scratch for the contact of one substep.
+    std::vector<int> contact;
+    std::vector<btScalar> contact_im;
+    std::vector<Eigen::Vector3d> contact_normal;
+    std::vector<int> contact_kind;
   };
+
+  // Bullet's btSoftBody::predictMotion (3.24) without what Sensei's manual stepping never reads:
+  // bounds, node DBVT, clusters, pose, aerodynamics (kLF = kDG = 0: no force). The arithmetic on
+  // m_q, m_v and m_x is Bullet's, in Bullet's order, so node states are bit-identical. The first
+  // call goes to Bullet itself, which also sets the runtime constants (rest lengths, c0).
+  static void predict_motion(btSoftBody& soft, btScalar dt) {
+    if (soft.m_bUpdateRtCst) {
+      soft.predictMotion(dt);
+      return;
+    }
+    btSoftBody::SolverState& sst = soft.m_sst;
+    sst.sdt = dt * soft.m_cfg.timescale;
+    sst.isdt = 1 / sst.sdt;
+    sst.velmrg = sst.sdt * 3;
+    sst.radmrg = soft.getCollisionShape()->getMargin();
+    sst.updmrg = sst.radmrg * (btScalar)0.25;
+    const btVector3 gravity_dv = soft.m_worldInfo->m_gravity * sst.sdt;
+    const btScalar clamp_dv = soft.m_worldInfo->m_maxDisplacement / sst.sdt;
+    for (int i = 0, ni = soft.m_nodes.size(); i < ni; ++i) {
+      btSoftBody::Node& n = soft.m_nodes[i];
+      if (n.m_im > 0) n.m_v += gravity_dv;  // addVelocity
+      n.m_q = n.m_x;
+      btVector3 dv = n.m_f * n.m_im * sst.sdt;
+      for (int c = 0; c < 3; ++c) {
+        if (dv[c] > clamp_dv) dv[c] = clamp_dv;
+        if (dv[c] < -clamp_dv) dv[c] = -clamp_dv;
+      }
+      n.m_v += dv;
+      n.m_x += n.m_v * sst.sdt;
+      n.m_f = btVector3(0, 0, 0);
+    }
+  }
+
+  static void prepare_solver(Body& body) {
+    btSoftBody& soft = *body.soft;
+    const int links = soft.m_links.size(), nodes = soft.m_nodes.size();
+    const btSoftBody::Node* base = &soft.m_nodes[0];
+    body.link_a.resize(links);
+    body.link_b.resize(links);
+    body.link_c0.resize(links);
+    body.link_c1.resize(links);
+    body.link_klst.resize(links);
+    body.node_link_start.assign(nodes + 1, 0);
+    // Gauss-Seidel order without the waiting: a link's wave is one more than the latest wave of
+    // an earlier link sharing a node with it. Links of one wave share no node, so solving wave
+    // after wave (Bullet's order within a wave) gives every node the same updates in the same
+    // order, reading the same values: bit-identical, but independent links follow each other
+    // instead of chains that wait on the previous link's division.
+    std::vector<int> wave(links), node_wave(nodes, 0);
+    int waves = 0;
+    for (int l = 0; l < links; ++l) {
+      const int a = static_cast<int>(soft.m_links[l].m_n[0] - base);
+      const int b = static_cast<int>(soft.m_links[l].m_n[1] - base);
+      wave[l] = std::max(node_wave[a], node_wave[b]) + 1;
+      node_wave[a] = node_wave[b] = wave[l];
+      waves = std::max(waves, wave[l]);
+    }
+    std::vector<int> wave_start(waves + 2, 0);
+    for (int l = 0; l < links; ++l) ++wave_start[wave[l] + 1];
+    for (int w = 0; w <= waves; ++w) wave_start[w + 1] += wave_start[w];
+    std::vector<int> order(links);
+    for (int l = 0; l < links; ++l) order[wave_start[wave[l]]++] = l;  // stable within a wave
+    for (int k = 0; k < links; ++k) {
+      const btSoftBody::Link& link = soft.m_links[order[k]];
+      const int l = k;
+      body.link_a[l] = static_cast<int>(link.m_n[0] - base);
+      body.link_b[l] = static_cast<int>(link.m_n[1] - base);
+      body.link_c0[l] = link.m_c0;
+      body.link_c1[l] = link.m_c1;
+      body.link_klst[l] = link.m_material->m_kLST;
+      ++body.node_link_start[body.link_a[l] + 1];
+      ++body.node_link_start[body.link_b[l] + 1];
+    }
+    for (int n = 0; n < nodes; ++n) body.node_link_start[n + 1] += body.node_link_start[n];
+    body.node_links.resize(body.node_link_start[nodes]);
+    std::vector<int> fill(body.node_link_start.begin(), body.node_link_start.end() - 1);
+    for (int l = 0; l < links; ++l) {
+      body.node_links[fill[body.link_a[l]]++] = l;
+      body.node_links[fill[body.link_b[l]]++] = l;
+    }
+    body.x.resize(3 * static_cast<std::size_t>(nodes));
+    body.im.resize(nodes);
+    body.solver_ready = true;
+  }
+
+  // updateLinkConstants for the links ending on `nodes` only (the others' c0 cannot change).
+  static void update_link_constants(Body& body, const std::vector<int>& nodes) {
+    const btSoftBody& soft = *body.soft;
+    for (int n : nodes) {
+      for (int k = body.node_link_start[n]; k < body.node_link_start[n + 1]; ++k) {
+        const int l = body.node_links[k];
+        body.link_c0[l] = (soft.m_nodes[body.link_a[l]].m_im + soft.m_nodes[body.link_b[l]].m_im) /
+                          body.link_klst[l];
+      }
+    }
+  }
+
+  // Bullet's btSoftBody::solveConstraints (3.24) for a body with links only (no clusters,
+  // anchors, contacts, velocity or drift iterations): piterations x PSolve_Links, then
+  // v = (x - q) / dt * (1 - kDP). Same arithmetic in the same order, on compact arrays.
+  static void solve_constraints(Body& body) {
+    btSoftBody& soft = *body.soft;
+    const int nodes = soft.m_nodes.size(), links = static_cast<int>(body.link_a.size());
+    double* x = body.x.data();
+    double* im = body.im.data();
+    for (int i = 0; i < nodes; ++i) {
+      const btSoftBody::Node& n = soft.m_nodes[i];
+      x[3 * i] = n.m_x.x();
+      x[3 * i + 1] = n.m_x.y();
+      x[3 * i + 2] = n.m_x.z();
+      im[i] = n.m_im;
+    }
+    const int* la = body.link_a.data();
+    const int* lb = body.link_b.data();
+    const double* c0 = body.link_c0.data();
+    const double* c1 = body.link_c1.data();
+    const btScalar kst = 1;
+    for (int iteration = 0; iteration < soft.m_cfg.piterations; ++iteration) {
+      for (int l = 0; l < links; ++l) {
+        if (!(c0[l] > 0)) continue;
+        double* a = x + 3 * la[l];
+        double* b = x + 3 * lb[l];
+        const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
+        const double len = dx * dx + dy * dy + dz * dz;
+        if (c1[l] + len > SIMD_EPSILON) {
+          const double k = ((c1[l] - len) / (c0[l] * (c1[l] + len))) * kst;
+          const double ka = k * im[la[l]];
+          a[0] -= dx * ka;
+          a[1] -= dy * ka;
+          a[2] -= dz * ka;
+          const double kb = k * im[lb[l]];
+          b[0] += dx * kb;
+          b[1] += dy * kb;
+          b[2] += dz * kb;
+        }
+      }
+    }
+    const btScalar vc = soft.m_sst.isdt * (1 - soft.m_cfg.kDP);
+    for (int i = 0; i < nodes; ++i) {
+      btSoftBody::Node& n = soft.m_nodes[i];
+      n.m_x = btVector3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+      n.m_v = (n.m_x - n.m_q) * vc;
+      n.m_f = btVector3(0, 0, 0);
+    }
+  }
 
   Scene scene;
   SimulationSettings settings;
@@ -161,8 +320,12 @@ struct SoftBodySimulation::Impl {
   enum class Contact { kNone, kTip, kSide };
   Contact project(Eigen::Vector3d& x, const Pose& pose, double margin,
                   Eigen::Vector3d& normal) const {
+    return project(x, pose, pose.rotation * Eigen::Vector3d::UnitZ(), margin, normal);
+  }
+  // The same with the probe's axis direction `d` (= pose.rotation * z) computed once by the caller.
+  Contact project(Eigen::Vector3d& x, const Pose& pose, const Eigen::Vector3d& d, double margin,
+                  Eigen::Vector3d& normal) const {
     if (cylinder) {
-      const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
       const Eigen::Vector3d w = x - pose.position;
       const double t = w.dot(d);
       const double outer = radius + margin;
@@ -344,6 +507,7 @@ SoftBodySimulation::SoftBodySimulation(const Scene& scene) : impl_(std::make_uni
     for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
       positions.push_back(to_bt(mesh.nodes[n]));
       body.rest_bounds.extend(mesh.nodes[n]);
+      body.bounds.extend(to_eigen(positions.back()));
       if (mesh.fixed[n]) masses[n] = 0;
     }
     body.soft = std::make_unique<btSoftBody>(&m.info, static_cast<int>(positions.size()),
@@ -441,29 +605,35 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
       return;
     }
     btSoftBody& soft = *body.soft;
-    // Awake when the probe is near, or while the body still moves.
-    Eigen::AlignedBox3d bounds;
+    // Awake when the probe is near, or while the body still moves. A sleeping body's nodes do
+    // not move and have zero velocity, so only an awake one needs its speeds read.
+    Eigen::AlignedBox3d bounds = body.bounds;
     double max_speed = 0;
-    for (int n = 0; n < soft.m_nodes.size(); ++n) {
-      bounds.extend(to_eigen(soft.m_nodes[n].m_x));
-      max_speed = std::max(max_speed, static_cast<double>(soft.m_nodes[n].m_v.length2()));
+    const bool was_awake = body.awake;
+    if (was_awake) {
+      for (int n = 0; n < soft.m_nodes.size(); ++n)
+        max_speed = std::max(max_speed, static_cast<double>(soft.m_nodes[n].m_v.length2()));
     }
     bounds.min().array() -= margin;
     bounds.max().array() += margin;
-    body.awake = bounds.intersects(reach) || (body.awake && max_speed > 1e-10);
+    body.awake = bounds.intersects(reach) || (was_awake && max_speed > 1e-10);
     if (!body.awake) {
-      for (int n = 0; n < soft.m_nodes.size(); ++n) soft.m_nodes[n].m_v.setZero();
+      if (was_awake) {
+        for (int n = 0; n < soft.m_nodes.size(); ++n) soft.m_nodes[n].m_v.setZero();
+      }
       return;
     }
-    std::vector<int> contact;          // nodes held by the probe during the solve
-    std::vector<btScalar> contact_im;  // their inverse masses, restored after it
-    std::vector<Eigen::Vector3d> contact_normal;
-    std::vector<Impl::Contact> contact_kind;
+    std::vector<int>& contact = body.contact;  // nodes held by the probe during the solve
+    std::vector<btScalar>& contact_im = body.contact_im;  // their inverse masses, restored after
+    std::vector<Eigen::Vector3d>& contact_normal = body.contact_normal;
+    std::vector<int>& contact_kind = body.contact_kind;
     Eigen::Vector3d normal;
     for (int s = 1; s <= substeps; ++s) {
       const Pose pose =
           s == substeps ? probe_pose : interpolate(from, probe_pose, double(s) / substeps);
-      soft.predictMotion(static_cast<btScalar>(h));
+      const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
+      Impl::predict_motion(soft, static_cast<btScalar>(h));
+      if (!body.solver_ready) Impl::prepare_solver(body);
       // Contact before the solve: nodes in contact go to the probe's surface and are held there
       // (inverse mass 0) while the links relax around them, so the solver cannot pull them back
       // into the probe.
@@ -475,36 +645,38 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
         btSoftBody::Node& node = soft.m_nodes[n];
         if (node.m_im == 0) continue;  // pinned
         Eigen::Vector3d x = to_eigen(node.m_x);
-        const Impl::Contact kind = m.project(x, pose, margin, normal);
+        const Impl::Contact kind = m.project(x, pose, axis, margin, normal);
         if (kind == Impl::Contact::kNone) continue;
         node.m_x = to_bt(x);
         contact.push_back(n);
         contact_im.push_back(node.m_im);
         contact_normal.push_back(normal);
-        contact_kind.push_back(kind);
+        contact_kind.push_back(static_cast<int>(kind));
         node.m_im = 0;
       }
-      if (!contact.empty()) soft.updateLinkConstants();
-      soft.solveConstraints();
+      // Only the links ending on contact nodes change their constants (Bullet's
+      // updateLinkConstants recomputes all, to the same values for the others).
+      if (!contact.empty()) Impl::update_link_constants(body, contact);
+      Impl::solve_constraints(body);
       // The probe carries what its tip pushes; along its side, material slides freely.
       for (std::size_t c = 0; c < contact.size(); ++c) {
         btSoftBody::Node& node = soft.m_nodes[contact[c]];
         node.m_im = contact_im[c];
-        if (contact_kind[c] == Impl::Contact::kTip) {
+        if (contact_kind[c] == static_cast<int>(Impl::Contact::kTip)) {
           node.m_v = node_velocity;
         } else {
           const Eigen::Vector3d v = to_eigen(node.m_v), nrm = contact_normal[c];
           node.m_v = to_bt(v - v.dot(nrm) * nrm + probe_velocity.dot(nrm) * nrm);
         }
       }
-      if (!contact.empty()) soft.updateLinkConstants();
+      if (!contact.empty()) Impl::update_link_constants(body, contact);
       // Contact after the solve: neighbours the links pulled in are pushed out as well.
       for (int n = 0; n < soft.m_nodes.size(); ++n) {
         btSoftBody::Node& node = soft.m_nodes[n];
         if (node.m_im == 0) continue;
         Eigen::Vector3d x = to_eigen(node.m_x);
         const Eigen::Vector3d before = x;
-        if (m.project(x, pose, margin, normal) != Impl::Contact::kNone && x != before) {
+        if (m.project(x, pose, axis, margin, normal) != Impl::Contact::kNone && x != before) {
           node.m_x = to_bt(x);
           const Eigen::Vector3d v = to_eigen(node.m_v);
           node.m_v = to_bt(v - v.dot(normal) * normal + probe_velocity.dot(normal) * normal);
@@ -514,8 +686,11 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
       // the probe's axis still runs through is moved off it.
       if (m.cylinder) m.push_tets_off_axis(body, pose, margin, probe_velocity);
       if (m.has_rigid) m.push_out_of_obstacles(soft);
-      soft.integrateMotion();
+      // No integrateMotion: it only updates node and face normals, which nothing here reads
+      // (no Bullet collision, aerodynamics, pressure or volume force).
     }
+    body.bounds.setEmpty();
+    for (int n = 0; n < soft.m_nodes.size(); ++n) body.bounds.extend(to_eigen(soft.m_nodes[n].m_x));
     // Blow-up: a node that is not finite, or has run far from the body's rest bounds.
     Eigen::AlignedBox3d allowed = body.rest_bounds;
     allowed.min().array() -= 1.0;
@@ -579,27 +754,45 @@ double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
   double deepest = 0.0;
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
     const auto& body = m.bodies[bi];
+    if (!body.bounds.intersects(axis_box)) continue;
     std::vector<Eigen::Vector3d> x;
     x.reserve(body.soft->m_nodes.size());
-    Eigen::AlignedBox3d bounds;
-    for (int n = 0; n < body.soft->m_nodes.size(); ++n) {
+    for (int n = 0; n < body.soft->m_nodes.size(); ++n)
       x.push_back(to_eigen(body.soft->m_nodes[n].m_x));
-      bounds.extend(x.back());
-    }
-    if (!bounds.intersects(axis_box)) continue;
-    // Tetrahedra whose boxes meet the axis segment's box.
+    // Tetrahedra whose boxes meet the axis segment's box. A sample can lie in a tetrahedron only
+    // inside its box: each box, grown by 1 um against rounding, rules out the rest before the
+    // exact test. A flat tetrahedron (some face through the fourth node) passes tet_contains'
+    // sign test for more points, so it is always tested.
     std::vector<int> candidates;
+    std::vector<Eigen::AlignedBox3d> boxes;
     for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
       Eigen::AlignedBox3d tb;
       for (int k = 0; k < 4; ++k) tb.extend(x[body.mesh.tets[t][k]]);
-      if (tb.intersects(axis_box)) candidates.push_back(static_cast<int>(t));
+      if (!tb.intersects(axis_box)) continue;
+      candidates.push_back(static_cast<int>(t));
+      const auto& q = body.mesh.tets[t];
+      const Eigen::Vector3d& x0 = x[q[0]];
+      const Eigen::Vector3d &x1 = x[q[1]], &x2 = x[q[2]], &x3 = x[q[3]];
+      const bool flat = (x1 - x0).cross(x2 - x0).dot(x3 - x0) == 0 ||
+                        (x1 - x0).cross(x3 - x0).dot(x2 - x0) == 0 ||
+                        (x2 - x0).cross(x3 - x0).dot(x1 - x0) == 0 ||
+                        (x2 - x1).cross(x3 - x1).dot(x0 - x1) == 0;
+      if (flat) {
+        tb = Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1e300),
+                                 Eigen::Vector3d::Constant(1e300));
+      } else {
+        tb.min().array() -= 1e-6;
+        tb.max().array() += 1e-6;
+      }
+      boxes.push_back(tb);
     }
     if (candidates.empty()) continue;
     for (int s = 0; s < samples; ++s) {
       const Eigen::Vector3d p = a + (b - a) * (double(s) / (samples - 1));
       bool inside = false;
-      for (int t : candidates) {
-        const auto& q = body.mesh.tets[t];
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        if (!boxes[c].contains(p)) continue;
+        const auto& q = body.mesh.tets[candidates[c]];
         if (tet_contains(p, x[q[0]], x[q[1]], x[q[2]], x[q[3]])) {
           inside = true;
           break;
