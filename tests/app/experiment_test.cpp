@@ -13,43 +13,22 @@
 #include <sstream>
 #include <string>
 
+#include "run_sensei.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-struct RunResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+using sensei::testing::RunResult;
+using sensei::testing::scratch;
 
 std::string slurp(const fs::path& file) {
-  std::ifstream in(file);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
-std::string scratch() {
-  static const std::string dir = [] {
-    const auto d = fs::temp_directory_path() / ("sensei-experiment-" + std::to_string(::getpid()));
-    fs::create_directories(d);
-    return d.string();
-  }();
-  return dir;
+  return sensei::testing::slurp(file.string());
 }
 
 RunResult run(const std::string& args) {
-  static int counter = 0;
-  const std::string base = scratch() + "/run" + std::to_string(++counter);
-  const std::string command = std::string("'") + SENSEI_BINARY + "' " + args + " >'" + base +
-                              ".out' 2>'" + base + ".err' </dev/null";
-  const int status = std::system(command.c_str());
-  RunResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = slurp(base + ".out");
-  r.err = slurp(base + ".err");
-  return r;
+  return sensei::testing::run_sensei(args);
 }
 
 // Short, iteration-capped planning: the plans depend only on their seeds.
