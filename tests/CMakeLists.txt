@@ -69,6 +69,9 @@ add_dependencies(app_demos_tests sensei)
 # Active learning with the experts; ActiveCommandLong.* runs `sensei active` on cube6 (minutes).
 sensei_test(app_active_tests SOURCES app/active_test.cpp LIBS sensei_app_lib nlohmann_json::nlohmann_json)
 add_dependencies(app_active_tests sensei)
+# `sensei experiment` and `sensei compare` (issue 9): runs the binary on short budgets.
+sensei_test(app_experiment_tests SOURCES app/experiment_test.cpp LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_experiment_tests sensei)
 # Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
 sensei_test(app_kill_tests SOURCES app/kill_test.cpp LIBS sensei_app_lib)
 

@@ -6,8 +6,10 @@
 #include <new>
 
 #include "active_command.hpp"
+#include "compare_command.hpp"
 #include "demo_commands.hpp"
 #include "demos_commands.hpp"
+#include "experiment_command.hpp"
 #include "learn_command.hpp"
 #include "plan_command.hpp"
 #include "scene_commands.hpp"
@@ -39,6 +41,8 @@ int run_cli(int argc, char** argv) {
   add_learn_command(app, exit_code);
   add_plan_command(app, exit_code);
   add_active_command(app, exit_code);
+  add_compare_command(app, exit_code);
+  add_experiment_command(app, exit_code);
 
   try {
     app.parse(argc, argv);
