@@ -24,14 +24,6 @@ double seconds_since(Clock::time_point t) {
   return std::chrono::duration<double>(Clock::now() - t).count();
 }
 
-bool same_bits(const engine::Pose& a, const engine::Pose& b) {
-  const double x[7] = {a.position.x(), a.position.y(), a.position.z(), a.rotation.w(),
-                       a.rotation.x(), a.rotation.y(), a.rotation.z()};
-  const double y[7] = {b.position.x(), b.position.y(), b.position.z(), b.rotation.w(),
-                       b.rotation.x(), b.rotation.y(), b.rotation.z()};
-  return std::memcmp(x, y, sizeof x) == 0;
-}
-
 std::string format(const char* pattern, double a, double b = 0, double c = 0) {
   char text[160];
   std::snprintf(text, sizeof text, pattern, a, b, c);
@@ -281,7 +273,8 @@ int view_replay(const engine::Scene& scene, const Demonstration& demo,
       const int until = std::min(static_cast<int>(frames.size()) * every, total_steps);
       for (int j = sim.steps(); j < until; ++j) {
         sim.step(apply_command(sim.probe_pose(), demo.steps[j].command, dt, scene.probe_kind()));
-        if (diverged_at < 0 && !same_bits(sim.probe_pose(), demo.steps[j].pose)) diverged_at = j;
+        if (diverged_at < 0 && !same_pose_bits(sim.probe_pose(), demo.steps[j].pose))
+          diverged_at = j;
       }
       frames.push_back(SimSnapshot::of(sim));
     }

@@ -38,14 +38,6 @@ json step_json(int step, const InputCommand& c, const engine::Pose& p) {
             p.rotation.y(), p.rotation.z()}}};
 }
 
-bool same_bits(const engine::Pose& a, const engine::Pose& b) {
-  const double x[7] = {a.position.x(), a.position.y(), a.position.z(), a.rotation.w(),
-                       a.rotation.x(), a.rotation.y(), a.rotation.z()};
-  const double y[7] = {b.position.x(), b.position.y(), b.position.z(), b.rotation.w(),
-                       b.rotation.x(), b.rotation.y(), b.rotation.z()};
-  return std::memcmp(x, y, sizeof x) == 0;
-}
-
 std::map<std::string, double> by_name(const engine::Scene& scene, const std::vector<double>& f) {
   std::map<std::string, double> out;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) out[scene.objects[i].name] = f[i];
@@ -88,6 +80,14 @@ std::unique_ptr<engine::SoftBodySimulation> task_simulation(const engine::Scene&
   auto sim = std::make_unique<engine::SoftBodySimulation>(start_here);
   sim->set_collision_planes(task.planes);
   return sim;
+}
+
+bool same_pose_bits(const engine::Pose& a, const engine::Pose& b) {
+  const double x[7] = {a.position.x(), a.position.y(), a.position.z(), a.rotation.w(),
+                       a.rotation.x(), a.rotation.y(), a.rotation.z()};
+  const double y[7] = {b.position.x(), b.position.y(), b.position.z(), b.rotation.w(),
+                       b.rotation.x(), b.rotation.y(), b.rotation.z()};
+  return std::memcmp(x, y, sizeof x) == 0;
 }
 
 std::string scene_hash(const engine::Scene& scene) {
@@ -308,7 +308,7 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
     const engine::Pose pose = simulation.probe_pose();
     if (observer) observer(simulation);
     replayed.push_back({commands[k], pose});
-    if (result.first_divergence < 0 && !same_bits(pose, demo.steps[k].pose))
+    if (result.first_divergence < 0 && !same_pose_bits(pose, demo.steps[k].pose))
       result.first_divergence = k;
   });
   result.steps = static_cast<int>(replayed.size());

@@ -41,6 +41,10 @@ struct Demonstration {
   std::map<std::string, double> sim_features, voxel_features;  ///< object -> value, when complete
 };
 
+/// True when the two poses are the same bit for bit (position and quaternion components), the
+/// comparison `replay --check` makes.
+bool same_pose_bits(const engine::Pose& a, const engine::Pose& b);
+
 /// The hash Sensei records for a scene (FNV-1a over the scene file's bytes, 16 hex digits).
 std::string scene_hash(const engine::Scene& scene);
 
