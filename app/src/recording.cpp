@@ -175,6 +175,9 @@ Demonstration record_demonstration(const engine::Scene& scene,
     }
     if (command.finish || engine::target_reached(scene, task, sim.probe_pose())) break;
   }
+  // Every step is on disk before the end features are computed (building the voxel model takes
+  // a second): a kill during that time must not cost the last steps (found by the kill test).
+  std::fflush(file);
   demo.sim_features = by_name(scene, tracker.features());
   demo.voxel_features = by_name(scene, voxel_features(scene, demo.steps, task.start));
   write_line({{"end",

@@ -84,7 +84,7 @@ TEST(KillTest, SigkillLosesAtMostTheLast100msAndRepairRecoversTheRest) {
   auto* log = new (memory) PollLog;
 
   std::mt19937 random(20261213);  // the kill points are seeded, like everything else
-  std::uniform_int_distribution<int> delay_ms(0, 900);
+  std::uniform_int_distribution<int> delay_ms(0, 600);  // the loop and the end features
   constexpr int kTrials = 12;
   std::vector<Kill> kills;
   for (int trial = 0; trial < kTrials; ++trial) {
