@@ -1,25 +1,11 @@
 # Google Benchmark programs; `./run.sh bench` runs them pinned to one core and writes JSON.
-add_executable(cost_bench cost_bench.cpp)
-target_link_libraries(cost_bench PRIVATE sensei::engine benchmark::benchmark)
-target_compile_definitions(cost_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-
-add_executable(sim_bench sim_bench.cpp)
-target_link_libraries(sim_bench PRIVATE sensei::engine benchmark::benchmark)
-target_compile_definitions(sim_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-
-add_executable(render_bench render_bench.cpp)
-target_link_libraries(render_bench PRIVATE sensei::engine benchmark::benchmark)
-target_compile_definitions(render_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-
-add_executable(replay_bench replay_bench.cpp)
-target_link_libraries(replay_bench PRIVATE sensei_app_lib benchmark::benchmark)
-target_compile_definitions(replay_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-add_executable(active_bench active_bench.cpp)
-target_link_libraries(active_bench PRIVATE sensei::learning benchmark::benchmark)
-target_compile_definitions(active_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-add_executable(learn_bench learn_bench.cpp)
-target_link_libraries(learn_bench PRIVATE sensei::learning benchmark::benchmark)
-target_compile_definitions(learn_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
-add_executable(plan_bench plan_bench.cpp)
-target_link_libraries(plan_bench PRIVATE sensei::planning benchmark::benchmark)
-target_compile_definitions(plan_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+# name -> the library it measures
+foreach(entry cost=sensei::engine sim=sensei::engine render=sensei::engine replay=sensei_app_lib
+              active=sensei::learning learn=sensei::learning plan=sensei::planning)
+  string(REPLACE "=" ";" parts ${entry})
+  list(GET parts 0 name)
+  list(GET parts 1 library)
+  add_executable(${name}_bench ${name}_bench.cpp)
+  target_link_libraries(${name}_bench PRIVATE ${library} benchmark::benchmark)
+  target_compile_definitions(${name}_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+endforeach()

@@ -63,10 +63,8 @@ void BM_Replay_Cube6L1M1_SimulationOnly(benchmark::State& state) {
   const auto task =
       engine::task_from_json(nlohmann::json::parse(r.demo.task_json), "bench", r.scene);
   for (auto _ : state) {
-    engine::Scene start_here = r.scene;
-    start_here.start = task.start;
-    engine::SoftBodySimulation sim(start_here);
-    sim.set_collision_planes(task.planes);
+    const auto simulation = app::task_simulation(r.scene, task);  // as the replay sets it up
+    engine::SoftBodySimulation& sim = *simulation;
     for (const auto& step : r.demo.steps) {
       sim.step(app::apply_command(sim.probe_pose(), step.command, r.demo.time_step,
                                   r.scene.probe_kind()));
@@ -77,7 +75,10 @@ void BM_Replay_Cube6L1M1_SimulationOnly(benchmark::State& state) {
 }
 
 BENCHMARK(BM_Replay_Cube6L1M1_Whole)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
-BENCHMARK(BM_Replay_Cube6L1M1_SimulationOnly)->Unit(benchmark::kSecond)->Iterations(3)->UseRealTime();
+BENCHMARK(BM_Replay_Cube6L1M1_SimulationOnly)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(3)
+    ->UseRealTime();
 
 }  // namespace
 
