@@ -61,7 +61,7 @@ sensei_test(learning_active_tests
 sensei_test(planning_tests SOURCES planning/topology_test.cpp planning/incremental_topology_test.cpp
   planning/planner_test.cpp engine/test_scenes.cpp LIBS sensei::planning)
 sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp app/learn_command_test.cpp
-  app/plan_command_test.cpp
+  app/plan_command_test.cpp app/compare_behaviour_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
 sensei_test(app_demos_tests SOURCES app/demos_test.cpp LIBS nlohmann_json::nlohmann_json)

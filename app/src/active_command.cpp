@@ -40,19 +40,6 @@ using engine::InputError;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-struct ActiveOptions {
-  std::string scene, expert, out, features = "voxel", input = "keyboard", input_config, camera;
-  std::string size = "960x720";
-  bool conservative = false, fresh = false;
-  std::uint64_t seed = 1;
-  int samples = 100;
-  double plan_time = 600.0;
-  unsigned plan_iterations = 600;
-  double oracle_noise = 0.0;
-  double oracle_margin = -1.0;
-  double relative_tie = 0.1, absolute_tie = 0.0;
-};
-
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -104,7 +91,9 @@ void write_png_via_dot(const std::string& dot_file, const std::string& png, cons
   write_png(png, own);
 }
 
-int run_active(const ActiveOptions& o) {
+}  // namespace
+
+json run_active_learning(const ActiveOptions& o) {
   const auto t_start = Clock::now();
   if (o.expert != "oracle" && o.expert != "interactive") {
     throw InputError("--expert", "", "expected oracle or interactive, got \"" + o.expert + "\"");
@@ -134,8 +123,9 @@ int run_active(const ActiveOptions& o) {
   const bool existed = fs::exists(demos_dir) && !fs::is_empty(demos_dir);
   fs::create_directories(tasks_dir);
   fs::create_directories(demos_dir);
-  auto progress = [](const std::string& line) {
-    std::cerr << "sensei active: " << line << "\n" << std::flush;
+  const std::string prefix = o.progress_prefix;
+  auto progress = [prefix](const std::string& line) {
+    if (!prefix.empty()) std::cerr << prefix << ": " << line << "\n" << std::flush;
   };
   if (existed && !o.fresh) {
     progress(o.out + " already holds demonstrations: reusing those of the same tasks");
@@ -332,25 +322,33 @@ int run_active(const ActiveOptions& o) {
   engine::write_file_atomically((dir / "active.json").string(), document.dump(2) + "\n");
   progress("wrote " + (dir / "active.json").string());
 
+  return document;
+}
+
+namespace {
+
+int run_active(const ActiveOptions& o) {
+  const json d = run_active_learning(o);
   std::ostringstream s;
-  s << "active learning on " << scene.name << " (" << expert->name()
-    << "): " << collected.asked.size() << " demonstrations, ranking "
-    << (collected.ranking.complete ? "complete" : "incomplete") << ":";
-  for (const auto& level : collected.ranking.levels) {
+  s << "active learning on " << d["scene"].get<std::string>() << " ("
+    << d["expert"].get<std::string>() << "): " << d["questions"].size()
+    << " demonstrations, ranking "
+    << (d["ranking"]["complete"].get<bool>() ? "complete" : "incomplete") << ":";
+  for (const auto& level : d["ranking"]["levels"]) {
     s << " {";
-    for (std::size_t k = 0; k < level.size(); ++k) s << (k ? " " : "") << names[level[k]];
+    for (std::size_t k = 0; k < level.size(); ++k)
+      s << (k ? " " : "") << level[k].get<std::string>();
     s << "}";
   }
   s << "\n";
-  if (!sensitivities.is_null()) {
+  if (d["sensitivities"].is_object()) {
     s << "sensitivities:";
-    for (const auto& n : names) {
-      if (sensitivities.contains(n)) s << " " << n << "=" << sensitivities[n].get<double>();
-    }
+    for (const auto& [n, v] : d["sensitivities"].items()) s << " " << n << "=" << v.get<double>();
     s << "\n";
   }
   std::cout << s.str();
-  return collected.ranking.complete && learning_error.empty() ? kExitOk : kExitInvalidResult;
+  return d["ranking"]["complete"].get<bool>() && d["learning_error"].is_null() ? kExitOk
+                                                                               : kExitInvalidResult;
 }
 
 void dashed_line(cv::Mat& image, cv::Point a, cv::Point b, const cv::Scalar& colour) {

@@ -6,6 +6,8 @@
 /// (`docs/formats.md`, "Active learning run").
 
 #include <CLI/CLI.hpp>
+#include <cstdint>
+#include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
@@ -19,6 +21,35 @@ namespace sensei::app {
 cv::Mat draw_preference_graph(const std::vector<std::string>& names, const std::vector<int>& depth,
                               const std::vector<std::tuple<int, int, bool>>& edges,
                               const std::string& title);
+
+/// \brief Everything `sensei active` takes (the CLI flags of the same names).
+struct ActiveOptions {
+  std::string scene;   ///< scene file or bundled scene name
+  std::string expert;  ///< "oracle" or "interactive"
+  std::string out;     ///< run folder (tasks/, demos/, preference.*, sensitivities.json)
+  std::string features = "voxel";  ///< "voxel" or "sim": preferences and learning
+  std::string input = "keyboard";  ///< interactive device
+  std::string input_config, camera;
+  std::string size = "960x720";    ///< interactive window WxH
+  bool conservative = false;       ///< ask every adjacent pair once
+  bool fresh = false;              ///< do not reuse demonstrations already in `out`
+  std::uint64_t seed = 1;          ///< tie-breaks, tasks, oracle plans and samples
+  int samples = 100;               ///< noisy samples per demonstration for learning (>= 1)
+  double plan_time = 600.0;        ///< oracle: RRT* seconds per task at most (> 0)
+  unsigned plan_iterations = 600;  ///< oracle: RRT* iterations per task (0: time only)
+  double oracle_noise = 0.0;       ///< oracle: log-normal noise on the truth it plans under
+  double oracle_margin = -1.0;     ///< oracle: probe margin in m (< 0: one voxel)
+  double relative_tie = 0.1;       ///< tie when the features differ by at most this fraction
+  double absolute_tie = 0.0;       ///< tie when both features are at most this (m^3)
+  /// Progress lines go to stderr as "<prefix>: ..."; empty: no progress lines.
+  std::string progress_prefix = "sensei active";
+};
+
+/// Runs active learning as `sensei active` does and writes the run folder, `active.json` last.
+/// Returns the active.json document (docs/formats.md, "Active learning run"): its "ranking"
+/// says whether the ranking is complete and "learning_error" is null when learning succeeded.
+/// Throws InputError for bad options, scenes or an expert that cannot demonstrate a task.
+nlohmann::json run_active_learning(const ActiveOptions& options);
 
 /// Adds `active` under `parent`; `exit_code` receives the run's result.
 void add_active_command(CLI::App& parent, int& exit_code);

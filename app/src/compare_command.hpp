@@ -38,6 +38,27 @@ TruthEvaluation evaluate_under_truth(const engine::DeformationCost& cost,
                                      const std::vector<engine::Pose>& poses,
                                      const std::vector<double>& truth);
 
+/// The class ranks of `scene`: for each Scene::class_labels() entry its rank 1..K when the
+/// classes are sorted by their objects' largest ground-truth S (`truth`, object order), least
+/// sensitive first (on cube6: L 1, M 2, H 3). Ties share the lower rank.
+std::vector<int> class_ranks(const engine::Scene& scene, const std::vector<double>& truth);
+
+/// The rank (class_ranks) of the most sensitive class whose objects `e` deforms by more than
+/// `min_volume` m^3 in total; 0 when it deforms none.
+int deformed_class_rank(const engine::Scene& scene, const std::vector<double>& truth,
+                        const TruthEvaluation& e, double min_volume = 0.0);
+
+/// The label of a deformed_class_rank(): the class label, or "none" for 0.
+std::string class_rank_label(const engine::Scene& scene, const std::vector<double>& truth,
+                             int rank);
+
+/// Whether a plan keeps a demonstration's behaviour (issue 9): the plan deforms the same class
+/// as the demonstration or a cheaper one, i.e. deformed_class_rank(plan) <=
+/// deformed_class_rank(demo), both with `min_volume`.
+bool same_behaviour(const engine::Scene& scene, const std::vector<double>& truth,
+                    const TruthEvaluation& demo, const TruthEvaluation& plan,
+                    double min_volume = 0.0);
+
 /// The demonstration's probe poses: the task's start, then the pose after every step.
 std::vector<engine::Pose> demonstration_poses(const Demonstration& demo,
                                               const engine::DemonstrationTask& task);
