@@ -116,8 +116,26 @@ json path_to_input_script(const engine::Scene& scene, const std::vector<engine::
           {"commands", commands}};
 }
 
+MarginPlanningModel::MarginPlanningModel(const engine::DeformationCost& cost, double margin,
+                                         const std::string& flag)
+    : cost_(cost) {
+  const engine::Scene& scene = cost.model().scene();
+  margin_ = margin < 0 ? scene.voxel_size : margin;
+  if (!std::isfinite(margin_)) throw InputError(flag, "", "expected metres");
+  if (margin_ > 0) {
+    if (std::get_if<engine::CylinderProbe>(&scene.probe) == nullptr) {
+      margin_ = 0;  // planar probes: no margin
+    } else {
+      thick_scene_ = std::make_unique<engine::Scene>(scene);
+      std::get<engine::CylinderProbe>(thick_scene_->probe).radius += margin_;
+      thick_model_ = std::make_unique<engine::VoxelModel>(*thick_scene_);
+      thick_cost_ = std::make_unique<engine::DeformationCost>(*thick_model_);
+    }
+  }
+}
+
 OracleExpert::OracleExpert(const engine::DeformationCost& cost, OracleSettings settings)
-    : cost_(cost), settings_(settings) {
+    : cost_(cost), settings_(settings), planning_(cost, settings.margin, "--oracle-margin") {
   const engine::Scene& scene = cost.model().scene();
   const auto truth = engine::ground_truth_sensitivities(scene);
   for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -131,19 +149,6 @@ OracleExpert::OracleExpert(const engine::DeformationCost& cost, OracleSettings s
   if (!(settings_.time_limit > 0)) throw InputError("--plan-time", "", "expected seconds > 0");
   if (!(settings_.noise >= 0) || !std::isfinite(settings_.noise)) {
     throw InputError("--oracle-noise", "", "expected a number >= 0");
-  }
-  margin_ = settings_.margin < 0 ? scene.voxel_size : settings_.margin;
-  if (!std::isfinite(margin_)) throw InputError("--oracle-margin", "", "expected metres");
-  if (margin_ > 0) {
-    auto* cylinder = std::get_if<engine::CylinderProbe>(&scene.probe);
-    if (cylinder == nullptr) {
-      margin_ = 0;  // planar probes: no margin
-    } else {
-      thick_scene_ = std::make_unique<engine::Scene>(scene);
-      std::get<engine::CylinderProbe>(thick_scene_->probe).radius += margin_;
-      thick_model_ = std::make_unique<engine::VoxelModel>(*thick_scene_);
-      thick_cost_ = std::make_unique<engine::DeformationCost>(*thick_model_);
-    }
   }
 }
 
@@ -170,8 +175,7 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
   plan_settings.seed = static_cast<std::uint32_t>(question_seed(settings_.seed, question));
   plan_settings.length_weight = settings_.length_weight;
   const std::vector<double> s = planning_sensitivities(question);
-  const planning::PlanResult plan =
-      planning::plan(thick_cost_ ? *thick_cost_ : cost_, task, s, plan_settings);
+  const planning::PlanResult plan = planning::plan(planning_.cost(), task, s, plan_settings);
   if (plan.status != planning::PlanStatus::kSolved) {
     throw InputError(task.name, "",
                      std::string("the oracle found no plan (") + planning::to_string(plan.status) +
@@ -225,7 +229,7 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
                     {"planned_features", planned},
                     {"planning_sensitivities", used},
                     {"blocked_steps", blocked},
-                    {"planning_margin", margin_}};
+                    {"planning_margin", planning_.margin()}};
   return result;
 }
 

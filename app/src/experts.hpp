@@ -50,6 +50,29 @@ class Expert {
                                    const std::string& work_dir, int question) = 0;
 };
 
+/// \brief The scene a planner plans in when it keeps a safety margin, as the oracle does: the
+/// scene with its cylinder probe's radius grown by the margin, with that scene's voxel model and
+/// deformation cost (voxelising cube6 takes about 2 s). A plan made here is evaluated, recorded
+/// and compared with the true probe. Planar probes get no margin.
+class MarginPlanningModel {
+ public:
+  /// `cost` (and its model and scene) must outlive this object. `margin` in m; < 0: one voxel of
+  /// the scene, 0: the true probe (then cost() is `cost` and nothing is built). Throws
+  /// InputError(flag, "", ...) when `margin` is not finite.
+  MarginPlanningModel(const engine::DeformationCost& cost, double margin, const std::string& flag);
+  /// The margin in effect (m): 0 for planar probes or margin 0.
+  double margin() const { return margin_; }
+  /// The cost to plan under: the thickened scene's, or the true one when the margin is 0.
+  const engine::DeformationCost& cost() const { return thick_cost_ ? *thick_cost_ : cost_; }
+
+ private:
+  const engine::DeformationCost& cost_;
+  double margin_ = 0.0;
+  std::unique_ptr<engine::Scene> thick_scene_;
+  std::unique_ptr<engine::VoxelModel> thick_model_;
+  std::unique_ptr<engine::DeformationCost> thick_cost_;
+};
+
 /// \brief Settings of the oracle. Prefer an iteration limit with a generous time: then a plan,
 /// and so the whole run, depends only on the inputs and seeds, not on the machine's load.
 struct OracleSettings {
@@ -98,10 +121,7 @@ class OracleExpert : public Expert {
   const engine::DeformationCost& cost_;  // the true scene's (recording, features)
   OracleSettings settings_;
   std::vector<double> truth_;
-  double margin_ = 0.0;
-  std::unique_ptr<engine::Scene> thick_scene_;  // with the margin: the scene planned in
-  std::unique_ptr<engine::VoxelModel> thick_model_;
-  std::unique_ptr<engine::DeformationCost> thick_cost_;
+  MarginPlanningModel planning_;  // the scene planned in (with the margin)
 };
 
 /// The interactive expert: opens the live window with `device` (keyboard, gamepad, spacemouse)
