@@ -21,6 +21,7 @@ add_library(sensei_app_lib
   src/active_command.cpp
   src/compare_command.cpp
   src/experiment_command.cpp
+  src/pipeline_command.cpp
 )
 target_include_directories(sensei_app_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)

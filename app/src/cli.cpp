@@ -11,6 +11,7 @@
 #include "demos_commands.hpp"
 #include "experiment_command.hpp"
 #include "learn_command.hpp"
+#include "pipeline_command.hpp"
 #include "plan_command.hpp"
 #include "scene_commands.hpp"
 #include "sensei/app/version.hpp"
@@ -43,6 +44,7 @@ int run_cli(int argc, char** argv) {
   add_active_command(app, exit_code);
   add_compare_command(app, exit_code);
   add_experiment_command(app, exit_code);
+  add_pipeline_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -1,0 +1,39 @@
+#pragma once
+/// \file
+/// \brief `sensei demo`: the main job (issue 9) in one command: on cube6 with the oracle expert,
+/// active learning and recovery (`run_active_learning`), an RRT* plan of every demonstrated task
+/// under the learned sensitivities, the comparison of demonstration and plan under the ground
+/// truth, and a report (`DIR/report.md`) with its summary (`DIR/summary.json`, docs/formats.md,
+/// "Demo summary").
+
+#include <CLI/CLI.hpp>
+#include <cstdint>
+#include <string>
+
+namespace sensei::app {
+
+/// \brief Everything `sensei demo` takes (the CLI flags of the same names).
+struct PipelineOptions {
+  std::string out = "sensei-demo";  ///< run folder: active/, plans/, compare/, report.md, summary
+  std::uint64_t seed = 1;           ///< the oracle's tasks and plans, the samples, the plans
+  unsigned plan_iterations = 600;   ///< oracle: RRT* iterations per demonstration (>= 1)
+  double plan_time = 600.0;         ///< oracle: RRT* seconds per demonstration at most (> 0)
+  int samples = 100;                ///< noisy samples per demonstration for learning (>= 1)
+  unsigned iterations = 600;        ///< plans: RRT* iterations per task (>= 1)
+  double time = 600.0;              ///< plans: RRT* seconds per task at most (> 0), a safety net
+  /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
+  /// many voxel volumes (scene voxel_size^3) in total.
+  double min_voxels = 0.5;
+  std::string size = "480x360";  ///< each half of the comparison pictures, WxH pixels
+};
+
+/// Runs the whole pipeline and writes `options.out` (summary.json last, atomically). Returns
+/// kExitOk when the ranking is complete, learning succeeded and every task has a plan;
+/// kExitInvalidResult otherwise (the summary is still written and says why). Throws InputError
+/// for bad option values.
+int run_pipeline(const PipelineOptions& options);
+
+/// Adds `demo` under `parent`; `exit_code` receives the run's result.
+void add_pipeline_command(CLI::App& parent, int& exit_code);
+
+}  // namespace sensei::app

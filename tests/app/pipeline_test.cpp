@@ -1,0 +1,194 @@
+// `sensei demo` (issue 9, the main job) run as a user would, once, on small budgets: the summary's
+// shape and invariants, the files it names, the same-behaviour rule recomputed from its costs, and
+// bad flags.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <set>
+#include <string>
+
+#include "run_sensei.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using sensei::testing::run_sensei;
+using sensei::testing::RunResult;
+using sensei::testing::scratch;
+
+const std::set<std::string> kObjects = {"L1", "L2", "M1", "M2", "H1", "H2"};
+const std::vector<std::string> kClasses = {"L", "M", "H"};  // least sensitive first on cube6
+
+// Small budgets: the whole pipeline in well under a minute on an idle machine.
+const std::string kArgs =
+    "demo --seed 2 --plan-iterations 60 --samples 4 --iterations 40 --size 160x120";
+
+class PipelineRun : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = scratch() + "/demo";
+    result_ = run_sensei(kArgs + " --out '" + dir_ + "'");
+    if (fs::exists(dir_ + "/summary.json")) {
+      summary_ = json::parse(sensei::testing::slurp(dir_ + "/summary.json"));
+    }
+  }
+  void SetUp() override {
+    ASSERT_TRUE(summary_.is_object()) << "no summary.json; exit " << result_.exit_code << "\n"
+                                      << result_.err;
+  }
+  static std::string dir_;
+  static RunResult result_;
+  static json summary_;
+};
+std::string PipelineRun::dir_;
+RunResult PipelineRun::result_;
+json PipelineRun::summary_;
+
+// The rank of the most sensitive class a per-class cost map deforms (costs > 0), 0 for none.
+int deepest(const json& costs) {
+  int rank = 0;
+  for (std::size_t k = 0; k < kClasses.size(); ++k) {
+    if (costs.at(kClasses[k]).get<double>() > 0.0) rank = static_cast<int>(k) + 1;
+  }
+  return rank;
+}
+
+TEST_F(PipelineRun, ExitCodeAgreesWithTheSummary) {
+  const json& s = summary_;
+  ASSERT_TRUE(s["ok"].is_boolean());
+  EXPECT_EQ(result_.exit_code, s["ok"].get<bool>() ? 0 : 4) << result_.err;
+  const bool expected_ok =
+      s["ranking"]["complete"].get<bool>() && s["learning_error"].is_null() && [&] {
+        for (const auto& t : s["tasks"])
+          if (t["plan"].is_null()) return false;
+        return true;
+      }();
+  EXPECT_EQ(s["ok"].get<bool>(), expected_ok) << s["problems"].dump();
+  EXPECT_EQ(s["problems"].empty(), expected_ok);
+  // Progress per stage on stderr.
+  for (const char* stage : {"[1/4]", "[2/4]", "[3/4]", "[4/4]"}) {
+    EXPECT_NE(result_.err.find(std::string("sensei demo: ") + stage), std::string::npos) << stage;
+  }
+  EXPECT_NE(result_.out.find("sensei demo on cube6"), std::string::npos) << result_.out;
+}
+
+TEST_F(PipelineRun, SummaryHasEveryFieldWithItsType) {
+  const json& s = summary_;
+  EXPECT_EQ(s["format"], "sensei-demo-summary");
+  EXPECT_EQ(s["version"], 1);
+  EXPECT_EQ(s["seed"], 2);
+  ASSERT_TRUE(s["sensitivities"].is_object());
+  for (const auto& [name, value] : s["sensitivities"].items()) {
+    EXPECT_TRUE(kObjects.count(name)) << name;
+    ASSERT_TRUE(value.is_number()) << name;
+    EXPECT_GT(value.get<double>(), 0.0) << name;
+  }
+  // Every object is either learned or listed unidentified (and then planned with 1000).
+  ASSERT_TRUE(s["unidentified"].is_array());
+  EXPECT_EQ(s["sensitivities"].size() + s["unidentified"].size(), kObjects.size());
+  for (const auto& name : s["unidentified"]) {
+    EXPECT_EQ(s["planning_sensitivities"][name.get<std::string>()], 1000.0);
+  }
+  ASSERT_TRUE(s["demonstrations"].is_number_integer());
+  ASSERT_TRUE(s["tasks"].is_array());
+  ASSERT_TRUE(s["seconds"].is_object());
+  for (const char* stage : {"active", "learning", "planning", "comparison", "report", "total"}) {
+    ASSERT_TRUE(s["seconds"].contains(stage)) << stage;
+    ASSERT_TRUE(s["seconds"][stage].is_number()) << stage;
+    EXPECT_GE(s["seconds"][stage].get<double>(), 0.0) << stage;
+  }
+  double parts = 0.0;
+  for (const auto& [stage, value] : s["seconds"].items()) {
+    if (stage != "total") parts += value.get<double>();
+  }
+  EXPECT_GE(s["seconds"]["total"].get<double>(), parts - 0.5);
+  EXPECT_LE(s["seconds"]["total"].get<double>(), parts + 30.0);  // the stages cover the run
+  EXPECT_TRUE(fs::exists(dir_ + "/report.md"));
+  EXPECT_TRUE(fs::exists(dir_ + "/active/preference.png"));
+}
+
+TEST_F(PipelineRun, OneTaskPerDemonstrationWithSceneObjectsAndNonNegativeCosts) {
+  const json& s = summary_;
+  const int n = s["demonstrations"].get<int>();
+  EXPECT_GE(n, 1);
+  ASSERT_EQ(s["tasks"].size(), static_cast<std::size_t>(n));
+  int demos = 0;
+  for (const auto& e : fs::directory_iterator(dir_ + "/active/demos"))
+    demos += e.path().extension() == ".demo";
+  EXPECT_EQ(demos, n);
+  std::set<std::string> ids;
+  for (const auto& t : s["tasks"]) {
+    ASSERT_TRUE(t["id"].is_string());
+    EXPECT_TRUE(ids.insert(t["id"].get<std::string>()).second) << t["id"];
+    ASSERT_TRUE(t["pair"].is_array());
+    ASSERT_EQ(t["pair"].size(), 2u);
+    EXPECT_TRUE(kObjects.count(t["pair"][0].get<std::string>())) << t["pair"];
+    EXPECT_TRUE(kObjects.count(t["pair"][1].get<std::string>())) << t["pair"];
+    EXPECT_NE(t["pair"][0], t["pair"][1]);
+    ASSERT_TRUE(t["same_behaviour"].is_boolean());
+    ASSERT_TRUE(t["demonstrated"].is_object());
+    for (const auto& which : {"demonstrated", "planned"}) {
+      if (t[which].is_null()) continue;  // no plan: the summary says so (ok false)
+      ASSERT_EQ(t[which].size(), kClasses.size()) << t[which];
+      for (const auto& c : kClasses) {
+        ASSERT_TRUE(t[which][c].is_number()) << which << " " << c;
+        EXPECT_GE(t[which][c].get<double>(), 0.0) << which << " " << c;
+      }
+    }
+    EXPECT_TRUE(fs::exists(t["demo"].get<std::string>()));
+    for (const char* file : {"plan", "picture"}) {
+      if (t[file].is_null()) continue;
+      EXPECT_TRUE(fs::exists(t[file].get<std::string>())) << t[file];
+    }
+    if (!t["planned"].is_null()) {
+      EXPECT_EQ(t["plan"], dir_ + "/plans/" + t["id"].get<std::string>() + ".csv");
+      EXPECT_EQ(t["picture"], dir_ + "/compare/" + t["id"].get<std::string>() + ".png");
+    }
+  }
+}
+
+TEST_F(PipelineRun, SameBehaviourIsThePlanDeformingTheDemonstratedClassOrACheaperOne) {
+  // The summary counts a class as deformed when its objects displace more than min_volume_m3
+  // (half a voxel): on cube6 every object of a class has the class's S, so that is a class cost
+  // above S times min_volume_m3.
+  const double min_volume = summary_["min_volume_m3"].get<double>();
+  ASSERT_GT(min_volume, 0.0);
+  std::map<std::string, double> class_s;
+  for (const auto& [name, c] : summary_["object_class"].items()) {
+    class_s[c.get<std::string>()] = summary_["truth"][name].get<double>();
+  }
+  ASSERT_EQ(class_s.size(), kClasses.size());
+  EXPECT_LT(class_s["L"], class_s["M"]);
+  EXPECT_LT(class_s["M"], class_s["H"]);
+  for (const auto& t : summary_["tasks"]) {
+    if (t["planned"].is_null()) {
+      EXPECT_FALSE(t["same_behaviour"].get<bool>()) << t["id"];
+      continue;
+    }
+    json demo = t["demonstrated"], plan = t["planned"];
+    for (auto* m : {&demo, &plan}) {
+      for (auto& [c, v] : m->items()) {
+        if (v.get<double>() <= class_s[c] * min_volume) v = 0.0;
+      }
+    }
+    EXPECT_EQ(t["same_behaviour"].get<bool>(), deepest(plan) <= deepest(demo))
+        << t["id"] << ": demo " << t["demonstrated"] << ", plan " << t["planned"];
+  }
+}
+
+TEST(PipelineCommand, BadFlagsExitTwoWithOneLineAndNoSummary) {
+  for (const char* flags : {"--seed -1", "--iterations abc", "--samples 0", "--bogus"}) {
+    const std::string dir = scratch() + "/bad-demo";
+    const RunResult r = run_sensei(std::string("demo ") + flags + " --out '" + dir + "'");
+    EXPECT_EQ(r.exit_code, 2) << flags << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("sensei: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << r.err;  // one line
+    EXPECT_FALSE(fs::exists(dir + "/summary.json")) << flags;
+    EXPECT_FALSE(fs::exists(dir)) << flags;  // nothing started
+  }
+}
+
+}  // namespace
