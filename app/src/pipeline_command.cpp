@@ -1,7 +1,9 @@
 #include "pipeline_command.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -427,6 +429,37 @@ int run_pipeline(const PipelineOptions& o) {
   return ok ? kExitOk : kExitInvalidResult;
 }
 
+namespace {
+
+// Flag checks with one-line messages (CLI11's own ranges print the whole double range). They see
+// the text before conversion, so "-1" never wraps round into an unsigned seed.
+CLI::Validator whole_number(long minimum) {
+  return CLI::Validator(
+      [minimum](std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+            text.size() > 18 || std::stol(text) < minimum) {
+          return "expected a whole number >= " + std::to_string(minimum) + ", got \"" + text + "\"";
+        }
+        return "";
+      },
+      "INT>=" + std::to_string(minimum));
+}
+
+CLI::Validator positive_seconds() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v)) {
+          return "expected seconds > 0, got \"" + text + "\"";
+        }
+        return "";
+      },
+      "SECONDS>0");
+}
+
+}  // namespace
+
 void add_pipeline_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<PipelineOptions>();
   CLI::App* c = parent.add_subcommand(
@@ -435,23 +468,25 @@ void add_pipeline_command(CLI::App& parent, int& exit_code) {
       "demonstrated task, comparison and report (DIR/report.md, DIR/summary.json)");
   c->add_option("--out", o->out, "Run folder (a re-run reuses its demonstrations)")
       ->capture_default_str();
-  c->add_option("--seed", o->seed, "Random seed of the whole run")->capture_default_str();
+  c->add_option("--seed", o->seed, "Random seed of the whole run")
+      ->capture_default_str()
+      ->check(whole_number(0));
   c->add_option("--plan-iterations", o->plan_iterations,
                 "Oracle: RRT* iterations per demonstration")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number(1));
   c->add_option("--plan-time", o->plan_time, "Oracle: RRT* seconds per demonstration at most")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_seconds());
   c->add_option("--samples", o->samples, "Learning: noisy samples per demonstration")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number(1));
   c->add_option("--iterations", o->iterations, "Plans: RRT* iterations per task")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(whole_number(1));
   c->add_option("--time", o->time, "Plans: RRT* seconds per task at most (a safety net)")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_seconds());
   c->add_option("--min-voxels", o->min_voxels,
                 "A class counts as deformed above this many voxel volumes")
       ->capture_default_str()
