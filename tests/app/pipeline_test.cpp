@@ -22,30 +22,16 @@ using sensei::testing::scratch;
 const std::set<std::string> kObjects = {"L1", "L2", "M1", "M2", "H1", "H2"};
 const std::vector<std::string> kClasses = {"L", "M", "H"};  // least sensitive first on cube6
 
-// Small budgets: the whole pipeline in well under a minute on an idle machine.
+// Small budgets (about 85 s on the shared 2-core machine; the oracle needs about 150 RRT*
+// iterations to find a plan of every generated task, and its recordings take most of the time).
 const std::string kArgs =
-    "demo --seed 2 --plan-iterations 60 --samples 4 --iterations 40 --size 160x120";
+    "demo --seed 2 --plan-iterations 150 --samples 4 --iterations 40 --size 160x120";
 
-class PipelineRun : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    dir_ = scratch() + "/demo";
-    result_ = run_sensei(kArgs + " --out '" + dir_ + "'");
-    if (fs::exists(dir_ + "/summary.json")) {
-      summary_ = json::parse(sensei::testing::slurp(dir_ + "/summary.json"));
-    }
-  }
-  void SetUp() override {
-    ASSERT_TRUE(summary_.is_object()) << "no summary.json; exit " << result_.exit_code << "\n"
-                                      << result_.err;
-  }
-  static std::string dir_;
-  static RunResult result_;
-  static json summary_;
-};
-std::string PipelineRun::dir_;
-RunResult PipelineRun::result_;
-json PipelineRun::summary_;
+// ctest runs every TEST in its own process, so the one run and all its checks are one TEST; the
+// checks are functions (ASSERT_NO_FATAL_FAILURE) that see the run through these.
+std::string dir_;
+RunResult result_;
+json summary_;
 
 // The rank of the most sensitive class a per-class cost map deforms (costs > 0), 0 for none.
 int deepest(const json& costs) {
@@ -56,7 +42,7 @@ int deepest(const json& costs) {
   return rank;
 }
 
-TEST_F(PipelineRun, ExitCodeAgreesWithTheSummary) {
+void exit_code_agrees_with_the_summary() {
   const json& s = summary_;
   ASSERT_TRUE(s["ok"].is_boolean());
   EXPECT_EQ(result_.exit_code, s["ok"].get<bool>() ? 0 : 4) << result_.err;
@@ -75,7 +61,7 @@ TEST_F(PipelineRun, ExitCodeAgreesWithTheSummary) {
   EXPECT_NE(result_.out.find("sensei demo on cube6"), std::string::npos) << result_.out;
 }
 
-TEST_F(PipelineRun, SummaryHasEveryFieldWithItsType) {
+void summary_has_every_field_with_its_type() {
   const json& s = summary_;
   EXPECT_EQ(s["format"], "sensei-demo-summary");
   EXPECT_EQ(s["version"], 1);
@@ -110,7 +96,7 @@ TEST_F(PipelineRun, SummaryHasEveryFieldWithItsType) {
   EXPECT_TRUE(fs::exists(dir_ + "/active/preference.png"));
 }
 
-TEST_F(PipelineRun, OneTaskPerDemonstrationWithSceneObjectsAndNonNegativeCosts) {
+void one_task_per_demonstration_with_scene_objects_and_non_negative_costs() {
   const json& s = summary_;
   const int n = s["demonstrations"].get<int>();
   EXPECT_GE(n, 1);
@@ -150,7 +136,7 @@ TEST_F(PipelineRun, OneTaskPerDemonstrationWithSceneObjectsAndNonNegativeCosts) 
   }
 }
 
-TEST_F(PipelineRun, SameBehaviourIsThePlanDeformingTheDemonstratedClassOrACheaperOne) {
+void same_behaviour_is_the_plan_deforming_the_demonstrated_class_or_a_cheaper_one() {
   // The summary counts a class as deformed when its objects displace more than min_volume_m3
   // (half a voxel): on cube6 every object of a class has the class's S, so that is a class cost
   // above S times min_volume_m3.
@@ -176,6 +162,33 @@ TEST_F(PipelineRun, SameBehaviourIsThePlanDeformingTheDemonstratedClassOrACheape
     }
     EXPECT_EQ(t["same_behaviour"].get<bool>(), deepest(plan) <= deepest(demo))
         << t["id"] << ": demo " << t["demonstrated"] << ", plan " << t["planned"];
+  }
+}
+
+TEST(PipelineCommand, DemoOnSmallBudgetsWritesAConsistentSummaryAndEveryFileItNames) {
+  dir_ = scratch() + "/demo";
+  result_ = run_sensei(kArgs + " --out '" + dir_ + "'");
+  ASSERT_TRUE(fs::exists(dir_ + "/summary.json"))
+      << "no summary.json; exit " << result_.exit_code << "\n"
+      << result_.err;
+  summary_ = json::parse(sensei::testing::slurp(dir_ + "/summary.json"));
+  ASSERT_TRUE(summary_.is_object());
+  {
+    SCOPED_TRACE("exit code");
+    ASSERT_NO_FATAL_FAILURE(exit_code_agrees_with_the_summary());
+  }
+  {
+    SCOPED_TRACE("fields");
+    ASSERT_NO_FATAL_FAILURE(summary_has_every_field_with_its_type());
+  }
+  {
+    SCOPED_TRACE("tasks");
+    ASSERT_NO_FATAL_FAILURE(one_task_per_demonstration_with_scene_objects_and_non_negative_costs());
+  }
+  {
+    SCOPED_TRACE("same behaviour");
+    ASSERT_NO_FATAL_FAILURE(
+        same_behaviour_is_the_plan_deforming_the_demonstrated_class_or_a_cheaper_one());
   }
 }
 
