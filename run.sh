@@ -36,46 +36,18 @@ configure_and_build() {  # $1 = build dir, $2.. = extra cmake args
   cmake --build "$dir" --parallel "$JOBS"
 }
 
-# The main job. Until `sensei demo` (issue 9) runs the whole pipeline with active learning, this runs
-# each real stage once on cube6, on short budgets (about 3 minutes on 2 cores; outputs in
-# build/demo/): scene, costs and a simulation; the three bundled tasks demonstrated by script,
-# recorded and replayed bit for bit; sensitivities learned from them (objects no demonstration
-# touches are reported unidentifiable); an RRT* plan of one task under the ground truth, with
-# puncture and cut checks; and the demonstration and the plan compared side by side.
+# The main job (issue 9): `sensei demo` runs the whole pipeline on cube6 with the oracle expert in
+# one command (about 4-5 minutes on 2 cores): active learning (Algorithms 1 and 2, the oracle's
+# demonstrations, recovery), an RRT* plan of every demonstrated task under the learned
+# sensitivities, the comparison of demonstration and plan under the ground truth, and the report.
+# Outputs in build/demo/: report.md, summary.json, active/, plans/, compare/. A second run reuses
+# the demonstrations in build/demo/active/demos/ (seconds instead of minutes for that stage).
 run_demo() {
   local sensei=$1 out="$ROOT/build/demo"
   "$sensei" --version
-  mkdir -p "$out"
-  log "sensei scene info cube6"
-  "$sensei" scene info cube6
-  echo
-  log "sensei scene cost cube6 --path cube6-seam-push"
-  "$sensei" scene cost cube6 --path cube6-seam-push
-  echo
-  log "sensei simulate cube6 --path cube6-face-push"
-  "$sensei" simulate cube6 --path cube6-face-push
-  echo
-  local demos=()
-  for task in cube6-L1-M1 cube6-L1-H1 cube6-M1-H1; do
-    log "sensei record cube6 --task $task --input script:$task (then replay --check)"
-    "$sensei" record cube6 --task "$task" --input "script:$task" --out "$out/$task.demo" --force
-    "$sensei" replay "$out/$task.demo" --check
-    demos+=("$out/$task.demo")
-  done
-  "$sensei" demos list "$out"
-  echo
-  log "sensei learn (3 demonstrations, 50 samples each, voxel features)"
-  "$sensei" learn "${demos[@]}" --samples 50 --quiet --out "$out/sensitivities.json"
-  echo
-  log "sensei plan cube6 --task cube6-L1-H1 --sensitivities truth (RRT*, 400 iterations)"
-  "$sensei" plan cube6 --task cube6-L1-H1 --sensitivities truth --time 120 --iterations 400 \
-    --out "$out/cube6-L1-H1.plan.csv"
-  echo
-  log "sensei compare: the demonstration and the plan, costs under the ground truth"
-  "$sensei" compare "$out/cube6-L1-H1.demo" "$out/cube6-L1-H1.plan.csv" --png "$out/compare.png"
-  log "sensei scene render cube6 --out build/demo/cube6.png"
-  "$sensei" scene render cube6 --out "$out/cube6.png"
-  log "outputs in $out"
+  log "sensei demo --out build/demo"
+  "$sensei" demo --out "$out"
+  log "report: $out/report.md; summary: $out/summary.json"
 }
 
 cmd=${1:-demo}
