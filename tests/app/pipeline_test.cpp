@@ -92,7 +92,19 @@ void summary_has_every_field_with_its_type() {
   }
   EXPECT_GE(s["seconds"]["total"].get<double>(), parts - 0.5);
   EXPECT_LE(s["seconds"]["total"].get<double>(), parts + 30.0);  // the stages cover the run
-  EXPECT_TRUE(fs::exists(dir_ + "/report.md"));
+  // The report links (Markdown, relative to DIR) every picture and the preference graph.
+  const std::string report = sensei::testing::slurp(dir_ + "/report.md");
+  EXPECT_NE(report.find("](active/preference.png)"), std::string::npos) << report;
+  int links = 0;
+  for (std::size_t at = report.find("]("); at != std::string::npos;
+       at = report.find("](", at + 2)) {
+    const std::string target = report.substr(at + 2, report.find(')', at) - at - 2);
+    EXPECT_TRUE(fs::exists(dir_ + "/" + target)) << target;
+    ++links;
+  }
+  int pictures = 0;
+  for (const auto& t : s["tasks"]) pictures += t["picture"].is_null() ? 0 : 1;
+  EXPECT_EQ(links, pictures + 1);
   EXPECT_TRUE(fs::exists(dir_ + "/active/preference.png"));
 }
 
