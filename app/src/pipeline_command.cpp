@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
@@ -28,6 +29,10 @@
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/planning/planner.hpp"
+
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 
 namespace sensei::app {
 namespace {
@@ -185,11 +190,18 @@ int run_pipeline(const PipelineOptions& o) {
   t0 = Clock::now();
   fs::create_directories(plans_dir);
   const int n = static_cast<int>(runs.size());
-  for (int k = 0; k < n; ++k) {
+  // The plans are independent: each has its own seed and iteration cap, so they are the same in
+  // any order and on any number of threads.
+  std::mutex progress_mutex;
+  int planned = 0;
+  auto plan_one = [&](int k) {
     TaskRun& t = runs[k];
-    progress("[2/4] planning " + t.id + " (task " + t.task.name + ", " + std::to_string(k + 1) +
-             " of " + std::to_string(n) + ", " + std::to_string(o.iterations) +
-             " RRT* iterations)...");
+    {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      progress("[2/4] planning " + t.id + " (task " + t.task.name + ", " + std::to_string(k + 1) +
+               " of " + std::to_string(n) + ", " + std::to_string(o.iterations) +
+               " RRT* iterations)...");
+    }
     planning::PlanSettings settings;
     settings.time_limit = o.time;
     settings.max_iterations = o.iterations;
@@ -204,10 +216,18 @@ int run_pipeline(const PipelineOptions& o) {
       t.plan_file = (plans_dir / (t.id + ".csv")).string();
       engine::write_file_atomically(t.plan_file, plan_csv(t, scene, s_origin));
     }
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    ++planned;
     progress("[2/4] " + t.id + ": " + planning::to_string(t.plan.status) + " after " +
              std::to_string(t.plan.iterations) + " iterations in " + num(t.plan_seconds, "%.1f") +
-             " s" + (t.solved ? ", cost " + num(t.plan.cost) + " (learned S)" : ""));
-  }
+             " s" + (t.solved ? ", cost " + num(t.plan.cost) + " (learned S)" : "") + " [" +
+             std::to_string(planned) + " of " + std::to_string(n) + " done]");
+  };
+  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(
+        0, n, [&](int k) { plan_one(k); }, tbb::simple_partitioner());
+  });
   const double planning_seconds = seconds_since(t0);
 
   // [3/4] Demonstration and plan under the ground truth, side by side.
@@ -406,7 +426,8 @@ int run_pipeline(const PipelineOptions& o) {
                           {"samples", o.samples},
                           {"iterations", o.iterations},
                           {"time", o.time},
-                          {"min_voxels", o.min_voxels}}},
+                          {"min_voxels", o.min_voxels},
+                          {"threads", o.threads}}},
                         {"active", (active_dir / "active.json").string()},
                         {"report", (dir / "report.md").string()},
                         {"preference_graph", active["graph"]["png"]},
@@ -487,6 +508,9 @@ void add_pipeline_command(CLI::App& parent, int& exit_code) {
   c->add_option("--time", o->time, "Plans: RRT* seconds per task at most (a safety net)")
       ->capture_default_str()
       ->check(positive_seconds());
+  c->add_option("--threads", o->threads, "Plans at once (0: one per core); the same plans on any")
+      ->capture_default_str()
+      ->check(whole_number(0));
   c->add_option("--min-voxels", o->min_voxels,
                 "A class counts as deformed above this many voxel volumes")
       ->capture_default_str()

@@ -21,6 +21,7 @@ struct PipelineOptions {
   int samples = 100;                ///< noisy samples per demonstration for learning (>= 1)
   unsigned iterations = 600;        ///< plans: RRT* iterations per task (>= 1)
   double time = 600.0;              ///< plans: RRT* seconds per task at most (> 0), a safety net
+  int threads = 0;                  ///< plans at once (0: one per core); the plans are the same
   /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
   /// many voxel volumes (scene voxel_size^3) in total.
   double min_voxels = 0.5;
