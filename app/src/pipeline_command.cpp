@@ -1,5 +1,8 @@
 #include "pipeline_command.hpp"
 
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -29,10 +32,6 @@
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/planning/planner.hpp"
-
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
 
 namespace sensei::app {
 namespace {
@@ -108,6 +107,7 @@ int run_pipeline(const PipelineOptions& o) {
   if (o.iterations < 1) throw InputError("--iterations", "", "expected at least 1");
   if (!(o.plan_time > 0)) throw InputError("--plan-time", "", "expected seconds > 0");
   if (!(o.time > 0)) throw InputError("--time", "", "expected seconds > 0");
+  if (o.threads < 0) throw InputError("--threads", "", "expected a number >= 0");
   if (!(o.min_voxels >= 0)) throw InputError("--min-voxels", "", "expected a number >= 0");
   const cv::Size view = parse_frame_size(o.size, "--size");
 
