@@ -15,6 +15,7 @@
 #include <sstream>
 #include <tuple>
 
+#include "active_command.hpp"
 #include "assets.hpp"
 #include "cli.hpp"
 #include "compare_command.hpp"
@@ -55,6 +56,8 @@ struct ExperimentOptions {
   int samples = 100;
   bool videos = false;
   bool pictures = true;
+  bool conservative = false;  // active: ask every adjacent pair once
+  bool time_given = false;    // --time on the command line (active's default differs)
 };
 
 struct Shard {
@@ -69,6 +72,12 @@ Shard parse_shard(const std::string& text) {
     throw CLI::ValidationError("--shard", "expected I/N with 0 <= I < N, got \"" + text + "\"");
   }
   return s;
+}
+
+std::string slurp_file(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, "", "cannot read");
+  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
 }
 
 void progress(const std::string& line) {
@@ -486,6 +495,217 @@ cv::Mat cost_time_plot(const json& timing) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The active experiment (seed Sec. 5.2): one row per active-learning trial.
+
+struct ActiveSummary {
+  std::vector<int> counts;                  // demonstrations per finished trial
+  std::map<int, int> histogram;             // count -> trials
+  std::vector<std::vector<double>> values;  // per object: recovered S over trials
+  int trials = 0, finished = 0, complete = 0, ordered = 0;
+};
+
+ActiveSummary summarise_active(const json& header, const json& rows) {
+  ActiveSummary s;
+  s.values.resize(header["objects"].size());
+  for (const auto& r : rows) {
+    ++s.trials;
+    if (r["status"] != "finished") continue;
+    ++s.finished;
+    const int n = r["demonstrations"];
+    s.counts.push_back(n);
+    ++s.histogram[n];
+    s.complete += r["ranking_complete"].get<bool>() ? 1 : 0;
+    s.ordered += r["ordered_like_truth"] == true ? 1 : 0;
+    for (std::size_t i = 0; i < header["objects"].size(); ++i) {
+      const json& v = r["sensitivities"][header["objects"][i]["name"].get<std::string>()];
+      if (v.is_number()) s.values[i].push_back(v.get<double>());
+    }
+  }
+  return s;
+}
+
+double median_of(std::vector<int> v) {
+  if (v.empty()) return 0.0;
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// Two tables: the distribution of demonstration counts and, per object, the recovered
+// sensitivity mean [std] over the trials that identify it, beside the truth.
+Tables table_active(const json& header, const json& rows) {
+  const ActiveSummary s = summarise_active(header, rows);
+  Tables t;
+  std::ostringstream csv, md;
+  // CSV: one section per table, the counts first ("count" rows), then objects ("object" rows),
+  // each with its own header line; active_counts.csv / active_sensitivities.csv hold them apart.
+  json counts = json::array();
+  for (const auto& [n, k] : s.histogram) counts.push_back({{"demonstrations", n}, {"trials", k}});
+  const int lo = s.counts.empty() ? 0 : *std::min_element(s.counts.begin(), s.counts.end());
+  const int hi = s.counts.empty() ? 0 : *std::max_element(s.counts.begin(), s.counts.end());
+  const double med = median_of(s.counts);
+  json objects = json::array();
+  csv << "object,class,truth,trials_identified,mean,std,min,max\n";
+  md << "| object | class | truth | recovered mean [std] | identified in | min | max |\n"
+        "|---|---|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < header["objects"].size(); ++i) {
+    const json& o = header["objects"][i];
+    const auto& v = s.values[i];
+    const auto [m, sd] = mean_std(v);
+    const double mn = v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
+    const double mx = v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
+    csv << o["name"].get<std::string>() << "," << o["class"].get<std::string>() << ","
+        << fmt(o["truth"]) << "," << v.size() << "," << (v.empty() ? "" : fmt(m)) << ","
+        << (v.empty() ? "" : fmt(sd)) << "," << (v.empty() ? "" : fmt(mn)) << ","
+        << (v.empty() ? "" : fmt(mx)) << "\n";
+    md << "| " << o["name"].get<std::string>() << " | " << o["class"].get<std::string>() << " | "
+       << fmt(o["truth"]) << " | " << (v.empty() ? std::string("-") : fmt(m) + " [" + fmt(sd) + "]")
+       << " | " << v.size() << "/" << s.finished << " | " << (v.empty() ? "-" : fmt(mn)) << " | "
+       << (v.empty() ? "-" : fmt(mx)) << " |\n";
+    json entry = {{"object", o["name"]},
+                  {"class", o["class"]},
+                  {"truth", o["truth"]},
+                  {"trials_identified", v.size()}};
+    entry["mean"] = v.empty() ? json(nullptr) : json(m);
+    entry["std"] = v.empty() ? json(nullptr) : json(sd);
+    entry["min"] = v.empty() ? json(nullptr) : json(mn);
+    entry["max"] = v.empty() ? json(nullptr) : json(mx);
+    objects.push_back(entry);
+  }
+  std::ostringstream counts_csv, counts_md;
+  counts_csv << "demonstrations,trials\n";
+  counts_md << "| demonstrations | trials |\n|---|---|\n";
+  for (const auto& [n, k] : s.histogram) {
+    counts_csv << n << "," << k << "\n";
+    counts_md << "| " << n << " | " << k << " |\n";
+  }
+  std::ostringstream summary;
+  summary << s.finished << " of " << s.trials << " trials finished; demonstrations min " << lo
+          << ", median " << fmt(med) << ", max " << hi << " (adjacent pairs "
+          << header["adjacent_pairs"].get<int>() << ", objects " << header["objects"].size()
+          << "); ranking complete in " << s.complete << ", recovered "
+          << "values ordered like the truth in " << s.ordered << ".";
+  t.csv = counts_csv.str() + "\n" + csv.str();  // unused as one file; see write_outputs
+  t.markdown = summary.str() + "\n\n" + counts_md.str() + "\n" + md.str();
+  t.table = {
+      {"format", "sensei-table"},
+      {"version", kFormatVersion},
+      {"table", "active"},
+      {"trials", s.trials},
+      {"finished", s.finished},
+      {"ranking_complete", s.complete},
+      {"ordered_like_truth", s.ordered},
+      {"demonstrations", {{"min", lo}, {"median", med}, {"max", hi}, {"distribution", counts}}},
+      {"adjacent_pairs", header["adjacent_pairs"]},
+      {"sensitivities", objects}};
+  // The two CSVs, kept apart by a marker write_outputs splits on.
+  t.csv = counts_csv.str() + '\f' + csv.str();
+  return t;
+}
+
+std::string active_trials_csv(const json& header, const json& rows) {
+  std::ostringstream csv;
+  csv << "trial,seed,status,demonstrations,ranking_complete,ordered_like_truth";
+  for (const auto& o : header["objects"]) csv << ",S_" << o["name"].get<std::string>();
+  csv << "\n";
+  for (const auto& r : rows) {
+    const bool done = r["status"] == "finished";
+    csv << r["trial"].get<int>() << "," << r["seed"].get<std::uint64_t>() << ","
+        << r["status"].get<std::string>() << ",";
+    if (done) {
+      csv << r["demonstrations"].get<int>() << ","
+          << (r["ranking_complete"].get<bool>() ? "true" : "false") << ","
+          << (r["ordered_like_truth"].is_null() ? "" : r["ordered_like_truth"].dump());
+    } else {
+      csv << ",,";
+    }
+    for (const auto& o : header["objects"]) {
+      const json v = done ? r["sensitivities"][o["name"].get<std::string>()] : json(nullptr);
+      csv << "," << (v.is_number() ? fmt(v.get<double>()) : "");
+    }
+    csv << "\n";
+  }
+  return csv.str();
+}
+
+// Left: histogram of demonstration counts; right: per object the recovered S (mean, +-std as a
+// whisker, every trial's value as a dot) on a log axis, the truth as a black tick.
+cv::Mat active_plot(const json& header, const json& rows) {
+  const ActiveSummary s = summarise_active(header, rows);
+  const int h = 300, top = 50, left = 60;
+  cv::Mat m(top + h + 70, 980, CV_8UC3, cv::Scalar(255, 255, 255));
+  // Histogram.
+  text(m, "demonstrations per trial", {left, 25}, 0.5);
+  const int w1 = 330;
+  cv::rectangle(m, {left, top}, {left + w1, top + h}, cv::Scalar(0, 0, 0));
+  if (!s.histogram.empty()) {
+    // The axis spans at least [objects - 1, adjacent pairs], the possible counts.
+    const int lo =
+        std::min(s.histogram.begin()->first, static_cast<int>(header["objects"].size()) - 1);
+    const int hi = std::max(s.histogram.rbegin()->first, header["adjacent_pairs"].get<int>());
+    int most = 1;
+    for (const auto& [n, k] : s.histogram) most = std::max(most, k);
+    const int bins = hi - lo + 1, bw = std::max(8, w1 / (bins + 1));
+    for (int n = lo; n <= hi; ++n) {
+      const int k = s.histogram.count(n) ? s.histogram.at(n) : 0;
+      const int x = left + (n - lo) * bw + bw / 2;
+      const int y = top + h - h * k / most;
+      if (k > 0)
+        cv::rectangle(m, {x + 2, y}, {x + bw - 3, top + h}, cv::Scalar(200, 120, 40), cv::FILLED);
+      text(m, std::to_string(n), {x + bw / 2 - 6, top + h + 18}, 0.42);
+      if (k > 0) text(m, std::to_string(k), {x + bw / 2 - 5, y - 4}, 0.4);
+    }
+  }
+  text(m, "count", {left + w1 / 2 - 20, top + h + 40}, 0.42);
+  // Sensitivities on a log axis.
+  const int x0 = 470, w2 = 470;
+  double vmin = 1e300, vmax = -1e300;
+  for (std::size_t i = 0; i < s.values.size(); ++i) {
+    const double truth = header["objects"][i]["truth"];
+    vmin = std::min(vmin, truth);
+    vmax = std::max(vmax, truth);
+    for (double v : s.values[i]) vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+  }
+  const double l0 = std::floor(std::log10(vmin)), l1 = std::ceil(std::log10(vmax)) + 1e-9;
+  auto y_of = [&](double v) {
+    const double l = std::log10(std::max(v, 1e-300));
+    return top + h - static_cast<int>(std::lround(h * (l - l0) / std::max(l1 - l0, 1e-9)));
+  };
+  text(m, "recovered S per object (log axis): mean +- std, dots = trials, black = truth",
+       {x0 - 30, 25}, 0.42);
+  cv::rectangle(m, {x0, top}, {x0 + w2, top + h}, cv::Scalar(0, 0, 0));
+  for (double l = l0; l <= l1; l += 1.0) {
+    const int y = y_of(std::pow(10.0, l));
+    cv::line(m, {x0, y}, {x0 + w2, y}, cv::Scalar(220, 220, 220), 1);
+    text(m, fmt(std::pow(10.0, l)), {x0 - 45, y + 5}, 0.38);
+  }
+  const std::size_t n = s.values.size();
+  const int slot = w2 / static_cast<int>(std::max<std::size_t>(n, 1));
+  for (std::size_t i = 0; i < n; ++i) {
+    const json& o = header["objects"][i];
+    const int cx = x0 + static_cast<int>(i) * slot + slot / 2;
+    const cv::Scalar color = bgr(header["class_colors"][o["class"].get<std::string>()]);
+    const auto& v = s.values[i];
+    if (!v.empty()) {
+      const auto [mean, sd] = mean_std(v);
+      const int ym = y_of(mean);
+      cv::rectangle(m, {cx - slot / 4, ym}, {cx + slot / 4, top + h}, color, cv::FILLED);
+      const int ya = y_of(mean + sd), yb = y_of(std::max(mean - sd, std::pow(10.0, l0)));
+      cv::line(m, {cx, ya}, {cx, yb}, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+      cv::line(m, {cx - 5, ya}, {cx + 5, ya}, cv::Scalar(0, 0, 0), 1);
+      cv::line(m, {cx - 5, yb}, {cx + 5, yb}, cv::Scalar(0, 0, 0), 1);
+      for (double x : v)
+        cv::circle(m, {cx + slot / 3, y_of(x)}, 2, cv::Scalar(60, 60, 60), cv::FILLED);
+    }
+    const int yt = y_of(o["truth"].get<double>());
+    cv::line(m, {cx - slot / 3, yt}, {cx + slot / 3, yt}, cv::Scalar(0, 0, 0), 2);
+    text(m, o["name"].get<std::string>() + (v.empty() ? " (-)" : ""), {cx - 12, top + h + 18},
+         0.42);
+  }
+  return m;
+}
+
+// ---------------------------------------------------------------------------------------------
 // Writing a directory's outputs from its header, rows and timing.
 
 void write_json(const fs::path& file, const json& j) {
@@ -495,23 +715,40 @@ void write_json(const fs::path& file, const json& j) {
 void write_outputs(const fs::path& dir, const json& header, const json& rows, const json& timing) {
   fs::create_directories(dir);
   const std::string experiment = header["experiment"];
-  const Tables t = experiment == "table1" ? table1(header, rows) : table2(header, rows);
-  const std::string table_name = experiment == "table1" ? "table1" : "table2";
+  Tables t;
+  std::string table_name, trials_text;
+  std::vector<std::pair<std::string, std::string>> csvs;  // file, text
+  std::vector<std::pair<std::string, cv::Mat>> plots;     // file, image
+  if (experiment == "table1" || experiment == "planar") {
+    const bool t1 = experiment == "table1";
+    t = t1 ? table1(header, rows) : table2(header, rows);
+    table_name = t1 ? "table1" : "table2";
+    csvs.push_back({table_name + ".csv", t.csv});
+    trials_text = trials_csv(header, rows);
+    if (t1) plots.push_back({"class_costs.png", class_bar_plot(header, rows)});
+    plots.push_back({"cost_vs_time.png", cost_time_plot(timing)});
+  } else if (experiment == "active") {
+    t = table_active(header, rows);
+    table_name = "active_summary";
+    const auto cut = t.csv.find('\f');
+    csvs.push_back({"active_counts.csv", t.csv.substr(0, cut)});
+    csvs.push_back({"active_sensitivities.csv", t.csv.substr(cut + 1)});
+    trials_text = active_trials_csv(header, rows);
+    plots.push_back({"active.png", active_plot(header, rows)});
+  }
   write_json(dir / "experiment.json", header);
   write_json(dir / "trials.json", {{"format", "sensei-trials"},
                                    {"version", kFormatVersion},
                                    {"experiment", experiment},
                                    {"trials", rows}});
-  engine::write_file_atomically((dir / "trials.csv").string(), trials_csv(header, rows));
+  engine::write_file_atomically((dir / "trials.csv").string(), trials_text);
   write_json(dir / "timing.json", {{"format", "sensei-timing"},
                                    {"version", kFormatVersion},
                                    {"experiment", experiment},
                                    {"trials", timing}});
-  engine::write_file_atomically((dir / (table_name + ".csv")).string(), t.csv);
+  for (const auto& [file, text] : csvs) engine::write_file_atomically((dir / file).string(), text);
   write_json(dir / (table_name + ".json"), t.table);
-  if (experiment == "table1")
-    write_png((dir / "class_costs.png").string(), class_bar_plot(header, rows));
-  write_png((dir / "cost_vs_time.png").string(), cost_time_plot(timing));
+  for (const auto& [file, image] : plots) write_png((dir / file).string(), image);
 
   // report.md
   std::ostringstream md;
@@ -523,12 +760,41 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
      << (header["shard"]["count"] == 1 ? std::string("all trials")
                                        : "shard " + header["shard"]["index"].dump())
      << ").\n\n";
-  md << "Sensitivities used for planning (" << header["sensitivities_source"].get<std::string>()
-     << "):";
-  for (const auto& [name, value] : header["sensitivities"].items())
-    md << " " << name << " = " << fmt(value);
-  md << "\n\n";
+  if (header.contains("demonstrations_source")) {
+    md << "Demonstrations: " << header["demonstrations_source"].get<std::string>() << ".\n\n";
+  }
+  if (header.contains("sensitivities_source")) {
+    md << "Sensitivities used for planning (" << header["sensitivities_source"].get<std::string>()
+       << "):";
+    for (const auto& [name, value] : header["sensitivities"].items())
+      md << " " << name << " = " << fmt(value);
+    md << "\n\n";
+  }
   for (const auto& note : header["notes"]) md << "- " << note.get<std::string>() << "\n";
+  if (experiment == "active") {
+    md << "\n## Active learning (seed Sec. 5.2)\n\nEach trial is `sensei active "
+       << header["scene"].get<std::string>() << " --expert oracle --seed SEED --samples "
+       << header["settings"]["samples"] << " --plan-iterations " << header["settings"]["iterations"]
+       << " --plan-time " << fmt(header["settings"]["time_s"])
+       << (header["settings"]["conservative"].get<bool>() ? " --conservative" : "")
+       << "` into `trials/TRIAL/` (seed per trial in trials.csv). Recovered values are learned "
+          "within the bounds [0.1, 1000]; an object no demonstration deforms has no value "
+          "(\"-\").\n\n"
+       << t.markdown << "\n";
+    md << "## Time\n\n| trial | seconds | of which expert (oracle planning) | learning |\n"
+          "|---|---|---|---|\n";
+    for (const auto& r : timing) {
+      md << "| " << r["trial"] << " | " << fmt(r["seconds"].value("total", 0.0)) << " | "
+         << fmt(r["seconds"].value("expert", 0.0)) << " | "
+         << fmt(r["seconds"].value("learning", 0.0)) << " |\n";
+    }
+    md << "\nFiles: `active_summary.json`, `active_counts.csv`, `active_sensitivities.csv`, "
+          "`trials.csv`, "
+          "`trials.json`, `timing.json`, `active.png`, `trials/TRIAL/` (each a `sensei active` run "
+          "folder) (docs/formats.md, \"Experiment directory\").\n";
+    engine::write_file_atomically((dir / "report.md").string(), md.str());
+    return;
+  }
   md << "\n## "
      << (experiment == "table1"
              ? "Table 1 (costs under the ground truth, S x m^3; mean [std] over solved trials)"
@@ -587,20 +853,249 @@ std::vector<double> planning_values(const std::vector<std::optional<double>>& va
   return out;
 }
 
-int run_experiment(const ExperimentOptions& o) {
-  if (o.name == "active" || o.name == "generalize") {
-    std::cerr << "sensei: error: experiment \"" << o.name
-              << "\" is not available yet (issue 9: needs `sensei active`); use table1 or planar\n";
-    return kExitUsage;
+// The demonstrations an experiment compares against: tasks, their demonstration files (in the
+// experiment's demos/), the demonstrations and their probe poses, in task order.
+struct DemonstrationSet {
+  std::vector<engine::DemonstrationTask> tasks;
+  std::vector<std::string> files;
+  std::vector<std::vector<engine::Pose>> poses;
+  std::vector<Demonstration> demos;
+};
+
+// The active-learning run in `active_dir` (its active.json), checked to be of `scene`.
+json read_active_run(const fs::path& active_dir, const engine::Scene& scene) {
+  const fs::path file = active_dir / "active.json";
+  if (!fs::exists(file)) {
+    throw InputError(file.string(), "",
+                     "not a `sensei active` run folder: active.json is missing (--from-active)");
   }
-  if (o.name != "table1" && o.name != "planar") {
+  const json doc = engine::JsonReader::parse_file(file.string());
+  engine::JsonReader(doc, file.string()).expect_format("sensei-active", 1);
+  if (!doc.contains("scene") || doc["scene"] != scene.name) {
+    throw InputError(file.string(), "scene",
+                     "the active run is of scene " + doc.value("scene", std::string("?")) +
+                         ", this experiment runs on " + scene.name);
+  }
+  if (doc.value("scene_hash", std::string()) != scene_hash(scene)) {
+    throw InputError(file.string(), "scene_hash",
+                     "the active run's " + scene.name +
+                         " differs from the bundled scene file (another version of the scene)");
+  }
+  if (!doc.contains("questions") || !doc["questions"].is_array() || doc["questions"].empty()) {
+    throw InputError(file.string(), "questions", "no demonstrations in the active run");
+  }
+  return doc;
+}
+
+// The tasks and demonstrations of an active run: per question DIR/tasks/STEM.json and
+// DIR/demos/STEM.demo (STEM = NN-A-B), the task taken from the demonstration and checked against
+// the task file. The experiment names each task by its STEM (the same pair may be asked twice);
+// `select` (task STEMs or task names) picks some. Each demonstration is copied to
+// `out/demos/STEM.demo` so the experiment directory stands alone.
+DemonstrationSet active_demonstrations(const fs::path& active_dir, const json& doc,
+                                       const engine::Scene& scene,
+                                       const std::vector<std::string>& select,
+                                       const fs::path& out) {
+  DemonstrationSet set;
+  std::set<std::string> matched;
+  const std::string active_file = (active_dir / "active.json").string();
+  for (const auto& q : doc["questions"]) {
+    if (!q.contains("demo") || !q["demo"].is_string() || !q.contains("task") ||
+        !q["task"].is_string()) {
+      throw InputError(active_file, "questions", "a question without \"task\" and \"demo\"");
+    }
+    const fs::path demo_name = fs::path(q["demo"].get<std::string>()).filename();
+    const std::string stem = demo_name.stem().string();
+    const fs::path demo_file = active_dir / "demos" / demo_name;
+    const fs::path task_file =
+        active_dir / "tasks" / fs::path(q["task"].get<std::string>()).filename();
+    if (!fs::exists(demo_file)) {
+      throw InputError(demo_file.string(), "", "missing (active.json names it)");
+    }
+    if (!fs::exists(task_file)) {
+      throw InputError(task_file.string(), "", "missing (active.json names it)");
+    }
+    Demonstration demo = read_demonstration(demo_file.string());
+    if (!demo.complete || demo.status != "finished") {
+      throw InputError(
+          demo_file.string(), "",
+          "incomplete demonstration (" +
+              (demo.complete ? "status " + demo.status : std::string("no end record")) +
+              "): the active run did not finish it");
+    }
+    if (demo.scene_hash != scene_hash(scene)) {
+      throw InputError(demo_file.string(), "scene_hash",
+                       "recorded in another scene than the bundled " + scene.name);
+    }
+    engine::DemonstrationTask task = demonstration_task(demo, scene);
+    const engine::DemonstrationTask from_file = engine::read_task(task_file.string(), scene);
+    if (json::parse(engine::format_task(from_file, scene)) != json::parse(demo.task_json)) {
+      throw InputError(task_file.string(), "", "differs from the task in " + demo_file.string());
+    }
+    if (!select.empty()) {
+      const bool wanted = std::find(select.begin(), select.end(), stem) != select.end() ||
+                          std::find(select.begin(), select.end(), task.name) != select.end();
+      if (!wanted) continue;
+      matched.insert(stem);
+      matched.insert(task.name);
+    }
+    task.name = stem;
+    const std::string copy = (out / "demos" / (stem + ".demo")).string();
+    engine::write_file_atomically(copy, slurp_file(demo_file.string()));
+    set.poses.push_back(demonstration_poses(demo, task));
+    set.files.push_back(copy);
+    set.demos.push_back(std::move(demo));
+    set.tasks.push_back(std::move(task));
+  }
+  for (const auto& name : select) {
+    if (!matched.count(name)) {
+      throw InputError("--tasks", "",
+                       "no task \"" + name + "\" in the active run " + active_dir.string() +
+                           " (names: NN-A-B stems or task names)");
+    }
+  }
+  return set;
+}
+
+// The bundled scripted demonstrations of `names`, recorded into `out/demos/NAME.demo`.
+DemonstrationSet scripted_demonstrations(const std::vector<std::string>& names,
+                                         const engine::Scene& scene, const fs::path& out) {
+  DemonstrationSet set;
+  for (const auto& name : names) {
+    const std::string task_file = resolve_asset(name, "tasks", ".json", "--tasks");
+    engine::DemonstrationTask task = engine::read_task(task_file, scene);
+    const std::string input = resolve_asset(name, "inputs", ".json", "--tasks");
+    auto device = open_input_device("script:" + input);
+    const std::string file = (out / "demos" / (task.name + ".demo")).string();
+    progress("recording the scripted demonstration of " + task.name);
+    Demonstration demo = record_demonstration(scene, task, *device, file, true);
+    if (!demo.reached)
+      progress("warning: the demonstration of " + task.name + " does not reach its target");
+    set.poses.push_back(demonstration_poses(demo, task));
+    set.files.push_back(file);
+    set.demos.push_back(std::move(demo));
+    set.tasks.push_back(std::move(task));
+  }
+  return set;
+}
+
+// `experiment active`: trial t runs `sensei active SCENE --expert oracle` with a seed derived from
+// --seed and t into DIR/trials/t/.
+int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
+  const auto t_start = std::chrono::steady_clock::now();
+  const std::string scene_name = "cube6";
+  const std::string scene_file = resolve_asset(scene_name, "scenes", ".json", "NAME");
+  const engine::Scene scene = engine::load_scene(scene_file);
+  const std::vector<double> truth = truth_sensitivities(scene);
+  const unsigned iterations = o.iterations > 0 ? o.iterations : 600;
+  const double plan_time = o.time_given ? o.time : 600.0;
+  progress("voxelising " + scene.name + " for its adjacent pairs");
+  const std::size_t adjacent_pairs = engine::VoxelModel(scene).adjacency().size();
+  const fs::path dir(o.out);
+  fs::create_directories(dir / "trials");
+
+  json header;
+  header["format"] = "sensei-experiment";
+  header["version"] = kFormatVersion;
+  header["experiment"] = o.name;
+  header["scene"] = scene.name;
+  header["settings"] = {{"trials", o.trials},       {"time_s", plan_time},
+                        {"iterations", iterations}, {"seed", o.seed},
+                        {"samples", o.samples},     {"conservative", o.conservative},
+                        {"expert", "oracle"}};
+  header["shard"] = {{"index", shard.index}, {"count", shard.count}};
+  header["notes"] = json::array();
+  header["objects"] = json::array();
+  header["class_colors"] = json::object();
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const auto& obj = scene.objects[i];
+    header["objects"].push_back(
+        {{"name", obj.name}, {"class", obj.class_label}, {"truth", truth[i]}});
+    if (!header["class_colors"].contains(obj.class_label)) {
+      header["class_colors"][obj.class_label] = {obj.color.x(), obj.color.y(), obj.color.z()};
+    }
+  }
+  header["class_labels"] = scene.class_labels();
+  header["adjacent_pairs"] = adjacent_pairs;
+  header["software_version"] = kVersion;
+
+  json rows = json::array(), timing = json::array();
+  const int mine = (o.trials - shard.index + shard.count - 1) / shard.count;
+  int done = 0;
+  for (int trial = shard.index; trial < o.trials; trial += shard.count) {
+    ActiveOptions ao;
+    ao.scene = scene_file;
+    ao.expert = "oracle";
+    ao.out = (dir / "trials" / std::to_string(trial)).string();
+    ao.conservative = o.conservative;
+    ao.fresh = true;
+    ao.seed = trial_seed(o.seed, 0, 0, trial);
+    ao.samples = o.samples;
+    ao.plan_time = plan_time;
+    ao.plan_iterations = iterations;
+    ao.progress_prefix = "sensei experiment: trial " + std::to_string(trial);
+    json row = {{"trial", trial}, {"seed", ao.seed}, {"run", "trials/" + std::to_string(trial)}};
+    const auto t0 = std::chrono::steady_clock::now();
+    json seconds = json::object();
+    try {
+      const json d = run_active_learning(ao);
+      row["status"] = "finished";
+      row["demonstrations"] = d["questions"].size();
+      row["ranking_complete"] = d["ranking"]["complete"];
+      row["ordered_like_truth"] = d["ordered_like_truth"];
+      row["learning_error"] = d["learning_error"];
+      json values = json::object();
+      for (const auto& obj : scene.objects) {
+        values[obj.name] = d["sensitivities"].is_object() && d["sensitivities"].contains(obj.name)
+                               ? d["sensitivities"][obj.name]
+                               : json(nullptr);
+      }
+      row["sensitivities"] = values;
+      json questions = json::array();
+      int reached = 0;
+      for (const auto& q : d["questions"]) {
+        questions.push_back({{"a", q["a"]}, {"b", q["b"]}, {"preferred", q["preferred"]}});
+        reached += q["reached"].get<bool>() ? 1 : 0;
+      }
+      row["reached"] = reached;
+      row["questions"] = questions;
+      seconds = d["seconds"];
+    } catch (const InputError& e) {
+      // The oracle could not demonstrate a task (e.g. no plan within the budget).
+      row["status"] = "failed";
+      row["error"] = e.what();
+      progress("trial " + std::to_string(trial) + " failed: " + e.what());
+    }
+    seconds["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    rows.push_back(row);
+    timing.push_back({{"trial", trial}, {"seconds", seconds}});
+    ++done;
+    progress("trial " + std::to_string(trial) + ": " +
+             (row["status"] == "finished"
+                  ? std::to_string(row["demonstrations"].get<int>()) + " demonstrations, ranking " +
+                        (row["ranking_complete"].get<bool>() ? "complete" : "incomplete")
+                  : std::string("failed")) +
+             " [" + fmt(seconds["total"].get<double>()) + " s]; " + std::to_string(done) + " of " +
+             std::to_string(mine) + " in this shard done");
+  }
+  write_outputs(dir, header, rows, timing);
+  progress("wrote " + dir.string() + "/report.md in " +
+           fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count()) +
+           " s");
+  return kExitOk;
+}
+
+int run_experiment(const ExperimentOptions& o) {
+  if (o.name != "table1" && o.name != "planar" && o.name != "active") {
     throw CLI::ValidationError(
         "NAME", "expected table1, planar, active, generalize or merge, got \"" + o.name + "\"");
   }
   if (o.out.empty()) throw CLI::RequiredError("--out");
   if (o.trials < 1) throw CLI::ValidationError("--trials", "expected at least 1");
   if (!(o.time > 0.0)) throw CLI::ValidationError("--time", "expected a positive number");
+  if (o.samples < 1) throw CLI::ValidationError("--samples", "expected at least 1");
   const Shard shard = parse_shard(o.shard);
+  if (o.name == "active") return run_active_experiment(o, shard);
   const bool table = o.name == "table1";
   const std::string scene_name = table ? "cube6" : "planar5";
   const double lower = table ? 0.1 : 1.0, upper = table ? 1000.0 : 200.0,
@@ -610,8 +1105,13 @@ int run_experiment(const ExperimentOptions& o) {
   const engine::Scene scene =
       engine::load_scene(resolve_asset(scene_name, "scenes", ".json", "NAME"));
   const std::vector<double> truth = truth_sensitivities(scene);
-  std::vector<std::string> task_names = o.tasks.empty() ? bundled_tasks(scene_name) : o.tasks;
-  if (task_names.empty()) throw InputError("--tasks", "", "no tasks for scene " + scene_name);
+  // An active run's tasks and demonstrations (checked before the slow work).
+  json active_doc;
+  if (!o.from_active.empty()) active_doc = read_active_run(o.from_active, scene);
+  std::vector<std::string> task_names = o.tasks;
+  if (active_doc.is_null() && task_names.empty()) task_names = bundled_tasks(scene_name);
+  if (active_doc.is_null() && task_names.empty())
+    throw InputError("--tasks", "", "no tasks for scene " + scene_name);
   // Sensitivities from a file (read before the slow work, so a bad file fails at once).
   json notes = json::array();
   std::vector<double> s_hat;
@@ -620,8 +1120,9 @@ int run_experiment(const ExperimentOptions& o) {
     const std::string file = !o.sensitivities.empty()
                                  ? o.sensitivities
                                  : (fs::path(o.from_active) / "sensitivities.json").string();
-    source =
-        !o.sensitivities.empty() ? "--sensitivities " + file : "--from-active " + o.from_active;
+    source = !o.sensitivities.empty()
+                 ? "--sensitivities " + file
+                 : "--from-active " + o.from_active + " (its sensitivities.json)";
     if (file == "truth") {
       s_hat = truth;
     } else {
@@ -634,26 +1135,21 @@ int run_experiment(const ExperimentOptions& o) {
   fs::create_directories(dir / "demos");
   fs::create_directories(dir / "plans");
 
-  // Demonstrations: the bundled scripted ones.
-  std::vector<engine::DemonstrationTask> tasks;
-  std::vector<std::string> demo_files;
-  std::vector<std::vector<engine::Pose>> demo_poses;
-  std::vector<Demonstration> demos;
-  for (const auto& name : task_names) {
-    const std::string task_file = resolve_asset(name, "tasks", ".json", "--tasks");
-    engine::DemonstrationTask task = engine::read_task(task_file, scene);
-    const std::string input = resolve_asset(name, "inputs", ".json", "--tasks");
-    auto device = open_input_device("script:" + input);
-    const std::string file = (dir / "demos" / (task.name + ".demo")).string();
-    progress("recording the scripted demonstration of " + task.name);
-    Demonstration demo = record_demonstration(scene, task, *device, file, true);
-    if (!demo.reached)
-      progress("warning: the demonstration of " + task.name + " does not reach its target");
-    demo_poses.push_back(demonstration_poses(demo, task));
-    demo_files.push_back(file);
-    demos.push_back(std::move(demo));
-    tasks.push_back(std::move(task));
+  // Demonstrations: those of the active run, or the bundled scripted ones.
+  DemonstrationSet set;
+  if (!active_doc.is_null()) {
+    set = active_demonstrations(o.from_active, active_doc, scene, o.tasks, dir);
+    task_names.clear();
+    for (const auto& t : set.tasks) task_names.push_back(t.name);
+    progress("using the " + std::to_string(set.tasks.size()) +
+             " demonstrations of the active run " + o.from_active);
+  } else {
+    set = scripted_demonstrations(task_names, scene, dir);
   }
+  const std::vector<engine::DemonstrationTask>& tasks = set.tasks;
+  const std::vector<std::string>& demo_files = set.files;
+  const std::vector<std::vector<engine::Pose>>& demo_poses = set.poses;
+  const std::vector<Demonstration>& demos = set.demos;
 
   // Otherwise learn them from the demonstrations.
   if (s_hat.empty()) {
@@ -692,6 +1188,10 @@ int run_experiment(const ExperimentOptions& o) {
                         {"seed", o.seed},     {"tasks", task_names}, {"samples", o.samples}};
   header["shard"] = {{"index", shard.index}, {"count", shard.count}};
   header["sensitivities_source"] = source;
+  header["demonstrations_source"] =
+      active_doc.is_null() ? std::string("the bundled scripted demonstrations")
+                           : "the " + active_doc.value("expert", std::string("?")) +
+                                 " expert's demonstrations of the active run " + o.from_active;
   header["sensitivities"] = json::object();
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
     header["sensitivities"][scene.objects[i].name] = s_hat[i];
@@ -855,14 +1355,19 @@ int merge_directories(const std::vector<std::string>& dirs, const std::string& o
     }
     for (const auto& r : t["trials"]) rows.push_back(r);
     for (const auto& r : tm["trials"]) timing.push_back(r);
-    // Plans, demonstrations and pictures.
-    for (const char* sub : {"plans", "demos", "compare"}) {
+    // Plans, demonstrations, pictures and (active) the trials' run folders.
+    for (const char* sub : {"plans", "demos", "compare", "trials"}) {
       const fs::path from = fs::path(d) / sub;
       if (!fs::is_directory(from)) continue;
       fs::create_directories(fs::path(out) / sub);
-      for (const auto& e : fs::directory_iterator(from)) {
-        const fs::path to = fs::path(out) / sub / e.path().filename();
+      for (const auto& e : fs::recursive_directory_iterator(from)) {
+        const fs::path to = fs::path(out) / sub / fs::relative(e.path(), from);
+        if (e.is_directory()) {
+          fs::create_directories(to);
+          continue;
+        }
         if (fs::exists(to) && fs::equivalent(e.path(), to)) continue;
+        fs::create_directories(to.parent_path());
         fs::copy_file(e.path(), to, fs::copy_options::overwrite_existing);
       }
     }
@@ -884,16 +1389,25 @@ int merge_directories(const std::vector<std::string>& dirs, const std::string& o
     throw InputError(dirs.front(), "shard",
                      "shards missing of " + std::to_string(count) + ": " + missing);
   }
-  // One run's order: trial, then variant, then task.
-  std::vector<std::string> variant_order, task_order = header["settings"]["tasks"];
-  for (const auto& v : header["variants"]) variant_order.push_back(v["id"]);
+  // One run's order: trial, then variant, then task, then scenario (generalize); rows without
+  // variants or tasks (active) by trial alone.
+  std::vector<std::string> variant_order, task_order, scenario_order;
+  if (header["settings"].contains("tasks"))
+    task_order = header["settings"]["tasks"].get<std::vector<std::string>>();
+  if (header.contains("variants")) {
+    for (const auto& v : header["variants"]) variant_order.push_back(v["id"]);
+  }
+  if (header.contains("scenarios")) {
+    for (const auto& v : header["scenarios"]) scenario_order.push_back(v["id"]);
+  }
+  auto index_in = [](const std::vector<std::string>& order, const json& r, const char* field) {
+    if (!r.contains(field)) return std::ptrdiff_t{0};
+    return std::find(order.begin(), order.end(), r[field].get<std::string>()) - order.begin();
+  };
   auto key = [&](const json& r) {
-    const auto vi =
-        std::find(variant_order.begin(), variant_order.end(), r["variant"].get<std::string>()) -
-        variant_order.begin();
-    const auto ti = std::find(task_order.begin(), task_order.end(), r["task"].get<std::string>()) -
-                    task_order.begin();
-    return std::make_tuple(r["trial"].get<int>(), vi, ti);
+    return std::make_tuple(r["trial"].get<int>(), index_in(variant_order, r, "variant"),
+                           index_in(task_order, r, "task"),
+                           index_in(scenario_order, r, "scenario"));
   };
   auto by_key = [&](const json& a, const json& b) { return key(a) < key(b); };
   std::sort(rows.begin(), rows.end(), by_key);
@@ -901,7 +1415,7 @@ int merge_directories(const std::vector<std::string>& dirs, const std::string& o
   header["shard"] = {{"index", 0}, {"count", 1}};
   write_outputs(out, header, json(rows), json(timing));
   progress("merged " + std::to_string(dirs.size()) + " shards (" + std::to_string(rows.size()) +
-           " plans) into " + out);
+           " rows) into " + out);
   return kExitOk;
 }
 
@@ -915,10 +1429,15 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
   e->add_option("NAME", o->name, "table1, planar (active, generalize: not yet available)");
   e->add_option("--trials", o->trials, "Planning trials per task and budget")
       ->capture_default_str();
-  e->add_option("--time", o->time, "Planning time per plan in seconds (table1 also runs 2x)")
-      ->capture_default_str();
+  CLI::Option* time_option =
+      e->add_option("--time", o->time,
+                    "Planning time per plan in seconds (table1 also runs 2x; active: the "
+                    "oracle's RRT* seconds per task, default 600)")
+          ->capture_default_str();
   e->add_option("--iterations", o->iterations,
-                "Also stop each plan after this many RRT* iterations (2x for the second budget)");
+                "Also stop each plan after this many RRT* iterations (2x for the second budget; "
+                "active: the oracle's RRT* iterations per task, default 600)");
+  e->add_flag("--conservative", o->conservative, "active: ask every adjacent pair once");
   e->add_option("--seed", o->seed, "Seed of the run (trial seeds derive from it)")
       ->capture_default_str();
   e->add_option("--shard", o->shard, "Run every N-th trial starting at I (I/N)")
@@ -927,8 +1446,11 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
   e->add_option("--sensitivities", o->sensitivities,
                 "Sensitivities file (or 'truth'); default: learn them from the demonstrations");
   e->add_option("--from-active", o->from_active,
-                "Use DIR/sensitivities.json of a `sensei active` output directory");
-  e->add_option("--tasks", o->tasks, "Bundled task names (default: all of the scene)")
+                "Use the tasks, demonstrations (DIR/tasks, DIR/demos) and sensitivities "
+                "(DIR/sensitivities.json) of a `sensei active` run folder");
+  e->add_option("--tasks", o->tasks,
+                "Bundled task names (default: all of the scene); with --from-active, the run's "
+                "task stems (NN-A-B) or task names")
       ->delimiter(',');
   e->add_option("--samples", o->samples, "Samples per demonstration when learning")
       ->capture_default_str();
@@ -943,9 +1465,10 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
   m->callback([merge_dirs, merge_out, &exit_code] {
     exit_code = merge_directories(*merge_dirs, *merge_out);
   });
-  e->callback([o, e, &exit_code] {
+  e->callback([o, e, time_option, &exit_code] {
     if (e->got_subcommand("merge")) return;
     if (o->name.empty()) throw CLI::RequiredError("NAME");
+    o->time_given = time_option->count() > 0;
     exit_code = run_experiment(*o);
   });
 }

@@ -56,6 +56,34 @@ class Table1Runs : public ::testing::Test {
 };
 std::string Table1Runs::all_, Table1Runs::merged_;
 
+// An evaluation's invariants: costs >= 0, cost = S x V per object, per-class sums = per-object
+// sums = the total. `objects`: name -> (class, truth).
+void check_evaluation(const json& e,
+                      std::map<std::string, std::pair<std::string, double>> objects) {
+  double sum_objects = 0.0, sum_classes = 0.0;
+  std::map<std::string, double> by_class;
+  for (const auto& [name, c] : e["object_cost"].items()) {
+    EXPECT_GE(c.get<double>(), 0.0);
+    EXPECT_GE(e["volumes_m3"][name].get<double>(), 0.0);
+    EXPECT_NEAR(c.get<double>(), objects[name].second * e["volumes_m3"][name].get<double>(),
+                1e-15 + 1e-12 * c.get<double>());
+    sum_objects += c.get<double>();
+    by_class[objects[name].first] += c.get<double>();
+  }
+  for (const auto& [label, c] : e["class_cost"].items()) {
+    EXPECT_NEAR(c.get<double>(), by_class[label], 1e-12 + 1e-9 * by_class[label]);
+    sum_classes += c.get<double>();
+  }
+  EXPECT_NEAR(sum_objects, sum_classes, 1e-12 + 1e-9 * sum_objects);
+  EXPECT_NEAR(sum_objects, e["total"].get<double>(), 1e-12 + 1e-9 * sum_objects);
+}
+
+std::map<std::string, std::pair<std::string, double>> objects_of(const json& header) {
+  std::map<std::string, std::pair<std::string, double>> objects;  // name -> class, truth
+  for (const auto& o : header["objects"]) objects[o["name"]] = {o["class"], o["truth"]};
+  return objects;
+}
+
 TEST_F(Table1Runs, TablesHaveOneRowPerTaskAndConsistentNonNegativeCosts) {
   const json t = json::parse(slurp(fs::path(all_) / "table1.json"));
   ASSERT_EQ(t["rows"].size(), 1u);
@@ -178,6 +206,161 @@ TEST_F(Table1Runs, CompareJsonOfTheDemonstrationAndAPlan) {
   EXPECT_EQ(run("compare '" + demo + "'").exit_code, 2);
 }
 
+// `experiment active` with 2 short trials, unsharded and as 2 shards merged; trial 0's run folder
+// (a `sensei active` run: tasks/, demos/, active.json, sensitivities.json) then feeds
+// `experiment table1 --from-active`. One set of runs shared by the tests below.
+const std::string kActive = "experiment active --trials 2 --iterations 100 --samples 5 --seed 3";
+
+class ActiveRuns : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    all_ = scratch() + "/act-all";
+    merged_ = scratch() + "/act-merged";
+    table1_ = scratch() + "/t1-active";
+    const RunResult a = run(kActive + " --out '" + all_ + "'");
+    ASSERT_EQ(a.exit_code, 0) << a.err;
+    const RunResult s0 = run(kActive + " --shard 0/2 --out '" + all_ + "-s0'");
+    ASSERT_EQ(s0.exit_code, 0) << s0.err;
+    const RunResult s1 = run(kActive + " --shard 1/2 --out '" + all_ + "-s1'");
+    ASSERT_EQ(s1.exit_code, 0) << s1.err;
+    const RunResult m =
+        run("experiment merge '" + all_ + "-s0' '" + all_ + "-s1' --out '" + merged_ + "'");
+    ASSERT_EQ(m.exit_code, 0) << m.err;
+    const RunResult t = run("experiment table1 --from-active '" + all_ +
+                            "/trials/0' --trials 2 --time 120 --iterations 100 --seed 2 "
+                            "--no-pictures --out '" +
+                            table1_ + "'");
+    ASSERT_EQ(t.exit_code, 0) << t.err;
+  }
+  static std::string all_, merged_, table1_;
+};
+std::string ActiveRuns::all_, ActiveRuns::merged_, ActiveRuns::table1_;
+
+TEST_F(ActiveRuns, OneRowPerTrialWithDemonstrationCountsInRange) {
+  const json header = json::parse(slurp(fs::path(all_) / "experiment.json"));
+  const json trials = json::parse(slurp(fs::path(all_) / "trials.json"));
+  const int objects = static_cast<int>(header["objects"].size());
+  const int pairs = header["adjacent_pairs"];
+  EXPECT_EQ(objects, 6);
+  EXPECT_EQ(pairs, 12);  // the cube's edges
+  ASSERT_EQ(trials["trials"].size(), 2u);
+  std::map<int, int> counts;
+  for (const auto& r : trials["trials"]) {
+    ASSERT_EQ(r["status"], "finished") << r.dump();
+    const int n = r["demonstrations"];
+    EXPECT_GE(n, objects - 1);  // a connected ranking of 6 objects needs 5 comparisons
+    EXPECT_LE(n, pairs);        // each adjacent pair at most once
+    ++counts[n];
+    const fs::path run_dir = fs::path(all_) / r["run"].get<std::string>();
+    const json active = json::parse(slurp(run_dir / "active.json"));
+    EXPECT_EQ(active["questions"].size(), static_cast<std::size_t>(n));
+    EXPECT_EQ(active["seed"], r["seed"]);
+    for (const auto& [name, v] : r["sensitivities"].items()) {
+      if (v.is_null()) continue;
+      EXPECT_GE(v.get<double>(), 0.1 * (1 - 1e-9)) << name;  // learning's bounds
+      EXPECT_LE(v.get<double>(), 1000.0 * (1 + 1e-9)) << name;
+      EXPECT_EQ(v, active["sensitivities"][name]) << name;
+    }
+  }
+  EXPECT_NE(trials["trials"][0]["seed"], trials["trials"][1]["seed"]);
+  // The summary: the distribution adds up to the trials, per object identified <= trials.
+  const json t = json::parse(slurp(fs::path(all_) / "active_summary.json"));
+  int total = 0;
+  for (const auto& d : t["demonstrations"]["distribution"]) {
+    EXPECT_EQ(counts[d["demonstrations"].get<int>()], d["trials"].get<int>());
+    total += d["trials"].get<int>();
+  }
+  EXPECT_EQ(total, 2);
+  EXPECT_LE(t["demonstrations"]["min"].get<int>(), t["demonstrations"]["max"].get<int>());
+  ASSERT_EQ(t["sensitivities"].size(), 6u);
+  for (const auto& o : t["sensitivities"]) {
+    EXPECT_LE(o["trials_identified"].get<int>(), 2);
+    if (o["trials_identified"].get<int>() > 0) {
+      EXPECT_LE(o["min"].get<double>(), o["mean"].get<double>() * (1 + 1e-12));
+      EXPECT_GE(o["max"].get<double>(), o["mean"].get<double>() * (1 - 1e-12));
+      EXPECT_GE(o["std"].get<double>(), 0.0);
+    }
+  }
+  for (const char* f : {"active_counts.csv", "active_sensitivities.csv", "trials.csv", "report.md",
+                        "timing.json"}) {
+    EXPECT_TRUE(fs::exists(fs::path(all_) / f)) << f;
+  }
+  EXPECT_GT(fs::file_size(fs::path(all_) / "active.png"), 1000u);
+}
+
+TEST_F(ActiveRuns, MergedShardsGiveExactlyTheUnshardedTables) {
+  for (const char* f : {"active_summary.json", "active_counts.csv", "active_sensitivities.csv",
+                        "trials.csv", "trials.json"}) {
+    const std::string a = slurp(fs::path(all_) / f), m = slurp(fs::path(merged_) / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_EQ(a, m) << f << " differs between the unsharded run and the merged shards";
+  }
+  // The trials' run folders come along.
+  EXPECT_TRUE(fs::exists(fs::path(merged_) / "trials" / "0" / "active.json"));
+  EXPECT_TRUE(fs::exists(fs::path(merged_) / "trials" / "1" / "active.json"));
+}
+
+TEST_F(ActiveRuns, Table1FromActiveUsesTheRunsDemonstrations) {
+  const json active = json::parse(slurp(fs::path(all_) / "trials" / "0" / "active.json"));
+  const json header = json::parse(slurp(fs::path(table1_) / "experiment.json"));
+  const json t = json::parse(slurp(fs::path(table1_) / "table1.json"));
+  const auto objects = objects_of(header);
+  ASSERT_EQ(t["rows"].size(), active["questions"].size());  // one row per demonstration
+  ASSERT_EQ(header["demonstrations"].size(), active["questions"].size());
+  for (std::size_t k = 0; k < active["questions"].size(); ++k) {
+    const json& q = active["questions"][k];
+    const std::string stem = fs::path(q["demo"].get<std::string>()).stem().string();
+    EXPECT_EQ(t["rows"][k]["task"], stem);
+    EXPECT_EQ(t["rows"][k]["pair"][0], q["a"]);
+    EXPECT_EQ(t["rows"][k]["pair"][1], q["b"]);
+    // The demonstration is copied, byte for byte.
+    EXPECT_EQ(slurp(fs::path(table1_) / "demos" / (stem + ".demo")),
+              slurp(fs::path(all_) / "trials" / "0" / "demos" / (stem + ".demo")));
+    for (const auto& [c, v] : t["rows"][k]["demonstrated"].items())
+      EXPECT_GE(v.get<double>(), 0.0) << c;
+    check_evaluation(header["demonstrations"][k]["evaluation"], objects);
+    // The volumes are those the active run measured (voxel features of the same path).
+    for (const auto& [name, v] : q["features"].items()) {
+      EXPECT_NEAR(header["demonstrations"][k]["evaluation"]["volumes_m3"][name].get<double>(),
+                  v.get<double>(), 1e-9)
+          << stem << " " << name;
+    }
+  }
+  EXPECT_EQ(header["sensitivities"], active["sensitivities"]);
+  const json trials = json::parse(slurp(fs::path(table1_) / "trials.json"));
+  EXPECT_EQ(trials["trials"].size(), 2 * 2 * active["questions"].size());  // trials x budgets
+  for (const auto& r : trials["trials"]) {
+    if (r["status"] == "solved") check_evaluation(r["evaluation"], objects);
+  }
+  // --tasks selects among the run's tasks; refusals name the file.
+  const std::string first = t["rows"][0]["task"];
+  const RunResult one =
+      run("experiment table1 --from-active '" + all_ + "/trials/0' --tasks " + first +
+          " --trials 1 --time 60 --iterations 5 --no-pictures --out '" + scratch() + "/t1-one'");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_EQ(json::parse(slurp(fs::path(scratch()) / "t1-one" / "table1.json"))["rows"].size(), 1u);
+  const RunResult none = run("experiment table1 --from-active '" + scratch() + "/nothing' --out '" +
+                             scratch() + "/t1-none'");
+  EXPECT_EQ(none.exit_code, 3);
+  EXPECT_NE(none.err.find("active.json"), std::string::npos) << none.err;
+  // A run folder whose demonstration is missing.
+  const fs::path broken = fs::path(scratch()) / "broken-active";
+  fs::copy(fs::path(all_) / "trials" / "0", broken, fs::copy_options::recursive);
+  const fs::path gone = broken / "demos" / (first + ".demo");
+  fs::remove(gone);
+  const RunResult missing = run("experiment table1 --from-active '" + broken.string() +
+                                "' --out '" + scratch() + "/t1-missing'");
+  EXPECT_EQ(missing.exit_code, 3);
+  EXPECT_NE(missing.err.find(gone.filename().string()), std::string::npos) << missing.err;
+  // A truncated (incomplete) demonstration.
+  const std::string text = slurp(fs::path(all_) / "trials" / "0" / "demos" / (first + ".demo"));
+  std::ofstream(gone, std::ios::binary) << text.substr(0, text.size() / 2);
+  const RunResult cut = run("experiment table1 --from-active '" + broken.string() + "' --out '" +
+                            scratch() + "/t1-cut'");
+  EXPECT_EQ(cut.exit_code, 3);
+  EXPECT_NE(cut.err.find(gone.filename().string()), std::string::npos) << cut.err;
+}
+
 TEST(Experiment, PlanarTable2WithLearnedSensitivities) {
   const std::string dir = scratch() + "/planar";
   const RunResult r =
@@ -213,7 +396,6 @@ TEST(Experiment, PlanarTable2WithLearnedSensitivities) {
 }
 
 TEST(Experiment, BadArgumentsExitWithUsageOrInputCodes) {
-  EXPECT_EQ(run("experiment active --out '" + scratch() + "/a'").exit_code, 2);
   EXPECT_EQ(run("experiment generalize --out '" + scratch() + "/g'").exit_code, 2);
   EXPECT_EQ(run("experiment nosuch --out '" + scratch() + "/n'").exit_code, 2);
   EXPECT_EQ(run("experiment table1 --shard 2/2 --out '" + scratch() + "/s'").exit_code, 2);
