@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -57,6 +58,7 @@ struct ExperimentOptions {
   bool videos = false;
   bool pictures = true;
   bool conservative = false;  // active: ask every adjacent pair once
+  double offset = 0.01;       // generalize: target offset (m)
   bool time_given = false;    // --time on the command line (active's default differs)
 };
 
@@ -706,6 +708,256 @@ cv::Mat active_plot(const json& header, const json& rows) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The generalize experiment (seed Fig. 6): rows per variant (sensitivities), task, scenario
+// (offset target or obstacle) and trial.
+
+std::vector<const json*> scenario_rows(const json& rows, const std::string& variant,
+                                       const std::string& task, const std::string& scenario,
+                                       bool solved_only) {
+  std::vector<const json*> out;
+  for (const auto& r : rows) {
+    if (r["variant"] == variant && r["task"] == task && r["scenario"] == scenario &&
+        (!solved_only || r["status"] == "solved"))
+      out.push_back(&r);
+  }
+  return out;
+}
+
+Tables table_generalize(const json& header, const json& rows) {
+  const auto variants = variants_of(header);
+  std::vector<std::string> labels = header["class_labels"];
+  Tables t;
+  std::ostringstream csv, md;
+  csv << "task,scenario,available,demo_class";
+  for (const auto& c : labels) csv << ",demo_" << c;
+  for (const auto& v : variants) {
+    csv << "," << v.id << "_trials," << v.id << "_solved," << v.id << "_valid," << v.id
+        << "_same_behaviour," << v.id << "_deformed";
+    for (const auto& c : labels)
+      csv << "," << v.id << "_" << c << "_mean," << v.id << "_" << c << "_std";
+    csv << "," << v.id << "_total_mean," << v.id << "_total_std";
+  }
+  csv << "\n";
+  md << "| task | scenario | demonstration";
+  for (const auto& v : variants) md << " | " << v.label;
+  md << " |\n|---|---|---";
+  for (std::size_t k = 0; k < variants.size(); ++k) md << "|---";
+  md << "|\n";
+  json table_rows = json::array();
+  for (const auto& d : header["demonstrations"]) {
+    const std::string task = d["task"];
+    const json& g = header["generalize"][task];
+    for (const auto& sc : header["scenarios"]) {
+      const std::string id = sc["id"];
+      const json& info = g[id];
+      const bool available = info["available"];
+      csv << task << "," << id << "," << (available ? "true" : "false") << ","
+          << d["deformed_class"].get<std::string>();
+      for (const auto& c : labels) csv << "," << fmt(d["evaluation"]["class_cost"][c]);
+      md << "| " << task << " | " << id << " | deforms " << d["deformed_class"].get<std::string>();
+      for (const auto& c : labels) md << ", " << c << " " << fmt(d["evaluation"]["class_cost"][c]);
+      json entry = {{"task", task},
+                    {"scenario", id},
+                    {"available", available},
+                    {"demonstrated", d["evaluation"]["class_cost"]},
+                    {"demonstrated_class", d["deformed_class"]},
+                    {"planned", json::object()}};
+      if (!available) entry["note"] = info["note"];
+      for (const auto& v : variants) {
+        const auto all = scenario_rows(rows, v.id, task, id, false);
+        const auto solved = scenario_rows(rows, v.id, task, id, true);
+        int valid = 0, same = 0;
+        std::map<std::string, int> deformed;
+        for (const json* r : solved) {
+          valid += (*r)["evaluation"]["valid"].get<bool>() ? 1 : 0;
+          same += (*r)["same_behaviour"].get<bool>() ? 1 : 0;
+          ++deformed[(*r)["deformed_class"].get<std::string>()];
+        }
+        std::string deformed_text;
+        for (const auto& [c, n] : deformed)
+          deformed_text += (deformed_text.empty() ? "" : " ") + c + ":" + std::to_string(n);
+        csv << "," << all.size() << "," << solved.size() << "," << valid << "," << same << ","
+            << deformed_text;
+        md << " | ";
+        if (!available) {
+          md << "n/a";
+        } else {
+          md << solved.size() << "/" << all.size() << " solved, " << valid << " valid, " << same
+             << " same behaviour; deforms " << (deformed_text.empty() ? "-" : deformed_text);
+        }
+        json per_class = json::object();
+        for (const auto& c : labels) {
+          const auto [m, s] = mean_std(column(solved, "class_cost_flat", c));
+          csv << "," << fmt(m) << "," << fmt(s);
+          if (!solved.empty()) md << "; " << c << " " << fmt(m) << " [" << fmt(s) << "]";
+          per_class[c] = {{"mean", m}, {"std", s}};
+        }
+        const auto [tm, ts] = mean_std(totals(solved));
+        csv << "," << fmt(tm) << "," << fmt(ts);
+        entry["planned"][v.id] = {{"trials", all.size()},
+                                  {"solved", solved.size()},
+                                  {"valid", valid},
+                                  {"same_behaviour", same},
+                                  {"deformed_class", deformed},
+                                  {"class_cost", per_class},
+                                  {"total", {{"mean", tm}, {"std", ts}}}};
+      }
+      csv << "\n";
+      md << " |\n";
+      table_rows.push_back(entry);
+    }
+  }
+  t.csv = csv.str();
+  t.markdown = md.str();
+  t.table = {{"format", "sensei-table"},
+             {"version", kFormatVersion},
+             {"table", "generalize"},
+             {"units", "cost under the ground truth, S x m^3"},
+             {"class_labels", labels},
+             {"variants", header["variants"]},
+             {"scenarios", header["scenarios"]},
+             {"rows", table_rows}};
+  return t;
+}
+
+std::string generalize_trials_csv(const json& header, const json& rows) {
+  std::vector<std::string> objects;
+  for (const auto& o : header["objects"]) objects.push_back(o["name"]);
+  std::vector<std::string> labels = header["class_labels"];
+  std::ostringstream csv;
+  csv << "variant,task,scenario,trial,seed,status,valid,deformed_class,same_behaviour";
+  for (const auto& o : objects) csv << ",V_" << o;
+  for (const auto& c : labels) csv << ",cost_" << c;
+  csv << ",true_cost\n";
+  for (const auto& r : rows) {
+    const bool solved = r["status"] == "solved";
+    csv << r["variant"].get<std::string>() << "," << r["task"].get<std::string>() << ","
+        << r["scenario"].get<std::string>() << "," << r["trial"].get<int>() << ","
+        << r["seed"].get<std::uint32_t>() << "," << r["status"].get<std::string>() << ",";
+    if (solved) {
+      csv << (r["evaluation"]["valid"].get<bool>() ? "true" : "false") << ","
+          << r["deformed_class"].get<std::string>() << ","
+          << (r["same_behaviour"].get<bool>() ? "true" : "false");
+    } else {
+      csv << ",,";
+    }
+    for (const auto& o : objects) csv << "," << (solved ? fmt(r["volumes_flat"][o]) : "");
+    for (const auto& c : labels) csv << "," << (solved ? fmt(r["class_cost_flat"][c]) : "");
+    csv << "," << (solved ? fmt(r["evaluation"]["total"]) : "") << "\n";
+  }
+  return csv.str();
+}
+
+// Per task and scenario one group of stacked per-class bars: the demonstration, then each
+// variant's mean over solved trials.
+cv::Mat generalize_bar_plot(const json& header, const json& rows) {
+  const auto variants = variants_of(header);
+  std::vector<std::string> labels = header["class_labels"];
+  const json& colors = header["class_colors"];
+  struct Group {
+    std::string name;
+    std::vector<std::vector<double>> bars;
+  };
+  std::vector<Group> groups;
+  double full = 1e-12;
+  for (const auto& d : header["demonstrations"]) {
+    for (const auto& sc : header["scenarios"]) {
+      Group g;
+      g.name = d["task"].get<std::string>() + " " + sc["id"].get<std::string>();
+      std::vector<double> dv;
+      for (const auto& c : labels) dv.push_back(d["evaluation"]["class_cost"][c]);
+      g.bars.push_back(dv);
+      for (const auto& v : variants) {
+        const auto solved = scenario_rows(rows, v.id, d["task"], sc["id"], true);
+        std::vector<double> pv;
+        for (const auto& c : labels)
+          pv.push_back(mean_std(column(solved, "class_cost_flat", c)).first);
+        g.bars.push_back(pv);
+      }
+      for (const auto& b : g.bars) {
+        double s = 0.0;
+        for (double x : b) s += x;
+        full = std::max(full, s);
+      }
+      groups.push_back(g);
+    }
+  }
+  const int bar = 18, gap = 12, group = static_cast<int>(variants.size() + 1) * bar + gap;
+  const int left = 70, top = 40, height = 300;
+  const int width = left + static_cast<int>(groups.size()) * group + 40;
+  cv::Mat m(top + height + 150, std::max(width, 760), CV_8UC3, cv::Scalar(255, 255, 255));
+  text(m, "cost under the ground truth per class (S x m^3), scale 0 .. " + fmt(full), {10, 22});
+  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
+    const int x0 = left + 10 + static_cast<int>(gi) * group;
+    for (std::size_t b = 0; b < groups[gi].bars.size(); ++b) {
+      double base = 0.0;
+      const int x = x0 + static_cast<int>(b) * bar;
+      for (std::size_t c = 0; c < labels.size(); ++c) {
+        const double v = groups[gi].bars[b][c];
+        const int y1 = top + height - static_cast<int>(std::lround(height * base / full));
+        const int y2 = top + height - static_cast<int>(std::lround(height * (base + v) / full));
+        if (y1 > y2)
+          cv::rectangle(m, {x + 1, y2}, {x + bar - 2, y1}, bgr(colors[labels[c]]), cv::FILLED);
+        base += v;
+      }
+      cv::rectangle(m, {x + 1, top + height - static_cast<int>(std::lround(height * base / full))},
+                    {x + bar - 2, top + height},
+                    b == 0 ? cv::Scalar(0, 0, 0) : cv::Scalar(90, 90, 90), 1);
+      text(m, b == 0 ? "D" : std::to_string(b), {x + 4, top + height + 14}, 0.35);
+    }
+    // The group's name, rotated: drawn into a strip and turned.
+    cv::Mat strip(16, 110, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::putText(strip, groups[gi].name.substr(groups[gi].name.find('-') + 1), {0, 12},
+                cv::FONT_HERSHEY_SIMPLEX, 0.32, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+    cv::Mat turned;
+    cv::rotate(strip, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
+    const int tx = x0 + group / 2 - 8, ty = top + height + 20;
+    if (tx + turned.cols <= m.cols && ty + turned.rows <= m.rows)
+      turned.copyTo(m(cv::Rect(tx, ty, turned.cols, turned.rows)));
+  }
+  int x = left;
+  const int ly = top + height + 135;
+  for (const auto& c : labels) {
+    cv::rectangle(m, {x, ly - 12}, {x + 14, ly + 2}, bgr(colors[c]), cv::FILLED);
+    text(m, c, {x + 18, ly});
+    x += 50;
+  }
+  std::string legend = "D demonstration";
+  for (std::size_t k = 0; k < variants.size(); ++k)
+    legend += ", " + std::to_string(k + 1) + " " + variants[k].label;
+  text(m, legend, {x + 10, ly}, 0.38);
+  return m;
+}
+
+// Sorts rows (or timing rows) into one run's order: trial, then variant, then task, then
+// scenario (generalize), each in the header's order; rows without variants or tasks (active) by
+// trial alone.
+template <class Rows>
+void sort_rows(const json& header, Rows& rows) {
+  std::vector<std::string> variant_order, task_order, scenario_order;
+  if (header["settings"].contains("tasks"))
+    task_order = header["settings"]["tasks"].get<std::vector<std::string>>();
+  if (header.contains("variants")) {
+    for (const auto& v : header["variants"]) variant_order.push_back(v["id"]);
+  }
+  if (header.contains("scenarios")) {
+    for (const auto& v : header["scenarios"]) scenario_order.push_back(v["id"]);
+  }
+  auto index_in = [](const std::vector<std::string>& order, const json& r, const char* field) {
+    if (!r.contains(field)) return std::ptrdiff_t{0};
+    return std::find(order.begin(), order.end(), r[field].template get<std::string>()) -
+           order.begin();
+  };
+  auto key = [&](const json& r) {
+    return std::make_tuple(r["trial"].template get<int>(), index_in(variant_order, r, "variant"),
+                           index_in(task_order, r, "task"),
+                           index_in(scenario_order, r, "scenario"));
+  };
+  std::stable_sort(rows.begin(), rows.end(),
+                   [&](const json& a, const json& b) { return key(a) < key(b); });
+}
+
+// ---------------------------------------------------------------------------------------------
 // Writing a directory's outputs from its header, rows and timing.
 
 void write_json(const fs::path& file, const json& j) {
@@ -726,6 +978,13 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
     csvs.push_back({table_name + ".csv", t.csv});
     trials_text = trials_csv(header, rows);
     if (t1) plots.push_back({"class_costs.png", class_bar_plot(header, rows)});
+    plots.push_back({"cost_vs_time.png", cost_time_plot(timing)});
+  } else if (experiment == "generalize") {
+    t = table_generalize(header, rows);
+    table_name = "generalize";
+    csvs.push_back({"generalize.csv", t.csv});
+    trials_text = generalize_trials_csv(header, rows);
+    plots.push_back({"class_costs.png", generalize_bar_plot(header, rows)});
     plots.push_back({"cost_vs_time.png", cost_time_plot(timing)});
   } else if (experiment == "active") {
     t = table_active(header, rows);
@@ -795,12 +1054,51 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
     engine::write_file_atomically((dir / "report.md").string(), md.str());
     return;
   }
-  md << "\n## "
-     << (experiment == "table1"
-             ? "Table 1 (costs under the ground truth, S x m^3; mean [std] over solved trials)"
-             : "Table 2 (deformation V_i in m^3; plans mean [std] over solved trials)")
-     << "\n\n"
-     << t.markdown << "\n";
+  if (experiment == "generalize") {
+    const std::string cm = fmt(100 * header["settings"]["offset_m"].get<double>());
+    md << "\n## Generalisation (seed Fig. 6)\n\n"
+       << "Per demonstrated task and scenario, plans with the recovered sensitivities and, as the "
+          "baseline, with uniform ones (every S = 1), both under the same budget.\n\n"
+       << "- `offset_u+`, `offset_u-`, `offset_v+`, `offset_v-`: the task with its target moved "
+       << cm
+       << " cm along u or v, the unit vectors perpendicular to the insertion direction d (from "
+          "the probe tip at the task's start to the demonstrated target): u = d x z (horizontal), "
+          "v = d x u. Start, tolerance and collision planes are the task's; an offset that leaves "
+          "the workspace or the funnel (a collision plane closer than a voxel) is not planned "
+          "(n/a).\n"
+       << "- `obstacle`: the demonstrated target with a rigid cube added to a copy of the scene "
+          "(its own voxel model and cost), centred on the demonstration's tip path at the point of "
+          "its middle half (25% to 75% of the path's length) farthest from all material (bounding "
+          "boxes), from the probe at the start and from the target's tolerance ball; half edge = "
+          "half that distance, at most 3 cm, so start and target stay free. The demonstration "
+          "then overlaps it (invalid). `valid` counts plans that do not overlap rigid material in "
+          "the scene they were planned in.\n"
+       << "- `same behaviour`: the plan deforms the same class as the demonstration or a cheaper "
+          "one (class ranks by the ground truth); `deforms` is the most sensitive class a plan "
+          "deforms at all (\"none\": no voxel displaced).\n\n";
+    md << "| task | u | v | obstacle centre (m) | edge (m) | at path fraction | demonstration "
+          "blocked |\n|---|---|---|---|---|---|---|\n";
+    for (const auto& [task, g] : header["generalize"].items()) {
+      const json& ob = g["obstacle"];
+      md << "| " << task << " | " << g["u"].dump() << " | " << g["v"].dump() << " | "
+         << (ob.contains("centre") ? ob["centre"].dump() : "-") << " | "
+         << (ob.contains("size_m") ? fmt(ob["size_m"]) : "-") << " | "
+         << (ob.contains("path_fraction") ? fmt(ob["path_fraction"]) : "-") << " | "
+         << (ob.contains("demonstration_valid")
+                 ? (ob["demonstration_valid"].get<bool>() ? "no" : "yes")
+                 : std::string("-"))
+         << (ob.contains("note") ? " (" + ob["note"].get<std::string>() + ")" : "") << " |\n";
+    }
+    md << "\n## Results (costs under the ground truth, S x m^3; mean [std] over solved trials)\n\n"
+       << t.markdown << "\n";
+  } else {
+    md << "\n## "
+       << (experiment == "table1"
+               ? "Table 1 (costs under the ground truth, S x m^3; mean [std] over solved trials)"
+               : "Table 2 (deformation V_i in m^3; plans mean [std] over solved trials)")
+       << "\n\n"
+       << t.markdown << "\n";
+  }
   md << "## Planning time\n\n| variant | trials | mean time (s) | mean iterations "
         "|\n|---|---|---|---|\n";
   for (const auto& v : variants_of(header)) {
@@ -817,7 +1115,7 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
   md << "\nFiles: `" << table_name << ".csv`, `" << table_name
      << ".json`, `trials.csv`, "
         "`trials.json`, `timing.json`, `cost_vs_time.png`"
-     << (experiment == "table1" ? ", `class_costs.png`" : "")
+     << (experiment != "planar" ? ", `class_costs.png`" : "")
      << ", `demos/`, `plans/`, `compare/` (docs/formats.md, \"Experiment directory\").\n";
   engine::write_file_atomically((dir / "report.md").string(), md.str());
 }
@@ -979,6 +1277,289 @@ DemonstrationSet scripted_demonstrations(const std::vector<std::string>& names,
   return set;
 }
 
+// A planning variant: its sensitivities and budget.
+struct PlanVariant {
+  std::string id, label;
+  double time;
+  unsigned iterations;
+  std::vector<double> sensitivities;
+};
+
+// ---------------------------------------------------------------------------------------------
+// `experiment generalize`: offset targets and a blocking obstacle (seed Fig. 6).
+
+// Distance (m) from `p` to the segment a-b.
+double segment_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                        const Eigen::Vector3d& b) {
+  const Eigen::Vector3d ab = b - a;
+  const double t = std::clamp((p - a).dot(ab) / std::max(ab.squaredNorm(), 1e-300), 0.0, 1.0);
+  return (p - (a + t * ab)).norm();
+}
+
+struct ObstaclePlacement {
+  bool ok = false;
+  std::string note;
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  double half = 0.0;      // half edge of the cube (m)
+  double fraction = 0.0;  // where on the demonstration's tip path (arc length fraction)
+};
+
+// A cube obstacle centred on the demonstration's tip path, in its middle half (arc length 25% to
+// 75%) where the tip is in free space: the point there farthest from all material (bounding
+// boxes of the scene's bodies, a conservative distance), from the probe at the start and from the
+// target's tolerance ball; half edge = half that distance (so even its corners keep clear), at
+// most 3 cm, small enough that the probe can pass it inside the task's funnel, and at least
+// two voxels.
+ObstaclePlacement place_obstacle(const engine::Scene& scene, const engine::DemonstrationTask& task,
+                                 const std::vector<engine::Pose>& demo) {
+  ObstaclePlacement best;
+  const auto* probe = std::get_if<engine::CylinderProbe>(&scene.probe);
+  if (!probe) {
+    best.note = "only the cylinder probe (cube6) has an obstacle scenario";
+    return best;
+  }
+  std::vector<Eigen::Vector3d> tips;
+  std::vector<double> arc = {0.0};
+  for (const auto& p : demo) {
+    tips.push_back(engine::probe_tip(scene, p));
+    if (tips.size() > 1) arc.push_back(arc.back() + (tips.back() - tips[tips.size() - 2]).norm());
+  }
+  const Eigen::Vector3d start_tip = engine::probe_tip(scene, task.start);
+  const Eigen::Vector3d start_tail = 2.0 * task.start.position - start_tip;
+  const double length = arc.back();
+  if (length <= 0.0) {
+    best.note = "the demonstration does not move";
+    return best;
+  }
+  double best_score = -1.0;
+  for (int pass = 0; pass < 2 && best_score < 4.0 * scene.voxel_size; ++pass) {
+    for (std::size_t k = 0; k < tips.size(); ++k) {
+      const double f = arc[k] / length;
+      if (pass == 0 && (f < 0.25 || f > 0.75)) continue;
+      const Eigen::Vector3d& p = tips[k];
+      double score = segment_distance(p, start_tail, start_tip) - probe->radius;
+      score = std::min(score, (p - task.target).norm() - task.tolerance);
+      for (const auto& o : scene.objects)
+        score = std::min(score, engine::shape_bounds(o.shape, o.pose).exteriorDistance(p));
+      for (const auto& o : scene.obstacles)
+        score = std::min(score, engine::shape_bounds(o.shape, o.pose).exteriorDistance(p));
+      if (score > best_score) {
+        best_score = score;
+        best.centre = p;
+        best.fraction = f;
+      }
+    }
+  }
+  // Leave the probe a way past it inside the funnel: the planes keep the probe's tip and tail,
+  // and so its whole axis, on their allowed side; on the roomiest side (planes along the
+  // insertion direction) the axis must pass the cube's corner (h sqrt 2) by the probe's radius and
+  // two voxels.
+  const Eigen::Vector3d d = (task.target - start_tip).normalized();
+  double room = std::numeric_limits<double>::infinity();
+  bool sided = false;
+  for (const auto& plane : task.planes) {
+    if (std::abs(plane.normal.dot(d)) > 0.5) continue;  // a stop plane across the way
+    const double w = (best.centre - plane.point).dot(plane.normal);
+    room = sided ? std::max(room, w) : w;
+    sided = true;
+  }
+  best.half = std::min(0.5 * best_score, 0.03);
+  if (sided) {
+    best.half =
+        std::min(best.half, (room - probe->radius - 2.0 * scene.voxel_size) / std::sqrt(2.0));
+  }
+  if (best.half < 2.0 * scene.voxel_size) {
+    best.note = "no free point on the demonstration's tip path leaves room for an obstacle";
+    return best;
+  }
+  best.ok = true;
+  return best;
+}
+
+// The unit vectors perpendicular to the insertion direction (start tip to target): u horizontal
+// (d x z, or d x x when d is vertical), v = d x u.
+std::pair<Eigen::Vector3d, Eigen::Vector3d> perpendiculars(const engine::Scene& scene,
+                                                           const engine::DemonstrationTask& task) {
+  const Eigen::Vector3d d = (task.target - engine::probe_tip(scene, task.start)).normalized();
+  Eigen::Vector3d u = d.cross(Eigen::Vector3d::UnitZ());
+  if (u.norm() < 1e-6) u = d.cross(Eigen::Vector3d::UnitX());
+  u.normalize();
+  return {u, d.cross(u).normalized()};
+}
+
+json vec_json(const Eigen::Vector3d& v) {
+  return {v.x(), v.y(), v.z()};
+}
+
+int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine::Scene& scene,
+                   const std::vector<double>& truth, const DemonstrationSet& set,
+                   const engine::DeformationCost& cost,
+                   const std::vector<TruthEvaluation>& demo_evals,
+                   const std::vector<PlanVariant>& variants, json header,
+                   std::chrono::steady_clock::time_point t_start) {
+  const fs::path dir(o.out);
+  const double offset = o.offset;
+  struct ScenarioSpec {
+    std::string id, label;
+    int axis;  // 0 u, 1 v, -1 obstacle
+    double sign;
+  };
+  const std::vector<ScenarioSpec> specs = {
+      {"offset_u+", "target +" + fmt(100 * offset) + " cm along u", 0, 1.0},
+      {"offset_u-", "target -" + fmt(100 * offset) + " cm along u", 0, -1.0},
+      {"offset_v+", "target +" + fmt(100 * offset) + " cm along v", 1, 1.0},
+      {"offset_v-", "target -" + fmt(100 * offset) + " cm along v", 1, -1.0},
+      {"obstacle", "rigid cube on the demonstrated path", -1, 0.0}};
+  header["settings"]["offset_m"] = offset;
+  header["scenarios"] = json::array();
+  for (const auto& s : specs) header["scenarios"].push_back({{"id", s.id}, {"label", s.label}});
+  header["generalize"] = json::object();
+  for (std::size_t k = 0; k < set.tasks.size(); ++k) {
+    header["demonstrations"][k]["deformed_class"] =
+        class_rank_label(scene, truth, deformed_class_rank(scene, truth, demo_evals[k]));
+  }
+
+  json rows = json::array(), timing = json::array();
+  // Task by task (one obstacle model at a time), every trial, variant and scenario.
+  for (std::size_t k = 0; k < set.tasks.size(); ++k) {
+    const engine::DemonstrationTask& task = set.tasks[k];
+    const auto [u, v] = perpendiculars(scene, task);
+    json g = json::object();
+    g["u"] = vec_json(u);
+    g["v"] = vec_json(v);
+    std::vector<std::optional<engine::DemonstrationTask>> scenario_tasks;
+    for (const auto& s : specs) {
+      json info = {{"available", false}};
+      if (s.axis < 0) {
+        scenario_tasks.push_back(task);
+        g[s.id] = info;
+        continue;
+      }
+      engine::DemonstrationTask moved = task;
+      moved.target = task.target + s.sign * offset * (s.axis == 0 ? u : v);
+      info["target"] = vec_json(moved.target);
+      std::string why;
+      if (!scene.workspace.contains(moved.target)) why = "the offset target leaves the workspace";
+      for (const auto& p : task.planes) {
+        if ((moved.target - p.point).dot(p.normal) < scene.voxel_size)
+          why = "the offset target leaves the task's funnel (a collision plane)";
+      }
+      if (engine::target_reached(scene, moved, task.start))
+        why = "the start already reaches the offset target";
+      if (why.empty()) {
+        info["available"] = true;
+        scenario_tasks.push_back(moved);
+      } else {
+        info["note"] = why;
+        scenario_tasks.push_back(std::nullopt);
+      }
+      g[s.id] = info;
+    }
+    // The obstacle scene.
+    const ObstaclePlacement place = place_obstacle(scene, task, set.poses[k]);
+    std::unique_ptr<engine::Scene> blocked;
+    std::unique_ptr<engine::VoxelModel> blocked_model;
+    std::unique_ptr<engine::DeformationCost> blocked_cost;
+    json& oinfo = g["obstacle"];
+    if (place.ok) {
+      blocked = std::make_unique<engine::Scene>(scene);
+      engine::RigidObstacle obstacle;
+      obstacle.name = "blocker";
+      obstacle.shape = engine::BoxShape{Eigen::Vector3d::Constant(2.0 * place.half)};
+      obstacle.pose.position = place.centre;
+      obstacle.color = {0.85f, 0.1f, 0.1f};
+      blocked->obstacles.push_back(obstacle);
+      progress(task.name + ": voxelising the scene with a " + fmt(200 * place.half) +
+               " cm rigid cube at " + fmt(100 * place.fraction) +
+               "% of the demonstration's tip path");
+      blocked_model = std::make_unique<engine::VoxelModel>(*blocked);
+      blocked_cost = std::make_unique<engine::DeformationCost>(*blocked_model);
+      const bool start_free = blocked_cost->configuration(task.start).valid;
+      const bool demo_valid = evaluate_under_truth(*blocked_cost, set.poses[k], truth).valid;
+      oinfo = {{"available", start_free && !demo_valid},
+               {"centre", vec_json(place.centre)},
+               {"size_m", 2.0 * place.half},
+               {"path_fraction", place.fraction},
+               {"start_free", start_free},
+               {"demonstration_valid", demo_valid}};
+      if (!start_free) oinfo["note"] = "the obstacle overlaps the probe at the start";
+      if (demo_valid) oinfo["note"] = "the demonstration passes the obstacle (not blocked)";
+    } else {
+      oinfo = {{"available", false}, {"note", place.note}};
+    }
+    header["generalize"][task.name] = g;
+
+    for (int trial = shard.index; trial < o.trials; trial += shard.count) {
+      for (std::size_t vi = 0; vi < variants.size(); ++vi) {
+        for (std::size_t si = 0; si < specs.size(); ++si) {
+          const ScenarioSpec& s = specs[si];
+          if (!g[s.id]["available"].get<bool>()) continue;
+          const engine::DemonstrationTask& t = *scenario_tasks[si];
+          const engine::DeformationCost& c = s.axis < 0 ? *blocked_cost : cost;
+          const engine::Scene& sc = s.axis < 0 ? *blocked : scene;
+          planning::PlanSettings ps;
+          ps.time_limit = variants[vi].time;
+          ps.max_iterations = variants[vi].iterations;
+          ps.seed = trial_seed(o.seed, static_cast<int>(vi * 8 + si), static_cast<int>(k), trial);
+          const planning::PlanResult r = planning::plan(c, t, variants[vi].sensitivities, ps);
+          const bool solved = r.status == planning::PlanStatus::kSolved;
+          json row = {{"variant", variants[vi].id},
+                      {"task", task.name},
+                      {"scenario", s.id},
+                      {"trial", trial},
+                      {"seed", ps.seed},
+                      {"status", solved ? "solved" : planning::to_string(r.status)}};
+          std::string line = "trial " + std::to_string(trial) + " " + variants[vi].id + " " +
+                             task.name + " " + s.id + ": " + planning::to_string(r.status);
+          if (solved) {
+            const TruthEvaluation e = evaluate_under_truth(c, r.path.poses, truth);
+            row["evaluation"] = evaluation_json(scene, e);
+            row["volumes_flat"] = row["evaluation"]["volumes_m3"];
+            row["class_cost_flat"] = row["evaluation"]["class_cost"];
+            row["deformed_class"] =
+                class_rank_label(scene, truth, deformed_class_rank(scene, truth, e));
+            row["same_behaviour"] = same_behaviour(scene, truth, demo_evals[k], e);
+            const std::string plan_file = "plans/" + variants[vi].id + "-" + task.name + "-" +
+                                          s.id + "-" + std::to_string(trial) + ".csv";
+            row["plan"] = plan_file;
+            engine::write_file_atomically((dir / plan_file).string(), engine::format_path(r.path));
+            line += ", deforms " + row["deformed_class"].get<std::string>() + " (demonstration " +
+                    header["demonstrations"][k]["deformed_class"].get<std::string>() + ")" +
+                    (e.valid ? "" : ", INVALID");
+            if (trial == 0 && o.pictures) {
+              fs::create_directories(dir / "compare");
+              write_png(
+                  (dir / "compare" / (variants[vi].id + "-" + task.name + "-" + s.id + ".png"))
+                      .string(),
+                  comparison_picture(sc, t, set.poses[k], r.path.poses, demo_evals[k], e, "",
+                                     cv::Size(400, 300)));
+            }
+          }
+          json trace = json::array();
+          for (const auto& [ts, tc] : r.best_cost_trace) trace.push_back({ts, tc});
+          timing.push_back({{"variant", variants[vi].id},
+                            {"task", task.name},
+                            {"scenario", s.id},
+                            {"trial", trial},
+                            {"time_s", r.time},
+                            {"iterations", r.iterations},
+                            {"trace", trace}});
+          rows.push_back(row);
+          progress(line + " [" + fmt(r.time) + " s, " + std::to_string(r.iterations) +
+                   " iterations]");
+        }
+      }
+    }
+  }
+  sort_rows(header, rows);
+  sort_rows(header, timing);
+  write_outputs(dir, header, rows, timing);
+  progress("wrote " + dir.string() + "/report.md in " +
+           fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count()) +
+           " s");
+  return kExitOk;
+}
+
 // `experiment active`: trial t runs `sensei active SCENE --expert oracle` with a seed derived from
 // --seed and t into DIR/trials/t/.
 int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
@@ -1086,7 +1667,7 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
 }
 
 int run_experiment(const ExperimentOptions& o) {
-  if (o.name != "table1" && o.name != "planar" && o.name != "active") {
+  if (o.name != "table1" && o.name != "planar" && o.name != "active" && o.name != "generalize") {
     throw CLI::ValidationError(
         "NAME", "expected table1, planar, active, generalize or merge, got \"" + o.name + "\"");
   }
@@ -1096,10 +1677,13 @@ int run_experiment(const ExperimentOptions& o) {
   if (o.samples < 1) throw CLI::ValidationError("--samples", "expected at least 1");
   const Shard shard = parse_shard(o.shard);
   if (o.name == "active") return run_active_experiment(o, shard);
+  if (o.name == "generalize" && !(o.offset > 0.0))
+    throw CLI::ValidationError("--offset", "expected a positive number of metres");
   const bool table = o.name == "table1";
-  const std::string scene_name = table ? "cube6" : "planar5";
-  const double lower = table ? 0.1 : 1.0, upper = table ? 1000.0 : 200.0,
-               start = table ? 500.0 : 100.0;
+  const bool cube = o.name != "planar";  // table1 and generalize run on cube6
+  const std::string scene_name = cube ? "cube6" : "planar5";
+  const double lower = cube ? 0.1 : 1.0, upper = cube ? 1000.0 : 200.0,
+               start = cube ? 500.0 : 100.0;
   const auto t_start = std::chrono::steady_clock::now();
 
   const engine::Scene scene =
@@ -1209,12 +1793,6 @@ int run_experiment(const ExperimentOptions& o) {
   header["class_labels"] = scene.class_labels();
   header["software_version"] = kVersion;
 
-  struct PlanVariant {
-    std::string id, label;
-    double time;
-    unsigned iterations;
-    std::vector<double> sensitivities;
-  };
   std::vector<PlanVariant> variants;
   if (table) {
     for (int b = 1; b <= 2; ++b) {
@@ -1223,6 +1801,10 @@ int run_experiment(const ExperimentOptions& o) {
       variants.push_back(
           {"budget" + std::to_string(b), label, b * o.time, b * o.iterations, s_hat});
     }
+  } else if (o.name == "generalize") {
+    variants.push_back({"recovered", "recovered", o.time, o.iterations, s_hat});
+    variants.push_back({"uniform", "uniform (every S = 1)", o.time, o.iterations,
+                        std::vector<double>(scene.objects.size(), 1.0)});
   } else {
     variants.push_back({"uniform", "uniform", o.time, o.iterations,
                         std::vector<double>(scene.objects.size(), 1.0)});
@@ -1247,6 +1829,10 @@ int run_experiment(const ExperimentOptions& o) {
                                         {"reached", demos[k].reached},
                                         {"evaluation", evaluation_json(scene, e)},
                                         {"sim_volumes_m3", sim}});
+  }
+
+  if (o.name == "generalize") {
+    return run_generalize(o, shard, scene, truth, set, cost, demo_evals, variants, header, t_start);
   }
 
   // Trials.
@@ -1389,29 +1975,8 @@ int merge_directories(const std::vector<std::string>& dirs, const std::string& o
     throw InputError(dirs.front(), "shard",
                      "shards missing of " + std::to_string(count) + ": " + missing);
   }
-  // One run's order: trial, then variant, then task, then scenario (generalize); rows without
-  // variants or tasks (active) by trial alone.
-  std::vector<std::string> variant_order, task_order, scenario_order;
-  if (header["settings"].contains("tasks"))
-    task_order = header["settings"]["tasks"].get<std::vector<std::string>>();
-  if (header.contains("variants")) {
-    for (const auto& v : header["variants"]) variant_order.push_back(v["id"]);
-  }
-  if (header.contains("scenarios")) {
-    for (const auto& v : header["scenarios"]) scenario_order.push_back(v["id"]);
-  }
-  auto index_in = [](const std::vector<std::string>& order, const json& r, const char* field) {
-    if (!r.contains(field)) return std::ptrdiff_t{0};
-    return std::find(order.begin(), order.end(), r[field].get<std::string>()) - order.begin();
-  };
-  auto key = [&](const json& r) {
-    return std::make_tuple(r["trial"].get<int>(), index_in(variant_order, r, "variant"),
-                           index_in(task_order, r, "task"),
-                           index_in(scenario_order, r, "scenario"));
-  };
-  auto by_key = [&](const json& a, const json& b) { return key(a) < key(b); };
-  std::sort(rows.begin(), rows.end(), by_key);
-  std::sort(timing.begin(), timing.end(), by_key);
+  sort_rows(header, rows);
+  sort_rows(header, timing);
   header["shard"] = {{"index", 0}, {"count", 1}};
   write_outputs(out, header, json(rows), json(timing));
   progress("merged " + std::to_string(dirs.size()) + " shards (" + std::to_string(rows.size()) +
@@ -1438,6 +2003,9 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
                 "Also stop each plan after this many RRT* iterations (2x for the second budget; "
                 "active: the oracle's RRT* iterations per task, default 600)");
   e->add_flag("--conservative", o->conservative, "active: ask every adjacent pair once");
+  e->add_option("--offset", o->offset,
+                "generalize: offset of the moved targets from the demonstrated one (m)")
+      ->capture_default_str();
   e->add_option("--seed", o->seed, "Seed of the run (trial seeds derive from it)")
       ->capture_default_str();
   e->add_option("--shard", o->shard, "Run every N-th trial starting at I (I/N)")
