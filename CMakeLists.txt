@@ -36,7 +36,21 @@ find_package(CLI11 REQUIRED)
 # Bullet: its CMake config lists a library Debian does not ship and gives relative paths, so use
 # pkg-config, double precision (the define and the libraries must match).
 find_package(PkgConfig REQUIRED)
-find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+# OpenCV: Debian ships OpenCVConfig.cmake only in libopencv-dev, which pulls every module (VTK
+# among them); the per-module -dev packages Sensei installs have the headers and libraries, so
+# without the config make the same imported targets (opencv_core, ...) from those files.
+find_package(OpenCV 4 QUIET COMPONENTS core imgproc imgcodecs videoio)
+if(NOT OpenCV_FOUND)
+  find_path(SENSEI_OPENCV_INCLUDE_DIR opencv2/core.hpp PATH_SUFFIXES opencv4 REQUIRED)
+  foreach(_module core imgproc imgcodecs videoio)
+    find_library(SENSEI_OPENCV_${_module}_LIBRARY opencv_${_module} REQUIRED)
+    add_library(opencv_${_module} UNKNOWN IMPORTED)
+    set_target_properties(opencv_${_module} PROPERTIES
+      IMPORTED_LOCATION "${SENSEI_OPENCV_${_module}_LIBRARY}"
+      INTERFACE_INCLUDE_DIRECTORIES "${SENSEI_OPENCV_INCLUDE_DIR}")
+  endforeach()
+  message(STATUS "OpenCV: per-module packages in ${SENSEI_OPENCV_INCLUDE_DIR} (no OpenCVConfig.cmake)")
+endif()
 pkg_check_modules(BULLET REQUIRED IMPORTED_TARGET bullet-float64)
 # Planning: OMPL ships variables, not targets (sensei_ompl wraps them). Learning: NLopt.
 find_package(ompl 1.5 REQUIRED)
