@@ -20,6 +20,7 @@
 #include "assets.hpp"
 #include "cli.hpp"
 #include "compare_command.hpp"
+#include "experts.hpp"
 #include "input_device.hpp"
 #include "learn_command.hpp"
 #include "recording.hpp"
@@ -59,6 +60,7 @@ struct ExperimentOptions {
   bool pictures = true;
   bool conservative = false;  // active: ask every adjacent pair once
   double offset = 0.01;       // generalize: target offset (m)
+  double plan_margin = -1.0;  // plans: probe margin (m; < 0 one voxel, as the oracle; 0 none)
   bool time_given = false;    // --time on the command line (active's default differs)
 };
 
@@ -1030,6 +1032,12 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
     md << "\n\n";
   }
   for (const auto& note : header["notes"]) md << "- " << note.get<std::string>() << "\n";
+  if (header["settings"].value("plan_margin_m", 0.0) > 0.0) {
+    md << "\nPlans keep the oracle's margin: RRT* plans with the cylinder probe "
+       << fmt(1000 * header["settings"]["plan_margin_m"].get<double>())
+       << " mm thicker (`--plan-margin`); demonstrations and plans are measured with the true "
+          "probe.\n\n";
+  }
   if (experiment == "active") {
     md << "\n## Active learning (seed Sec. 5.2)\n\nEach trial is `sensei active "
        << header["scene"].get<std::string>() << " --expert oracle --seed SEED --samples "
@@ -1393,7 +1401,7 @@ json vec_json(const Eigen::Vector3d& v) {
 
 int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine::Scene& scene,
                    const std::vector<double>& truth, const DemonstrationSet& set,
-                   const engine::DeformationCost& cost,
+                   const engine::DeformationCost& cost, const engine::DeformationCost& plan_cost,
                    const std::vector<TruthEvaluation>& demo_evals,
                    const std::vector<PlanVariant>& variants, json header,
                    std::chrono::steady_clock::time_point t_start) {
@@ -1460,6 +1468,7 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
     std::unique_ptr<engine::Scene> blocked;
     std::unique_ptr<engine::VoxelModel> blocked_model;
     std::unique_ptr<engine::DeformationCost> blocked_cost;
+    std::unique_ptr<MarginPlanningModel> blocked_margin;
     json& oinfo = g["obstacle"];
     if (place.ok) {
       blocked = std::make_unique<engine::Scene>(scene);
@@ -1474,6 +1483,8 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
                "% of the demonstration's tip path");
       blocked_model = std::make_unique<engine::VoxelModel>(*blocked);
       blocked_cost = std::make_unique<engine::DeformationCost>(*blocked_model);
+      blocked_margin =
+          std::make_unique<MarginPlanningModel>(*blocked_cost, o.plan_margin, "--plan-margin");
       const bool start_free = blocked_cost->configuration(task.start).valid;
       const bool demo_valid = evaluate_under_truth(*blocked_cost, set.poses[k], truth).valid;
       oinfo = {{"available", start_free && !demo_valid},
@@ -1496,12 +1507,13 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
           if (!g[s.id]["available"].get<bool>()) continue;
           const engine::DemonstrationTask& t = *scenario_tasks[si];
           const engine::DeformationCost& c = s.axis < 0 ? *blocked_cost : cost;
+          const engine::DeformationCost& pc = s.axis < 0 ? blocked_margin->cost() : plan_cost;
           const engine::Scene& sc = s.axis < 0 ? *blocked : scene;
           planning::PlanSettings ps;
           ps.time_limit = variants[vi].time;
           ps.max_iterations = variants[vi].iterations;
           ps.seed = trial_seed(o.seed, static_cast<int>(vi * 8 + si), static_cast<int>(k), trial);
-          const planning::PlanResult r = planning::plan(c, t, variants[vi].sensitivities, ps);
+          const planning::PlanResult r = planning::plan(pc, t, variants[vi].sensitivities, ps);
           const bool solved = r.status == planning::PlanStatus::kSolved;
           json row = {{"variant", variants[vi].id},
                       {"task", task.name},
@@ -1761,6 +1773,9 @@ int run_experiment(const ExperimentOptions& o) {
   progress("building the voxel model of " + scene.name);
   const engine::VoxelModel model(scene);
   const engine::DeformationCost cost(model);
+  // Plans keep the oracle's margin (a thicker cylinder probe; planar probes have none) and are
+  // evaluated with the true probe, as the demonstrations are.
+  const MarginPlanningModel margin_model(cost, o.plan_margin, "--plan-margin");
 
   // Header.
   json header;
@@ -1770,6 +1785,7 @@ int run_experiment(const ExperimentOptions& o) {
   header["scene"] = scene.name;
   header["settings"] = {{"trials", o.trials}, {"time_s", o.time},    {"iterations", o.iterations},
                         {"seed", o.seed},     {"tasks", task_names}, {"samples", o.samples}};
+  header["settings"]["plan_margin_m"] = margin_model.margin();
   header["shard"] = {{"index", shard.index}, {"count", shard.count}};
   header["sensitivities_source"] = source;
   header["demonstrations_source"] =
@@ -1832,7 +1848,8 @@ int run_experiment(const ExperimentOptions& o) {
   }
 
   if (o.name == "generalize") {
-    return run_generalize(o, shard, scene, truth, set, cost, demo_evals, variants, header, t_start);
+    return run_generalize(o, shard, scene, truth, set, cost, margin_model.cost(), demo_evals,
+                          variants, header, t_start);
   }
 
   // Trials.
@@ -1847,7 +1864,7 @@ int run_experiment(const ExperimentOptions& o) {
         ps.max_iterations = variants[v].iterations;
         ps.seed = trial_seed(o.seed, static_cast<int>(v), static_cast<int>(k), trial);
         const planning::PlanResult r =
-            planning::plan(cost, tasks[k], variants[v].sensitivities, ps);
+            planning::plan(margin_model.cost(), tasks[k], variants[v].sensitivities, ps);
         const bool solved = r.status == planning::PlanStatus::kSolved;
         json row = {{"variant", variants[v].id},
                     {"task", tasks[k].name},
@@ -1989,9 +2006,8 @@ int merge_directories(const std::vector<std::string>& dirs, const std::string& o
 void add_experiment_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<ExperimentOptions>();
   CLI::App* e = parent.add_subcommand(
-      "experiment",
-      "The seed's experiments (table1, planar; active, generalize not yet) and merge");
-  e->add_option("NAME", o->name, "table1, planar (active, generalize: not yet available)");
+      "experiment", "The seed's experiments (table1, active, generalize, planar) and merge");
+  e->add_option("NAME", o->name, "table1, active, generalize or planar");
   e->add_option("--trials", o->trials, "Planning trials per task and budget")
       ->capture_default_str();
   CLI::Option* time_option =
@@ -2005,6 +2021,10 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
   e->add_flag("--conservative", o->conservative, "active: ask every adjacent pair once");
   e->add_option("--offset", o->offset,
                 "generalize: offset of the moved targets from the demonstrated one (m)")
+      ->capture_default_str();
+  e->add_option("--plan-margin", o->plan_margin,
+                "Plans: cylinder probe margin in m (< 0: one voxel, as the oracle's "
+                "demonstrations; 0: the true probe); plans are evaluated with the true probe")
       ->capture_default_str();
   e->add_option("--seed", o->seed, "Seed of the run (trial seeds derive from it)")
       ->capture_default_str();

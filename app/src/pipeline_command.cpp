@@ -184,6 +184,9 @@ int run_pipeline(const PipelineOptions& o) {
   }
   const engine::VoxelModel model(scene);
   const engine::DeformationCost cost(model);
+  // Planned with the oracle's margin (a thicker probe), evaluated with the true probe.
+  const MarginPlanningModel margin_model(cost, o.plan_margin, "--plan-margin");
+  const engine::DeformationCost& plan_cost = margin_model.cost();
   const double setup_seconds = active_wall - s_tasks - s_expert - s_learning + seconds_since(t0);
 
   // [2/4] A plan of every demonstrated task under the learned sensitivities.
@@ -209,7 +212,7 @@ int run_pipeline(const PipelineOptions& o) {
         static_cast<std::uint32_t>(question_seed(o.seed ^ 0x706c616eULL /* "plan" */, k + 1));
     settings.seed = seed == 0 ? 1 : seed;
     const auto tp = Clock::now();
-    t.plan = planning::plan(cost, t.task, s_plan, settings);
+    t.plan = planning::plan(plan_cost, t.task, s_plan, settings);
     t.plan_seconds = seconds_since(tp);
     t.solved = t.plan.status == planning::PlanStatus::kSolved;
     if (t.solved) {
@@ -323,7 +326,9 @@ int run_pipeline(const PipelineOptions& o) {
   r << "# sensei demo: " << scene.name << " with the oracle expert\n\n"
     << "Seed " << o.seed << "; oracle " << o.plan_iterations << " RRT* iterations per "
     << "demonstration; learning " << o.samples << " samples per demonstration; plans "
-    << o.iterations << " RRT* iterations per task under the learned sensitivities. "
+    << o.iterations << " RRT* iterations per task under the learned sensitivities, planned "
+    << "with the probe " << num(1000 * margin_model.margin()) << " mm thicker (the oracle's "
+    << "margin; evaluated with the true probe). "
     << "Result: **" << (ok ? "ok" : "NOT ok") << "**";
   for (const auto& p : problems) r << "; " << p.get<std::string>();
   r << ".\n\n## Sensitivities\n\n"
@@ -425,6 +430,7 @@ int run_pipeline(const PipelineOptions& o) {
                           {"plan_time", o.plan_time},
                           {"samples", o.samples},
                           {"iterations", o.iterations},
+                          {"plan_margin_m", margin_model.margin()},
                           {"time", o.time},
                           {"min_voxels", o.min_voxels},
                           {"threads", o.threads}}},
@@ -508,6 +514,9 @@ void add_pipeline_command(CLI::App& parent, int& exit_code) {
   c->add_option("--time", o->time, "Plans: RRT* seconds per task at most (a safety net)")
       ->capture_default_str()
       ->check(positive_seconds());
+  c->add_option("--plan-margin", o->plan_margin,
+                "Plans: probe margin in m (< 0: one voxel, as the oracle; 0: the true probe)")
+      ->capture_default_str();
   c->add_option("--threads", o->threads, "Plans at once (0: one per core); the same plans on any")
       ->capture_default_str()
       ->check(whole_number(0));

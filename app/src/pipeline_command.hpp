@@ -21,7 +21,12 @@ struct PipelineOptions {
   int samples = 100;                ///< noisy samples per demonstration for learning (>= 1)
   unsigned iterations = 600;        ///< plans: RRT* iterations per task (>= 1)
   double time = 600.0;              ///< plans: RRT* seconds per task at most (> 0), a safety net
-  int threads = 0;                  ///< plans at once (0: one per core); the plans are the same
+  /// Plans: the cylinder probe is planned as this much thicker (m; < 0: one voxel, the oracle's
+  /// default margin; 0: the true probe). The plans are always evaluated with the true probe. With
+  /// the true probe the cheapest cube6 plan threads the 1 cm seams and deforms nothing, so every
+  /// comparison would be a trivial tie; with the oracle's margin it must choose a face to push.
+  double plan_margin = -1.0;
+  int threads = 0;  ///< plans at once (0: one per core); the plans are the same
   /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
   /// many voxel volumes (scene voxel_size^3) in total.
   double min_voxels = 0.5;

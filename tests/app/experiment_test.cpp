@@ -37,24 +37,25 @@ const std::string kTable1 =
     "--sensitivities truth --no-pictures";
 
 // One unsharded run and its two shards merged, shared by the tests below.
-class Table1Runs : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    all_ = scratch() + "/t1-all";
-    merged_ = scratch() + "/t1-merged";
-    const RunResult a = run(kTable1 + " --out '" + all_ + "'");
-    ASSERT_EQ(a.exit_code, 0) << a.err;
-    const RunResult s0 = run(kTable1 + " --shard 0/2 --out '" + all_ + "-s0'");
-    ASSERT_EQ(s0.exit_code, 0) << s0.err;
-    const RunResult s1 = run(kTable1 + " --shard 1/2 --out '" + all_ + "-s1'");
-    ASSERT_EQ(s1.exit_code, 0) << s1.err;
-    const RunResult m =
-        run("experiment merge '" + all_ + "-s1' '" + all_ + "-s0' --out '" + merged_ + "'");
-    ASSERT_EQ(m.exit_code, 0) << m.err;
-  }
-  static std::string all_, merged_;
-};
-std::string Table1Runs::all_, Table1Runs::merged_;
+// ctest runs each TEST in its own process, so the runs are made once, in one TEST, and checked by
+// the functions below.
+namespace table1_runs {
+std::string all_, merged_;
+void set_up() {
+  all_ = scratch() + "/t1-all";
+  merged_ = scratch() + "/t1-merged";
+  const RunResult a = run(kTable1 + " --out '" + all_ + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const RunResult s0 = run(kTable1 + " --shard 0/2 --out '" + all_ + "-s0'");
+  ASSERT_EQ(s0.exit_code, 0) << s0.err;
+  const RunResult s1 = run(kTable1 + " --shard 1/2 --out '" + all_ + "-s1'");
+  ASSERT_EQ(s1.exit_code, 0) << s1.err;
+  const RunResult m =
+      run("experiment merge '" + all_ + "-s1' '" + all_ + "-s0' --out '" + merged_ + "'");
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+}
+
+}  // namespace table1_runs
 
 // An evaluation's invariants: costs >= 0, cost = S x V per object, per-class sums = per-object
 // sums = the total. `objects`: name -> (class, truth).
@@ -84,7 +85,9 @@ std::map<std::string, std::pair<std::string, double>> objects_of(const json& hea
   return objects;
 }
 
-TEST_F(Table1Runs, TablesHaveOneRowPerTaskAndConsistentNonNegativeCosts) {
+namespace table1_runs {
+
+void TablesHaveOneRowPerTaskAndConsistentNonNegativeCosts() {
   const json t = json::parse(slurp(fs::path(all_) / "table1.json"));
   ASSERT_EQ(t["rows"].size(), 1u);
   const json& row = t["rows"][0];
@@ -147,7 +150,7 @@ TEST_F(Table1Runs, TablesHaveOneRowPerTaskAndConsistentNonNegativeCosts) {
   }
 }
 
-TEST_F(Table1Runs, MergedShardsGiveExactlyTheUnshardedTables) {
+void MergedShardsGiveExactlyTheUnshardedTables() {
   for (const char* f : {"table1.csv", "table1.json", "trials.csv", "trials.json"}) {
     const std::string a = slurp(fs::path(all_) / f), m = slurp(fs::path(merged_) / f);
     EXPECT_FALSE(a.empty()) << f;
@@ -158,7 +161,7 @@ TEST_F(Table1Runs, MergedShardsGiveExactlyTheUnshardedTables) {
   for (const auto& r : s1["trials"]) EXPECT_EQ(r["trial"].get<int>() % 2, 1);
 }
 
-TEST_F(Table1Runs, MergeRefusesMissingOrDuplicatedShards) {
+void MergeRefusesMissingOrDuplicatedShards() {
   EXPECT_EQ(run("experiment merge '" + all_ + "-s0' --out '" + scratch() + "/bad1'").exit_code, 3);
   EXPECT_EQ(
       run("experiment merge '" + all_ + "-s0' '" + all_ + "-s0' --out '" + scratch() + "/bad2'")
@@ -169,7 +172,7 @@ TEST_F(Table1Runs, MergeRefusesMissingOrDuplicatedShards) {
       3);
 }
 
-TEST_F(Table1Runs, CompareJsonOfTheDemonstrationAndAPlan) {
+void CompareJsonOfTheDemonstrationAndAPlan() {
   const json trials = json::parse(slurp(fs::path(all_) / "trials.json"));
   std::string plan;
   json expected;
@@ -206,37 +209,71 @@ TEST_F(Table1Runs, CompareJsonOfTheDemonstrationAndAPlan) {
   EXPECT_EQ(run("compare '" + demo + "'").exit_code, 2);
 }
 
+}  // namespace table1_runs
+
+TEST(Table1Runs, TablesMergeAndCompareOfOneShortRun) {
+  ASSERT_NO_FATAL_FAILURE(table1_runs::set_up());
+  {
+    SCOPED_TRACE("TablesHaveOneRowPerTaskAndConsistentNonNegativeCosts");
+    table1_runs::TablesHaveOneRowPerTaskAndConsistentNonNegativeCosts();
+  }
+  {
+    SCOPED_TRACE("MergedShardsGiveExactlyTheUnshardedTables");
+    table1_runs::MergedShardsGiveExactlyTheUnshardedTables();
+  }
+  {
+    SCOPED_TRACE("MergeRefusesMissingOrDuplicatedShards");
+    table1_runs::MergeRefusesMissingOrDuplicatedShards();
+  }
+  {
+    SCOPED_TRACE("CompareJsonOfTheDemonstrationAndAPlan");
+    table1_runs::CompareJsonOfTheDemonstrationAndAPlan();
+  }
+}
+
 // `experiment active` with 2 short trials, unsharded and as 2 shards merged; trial 0's run folder
 // (a `sensei active` run: tasks/, demos/, active.json, sensitivities.json) then feeds
 // `experiment table1 --from-active`. One set of runs shared by the tests below.
 const std::string kActive = "experiment active --trials 2 --iterations 100 --samples 5 --seed 3";
 
-class ActiveRuns : public ::testing::Test {
- protected:
-  static void SetUpTestSuite() {
-    all_ = scratch() + "/act-all";
-    merged_ = scratch() + "/act-merged";
-    table1_ = scratch() + "/t1-active";
-    const RunResult a = run(kActive + " --out '" + all_ + "'");
-    ASSERT_EQ(a.exit_code, 0) << a.err;
-    const RunResult s0 = run(kActive + " --shard 0/2 --out '" + all_ + "-s0'");
-    ASSERT_EQ(s0.exit_code, 0) << s0.err;
-    const RunResult s1 = run(kActive + " --shard 1/2 --out '" + all_ + "-s1'");
-    ASSERT_EQ(s1.exit_code, 0) << s1.err;
-    const RunResult m =
-        run("experiment merge '" + all_ + "-s0' '" + all_ + "-s1' --out '" + merged_ + "'");
-    ASSERT_EQ(m.exit_code, 0) << m.err;
-    const RunResult t = run("experiment table1 --from-active '" + all_ +
-                            "/trials/0' --trials 2 --time 120 --iterations 100 --seed 2 "
-                            "--no-pictures --out '" +
-                            table1_ + "'");
-    ASSERT_EQ(t.exit_code, 0) << t.err;
-  }
-  static std::string all_, merged_, table1_;
-};
-std::string ActiveRuns::all_, ActiveRuns::merged_, ActiveRuns::table1_;
+namespace active_runs {
+std::string all_, merged_, table1_, generalize_, first_task_;
+void set_up() {
+  all_ = scratch() + "/act-all";
+  merged_ = scratch() + "/act-merged";
+  table1_ = scratch() + "/t1-active";
+  const RunResult a = run(kActive + " --out '" + all_ + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const RunResult s0 = run(kActive + " --shard 0/2 --out '" + all_ + "-s0'");
+  ASSERT_EQ(s0.exit_code, 0) << s0.err;
+  const RunResult s1 = run(kActive + " --shard 1/2 --out '" + all_ + "-s1'");
+  ASSERT_EQ(s1.exit_code, 0) << s1.err;
+  const RunResult m =
+      run("experiment merge '" + all_ + "-s0' '" + all_ + "-s1' --out '" + merged_ + "'");
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  const RunResult t = run("experiment table1 --from-active '" + all_ +
+                          "/trials/0' --trials 2 --time 120 --iterations 100 --seed 2 "
+                          "--no-pictures --out '" +
+                          table1_ + "'");
+  ASSERT_EQ(t.exit_code, 0) << t.err;
+  // generalize on the run's first task: 2 trials, and as 2 shards merged.
+  const json active = json::parse(slurp(fs::path(all_) / "trials" / "0" / "active.json"));
+  first_task_ = fs::path(active["questions"][0]["demo"].get<std::string>()).stem().string();
+  generalize_ = scratch() + "/gen";
+  const std::string gen = "experiment generalize --from-active '" + all_ + "/trials/0' --tasks " +
+                          first_task_ + " --trials 2 --time 120 --iterations 60 --seed 4";
+  const RunResult g = run(gen + " --out '" + generalize_ + "'");
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  const RunResult g0 = run(gen + " --no-pictures --shard 0/2 --out '" + generalize_ + "-s0'");
+  ASSERT_EQ(g0.exit_code, 0) << g0.err;
+  const RunResult g1 = run(gen + " --no-pictures --shard 1/2 --out '" + generalize_ + "-s1'");
+  ASSERT_EQ(g1.exit_code, 0) << g1.err;
+  const RunResult gm = run("experiment merge '" + generalize_ + "-s1' '" + generalize_ +
+                           "-s0' --out '" + generalize_ + "-merged'");
+  ASSERT_EQ(gm.exit_code, 0) << gm.err;
+}
 
-TEST_F(ActiveRuns, OneRowPerTrialWithDemonstrationCountsInRange) {
+void OneRowPerTrialWithDemonstrationCountsInRange() {
   const json header = json::parse(slurp(fs::path(all_) / "experiment.json"));
   const json trials = json::parse(slurp(fs::path(all_) / "trials.json"));
   const int objects = static_cast<int>(header["objects"].size());
@@ -288,7 +325,7 @@ TEST_F(ActiveRuns, OneRowPerTrialWithDemonstrationCountsInRange) {
   EXPECT_GT(fs::file_size(fs::path(all_) / "active.png"), 1000u);
 }
 
-TEST_F(ActiveRuns, MergedShardsGiveExactlyTheUnshardedTables) {
+void MergedShardsGiveExactlyTheUnshardedTables() {
   for (const char* f : {"active_summary.json", "active_counts.csv", "active_sensitivities.csv",
                         "trials.csv", "trials.json"}) {
     const std::string a = slurp(fs::path(all_) / f), m = slurp(fs::path(merged_) / f);
@@ -300,7 +337,7 @@ TEST_F(ActiveRuns, MergedShardsGiveExactlyTheUnshardedTables) {
   EXPECT_TRUE(fs::exists(fs::path(merged_) / "trials" / "1" / "active.json"));
 }
 
-TEST_F(ActiveRuns, Table1FromActiveUsesTheRunsDemonstrations) {
+void Table1FromActiveUsesTheRunsDemonstrations() {
   const json active = json::parse(slurp(fs::path(all_) / "trials" / "0" / "active.json"));
   const json header = json::parse(slurp(fs::path(table1_) / "experiment.json"));
   const json t = json::parse(slurp(fs::path(table1_) / "table1.json"));
@@ -359,6 +396,95 @@ TEST_F(ActiveRuns, Table1FromActiveUsesTheRunsDemonstrations) {
                             scratch() + "/t1-cut'");
   EXPECT_EQ(cut.exit_code, 3);
   EXPECT_NE(cut.err.find(gone.filename().string()), std::string::npos) << cut.err;
+}
+
+// generalize: one row per scenario; per variant the trials, solved <= trials, valid and same
+// behaviour <= solved; every solved plan's evaluation consistent; the obstacle blocks the
+// demonstration; offsets are --offset from the demonstrated target; shards merge exactly.
+void GeneralizeTablesPicturesAndShards() {
+  const json header = json::parse(slurp(fs::path(generalize_) / "experiment.json"));
+  const json t = json::parse(slurp(fs::path(generalize_) / "generalize.json"));
+  const auto objects = objects_of(header);
+  ASSERT_EQ(header["scenarios"].size(), 5u);
+  ASSERT_EQ(header["variants"].size(), 2u);
+  EXPECT_EQ(header["variants"][0]["id"], "recovered");
+  EXPECT_EQ(header["variants"][1]["id"], "uniform");
+  EXPECT_GT(header["settings"]["plan_margin_m"].get<double>(), 0.0);  // the oracle's margin
+  ASSERT_EQ(t["rows"].size(), 5u);                                    // one task x 5 scenarios
+  int available = 0;
+  for (const auto& row : t["rows"]) {
+    EXPECT_EQ(row["task"], first_task_);
+    for (const auto& [c, v] : row["demonstrated"].items()) EXPECT_GE(v.get<double>(), 0.0) << c;
+    if (!row["available"].get<bool>()) {
+      EXPECT_TRUE(row["note"].is_string()) << row.dump();
+      continue;
+    }
+    ++available;
+    for (const auto& [id, p] : row["planned"].items()) {
+      EXPECT_EQ(p["trials"], 2) << id;
+      EXPECT_LE(p["solved"].get<int>(), 2) << id;
+      EXPECT_LE(p["valid"].get<int>(), p["solved"].get<int>()) << id;
+      EXPECT_LE(p["same_behaviour"].get<int>(), p["solved"].get<int>()) << id;
+    }
+  }
+  EXPECT_GE(available, 2) << "at least two offset targets stay inside the funnel";
+  const json& g = header["generalize"][first_task_];
+  const json& ob = g["obstacle"];
+  if (ob["available"].get<bool>()) {
+    EXPECT_FALSE(ob["demonstration_valid"].get<bool>());
+    EXPECT_TRUE(ob["start_free"].get<bool>());
+    EXPECT_GT(ob["size_m"].get<double>(), 0.0);
+  }
+  const double offset = header["settings"]["offset_m"];
+  for (const char* axis : {"u", "v"}) {
+    const json& plus = g[std::string("offset_") + axis + "+"]["target"];
+    const json& minus = g[std::string("offset_") + axis + "-"]["target"];
+    double d2 = 0.0;
+    for (int i = 0; i < 3; ++i) d2 += std::pow(plus[i].get<double>() - minus[i].get<double>(), 2);
+    EXPECT_NEAR(std::sqrt(d2), 2.0 * offset, 1e-9) << axis;
+  }
+  const json trials = json::parse(slurp(fs::path(generalize_) / "trials.json"));
+  for (const auto& r : trials["trials"]) {
+    if (r["status"] != "solved") continue;
+    check_evaluation(r["evaluation"], objects);
+    EXPECT_TRUE(r["same_behaviour"].is_boolean());
+    EXPECT_TRUE(fs::exists(fs::path(generalize_) / r["plan"].get<std::string>())) << r["plan"];
+    if (r["trial"] == 0) {
+      const std::string picture = r["variant"].get<std::string>() + "-" + first_task_ + "-" +
+                                  r["scenario"].get<std::string>() + ".png";
+      EXPECT_GT(fs::file_size(fs::path(generalize_) / "compare" / picture), 1000u) << picture;
+    }
+  }
+  for (const char* f : {"generalize.csv", "trials.csv", "report.md", "timing.json"})
+    EXPECT_TRUE(fs::exists(fs::path(generalize_) / f)) << f;
+  for (const char* f : {"class_costs.png", "cost_vs_time.png"})
+    EXPECT_GT(fs::file_size(fs::path(generalize_) / f), 1000u) << f;
+  for (const char* f : {"generalize.json", "generalize.csv", "trials.csv", "trials.json"}) {
+    EXPECT_EQ(slurp(fs::path(generalize_) / f), slurp(fs::path(generalize_ + "-merged") / f))
+        << f << " differs between the unsharded run and the merged shards";
+  }
+}
+
+}  // namespace active_runs
+
+TEST(ActiveRuns, TrialsShardsTable1AndGeneralizeFromTheRun) {
+  ASSERT_NO_FATAL_FAILURE(active_runs::set_up());
+  {
+    SCOPED_TRACE("GeneralizeTablesPicturesAndShards");
+    active_runs::GeneralizeTablesPicturesAndShards();
+  }
+  {
+    SCOPED_TRACE("OneRowPerTrialWithDemonstrationCountsInRange");
+    active_runs::OneRowPerTrialWithDemonstrationCountsInRange();
+  }
+  {
+    SCOPED_TRACE("MergedShardsGiveExactlyTheUnshardedTables");
+    active_runs::MergedShardsGiveExactlyTheUnshardedTables();
+  }
+  {
+    SCOPED_TRACE("Table1FromActiveUsesTheRunsDemonstrations");
+    active_runs::Table1FromActiveUsesTheRunsDemonstrations();
+  }
 }
 
 TEST(Experiment, PlanarTable2WithLearnedSensitivities) {
