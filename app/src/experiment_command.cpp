@@ -1687,6 +1687,8 @@ int run_experiment(const ExperimentOptions& o) {
   if (o.trials < 1) throw CLI::ValidationError("--trials", "expected at least 1");
   if (!(o.time > 0.0)) throw CLI::ValidationError("--time", "expected a positive number");
   if (o.samples < 1) throw CLI::ValidationError("--samples", "expected at least 1");
+  if (!std::isfinite(o.plan_margin))
+    throw CLI::ValidationError("--plan-margin", "expected a number of metres");
   const Shard shard = parse_shard(o.shard);
   if (o.name == "active") return run_active_experiment(o, shard);
   if (o.name == "generalize" && !(o.offset > 0.0))

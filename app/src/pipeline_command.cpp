@@ -108,6 +108,8 @@ int run_pipeline(const PipelineOptions& o) {
   if (!(o.plan_time > 0)) throw InputError("--plan-time", "", "expected seconds > 0");
   if (!(o.time > 0)) throw InputError("--time", "", "expected seconds > 0");
   if (o.threads < 0) throw InputError("--threads", "", "expected a number >= 0");
+  if (!std::isfinite(o.plan_margin))
+    throw InputError("--plan-margin", "", "expected a number of metres");
   if (!(o.min_voxels >= 0)) throw InputError("--min-voxels", "", "expected a number >= 0");
   const cv::Size view = parse_frame_size(o.size, "--size");
 
@@ -485,6 +487,19 @@ CLI::Validator positive_seconds() {
       "SECONDS>0");
 }
 
+CLI::Validator finite_metres() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v)) {
+          return "expected a number of metres, got \"" + text + "\"";
+        }
+        return "";
+      },
+      "METRES");
+}
+
 }  // namespace
 
 void add_pipeline_command(CLI::App& parent, int& exit_code) {
@@ -516,7 +531,8 @@ void add_pipeline_command(CLI::App& parent, int& exit_code) {
       ->check(positive_seconds());
   c->add_option("--plan-margin", o->plan_margin,
                 "Plans: probe margin in m (< 0: one voxel, as the oracle; 0: the true probe)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(finite_metres());
   c->add_option("--threads", o->threads, "Plans at once (0: one per core); the same plans on any")
       ->capture_default_str()
       ->check(whole_number(0));

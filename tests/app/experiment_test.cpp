@@ -522,7 +522,10 @@ TEST(Experiment, PlanarTable2WithLearnedSensitivities) {
 }
 
 TEST(Experiment, BadArgumentsExitWithUsageOrInputCodes) {
-  EXPECT_EQ(run("experiment generalize --out '" + scratch() + "/g'").exit_code, 2);
+  EXPECT_EQ(run("experiment generalize --offset 0 --out '" + scratch() + "/g'").exit_code, 2);
+  EXPECT_EQ(run("experiment table1 --plan-margin nan --out '" + scratch() + "/g'").exit_code, 2);
+  EXPECT_EQ(run("experiment active --trials 0 --out '" + scratch() + "/g'").exit_code, 2);
+  EXPECT_FALSE(fs::exists(fs::path(scratch()) / "g"));
   EXPECT_EQ(run("experiment nosuch --out '" + scratch() + "/n'").exit_code, 2);
   EXPECT_EQ(run("experiment table1 --shard 2/2 --out '" + scratch() + "/s'").exit_code, 2);
   EXPECT_EQ(run("experiment table1 --trials 0 --out '" + scratch() + "/s'").exit_code, 2);

@@ -205,7 +205,8 @@ TEST(PipelineCommand, DemoOnSmallBudgetsWritesAConsistentSummaryAndEveryFileItNa
 }
 
 TEST(PipelineCommand, BadFlagsExitTwoWithOneLineAndNoSummary) {
-  for (const char* flags : {"--seed -1", "--iterations abc", "--samples 0", "--bogus"}) {
+  for (const char* flags :
+       {"--seed -1", "--iterations abc", "--samples 0", "--plan-margin nan", "--bogus"}) {
     const std::string dir = scratch() + "/bad-demo";
     const RunResult r = run_sensei(std::string("demo ") + flags + " --out '" + dir + "'");
     EXPECT_EQ(r.exit_code, 2) << flags << "\n" << r.err;
