@@ -1075,11 +1075,14 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
           "the workspace or the funnel (a collision plane closer than a voxel) is not planned "
           "(n/a).\n"
        << "- `obstacle`: the demonstrated target with a rigid cube added to a copy of the scene "
-          "(its own voxel model and cost), centred on the demonstration's tip path at the point of "
-          "its middle half (25% to 75% of the path's length) farthest from all material (bounding "
-          "boxes), from the probe at the start and from the target's tolerance ball; half edge = "
-          "half that distance, at most 3 cm, so start and target stay free. The demonstration "
-          "then overlaps it (invalid). `valid` counts plans that do not overlap rigid material in "
+          "(its own voxel model and cost). The cube sits at the point of the demonstration's tip "
+          "path, within its middle half (25% to 75% of the path's length), farthest from all "
+          "material (bounding boxes), from the probe at the start and from the target's "
+          "tolerance ball; half edge = half that distance, at most 1.5 cm; then it is moved "
+          "sideways (perpendicular to d, towards the nearest side plane of the funnel) until it "
+          "overlaps the demonstrated probe by two voxels: a rigid rod in the task's narrow funnel "
+          "cannot pass a cube centred on its line, but it can move aside. The demonstration then "
+          "overlaps it (invalid). `valid` counts plans that do not overlap rigid material in "
           "the scene they were planned in.\n"
        << "- `same behaviour`: the plan deforms the same class as the demonstration or a cheaper "
           "one (class ranks by the ground truth); `deforms` is the most sensitive class a plan "
@@ -1358,28 +1361,30 @@ ObstaclePlacement place_obstacle(const engine::Scene& scene, const engine::Demon
       }
     }
   }
-  // Leave the probe a way past it inside the funnel: the planes keep the probe's tip and tail,
-  // and so its whole axis, on their allowed side; on the roomiest side (planes along the
-  // insertion direction) the axis must pass the cube's corner (h sqrt 2) by the probe's radius and
-  // two voxels.
+  // Beside the demonstrated line rather than across it: the probe is a rigid rod in a narrow
+  // funnel (its side planes tilt about 10 degrees off the insertion direction), so it cannot pass
+  // a cube centred on its line; a cube that overlaps the demonstrated probe by two voxels from
+  // the side of the nearest side plane blocks the demonstration and leaves the plan the other
+  // side. Its near face lies at least `half` from its centre in any direction.
   const Eigen::Vector3d d = (task.target - start_tip).normalized();
-  double room = std::numeric_limits<double>::infinity();
-  bool sided = false;
+  Eigen::Vector3d toward = d.cross(Eigen::Vector3d::UnitZ());
+  double nearest = std::numeric_limits<double>::infinity();
   for (const auto& plane : task.planes) {
     if (std::abs(plane.normal.dot(d)) > 0.5) continue;  // a stop plane across the way
     const double w = (best.centre - plane.point).dot(plane.normal);
-    room = sided ? std::max(room, w) : w;
-    sided = true;
+    if (w < nearest) {
+      nearest = w;
+      toward = -(plane.normal - plane.normal.dot(d) * d);
+    }
   }
-  best.half = std::min(0.5 * best_score, 0.03);
-  if (sided) {
-    best.half =
-        std::min(best.half, (room - probe->radius - 2.0 * scene.voxel_size) / std::sqrt(2.0));
-  }
+  if (toward.norm() < 1e-9) toward = d.cross(Eigen::Vector3d::UnitX());
+  toward.normalize();
+  best.half = std::min(0.5 * best_score, 0.015);
   if (best.half < 2.0 * scene.voxel_size) {
     best.note = "no free point on the demonstration's tip path leaves room for an obstacle";
     return best;
   }
+  best.centre += toward * (best.half + probe->radius - 2.0 * scene.voxel_size);
   best.ok = true;
   return best;
 }
@@ -1545,6 +1550,16 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
                       .string(),
                   comparison_picture(sc, t, set.poses[k], r.path.poses, demo_evals[k], e, "",
                                      cv::Size(400, 300)));
+            }
+            // Videos replay the recording in the scene: with the obstacle in place the recorded
+            // commands would run into it, so the obstacle scenario has pictures only.
+            if (trial == 0 && o.videos && s.axis >= 0) {
+              fs::create_directories(dir / "compare");
+              progress("rendering the side-by-side video of " + task.name + " " + s.id);
+              write_comparison_video(
+                  (dir / "compare" / (variants[vi].id + "-" + task.name + "-" + s.id + ".mp4"))
+                      .string(),
+                  scene, t, set.demos[k], r.path.poses, truth, "", cv::Size(400, 300));
             }
           }
           json trace = json::array();
