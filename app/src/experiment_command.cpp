@@ -61,7 +61,8 @@ struct ExperimentOptions {
   bool conservative = false;  // active: ask every adjacent pair once
   double offset = 0.01;       // generalize: target offset (m)
   double plan_margin = -1.0;  // plans: probe margin (m; < 0 one voxel, as the oracle; 0 none)
-  bool time_given = false;    // --time on the command line (active's default differs)
+  std::vector<std::string> scenarios;  // generalize: the scenarios to plan (empty: all)
+  bool time_given = false;             // --time on the command line (active's default differs)
 };
 
 struct Shard {
@@ -1416,14 +1417,24 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
     std::string id, label;
     int axis;  // 0 u, 1 v, -1 obstacle
     double sign;
+    int index;  // in the full list: trial seeds do not depend on --scenarios
   };
-  const std::vector<ScenarioSpec> specs = {
-      {"offset_u+", "target +" + fmt(100 * offset) + " cm along u", 0, 1.0},
-      {"offset_u-", "target -" + fmt(100 * offset) + " cm along u", 0, -1.0},
-      {"offset_v+", "target +" + fmt(100 * offset) + " cm along v", 1, 1.0},
-      {"offset_v-", "target -" + fmt(100 * offset) + " cm along v", 1, -1.0},
-      {"obstacle", "rigid cube on the demonstrated path", -1, 0.0}};
+  const std::vector<ScenarioSpec> all_specs = {
+      {"offset_u+", "target +" + fmt(100 * offset) + " cm along u", 0, 1.0, 0},
+      {"offset_u-", "target -" + fmt(100 * offset) + " cm along u", 0, -1.0, 1},
+      {"offset_v+", "target +" + fmt(100 * offset) + " cm along v", 1, 1.0, 2},
+      {"offset_v-", "target -" + fmt(100 * offset) + " cm along v", 1, -1.0, 3},
+      {"obstacle", "rigid cube beside the demonstrated line, blocking it", -1, 0.0, 4}};
+  std::vector<ScenarioSpec> specs;
+  for (const auto& s : all_specs) {
+    if (o.scenarios.empty() ||
+        std::find(o.scenarios.begin(), o.scenarios.end(), s.id) != o.scenarios.end())
+      specs.push_back(s);
+  }
+  const bool with_obstacle = !specs.empty() && specs.back().axis < 0;
   header["settings"]["offset_m"] = offset;
+  header["settings"]["scenarios"] = json::array();
+  for (const auto& sc : specs) header["settings"]["scenarios"].push_back(sc.id);
   header["scenarios"] = json::array();
   for (const auto& s : specs) header["scenarios"].push_back({{"id", s.id}, {"label", s.label}});
   header["generalize"] = json::object();
@@ -1469,7 +1480,9 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
       g[s.id] = info;
     }
     // The obstacle scene.
-    const ObstaclePlacement place = place_obstacle(scene, task, set.poses[k]);
+    ObstaclePlacement place;
+    place.note = "not asked for (--scenarios)";
+    if (with_obstacle) place = place_obstacle(scene, task, set.poses[k]);
     std::unique_ptr<engine::Scene> blocked;
     std::unique_ptr<engine::VoxelModel> blocked_model;
     std::unique_ptr<engine::DeformationCost> blocked_cost;
@@ -1517,7 +1530,8 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
           planning::PlanSettings ps;
           ps.time_limit = variants[vi].time;
           ps.max_iterations = variants[vi].iterations;
-          ps.seed = trial_seed(o.seed, static_cast<int>(vi * 8 + si), static_cast<int>(k), trial);
+          ps.seed =
+              trial_seed(o.seed, static_cast<int>(vi * 8 + s.index), static_cast<int>(k), trial);
           const planning::PlanResult r = planning::plan(pc, t, variants[vi].sensitivities, ps);
           const bool solved = r.status == planning::PlanStatus::kSolved;
           json row = {{"variant", variants[vi].id},
@@ -1708,6 +1722,14 @@ int run_experiment(const ExperimentOptions& o) {
   if (o.name == "active") return run_active_experiment(o, shard);
   if (o.name == "generalize" && !(o.offset > 0.0))
     throw CLI::ValidationError("--offset", "expected a positive number of metres");
+  for (const auto& sc : o.scenarios) {
+    if (sc != "offset_u+" && sc != "offset_u-" && sc != "offset_v+" && sc != "offset_v-" &&
+        sc != "obstacle")
+      throw CLI::ValidationError("--scenarios",
+                                 "expected offset_u+, offset_u-, offset_v+, "
+                                 "offset_v- or obstacle, got \"" +
+                                     sc + "\"");
+  }
   const bool table = o.name == "table1";
   const bool cube = o.name != "planar";  // table1 and generalize run on cube6
   const std::string scene_name = cube ? "cube6" : "planar5";
@@ -2043,6 +2065,10 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
                 "Plans: cylinder probe margin in m (< 0: one voxel, as the oracle's "
                 "demonstrations; 0: the true probe); plans are evaluated with the true probe")
       ->capture_default_str();
+  e->add_option("--scenarios", o->scenarios,
+                "generalize: the scenarios to plan (default all: offset_u+, offset_u-, offset_v+, "
+                "offset_v-, obstacle)")
+      ->delimiter(',');
   e->add_option("--seed", o->seed, "Seed of the run (trial seeds derive from it)")
       ->capture_default_str();
   e->add_option("--shard", o->shard, "Run every N-th trial starting at I (I/N)")
