@@ -12,6 +12,8 @@
 set -euo pipefail
 SHARDS=${SLURM_ARRAY_TASK_COUNT:-8}
 mkdir -p runs/table1
-# Every shard uses the same --seed, --trials and --time: trial k's seed depends on k only.
-sensei experiment table1 --trials 30 --time 1800 --seed 1 \
+# The tasks and demonstrations of an active-learning run made first (sensei demo --out runs/demo,
+# or sensei active cube6 --expert oracle --out runs/demo/active). Every shard uses the same
+# --seed, --trials and --time: trial k's seed depends on k only.
+sensei experiment table1 --from-active runs/demo/active --trials 30 --time 1800 --seed 1 \
   --shard "${SLURM_ARRAY_TASK_ID}/${SHARDS}" --out "runs/table1/shard-${SLURM_ARRAY_TASK_ID}"
