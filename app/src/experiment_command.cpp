@@ -334,20 +334,32 @@ Tables table2(const json& header, const json& rows) {
   return t;
 }
 
+// One row per plan. generalize (rows with a `scenario`) adds the scenario after the task and
+// `valid`, `deformed_class`, `same_behaviour` after the status.
 std::string trials_csv(const json& header, const json& rows) {
   std::vector<std::string> objects;
   for (const auto& o : header["objects"]) objects.push_back(o["name"]);
   std::vector<std::string> labels = header["class_labels"];
+  const bool generalize = header["experiment"] == "generalize";
   std::ostringstream csv;
-  csv << "variant,task,trial,seed,status";
+  csv << (generalize ? "variant,task,scenario,trial,seed,status,valid,deformed_class,same_behaviour"
+                     : "variant,task,trial,seed,status");
   for (const auto& o : objects) csv << ",V_" << o;
   for (const auto& c : labels) csv << ",cost_" << c;
   csv << ",true_cost\n";
   for (const auto& r : rows) {
-    csv << r["variant"].get<std::string>() << "," << r["task"].get<std::string>() << ","
-        << r["trial"].get<int>() << "," << r["seed"].get<std::uint32_t>() << ","
-        << r["status"].get<std::string>();
     const bool solved = r["status"] == "solved";
+    csv << r["variant"].get<std::string>() << "," << r["task"].get<std::string>() << ",";
+    if (generalize) csv << r["scenario"].get<std::string>() << ",";
+    csv << r["trial"].get<int>() << "," << r["seed"].get<std::uint32_t>() << ","
+        << r["status"].get<std::string>();
+    if (generalize && solved) {
+      csv << "," << (r["evaluation"]["valid"].get<bool>() ? "true" : "false") << ","
+          << r["deformed_class"].get<std::string>() << ","
+          << (r["same_behaviour"].get<bool>() ? "true" : "false");
+    } else if (generalize) {
+      csv << ",,,";
+    }
     for (const auto& o : objects) csv << "," << (solved ? fmt(r["volumes_flat"][o]) : "");
     for (const auto& c : labels) csv << "," << (solved ? fmt(r["class_cost_flat"][c]) : "");
     csv << "," << (solved ? fmt(r["evaluation"]["total"]) : "") << "\n";
@@ -823,34 +835,6 @@ Tables table_generalize(const json& header, const json& rows) {
   return t;
 }
 
-std::string generalize_trials_csv(const json& header, const json& rows) {
-  std::vector<std::string> objects;
-  for (const auto& o : header["objects"]) objects.push_back(o["name"]);
-  std::vector<std::string> labels = header["class_labels"];
-  std::ostringstream csv;
-  csv << "variant,task,scenario,trial,seed,status,valid,deformed_class,same_behaviour";
-  for (const auto& o : objects) csv << ",V_" << o;
-  for (const auto& c : labels) csv << ",cost_" << c;
-  csv << ",true_cost\n";
-  for (const auto& r : rows) {
-    const bool solved = r["status"] == "solved";
-    csv << r["variant"].get<std::string>() << "," << r["task"].get<std::string>() << ","
-        << r["scenario"].get<std::string>() << "," << r["trial"].get<int>() << ","
-        << r["seed"].get<std::uint32_t>() << "," << r["status"].get<std::string>() << ",";
-    if (solved) {
-      csv << (r["evaluation"]["valid"].get<bool>() ? "true" : "false") << ","
-          << r["deformed_class"].get<std::string>() << ","
-          << (r["same_behaviour"].get<bool>() ? "true" : "false");
-    } else {
-      csv << ",,";
-    }
-    for (const auto& o : objects) csv << "," << (solved ? fmt(r["volumes_flat"][o]) : "");
-    for (const auto& c : labels) csv << "," << (solved ? fmt(r["class_cost_flat"][c]) : "");
-    csv << "," << (solved ? fmt(r["evaluation"]["total"]) : "") << "\n";
-  }
-  return csv.str();
-}
-
 // Per task and scenario one group of stacked per-class bars: the demonstration, then each
 // variant's mean over solved trials.
 cv::Mat generalize_bar_plot(const json& header, const json& rows) {
@@ -888,7 +872,7 @@ cv::Mat generalize_bar_plot(const json& header, const json& rows) {
   const int bar = 18, gap = 12, group = static_cast<int>(variants.size() + 1) * bar + gap;
   const int left = 70, top = 40, height = 300;
   const int width = left + static_cast<int>(groups.size()) * group + 40;
-  cv::Mat m(top + height + 150, std::max(width, 760), CV_8UC3, cv::Scalar(255, 255, 255));
+  cv::Mat m(top + height + 185, std::max(width, 760), CV_8UC3, cv::Scalar(255, 255, 255));
   text(m, "cost under the ground truth per class (S x m^3), scale 0 .. " + fmt(full), {10, 22});
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const int x0 = left + 10 + static_cast<int>(gi) * group;
@@ -909,7 +893,7 @@ cv::Mat generalize_bar_plot(const json& header, const json& rows) {
       text(m, b == 0 ? "D" : std::to_string(b), {x + 4, top + height + 14}, 0.35);
     }
     // The group's name, rotated: drawn into a strip and turned.
-    cv::Mat strip(16, 110, CV_8UC3, cv::Scalar(255, 255, 255));
+    cv::Mat strip(16, 130, CV_8UC3, cv::Scalar(255, 255, 255));
     cv::putText(strip, groups[gi].name.substr(groups[gi].name.find('-') + 1), {0, 12},
                 cv::FONT_HERSHEY_SIMPLEX, 0.32, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
     cv::Mat turned;
@@ -919,7 +903,7 @@ cv::Mat generalize_bar_plot(const json& header, const json& rows) {
       turned.copyTo(m(cv::Rect(tx, ty, turned.cols, turned.rows)));
   }
   int x = left;
-  const int ly = top + height + 135;
+  const int ly = top + height + 170;
   for (const auto& c : labels) {
     cv::rectangle(m, {x, ly - 12}, {x + 14, ly + 2}, bgr(colors[c]), cv::FILLED);
     text(m, c, {x + 18, ly});
@@ -986,7 +970,7 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
     t = table_generalize(header, rows);
     table_name = "generalize";
     csvs.push_back({"generalize.csv", t.csv});
-    trials_text = generalize_trials_csv(header, rows);
+    trials_text = trials_csv(header, rows);
     plots.push_back({"class_costs.png", generalize_bar_plot(header, rows)});
     plots.push_back({"cost_vs_time.png", cost_time_plot(timing)});
   } else if (experiment == "active") {
