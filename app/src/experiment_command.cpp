@@ -512,6 +512,22 @@ cv::Mat cost_time_plot(const json& timing) {
 }
 
 // ---------------------------------------------------------------------------------------------
+// The header's `objects` (name, class, truth), `class_colors` (first object of each class) and
+// `class_labels` (scene order).
+void add_scene_objects(json& header, const engine::Scene& scene, const std::vector<double>& truth) {
+  header["objects"] = json::array();
+  header["class_colors"] = json::object();
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const auto& obj = scene.objects[i];
+    header["objects"].push_back(
+        {{"name", obj.name}, {"class", obj.class_label}, {"truth", truth[i]}});
+    if (!header["class_colors"].contains(obj.class_label)) {
+      header["class_colors"][obj.class_label] = {obj.color.x(), obj.color.y(), obj.color.z()};
+    }
+  }
+  header["class_labels"] = scene.class_labels();
+}
+
 // The active experiment (seed Sec. 5.2): one row per active-learning trial.
 
 struct ActiveSummary {
@@ -1611,17 +1627,7 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
                         {"expert", "oracle"}};
   header["shard"] = {{"index", shard.index}, {"count", shard.count}};
   header["notes"] = json::array();
-  header["objects"] = json::array();
-  header["class_colors"] = json::object();
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const auto& obj = scene.objects[i];
-    header["objects"].push_back(
-        {{"name", obj.name}, {"class", obj.class_label}, {"truth", truth[i]}});
-    if (!header["class_colors"].contains(obj.class_label)) {
-      header["class_colors"][obj.class_label] = {obj.color.x(), obj.color.y(), obj.color.z()};
-    }
-  }
-  header["class_labels"] = scene.class_labels();
+  add_scene_objects(header, scene, truth);
   header["adjacent_pairs"] = adjacent_pairs;
   header["software_version"] = kVersion;
 
@@ -1819,17 +1825,7 @@ int run_experiment(const ExperimentOptions& o) {
   for (std::size_t i = 0; i < scene.objects.size(); ++i)
     header["sensitivities"][scene.objects[i].name] = s_hat[i];
   header["notes"] = notes;
-  header["objects"] = json::array();
-  header["class_colors"] = json::object();
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const auto& obj = scene.objects[i];
-    header["objects"].push_back(
-        {{"name", obj.name}, {"class", obj.class_label}, {"truth", truth[i]}});
-    if (!header["class_colors"].contains(obj.class_label)) {
-      header["class_colors"][obj.class_label] = {obj.color.x(), obj.color.y(), obj.color.z()};
-    }
-  }
-  header["class_labels"] = scene.class_labels();
+  add_scene_objects(header, scene, truth);
   header["software_version"] = kVersion;
 
   std::vector<PlanVariant> variants;
