@@ -181,7 +181,7 @@ std::size_t count_rows(const json& rows, const std::string& variant, const std::
 }
 
 struct Tables {
-  std::string csv;
+  std::vector<std::pair<std::string, std::string>> csvs;  // file name, text
   json table;
   std::string markdown;
 };
@@ -254,7 +254,7 @@ Tables table1(const json& header, const json& rows) {
     md << " |\n";
     table_rows.push_back(entry);
   }
-  t.csv = csv.str();
+  t.csvs = {{"table1.csv", csv.str()}};
   t.markdown = md.str();
   t.table = {{"format", "sensei-table"}, {"version", kFormatVersion},
              {"table", "table1"},        {"units", "cost under the ground truth, S x m^3"},
@@ -323,7 +323,7 @@ Tables table2(const json& header, const json& rows) {
     emit(variants[k].id, variants[k].label, count_rows(rows, variants[k].id, task),
          rows_of(rows, variants[k].id, task), nullptr);
   }
-  t.csv = csv.str();
+  t.csvs = {{"table2.csv", csv.str()}};
   t.markdown = md.str();
   t.table = {{"format", "sensei-table"},
              {"version", kFormatVersion},
@@ -570,8 +570,6 @@ Tables table_active(const json& header, const json& rows) {
   const ActiveSummary s = summarise_active(header, rows);
   Tables t;
   std::ostringstream csv, md;
-  // CSV: one section per table, the counts first ("count" rows), then objects ("object" rows),
-  // each with its own header line; active_counts.csv / active_sensitivities.csv hold them apart.
   json counts = json::array();
   for (const auto& [n, k] : s.histogram) counts.push_back({{"demonstrations", n}, {"trials", k}});
   const int lo = s.counts.empty() ? 0 : *std::min_element(s.counts.begin(), s.counts.end());
@@ -618,7 +616,6 @@ Tables table_active(const json& header, const json& rows) {
           << header["adjacent_pairs"].get<int>() << ", objects " << header["objects"].size()
           << "); ranking complete in " << s.complete << ", recovered "
           << "values ordered like the truth in " << s.ordered << ".";
-  t.csv = counts_csv.str() + "\n" + csv.str();  // unused as one file; see write_outputs
   t.markdown = summary.str() + "\n\n" + counts_md.str() + "\n" + md.str();
   t.table = {
       {"format", "sensei-table"},
@@ -631,8 +628,7 @@ Tables table_active(const json& header, const json& rows) {
       {"demonstrations", {{"min", lo}, {"median", med}, {"max", hi}, {"distribution", counts}}},
       {"adjacent_pairs", header["adjacent_pairs"]},
       {"sensitivities", objects}};
-  // The two CSVs, kept apart by a marker write_outputs splits on.
-  t.csv = counts_csv.str() + '\f' + csv.str();
+  t.csvs = {{"active_counts.csv", counts_csv.str()}, {"active_sensitivities.csv", csv.str()}};
   return t;
 }
 
@@ -838,7 +834,7 @@ Tables table_generalize(const json& header, const json& rows) {
       table_rows.push_back(entry);
     }
   }
-  t.csv = csv.str();
+  t.csvs = {{"generalize.csv", csv.str()}};
   t.markdown = md.str();
   t.table = {{"format", "sensei-table"},
              {"version", kFormatVersion},
@@ -972,29 +968,23 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
   const std::string experiment = header["experiment"];
   Tables t;
   std::string table_name, trials_text;
-  std::vector<std::pair<std::string, std::string>> csvs;  // file, text
-  std::vector<std::pair<std::string, cv::Mat>> plots;     // file, image
+  std::vector<std::pair<std::string, cv::Mat>> plots;  // file, image
   if (experiment == "table1" || experiment == "planar") {
     const bool t1 = experiment == "table1";
     t = t1 ? table1(header, rows) : table2(header, rows);
     table_name = t1 ? "table1" : "table2";
-    csvs.push_back({table_name + ".csv", t.csv});
     trials_text = trials_csv(header, rows);
     if (t1) plots.push_back({"class_costs.png", class_bar_plot(header, rows)});
     plots.push_back({"cost_vs_time.png", cost_time_plot(timing)});
   } else if (experiment == "generalize") {
     t = table_generalize(header, rows);
     table_name = "generalize";
-    csvs.push_back({"generalize.csv", t.csv});
     trials_text = trials_csv(header, rows);
     plots.push_back({"class_costs.png", generalize_bar_plot(header, rows)});
     plots.push_back({"cost_vs_time.png", cost_time_plot(timing)});
   } else if (experiment == "active") {
     t = table_active(header, rows);
     table_name = "active_summary";
-    const auto cut = t.csv.find('\f');
-    csvs.push_back({"active_counts.csv", t.csv.substr(0, cut)});
-    csvs.push_back({"active_sensitivities.csv", t.csv.substr(cut + 1)});
     trials_text = active_trials_csv(header, rows);
     plots.push_back({"active.png", active_plot(header, rows)});
   }
@@ -1008,7 +998,8 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
                                    {"version", kFormatVersion},
                                    {"experiment", experiment},
                                    {"trials", timing}});
-  for (const auto& [file, text] : csvs) engine::write_file_atomically((dir / file).string(), text);
+  for (const auto& [file, text] : t.csvs)
+    engine::write_file_atomically((dir / file).string(), text);
   write_json(dir / (table_name + ".json"), t.table);
   for (const auto& [file, image] : plots) write_png((dir / file).string(), image);
 

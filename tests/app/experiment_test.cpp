@@ -36,6 +36,24 @@ const std::string kTable1 =
     "experiment table1 --tasks cube6-L1-M1 --trials 3 --time 120 --iterations 60 --seed 5 "
     "--sensitivities truth --no-pictures";
 
+// `command` once whole into `whole`, then as shards 0/2 and 1/2 (with `shard_flags` too) into
+// `whole`-s0 and `whole`-s1, merged in the order `first`, `second` (suffixes) into `merged`.
+void run_whole_and_two_shards(const std::string& command, const std::string& whole,
+                              const std::string& shard_flags, const std::string& merged,
+                              const std::string& first, const std::string& second) {
+  const RunResult a = run(command + " --out '" + whole + "'");
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  for (int i = 0; i < 2; ++i) {
+    const std::string k = std::to_string(i);
+    const RunResult r =
+        run(command + shard_flags + " --shard " + k + "/2 --out '" + whole + "-s" + k + "'");
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  const RunResult m = run("experiment merge '" + whole + first + "' '" + whole + second +
+                          "' --out '" + merged + "'");
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+}
+
 // One unsharded run and its two shards merged, shared by the tests below.
 // ctest runs each TEST in its own process, so the runs are made once, in one TEST, and checked by
 // the functions below.
@@ -44,15 +62,7 @@ std::string all_, merged_;
 void set_up() {
   all_ = scratch() + "/t1-all";
   merged_ = scratch() + "/t1-merged";
-  const RunResult a = run(kTable1 + " --out '" + all_ + "'");
-  ASSERT_EQ(a.exit_code, 0) << a.err;
-  const RunResult s0 = run(kTable1 + " --shard 0/2 --out '" + all_ + "-s0'");
-  ASSERT_EQ(s0.exit_code, 0) << s0.err;
-  const RunResult s1 = run(kTable1 + " --shard 1/2 --out '" + all_ + "-s1'");
-  ASSERT_EQ(s1.exit_code, 0) << s1.err;
-  const RunResult m =
-      run("experiment merge '" + all_ + "-s1' '" + all_ + "-s0' --out '" + merged_ + "'");
-  ASSERT_EQ(m.exit_code, 0) << m.err;
+  ASSERT_NO_FATAL_FAILURE(run_whole_and_two_shards(kTable1, all_, "", merged_, "-s1", "-s0"));
 }
 
 }  // namespace table1_runs
@@ -242,15 +252,7 @@ void set_up() {
   all_ = scratch() + "/act-all";
   merged_ = scratch() + "/act-merged";
   table1_ = scratch() + "/t1-active";
-  const RunResult a = run(kActive + " --out '" + all_ + "'");
-  ASSERT_EQ(a.exit_code, 0) << a.err;
-  const RunResult s0 = run(kActive + " --shard 0/2 --out '" + all_ + "-s0'");
-  ASSERT_EQ(s0.exit_code, 0) << s0.err;
-  const RunResult s1 = run(kActive + " --shard 1/2 --out '" + all_ + "-s1'");
-  ASSERT_EQ(s1.exit_code, 0) << s1.err;
-  const RunResult m =
-      run("experiment merge '" + all_ + "-s0' '" + all_ + "-s1' --out '" + merged_ + "'");
-  ASSERT_EQ(m.exit_code, 0) << m.err;
+  ASSERT_NO_FATAL_FAILURE(run_whole_and_two_shards(kActive, all_, "", merged_, "-s0", "-s1"));
   const RunResult t = run("experiment table1 --from-active '" + all_ +
                           "/trials/0' --trials 2 --time 120 --iterations 100 --seed 2 "
                           "--no-pictures --out '" +
@@ -262,15 +264,8 @@ void set_up() {
   generalize_ = scratch() + "/gen";
   const std::string gen = "experiment generalize --from-active '" + all_ + "/trials/0' --tasks " +
                           first_task_ + " --trials 2 --time 120 --iterations 60 --seed 4";
-  const RunResult g = run(gen + " --out '" + generalize_ + "'");
-  ASSERT_EQ(g.exit_code, 0) << g.err;
-  const RunResult g0 = run(gen + " --no-pictures --shard 0/2 --out '" + generalize_ + "-s0'");
-  ASSERT_EQ(g0.exit_code, 0) << g0.err;
-  const RunResult g1 = run(gen + " --no-pictures --shard 1/2 --out '" + generalize_ + "-s1'");
-  ASSERT_EQ(g1.exit_code, 0) << g1.err;
-  const RunResult gm = run("experiment merge '" + generalize_ + "-s1' '" + generalize_ +
-                           "-s0' --out '" + generalize_ + "-merged'");
-  ASSERT_EQ(gm.exit_code, 0) << gm.err;
+  ASSERT_NO_FATAL_FAILURE(run_whole_and_two_shards(gen, generalize_, " --no-pictures",
+                                                   generalize_ + "-merged", "-s1", "-s0"));
 }
 
 void OneRowPerTrialWithDemonstrationCountsInRange() {
