@@ -113,32 +113,14 @@ void TablesHaveOneRowPerTaskAndConsistentNonNegativeCosts() {
   // Every trial: costs >= 0, per-class sums = per-object sums = the total, costs = S x V.
   const json trials = json::parse(slurp(fs::path(all_) / "trials.json"));
   const json header = json::parse(slurp(fs::path(all_) / "experiment.json"));
-  ASSERT_EQ(trials["trials"].size(), 6u);                         // 3 trials x 2 budgets x 1 task
-  std::map<std::string, std::pair<std::string, double>> objects;  // name -> class, truth
-  for (const auto& o : header["objects"]) objects[o["name"]] = {o["class"], o["truth"]};
+  ASSERT_EQ(trials["trials"].size(), 6u);  // 3 trials x 2 budgets x 1 task
+  const auto objects = objects_of(header);
   int solved = 0;
-  auto check = [&](const json& e) {
-    double sum_objects = 0.0, sum_classes = 0.0;
-    std::map<std::string, double> by_class;
-    for (const auto& [name, c] : e["object_cost"].items()) {
-      EXPECT_GE(c.get<double>(), 0.0);
-      EXPECT_NEAR(c.get<double>(), objects[name].second * e["volumes_m3"][name].get<double>(),
-                  1e-15);
-      sum_objects += c.get<double>();
-      by_class[objects[name].first] += c.get<double>();
-    }
-    for (const auto& [label, c] : e["class_cost"].items()) {
-      EXPECT_NEAR(c.get<double>(), by_class[label], 1e-12 + 1e-9 * by_class[label]);
-      sum_classes += c.get<double>();
-    }
-    EXPECT_NEAR(sum_objects, sum_classes, 1e-12 + 1e-9 * sum_objects);
-    EXPECT_NEAR(sum_objects, e["total"].get<double>(), 1e-12 + 1e-9 * sum_objects);
-  };
-  check(header["demonstrations"][0]["evaluation"]);
+  check_evaluation(header["demonstrations"][0]["evaluation"], objects);
   for (const auto& r : trials["trials"]) {
     if (r["status"] != "solved") continue;
     ++solved;
-    check(r["evaluation"]);
+    check_evaluation(r["evaluation"], objects);
     EXPECT_TRUE(fs::exists(fs::path(all_) / r["plan"].get<std::string>()));
   }
   EXPECT_GT(solved, 0);
