@@ -93,6 +93,24 @@ void write_png_via_dot(const std::string& dot_file, const std::string& png, cons
 
 }  // namespace
 
+std::optional<bool> ordered_like_truth(const engine::Scene& scene, const json& sensitivities) {
+  const auto truth = engine::ground_truth_sensitivities(scene);
+  bool ok = true;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    for (std::size_t j = 0; j < truth.size(); ++j) {
+      if (!truth[i] || !truth[j]) return std::nullopt;
+      if (!(*truth[i] < *truth[j])) continue;
+      const std::string& a = scene.objects[i].name;
+      const std::string& b = scene.objects[j].name;
+      if (!sensitivities.is_object() || !sensitivities.contains(a) || !sensitivities.contains(b) ||
+          !(sensitivities[a].get<double>() < sensitivities[b].get<double>())) {
+        ok = false;
+      }
+    }
+  }
+  return ok;
+}
+
 json run_active_learning(const ActiveOptions& o) {
   const auto t_start = Clock::now();
   if (o.expert != "oracle" && o.expert != "interactive") {
@@ -106,6 +124,7 @@ json run_active_learning(const ActiveOptions& o) {
     throw InputError("--tie-relative", "", "expected a fraction in [0, 1)");
   }
   if (!(o.absolute_tie >= 0)) throw InputError("--tie-absolute", "", "expected m^3 >= 0");
+  if (o.tie_tries < 1) throw InputError("--tie-tries", "", "expected at least 1");
   LiveOptions live;
   if (o.expert == "interactive") {
     require_display("--expert", "the interactive expert");
@@ -145,6 +164,8 @@ json run_active_learning(const ActiveOptions& o) {
     OracleSettings settings;
     settings.time_limit = o.plan_time;
     settings.max_iterations = o.plan_iterations;
+    settings.plateau_iterations = o.plan_plateau;
+    settings.restarts = o.oracle_restarts;
     settings.seed = o.seed;
     settings.noise = o.oracle_noise;
     settings.margin = o.oracle_margin;
@@ -164,68 +185,87 @@ json run_active_learning(const ActiveOptions& o) {
   json questions = json::array();
   std::vector<std::string> demo_files;
   int reused = 0;
+  std::vector<std::pair<int, int>> undecided;
   for (int q = 1;; ++q) {
     const auto asked = collector.next();
     if (!asked) break;
     const int a = asked->a, b = asked->b;
-    const std::uint64_t task_seed = question_seed(o.seed ^ 0x7461736bULL, q);
-    const std::string stem = two_digits(q) + "-" + names[a] + "-" + names[b];
-    progress("question " + std::to_string(q) + ": " + names[a] + " or " + names[b] + " (" +
-             learning::ask_reason_name(asked->reason) + "), generating the task...");
-    t0 = Clock::now();
-    const learning::GeneratedTask generated = generator.generate(a, b, task_seed);
-    const std::string task_file = (tasks_dir / (stem + ".json")).string();
-    engine::write_file_atomically(task_file, engine::format_task(generated.task, scene));
-    stage_seconds["tasks"] += seconds_since(t0);
+    // A tie tells nothing about the pair: ask again on a new task (its own seed), up to
+    // tie_tries tasks; when every one ties, the pair stays undecided (unranked).
+    learning::Preferred preferred = learning::Preferred::kTie;
+    for (int attempt = 1; attempt <= o.tie_tries && preferred == learning::Preferred::kTie;
+         ++attempt) {
+      std::uint64_t task_seed = question_seed(o.seed ^ 0x7461736bULL, q);
+      if (attempt > 1) task_seed = question_seed(task_seed, attempt);
+      const std::string stem = two_digits(q) + "-" + names[a] + "-" + names[b] +
+                               (attempt > 1 ? "-try" + std::to_string(attempt) : "");
+      const std::string ask = "question " + std::to_string(q) +
+                              (attempt > 1 ? " (try " + std::to_string(attempt) + ")" : "");
+      progress(ask + ": " + names[a] + " or " + names[b] + " (" +
+               learning::ask_reason_name(asked->reason) + "), generating the task...");
+      t0 = Clock::now();
+      const learning::GeneratedTask generated = generator.generate(a, b, task_seed);
+      const std::string task_file = (tasks_dir / (stem + ".json")).string();
+      engine::write_file_atomically(task_file, engine::format_task(generated.task, scene));
+      stage_seconds["tasks"] += seconds_since(t0);
 
-    const std::string demo_file = (demos_dir / (stem + ".demo")).string();
-    t0 = Clock::now();
-    ExpertResult result;
-    const bool again = !o.fresh && reusable(demo_file, scene, generated.task, &result.demo);
-    if (again) {
-      ++reused;
-      result.demo_file = demo_file;
-      progress("question " + std::to_string(q) + ": reusing " + demo_file);
-    } else {
-      progress("question " + std::to_string(q) + ": task " + generated.task.name + " (" +
-               std::to_string(generated.tries) + " tries), asking the " + expert->name() + "...");
-      result = expert->demonstrate(generated.task, demo_file, demos_dir.string(), q);
+      const std::string demo_file = (demos_dir / (stem + ".demo")).string();
+      t0 = Clock::now();
+      ExpertResult result;
+      const bool again = !o.fresh && reusable(demo_file, scene, generated.task, &result.demo);
+      if (again) {
+        ++reused;
+        result.demo_file = demo_file;
+        progress(ask + ": reusing " + demo_file);
+      } else {
+        progress(ask + ": task " + generated.task.name + " (" + std::to_string(generated.tries) +
+                 " tries), asking the " + expert->name() + "...");
+        result = expert->demonstrate(generated.task, demo_file, demos_dir.string(), q);
+      }
+      const double expert_seconds = seconds_since(t0);
+      stage_seconds["expert"] += expert_seconds;
+      const std::vector<double> v = features_of(scene, result.demo, o.features);
+      preferred = learning::preferred_from_features(v, a, b, thresholds);
+      demo_files.push_back(demo_file);
+      std::ostringstream line;
+      line << ask << ": " << names[a] << " " << v[a] << " m^3, " << names[b] << " " << v[b]
+           << " m^3 (" << o.features << ") -> "
+           << (preferred == learning::Preferred::kTie
+                   ? std::string("tie")
+                   : (preferred == learning::Preferred::kA ? names[a] : names[b]) +
+                         " deformed (less sensitive)")
+           << (result.demo.reached ? "" : "; did NOT reach the target") << " ["
+           << static_cast<int>(expert_seconds) << " s]";
+      progress(line.str());
+      for (const auto& note : result.notes) progress(ask + ": " + note);
+      json features = json::object();
+      for (std::size_t i = 0; i < names.size(); ++i) features[names[i]] = v[i];
+      questions.push_back({{"question", q},
+                           {"try", attempt},
+                           {"a", names[a]},
+                           {"b", names[b]},
+                           {"reason", learning::ask_reason_name(asked->reason)},
+                           {"task_seed", task_seed},
+                           {"task", task_file},
+                           {"task_tries", generated.tries},
+                           {"demo", demo_file},
+                           {"reused", again},
+                           {"steps", result.demo.steps.size()},
+                           {"reached", result.demo.reached},
+                           {"features", features},
+                           {"preferred", learning::preferred_name(preferred)},
+                           {"notes", result.notes},
+                           {"expert", result.details},
+                           {"seconds", expert_seconds}});
     }
-    const double expert_seconds = seconds_since(t0);
-    stage_seconds["expert"] += expert_seconds;
-    const std::vector<double> v = features_of(scene, result.demo, o.features);
-    const learning::Preferred preferred = learning::preferred_from_features(v, a, b, thresholds);
+    if (preferred == learning::Preferred::kTie) {
+      preferred = learning::Preferred::kUndecided;
+      undecided.emplace_back(a, b);
+      progress("question " + std::to_string(q) + ": " + std::to_string(o.tie_tries) +
+               " tasks all tied: " + names[a] + " and " + names[b] +
+               " stay undecided (not ranked by this pair)");
+    }
     collector.record(preferred);
-    demo_files.push_back(demo_file);
-    std::ostringstream line;
-    line << "question " << q << ": " << names[a] << " " << v[a] << " m^3, " << names[b] << " "
-         << v[b] << " m^3 (" << o.features << ") -> "
-         << (preferred == learning::Preferred::kTie
-                 ? std::string("tie")
-                 : (preferred == learning::Preferred::kA ? names[a] : names[b]) +
-                       " deformed (less sensitive)")
-         << (result.demo.reached ? "" : "; did NOT reach the target") << " ["
-         << static_cast<int>(expert_seconds) << " s]";
-    progress(line.str());
-    for (const auto& note : result.notes) progress("question " + std::to_string(q) + ": " + note);
-    json features = json::object();
-    for (std::size_t i = 0; i < names.size(); ++i) features[names[i]] = v[i];
-    questions.push_back({{"question", q},
-                         {"a", names[a]},
-                         {"b", names[b]},
-                         {"reason", learning::ask_reason_name(asked->reason)},
-                         {"task_seed", task_seed},
-                         {"task", task_file},
-                         {"task_tries", generated.tries},
-                         {"demo", demo_file},
-                         {"reused", again},
-                         {"steps", result.demo.steps.size()},
-                         {"reached", result.demo.reached},
-                         {"features", features},
-                         {"preferred", learning::preferred_name(preferred)},
-                         {"notes", result.notes},
-                         {"expert", result.details},
-                         {"seconds", expert_seconds}});
   }
   if (reused > 0)
     progress("reused " + std::to_string(reused) + " demonstrations of an earlier run");
@@ -271,24 +311,8 @@ json run_active_learning(const ActiveOptions& o) {
           "identifiable";
       progress("learning: " + learning_error);
     }
-    // Whether the recovered values order the objects as the ground truth does.
-    const auto truth = engine::ground_truth_sensitivities(scene);
-    bool ok = true, known = true;
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      for (std::size_t j = 0; j < names.size(); ++j) {
-        if (!truth[i] || !truth[j]) {
-          known = false;
-          continue;
-        }
-        if (*truth[i] < *truth[j]) {
-          if (!sensitivities.contains(names[i]) || !sensitivities.contains(names[j]) ||
-              !(sensitivities[names[i]].get<double>() < sensitivities[names[j]].get<double>())) {
-            ok = false;
-          }
-        }
-      }
-    }
-    if (known) ordered = ok;
+    const auto order = ordered_like_truth(scene, sensitivities);
+    if (order) ordered = *order;
   } catch (const InputError& e) {
     learning_error = e.what();
     progress("learning failed: " + learning_error);
@@ -310,13 +334,18 @@ json run_active_learning(const ActiveOptions& o) {
   document["ordered_like_truth"] = ordered;
   document["learning_error"] = learning_error.empty() ? json(nullptr) : json(learning_error);
   document["questions"] = questions;
+  json undecided_pairs = json::array();
+  for (const auto& [a, b] : undecided) undecided_pairs.push_back({names[a], names[b]});
+  document["undecided"] = undecided_pairs;
   document["reused"] = reused;
   document["graph"] = {{"dot", dot_file}, {"png", png_file}};
   document["seconds"] = seconds;
   document["settings"] = {{"features", o.features},         {"samples", o.samples},
                           {"plan_time", o.plan_time},       {"plan_iterations", o.plan_iterations},
+                          {"plan_plateau", o.plan_plateau}, {"oracle_restarts", o.oracle_restarts},
                           {"oracle_noise", o.oracle_noise}, {"oracle_margin", o.oracle_margin},
-                          {"tie_relative", o.relative_tie}, {"tie_absolute", o.absolute_tie}};
+                          {"tie_relative", o.relative_tie}, {"tie_absolute", o.absolute_tie},
+                          {"tie_tries", o.tie_tries}};
   document["software_version"] = kVersion;
   // Keys in a fixed, readable order is not needed: nlohmann sorts them.
   engine::write_file_atomically((dir / "active.json").string(), document.dump(2) + "\n");
@@ -453,11 +482,30 @@ void add_active_command(CLI::App& parent, int& exit_code) {
       ->check(CLI::PositiveNumber);
   active
       ->add_option("--plan-iterations", o->plan_iterations,
-                   "Oracle: RRT* iterations per task (0: time only)")
+                   "Oracle: RRT* iterations per plan at most (0: time only)")
       ->capture_default_str();
+  active
+      ->add_option("--plan-plateau", o->plan_plateau,
+                   "Oracle: stop a plan once this many iterations improved its cost by < 1 % "
+                   "(0: run to --plan-iterations)")
+      ->capture_default_str();
+  active
+      ->add_option("--oracle-restarts", o->oracle_restarts,
+                   "Oracle: independent plans per task; the cheapest is demonstrated")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
   active
       ->add_option("--oracle-noise", o->oracle_noise,
                    "Oracle: log-normal noise on the truth it plans under (imperfect expert)")
+      ->capture_default_str();
+  active
+      ->add_option("--oracle-margin", o->oracle_margin,
+                   "Oracle: plan as if the cylinder probe were this much thicker (m; < 0: one "
+                   "voxel; 0: the true probe). Recordings always use the true probe")
+      ->capture_default_str();
+  active
+      ->add_option("--tie-tries", o->tie_tries,
+                   "Tasks tried per pair while its demonstrations tie; all tied: undecided")
       ->capture_default_str();
   active
       ->add_option("--tie-relative", o->relative_tie,

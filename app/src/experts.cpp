@@ -147,6 +147,10 @@ OracleExpert::OracleExpert(const engine::DeformationCost& cost, OracleSettings s
     truth_.push_back(*truth[i]);
   }
   if (!(settings_.time_limit > 0)) throw InputError("--plan-time", "", "expected seconds > 0");
+  if (settings_.restarts < 1) throw InputError("--oracle-restarts", "", "expected at least 1");
+  if (!(settings_.plateau_relative >= 0 && settings_.plateau_relative < 1)) {
+    throw InputError("--oracle-plateau-relative", "", "expected a fraction in [0, 1)");
+  }
   if (!(settings_.noise >= 0) || !std::isfinite(settings_.noise)) {
     throw InputError("--oracle-noise", "", "expected a number >= 0");
   }
@@ -172,10 +176,31 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
   planning::PlanSettings plan_settings;
   plan_settings.time_limit = settings_.time_limit;
   plan_settings.max_iterations = settings_.max_iterations;
-  plan_settings.seed = static_cast<std::uint32_t>(question_seed(settings_.seed, question));
+  plan_settings.plateau_iterations = settings_.plateau_iterations;
+  plan_settings.plateau_relative = settings_.plateau_relative;
   plan_settings.length_weight = settings_.length_weight;
   const std::vector<double> s = planning_sensitivities(question);
-  const planning::PlanResult plan = planning::plan(planning_.cost(), task, s, plan_settings);
+  // Independent converged plans; the cheapest under the sensitivities planned with is the answer.
+  planning::PlanResult plan;
+  json attempts = json::array();
+  const std::uint64_t first_seed = question_seed(settings_.seed, question);
+  for (int r = 0; r < settings_.restarts; ++r) {
+    plan_settings.seed =
+        static_cast<std::uint32_t>(r == 0 ? first_seed : question_seed(first_seed, r + 1));
+    planning::PlanResult attempt = planning::plan(planning_.cost(), task, s, plan_settings);
+    attempts.push_back(
+        {{"seed", plan_settings.seed},
+         {"status", planning::to_string(attempt.status)},
+         {"iterations", attempt.iterations},
+         {"converged", attempt.converged},
+         {"seconds", attempt.time},
+         {"cost",
+          attempt.status == planning::PlanStatus::kSolved ? json(attempt.cost) : json(nullptr)}});
+    const bool better = attempt.status == planning::PlanStatus::kSolved &&
+                        (plan.status != planning::PlanStatus::kSolved || attempt.cost < plan.cost);
+    if (r == 0 || better) plan = std::move(attempt);
+  }
+  plan_settings.seed = plan.seed;
   if (plan.status != planning::PlanStatus::kSolved) {
     throw InputError(task.name, "",
                      std::string("the oracle found no plan (") + planning::to_string(plan.status) +
@@ -223,6 +248,8 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
                     {"plan_status", planning::to_string(plan.status)},
                     {"plan_seed", plan_settings.seed},
                     {"plan_iterations", plan.iterations},
+                    {"plan_converged", plan.converged},
+                    {"plan_attempts", attempts},
                     {"plan_seconds", plan.time},
                     {"plan_cost", plan.cost},
                     {"plan_poses", plan.path.poses.size()},

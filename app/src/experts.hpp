@@ -75,20 +75,26 @@ class MarginPlanningModel {
 
 /// \brief Settings of the oracle. Prefer an iteration limit with a generous time: then a plan,
 /// and so the whole run, depends only on the inputs and seeds, not on the machine's load.
+///
+/// The oracle must answer as the truth would, so it plans until RRT* has converged: each plan
+/// stops when its last `plateau_iterations` iterations improved the best cost by less than
+/// `plateau_relative` (planning::PlanSettings), or at `max_iterations`; of `restarts` such
+/// plans (independent seeds) it records the cheapest.
 struct OracleSettings {
-  double time_limit = 600.0;      ///< RRT* wall seconds per task (> 0), a safety net
-  unsigned max_iterations = 600;  ///< RRT* iterations per task (0: time only)
-  std::uint64_t seed = 1;         ///< with the question number, seeds every plan and the noise
+  double time_limit = 600.0;          ///< RRT* wall seconds per plan (> 0), a safety net
+  unsigned max_iterations = 3000;     ///< RRT* iterations per plan at most (0: time only)
+  unsigned plateau_iterations = 600;  ///< the plateau rule's window (0: run to the cap)
+  double plateau_relative = 0.01;     ///< the plateau rule's improvement threshold
+  int restarts = 1;                   ///< independent plans per task (>= 1); the cheapest wins
+  std::uint64_t seed = 1;             ///< with the question number, seeds every plan and the noise
   /// Imperfect expert: the sensitivities it plans under are the ground truth times
   /// exp(noise * z_i), z_i standard normal per object and question (0: the exact truth).
   double noise = 0.0;
   double length_weight = 1e-7;  ///< as PlanSettings::length_weight
   /// The oracle plans as if the cylinder probe were this much thicker (m; < 0: one voxel of the
-  /// scene, 0: the true probe). On cube6 a 2 cm probe threads a 1 cm seam without displacing a
-  /// single 5 mm voxel centre, so the cheapest true-probe plan deforms neither object and every
-  /// answer is a tie; a careful expert keeps a margin, and with it the cheapest plan pushes into
-  /// the less sensitive face. The recording is always made and measured with the true probe.
-  double margin = -1.0;
+  /// scene; 0, the default: the true probe), an option for experiments with a cautious expert.
+  /// The recording is always made and measured with the true probe.
+  double margin = 0.0;
 };
 
 /// A plan (poses from start to goal) as a sensei-input-script v1 document (docs/formats.md):

@@ -41,7 +41,6 @@ using engine::InputError;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
-const char* const kScene = "cube6";
 const char* const kPrefix = "sensei demo";
 
 double seconds_since(Clock::time_point t0) {
@@ -121,11 +120,11 @@ int run_pipeline(const PipelineOptions& o) {
                  compare_dir = dir / "compare";
 
   // [1/4] Active learning: Algorithms 1 and 2 with the oracle, and recovery.
-  progress("[1/4] active learning on " + std::string(kScene) + " with the oracle (" +
+  progress("[1/4] active learning on " + o.scene + " with the oracle (" +
            std::to_string(o.plan_iterations) + " RRT* iterations per demonstration, " +
            std::to_string(o.samples) + " samples each for learning) into " + active_dir.string());
   ActiveOptions ao;
-  ao.scene = kScene;
+  ao.scene = o.scene;
   ao.expert = "oracle";
   ao.out = active_dir.string();
   ao.seed = o.seed;
@@ -141,7 +140,8 @@ int run_pipeline(const PipelineOptions& o) {
   const double s_learning = active["seconds"].value("learning", 0.0);
 
   t0 = Clock::now();
-  const engine::Scene scene = engine::load_scene(resolve_asset(kScene, "scenes", ".json", "SCENE"));
+  const engine::Scene scene =
+      engine::load_scene(resolve_asset(o.scene, "scenes", ".json", "SCENE"));
   const std::vector<double> truth = truth_sensitivities(scene);
   const auto labels = scene.class_labels();
   std::vector<std::string> names;
@@ -186,7 +186,8 @@ int run_pipeline(const PipelineOptions& o) {
   }
   const engine::VoxelModel model(scene);
   const engine::DeformationCost cost(model);
-  // Planned with the oracle's margin (a thicker probe), evaluated with the true probe.
+  // Planned with the true probe unless --plan-margin asks for a thicker one; always evaluated
+  // with the true probe.
   const MarginPlanningModel margin_model(cost, o.plan_margin, "--plan-margin");
   const engine::DeformationCost& plan_cost = margin_model.cost();
   const double setup_seconds = active_wall - s_tasks - s_expert - s_learning + seconds_since(t0);
@@ -329,8 +330,10 @@ int run_pipeline(const PipelineOptions& o) {
     << "Seed " << o.seed << "; oracle " << o.plan_iterations << " RRT* iterations per "
     << "demonstration; learning " << o.samples << " samples per demonstration; plans "
     << o.iterations << " RRT* iterations per task under the learned sensitivities, planned "
-    << "with the probe " << num(1000 * margin_model.margin()) << " mm thicker (the oracle's "
-    << "margin; evaluated with the true probe). "
+    << (margin_model.margin() > 0
+            ? "with the probe " + num(1000 * margin_model.margin()) +
+                  " mm thicker (--plan-margin; evaluated with the true probe). "
+            : std::string("with the true probe. "))
     << "Result: **" << (ok ? "ok" : "NOT ok") << "**";
   for (const auto& p : problems) r << "; " << p.get<std::string>();
   r << ".\n\n## Sensitivities\n\n"
@@ -506,8 +509,10 @@ void add_pipeline_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<PipelineOptions>();
   CLI::App* c = parent.add_subcommand(
       "demo",
-      "The main job on cube6 with the oracle: active learning, recovery, a plan per "
-      "demonstrated task, comparison and report (DIR/report.md, DIR/summary.json)");
+      "The main job with the oracle (cube6 unless SCENE is given): active learning, recovery, "
+      "a plan per demonstrated task, comparison and report (DIR/report.md, DIR/summary.json)");
+  c->add_option("SCENE", o->scene, "Scene file, or the name of a bundled scene")
+      ->capture_default_str();
   c->add_option("--out", o->out, "Run folder (a re-run reuses its demonstrations)")
       ->capture_default_str();
   c->add_option("--seed", o->seed, "Random seed of the whole run")
@@ -530,7 +535,7 @@ void add_pipeline_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str()
       ->check(positive_seconds());
   c->add_option("--plan-margin", o->plan_margin,
-                "Plans: probe margin in m (< 0: one voxel, as the oracle; 0: the true probe)")
+                "Plans: probe margin in m (< 0: one voxel; 0: the true probe)")
       ->capture_default_str()
       ->check(finite_metres());
   c->add_option("--threads", o->threads, "Plans at once (0: one per core); the same plans on any")

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// \brief `sensei demo`: the main job (issue 9) in one command: on cube6 with the oracle expert,
-/// active learning and recovery (`run_active_learning`), an RRT* plan of every demonstrated task
-/// under the learned sensitivities, the comparison of demonstration and plan under the ground
+/// \brief `sensei demo`: the main job in one command: on a scene (cube6 by default) with the oracle
+/// expert, active learning and recovery (`run_active_learning`), an RRT* plan of every demonstrated
+/// task under the learned sensitivities, the comparison of demonstration and plan under the ground
 /// truth, and a report (`DIR/report.md`) with its summary (`DIR/summary.json`, docs/formats.md,
 /// "Demo summary").
 
@@ -14,6 +14,7 @@ namespace sensei::app {
 
 /// \brief Everything `sensei demo` takes (the CLI flags of the same names).
 struct PipelineOptions {
+  std::string scene = "cube6";      ///< scene file or bundled scene name (needs ground truth)
   std::string out = "sensei-demo";  ///< run folder: active/, plans/, compare/, report.md, summary
   std::uint64_t seed = 1;           ///< the oracle's tasks and plans, the samples, the plans
   unsigned plan_iterations = 600;   ///< oracle: RRT* iterations per demonstration (>= 1)
@@ -21,11 +22,9 @@ struct PipelineOptions {
   int samples = 100;                ///< noisy samples per demonstration for learning (>= 1)
   unsigned iterations = 600;        ///< plans: RRT* iterations per task (>= 1)
   double time = 600.0;              ///< plans: RRT* seconds per task at most (> 0), a safety net
-  /// Plans: the cylinder probe is planned as this much thicker (m; < 0: one voxel, the oracle's
-  /// default margin; 0: the true probe). The plans are always evaluated with the true probe. With
-  /// the true probe the cheapest cube6 plan threads the 1 cm seams and deforms nothing, so every
-  /// comparison would be a trivial tie; with the oracle's margin it must choose a face to push.
-  double plan_margin = -1.0;
+  /// Plans: the cylinder probe is planned as this much thicker (m; < 0: one voxel; 0, the
+  /// default: the true probe). The plans are always evaluated with the true probe.
+  double plan_margin = 0.0;
   int threads = 0;  ///< plans at once (0: one per core); the plans are the same
   /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
   /// many voxel volumes (scene voxel_size^3) in total.

@@ -110,6 +110,13 @@ double shape_volume(const Shape& shape) {
                                [](const MeshShape& m) { return m.mesh.signed_volume(); },
                                [](const ExtrudedPolygonShape& p) {
                                  return std::abs(polygon_area(p.vertices)) * p.height;
+                               },
+                               [](const FrustumShape& f) {
+                                 // the cross-section's area is quadratic in z: Simpson's
+                                 // rule (the prismatoid formula) is exact
+                                 const Eigen::Vector2d mid = f.extents_at(0.0);
+                                 return f.height / 6.0 *
+                                        (f.bottom.prod() + f.top.prod() + 4.0 * mid.prod());
                                }},
                     shape);
 }
@@ -129,6 +136,14 @@ Eigen::AlignedBox3d shape_bounds(const Shape& shape, const Pose& pose) {
                             corners.emplace_back(v.x(), v.y(), -0.5 * p.height);
                             corners.emplace_back(v.x(), v.y(), 0.5 * p.height);
                           }
+                        },
+                        [&](const FrustumShape& f) {
+                          for (int i = 0; i < 8; ++i) {
+                            const double z = (i & 4 ? 0.5 : -0.5) * f.height;
+                            const Eigen::Vector2d e = 0.5 * f.extents_at(z);
+                            corners.emplace_back((i & 1 ? 1 : -1) * e.x(), (i & 2 ? 1 : -1) * e.y(),
+                                                 z);
+                          }
                         }},
              shape);
   Eigen::AlignedBox3d box;
@@ -143,6 +158,11 @@ bool shape_contains(const Shape& shape, const Eigen::Vector3d& p) {
                  [&](const ExtrudedPolygonShape& poly) {
                    return std::abs(p.z()) <= 0.5 * poly.height &&
                           polygon_contains(poly.vertices, p.head<2>());
+                 },
+                 [&](const FrustumShape& f) {
+                   if (std::abs(p.z()) > 0.5 * f.height) return false;
+                   const Eigen::Vector2d e = 0.5 * f.extents_at(p.z());
+                   return std::abs(p.x()) <= e.x() && std::abs(p.y()) <= e.y();
                  }},
       shape);
 }

@@ -63,8 +63,19 @@ Shape read_shape(const JsonReader& r, const std::filesystem::path& scene_dir) {
     r.check_keys({"type", "vertices", "height"});
     return ExtrudedPolygonShape{read_polygon(r.at("vertices")), r.at("height").positive_number()};
   }
-  r.at("type").fail("expected one of \"box\", \"mesh\", \"extruded_polygon\", got \"" + type +
-                    "\"");
+  if (type == "frustum") {
+    r.check_keys({"type", "bottom", "top", "height"});
+    auto extents = [&](const char* key) {
+      const auto reader = r.at(key);
+      const Eigen::Vector2d e = reader.vector2();
+      if (!((e.array() > 0).all()))
+        reader.fail("expected 2 positive numbers, got " + reader.describe());
+      return e;
+    };
+    return FrustumShape{extents("bottom"), extents("top"), r.at("height").positive_number()};
+  }
+  r.at("type").fail("expected one of \"box\", \"mesh\", \"extruded_polygon\", \"frustum\", got \"" +
+                    type + "\"");
 }
 
 Pose read_pose(const std::optional<JsonReader>& r) {

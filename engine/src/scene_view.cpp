@@ -22,13 +22,18 @@ Eigen::AlignedBox3d material_bounds(const Scene& scene) {
   return box;
 }
 
-RenderMesh prism(const std::vector<Eigen::Vector2d>& polygon, double z0, double z1,
-                 const Pose& pose, const Eigen::Vector4f& color) {
+// A solid between the polygon `bottom` at local z0 and `top` (same vertex count, corresponding
+// vertices joined by straight edges) at z1.
+RenderMesh prism(const std::vector<Eigen::Vector2d>& bottom,
+                 const std::vector<Eigen::Vector2d>& top, double z0, double z1, const Pose& pose,
+                 const Eigen::Vector4f& color) {
   RenderMesh mesh;
   mesh.color = color;
+  const auto& polygon = bottom;
   const int n = static_cast<int>(polygon.size());
-  for (const double z : {z0, z1}) {
-    for (const auto& v : polygon) mesh.positions.push_back(f(pose.apply({v.x(), v.y(), z})));
+  for (const auto* ring : {&bottom, &top}) {
+    const double z = ring == &bottom ? z0 : z1;
+    for (const auto& v : *ring) mesh.positions.push_back(f(pose.apply({v.x(), v.y(), z})));
   }
   for (const auto& t : triangulate_polygon(polygon)) {
     mesh.triangles.emplace_back(t[0], t[2], t[1]);              // bottom
@@ -42,16 +47,32 @@ RenderMesh prism(const std::vector<Eigen::Vector2d>& polygon, double z0, double 
   return mesh;
 }
 
+// A polygon extruded from local z0 to z1.
+RenderMesh prism(const std::vector<Eigen::Vector2d>& polygon, double z0, double z1,
+                 const Pose& pose, const Eigen::Vector4f& color) {
+  return prism(polygon, polygon, z0, z1, pose, color);
+}
+
 }  // namespace
 
 RenderMesh shape_mesh(const Shape& shape, const Pose& pose, const Eigen::Vector4f& color) {
   if (const auto* box = std::get_if<BoxShape>(&shape)) {
     const Eigen::Vector3d h = 0.5 * box->size;
-    return prism({{-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}}, -h.z(),
-                 h.z(), pose, color);
+    const std::vector<Eigen::Vector2d> square = {
+        {-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}};
+    return prism(square, square, -h.z(), h.z(), pose, color);
   }
   if (const auto* poly = std::get_if<ExtrudedPolygonShape>(&shape)) {
     return prism(poly->vertices, -0.5 * poly->height, 0.5 * poly->height, pose, color);
+  }
+  if (const auto* frustum = std::get_if<FrustumShape>(&shape)) {
+    auto rectangle = [](const Eigen::Vector2d& size) {
+      const Eigen::Vector2d h = 0.5 * size;
+      return std::vector<Eigen::Vector2d>{
+          {-h.x(), -h.y()}, {h.x(), -h.y()}, {h.x(), h.y()}, {-h.x(), h.y()}};
+    };
+    return prism(rectangle(frustum->bottom), rectangle(frustum->top), -0.5 * frustum->height,
+                 0.5 * frustum->height, pose, color);
   }
   const auto& mesh = std::get<MeshShape>(shape).mesh;
   RenderMesh out;

@@ -37,8 +37,17 @@ TetMesh tetrahedralize(const Shape& shape, const Pose& pose, double spacing,
     cubes[a] = std::max(1, static_cast<int>(std::lround(extent[a] / spacing)));
     step[a] = extent[a] / cubes[a];
   }
+  // A frustum's lattice is its bounding box's lattice squeezed onto the frustum (x and y scaled
+  // by the cross-section's extents at each height), so its slanted sides are meshed exactly
+  // rather than as a staircase; every lattice cube then lies inside.
+  const auto* frustum = std::get_if<FrustumShape>(&shape);
   auto lattice_point = [&](const Eigen::Vector3i& p) {
-    return Eigen::Vector3d(local.min() + p.cast<double>().cwiseProduct(step));
+    Eigen::Vector3d l = local.min() + p.cast<double>().cwiseProduct(step);
+    if (frustum) {
+      const Eigen::Vector2d scale = frustum->extents_at(l.z()).cwiseQuotient(extent.head<2>());
+      l.head<2>() = l.head<2>().cwiseProduct(scale);
+    }
+    return l;
   };
 
   TetMesh mesh;
@@ -68,7 +77,7 @@ TetMesh tetrahedralize(const Shape& shape, const Pose& pose, double spacing,
       for (int i = 0; i < cubes.x(); ++i) {
         const Eigen::Vector3i corner(i, j, k);
         const Eigen::Vector3d centre = lattice_point(corner) + 0.5 * step;
-        if (!shape_contains(shape, centre)) continue;
+        if (!frustum && !shape_contains(shape, centre)) continue;
         for (const auto& perm : kPermutations) {
           Eigen::Vector3i p = corner;
           std::array<int, 4> tet;

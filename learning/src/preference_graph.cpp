@@ -50,6 +50,8 @@ const char* preferred_name(Preferred outcome) {
       return "B";
     case Preferred::kTie:
       return "tie";
+    case Preferred::kUndecided:
+      return "undecided";
   }
   return "?";
 }
@@ -95,6 +97,7 @@ void PreferenceGraph::update() const {
   // Successors: less -> more; a tie both ways.
   std::vector<std::vector<int>> next(n);
   for (const auto& e : edges_) {
+    if (e.outcome == Preferred::kUndecided) continue;  // orders nothing
     next[e.less()].push_back(e.more());
     if (e.outcome == Preferred::kTie) next[e.more()].push_back(e.less());
   }
@@ -120,7 +123,10 @@ void PreferenceGraph::update() const {
   // A strict cycle (not only ties) makes the graph inconsistent.
   consistent_ = true;
   for (const auto& e : edges_) {
-    if (e.outcome != Preferred::kTie && reaches(e.more(), e.less())) consistent_ = false;
+    if (e.outcome != Preferred::kTie && e.outcome != Preferred::kUndecided &&
+        reaches(e.more(), e.less())) {
+      consistent_ = false;
+    }
   }
   // Depth over ranks (strongly connected classes): process ranks in topological order, which is
   // the order of their number of ancestors (an ancestor has strictly fewer).
@@ -149,6 +155,7 @@ void PreferenceGraph::update() const {
     int d = 0;
     for (const auto& e : edges_) {
       // A strict edge from another rank into v's rank.
+      if (e.outcome == Preferred::kUndecided) continue;
       if (rep[e.more()] == rep[v] && rep[e.less()] != rep[v]) d = std::max(d, depth_[e.less()] + 1);
     }
     depth_[v] = d;
@@ -180,7 +187,9 @@ std::vector<std::vector<int>> PreferenceGraph::components() const {
   std::function<int(int)> find = [&](int x) {
     return parent[x] == x ? x : parent[x] = find(parent[x]);
   };
-  for (const auto& e : edges_) parent[find(e.a)] = find(e.b);
+  for (const auto& e : edges_) {
+    if (e.outcome != Preferred::kUndecided) parent[find(e.a)] = find(e.b);
+  }
   std::vector<std::vector<int>> out;
   std::vector<int> slot(n, -1);
   for (int o = 0; o < n; ++o) {
@@ -300,7 +309,7 @@ std::optional<AskedPair> DemonstrationCollector::choose() {
   for (int o1 : nodes) {
     for (int o2 : nodes) {
       if (o2 == o1 || graph_.depth(o2) < graph_.depth(o1)) continue;
-      if (graph_.ranked(o1, o2)) continue;
+      if (graph_.ranked(o1, o2) || was_asked(o1, o2)) continue;
       if (adjacency_.adjacent(o1, o2)) {
         return AskedPair{o1, o2, AskReason::kEnsureRanking, Preferred::kTie};
       }
@@ -328,6 +337,12 @@ std::optional<AskedPair> DemonstrationCollector::choose() {
     return AskedPair{o1, o2, AskReason::kNewObject, Preferred::kTie};
   }
   return start(AskReason::kNewComponent);
+}
+
+bool DemonstrationCollector::was_asked(int a, int b) const {
+  return std::any_of(asked_.begin(), asked_.end(), [&](const AskedPair& q) {
+    return (q.a == a && q.b == b) || (q.a == b && q.b == a);
+  });
 }
 
 std::optional<AskedPair> DemonstrationCollector::next() {
@@ -405,6 +420,7 @@ std::string preference_graph_dot(const PreferenceGraph& graph,
     const auto& e = edges[i];
     dot << "  n" << e.less() << " -> n" << e.more() << " [label=\"#" << (i + 1) << "\"";
     if (e.outcome == Preferred::kTie) dot << ", dir=none, style=dashed";
+    if (e.outcome == Preferred::kUndecided) dot << ", dir=none, style=dotted, color=gray";
     dot << "];\n";
   }
   dot << "}\n";
@@ -428,7 +444,7 @@ nlohmann::json collection_json(const CollectionResult& result,
   json pairs = json::array();
   for (const auto& q : result.asked) {
     const PreferenceEdge e{q.a, q.b, q.outcome};
-    const bool tie = q.outcome == Preferred::kTie;
+    const bool tie = q.outcome == Preferred::kTie || q.outcome == Preferred::kUndecided;
     pairs.push_back({{"a", names[q.a]},
                      {"b", names[q.b]},
                      {"reason", ask_reason_name(q.reason)},

@@ -218,6 +218,8 @@ TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSett
     problem = "funnel: expected half-width > 0, half-angle in [0, 80) degrees, >= 3 sides";
   } else if (s.max_tries < 1) {
     problem = "max tries: expected >= 1";
+  } else if (!(s.balance >= 0 && s.balance <= 1)) {
+    problem = "balance: expected a fraction in [0, 1]";
   }
   if (!problem.empty()) throw InputError(scene_file(scene), "task generation settings", problem);
 }
@@ -362,6 +364,11 @@ GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
     const TaskCheck check = check_task(model_, task);
     if (!check.ok()) {
       ++rejected[check.problem];
+      continue;
+    }
+    const double v1 = check.features[o1], v2 = check.features[o2];
+    if (s.balance > 0 && !(std::min(v1, v2) >= s.balance * std::max(v1, v2) && v1 + v2 > 0)) {
+      ++rejected["the straight insertion displaces one object of the pair far more (balance)"];
       continue;
     }
     GeneratedTask out;

@@ -446,6 +446,9 @@ PlanResult plan(const engine::DeformationCost& cost, const engine::Demonstration
     throw std::invalid_argument("plan: one sensitivity per scene object expected");
   }
   if (!(settings.time_limit > 0.0)) throw std::invalid_argument("plan: time limit must be > 0");
+  if (!(settings.plateau_relative >= 0.0 && settings.plateau_relative < 1.0)) {
+    throw std::invalid_argument("plan: plateau_relative must be in [0, 1)");
+  }
 
   // OMPL's global seed only takes effect before its first RNG; every RNG this query uses is also
   // seeded locally from settings.seed, so results do not depend on earlier queries.
@@ -531,6 +534,10 @@ PlanResult plan(const engine::DeformationCost& cost, const engine::Demonstration
   // Stop at the time limit; print progress about once a second.
   const auto t0 = std::chrono::steady_clock::now();
   double next_report = 1.0;
+  // The plateau rule: the iteration at which the best objective last fell by more than
+  // plateau_relative below the reference value set then.
+  double plateau_reference = std::numeric_limits<double>::infinity();
+  unsigned plateau_since = 0;
   auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   };
@@ -548,8 +555,19 @@ PlanResult plan(const engine::DeformationCost& cost, const engine::Demonstration
                    std::max(0.0, settings.time_limit - t), planner->numIterations(),
                    std::isfinite(best) ? std::to_string(best).c_str() : "none yet");
     }
+    const unsigned it = planner->numIterations();
+    if (std::isfinite(now_best) &&
+        !(now_best >= plateau_reference * (1.0 - settings.plateau_relative))) {
+      plateau_reference = now_best;
+      plateau_since = it;
+    }
+    if (settings.plateau_iterations > 0 && std::isfinite(plateau_reference) &&
+        it - plateau_since >= settings.plateau_iterations) {
+      result.converged = true;
+      return true;
+    }
     return t >= settings.time_limit ||
-           (settings.max_iterations > 0 && planner->numIterations() >= settings.max_iterations);
+           (settings.max_iterations > 0 && it >= settings.max_iterations);
   });
   planner->solve(ptc);
   result.time = elapsed();

@@ -140,3 +140,21 @@ TEST_F(DemosTest, ListAndShowDescribeEveryFile) {
 
 }  // namespace
 }  // namespace sensei::testing
+
+namespace sensei::testing {
+namespace {
+
+// A recording of the earlier cube6 (faces stopping 1 cm short of each other, scene hash
+// 06d868ff55d3922c) must not replay against the closed cube: the scene hash names the version.
+TEST(Recording, ARecordingOfTheOldCube6IsRefusedNamingTheSceneHash) {
+  const std::string old_demo = std::string(SENSEI_TEST_DATA_DIR) + "/fuzz/corpus/demo/short.demo";
+  for (const std::string command : {"replay --check ", "replay "}) {
+    const RunResult r = run_sensei(command + old_demo);
+    EXPECT_EQ(r.exit_code, 3) << command << r.out;
+    EXPECT_NE(r.err.find("scene_hash"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("06d868ff55d3922c"), std::string::npos) << r.err;
+  }
+}
+
+}  // namespace
+}  // namespace sensei::testing

@@ -2,6 +2,7 @@
 
 #include <unistd.h>
 
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 
@@ -43,6 +44,56 @@ nlohmann::json minimal_scene_json() {
           {"probe", {{"type", "cylinder"}, {"radius", 0.01}, {"length", 0.3}}},
           {"start", {{"position", {0.5, 0, 0}}, {"axis", {-1, 0, 0}}}},
           {"objects", {box_object("A", {0, 0, 0}, {0.2, 0.2, 0.2}, 0.5)}}};
+}
+
+nlohmann::json closed_box_json(const Eigen::Vector3d& inner_half, double thickness, double gap,
+                               const std::vector<std::pair<std::string, double>>& faces) {
+  const double d = gap / std::sqrt(2.0);  // each mitre stops this far short of the bisector
+  const Eigen::Vector3d outer_half = inner_half + Eigen::Vector3d::Constant(thickness);
+  // Per face (+x, -x, +y, -y, +z, -z): the axis, its sign, the rotation taking local z to the
+  // outward normal, and the world axes of the frustum's local x and y.
+  struct Face {
+    int axis;
+    double sign;
+    Eigen::Vector3d rpy;
+    int local_x, local_y;
+  };
+  const Face kFaces[6] = {{0, 1, {0, 90, 0}, 2, 1},  {0, -1, {0, -90, 0}, 2, 1},
+                          {1, 1, {-90, 0, 0}, 0, 2}, {1, -1, {90, 0, 0}, 0, 2},
+                          {2, 1, {0, 0, 0}, 0, 1},   {2, -1, {180, 0, 0}, 0, 1}};
+  static const char* kNames[6] = {"XP", "XN", "YP", "YN", "ZP", "ZN"};
+  nlohmann::json objects = nlohmann::json::array();
+  for (int f = 0; f < 6; ++f) {
+    const Face& face = kFaces[f];
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+    centre[face.axis] = face.sign * (inner_half[face.axis] + 0.5 * thickness);
+    auto extents = [&](const Eigen::Vector3d& half) {
+      return nlohmann::json{2 * (half[face.local_x] - d), 2 * (half[face.local_y] - d)};
+    };
+    objects.push_back({{"name", kNames[f]},
+                       {"class", faces[f].first},
+                       {"shape",
+                        {{"type", "frustum"},
+                         {"bottom", extents(inner_half)},
+                         {"top", extents(outer_half)},
+                         {"height", thickness}}},
+                       {"pose",
+                        {{"position", {centre.x(), centre.y(), centre.z()}},
+                         {"rpy_deg", {face.rpy.x(), face.rpy.y(), face.rpy.z()}}}},
+                       {"sensitivity", faces[f].second}});
+  }
+  const double reach = outer_half.maxCoeff() + 0.7;
+  return {
+      {"format", "sensei-scene"},
+      {"version", 1},
+      {"name", "closed-box"},
+      {"workspace", {{"min", {-reach, -reach, -reach}}, {"max", {reach, reach, reach}}}},
+      {"voxel_size", 0.005},
+      {"adjacency_gap", 0.03},
+      {"probe", {{"type", "cylinder"}, {"radius", 0.01}, {"length", 0.6}}},
+      {"start",
+       {{"position", {outer_half.x() + 0.35, outer_half.y() + 0.35, 0}}, {"axis", {-1, -1, 0}}}},
+      {"objects", objects}};
 }
 
 Scene load_scene_json(const nlohmann::json& scene, const std::string& name) {

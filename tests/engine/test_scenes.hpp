@@ -3,6 +3,8 @@
 
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sensei/engine/scene.hpp"
 
@@ -22,5 +24,13 @@ std::string bundled(const std::string& relative);
 /// A box object entry for scene JSON.
 nlohmann::json box_object(const std::string& name, const Eigen::Vector3d& centre,
                           const Eigen::Vector3d& size, double sensitivity);
+
+/// A closed hollow box like cube6, of other proportions and classes: six faces "XP", "XN", "YP",
+/// "YN", "ZP", "ZN" (outward normals +x, -x, +y, -y, +z, -z), each a frustum `thickness` thick
+/// whose sides are mitred at 45 degrees, `gap` (m) between adjacent faces, the hollow
+/// 2 * inner_half across. `faces[f]` = (class label, ground-truth sensitivity) in that order.
+/// 5 mm voxels, 2 cm probe 0.6 m long.
+nlohmann::json closed_box_json(const Eigen::Vector3d& inner_half, double thickness, double gap,
+                               const std::vector<std::pair<std::string, double>>& faces);
 
 }  // namespace sensei::engine::testing

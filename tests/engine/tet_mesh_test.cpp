@@ -27,14 +27,32 @@ void expect_closed_outward_surface(const TetMesh& mesh) {
   EXPECT_NEAR(six_volume / 6.0, mesh.volume(), 1e-9);
 }
 
-TEST(TetMesh, Cube6FaceAtFiveCentimetresHasTheMeasuredNodeCount) {
+TEST(TetMesh, Cube6FaceIsAFrustumMeshedExactlyAtFiveCentimetres) {
   const Scene scene = load_scene(testing::bundled("scenes/cube6.json"));
-  const auto& face = scene.objects[0];  // L1, 0.1 x 1 x 1 m
+  const auto& face = scene.objects[0];  // L1: 0.1 m thick, mitred sides
+  const auto& frustum = std::get<FrustumShape>(face.shape);
   const TetMesh mesh = tetrahedralize(face.shape, face.pose, 0.05, face.fixed);
-  EXPECT_EQ(mesh.nodes.size(), 1323u);  // 3 x 21 x 21, as REFERENCE.md measured
-  EXPECT_EQ(mesh.tets.size(), 6u * 2 * 20 * 20);
-  EXPECT_NEAR(mesh.volume(), 0.1, 1e-12);
+  EXPECT_EQ(mesh.nodes.size(), 25u * 25u * 3u);  // round(1.217 / 0.05) = 24 cubes across, 2 deep
+  EXPECT_EQ(mesh.tets.size(), 6u * 24 * 24 * 2);
+  // The squeezed lattice fills the frustum exactly: no staircase at the mitres.
+  EXPECT_NEAR(mesh.volume(), shape_volume(face.shape), 1e-9);
   for (std::size_t t = 0; t < mesh.tets.size(); ++t) EXPECT_GT(mesh.tet_volume(t, mesh.nodes), 0);
+  for (const auto& node : mesh.nodes) {
+    const Eigen::Vector3d local = face.pose.inverse_apply(node);
+    const Eigen::Vector2d half = 0.5 * frustum.extents_at(local.z());
+    EXPECT_LE(std::abs(local.x()), half.x() + 1e-12);
+    EXPECT_LE(std::abs(local.y()), half.y() + 1e-12);
+  }
+  expect_closed_outward_surface(mesh);
+}
+
+TEST(TetMesh, FrustumVolumeMatchesThePrismatoidFormulaForUnequalSides) {
+  const FrustumShape frustum{{0.4, 0.2}, {0.1, 0.3}, 0.2};
+  // Cross-section area (0.4 - 0.3 s)(0.2 + 0.1 s) over s in [0, 1], times the height.
+  const double exact = 0.2 * (0.08 + 0.5 * (0.04 - 0.06) - 0.03 / 3.0);
+  EXPECT_NEAR(shape_volume(frustum), exact, 1e-15);
+  const TetMesh mesh = tetrahedralize(frustum, Pose{}, 0.03, {});
+  EXPECT_NEAR(mesh.volume(), exact, 1e-12);
   expect_closed_outward_surface(mesh);
 }
 
@@ -42,18 +60,16 @@ TEST(TetMesh, Cube6FacesArePinnedAwayFromTheSeams) {
   const Scene scene = load_scene(testing::bundled("scenes/cube6.json"));
   for (const auto& face : scene.objects) {
     const TetMesh mesh = tetrahedralize(face.shape, face.pose, 0.05, face.fixed);
+    const auto& frustum = std::get<FrustumShape>(face.shape);
     std::size_t pinned = 0;
     for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
       if (!mesh.fixed[n]) continue;
       ++pinned;
       // Seams lie along the faces' rims: no pinned node within 0.1 m of a rim.
       const Eigen::Vector3d local = face.pose.inverse_apply(mesh.nodes[n]);
-      const auto& size = std::get<BoxShape>(face.shape).size;
-      for (int a = 0; a < 3; ++a) {
-        if (size[a] > 0.5) {
-          EXPECT_LT(std::abs(local[a]), 0.5 * size[a] - 0.1) << face.name;
-        }
-      }
+      const Eigen::Vector2d extents = frustum.extents_at(local.z());
+      for (int a = 0; a < 2; ++a)
+        EXPECT_LT(std::abs(local[a]), 0.5 * extents[a] - 0.1) << face.name;
     }
     EXPECT_GT(pinned, 0u) << face.name;
   }

@@ -1,7 +1,9 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <set>
 
+#include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/voxel_model.hpp"
@@ -28,11 +30,67 @@ TEST(VoxelModel, Cube6AdjacencyIsTheOctahedronGraph) {
   for (const auto& [a, b] : pairs) EXPECT_NE(a[0], b[0]) << a << " - " << b;
 }
 
-TEST(VoxelModel, Cube6FacesAreExactAtTheDefaultResolution) {
+TEST(VoxelModel, Cube6FacesMatchTheirFrustumsAtTheDefaultResolution) {
   const VoxelModel model(load_scene(testing::bundled("scenes/cube6.json")));
   for (int i = 0; i < 6; ++i) {
-    EXPECT_NEAR(model.object_voxels(i).volume(), 0.1, 1e-9);  // 1 m x 1 m x 0.1 m, cell-aligned
+    const double exact = shape_volume(model.scene().objects[i].shape);
+    EXPECT_NEAR(model.object_voxels(i).volume(), exact, 0.02 * exact);
   }
+}
+
+// A closed hollow box (faces on the axes, 45-degree mitres): a cylinder pushed through any edge,
+// anywhere across the seam, displaces material (tens of voxels), and leaning it towards one face
+// moves the displaced volume onto that face.
+void expect_closed_seams(const Scene& scene, const Eigen::Vector3d& outer_half) {
+  const VoxelModel model(scene);
+  const DeformationCost cost(model);
+  const double radius = std::get<CylinderProbe>(scene.probe).radius;
+  const double half_length = 0.5 * std::get<CylinderProbe>(scene.probe).length;
+  const double voxel = std::pow(scene.voxel_size, 3);
+  ASSERT_EQ(model.adjacency().size(), 12u);
+  for (const auto& pair : model.adjacency()) {
+    // Outward normals of the two faces (their centres lie on the axes).
+    const Eigen::Vector3d na = scene.objects[pair.a].pose.position.normalized();
+    const Eigen::Vector3d nb = scene.objects[pair.b].pose.position.normalized();
+    const Eigen::Vector3d corner = outer_half.cwiseProduct(na + nb);  // the edge's outer corner
+    const Eigen::Vector3d along = -(na + nb).normalized();            // inwards through the edge
+    const Eigen::Vector3d across = (na - nb).normalized();            // from b's side to a's
+    const std::string name = scene.objects[pair.a].name + "-" + scene.objects[pair.b].name;
+    double previous_a = -1.0;
+    for (double lean = -1.5; lean <= 1.5 + 1e-9; lean += 0.25) {
+      const Eigen::Vector3d offset = lean * radius * across;
+      const Eigen::Vector3d tip0 = corner - 0.2 * along + offset,
+                            tip1 = corner + 0.3 * along + offset;
+      const CostEvaluation e = cost.path({pose_from_axis(tip0 - half_length * along, along),
+                                          pose_from_axis(tip1 - half_length * along, along)});
+      const double va = e.features[pair.a] / voxel, vb = e.features[pair.b] / voxel;
+      EXPECT_GE(va + vb, 50.0) << name << " lean " << lean;
+      EXPECT_GE(va, previous_a - 1.0) << name << " lean " << lean;  // leaning to a adds to a
+      previous_a = va;
+      if (lean <= -1.0) EXPECT_LT(va, 0.1 * vb) << name << " lean " << lean;
+      if (lean >= 1.0) EXPECT_LT(vb, 0.1 * va) << name << " lean " << lean;
+    }
+  }
+}
+
+TEST(VoxelModel, Cube6SeamsAreClosedAndAPushSplitsItsVolumeBetweenTheFaces) {
+  expect_closed_seams(load_scene(testing::bundled("scenes/cube6.json")),
+                      Eigen::Vector3d::Constant(0.61));
+}
+
+TEST(VoxelModel, AClosedBoxOfOtherProportionsAndClassesIsClosedAtEverySeam) {
+  const Eigen::Vector3d inner(0.35, 0.28, 0.22);
+  const Scene scene = testing::load_scene_json(
+      testing::closed_box_json(
+          inner, 0.08, 0.003,
+          {{"H", 0.8}, {"M", 0.4}, {"L", 0.2}, {"H", 0.8}, {"M", 0.4}, {"L", 0.2}}),
+      "closed-box.json");
+  const VoxelModel model(scene);
+  for (int i = 0; i < 6; ++i) {
+    const double exact = shape_volume(scene.objects[i].shape);
+    EXPECT_NEAR(model.object_voxels(i).volume(), exact, 0.03 * exact);
+  }
+  expect_closed_seams(scene, inner + Eigen::Vector3d::Constant(0.08));
 }
 
 TEST(VoxelModel, CellsKnowTheirOwnerDeformabilityAndSensitivity) {

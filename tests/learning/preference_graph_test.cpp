@@ -219,6 +219,51 @@ TEST(CollectDemonstrations, TiesJoinRanksAndEndTheQuestions) {
   EXPECT_EQ(r.ranking.levels[0].size(), 6u);
 }
 
+TEST(CollectDemonstrations, UndecidedPairsAreNeitherRankedNorAskedAgain) {
+  // A chain 0 - 1 - 2 - 3 whose expert cannot tell 1 from 2: the pair joins G, orders nothing,
+  // and is not asked twice, so the ranking ends incomplete with (1, 2) unranked.
+  const AdjacencyGraph a = chain(4);
+  const auto truth = sensitivity_oracle({0.1, 0.2, 0.3, 0.4});
+  auto oracle = [&](int x, int y) {
+    return (std::min(x, y) == 1 && std::max(x, y) == 2) ? Preferred::kUndecided : truth(x, y);
+  };
+  const auto r = collect_demonstrations(a, {false, 1}, oracle);
+  EXPECT_EQ(r.asked.size(), 3u);
+  std::set<std::pair<int, int>> seen;
+  for (const auto& q : r.asked)
+    EXPECT_TRUE(seen.insert({std::min(q.a, q.b), std::max(q.a, q.b)}).second);
+  EXPECT_FALSE(r.graph.ranked(1, 2));
+  EXPECT_TRUE(r.graph.ranked(0, 1));
+  EXPECT_TRUE(r.graph.ranked(2, 3));
+  EXPECT_TRUE(r.ranking.consistent);
+  EXPECT_FALSE(r.ranking.complete);
+  ASSERT_EQ(r.ranking.unranked.size(), 1u);
+  EXPECT_EQ(r.ranking.unranked[0], std::make_pair(1, 2));
+  EXPECT_EQ(r.ranking.components.size(), 2u);  // {0, 1} and {2, 3}: undecided joins nothing
+  const auto json = collection_json(r, {"A", "B", "C", "D"});
+  bool found = false;
+  for (const auto& p : json["pairs"]) {
+    if (p["preferred"] == "undecided") {
+      found = true;
+      EXPECT_TRUE(p["less"].is_null());
+    }
+  }
+  EXPECT_TRUE(found);
+}
+
+TEST(CollectDemonstrations, AnUndecidedPairCanStillBeOrderedThroughOthers) {
+  // A triangle: (0, 1) undecided, but 0 < 2 < 1 orders it through 2.
+  const AdjacencyGraph a(3, {{0, 1}, {1, 2}, {0, 2}});
+  const auto truth = sensitivity_oracle({0.1, 0.3, 0.2});
+  auto oracle = [&](int x, int y) {
+    return (std::min(x, y) == 0 && std::max(x, y) == 1) ? Preferred::kUndecided : truth(x, y);
+  };
+  const auto r = collect_demonstrations(a, {true, 1}, oracle);
+  EXPECT_EQ(r.asked.size(), 3u);
+  EXPECT_TRUE(r.graph.path_exists(0, 1));
+  EXPECT_TRUE(r.ranking.complete);
+}
+
 TEST(CollectDemonstrations, ContradictingExpertIsFlaggedInConservativeMode) {
   // An imperfect expert on a triangle: 0 < 1, 1 < 2, but 2 < 0.
   const AdjacencyGraph a(3, {{0, 1}, {1, 2}, {0, 2}});

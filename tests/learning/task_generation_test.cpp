@@ -92,6 +92,11 @@ TEST_F(Cube6, GeneratedTasksAreInsideClearReachableAndFunnelled) {
     // The pair's objects are reachable inside the funnel (the planes do not exclude them).
     EXPECT_FALSE(planes_exclude_object(*model_, o1, task.planes, 0.0));
     EXPECT_FALSE(planes_exclude_object(*model_, o2, task.planes, 0.0));
+    // Balanced: the closed seam makes the straight insertion displace both, neither more than
+    // twice the other, so that the expert's lean decides.
+    EXPECT_GT(check.features[o1], 0.0);
+    EXPECT_GE(std::min(check.features[o1], check.features[o2]),
+              settings.balance * std::max(check.features[o1], check.features[o2]));
     // It is a valid sensei-task v1 file that reads back exactly as written (so a recording of it
     // replays from the same start pose, bit for bit).
     const std::string text = engine::format_task(task, *scene_);
@@ -194,6 +199,26 @@ TEST_F(Cube6, NoPlanesExcludeNothing) {
       {Eigen::Vector3d(0, 0, 0.2), Eigen::Vector3d(0, 0, -1)}};
   EXPECT_TRUE(planes_exclude_object(*model_, index("H1"), below, 0.01));
   EXPECT_FALSE(planes_exclude_object(*model_, index("H2"), below, 0.01));
+}
+
+TEST(TaskGeneration, AClosedBoxOfOtherProportionsAndClassesGetsBalancedTasksForEveryPair) {
+  const engine::Scene scene = engine::testing::load_scene_json(
+      engine::testing::closed_box_json(
+          {0.35, 0.28, 0.22}, 0.08, 0.003,
+          {{"H", 0.8}, {"M", 0.4}, {"L", 0.2}, {"H", 0.8}, {"M", 0.4}, {"L", 0.2}}),
+      "closed-box-tasks.json");
+  const engine::VoxelModel model(scene);
+  TaskGenerator generator(model);
+  ASSERT_EQ(model.adjacency().size(), 12u);
+  for (const auto& pair : model.adjacency()) {
+    SCOPED_TRACE(scene.objects[pair.a].name + "-" + scene.objects[pair.b].name);
+    const GeneratedTask g = generator.generate(pair.a, pair.b, 3);
+    const TaskCheck check = check_task(model, g.task);
+    ASSERT_TRUE(check.ok()) << check.problem;
+    const double va = check.features[pair.a], vb = check.features[pair.b];
+    EXPECT_GT(std::min(va, vb), 0.0);
+    EXPECT_GE(std::min(va, vb), 0.5 * std::max(va, vb));
+  }
 }
 
 TEST(TaskGeneration, PlanarScenesAreRejectedClearly) {

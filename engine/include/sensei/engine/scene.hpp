@@ -34,7 +34,23 @@ struct ExtrudedPolygonShape {
   double height = 0.0;
 };
 
-using Shape = std::variant<BoxShape, MeshShape, ExtrudedPolygonShape>;
+/// \brief A rectangular frustum (truncated pyramid) along local z: the face at z = -height/2
+/// measures `bottom` (x by y, m), the face at z = +height/2 measures `top`, and cross-sections
+/// between them interpolate linearly. Four such slabs with 45-degree sides close the edges of a
+/// hollow cube (mitred seams, seed Sec. 5.1's test environment).
+struct FrustumShape {
+  Eigen::Vector2d bottom;  ///< full x and y extents at z = -height/2, both > 0
+  Eigen::Vector2d top;     ///< full x and y extents at z = +height/2, both > 0
+  double height = 0.0;     ///< > 0
+
+  /// The full x and y extents of the cross-section at local height z (|z| <= height/2).
+  Eigen::Vector2d extents_at(double z) const {
+    const double s = z / height + 0.5;
+    return bottom + s * (top - bottom);
+  }
+};
+
+using Shape = std::variant<BoxShape, MeshShape, ExtrudedPolygonShape, FrustumShape>;
 
 /// An object-local box of material that the simulator pins in place.
 struct FixedRegion {

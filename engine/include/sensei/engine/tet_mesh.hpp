@@ -31,6 +31,8 @@ struct TetMesh {
 /// round(extent / spacing) cubes per axis (at least 1), so a box is meshed exactly; `spacing` > 0
 /// is the target edge (m). Nodes whose local position lies in one of `fixed` (object-local boxes,
 /// inclusive) are marked fixed. An empty mesh means the shape holds no lattice cube centre.
+/// A frustum's lattice is squeezed onto it (x, y scaled with the cross-section at each height), so
+/// its slanted faces are exact and every cube is kept.
 TetMesh tetrahedralize(const Shape& shape, const Pose& pose, double spacing,
                        const std::vector<FixedRegion>& fixed);
 

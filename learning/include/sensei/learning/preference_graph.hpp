@@ -47,10 +47,13 @@ class AdjacencyGraph {
 };
 
 /// Which object of an asked pair (a, b) the demonstration preferred to deform, i.e. which one
-/// the expert treats as less sensitive; kTie when it deformed neither or both about equally.
-enum class Preferred { kA, kB, kTie };
+/// the expert treats as less sensitive; kTie when it deformed neither or both about equally, so
+/// the two share a rank. kUndecided when every demonstration of the pair tied and the caller
+/// does not take that as equal sensitivity: both objects join G, but the pair stays unranked
+/// (and so the ranking incomplete) unless other demonstrations order it.
+enum class Preferred { kA, kB, kTie, kUndecided };
 
-/// "A", "B" or "tie".
+/// "A", "B", "tie" or "undecided".
 const char* preferred_name(Preferred outcome);
 
 /// \brief Thresholds for reading a demonstration's preference from its features.
@@ -72,14 +75,16 @@ Preferred preferred_from_features(const std::vector<double>& features, int a, in
 struct PreferenceEdge {
   int a = 0, b = 0;  ///< the pair in the order it was asked
   Preferred outcome = Preferred::kTie;
-  /// The less sensitive object (edge tail) and the more sensitive one (head); for a tie, a and b.
+  /// The less sensitive object (edge tail) and the more sensitive one (head); for a tie or an
+  /// undecided pair, a and b.
   int less() const { return outcome == Preferred::kB ? b : a; }
   int more() const { return outcome == Preferred::kB ? a : b; }
 };
 
 /// \brief The directed preference graph G (seed Algorithm 1). Ties join their two objects into
 /// one rank; so does a directed cycle (an expert who contradicted itself), which also marks the
-/// graph inconsistent. Depth, paths and ranks are computed on the graph of these ranks, which is
+/// graph inconsistent. Undecided edges add their objects to G and relate nothing (no path, no
+/// component, no depth). Depth, paths and ranks are computed on the graph of these ranks, which is
 /// acyclic.
 class PreferenceGraph {
  public:
@@ -201,6 +206,7 @@ class DemonstrationCollector {
 
  private:
   std::optional<AskedPair> choose();
+  bool was_asked(int a, int b) const;
   int argmax(const std::vector<int>& candidates, const std::function<int(int)>& key);
 
   AdjacencyGraph adjacency_;

@@ -59,6 +59,11 @@ struct TaskGenerationSettings {
   double start_clearance = 0.03;
   double back_margin = 0.05;  ///< the back plane lies this far behind the start pose's tail
   int max_tries = 2000;       ///< targets sampled before giving up
+  /// The straight insertion must displace both objects of the pair, the lesser volume at least
+  /// this fraction of the greater (0: no check). A task whose straight path runs through one
+  /// object only leaves the expert no choice to show: with closed seams the funnel then forces
+  /// the probe through that object whatever its sensitivity.
+  double balance = 0.5;
 };
 
 /// \brief A generated task and how it was found.
@@ -107,7 +112,8 @@ class TaskGenerator {
   ///    the seam.
   /// 2. P_target: random points at a distance in [range_min, range_max] from P_edge (uniform
   ///    direction and distance) until one is in the grid, has environment SDF >= clearance and is
-  ///    inside (InsideMap), and the task built on it passes check_task().
+  ///    inside (InsideMap), the task built on it passes check_task(), and its straight insertion
+  ///    displaces both objects within `balance` of each other.
   /// 3. The insertion axis runs from P_edge to P_target; the start tip lies on it outside the
   ///    material, the start pose's axis along it. Collision planes: `funnel_sides` side planes
   ///    around the axis (half-width funnel_half_width at the target, opening by

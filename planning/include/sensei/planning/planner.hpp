@@ -29,11 +29,16 @@ struct PlanSettings {
   /// Stop after this many RRT* iterations as well (0: no limit). With a limit and a generous
   /// time, a plan depends only on its inputs and seed, not on the machine's load.
   unsigned max_iterations = 0;
-  std::uint32_t seed = 1;       ///< seeds every random choice of the query
-  double length_weight = 1e-7;  ///< cost per metre of path length, >= 0 (the authors' (1-p)/p)
-  double range = 0.0;           ///< RRT* maximum edge length (state-space distance); 0 = automatic
-  double goal_bias = 0.05;      ///< fraction of RRT* samples drawn from the goal region
-  bool progress = false;        ///< print a progress line on stderr about once a second
+  /// Stop early once RRT* has converged (0: off): when a path exists and the last
+  /// `plateau_iterations` iterations lowered the best objective by less than `plateau_relative`
+  /// of it in all. `max_iterations` and `time_limit` still cap the query.
+  unsigned plateau_iterations = 0;
+  double plateau_relative = 0.01;  ///< in [0, 1)
+  std::uint32_t seed = 1;          ///< seeds every random choice of the query
+  double length_weight = 1e-7;     ///< cost per metre of path length, >= 0 (the authors' (1-p)/p)
+  double range = 0.0;       ///< RRT* maximum edge length (state-space distance); 0 = automatic
+  double goal_bias = 0.05;  ///< fraction of RRT* samples drawn from the goal region
+  bool progress = false;    ///< print a progress line on stderr about once a second
 };
 
 /// \brief How a planning query ended.
@@ -56,6 +61,7 @@ struct PlanResult {
   double length = 0.0;              ///< distance travelled by the probe's centre (m)
   bool used_record_chain = false;   ///< the tree path failed the recheck; the checked chain is used
   unsigned iterations = 0;          ///< RRT* iterations
+  bool converged = false;           ///< stopped by the plateau rule (PlanSettings)
   double time = 0.0;                ///< seconds spent in RRT*
   std::uint32_t seed = 0;
   std::size_t tree_nodes = 0;    ///< RRT* tree vertices at the end
