@@ -3,6 +3,7 @@ add_library(sensei_planning
   src/topology.cpp
   src/incremental_topology.cpp
   src/puncture_checker.cpp
+  src/lazy_rrtstar.cpp
   src/planner.cpp
 )
 add_library(sensei::planning ALIAS sensei_planning)

@@ -13,6 +13,8 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <algorithm>
+#include <array>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -21,6 +23,7 @@
 #include <stdexcept>
 #include <unordered_map>
 
+#include "lazy_rrtstar.hpp"
 #include "sensei/engine/collision_planes.hpp"
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/planning/puncture_checker.hpp"
@@ -164,22 +167,22 @@ class SweepCache {
     engine::Features features;
     std::vector<std::uint32_t> cells;
   };
+  // The deformable cells inside the probe at a pose, ascending.
+  struct Configuration {
+    bool valid = true;
+    std::vector<std::uint32_t> cells;
+  };
   explicit SweepCache(const engine::DeformationCost& cost)
       : cost_(cost), displaced_(cost.model().grid()) {}
   const Sweep& get(const engine::Pose& a, const engine::Pose& b) {
-    Key key;
-    const engine::Pose* poses[2] = {&a, &b};
-    for (int i = 0; i < 2; ++i) {
-      for (int j = 0; j < 3; ++j) key.v[7 * i + j] = poses[i]->position[j];
-      const auto& q = poses[i]->rotation.coeffs();
-      for (int j = 0; j < 4; ++j) key.v[7 * i + 3 + j] = q[j];
-    }
+    const Key key = key_of(a, b);
     auto it = map_.find(key);
     if (it != map_.end()) {
       ++hits_;
       return it->second;
     }
     if (map_.size() >= 1024) map_.clear();
+    ++misses_;
     displaced_.clear();
     cost_.displace(a, displaced_);
     const std::size_t before = displaced_.cells().size();
@@ -191,7 +194,39 @@ class SweepCache {
                        displaced_.cells().end());
     return sweep;
   }
+  // Per-object lower bounds of the features of the sweep from a to b: its own when cached,
+  // else those of the cells inside the probe at b and not at a (the sweep displaces them all at
+  // its last pose, and they were not displaced at its start). Empty when either pose overlaps
+  // rigid material. Each pose's cells are rasterised once and kept (tree states recur).
+  engine::Features lower_bound(const engine::Pose& a, const engine::Pose& b) {
+    auto it = map_.find(key_of(a, b));
+    if (it != map_.end()) {
+      if (!it->second.valid) return {};
+      return it->second.features;
+    }
+    ++bounds_;
+    const Configuration& ca = configuration(a);
+    const Configuration& cb = configuration(b);
+    if (!ca.valid || !cb.valid) return {};
+    // cells of b not in a, counted per owner (both lists ascending)
+    const std::uint8_t* owners = cost_.model().owners().values().data();
+    std::array<std::uint32_t, 256> counts{};
+    auto ia = ca.cells.begin();
+    for (std::uint32_t c : cb.cells) {
+      while (ia != ca.cells.end() && *ia < c) ++ia;
+      if (ia == ca.cells.end() || *ia != c) ++counts[owners[c]];
+    }
+    const double volume = cost_.model().grid().cell_volume();
+    const auto& d = cost_.model().owner_deformability();
+    engine::Features features(cost_.model().object_count(), 0.0);
+    for (std::size_t i = 0; i < features.size(); ++i) {
+      features[i] = counts[i + 1] * d[i + 1] * volume;  // as DeformationCost counts them
+    }
+    return features;
+  }
   long hits() const { return hits_; }
+  long bounds() const { return bounds_; }
+  long misses() const { return misses_; }
 
  private:
   struct Key {
@@ -209,7 +244,30 @@ class SweepCache {
   const engine::DeformationCost& cost_;
   engine::DisplacedVoxels displaced_;
   std::unordered_map<Key, Sweep, Hash> map_;
-  long hits_ = 0;
+  std::unordered_map<Key, Configuration, Hash> configurations_;
+  const Configuration& configuration(const engine::Pose& p) {
+    const Key key = key_of(p, p);
+    auto it = configurations_.find(key);
+    if (it != configurations_.end()) return it->second;
+    if (configurations_.size() >= 65536) configurations_.clear();
+    displaced_.clear();
+    Configuration& c = configurations_[key];
+    c.valid = cost_.displace(p, displaced_).valid;
+    c.cells = displaced_.cells();
+    std::sort(c.cells.begin(), c.cells.end());
+    return c;
+  }
+  static Key key_of(const engine::Pose& a, const engine::Pose& b) {
+    Key key;
+    const engine::Pose* poses[2] = {&a, &b};
+    for (int i = 0; i < 2; ++i) {
+      for (int j = 0; j < 3; ++j) key.v[7 * i + j] = poses[i]->position[j];
+      const auto& q = poses[i]->rotation.coeffs();
+      for (int j = 0; j < 4; ++j) key.v[7 * i + 3 + j] = q[j];
+    }
+    return key;
+  }
+  long hits_ = 0, misses_ = 0, bounds_ = 0;
 };
 
 // Validity: inside the workspace bounds, on the allowed side of every collision plane, no rigid
@@ -290,6 +348,10 @@ class DeformationObjective : public ob::OptimizationObjective {
         sensitivities_(std::move(sensitivities)),
         length_weight_(length_weight) {
     description_ = "Sensei deformation cost";
+    const auto& deformability = ctx.cost->model().owner_deformability();
+    for (std::size_t i = 0; i < sensitivities_.size(); ++i) {
+      nonnegative_ = nonnegative_ && sensitivities_[i] >= 0.0 && deformability[i + 1] >= 0.0;
+    }
     setCostThreshold(ob::Cost(-std::numeric_limits<double>::infinity()));  // use the whole time
   }
   ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
@@ -302,13 +364,26 @@ class DeformationObjective : public ob::OptimizationObjective {
     if (!e.valid) return infiniteCost();
     return ob::Cost(engine::weighted_cost(e.features, sensitivities_) + length_weight_ * d);
   }
+  // A lower bound of motionCost for the lazy RRT*, without the sweep: the length term plus the
+  // cost of the cells the sweep must displace at its end (SweepCache::lower_bound). It is a bound
+  // because every term of the weighted sum is >= 0 (S >= 0, D >= 0), so fewer cells never cost
+  // more, in floating point too; otherwise only the length term is used.
+  ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
+    const double d = si_->distance(s1, s2);
+    if (d > max_edge_) return infiniteCost();
+    if (!nonnegative_) return ob::Cost(length_weight_ * d);
+    const engine::Features f = ctx_.sweeps->lower_bound(ctx_.pose(s1), ctx_.pose(s2));
+    if (f.empty()) return ob::Cost(length_weight_ * d);
+    return ob::Cost(engine::weighted_cost(f, sensitivities_) + length_weight_ * d);
+  }
   bool isSymmetric() const override { return false; }
 
  private:
-  const Context& ctx_;
   double max_edge_;
+  const Context& ctx_;
   std::vector<double> sensitivities_;
   double length_weight_;
+  bool nonnegative_ = true;  // every S_i and D_i >= 0: the deformation part of the bound holds
 };
 
 // Uniform samples over the workspace with any orientation that respect the collision planes (the
@@ -429,14 +504,6 @@ class TipGoal : public ob::GoalSampleableRegion {
   mutable ompl::RNG rng_;
 };
 
-// RRT* with its own RNG seeded per query (goal-bias draws).
-class SeededRRTstar : public og::RRTstar {
- public:
-  SeededRRTstar(const ob::SpaceInformationPtr& si, std::uint32_t seed) : og::RRTstar(si) {
-    rng_.setLocalSeed(seed);
-  }
-};
-
 }  // namespace
 
 PlanResult plan(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
@@ -522,7 +589,7 @@ PlanResult plan(const engine::DeformationCost& cost, const engine::Demonstration
   pdef->setOptimizationObjective(std::make_shared<DeformationObjective>(
       si, ctx, sensitivities, settings.length_weight, range * (1.0 + 1e-9)));
 
-  auto planner = std::make_shared<SeededRRTstar>(si, settings.seed * 4 + 3);
+  auto planner = std::make_shared<LazyRRTstar>(si, settings.seed * 4 + 3, settings.lazy_edge_costs);
   planner->setGoalBias(settings.goal_bias);
   planner->setRange(range);
   planner->setProblemDefinition(pdef);
@@ -565,6 +632,9 @@ PlanResult plan(const engine::DeformationCost& cost, const engine::Demonstration
                                                        static_cast<double>(result.tree_nodes);
   result.edges_checked = checker.extensions();
   result.edges_rejected = checker.rejected();
+  result.sweeps = sweeps.misses();
+  result.edge_costs = planner->costed();
+  result.edge_costs_skipped = planner->skipped();
   if (!pdef->hasExactSolution()) {
     result.status = PlanStatus::kNoSolution;
     return result;

@@ -178,6 +178,46 @@ TEST(Planner, SameSeedAndIterationBudgetGiveTheSamePlanBitForBit) {
               c.path.poses.back().position != a.path.poses.back().position);
 }
 
+// The lazy edge costs take the same decisions as OMPL's RRT*: the same tree, hence the same plan
+// bit for bit, with fewer sweeps.
+void expect_same_plan_as_ompl(const engine::DeformationCost& cost,
+                              const engine::DemonstrationTask& task,
+                              const std::vector<double>& sensitivities, PlanSettings s) {
+  s.lazy_edge_costs = false;
+  const PlanResult ompl = plan(cost, task, sensitivities, s);
+  s.lazy_edge_costs = true;
+  const PlanResult lazy = plan(cost, task, sensitivities, s);
+  ASSERT_EQ(ompl.status, lazy.status);
+  EXPECT_EQ(ompl.tree_nodes, lazy.tree_nodes);
+  EXPECT_EQ(ompl.edges_checked, lazy.edges_checked);
+  EXPECT_EQ(ompl.planner_cost, lazy.planner_cost);
+  EXPECT_EQ(ompl.cost, lazy.cost);
+  ASSERT_EQ(ompl.path.poses.size(), lazy.path.poses.size());
+  for (std::size_t i = 0; i < ompl.path.poses.size(); ++i) {
+    EXPECT_EQ(ompl.path.poses[i].position, lazy.path.poses[i].position);
+    EXPECT_EQ(ompl.path.poses[i].rotation.coeffs(), lazy.path.poses[i].rotation.coeffs());
+  }
+  EXPECT_LT(lazy.sweeps, ompl.sweeps);
+  EXPECT_GT(lazy.edge_costs_skipped, 0);
+}
+
+TEST(Planner, LazyEdgeCostsGiveTheSamePlanAsOmplsRRTstar) {
+  TwoWalls& w = two_walls();
+  for (std::uint32_t seed : {3u, 4u})
+    expect_same_plan_as_ompl(*w.cost, w.task, {1.0, 10.0}, quick(seed, 300));
+}
+
+TEST(Planner, LazyEdgeCostsGiveTheSamePlanAsOmplsRRTstarOnCube6) {
+  const engine::Scene scene = engine::load_scene(engine::testing::bundled("scenes/cube6.json"));
+  const engine::VoxelModel model(scene);
+  const engine::DeformationCost cost(model);
+  std::vector<double> truth;
+  for (const auto& s : engine::ground_truth_sensitivities(scene)) truth.push_back(*s);
+  const engine::DemonstrationTask task =
+      engine::read_task(engine::testing::bundled("tasks/cube6-M1-H1.json"), scene);
+  expect_same_plan_as_ompl(cost, task, truth, quick(1, 300));
+}
+
 // A rigid block beside the seam on A's side, in front of the walls: plans must never overlap it.
 TEST(Planner, PlansNeverOverlapRigidObstacles) {
   nlohmann::json scene = engine::testing::minimal_scene_json();

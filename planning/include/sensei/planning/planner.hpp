@@ -34,6 +34,9 @@ struct PlanSettings {
   double range = 0.0;           ///< RRT* maximum edge length (state-space distance); 0 = automatic
   double goal_bias = 0.05;      ///< fraction of RRT* samples drawn from the goal region
   bool progress = false;        ///< print a progress line on stderr about once a second
+  /// Cost candidate edges lazily (only those whose lower bound could win choose-parent or a
+  /// rewire). The same decisions as OMPL's RRT*, which `false` runs, with far fewer sweeps.
+  bool lazy_edge_costs = true;
 };
 
 /// \brief How a planning query ended.
@@ -63,6 +66,9 @@ struct PlanResult {
   double bytes_per_node = 0.0;   ///< edge-record bytes per tree node (planner state excluded)
   long edges_checked = 0;        ///< motions checked by the puncture checker
   long edges_rejected = 0;       ///< of which rejected (rigid, puncture, cut, void)
+  long sweeps = 0;               ///< motions swept (edge costs and checks share one sweep)
+  long edge_costs = 0;           ///< RRT* edge costs computed
+  long edge_costs_skipped = 0;   ///< candidate edges not costed: their lower bound could not win
   std::string failure;           ///< for kRecheckFailed/kInvalidStart: what failed
   /// (seconds, RRT*'s best objective value) each time it improved, checked every iteration
   std::vector<std::pair<double, double>> best_cost_trace;
