@@ -193,8 +193,10 @@ void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clea
           c[a2] = bz + p[a2];
           return c;
         };
-        // Near a cell centre when within 1e-7 cell of an integer.
-        auto near_integer = [](double f) { return std::abs(f - std::nearbyint(f)) < 1e-7; };
+        // Near a cell centre when within 1e-7 cell of an integer. floor(f + 0.5) is the nearest
+        // integer but at halves, where both roundings are 0.5 away: the same answer as
+        // nearbyint, which saves and restores the floating-point environment on every call.
+        auto near_integer = [](double f) { return std::abs(f - std::floor(f + 0.5)) < 1e-7; };
         if (near_integer(f_lo)) {
           if (i0 - 1 >= cells.min[a0] && inside(centre_of(i0 - 1))) --i0;
           if (!inside(centre_of(i0))) ++i0;
