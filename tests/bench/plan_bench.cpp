@@ -5,6 +5,7 @@
 //   ./build/tests/bench/plan_bench --benchmark_filter=EdgeCheck
 #include <benchmark/benchmark.h>
 
+#include <ctime>
 #include <map>
 #include <memory>
 #include <random>
@@ -153,6 +154,31 @@ BENCHMARK(BM_RRTstar)
     ->Args({50, 10})
     ->Iterations(1)
     ->Unit(benchmark::kSecond);
+
+// RRT* iterations per CPU second on cube6-M1-H1 (5 mm voxels, true values, seed 1) with an
+// iteration budget, so both variants build the same tree: range(0) = 1 with lazy edge costs (the
+// default), 0 with OMPL's own RRT* loop. CPU time is the process's (std::clock), so a shared
+// machine slows the wall clock but not this figure.
+void BM_RRTstarCube6Iterations(benchmark::State& state) {
+  const Cube6& c = cube6(0.005);
+  const engine::DemonstrationTask task = c.task("cube6-M1-H1");
+  planning::PlanSettings s;
+  s.time_limit = 600.0;
+  s.max_iterations = 1000;
+  s.lazy_edge_costs = state.range(0) != 0;
+  planning::PlanResult r;
+  double cpu = 0.0;
+  for (auto _ : state) {
+    const std::clock_t t0 = std::clock();
+    r = planning::plan(*c.cost, task, c.truth, s);
+    cpu = static_cast<double>(std::clock() - t0) / CLOCKS_PER_SEC;
+  }
+  state.counters["iterations_per_cpu_s"] = r.iterations / cpu;
+  state.counters["sweeps"] = static_cast<double>(r.sweeps);
+  state.counters["edge_costs"] = static_cast<double>(r.edge_costs);
+  state.counters["planner_cost"] = r.planner_cost;
+}
+BENCHMARK(BM_RRTstarCube6Iterations)->Arg(0)->Arg(1)->Iterations(1)->Unit(benchmark::kSecond);
 
 // Growth with the number of objects: `n` walls 0.1 m thick in a row along y (0.1 m wide each,
 // 1 cm seams), 5 mm voxels, the probe pushed 0.3 m along -x through a random seam or wall
