@@ -205,6 +205,8 @@ class SweepCache {
       return it->second.features;
     }
     ++bounds_;
+    // Cleared before the look-ups, so that the two references below stay valid.
+    if (configurations_.size() >= 65536) configurations_.clear();
     const Configuration& ca = configuration(a);
     const Configuration& cb = configuration(b);
     if (!ca.valid || !cb.valid) return {};
@@ -249,7 +251,6 @@ class SweepCache {
     const Key key = key_of(p, p);
     auto it = configurations_.find(key);
     if (it != configurations_.end()) return it->second;
-    if (configurations_.size() >= 65536) configurations_.clear();
     displaced_.clear();
     Configuration& c = configurations_[key];
     c.valid = cost_.displace(p, displaced_).valid;
