@@ -131,6 +131,8 @@ int run_pipeline(const PipelineOptions& o) {
   ao.samples = o.samples;
   ao.plan_time = o.plan_time;
   ao.plan_iterations = o.plan_iterations;
+  ao.plan_plateau = o.plan_plateau;
+  ao.oracle_restarts = o.oracle_restarts;
   ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";
   auto t0 = Clock::now();
   const json active = run_active_learning(ao);
@@ -327,8 +329,9 @@ int run_pipeline(const PipelineOptions& o) {
   // report.md
   std::ostringstream r;
   r << "# sensei demo: " << scene.name << " with the oracle expert\n\n"
-    << "Seed " << o.seed << "; oracle " << o.plan_iterations << " RRT* iterations per "
-    << "demonstration; learning " << o.samples << " samples per demonstration; plans "
+    << "Seed " << o.seed << "; oracle: RRT* until " << o.plan_plateau
+    << " iterations improve its cost by < 1 % (at most " << o.plan_iterations
+    << " iterations, best of " << o.oracle_restarts << ") per demonstration; learning " << o.samples << " samples per demonstration; plans "
     << o.iterations << " RRT* iterations per task under the learned sensitivities, planned "
     << (margin_model.margin() > 0
             ? "with the probe " + num(1000 * margin_model.margin()) +
@@ -432,6 +435,9 @@ int run_pipeline(const PipelineOptions& o) {
                         {"seconds", seconds},
                         {"settings",
                          {{"plan_iterations", o.plan_iterations},
+                          {"plan_plateau", o.plan_plateau},
+                          {"oracle_restarts", o.oracle_restarts},
+                          {"scene", o.scene},
                           {"plan_time", o.plan_time},
                           {"samples", o.samples},
                           {"iterations", o.iterations},
@@ -519,7 +525,15 @@ void add_pipeline_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str()
       ->check(whole_number(0));
   c->add_option("--plan-iterations", o->plan_iterations,
-                "Oracle: RRT* iterations per demonstration")
+                "Oracle: RRT* iterations per demonstration at most")
+      ->capture_default_str()
+      ->check(whole_number(1));
+  c->add_option("--plan-plateau", o->plan_plateau,
+                "Oracle: stop a plan once this many iterations improved it by < 1 % (0: off)")
+      ->capture_default_str()
+      ->check(whole_number(0));
+  c->add_option("--oracle-restarts", o->oracle_restarts,
+                "Oracle: independent plans per task; the cheapest is demonstrated")
       ->capture_default_str()
       ->check(whole_number(1));
   c->add_option("--plan-time", o->plan_time, "Oracle: RRT* seconds per demonstration at most")

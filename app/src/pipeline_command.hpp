@@ -17,7 +17,9 @@ struct PipelineOptions {
   std::string scene = "cube6";      ///< scene file or bundled scene name (needs ground truth)
   std::string out = "sensei-demo";  ///< run folder: active/, plans/, compare/, report.md, summary
   std::uint64_t seed = 1;           ///< the oracle's tasks and plans, the samples, the plans
-  unsigned plan_iterations = 600;   ///< oracle: RRT* iterations per demonstration (>= 1)
+  unsigned plan_iterations = 3000;  ///< oracle: RRT* iterations per plan at most (>= 1)
+  unsigned plan_plateau = 600;      ///< oracle: plateau window in iterations (0: to the cap)
+  int oracle_restarts = 1;          ///< oracle: independent plans per task, the cheapest wins
   double plan_time = 600.0;         ///< oracle: RRT* seconds per demonstration at most (> 0)
   int samples = 100;                ///< noisy samples per demonstration for learning (>= 1)
   unsigned iterations = 600;        ///< plans: RRT* iterations per task (>= 1)

@@ -31,10 +31,8 @@ RenderMesh prism(const std::vector<Eigen::Vector2d>& bottom,
   mesh.color = color;
   const auto& polygon = bottom;
   const int n = static_cast<int>(polygon.size());
-  for (const auto* ring : {&bottom, &top}) {
-    const double z = ring == &bottom ? z0 : z1;
-    for (const auto& v : *ring) mesh.positions.push_back(f(pose.apply({v.x(), v.y(), z})));
-  }
+  for (const auto& v : bottom) mesh.positions.push_back(f(pose.apply({v.x(), v.y(), z0})));
+  for (const auto& v : top) mesh.positions.push_back(f(pose.apply({v.x(), v.y(), z1})));
   for (const auto& t : triangulate_polygon(polygon)) {
     mesh.triangles.emplace_back(t[0], t[2], t[1]);              // bottom
     mesh.triangles.emplace_back(t[0] + n, t[1] + n, t[2] + n);  // top

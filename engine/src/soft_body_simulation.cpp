@@ -313,11 +313,16 @@ struct SoftBodySimulation::Impl {
     return box;
   }
 
-  // Contact of a node with the probe at `pose`: none, at the tip (pushed ahead) or at the side
-  // (pushed radially). A node inside the probe grown by `margin` is moved out the shortest way;
-  // a node within a second `margin` of it is in contact but stays where it is (so contact does not
-  // flicker from substep to substep). `normal` is the push direction.
+  // Contact of a node with the probe at `pose`: none, at the tip (carried) or at the side (it
+  // slides). The cylinder's end is rounded, a hemisphere of the probe's radius whose apex is the
+  // tip: material in front of the probe is pushed along the sphere's normal, so what lies off
+  // the axis slides off to the side as the probe goes on (at a face it dents the face; at a
+  // mitred edge it parts the two faces) instead of riding on a flat end for the whole insertion.
+  // A node inside the probe grown by `margin` is moved out the shortest way; a node within a
+  // second `margin` of it is in contact but stays where it is (so contact does not flicker from
+  // substep to substep). `normal` is the push direction.
   enum class Contact { kNone, kTip, kSide };
+  static constexpr double kCarryCosine = 0.995;  // within about 6 degrees of the apex
   Contact project(Eigen::Vector3d& x, const Pose& pose, double margin,
                   Eigen::Vector3d& normal) const {
     return project(x, pose, pose.rotation * Eigen::Vector3d::UnitZ(), margin, normal);
@@ -333,12 +338,18 @@ struct SoftBodySimulation::Impl {
       Eigen::Vector3d q = w - t * d;
       const double rho = q.norm();
       if (rho >= outer + margin) return Contact::kNone;
-      const double axial = half_length + margin - t, radial = outer - rho;
-      if (axial < radial) {
-        normal = d;
-        if (axial > 0) x += axial * d;
-        return Contact::kTip;
+      const double cap = half_length - radius;  // the rounded end's centre, on the axis
+      if (t > cap) {
+        const Eigen::Vector3d c = pose.position + cap * d;
+        const Eigen::Vector3d from_centre = x - c;
+        const double distance = from_centre.norm();
+        if (distance >= outer + margin) return Contact::kNone;
+        normal = distance < 1e-12 ? d : Eigen::Vector3d(from_centre / distance);
+        if (distance < outer) x = c + outer * normal;
+        // Right ahead of the apex the probe carries the node; elsewhere on the end it slides.
+        return normal.dot(d) > kCarryCosine ? Contact::kTip : Contact::kSide;
       }
+      const double radial = outer - rho;
       q = rho < 1e-12 ? d.unitOrthogonal() : Eigen::Vector3d(q / rho);  // fixed choice on the axis
       normal = q;
       if (radial > 0) x = pose.position + t * d + outer * q;
@@ -403,10 +414,15 @@ struct SoftBodySimulation::Impl {
         const Eigen::Vector3d centroid = 0.25 * (x[0] + x[1] + x[2] + x[3]);
         Eigen::Vector3d push;
         double needed;
-        if ((centroid - tip).dot(d) > 0) {  // ahead of the tip: forwards
-          push = d;
-          needed = margin - ((x[0] - tip).dot(d));
-          for (const auto& v : x) needed = std::max(needed, margin - (v - tip).dot(d));
+        const Eigen::Vector3d cap = tip - radius * d;  // the rounded end's centre
+        if ((centroid - cap).dot(d) > 0) {
+          // Ahead of the end's centre: away from it, until every node lies beyond the plane that
+          // touches the end (grown by the margin) in that direction, which the axis never
+          // crosses. Straight ahead that is forwards; off the axis, partly to the side.
+          push = centroid - cap;
+          push = push.norm() > 1e-12 ? Eigen::Vector3d(push.normalized()) : d;
+          needed = 0.0;
+          for (const auto& v : x) needed = std::max(needed, radius + margin - (v - cap).dot(push));
         } else {
           const Eigen::Vector3d p = tail + seg * (0.5 * (lo + hi));
           Eigen::Vector3d radial = centroid - p - (centroid - p).dot(d) * d;

@@ -72,24 +72,25 @@ TEST_F(SoftBodySimulationTest, APassThroughIsReportedWithStepAndObject) {
 }
 
 TEST_F(SoftBodySimulationTest, ABlowUpIsReportedWithStepAndObjectAndFreezesTheBody) {
-  // Inside the slab, the probe is rammed 5 m on in one step: the material at its tip is flung
-  // away with it. That must be caught, named, and the body frozen.
+  // Inside slab A, the probe is yanked 5 m sideways in one step, through slab B: B's material in
+  // its way is flung off with it. That must be caught, named, and the body frozen. (Rammed on
+  // along its axis instead, the probe's rounded end lets the material slide aside.)
   const auto path = push(0.02);
   scene_.start = path[0];
   SoftBodySimulation sim(scene_);
   for (int i = 1; i <= 50; ++i)
     EXPECT_TRUE(sim.step(interpolate(path[0], path[1], i / 50.0)).problem.empty());
   Pose yanked = path[1];
-  yanked.position.z() -= 5.0;
+  yanked.position.x() += 5.0;
   const StepReport report = sim.step(yanked);
   EXPECT_EQ(report.step, 50);
-  EXPECT_EQ(report.object, 0);
+  EXPECT_EQ(report.object, 1);
   EXPECT_NE(report.problem.find("blow-up"), std::string::npos) << report.problem;
-  EXPECT_NE(report.problem.find("\"A\""), std::string::npos) << report.problem;
-  const auto frozen = sim.node_positions(0);
+  EXPECT_NE(report.problem.find("\"B\""), std::string::npos) << report.problem;
+  const auto frozen = sim.node_positions(1);
   sim.step(path[1]);
-  EXPECT_EQ(sim.node_positions(0), frozen);
-  EXPECT_FALSE(sim.awake(0));
+  EXPECT_EQ(sim.node_positions(1), frozen);
+  EXPECT_FALSE(sim.awake(1));
 }
 
 TEST_F(SoftBodySimulationTest, TheProbeCannotCrossACollisionPlane) {
