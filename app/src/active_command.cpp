@@ -40,6 +40,9 @@ using engine::InputError;
 using nlohmann::json;
 using Clock = std::chrono::steady_clock;
 
+// Task draws per try before a pair is given up (each draw is Algorithm 2 with its own seed).
+constexpr int kTaskDraws = 3;
+
 double seconds_since(Clock::time_point t0) {
   return std::chrono::duration<double>(Clock::now() - t0).count();
 }
@@ -204,7 +207,19 @@ json run_active_learning(const ActiveOptions& o) {
       progress(ask + ": " + names[a] + " or " + names[b] + " (" +
                learning::ask_reason_name(asked->reason) + "), generating the task...");
       t0 = Clock::now();
-      const learning::GeneratedTask generated = generator.generate(a, b, task_seed);
+      // A seed whose edge points admit no target within the generator's tries is followed by
+      // another (bounded): the pair is still adjacent, only that draw was unlucky.
+      learning::GeneratedTask generated;
+      for (int draw = 1;; ++draw) {
+        try {
+          generated = generator.generate(a, b, task_seed);
+          break;
+        } catch (const InputError& e) {
+          if (draw == kTaskDraws) throw;
+          progress(ask + ": " + e.what() + "; drawing again");
+          task_seed = question_seed(task_seed, 1000 + draw);
+        }
+      }
       const std::string task_file = (tasks_dir / (stem + ".json")).string();
       engine::write_file_atomically(task_file, engine::format_task(generated.task, scene));
       stage_seconds["tasks"] += seconds_since(t0);

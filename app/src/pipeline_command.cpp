@@ -331,8 +331,9 @@ int run_pipeline(const PipelineOptions& o) {
   r << "# sensei demo: " << scene.name << " with the oracle expert\n\n"
     << "Seed " << o.seed << "; oracle: RRT* until " << o.plan_plateau
     << " iterations improve its cost by < 1 % (at most " << o.plan_iterations
-    << " iterations, best of " << o.oracle_restarts << ") per demonstration; learning " << o.samples << " samples per demonstration; plans "
-    << o.iterations << " RRT* iterations per task under the learned sensitivities, planned "
+    << " iterations, best of " << o.oracle_restarts << ") per demonstration; learning " << o.samples
+    << " samples per demonstration; plans " << o.iterations
+    << " RRT* iterations per task under the learned sensitivities, planned "
     << (margin_model.margin() > 0
             ? "with the probe " + num(1000 * margin_model.margin()) +
                   " mm thicker (--plan-margin; evaluated with the true probe). "
