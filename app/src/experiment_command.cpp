@@ -203,7 +203,7 @@ Tables table1(const json& header, const json& rows) {
     for (const auto& c : labels)
       csv << "," << v.id << "_" << c << "_mean," << v.id << "_" << c << "_std";
     csv << "," << v.id << "_total_mean," << v.id << "_total_std," << v.id << "_E_mean," << v.id
-        << "_E_std";
+        << "_E_std," << v.id << "_ratio_median," << v.id << "_ratio_max";
   }
   csv << "\n";
   md << "| task | demonstrated";
@@ -244,13 +244,34 @@ Tables table1(const json& header, const json& rows) {
       std::vector<double> errors;
       for (double x : tot) errors.push_back(demo_eval["total"].get<double>() - x);
       const auto [em, es] = mean_std(errors);
-      csv << "," << fmt(tm) << "," << fmt(ts) << "," << fmt(em) << "," << fmt(es);
-      md << "; E " << fmt(em) << " [" << fmt(es) << "], " << solved.size() << "/" << n << " solved";
+      // Planned over demonstrated cost under the truth, per trial (undefined for a free demo).
+      std::vector<double> ratios;
+      const double demo_total = demo_eval["total"].get<double>();
+      if (demo_total > 0) {
+        for (double x : tot) ratios.push_back(x / demo_total);
+      }
+      std::sort(ratios.begin(), ratios.end());
+      const json ratio_median =
+          ratios.empty()
+              ? json(nullptr)
+              : json(ratios.size() % 2
+                         ? ratios[ratios.size() / 2]
+                         : 0.5 * (ratios[ratios.size() / 2 - 1] + ratios[ratios.size() / 2]));
+      const json ratio_max = ratios.empty() ? json(nullptr) : json(ratios.back());
+      auto fmt_or_na = [](const json& x) { return x.is_null() ? std::string("") : fmt(x); };
+      csv << "," << fmt(tm) << "," << fmt(ts) << "," << fmt(em) << "," << fmt(es) << ","
+          << fmt_or_na(ratio_median) << "," << fmt_or_na(ratio_max);
+      md << "; E " << fmt(em) << " [" << fmt(es) << "]";
+      if (!ratios.empty()) {
+        md << ", plan/demo " << fmt(ratio_median) << " (max " << fmt(ratio_max) << ")";
+      }
+      md << ", " << solved.size() << "/" << n << " solved";
       entry["planned"][v.id] = {{"trials", n},
                                 {"solved", solved.size()},
                                 {"class_cost", per_class},
                                 {"total", {{"mean", tm}, {"std", ts}}},
-                                {"error", {{"mean", em}, {"std", es}}}};
+                                {"error", {{"mean", em}, {"std", es}}},
+                                {"ratio", {{"median", ratio_median}, {"max", ratio_max}}}};
     }
     csv << "\n";
     md << " |\n";
@@ -1033,15 +1054,29 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
           "probe.\n\n";
   }
   if (experiment == "active") {
-    md << "\n## Active learning (seed Sec. 5.2)\n\nEach trial is `sensei active "
-       << header["scene"].get<std::string>() << " --expert oracle --seed SEED --samples "
-       << header["settings"]["samples"] << " --plan-iterations " << header["settings"]["iterations"]
-       << " --plan-time " << fmt(header["settings"]["time_s"])
-       << (header["settings"]["conservative"].get<bool>() ? " --conservative" : "")
-       << "` into `trials/TRIAL/` (seed per trial in trials.csv). Recovered values are learned "
-          "within the bounds [0.1, 1000]; an object no demonstration deforms has no value "
-          "(\"-\").\n\n"
-       << t.markdown << "\n";
+    const std::string answers = header["settings"].value("answers", std::string());
+    const bool fixed = answers.rfind("the fixed", 0) == 0;
+    md << "\n## Active learning (seed Sec. 5.2)\n\n";
+    if (fixed) {
+      md << "Each trial runs Algorithm 1 with its own seed (random tie-breaks; seed per trial in "
+            "trials.csv) and takes every answer from "
+         << answers
+         << " instead of asking for a new demonstration, as the seed's Sec. 5.2 did; it then "
+            "learns from the demonstrations it chose ("
+         << header["settings"]["samples"]
+         << " samples each, bounds [0.1, 1000]). An object no demonstration deforms has no "
+            "value (\"-\").\n\n";
+    } else {
+      md << "Each trial is `sensei active " << header["scene"].get<std::string>()
+         << " --expert oracle --seed SEED --samples " << header["settings"]["samples"]
+         << " --plan-iterations " << header["settings"]["iterations"] << " --plan-time "
+         << fmt(header["settings"]["time_s"])
+         << (header["settings"]["conservative"].get<bool>() ? " --conservative" : "")
+         << "` into `trials/TRIAL/` (seed per trial in trials.csv). Recovered values are learned "
+            "within the bounds [0.1, 1000]; an object no demonstration deforms has no value "
+            "(\"-\").\n\n";
+    }
+    md << t.markdown << "\n";
     md << "## Time\n\n| trial | seconds | of which expert (oracle planning) | learning |\n"
           "|---|---|---|---|\n";
     for (const auto& r : timing) {
@@ -1050,9 +1085,9 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
          << fmt(r["seconds"].value("learning", 0.0)) << " |\n";
     }
     md << "\nFiles: `active_summary.json`, `active_counts.csv`, `active_sensitivities.csv`, "
-          "`trials.csv`, "
-          "`trials.json`, `timing.json`, `active.png`, `trials/TRIAL/` (each a `sensei active` run "
-          "folder) (docs/formats.md, \"Experiment directory\").\n";
+          "`trials.csv`, `trials.json`, `timing.json`, `active.png`"
+       << (fixed ? "" : ", `trials/TRIAL/` (each a `sensei active` run folder)")
+       << " (docs/formats.md, \"Experiment directory\").\n";
     engine::write_file_atomically((dir / "report.md").string(), md.str());
     return;
   }
@@ -1732,7 +1767,8 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
     json row = fixed_set_trial(o, scene, adjacency, answers, trial);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    timing.push_back({{"trial", trial}, {"seconds", {{"total", seconds}}}});
+    timing.push_back({{"trial", trial},
+                      {"seconds", {{"total", seconds}, {"expert", 0.0}, {"learning", seconds}}}});
     ++done;
     progress("trial " + std::to_string(trial) + ": " +
              std::to_string(row["demonstrations"].get<int>()) + " of the fixed set's pairs, " +
