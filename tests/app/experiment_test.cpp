@@ -33,7 +33,7 @@ RunResult run(const std::string& args) {
 
 // Short, iteration-capped planning: the plans depend only on their seeds.
 const std::string kTable1 =
-    "experiment table1 --tasks cube6-L1-M1 --trials 3 --time 120 --iterations 60 --seed 5 "
+    "experiment table1 --tasks cube6-L1-M1 --trials 3 --time 120 --iterations 400 --seed 5 "
     "--sensitivities truth --no-pictures";
 
 // `command` once whole into `whole`, then as shards 0/2 and 1/2 (with `shard_flags` too) into
@@ -226,7 +226,7 @@ TEST(Table1Runs, TablesMergeAndCompareOfOneShortRun) {
 // `experiment active` with 2 short trials, unsharded and as 2 shards merged; trial 0's run folder
 // (a `sensei active` run: tasks/, demos/, active.json, sensitivities.json) then feeds
 // `experiment table1 --from-active`. One set of runs shared by the tests below.
-const std::string kActive = "experiment active --trials 2 --iterations 100 --samples 5 --seed 3";
+const std::string kActive = "experiment active --trials 2 --iterations 1000 --samples 5 --seed 3";
 
 namespace active_runs {
 std::string all_, merged_, table1_, generalize_, first_task_;
@@ -236,7 +236,7 @@ void set_up() {
   table1_ = scratch() + "/t1-active";
   ASSERT_NO_FATAL_FAILURE(run_whole_and_two_shards(kActive, all_, "", merged_, "-s0", "-s1"));
   const RunResult t = run("experiment table1 --from-active '" + all_ +
-                          "/trials/0' --trials 2 --time 120 --iterations 100 --seed 2 "
+                          "/trials/0' --trials 2 --time 120 --iterations 400 --seed 2 "
                           "--no-pictures --out '" +
                           table1_ + "'");
   ASSERT_EQ(t.exit_code, 0) << t.err;
@@ -245,7 +245,7 @@ void set_up() {
   first_task_ = fs::path(active["questions"][0]["demo"].get<std::string>()).stem().string();
   generalize_ = scratch() + "/gen";
   const std::string gen = "experiment generalize --from-active '" + all_ + "/trials/0' --tasks " +
-                          first_task_ + " --trials 2 --time 120 --iterations 60 --seed 4";
+                          first_task_ + " --trials 2 --time 120 --iterations 400 --seed 4";
   ASSERT_NO_FATAL_FAILURE(run_whole_and_two_shards(gen, generalize_, " --no-pictures",
                                                    generalize_ + "-merged", "-s1", "-s0"));
 }

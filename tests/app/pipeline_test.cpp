@@ -22,10 +22,12 @@ using sensei::testing::scratch;
 const std::set<std::string> kObjects = {"L1", "L2", "M1", "M2", "H1", "H2"};
 const std::vector<std::string> kClasses = {"L", "M", "H"};  // least sensitive first on cube6
 
-// Small budgets (about 85 s on the shared 2-core machine; the oracle needs about 150 RRT*
-// iterations to find a plan of every generated task, and its recordings take most of the time).
+// Small budgets (a few minutes on the 2-core machine). On the closed cube the oracle needs a few
+// hundred RRT* iterations to find a first plan through a seam, so it may run to 1,000 but stops
+// 100 iterations after its cost stops improving.
 const std::string kArgs =
-    "demo --seed 2 --plan-iterations 150 --samples 4 --iterations 40 --size 160x120";
+    "demo --seed 2 --plan-iterations 1000 --plan-plateau 100 --samples 4 --iterations 300 "
+    "--size 160x120";
 
 // ctest runs every TEST in its own process, so the one run and all its checks are one TEST; the
 // checks are functions (ASSERT_NO_FATAL_FAILURE) that see the run through these.
