@@ -58,7 +58,9 @@ struct TaskGenerationSettings {
   /// The start tip lies outside, where the environment SDF is >= probe radius + this.
   double start_clearance = 0.03;
   double back_margin = 0.05;  ///< the back plane lies this far behind the start pose's tail
-  int max_tries = 2000;       ///< targets sampled before giving up
+  /// Targets sampled before giving up. On the closed cube about one draw in 500 passes (most fall
+  /// outside the grid or too close to material), and a rejected draw costs microseconds.
+  int max_tries = 20000;
   /// The straight insertion must displace both objects of the pair, the lesser volume at least
   /// this fraction of the greater (0: no check). A task whose straight path runs through one
   /// object only leaves the expert no choice to show: with closed seams the funnel then forces
