@@ -1637,6 +1637,7 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
 struct FixedAnswer {
   learning::Preferred outcome = learning::Preferred::kUndecided;
   std::vector<std::string> demos;
+  int reached = 0;  // of demos, those whose tip reached the target
 };
 std::map<std::pair<int, int>, FixedAnswer> fixed_answers(const fs::path& active_dir,
                                                          const json& doc,
@@ -1653,6 +1654,7 @@ std::map<std::pair<int, int>, FixedAnswer> fixed_answers(const fs::path& active_
     const fs::path demo = active_dir / "demos" / fs::path(q["demo"].get<std::string>()).filename();
     if (!fs::exists(demo)) throw InputError(demo.string(), "", "missing (active.json names it)");
     answer.demos.push_back(demo.string());
+    answer.reached += q.value("reached", false) ? 1 : 0;
     const std::string preferred = q.value("preferred", std::string());
     if (preferred != "A" && preferred != "B") continue;
     const bool a_first = a < b;
@@ -1675,6 +1677,7 @@ json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
   std::vector<std::string> demos;
   json questions = json::array();
   std::string missing;
+  int reached = 0;
   while (const auto pair = collector.next()) {
     const auto it = answers.find({std::min(pair->a, pair->b), std::max(pair->a, pair->b)});
     if (it == answers.end()) {
@@ -1688,6 +1691,7 @@ json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
     }
     collector.record(outcome);
     demos.insert(demos.end(), it->second.demos.begin(), it->second.demos.end());
+    reached += it->second.reached;
     questions.push_back({{"a", scene.objects[pair->a].name},
                          {"b", scene.objects[pair->b].name},
                          {"preferred", learning::preferred_name(outcome)}});
@@ -1698,7 +1702,7 @@ json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
   row["demonstrations"] = questions.size();
   row["ranking_complete"] = missing.empty() && ranking.complete;
   row["questions"] = questions;
-  row["reached"] = questions.size();
+  row["reached"] = reached;
   LearnOptions learn;
   learn.demos = demos;
   learn.samples = o.samples;

@@ -22,18 +22,18 @@ Eigen::AlignedBox3d material_bounds(const Scene& scene) {
   return box;
 }
 
-// A solid between the polygon `bottom` at local z0 and `top` (same vertex count, corresponding
-// vertices joined by straight edges) at z1.
+// A solid between the polygon `bottom` at local z0 and `top` at z1: the same vertex count,
+// corresponding vertices joined by straight edges, and a shape that bottom's triangulation also
+// fits (the same polygon, or a rectangle of other extents for a frustum).
 RenderMesh prism(const std::vector<Eigen::Vector2d>& bottom,
                  const std::vector<Eigen::Vector2d>& top, double z0, double z1, const Pose& pose,
                  const Eigen::Vector4f& color) {
   RenderMesh mesh;
   mesh.color = color;
-  const auto& polygon = bottom;
-  const int n = static_cast<int>(polygon.size());
+  const int n = static_cast<int>(bottom.size());
   for (const auto& v : bottom) mesh.positions.push_back(f(pose.apply({v.x(), v.y(), z0})));
   for (const auto& v : top) mesh.positions.push_back(f(pose.apply({v.x(), v.y(), z1})));
-  for (const auto& t : triangulate_polygon(polygon)) {
+  for (const auto& t : triangulate_polygon(bottom)) {
     mesh.triangles.emplace_back(t[0], t[2], t[1]);              // bottom
     mesh.triangles.emplace_back(t[0] + n, t[1] + n, t[2] + n);  // top
   }

@@ -386,7 +386,7 @@ void GeneralizeTablesPicturesAndShards() {
   ASSERT_EQ(header["variants"].size(), 2u);
   EXPECT_EQ(header["variants"][0]["id"], "recovered");
   EXPECT_EQ(header["variants"][1]["id"], "uniform");
-  EXPECT_GT(header["settings"]["plan_margin_m"].get<double>(), 0.0);  // the oracle's margin
+  EXPECT_EQ(header["settings"]["plan_margin_m"].get<double>(), 0.0);  // the true probe
   ASSERT_EQ(t["rows"].size(), 5u);                                    // one task x 5 scenarios
   int available = 0;
   for (const auto& row : t["rows"]) {

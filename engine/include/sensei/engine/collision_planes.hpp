@@ -19,7 +19,7 @@ struct CollisionPlane {
 };
 
 /// True when the probe at `pose` keeps to the allowed side of every plane: for the cylinder its
-/// tip and tail (REFERENCE.md), for a polygon probe all its vertices.
+/// tip and tail (seed Sec. 4.2, Fig. 3), for a polygon probe all its vertices.
 bool probe_respects_planes(const ProbeShape& probe, const Pose& pose,
                            const std::vector<CollisionPlane>& planes);
 

@@ -1,8 +1,8 @@
 #pragma once
 /// \file
-/// \brief The voxel deformation cost (seed Sec. 3 on the DVXL model, REFERENCE.md): configuration
-/// cost, motion cost that counts each displaced voxel once, path cost and the per-object feature
-/// vector V_i(path).
+/// \brief The voxel deformation cost (seed Sec. 3 on the DVXL model of its ref. [16]):
+/// configuration cost, motion cost that counts each displaced voxel once, path cost and the
+/// per-object feature vector V_i(path).
 ///
 /// A cell is displaced by the probe when its centre lies inside the probe (ProbeRasterizer).
 /// Feature V_i = sum over displaced cells of object i of D(cell) * cell volume (m^3); the cost

@@ -11,7 +11,8 @@
 namespace sensei::engine {
 
 /// \brief Time stepping, meshing and material settings of the soft-body simulation. Defaults are
-/// those of the seed's capture set-up as measured on Debian 12's Bullet 3.24 (REFERENCE.md).
+/// those of the seed's capture set-up as measured on Debian 12's Bullet 3.24
+/// (docs/bullet-notes.md).
 struct SimulationSettings {
   double time_step = 1.0 / 240.0;  ///< s per simulation step (> 0, <= 0.1)
   int substeps = 3;                ///< contact projections per step (1..64)

@@ -2,7 +2,8 @@
 /// \file
 /// \brief The deformable simulation of the capture application (seed Sec. 4.1, 5.1): every
 /// deformable object a Bullet 3.24 tetrahedral soft body (double precision), the probe kinematic,
-/// and Sensei's own probe contact on top of Bullet (its own contact does not hold, REFERENCE.md).
+/// and Sensei's own probe contact on top of Bullet (its own contact does not hold,
+/// docs/bullet-notes.md).
 ///
 /// Stepping: each step moves the kinematic probe to the next pose; each of `substeps` substeps runs
 /// Bullet's position solver on every awake body, then projects the body's nodes that lie inside

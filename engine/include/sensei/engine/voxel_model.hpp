@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief The voxel model of a scene (the DVXL representation of REFERENCE.md / seed ref. [16]):
+/// \brief The voxel model of a scene (the DVXL representation of the seed's ref. [16]):
 /// which object owns each cell, its deformability D and sensitivity S, signed distance fields of
 /// the environment and of each object, and the object adjacency graph.
 
@@ -63,7 +63,7 @@ class VoxelModel {
   int object_of_owner(std::uint8_t owner) const {
     return material_of_owner(owner) == Material::kDeformable ? owner - 1 : -1;
   }
-  /// D of the material of each owner id: 1 for free space (REFERENCE.md), the object's D, 0 rigid.
+  /// D of the material of each owner id: 1 for free space (DVXL), the object's D, 0 rigid.
   const std::array<double, 256>& owner_deformability() const { return owner_deformability_; }
 
   /// D at a cell (1 in free space, 0 in rigid material).

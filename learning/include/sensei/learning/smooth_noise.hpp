@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief Smooth noise for sampling paths around a demonstration (STOMP, Kalakrishnan et al.,
-/// ICRA 2011, as the seed's Sec. 5.1 uses it; recipe in REFERENCE.md).
+/// ICRA 2011, as the seed's Sec. 5.1 uses it; recipe in docs/design.md, "Smooth noise").
 
 #include <Eigen/Core>
 #include <cstdint>

@@ -20,10 +20,10 @@
 
 namespace sensei::learning {
 
-/// \brief The "inside" test of Algorithm 2's footnote (REFERENCE.md): from a free cell, follow the
-/// environment SDF uphill one cell at a time (to the largest of the 26 neighbours while it is
-/// strictly larger) until it flattens. A walk that reaches the grid's border leaves the grid:
-/// "outside"; one that stops at a local maximum inside the grid: "inside" (e.g. the hollow of
+/// \brief The "inside" test of Algorithm 2's footnote (seed Sec. 4.2, footnote 1): from a free
+/// cell, follow the environment SDF uphill one cell at a time (to the largest of the 26 neighbours
+/// while it is strictly larger) until it flattens. A walk that reaches the grid's border leaves the
+/// grid: "outside"; one that stops at a local maximum inside the grid: "inside" (e.g. the hollow of
 /// cube6, whose 1 cm seams are too thin to lead the walk out).
 ///
 /// Evaluated lazily: each query walks only until it meets a cell already labelled, and labels its

@@ -1,8 +1,9 @@
 #pragma once
 /// \file
 /// \brief Incremental topological invariants of voxel objects while material is removed (seed
-/// Sec. 4.4, REFERENCE.md "Puncture and cut checks"): the planner's puncture (new hole), cut (new
-/// component) and void checks, updated per removed cell instead of recounted per object.
+/// Sec. 4.4, docs/design.md "Incremental puncture, cut and void checks"): the planner's puncture
+/// (new hole), cut (new component) and void checks, updated per removed cell instead of recounted
+/// per object.
 ///
 /// - The Euler part is exact and local: a lattice point's degree depends only on the 8 cells
 ///   around it, so removing a cell changes M3, M5, M6 only at its 8 corners (O(1) per cell).

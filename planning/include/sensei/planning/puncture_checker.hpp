@@ -4,7 +4,7 @@
 /// state that stores only what the edge changed.
 ///
 /// Every checked edge becomes an EdgeRecord: its parent record, the deformable cells it removed
-/// first along its chain of records (the probe's swept volume, REFERENCE.md), the counts of the
+/// first along its chain of records (the probe's swept volume, seed Sec. 4.4), the counts of the
 /// objects it changed and its end pose. The removed set at a record is the union of the cells up
 /// its chain, rebuilt in O(path's removed cells) when the parent differs from the last check's.
 /// The topology of the new cells is then updated with TopologyTracker in time proportional to the

@@ -1,7 +1,7 @@
 #pragma once
 /// \file
 /// \brief Topological invariants of a voxel object (Chen & Rong, "Linear time recognition
-/// algorithms for topological invariants in 3D", ICPR 2008; seed Sec. 4.4, REFERENCE.md): the
+/// algorithms for topological invariants in 3D", ICPR 2008; seed Sec. 4.4): the
 /// counts behind the planner's puncture (new hole), cut (new component) and void checks.
 ///
 /// This is the from-scratch count; the planner's incremental form must agree with it.
