@@ -4,6 +4,7 @@ add_library(sensei_planning
   src/incremental_topology.cpp
   src/puncture_checker.cpp
   src/lazy_rrtstar.cpp
+  src/path_refinement.cpp
   src/planner.cpp
 )
 add_library(sensei::planning ALIAS sensei_planning)

@@ -169,6 +169,7 @@ json run_active_learning(const ActiveOptions& o) {
     settings.max_iterations = o.plan_iterations;
     settings.plateau_iterations = o.plan_plateau;
     settings.restarts = o.oracle_restarts;
+    settings.refine_iterations = o.refine;
     settings.seed = o.seed;
     settings.noise = o.oracle_noise;
     settings.margin = o.oracle_margin;
@@ -355,11 +356,17 @@ json run_active_learning(const ActiveOptions& o) {
   document["reused"] = reused;
   document["graph"] = {{"dot", dot_file}, {"png", png_file}};
   document["seconds"] = seconds;
-  document["settings"] = {{"features", o.features},         {"samples", o.samples},
-                          {"plan_time", o.plan_time},       {"plan_iterations", o.plan_iterations},
-                          {"plan_plateau", o.plan_plateau}, {"oracle_restarts", o.oracle_restarts},
-                          {"oracle_noise", o.oracle_noise}, {"oracle_margin", o.oracle_margin},
-                          {"tie_relative", o.relative_tie}, {"tie_absolute", o.absolute_tie},
+  document["settings"] = {{"features", o.features},
+                          {"samples", o.samples},
+                          {"plan_time", o.plan_time},
+                          {"plan_iterations", o.plan_iterations},
+                          {"plan_plateau", o.plan_plateau},
+                          {"oracle_restarts", o.oracle_restarts},
+                          {"refine", o.refine},
+                          {"oracle_noise", o.oracle_noise},
+                          {"oracle_margin", o.oracle_margin},
+                          {"tie_relative", o.relative_tie},
+                          {"tie_absolute", o.absolute_tie},
                           {"tie_tries", o.tie_tries}};
   document["software_version"] = kVersion;
   // Keys in a fixed, readable order is not needed: nlohmann sorts them.
@@ -509,6 +516,10 @@ void add_active_command(CLI::App& parent, int& exit_code) {
                    "Oracle: independent plans per task; the cheapest is demonstrated")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
+  active
+      ->add_option("--refine", o->refine,
+                   "Oracle: local moves refining each plan after RRT* (0: off)")
+      ->capture_default_str();
   active
       ->add_option("--oracle-noise", o->oracle_noise,
                    "Oracle: log-normal noise on the truth it plans under (imperfect expert)")

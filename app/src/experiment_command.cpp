@@ -56,6 +56,7 @@ struct ExperimentOptions {
   std::string out;
   std::string sensitivities;
   std::string from_active;
+  std::string scene;  // empty: cube6 (planar: planar5)
   std::vector<std::string> tasks;
   int samples = 100;
   bool videos = false;
@@ -63,6 +64,7 @@ struct ExperimentOptions {
   bool conservative = false;           // active: ask every adjacent pair once
   double offset = 0.01;                // generalize: target offset (m)
   double plan_margin = 0.0;            // plans: probe margin (m; < 0 one voxel; 0: the true probe)
+  unsigned refine = 0;                 // plans and the oracle: refinement moves (0: off)
   std::vector<std::string> scenarios;  // generalize: the scenarios to plan (empty: all)
   bool time_given = false;             // --time on the command line (active's default differs)
 };
@@ -1558,6 +1560,7 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
           planning::PlanSettings ps;
           ps.time_limit = variants[vi].time;
           ps.max_iterations = variants[vi].iterations;
+          ps.refine_iterations = o.refine;
           ps.seed =
               trial_seed(o.seed, static_cast<int>(vi * 8 + s.index), static_cast<int>(k), trial);
           const planning::PlanResult r = planning::plan(pc, t, variants[vi].sensitivities, ps);
@@ -1729,8 +1732,8 @@ json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
 
 int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
   const auto t_start = std::chrono::steady_clock::now();
-  const std::string scene_name = "cube6";
-  const std::string scene_file = resolve_asset(scene_name, "scenes", ".json", "NAME");
+  const std::string scene_file =
+      resolve_asset(o.scene.empty() ? "cube6" : o.scene, "scenes", ".json", "--scene");
   const engine::Scene scene = engine::load_scene(scene_file);
   const std::vector<double> truth = truth_sensitivities(scene);
   const unsigned iterations = o.iterations > 0 ? o.iterations : 600;
@@ -1754,7 +1757,7 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
   header["settings"] = {{"trials", o.trials},       {"time_s", plan_time},
                         {"iterations", iterations}, {"seed", o.seed},
                         {"samples", o.samples},     {"conservative", o.conservative},
-                        {"expert", "oracle"}};
+                        {"refine", o.refine},       {"expert", "oracle"}};
   header["settings"]["answers"] =
       fixed ? "the fixed demonstration set of " + o.from_active : std::string("a new task each");
   header["shard"] = {{"index", shard.index}, {"count", shard.count}};
@@ -1792,6 +1795,7 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
     ao.samples = o.samples;
     ao.plan_time = plan_time;
     ao.plan_iterations = iterations;
+    ao.refine = o.refine;
     ao.progress_prefix = "sensei experiment: trial " + std::to_string(trial);
     json row = {{"trial", trial}, {"seed", ao.seed}, {"run", "trials/" + std::to_string(trial)}};
     const auto t0 = std::chrono::steady_clock::now();
@@ -1868,22 +1872,27 @@ int run_experiment(const ExperimentOptions& o) {
                                      sc + "\"");
   }
   const bool table = o.name == "table1";
-  const bool cube = o.name != "planar";  // table1 and generalize run on cube6
-  const std::string scene_name = cube ? "cube6" : "planar5";
-  const double lower = cube ? 0.1 : 1.0, upper = cube ? 1000.0 : 200.0,
-               start = cube ? 500.0 : 100.0;
+  // cube6 (planar: planar5) unless --scene names another.
+  const std::string scene_name =
+      !o.scene.empty() ? o.scene : (o.name == "planar" ? "planar5" : "cube6");
   const auto t_start = std::chrono::steady_clock::now();
 
   const engine::Scene scene =
-      engine::load_scene(resolve_asset(scene_name, "scenes", ".json", "NAME"));
+      engine::load_scene(resolve_asset(scene_name, "scenes", ".json", "--scene"));
+  // The seed's learning bounds: [0.1, 1000] from 500 for the 5DoF probe (Sec. 5.1), [1, 200]
+  // from 100 for the planar one (Sec. 5.3).
+  const bool cube = scene.probe_kind() == engine::ProbeKind::kFiveDof;
+  const double lower = cube ? 0.1 : 1.0, upper = cube ? 1000.0 : 200.0,
+               start = cube ? 500.0 : 100.0;
   const std::vector<double> truth = truth_sensitivities(scene);
   // An active run's tasks and demonstrations (checked before the slow work).
   json active_doc;
   if (!o.from_active.empty()) active_doc = read_active_run(o.from_active, scene);
   std::vector<std::string> task_names = o.tasks;
-  if (active_doc.is_null() && task_names.empty()) task_names = bundled_tasks(scene_name);
+  if (active_doc.is_null() && task_names.empty()) task_names = bundled_tasks(scene.name);
   if (active_doc.is_null() && task_names.empty())
-    throw InputError("--tasks", "", "no tasks for scene " + scene_name);
+    throw InputError("--tasks", "", "no bundled tasks for scene " + scene.name +
+                                        ": give --tasks or --from-active");
   // Sensitivities from a file (read before the slow work, so a bad file fails at once).
   json notes = json::array();
   std::vector<double> s_hat;
@@ -1962,6 +1971,7 @@ int run_experiment(const ExperimentOptions& o) {
   header["settings"] = {{"trials", o.trials}, {"time_s", o.time},    {"iterations", o.iterations},
                         {"seed", o.seed},     {"tasks", task_names}, {"samples", o.samples}};
   header["settings"]["plan_margin_m"] = margin_model.margin();
+  header["settings"]["refine"] = o.refine;
   header["shard"] = {{"index", shard.index}, {"count", shard.count}};
   header["sensitivities_source"] = source;
   header["demonstrations_source"] =
@@ -2028,6 +2038,7 @@ int run_experiment(const ExperimentOptions& o) {
         planning::PlanSettings ps;
         ps.time_limit = variants[v].time;
         ps.max_iterations = variants[v].iterations;
+        ps.refine_iterations = o.refine;
         ps.seed = trial_seed(o.seed, static_cast<int>(v), static_cast<int>(k), trial);
         const planning::PlanResult r =
             planning::plan(margin_model.cost(), tasks[k], variants[v].sensitivities, ps);
@@ -2187,6 +2198,12 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
   e->add_flag("--conservative", o->conservative, "active: ask every adjacent pair once");
   e->add_option("--offset", o->offset,
                 "generalize: offset of the moved targets from the demonstrated one (m)")
+      ->capture_default_str();
+  e->add_option("--scene", o->scene,
+                "Scene file or bundled scene name (default cube6; planar: planar5)");
+  e->add_option("--refine", o->refine,
+                "Plans (and the oracle in active): local moves refining each path after RRT* "
+                "(0: off)")
       ->capture_default_str();
   e->add_option("--plan-margin", o->plan_margin,
                 "Plans: cylinder probe margin in m (< 0: one voxel, as the oracle's "

@@ -178,6 +178,7 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
   plan_settings.max_iterations = settings_.max_iterations;
   plan_settings.plateau_iterations = settings_.plateau_iterations;
   plan_settings.plateau_relative = settings_.plateau_relative;
+  plan_settings.refine_iterations = settings_.refine_iterations;
   plan_settings.length_weight = settings_.length_weight;
   const std::vector<double> s = planning_sensitivities(question);
   // Independent converged plans; the cheapest under the sensitivities planned with is the answer.

@@ -86,6 +86,7 @@ struct OracleSettings {
   unsigned plateau_iterations = 600;  ///< the plateau rule's window (0: run to the cap)
   double plateau_relative = 0.01;     ///< the plateau rule's improvement threshold
   int restarts = 1;                   ///< independent plans per task (>= 1); the cheapest wins
+  unsigned refine_iterations = 0;     ///< refinement moves after each plan (0: off)
   std::uint64_t seed = 1;             ///< with the question number, seeds every plan and the noise
   /// Imperfect expert: the sensitivities it plans under are the ground truth times
   /// exp(noise * z_i), z_i standard normal per object and question (0: the exact truth).

@@ -133,6 +133,7 @@ int run_pipeline(const PipelineOptions& o) {
   ao.plan_iterations = o.plan_iterations;
   ao.plan_plateau = o.plan_plateau;
   ao.oracle_restarts = o.oracle_restarts;
+  ao.refine = o.refine;
   ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";
   auto t0 = Clock::now();
   const json active = run_active_learning(ao);
@@ -213,6 +214,7 @@ int run_pipeline(const PipelineOptions& o) {
     planning::PlanSettings settings;
     settings.time_limit = o.time;
     settings.max_iterations = o.iterations;
+    settings.refine_iterations = o.refine;
     std::uint32_t seed =
         static_cast<std::uint32_t>(question_seed(o.seed ^ 0x706c616eULL /* "plan" */, k + 1));
     settings.seed = seed == 0 ? 1 : seed;
@@ -438,6 +440,7 @@ int run_pipeline(const PipelineOptions& o) {
                          {{"plan_iterations", o.plan_iterations},
                           {"plan_plateau", o.plan_plateau},
                           {"oracle_restarts", o.oracle_restarts},
+                          {"refine", o.refine},
                           {"scene", o.scene},
                           {"plan_time", o.plan_time},
                           {"samples", o.samples},
@@ -553,6 +556,10 @@ void add_pipeline_command(CLI::App& parent, int& exit_code) {
                 "Plans: probe margin in m (< 0: one voxel; 0: the true probe)")
       ->capture_default_str()
       ->check(finite_metres());
+  c->add_option("--refine", o->refine,
+                "Plans and the oracle: local moves refining each path after RRT* (0: off)")
+      ->capture_default_str()
+      ->check(whole_number(0));
   c->add_option("--threads", o->threads, "Plans at once (0: one per core); the same plans on any")
       ->capture_default_str()
       ->check(whole_number(0));

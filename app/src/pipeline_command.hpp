@@ -27,7 +27,8 @@ struct PipelineOptions {
   /// Plans: the cylinder probe is planned as this much thicker (m; < 0: one voxel; 0, the
   /// default: the true probe). The plans are always evaluated with the true probe.
   double plan_margin = 0.0;
-  int threads = 0;  ///< plans at once (0: one per core); the plans are the same
+  unsigned refine = 0;  ///< plans and the oracle: refinement moves after RRT* (0: off)
+  int threads = 0;        ///< plans at once (0: one per core); the plans are the same
   /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
   /// many voxel volumes (scene voxel_size^3) in total.
   double min_voxels = 0.5;

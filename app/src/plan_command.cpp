@@ -32,6 +32,7 @@ struct PlanOptions {
   std::uint32_t seed = 1;
   double length_weight = planning::PlanSettings{}.length_weight;
   double range = 0.0;
+  unsigned refine = 0;
   std::string out;
   bool as_json = false;
   std::string video;
@@ -157,6 +158,7 @@ int run_plan(const PlanOptions& options) {
   settings.max_iterations = options.iterations;
   settings.length_weight = options.length_weight;
   settings.range = options.range;
+  settings.refine_iterations = options.refine;
   settings.progress = true;
   std::fprintf(stderr, "plan: %s on %s, %.1f s, seed %u\n", task.name.c_str(), scene.name.c_str(),
                options.time, options.seed);
@@ -180,6 +182,8 @@ int run_plan(const PlanOptions& options) {
         {"plan", solved ? nlohmann::json(options.out) : nlohmann::json(nullptr)},
         {"cost", solved ? nlohmann::json(r.cost) : nlohmann::json(nullptr)},
         {"planner_cost", solved ? nlohmann::json(r.planner_cost) : nlohmann::json(nullptr)},
+        {"unrefined_cost", solved ? nlohmann::json(r.unrefined_cost) : nlohmann::json(nullptr)},
+        {"refine_accepted", r.refine_accepted},
         {"true_cost", r.true_cost ? nlohmann::json(*r.true_cost) : nlohmann::json(nullptr)},
         {"features", features},
         {"poses", r.path.poses.size()},
@@ -249,6 +253,10 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
   plan->add_option("--range", options->range,
                    "RRT* maximum edge length (default 5% of the workspace diagonal)")
       ->check(CLI::NonNegativeNumber);
+  plan->add_option("--refine", options->refine,
+                   "Refine the path with this many local moves after RRT* (0: off), same cost "
+                   "and checks")
+      ->capture_default_str();
   plan->add_option("--out", options->out, "Plan file to write (a sensei-path CSV)")->required();
   plan->add_flag("--json", options->as_json, "Print the result summary as JSON");
   plan->add_option("--video", options->video,

@@ -20,12 +20,14 @@
 #include <cstdio>
 #include <limits>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <unordered_map>
 
 #include "lazy_rrtstar.hpp"
 #include "sensei/engine/collision_planes.hpp"
 #include "sensei/engine/sensitivities.hpp"
+#include "sensei/planning/path_refinement.hpp"
 #include "sensei/planning/puncture_checker.hpp"
 
 namespace sensei::planning {
@@ -272,7 +274,7 @@ class SweepCache {
 };
 
 // Validity: inside the workspace bounds, on the allowed side of every collision plane, no rigid
-// overlap (REFERENCE.md, "Task-space goal").
+// overlap (seed Sec. 4.2 and 4.4).
 class ProbeValidity : public ob::StateValidityChecker {
  public:
   ProbeValidity(const ob::SpaceInformationPtr& si, const Context& ctx)
@@ -458,7 +460,7 @@ class FunnelSampler : public ob::StateSampler {
   Eigen::AlignedBox3d box_;
 };
 
-// The task-space goal: the tip within `tolerance` of the target (REFERENCE.md). Samples: tip
+// The task-space goal: the tip within `tolerance` of the target (seed Sec. 4.4). Samples: tip
 // uniform in the tolerance ball (disc for SE(2)), orientation random, the probe backed off along
 // its axis; redrawn until valid (bounds, planes, rigid). For the cylinder, half of the axis draws
 // are uniform on the sphere and half scatter (0.3 rad) about the start-tip-to-target direction,
@@ -683,12 +685,24 @@ PlanResult plan(const engine::DeformationCost& cost, const engine::Demonstration
     poses = std::move(chain);
     result.used_record_chain = true;
   }
+  std::optional<double> unrefined;  // the path cost before refinement (computed only with one)
+  if (settings.refine_iterations > 0) {
+    unrefined = engine::weighted_cost(cost.path(poses).features, sensitivities);
+    RefineSettings refine;
+    refine.iterations = settings.refine_iterations;
+    refine.seed = settings.seed * 4;  // the query's other streams use seed * 4 + 1 .. 3
+    refine.length_weight = settings.length_weight;
+    RefineResult refined = refine_path(cost, task, sensitivities, poses, refine);
+    poses = std::move(refined.poses);
+    result.refine_accepted = refined.accepted;
+  }
   result.status = PlanStatus::kSolved;
   result.path.kind = scene.probe_kind();
   result.path.poses = poses;
   const engine::CostEvaluation e = cost.path(poses);
   result.features = e.features;
   result.cost = engine::weighted_cost(e.features, sensitivities);
+  result.unrefined_cost = unrefined.value_or(result.cost);
   for (std::size_t i = 1; i < poses.size(); ++i) {
     result.length += (poses[i].position - poses[i - 1].position).norm();
   }

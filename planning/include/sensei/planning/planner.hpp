@@ -42,6 +42,9 @@ struct PlanSettings {
   /// Cost candidate edges lazily (only those whose lower bound could win choose-parent or a
   /// rewire). The same decisions as OMPL's RRT*, which `false` runs, with far fewer sweeps.
   bool lazy_edge_costs = true;
+  /// Refine the returned path with this many random local moves after RRT* (0: off), under the
+  /// same cost and checks (path_refinement.hpp); the result is never costlier than RRT*'s path.
+  unsigned refine_iterations = 0;
 };
 
 /// \brief How a planning query ended.
@@ -63,6 +66,8 @@ struct PlanResult {
   engine::Features features;        ///< V_i of the path (m^3), scene object order
   double length = 0.0;              ///< distance travelled by the probe's centre (m)
   bool used_record_chain = false;   ///< the tree path failed the recheck; the checked chain is used
+  double unrefined_cost = 0.0;      ///< `cost` of RRT*'s own path, before any refinement
+  int refine_accepted = 0;          ///< refinement moves kept (0 without refinement)
   unsigned iterations = 0;          ///< RRT* iterations
   bool converged = false;           ///< stopped by the plateau rule (PlanSettings)
   double time = 0.0;                ///< seconds spent in RRT*
