@@ -139,6 +139,17 @@ void render_task(const GenerateOptions& options, const engine::Scene& scene,
   write_png(options.png, frame);
 }
 
+// V_i of the straight insertion leaning into either object ({first, second}; null: no check).
+nlohmann::json lean_json(const engine::Scene& scene, const learning::GeneratedTask& generated) {
+  if (generated.lean_first.empty()) return nullptr;
+  nlohmann::json first = nlohmann::json::object(), second = nlohmann::json::object();
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    first[scene.objects[i].name] = generated.lean_first[i];
+    second[scene.objects[i].name] = generated.lean_second[i];
+  }
+  return {{generated.task.pair.first, first}, {generated.task.pair.second, second}};
+}
+
 int run_generate(const GenerateOptions& options) {
   const std::string file = resolve_asset(options.scene, "scenes", ".json", "SCENE");
   const engine::Scene scene = engine::load_scene(file);
@@ -176,6 +187,7 @@ int run_generate(const GenerateOptions& options) {
                           {"planes", task.planes.size()},
                           {"tries", generated.tries},
                           {"straight_insertion_features", features},
+                          {"lean_features", lean_json(scene, generated)},
                           {"demonstrable", check.ok()},
                           {"units", {{"length", "m"}, {"features", "m^3"}}}};
     if (!options.png.empty()) out["png"] = options.png;

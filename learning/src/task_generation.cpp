@@ -67,6 +67,19 @@ std::optional<engine::DemonstrationTask> settle(engine::DemonstrationTask task,
   return std::nullopt;
 }
 
+// The SDF gradient of `sdf` at `p` by central differences over one cell (zero at the border).
+Eigen::Vector3d sdf_gradient(const engine::Grid3<float>& sdf, const Eigen::Vector3d& p) {
+  const auto& g = sdf.geometry();
+  const Eigen::Vector3i c = g.cell_of(p);
+  Eigen::Vector3d gradient = Eigen::Vector3d::Zero();
+  for (int k = 0; k < 3; ++k) {
+    const Eigen::Vector3i step = Eigen::Vector3i::Unit(k);
+    if (!g.in_bounds(c + step) || !g.in_bounds(c - step)) return Eigen::Vector3d::Zero();
+    gradient[k] = (sdf.at(c + step) - sdf.at(c - step)) / (2 * g.resolution());
+  }
+  return gradient;
+}
+
 }  // namespace
 
 AdjacencyGraph adjacency_graph(const engine::VoxelModel& model) {
@@ -199,6 +212,41 @@ TaskCheck check_task(const engine::VoxelModel& model, const engine::Demonstratio
 }
 
 // ---------------------------------------------------------------------------------------------
+// Leaning
+
+std::optional<Leans> lean_insertions(const engine::VoxelModel& model,
+                                     const engine::DemonstrationTask& task,
+                                     const Eigen::Vector3d& edge, double shift) {
+  const engine::Scene& scene = model.scene();
+  const int o1 = scene.object_index(task.pair.first), o2 = scene.object_index(task.pair.second);
+  const Eigen::Vector3d axis = (task.target - edge).normalized();
+  Eigen::Vector3d towards_first =
+      sdf_gradient(model.object_sdf(o2), edge) - sdf_gradient(model.object_sdf(o1), edge);
+  towards_first -= towards_first.dot(axis) * axis;
+  if (towards_first.norm() < 1e-6) return std::nullopt;
+  towards_first.normalize();
+  const engine::DeformationCost cost(model);
+  const Pose end = insertion_end(model.scene(), task.start, task.target);
+  auto shifted = [&](double by) {
+    Pose a = task.start, b = end;
+    a.position += by * towards_first;
+    b.position += by * towards_first;
+    return cost.path({a, b});
+  };
+  const auto first = shifted(shift), second = shifted(-shift);
+  if (!first.valid || !second.valid) return std::nullopt;
+  return Leans{first.features, second.features};
+}
+
+bool leans_agree(const Leans& leans, int o1, int o2, double symmetry) {
+  const double a1 = leans.first[o1], a2 = leans.first[o2];
+  const double b1 = leans.second[o1], b2 = leans.second[o2];
+  if (!(a1 >= 2 * a2 && b2 >= 2 * b1)) return false;
+  const double total_a = a1 + a2, total_b = b1 + b2;
+  return std::max(total_a, total_b) <= symmetry * std::min(total_a, total_b);
+}
+
+// ---------------------------------------------------------------------------------------------
 // TaskGenerator
 
 TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSettings settings)
@@ -220,6 +268,8 @@ TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSett
     problem = "max tries: expected >= 1";
   } else if (!(s.balance >= 0 && s.balance <= 1)) {
     problem = "balance: expected a fraction in [0, 1]";
+  } else if (!(s.lean_shift_radii >= 0) || !(s.lean_symmetry >= 1)) {
+    problem = "lean: expected a shift >= 0 probe radii and a symmetry >= 1";
   }
   if (!problem.empty()) throw InputError(scene_file(scene), "task generation settings", problem);
 }
@@ -372,6 +422,16 @@ GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
       continue;
     }
     GeneratedTask out;
+    if (s.lean_shift_radii > 0) {
+      const std::optional<Leans> leans =
+          lean_insertions(model_, task, edge, s.lean_shift_radii * probe.radius);
+      if (!leans || !leans_agree(*leans, o1, o2, s.lean_symmetry)) {
+        ++rejected["leaning into one object costs far more than into the other (lean)"];
+        continue;
+      }
+      out.lean_first = leans->first;
+      out.lean_second = leans->second;
+    }
     out.task = std::move(task);
     out.edge_point = edge;
     out.direction = axis;

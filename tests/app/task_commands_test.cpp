@@ -37,6 +37,10 @@ TEST(TasksGenerate, WritesADemonstrableTaskAndPictureDeterministically) {
   for (const char* other : {"L2", "M1", "M2", "H2"}) {
     EXPECT_EQ(summary["straight_insertion_features"][other], 0.0) << other;
   }
+  // Leaning into either object of the pair displaces mostly that one.
+  const auto& lean = summary["lean_features"];
+  EXPECT_GE(lean["L1"]["L1"].get<double>(), 2 * lean["L1"]["H1"].get<double>()) << lean;
+  EXPECT_GE(lean["H1"]["H1"].get<double>(), 2 * lean["H1"]["L1"].get<double>()) << lean;
   const auto file = nlohmann::json::parse(slurp(task));
   EXPECT_EQ(file["format"], "sensei-task");
   EXPECT_EQ(file["version"], 1);

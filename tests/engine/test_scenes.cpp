@@ -104,4 +104,60 @@ std::string bundled(const std::string& relative) {
   return std::string(SENSEI_ASSETS_DIR) + "/" + relative;
 }
 
+nlohmann::json hex_prism_json(double apothem, double half_height, double thickness, double gap,
+                              const std::vector<std::pair<std::string, double>>& objects) {
+  const double kTan30 = std::tan(M_PI / 6), kCos30 = std::cos(M_PI / 6);
+  // A wall in its own frame: x radial (outward), y along the wall; each end stops gap / 2 short
+  // of the mitre plane y = x tan 30 degrees between it and its neighbour.
+  const double cut = 0.5 * gap / kCos30;
+  auto half_length = [&](double radius) { return radius * kTan30 - cut; };
+  const double inner = apothem, outer = apothem + thickness;
+  const nlohmann::json wall_polygon = {{inner, -half_length(inner)},
+                                       {outer, -half_length(outer)},
+                                       {outer, half_length(outer)},
+                                       {inner, half_length(inner)}};
+  nlohmann::json plate_polygon = nlohmann::json::array();
+  for (int k = 0; k < 6; ++k) {
+    const double angle = M_PI / 6 + k * M_PI / 3, radius = outer / kCos30;
+    plate_polygon.push_back({radius * std::cos(angle), radius * std::sin(angle)});
+  }
+  nlohmann::json list = nlohmann::json::array();
+  // The simulator pins a patch of each object's inner skin (no gravity: the rest is free).
+  const double a = 0.5 * half_length(inner), b = 0.5 * half_height, c = 0.5 * apothem;
+  const nlohmann::json wall_fixed = {{{"min", {inner, -a, -b}}, {"max", {inner + 0.02, a, b}}}};
+  const double t = 0.5 * thickness;
+  const nlohmann::json lid_fixed = {{{"min", {-c, -c, -t}}, {"max", {c, c, -t + 0.02}}}};
+  const nlohmann::json base_fixed = {{{"min", {-c, -c, t - 0.02}}, {"max", {c, c, t}}}};
+  auto add = [&](const std::string& name, std::size_t i, const nlohmann::json& shape, double z,
+                 double yaw_deg) {
+    list.push_back({{"name", name},
+                    {"class", objects.at(i).first},
+                    {"shape", shape},
+                    {"fixed", i < 6 ? wall_fixed : (i == 6 ? lid_fixed : base_fixed)},
+                    {"pose", {{"position", {0, 0, z}}, {"rpy_deg", {0, 0, yaw_deg}}}},
+                    {"sensitivity", objects.at(i).second}});
+  };
+  for (int k = 0; k < 6; ++k) {
+    add("wall" + std::to_string(k), k,
+        {{"type", "extruded_polygon"}, {"vertices", wall_polygon}, {"height", 2 * half_height}},
+        0.0, 60.0 * k);
+  }
+  const nlohmann::json plate = {
+      {"type", "extruded_polygon"}, {"vertices", plate_polygon}, {"height", thickness}};
+  const double plate_z = half_height + gap + 0.5 * thickness;
+  add("lid", 6, plate, plate_z, 0.0);
+  add("base", 7, plate, -plate_z, 0.0);
+  const double reach = std::max(outer / kCos30, plate_z + thickness) + 0.7;
+  return {{"format", "sensei-scene"},
+          {"version", 1},
+          {"name", "hex-prism"},
+          {"workspace", {{"min", {-reach, -reach, -reach}}, {"max", {reach, reach, reach}}}},
+          {"voxel_size", 0.005},
+          {"grid_margin", 0.05},
+          {"adjacency_gap", 0.03},
+          {"probe", {{"type", "cylinder"}, {"radius", 0.01}, {"length", 0.6}}},
+          {"start", {{"position", {outer + 0.4, 0, plate_z + 0.4}}, {"axis", {-1, 0, -1}}}},
+          {"objects", list}};
+}
+
 }  // namespace sensei::engine::testing

@@ -94,6 +94,49 @@ TEST(VoxelModel, AClosedBoxOfOtherProportionsAndClassesIsClosedAtEverySeam) {
   expect_closed_seams(scene, inner + Eigen::Vector3d::Constant(0.08));
 }
 
+TEST(VoxelModel, AHexagonalPrismHasItsEighteenSeamsAndNoOthers) {
+  const Scene scene = testing::load_scene_json(testing::hex_prism_json(0.3, 0.25, 0.08, 0.002,
+                                                                       {{"soft", 0.1},
+                                                                        {"fat", 0.3},
+                                                                        {"muscle", 0.9},
+                                                                        {"soft", 0.1},
+                                                                        {"fat", 0.3},
+                                                                        {"muscle", 0.9},
+                                                                        {"nerve", 2.7},
+                                                                        {"fat", 0.3}}),
+                                               "hex-prism.json");
+  const VoxelModel model(scene);
+  for (int i = 0; i < 8; ++i) {
+    const double exact = shape_volume(scene.objects[i].shape);
+    EXPECT_NEAR(model.object_voxels(i).volume(), exact, 0.05 * exact) << scene.objects[i].name;
+  }
+  std::set<std::pair<int, int>> expected;
+  for (int k = 0; k < 6; ++k) {
+    expected.insert(std::minmax(k, (k + 1) % 6));
+    expected.insert({k, 6});
+    expected.insert({k, 7});
+  }
+  std::set<std::pair<int, int>> found;
+  for (const auto& p : model.adjacency()) found.insert(std::minmax(p.a, p.b));
+  EXPECT_EQ(found, expected);
+  // A push through a wall-wall seam along the mitre plane (between wall0 and wall1, at 30
+  // degrees) displaces both walls, and one through the wall-lid joint displaces both.
+  const DeformationCost cost(model);
+  const Eigen::Vector3d mitre(std::cos(M_PI / 6), std::sin(M_PI / 6), 0.0);
+  // Probe centres 0.3 m behind the tip: the tip goes from radius 0.5 to 0.3 (the seam spans
+  // 0.35 to 0.44 along the mitre).
+  const auto seam =
+      cost.path({pose_from_axis(0.8 * mitre, -mitre), pose_from_axis(0.6 * mitre, -mitre)});
+  EXPECT_GT(seam.features[0], 20 * model.grid().cell_volume());
+  EXPECT_GT(seam.features[1], 20 * model.grid().cell_volume());
+  const Eigen::Vector3d down = Eigen::Vector3d(-1, 0, -1).normalized();
+  const Eigen::Vector3d corner(0.34, 0.0, 0.251);  // the joint's middle, in wall0's thickness
+  const auto joint = cost.path(
+      {pose_from_axis(corner - 0.45 * down, down), pose_from_axis(corner - 0.22 * down, down)});
+  EXPECT_GT(joint.features[0], 20 * model.grid().cell_volume());
+  EXPECT_GT(joint.features[6], 20 * model.grid().cell_volume());
+}
+
 TEST(VoxelModel, CellsKnowTheirOwnerDeformabilityAndSensitivity) {
   nlohmann::json j = testing::minimal_scene_json();
   j["objects"][0]["deformability"] = 0.25;

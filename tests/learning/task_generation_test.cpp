@@ -97,6 +97,20 @@ TEST_F(Cube6, GeneratedTasksAreInsideClearReachableAndFunnelled) {
     EXPECT_GT(check.features[o1], 0.0);
     EXPECT_GE(std::min(check.features[o1], check.features[o2]),
               settings.balance * std::max(check.features[o1], check.features[o2]));
+    // Leaning into either object displaces mostly that one, at about the same total volume, so
+    // the cheaper way in is the one that leans into the less sensitive object.
+    ASSERT_EQ(g.lean_first.size(), scene_->objects.size());
+    ASSERT_EQ(g.lean_second.size(), scene_->objects.size());
+    EXPECT_GE(g.lean_first[o1], 2 * g.lean_first[o2]);
+    EXPECT_GE(g.lean_second[o2], 2 * g.lean_second[o1]);
+    const double lean1 = g.lean_first[o1] + g.lean_first[o2];
+    const double lean2 = g.lean_second[o1] + g.lean_second[o2];
+    EXPECT_LE(std::max(lean1, lean2), settings.lean_symmetry * std::min(lean1, lean2));
+    const auto again = lean_insertions(*model_, task, g.edge_point,
+                                       settings.lean_shift_radii * 0.01);  // 1 cm radius
+    ASSERT_TRUE(again.has_value());
+    EXPECT_EQ(again->first, g.lean_first);
+    EXPECT_EQ(again->second, g.lean_second);
     // It is a valid sensei-task v1 file that reads back exactly as written (so a recording of it
     // replays from the same start pose, bit for bit).
     const std::string text = engine::format_task(task, *scene_);
@@ -105,6 +119,31 @@ TEST_F(Cube6, GeneratedTasksAreInsideClearReachableAndFunnelled) {
     EXPECT_EQ(reread.start.position, task.start.position);
     EXPECT_EQ(reread.start.rotation.coeffs(), task.start.rotation.coeffs());
   }
+}
+
+TEST_F(Cube6, TheLeanCheckRejectsTasksWhoseLeansCostUnequally) {
+  // Without the check, some balanced tasks at the top edge (H1 over M1) tilt their axis so that
+  // leaning into one face runs the probe along it for far longer than leaning into the other.
+  TaskGenerationSettings off = generator_->settings();
+  off.lean_shift_radii = 0;
+  TaskGenerator unchecked(*model_, off);
+  const int m1 = index("M1"), h1 = index("H1");
+  int rejected = 0;
+  for (std::uint64_t seed = 1; seed <= 8; ++seed) {
+    const GeneratedTask g = unchecked.generate(m1, h1, seed);
+    EXPECT_TRUE(g.lean_first.empty());
+    const auto leans = lean_insertions(*model_, g.task, g.edge_point, 0.015);
+    ASSERT_TRUE(leans.has_value());
+    rejected += leans_agree(*leans, m1, h1, generator_->settings().lean_symmetry) ? 0 : 1;
+  }
+  EXPECT_GT(rejected, 0);
+  // A symmetry of exactly 1 accepts only equal totals, which the voxel grid all but never gives.
+  TaskGenerationSettings strict = generator_->settings();
+  strict.lean_symmetry = 1.0;
+  strict.max_tries = 300;
+  EXPECT_THROW(TaskGenerator(*model_, strict).generate(m1, h1, 1), engine::InputError);
+  strict.lean_symmetry = 0.5;
+  EXPECT_THROW(TaskGenerator(*model_, strict), engine::InputError);
 }
 
 TEST_F(Cube6, EveryAdjacentPairGetsADemonstrableTask) {

@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -66,6 +67,15 @@ struct TaskGenerationSettings {
   /// object only leaves the expert no choice to show: with closed seams the funnel then forces
   /// the probe through that object whatever its sensitivity.
   double balance = 0.5;
+  /// Leaning (0: no check). The straight insertion is shifted sideways by this many probe radii
+  /// towards each object of the pair (perpendicular to the axis, along the SDF gradients at the
+  /// edge point). Each shift must displace mostly the object it leans into (at least twice the
+  /// other's volume), and the two shifts' total volumes must agree within `lean_symmetry`.
+  /// Otherwise leaning into one object costs far more material than leaning into the other, and
+  /// an expert who avoids the sensitive object may still deform it more (for example a steep
+  /// axis that runs along one face and across the other).
+  double lean_shift_radii = 1.5;
+  double lean_symmetry = 1.25;  ///< >= 1: largest over smallest total volume of the two leans
 };
 
 /// \brief A generated task and how it was found.
@@ -75,6 +85,9 @@ struct GeneratedTask {
   Eigen::Vector3d direction = Eigen::Vector3d::UnitZ();  ///< insertion axis, unit, edge -> target
   int tries = 0;                                         ///< targets sampled (1..max_tries)
   int edge_candidates = 0;  ///< cells of the medial seam the edge point was drawn from
+  /// V_i (m^3, scene object order) of the straight insertion shifted towards the first and the
+  /// second object of the pair (empty when the lean check is off).
+  engine::Features lean_first, lean_second;
 };
 
 /// \brief Whether a task is demonstrable: the straight insertion from its start pose along the
@@ -100,6 +113,26 @@ TaskCheck check_task(const engine::VoxelModel& model, const engine::Demonstratio
 bool planes_exclude_object(const engine::VoxelModel& model, int object,
                            const std::vector<engine::CollisionPlane>& planes, double margin);
 
+/// \brief A task's straight insertion shifted sideways towards either object of its pair.
+struct Leans {
+  engine::Features first;   ///< V_i (m^3, scene object order) leaning into the pair's first object
+  engine::Features second;  ///< V_i leaning into the second
+};
+
+/// The straight insertion of `task` (start pose to the tip on the target) shifted by `shift` (m)
+/// towards each object of its pair: along the difference of the two objects' SDF gradients at
+/// `edge_point` (away from the second object, away from the first), made perpendicular to the
+/// axis from `edge_point` to the target. Nothing when that direction is undefined or a shifted
+/// insertion overlaps a rigid obstacle.
+std::optional<Leans> lean_insertions(const engine::VoxelModel& model,
+                                     const engine::DemonstrationTask& task,
+                                     const Eigen::Vector3d& edge_point, double shift);
+
+/// Whether each lean displaces at least twice as much of the object it leans into as of the other
+/// (objects o1, o2: the pair's first and second), and the two leans' total volumes (V_o1 + V_o2)
+/// agree within a factor `symmetry` (>= 1).
+bool leans_agree(const Leans& leans, int o1, int o2, double symmetry);
+
 /// \brief Algorithm 2 (GENERATEDEMONSTRATIONTASK) on one voxel model. Holds the inside map, so
 /// reuse one generator for several tasks of a scene. Not thread-safe.
 class TaskGenerator {
@@ -115,7 +148,8 @@ class TaskGenerator {
   /// 2. P_target: random points at a distance in [range_min, range_max] from P_edge (uniform
   ///    direction and distance) until one is in the grid, has environment SDF >= clearance and is
   ///    inside (InsideMap), the task built on it passes check_task(), and its straight insertion
-  ///    displaces both objects within `balance` of each other.
+  ///    displaces both objects within `balance` of each other, and shifted sideways towards either
+  ///    object it displaces mostly that one, at totals within `lean_symmetry` of each other.
   /// 3. The insertion axis runs from P_edge to P_target; the start tip lies on it outside the
   ///    material, the start pose's axis along it. Collision planes: `funnel_sides` side planes
   ///    around the axis (half-width funnel_half_width at the target, opening by
