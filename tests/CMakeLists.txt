@@ -74,7 +74,8 @@ add_dependencies(app_active_tests sensei)
 sensei_test(app_experiment_tests SOURCES app/experiment_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_experiment_tests sensei)
 # `sensei demo` (issue 9, the main job): one run of the whole pipeline on small budgets.
-sensei_test(app_pipeline_tests SOURCES app/pipeline_test.cpp LIBS nlohmann_json::nlohmann_json)
+sensei_test(app_pipeline_tests SOURCES app/pipeline_test.cpp engine/test_scenes.cpp
+  LIBS sensei::engine nlohmann_json::nlohmann_json)
 add_dependencies(app_pipeline_tests sensei)
 # Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
 sensei_test(app_kill_tests SOURCES app/kill_test.cpp LIBS sensei_app_lib)

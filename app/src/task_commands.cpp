@@ -28,6 +28,9 @@ struct GenerateOptions {
   std::string scene, pair, out, png, range, camera, size = "640x480";
   std::uint64_t seed = 1;
   double clearance = -1;  // < 0: the default
+  learning::TaskGenerationSettings defaults;
+  double balance = defaults.balance, lean_shift = defaults.lean_shift_radii,
+         lean_symmetry = defaults.lean_symmetry;
   bool as_json = false;
 };
 
@@ -157,6 +160,9 @@ int run_generate(const GenerateOptions& options) {
   learning::TaskGenerationSettings settings;
   if (!options.range.empty()) parse_range(options.range, settings);
   if (options.clearance >= 0) settings.clearance = options.clearance;
+  settings.balance = options.balance;
+  settings.lean_shift_radii = options.lean_shift;
+  settings.lean_symmetry = options.lean_symmetry;
   if (!options.png.empty()) parse_frame_size(options.size, "--size");  // fail before the work
 
   std::cerr << "voxelising " << scene.name << " and computing its distance fields...\n";
@@ -232,6 +238,23 @@ void add_task_commands(CLI::App& parent, int& exit_code) {
       ->add_option("--clearance", options->clearance,
                    "T_clearance: least distance from the target to material (m, default 0.1)")
       ->check(CLI::NonNegativeNumber);
+  generate
+      ->add_option("--balance", options->balance,
+                   "The straight insertion's lesser volume of the pair over its greater, at least "
+                   "(0: no check)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
+  generate
+      ->add_option("--lean-shift", options->lean_shift,
+                   "Lean check: shift the straight insertion this many probe radii into either "
+                   "object (0: no check)")
+      ->check(CLI::NonNegativeNumber)
+      ->capture_default_str();
+  generate
+      ->add_option("--lean-symmetry", options->lean_symmetry,
+                   "Lean check: the two leans' total volumes agree within this factor (>= 1)")
+      ->check(CLI::Range(1.0, 1e9))
+      ->capture_default_str();
   generate->add_option("--camera", options->camera, "Camera preset or free camera for --png");
   generate->add_option("--size", options->size, "Frame size WxH for --png (default 640x480)");
   generate->add_flag("--json", options->as_json, "Print a JSON summary");

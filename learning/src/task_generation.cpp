@@ -306,7 +306,10 @@ GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
         for (int x = box.min.x(); x <= box.max.x(); ++x) {
           const std::size_t i = grid.index(x, y, z);
           const float a = d1[i], b = d2[i];
-          if (env[i] > 0 && a >= 0 && b >= 0 && std::abs(a - b) <= res) {
+          // Free cells, and cells of the pair's own material within half a cell of its surface:
+          // a seam narrower than a cell (a 2 mm slot between 5 mm voxels) holds no free centre.
+          const bool near_both = a >= -0.5 * res && b >= -0.5 * res;
+          if ((env[i] > 0 || std::min(a, b) < 0) && near_both && std::abs(a - b) <= res) {
             medial.emplace_back(i, std::min(a, b));
           }
         }

@@ -1,14 +1,17 @@
-// `sensei demo` (issue 9, the main job) run as a user would, once, on small budgets: the summary's
-// shape and invariants, the files it names, the same-behaviour rule recomputed from its costs, and
-// bad flags.
+// `sensei demo` (the main job) run as a user would on small budgets, on cube6 and on a scene of
+// our own (a closed hexagonal prism: 8 objects, 4 classes, another layout): the summary's shape
+// and invariants, the files it names, the same-behaviour rule recomputed from its costs, and bad
+// flags. Nothing here knows an object's name: objects and classes come from the scene file.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <string>
 
+#include "../engine/test_scenes.hpp"
 #include "run_sensei.hpp"
 
 namespace {
@@ -19,8 +22,28 @@ using sensei::testing::run_sensei;
 using sensei::testing::RunResult;
 using sensei::testing::scratch;
 
-const std::set<std::string> kObjects = {"L1", "L2", "M1", "M2", "H1", "H2"};
-const std::vector<std::string> kClasses = {"L", "M", "H"};  // least sensitive first on cube6
+// The scene under test, read from its file: object names, each object's class and truth, and the
+// class labels from the least sensitive class to the most.
+std::set<std::string> objects_;
+std::map<std::string, std::string> class_of_;
+std::map<std::string, double> truth_;
+std::vector<std::string> classes_;
+
+void read_scene(const std::string& file) {
+  const json scene = json::parse(sensei::testing::slurp(file));
+  std::map<std::string, double> class_truth;
+  for (const auto& o : scene["objects"]) {
+    const std::string name = o["name"];
+    objects_.insert(name);
+    class_of_[name] = o["class"];
+    truth_[name] = o["sensitivity"];
+    class_truth[o["class"]] = o["sensitivity"];
+  }
+  for (const auto& [label, s] : class_truth) classes_.push_back(label);
+  std::sort(classes_.begin(), classes_.end(), [&](const std::string& a, const std::string& b) {
+    return class_truth[a] < class_truth[b];
+  });
+}
 
 // Small budgets (a few minutes on the 2-core machine). On the closed cube the oracle needs a few
 // hundred RRT* iterations to find a first plan through a seam, so it may run to 1,000 but stops
@@ -38,8 +61,8 @@ json summary_;
 // The rank of the most sensitive class a per-class cost map deforms (costs > 0), 0 for none.
 int deepest(const json& costs) {
   int rank = 0;
-  for (std::size_t k = 0; k < kClasses.size(); ++k) {
-    if (costs.at(kClasses[k]).get<double>() > 0.0) rank = static_cast<int>(k) + 1;
+  for (std::size_t k = 0; k < classes_.size(); ++k) {
+    if (costs.at(classes_[k]).get<double>() > 0.0) rank = static_cast<int>(k) + 1;
   }
   return rank;
 }
@@ -60,7 +83,9 @@ void exit_code_agrees_with_the_summary() {
   for (const char* stage : {"[1/4]", "[2/4]", "[3/4]", "[4/4]"}) {
     EXPECT_NE(result_.err.find(std::string("sensei demo: ") + stage), std::string::npos) << stage;
   }
-  EXPECT_NE(result_.out.find("sensei demo on cube6"), std::string::npos) << result_.out;
+  EXPECT_NE(result_.out.find("sensei demo on " + summary_["scene"].get<std::string>()),
+            std::string::npos)
+      << result_.out;
 }
 
 void summary_has_every_field_with_its_type() {
@@ -70,13 +95,13 @@ void summary_has_every_field_with_its_type() {
   EXPECT_EQ(s["seed"], 2);
   ASSERT_TRUE(s["sensitivities"].is_object());
   for (const auto& [name, value] : s["sensitivities"].items()) {
-    EXPECT_TRUE(kObjects.count(name)) << name;
+    EXPECT_TRUE(objects_.count(name)) << name;
     ASSERT_TRUE(value.is_number()) << name;
     EXPECT_GT(value.get<double>(), 0.0) << name;
   }
   // Every object is either learned or listed unidentified (and then planned with 1000).
   ASSERT_TRUE(s["unidentified"].is_array());
-  EXPECT_EQ(s["sensitivities"].size() + s["unidentified"].size(), kObjects.size());
+  EXPECT_EQ(s["sensitivities"].size() + s["unidentified"].size(), objects_.size());
   for (const auto& name : s["unidentified"]) {
     EXPECT_EQ(s["planning_sensitivities"][name.get<std::string>()], 1000.0);
   }
@@ -125,15 +150,15 @@ void one_task_per_demonstration_with_scene_objects_and_non_negative_costs() {
     EXPECT_TRUE(ids.insert(t["id"].get<std::string>()).second) << t["id"];
     ASSERT_TRUE(t["pair"].is_array());
     ASSERT_EQ(t["pair"].size(), 2u);
-    EXPECT_TRUE(kObjects.count(t["pair"][0].get<std::string>())) << t["pair"];
-    EXPECT_TRUE(kObjects.count(t["pair"][1].get<std::string>())) << t["pair"];
+    EXPECT_TRUE(objects_.count(t["pair"][0].get<std::string>())) << t["pair"];
+    EXPECT_TRUE(objects_.count(t["pair"][1].get<std::string>())) << t["pair"];
     EXPECT_NE(t["pair"][0], t["pair"][1]);
     ASSERT_TRUE(t["same_behaviour"].is_boolean());
     ASSERT_TRUE(t["demonstrated"].is_object());
     for (const auto& which : {"demonstrated", "planned"}) {
       if (t[which].is_null()) continue;  // no plan: the summary says so (ok false)
-      ASSERT_EQ(t[which].size(), kClasses.size()) << t[which];
-      for (const auto& c : kClasses) {
+      ASSERT_EQ(t[which].size(), classes_.size()) << t[which];
+      for (const auto& c : classes_) {
         ASSERT_TRUE(t[which][c].is_number()) << which << " " << c;
         EXPECT_GE(t[which][c].get<double>(), 0.0) << which << " " << c;
       }
@@ -160,9 +185,11 @@ void same_behaviour_is_the_plan_deforming_the_demonstrated_class_or_a_cheaper_on
   for (const auto& [name, c] : summary_["object_class"].items()) {
     class_s[c.get<std::string>()] = summary_["truth"][name].get<double>();
   }
-  ASSERT_EQ(class_s.size(), kClasses.size());
-  EXPECT_LT(class_s["L"], class_s["M"]);
-  EXPECT_LT(class_s["M"], class_s["H"]);
+  ASSERT_EQ(class_s.size(), classes_.size());
+  for (const auto& [name, label] : class_of_) {
+    EXPECT_EQ(summary_["object_class"][name], label) << name;
+    EXPECT_EQ(summary_["truth"][name], truth_[name]) << name;
+  }
   for (const auto& t : summary_["tasks"]) {
     if (t["planned"].is_null()) {
       EXPECT_FALSE(t["same_behaviour"].get<bool>()) << t["id"];
@@ -179,9 +206,12 @@ void same_behaviour_is_the_plan_deforming_the_demonstrated_class_or_a_cheaper_on
   }
 }
 
-TEST(PipelineCommand, DemoOnSmallBudgetsWritesAConsistentSummaryAndEveryFileItNames) {
-  dir_ = scratch() + "/demo";
-  result_ = run_sensei(kArgs + " --out '" + dir_ + "'");
+// Runs `sensei demo SCENE_ARG` on the small budgets into scratch()/name and checks everything.
+void run_demo_and_check(const std::string& scene_file, const std::string& scene_arg,
+                        const std::string& name) {
+  ASSERT_NO_FATAL_FAILURE(read_scene(scene_file));
+  dir_ = scratch() + "/" + name;
+  result_ = run_sensei(kArgs + " " + scene_arg + " --out '" + dir_ + "'");
   ASSERT_TRUE(fs::exists(dir_ + "/summary.json"))
       << "no summary.json; exit " << result_.exit_code << "\n"
       << result_.err;
@@ -204,6 +234,41 @@ TEST(PipelineCommand, DemoOnSmallBudgetsWritesAConsistentSummaryAndEveryFileItNa
     ASSERT_NO_FATAL_FAILURE(
         same_behaviour_is_the_plan_deforming_the_demonstrated_class_or_a_cheaper_one());
   }
+}
+
+TEST(PipelineCommand, DemoOnSmallBudgetsWritesAConsistentSummaryAndEveryFileItNames) {
+  run_demo_and_check(sensei::testing::asset_path("scenes/cube6.json"), "", "demo");
+}
+
+TEST(PipelineCommand, DemoOnAHexagonalPrismOfEightObjectsAndFourClasses) {
+  // Another enclosure, more objects and classes, names and class labels unlike cube6's: walls of
+  // classes soft, fat, muscle twice round, a nerve lid, a fat base.
+  const nlohmann::json scene = sensei::engine::testing::hex_prism_json(0.45, 0.4, 0.08, 0.002,
+                                                                       {{"soft", 0.1},
+                                                                        {"fat", 0.3},
+                                                                        {"muscle", 0.9},
+                                                                        {"soft", 0.1},
+                                                                        {"fat", 0.3},
+                                                                        {"muscle", 0.9},
+                                                                        {"nerve", 2.7},
+                                                                        {"fat", 0.3}});
+  const std::string file =
+      sensei::engine::testing::write_temp_file("hex-prism.json", scene.dump(1));
+  ASSERT_NO_FATAL_FAILURE(run_demo_and_check(file, "'" + file + "'", "hex-demo"));
+  EXPECT_EQ(summary_["scene"], "hex-prism");
+  EXPECT_TRUE(summary_["ranking"]["complete"].get<bool>()) << summary_["ranking"];
+  // The oracle's answers (on these small budgets, before its plans converge) mostly agree with
+  // the truth: the less sensitive object of a pair is the one deformed more.
+  const json active = json::parse(sensei::testing::slurp(dir_ + "/active/active.json"));
+  int decided = 0, right = 0;
+  for (const auto& q : active["questions"]) {
+    const std::string a = q["a"], b = q["b"], preferred = q["preferred"];
+    if (truth_[a] == truth_[b] || (preferred != "A" && preferred != "B")) continue;
+    ++decided;
+    right += (preferred == "A") == (truth_[a] < truth_[b]);
+  }
+  EXPECT_GE(decided, 7);  // 18 adjacent pairs, a complete ranking needs at least 7 answers
+  EXPECT_GE(4 * right, 3 * decided) << right << " of " << decided;
 }
 
 TEST(PipelineCommand, BadFlagsExitTwoWithOneLineAndNoSummary) {

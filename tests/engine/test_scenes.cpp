@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 
 #include "sensei/engine/scene_loader.hpp"
 
@@ -107,47 +108,63 @@ std::string bundled(const std::string& relative) {
 nlohmann::json hex_prism_json(double apothem, double half_height, double thickness, double gap,
                               const std::vector<std::pair<std::string, double>>& objects) {
   const double kTan30 = std::tan(M_PI / 6), kCos30 = std::cos(M_PI / 6);
-  // A wall in its own frame: x radial (outward), y along the wall; each end stops gap / 2 short
-  // of the mitre plane y = x tan 30 degrees between it and its neighbour.
-  const double cut = 0.5 * gap / kCos30;
-  auto half_length = [&](double radius) { return radius * kTan30 - cut; };
-  const double inner = apothem, outer = apothem + thickness;
-  const nlohmann::json wall_polygon = {{inner, -half_length(inner)},
-                                       {outer, -half_length(outer)},
-                                       {outer, half_length(outer)},
-                                       {inner, half_length(inner)}};
-  nlohmann::json plate_polygon = nlohmann::json::array();
-  for (int k = 0; k < 6; ++k) {
-    const double angle = M_PI / 6 + k * M_PI / 3, radius = outer / kCos30;
-    plate_polygon.push_back({radius * std::cos(angle), radius * std::sin(angle)});
+  const double a = apothem, h = half_height, t = thickness;
+  // Each mitre stops gap / 2 short of its bisecting plane: along a wall's length (30-degree
+  // mitre between walls) by cut_x, across a 45-degree mitre (walls and plates) by cut_45.
+  const double cut_x = 0.5 * gap / kCos30, cut_45 = gap / std::sqrt(2.0);
+  // A wall: a rectangular frustum from its inner face (local z = -t/2) to its outer face, local x
+  // along the wall, local y along the prism axis.
+  const nlohmann::json wall = {{"type", "frustum"},
+                               {"bottom", {2 * (a * kTan30 - cut_x), 2 * (h - cut_45)}},
+                               {"top", {2 * ((a + t) * kTan30 - cut_x), 2 * (h + t - cut_45)}},
+                               {"height", t}};
+  // A plate: a hexagonal frustum (a closed OBJ mesh) from its inner hexagon (local z = -t/2,
+  // apothem a - cut_45) to its outer one (apothem a + t - cut_45), vertices at 30 + 60 k degrees.
+  std::ostringstream obj;
+  for (int face = 0; face < 2; ++face) {
+    const double radius = (a + face * t - cut_45) / kCos30, z = (face - 0.5) * t;
+    for (int k = 0; k < 6; ++k) {
+      const double angle = M_PI / 6 + k * M_PI / 3;
+      obj << "v " << radius * std::cos(angle) << " " << radius * std::sin(angle) << " " << z
+          << "\n";
+    }
   }
-  nlohmann::json list = nlohmann::json::array();
+  for (int k = 1; k < 5; ++k) obj << "f 1 " << k + 2 << " " << k + 1 << "\n";  // inner, -z
+  for (int k = 1; k < 5; ++k) obj << "f 7 " << k + 7 << " " << k + 8 << "\n";  // outer, +z
+  for (int k = 0; k < 6; ++k) {
+    const int i0 = 1 + k, i1 = 1 + (k + 1) % 6, o0 = i0 + 6, o1 = i1 + 6;
+    obj << "f " << i0 << " " << i1 << " " << o1 << "\nf " << i0 << " " << o1 << " " << o0 << "\n";
+  }
+  const std::string plate_file = write_temp_file("hex-plate.obj", obj.str());
+  const nlohmann::json plate = {{"type", "mesh"}, {"file", plate_file}};
   // The simulator pins a patch of each object's inner skin (no gravity: the rest is free).
-  const double a = 0.5 * half_length(inner), b = 0.5 * half_height, c = 0.5 * apothem;
-  const nlohmann::json wall_fixed = {{{"min", {inner, -a, -b}}, {"max", {inner + 0.02, a, b}}}};
-  const double t = 0.5 * thickness;
-  const nlohmann::json lid_fixed = {{{"min", {-c, -c, -t}}, {"max", {c, c, -t + 0.02}}}};
-  const nlohmann::json base_fixed = {{{"min", {-c, -c, t - 0.02}}, {"max", {c, c, t}}}};
-  auto add = [&](const std::string& name, std::size_t i, const nlohmann::json& shape, double z,
-                 double yaw_deg) {
+  const double c = 0.5 * a * kTan30, q = 0.5 * h, p = 0.5 * a;
+  const nlohmann::json wall_fixed = {
+      {{"min", {-c, -q, -0.5 * t}}, {"max", {c, q, -0.5 * t + 0.02}}}};
+  const nlohmann::json plate_fixed = {
+      {{"min", {-p, -p, -0.5 * t}}, {"max", {p, p, -0.5 * t + 0.02}}}};
+  nlohmann::json list = nlohmann::json::array();
+  auto add = [&](const std::string& name, std::size_t i, const nlohmann::json& shape,
+                 const Eigen::Vector3d& at, const Eigen::Vector3d& rpy_deg,
+                 const nlohmann::json& fixed) {
     list.push_back({{"name", name},
                     {"class", objects.at(i).first},
                     {"shape", shape},
-                    {"fixed", i < 6 ? wall_fixed : (i == 6 ? lid_fixed : base_fixed)},
-                    {"pose", {{"position", {0, 0, z}}, {"rpy_deg", {0, 0, yaw_deg}}}},
+                    {"fixed", fixed},
+                    {"pose",
+                     {{"position", {at.x(), at.y(), at.z()}},
+                      {"rpy_deg", {rpy_deg.x(), rpy_deg.y(), rpy_deg.z()}}}},
                     {"sensitivity", objects.at(i).second}});
   };
   for (int k = 0; k < 6; ++k) {
-    add("wall" + std::to_string(k), k,
-        {{"type", "extruded_polygon"}, {"vertices", wall_polygon}, {"height", 2 * half_height}},
-        0.0, 60.0 * k);
+    // Rz(90 + 60 k) Rx(90): local z to the outward normal, local y to world z.
+    const double angle = k * M_PI / 3, r = a + 0.5 * t;
+    add("wall" + std::to_string(k), k, wall, {r * std::cos(angle), r * std::sin(angle), 0.0},
+        {90.0, 0.0, 90.0 + 60.0 * k}, wall_fixed);
   }
-  const nlohmann::json plate = {
-      {"type", "extruded_polygon"}, {"vertices", plate_polygon}, {"height", thickness}};
-  const double plate_z = half_height + gap + 0.5 * thickness;
-  add("lid", 6, plate, plate_z, 0.0);
-  add("base", 7, plate, -plate_z, 0.0);
-  const double reach = std::max(outer / kCos30, plate_z + thickness) + 0.7;
+  add("lid", 6, plate, {0, 0, h + 0.5 * t}, {0, 0, 0}, plate_fixed);
+  add("base", 7, plate, {0, 0, -h - 0.5 * t}, {180, 0, 0}, plate_fixed);
+  const double reach = std::max((a + t) / kCos30, h + t) + 0.7;
   return {{"format", "sensei-scene"},
           {"version", 1},
           {"name", "hex-prism"},
@@ -156,7 +173,7 @@ nlohmann::json hex_prism_json(double apothem, double half_height, double thickne
           {"grid_margin", 0.05},
           {"adjacency_gap", 0.03},
           {"probe", {{"type", "cylinder"}, {"radius", 0.01}, {"length", 0.6}}},
-          {"start", {{"position", {outer + 0.4, 0, plate_z + 0.4}}, {"axis", {-1, 0, -1}}}},
+          {"start", {{"position", {a + t + 0.4, 0, h + t + 0.4}}, {"axis", {-1, 0, -1}}}},
           {"objects", list}};
 }
 

@@ -33,13 +33,14 @@ nlohmann::json box_object(const std::string& name, const Eigen::Vector3d& centre
 nlohmann::json closed_box_json(const Eigen::Vector3d& inner_half, double thickness, double gap,
                                const std::vector<std::pair<std::string, double>>& faces);
 
-/// Another shape of enclosure: a closed hexagonal prism along z. Six side walls "wall0".."wall5"
-/// (wall k's outward normal at k * 60 degrees about z), each an extruded trapezoid `thickness`
-/// thick whose ends are mitred at 30 degrees onto the neighbouring walls, `gap` (m) apart; a
-/// hexagonal "lid" (z > 0) and "base" plate on top of and under the walls, `gap` above and below
-/// them, as wide as the walls' outside. The hollow has apothem `apothem` and height
-/// 2 * half_height. `objects[i]` = (class label, ground-truth sensitivity) for wall0..wall5, lid,
-/// base. 18 adjacent pairs (6 wall-wall, 12 wall-plate). 5 mm voxels, 2 cm probe 0.6 m long.
+/// Another shape of enclosure: a closed hexagonal prism along z, every joint mitred. Six side
+/// walls "wall0".."wall5" (wall k's outward normal at k * 60 degrees about z), each a rectangular
+/// frustum `thickness` thick whose ends meet the neighbouring walls at 30-degree mitres and whose
+/// top and bottom meet the plates at 45-degree mitres; a "lid" (z > 0) and a "base", each a
+/// hexagonal frustum (a closed OBJ mesh written to temp_dir()). Adjacent bodies are `gap` (m)
+/// apart across every mitre. The hollow has apothem `apothem` and height 2 * half_height.
+/// `objects[i]` = (class label, ground-truth sensitivity) for wall0..wall5, lid, base. 18 adjacent
+/// pairs (6 wall-wall, 12 wall-plate). 5 mm voxels, 2 cm probe 0.6 m long.
 nlohmann::json hex_prism_json(double apothem, double half_height, double thickness, double gap,
                               const std::vector<std::pair<std::string, double>>& objects);
 

@@ -119,8 +119,8 @@ TEST(VoxelModel, AHexagonalPrismHasItsEighteenSeamsAndNoOthers) {
   std::set<std::pair<int, int>> found;
   for (const auto& p : model.adjacency()) found.insert(std::minmax(p.a, p.b));
   EXPECT_EQ(found, expected);
-  // A push through a wall-wall seam along the mitre plane (between wall0 and wall1, at 30
-  // degrees) displaces both walls, and one through the wall-lid joint displaces both.
+  // A push through a wall-wall seam along its mitre plane (between wall0 and wall1, at 30
+  // degrees) displaces both walls, and one along the wall-lid mitre (45 degrees) both of those.
   const DeformationCost cost(model);
   const Eigen::Vector3d mitre(std::cos(M_PI / 6), std::sin(M_PI / 6), 0.0);
   // Probe centres 0.3 m behind the tip: the tip goes from radius 0.5 to 0.3 (the seam spans
@@ -130,7 +130,7 @@ TEST(VoxelModel, AHexagonalPrismHasItsEighteenSeamsAndNoOthers) {
   EXPECT_GT(seam.features[0], 20 * model.grid().cell_volume());
   EXPECT_GT(seam.features[1], 20 * model.grid().cell_volume());
   const Eigen::Vector3d down = Eigen::Vector3d(-1, 0, -1).normalized();
-  const Eigen::Vector3d corner(0.34, 0.0, 0.251);  // the joint's middle, in wall0's thickness
+  const Eigen::Vector3d corner(0.34, 0.0, 0.29);  // the mitre's middle
   const auto joint = cost.path(
       {pose_from_axis(corner - 0.45 * down, down), pose_from_axis(corner - 0.22 * down, down)});
   EXPECT_GT(joint.features[0], 20 * model.grid().cell_volume());

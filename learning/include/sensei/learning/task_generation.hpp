@@ -142,9 +142,10 @@ class TaskGenerator {
   TaskGenerator(const engine::VoxelModel& model, TaskGenerationSettings settings = {});
 
   /// A task for objects o1 != o2 (indices), drawn with `seed` (the same seed gives the same task):
-  /// 1. P_edge: a random cell of the medial surface between o1 and o2 (both object SDFs >= 0,
-  ///    |d1 - d2| <= one cell, free) among those with the smallest min(d1, d2) (within one cell):
-  ///    the seam.
+  /// 1. P_edge: a random cell of the medial surface between o1 and o2 (both object SDFs >= -half
+  ///    a cell, |d1 - d2| <= one cell, free or of the pair's own material, so that a seam
+  ///    narrower than a cell still has cells) among those with the smallest min(d1, d2) (within
+  ///    one cell): the seam.
   /// 2. P_target: random points at a distance in [range_min, range_max] from P_edge (uniform
   ///    direction and distance) until one is in the grid, has environment SDF >= clearance and is
   ///    inside (InsideMap), the task built on it passes check_task(), and its straight insertion
