@@ -9,18 +9,28 @@ namespace {
 constexpr int kNeighbours[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
                                    {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
 
-// Adds a point's degree to the M3/M5/M6 counts with sign `s`.
-void add_degree(TopologyCounts& t, int degree, int s) {
-  if (degree == 3) t.m3 += s;
-  if (degree == 5) t.m5 += s;
-  if (degree == 6) t.m6 += s;
+// b1 = b0 + b2 - chi (topology.hpp).
+void finish_counts(TopologyCounts& t) {
+  t.holes = static_cast<int>(t.components + t.voids - t.euler);
 }
 
-void finish_counts(TopologyCounts& t) {
-  t.surfaces = t.components + t.voids;
-  const long raw8 = t.m5 + 2 * t.m6 - t.m3;
-  t.holes = t.surfaces == 0 ? 0 : static_cast<int>(raw8 / 8) + t.surfaces;
-}
+// The 26 neighbour offsets (the complement is 26-connected).
+struct Offsets26 {
+  int d[26][3];
+  Offsets26() {
+    int k = 0;
+    for (int dz = -1; dz <= 1; ++dz)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dx = -1; dx <= 1; ++dx) {
+          if (dx == 0 && dy == 0 && dz == 0) continue;
+          d[k][0] = dx;
+          d[k][1] = dy;
+          d[k][2] = dz;
+          ++k;
+        }
+  }
+};
+const Offsets26 kNeighbours26;
 
 }  // namespace
 
@@ -54,13 +64,7 @@ TopologyTracker::TopologyTracker(const Eigen::Vector3i& dims, const std::uint8_t
     b.max += Eigen::Vector3i::Ones();
   }
   original_.resize(object_count);
-  for (int o = 0; o < object_count; ++o) {
-    // Components as count_topology; voids by this class's own definition, so that remove()
-    // continues consistently from them (they agree on well-composed objects).
-    original_[o] = recount(o);
-    original_[o].voids = count_voids(o);
-    finish_counts(original_[o]);
-  }
+  for (int o = 0; o < object_count; ++o) original_[o] = recount(o);
 }
 
 Eigen::Vector3i TopologyTracker::coordinates(std::size_t c) const {
@@ -69,45 +73,29 @@ Eigen::Vector3i TopologyTracker::coordinates(std::size_t c) const {
           static_cast<int>(c / nxy)};
 }
 
-// Number of surface edges at lattice point (px, py, pz): the cells around it are
-// (px-1..px, py-1..py, pz-1..pz); the edge towards +x is surrounded by the 4 cells with x = px.
-int TopologyTracker::point_degree(int o, int px, int py, int pz) const {
-  int b[2][2][2];
-  for (int i = 0; i < 2; ++i)
-    for (int j = 0; j < 2; ++j)
-      for (int k = 0; k < 2; ++k) b[i][j][k] = occupied_at(o, px - 1 + i, py - 1 + j, pz - 1 + k);
-  int degree = 0;
-  for (int side = 0; side < 2; ++side) {
-    const int sx = b[side][0][0] + b[side][0][1] + b[side][1][0] + b[side][1][1];
-    const int sy = b[0][side][0] + b[0][side][1] + b[1][side][0] + b[1][side][1];
-    const int sz = b[0][0][side] + b[0][1][side] + b[1][0][side] + b[1][1][side];
-    degree += (sx != 0 && sx != 4) + (sy != 0 && sy != 4) + (sz != 0 && sz != 4);
-  }
-  return degree;
+long TopologyTracker::euler_change(int o, const Eigen::Vector3i& p) const {
+  bool around[3][3][3];
+  for (int dz = -1; dz <= 1; ++dz)
+    for (int dy = -1; dy <= 1; ++dy)
+      for (int dx = -1; dx <= 1; ++dx) {
+        around[dz + 1][dy + 1][dx + 1] = occupied_at(o, p.x() + dx, p.y() + dy, p.z() + dz);
+      }
+  return euler_change_on_removal(around);
 }
 
 TopologyCounts TopologyTracker::remove(int o, const std::vector<std::uint32_t>& cells,
                                        const TopologyCounts& base) {
   TopologyCounts out = base;
-  // The cells actually removed now, in order; Euler part cell by cell.
+  // The cells actually removed now, in order; the Euler characteristic cell by cell.
   edge_.clear();
   std::vector<std::uint32_t> removed_now;
   removed_now.reserve(cells.size());
   for (std::uint32_t c : cells) {
     if (!occupied(o, c)) continue;
-    const Eigen::Vector3i p = coordinates(c);
-    int before[8];
-    for (int k = 0; k < 8; ++k) {
-      before[k] = point_degree(o, p.x() + (k & 1), p.y() + ((k >> 1) & 1), p.z() + (k >> 2));
-    }
+    out.euler += euler_change(o, coordinates(c));
     removed_.mark(c);
     edge_.mark(c);
     removed_now.push_back(c);
-    for (int k = 0; k < 8; ++k) {
-      add_degree(out, before[k], -1);
-      add_degree(out, point_degree(o, p.x() + (k & 1), p.y() + ((k >> 1) & 1), p.z() + (k >> 2)),
-                 +1);
-    }
   }
   if (removed_now.empty()) return base;
 
@@ -221,7 +209,8 @@ bool TopologyTracker::local_components_unchanged(int o, const std::vector<std::u
   return reached == rim.size();
 }
 
-// True when every cell removed now reaches, through cells removed now, a cell that was background
+// True when every cell removed now reaches, through cells removed now (26-adjacent, like all of
+// the complement), a cell that was background
 // before (not the object's, removed earlier, or outside the grid). With no void before, that
 // background all reaches the outside, so no void is made; a removed cell that does not reach it
 // lies in a new enclosed cavity.
@@ -236,7 +225,7 @@ bool TopologyTracker::local_no_void(int o, const std::vector<std::uint32_t>& cel
   std::vector<std::uint32_t> queue;
   for (std::uint32_t c : cells) {
     const Eigen::Vector3i p = coordinates(c);
-    for (const auto& d : kNeighbours) {
+    for (const auto& d : kNeighbours26.d) {
       if (old_background(p.x() + d[0], p.y() + d[1], p.z() + d[2])) {
         if (rim_.mark(c)) queue.push_back(c);
         break;
@@ -245,7 +234,7 @@ bool TopologyTracker::local_no_void(int o, const std::vector<std::uint32_t>& cel
   }
   for (std::size_t head = 0; head < queue.size(); ++head) {
     const Eigen::Vector3i p = coordinates(queue[head]);
-    for (const auto& d : kNeighbours) {
+    for (const auto& d : kNeighbours26.d) {
       const int x = p.x() + d[0], y = p.y() + d[1], z = p.z() + d[2];
       if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) continue;
       const std::size_t q = index(x, y, z);
@@ -287,7 +276,7 @@ int TopologyTracker::count_components(int o) const {
   return components;
 }
 
-// Enclosed 6-connected components of the complement inside the object's box: the box border is
+// Enclosed 26-connected components of the complement inside the object's box: the box border is
 // all background and reaches the outside.
 int TopologyTracker::count_voids(int o) const {
   const Box& b = boxes_[o];
@@ -308,7 +297,7 @@ int TopologyTracker::count_voids(int o) const {
     while (!stack.empty()) {
       const Eigen::Vector3i p = stack.back();
       stack.pop_back();
-      for (const auto& d : kNeighbours) {
+      for (const auto& d : kNeighbours26.d) {
         const Eigen::Vector3i q(p.x() + d[0], p.y() + d[1], p.z() + d[2]);
         if (!inside(q) || seen[local(q)] || occupied_at(o, q.x(), q.y(), q.z())) continue;
         seen[local(q)] = 1;

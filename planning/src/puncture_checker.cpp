@@ -164,7 +164,8 @@ PathCheck PunctureChecker::check_path(const std::vector<engine::Pose>& poses,
       if (!touched[o]) continue;
       const TopologyCounts s = tracker_.recount(o);
       const TopologyCounts& c = out.counts[o];
-      if (s.components != c.components || s.m3 != c.m3 || s.m5 != c.m5 || s.m6 != c.m6) {
+      if (s.components != c.components || s.euler != c.euler || s.voids != c.voids ||
+          s.holes != c.holes) {
         out.matches_from_scratch = false;
       }
     }

@@ -19,84 +19,99 @@ struct DisjointSets {
 
 }  // namespace
 
+long euler_change_on_removal(const bool (&around)[3][3][3]) {
+  auto at = [&](int x, int y, int z) { return around[z + 1][y + 1][x + 1]; };
+  long edges = 0, squares = 0, cubes = 0;
+  edges = at(1, 0, 0) + at(-1, 0, 0) + at(0, 1, 0) + at(0, -1, 0) + at(0, 0, 1) + at(0, 0, -1);
+  for (int a = -1; a <= 1; a += 2) {
+    for (int b = -1; b <= 1; b += 2) {
+      squares += at(a, 0, 0) && at(0, b, 0) && at(a, b, 0);  // xy plane
+      squares += at(a, 0, 0) && at(0, 0, b) && at(a, 0, b);  // xz plane
+      squares += at(0, a, 0) && at(0, 0, b) && at(0, a, b);  // yz plane
+      for (int c = -1; c <= 1; c += 2) {
+        cubes += at(a, 0, 0) && at(0, b, 0) && at(0, 0, c) && at(a, b, 0) && at(a, 0, c) &&
+                 at(0, b, c) && at(a, b, c);
+      }
+    }
+  }
+  return -1 + edges - squares + cubes;
+}
+
 TopologyCounts count_topology(const Eigen::Vector3i& dims,
                               const std::vector<std::uint8_t>& occupied) {
   assert(occupied.size() == static_cast<std::size_t>(dims.prod()));
   const int nx = dims.x(), ny = dims.y(), nz = dims.z();
-  auto cell = [&](int x, int y, int z) -> int {
-    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return 0;
-    return occupied[x + static_cast<std::size_t>(nx) * (y + static_cast<std::size_t>(ny) * z)] ? 1
-                                                                                               : 0;
+  const std::size_t n = occupied.size();
+  auto index = [&](int x, int y, int z) {
+    return x + static_cast<std::size_t>(nx) * (y + static_cast<std::size_t>(ny) * z);
   };
-  // Lattice points (x, y, z) in [0, n] per axis; point index in the (n+1)^3 lattice.
-  const int px = nx + 1, py = ny + 1, pz = nz + 1;
-  auto point = [&](int x, int y, int z) {
-    return x + static_cast<std::size_t>(px) * (y + static_cast<std::size_t>(py) * z);
+  auto cell = [&](int x, int y, int z) -> bool {
+    if (x < 0 || y < 0 || z < 0 || x >= nx || y >= ny || z >= nz) return false;
+    return occupied[index(x, y, z)] != 0;
   };
-  const std::size_t points = static_cast<std::size_t>(px) * py * pz;
-  std::vector<std::uint8_t> degree(points, 0);
-  DisjointSets surface(points);
-
-  // The edge from point (x, y, z) along +axis is surrounded by the 4 cells that share it.
-  auto surface_edge = [&](int x, int y, int z, int axis) {
-    int count = 0;
-    for (int a = -1; a <= 0; ++a) {
-      for (int b = -1; b <= 0; ++b) {
-        if (axis == 0) count += cell(x, y + a, z + b);
-        if (axis == 1) count += cell(x + a, y, z + b);
-        if (axis == 2) count += cell(x + a, y + b, z);
-      }
-    }
-    return count != 0 && count != 4;
-  };
-  for (int z = 0; z < pz; ++z) {
-    for (int y = 0; y < py; ++y) {
-      for (int x = 0; x < px; ++x) {
-        const int next[3][3] = {{x + 1, y, z}, {x, y + 1, z}, {x, y, z + 1}};
-        for (int axis = 0; axis < 3; ++axis) {
-          const int limit[3] = {px, py, pz};
-          if (next[axis][axis] >= limit[axis]) continue;
-          if (!surface_edge(x, y, z, axis)) continue;
-          const std::size_t p = point(x, y, z);
-          const std::size_t q = point(next[axis][0], next[axis][1], next[axis][2]);
-          ++degree[p];
-          ++degree[q];
-          surface.unite(p, q);
-        }
-      }
-    }
-  }
 
   TopologyCounts out;
-  for (std::size_t p = 0; p < points; ++p) {
-    if (degree[p] == 3) ++out.m3;
-    if (degree[p] == 5) ++out.m5;
-    if (degree[p] == 6) ++out.m6;
-    if (degree[p] > 0 && surface.find(p) == p) ++out.surfaces;
-  }
-
-  // 6-connected components of the object.
-  DisjointSets cells(occupied.size());
+  // Euler characteristic: each cell, edge, square and cube counted once from its lowest corner.
   for (int z = 0; z < nz; ++z) {
     for (int y = 0; y < ny; ++y) {
       for (int x = 0; x < nx; ++x) {
         if (!cell(x, y, z)) continue;
-        const std::size_t c =
-            x + static_cast<std::size_t>(nx) * (y + static_cast<std::size_t>(ny) * z);
-        if (cell(x + 1, y, z)) cells.unite(c, c + 1);
-        if (cell(x, y + 1, z)) cells.unite(c, c + nx);
-        if (cell(x, y, z + 1)) cells.unite(c, c + static_cast<std::size_t>(nx) * ny);
+        const bool px = cell(x + 1, y, z), py = cell(x, y + 1, z), pz = cell(x, y, z + 1);
+        const bool pxy = cell(x + 1, y + 1, z), pxz = cell(x + 1, y, z + 1);
+        const bool pyz = cell(x, y + 1, z + 1), pxyz = cell(x + 1, y + 1, z + 1);
+        out.euler += 1;
+        out.euler -= px + py + pz;
+        out.euler += (px && py && pxy) + (px && pz && pxz) + (py && pz && pyz);
+        out.euler -= px && py && pz && pxy && pxz && pyz && pxyz;
       }
     }
   }
-  for (std::size_t c = 0; c < occupied.size(); ++c) {
-    if (occupied[c] && cells.find(c) == c) ++out.components;
+  // 6-connected components of the object.
+  DisjointSets cells(n + 1);  // n: the outside, for the complement below
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        if (!cell(x, y, z)) continue;
+        const std::size_t c = index(x, y, z);
+        if (cell(x + 1, y, z)) cells.unite(c, index(x + 1, y, z));
+        if (cell(x, y + 1, z)) cells.unite(c, index(x, y + 1, z));
+        if (cell(x, y, z + 1)) cells.unite(c, index(x, y, z + 1));
+      }
+    }
   }
-
-  // Per surface, genus = 1 + (M5 + 2 M6 - M3) / 8; summing over all surfaces double-counts the 1.
-  const long raw8 = out.m5 + 2 * out.m6 - out.m3;  // = 8 * (holes - surfaces)
-  out.holes = out.surfaces == 0 ? 0 : static_cast<int>(raw8 / 8) + out.surfaces;
-  out.voids = out.surfaces - out.components;
+  // 26-connected components of the complement; cells on the grid border reach the outside.
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        if (cell(x, y, z)) continue;
+        const std::size_t c = index(x, y, z);
+        if (x == 0 || y == 0 || z == 0 || x == nx - 1 || y == ny - 1 || z == nz - 1) {
+          cells.unite(c, n);
+        }
+        // Half of the 26 neighbours (those after c in index order); the rest unite from theirs.
+        for (int dz = 0; dz <= 1; ++dz) {
+          for (int dy = -1; dy <= 1; ++dy) {
+            for (int dx = -1; dx <= 1; ++dx) {
+              if (dz == 0 && (dy < 0 || (dy == 0 && dx <= 0))) continue;
+              const int qx = x + dx, qy = y + dy, qz = z + dz;
+              if (qx < 0 || qy < 0 || qx >= nx || qy >= ny || qz >= nz) continue;
+              if (!cell(qx, qy, qz)) cells.unite(c, index(qx, qy, qz));
+            }
+          }
+        }
+      }
+    }
+  }
+  const std::size_t outside = cells.find(n);
+  for (std::size_t c = 0; c < n; ++c) {
+    if (cells.find(c) != c) continue;
+    if (occupied[c]) {
+      ++out.components;
+    } else if (c != outside) {
+      ++out.voids;
+    }
+  }
+  out.holes = static_cast<int>(out.components + out.voids - out.euler);
   return out;
 }
 

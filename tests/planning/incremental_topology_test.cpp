@@ -35,34 +35,6 @@ std::vector<std::uint8_t> current(const TopologyTracker& t, const Labels& l, int
   return occ;
 }
 
-// No two cells meet only along an edge or at a corner (then both counts agree).
-bool well_composed(const Eigen::Vector3i& d, const std::vector<std::uint8_t>& occ) {
-  auto cell = [&](int x, int y, int z) -> int {
-    if (x < 0 || y < 0 || z < 0 || x >= d.x() || y >= d.y() || z >= d.z()) return 0;
-    return occ[x + d.x() * (y + d.y() * z)] != 0;
-  };
-  for (int z = -1; z < d.z(); ++z)
-    for (int y = -1; y < d.y(); ++y)
-      for (int x = -1; x < d.x(); ++x) {
-        int b[8];
-        for (int k = 0; k < 8; ++k) b[k] = cell(x + (k & 1), y + ((k >> 1) & 1), z + (k >> 2));
-        // 2x2 faces of the 2x2x2 block in the three planes
-        const int faces[6][4] = {{0, 1, 2, 3}, {4, 5, 6, 7}, {0, 1, 4, 5},
-                                 {2, 3, 6, 7}, {0, 2, 4, 6}, {1, 3, 5, 7}};
-        for (const auto& f : faces) {
-          if (b[f[0]] == b[f[3]] && b[f[1]] == b[f[2]] && b[f[0]] != b[f[1]]) return false;
-        }
-        int n = 0;
-        for (int v : b) n += v;
-        for (int k = 0; k < 8; ++k) {
-          const int opposite = 7 - k;
-          if (n == 2 && b[k] && b[opposite]) return false;
-          if (n == 6 && !b[k] && !b[opposite]) return false;
-        }
-      }
-  return true;
-}
-
 TEST(IncrementalTopology, OriginalCountsMatchFromScratch) {
   Labels l({12, 12, 12});
   l.fill({2, 2, 2}, {9, 9, 9}, 1);
@@ -73,7 +45,7 @@ TEST(IncrementalTopology, OriginalCountsMatchFromScratch) {
   EXPECT_EQ(t.original(0).voids, 1);
   EXPECT_EQ(t.original(0).holes, 0);
   EXPECT_EQ(t.original(0).voids, scratch.voids);
-  EXPECT_EQ(t.original(0).m3, scratch.m3);
+  EXPECT_EQ(t.original(0).euler, scratch.euler);
 }
 
 TEST(IncrementalTopology, DrillingOneThenTwoTunnelsAddsHoles) {
@@ -140,8 +112,33 @@ TEST(IncrementalTopology, ObjectsAreTrackedSeparately) {
   EXPECT_EQ(b.holes, 1);
 }
 
-// Random removal sequences: the incremental counts equal the from-scratch counts after every step
-// (the Euler part and components always; holes and voids on well-composed states).
+// The two states where the surface-genus formula went wrong: a false puncture at a corner
+// contact, and a missed one when a diagonal contact's spurious hole vanished in the same call.
+TEST(IncrementalTopology, CornerAndDiagonalContactsGiveNoFalseOrMissedPuncture) {
+  Labels l({4, 4, 4});
+  for (const auto& p :
+       {Eigen::Vector3i(0, 0, 0), Eigen::Vector3i(0, 1, 0), Eigen::Vector3i(0, 0, 1),
+        Eigen::Vector3i(1, 0, 1), Eigen::Vector3i(0, 1, 1), Eigen::Vector3i(1, 1, 1)}) {
+    l.fill(p, p, 1);
+  }
+  TopologyTracker t(l.dims, l.cells.data(), 1);
+  const TopologyCounts c = t.remove(0, {l.at(0, 0, 1)}, t.original(0));
+  EXPECT_EQ(c.holes, 0);  // five cells sharing the point (1, 1, 1), no hole
+  EXPECT_FALSE(topology_violated(t.original(0), c));
+
+  Labels plate({6, 6, 1});
+  plate.fill({0, 0, 0}, {3, 3, 0}, 1);
+  plate.fill({4, 4, 0}, {4, 4, 0}, 1);  // touches the plate's corner cell (3, 3) diagonally
+  TopologyTracker u(plate.dims, plate.cells.data(), 1);
+  EXPECT_EQ(u.original(0).holes, 0);
+  EXPECT_EQ(u.original(0).components, 2);
+  const TopologyCounts d = u.remove(0, {plate.at(1, 1, 0), plate.at(3, 3, 0)}, u.original(0));
+  EXPECT_EQ(d.holes, 1);  // (1, 1) opens a tunnel through the plate
+  EXPECT_TRUE(topology_violated(u.original(0), d));
+}
+
+// Random removal sequences: the incremental counts equal the from-scratch counts after every
+// step, on every state (many are not well-composed: edge and corner contacts).
 TEST(IncrementalTopology, EqualsFromScratchOnRandomRemovalSequences) {
   std::mt19937 rng(12345);
   int compared_all = 0;
@@ -168,22 +165,17 @@ TEST(IncrementalTopology, EqualsFromScratchOnRandomRemovalSequences) {
       c = t.remove(0, cells, c);
       const auto occ = current(t, l, 0);
       const TopologyCounts s = count_topology(l.dims, occ);
-      ASSERT_EQ(c.m3, s.m3) << trial << "/" << step;
-      ASSERT_EQ(c.m5, s.m5) << trial << "/" << step;
-      ASSERT_EQ(c.m6, s.m6) << trial << "/" << step;
+      ASSERT_EQ(c.euler, s.euler) << trial << "/" << step;
       ASSERT_EQ(c.components, s.components) << trial << "/" << step;
-      if (well_composed(l.dims, occ)) {
-        ASSERT_EQ(c.voids, s.voids) << trial << "/" << step;
-        ASSERT_EQ(c.holes, s.holes) << trial << "/" << step;
-        ++compared_all;
-      }
+      ASSERT_EQ(c.voids, s.voids) << trial << "/" << step;
+      ASSERT_EQ(c.holes, s.holes) << trial << "/" << step;
+      ++compared_all;
       // The tracker's own recount agrees too.
       const TopologyCounts r = t.recount(0);
       ASSERT_EQ(r.components, c.components);
     }
   }
-  EXPECT_GT(compared_all, 100);  // enough well-composed states were compared in full
-  std::printf("compared holes/voids on %d well-composed states\n", compared_all);
+  EXPECT_EQ(compared_all, 40 * 25);
 }
 
 }  // namespace

@@ -24,10 +24,9 @@ TEST(Topology, SolidBoxHasNoHolesNoVoidsOneComponent) {
   b.fill({2, 2, 2}, {7, 6, 5}, 1);
   const auto t = b.count();
   EXPECT_EQ(t.components, 1);
-  EXPECT_EQ(t.surfaces, 1);
   EXPECT_EQ(t.holes, 0);
   EXPECT_EQ(t.voids, 0);
-  EXPECT_EQ(t.m3, 8);  // the 8 corners
+  EXPECT_EQ(t.euler, 1);  // a ball
 }
 
 TEST(Topology, BoxTouchingTheGridBorderIsStillClosed) {
@@ -66,7 +65,7 @@ TEST(Topology, EnclosedCavityIsAVoid) {
   const auto t = b.count();
   EXPECT_EQ(t.voids, 1);
   EXPECT_EQ(t.holes, 0);
-  EXPECT_EQ(t.surfaces, 2);
+  EXPECT_EQ(t.euler, 2);  // a hollow ball
 }
 
 TEST(Topology, SplitInTwoIsTwoComponents) {
@@ -84,6 +83,73 @@ TEST(Topology, TorusHasOneHole) {
   b.fill({1, 1, 1}, {7, 7, 1}, 1);
   b.fill({3, 3, 1}, {5, 5, 1}, 0);
   EXPECT_EQ(b.count().holes, 1);
+}
+
+// Cells meeting only along an edge or at a corner do not touch (6-connected material), and the
+// complement passes between them (26-connected): no spurious holes or voids.
+TEST(Topology, EdgeAndCornerContactsMakeNoHole) {
+  Block b({4, 4, 4});
+  // Five cells that all share the lattice point (1, 1, 1): a chain of face contacts and no hole
+  // (a surface-genus formula reports one).
+  for (const auto& p :
+       {Eigen::Vector3i(0, 0, 0), Eigen::Vector3i(0, 1, 0), Eigen::Vector3i(1, 0, 1),
+        Eigen::Vector3i(0, 1, 1), Eigen::Vector3i(1, 1, 1)}) {
+    b.fill(p, p, 1);
+  }
+  auto t = b.count();
+  EXPECT_EQ(t.components, 1);
+  EXPECT_EQ(t.holes, 0);
+  EXPECT_EQ(t.voids, 0);
+  // Two cubes meeting at a corner only: two components, no hole.
+  Block c({4, 4, 4});
+  c.fill({0, 0, 0}, {0, 0, 0}, 1);
+  c.fill({1, 1, 1}, {1, 1, 1}, 1);
+  t = c.count();
+  EXPECT_EQ(t.components, 2);
+  EXPECT_EQ(t.holes, 0);
+  // A ring of 8 cells around an empty centre in a plane has one hole; the same ring closed only
+  // through corner contacts (a diamond) is 4 components and no hole.
+  Block ring({5, 5, 3});
+  ring.fill({1, 1, 1}, {3, 3, 1}, 1);
+  ring.fill({2, 2, 1}, {2, 2, 1}, 0);
+  EXPECT_EQ(ring.count().holes, 1);
+  Block diamond({5, 5, 3});
+  for (const auto& p : {Eigen::Vector3i(2, 1, 1), Eigen::Vector3i(3, 2, 1),
+                        Eigen::Vector3i(2, 3, 1), Eigen::Vector3i(1, 2, 1)}) {
+    diamond.fill(p, p, 1);
+  }
+  t = diamond.count();
+  EXPECT_EQ(t.components, 4);
+  EXPECT_EQ(t.holes, 0);
+  // A hollow whose only opening is a corner contact encloses nothing: the 26-connected
+  // complement leaks through the corner.
+  Block shell({5, 5, 5});
+  shell.fill({1, 1, 1}, {3, 3, 3}, 1);
+  shell.fill({2, 2, 2}, {2, 2, 2}, 0);
+  EXPECT_EQ(shell.count().voids, 1);
+  shell.fill({1, 1, 1}, {1, 1, 1}, 0);  // the corner cell diagonal to the hollow
+  t = shell.count();
+  EXPECT_EQ(t.voids, 0);
+  EXPECT_EQ(t.holes, 0);
+  EXPECT_EQ(t.components, 1);
+}
+
+// Removing one cell changes chi by what euler_change_on_removal says, on random 3^3 patterns.
+TEST(Topology, EulerChangeOnRemovalMatchesTheRecount) {
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 500; ++trial) {
+    Block b({5, 5, 5});
+    bool around[3][3][3];
+    for (int z = 0; z < 3; ++z)
+      for (int y = 0; y < 3; ++y)
+        for (int x = 0; x < 3; ++x) {
+          around[z][y][x] = (x == 1 && y == 1 && z == 1) || rng() % 2 == 0;
+          b.fill({x + 1, y + 1, z + 1}, {x + 1, y + 1, z + 1}, around[z][y][x]);
+        }
+    const long before = b.count().euler;
+    b.fill({2, 2, 2}, {2, 2, 2}, 0);
+    ASSERT_EQ(b.count().euler - before, euler_change_on_removal(around)) << trial;
+  }
 }
 
 }  // namespace

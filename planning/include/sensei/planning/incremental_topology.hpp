@@ -5,17 +5,17 @@
 /// (new hole), cut (new component) and void checks, updated per removed cell instead of recounted
 /// per object.
 ///
-/// - The Euler part is exact and local: a lattice point's degree depends only on the 8 cells
-///   around it, so removing a cell changes M3, M5, M6 only at its 8 corners (O(1) per cell).
+/// - The Euler characteristic is exact and local: removing a cell changes it by an amount that
+///   depends only on the 3 x 3 x 3 cells around it (O(1) per cell, topology.hpp).
 /// - Components and voids are global. They are settled by bounded local tests where those are
 ///   conclusive (the usual case in planning): the material left next to the removed cells is
 ///   connected within 2 cells of them, and every removed cell reaches old background through
 ///   removed cells. Otherwise the object is recounted inside its box (exact, O(box)).
-/// - holes = (M5 + 2 M6 - M3) / 8 + components + voids, as in count_topology().
+/// - holes = components + voids - euler, as in count_topology().
 ///
-/// Components are 6-connected; voids are enclosed 6-connected components of the object's
-/// complement. On well-composed sets (no two cells meeting only along an edge or at a corner)
-/// these equal count_topology()'s components and surfaces - components; the tests check that.
+/// Components are 6-connected; voids are enclosed 26-connected components of the object's
+/// complement (topology.hpp's convention). Every count equals count_topology()'s on every voxel
+/// set, well-composed or not; the tests check that on random removal sequences.
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -111,7 +111,7 @@ class TopologyTracker {
                (static_cast<std::size_t>(y) + static_cast<std::size_t>(dims_.y()) * z);
   }
   Eigen::Vector3i coordinates(std::size_t c) const;
-  int point_degree(int o, int px, int py, int pz) const;
+  long euler_change(int o, const Eigen::Vector3i& p) const;  // removing cell p of object o
   int count_components(int o) const;
   int count_voids(int o) const;
   std::vector<std::vector<std::uint32_t>> clusters_of(const std::vector<std::uint32_t>& cells);
