@@ -51,7 +51,7 @@ sensei_test(learning_tests
     learning/recovery_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::learning TBB::tbb)
-# Active learning (issue 8): Algorithm 1 and Algorithm 2.
+# Active learning: Algorithm 1 and Algorithm 2.
 sensei_test(learning_active_tests
   SOURCES
     learning/preference_graph_test.cpp
@@ -70,10 +70,10 @@ add_dependencies(app_demos_tests sensei)
 # Active learning with the experts; ActiveCommandLong.* runs `sensei active` on cube6 (minutes).
 sensei_test(app_active_tests SOURCES app/active_test.cpp LIBS sensei_app_lib nlohmann_json::nlohmann_json)
 add_dependencies(app_active_tests sensei)
-# `sensei experiment` and `sensei compare` (issue 9): runs the binary on short budgets.
+# `sensei experiment` and `sensei compare`: runs the binary on short budgets.
 sensei_test(app_experiment_tests SOURCES app/experiment_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_experiment_tests sensei)
-# `sensei demo` (issue 9, the main job): one run of the whole pipeline on small budgets.
+# `sensei demo`: one run of the whole pipeline on small budgets.
 sensei_test(app_pipeline_tests SOURCES app/pipeline_test.cpp engine/test_scenes.cpp
   LIBS sensei::engine nlohmann_json::nlohmann_json)
 add_dependencies(app_pipeline_tests sensei)

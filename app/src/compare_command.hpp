@@ -52,7 +52,7 @@ int deformed_class_rank(const engine::Scene& scene, const std::vector<double>& t
 std::string class_rank_label(const engine::Scene& scene, const std::vector<double>& truth,
                              int rank);
 
-/// Whether a plan keeps a demonstration's behaviour (issue 9): the plan deforms the same class
+/// Whether a plan keeps a demonstration's behaviour: the plan deforms the same class
 /// as the demonstration or a cheaper one, i.e. deformed_class_rank(plan) <=
 /// deformed_class_rank(demo), both with `min_volume`.
 bool same_behaviour(const engine::Scene& scene, const std::vector<double>& truth,

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief Experts for active learning (seed Sec. 4.2, issue 8): given a demonstration task, an
+/// \brief Experts for active learning (seed Sec. 4.2): given a demonstration task, an
 /// expert returns a `sensei-demo` recording of it (recording.hpp). `oracle` is a simulated
 /// expert that knows the scene's ground-truth sensitivities: it plans under them (RRT*,
 /// planning/planner.hpp) and plays the plan as an input script through the same

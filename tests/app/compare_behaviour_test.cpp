@@ -1,4 +1,4 @@
-// The class ranks and the same-behaviour rule of issue 9 on cube6's classes.
+// The class ranks and the same-behaviour rule on cube6's classes.
 #include <gtest/gtest.h>
 
 #include <vector>

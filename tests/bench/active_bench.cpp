@@ -1,4 +1,4 @@
-// Active learning (issue 8): Algorithm 2 task generation on cube6 and Algorithm 1 on the cube6
+// Active learning: Algorithm 2 task generation on cube6 and Algorithm 1 on the cube6
 // octahedron. Run through `./run.sh bench`, which pins it to one core and writes JSON.
 #include <benchmark/benchmark.h>
 

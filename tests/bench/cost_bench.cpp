@@ -1,4 +1,4 @@
-// Deformation cost throughput on cube6 at its default resolution (issue 2's benchmark).
+// Deformation cost throughput on cube6 at its default resolution.
 // Run through `./run.sh bench`, which pins it to one core and writes JSON.
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-// Learning throughput (issue 6's benchmarks): sample generation, feature evaluation of sample
+// Learning throughput: sample generation, feature evaluation of sample
 // paths on cube6 with either extractor, and recovery on 12 demonstrations x 100 samples.
 // `./run.sh bench` pins it to one core; for the 2-core figures of docs/results.md run it unpinned.
 #include <benchmark/benchmark.h>

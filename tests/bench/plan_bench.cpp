@@ -1,4 +1,4 @@
-// Planning benchmarks (issue 7): edge check time (sweep + incremental puncture/cut/void check),
+// Planning benchmarks: edge check time (sweep + incremental puncture/cut/void check),
 // RRT* iterations per second and edge-state bytes per tree node on cube6, their growth with voxel
 // resolution, and the time RRT* takes to come within 10% of its final best cost over seeds.
 // Run through `./run.sh bench` (pinned to one core) or directly, e.g.

@@ -1,4 +1,4 @@
-// Offscreen render rate of cube6 at 640x480, readback included (issue 4's benchmark).
+// Offscreen render rate of cube6 at 640x480, readback included.
 // Run through `./run.sh bench`, which pins it to one core and writes JSON.
 #include <benchmark/benchmark.h>
 

@@ -1,4 +1,4 @@
-// Headless replay speed of a cube6 demonstration (issue 5's benchmark; target: at least 5x real
+// Headless replay speed of a cube6 demonstration (target: at least 5x real
 // time). The scripted cube6-L1-M1 demonstration is recorded once, then replayed: the whole
 // `replay_demonstration` (re-simulation, bit-for-bit pose comparison and both extractors' final
 // features), and the re-simulation alone. `real_time_factor` = simulated seconds / wall seconds.

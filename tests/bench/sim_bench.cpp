@@ -1,4 +1,4 @@
-// Soft-body simulation cost on cube6 at its default settings (issue 3's benchmarks): executing the
+// Soft-body simulation cost on cube6 at its default settings: executing the
 // bundled seam and face pushes, per step and per path, with the axis-depth figure of each.
 // Run through `./run.sh bench`, which pins it to one core and writes JSON.
 #include <benchmark/benchmark.h>
