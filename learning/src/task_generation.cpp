@@ -246,6 +246,77 @@ bool leans_agree(const Leans& leans, int o1, int o2, double symmetry) {
   return std::max(total_a, total_b) <= symmetry * std::min(total_a, total_b);
 }
 
+namespace {
+
+// The seam between objects o1 and o2: cells of the medial surface between them (|d1 - d2| <= one
+// cell) with the smallest min(d1, d2), within one cell and the adjacency gap.
+std::vector<std::size_t> seam_cells(const engine::VoxelModel& model, int o1, int o2) {
+  const engine::Scene& scene = model.scene();
+  const auto& grid = model.grid();
+  const double res = grid.resolution();
+  const auto& env = model.environment_sdf();
+  const auto& d1 = model.object_sdf(o1);
+  const auto& d2 = model.object_sdf(o2);
+  const int grow = static_cast<int>(std::ceil(std::max(scene.adjacency_gap, res) / res)) + 2;
+  const engine::CellBox b1 = model.object_voxels(o1).box.grown(grow, grid);
+  const engine::CellBox b2 = model.object_voxels(o2).box.grown(grow, grid);
+  engine::CellBox box;
+  box.min = b1.min.cwiseMax(b2.min);
+  box.max = b1.max.cwiseMin(b2.max);
+  std::vector<std::pair<std::size_t, float>> medial;
+  if (!box.empty()) {
+    for (int z = box.min.z(); z <= box.max.z(); ++z) {
+      for (int y = box.min.y(); y <= box.max.y(); ++y) {
+        for (int x = box.min.x(); x <= box.max.x(); ++x) {
+          const std::size_t i = grid.index(x, y, z);
+          const float a = d1[i], b = d2[i];
+          // Free cells, and cells of the pair's own material within half a cell of its surface:
+          // a seam narrower than a cell (a 2 mm slot between 5 mm voxels) holds no free centre.
+          const bool near_both = a >= -0.5 * res && b >= -0.5 * res;
+          if ((env[i] > 0 || std::min(a, b) < 0) && near_both && std::abs(a - b) <= res) {
+            medial.emplace_back(i, std::min(a, b));
+          }
+        }
+      }
+    }
+  }
+  float closest = std::numeric_limits<float>::infinity();
+  for (const auto& [i, m] : medial) closest = std::min(closest, m);
+  std::vector<std::size_t> seam;
+  for (const auto& [i, m] : medial) {
+    if (m <= closest + res && m <= std::max(scene.adjacency_gap, 2 * res)) seam.push_back(i);
+  }
+  return seam;
+}
+
+// The funnel of a task along `axis` (unit) ending at `target`: `settings.funnel_sides` side
+// planes, a cap just past the target and a back plane behind the start pose's tail (`tail`).
+std::vector<CollisionPlane> funnel_planes(const TaskGenerationSettings& settings,
+                                          const Eigen::Vector3d& target,
+                                          const Eigen::Vector3d& axis,
+                                          const Eigen::Vector3d& tail) {
+  const double tan_angle = std::tan(settings.funnel_half_angle_deg * kPi / 180.0);
+  const Eigen::Vector3d least =
+      std::abs(axis.x()) <= std::min(std::abs(axis.y()), std::abs(axis.z()))
+          ? Eigen::Vector3d::UnitX()
+          : (std::abs(axis.y()) <= std::abs(axis.z()) ? Eigen::Vector3d::UnitY()
+                                                      : Eigen::Vector3d::UnitZ());
+  const Eigen::Vector3d u = axis.cross(least).normalized();
+  const Eigen::Vector3d v = axis.cross(u);
+  std::vector<CollisionPlane> planes;
+  for (int k = 0; k < settings.funnel_sides; ++k) {
+    const double angle = 2 * kPi * k / settings.funnel_sides;
+    const Eigen::Vector3d e = std::cos(angle) * u + std::sin(angle) * v;
+    planes.push_back(
+        {target + settings.funnel_half_width * e, -(e + tan_angle * axis).normalized()});
+  }
+  planes.push_back({target + axis * settings.tolerance, -axis});
+  planes.push_back({tail - axis * settings.back_margin, axis});
+  return planes;
+}
+
+}  // namespace
+
 // ---------------------------------------------------------------------------------------------
 // TaskGenerator
 
@@ -274,9 +345,94 @@ TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSett
   if (!problem.empty()) throw InputError(scene_file(scene), "task generation settings", problem);
 }
 
-GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
+std::optional<GeneratedTask> TaskGenerator::candidate(int o1, int o2, const Eigen::Vector3d& edge,
+                                                      const Eigen::Vector3d& axis,
+                                                      const Eigen::Vector3d& target,
+                                                      std::map<std::string, int>& rejected) {
   const engine::Scene& scene = model_.scene();
   const auto& probe = cylinder_of(scene);
+  const auto& grid = model_.grid();
+  const double res = grid.resolution();
+  const auto& env = model_.environment_sdf();
+  const auto& s = settings_;
+  const double start_sdf = probe.radius + s.start_clearance;
+  const double walk_limit = grid.bounds().diagonal().norm();
+  // 3. Start pose: back along the axis from the edge point until the tip is outside, clear.
+  Eigen::Vector3d tip = edge;
+  bool found = false;
+  for (double back = res; back <= walk_limit; back += res) {
+    tip = edge - axis * back;
+    const Eigen::Vector3i c = grid.cell_of(tip);
+    if (!grid.in_bounds(c) || (env.at(c) >= start_sdf && !inside_.inside(c))) {
+      found = true;
+      break;
+    }
+  }
+  if (!found) {
+    ++rejected["no clear start outside"];
+    return std::nullopt;
+  }
+  const Pose start = engine::pose_from_axis(tip - axis * (probe.length / 2), axis);
+  const Eigen::Vector3d end_centre = target - axis * (probe.length / 2);
+  if (!scene.workspace.contains(start.position) || !scene.workspace.contains(end_centre)) {
+    ++rejected["probe centre leaves the workspace"];
+    return std::nullopt;
+  }
+
+  // The funnel: side planes around the axis, a cap past the target, a back plane.
+  const std::vector<CollisionPlane> planes =
+      funnel_planes(s, target, axis, start.position - axis * (probe.length / 2));
+
+  engine::DemonstrationTask task;
+  task.name = scene.name + "-" + scene.objects[o1].name + "-" + scene.objects[o2].name;
+  task.scene = scene.name;
+  task.pair = {scene.objects[o1].name, scene.objects[o2].name};
+  task.start = start;
+  task.target = target;
+  task.tolerance = s.tolerance;
+  task.planes = planes;
+  try {
+    auto settled = settle(std::move(task), scene);
+    if (!settled) {
+      ++rejected["task does not read back bit for bit"];
+      return std::nullopt;
+    }
+    task = std::move(*settled);
+  } catch (const InputError& e) {
+    ++rejected["task file rejected (" + e.problem() + ")"];
+    return std::nullopt;
+  }
+
+  const TaskCheck check = check_task(model_, task);
+  if (!check.ok()) {
+    ++rejected[check.problem];
+    return std::nullopt;
+  }
+  const double v1 = check.features[o1], v2 = check.features[o2];
+  if (s.balance > 0 && !(std::min(v1, v2) >= s.balance * std::max(v1, v2) && v1 + v2 > 0)) {
+    ++rejected["the straight insertion displaces one object of the pair far more (balance)"];
+    return std::nullopt;
+  }
+  GeneratedTask out;
+  if (s.lean_shift_radii > 0) {
+    const std::optional<Leans> leans =
+        lean_insertions(model_, task, edge, s.lean_shift_radii * probe.radius);
+    if (!leans || !leans_agree(*leans, o1, o2, s.lean_symmetry)) {
+      ++rejected["leaning into one object costs far more than into the other (lean)"];
+      return std::nullopt;
+    }
+    out.lean_first = leans->first;
+    out.lean_second = leans->second;
+  }
+  out.task = std::move(task);
+  out.edge_point = edge;
+  out.direction = axis;
+  return out;
+}
+
+GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
+  const engine::Scene& scene = model_.scene();
+  cylinder_of(scene);  // throws for a polygon probe
   const int n = static_cast<int>(scene.objects.size());
   if (o1 < 0 || o2 < 0 || o1 >= n || o2 >= n || o1 == o2) {
     throw InputError(scene_file(scene), "pair", "expected two different objects of the scene");
@@ -287,47 +443,13 @@ GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
                       "cannot generate a demonstration task: " + problem);
   };
   const auto& grid = model_.grid();
-  const double res = grid.resolution();
   const auto& env = model_.environment_sdf();
-  const auto& d1 = model_.object_sdf(o1);
-  const auto& d2 = model_.object_sdf(o2);
 
-  // 1. The seam: cells of the medial surface between the two objects, smallest min(d1, d2).
-  const int grow = static_cast<int>(std::ceil(std::max(scene.adjacency_gap, res) / res)) + 2;
-  const engine::CellBox b1 = model_.object_voxels(o1).box.grown(grow, grid);
-  const engine::CellBox b2 = model_.object_voxels(o2).box.grown(grow, grid);
-  engine::CellBox box;
-  box.min = b1.min.cwiseMax(b2.min);
-  box.max = b1.max.cwiseMin(b2.max);
-  std::vector<std::pair<std::size_t, float>> medial;
-  if (!box.empty()) {
-    for (int z = box.min.z(); z <= box.max.z(); ++z) {
-      for (int y = box.min.y(); y <= box.max.y(); ++y) {
-        for (int x = box.min.x(); x <= box.max.x(); ++x) {
-          const std::size_t i = grid.index(x, y, z);
-          const float a = d1[i], b = d2[i];
-          // Free cells, and cells of the pair's own material within half a cell of its surface:
-          // a seam narrower than a cell (a 2 mm slot between 5 mm voxels) holds no free centre.
-          const bool near_both = a >= -0.5 * res && b >= -0.5 * res;
-          if ((env[i] > 0 || std::min(a, b) < 0) && near_both && std::abs(a - b) <= res) {
-            medial.emplace_back(i, std::min(a, b));
-          }
-        }
-      }
-    }
-  }
-  float closest = std::numeric_limits<float>::infinity();
-  for (const auto& [i, m] : medial) closest = std::min(closest, m);
-  std::vector<std::size_t> seam;
-  for (const auto& [i, m] : medial) {
-    if (m <= closest + res && m <= std::max(scene.adjacency_gap, 2 * res)) seam.push_back(i);
-  }
+  // 1. The seam.
+  const std::vector<std::size_t> seam = seam_cells(model_, o1, o2);
   if (seam.empty()) throw fail("the objects share no seam (they are not adjacent)");
 
   const auto& s = settings_;
-  const double tan_angle = std::tan(s.funnel_half_angle_deg * kPi / 180.0);
-  const double start_sdf = probe.radius + s.start_clearance;
-  const double walk_limit = grid.bounds().diagonal().norm();
   std::mt19937_64 rng(seed);
   std::map<std::string, int> rejected;
 
@@ -353,94 +475,11 @@ GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
       continue;
     }
 
-    // 3. Start pose: back along the axis from the edge point until the tip is outside, clear.
-    const Eigen::Vector3d& axis = dir;
-    Eigen::Vector3d tip = edge;
-    bool found = false;
-    for (double back = res; back <= walk_limit; back += res) {
-      tip = edge - axis * back;
-      const Eigen::Vector3i c = grid.cell_of(tip);
-      if (!grid.in_bounds(c) || (env.at(c) >= start_sdf && !inside_.inside(c))) {
-        found = true;
-        break;
-      }
-    }
-    if (!found) {
-      ++rejected["no clear start outside"];
-      continue;
-    }
-    const Pose start = engine::pose_from_axis(tip - axis * (probe.length / 2), axis);
-    const Eigen::Vector3d end_centre = target - axis * (probe.length / 2);
-    if (!scene.workspace.contains(start.position) || !scene.workspace.contains(end_centre)) {
-      ++rejected["probe centre leaves the workspace"];
-      continue;
-    }
-
-    // The funnel: side planes around the axis, a cap past the target, a back plane.
-    const Eigen::Vector3d least =
-        std::abs(axis.x()) <= std::min(std::abs(axis.y()), std::abs(axis.z()))
-            ? Eigen::Vector3d::UnitX()
-            : (std::abs(axis.y()) <= std::abs(axis.z()) ? Eigen::Vector3d::UnitY()
-                                                        : Eigen::Vector3d::UnitZ());
-    const Eigen::Vector3d u = axis.cross(least).normalized();
-    const Eigen::Vector3d v = axis.cross(u);
-    std::vector<CollisionPlane> planes;
-    for (int k = 0; k < s.funnel_sides; ++k) {
-      const double angle = 2 * kPi * k / s.funnel_sides;
-      const Eigen::Vector3d e = std::cos(angle) * u + std::sin(angle) * v;
-      planes.push_back({target + s.funnel_half_width * e, -(e + tan_angle * axis).normalized()});
-    }
-    planes.push_back({target + axis * s.tolerance, -axis});
-    const Eigen::Vector3d tail = start.position - axis * (probe.length / 2);
-    planes.push_back({tail - axis * s.back_margin, axis});
-
-    engine::DemonstrationTask task;
-    task.name = scene.name + "-" + scene.objects[o1].name + "-" + scene.objects[o2].name;
-    task.scene = scene.name;
-    task.pair = {scene.objects[o1].name, scene.objects[o2].name};
-    task.start = start;
-    task.target = target;
-    task.tolerance = s.tolerance;
-    task.planes = planes;
-    try {
-      auto settled = settle(std::move(task), scene);
-      if (!settled) {
-        ++rejected["task does not read back bit for bit"];
-        continue;
-      }
-      task = std::move(*settled);
-    } catch (const InputError& e) {
-      ++rejected["task file rejected (" + e.problem() + ")"];
-      continue;
-    }
-
-    const TaskCheck check = check_task(model_, task);
-    if (!check.ok()) {
-      ++rejected[check.problem];
-      continue;
-    }
-    const double v1 = check.features[o1], v2 = check.features[o2];
-    if (s.balance > 0 && !(std::min(v1, v2) >= s.balance * std::max(v1, v2) && v1 + v2 > 0)) {
-      ++rejected["the straight insertion displaces one object of the pair far more (balance)"];
-      continue;
-    }
-    GeneratedTask out;
-    if (s.lean_shift_radii > 0) {
-      const std::optional<Leans> leans =
-          lean_insertions(model_, task, edge, s.lean_shift_radii * probe.radius);
-      if (!leans || !leans_agree(*leans, o1, o2, s.lean_symmetry)) {
-        ++rejected["leaning into one object costs far more than into the other (lean)"];
-        continue;
-      }
-      out.lean_first = leans->first;
-      out.lean_second = leans->second;
-    }
-    out.task = std::move(task);
-    out.edge_point = edge;
-    out.direction = axis;
-    out.tries = attempt;
-    out.edge_candidates = static_cast<int>(seam.size());
-    return out;
+    std::optional<GeneratedTask> out = candidate(o1, o2, edge, dir, target, rejected);
+    if (!out) continue;
+    out->tries = attempt;
+    out->edge_candidates = static_cast<int>(seam.size());
+    return *out;
   }
   std::ostringstream why;
   why << "no target passed in " << s.max_tries << " tries (";

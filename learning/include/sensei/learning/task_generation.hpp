@@ -10,6 +10,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -166,6 +167,12 @@ class TaskGenerator {
   const TaskGenerationSettings& settings() const { return settings_; }
 
  private:
+  // Steps 3 and 4 and every check for one drawn edge point, axis (unit) and target: the task, or
+  // nothing with the reason counted in `rejected`.
+  std::optional<GeneratedTask> candidate(int o1, int o2, const Eigen::Vector3d& edge,
+                                         const Eigen::Vector3d& axis, const Eigen::Vector3d& target,
+                                         std::map<std::string, int>& rejected);
+
   const engine::VoxelModel& model_;
   TaskGenerationSettings settings_;
   InsideMap inside_;
