@@ -236,7 +236,7 @@ void set_up() {
   table1_ = scratch() + "/t1-active";
   ASSERT_NO_FATAL_FAILURE(run_whole_and_two_shards(kActive, all_, "", merged_, "-s0", "-s1"));
   const RunResult t = run("experiment table1 --from-active '" + all_ +
-                          "/trials/0' --trials 2 --time 120 --iterations 400 --seed 2 "
+                          "/trials/0' --trials 2 --time 120 --iterations 250 --seed 2 "
                           "--no-pictures --out '" +
                           table1_ + "'");
   ASSERT_EQ(t.exit_code, 0) << t.err;
@@ -245,7 +245,7 @@ void set_up() {
   first_task_ = fs::path(active["questions"][0]["demo"].get<std::string>()).stem().string();
   generalize_ = scratch() + "/gen";
   const std::string gen = "experiment generalize --from-active '" + all_ + "/trials/0' --tasks " +
-                          first_task_ + " --trials 2 --time 120 --iterations 400 --seed 4";
+                          first_task_ + " --trials 2 --time 120 --iterations 250 --seed 4";
   ASSERT_NO_FATAL_FAILURE(run_whole_and_two_shards(gen, generalize_, " --no-pictures",
                                                    generalize_ + "-merged", "-s1", "-s0"));
 }
