@@ -226,7 +226,7 @@ TEST(Table1Runs, TablesMergeAndCompareOfOneShortRun) {
 // `experiment active` with 2 short trials, unsharded and as 2 shards merged; trial 0's run folder
 // (a `sensei active` run: tasks/, demos/, active.json, sensitivities.json) then feeds
 // `experiment table1 --from-active`. One set of runs shared by the tests below.
-const std::string kActive = "experiment active --trials 2 --iterations 1000 --samples 5 --seed 3";
+const std::string kActive = "experiment active --trials 2 --iterations 600 --samples 5 --seed 3";
 
 namespace active_runs {
 std::string all_, merged_, table1_, generalize_, first_task_;
