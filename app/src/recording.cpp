@@ -1,6 +1,8 @@
 #include "recording.hpp"
 
 #include <chrono>
+#include <climits>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <ctime>
@@ -25,6 +27,23 @@ using nlohmann::json;
 int flags_of(const InputCommand& c) {
   return (c.finish ? 1 : 0) | (c.discard ? 2 : 0) | (c.pause ? 4 : 0) | (c.speed_up ? 8 : 0) |
          (c.speed_down ? 16 : 0) | (c.reset_view ? 32 : 0);
+}
+
+// An integer field of a record, read without the undefined float-to-int conversion that
+// json::get<int>() performs on a number like 1e300: anything but an integer in int's range is
+// an InputError naming the field.
+int integer_field(const json& record, const char* key, const std::string& file,
+                  const std::string& where) {
+  const json& value = record.at(key);
+  const bool in_range =
+      (value.is_number_unsigned() &&
+       value.get<std::uint64_t>() <= static_cast<std::uint64_t>(INT_MAX)) ||
+      (value.is_number_integer() && !value.is_number_unsigned() &&
+       value.get<std::int64_t>() >= INT_MIN && value.get<std::int64_t>() <= INT_MAX);
+  if (!in_range) {
+    throw InputError(file, where + ": " + key, "expected an integer, got " + value.dump());
+  }
+  return value.get<int>();
 }
 
 json step_json(int step, const InputCommand& c, const engine::Pose& p) {
@@ -233,7 +252,8 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
         if (j.value("format", "") != "sensei-demo") {
           throw InputError(file, where + ": format", "expected \"sensei-demo\"");
         }
-        if (j.value("version", 0) != Demonstration::kFormatVersion) {
+        if (!j.contains("version") ||
+            integer_field(j, "version", file, where) != Demonstration::kFormatVersion) {
           throw InputError(file, where + ": version", "expected 1, got " + j["version"].dump());
         }
         demo.scene_name = j.at("scene").get<std::string>();
@@ -262,7 +282,7 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
         continue;
       }
       if (demo.complete) throw InputError(file, where, "record after the end record");
-      if (j.at("s").get<int>() != static_cast<int>(demo.steps.size())) {
+      if (integer_field(j, "s", file, where) != static_cast<int>(demo.steps.size())) {
         throw InputError(file, where + ": s", "expected step " + std::to_string(demo.steps.size()));
       }
       const auto& c = j.at("c");
@@ -272,7 +292,7 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
       RecordedStep step;
       step.command.velocity = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
       step.command.angular = {c[3].get<double>(), c[4].get<double>(), c[5].get<double>()};
-      const int e = j.at("e").get<int>();
+      const int e = integer_field(j, "e", file, where);
       step.command.finish = e & 1;
       step.command.discard = e & 2;
       step.command.pause = e & 4;

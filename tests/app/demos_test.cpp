@@ -88,6 +88,36 @@ TEST_F(DemosTest, RepairRefusesCorruptionAndSaysWhere) {
   EXPECT_NE(s.err.find("scene_hash"), std::string::npos) << s.err;
 }
 
+TEST_F(DemosTest, AnIntegerFieldThatIsNotAnIntegerIsRefusedNamingTheField) {
+  // 1e300 where the step index, the event flags or the version belong: converting it to int
+  // would be undefined, so the reader must refuse it as a malformed field.
+  const std::size_t second_line = full_.find('\n') + 1;
+  const std::size_t third_line = full_.find('\n', second_line) + 1;
+  const std::string header = full_.substr(0, second_line);
+  const std::string step = full_.substr(second_line, third_line - second_line);
+  struct Case {
+    std::string name, bytes, field;
+  };
+  auto replaced = [](std::string text, const std::string& from, const std::string& to) {
+    const std::size_t at = text.rfind(from);  // the header's own version comes after the task's
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  const Case cases[] = {
+      {"step_index.demo", header + replaced(step, "\"s\":0", "\"s\":1e300"), "line 2: s"},
+      {"flags.demo", header + replaced(step, "\"e\":0", "\"e\":-1e300"), "line 2: e"},
+      {"version.demo", replaced(header, "\"version\":1", "\"version\":1e300") + step,
+       "line 1: version"},
+  };
+  for (const Case& c : cases) {
+    write(c.name, c.bytes);
+    const RunResult r = run_sensei("demos show " + dir_ + "/" + c.name);
+    EXPECT_EQ(r.exit_code, 3) << c.name << r.out;
+    EXPECT_NE(r.err.find(c.name + ": " + c.field + ": expected an integer"), std::string::npos)
+        << r.err;
+  }
+}
+
 TEST(Recording, ATaskWhoseAxesReadBackDifferentlyStillReplaysBitForBit) {
   // Reading a task normalises its axis and normals, so the task as given and as written to the
   // recording can differ in the last bits; the recorder must simulate the one a replay reads.

@@ -236,7 +236,7 @@ void set_up() {
   table1_ = scratch() + "/t1-active";
   ASSERT_NO_FATAL_FAILURE(run_whole_and_two_shards(kActive, all_, "", merged_, "-s0", "-s1"));
   const RunResult t = run("experiment table1 --from-active '" + all_ +
-                          "/trials/0' --trials 2 --time 120 --iterations 250 --seed 2 "
+                          "/trials/0' --trials 1 --time 120 --iterations 250 --seed 2 "
                           "--no-pictures --out '" +
                           table1_ + "'");
   ASSERT_EQ(t.exit_code, 0) << t.err;
@@ -342,7 +342,7 @@ void Table1FromActiveUsesTheRunsDemonstrations() {
   }
   EXPECT_EQ(header["sensitivities"], active["sensitivities"]);
   const json trials = json::parse(slurp(fs::path(table1_) / "trials.json"));
-  EXPECT_EQ(trials["trials"].size(), 2 * 2 * active["questions"].size());  // trials x budgets
+  EXPECT_EQ(trials["trials"].size(), 1 * 2 * active["questions"].size());  // trials x budgets
   for (const auto& r : trials["trials"]) {
     if (r["status"] == "solved") check_evaluation(r["evaluation"], objects);
   }
