@@ -3,6 +3,7 @@ add_library(sensei_planning
   src/topology.cpp
   src/incremental_topology.cpp
   src/puncture_checker.cpp
+  src/planning_model.cpp
   src/lazy_rrtstar.cpp
   src/path_refinement.cpp
   src/planner.cpp

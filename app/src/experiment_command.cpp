@@ -1437,7 +1437,7 @@ json vec_json(const Eigen::Vector3d& v) {
 
 int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine::Scene& scene,
                    const std::vector<double>& truth, const DemonstrationSet& set,
-                   const engine::DeformationCost& cost, const engine::DeformationCost& plan_cost,
+                   const engine::DeformationCost& cost, const planning::PlanningModel& plan_model,
                    const std::vector<TruthEvaluation>& demo_evals,
                    const std::vector<PlanVariant>& variants, json header,
                    std::chrono::steady_clock::time_point t_start) {
@@ -1555,7 +1555,7 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
           if (!g[s.id]["available"].get<bool>()) continue;
           const engine::DemonstrationTask& t = *scenario_tasks[si];
           const engine::DeformationCost& c = s.axis < 0 ? *blocked_cost : cost;
-          const engine::DeformationCost& pc = s.axis < 0 ? blocked_margin->cost() : plan_cost;
+          const planning::PlanningModel& pm = s.axis < 0 ? blocked_margin->planning() : plan_model;
           const engine::Scene& sc = s.axis < 0 ? *blocked : scene;
           planning::PlanSettings ps;
           ps.time_limit = variants[vi].time;
@@ -1563,7 +1563,7 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
           ps.refine_iterations = o.refine;
           ps.seed =
               trial_seed(o.seed, static_cast<int>(vi * 8 + s.index), static_cast<int>(k), trial);
-          const planning::PlanResult r = planning::plan(pc, t, variants[vi].sensitivities, ps);
+          const planning::PlanResult r = planning::plan(pm, t, variants[vi].sensitivities, ps);
           const bool solved = r.status == planning::PlanStatus::kSolved;
           json row = {{"variant", variants[vi].id},
                       {"task", task.name},
@@ -1891,8 +1891,9 @@ int run_experiment(const ExperimentOptions& o) {
   std::vector<std::string> task_names = o.tasks;
   if (active_doc.is_null() && task_names.empty()) task_names = bundled_tasks(scene.name);
   if (active_doc.is_null() && task_names.empty())
-    throw InputError("--tasks", "", "no bundled tasks for scene " + scene.name +
-                                        ": give --tasks or --from-active");
+    throw InputError(
+        "--tasks", "",
+        "no bundled tasks for scene " + scene.name + ": give --tasks or --from-active");
   // Sensitivities from a file (read before the slow work, so a bad file fails at once).
   json notes = json::array();
   std::vector<double> s_hat;
@@ -2024,7 +2025,7 @@ int run_experiment(const ExperimentOptions& o) {
   }
 
   if (o.name == "generalize") {
-    return run_generalize(o, shard, scene, truth, set, cost, margin_model.cost(), demo_evals,
+    return run_generalize(o, shard, scene, truth, set, cost, margin_model.planning(), demo_evals,
                           variants, header, t_start);
   }
 
@@ -2041,7 +2042,7 @@ int run_experiment(const ExperimentOptions& o) {
         ps.refine_iterations = o.refine;
         ps.seed = trial_seed(o.seed, static_cast<int>(v), static_cast<int>(k), trial);
         const planning::PlanResult r =
-            planning::plan(margin_model.cost(), tasks[k], variants[v].sensitivities, ps);
+            planning::plan(margin_model.planning(), tasks[k], variants[v].sensitivities, ps);
         const bool solved = r.status == planning::PlanStatus::kSolved;
         json row = {{"variant", variants[v].id},
                     {"task", tasks[k].name},

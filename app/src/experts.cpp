@@ -132,6 +132,7 @@ MarginPlanningModel::MarginPlanningModel(const engine::DeformationCost& cost, do
       thick_cost_ = std::make_unique<engine::DeformationCost>(*thick_model_);
     }
   }
+  planning_ = std::make_unique<planning::PlanningModel>(this->cost());
 }
 
 OracleExpert::OracleExpert(const engine::DeformationCost& cost, OracleSettings settings)
@@ -188,7 +189,7 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
   for (int r = 0; r < settings_.restarts; ++r) {
     plan_settings.seed =
         static_cast<std::uint32_t>(r == 0 ? first_seed : question_seed(first_seed, r + 1));
-    planning::PlanResult attempt = planning::plan(planning_.cost(), task, s, plan_settings);
+    planning::PlanResult attempt = planning::plan(planning_.planning(), task, s, plan_settings);
     attempts.push_back(
         {{"seed", plan_settings.seed},
          {"status", planning::to_string(attempt.status)},

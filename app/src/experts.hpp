@@ -19,6 +19,7 @@
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
+#include "sensei/planning/planning_model.hpp"
 
 namespace sensei::app {
 
@@ -64,6 +65,8 @@ class MarginPlanningModel {
   double margin() const { return margin_; }
   /// The cost to plan under: the thickened scene's, or the true one when the margin is 0.
   const engine::DeformationCost& cost() const { return thick_cost_ ? *thick_cost_ : cost_; }
+  /// cost() with its objects' rest topology, for planning::plan (built once, shared by plans).
+  const planning::PlanningModel& planning() const { return *planning_; }
 
  private:
   const engine::DeformationCost& cost_;
@@ -71,6 +74,7 @@ class MarginPlanningModel {
   std::unique_ptr<engine::Scene> thick_scene_;
   std::unique_ptr<engine::VoxelModel> thick_model_;
   std::unique_ptr<engine::DeformationCost> thick_cost_;
+  std::unique_ptr<planning::PlanningModel> planning_;
 };
 
 /// \brief Settings of the oracle. Prefer an iteration limit with a generous time: then a plan,

@@ -192,7 +192,7 @@ int run_pipeline(const PipelineOptions& o) {
   // Planned with the true probe unless --plan-margin asks for a thicker one; always evaluated
   // with the true probe.
   const MarginPlanningModel margin_model(cost, o.plan_margin, "--plan-margin");
-  const engine::DeformationCost& plan_cost = margin_model.cost();
+  const planning::PlanningModel& plan_model = margin_model.planning();
   const double setup_seconds = active_wall - s_tasks - s_expert - s_learning + seconds_since(t0);
 
   // [2/4] A plan of every demonstrated task under the learned sensitivities.
@@ -219,7 +219,7 @@ int run_pipeline(const PipelineOptions& o) {
         static_cast<std::uint32_t>(question_seed(o.seed ^ 0x706c616eULL /* "plan" */, k + 1));
     settings.seed = seed == 0 ? 1 : seed;
     const auto tp = Clock::now();
-    t.plan = planning::plan(plan_cost, t.task, s_plan, settings);
+    t.plan = planning::plan(plan_model, t.task, s_plan, settings);
     t.plan_seconds = seconds_since(tp);
     t.solved = t.plan.status == planning::PlanStatus::kSolved;
     if (t.solved) {

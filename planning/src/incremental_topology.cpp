@@ -2,6 +2,8 @@
 
 #include <algorithm>
 #include <cassert>
+#include <memory>
+#include <utility>
 
 namespace sensei::planning {
 namespace {
@@ -34,21 +36,17 @@ const Offsets26 kNeighbours26;
 
 }  // namespace
 
-TopologyTracker::TopologyTracker(const Eigen::Vector3i& dims, const std::uint8_t* labels,
-                                 int object_count)
+TopologyBaseline::TopologyBaseline(const Eigen::Vector3i& dims, const std::uint8_t* labels,
+                                   int object_count)
     : dims_(dims), labels_(labels) {
-  const std::size_t n = static_cast<std::size_t>(dims.prod());
-  removed_ = CellSet(n);
-  edge_ = CellSet(n);
-  rim_ = CellSet(n);
-  band_ = CellSet(n);
-  cluster_ = CellSet(n);
   boxes_.assign(object_count,
                 Box{Eigen::Vector3i::Constant(1 << 30), Eigen::Vector3i::Constant(-(1 << 30))});
   for (int z = 0; z < dims.z(); ++z) {
     for (int y = 0; y < dims.y(); ++y) {
+      const std::size_t row =
+          static_cast<std::size_t>(dims.x()) * (y + static_cast<std::size_t>(dims.y()) * z);
       for (int x = 0; x < dims.x(); ++x) {
-        const int label = labels[index(x, y, z)];
+        const int label = labels[row + x];
         if (label == 0 || label > object_count) continue;
         Box& b = boxes_[label - 1];
         b.min = b.min.cwiseMin(Eigen::Vector3i(x, y, z));
@@ -64,7 +62,37 @@ TopologyTracker::TopologyTracker(const Eigen::Vector3i& dims, const std::uint8_t
     b.max += Eigen::Vector3i::Ones();
   }
   original_.resize(object_count);
-  for (int o = 0; o < object_count; ++o) original_[o] = recount(o);
+  for (int o = 0; o < object_count; ++o) {
+    const Box& b = boxes_[o];
+    const Eigen::Vector3i ext = b.max - b.min + Eigen::Vector3i::Ones();
+    std::vector<std::uint8_t> occupancy(static_cast<std::size_t>(ext.prod()), 0);
+    std::size_t i = 0;
+    for (int z = b.min.z(); z <= b.max.z(); ++z)
+      for (int y = b.min.y(); y <= b.max.y(); ++y)
+        for (int x = b.min.x(); x <= b.max.x(); ++x, ++i) {
+          const bool in_grid =
+              x >= 0 && y >= 0 && z >= 0 && x < dims.x() && y < dims.y() && z < dims.z();
+          occupancy[i] =
+              in_grid && labels[static_cast<std::size_t>(x) +
+                                static_cast<std::size_t>(dims.x()) *
+                                    (y + static_cast<std::size_t>(dims.y()) * z)] == o + 1;
+        }
+    original_[o] = count_topology(ext, occupancy);
+  }
+}
+
+TopologyTracker::TopologyTracker(const Eigen::Vector3i& dims, const std::uint8_t* labels,
+                                 int object_count)
+    : TopologyTracker(std::make_shared<const TopologyBaseline>(dims, labels, object_count)) {}
+
+TopologyTracker::TopologyTracker(std::shared_ptr<const TopologyBaseline> baseline)
+    : baseline_(std::move(baseline)), dims_(baseline_->dims()), labels_(baseline_->labels()) {
+  const std::size_t n = static_cast<std::size_t>(dims_.prod());
+  removed_ = CellSet(n);
+  edge_ = CellSet(n);
+  rim_ = CellSet(n);
+  band_ = CellSet(n);
+  cluster_ = CellSet(n);
 }
 
 Eigen::Vector3i TopologyTracker::coordinates(std::size_t c) const {
@@ -245,7 +273,7 @@ bool TopologyTracker::local_no_void(int o, const std::vector<std::uint32_t>& cel
 }
 
 int TopologyTracker::count_components(int o) const {
-  const Box& b = boxes_[o];
+  const Box& b = baseline_->box(o);
   const Eigen::Vector3i ext = b.max - b.min + Eigen::Vector3i::Ones();
   std::vector<std::uint8_t> seen(static_cast<std::size_t>(ext.prod()), 0);
   auto local = [&](int x, int y, int z) {
@@ -279,7 +307,7 @@ int TopologyTracker::count_components(int o) const {
 // Enclosed 26-connected components of the complement inside the object's box: the box border is
 // all background and reaches the outside.
 int TopologyTracker::count_voids(int o) const {
-  const Box& b = boxes_[o];
+  const Box& b = baseline_->box(o);
   const Eigen::Vector3i ext = b.max - b.min + Eigen::Vector3i::Ones();
   std::vector<std::uint8_t> seen(static_cast<std::size_t>(ext.prod()), 0);
   auto local = [&](const Eigen::Vector3i& p) {
@@ -319,7 +347,7 @@ int TopologyTracker::count_voids(int o) const {
 }
 
 TopologyCounts TopologyTracker::recount(int o) const {
-  const Box& b = boxes_[o];
+  const Box& b = baseline_->box(o);
   const Eigen::Vector3i ext = b.max - b.min + Eigen::Vector3i::Ones();
   std::vector<std::uint8_t> occupancy(static_cast<std::size_t>(ext.prod()), 0);
   std::size_t i = 0;

@@ -17,16 +17,16 @@ namespace {
 // One refinement: the objective and the validity of candidate paths.
 class Refiner {
  public:
-  Refiner(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
+  Refiner(const PlanningModel& model, const engine::DemonstrationTask& task,
           const std::vector<double>& sensitivities, double length_weight)
-      : cost_(cost),
-        scene_(cost.model().scene()),
+      : cost_(model.cost()),
+        scene_(cost_.model().scene()),
         task_(task),
         sensitivities_(sensitivities),
         length_weight_(length_weight),
-        checker_(cost) {
+        checker_(cost_, model.topology()) {
     planar_ = scene_.probe_kind() == engine::ProbeKind::kPlanar;
-    lever_ = planar_ ? cost.rasterizer().bounding_radius()
+    lever_ = planar_ ? cost_.rasterizer().bounding_radius()
                      : 0.5 * std::get<engine::CylinderProbe>(scene_.probe).length;
   }
 
@@ -146,11 +146,17 @@ engine::Pose moved(const engine::Pose& p, bool planar, ompl::RNG& rng) {
 RefineResult refine_path(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
                          const std::vector<double>& sensitivities,
                          const std::vector<engine::Pose>& poses, const RefineSettings& settings) {
-  if (sensitivities.size() != cost.model().scene().objects.size()) {
+  return refine_path(PlanningModel(cost), task, sensitivities, poses, settings);
+}
+
+RefineResult refine_path(const PlanningModel& model, const engine::DemonstrationTask& task,
+                         const std::vector<double>& sensitivities,
+                         const std::vector<engine::Pose>& poses, const RefineSettings& settings) {
+  if (sensitivities.size() != model.cost().model().scene().objects.size()) {
     throw std::invalid_argument("refine_path: one sensitivity per scene object expected");
   }
   if (poses.size() < 2) throw std::invalid_argument("refine_path: at least two poses expected");
-  Refiner refiner(cost, task, sensitivities, settings.length_weight);
+  Refiner refiner(model, task, sensitivities, settings.length_weight);
   RefineResult result;
   result.poses = poses;
   double best = refiner.evaluate(poses);

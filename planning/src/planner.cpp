@@ -94,9 +94,9 @@ ob::StateSpacePtr make_space(Context& ctx, const engine::DeformationCost& cost,
 // Rechecks RRT*'s `solution` as a whole; when a rewire left it unchecked somewhere, falls back to
 // the chain of records that reached the same goal state (checked edge by edge). Then refines the
 // path (settings.refine_iterations) and fills `result`: status, path, features, costs, length.
-void finish_path(const Context& ctx, PunctureChecker& checker, const og::PathGeometric& solution,
-                 const std::vector<double>& sensitivities, const PlanSettings& settings,
-                 PlanResult& result) {
+void finish_path(const PlanningModel& model, const Context& ctx, PunctureChecker& checker,
+                 const og::PathGeometric& solution, const std::vector<double>& sensitivities,
+                 const PlanSettings& settings, PlanResult& result) {
   const engine::DeformationCost& cost = *ctx.cost;
   const engine::Scene& scene = *ctx.scene;
   const engine::DemonstrationTask& task = *ctx.task;
@@ -129,7 +129,7 @@ void finish_path(const Context& ctx, PunctureChecker& checker, const og::PathGeo
     refine.iterations = settings.refine_iterations;
     refine.seed = settings.seed * 4;  // the query's other streams use seed * 4 + 1 .. 3
     refine.length_weight = settings.length_weight;
-    RefineResult refined = refine_path(cost, task, sensitivities, poses, refine);
+    RefineResult refined = refine_path(model, task, sensitivities, poses, refine);
     poses = std::move(refined.poses);
     result.refine_accepted = refined.accepted;
   }
@@ -199,6 +199,12 @@ ob::PlannerTerminationCondition stop_condition(const LazyRRTstar& planner_ref,
 
 PlanResult plan(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
                 const std::vector<double>& sensitivities, const PlanSettings& settings) {
+  return plan(PlanningModel(cost), task, sensitivities, settings);
+}
+
+PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& task,
+                const std::vector<double>& sensitivities, const PlanSettings& settings) {
+  const engine::DeformationCost& cost = model.cost();
   const engine::Scene& scene = cost.model().scene();
   if (sensitivities.size() != scene.objects.size()) {
     throw std::invalid_argument("plan: one sensitivity per scene object expected");
@@ -229,7 +235,7 @@ PlanResult plan(const engine::DeformationCost& cost, const engine::Demonstration
   }
   const ob::StateSpacePtr space = make_space(ctx, cost, settings.seed);
 
-  PunctureChecker checker(cost);
+  PunctureChecker checker(cost, model.topology());
   auto si = std::make_shared<ob::SpaceInformation>(space);
   si->setStateValidityChecker(std::make_shared<ProbeValidity>(si, ctx));
   si->setMotionValidator(std::make_shared<ProbeMotionValidator>(si, ctx, checker));
@@ -288,7 +294,7 @@ PlanResult plan(const engine::DeformationCost& cost, const engine::Demonstration
   // Recheck the tree's path as a whole (the record chain as a fallback), refine, evaluate.
   auto solution = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
   result.planner_cost = planner->bestCost().value();
-  finish_path(ctx, checker, *solution, sensitivities, settings, result);
+  finish_path(model, ctx, checker, *solution, sensitivities, settings, result);
   return result;
 }
 

@@ -1,5 +1,8 @@
 #include "sensei/planning/puncture_checker.hpp"
 
+#include <stdexcept>
+#include <utility>
+
 namespace sensei::planning {
 
 const char* to_string(TopologyFailure failure) {
@@ -19,11 +22,21 @@ const char* to_string(TopologyFailure failure) {
 }
 
 PunctureChecker::PunctureChecker(const engine::DeformationCost& cost)
+    : PunctureChecker(cost, std::make_shared<const TopologyBaseline>(
+                                cost.model().grid().dims(), cost.model().owners().values().data(),
+                                static_cast<int>(cost.model().object_count()))) {}
+
+PunctureChecker::PunctureChecker(const engine::DeformationCost& cost,
+                                 std::shared_ptr<const TopologyBaseline> baseline)
     : cost_(cost),
-      tracker_(cost.model().grid().dims(), cost.model().owners().values().data(),
-               static_cast<int>(cost.model().object_count())),
+      tracker_(std::move(baseline)),
       displaced_(cost.model().grid()),
-      buckets_(cost.model().object_count()) {}
+      buckets_(cost.model().object_count()) {
+  if (tracker_.baseline()->labels() != cost.model().owners().values().data() ||
+      tracker_.object_count() != static_cast<int>(cost.model().object_count())) {
+    throw std::invalid_argument("PunctureChecker: the topology baseline is of another model");
+  }
+}
 
 int PunctureChecker::reset(const engine::Pose& start) {
   records_.clear();

@@ -19,6 +19,7 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <memory>
 #include <vector>
 
 #include "sensei/planning/topology.hpp"
@@ -55,6 +56,34 @@ class CellSet {
   std::vector<std::uint32_t> list_;
 };
 
+/// \brief What every TopologyTracker on one labelled grid shares: each object's box and its
+/// from-scratch counts with nothing removed. Building it is O(grid) plus count_topology() over
+/// every object's box (about 0.6 s for cube6's 18.8 M cells at 5 mm), so planning builds it once
+/// per voxel model (PlanningModel) rather than once per plan. Immutable, so thread-safe.
+class TopologyBaseline {
+ public:
+  /// Object o's cells grown by one cell on every side, inclusive (may leave the grid).
+  struct Box {
+    Eigen::Vector3i min, max;
+  };
+  /// \param dims cells per axis (x fastest); \param labels one byte per cell, must outlive the
+  /// baseline; \param object_count labels 1..object_count are objects (others background).
+  TopologyBaseline(const Eigen::Vector3i& dims, const std::uint8_t* labels, int object_count);
+
+  const Eigen::Vector3i& dims() const { return dims_; }
+  const std::uint8_t* labels() const { return labels_; }
+  int object_count() const { return static_cast<int>(original_.size()); }
+  const Box& box(int o) const { return boxes_[o]; }
+  /// From-scratch counts of object `o` with nothing removed.
+  const TopologyCounts& original(int o) const { return original_[o]; }
+
+ private:
+  Eigen::Vector3i dims_;
+  const std::uint8_t* labels_;
+  std::vector<Box> boxes_;
+  std::vector<TopologyCounts> original_;
+};
+
 /// \brief Tracks the topology of the objects of a labelled grid as cells are removed.
 ///
 /// The grid has `dims` cells (x fastest); object o (0-based) is the cells with label o + 1.
@@ -65,13 +94,16 @@ class CellSet {
 class TopologyTracker {
  public:
   /// \param labels one byte per cell, must outlive the tracker; \param object_count objects
-  /// 1..object_count are tracked (other labels count as background). Computes each object's
-  /// from-scratch counts (count_topology over the object's box), O(grid).
+  /// 1..object_count are tracked (other labels count as background). Builds its own baseline
+  /// (each object's from-scratch counts: count_topology over the object's box), O(grid).
   TopologyTracker(const Eigen::Vector3i& dims, const std::uint8_t* labels, int object_count);
+  /// A tracker on a shared baseline: O(grid / 64) for its cell sets, no recount.
+  explicit TopologyTracker(std::shared_ptr<const TopologyBaseline> baseline);
 
-  int object_count() const { return static_cast<int>(original_.size()); }
+  int object_count() const { return baseline_->object_count(); }
   /// From-scratch counts of object `o` with nothing removed.
-  const TopologyCounts& original(int o) const { return original_[o]; }
+  const TopologyCounts& original(int o) const { return baseline_->original(o); }
+  const std::shared_ptr<const TopologyBaseline>& baseline() const { return baseline_; }
 
   /// Forgets every removed cell, O(removed).
   void reset() { removed_.clear(); }
@@ -98,9 +130,7 @@ class TopologyTracker {
   long global_void_counts() const { return global_voids_; }
 
  private:
-  struct Box {
-    Eigen::Vector3i min, max;  // inclusive; the object's cells grown by one (may leave the grid)
-  };
+  using Box = TopologyBaseline::Box;
   bool occupied_at(int o, int x, int y, int z) const {
     if (x < 0 || y < 0 || z < 0 || x >= dims_.x() || y >= dims_.y() || z >= dims_.z()) return false;
     return occupied(o, index(x, y, z));
@@ -118,10 +148,9 @@ class TopologyTracker {
   bool local_components_unchanged(int o, const std::vector<std::uint32_t>& cells, bool& empty);
   bool local_no_void(int o, const std::vector<std::uint32_t>& cells);
 
+  std::shared_ptr<const TopologyBaseline> baseline_;
   Eigen::Vector3i dims_;
   const std::uint8_t* labels_;
-  std::vector<Box> boxes_;
-  std::vector<TopologyCounts> original_;
   CellSet removed_, edge_, rim_, band_, cluster_;
   long global_components_ = 0, global_voids_ = 0;
 };

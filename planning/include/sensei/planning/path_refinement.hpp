@@ -18,6 +18,7 @@
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/geometry.hpp"
 #include "sensei/engine/task.hpp"
+#include "sensei/planning/planning_model.hpp"
 
 namespace sensei::planning {
 
@@ -48,6 +49,11 @@ struct RefineResult {
 /// valid (file comment) and lowers the objective, so the result is never worse. Deterministic
 /// for a given seed. Throws std::invalid_argument on a sensitivity count that does not match
 /// the scene or fewer than two poses.
+RefineResult refine_path(const PlanningModel& model, const engine::DemonstrationTask& task,
+                         const std::vector<double>& sensitivities,
+                         const std::vector<engine::Pose>& poses, const RefineSettings& settings);
+
+/// The same building the PlanningModel of `cost` first.
 RefineResult refine_path(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
                          const std::vector<double>& sensitivities,
                          const std::vector<engine::Pose>& poses, const RefineSettings& settings);

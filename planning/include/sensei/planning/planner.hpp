@@ -20,6 +20,7 @@
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/path.hpp"
 #include "sensei/engine/task.hpp"
+#include "sensei/planning/planning_model.hpp"
 
 namespace sensei::planning {
 
@@ -89,6 +90,11 @@ struct PlanResult {
 /// minimising the deformation cost under `sensitivities` (one S > 0 per scene object, object
 /// order) for `settings.time_limit` seconds. Throws std::invalid_argument on a sensitivity count
 /// that does not match the scene or a non-positive time limit.
+PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& task,
+                const std::vector<double>& sensitivities, const PlanSettings& settings);
+
+/// The same for a single plan: builds the PlanningModel of `cost` first (about 0.6 s on cube6;
+/// keep a PlanningModel when planning more than once on one model).
 PlanResult plan(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
                 const std::vector<double>& sensitivities, const PlanSettings& settings);
 

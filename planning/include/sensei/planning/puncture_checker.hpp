@@ -11,6 +11,7 @@
 /// edge's cells (local tests; exact recount of an object only when they are inconclusive).
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,9 @@ class PunctureChecker {
   /// \param cost must outlive the checker. Builds the tracker (from-scratch counts of every
   /// object: O(grid)).
   explicit PunctureChecker(const engine::DeformationCost& cost);
+  /// The same on a baseline already computed for `cost`'s model (PlanningModel): no recount.
+  PunctureChecker(const engine::DeformationCost& cost,
+                  std::shared_ptr<const TopologyBaseline> baseline);
 
   /// Drops all records and makes record 0 from the start configuration; returns 0.
   int reset(const engine::Pose& start);
