@@ -32,6 +32,7 @@ struct PlanOptions {
   std::uint32_t seed = 1;
   double length_weight = planning::PlanSettings{}.length_weight;
   double range = 0.0;
+  double rewire_factor = planning::PlanSettings().rewire_factor;
   unsigned refine = 0;
   std::string out;
   bool as_json = false;
@@ -158,6 +159,7 @@ int run_plan(const PlanOptions& options) {
   settings.max_iterations = options.iterations;
   settings.length_weight = options.length_weight;
   settings.range = options.range;
+  settings.rewire_factor = options.rewire_factor;
   settings.refine_iterations = options.refine;
   settings.progress = true;
   std::fprintf(stderr, "plan: %s on %s, %.1f s, seed %u\n", task.name.c_str(), scene.name.c_str(),
@@ -198,6 +200,9 @@ int run_plan(const PlanOptions& options) {
         {"bytes_per_node", r.bytes_per_node},
         {"edges_checked", r.edges_checked},
         {"edges_rejected", r.edges_rejected},
+        {"sweeps", r.sweeps},
+        {"edge_costs", r.edge_costs},
+        {"edge_costs_skipped", r.edge_costs_skipped},
         {"video", options.video.empty() || !solved ? nlohmann::json(nullptr)
                                                    : nlohmann::json(options.video)},
         {"video_frames", frames},
@@ -253,6 +258,10 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
   plan->add_option("--range", options->range,
                    "RRT* maximum edge length (default 5% of the workspace diagonal)")
       ->check(CLI::NonNegativeNumber);
+  plan->add_option("--rewire-factor", options->rewire_factor,
+                   "Scale of RRT*'s k nearest neighbours, k = s * 2^(d+1) e (1 + 1/d) log n "
+                   "(OMPL's; default 1.1)")
+      ->check(CLI::PositiveNumber);
   plan->add_option("--refine", options->refine,
                    "Refine the path with this many local moves after RRT* (0: off), same cost "
                    "and checks")

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cassert>
 #include <cmath>
+#include <tuple>
 
 namespace sensei::engine {
 
@@ -14,7 +15,19 @@ double weighted_cost(const Features& features, const std::vector<double>& sensit
 }
 
 DisplacedVoxels::DisplacedVoxels(const GridGeometry& grid)
-    : bits_((grid.cell_count() + 63) / 64, 0) {}
+    : dims_(grid.dims()), bits_((grid.cell_count() + 63) / 64, 0) {}
+
+std::pair<DisplacedVoxels::RowSpan*, std::uint32_t> DisplacedVoxels::fresh_row_spans(int axis) {
+  std::vector<RowSpan>& spans = spans_[axis];
+  if (spans.empty()) {
+    spans.resize(static_cast<std::size_t>(dims_[(axis + 1) % 3]) * dims_[(axis + 2) % 3]);
+  }
+  if (++stamp_ == 0) {  // wrapped: make every span of every axis stale again
+    for (auto& table : spans_) std::fill(table.begin(), table.end(), RowSpan{});
+    stamp_ = 1;
+  }
+  return {spans.data(), stamp_};
+}
 
 void DisplacedVoxels::clear() {
   for (std::uint32_t c : order_) bits_[c >> 6] = 0;
@@ -84,17 +97,77 @@ int DeformationCost::steps_between(const Pose& a, const Pose& b) const {
   return std::max(1, static_cast<int>(std::ceil(travel / step)));
 }
 
+int DeformationCost::sweep_axis(const Pose& a, const Pose& b) const {
+  if (!rasterizer_.is_cylinder()) return -1;
+  const Eigen::Vector3d da = a.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d db = b.rotation * Eigen::Vector3d::UnitZ();
+  int best = -1;
+  double best_alignment = 0.3;  // below this the rows get short and many: not worth it
+  for (int axis = 0; axis < 3; ++axis) {
+    // Along the rotation's great-circle arc (shorter than pi) the component keeps the sign of
+    // both ends and stays at least the smaller of them.
+    if (da[axis] * db[axis] <= 0) continue;
+    const double alignment = std::min(std::abs(da[axis]), std::abs(db[axis]));
+    if (alignment > best_alignment) {
+      best_alignment = alignment;
+      best = axis;
+    }
+  }
+  return best;
+}
+
 CostEvaluation DeformationCost::motion(const Pose& a, const Pose& b,
                                        DisplacedVoxels& displaced) const {
   CellCounts counts;  // only owner ids 0..n are touched (rigid ids end the count)
   std::fill_n(counts.begin(), model_.object_count() + 1, 0u);
   CostEvaluation out;
   const int steps = steps_between(a, b);
+  const std::uint8_t* owners = model_.owners().values().data();
+  const std::uint8_t first_rigid = static_cast<std::uint8_t>(model_.object_count() + 1);
+  auto visit_cell = [&](std::size_t cell) {
+    const std::uint8_t owner = owners[cell];
+    if (owner == 0) return;
+    if (owner >= first_rigid) {
+      if (out.valid) out.rigid_obstacle = owner - first_rigid;
+      out.valid = false;
+      return;
+    }
+    if (displaced.mark(cell)) ++counts[owner];
+  };
+  // Consecutive steps overlap almost entirely. Rows along one grid axis keep the span of cells
+  // already visited in this motion, so a step visits only the cells it adds to its row's span
+  // (a step's cells outside the span, or all of them when they do not touch it). Every cell
+  // inside the probe at some step is still visited, so the result is the same as visiting each
+  // step's cells in full.
+  const int axis = sweep_axis(a, b);
+  DisplacedVoxels::RowSpan* spans = nullptr;
+  std::uint32_t stamp = 0;
+  if (axis >= 0) std::tie(spans, stamp) = displaced.fresh_row_spans(axis);
+  const std::size_t row_count = static_cast<std::size_t>(model_.grid().dims()[(axis + 1) % 3]);
+  auto visit_row = [&](std::size_t first, std::size_t stride, int j, int k, int i0, int i1) {
+    auto cells = [&](int from, int to) {
+      for (std::size_t c = first + static_cast<std::size_t>(from) * stride,
+                       last = first + static_cast<std::size_t>(to) * stride;
+           c <= last; c += stride) {
+        visit_cell(c);
+      }
+    };
+    DisplacedVoxels::RowSpan& span = spans[static_cast<std::size_t>(j) + row_count * k];
+    if (span.stamp != stamp || i1 + 1 < span.lo || i0 > span.hi + 1) {
+      cells(i0, i1);
+      span = {stamp, i0, i1};
+      return;
+    }
+    if (i0 < span.lo) cells(i0, span.lo - 1);
+    if (i1 > span.hi) cells(span.hi + 1, i1);
+    span.lo = std::min(span.lo, i0);
+    span.hi = std::max(span.hi, i1);
+  };
+  const Clearance* clearance = cull_ ? &clearance_ : nullptr;
   for (int i = 1; i <= steps && out.valid; ++i) {
     const Pose pose = i == steps ? b : interpolate(a, b, static_cast<double>(i) / steps);
-    out.valid = accumulate(pose, out.rigid_obstacle, [&](std::size_t cell, std::uint8_t owner) {
-      if (displaced.mark(cell)) ++counts[owner];
-    });
+    if (axis >= 0 && rasterizer_.rasterize_rows(pose, clearance, axis, visit_row)) continue;
+    rasterizer_.rasterize(pose, clearance, visit_cell);
   }
   out.features = to_features(counts);
   return out;

@@ -93,6 +93,8 @@ TopologyTracker::TopologyTracker(std::shared_ptr<const TopologyBaseline> baselin
   rim_ = CellSet(n);
   band_ = CellSet(n);
   cluster_ = CellSet(n);
+  visited_ = CellSet(n);
+  other_ = CellSet(n);
 }
 
 Eigen::Vector3i TopologyTracker::coordinates(std::size_t c) const {
@@ -112,7 +114,7 @@ long TopologyTracker::euler_change(int o, const Eigen::Vector3i& p) const {
 }
 
 TopologyCounts TopologyTracker::remove(int o, const std::vector<std::uint32_t>& cells,
-                                       const TopologyCounts& base) {
+                                       const TopologyCounts& base, bool stop_at_cut) {
   TopologyCounts out = base;
   // The cells actually removed now, in order; the Euler characteristic cell by cell.
   edge_.clear();
@@ -137,6 +139,11 @@ TopologyCounts TopologyTracker::remove(int o, const std::vector<std::uint32_t>& 
     for (const auto& cluster : clusters) {
       bool empty = false;
       if (!local_components_unchanged(o, cluster, empty)) {
+        if (stop_at_cut) {  // proven apart: at least two pieces; the rest is not needed
+          out.components = base.components + 1;
+          finish_counts(out);
+          return out;
+        }
         one_piece = false;
         break;
       }
@@ -188,9 +195,10 @@ std::vector<std::vector<std::uint32_t>> TopologyTracker::clusters_of(
   return clusters;
 }
 
-// True when the material left 6-adjacent to the removed cells (the rim) is connected within the
-// band of cells at most 2 away from them; then a one-piece object stays one piece (any piece of it
-// contains a rim cell). Sets `empty` when no rim is left (the object is gone).
+// True when the material left 6-adjacent to the removed cells (the rim) is connected: first
+// searched within the band of cells at most 2 away from them, then through any material until
+// every rim cell is reached. Then a one-piece object stays one piece (any piece of it contains a
+// rim cell). Sets `empty` when no rim is left (the object is gone).
 bool TopologyTracker::local_components_unchanged(int o, const std::vector<std::uint32_t>& cells,
                                                  bool& empty) {
   rim_.clear();
@@ -234,9 +242,65 @@ bool TopologyTracker::local_components_unchanged(int o, const std::vector<std::u
       queue.push_back(static_cast<std::uint32_t>(q));
     }
   }
-  return reached == rim.size();
+  if (reached == rim.size()) return true;
+  ++wide_component_searches_;
+  return rim_connected(o, rim, queue, reached);
 }
 
+// The rim's connection beyond the band: `queue` holds the material the band search reached from
+// rim[0], `reached` the rim cells among it. The region grown from there (A) and one grown from a
+// rim cell it has not reached (B) take turns, one cell each, until they meet (B joins A) or one
+// runs out (the object fell apart). So a connection costs about the area between the two and a
+// cut about the smaller piece, not the whole object.
+bool TopologyTracker::rim_connected(int o, const std::vector<std::uint32_t>& rim,
+                                    std::vector<std::uint32_t>& queue, std::size_t reached) {
+  visited_.clear();
+  for (std::uint32_t c : queue) visited_.mark(c);
+  std::vector<std::uint32_t> other;
+  std::size_t head_a = 0;  // the band search expanded its cells within the band only: again
+  auto grow = [&](std::vector<std::uint32_t>& region, std::size_t& head, CellSet& own,
+                  const CellSet& theirs, bool is_a) {
+    const Eigen::Vector3i p = coordinates(region[head++]);
+    bool met = false;
+    for (const auto& d : kNeighbours) {
+      const int x = p.x() + d[0], y = p.y() + d[1], z = p.z() + d[2];
+      if (!occupied_at(o, x, y, z)) continue;
+      const std::size_t q = index(x, y, z);
+      if (theirs.contains(q)) met = true;
+      if (!own.mark(q)) continue;
+      if (is_a && rim_.contains(q)) ++reached;
+      region.push_back(static_cast<std::uint32_t>(q));
+    }
+    return met;
+  };
+  while (reached < rim.size()) {
+    std::uint32_t start = 0;
+    for (std::uint32_t r : rim) {
+      if (!visited_.contains(r)) {
+        start = r;
+        break;
+      }
+    }
+    other.assign(1, start);
+    other_.clear();
+    other_.mark(start);
+    std::size_t head_b = 0;
+    bool met = false;
+    while (!met) {
+      if (head_a == queue.size() || head_b == other.size()) {
+        return false;  // one side is a whole piece the other never reached
+      }
+      met = grow(queue, head_a, visited_, other_, true);
+      if (!met) met = grow(other, head_b, other_, visited_, false);
+    }
+    for (std::uint32_t c : other) {  // B is connected to A: it becomes part of A
+      if (!visited_.mark(c)) continue;
+      if (rim_.contains(c)) ++reached;
+      queue.push_back(c);
+    }
+  }
+  return true;
+}
 // True when every cell removed now reaches, through cells removed now (26-adjacent, like all of
 // the complement), a cell that was background
 // before (not the object's, removed earlier, or outside the grid). With no void before, that

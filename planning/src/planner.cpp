@@ -213,6 +213,8 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
   if (!(settings.plateau_relative >= 0.0 && settings.plateau_relative < 1.0)) {
     throw std::invalid_argument("plan: plateau_relative must be in [0, 1)");
   }
+  if (!(settings.rewire_factor > 0.0))
+    throw std::invalid_argument("plan: rewire_factor must be > 0");
 
   // OMPL's global seed only takes effect before its first RNG; every RNG this query uses is also
   // seeded locally from settings.seed, so results do not depend on earlier queries.
@@ -263,6 +265,7 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
 
   auto planner = std::make_shared<LazyRRTstar>(si, settings.seed * 4 + 3, settings.lazy_edge_costs);
   planner->setGoalBias(settings.goal_bias);
+  planner->setRewireFactor(settings.rewire_factor);
   planner->setRange(range);
   planner->setProblemDefinition(pdef);
   planner->setup();

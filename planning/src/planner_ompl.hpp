@@ -149,7 +149,10 @@ class SweepCache {
     std::vector<std::uint32_t> cells;
   };
   explicit SweepCache(const engine::DeformationCost& cost)
-      : cost_(cost), displaced_(cost.model().grid()) {}
+      : cost_(cost),
+        displaced_(cost.model().grid()),
+        bound_cells_(cost.model().grid()),
+        interior_(cost.model().grid()) {}
   const Sweep& get(const engine::Pose& a, const engine::Pose& b) {
     const Key key = key_of(a, b);
     auto it = map_.find(key);
@@ -171,9 +174,10 @@ class SweepCache {
     return sweep;
   }
   // Per-object lower bounds of the features of the sweep from a to b: its own when cached,
-  // else those of the cells inside the probe at b and not at a (the sweep displaces them all at
-  // its last pose, and they were not displaced at its start). Empty when either pose overlaps
-  // rigid material. Each pose's cells are rasterised once and kept (tree states recur).
+  // else those of the cells inside the probe at b, or at a few of the sweep's own interior steps
+  // (the poses DeformationCost::motion visits), and not at a. The sweep displaces all of them,
+  // and they were not displaced at its start. Empty when a or b overlaps rigid material. The
+  // end poses' cells are rasterised once and kept (tree states recur).
   engine::Features lower_bound(const engine::Pose& a, const engine::Pose& b) {
     auto it = map_.find(key_of(a, b));
     if (it != map_.end()) {
@@ -186,13 +190,24 @@ class SweepCache {
     const Configuration& ca = configuration(a);
     const Configuration& cb = configuration(b);
     if (!ca.valid || !cb.valid) return {};
-    // cells of b not in a, counted per owner (both lists ascending)
-    const std::uint8_t* owners = cost_.model().owners().values().data();
     std::array<std::uint32_t, 256> counts{};
-    auto ia = ca.cells.begin();
+    const std::uint8_t* owners = cost_.model().owners().values().data();
+    bound_cells_.clear();
+    for (std::uint32_t c : ca.cells) bound_cells_.mark(c);
     for (std::uint32_t c : cb.cells) {
-      while (ia != ca.cells.end() && *ia < c) ++ia;
-      if (ia == ca.cells.end() || *ia != c) ++counts[owners[c]];
+      if (bound_cells_.mark(c)) ++counts[owners[c]];
+    }
+    const int steps = cost_.steps_between(a, b);
+    for (int k = 1; k <= kInteriorSamples && steps > 1; ++k) {
+      const int i = static_cast<int>(static_cast<long>(steps) * k / (kInteriorSamples + 1));
+      if (i < 1 || i >= steps) continue;
+      // The same pose as motion()'s step i, so its cells are a subset of the sweep's.
+      const engine::Pose step = engine::interpolate(a, b, static_cast<double>(i) / steps);
+      interior_.clear();
+      cost_.displace(step, interior_);  // an invalid step: the sweep is invalid, any bound holds
+      for (std::uint32_t c : interior_.cells()) {
+        if (bound_cells_.mark(c)) ++counts[owners[c]];
+      }
     }
     const double volume = cost_.model().grid().cell_volume();
     const auto& d = cost_.model().owner_deformability();
@@ -219,8 +234,11 @@ class SweepCache {
       return static_cast<std::size_t>(h);
     }
   };
+  // Interior steps in a lower bound: the midpoint halves the sweeps of cube6 plans at the cost of
+  // one configuration each (more gave no further gain in time).
+  static constexpr int kInteriorSamples = 1;
   const engine::DeformationCost& cost_;
-  engine::DisplacedVoxels displaced_;
+  engine::DisplacedVoxels displaced_, bound_cells_, interior_;
   std::unordered_map<Key, Sweep, Hash> map_;
   std::unordered_map<Key, Configuration, Hash> configurations_;
   const Configuration& configuration(const engine::Pose& p) {

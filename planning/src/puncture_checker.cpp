@@ -86,7 +86,9 @@ bool PunctureChecker::apply(const std::vector<std::uint32_t>& swept,
   }
   for (int o = 0; o < n; ++o) {
     if (buckets_[o].empty()) continue;
-    const TopologyCounts after = tracker_.remove(o, buckets_[o], counts[o]);
+    // Edge checks and path checks stop at the first violation, so a proven cut need not be
+    // counted exactly.
+    const TopologyCounts after = tracker_.remove(o, buckets_[o], counts[o], changed != nullptr);
     if (topology_violated(counts[o], after) && out.failure == TopologyFailure::kNone) {
       out.object = o;
       out.failure = after.components > counts[o].components ? TopologyFailure::kCut

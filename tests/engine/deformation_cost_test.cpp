@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <random>
 
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/scene_loader.hpp"
@@ -110,6 +112,53 @@ TEST_F(DeformationCostTest, CullingChangesNoResult) {
   }
   const Pose in_wall = pose_from_axis({0.0, 0.5, 0.0}, {0, 0, 1});
   EXPECT_FALSE(unculled.configuration(in_wall).valid);
+}
+
+// motion() visits each step's cells only where they extend the row spans already visited; the
+// cells it displaces must be exactly those of displacing every step's pose in turn.
+TEST_F(DeformationCostTest, AMotionDisplacesExactlyTheCellsOfItsSteps) {
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> u(-1.0, 1.0);
+  const DeformationCost unculled(model_, DeformationCost::Culling::kNone);
+  int touching = 0, invalid = 0;
+  for (int trial = 0; trial < 300; ++trial) {
+    // Tips near the slabs' shared face, axes within about 60 degrees of -z or of any axis, and
+    // a motion of up to 0.1 m with a turn of up to about 0.6 rad.
+    Eigen::Vector3d axis(0.6 * u(rng), 0.6 * u(rng), -1.0);
+    if (trial % 3 == 1) axis = Eigen::Vector3d(1.0, 0.6 * u(rng), 0.6 * u(rng));
+    if (trial % 3 == 2) axis = Eigen::Vector3d(u(rng), u(rng), u(rng));
+    if (axis.norm() < 1e-3) continue;
+    const Eigen::Vector3d tip(0.05 * u(rng), 0.25 * u(rng), 0.1 * u(rng));
+    const Pose a = pose_from_axis(tip - 0.15 * axis.normalized(), axis);
+    const Eigen::Vector3d bent = axis.normalized() + 0.6 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Eigen::Vector3d moved_tip = tip + 0.1 * Eigen::Vector3d(u(rng), u(rng), u(rng));
+    const Pose b = pose_from_axis(moved_tip - 0.15 * bent.normalized(), bent);
+    for (const DeformationCost* cost : {static_cast<const DeformationCost*>(&cost_), &unculled}) {
+      DisplacedVoxels swept(model_.grid()), stepped(model_.grid());
+      const CostEvaluation motion = cost->motion(a, b, swept);
+      const int steps = cost->steps_between(a, b);
+      Features expected(model_.object_count(), 0.0);
+      bool valid = true;
+      for (int i = 1; i <= steps && valid; ++i) {
+        const CostEvaluation e =
+            cost->displace(i == steps ? b : interpolate(a, b, double(i) / steps), stepped);
+        for (std::size_t o = 0; o < expected.size(); ++o) expected[o] += e.features[o];
+        valid = e.valid;
+      }
+      ASSERT_EQ(motion.valid, valid) << trial;
+      for (std::size_t o = 0; o < expected.size(); ++o) {  // summed per step: rounding differs
+        EXPECT_NEAR(motion.features[o], expected[o], 1e-12 * (1 + expected[o])) << trial;
+      }
+      std::vector<std::uint32_t> got = swept.cells(), want = stepped.cells();
+      std::sort(got.begin(), got.end());
+      std::sort(want.begin(), want.end());
+      ASSERT_EQ(got, want) << trial;
+      touching += !got.empty();
+      invalid += !valid;
+    }
+  }
+  EXPECT_GT(touching, 200);  // most motions displace material
+  EXPECT_GT(invalid, 0);     // and some reach the rigid wall
 }
 
 TEST_F(DeformationCostTest, DeformabilityScalesTheFeature) {

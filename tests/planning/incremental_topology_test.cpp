@@ -98,6 +98,44 @@ TEST(IncrementalTopology, SplitInTwoIsACut) {
   EXPECT_TRUE(topology_violated(t.original(0), c));
 }
 
+// Two slots through a plate, then the bridge between them: the material on the bridge's two
+// sides meets only around the slots' far ends, beyond the 2-cell band, so the component test
+// follows the material there (no recount). Then a sliver at the plate's corner is cut off: a cut
+// the search proves without a recount, and exact counts still without stop_at_cut.
+TEST(IncrementalTopology, ABridgeWhoseSidesMeetFarAwayIsNoCutAndASliverCutOffIs) {
+  Labels l({40, 12, 6});
+  l.fill({1, 1, 1}, {38, 10, 4}, 1);  // a plate 38 x 10 x 4
+  TopologyTracker t(l.dims, l.cells.data(), 1);
+  TopologyCounts c = t.remove(0, l.box({4, 5, 1}, {18, 6, 4}), t.original(0));
+  c = t.remove(0, l.box({20, 5, 1}, {35, 6, 4}), c);
+  EXPECT_EQ(c.holes, 2);
+  EXPECT_EQ(t.wide_component_searches(), 0);
+  c = t.remove(0, l.box({19, 5, 1}, {19, 6, 4}), c);  // the bridge: one long slot
+  EXPECT_EQ(c.components, 1);
+  EXPECT_EQ(c.holes, 1);
+  EXPECT_EQ(t.wide_component_searches(), 1);
+  EXPECT_EQ(t.global_component_counts(), 0);
+  // A cut at x = 36 above the slot: still one piece (through x = 37..38 and below the slot).
+  c = t.remove(0, l.box({36, 7, 1}, {36, 10, 4}), c);
+  EXPECT_EQ(c.components, 1);
+  EXPECT_EQ(c.holes, count_topology(l.dims, current(t, l, 0)).holes);
+  // Open the slot to the plate's edge: the 2 x 4 x 4 corner above it falls off.
+  const std::vector<std::uint32_t> open = l.box({36, 5, 1}, {38, 6, 4});
+  TopologyTracker exact(l.dims, l.cells.data(), 1);
+  for (std::uint32_t cell = 0; cell < l.cells.size(); ++cell) {
+    if (t.removed(cell)) exact.mark_removed(cell);
+  }
+  const TopologyCounts cut = t.remove(0, open, c, /*stop_at_cut=*/true);
+  EXPECT_EQ(cut.components, 2);
+  EXPECT_TRUE(topology_violated(c, cut));
+  EXPECT_EQ(t.global_component_counts(), 0);  // proven by the search, not recounted
+  const TopologyCounts counted = exact.remove(0, open, c);
+  EXPECT_EQ(counted.components, 2);
+  const TopologyCounts scratch = count_topology(l.dims, current(exact, l, 0));
+  EXPECT_EQ(counted.components, scratch.components);
+  EXPECT_EQ(counted.holes, scratch.holes);
+}
+
 TEST(IncrementalTopology, ObjectsAreTrackedSeparately) {
   Labels l({16, 8, 8});
   l.fill({1, 1, 1}, {6, 6, 6}, 1);
@@ -147,6 +185,7 @@ TEST(IncrementalTopology, EqualsFromScratchOnRandomRemovalSequences) {
     l.fill({1, 1, 1}, {10, 9, 8}, 1);
     if (trial % 2 == 1) l.fill({4, 4, 4}, {5, 5, 5}, 0);  // start with a cavity half the time
     TopologyTracker t(l.dims, l.cells.data(), 1);
+    TopologyTracker quick(l.dims, l.cells.data(), 1);  // the same removals with stop_at_cut
     TopologyCounts c = t.original(0);
     for (int step = 0; step < 25; ++step) {
       std::uniform_int_distribution<int> pos(0, 11), size(0, 2), kind(0, 2);
@@ -162,7 +201,17 @@ TEST(IncrementalTopology, EqualsFromScratchOnRandomRemovalSequences) {
                                        .cwiseMin(l.dims - Eigen::Vector3i::Ones());
         cells = l.box(lo, hi);
       }
+      const TopologyCounts base = c;
+      const TopologyCounts q = quick.remove(0, cells, base, /*stop_at_cut=*/true);
       c = t.remove(0, cells, c);
+      // Stopping at a cut never changes the verdict, and without a cut nothing else.
+      ASSERT_EQ(topology_violated(base, q), topology_violated(base, c)) << trial << "/" << step;
+      ASSERT_EQ(q.components > base.components, c.components > base.components);
+      if (q.components <= base.components) {
+        ASSERT_EQ(q.components, c.components);
+        ASSERT_EQ(q.holes, c.holes);
+        ASSERT_EQ(q.voids, c.voids);
+      }
       const auto occ = current(t, l, 0);
       const TopologyCounts s = count_topology(l.dims, occ);
       ASSERT_EQ(c.euler, s.euler) << trial << "/" << step;

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "sensei/engine/geometry.hpp"
@@ -34,9 +35,21 @@ double weighted_cost(const Features& features, const std::vector<double>& sensit
 
 /// \brief The set of cells a motion has displaced so far, so that each is counted once.
 /// Memory: one bit per grid cell plus 4 bytes per displaced cell; clear() costs O(displaced).
+/// DeformationCost::motion() also keeps here, per grid row of the axis it sweeps along, the span
+/// of cells it has visited (12 bytes per row of the two other axes' plane, allocated on first
+/// use), so that consecutive steps of a motion visit only the cells they add.
 class DisplacedVoxels {
  public:
   explicit DisplacedVoxels(const GridGeometry& grid);
+
+  /// Cells [lo, hi] of one grid row visited during the motion with stamp `stamp`.
+  struct RowSpan {
+    std::uint32_t stamp = 0;
+    std::int32_t lo = 0, hi = -1;
+  };
+  /// The row spans for rows along `axis` (0, 1, 2), indexed j + dims[(axis+1)%3] * k, and a new
+  /// stamp that marks every span stale.
+  std::pair<RowSpan*, std::uint32_t> fresh_row_spans(int axis);
   /// Marks `cell`; true when it was not displaced before.
   bool mark(std::size_t cell) {
     std::uint64_t& word = bits_[cell >> 6];
@@ -52,8 +65,11 @@ class DisplacedVoxels {
   void clear();
 
  private:
+  Eigen::Vector3i dims_;
   std::vector<std::uint64_t> bits_;
   std::vector<std::uint32_t> order_;
+  std::vector<RowSpan> spans_[3];
+  std::uint32_t stamp_ = 0;
 };
 
 /// \brief Evaluates the deformation cost of probe configurations, motions and paths on a voxel
@@ -95,6 +111,9 @@ class DeformationCost {
  private:
   template <class Count>
   bool accumulate(const Pose& pose, int& rigid_obstacle, Count&& count) const;
+  // The grid axis rows of a cylinder's motion from a to b run along (the one most aligned with
+  // the probe at both ends, same sign), or -1 when no axis stays aligned enough.
+  int sweep_axis(const Pose& a, const Pose& b) const;
   using CellCounts = std::array<std::uint32_t, 256>;  // displaced cells per owner id
   Features to_features(const CellCounts& counts) const;
 

@@ -73,6 +73,21 @@ class ProbeRasterizer {
   template <class Visit>
   void rasterize(const Pose& pose, const Clearance* clearance, Visit&& visit) const;
 
+  /// Cylinder probes only: the same cells as rasterize(), handed over a grid row at a time. Calls
+  /// `visit_row(std::size_t first, std::size_t stride, int j, int k, int i0, int i1)` for cells
+  /// first + i * stride, i in [i0, i1], of the row at (j, k) on the two other axes (axis
+  /// (row_axis + 1) % 3 and (row_axis + 2) % 3), rows running along `row_axis` (0, 1 or 2).
+  /// A row may be handed over in several pieces, never overlapping. The probe's axis must not be
+  /// perpendicular to `row_axis` (|direction[row_axis]| >= 0.1), else nothing is visited and
+  /// false is returned. With a `clearance`, stretches of the axis proven free are skipped as in
+  /// rasterize(), but rows are handed over whole (a caller that visits few of a row's cells,
+  /// such as a motion's later steps, saves the look-up).
+  template <class VisitRow>
+  bool rasterize_rows(const Pose& pose, const Clearance* clearance, int row_axis,
+                      VisitRow&& visit_row) const;
+
+  bool is_cylinder() const { return is_cylinder_; }
+
   /// All cells inside the probe at `pose`, ascending (no culling).
   std::vector<std::size_t> cells(const Pose& pose) const;
 
@@ -82,8 +97,9 @@ class ProbeRasterizer {
   double bounding_radius() const { return bounding_radius_; }
 
  private:
-  template <class Visit>
-  void rasterize_cylinder(const Pose& pose, const Clearance* clearance, Visit& visit) const;
+  template <class VisitRow>
+  void rasterize_cylinder(const Pose& pose, const Clearance* clearance, int row_axis,
+                          bool skip_clear_rows, VisitRow& visit_row) const;
   template <class Visit>
   void rasterize_polygon(const Pose& pose, Visit& visit) const;
 
@@ -105,15 +121,37 @@ void ProbeRasterizer::rasterize(const Pose& pose, const Clearance* clearance, Vi
     return;
   }
   if (is_cylinder_) {
-    rasterize_cylinder(pose, clearance, visit);
+    auto visit_row = [&](std::size_t first, std::size_t stride, int, int, int i0, int i1) {
+      for (std::size_t c = first + static_cast<std::size_t>(i0) * stride,
+                       last = first + static_cast<std::size_t>(i1) * stride;
+           c <= last; c += stride) {
+        visit(c);
+      }
+    };
+    rasterize_cylinder(pose, clearance, -1, true, visit_row);
   } else {
     rasterize_polygon(pose, visit);
   }
 }
 
-template <class Visit>
-void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clearance,
-                                         Visit& visit) const {
+template <class VisitRow>
+bool ProbeRasterizer::rasterize_rows(const Pose& pose, const Clearance* clearance, int row_axis,
+                                     VisitRow&& visit_row) const {
+  if (!is_cylinder_) return false;
+  const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
+  if (!(std::abs(d[row_axis]) >= 0.1)) return false;
+  if (clearance != nullptr &&
+      clearance->free_radius(pose.position, bounding_radius_) > bounding_radius_) {
+    return true;
+  }
+  rasterize_cylinder(pose, clearance, row_axis, false, visit_row);
+  return true;
+}
+
+// row_axis < 0: the grid axis most aligned with the probe.
+template <class VisitRow>
+void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clearance, int row_axis,
+                                         bool skip_clear_rows, VisitRow& visit_row) const {
   const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
   const Eigen::Vector3d& p = pose.position;
   const double r2 = radius_ * radius_;
@@ -123,13 +161,17 @@ void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clea
   const Eigen::Vector3i& dims = grid_.dims();
   const std::size_t strides[3] = {1, static_cast<std::size_t>(dims.x()),
                                   static_cast<std::size_t>(dims.x()) * dims.y()};
-  // Rows run along the grid axis most aligned with the probe (a0), so they are few and long.
-  int a0 = 0;
-  for (int a = 1; a < 3; ++a) {
-    if (std::abs(d[a]) > std::abs(d[a0])) a0 = a;
+  // Rows run along the grid axis most aligned with the probe (a0), so they are few and long,
+  // unless the caller names the axis.
+  int a0 = row_axis;
+  if (a0 < 0) {
+    a0 = 0;
+    for (int a = 1; a < 3; ++a) {
+      if (std::abs(d[a]) > std::abs(d[a0])) a0 = a;
+    }
   }
   const int a1 = (a0 + 1) % 3, a2 = (a0 + 2) % 3;
-  const double d0 = d[a0];  // |d0| >= 1/sqrt(3)
+  const double d0 = d[a0];  // |d0| >= 1/sqrt(3) for the automatic axis, >= 0.1 when named
   const double a_coef = 1.0 - d0 * d0;
   const bool parallel = a_coef < 1e-12;  // rows parallel to the axis: radial test is per row
   const double inv_a = parallel ? 0.0 : 1.0 / a_coef;
@@ -211,16 +253,12 @@ void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clea
         const std::size_t row = j * strides[a1] + k * strides[a2];
         const std::size_t step = strides[a0];
         // Skip a row whose middle cell's clearance covers the whole row.
-        if (clearance != nullptr &&
+        if (skip_clear_rows && clearance != nullptr &&
             clearance->free_radius_in_cell(row + static_cast<std::size_t>((i0 + i1) / 2) * step) >
                 0.5 * (i1 - i0 + 1) * res) {
           continue;
         }
-        for (std::size_t c = row + static_cast<std::size_t>(i0) * step,
-                         last = row + static_cast<std::size_t>(i1) * step;
-             c <= last; c += step) {
-          visit(c);
-        }
+        visit_row(row, step, j, k, i0, i1);
       }
     }
   };

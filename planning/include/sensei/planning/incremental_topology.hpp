@@ -9,8 +9,9 @@
 ///   depends only on the 3 x 3 x 3 cells around it (O(1) per cell, topology.hpp).
 /// - Components and voids are global. They are settled by bounded local tests where those are
 ///   conclusive (the usual case in planning): the material left next to the removed cells is
-///   connected within 2 cells of them, and every removed cell reaches old background through
-///   removed cells. Otherwise the object is recounted inside its box (exact, O(box)).
+///   connected within 2 cells of them (else, through any material, searched only until every
+///   such cell is reached), and every removed cell reaches old background through removed
+///   cells. Otherwise the object is recounted inside its box (exact, O(box)).
 /// - holes = components + voids - euler, as in count_topology().
 ///
 /// Components are 6-connected; voids are enclosed 26-connected components of the object's
@@ -89,8 +90,8 @@ class TopologyBaseline {
 /// The grid has `dims` cells (x fastest); object o (0-based) is the cells with label o + 1.
 /// The tracker holds one removed-cell set shared by all objects (the "current state"); the caller
 /// brings it to a base state with mark_removed(), then removes more with remove(), which returns
-/// the new counts from the base counts. Memory: 1 bit per grid cell for each of 4 scratch sets
-/// plus the removed lists (5 with the cluster set). Not thread-safe (one tracker per thread).
+/// the new counts from the base counts. Memory: 1 bit per grid cell for each of 7 cell sets
+/// (removed and 6 scratch sets) plus their lists. Not thread-safe (one tracker per thread).
 class TopologyTracker {
  public:
   /// \param labels one byte per cell, must outlive the tracker; \param object_count objects
@@ -120,7 +121,11 @@ class TopologyTracker {
   /// Removes `cells` of object `o` (cells of other objects or already removed are skipped) from
   /// the current state, whose counts for `o` are `base`, and returns the counts afterwards.
   /// Time O(|cells|) when the local tests settle components and voids, else O(object box).
-  TopologyCounts remove(int o, const std::vector<std::uint32_t>& cells, const TopologyCounts& base);
+  /// With `stop_at_cut`, a one-piece object proven to fall apart returns at once with
+  /// components = base.components + 1 (a cut; the other counts are then not exact), for a
+  /// caller that rejects the removal at its first violation anyway.
+  TopologyCounts remove(int o, const std::vector<std::uint32_t>& cells, const TopologyCounts& base,
+                        bool stop_at_cut = false);
 
   /// From-scratch counts of object `o` in the current state (count_topology over its box).
   TopologyCounts recount(int o) const;
@@ -128,6 +133,8 @@ class TopologyTracker {
   /// How often remove() had to recount globally (components, voids) since construction.
   long global_component_counts() const { return global_components_; }
   long global_void_counts() const { return global_voids_; }
+  /// How often the component test had to follow the material beyond the 2-cell band.
+  long wide_component_searches() const { return wide_component_searches_; }
 
  private:
   using Box = TopologyBaseline::Box;
@@ -146,13 +153,15 @@ class TopologyTracker {
   int count_voids(int o) const;
   std::vector<std::vector<std::uint32_t>> clusters_of(const std::vector<std::uint32_t>& cells);
   bool local_components_unchanged(int o, const std::vector<std::uint32_t>& cells, bool& empty);
+  bool rim_connected(int o, const std::vector<std::uint32_t>& rim,
+                     std::vector<std::uint32_t>& queue, std::size_t reached);
   bool local_no_void(int o, const std::vector<std::uint32_t>& cells);
 
   std::shared_ptr<const TopologyBaseline> baseline_;
   Eigen::Vector3i dims_;
   const std::uint8_t* labels_;
-  CellSet removed_, edge_, rim_, band_, cluster_;
-  long global_components_ = 0, global_voids_ = 0;
+  CellSet removed_, edge_, rim_, band_, cluster_, visited_, other_;
+  long global_components_ = 0, global_voids_ = 0, wide_component_searches_ = 0;
 };
 
 /// True when going from `before` to `after` adds a hole, a void or a component (a puncture, an

@@ -39,7 +39,12 @@ struct PlanSettings {
   double length_weight = 1e-7;     ///< cost per metre of path length, >= 0 (the authors' (1-p)/p)
   double range = 0.0;       ///< RRT* maximum edge length (state-space distance); 0 = automatic
   double goal_bias = 0.05;  ///< fraction of RRT* samples drawn from the goal region
-  bool progress = false;    ///< print a progress line on stderr about once a second
+  /// RRT*'s neighbours: the k = rewire_factor * 2^(d+1) e (1 + 1/d) log(n) nearest tree states
+  /// (OMPL's k-nearest RRT*, d the state dimension, n the tree size), > 0. OMPL's default 1.1
+  /// keeps its asymptotic-optimality bound; on a 6-dimensional space that is about 450 log n,
+  /// i.e. every state of a tree of a few thousand.
+  double rewire_factor = 1.1;
+  bool progress = false;  ///< print a progress line on stderr about once a second
   /// Cost candidate edges lazily (only those whose lower bound could win choose-parent or a
   /// rewire). The same decisions as OMPL's RRT*, which `false` runs, with far fewer sweeps.
   bool lazy_edge_costs = true;
