@@ -28,6 +28,7 @@ ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc)
     throw ompl::Exception(getName(), "only k-nearest RRT* with delayed collision checking");
   }
   ob::Goal* goal = pdef_->getGoal().get();
+  const auto* refined = dynamic_cast<const RefinedHeuristic*>(opt_.get());
   auto* goal_s = dynamic_cast<ob::GoalSampleableRegion*>(goal);
 
   while (const ob::State* st = pis_.nextStart()) {
@@ -47,13 +48,8 @@ ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc)
   ob::State* xstate = si_->allocState();
 
   std::vector<Motion*> nbh;
-  std::vector<ob::Cost> costs, inc_costs, bounds;
-  std::vector<std::size_t> order, costed;
+  std::vector<ob::Cost> costs, inc_costs;
   std::vector<int> valid;
-  // Min-heap of costed candidates by cost.
-  auto heap_after = [&](std::size_t a, std::size_t b) {
-    return opt_->isCostBetterThan(costs[b], costs[a]);
-  };
 
   while (!ptc) {
     iterations_++;
@@ -82,56 +78,69 @@ ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc)
     const std::size_t n = nbh.size();
     costs.resize(n);
     inc_costs.resize(n);
-    bounds.resize(n);
-    order.resize(n);
     valid.assign(n, 0);
 
-    // Lazy choose-parent: neighbours in order of their lower bound; a neighbour is costed only
-    // while its bound is cheaper than the cheapest costed candidate not yet rejected, so the
+    // Lazy choose-parent: every neighbour in one min-heap by its best-known value: its bound
+    // (level 0), its refined bound (level 1) or its cost (level 2). The minimum is refined one
+    // level at a time; a cost at the top is no dearer than any other candidate's, so the
     // candidates reach the motion check in order of cost, as in OMPL.
+    struct Entry {
+      ob::Cost value;
+      int level;
+      std::size_t i;
+    };
+    std::vector<Entry> heap;
+    heap.reserve(n);
+    auto after = [&](const Entry& a, const Entry& b) {
+      return opt_->isCostBetterThan(b.value, a.value);
+    };
     for (std::size_t i = 0; i < n; ++i) {
-      bounds[i] =
+      const ob::Cost bound =
           opt_->combineCosts(nbh[i]->cost, opt_->motionCostHeuristic(nbh[i]->state, motion->state));
-      order[i] = i;
+      heap.push_back({bound, refined != nullptr ? 0 : 1, i});
     }
-    std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
-      return opt_->isCostBetterThan(bounds[a], bounds[b]);
-    });
-    costed.clear();
-    std::size_t next = 0;
-    while (true) {
-      while (next < n && (costed.empty() ||
-                          opt_->isCostBetterThan(bounds[order[next]], costs[costed.front()]))) {
-        const std::size_t i = order[next++];
-        inc_costs[i] = opt_->motionCost(nbh[i]->state, motion->state);
-        costs[i] = opt_->combineCosts(nbh[i]->cost, inc_costs[i]);
-        ++costed_;
-        costed.push_back(i);
-        std::push_heap(costed.begin(), costed.end(), heap_after);
-      }
-      if (costed.empty()) break;
-      std::pop_heap(costed.begin(), costed.end(), heap_after);
-      const std::size_t i = costed.back();
-      costed.pop_back();
-      if (!std::isfinite(costs[i].value())) {
-        // Only infinite costs are left: OMPL would check and reject them all (too far, or a
+    std::make_heap(heap.begin(), heap.end(), after);
+    std::size_t costed_here = 0;
+    while (!heap.empty()) {
+      std::pop_heap(heap.begin(), heap.end(), after);
+      Entry top = heap.back();
+      heap.pop_back();
+      const std::size_t i = top.i;
+      if (!std::isfinite(top.value.value())) {
+        // Only infinite values are left: OMPL would check and reject them all (too far, or a
         // rigid sweep); motion keeps nmotion as its parent.
         for (std::size_t k = 0; k < n; ++k) {
           if (valid[k] == 0) valid[k] = -1;
         }
         break;
       }
-      if (nbh[i] == nmotion || (si_->distance(nbh[i]->state, motion->state) < maxDistance_ &&
-                                si_->checkMotion(nbh[i]->state, motion->state))) {
-        motion->incCost = inc_costs[i];
-        motion->cost = costs[i];
-        motion->parent = nbh[i];
-        valid[i] = 1;
-        break;
+      if (top.level == 0) {
+        top.value = opt_->combineCosts(
+            nbh[i]->cost, refined->refinedMotionCostHeuristic(nbh[i]->state, motion->state));
+        top.level = 1;
+      } else if (top.level == 1) {
+        inc_costs[i] = opt_->motionCost(nbh[i]->state, motion->state);
+        costs[i] = opt_->combineCosts(nbh[i]->cost, inc_costs[i]);
+        ++costed_;
+        ++costed_here;
+        top.value = costs[i];
+        top.level = 2;
+      } else {
+        if (nbh[i] == nmotion || (si_->distance(nbh[i]->state, motion->state) < maxDistance_ &&
+                                  si_->checkMotion(nbh[i]->state, motion->state))) {
+          motion->incCost = inc_costs[i];
+          motion->cost = costs[i];
+          motion->parent = nbh[i];
+          valid[i] = 1;
+          break;
+        }
+        valid[i] = -1;
+        continue;
       }
-      valid[i] = -1;
+      heap.push_back(top);
+      std::push_heap(heap.begin(), heap.end(), after);
     }
-    skipped_ += static_cast<long>(n - next);
+    skipped_ += static_cast<long>(n - costed_here);
 
     nn_->add(motion);
     motion->parent->children.push_back(motion);
@@ -143,7 +152,12 @@ ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc)
       if (nbh[i] == motion->parent) continue;
       const ob::Cost bound =
           opt_->combineCosts(motion->cost, opt_->motionCostHeuristic(motion->state, nbh[i]->state));
-      if (!opt_->isCostBetterThan(bound, nbh[i]->cost)) {
+      if (!opt_->isCostBetterThan(bound, nbh[i]->cost) ||
+          (refined != nullptr &&
+           !opt_->isCostBetterThan(
+               opt_->combineCosts(
+                   motion->cost, refined->refinedMotionCostHeuristic(motion->state, nbh[i]->state)),
+               nbh[i]->cost))) {
         ++skipped_;
         continue;
       }

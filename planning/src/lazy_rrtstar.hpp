@@ -11,6 +11,17 @@
 
 namespace sensei::planning {
 
+/// \brief An objective with a second lower bound of motionCost, tighter and dearer than
+/// motionCostHeuristic: LazyRRTstar asks for it only where the first bound does not settle a
+/// candidate.
+class RefinedHeuristic {
+ public:
+  virtual ~RefinedHeuristic() = default;
+  /// A lower bound of motionCost(s1, s2), never below motionCostHeuristic(s1, s2).
+  virtual ompl::base::Cost refinedMotionCostHeuristic(const ompl::base::State* s1,
+                                                      const ompl::base::State* s2) const = 0;
+};
+
 /// \brief OMPL's RRT* loop with lazy choose-parent and rewire costing.
 ///
 /// It makes the same decisions as og::RRTstar::solve (up to the order of candidates of exactly
@@ -23,6 +34,9 @@ namespace sensei::planning {
 /// - rewire: OMPL costs the edge from the new state to every neighbour and rewires when that is
 ///   cheaper than the neighbour's cost. Here a neighbour whose bound is not cheaper is skipped
 ///   without costing the edge.
+/// When the objective is also a RefinedHeuristic, a candidate's first bound is refined before
+/// its edge is costed (choose-parent keeps every candidate in one heap by its best-known value:
+/// first bound, refined bound or cost), and a rewire is skipped when either bound rules it out.
 /// Supports the settings plan() uses: k-nearest neighbours, delayed collision checking, no tree
 /// pruning, no informed or rejection sampling, no new-state rejection.
 class LazyRRTstar : public ompl::geometric::RRTstar {

@@ -16,6 +16,7 @@
 #include <limits>
 #include <unordered_map>
 
+#include "lazy_rrtstar.hpp"
 #include "sensei/engine/collision_planes.hpp"
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/planning/planner.hpp"
@@ -174,11 +175,11 @@ class SweepCache {
     return sweep;
   }
   // Per-object lower bounds of the features of the sweep from a to b: its own when cached,
-  // else those of the cells inside the probe at b, or at a few of the sweep's own interior steps
-  // (the poses DeformationCost::motion visits), and not at a. The sweep displaces all of them,
-  // and they were not displaced at its start. Empty when a or b overlaps rigid material. The
-  // end poses' cells are rasterised once and kept (tree states recur).
-  engine::Features lower_bound(const engine::Pose& a, const engine::Pose& b) {
+  // else those of the cells inside the probe at b, or (with `interior`) at a few of the sweep's
+  // own interior steps (the poses DeformationCost::motion visits), and not at a. The sweep
+  // displaces all of them, and they were not displaced at its start. Empty when a or b overlaps
+  // rigid material. The end poses' cells are rasterised once and kept (tree states recur).
+  engine::Features lower_bound(const engine::Pose& a, const engine::Pose& b, bool interior) {
     auto it = map_.find(key_of(a, b));
     if (it != map_.end()) {
       if (!it->second.valid) return {};
@@ -197,8 +198,8 @@ class SweepCache {
     for (std::uint32_t c : cb.cells) {
       if (bound_cells_.mark(c)) ++counts[owners[c]];
     }
-    const int steps = cost_.steps_between(a, b);
-    for (int k = 1; k <= kInteriorSamples && steps > 1; ++k) {
+    const int steps = interior ? cost_.steps_between(a, b) : 0;
+    for (int k = 1; interior && k <= kInteriorSamples && steps > 1; ++k) {
       const int i = static_cast<int>(static_cast<long>(steps) * k / (kInteriorSamples + 1));
       if (i < 1 || i >= steps) continue;
       // The same pose as motion()'s step i, so its cells are a subset of the sweep's.
@@ -234,8 +235,8 @@ class SweepCache {
       return static_cast<std::size_t>(h);
     }
   };
-  // Interior steps in a lower bound: the midpoint halves the sweeps of cube6 plans at the cost of
-  // one configuration each (more gave no further gain in time).
+  // Interior steps in a refined lower bound: the midpoint halves the sweeps of cube6 plans at the
+  // cost of one configuration each (more gave no further gain in time).
   static constexpr int kInteriorSamples = 1;
   const engine::DeformationCost& cost_;
   engine::DisplacedVoxels displaced_, bound_cells_, interior_;
@@ -333,7 +334,7 @@ class ProbeMotionValidator : public ob::MotionValidator {
 
 // Edge cost: the cells the sweep from s1 to s2 displaces beyond s1's own, weighted by S, plus the
 // length term. Not symmetric.
-class DeformationObjective : public ob::OptimizationObjective {
+class DeformationObjective : public ob::OptimizationObjective, public RefinedHeuristic {
  public:
   DeformationObjective(const ob::SpaceInformationPtr& si, const Context& ctx,
                        std::vector<double> sensitivities, double length_weight, double max_edge)
@@ -364,16 +365,23 @@ class DeformationObjective : public ob::OptimizationObjective {
   // because every term of the weighted sum is >= 0 (S >= 0, D >= 0), so fewer cells never cost
   // more, in floating point too; otherwise only the length term is used.
   ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
-    const double d = si_->distance(s1, s2);
-    if (d > max_edge_) return infiniteCost();
-    if (!nonnegative_) return ob::Cost(length_weight_ * d);
-    const engine::Features f = ctx_.sweeps->lower_bound(ctx_.pose(s1), ctx_.pose(s2));
-    if (f.empty()) return ob::Cost(length_weight_ * d);
-    return ob::Cost(engine::weighted_cost(f, sensitivities_) + length_weight_ * d);
+    return bound(s1, s2, false);
+  }
+  // The same bound with the cells of the sweep's middle step too.
+  ob::Cost refinedMotionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
+    return bound(s1, s2, true);
   }
   bool isSymmetric() const override { return false; }
 
  private:
+  ob::Cost bound(const ob::State* s1, const ob::State* s2, bool interior) const {
+    const double d = si_->distance(s1, s2);
+    if (d > max_edge_) return infiniteCost();
+    if (!nonnegative_) return ob::Cost(length_weight_ * d);
+    const engine::Features f = ctx_.sweeps->lower_bound(ctx_.pose(s1), ctx_.pose(s2), interior);
+    if (f.empty()) return ob::Cost(length_weight_ * d);
+    return ob::Cost(engine::weighted_cost(f, sensitivities_) + length_weight_ * d);
+  }
   double max_edge_;
   const Context& ctx_;
   std::vector<double> sensitivities_;
