@@ -17,6 +17,7 @@ add_library(sensei_app_lib
   src/live_devices.cpp
   src/learn_command.cpp
   src/plan_command.cpp
+  src/benchmark_command.cpp
   src/experts.cpp
   src/active_command.cpp
   src/compare_command.cpp

@@ -7,6 +7,7 @@ add_library(sensei_planning
   src/lazy_rrtstar.cpp
   src/path_refinement.cpp
   src/planner.cpp
+  src/planner_benchmark.cpp
 )
 add_library(sensei::planning ALIAS sensei_planning)
 target_include_directories(sensei_planning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -59,7 +59,8 @@ sensei_test(learning_active_tests
     engine/test_scenes.cpp
   LIBS sensei::learning)
 sensei_test(planning_tests SOURCES planning/topology_test.cpp planning/incremental_topology_test.cpp
-  planning/planner_test.cpp planning/path_refinement_test.cpp engine/test_scenes.cpp
+  planning/planner_test.cpp planning/path_refinement_test.cpp planning/planner_benchmark_test.cpp
+  engine/test_scenes.cpp
   LIBS sensei::planning)
 sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp app/learn_command_test.cpp
   app/plan_command_test.cpp app/compare_behaviour_test.cpp

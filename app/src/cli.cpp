@@ -6,6 +6,7 @@
 #include <new>
 
 #include "active_command.hpp"
+#include "benchmark_command.hpp"
 #include "compare_command.hpp"
 #include "demo_commands.hpp"
 #include "demos_commands.hpp"
@@ -41,6 +42,7 @@ int run_cli(int argc, char** argv) {
   add_task_commands(app, exit_code);
   add_learn_command(app, exit_code);
   add_plan_command(app, exit_code);
+  add_benchmark_command(app, exit_code);
   add_active_command(app, exit_code);
   add_compare_command(app, exit_code);
   add_experiment_command(app, exit_code);

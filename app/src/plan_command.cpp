@@ -96,29 +96,6 @@ int render_plan_video(const PlanOptions& options, const engine::DeformationCost&
   return recorder.finish();
 }
 
-// S per object in scene order: from a sensitivities file, or the scene's own ground truth for
-// the word `truth`. Every object needs one.
-std::vector<double> planning_sensitivities(const std::string& argument,
-                                           const engine::Scene& scene) {
-  std::vector<std::optional<double>> values;
-  std::string origin = argument;
-  if (argument == "truth") {
-    values = engine::ground_truth_sensitivities(scene);
-    origin = scene.source_file;
-  } else {
-    values = engine::sensitivities_for_scene(engine::read_sensitivities(argument), scene);
-  }
-  std::vector<double> out;
-  for (std::size_t i = 0; i < values.size(); ++i) {
-    if (!values[i]) {
-      throw engine::InputError(origin, "sensitivities." + scene.objects[i].name,
-                               "no sensitivity for this object; planning needs one per object");
-    }
-    out.push_back(*values[i]);
-  }
-  return out;
-}
-
 std::string format_plan(const planning::PlanResult& r, const engine::Scene& scene,
                         const engine::DemonstrationTask& task, const std::string& s_file) {
   std::string csv = engine::format_path(r.path);
@@ -235,6 +212,27 @@ int run_plan(const PlanOptions& options) {
 }
 
 }  // namespace
+
+std::vector<double> planning_sensitivities(const std::string& argument,
+                                           const engine::Scene& scene) {
+  std::vector<std::optional<double>> values;
+  std::string origin = argument;
+  if (argument == "truth") {
+    values = engine::ground_truth_sensitivities(scene);
+    origin = scene.source_file;
+  } else {
+    values = engine::sensitivities_for_scene(engine::read_sensitivities(argument), scene);
+  }
+  std::vector<double> out;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!values[i]) {
+      throw engine::InputError(origin, "sensitivities." + scene.objects[i].name,
+                               "no sensitivity for this object; planning needs one per object");
+    }
+    out.push_back(*values[i]);
+  }
+  return out;
+}
 
 void add_plan_command(CLI::App& parent, int& exit_code) {
   auto options = std::make_shared<PlanOptions>();
