@@ -75,4 +75,37 @@ TEST(PlanCommand, BadArgumentsAndFiles) {
   EXPECT_FALSE(std::filesystem::exists(plan));
 }
 
+TEST(BenchmarkCommand, WritesAnOmplLogAPictureAndASummaryPerTask) {
+  const std::string dir = scratch() + "/bench";
+  const RunResult r =
+      run("benchmark planar5 --tasks planar5-O1-O2 --time 60 --iterations 150 --seeds 2 --seed 5 "
+          "--rewire-factors 1.1,0.05 --out '" +
+          dir + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("sensei_RRTstar_s0.05"), std::string::npos) << r.out;
+  const std::string log = slurp(dir + "/planar5-O1-O2.log");
+  EXPECT_EQ(log.rfind("sensei version ", 0), 0u);
+  EXPECT_NE(log.find("\nExperiment planar5-O1-O2\n"), std::string::npos);
+  EXPECT_NE(log.find("\n5 is the random seed\n"), std::string::npos);
+  EXPECT_NE(log.find("\n2 runs per planner\n"), std::string::npos) << log;
+  EXPECT_NE(log.find("\n2 planners\nsensei_RRTstar_s1.1\n"), std::string::npos) << log;
+  EXPECT_GT(std::filesystem::file_size(dir + "/planar5-O1-O2.png"), 1000u);
+  const nlohmann::json j = nlohmann::json::parse(slurp(dir + "/benchmark.json"));
+  EXPECT_EQ(j["format"], "sensei-benchmark");
+  ASSERT_EQ(j["runs"].size(), 4u);
+  ASSERT_EQ(j["summary"].size(), 2u);
+  for (const auto& s : j["summary"]) EXPECT_EQ(s["runs"], 2);
+  for (const auto& run : j["runs"]) EXPECT_EQ(run["iterations"], 150);
+  // Bad input: an unknown task (3), a bad flag value (2); nothing written.
+  EXPECT_EQ(
+      run("benchmark planar5 --tasks no-such-task --time 1 --out '" + scratch() + "/b2'").exit_code,
+      3);
+  EXPECT_EQ(run("benchmark planar5 --tasks planar5-O1-O2 --time 1 --rewire-factors 0 --out '" +
+                scratch() + "/b3'")
+                .exit_code,
+            2);
+  EXPECT_FALSE(std::filesystem::exists(scratch() + "/b2"));
+  EXPECT_FALSE(std::filesystem::exists(scratch() + "/b3"));
+}
+
 }  // namespace
