@@ -95,7 +95,7 @@ cv::Mat trace_plot(const std::string& title, const std::vector<planning::Planner
     put("no run found a path", {left + 10, top + 30});
     return m;
   }
-  const double hi = std::max(2.0, std::min(worst / best, 10.0));  // y: best .. hi x best
+  const double hi = std::max(1.5, std::min(worst / best, 3.0));  // y: best .. hi x best
   put("x" + number(hi), {5, top + 5});
   put("x1", {5, top + h});
   put("0", {left, top + h + 16});
