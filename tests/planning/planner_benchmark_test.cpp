@@ -82,8 +82,11 @@ TEST(PlannerBenchmark, EveryConfigurationTaskAndSeedRunsAndTheOmplLogLinesUp) {
     EXPECT_EQ(r.result.iterations, 60u);
     EXPECT_GE(r.wall_s, r.result.time);
   }
-  for (auto& row : per_cell)
-    for (int n : row) EXPECT_EQ(n, 3);
+  for (auto& row : per_cell) {
+    for (int n : row) {
+      EXPECT_EQ(n, 3);
+    }
+  }
 
   BenchmarkLogInfo info;
   info.experiment = "aside";
