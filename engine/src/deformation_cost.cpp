@@ -41,14 +41,14 @@ DeformationCost::DeformationCost(const VoxelModel& model, Culling culling)
       cull_(culling == Culling::kEnvironmentSdf),
       rasterizer_(model.scene().probe, model.grid()) {}
 
-// Visits the material cells inside the probe at `pose`, calling count(cell, owner) for deformable
-// ones. Returns false (and names the obstacle) at the first rigid cell.
+namespace {
+
+// One cell's visit: background is skipped, the first rigid cell is named and makes the result
+// invalid, and deformable cells go to count(cell, owner).
 template <class Count>
-bool DeformationCost::accumulate(const Pose& pose, int& rigid_obstacle, Count&& count) const {
-  const std::uint8_t* owners = model_.owners().values().data();
-  const std::uint8_t first_rigid = static_cast<std::uint8_t>(model_.object_count() + 1);
-  bool valid = true;
-  rasterizer_.rasterize(pose, cull_ ? &clearance_ : nullptr, [&](std::size_t cell) {
+auto material_visitor(const std::uint8_t* owners, std::uint8_t first_rigid, bool& valid,
+                      int& rigid_obstacle, Count& count) {
+  return [owners, first_rigid, &valid, &rigid_obstacle, &count](std::size_t cell) {
     const std::uint8_t owner = owners[cell];
     if (owner == 0) return;
     if (owner >= first_rigid) {
@@ -57,7 +57,20 @@ bool DeformationCost::accumulate(const Pose& pose, int& rigid_obstacle, Count&& 
       return;
     }
     count(cell, owner);
-  });
+  };
+}
+
+}  // namespace
+
+// Visits the material cells inside the probe at `pose`, calling count(cell, owner) for deformable
+// ones. Returns false (and names the obstacle) at the first rigid cell.
+template <class Count>
+bool DeformationCost::accumulate(const Pose& pose, int& rigid_obstacle, Count&& count) const {
+  bool valid = true;
+  rasterizer_.rasterize(pose, cull_ ? &clearance_ : nullptr,
+                        material_visitor(model_.owners().values().data(),
+                                         static_cast<std::uint8_t>(model_.object_count() + 1),
+                                         valid, rigid_obstacle, count));
   return valid;
 }
 
@@ -122,18 +135,12 @@ CostEvaluation DeformationCost::motion(const Pose& a, const Pose& b,
   std::fill_n(counts.begin(), model_.object_count() + 1, 0u);
   CostEvaluation out;
   const int steps = steps_between(a, b);
-  const std::uint8_t* owners = model_.owners().values().data();
-  const std::uint8_t first_rigid = static_cast<std::uint8_t>(model_.object_count() + 1);
-  auto visit_cell = [&](std::size_t cell) {
-    const std::uint8_t owner = owners[cell];
-    if (owner == 0) return;
-    if (owner >= first_rigid) {
-      if (out.valid) out.rigid_obstacle = owner - first_rigid;
-      out.valid = false;
-      return;
-    }
+  auto count_new = [&](std::size_t cell, std::uint8_t owner) {
     if (displaced.mark(cell)) ++counts[owner];
   };
+  auto visit_cell = material_visitor(model_.owners().values().data(),
+                                     static_cast<std::uint8_t>(model_.object_count() + 1),
+                                     out.valid, out.rigid_obstacle, count_new);
   // Consecutive steps overlap almost entirely. Rows along one grid axis keep the span of cells
   // already visited in this motion, so a step visits only the cells it adds to its row's span
   // (a step's cells outside the span, or all of them when they do not touch it). Every cell
@@ -143,7 +150,8 @@ CostEvaluation DeformationCost::motion(const Pose& a, const Pose& b,
   DisplacedVoxels::RowSpan* spans = nullptr;
   std::uint32_t stamp = 0;
   if (axis >= 0) std::tie(spans, stamp) = displaced.fresh_row_spans(axis);
-  const std::size_t row_count = static_cast<std::size_t>(model_.grid().dims()[(axis + 1) % 3]);
+  const std::size_t row_count =
+      axis < 0 ? 0 : static_cast<std::size_t>(model_.grid().dims()[(axis + 1) % 3]);
   auto visit_row = [&](std::size_t first, std::size_t stride, int j, int k, int i0, int i1) {
     auto cells = [&](int from, int to) {
       for (std::size_t c = first + static_cast<std::size_t>(from) * stride,
