@@ -1,6 +1,7 @@
 #include "learn_command.hpp"
 
 #include <tbb/global_control.h>
+#include <tbb/parallel_for.h>
 
 #include <algorithm>
 #include <chrono>
@@ -22,6 +23,8 @@
 #include "sensei/learning/demonstration_samples.hpp"
 #include "sensei/learning/path_sampler.hpp"
 #include "sensei/learning/recovery.hpp"
+#include "sensei/planning/planner.hpp"
+#include "sensei/planning/planning_model.hpp"
 
 namespace sensei::app {
 namespace {
@@ -71,6 +74,78 @@ void check_options(const LearnOptions& o) {
   for (double s : o.noise) {
     if (!(s >= 0.0) || !std::isfinite(s)) bad("--noise", "expected numbers >= 0");
   }
+  if (o.plan_rounds < 0) bad("--plan-rounds", "expected 0 or more");
+  if (o.plan_iterations < 1) bad("--plan-iterations", "expected at least 1");
+  if (!(o.plan_tolerance >= 0.0 && o.plan_tolerance < 1.0)) {
+    bad("--plan-tolerance", "expected a number in [0, 1)");
+  }
+  if (!(o.alternative_weight >= 0.0) || !std::isfinite(o.alternative_weight)) {
+    bad("--alternative-weight", "expected a finite number >= 0");
+  }
+}
+
+/// What one plan round found, for the document.
+struct PlanRound {
+  std::vector<double> sensitivities;  ///< planned with (scene order)
+  int plans = 0, solved = 0, cheaper = 0;
+  std::vector<double> plan_over_demo;  ///< per demonstration: S.V_plan / S.V_demo (0: unsolved)
+};
+
+double weighted(const std::vector<double>& s, const std::vector<double>& v) {
+  double c = 0.0;
+  for (std::size_t i = 0; i < s.size(); ++i) c += s[i] * v[i];
+  return c;
+}
+
+/// Recovery with plan rounds (LearnOptions::plan_rounds): `sets` gains the plans as
+/// alternatives; returns the final recovery and fills `rounds`.
+learning::RecoveryResult recover_with_plan_rounds(
+    const LearnOptions& options, const engine::Scene& scene, const engine::VoxelModel& model,
+    const engine::FeatureExtractor& extractor, const learning::RecoverySettings& settings,
+    const std::vector<engine::DemonstrationTask>& tasks,
+    const std::vector<std::pair<int, int>>& pairs, std::vector<learning::FeatureSet>& sets,
+    std::vector<PlanRound>& rounds, const std::function<void(const std::string&)>& progress) {
+  learning::RecoveryResult result = learning::recover(sets, scene.objects.size(), settings, pairs);
+  if (options.plan_rounds == 0) return result;
+  const engine::DeformationCost cost(model);
+  const planning::PlanningModel planning_model(cost);
+  for (int round = 1; round <= options.plan_rounds; ++round) {
+    PlanRound r;
+    for (const auto& value : result.sensitivities) {
+      r.sensitivities.push_back(value.value_or(options.upper));  // unidentifiable: cautious
+    }
+    std::vector<std::optional<std::vector<double>>> alternatives(tasks.size());
+    tbb::parallel_for(std::size_t{0}, tasks.size(), [&](std::size_t k) {
+      planning::PlanSettings ps;
+      ps.max_iterations = options.plan_iterations;
+      ps.time_limit = 1e6;  // iteration-capped, so the plan does not depend on the machine
+      ps.seed = static_cast<std::uint32_t>(options.seed + 1000003ull * round + k);
+      const planning::PlanResult plan =
+          planning::plan(planning_model, tasks[k], r.sensitivities, ps);
+      if (plan.status != planning::PlanStatus::kSolved) return;
+      const auto waypoints =
+          learning::resample_path(plan.path.poses, options.waypoints, half_length(scene));
+      const engine::PathFeatures f = extractor.extract(waypoints);
+      if (f.valid) alternatives[k] = f.features;
+    });
+    r.plans = static_cast<int>(tasks.size());
+    r.plan_over_demo.assign(tasks.size(), 0.0);
+    for (std::size_t k = 0; k < tasks.size(); ++k) {
+      if (!alternatives[k]) continue;
+      ++r.solved;
+      const double demo = weighted(r.sensitivities, sets[k].demo);
+      r.plan_over_demo[k] = demo > 0.0 ? weighted(r.sensitivities, *alternatives[k]) / demo : 0.0;
+      if (r.plan_over_demo[k] < 1.0 - options.plan_tolerance) ++r.cheaper;
+      sets[k].alternatives.push_back(*alternatives[k]);
+    }
+    progress("plan round " + std::to_string(round) + ": " + std::to_string(r.solved) + " of " +
+             std::to_string(r.plans) + " plans solved, " + std::to_string(r.cheaper) +
+             " cheaper than their demonstration under the values planned with");
+    rounds.push_back(r);
+    if (r.cheaper == 0) break;  // the values already make every demonstration (nearly) optimal
+    result = learning::recover(sets, scene.objects.size(), settings, pairs);
+  }
+  return result;
 }
 
 }  // namespace
@@ -88,6 +163,7 @@ json learn_sensitivities(const LearnOptions& options) {
   settings.start = options.start;
   settings.l1 = options.l1;
   settings.algorithm = options.algorithm;
+  settings.alternative_weight = options.alternative_weight;
   try {
     learning::check_settings(settings);
   } catch (const std::invalid_argument& e) {
@@ -128,6 +204,7 @@ json learn_sensitivities(const LearnOptions& options) {
   const engine::Scene scene = engine::load_scene(scene_file);
   const std::string hash = scene_hash(scene);
   std::vector<learning::DemonstrationPath> demos;
+  std::vector<engine::DemonstrationTask> tasks;
   std::vector<std::pair<int, int>> pairs;
   json demo_info = json::array();
   for (const auto& d : recordings) {
@@ -148,6 +225,7 @@ json learn_sensitivities(const LearnOptions& options) {
     path.pair_b = scene.object_index(task.pair.second);
     pairs.emplace_back(path.pair_a, path.pair_b);
     demos.push_back(std::move(path));
+    tasks.push_back(task);
     demo_info.push_back({{"file", d.file}, {"task", task.name}, {"steps", d.steps.size()}});
   }
   progress("scene " + scene.name + ", " + std::to_string(demos.size()) + " demonstrations, " +
@@ -183,9 +261,11 @@ json learn_sensitivities(const LearnOptions& options) {
 
   // Recovery.
   learning::RecoveryResult result;
+  std::vector<learning::FeatureSet> sets = learning::feature_sets(report);
+  std::vector<PlanRound> rounds;
   try {
-    result =
-        learning::recover(learning::feature_sets(report), scene.objects.size(), settings, pairs);
+    result = recover_with_plan_rounds(options, scene, model, *extractor, settings, tasks, pairs,
+                                      sets, rounds, progress);
   } catch (const std::invalid_argument& e) {
     throw InputError("--algorithm", "", e.what());
   }
@@ -212,7 +292,9 @@ json learn_sensitivities(const LearnOptions& options) {
                        {"min_sample_cost", m.min_sample_cost},
                        {"mean_sample_cost", m.mean_sample_cost},
                        {"margin", m.margin},
-                       {"cheaper_samples", m.cheaper_samples}});
+                       {"cheaper_samples", m.cheaper_samples},
+                       {"alternatives", m.alternatives},
+                       {"min_alternative_ratio", m.min_alternative_ratio}});
   }
   json preferences = json::array();
   for (const auto& p : result.preferences) {
@@ -233,6 +315,16 @@ json learn_sensitivities(const LearnOptions& options) {
     demo_info[k]["features"] = by_name(scene, report.demos[k].demo.features);
     demo_info[k]["redraws"] = report.demos[k].redraws;
     demo_info[k]["failed_samples"] = report.demos[k].failed;
+  }
+  json plan_rounds = json::array();
+  for (const auto& r : rounds) {
+    json ratios = json::object();
+    for (std::size_t k = 0; k < demos.size(); ++k) ratios[demos[k].name] = r.plan_over_demo[k];
+    plan_rounds.push_back({{"planned_with", by_name(scene, r.sensitivities)},
+                           {"plans", r.plans},
+                           {"solved", r.solved},
+                           {"cheaper", r.cheaper},
+                           {"plan_over_demonstration", ratios}});
   }
   json noise = json::object();
   for (std::size_t d = 0; d < dofs.size(); ++d) noise[dofs[d]] = sampler.stddev()[d];
@@ -259,6 +351,7 @@ json learn_sensitivities(const LearnOptions& options) {
             {"failed_samples", report.failed},
             {"paths_evaluated", report.paths_evaluated}}},
           {"warnings", report.warnings},
+          {"plan_rounds", plan_rounds},
           {"settings",
            {{"features", options.features},
             {"form", options.form},
@@ -269,7 +362,11 @@ json learn_sensitivities(const LearnOptions& options) {
             {"rounds", options.rounds},
             {"start", options.start},
             {"l1", options.l1},
-            {"algorithm", options.algorithm}}},
+            {"algorithm", options.algorithm},
+            {"plan_rounds", options.plan_rounds},
+            {"plan_iterations", options.plan_iterations},
+            {"plan_tolerance", options.plan_tolerance},
+            {"alternative_weight", options.alternative_weight}}},
           {"software_version", kVersion}};
 }
 
@@ -303,6 +400,22 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str();
   learn->add_option("--l1", o->l1, "L1 weight (loglik form only)")->capture_default_str();
   learn->add_option("--algorithm", o->algorithm, "NLopt gradient algorithm")->capture_default_str();
+  learn
+      ->add_option("--plan-rounds", o->plan_rounds,
+                   "Plan every demonstrated task with the learned values and learn again with the "
+                   "plans as alternatives the expert did not take, up to N times (0: off)")
+      ->capture_default_str();
+  learn->add_option("--plan-iterations", o->plan_iterations, "RRT* iterations per plan of a round")
+      ->capture_default_str();
+  learn
+      ->add_option("--plan-tolerance", o->plan_tolerance,
+                   "Stop the rounds once no plan is cheaper than its demonstration by more than "
+                   "this fraction")
+      ->capture_default_str();
+  learn
+      ->add_option("--alternative-weight", o->alternative_weight,
+                   "Weight of the penalty on demonstrations dearer than an alternative")
+      ->capture_default_str();
   learn->add_flag("--quiet", o->quiet, "No progress lines on stderr");
   learn->callback([o, &exit_code] {
     const json document = learn_sensitivities(*o);

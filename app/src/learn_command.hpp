@@ -26,7 +26,16 @@ struct LearnOptions {
   int rounds = 1;   ///< demonstration optimizer rounds
   double lower = 0.1, upper = 1000, start = 500, l1 = 0.0;
   std::string algorithm = "LD_MMA";
-  bool quiet = false;  ///< no progress lines
+  /// Plan rounds (beyond the seed; 0: off): after recovery, plan every demonstration's task with
+  /// RRT* under the recovered values, add each plan to its demonstration as an alternative the
+  /// expert did not take (learning/recovery.hpp), and recover again; stop early once no plan is
+  /// cheaper than its demonstration by more than `plan_tolerance` under the values it was planned
+  /// with.
+  int plan_rounds = 0;
+  unsigned plan_iterations = 1000;  ///< RRT* iterations per plan of a round (>= 1)
+  double plan_tolerance = 0.05;     ///< in [0, 1)
+  double alternative_weight = 1.0;  ///< the alternatives' penalty weight (>= 0)
+  bool quiet = false;               ///< no progress lines
 };
 
 /// Runs the whole learning pipeline and returns the document `sensei learn` writes (without

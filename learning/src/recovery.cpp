@@ -47,8 +47,10 @@ double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
   const double f = c->settings->form == RecoveryForm::kRatio
                        ? ratio_objective(*c->problem, s, grad ? &g : nullptr)
                        : loglik_objective(*c->problem, s, c->settings->l1, grad ? &g : nullptr);
+  const double penalty =
+      alternative_penalty(*c->problem, s, c->settings->alternative_weight, grad ? &g : nullptr);
   if (grad) std::copy(g.begin(), g.end(), grad);
-  return f;
+  return f + penalty;
 }
 
 }  // namespace
@@ -67,6 +69,9 @@ RecoveryProblem make_problem(const std::vector<FeatureSet>& sets, std::size_t ob
       for (double x : s) p.normalisation = std::max(p.normalisation, x);
     }
     for (double x : sets[k].demo) p.normalisation = std::max(p.normalisation, x);
+    for (const auto& a : sets[k].alternatives) {
+      check_features(a, object_count, "demonstration " + std::to_string(k) + " alternative");
+    }
   }
   // Keep the demonstrations that carry information.
   std::vector<int> kept;
@@ -113,6 +118,20 @@ RecoveryProblem make_problem(const std::vector<FeatureSet>& sets, std::size_t ob
     samples.reserve(sets[k].samples.size());
     for (const auto& s : sets[k].samples) samples.push_back(restrict(s));
     p.samples.push_back(std::move(samples));
+    std::vector<std::vector<double>> alternatives;
+    for (std::size_t a = 0; a < sets[k].alternatives.size(); ++a) {
+      std::vector<double> v = restrict(sets[k].alternatives[a]);
+      const std::string name =
+          "demonstration " + std::to_string(k) + " alternative " + std::to_string(a);
+      if (all_zero(v)) {
+        p.notes.push_back(name + " left out: it deforms nothing");
+      } else if (strictly_dominates(v, p.demo.back())) {
+        p.notes.push_back(name + " left out: it strictly dominates the demonstration");
+      } else {
+        alternatives.push_back(std::move(v));
+      }
+    }
+    p.alternatives.push_back(std::move(alternatives));
   }
   return p;
 }
@@ -174,6 +193,29 @@ double loglik_objective(const RecoveryProblem& problem, const std::vector<double
   return f;
 }
 
+double alternative_penalty(const RecoveryProblem& problem, const std::vector<double>& s,
+                           double weight, std::vector<double>* gradient) {
+  const std::size_t n = problem.objects.size();
+  double f = 0.0;
+  if (weight == 0.0) return f;
+  for (std::size_t k = 0; k < problem.alternatives.size(); ++k) {
+    const double num = dot(s, problem.demo[k]);
+    for (const auto& v : problem.alternatives[k]) {
+      const double den = dot(s, v);
+      const double excess = num / den - 1.0;
+      if (!(excess > 0.0)) continue;
+      f += weight * excess * excess;
+      if (gradient) {
+        const double scale = 2.0 * weight * excess / (den * den);
+        for (std::size_t i = 0; i < n; ++i) {
+          (*gradient)[i] += scale * (problem.demo[k][i] * den - num * v[i]);
+        }
+      }
+    }
+  }
+  return f;
+}
+
 void check_settings(const RecoverySettings& settings) {
   if (!(settings.lower > 0.0) || !(settings.upper > settings.lower) ||
       !std::isfinite(settings.upper)) {
@@ -181,6 +223,9 @@ void check_settings(const RecoverySettings& settings) {
   }
   if (!std::isfinite(settings.start)) throw std::invalid_argument("start must be finite");
   if (!(settings.l1 >= 0.0)) throw std::invalid_argument("l1 must be >= 0");
+  if (!(settings.alternative_weight >= 0.0) || !std::isfinite(settings.alternative_weight)) {
+    throw std::invalid_argument("alternative_weight must be finite and >= 0");
+  }
   if (settings.max_evaluations < 1) throw std::invalid_argument("max_evaluations must be >= 1");
   const nlopt_algorithm algorithm = nlopt_algorithm_from_string(settings.algorithm.c_str());
   if (static_cast<int>(algorithm) < 0 || settings.algorithm.rfind("LD_", 0) != 0) {
@@ -275,6 +320,19 @@ RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_c
     if (sets[k].samples.empty()) m.min_sample_cost = 0.0;
     m.mean_sample_cost = sets[k].samples.empty() ? 0.0 : total / sets[k].samples.size();
     m.margin = m.min_sample_cost - m.demo_cost;
+    if (m.used) {
+      const auto& alternatives = problem.alternatives[next_kept - 1];
+      const auto& demo = problem.demo[next_kept - 1];
+      std::vector<double> kept_s(problem.objects.size());
+      for (std::size_t j = 0; j < problem.objects.size(); ++j) {
+        kept_s[j] = full[problem.objects[j]];
+      }
+      m.alternatives = static_cast<int>(alternatives.size());
+      double lowest = std::numeric_limits<double>::infinity();
+      for (const auto& v : alternatives)
+        lowest = std::min(lowest, dot(kept_s, v) / dot(kept_s, demo));
+      m.min_alternative_ratio = alternatives.empty() ? 0.0 : lowest;
+    }
     result.margins.push_back(m);
   }
 

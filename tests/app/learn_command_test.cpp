@@ -76,6 +76,43 @@ TEST(LearnCommand, Cube6DemonstrationsRankLBelowMBelowHWithIdenticalFilesForAnyT
   EXPECT_NE(slurp(other), slurp(one));
 }
 
+TEST(LearnCommand, PlanRoundsAddEachTasksPlanAsAnAlternativeWithIdenticalFilesForAnyThreadCount) {
+  const std::string demos = demo("cube6-L1-M1") + " " + demo("cube6-M1-H1");
+  const std::string one = scratch() + "/rounds1.json", two = scratch() + "/rounds2.json";
+  const std::string flags =
+      " --samples 20 --plan-rounds 2 --plan-iterations 150 --plan-tolerance 0";
+  const RunResult r1 = run("learn " + demos + flags + " --threads 1 --out " + one);
+  ASSERT_EQ(r1.exit_code, 0) << r1.err;
+  EXPECT_NE(r1.err.find("plan round 1: "), std::string::npos) << r1.err;
+  ASSERT_EQ(run("learn " + demos + flags + " --threads 2 --quiet --out " + two).exit_code, 0);
+  EXPECT_EQ(slurp(one), slurp(two));
+
+  const auto j = nlohmann::json::parse(slurp(one));
+  ASSERT_GE(j["plan_rounds"].size(), 1u);
+  ASSERT_LE(j["plan_rounds"].size(), 2u);
+  const auto& first = j["plan_rounds"][0];
+  EXPECT_EQ(first["plans"], 2);
+  EXPECT_EQ(first["solved"], 2) << first.dump();
+  // The first round plans with the values of Eq. 1 alone; an object no path touches plans at
+  // the upper bound.
+  EXPECT_EQ(first["planned_with"]["H2"], 1000.0);
+  int alternatives = 0;
+  for (const auto& m : j["margins"]) alternatives += m["alternatives"].get<int>();
+  EXPECT_GE(alternatives, 1) << j["margins"].dump();
+  EXPECT_EQ(j["settings"]["plan_rounds"], 2);
+  const auto& s = j["sensitivities"];
+  EXPECT_LT(s["L1"].get<double>(), s["M1"].get<double>());
+  EXPECT_LT(s["M1"].get<double>(), s["H1"].get<double>());
+
+  const std::string never = scratch() + "/rounds-never.json";
+  EXPECT_EQ(run("learn " + demos + " --plan-rounds -1 --out " + never).exit_code, 3);
+  const RunResult tolerance = run("learn " + demos + " --plan-tolerance 1 --out " + never);
+  EXPECT_EQ(tolerance.exit_code, 3);
+  EXPECT_NE(tolerance.err.find("--plan-tolerance"), std::string::npos) << tolerance.err;
+  EXPECT_EQ(run("learn " + demos + " --alternative-weight -2 --out " + never).exit_code, 3);
+  EXPECT_FALSE(std::filesystem::exists(never));
+}
+
 TEST(LearnCommand, BadOptionsAndInputsAreReportedNotCrashed) {
   const std::string d = demo("cube6-L1-M1"), out = scratch() + "/never.json";
   const RunResult form = run("learn " + d + " --form bogus --out " + out);

@@ -244,5 +244,94 @@ TEST(Recovery, BadSettingsAndFeaturesAreRejected) {
   EXPECT_THROW(recover(negative, 2, RecoverySettings{}), std::invalid_argument);
 }
 
+// One demonstration of a pair (A, B) that leans into A but still deforms some B, with local
+// samples that deform more B: Eq. 1 alone then drives S_B / S_A to the bounds' ratio. The far
+// alternative (much more A for a little less B) was not taken, which caps S_B / S_A at about
+// (1452 - 280) / (46 - 21) = 46.9.
+FeatureSet leaning_demo(std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  FeatureSet set;
+  set.demo = {280.0, 46.0};
+  for (int l = 0; l < 100; ++l)
+    set.samples.push_back({260.0 + 40.0 * u(rng), 46.0 + 40.0 * u(rng)});
+  return set;
+}
+
+TEST(Recovery, AnAlternativeTheExpertDidNotTakeBoundsTheRatioItWouldContradict) {
+  const FeatureSet alone = leaning_demo(1);
+  const RecoveryResult free_ratio = recover({alone}, 2, RecoverySettings{});
+  ASSERT_TRUE(free_ratio.sensitivities[0] && free_ratio.sensitivities[1]);
+  EXPECT_GT(*free_ratio.sensitivities[1] / *free_ratio.sensitivities[0], 1000.0);
+
+  FeatureSet with = alone;
+  with.alternatives.push_back({1452.0, 21.0});
+  const RecoveryResult r = recover({with}, 2, RecoverySettings{});
+  ASSERT_TRUE(r.sensitivities[0] && r.sensitivities[1]);
+  const double ratio = *r.sensitivities[1] / *r.sensitivities[0];
+  EXPECT_GT(ratio, 1.0);         // still B above A
+  EXPECT_LT(ratio, 46.9 * 1.2);  // the alternative's cap, softly
+  ASSERT_EQ(r.margins.size(), 1u);
+  EXPECT_EQ(r.margins[0].alternatives, 1);
+  EXPECT_GT(r.margins[0].min_alternative_ratio, 0.9);
+  // The log-likelihood form's terms are larger, so the same weight binds less, but it binds.
+  RecoverySettings loglik;
+  loglik.form = RecoveryForm::kLogLikelihood;
+  const RecoveryResult free_loglik = recover({alone}, 2, loglik);
+  const RecoveryResult bound_loglik = recover({with}, 2, loglik);
+  EXPECT_LT(*bound_loglik.sensitivities[1] / *bound_loglik.sensitivities[0],
+            0.5 * *free_loglik.sensitivities[1] / *free_loglik.sensitivities[0]);
+  // At weight 0 the alternative changes nothing.
+  RecoverySettings off;
+  off.alternative_weight = 0.0;
+  const RecoveryResult r0 = recover({with}, 2, off);
+  EXPECT_DOUBLE_EQ(*r0.sensitivities[1], *free_ratio.sensitivities[1]);
+  EXPECT_DOUBLE_EQ(*r0.sensitivities[0], *free_ratio.sensitivities[0]);
+}
+
+TEST(Recovery, AlternativesThatDominateOrDeformNothingAreLeftOutWithANote) {
+  FeatureSet set = leaning_demo(2);
+  set.alternatives = {{100.0, 20.0}, {0.0, 0.0}, {400.0, 30.0}};
+  const RecoveryProblem problem = make_problem({set}, 2);
+  ASSERT_EQ(problem.alternatives.size(), 1u);
+  EXPECT_EQ(problem.alternatives[0].size(), 1u);  // only {400, 30}
+  int notes = 0;
+  for (const auto& note : problem.notes) {
+    notes += note.find("alternative") != std::string::npos;
+  }
+  EXPECT_EQ(notes, 2);
+  set.alternatives = {{1.0, -1.0}};
+  EXPECT_THROW(make_problem({set}, 2), std::invalid_argument);
+  RecoverySettings bad;
+  bad.alternative_weight = -1.0;
+  EXPECT_THROW(check_settings(bad), std::invalid_argument);
+}
+
+TEST(Recovery, TheAlternativesPenaltyGradientMatchesFiniteDifferences) {
+  auto sets = optimal_demos({0.2, 0.4, 0.8, 1.6}, kChain, 5);
+  for (auto& set : sets) {
+    std::vector<double> far = set.demo;
+    far[0] *= 6.0;
+    far[3] = 0.0;
+    if (!strictly_dominates(far, set.demo)) set.alternatives.push_back(far);
+    set.alternatives.push_back({0.1, 0.1, 0.1, 0.1});
+  }
+  const RecoveryProblem problem = make_problem(sets, 4);
+  const std::vector<double> s = {3.0, 0.7, 12.0, 5.5};
+  std::vector<double> g(4, 0.0);
+  const double f = alternative_penalty(problem, s, 2.0, &g);
+  EXPECT_GT(f, 0.0);
+  for (int i = 0; i < 4; ++i) {
+    const double h = 1e-6 * s[i];
+    std::vector<double> up = s, down = s;
+    up[i] += h;
+    down[i] -= h;
+    const double fd = (alternative_penalty(problem, up, 2.0, nullptr) -
+                       alternative_penalty(problem, down, 2.0, nullptr)) /
+                      (2 * h);
+    EXPECT_NEAR(g[i], fd, 1e-6 * std::max(1.0, std::abs(fd))) << "i " << i;
+  }
+}
+
 }  // namespace
 }  // namespace sensei::learning

@@ -31,6 +31,10 @@ struct DemonstrationPath {
 struct FeatureSet {
   std::vector<double> demo;                  ///< V_k, one value per object
   std::vector<std::vector<double>> samples;  ///< V_kl, l = 0 .. L-1
+  /// Far-off paths for the same task that the expert did not take (for example the planner's
+  /// best under an earlier estimate of S), V_ka. Not samples: recovery asks that the
+  /// demonstration be no dearer than each of them (recovery.hpp, "alternatives"). Usually empty.
+  std::vector<std::vector<double>> alternatives;
 };
 
 /// True when `a` strictly dominates `b` (seed Sec. 4.1): every feature of a is no larger than

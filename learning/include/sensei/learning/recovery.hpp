@@ -16,6 +16,16 @@
 ///   P_k = exp(-S.V_k) / (exp(-S.V_k) + sum_l exp(-S.V_kl)) (the demonstration is one of the
 ///   alternatives, so P_k <= 1 and the objective is bounded below).
 /// Both over the box [lower, upper]^n from S = start.
+///
+/// Alternatives (FeatureSet::alternatives; beyond the seed). The samples of Eq. 1 are small
+/// perturbations of each demonstration, so they never show the far-off trade an optimal plan can
+/// make (lean much deeper into one object to spare a little of another), and nothing bounds a
+/// ratio such as S_H / S_M from above. An alternative a of demonstration k adds the soft
+/// constraint "the demonstration is no dearer than a": the penalty
+///   alternative_weight * max(0, S.V_k / S.V_ka - 1)^2
+/// to either form. It is scale-free, as Eq. 1 is. An alternative that deforms no object more than
+/// the demonstration and some less (it strictly dominates the demonstration, so no S can prefer
+/// the demonstration) or deforms nothing is left out with a note.
 
 #include <optional>
 #include <string>
@@ -38,6 +48,10 @@ struct RecoverySettings {
   double upper = 1000;  ///< upper bound (> lower)
   double start = 500;   ///< initial S of every object (clamped into the bounds)
   double l1 = 0.0;      ///< loglik only: L1 weight on S (PIIRL's regulariser), >= 0
+  /// Weight of the alternatives' penalty, >= 0 (see above). At 1, a demonstration 10 % dearer
+  /// than an alternative costs 0.01, about one demonstration's term of the ratio form with 100
+  /// samples.
+  double alternative_weight = 1.0;
   /// An NLopt gradient algorithm: LD_MMA (default), LD_LBFGS, LD_SLSQP. On cube6 demonstrations
   /// that barely deform anything, LD_SLSQP stopped after 17 evaluations far from the minimum
   /// (objective 16x the others'), so it is not the default.
@@ -58,7 +72,9 @@ struct RecoveryProblem {
   std::vector<int> demos;                 ///< indices of the demonstrations kept
   std::vector<std::vector<double>> demo;  ///< per kept demo: V_k over `objects`
   std::vector<std::vector<std::vector<double>>> samples;  ///< per kept demo: V_kl over `objects`
-  std::vector<std::string> notes;                         ///< why demonstrations were dropped, etc.
+  /// per kept demo: its usable alternatives V_ka over `objects`
+  std::vector<std::vector<std::vector<double>>> alternatives;
+  std::vector<std::string> notes;  ///< why demonstrations were dropped, etc.
 };
 
 /// Normalises and filters `sets` (features for `object_count` objects each).
@@ -72,6 +88,10 @@ double ratio_objective(const RecoveryProblem& problem, const std::vector<double>
 /// The loglik objective at `s`, with L1 weight `l1`; fills `gradient` when non-null.
 double loglik_objective(const RecoveryProblem& problem, const std::vector<double>& s, double l1,
                         std::vector<double>* gradient);
+/// The alternatives' penalty at `s` with `weight`; adds its gradient to `gradient` when non-null
+/// (which must then hold one value per problem object).
+double alternative_penalty(const RecoveryProblem& problem, const std::vector<double>& s,
+                           double weight, std::vector<double>* gradient);
 
 /// \brief Per demonstration, under the recovered S and normalised features.
 struct DemoMargin {
@@ -84,6 +104,10 @@ struct DemoMargin {
   double mean_sample_cost = 0.0;
   double margin = 0.0;      ///< min_sample_cost - demo_cost: > 0 when the demo beats all
   int cheaper_samples = 0;  ///< samples with S.V_kl < S.V_k
+  int alternatives = 0;     ///< usable alternatives compared against
+  /// min_a S.V_ka / S.V_k over the usable alternatives (< 1: an alternative is cheaper under the
+  /// recovered S); 0 when there are none
+  double min_alternative_ratio = 0.0;
 };
 
 /// \brief A preference a demonstration shows between its task's two objects (seed Sec. 4.2:
