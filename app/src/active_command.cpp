@@ -316,6 +316,7 @@ json run_active_learning(const ActiveOptions& o) {
   learn.samples = o.samples;
   learn.features = o.features;
   learn.seed = o.seed;
+  learn.plan_rounds = o.plan_rounds;
   const std::string sens_file = (dir / "sensitivities.json").string();
   try {
     const json learned = learn_sensitivities(learn);
@@ -363,6 +364,7 @@ json run_active_learning(const ActiveOptions& o) {
                           {"plan_plateau", o.plan_plateau},
                           {"oracle_restarts", o.oracle_restarts},
                           {"refine", o.refine},
+                          {"plan_rounds", o.plan_rounds},
                           {"oracle_noise", o.oracle_noise},
                           {"oracle_margin", o.oracle_margin},
                           {"tie_relative", o.relative_tie},
@@ -520,6 +522,12 @@ void add_active_command(CLI::App& parent, int& exit_code) {
       ->add_option("--refine", o->refine,
                    "Oracle: local moves refining each plan after RRT* (0: off)")
       ->capture_default_str();
+  active
+      ->add_option("--plan-rounds", o->plan_rounds,
+                   "Learning: plan every demonstrated task with the learned values and learn again "
+                   "with the plans as alternatives, up to N times (0: off; sensei learn)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   active
       ->add_option("--oracle-noise", o->oracle_noise,
                    "Oracle: log-normal noise on the truth it plans under (imperfect expert)")

@@ -65,6 +65,7 @@ struct ExperimentOptions {
   double offset = 0.01;                // generalize: target offset (m)
   double plan_margin = 0.0;            // plans: probe margin (m; < 0 one voxel; 0: the true probe)
   unsigned refine = 0;                 // plans and the oracle: refinement moves (0: off)
+  int plan_rounds = 0;                 // learning: plan rounds (LearnOptions::plan_rounds)
   std::vector<std::string> scenarios;  // generalize: the scenarios to plan (empty: all)
   bool time_given = false;             // --time on the command line (active's default differs)
 };
@@ -1859,6 +1860,11 @@ int run_experiment(const ExperimentOptions& o) {
   if (o.samples < 1) throw CLI::ValidationError("--samples", "expected at least 1");
   if (!std::isfinite(o.plan_margin))
     throw CLI::ValidationError("--plan-margin", "expected a number of metres");
+  if (o.plan_rounds < 0) throw CLI::ValidationError("--plan-rounds", "expected 0 or more");
+  if (o.plan_rounds > 0 && (!o.sensitivities.empty() || o.name == "active"))
+    throw CLI::ValidationError("--plan-rounds",
+                               "learns the sensitivities, so it takes neither --sensitivities nor "
+                               "the active experiment");
   const Shard shard = parse_shard(o.shard);
   if (o.name == "active") return run_active_experiment(o, shard);
   if (o.name == "generalize" && !(o.offset > 0.0))
@@ -1898,7 +1904,7 @@ int run_experiment(const ExperimentOptions& o) {
   json notes = json::array();
   std::vector<double> s_hat;
   std::string source;
-  if (!o.sensitivities.empty() || !o.from_active.empty()) {
+  if (!o.sensitivities.empty() || (!o.from_active.empty() && o.plan_rounds == 0)) {
     const std::string file = !o.sensitivities.empty()
                                  ? o.sensitivities
                                  : (fs::path(o.from_active) / "sensitivities.json").string();
@@ -1944,6 +1950,7 @@ int run_experiment(const ExperimentOptions& o) {
     lo.lower = lower;
     lo.upper = upper;
     lo.start = start;
+    lo.plan_rounds = o.plan_rounds;
     const json learned = learn_sensitivities(lo);
     write_json(dir / "sensitivities.json", learned);
     std::vector<std::optional<double>> values;
@@ -1953,7 +1960,10 @@ int run_experiment(const ExperimentOptions& o) {
                            : std::nullopt);
     }
     s_hat = planning_values(values, scene, upper, notes);
-    source = "learned from the bundled scripted demonstrations, sensitivities.json";
+    source = std::string("learned from the ") +
+             (active_doc.is_null() ? "bundled scripted" : "active run's") + " demonstrations" +
+             (o.plan_rounds > 0 ? " with --plan-rounds " + std::to_string(o.plan_rounds) : "") +
+             ", sensitivities.json";
   }
 
   progress("building the voxel model of " + scene.name);
@@ -1972,6 +1982,7 @@ int run_experiment(const ExperimentOptions& o) {
   header["settings"] = {{"trials", o.trials}, {"time_s", o.time},    {"iterations", o.iterations},
                         {"seed", o.seed},     {"tasks", task_names}, {"samples", o.samples}};
   header["settings"]["plan_margin_m"] = margin_model.margin();
+  header["settings"]["plan_rounds"] = o.plan_rounds;
   header["settings"]["refine"] = o.refine;
   header["shard"] = {{"index", shard.index}, {"count", shard.count}};
   header["sensitivities_source"] = source;
@@ -2229,6 +2240,10 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
                 "task stems (NN-A-B) or task names")
       ->delimiter(',');
   e->add_option("--samples", o->samples, "Samples per demonstration when learning")
+      ->capture_default_str();
+  e->add_option("--plan-rounds", o->plan_rounds,
+                "table1, generalize, planar: learn the sensitivities (with --from-active: again, "
+                "from its demonstrations) with this many plan rounds (sensei learn --plan-rounds)")
       ->capture_default_str();
   e->add_flag("!--no-pictures", o->pictures, "No side-by-side pictures in compare/");
   e->add_flag("--videos", o->videos,

@@ -134,6 +134,7 @@ int run_pipeline(const PipelineOptions& o) {
   ao.plan_plateau = o.plan_plateau;
   ao.oracle_restarts = o.oracle_restarts;
   ao.refine = o.refine;
+  ao.plan_rounds = o.plan_rounds;
   ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";
   auto t0 = Clock::now();
   const json active = run_active_learning(ao);
@@ -441,6 +442,7 @@ int run_pipeline(const PipelineOptions& o) {
                           {"plan_plateau", o.plan_plateau},
                           {"oracle_restarts", o.oracle_restarts},
                           {"refine", o.refine},
+                          {"plan_rounds", o.plan_rounds},
                           {"scene", o.scene},
                           {"plan_time", o.plan_time},
                           {"samples", o.samples},
@@ -558,6 +560,11 @@ void add_pipeline_command(CLI::App& parent, int& exit_code) {
       ->check(finite_metres());
   c->add_option("--refine", o->refine,
                 "Plans and the oracle: local moves refining each path after RRT* (0: off)")
+      ->capture_default_str()
+      ->check(whole_number(0));
+  c->add_option("--plan-rounds", o->plan_rounds,
+                "Learning: plan every demonstrated task with the learned values and learn again "
+                "with the plans as alternatives, up to N times (0: off; sensei learn)")
       ->capture_default_str()
       ->check(whole_number(0));
   c->add_option("--threads", o->threads, "Plans at once (0: one per core); the same plans on any")

@@ -28,7 +28,8 @@ struct PipelineOptions {
   /// default: the true probe). The plans are always evaluated with the true probe.
   double plan_margin = 0.0;
   unsigned refine = 0;  ///< plans and the oracle: refinement moves after RRT* (0: off)
-  int threads = 0;        ///< plans at once (0: one per core); the plans are the same
+  int plan_rounds = 0;  ///< learning: plan rounds (LearnOptions::plan_rounds, >= 0)
+  int threads = 0;      ///< plans at once (0: one per core); the plans are the same
   /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
   /// many voxel volumes (scene voxel_size^3) in total.
   double min_voxels = 0.5;

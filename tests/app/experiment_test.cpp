@@ -245,7 +245,8 @@ void set_up() {
   first_task_ = fs::path(active["questions"][0]["demo"].get<std::string>()).stem().string();
   generalize_ = scratch() + "/gen";
   const std::string gen = "experiment generalize --from-active '" + all_ + "/trials/0' --tasks " +
-                          first_task_ + " --trials 2 --time 120 --iterations 250 --seed 4";
+                          first_task_ +
+                          " --trials 2 --time 120 --iterations 250 --seed 4 --plan-rounds 1";
   ASSERT_NO_FATAL_FAILURE(run_whole_and_two_shards(gen, generalize_, " --no-pictures",
                                                    generalize_ + "-merged", "-s1", "-s0"));
 }
@@ -388,6 +389,14 @@ void GeneralizeTablesPicturesAndShards() {
   EXPECT_EQ(header["variants"][1]["id"], "uniform");
   EXPECT_EQ(header["settings"]["plan_margin_m"].get<double>(), 0.0);  // the true probe
   ASSERT_EQ(t["rows"].size(), 5u);                                    // one task x 5 scenarios
+  // --plan-rounds learns again from the run's demonstration, with one plan round.
+  EXPECT_EQ(header["settings"]["plan_rounds"], 1);
+  EXPECT_NE(header["sensitivities_source"].get<std::string>().find("with --plan-rounds 1"),
+            std::string::npos)
+      << header["sensitivities_source"];
+  const json learned = json::parse(slurp(fs::path(generalize_) / "sensitivities.json"));
+  ASSERT_EQ(learned["plan_rounds"].size(), 1u);
+  EXPECT_EQ(learned["plan_rounds"][0]["plans"], 1);
   int available = 0;
   for (const auto& row : t["rows"]) {
     EXPECT_EQ(row["task"], first_task_);
@@ -507,6 +516,11 @@ TEST(Experiment, BadArgumentsExitWithUsageOrInputCodes) {
   EXPECT_EQ(run("experiment table1 --shard 2/2 --out '" + scratch() + "/s'").exit_code, 2);
   EXPECT_EQ(run("experiment table1 --trials 0 --out '" + scratch() + "/s'").exit_code, 2);
   EXPECT_EQ(run("experiment table1").exit_code, 2);
+  const RunResult rounds =
+      run("experiment table1 --sensitivities truth --plan-rounds 2 --out '" + scratch() + "/r'");
+  EXPECT_EQ(rounds.exit_code, 2);
+  EXPECT_NE(rounds.err.find("--plan-rounds"), std::string::npos) << rounds.err;
+  EXPECT_EQ(run("experiment active --plan-rounds 1 --out '" + scratch() + "/r2'").exit_code, 2);
   EXPECT_EQ(
       run("experiment table1 --tasks nosuch --sensitivities truth --out '" + scratch() + "/t'")
           .exit_code,
