@@ -22,6 +22,12 @@ add_library(sensei_app_lib
   src/active_command.cpp
   src/compare_command.cpp
   src/experiment_command.cpp
+  src/experiment_support.cpp
+  src/experiment_tables.cpp
+  src/experiment_plots.cpp
+  src/experiment_outputs.cpp
+  src/generalize_experiment.cpp
+  src/active_experiment.cpp
   src/pipeline_command.cpp
 )
 target_include_directories(sensei_app_lib
