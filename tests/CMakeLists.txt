@@ -10,18 +10,25 @@ set(SENSEI_TEST_DATA_DEFS
   SENSEI_BUILD_DIR="${PROJECT_BINARY_DIR}"
   SENSEI_CMAKE_COMMAND="${CMAKE_COMMAND}")
 
+# LABEL: unit (libraries called in-process; `ctest -L unit` is the quick answer), integration
+# (runs the `sensei` binary or a window, seconds each), slow (whole pipelines and experiments,
+# minutes). The fuzzers below are labelled fuzz.
 function(sensei_test name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_LABEL)
+    message(FATAL_ERROR "sensei_test(${name}): LABEL unit, integration or slow is required")
+  endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ${SENSEI_TEST_DATA_DEFS})
   # LSAN_OPTIONS matters only in `./run.sh test asan`: it names Mesa's own process-lifetime
   # allocations (tests/lsan.supp), nothing of Sensei's.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
-    PROPERTIES ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+    PROPERTIES LABELS ${ARG_LABEL}
+               ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
 endfunction()
 
-sensei_test(engine_tests
+sensei_test(engine_tests LABEL unit
   SOURCES
     engine/scene_loader_test.cpp
     engine/mesh_test.cpp
@@ -43,7 +50,7 @@ sensei_test(engine_tests
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
 
-sensei_test(learning_tests
+sensei_test(learning_tests LABEL unit
   SOURCES
     learning/smooth_noise_test.cpp
     learning/path_sampler_test.cpp
@@ -52,34 +59,34 @@ sensei_test(learning_tests
     engine/test_scenes.cpp
   LIBS sensei::learning TBB::tbb)
 # Active learning: Algorithm 1 and Algorithm 2.
-sensei_test(learning_active_tests
+sensei_test(learning_active_tests LABEL unit
   SOURCES
     learning/preference_graph_test.cpp
     learning/task_generation_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::learning)
-sensei_test(planning_tests SOURCES planning/topology_test.cpp planning/incremental_topology_test.cpp
+sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp planning/incremental_topology_test.cpp
   planning/planner_test.cpp planning/path_refinement_test.cpp planning/planner_benchmark_test.cpp
   engine/test_scenes.cpp
   LIBS sensei::planning)
-sensei_test(app_tests SOURCES app/cli_test.cpp app/input_device_test.cpp app/learn_command_test.cpp
+sensei_test(app_tests LABEL integration SOURCES app/cli_test.cpp app/input_device_test.cpp app/learn_command_test.cpp
   app/plan_command_test.cpp app/compare_behaviour_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
-sensei_test(app_demos_tests SOURCES app/demos_test.cpp LIBS nlohmann_json::nlohmann_json)
+sensei_test(app_demos_tests LABEL integration SOURCES app/demos_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_demos_tests sensei)
 # Active learning with the experts; ActiveCommandLong.* runs `sensei active` on cube6 (minutes).
-sensei_test(app_active_tests SOURCES app/active_test.cpp LIBS sensei_app_lib nlohmann_json::nlohmann_json)
+sensei_test(app_active_tests LABEL slow SOURCES app/active_test.cpp LIBS sensei_app_lib nlohmann_json::nlohmann_json)
 add_dependencies(app_active_tests sensei)
 # `sensei experiment` and `sensei compare`: runs the binary on short budgets.
-sensei_test(app_experiment_tests SOURCES app/experiment_test.cpp LIBS nlohmann_json::nlohmann_json)
+sensei_test(app_experiment_tests LABEL slow SOURCES app/experiment_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_experiment_tests sensei)
 # `sensei demo`: one run of the whole pipeline on small budgets.
-sensei_test(app_pipeline_tests SOURCES app/pipeline_test.cpp engine/test_scenes.cpp
+sensei_test(app_pipeline_tests LABEL slow SOURCES app/pipeline_test.cpp engine/test_scenes.cpp
   LIBS sensei::engine nlohmann_json::nlohmann_json)
 add_dependencies(app_pipeline_tests sensei)
 # Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
-sensei_test(app_kill_tests SOURCES app/kill_test.cpp LIBS sensei_app_lib)
+sensei_test(app_kill_tests LABEL integration SOURCES app/kill_test.cpp LIBS sensei_app_lib)
 
 # libFuzzer targets, one per parser (recording, task, input script): when clang is installed, the
 # `fuzz_build` test builds the instrumented configuration in <build>/fuzz, then each target runs
@@ -102,7 +109,7 @@ if(SENSEI_CLANGXX)
 else()
   message(STATUS "clang++ not found: the libFuzzer tests are not run")
 endif()
-sensei_test(app_task_tests SOURCES app/task_commands_test.cpp LIBS nlohmann_json::nlohmann_json)
+sensei_test(app_task_tests LABEL integration SOURCES app/task_commands_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_task_tests sensei)
 
 add_subdirectory(bench)
@@ -111,7 +118,7 @@ add_subdirectory(bench)
 find_package(X11 REQUIRED)
 add_executable(x11_grab app/x11_grab.cpp)
 target_link_libraries(x11_grab PRIVATE X11::X11 opencv_core opencv_imgcodecs)
-sensei_test(live_tests SOURCES app/live_test.cpp app/input_config_test.cpp
+sensei_test(live_tests LABEL integration SOURCES app/live_test.cpp app/input_config_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json SDL2::SDL2)
 target_compile_definitions(live_tests PRIVATE X11_GRAB_BINARY="$<TARGET_FILE:x11_grab>")
 add_dependencies(live_tests sensei x11_grab)

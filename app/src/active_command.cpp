@@ -31,6 +31,7 @@
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/learning/preference_graph.hpp"
 #include "sensei/learning/task_generation.hpp"
+#include "wall_clock.hpp"
 
 namespace sensei::app {
 namespace {
@@ -38,14 +39,9 @@ namespace {
 namespace fs = std::filesystem;
 using engine::InputError;
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
 
 // Task draws per try before a pair is given up (each draw is Algorithm 2 with its own seed).
 constexpr int kTaskDraws = 3;
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 std::string two_digits(int k) {
   char b[16];

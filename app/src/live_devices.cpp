@@ -17,17 +17,13 @@
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
+#include "wall_clock.hpp"
 
 namespace sensei::app {
 namespace {
 
 using engine::InputError;
-using Clock = std::chrono::steady_clock;
 using Deflection = std::array<double, 6>;
-
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 double dead(double v, double zone) {
   v = std::clamp(v, -1.0, 1.0);

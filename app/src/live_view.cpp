@@ -13,16 +13,12 @@
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
+#include "wall_clock.hpp"
 
 namespace sensei::app {
 namespace {
 
 using engine::InputError;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t) {
-  return std::chrono::duration<double>(Clock::now() - t).count();
-}
 
 std::string format(const char* pattern, double a, double b = 0, double c = 0) {
   char text[160];

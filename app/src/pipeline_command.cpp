@@ -32,6 +32,7 @@
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/planning/planner.hpp"
+#include "wall_clock.hpp"
 
 namespace sensei::app {
 namespace {
@@ -39,13 +40,8 @@ namespace {
 namespace fs = std::filesystem;
 using engine::InputError;
 using nlohmann::json;
-using Clock = std::chrono::steady_clock;
 
 const char* const kPrefix = "sensei demo";
-
-double seconds_since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
 
 std::string num(double v, const char* format = "%.4g") {
   char b[64];

@@ -66,10 +66,16 @@ void expect_closed_seams(const Scene& scene, const Eigen::Vector3d& outer_half) 
       const double va = e.features[pair.a] / voxel, vb = e.features[pair.b] / voxel;
       EXPECT_GE(va + vb, 50.0) << name << " lean " << lean;
       // Leaning towards a moves material onto a (until the probe is wholly inside a).
-      if (lean <= 1.0) EXPECT_GE(va, previous_a - 1.0) << name << " lean " << lean;
+      if (lean <= 1.0) {
+        EXPECT_GE(va, previous_a - 1.0) << name << " lean " << lean;
+      }
       previous_a = va;
-      if (lean <= -1.0) EXPECT_LT(va, 0.1 * vb) << name << " lean " << lean;
-      if (lean >= 1.0) EXPECT_LT(vb, 0.1 * va) << name << " lean " << lean;
+      if (lean <= -1.0) {
+        EXPECT_LT(va, 0.1 * vb) << name << " lean " << lean;
+      }
+      if (lean >= 1.0) {
+        EXPECT_LT(vb, 0.1 * va) << name << " lean " << lean;
+      }
     }
   }
 }

@@ -139,7 +139,9 @@ TEST(PlannerBenchmark, EveryConfigurationTaskAndSeedRunsAndTheOmplLogLinesUp) {
     for (int r = 0; r < 3; ++r) {
       const std::string& samples = l[i++];
       // Every sample is "time,cost," ended by ';'.
-      if (!samples.empty()) EXPECT_EQ(samples.back(), ';') << samples;
+      if (!samples.empty()) {
+        EXPECT_EQ(samples.back(), ';') << samples;
+      }
     }
     EXPECT_EQ(l[i++], ".");
   }
