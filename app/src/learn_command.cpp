@@ -148,13 +148,9 @@ learning::RecoveryResult recover_with_plan_rounds(
   return result;
 }
 
-}  // namespace
-
-json learn_sensitivities(const LearnOptions& options) {
-  check_options(options);
-  auto progress = [&](const std::string& line) {
-    if (!options.quiet) std::cerr << "sensei learn: " << line << "\n" << std::flush;
-  };
+// Recovery settings from the options (InputError naming the flag when they are out of range),
+// after checking that the feature extractor exists.
+learning::RecoverySettings recovery_settings(const LearnOptions& options) {
   learning::RecoverySettings settings;
   settings.form = options.form == "ratio" ? learning::RecoveryForm::kRatio
                                           : learning::RecoveryForm::kLogLikelihood;
@@ -177,14 +173,14 @@ json learn_sensitivities(const LearnOptions& options) {
         "--features", "",
         "unknown feature extractor \"" + options.features + "\" (this build has: " + known + ")");
   }
-  std::optional<tbb::global_control> threads;
-  if (options.threads > 0) {
-    threads.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
-  }
+  return settings;
+}
 
+// The recordings, all complete, finished and of one scene.
+std::vector<Demonstration> read_recordings(const std::vector<std::string>& files) {
   // The demonstrations, all of one scene.
   std::vector<Demonstration> recordings;
-  for (const auto& file : options.demos) {
+  for (const auto& file : files) {
     Demonstration d = read_demonstration(file);
     if (!d.complete) throw InputError(file, "", "incomplete recording (no end record)");
     if (d.status != "finished") {
@@ -198,15 +194,26 @@ json learn_sensitivities(const LearnOptions& options) {
     recordings.push_back(std::move(d));
   }
   if (recordings.empty()) throw InputError("DEMO", "", "expected at least one demonstration");
-  const std::string scene_file =
-      resolve_asset(options.scene.empty() ? recordings.front().scene_name : options.scene, "scenes",
-                    ".json", "--scene");
-  const engine::Scene scene = engine::load_scene(scene_file);
-  const std::string hash = scene_hash(scene);
+  return recordings;
+}
+
+// The learner's view of the recordings: resampled paths with their funnels and pairs, the tasks,
+// and the document's "demonstrations" entries.
+struct LearnerDemonstrations {
   std::vector<learning::DemonstrationPath> demos;
   std::vector<engine::DemonstrationTask> tasks;
   std::vector<std::pair<int, int>> pairs;
   json demo_info = json::array();
+};
+
+LearnerDemonstrations learner_demonstrations(const std::vector<Demonstration>& recordings,
+                                             const engine::Scene& scene, int waypoints) {
+  const std::string hash = scene_hash(scene);
+  LearnerDemonstrations out;
+  std::vector<learning::DemonstrationPath>& demos = out.demos;
+  std::vector<engine::DemonstrationTask>& tasks = out.tasks;
+  std::vector<std::pair<int, int>>& pairs = out.pairs;
+  json& demo_info = out.demo_info;
   for (const auto& d : recordings) {
     if (d.scene_name != scene.name || d.scene_hash != hash) {
       throw InputError(d.file, "scene_hash",
@@ -219,7 +226,7 @@ json learn_sensitivities(const LearnOptions& options) {
     for (const auto& s : d.steps) poses.push_back(s.pose);
     learning::DemonstrationPath path;
     path.name = d.file;
-    path.waypoints = learning::resample_path(poses, options.waypoints, half_length(scene));
+    path.waypoints = learning::resample_path(poses, waypoints, half_length(scene));
     path.planes = task.planes;
     path.pair_a = scene.object_index(task.pair.first);
     path.pair_b = scene.object_index(task.pair.second);
@@ -228,56 +235,16 @@ json learn_sensitivities(const LearnOptions& options) {
     tasks.push_back(task);
     demo_info.push_back({{"file", d.file}, {"task", task.name}, {"steps", d.steps.size()}});
   }
-  progress("scene " + scene.name + ", " + std::to_string(demos.size()) + " demonstrations, " +
-           std::to_string(options.samples) + " samples each, " + options.features + " features");
+  return out;
+}
 
+// The document `sensei learn` writes (docs/formats.md, "Sensitivities").
+json learn_document(const LearnOptions& options, const engine::Scene& scene,
+                    const std::vector<learning::DemonstrationPath>& demos, json demo_info,
+                    const learning::SamplingReport& report, const learning::RecoveryResult& result,
+                    const std::vector<PlanRound>& rounds, const learning::PathSampler& sampler) {
+  const std::string hash = scene_hash(scene);
   const auto dofs = learning::SamplerSettings::dof_names(scene.probe_kind());
-  if (!options.noise.empty() && options.noise.size() != dofs.size()) {
-    throw InputError("--noise", "",
-                     "expected " + std::to_string(dofs.size()) + " numbers for this probe, got " +
-                         std::to_string(options.noise.size()));
-  }
-  // Samples and features.
-  const engine::VoxelModel model(scene);
-  const auto extractor = engine::make_feature_extractor(options.features, model, "--features");
-  learning::SamplerSettings sampler_settings;
-  sampler_settings.samples = options.samples;
-  sampler_settings.waypoints = options.waypoints;
-  sampler_settings.seed = options.seed;
-  sampler_settings.stddev = options.noise;
-  const learning::PathSampler sampler(scene, sampler_settings, &model);
-  learning::SamplingOptions sampling_options;
-  sampling_options.optimizer_rounds = options.rounds;
-  sampling_options.progress = progress;
-  const auto t0 = std::chrono::steady_clock::now();
-  const learning::SamplingReport report =
-      learning::sample_demonstrations(demos, sampler, *extractor, sampling_options);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  progress(std::to_string(report.paths_evaluated) + " paths evaluated in " +
-           std::to_string(seconds) + " s; " + std::to_string(report.redraws) + " redraws, " +
-           std::to_string(report.failed) + " samples given up, " +
-           std::to_string(report.replacements.size()) + " demonstrations replaced");
-
-  // Recovery.
-  learning::RecoveryResult result;
-  std::vector<learning::FeatureSet> sets = learning::feature_sets(report);
-  std::vector<PlanRound> rounds;
-  try {
-    result = recover_with_plan_rounds(options, scene, model, *extractor, settings, tasks, pairs,
-                                      sets, rounds, progress);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("--algorithm", "", e.what());
-  }
-  progress("recovered with " + result.status + " after " + std::to_string(result.evaluations) +
-           " evaluations, objective " + std::to_string(result.objective));
-  for (const auto& note : result.notes) progress("note: " + note);
-  if (result.nlopt_code < 0) {
-    progress("warning: NLopt stopped with " + result.status +
-             "; the values written are the best point it reached");
-  }
-
-  // The document.
   json sensitivities = json::object();
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     if (result.sensitivities[i]) sensitivities[scene.objects[i].name] = *result.sensitivities[i];
@@ -368,6 +335,79 @@ json learn_sensitivities(const LearnOptions& options) {
             {"plan_tolerance", options.plan_tolerance},
             {"alternative_weight", options.alternative_weight}}},
           {"software_version", kVersion}};
+}
+
+}  // namespace
+
+json learn_sensitivities(const LearnOptions& options) {
+  check_options(options);
+  auto progress = [&](const std::string& line) {
+    if (!options.quiet) std::cerr << "sensei learn: " << line << "\n" << std::flush;
+  };
+  const learning::RecoverySettings settings = recovery_settings(options);
+  std::optional<tbb::global_control> threads;
+  if (options.threads > 0) {
+    threads.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
+  }
+
+  const std::vector<Demonstration> recordings = read_recordings(options.demos);
+  const std::string scene_file =
+      resolve_asset(options.scene.empty() ? recordings.front().scene_name : options.scene, "scenes",
+                    ".json", "--scene");
+  const engine::Scene scene = engine::load_scene(scene_file);
+  LearnerDemonstrations learner = learner_demonstrations(recordings, scene, options.waypoints);
+  const std::vector<learning::DemonstrationPath>& demos = learner.demos;
+  progress("scene " + scene.name + ", " + std::to_string(demos.size()) + " demonstrations, " +
+           std::to_string(options.samples) + " samples each, " + options.features + " features");
+
+  const auto dofs = learning::SamplerSettings::dof_names(scene.probe_kind());
+  if (!options.noise.empty() && options.noise.size() != dofs.size()) {
+    throw InputError("--noise", "",
+                     "expected " + std::to_string(dofs.size()) + " numbers for this probe, got " +
+                         std::to_string(options.noise.size()));
+  }
+  // Samples and features.
+  const engine::VoxelModel model(scene);
+  const auto extractor = engine::make_feature_extractor(options.features, model, "--features");
+  learning::SamplerSettings sampler_settings;
+  sampler_settings.samples = options.samples;
+  sampler_settings.waypoints = options.waypoints;
+  sampler_settings.seed = options.seed;
+  sampler_settings.stddev = options.noise;
+  const learning::PathSampler sampler(scene, sampler_settings, &model);
+  learning::SamplingOptions sampling_options;
+  sampling_options.optimizer_rounds = options.rounds;
+  sampling_options.progress = progress;
+  const auto t0 = std::chrono::steady_clock::now();
+  const learning::SamplingReport report =
+      learning::sample_demonstrations(demos, sampler, *extractor, sampling_options);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  progress(std::to_string(report.paths_evaluated) + " paths evaluated in " +
+           std::to_string(seconds) + " s; " + std::to_string(report.redraws) + " redraws, " +
+           std::to_string(report.failed) + " samples given up, " +
+           std::to_string(report.replacements.size()) + " demonstrations replaced");
+
+  // Recovery.
+  learning::RecoveryResult result;
+  std::vector<learning::FeatureSet> sets = learning::feature_sets(report);
+  std::vector<PlanRound> rounds;
+  try {
+    result = recover_with_plan_rounds(options, scene, model, *extractor, settings, learner.tasks,
+                                      learner.pairs, sets, rounds, progress);
+  } catch (const std::invalid_argument& e) {
+    throw InputError("--algorithm", "", e.what());
+  }
+  progress("recovered with " + result.status + " after " + std::to_string(result.evaluations) +
+           " evaluations, objective " + std::to_string(result.objective));
+  for (const auto& note : result.notes) progress("note: " + note);
+  if (result.nlopt_code < 0) {
+    progress("warning: NLopt stopped with " + result.status +
+             "; the values written are the best point it reached");
+  }
+
+  return learn_document(options, scene, demos, std::move(learner.demo_info), report, result, rounds,
+                        sampler);
 }
 
 void add_learn_command(CLI::App& parent, int& exit_code) {
