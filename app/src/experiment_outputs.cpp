@@ -5,6 +5,137 @@
 
 namespace sensei::app::experiment {
 
+namespace {
+
+// The report's first lines: scene, trials, seed, shards, sources, notes, margin.
+void report_preamble(std::ostringstream& md, const json& header) {
+  const std::string experiment = header["experiment"];
+  md << "# sensei experiment " << experiment << "\n\n";
+  md << "Scene `" << header["scene"].get<std::string>() << "`, " << header["settings"]["trials"]
+     << " trials, seed " << header["settings"]["seed"] << ", software "
+     << header["software_version"].get<std::string>() << ". Shards: " << header["shard"]["count"]
+     << " (this directory: "
+     << (header["shard"]["count"] == 1 ? std::string("all trials")
+                                       : "shard " + header["shard"]["index"].dump())
+     << ").\n\n";
+  if (header.contains("demonstrations_source")) {
+    md << "Demonstrations: " << header["demonstrations_source"].get<std::string>() << ".\n\n";
+  }
+  if (header.contains("sensitivities_source")) {
+    md << "Sensitivities used for planning (" << header["sensitivities_source"].get<std::string>()
+       << "):";
+    for (const auto& [name, value] : header["sensitivities"].items())
+      md << " " << name << " = " << fmt(value);
+    md << "\n\n";
+  }
+  for (const auto& note : header["notes"]) md << "- " << note.get<std::string>() << "\n";
+  if (header["settings"].value("plan_margin_m", 0.0) > 0.0) {
+    md << "\nPlans keep the oracle's margin: RRT* plans with the cylinder probe "
+       << fmt(1000 * header["settings"]["plan_margin_m"].get<double>())
+       << " mm thicker (`--plan-margin`); demonstrations and plans are measured with the true "
+          "probe.\n\n";
+  }
+}
+
+// The active experiment's report body (seed Sec. 5.2).
+void active_report(std::ostringstream& md, const json& header, const Tables& t,
+                   const json& timing) {
+  const std::string answers = header["settings"].value("answers", std::string());
+  const bool fixed = answers.rfind("the fixed", 0) == 0;
+  md << "\n## Active learning (seed Sec. 5.2)\n\n";
+  if (fixed) {
+    md << "Each trial runs Algorithm 1 with its own seed (random tie-breaks; seed per trial in "
+          "trials.csv) and takes every answer from "
+       << answers
+       << " instead of asking for a new demonstration, as the seed's Sec. 5.2 did; it then "
+          "learns from the demonstrations it chose ("
+       << header["settings"]["samples"]
+       << " samples each, bounds [0.1, 1000]). An object no demonstration deforms has no "
+          "value (\"-\").\n\n";
+  } else {
+    md << "Each trial is `sensei active " << header["scene"].get<std::string>()
+       << " --expert oracle --seed SEED --samples " << header["settings"]["samples"]
+       << " --plan-iterations " << header["settings"]["iterations"] << " --plan-time "
+       << fmt(header["settings"]["time_s"])
+       << (header["settings"]["conservative"].get<bool>() ? " --conservative" : "")
+       << "` into `trials/TRIAL/` (seed per trial in trials.csv). Recovered values are learned "
+          "within the bounds [0.1, 1000]; an object no demonstration deforms has no value "
+          "(\"-\").\n\n";
+  }
+  md << t.markdown << "\n";
+  md << "## Time\n\n| trial | seconds | of which expert (oracle planning) | learning |\n"
+        "|---|---|---|---|\n";
+  for (const auto& r : timing) {
+    md << "| " << r["trial"] << " | " << fmt(r["seconds"].value("total", 0.0)) << " | "
+       << fmt(r["seconds"].value("expert", 0.0)) << " | "
+       << fmt(r["seconds"].value("learning", 0.0)) << " |\n";
+  }
+  md << "\nFiles: `active_summary.json`, `active_counts.csv`, `active_sensitivities.csv`, "
+        "`trials.csv`, `trials.json`, `timing.json`, `active.png`"
+     << (fixed ? "" : ", `trials/TRIAL/` (each a `sensei active` run folder)")
+     << " (docs/formats.md, \"Experiment directory\").\n";
+}
+
+// How the generalize experiment's scenarios are made, and where its obstacles sit.
+void generalize_report_intro(std::ostringstream& md, const json& header) {
+  const std::string cm = fmt(100 * header["settings"]["offset_m"].get<double>());
+  md << "\n## Generalisation (seed Fig. 6)\n\n"
+     << "Per demonstrated task and scenario, plans with the recovered sensitivities and, as the "
+        "baseline, with uniform ones (every S = 1), both under the same budget.\n\n"
+     << "- `offset_u+`, `offset_u-`, `offset_v+`, `offset_v-`: the task with its target moved "
+     << cm
+     << " cm along u or v, the unit vectors perpendicular to the insertion direction d (from "
+        "the probe tip at the task's start to the demonstrated target): u = d x z (horizontal), "
+        "v = d x u. Start, tolerance and collision planes are the task's; an offset that leaves "
+        "the workspace or the funnel (a collision plane closer than a voxel) is not planned "
+        "(n/a).\n"
+     << "- `obstacle`: the demonstrated target with a rigid cube added to a copy of the scene "
+        "(its own voxel model and cost). The cube sits at the point of the demonstration's tip "
+        "path, within its middle half (25% to 75% of the path's length), farthest from all "
+        "material (bounding boxes), from the probe at the start and from the target's "
+        "tolerance ball; half edge = half that distance, at most 1.5 cm; then it is moved "
+        "sideways (perpendicular to d, towards the nearest side plane of the funnel) until it "
+        "overlaps the demonstrated probe by two voxels: a rigid rod in the task's narrow funnel "
+        "cannot pass a cube centred on its line, but it can move aside. The demonstration then "
+        "overlaps it (invalid). `valid` counts plans that do not overlap rigid material in "
+        "the scene they were planned in.\n"
+     << "- `same behaviour`: the plan deforms the same class as the demonstration or a cheaper "
+        "one (class ranks by the ground truth); `deforms` is the most sensitive class a plan "
+        "deforms at all (\"none\": no voxel displaced).\n\n";
+  md << "| task | u | v | obstacle centre (m) | edge (m) | at path fraction | demonstration "
+        "blocked |\n|---|---|---|---|---|---|---|\n";
+  for (const auto& [task, g] : header["generalize"].items()) {
+    const json& ob = g["obstacle"];
+    md << "| " << task << " | " << g["u"].dump() << " | " << g["v"].dump() << " | "
+       << (ob.contains("centre") ? ob["centre"].dump() : "-") << " | "
+       << (ob.contains("size_m") ? fmt(ob["size_m"]) : "-") << " | "
+       << (ob.contains("path_fraction") ? fmt(ob["path_fraction"]) : "-") << " | "
+       << (ob.contains("demonstration_valid")
+               ? (ob["demonstration_valid"].get<bool>() ? "no" : "yes")
+               : std::string("-"))
+       << (ob.contains("note") ? " (" + ob["note"].get<std::string>() + ")" : "") << " |\n";
+  }
+}
+
+// Mean planning time and iterations per variant.
+void planning_time_section(std::ostringstream& md, const json& header, const json& timing) {
+  md << "## Planning time\n\n| variant | trials | mean time (s) | mean iterations "
+        "|\n|---|---|---|---|\n";
+  for (const auto& v : variants_of(header)) {
+    std::vector<double> secs, its;
+    for (const auto& r : timing) {
+      if (r["variant"] == v.id) {
+        secs.push_back(r["time_s"]);
+        its.push_back(r["iterations"]);
+      }
+    }
+    md << "| " << v.label << " | " << secs.size() << " | " << fmt(mean_std(secs).first) << " | "
+       << fmt(mean_std(its).first) << " |\n";
+  }
+}
+
+}  // namespace
+
 void write_outputs(const fs::path& dir, const json& header, const json& rows, const json& timing) {
   fs::create_directories(dir);
   const std::string experiment = header["experiment"];
@@ -47,107 +178,14 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
 
   // report.md
   std::ostringstream md;
-  md << "# sensei experiment " << experiment << "\n\n";
-  md << "Scene `" << header["scene"].get<std::string>() << "`, " << header["settings"]["trials"]
-     << " trials, seed " << header["settings"]["seed"] << ", software "
-     << header["software_version"].get<std::string>() << ". Shards: " << header["shard"]["count"]
-     << " (this directory: "
-     << (header["shard"]["count"] == 1 ? std::string("all trials")
-                                       : "shard " + header["shard"]["index"].dump())
-     << ").\n\n";
-  if (header.contains("demonstrations_source")) {
-    md << "Demonstrations: " << header["demonstrations_source"].get<std::string>() << ".\n\n";
-  }
-  if (header.contains("sensitivities_source")) {
-    md << "Sensitivities used for planning (" << header["sensitivities_source"].get<std::string>()
-       << "):";
-    for (const auto& [name, value] : header["sensitivities"].items())
-      md << " " << name << " = " << fmt(value);
-    md << "\n\n";
-  }
-  for (const auto& note : header["notes"]) md << "- " << note.get<std::string>() << "\n";
-  if (header["settings"].value("plan_margin_m", 0.0) > 0.0) {
-    md << "\nPlans keep the oracle's margin: RRT* plans with the cylinder probe "
-       << fmt(1000 * header["settings"]["plan_margin_m"].get<double>())
-       << " mm thicker (`--plan-margin`); demonstrations and plans are measured with the true "
-          "probe.\n\n";
-  }
+  report_preamble(md, header);
   if (experiment == "active") {
-    const std::string answers = header["settings"].value("answers", std::string());
-    const bool fixed = answers.rfind("the fixed", 0) == 0;
-    md << "\n## Active learning (seed Sec. 5.2)\n\n";
-    if (fixed) {
-      md << "Each trial runs Algorithm 1 with its own seed (random tie-breaks; seed per trial in "
-            "trials.csv) and takes every answer from "
-         << answers
-         << " instead of asking for a new demonstration, as the seed's Sec. 5.2 did; it then "
-            "learns from the demonstrations it chose ("
-         << header["settings"]["samples"]
-         << " samples each, bounds [0.1, 1000]). An object no demonstration deforms has no "
-            "value (\"-\").\n\n";
-    } else {
-      md << "Each trial is `sensei active " << header["scene"].get<std::string>()
-         << " --expert oracle --seed SEED --samples " << header["settings"]["samples"]
-         << " --plan-iterations " << header["settings"]["iterations"] << " --plan-time "
-         << fmt(header["settings"]["time_s"])
-         << (header["settings"]["conservative"].get<bool>() ? " --conservative" : "")
-         << "` into `trials/TRIAL/` (seed per trial in trials.csv). Recovered values are learned "
-            "within the bounds [0.1, 1000]; an object no demonstration deforms has no value "
-            "(\"-\").\n\n";
-    }
-    md << t.markdown << "\n";
-    md << "## Time\n\n| trial | seconds | of which expert (oracle planning) | learning |\n"
-          "|---|---|---|---|\n";
-    for (const auto& r : timing) {
-      md << "| " << r["trial"] << " | " << fmt(r["seconds"].value("total", 0.0)) << " | "
-         << fmt(r["seconds"].value("expert", 0.0)) << " | "
-         << fmt(r["seconds"].value("learning", 0.0)) << " |\n";
-    }
-    md << "\nFiles: `active_summary.json`, `active_counts.csv`, `active_sensitivities.csv`, "
-          "`trials.csv`, `trials.json`, `timing.json`, `active.png`"
-       << (fixed ? "" : ", `trials/TRIAL/` (each a `sensei active` run folder)")
-       << " (docs/formats.md, \"Experiment directory\").\n";
+    active_report(md, header, t, timing);
     engine::write_file_atomically((dir / "report.md").string(), md.str());
     return;
   }
   if (experiment == "generalize") {
-    const std::string cm = fmt(100 * header["settings"]["offset_m"].get<double>());
-    md << "\n## Generalisation (seed Fig. 6)\n\n"
-       << "Per demonstrated task and scenario, plans with the recovered sensitivities and, as the "
-          "baseline, with uniform ones (every S = 1), both under the same budget.\n\n"
-       << "- `offset_u+`, `offset_u-`, `offset_v+`, `offset_v-`: the task with its target moved "
-       << cm
-       << " cm along u or v, the unit vectors perpendicular to the insertion direction d (from "
-          "the probe tip at the task's start to the demonstrated target): u = d x z (horizontal), "
-          "v = d x u. Start, tolerance and collision planes are the task's; an offset that leaves "
-          "the workspace or the funnel (a collision plane closer than a voxel) is not planned "
-          "(n/a).\n"
-       << "- `obstacle`: the demonstrated target with a rigid cube added to a copy of the scene "
-          "(its own voxel model and cost). The cube sits at the point of the demonstration's tip "
-          "path, within its middle half (25% to 75% of the path's length), farthest from all "
-          "material (bounding boxes), from the probe at the start and from the target's "
-          "tolerance ball; half edge = half that distance, at most 1.5 cm; then it is moved "
-          "sideways (perpendicular to d, towards the nearest side plane of the funnel) until it "
-          "overlaps the demonstrated probe by two voxels: a rigid rod in the task's narrow funnel "
-          "cannot pass a cube centred on its line, but it can move aside. The demonstration then "
-          "overlaps it (invalid). `valid` counts plans that do not overlap rigid material in "
-          "the scene they were planned in.\n"
-       << "- `same behaviour`: the plan deforms the same class as the demonstration or a cheaper "
-          "one (class ranks by the ground truth); `deforms` is the most sensitive class a plan "
-          "deforms at all (\"none\": no voxel displaced).\n\n";
-    md << "| task | u | v | obstacle centre (m) | edge (m) | at path fraction | demonstration "
-          "blocked |\n|---|---|---|---|---|---|---|\n";
-    for (const auto& [task, g] : header["generalize"].items()) {
-      const json& ob = g["obstacle"];
-      md << "| " << task << " | " << g["u"].dump() << " | " << g["v"].dump() << " | "
-         << (ob.contains("centre") ? ob["centre"].dump() : "-") << " | "
-         << (ob.contains("size_m") ? fmt(ob["size_m"]) : "-") << " | "
-         << (ob.contains("path_fraction") ? fmt(ob["path_fraction"]) : "-") << " | "
-         << (ob.contains("demonstration_valid")
-                 ? (ob["demonstration_valid"].get<bool>() ? "no" : "yes")
-                 : std::string("-"))
-         << (ob.contains("note") ? " (" + ob["note"].get<std::string>() + ")" : "") << " |\n";
-    }
+    generalize_report_intro(md, header);
     md << "\n## Results (costs under the ground truth, S x m^3; mean [std] over solved trials)\n\n"
        << t.markdown << "\n";
   } else {
@@ -158,19 +196,7 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
        << "\n\n"
        << t.markdown << "\n";
   }
-  md << "## Planning time\n\n| variant | trials | mean time (s) | mean iterations "
-        "|\n|---|---|---|---|\n";
-  for (const auto& v : variants_of(header)) {
-    std::vector<double> secs, its;
-    for (const auto& r : timing) {
-      if (r["variant"] == v.id) {
-        secs.push_back(r["time_s"]);
-        its.push_back(r["iterations"]);
-      }
-    }
-    md << "| " << v.label << " | " << secs.size() << " | " << fmt(mean_std(secs).first) << " | "
-       << fmt(mean_std(its).first) << " |\n";
-  }
+  planning_time_section(md, header, timing);
   md << "\nFiles: `" << table_name << ".csv`, `" << table_name
      << ".json`, `trials.csv`, "
         "`trials.json`, `timing.json`, `cost_vs_time.png`"
