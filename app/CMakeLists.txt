@@ -29,6 +29,7 @@ add_library(sensei_app_lib
   src/generalize_experiment.cpp
   src/active_experiment.cpp
   src/pipeline_command.cpp
+  src/pipeline_stages.cpp
 )
 target_include_directories(sensei_app_lib
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)

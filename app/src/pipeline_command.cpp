@@ -1,111 +1,14 @@
 #include "pipeline_command.hpp"
 
-#include <tbb/parallel_for.h>
-#include <tbb/partitioner.h>
-#include <tbb/task_arena.h>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <cstdlib>
-#include <filesystem>
-#include <iostream>
-#include <memory>
-#include <mutex>
-#include <nlohmann/json.hpp>
-#include <optional>
-#include <sstream>
-
-#include "active_command.hpp"
-#include "assets.hpp"
-#include "cli.hpp"
-#include "compare_command.hpp"
-#include "experts.hpp"
-#include "learn_command.hpp"
-#include "recording.hpp"
-#include "render_options.hpp"
-#include "sensei/app/version.hpp"
-#include "sensei/engine/deformation_cost.hpp"
-#include "sensei/engine/error.hpp"
-#include "sensei/engine/path.hpp"
-#include "sensei/engine/scene_loader.hpp"
-#include "sensei/engine/sensitivities.hpp"
-#include "sensei/engine/task.hpp"
-#include "sensei/engine/voxel_model.hpp"
-#include "sensei/planning/planner.hpp"
-#include "wall_clock.hpp"
+#include "pipeline_stages.hpp"
 
 namespace sensei::app {
-namespace {
 
-namespace fs = std::filesystem;
-using engine::InputError;
-using nlohmann::json;
-
-const char* const kPrefix = "sensei demo";
-
-std::string num(double v, const char* format = "%.4g") {
-  char b[64];
-  std::snprintf(b, sizeof b, format, v);
-  return b;
-}
-
-void progress(const std::string& line) {
-  std::cerr << kPrefix << ": " << line << "\n" << std::flush;
-}
-
-// Everything about one demonstrated task, filled stage by stage.
-struct TaskRun {
-  std::string id;  // the demonstration's file stem, e.g. "01-M1-H1"
-  std::string a, b, reason, demo_file, task_file;
-  Demonstration demo;
-  engine::DemonstrationTask task;
-  std::vector<engine::Pose> demo_poses;
-  planning::PlanResult plan;
-  bool solved = false;
-  std::string plan_file, picture_file;
-  double plan_seconds = 0.0;
-  TruthEvaluation demo_eval, plan_eval;
-  int demo_rank = 0, plan_rank = 0;
-  bool same = false;
-};
-
-// The plan file: the path with a few comment lines after its version line (read_path skips them).
-std::string plan_csv(const TaskRun& t, const engine::Scene& scene, const std::string& s_origin) {
-  std::string csv = engine::format_path(t.plan.path);
-  std::ostringstream meta;
-  meta << "# plan scene=" << scene.name << " task=" << t.task.name << " demo=" << t.id
-       << " sensitivities=" << s_origin << "\n# plan status=" << planning::to_string(t.plan.status)
-       << " seed=" << t.plan.seed << " iterations=" << t.plan.iterations
-       << " time_s=" << num(t.plan.time, "%.9g") << " cost=" << num(t.plan.cost, "%.9g")
-       << "\n# plan software=sensei " << kVersion << "\n";
-  csv.insert(csv.find('\n') + 1, meta.str());
-  return csv;
-}
-
-json class_costs(const std::vector<std::string>& labels, const std::vector<double>& costs) {
-  json out = json::object();
-  for (std::size_t k = 0; k < labels.size(); ++k) out[labels[k]] = costs[k];
-  return out;
-}
-
-std::string relative(const std::string& file, const fs::path& dir) {
-  return fs::path(file).lexically_relative(dir).generic_string();
-}
-
-}  // namespace
+using namespace pipeline;
 
 int run_pipeline(const PipelineOptions& o) {
   const auto t_start = Clock::now();
-  if (o.out.empty()) throw InputError("--out", "", "expected a folder");
-  if (o.samples < 1) throw InputError("--samples", "", "expected at least 1");
-  if (o.plan_iterations < 1) throw InputError("--plan-iterations", "", "expected at least 1");
-  if (o.iterations < 1) throw InputError("--iterations", "", "expected at least 1");
-  if (!(o.plan_time > 0)) throw InputError("--plan-time", "", "expected seconds > 0");
-  if (!(o.time > 0)) throw InputError("--time", "", "expected seconds > 0");
-  if (o.threads < 0) throw InputError("--threads", "", "expected a number >= 0");
-  if (!std::isfinite(o.plan_margin))
-    throw InputError("--plan-margin", "", "expected a number of metres");
-  if (!(o.min_voxels >= 0)) throw InputError("--min-voxels", "", "expected a number >= 0");
+  check_pipeline_options(o);
   const cv::Size view = parse_frame_size(o.size, "--size");
 
   const fs::path dir(o.out);
@@ -119,19 +22,7 @@ int run_pipeline(const PipelineOptions& o) {
   progress("[1/4] active learning on " + o.scene + " with the oracle (" +
            std::to_string(o.plan_iterations) + " RRT* iterations per demonstration, " +
            std::to_string(o.samples) + " samples each for learning) into " + active_dir.string());
-  ActiveOptions ao;
-  ao.scene = o.scene;
-  ao.expert = "oracle";
-  ao.out = active_dir.string();
-  ao.seed = o.seed;
-  ao.samples = o.samples;
-  ao.plan_time = o.plan_time;
-  ao.plan_iterations = o.plan_iterations;
-  ao.plan_plateau = o.plan_plateau;
-  ao.oracle_restarts = o.oracle_restarts;
-  ao.refine = o.refine;
-  ao.plan_rounds = o.plan_rounds;
-  ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";
+  const ActiveOptions ao = active_options(o, active_dir);
   auto t0 = Clock::now();
   const json active = run_active_learning(ao);
   const double active_wall = seconds_since(t0);
@@ -147,43 +38,10 @@ int run_pipeline(const PipelineOptions& o) {
   std::vector<std::string> names;
   for (const auto& ob : scene.objects) names.push_back(ob.name);
 
-  // The learned values; objects learning could not identify are planned with its upper bound.
-  const double fill = LearnOptions{}.upper;
-  std::vector<std::optional<double>> learned(names.size());
-  std::string s_origin = "none";
-  if (active["sensitivities_file"].is_string()) {
-    s_origin = active["sensitivities_file"].get<std::string>();
-    learned = engine::sensitivities_for_scene(engine::read_sensitivities(s_origin), scene);
-  }
-  json notes = json::array();
-  std::vector<double> s_plan;
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (learned[i]) {
-      s_plan.push_back(*learned[i]);
-    } else {
-      s_plan.push_back(fill);
-      notes.push_back(names[i] +
-                      " has no recovered value (no demonstration or sample deforms it): planned "
-                      "with the learner's upper bound " +
-                      num(fill));
-    }
-  }
-  for (const auto& n : notes) progress("[1/4] note: " + n.get<std::string>());
+  const LearnedValues values = learned_values(active, scene, names);
+  const auto& s_plan = values.s_plan;
 
-  std::vector<TaskRun> runs;
-  for (const auto& q : active["questions"]) {
-    TaskRun t;
-    t.demo_file = q["demo"].get<std::string>();
-    t.task_file = q["task"].get<std::string>();
-    t.id = fs::path(t.demo_file).stem().string();
-    t.a = q["a"].get<std::string>();
-    t.b = q["b"].get<std::string>();
-    t.reason = q["reason"].get<std::string>();
-    t.demo = read_demonstration(t.demo_file);
-    t.task = demonstration_task(t.demo, scene);
-    t.demo_poses = demonstration_poses(t.demo, t.task);
-    runs.push_back(std::move(t));
-  }
+  std::vector<TaskRun> runs = task_runs(active, scene);
   const engine::VoxelModel model(scene);
   const engine::DeformationCost cost(model);
   // Planned with the true probe unless --plan-margin asks for a thicker one; always evaluated
@@ -194,74 +52,15 @@ int run_pipeline(const PipelineOptions& o) {
 
   // [2/4] A plan of every demonstrated task under the learned sensitivities.
   t0 = Clock::now();
-  fs::create_directories(plans_dir);
-  const int n = static_cast<int>(runs.size());
-  // The plans are independent: each has its own seed and iteration cap, so they are the same in
-  // any order and on any number of threads.
-  std::mutex progress_mutex;
-  int planned = 0;
-  auto plan_one = [&](int k) {
-    TaskRun& t = runs[k];
-    {
-      const std::lock_guard<std::mutex> lock(progress_mutex);
-      progress("[2/4] planning " + t.id + " (task " + t.task.name + ", " + std::to_string(k + 1) +
-               " of " + std::to_string(n) + ", " + std::to_string(o.iterations) +
-               " RRT* iterations)...");
-    }
-    planning::PlanSettings settings;
-    settings.time_limit = o.time;
-    settings.max_iterations = o.iterations;
-    settings.refine_iterations = o.refine;
-    std::uint32_t seed =
-        static_cast<std::uint32_t>(question_seed(o.seed ^ 0x706c616eULL /* "plan" */, k + 1));
-    settings.seed = seed == 0 ? 1 : seed;
-    const auto tp = Clock::now();
-    t.plan = planning::plan(plan_model, t.task, s_plan, settings);
-    t.plan_seconds = seconds_since(tp);
-    t.solved = t.plan.status == planning::PlanStatus::kSolved;
-    if (t.solved) {
-      t.plan_file = (plans_dir / (t.id + ".csv")).string();
-      engine::write_file_atomically(t.plan_file, plan_csv(t, scene, s_origin));
-    }
-    const std::lock_guard<std::mutex> lock(progress_mutex);
-    ++planned;
-    progress("[2/4] " + t.id + ": " + planning::to_string(t.plan.status) + " after " +
-             std::to_string(t.plan.iterations) + " iterations in " + num(t.plan_seconds, "%.1f") +
-             " s" + (t.solved ? ", cost " + num(t.plan.cost) + " (learned S)" : "") + " [" +
-             std::to_string(planned) + " of " + std::to_string(n) + " done]");
-  };
-  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
-  arena.execute([&] {
-    tbb::parallel_for(
-        0, n, [&](int k) { plan_one(k); }, tbb::simple_partitioner());
-  });
+  plan_tasks(runs, o, plan_model, s_plan, scene, values.s_origin, plans_dir);
   const double planning_seconds = seconds_since(t0);
 
   // [3/4] Demonstration and plan under the ground truth, side by side.
   t0 = Clock::now();
-  fs::create_directories(compare_dir);
   const double voxel_volume = scene.voxel_size * scene.voxel_size * scene.voxel_size;
   const double min_volume = o.min_voxels * voxel_volume;
-  int same_count = 0;
-  for (int k = 0; k < n; ++k) {
-    TaskRun& t = runs[k];
-    progress("[3/4] comparing " + t.id + " (" + std::to_string(k + 1) + " of " + std::to_string(n) +
-             ") under the ground truth...");
-    t.demo_eval = evaluate_under_truth(cost, t.demo_poses, truth);
-    t.demo_rank = deformed_class_rank(scene, truth, t.demo_eval, min_volume);
-    if (!t.solved) continue;
-    t.plan_eval = evaluate_under_truth(cost, t.plan.path.poses, truth);
-    t.plan_rank = deformed_class_rank(scene, truth, t.plan_eval, min_volume);
-    t.same = same_behaviour(scene, truth, t.demo_eval, t.plan_eval, min_volume);
-    same_count += t.same ? 1 : 0;
-    t.picture_file = (compare_dir / (t.id + ".png")).string();
-    write_png(t.picture_file, comparison_picture(scene, t.task, t.demo_poses, t.plan.path.poses,
-                                                 t.demo_eval, t.plan_eval, "", view));
-    progress("[3/4] " + t.id + ": demonstration deforms " +
-             class_rank_label(scene, truth, t.demo_rank) + ", plan " +
-             class_rank_label(scene, truth, t.plan_rank) + " -> " +
-             (t.same ? "same behaviour" : "NOT the same behaviour"));
-  }
+  const int n = static_cast<int>(runs.size());
+  const int same_count = compare_tasks(runs, scene, cost, truth, min_volume, compare_dir, view);
   const double comparison_seconds = seconds_since(t0);
 
   // [4/4] The report and the summary.
@@ -269,202 +68,32 @@ int run_pipeline(const PipelineOptions& o) {
   progress("[4/4] writing " + (dir / "report.md").string() + " and " +
            (dir / "summary.json").string());
   const bool complete = active["ranking"]["complete"].get<bool>();
-  const bool learning_ok = active["learning_error"].is_null();
   int solved = 0;
   for (const auto& t : runs) solved += t.solved ? 1 : 0;
-  json problems = json::array();
-  if (!complete)
-    problems.push_back(
-        "the ranking is incomplete: the demonstrations do not order "
-        "every object (see active/active.json, \"ranking\")");
-  if (!learning_ok) {
-    problems.push_back("learning failed: " + active["learning_error"].get<std::string>());
-  }
-  if (solved < n) {
-    problems.push_back(std::to_string(n - solved) + " of " + std::to_string(n) +
-                       " tasks have no plan (raise --iterations or --time)");
-  }
+  const json problems = pipeline_problems(active, complete, solved, n);
   const bool ok = problems.empty();
 
-  json sensitivities = json::object(), planning_s = json::object(), truth_json = json::object(),
-       object_class = json::object();
-  json unidentified = json::array();
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    if (learned[i]) {
-      sensitivities[names[i]] = *learned[i];
-    } else {
-      unidentified.push_back(names[i]);
-    }
-    planning_s[names[i]] = s_plan[i];
-    truth_json[names[i]] = truth[i];
-    object_class[names[i]] = scene.objects[i].class_label;
-  }
-  json tasks = json::array();
-  for (const auto& t : runs) {
-    tasks.push_back(
-        {{"id", t.id},
-         {"task", t.task.name},
-         {"pair", {t.a, t.b}},
-         {"reason", t.reason},
-         {"demo", t.demo_file},
-         {"demo_reached", t.demo.reached},
-         {"plan", t.solved ? json(t.plan_file) : json(nullptr)},
-         {"plan_status", planning::to_string(t.plan.status)},
-         {"plan_seed", t.plan.seed},
-         {"plan_iterations", t.plan.iterations},
-         {"plan_seconds", t.plan_seconds},
-         {"picture", t.solved ? json(t.picture_file) : json(nullptr)},
-         {"demonstrated", class_costs(labels, t.demo_eval.class_cost)},
-         {"planned", t.solved ? class_costs(labels, t.plan_eval.class_cost) : json(nullptr)},
-         {"demonstrated_total", t.demo_eval.total},
-         {"planned_total", t.solved ? json(t.plan_eval.total) : json(nullptr)},
-         {"error", t.solved ? json(t.demo_eval.total - t.plan_eval.total) : json(nullptr)},
-         {"demonstrated_class", class_rank_label(scene, truth, t.demo_rank)},
-         {"planned_class",
-          t.solved ? json(class_rank_label(scene, truth, t.plan_rank)) : json(nullptr)},
-         {"same_behaviour", t.same}});
-  }
+  const json tasks = task_entries(runs, scene, truth, labels);
 
-  // report.md
+  const PipelineOutcome outcome{
+      o,    scene,    active, values,   truth,      names,      labels,
+      runs, problems, ok,     complete, same_count, min_volume, margin_model.margin(),
+      dir};
   std::ostringstream r;
-  r << "# sensei demo: " << scene.name << " with the oracle expert\n\n"
-    << "Seed " << o.seed << "; oracle: RRT* until " << o.plan_plateau
-    << " iterations improve its cost by < 1 % (at most " << o.plan_iterations
-    << " iterations, best of " << o.oracle_restarts << ") per demonstration; learning " << o.samples
-    << " samples per demonstration; plans " << o.iterations
-    << " RRT* iterations per task under the learned sensitivities, planned "
-    << (margin_model.margin() > 0
-            ? "with the probe " + num(1000 * margin_model.margin()) +
-                  " mm thicker (--plan-margin; evaluated with the true probe). "
-            : std::string("with the true probe. "))
-    << "Result: **" << (ok ? "ok" : "NOT ok") << "**";
-  for (const auto& p : problems) r << "; " << p.get<std::string>();
-  r << ".\n\n## Sensitivities\n\n"
-    << n << " demonstrations; ranking " << (complete ? "complete" : "**incomplete**")
-    << ", least sensitive first:";
-  for (const auto& level : active["ranking"]["levels"]) {
-    r << " {";
-    for (std::size_t k = 0; k < level.size(); ++k)
-      r << (k ? ", " : "") << level[k].get<std::string>();
-    r << "}";
-  }
-  r << ". Learned values order the objects like the ground truth: "
-    << (active["ordered_like_truth"].is_boolean()
-            ? (active["ordered_like_truth"].get<bool>() ? "yes" : "**no**")
-            : "unknown")
-    << " (sensitivities are identified up to scale, within the learner's bounds "
-    << num(LearnOptions{}.lower) << " to " << num(fill) << ").\n\n"
-    << "| object | class | ground truth S | learned S | planned with |\n"
-    << "|---|---|---|---|---|\n";
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    r << "| " << names[i] << " | " << scene.objects[i].class_label << " | " << num(truth[i])
-      << " | " << (learned[i] ? num(*learned[i]) : std::string("not identified")) << " | "
-      << num(s_plan[i]) << " |\n";
-  }
-  for (const auto& note : notes) r << "\n- " << note.get<std::string>();
-  r << "\n\nThe preference graph (arrows from the less to the more sensitive object):\n\n"
-    << "![preference graph](active/preference.png)\n\n"
-    << "## Demonstrations and plans\n\n"
-    << "Costs are per class under the ground truth (S x m^3, the voxel deformation cost). "
-    << "Same behaviour: the plan deforms the class the demonstration deforms or a cheaper one "
-    << "(a class counts as deformed when its objects displace more than " << num(o.min_voxels)
-    << " voxel volumes, " << num(min_volume) << " m^3). " << same_count << " of " << n
-    << " tasks keep the demonstrated behaviour.\n\n| task | pair |";
-  for (const auto& l : labels) r << " demo " << l << " |";
-  for (const auto& l : labels) r << " plan " << l << " |";
-  r << " deformed (demo / plan) | same behaviour | picture |\n|---|---|";
-  for (std::size_t k = 0; k < 2 * labels.size(); ++k) r << "---|";
-  r << "---|---|---|\n";
-  for (const auto& t : runs) {
-    r << "| " << t.id << " | " << t.a << " / " << t.b << " |";
-    for (double c : t.demo_eval.class_cost) r << " " << num(c) << " |";
-    for (std::size_t k = 0; k < labels.size(); ++k) {
-      r << " " << (t.solved ? num(t.plan_eval.class_cost[k]) : std::string("no plan")) << " |";
-    }
-    r << " " << class_rank_label(scene, truth, t.demo_rank) << " / "
-      << (t.solved ? class_rank_label(scene, truth, t.plan_rank) : std::string("-")) << " | "
-      << (t.same ? "yes" : "**no**") << " | "
-      << (t.solved ? "[png](" + relative(t.picture_file, dir) + ")" : std::string("-")) << " |\n";
-  }
-  r << "\nDemonstrations: `active/demos/<task>.demo`; tasks: `active/tasks/<task>.json`; plans: "
-       "`plans/<task>.csv` (sensei-path); the active-learning run: `active/active.json`.\n\n"
-    << "## Seconds per stage\n\n| stage | seconds |\n|---|---|\n";
+  report_results(r, outcome);
   const double report_seconds = seconds_since(t0);
   const double total = seconds_since(t_start);
   const std::vector<std::pair<std::string, double>> stages = {
       {"active", s_tasks + s_expert},     {"learning", s_learning},
       {"setup", setup_seconds},           {"planning", planning_seconds},
       {"comparison", comparison_seconds}, {"report", report_seconds}};
-  json seconds = json::object();
-  for (const auto& [stage, s] : stages) {
-    seconds[stage] = s;
-    r << "| " << stage << " | " << num(s, "%.1f") << " |\n";
-  }
-  seconds["total"] = total;
-  r << "| total | " << num(total, "%.1f") << " |\n\n"
-    << "active: task generation and the oracle's demonstrations (" << num(s_tasks, "%.1f")
-    << " s and " << num(s_expert, "%.1f")
-    << " s); setup: voxel models and the preference graph. A re-run into the same folder reuses "
-       "the demonstrations in active/demos/ of the same tasks (so its active stage takes "
-       "seconds). Written by sensei "
-    << kVersion << ".\n";
+  const json seconds = seconds_table(r, stages, total, s_tasks, s_expert);
   engine::write_file_atomically((dir / "report.md").string(), r.str());
 
-  const json summary = {{"format", "sensei-demo-summary"},
-                        {"version", 1},
-                        {"scene", scene.name},
-                        {"expert", "oracle"},
-                        {"seed", o.seed},
-                        {"ok", ok},
-                        {"problems", problems},
-                        {"sensitivities", sensitivities},
-                        {"unidentified", unidentified},
-                        {"planning_sensitivities", planning_s},
-                        {"truth", truth_json},
-                        {"object_class", object_class},
-                        {"class_labels", labels},
-                        {"ordered_like_truth", active["ordered_like_truth"]},
-                        {"ranking", active["ranking"]},
-                        {"learning_error", active["learning_error"]},
-                        {"notes", notes},
-                        {"demonstrations", n},
-                        {"reused_demonstrations", active["reused"]},
-                        {"same_behaviour_count", same_count},
-                        {"min_volume_m3", min_volume},
-                        {"tasks", tasks},
-                        {"seconds", seconds},
-                        {"settings",
-                         {{"plan_iterations", o.plan_iterations},
-                          {"plan_plateau", o.plan_plateau},
-                          {"oracle_restarts", o.oracle_restarts},
-                          {"refine", o.refine},
-                          {"plan_rounds", o.plan_rounds},
-                          {"scene", o.scene},
-                          {"plan_time", o.plan_time},
-                          {"samples", o.samples},
-                          {"iterations", o.iterations},
-                          {"plan_margin_m", margin_model.margin()},
-                          {"time", o.time},
-                          {"min_voxels", o.min_voxels},
-                          {"threads", o.threads}}},
-                        {"active", (active_dir / "active.json").string()},
-                        {"report", (dir / "report.md").string()},
-                        {"preference_graph", active["graph"]["png"]},
-                        {"software_version", kVersion},
-                        {"units", {{"cost", "S x m^3"}, {"seconds", "s (wall)"}}}};
+  const json summary = summary_json(outcome, tasks, seconds, active_dir);
   engine::write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
 
-  std::ostringstream s;
-  s << "sensei demo on " << scene.name << ": " << n << " demonstrations, ranking "
-    << (complete ? "complete" : "incomplete") << "; learned:";
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    s << " " << names[i] << "=" << (learned[i] ? num(*learned[i]) : std::string("?"));
-  }
-  s << "\n"
-    << solved << " of " << n << " tasks planned, " << same_count << " of " << n
-    << " with the demonstrated behaviour; " << num(total, "%.0f") << " s\nreport "
-    << (dir / "report.md").string() << ", summary " << (dir / "summary.json").string() << "\n";
-  std::cout << s.str();
+  print_outcome(outcome, solved, total);
   for (const auto& p : problems) progress("error: " + p.get<std::string>());
   return ok ? kExitOk : kExitInvalidResult;
 }
