@@ -104,6 +104,56 @@ json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
   return row;
 }
 
+// One trial that asks the oracle anew: `sensei active` into DIR/trials/TRIAL with the trial's
+// seed; its row (status, counts, values, answers), and its stage seconds in `seconds`.
+json fresh_trial(const ExperimentOptions& o, const engine::Scene& scene,
+                 const std::string& scene_file, const fs::path& dir, int trial, unsigned iterations,
+                 double plan_time, json& seconds) {
+  ActiveOptions ao;
+  ao.scene = scene_file;
+  ao.expert = "oracle";
+  ao.out = (dir / "trials" / std::to_string(trial)).string();
+  ao.conservative = o.conservative;
+  ao.fresh = true;
+  ao.seed = trial_seed(o.seed, 0, 0, trial);
+  ao.samples = o.samples;
+  ao.plan_time = plan_time;
+  ao.plan_iterations = iterations;
+  ao.refine = o.refine;
+  ao.progress_prefix = "sensei experiment: trial " + std::to_string(trial);
+  json row = {{"trial", trial}, {"seed", ao.seed}, {"run", "trials/" + std::to_string(trial)}};
+  try {
+    const json d = run_active_learning(ao);
+    row["status"] = "finished";
+    row["demonstrations"] = d["questions"].size();
+    row["ranking_complete"] = d["ranking"]["complete"];
+    row["ordered_like_truth"] = d["ordered_like_truth"];
+    row["learning_error"] = d["learning_error"];
+    json values = json::object();
+    for (const auto& obj : scene.objects) {
+      values[obj.name] = d["sensitivities"].is_object() && d["sensitivities"].contains(obj.name)
+                             ? d["sensitivities"][obj.name]
+                             : json(nullptr);
+    }
+    row["sensitivities"] = values;
+    json questions = json::array();
+    int reached = 0;
+    for (const auto& q : d["questions"]) {
+      questions.push_back({{"a", q["a"]}, {"b", q["b"]}, {"preferred", q["preferred"]}});
+      reached += q["reached"].get<bool>() ? 1 : 0;
+    }
+    row["reached"] = reached;
+    row["questions"] = questions;
+    seconds = d["seconds"];
+  } catch (const InputError& e) {
+    // The oracle could not demonstrate a task (e.g. no plan within the budget).
+    row["status"] = "failed";
+    row["error"] = e.what();
+    progress("trial " + std::to_string(trial) + " failed: " + e.what());
+  }
+  return row;
+}
+
 int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
   const auto t_start = std::chrono::steady_clock::now();
   const std::string scene_file =
@@ -159,50 +209,9 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
     rows.push_back(std::move(row));
   }
   for (int trial = shard.index; trial < o.trials && !fixed; trial += shard.count) {
-    ActiveOptions ao;
-    ao.scene = scene_file;
-    ao.expert = "oracle";
-    ao.out = (dir / "trials" / std::to_string(trial)).string();
-    ao.conservative = o.conservative;
-    ao.fresh = true;
-    ao.seed = trial_seed(o.seed, 0, 0, trial);
-    ao.samples = o.samples;
-    ao.plan_time = plan_time;
-    ao.plan_iterations = iterations;
-    ao.refine = o.refine;
-    ao.progress_prefix = "sensei experiment: trial " + std::to_string(trial);
-    json row = {{"trial", trial}, {"seed", ao.seed}, {"run", "trials/" + std::to_string(trial)}};
     const auto t0 = std::chrono::steady_clock::now();
     json seconds = json::object();
-    try {
-      const json d = run_active_learning(ao);
-      row["status"] = "finished";
-      row["demonstrations"] = d["questions"].size();
-      row["ranking_complete"] = d["ranking"]["complete"];
-      row["ordered_like_truth"] = d["ordered_like_truth"];
-      row["learning_error"] = d["learning_error"];
-      json values = json::object();
-      for (const auto& obj : scene.objects) {
-        values[obj.name] = d["sensitivities"].is_object() && d["sensitivities"].contains(obj.name)
-                               ? d["sensitivities"][obj.name]
-                               : json(nullptr);
-      }
-      row["sensitivities"] = values;
-      json questions = json::array();
-      int reached = 0;
-      for (const auto& q : d["questions"]) {
-        questions.push_back({{"a", q["a"]}, {"b", q["b"]}, {"preferred", q["preferred"]}});
-        reached += q["reached"].get<bool>() ? 1 : 0;
-      }
-      row["reached"] = reached;
-      row["questions"] = questions;
-      seconds = d["seconds"];
-    } catch (const InputError& e) {
-      // The oracle could not demonstrate a task (e.g. no plan within the budget).
-      row["status"] = "failed";
-      row["error"] = e.what();
-      progress("trial " + std::to_string(trial) + " failed: " + e.what());
-    }
+    json row = fresh_trial(o, scene, scene_file, dir, trial, iterations, plan_time, seconds);
     seconds["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rows.push_back(row);
     timing.push_back({{"trial", trial}, {"seconds", seconds}});
