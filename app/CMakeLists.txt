@@ -20,6 +20,7 @@ add_library(sensei_app_lib
   src/benchmark_command.cpp
   src/experts.cpp
   src/active_command.cpp
+  src/preference_picture.cpp
   src/compare_command.cpp
   src/experiment_command.cpp
   src/experiment_support.cpp

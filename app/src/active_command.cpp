@@ -76,20 +76,6 @@ bool reusable(const std::string& file, const engine::Scene& scene,
   }
 }
 
-void write_png_via_dot(const std::string& dot_file, const std::string& png, const cv::Mat& own) {
-  // Graphviz when installed; else our own drawing.
-  if (std::system("command -v dot >/dev/null 2>&1") == 0) {
-    const std::string tmp = png + ".tmp.png";
-    const std::string command = "dot -Tpng '" + dot_file + "' -o '" + tmp + "' 2>/dev/null";
-    if (std::system(command.c_str()) == 0 && fs::exists(tmp)) {
-      fs::rename(tmp, png);
-      return;
-    }
-    fs::remove(tmp);
-  }
-  write_png(png, own);
-}
-
 }  // namespace
 
 std::optional<bool> ordered_like_truth(const engine::Scene& scene, const json& sensitivities) {
@@ -110,8 +96,10 @@ std::optional<bool> ordered_like_truth(const engine::Scene& scene, const json& s
   return ok;
 }
 
-json run_active_learning(const ActiveOptions& o) {
-  const auto t_start = Clock::now();
+namespace {
+
+// The options run_active_learning checks itself (InputError naming the flag).
+void check_active_options(const ActiveOptions& o) {
   if (o.expert != "oracle" && o.expert != "interactive") {
     throw InputError("--expert", "", "expected oracle or interactive, got \"" + o.expert + "\"");
   }
@@ -124,40 +112,11 @@ json run_active_learning(const ActiveOptions& o) {
   }
   if (!(o.absolute_tie >= 0)) throw InputError("--tie-absolute", "", "expected m^3 >= 0");
   if (o.tie_tries < 1) throw InputError("--tie-tries", "", "expected at least 1");
-  LiveOptions live;
-  if (o.expert == "interactive") {
-    require_display("--expert", "the interactive expert");
-    if (!o.input_config.empty()) live.config = read_input_config(o.input_config);
-    live.camera = o.camera;
-    live.size = parse_frame_size(o.size, "--size");
-  }
-  const std::string scene_file = resolve_asset(o.scene, "scenes", ".json", "SCENE");
-  const engine::Scene scene = engine::load_scene(scene_file);
-  std::vector<std::string> names;
-  for (const auto& ob : scene.objects) names.push_back(ob.name);
+}
 
-  const fs::path dir(o.out);
-  const fs::path tasks_dir = dir / "tasks", demos_dir = dir / "demos";
-  const bool existed = fs::exists(demos_dir) && !fs::is_empty(demos_dir);
-  fs::create_directories(tasks_dir);
-  fs::create_directories(demos_dir);
-  const std::string prefix = o.progress_prefix;
-  auto progress = [prefix](const std::string& line) {
-    if (!prefix.empty()) std::cerr << prefix << ": " << line << "\n" << std::flush;
-  };
-  if (existed && !o.fresh) {
-    progress(o.out + " already holds demonstrations: reusing those of the same tasks");
-  }
-
-  progress("voxelising " + scene.name + " and computing its distance fields...");
-  auto t0 = Clock::now();
-  const engine::VoxelModel model(scene);
-  const engine::DeformationCost cost(model);
-  learning::TaskGenerator generator(model);
-  const learning::AdjacencyGraph adjacency = learning::adjacency_graph(model);
-  std::map<std::string, double> stage_seconds = {
-      {"model", seconds_since(t0)}, {"tasks", 0.0}, {"expert", 0.0}, {"learning", 0.0}};
-
+// The oracle (planning under the truth) or the interactive expert (a live window).
+std::unique_ptr<Expert> make_expert(const ActiveOptions& o, const engine::Scene& scene,
+                                    const engine::DeformationCost& cost, const LiveOptions& live) {
   std::unique_ptr<Expert> expert;
   if (o.expert == "oracle") {
     OracleSettings settings;
@@ -173,122 +132,124 @@ json run_active_learning(const ActiveOptions& o) {
   } else {
     expert = std::make_unique<InteractiveExpert>(scene, o.input, live);
   }
+  return expert;
+}
 
-  learning::CollectionOptions collection;
-  collection.conservative = o.conservative;
-  collection.seed = o.seed;
-  learning::DemonstrationCollector collector(adjacency, collection);
-  learning::PreferenceThresholds thresholds;
-  thresholds.relative = o.relative_tie;
-  thresholds.absolute = o.absolute_tie;
+// What one question's tries share.
+struct QuestionContext {
+  const ActiveOptions& o;
+  const engine::Scene& scene;
+  const std::vector<std::string>& names;
+  learning::TaskGenerator& generator;
+  Expert& expert;
+  const learning::PreferenceThresholds& thresholds;
+  const fs::path& tasks_dir;
+  const fs::path& demos_dir;
+  const std::function<void(const std::string&)>& progress;
+  std::map<std::string, double>& stage_seconds;
+  json& questions;
+  std::vector<std::string>& demo_files;
+  int& reused;
+};
 
-  json questions = json::array();
-  std::vector<std::string> demo_files;
-  int reused = 0;
-  std::vector<std::pair<int, int>> undecided;
-  for (int q = 1;; ++q) {
-    const auto asked = collector.next();
-    if (!asked) break;
-    const int a = asked->a, b = asked->b;
-    // A tie tells nothing about the pair: ask again on a new task (its own seed), up to
-    // tie_tries tasks; when every one ties, the pair stays undecided (unranked).
-    learning::Preferred preferred = learning::Preferred::kTie;
-    for (int attempt = 1; attempt <= o.tie_tries && preferred == learning::Preferred::kTie;
-         ++attempt) {
-      std::uint64_t task_seed = question_seed(o.seed ^ 0x7461736bULL, q);
-      if (attempt > 1) task_seed = question_seed(task_seed, attempt);
-      const std::string stem = two_digits(q) + "-" + names[a] + "-" + names[b] +
-                               (attempt > 1 ? "-try" + std::to_string(attempt) : "");
-      const std::string ask = "question " + std::to_string(q) +
-                              (attempt > 1 ? " (try " + std::to_string(attempt) + ")" : "");
-      progress(ask + ": " + names[a] + " or " + names[b] + " (" +
-               learning::ask_reason_name(asked->reason) + "), generating the task...");
-      t0 = Clock::now();
-      // A seed whose edge points admit no target within the generator's tries is followed by
-      // another (bounded): the pair is still adjacent, only that draw was unlucky.
-      learning::GeneratedTask generated;
-      for (int draw = 1;; ++draw) {
-        try {
-          generated = generator.generate(a, b, task_seed);
-          break;
-        } catch (const InputError& e) {
-          if (draw == kTaskDraws) throw;
-          progress(ask + ": " + e.what() + "; drawing again");
-          task_seed = question_seed(task_seed, 1000 + draw);
-        }
-      }
-      const std::string task_file = (tasks_dir / (stem + ".json")).string();
-      engine::write_file_atomically(task_file, engine::format_task(generated.task, scene));
-      stage_seconds["tasks"] += seconds_since(t0);
-
-      const std::string demo_file = (demos_dir / (stem + ".demo")).string();
-      t0 = Clock::now();
-      ExpertResult result;
-      const bool again = !o.fresh && reusable(demo_file, scene, generated.task, &result.demo);
-      if (again) {
-        ++reused;
-        result.demo_file = demo_file;
-        progress(ask + ": reusing " + demo_file);
-      } else {
-        progress(ask + ": task " + generated.task.name + " (" + std::to_string(generated.tries) +
-                 " tries), asking the " + expert->name() + "...");
-        result = expert->demonstrate(generated.task, demo_file, demos_dir.string(), q);
-      }
-      const double expert_seconds = seconds_since(t0);
-      stage_seconds["expert"] += expert_seconds;
-      const std::vector<double> v = features_of(scene, result.demo, o.features);
-      preferred = learning::preferred_from_features(v, a, b, thresholds);
-      demo_files.push_back(demo_file);
-      std::ostringstream line;
-      line << ask << ": " << names[a] << " " << v[a] << " m^3, " << names[b] << " " << v[b]
-           << " m^3 (" << o.features << ") -> "
-           << (preferred == learning::Preferred::kTie
-                   ? std::string("tie")
-                   : (preferred == learning::Preferred::kA ? names[a] : names[b]) +
-                         " deformed (less sensitive)")
-           << (result.demo.reached ? "" : "; did NOT reach the target") << " ["
-           << static_cast<int>(expert_seconds) << " s]";
-      progress(line.str());
-      for (const auto& note : result.notes) progress(ask + ": " + note);
-      json features = json::object();
-      for (std::size_t i = 0; i < names.size(); ++i) features[names[i]] = v[i];
-      questions.push_back({{"question", q},
-                           {"try", attempt},
-                           {"a", names[a]},
-                           {"b", names[b]},
-                           {"reason", learning::ask_reason_name(asked->reason)},
-                           {"task_seed", task_seed},
-                           {"task", task_file},
-                           {"task_tries", generated.tries},
-                           {"demo", demo_file},
-                           {"reused", again},
-                           {"steps", result.demo.steps.size()},
-                           {"reached", result.demo.reached},
-                           {"features", features},
-                           {"preferred", learning::preferred_name(preferred)},
-                           {"notes", result.notes},
-                           {"expert", result.details},
-                           {"seconds", expert_seconds}});
+// Try `attempt` of question q (pair a, b): generates its task (its own seed; a few draws when a
+// seed admits no target), gets or reuses the demonstration, appends it to the questions, and
+// returns the preference its features show.
+learning::Preferred ask_once(QuestionContext& c, int q, int attempt, int a, int b,
+                             learning::AskReason reason) {
+  const ActiveOptions& o = c.o;
+  const engine::Scene& scene = c.scene;
+  const std::vector<std::string>& names = c.names;
+  learning::TaskGenerator& generator = c.generator;
+  Expert* expert = &c.expert;
+  const auto& progress = c.progress;
+  auto& stage_seconds = c.stage_seconds;
+  const fs::path& tasks_dir = c.tasks_dir;
+  const fs::path& demos_dir = c.demos_dir;
+  const auto* asked = &reason;
+  auto t0 = Clock::now();
+  learning::Preferred preferred = learning::Preferred::kTie;
+  std::uint64_t task_seed = question_seed(o.seed ^ 0x7461736bULL, q);
+  if (attempt > 1) task_seed = question_seed(task_seed, attempt);
+  const std::string stem = two_digits(q) + "-" + names[a] + "-" + names[b] +
+                           (attempt > 1 ? "-try" + std::to_string(attempt) : "");
+  const std::string ask = "question " + std::to_string(q) +
+                          (attempt > 1 ? " (try " + std::to_string(attempt) + ")" : "");
+  progress(ask + ": " + names[a] + " or " + names[b] + " (" + learning::ask_reason_name(*asked) +
+           "), generating the task...");
+  t0 = Clock::now();
+  // A seed whose edge points admit no target within the generator's tries is followed by
+  // another (bounded): the pair is still adjacent, only that draw was unlucky.
+  learning::GeneratedTask generated;
+  for (int draw = 1;; ++draw) {
+    try {
+      generated = generator.generate(a, b, task_seed);
+      break;
+    } catch (const InputError& e) {
+      if (draw == kTaskDraws) throw;
+      progress(ask + ": " + e.what() + "; drawing again");
+      task_seed = question_seed(task_seed, 1000 + draw);
     }
-    if (preferred == learning::Preferred::kTie) {
-      preferred = learning::Preferred::kUndecided;
-      undecided.emplace_back(a, b);
-      progress("question " + std::to_string(q) + ": " + std::to_string(o.tie_tries) +
-               " tasks all tied: " + names[a] + " and " + names[b] +
-               " stay undecided (not ranked by this pair)");
-    }
-    collector.record(preferred);
   }
-  if (reused > 0)
-    progress("reused " + std::to_string(reused) + " demonstrations of an earlier run");
+  const std::string task_file = (tasks_dir / (stem + ".json")).string();
+  engine::write_file_atomically(task_file, engine::format_task(generated.task, scene));
+  stage_seconds["tasks"] += seconds_since(t0);
 
-  const learning::CollectionResult collected{collector.asked(), collector.graph(),
-                                             collector.ranking()};
-  json document = learning::collection_json(collected, names);
-  progress(std::to_string(collected.asked.size()) + " demonstrations; ranking " +
-           (collected.ranking.complete ? "complete" : "INCOMPLETE"));
+  const std::string demo_file = (demos_dir / (stem + ".demo")).string();
+  t0 = Clock::now();
+  ExpertResult result;
+  const bool again = !o.fresh && reusable(demo_file, scene, generated.task, &result.demo);
+  if (again) {
+    ++c.reused;
+    result.demo_file = demo_file;
+    progress(ask + ": reusing " + demo_file);
+  } else {
+    progress(ask + ": task " + generated.task.name + " (" + std::to_string(generated.tries) +
+             " tries), asking the " + expert->name() + "...");
+    result = expert->demonstrate(generated.task, demo_file, demos_dir.string(), q);
+  }
+  const double expert_seconds = seconds_since(t0);
+  stage_seconds["expert"] += expert_seconds;
+  const std::vector<double> v = features_of(scene, result.demo, o.features);
+  preferred = learning::preferred_from_features(v, a, b, c.thresholds);
+  c.demo_files.push_back(demo_file);
+  std::ostringstream line;
+  line << ask << ": " << names[a] << " " << v[a] << " m^3, " << names[b] << " " << v[b] << " m^3 ("
+       << o.features << ") -> "
+       << (preferred == learning::Preferred::kTie
+               ? std::string("tie")
+               : (preferred == learning::Preferred::kA ? names[a] : names[b]) +
+                     " deformed (less sensitive)")
+       << (result.demo.reached ? "" : "; did NOT reach the target") << " ["
+       << static_cast<int>(expert_seconds) << " s]";
+  progress(line.str());
+  for (const auto& note : result.notes) progress(ask + ": " + note);
+  json features = json::object();
+  for (std::size_t i = 0; i < names.size(); ++i) features[names[i]] = v[i];
+  c.questions.push_back({{"question", q},
+                         {"try", attempt},
+                         {"a", names[a]},
+                         {"b", names[b]},
+                         {"reason", learning::ask_reason_name(*asked)},
+                         {"task_seed", task_seed},
+                         {"task", task_file},
+                         {"task_tries", generated.tries},
+                         {"demo", demo_file},
+                         {"reused", again},
+                         {"steps", result.demo.steps.size()},
+                         {"reached", result.demo.reached},
+                         {"features", features},
+                         {"preferred", learning::preferred_name(preferred)},
+                         {"notes", result.notes},
+                         {"expert", result.details},
+                         {"seconds", expert_seconds}});
+  return preferred;
+}
 
-  // The graph, as DOT and as a picture.
+// The preference graph as DOT and as a picture; returns the two files.
+std::pair<std::string, std::string> write_preference_graph(
+    const fs::path& dir, const learning::CollectionResult& collected,
+    const std::vector<std::string>& names, const engine::Scene& scene) {
   const std::string dot_file = (dir / "preference.dot").string();
   const std::string png_file = (dir / "preference.png").string();
   engine::write_file_atomically(dot_file, learning::preference_graph_dot(
@@ -301,11 +262,25 @@ json run_active_learning(const ActiveOptions& o) {
       dot_file, png_file,
       draw_preference_graph(names, collected.ranking.depth, edges,
                             scene.name + ": " + std::to_string(edges.size()) + " demonstrations"));
+  return {dot_file, png_file};
+}
 
-  // Learning from every demonstration.
-  t0 = Clock::now();
+// Learning from every demonstration: the values (null when learning failed), whether they order
+// the objects like the truth, and why learning failed (empty when it did not).
+struct LearnedOutcome {
   json sensitivities = nullptr, ordered = nullptr;
   std::string learning_error;
+};
+
+LearnedOutcome learn_from_demonstrations(const ActiveOptions& o, const engine::Scene& scene,
+                                         const std::string& scene_file,
+                                         const std::vector<std::string>& demo_files,
+                                         const std::string& sens_file,
+                                         const std::function<void(const std::string&)>& progress) {
+  LearnedOutcome out;
+  json& sensitivities = out.sensitivities;
+  json& ordered = out.ordered;
+  std::string& learning_error = out.learning_error;
   LearnOptions learn;
   learn.demos = demo_files;
   learn.scene = scene_file;
@@ -313,7 +288,6 @@ json run_active_learning(const ActiveOptions& o) {
   learn.features = o.features;
   learn.seed = o.seed;
   learn.plan_rounds = o.plan_rounds;
-  const std::string sens_file = (dir / "sensitivities.json").string();
   try {
     const json learned = learn_sensitivities(learn);
     engine::write_file_atomically(sens_file, learned.dump(2) + "\n");
@@ -330,16 +304,28 @@ json run_active_learning(const ActiveOptions& o) {
     learning_error = e.what();
     progress("learning failed: " + learning_error);
   }
-  stage_seconds["learning"] = seconds_since(t0);
-  stage_seconds["total"] = seconds_since(t_start);
+  return out;
+}
 
+// active.json's fields besides the collection (docs/formats.md, "Active learning run").
+void fill_active_document(json& document, const ActiveOptions& o, const engine::Scene& scene,
+                          const std::string& expert_name, const LearnedOutcome& learned,
+                          const std::string& sens_file, const json& questions,
+                          const std::vector<std::pair<int, int>>& undecided,
+                          const std::vector<std::string>& names, int reused,
+                          const std::pair<std::string, std::string>& graph_files,
+                          const std::map<std::string, double>& stage_seconds) {
+  const json& sensitivities = learned.sensitivities;
+  const json& ordered = learned.ordered;
+  const std::string& learning_error = learned.learning_error;
+  const auto& [dot_file, png_file] = graph_files;
   json seconds = json::object();
   for (const auto& [k, s] : stage_seconds) seconds[k] = s;
   document["format"] = "sensei-active";
   document["version"] = 1;
   document["scene"] = scene.name;
   document["scene_hash"] = scene_hash(scene);
-  document["expert"] = expert->name();
+  document["expert"] = expert_name;
   document["conservative"] = o.conservative;
   document["seed"] = o.seed;
   document["sensitivities"] = sensitivities;
@@ -367,6 +353,105 @@ json run_active_learning(const ActiveOptions& o) {
                           {"tie_absolute", o.absolute_tie},
                           {"tie_tries", o.tie_tries}};
   document["software_version"] = kVersion;
+}
+
+}  // namespace
+
+json run_active_learning(const ActiveOptions& o) {
+  const auto t_start = Clock::now();
+  check_active_options(o);
+  LiveOptions live;
+  if (o.expert == "interactive") {
+    require_display("--expert", "the interactive expert");
+    if (!o.input_config.empty()) live.config = read_input_config(o.input_config);
+    live.camera = o.camera;
+    live.size = parse_frame_size(o.size, "--size");
+  }
+  const std::string scene_file = resolve_asset(o.scene, "scenes", ".json", "SCENE");
+  const engine::Scene scene = engine::load_scene(scene_file);
+  std::vector<std::string> names;
+  for (const auto& ob : scene.objects) names.push_back(ob.name);
+
+  const fs::path dir(o.out);
+  const fs::path tasks_dir = dir / "tasks", demos_dir = dir / "demos";
+  const bool existed = fs::exists(demos_dir) && !fs::is_empty(demos_dir);
+  fs::create_directories(tasks_dir);
+  fs::create_directories(demos_dir);
+  const std::string prefix = o.progress_prefix;
+  const std::function<void(const std::string&)> progress = [prefix](const std::string& line) {
+    if (!prefix.empty()) std::cerr << prefix << ": " << line << "\n" << std::flush;
+  };
+  if (existed && !o.fresh) {
+    progress(o.out + " already holds demonstrations: reusing those of the same tasks");
+  }
+
+  progress("voxelising " + scene.name + " and computing its distance fields...");
+  auto t0 = Clock::now();
+  const engine::VoxelModel model(scene);
+  const engine::DeformationCost cost(model);
+  learning::TaskGenerator generator(model);
+  const learning::AdjacencyGraph adjacency = learning::adjacency_graph(model);
+  std::map<std::string, double> stage_seconds = {
+      {"model", seconds_since(t0)}, {"tasks", 0.0}, {"expert", 0.0}, {"learning", 0.0}};
+
+  const std::unique_ptr<Expert> expert = make_expert(o, scene, cost, live);
+
+  learning::CollectionOptions collection;
+  collection.conservative = o.conservative;
+  collection.seed = o.seed;
+  learning::DemonstrationCollector collector(adjacency, collection);
+  learning::PreferenceThresholds thresholds;
+  thresholds.relative = o.relative_tie;
+  thresholds.absolute = o.absolute_tie;
+
+  json questions = json::array();
+  std::vector<std::string> demo_files;
+  int reused = 0;
+  QuestionContext context{o,          scene,      names,     generator, *expert,
+                          thresholds, tasks_dir,  demos_dir, progress,  stage_seconds,
+                          questions,  demo_files, reused};
+  std::vector<std::pair<int, int>> undecided;
+  for (int q = 1;; ++q) {
+    const auto asked = collector.next();
+    if (!asked) break;
+    const int a = asked->a, b = asked->b;
+    // A tie tells nothing about the pair: ask again on a new task (its own seed), up to
+    // tie_tries tasks; when every one ties, the pair stays undecided (unranked).
+    learning::Preferred preferred = learning::Preferred::kTie;
+    for (int attempt = 1; attempt <= o.tie_tries && preferred == learning::Preferred::kTie;
+         ++attempt) {
+      preferred = ask_once(context, q, attempt, a, b, asked->reason);
+    }
+    if (preferred == learning::Preferred::kTie) {
+      preferred = learning::Preferred::kUndecided;
+      undecided.emplace_back(a, b);
+      progress("question " + std::to_string(q) + ": " + std::to_string(o.tie_tries) +
+               " tasks all tied: " + names[a] + " and " + names[b] +
+               " stay undecided (not ranked by this pair)");
+    }
+    collector.record(preferred);
+  }
+  if (reused > 0)
+    progress("reused " + std::to_string(reused) + " demonstrations of an earlier run");
+
+  const learning::CollectionResult collected{collector.asked(), collector.graph(),
+                                             collector.ranking()};
+  json document = learning::collection_json(collected, names);
+  progress(std::to_string(collected.asked.size()) + " demonstrations; ranking " +
+           (collected.ranking.complete ? "complete" : "INCOMPLETE"));
+
+  const auto [dot_file, png_file] = write_preference_graph(dir, collected, names, scene);
+
+  // Learning from every demonstration.
+  t0 = Clock::now();
+  const std::string sens_file = (dir / "sensitivities.json").string();
+  const LearnedOutcome learned =
+      learn_from_demonstrations(o, scene, scene_file, demo_files, sens_file, progress);
+  stage_seconds["learning"] = seconds_since(t0);
+  stage_seconds["total"] = seconds_since(t_start);
+
+  fill_active_document(document, o, scene, expert->name(), learned, sens_file, questions, undecided,
+                       names, reused, {dot_file, png_file}, stage_seconds);
   // Keys in a fixed, readable order is not needed: nlohmann sorts them.
   engine::write_file_atomically((dir / "active.json").string(), document.dump(2) + "\n");
   progress("wrote " + (dir / "active.json").string());
@@ -400,83 +485,7 @@ int run_active(const ActiveOptions& o) {
                                                                                : kExitInvalidResult;
 }
 
-void dashed_line(cv::Mat& image, cv::Point a, cv::Point b, const cv::Scalar& colour) {
-  const double length = std::hypot(b.x - a.x, b.y - a.y);
-  const int dashes = std::max(1, static_cast<int>(length / 10));
-  for (int k = 0; k < dashes; k += 2) {
-    const double s0 = static_cast<double>(k) / dashes, s1 = std::min(1.0, (k + 1.0) / dashes);
-    cv::line(image, a + (b - a) * s0, a + (b - a) * s1, colour, 2, cv::LINE_AA);
-  }
-}
-
 }  // namespace
-
-cv::Mat draw_preference_graph(const std::vector<std::string>& names, const std::vector<int>& depth,
-                              const std::vector<std::tuple<int, int, bool>>& edges,
-                              const std::string& title) {
-  const int n = static_cast<int>(names.size());
-  int columns = 0;
-  bool missing = false;
-  for (int d : depth) {
-    columns = std::max(columns, d + 1);
-    missing = missing || d < 0;
-  }
-  const int total_columns = std::max(1, columns + (missing ? 1 : 0));
-  std::vector<std::vector<int>> column(total_columns);
-  for (int o = 0; o < n; ++o) column[depth[o] >= 0 ? depth[o] : total_columns - 1].push_back(o);
-  std::size_t rows = 1;
-  for (const auto& c : column) rows = std::max(rows, c.size());
-  const int radius = 30, dx = 200, dy = 110, margin = 70, top = 60;
-  cv::Mat image(top + margin + static_cast<int>(rows - 1) * dy + margin,
-                std::max(460, 2 * margin + (total_columns - 1) * dx), CV_8UC3,
-                cv::Scalar(255, 255, 255));
-  std::vector<cv::Point> at(n);
-  const int x0 = std::max(margin, (460 - (total_columns - 1) * dx) / 2);
-  for (int c = 0; c < total_columns; ++c) {
-    const int height = static_cast<int>(column[c].size() - 1) * dy;
-    const int y0 = top + margin + (static_cast<int>(rows - 1) * dy - height) / 2;
-    for (std::size_t k = 0; k < column[c].size(); ++k) {
-      // Objects of one column alternate a little left and right, so ties inside it stay apart.
-      const int wiggle = column[c].size() > 1 ? (k % 2 == 0 ? -25 : 25) : 0;
-      at[column[c][k]] = cv::Point(x0 + c * dx + wiggle, y0 + static_cast<int>(k) * dy);
-    }
-  }
-  cv::putText(image, title, cv::Point(10, 25), cv::FONT_HERSHEY_SIMPLEX, 0.6, cv::Scalar(0, 0, 0),
-              1, cv::LINE_AA);
-  cv::putText(image, "arrows: less -> more sensitive", cv::Point(10, 48), cv::FONT_HERSHEY_SIMPLEX,
-              0.45, cv::Scalar(90, 90, 90), 1, cv::LINE_AA);
-  for (std::size_t k = 0; k < edges.size(); ++k) {
-    const auto [from, to, tie] = edges[k];
-    const cv::Point2d a = at[from], b = at[to];
-    const cv::Point2d d = b - a;
-    const double length = std::max(1.0, std::hypot(d.x, d.y));
-    const cv::Point2d u = d / length;
-    const cv::Point p = a + u * radius, q = b - u * (radius + 2);
-    const cv::Scalar colour = tie ? cv::Scalar(120, 120, 120) : cv::Scalar(40, 40, 40);
-    if (tie) {
-      dashed_line(image, p, q, colour);
-    } else {
-      cv::arrowedLine(image, p, q, colour, 2, cv::LINE_AA, 0, 14.0 / length);
-    }
-    // The label a little off the middle, on the edge's left.
-    const cv::Point2d normal(-u.y, u.x);
-    const cv::Point label = (a + b) * 0.5 + normal * 14 - cv::Point2d(10, -5);
-    cv::putText(image, "#" + std::to_string(k + 1), label, cv::FONT_HERSHEY_SIMPLEX, 0.5,
-                cv::Scalar(30, 30, 200), 1, cv::LINE_AA);
-  }
-  for (int o = 0; o < n; ++o) {
-    const bool in = depth[o] >= 0;
-    cv::circle(image, at[o], radius, in ? cv::Scalar(250, 225, 200) : cv::Scalar(235, 235, 235),
-               cv::FILLED, cv::LINE_AA);
-    cv::circle(image, at[o], radius, in ? cv::Scalar(120, 60, 20) : cv::Scalar(160, 160, 160), 2,
-               cv::LINE_AA);
-    int base = 0;
-    const cv::Size text = cv::getTextSize(names[o], cv::FONT_HERSHEY_SIMPLEX, 0.55, 1, &base);
-    cv::putText(image, names[o], at[o] + cv::Point(-text.width / 2, text.height / 2),
-                cv::FONT_HERSHEY_SIMPLEX, 0.55, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-  }
-  return image;
-}
 
 void add_active_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<ActiveOptions>();

@@ -13,17 +13,10 @@
 #include <string>
 #include <vector>
 
+#include "preference_picture.hpp"
 #include "sensei/engine/scene.hpp"
 
 namespace sensei::app {
-
-/// Draws a preference graph with OpenCV (no Graphviz): one circle per object, columns by depth
-/// (`depth[o]`, -1 for objects not in the graph, drawn grey on the right), arrows from the less to
-/// the more sensitive object labelled with the question's order, ties as dashed lines. `edges`
-/// holds (less, more, tie) per demonstration in order. 8-bit BGR image.
-cv::Mat draw_preference_graph(const std::vector<std::string>& names, const std::vector<int>& depth,
-                              const std::vector<std::tuple<int, int, bool>>& edges,
-                              const std::string& title);
 
 /// \brief Everything `sensei active` takes (the CLI flags of the same names).
 struct ActiveOptions {
