@@ -224,11 +224,7 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
              " [" + fmt(seconds["total"].get<double>()) + " s]; " + std::to_string(done) + " of " +
              std::to_string(mine) + " in this shard done");
   }
-  write_outputs(dir, header, rows, timing);
-  progress("wrote " + dir.string() + "/report.md in " +
-           fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count()) +
-           " s");
-  return kExitOk;
+  return finish_run(dir, header, rows, timing, t_start);
 }
 
 }  // namespace sensei::app::experiment

@@ -240,6 +240,10 @@ cv::Mat generalize_bar_plot(const json& header, const json& rows);
 /// Writes a directory's tables, plots and report from its header, rows and timing
 /// (experiment_outputs.cpp).
 void write_outputs(const fs::path& dir, const json& header, const json& rows, const json& timing);
+/// write_outputs(), then a progress line with the run's wall time since `t_start`; returns
+/// kExitOk (experiment_outputs.cpp).
+int finish_run(const fs::path& dir, const json& header, const json& rows, const json& timing,
+               std::chrono::steady_clock::time_point t_start);
 /// `sensei experiment merge`: combines shard directories into `out` (experiment_outputs.cpp).
 int merge_directories(const std::vector<std::string>& dirs, const std::string& out);
 /// `experiment generalize` after the shared set-up of run_experiment (generalize_experiment.cpp).

@@ -205,6 +205,15 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
   engine::write_file_atomically((dir / "report.md").string(), md.str());
 }
 
+int finish_run(const fs::path& dir, const json& header, const json& rows, const json& timing,
+               std::chrono::steady_clock::time_point t_start) {
+  write_outputs(dir, header, rows, timing);
+  progress("wrote " + dir.string() + "/report.md in " +
+           fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count()) +
+           " s");
+  return kExitOk;
+}
+
 // Sort key of a row: variant order, task order, trial.
 int merge_directories(const std::vector<std::string>& dirs, const std::string& out) {
   if (dirs.empty()) throw CLI::RequiredError("DIR");

@@ -303,11 +303,7 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
   }
   sort_rows(header, rows);
   sort_rows(header, timing);
-  write_outputs(dir, header, rows, timing);
-  progress("wrote " + dir.string() + "/report.md in " +
-           fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count()) +
-           " s");
-  return kExitOk;
+  return finish_run(dir, header, rows, timing, t_start);
 }
 
 }  // namespace sensei::app::experiment
