@@ -245,8 +245,7 @@ void set_up() {
   first_task_ = fs::path(active["questions"][0]["demo"].get<std::string>()).stem().string();
   generalize_ = scratch() + "/gen";
   const std::string gen = "experiment generalize --from-active '" + all_ + "/trials/0' --tasks " +
-                          first_task_ +
-                          " --trials 2 --time 120 --iterations 250 --seed 4 --plan-rounds 1";
+                          first_task_ + " --trials 2 --time 120 --iterations 250 --seed 4";
   ASSERT_NO_FATAL_FAILURE(run_whole_and_two_shards(gen, generalize_, " --no-pictures",
                                                    generalize_ + "-merged", "-s1", "-s0"));
 }
@@ -389,14 +388,6 @@ void GeneralizeTablesPicturesAndShards() {
   EXPECT_EQ(header["variants"][1]["id"], "uniform");
   EXPECT_EQ(header["settings"]["plan_margin_m"].get<double>(), 0.0);  // the true probe
   ASSERT_EQ(t["rows"].size(), 5u);                                    // one task x 5 scenarios
-  // --plan-rounds learns again from the run's demonstration, with one plan round.
-  EXPECT_EQ(header["settings"]["plan_rounds"], 1);
-  EXPECT_NE(header["sensitivities_source"].get<std::string>().find("with --plan-rounds 1"),
-            std::string::npos)
-      << header["sensitivities_source"];
-  const json learned = json::parse(slurp(fs::path(generalize_) / "sensitivities.json"));
-  ASSERT_EQ(learned["plan_rounds"].size(), 1u);
-  EXPECT_EQ(learned["plan_rounds"][0]["plans"], 1);
   int available = 0;
   for (const auto& row : t["rows"]) {
     EXPECT_EQ(row["task"], first_task_);
@@ -477,7 +468,7 @@ TEST(Experiment, PlanarTable2WithLearnedSensitivities) {
   const std::string dir = scratch() + "/planar";
   const RunResult r =
       run("experiment planar --trials 2 --time 120 --iterations 1500 --samples 10 "
-          "--videos --out '" +
+          "--plan-rounds 1 --videos --out '" +
           dir + "'");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const json t = json::parse(slurp(fs::path(dir) / "table2.json"));
@@ -503,8 +494,16 @@ TEST(Experiment, PlanarTable2WithLearnedSensitivities) {
         "compare/uniform-planar5-O1-O2.mp4", "cost_vs_time.png"}) {
     EXPECT_GT(fs::file_size(fs::path(dir) / f), 1000u) << f;
   }
-  EXPECT_TRUE(fs::exists(fs::path(dir) / "sensitivities.json"));
   EXPECT_TRUE(fs::exists(fs::path(dir) / "report.md"));
+  // --plan-rounds learns with one plan round: the planned demonstration becomes an alternative.
+  const json header = json::parse(slurp(fs::path(dir) / "experiment.json"));
+  EXPECT_EQ(header["settings"]["plan_rounds"], 1);
+  EXPECT_NE(header["sensitivities_source"].get<std::string>().find("with --plan-rounds 1"),
+            std::string::npos)
+      << header["sensitivities_source"];
+  const json learned = json::parse(slurp(fs::path(dir) / "sensitivities.json"));
+  ASSERT_EQ(learned["plan_rounds"].size(), 1u);
+  EXPECT_EQ(learned["plan_rounds"][0]["plans"], 1);
 }
 
 TEST(Experiment, BadArgumentsExitWithUsageOrInputCodes) {
