@@ -38,6 +38,7 @@ struct BenchmarkOptions {
   unsigned iterations = 0;
   unsigned seeds = 3;
   std::uint32_t first_seed = 1;
+  std::vector<std::string> planners = {"rrtstar"};
   std::vector<double> rewire_factors = {planning::PlanSettings().rewire_factor};
   std::vector<unsigned> refine = {0};
   std::string out;
@@ -51,15 +52,26 @@ std::string number(double v) {
 
 std::vector<planning::PlannerConfig> configurations(const BenchmarkOptions& o) {
   std::vector<planning::PlannerConfig> out;
-  for (double s : o.rewire_factors) {
-    for (unsigned r : o.refine) {
-      planning::PlannerConfig c;
-      c.name = "sensei_RRTstar_s" + number(s) + (r > 0 ? "_refine" + std::to_string(r) : "");
-      c.settings.time_limit = o.time;
-      c.settings.max_iterations = o.iterations;
-      c.settings.rewire_factor = s;
-      c.settings.refine_iterations = r;
-      out.push_back(c);
+  for (const std::string& name : o.planners) {
+    const planning::PlannerKind kind = *planning::parse_planner_kind(name);  // checked by CLI11
+    // BIT* has no RRT* neighbour factor: one configuration per refinement.
+    const std::vector<double> factors =
+        kind == planning::PlannerKind::kBITstar ? std::vector<double>{0.0} : o.rewire_factors;
+    for (double s : factors) {
+      for (unsigned r : o.refine) {
+        planning::PlannerConfig c;
+        c.name = kind == planning::PlannerKind::kBITstar ? "sensei_BITstar"
+                 : kind == planning::PlannerKind::kInformedRRTstar
+                     ? "sensei_InformedRRTstar_s" + number(s)
+                     : "sensei_RRTstar_s" + number(s);
+        if (r > 0) c.name += "_refine" + std::to_string(r);
+        c.settings.planner = kind;
+        c.settings.time_limit = o.time;
+        c.settings.max_iterations = o.iterations;
+        if (s > 0.0) c.settings.rewire_factor = s;
+        c.settings.refine_iterations = r;
+        out.push_back(c);
+      }
     }
   }
   return out;
@@ -270,6 +282,11 @@ void add_benchmark_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::Range(1u, 1000u));
   c->add_option("--seed", o->first_seed, "First seed")->capture_default_str();
+  c->add_option("--planners", o->planners,
+                "Planners to compare (comma-separated): rrtstar, informed-rrtstar, bitstar")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"rrtstar", "informed-rrtstar", "bitstar"}))
+      ->capture_default_str();
   c->add_option("--rewire-factors", o->rewire_factors,
                 "RRT* rewire factors to compare (comma-separated; OMPL's default 1.1)")
       ->delimiter(',')

@@ -33,6 +33,9 @@ struct PlanOptions {
   double length_weight = planning::PlanSettings{}.length_weight;
   double range = 0.0;
   double rewire_factor = planning::PlanSettings().rewire_factor;
+  std::string planner = "rrtstar";
+  unsigned batch_samples = planning::PlanSettings().batch_samples;
+  double corridor_fraction = planning::PlanSettings().corridor_fraction;
   unsigned refine = 0;
   std::string out;
   bool as_json = false;
@@ -137,10 +140,13 @@ int run_plan(const PlanOptions& options) {
   settings.length_weight = options.length_weight;
   settings.range = options.range;
   settings.rewire_factor = options.rewire_factor;
+  settings.planner = *planning::parse_planner_kind(options.planner);  // checked by CLI11
+  settings.corridor_fraction = options.corridor_fraction;
+  settings.batch_samples = options.batch_samples;
   settings.refine_iterations = options.refine;
   settings.progress = true;
-  std::fprintf(stderr, "plan: %s on %s, %.1f s, seed %u\n", task.name.c_str(), scene.name.c_str(),
-               options.time, options.seed);
+  std::fprintf(stderr, "plan: %s on %s, %s, %.1f s, seed %u\n", task.name.c_str(),
+               scene.name.c_str(), options.planner.c_str(), options.time, options.seed);
   const planning::PlanResult r = planning::plan(cost, task, s, settings);
   const bool solved = r.status == planning::PlanStatus::kSolved;
   int frames = 0;
@@ -158,6 +164,7 @@ int run_plan(const PlanOptions& options) {
         {"status", planning::to_string(r.status)},
         {"scene", scene.name},
         {"task", task.name},
+        {"planner", options.planner},
         {"plan", solved ? nlohmann::json(options.out) : nlohmann::json(nullptr)},
         {"cost", solved ? nlohmann::json(r.cost) : nlohmann::json(nullptr)},
         {"planner_cost", solved ? nlohmann::json(r.planner_cost) : nlohmann::json(nullptr)},
@@ -179,6 +186,7 @@ int run_plan(const PlanOptions& options) {
         {"edges_rejected", r.edges_rejected},
         {"sweeps", r.sweeps},
         {"edge_costs", r.edge_costs},
+        {"informed_rejections", r.informed_rejections},
         {"edge_costs_skipped", r.edge_costs_skipped},
         {"video", options.video.empty() || !solved ? nlohmann::json(nullptr)
                                                    : nlohmann::json(options.video)},
@@ -256,6 +264,15 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
   plan->add_option("--range", options->range,
                    "RRT* maximum edge length (default 5% of the workspace diagonal)")
       ->check(CLI::NonNegativeNumber);
+  plan->add_option("--planner", options->planner,
+                   "OMPL planner: rrtstar (the seed's, default), informed-rrtstar or bitstar")
+      ->check(CLI::IsMember({"rrtstar", "informed-rrtstar", "bitstar"}));
+  plan->add_option("--batch-samples", options->batch_samples,
+                   "BIT*: samples per batch (default 100)")
+      ->check(CLI::Range(1u, 1000000u));
+  plan->add_option("--corridor-fraction", options->corridor_fraction,
+                   "Share of samples drawn along the task's straight insertion (default 0.5)")
+      ->check(CLI::Range(0.0, 1.0));
   plan->add_option("--rewire-factor", options->rewire_factor,
                    "Scale of RRT*'s k nearest neighbours, k = s * 2^(d+1) e (1 + 1/d) log n "
                    "(OMPL's; default 1.1)")

@@ -13,9 +13,27 @@ namespace sensei::planning {
 namespace ob = ompl::base;
 namespace og = ompl::geometric;
 
-LazyRRTstar::LazyRRTstar(const ob::SpaceInformationPtr& si, std::uint32_t seed, bool lazy)
-    : og::RRTstar(si), lazy_(lazy) {
+LazyRRTstar::LazyRRTstar(const ob::SpaceInformationPtr& si, std::uint32_t seed, bool lazy,
+                         bool informed)
+    : og::RRTstar(si), lazy_(lazy), informed_(informed) {
   rng_.setLocalSeed(seed);
+  setName(informed ? "InformedRRTstar" : "RRTstar");
+}
+
+bool LazyRRTstar::draw_sample(ob::State* state, const RefinedHeuristic* heuristic) {
+  if (!informed_ || bestGoalMotion_ == nullptr) return sampleUniform(state);
+  const ob::Goal* goal = pdef_->getGoal().get();
+  for (int attempt = 0; attempt < kInformedAttempts; ++attempt) {
+    if (!sampleUniform(state)) return false;
+    ob::Cost through = opt_->infiniteCost();
+    for (const Motion* start : startMotions_) {
+      through = opt_->betterCost(through, heuristic->costToComeHeuristic(start->state, state));
+    }
+    through = opt_->combineCosts(through, opt_->costToGo(state, goal));
+    if (opt_->isCostBetterThan(through, bestCost_)) return true;
+    ++informed_rejections_;
+  }
+  return false;
 }
 
 // The loop of og::RRTstar::solve (OMPL 1.5.2) for k-nearest, delayed collision checking and no
@@ -29,6 +47,9 @@ ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc)
   }
   ob::Goal* goal = pdef_->getGoal().get();
   const auto* refined = dynamic_cast<const RefinedHeuristic*>(opt_.get());
+  if (informed_ && refined == nullptr) {
+    throw ompl::Exception(getName(), "informed sampling needs a RefinedHeuristic objective");
+  }
   auto* goal_s = dynamic_cast<ob::GoalSampleableRegion*>(goal);
 
   while (const ob::State* st = pis_.nextStart()) {
@@ -56,7 +77,7 @@ ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc)
     if (goal_s && goalMotions_.size() < goal_s->maxSampleCount() && rng_.uniform01() < goalBias_ &&
         goal_s->canSample()) {
       goal_s->sampleGoal(rstate);
-    } else if (!sampleUniform(rstate)) {
+    } else if (!draw_sample(rstate, refined)) {
       continue;
     }
     Motion* nmotion = nn_->nearest(rmotion);

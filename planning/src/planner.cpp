@@ -9,6 +9,7 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
+#include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
@@ -18,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <limits>
 #include <mutex>
 #include <optional>
@@ -47,6 +49,26 @@ const char* to_string(PlanStatus status) {
       return "recheck_failed";
   }
   return "?";
+}
+
+const char* to_string(PlannerKind kind) {
+  switch (kind) {
+    case PlannerKind::kRRTstar:
+      return "rrtstar";
+    case PlannerKind::kInformedRRTstar:
+      return "informed-rrtstar";
+    case PlannerKind::kBITstar:
+      return "bitstar";
+  }
+  return "?";
+}
+
+std::optional<PlannerKind> parse_planner_kind(const std::string& name) {
+  for (PlannerKind k :
+       {PlannerKind::kRRTstar, PlannerKind::kInformedRRTstar, PlannerKind::kBITstar}) {
+    if (name == to_string(k)) return k;
+  }
+  return std::nullopt;
 }
 
 using namespace detail;  // NOLINT: the OMPL glue of this file
@@ -153,13 +175,18 @@ void finish_path(const PlanningModel& model, const Context& ctx, PunctureChecker
   if (have_truth) result.true_cost = engine::weighted_cost(e.features, s_true);
 }
 
+// The running planner as the stop condition sees it.
+struct PlannerProgress {
+  std::function<double()> best_cost;     // the objective of the best path so far (inf: none)
+  std::function<unsigned()> iterations;  // iterations so far
+};
+
 // Stops at the time limit, the iteration cap or the plateau rule (setting result.converged), and
 // records the best-cost trace; prints progress about once a second when asked.
-ob::PlannerTerminationCondition stop_condition(const LazyRRTstar& planner_ref,
+ob::PlannerTerminationCondition stop_condition(const PlannerProgress& planner,
                                                const PlanSettings& settings,
                                                std::chrono::steady_clock::time_point t0,
                                                PlanResult& result) {
-  const LazyRRTstar* planner = &planner_ref;
   double next_report = 1.0;
   // The plateau rule: the iteration at which the best objective last fell by more than
   // plateau_relative below the reference value set then.
@@ -167,19 +194,19 @@ ob::PlannerTerminationCondition stop_condition(const LazyRRTstar& planner_ref,
   unsigned plateau_since = 0;
   return ob::PlannerTerminationCondition([=, &result, &settings]() mutable {
     const double t = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const double now_best = planner->bestCost().value();
+    const double now_best = planner.best_cost();
     if (std::isfinite(now_best) &&
         (result.best_cost_trace.empty() || now_best < result.best_cost_trace.back().second)) {
       result.best_cost_trace.emplace_back(t, now_best);
     }
     if (settings.progress && t >= next_report) {
       next_report += 1.0;
-      const double best = planner->bestCost().value();
+      const double best = planner.best_cost();
       std::fprintf(stderr, "plan: %.0f s, %.0f s left, %u iterations, best cost %s\n", t,
-                   std::max(0.0, settings.time_limit - t), planner->numIterations(),
+                   std::max(0.0, settings.time_limit - t), planner.iterations(),
                    std::isfinite(best) ? std::to_string(best).c_str() : "none yet");
     }
-    const unsigned it = planner->numIterations();
+    const unsigned it = planner.iterations();
     if (std::isfinite(now_best) &&
         !(now_best >= plateau_reference * (1.0 - settings.plateau_relative))) {
       plateau_reference = now_best;
@@ -215,6 +242,12 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
   }
   if (!(settings.rewire_factor > 0.0))
     throw std::invalid_argument("plan: rewire_factor must be > 0");
+  if (!(settings.corridor_fraction >= 0.0 && settings.corridor_fraction <= 1.0)) {
+    throw std::invalid_argument("plan: corridor_fraction must be in [0, 1]");
+  }
+  if (settings.batch_samples == 0 || settings.goal_samples == 0) {
+    throw std::invalid_argument("plan: batch_samples and goal_samples must be > 0");
+  }
 
   // OMPL's global seed only takes effect before its first RNG; every RNG this query uses is also
   // seeded locally from settings.seed, so results do not depend on earlier queries.
@@ -228,6 +261,7 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
   ctx.task = &task;
   ctx.five_dof = scene.probe_kind() == engine::ProbeKind::kFiveDof;
   ctx.bounds = scene.workspace;
+  ctx.corridor_fraction = settings.corridor_fraction;
   SweepCache sweeps(cost);
   ctx.sweeps = &sweeps;
   {
@@ -257,24 +291,49 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
 
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->addStartState(start);
-  pdef->setGoal(std::make_shared<TipGoal>(si, ctx, settings.seed * 4 + 2));
+  const bool batch = settings.planner == PlannerKind::kBITstar;
+  pdef->setGoal(
+      batch ? std::make_shared<TipGoal>(si, ctx, settings.seed * 4 + 2, settings.goal_samples)
+            : std::make_shared<TipGoal>(si, ctx, settings.seed * 4 + 2));
   const double range =
       settings.range > 0.0 ? settings.range : 0.05 * scene.workspace.diagonal().norm();
+  // BIT* connects samples at any distance (its neighbours are the k nearest of a batch), and
+  // uses motionCostHeuristic as the cost-to-come of a sample as well.
   pdef->setOptimizationObjective(std::make_shared<DeformationObjective>(
-      si, ctx, sensitivities, settings.length_weight, range * (1.0 + 1e-9)));
+      si, ctx, sensitivities, settings.length_weight,
+      batch ? std::numeric_limits<double>::infinity() : range * (1.0 + 1e-9), batch));
 
-  auto planner = std::make_shared<LazyRRTstar>(si, settings.seed * 4 + 3, settings.lazy_edge_costs);
-  planner->setGoalBias(settings.goal_bias);
-  planner->setRewireFactor(settings.rewire_factor);
-  planner->setRange(range);
+  std::shared_ptr<LazyRRTstar> rrt;
+  std::shared_ptr<og::BITstar> bit;
+  ob::PlannerPtr planner;
+  PlannerProgress progress;
+  if (batch) {
+    bit = std::make_shared<og::BITstar>(si, "kBITstar");  // k-nearest BIT*
+    bit->setSamplesPerBatch(settings.batch_samples);
+    // OMPL 1.5.2's BIT* can prune the start and goal of a direct start-to-goal solution and then
+    // dereference them when publishing it (fixed upstream in OMPL 1.7): no graph pruning.
+    bit->setPruning(false);
+    planner = bit;
+    progress = {[&bit] { return bit->bestCost().value(); },
+                [&bit] { return bit->numIterations(); }};
+  } else {
+    rrt = std::make_shared<LazyRRTstar>(si, settings.seed * 4 + 3, settings.lazy_edge_costs,
+                                        settings.planner == PlannerKind::kInformedRRTstar);
+    rrt->setGoalBias(settings.goal_bias);
+    rrt->setRewireFactor(settings.rewire_factor);
+    rrt->setRange(range);
+    planner = rrt;
+    progress = {[&rrt] { return rrt->bestCost().value(); },
+                [&rrt] { return rrt->numIterations(); }};
+  }
   planner->setProblemDefinition(pdef);
   planner->setup();
 
   const auto t0 = std::chrono::steady_clock::now();
-  const ob::PlannerTerminationCondition ptc = stop_condition(*planner, settings, t0, result);
+  const ob::PlannerTerminationCondition ptc = stop_condition(progress, settings, t0, result);
   planner->solve(ptc);
   result.time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  result.iterations = planner->numIterations();
+  result.iterations = progress.iterations();
   {
     ob::PlannerData data(si);
     planner->getPlannerData(data);
@@ -287,8 +346,11 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
   result.edges_checked = checker.extensions();
   result.edges_rejected = checker.rejected();
   result.sweeps = sweeps.misses();
-  result.edge_costs = planner->costed();
-  result.edge_costs_skipped = planner->skipped();
+  if (rrt) {
+    result.edge_costs = rrt->costed();
+    result.edge_costs_skipped = rrt->skipped();
+    result.informed_rejections = rrt->informed_rejections();
+  }
   if (!pdef->hasExactSolution()) {
     result.status = PlanStatus::kNoSolution;
     return result;
@@ -296,7 +358,7 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
 
   // Recheck the tree's path as a whole (the record chain as a fallback), refine, evaluate.
   auto solution = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
-  result.planner_cost = planner->bestCost().value();
+  result.planner_cost = progress.best_cost();
   finish_path(model, ctx, checker, *solution, sensitivities, settings, result);
   return result;
 }

@@ -95,7 +95,9 @@ void write_ompl_benchmark_log(std::ostream& out, const BenchmarkLogInfo& info,
   for (std::size_t p = 0; p < planners.size(); ++p) {
     const PlanSettings& s = planners[p].settings;
     out << planners[p].name << "\n";
-    out << "6 common properties\n";
+    out << "8 common properties\n";
+    out << "planner = " << to_string(s.planner) << "\n";
+    out << "corridor_fraction = " << real(s.corridor_fraction) << "\n";
     out << "rewire_factor = " << real(s.rewire_factor) << "\n";
     out << "range = " << real(s.range) << "\n";
     out << "goal_bias = " << real(s.goal_bias) << "\n";

@@ -64,6 +64,7 @@ struct Context {
   double half_length = 0.0;                          // cylinder: tip offset from the centre (m)
   Eigen::Vector3d prior = Eigen::Vector3d::UnitZ();  // start tip -> target direction (unit)
   Eigen::AlignedBox3d bounds;
+  double corridor_fraction = 0.5;  // share of uniform samples drawn by corridor_sample, [0, 1]
 
   engine::Pose pose(const ob::State* s) const {
     if (five_dof) {
@@ -92,6 +93,12 @@ struct Context {
       st->setXY(p.position.x(), p.position.y());
       st->setYaw(engine::planar_angle(p));
     }
+  }
+  // How far the probe's tip at `p` is outside the goal ball (m; 0 inside; x, y only for SE(2)).
+  double tip_goal_distance(const engine::Pose& p) const {
+    Eigen::Vector3d d = engine::probe_tip(*scene, p) - task->target;
+    if (!five_dof) d.z() = 0.0;
+    return std::max(0.0, d.norm() - task->tolerance);
   }
   bool planes_ok(const engine::Pose& p) const {
     return engine::probe_respects_planes(scene->probe, p, task->planes);
@@ -174,17 +181,30 @@ class SweepCache {
                        displaced_.cells().end());
     return sweep;
   }
-  // Per-object lower bounds of the features of the sweep from a to b: its own when cached,
-  // else those of the cells inside the probe at b, or (with `interior`) at a few of the sweep's
-  // own interior steps (the poses DeformationCost::motion visits), and not at a. The sweep
-  // displaces all of them, and they were not displaced at its start. Empty when a or b overlaps
-  // rigid material. The end poses' cells are rasterised once and kept (tree states recur).
-  engine::Features lower_bound(const engine::Pose& a, const engine::Pose& b, bool interior) {
-    auto it = map_.find(key_of(a, b));
+  // Per-object lower bounds of the features of the sweep from a to b: its own when cached (and
+  // `use_cache`), else those of the cells inside the probe at b, or (with `interior`) at a few of
+  // the sweep's own interior steps (the poses DeformationCost::motion visits), and not at a. The
+  // sweep displaces all of them, and they were not displaced at its start. Empty when a or b
+  // overlaps rigid material. The end poses' cells are rasterised once and kept (tree states
+  // recur). Without the cache and `interior`, the bound holds for every path from a to b, not
+  // only the straight sweep: each cell inside the probe at b and not at a is newly displaced by
+  // some edge of the path (the one after which it stays inside the probe).
+  engine::Features lower_bound(const engine::Pose& a, const engine::Pose& b, bool interior,
+                               bool use_cache = true) {
+    auto it = use_cache ? map_.find(key_of(a, b)) : map_.end();
     if (it != map_.end()) {
       if (!it->second.valid) return {};
       return it->second.features;
     }
+    return count_bound(a, b, interior);
+  }
+  long hits() const { return hits_; }
+  long bounds() const { return bounds_; }
+  long misses() const { return misses_; }
+
+ private:
+  // lower_bound without the caches.
+  engine::Features count_bound(const engine::Pose& a, const engine::Pose& b, bool interior) {
     ++bounds_;
     // Cleared before the look-ups, so that the two references below stay valid.
     if (configurations_.size() >= 65536) configurations_.clear();
@@ -218,11 +238,6 @@ class SweepCache {
     }
     return features;
   }
-  long hits() const { return hits_; }
-  long bounds() const { return bounds_; }
-  long misses() const { return misses_; }
-
- private:
   struct Key {
     double v[14];
     bool operator==(const Key& o) const { return std::equal(v, v + 14, o.v); }
@@ -333,13 +348,17 @@ class ProbeMotionValidator : public ob::MotionValidator {
 };
 
 // Edge cost: the cells the sweep from s1 to s2 displaces beyond s1's own, weighted by S, plus the
-// length term. Not symmetric.
+// length term. Not symmetric. Motions longer than `max_edge` cost infinity (RRT* never connects
+// them); `path_heuristic` makes motionCostHeuristic a bound of every path between the two states
+// (BIT* also uses it as the cost-to-come of a sample).
 class DeformationObjective : public ob::OptimizationObjective, public RefinedHeuristic {
  public:
   DeformationObjective(const ob::SpaceInformationPtr& si, const Context& ctx,
-                       std::vector<double> sensitivities, double length_weight, double max_edge)
+                       std::vector<double> sensitivities, double length_weight, double max_edge,
+                       bool path_heuristic)
       : ob::OptimizationObjective(si),
         max_edge_(max_edge),
+        path_heuristic_(path_heuristic),
         ctx_(ctx),
         sensitivities_(std::move(sensitivities)),
         length_weight_(length_weight) {
@@ -349,6 +368,12 @@ class DeformationObjective : public ob::OptimizationObjective, public RefinedHeu
       nonnegative_ = nonnegative_ && sensitivities_[i] >= 0.0 && deformability[i + 1] >= 0.0;
     }
     setCostThreshold(ob::Cost(-std::numeric_limits<double>::infinity()));  // use the whole time
+    // A bound of the cost from a state to the goal region: the length term of the tip's distance
+    // to the goal ball. The state distance is never below the tip's travel (rotations count as
+    // the probe's half length, or the polygon's bounding radius, times the angle).
+    setCostToGoHeuristic([this](const ob::State* s, const ob::Goal*) {
+      return ob::Cost(length_weight_ * ctx_.tip_goal_distance(ctx_.pose(s)));
+    });
   }
   ob::Cost stateCost(const ob::State*) const override { return identityCost(); }
   ob::Cost motionCost(const ob::State* s1, const ob::State* s2) const override {
@@ -365,24 +390,32 @@ class DeformationObjective : public ob::OptimizationObjective, public RefinedHeu
   // because every term of the weighted sum is >= 0 (S >= 0, D >= 0), so fewer cells never cost
   // more, in floating point too; otherwise only the length term is used.
   ob::Cost motionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
-    return bound(s1, s2, false);
+    return path_heuristic_ ? costToComeHeuristic(s1, s2) : bound(s1, s2, false, true);
   }
   // The same bound with the cells of the sweep's middle step too.
   ob::Cost refinedMotionCostHeuristic(const ob::State* s1, const ob::State* s2) const override {
-    return bound(s1, s2, true);
+    return bound(s1, s2, true, true);
+  }
+  // A bound of every path from s1 to s2: the length term of the straight distance (the state
+  // space's distance obeys the triangle inequality) plus the cells inside the probe at s2 and not
+  // at s1 (SweepCache::lower_bound without its cache).
+  ob::Cost costToComeHeuristic(const ob::State* s1, const ob::State* s2) const override {
+    return bound(s1, s2, false, false);
   }
   bool isSymmetric() const override { return false; }
 
  private:
-  ob::Cost bound(const ob::State* s1, const ob::State* s2, bool interior) const {
+  ob::Cost bound(const ob::State* s1, const ob::State* s2, bool interior, bool use_cache) const {
     const double d = si_->distance(s1, s2);
-    if (d > max_edge_) return infiniteCost();
+    if (use_cache && d > max_edge_) return infiniteCost();
     if (!nonnegative_) return ob::Cost(length_weight_ * d);
-    const engine::Features f = ctx_.sweeps->lower_bound(ctx_.pose(s1), ctx_.pose(s2), interior);
+    const engine::Features f =
+        ctx_.sweeps->lower_bound(ctx_.pose(s1), ctx_.pose(s2), interior, use_cache);
     if (f.empty()) return ob::Cost(length_weight_ * d);
     return ob::Cost(engine::weighted_cost(f, sensitivities_) + length_weight_ * d);
   }
   double max_edge_;
+  bool path_heuristic_;
   const Context& ctx_;
   std::vector<double> sensitivities_;
   double length_weight_;
@@ -412,9 +445,9 @@ class FunnelSampler : public ob::StateSampler {
     }
   }
   void sampleUniform(ob::State* s) override {
-    // Half the samples near the straight insertion (a positive density everywhere remains, so
-    // RRT*'s guarantees hold), half uniform.
-    if (rng_.uniform01() < 0.5) {
+    // A share of the samples near the straight insertion (Context::corridor_sample; a positive
+    // density everywhere remains, so RRT*'s guarantees hold), the rest uniform.
+    if (rng_.uniform01() < ctx_.corridor_fraction) {
       for (int attempt = 0; attempt < 100; ++attempt) {
         const engine::Pose p = ctx_.corridor_sample(rng_);
         if (!ctx_.in_bounds(p) || !ctx_.planes_ok(p)) continue;
@@ -467,15 +500,15 @@ class FunnelSampler : public ob::StateSampler {
 // so that goals the funnel admits are found in seconds.
 class TipGoal : public ob::GoalSampleableRegion {
  public:
-  TipGoal(const ob::SpaceInformationPtr& si, const Context& ctx, std::uint32_t seed)
-      : ob::GoalSampleableRegion(si), ctx_(ctx) {
+  // `max_samples`: how many goal states a planner may draw (BIT* draws them all at its start).
+  TipGoal(const ob::SpaceInformationPtr& si, const Context& ctx, std::uint32_t seed,
+          unsigned max_samples = std::numeric_limits<unsigned>::max())
+      : ob::GoalSampleableRegion(si), ctx_(ctx), max_samples_(max_samples) {
     rng_.setLocalSeed(seed);
     setThreshold(1e-9);  // distanceGoal is already 0 inside the tolerance; OMPL needs > 0
   }
   double distanceGoal(const ob::State* s) const override {
-    Eigen::Vector3d d = engine::probe_tip(*ctx_.scene, ctx_.pose(s)) - ctx_.task->target;
-    if (!ctx_.five_dof) d.z() = 0.0;
-    return std::max(0.0, d.norm() - ctx_.task->tolerance);
+    return ctx_.tip_goal_distance(ctx_.pose(s));
   }
   void sampleGoal(ob::State* s) const override {
     const double tol = ctx_.task->tolerance;
@@ -500,10 +533,11 @@ class TipGoal : public ob::GoalSampleableRegion {
       if (si_->isValid(s)) return;
     }
   }
-  unsigned int maxSampleCount() const override { return std::numeric_limits<unsigned>::max(); }
+  unsigned int maxSampleCount() const override { return max_samples_; }
 
  private:
   const Context& ctx_;
+  unsigned max_samples_;
   mutable ompl::RNG rng_;
 };
 

@@ -293,5 +293,62 @@ TEST(Planner, Cube6WithTrueValuesLeansIntoTheCheaperFace) {
   }
 }
 
+TEST(PlannerKind, NamesRoundTrip) {
+  for (PlannerKind k :
+       {PlannerKind::kRRTstar, PlannerKind::kInformedRRTstar, PlannerKind::kBITstar}) {
+    EXPECT_EQ(parse_planner_kind(to_string(k)), k);
+  }
+  EXPECT_FALSE(parse_planner_kind("RRTstar").has_value());
+  EXPECT_FALSE(parse_planner_kind("").has_value());
+}
+
+// Informed RRT* and BIT* run under the same objective and checks: their plans are valid as a
+// whole, lean into the cheaper wall, and repeat bit for bit with an iteration budget.
+TEST(Planner, InformedRRTstarAndBITstarPlanValidRepeatablePaths) {
+  TwoWalls& w = two_walls();
+  for (PlannerKind kind : {PlannerKind::kInformedRRTstar, PlannerKind::kBITstar}) {
+    PlanSettings s = quick(1, kind == PlannerKind::kBITstar ? 200 : 600);
+    s.planner = kind;
+    const PlanResult a = plan(*w.cost, w.task, {1.0, 10.0}, s);
+    ASSERT_EQ(a.status, PlanStatus::kSolved) << to_string(kind) << ": " << a.failure;
+    expect_rechecks(w, a);
+    EXPECT_LT(a.features[1], 0.5 * a.features[0]) << to_string(kind);
+    const PlanResult b = plan(*w.cost, w.task, {1.0, 10.0}, s);
+    EXPECT_EQ(a.cost, b.cost) << to_string(kind);
+    ASSERT_EQ(a.path.poses.size(), b.path.poses.size()) << to_string(kind);
+    for (std::size_t i = 0; i < a.path.poses.size(); ++i) {
+      EXPECT_EQ(a.path.poses[i].position, b.path.poses[i].position);
+    }
+  }
+}
+
+// Informed sampling changes nothing until a path exists (the same first solution as RRT*), then
+// redraws samples that cannot lie on a cheaper path.
+TEST(Planner, InformedSamplingStartsOnceAPathExists) {
+  TwoWalls& w = two_walls();
+  PlanSettings s = quick(2, 600);
+  const PlanResult plain = plan(*w.cost, w.task, {1.0, 10.0}, s);
+  s.planner = PlannerKind::kInformedRRTstar;
+  const PlanResult informed = plan(*w.cost, w.task, {1.0, 10.0}, s);
+  ASSERT_EQ(plain.status, PlanStatus::kSolved) << plain.failure;
+  ASSERT_EQ(informed.status, PlanStatus::kSolved) << informed.failure;
+  ASSERT_FALSE(plain.best_cost_trace.empty());
+  ASSERT_FALSE(informed.best_cost_trace.empty());
+  EXPECT_EQ(plain.best_cost_trace.front().second, informed.best_cost_trace.front().second);
+  EXPECT_EQ(plain.informed_rejections, 0);
+  EXPECT_GT(informed.informed_rejections, 0);
+}
+
+TEST(Planner, RejectsBadPlannerSettings) {
+  TwoWalls& w = two_walls();
+  PlanSettings s = quick(1);
+  s.corridor_fraction = 1.5;
+  EXPECT_THROW(plan(*w.cost, w.task, {1.0, 1.0}, s), std::invalid_argument);
+  s = quick(1);
+  s.planner = PlannerKind::kBITstar;
+  s.goal_samples = 0;
+  EXPECT_THROW(plan(*w.cost, w.task, {1.0, 1.0}, s), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace sensei::planning

@@ -24,8 +24,21 @@
 
 namespace sensei::planning {
 
+/// \brief Which OMPL planner runs the query. All share the objective, the validity, puncture and
+/// cut checks, the samplers and the recheck of the returned path.
+enum class PlannerKind {
+  kRRTstar,          ///< RRT* (the seed's), with lazy edge costs (the default)
+  kInformedRRTstar,  ///< the same RRT* with informed (rejection) sampling once a path exists
+  kBITstar,          ///< OMPL's BIT*: batches of samples searched in order of heuristic cost
+};
+/// "rrtstar", "informed-rrtstar", "bitstar".
+const char* to_string(PlannerKind kind);
+/// The kind named by `name` (as to_string writes it), or nullopt.
+std::optional<PlannerKind> parse_planner_kind(const std::string& name);
+
 /// \brief Knobs of one planning query.
 struct PlanSettings {
+  PlannerKind planner = PlannerKind::kRRTstar;
   double time_limit = 10.0;  ///< wall-clock seconds of RRT* (> 0)
   /// Stop after this many RRT* iterations as well (0: no limit). With a limit and a generous
   /// time, a plan depends only on its inputs and seed, not on the machine's load.
@@ -39,6 +52,12 @@ struct PlanSettings {
   double length_weight = 1e-7;     ///< cost per metre of path length, >= 0 (the authors' (1-p)/p)
   double range = 0.0;       ///< RRT* maximum edge length (state-space distance); 0 = automatic
   double goal_bias = 0.05;  ///< fraction of RRT* samples drawn from the goal region
+  /// Share of the uniform samples drawn near the task's straight insertion (the funnel's axis,
+  /// from the start to the target at the seam) rather than over the whole workspace, in [0, 1].
+  double corridor_fraction = 0.5;
+  /// BIT*: samples per batch (> 0) and goal states drawn from the goal region at its start (> 0).
+  unsigned batch_samples = 100;
+  unsigned goal_samples = 20;
   /// RRT*'s neighbours: the k = rewire_factor * 2^(d+1) e (1 + 1/d) log(n) nearest tree states
   /// (OMPL's k-nearest RRT*, d the state dimension, n the tree size), > 0. OMPL's default 1.1
   /// keeps its asymptotic-optimality bound; on a 6-dimensional space that is about 450 log n,
@@ -74,7 +93,8 @@ struct PlanResult {
   bool used_record_chain = false;   ///< the tree path failed the recheck; the checked chain is used
   double unrefined_cost = 0.0;      ///< `cost` of RRT*'s own path, before any refinement
   int refine_accepted = 0;          ///< refinement moves kept (0 without refinement)
-  unsigned iterations = 0;          ///< RRT* iterations
+  unsigned iterations = 0;          ///< planner iterations (RRT*: samples; BIT*: edges processed)
+  long informed_rejections = 0;     ///< samples informed RRT* redrew (0 for the others)
   bool converged = false;           ///< stopped by the plateau rule (PlanSettings)
   double time = 0.0;                ///< seconds spent in RRT*
   std::uint32_t seed = 0;
