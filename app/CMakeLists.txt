@@ -1,14 +1,24 @@
 # The `sensei` command-line application.
 configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sensei/app/version.hpp @ONLY)
 
+# Capture: the demonstration file format (write, read, repair, replay) and the scripted input
+# device. Needs the engine only, so readers of .demo files (the fuzzers, tests) need neither the
+# CLI nor SDL2 or libspnav.
+add_library(sensei_capture
+  capture/src/recording.cpp
+  capture/src/input_device.cpp
+)
+add_library(sensei::capture ALIAS sensei_capture)
+target_include_directories(sensei_capture
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/capture/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(sensei_capture PUBLIC sensei::engine PRIVATE nlohmann_json::nlohmann_json)
+
 add_library(sensei_app_lib
   src/assets.cpp
   src/cli.cpp
   src/scene_commands.cpp
   src/simulate_command.cpp
   src/render_options.cpp
-  src/input_device.cpp
-  src/recording.cpp
   src/demo_commands.cpp
   src/demos_commands.cpp
   src/task_commands.cpp
@@ -37,7 +47,7 @@ target_include_directories(sensei_app_lib
 target_compile_definitions(sensei_app_lib PRIVATE
   SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
-target_link_libraries(sensei_app_lib PUBLIC sensei::engine sensei::learning sensei::planning CLI11::CLI11)
+target_link_libraries(sensei_app_lib PUBLIC sensei::capture sensei::engine sensei::learning sensei::planning CLI11::CLI11)
 # The live window, game controllers (SDL2) and 3D mice (libspnav, through spacenavd).
 target_link_libraries(sensei_app_lib PRIVATE SDL2::SDL2 PkgConfig::SPNAV TBB::tbb)
 

@@ -47,6 +47,7 @@ sensei_test(engine_tests LABEL unit
     engine/renderer_test.cpp
     engine/task_test.cpp
     engine/json_reader_test.cpp
+    engine/seeding_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
 
@@ -69,7 +70,8 @@ sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp plannin
   planning/planner_test.cpp planning/path_refinement_test.cpp planning/planner_benchmark_test.cpp
   engine/test_scenes.cpp
   LIBS sensei::planning)
-sensei_test(app_tests LABEL integration SOURCES app/cli_test.cpp app/input_device_test.cpp app/learn_command_test.cpp
+sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.cpp LIBS sensei::capture)
+sensei_test(app_tests LABEL integration SOURCES app/cli_test.cpp app/learn_command_test.cpp
   app/plan_command_test.cpp app/compare_behaviour_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
@@ -86,7 +88,7 @@ sensei_test(app_pipeline_tests LABEL slow SOURCES app/pipeline_test.cpp engine/t
   LIBS sensei::engine nlohmann_json::nlohmann_json)
 add_dependencies(app_pipeline_tests sensei)
 # Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
-sensei_test(app_kill_tests LABEL integration SOURCES app/kill_test.cpp LIBS sensei_app_lib)
+sensei_test(app_kill_tests LABEL integration SOURCES app/capture/kill_test.cpp LIBS sensei::capture)
 
 # libFuzzer targets, one per parser (recording, task, input script): when clang is installed, the
 # `fuzz_build` test builds the instrumented configuration in <build>/fuzz, then each target runs

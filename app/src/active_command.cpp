@@ -19,8 +19,8 @@
 #include "experts.hpp"
 #include "input_config.hpp"
 #include "learn_command.hpp"
-#include "recording.hpp"
 #include "render_options.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
@@ -34,6 +34,10 @@
 #include "wall_clock.hpp"
 
 namespace sensei::app {
+using capture::Demonstration;
+using capture::read_demonstration;
+using capture::scene_hash;
+
 namespace {
 
 namespace fs = std::filesystem;

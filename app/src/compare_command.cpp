@@ -23,6 +23,8 @@
 #include "sensei/engine/voxel_model.hpp"
 
 namespace sensei::app {
+using capture::read_demonstration;
+using capture::scene_hash;
 
 using nlohmann::json;
 

@@ -12,13 +12,14 @@
 #include <string>
 #include <vector>
 
-#include "recording.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/geometry.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
 
 namespace sensei::app {
+using capture::Demonstration;
 
 /// The scene's ground-truth sensitivities in object order; throws InputError naming the scene
 /// file when an object has none (costs "under the ground truth" need every one).

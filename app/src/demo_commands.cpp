@@ -6,16 +6,23 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
-#include "input_device.hpp"
 #include "live_devices.hpp"
 #include "live_view.hpp"
-#include "recording.hpp"
 #include "render_options.hpp"
+#include "sensei/app/capture/input_device.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/task.hpp"
 
 namespace sensei::app {
+using capture::Demonstration;
+using capture::open_input_device;
+using capture::read_demonstration;
+using capture::record_demonstration;
+using capture::replay_demonstration;
+using capture::ReplayResult;
+
 namespace {
 
 struct RecordOptions {

@@ -12,11 +12,17 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
-#include "recording.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
 namespace sensei::app {
+using capture::Demonstration;
+using capture::read_demonstration;
+using capture::repair_demonstration;
+using capture::RepairResult;
+using capture::scene_hash;
+
 namespace {
 
 using nlohmann::json;

@@ -27,10 +27,10 @@
 #include "cli.hpp"
 #include "compare_command.hpp"
 #include "experts.hpp"
-#include "input_device.hpp"
 #include "learn_command.hpp"
-#include "recording.hpp"
 #include "render_options.hpp"
+#include "sensei/app/capture/input_device.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/json_reader.hpp"
@@ -44,6 +44,7 @@
 #include "sensei/planning/planner.hpp"
 
 namespace sensei::app::experiment {
+using capture::Demonstration;
 
 namespace fs = std::filesystem;
 using engine::InputError;

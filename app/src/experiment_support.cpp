@@ -2,8 +2,12 @@
 /// \brief `sensei experiment`: shards, seeds, number formats, demonstration sets.
 
 #include "experiment_internal.hpp"
+#include "sensei/engine/seeding.hpp"
 
 namespace sensei::app::experiment {
+using capture::open_input_device;
+using capture::read_demonstration;
+using capture::scene_hash;
 
 Shard parse_shard(const std::string& text) {
   Shard s;
@@ -31,11 +35,7 @@ std::uint32_t trial_seed(std::uint32_t seed, int variant, int task, int trial) {
   std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) ^
                     (static_cast<std::uint64_t>(variant) << 24) ^
                     (static_cast<std::uint64_t>(task) << 12) ^ static_cast<std::uint64_t>(trial);
-  z += 0x9E3779B97F4A7C15ull;
-  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-  z ^= z >> 31;
-  const auto s = static_cast<std::uint32_t>(z);
+  const auto s = static_cast<std::uint32_t>(engine::splitmix64(z));
   return s == 0 ? 1 : s;
 }
 

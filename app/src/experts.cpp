@@ -9,22 +9,26 @@
 #include <random>
 #include <sstream>
 
-#include "input_device.hpp"
+#include "sensei/app/capture/input_device.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
+#include "sensei/engine/seeding.hpp"
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/planning/planner.hpp"
 
 namespace sensei::app {
+using capture::apply_command;
+using capture::Demonstration;
+using capture::record_demonstration;
+using capture::ScriptDevice;
 
 using engine::InputError;
 using nlohmann::json;
 
 std::uint64_t question_seed(std::uint64_t seed, int question) {
-  std::uint64_t z = seed + 0x9e3779b97f4a7c15ULL * (static_cast<std::uint64_t>(question) + 1);
-  z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-  z ^= z >> 31;
+  // splitmix64's output number `question` + 1 of the stream that starts at `seed`.
+  const std::uint64_t z =
+      engine::splitmix64(seed + engine::kSplitmixIncrement * static_cast<std::uint64_t>(question));
   return z == 0 ? 1 : z;
 }
 

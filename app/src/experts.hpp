@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "live_devices.hpp"
-#include "recording.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
@@ -22,6 +22,9 @@
 #include "sensei/planning/planning_model.hpp"
 
 namespace sensei::app {
+using capture::Demonstration;
+using capture::record_demonstration;
+using capture::ScriptDevice;
 
 /// \brief What an expert delivered for one task.
 struct ExpertResult {

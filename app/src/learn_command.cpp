@@ -11,7 +11,7 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
-#include "recording.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/feature_extractor.hpp"
@@ -27,6 +27,10 @@
 #include "sensei/planning/planning_model.hpp"
 
 namespace sensei::app {
+using capture::Demonstration;
+using capture::read_demonstration;
+using capture::scene_hash;
+
 namespace {
 
 using engine::InputError;

@@ -20,6 +20,8 @@
 #include "wall_clock.hpp"
 
 namespace sensei::app {
+using capture::InputCommand;
+
 namespace {
 
 using engine::InputError;

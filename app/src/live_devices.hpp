@@ -10,11 +10,12 @@
 #include <string>
 
 #include "input_config.hpp"
-#include "input_device.hpp"
+#include "sensei/app/capture/input_device.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
 
 namespace sensei::app {
+using capture::InputDevice;
 
 /// \brief Options of the live window and its devices.
 struct LiveOptions {

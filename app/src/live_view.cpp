@@ -16,6 +16,10 @@
 #include "wall_clock.hpp"
 
 namespace sensei::app {
+using capture::same_pose_bits;
+using capture::scene_hash;
+using capture::task_simulation;
+
 namespace {
 
 using engine::InputError;

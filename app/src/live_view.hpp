@@ -11,13 +11,15 @@
 #include <string>
 #include <vector>
 
-#include "recording.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/renderer.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/tet_mesh.hpp"
 
 namespace sensei::app {
+using capture::Demonstration;
+using capture::ReplayResult;
 
 /// \brief What a frame shows of one simulation state (copied, so it can be kept and re-drawn).
 struct SimSnapshot {

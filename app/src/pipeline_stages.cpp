@@ -4,6 +4,7 @@
 #include "pipeline_stages.hpp"
 
 namespace sensei::app::pipeline {
+using capture::read_demonstration;
 
 std::string num(double v, const char* format) {
   char b[64];

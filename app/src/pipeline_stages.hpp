@@ -26,8 +26,8 @@
 #include "experts.hpp"
 #include "learn_command.hpp"
 #include "pipeline_command.hpp"
-#include "recording.hpp"
 #include "render_options.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
@@ -40,6 +40,7 @@
 #include "wall_clock.hpp"
 
 namespace sensei::app::pipeline {
+using capture::Demonstration;
 
 namespace fs = std::filesystem;
 using engine::InputError;

@@ -6,6 +6,7 @@
 #include <stdexcept>
 
 #include "sensei/engine/deformation_cost.hpp"
+#include "sensei/engine/seeding.hpp"
 
 namespace sensei::learning {
 namespace {
@@ -26,13 +27,6 @@ double pose_distance(const Pose& a, const Pose& b, double half_length) {
          half_length * engine::rotation_distance(a.rotation, b.rotation);
 }
 
-std::uint64_t splitmix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ull;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
-  return x ^ (x >> 31);
-}
-
 }  // namespace
 
 std::vector<double> SamplerSettings::defaults_for(engine::ProbeKind kind) {
@@ -47,10 +41,11 @@ std::vector<std::string> SamplerSettings::dof_names(engine::ProbeKind kind) {
 
 std::uint64_t sample_seed(std::uint64_t seed, std::uint64_t demo, std::uint64_t round,
                           std::uint64_t sample) {
-  std::uint64_t h = splitmix(seed);
-  h = splitmix(h ^ demo);
-  h = splitmix(h ^ round);
-  return splitmix(h ^ sample);
+  using engine::splitmix64;
+  std::uint64_t h = splitmix64(seed);
+  h = splitmix64(h ^ demo);
+  h = splitmix64(h ^ round);
+  return splitmix64(h ^ sample);
 }
 
 std::vector<Pose> resample_path(const std::vector<Pose>& poses, int waypoints, double half_length) {

@@ -12,7 +12,7 @@
 
 #include "active_command.hpp"
 #include "experts.hpp"
-#include "input_device.hpp"
+#include "sensei/app/capture/input_device.hpp"
 #include "run_sensei.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
@@ -26,14 +26,14 @@ using sensei::testing::scratch;
 // Plays a script with the script device and apply_command, as record_demonstration does.
 sensei::engine::Pose play(const sensei::engine::Scene& scene, const std::string& script,
                           const sensei::engine::Pose& start, int* steps) {
-  sensei::app::ScriptDevice device(script);
+  sensei::app::capture::ScriptDevice device(script);
   sensei::engine::Pose pose = start;
   const double dt = scene.simulation.time_step;
   *steps = 0;
   for (int k = 0; k < 100000; ++k) {
-    const sensei::app::InputCommand c = device.poll(k * dt, dt);
+    const sensei::app::capture::InputCommand c = device.poll(k * dt, dt);
     if (c.finish) break;
-    pose = sensei::app::apply_command(pose, c, dt, scene.probe_kind());
+    pose = sensei::app::capture::apply_command(pose, c, dt, scene.probe_kind());
     ++*steps;
   }
   return pose;

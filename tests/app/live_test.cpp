@@ -27,13 +27,17 @@
 #include <SDL.h>
 
 #include "live_devices.hpp"
-#include "recording.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
 #include "run_sensei.hpp"
 
 namespace sensei::app {
+using capture::Demonstration;
+using capture::read_demonstration;
+using capture::InputCommand;
+
 namespace {
 
 using sensei::testing::scratch;

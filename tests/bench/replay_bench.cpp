@@ -8,8 +8,8 @@
 #include <filesystem>
 #include <string>
 
-#include "input_device.hpp"
-#include "recording.hpp"
+#include "sensei/app/capture/input_device.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
 #include "sensei/engine/task.hpp"
@@ -20,7 +20,7 @@ using namespace sensei;
 
 struct Recorded {
   engine::Scene scene;
-  app::Demonstration demo;
+  app::capture::Demonstration demo;
 };
 
 const Recorded& recorded() {
@@ -28,19 +28,19 @@ const Recorded& recorded() {
     const std::string assets = SENSEI_ASSETS_DIR;
     Recorded out{engine::load_scene(assets + "/scenes/cube6.json"), {}};
     const auto task = engine::read_task(assets + "/tasks/cube6-L1-M1.json", out.scene);
-    app::ScriptDevice device(assets + "/inputs/cube6-L1-M1.json");
+    app::capture::ScriptDevice device(assets + "/inputs/cube6-L1-M1.json");
     const std::string file = (std::filesystem::temp_directory_path() /
                               ("sensei-replay-bench-" + std::to_string(::getpid()) + ".demo"))
                                  .string();
-    app::record_demonstration(out.scene, task, device, file, /*force=*/true);
-    out.demo = app::read_demonstration(file);
+    app::capture::record_demonstration(out.scene, task, device, file, /*force=*/true);
+    out.demo = app::capture::read_demonstration(file);
     std::filesystem::remove(file);
     return out;
   }();
   return r;
 }
 
-void report(benchmark::State& state, const app::Demonstration& demo) {
+void report(benchmark::State& state, const app::capture::Demonstration& demo) {
   const double simulated = demo.steps.size() * demo.time_step;
   state.counters["steps"] = static_cast<double>(demo.steps.size());
   state.counters["simulated_s"] = simulated;
@@ -52,7 +52,7 @@ void report(benchmark::State& state, const app::Demonstration& demo) {
 void BM_Replay_Cube6L1M1_Whole(benchmark::State& state) {
   const Recorded& r = recorded();
   for (auto _ : state) {
-    const app::ReplayResult result = app::replay_demonstration(r.scene, r.demo);
+    const app::capture::ReplayResult result = app::capture::replay_demonstration(r.scene, r.demo);
     if (result.first_divergence >= 0) state.SkipWithError("the replay diverged");
   }
   report(state, r.demo);
@@ -63,11 +63,12 @@ void BM_Replay_Cube6L1M1_SimulationOnly(benchmark::State& state) {
   const auto task =
       engine::task_from_json(nlohmann::json::parse(r.demo.task_json), "bench", r.scene);
   for (auto _ : state) {
-    const auto simulation = app::task_simulation(r.scene, task);  // as the replay sets it up
+    const auto simulation =
+        app::capture::task_simulation(r.scene, task);  // as the replay sets it up
     engine::SoftBodySimulation& sim = *simulation;
     for (const auto& step : r.demo.steps) {
-      sim.step(app::apply_command(sim.probe_pose(), step.command, r.demo.time_step,
-                                  r.scene.probe_kind()));
+      sim.step(app::capture::apply_command(sim.probe_pose(), step.command, r.demo.time_step,
+                                           r.scene.probe_kind()));
     }
     benchmark::DoNotOptimize(sim.state_hash());
   }

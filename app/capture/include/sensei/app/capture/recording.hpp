@@ -11,11 +11,11 @@
 #include <string>
 #include <vector>
 
-#include "input_device.hpp"
+#include "sensei/app/capture/input_device.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
 
-namespace sensei::app {
+namespace sensei::app::capture {
 
 /// \brief One recorded simulation step: the raw device command and the probe pose after it.
 struct RecordedStep {
@@ -100,4 +100,4 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
 std::unique_ptr<engine::SoftBodySimulation> task_simulation(const engine::Scene& scene,
                                                             const engine::DemonstrationTask& task);
 
-}  // namespace sensei::app
+}  // namespace sensei::app::capture

@@ -15,7 +15,7 @@ namespace sensei::engine {
 class SoftBodySimulation;
 }
 
-namespace sensei::app {
+namespace sensei::app::capture {
 
 /// \brief What a device asks for during one simulation step.
 struct InputCommand {
@@ -74,4 +74,4 @@ class ScriptDevice : public InputDevice {
   std::vector<Segment> segments_;
 };
 
-}  // namespace sensei::app
+}  // namespace sensei::app::capture

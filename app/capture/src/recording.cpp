@@ -1,4 +1,4 @@
-#include "recording.hpp"
+#include "sensei/app/capture/recording.hpp"
 
 #include <chrono>
 #include <climits>
@@ -18,7 +18,7 @@
 #include "sensei/engine/path.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
 
-namespace sensei::app {
+namespace sensei::app::capture {
 namespace {
 
 using engine::InputError;
@@ -391,4 +391,4 @@ RepairResult repair_demonstration(const engine::Scene& scene, const std::string&
   return result;
 }
 
-}  // namespace sensei::app
+}  // namespace sensei::app::capture

@@ -2,12 +2,12 @@
 
 #include <fstream>
 
-#include "input_device.hpp"
+#include "sensei/app/capture/input_device.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/task.hpp"
 
-namespace sensei::app {
+namespace sensei::app::capture {
 namespace {
 
 std::string assets(const std::string& relative) {
@@ -95,4 +95,4 @@ TEST(ApplyCommand, PlanarPosesStayPlanar) {
 }
 
 }  // namespace
-}  // namespace sensei::app
+}  // namespace sensei::app::capture

@@ -1,4 +1,4 @@
-#include "input_device.hpp"
+#include "sensei/app/capture/input_device.hpp"
 
 #include <Eigen/Geometry>
 #include <cmath>
@@ -6,7 +6,7 @@
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/json_reader.hpp"
 
-namespace sensei::app {
+namespace sensei::app::capture {
 
 using engine::InputError;
 using engine::JsonReader;
@@ -101,4 +101,4 @@ engine::Pose apply_command(const engine::Pose& pose, const InputCommand& command
   return out;
 }
 
-}  // namespace sensei::app
+}  // namespace sensei::app::capture

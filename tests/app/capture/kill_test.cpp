@@ -21,12 +21,12 @@
 #include <string>
 #include <vector>
 
-#include "input_device.hpp"
-#include "recording.hpp"
+#include "sensei/app/capture/input_device.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/task.hpp"
 
-namespace sensei::app {
+namespace sensei::app::capture {
 namespace {
 
 constexpr int kMaxSteps = 1 << 15;
@@ -156,4 +156,4 @@ TEST(KillTest, SigkillLosesAtMostTheLast100msAndRepairRecoversTheRest) {
 }
 
 }  // namespace
-}  // namespace sensei::app
+}  // namespace sensei::app::capture
