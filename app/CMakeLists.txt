@@ -47,7 +47,7 @@ target_include_directories(sensei_app_lib
 target_compile_definitions(sensei_app_lib PRIVATE
   SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
-target_link_libraries(sensei_app_lib PUBLIC sensei::capture sensei::engine sensei::learning sensei::planning CLI11::CLI11)
+target_link_libraries(sensei_app_lib PUBLIC sensei::capture sensei::engine sensei::engine_render sensei::learning sensei::planning CLI11::CLI11)
 # The live window, game controllers (SDL2) and 3D mice (libspnav, through spacenavd).
 target_link_libraries(sensei_app_lib PRIVATE SDL2::SDL2 PkgConfig::SPNAV TBB::tbb)
 

@@ -19,14 +19,23 @@ add_library(sensei_engine
   src/feature_extractor.cpp
   src/soft_body_simulation.cpp
   src/collision_planes.cpp
-  src/renderer.cpp
-  src/scene_view.cpp
   src/task.cpp
 )
 add_library(sensei::engine ALIAS sensei_engine)
 target_include_directories(sensei_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensei_engine
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
-  PRIVATE assimp::assimp TBB::tbb PkgConfig::BULLET ${CMAKE_DL_LIBS})
-# OSMesa is loaded at run time (dlopen) so that a missing library is a clear error, not a binary
-# that will not start; its headers are not needed.
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp TBB::tbb PkgConfig::BULLET)
+
+# sensei::engine_render — offscreen rendering (OSMesa), scene views, PNG and MP4 output. Its own
+# target so that only what draws links OpenCV: learning and planning do not. OSMesa is loaded at
+# run time (dlopen) so that a missing library is a clear error, not a binary that will not start;
+# its headers are not needed.
+add_library(sensei_engine_render
+  src/renderer.cpp
+  src/scene_view.cpp
+)
+add_library(sensei::engine_render ALIAS sensei_engine_render)
+target_link_libraries(sensei_engine_render
+  PUBLIC sensei::engine opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
+  PRIVATE ${CMAKE_DL_LIBS})

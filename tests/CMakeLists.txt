@@ -44,12 +44,14 @@ sensei_test(engine_tests LABEL unit
     engine/feature_extractor_test.cpp
     engine/soft_body_simulation_test.cpp
     engine/collision_planes_test.cpp
-    engine/renderer_test.cpp
     engine/task_test.cpp
     engine/json_reader_test.cpp
     engine/seeding_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
+# Offscreen rendering, scene views and video: the only engine part that links OpenCV.
+sensei_test(engine_render_tests LABEL unit SOURCES engine/renderer_test.cpp engine/test_scenes.cpp
+  LIBS sensei::engine_render)
 
 sensei_test(learning_tests LABEL unit
   SOURCES

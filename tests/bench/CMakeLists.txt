@@ -1,6 +1,6 @@
 # Google Benchmark programs; `./run.sh bench` runs them pinned to one core and writes JSON.
 # name -> the library it measures
-foreach(entry cost=sensei::engine sim=sensei::engine render=sensei::engine replay=sensei::capture
+foreach(entry cost=sensei::engine sim=sensei::engine render=sensei::engine_render replay=sensei::capture
               active=sensei::learning learn=sensei::learning plan=sensei::planning)
   string(REPLACE "=" ";" parts ${entry})
   list(GET parts 0 name)
