@@ -16,6 +16,7 @@ target_link_libraries(sensei_capture PUBLIC sensei::engine PRIVATE nlohmann_json
 add_library(sensei_app_lib
   src/assets.cpp
   src/cli.cpp
+  src/flag_checks.cpp
   src/scene_commands.cpp
   src/simulate_command.cpp
   src/render_options.cpp

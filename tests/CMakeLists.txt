@@ -73,6 +73,8 @@ sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp plannin
   engine/test_scenes.cpp
   LIBS sensei::planning)
 sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.cpp LIBS sensei::capture)
+# The app's domain logic in-process: experiment tables, seeds and shards (milliseconds).
+sensei_test(app_unit_tests LABEL unit SOURCES app/experiment_tables_test.cpp LIBS sensei_app_lib)
 sensei_test(app_tests LABEL integration SOURCES app/cli_test.cpp app/learn_command_test.cpp
   app/plan_command_test.cpp app/compare_behaviour_test.cpp
   LIBS sensei_app_lib nlohmann_json::nlohmann_json)

@@ -17,6 +17,7 @@
 #include "assets.hpp"
 #include "cli.hpp"
 #include "experts.hpp"
+#include "flag_checks.hpp"
 #include "input_config.hpp"
 #include "learn_command.hpp"
 #include "render_options.hpp"
@@ -504,7 +505,8 @@ void add_active_command(CLI::App& parent, int& exit_code) {
       ->required();
   active->add_flag("--conservative", o->conservative, "Ask every adjacent pair once");
   active->add_option("--seed", o->seed, "Seed of tie-breaks, tasks, plans and samples")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(whole_number(0));
   active->add_option("--samples", o->samples, "Noisy samples per demonstration for learning")
       ->capture_default_str();
   active
@@ -512,7 +514,7 @@ void add_active_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str();
   active->add_option("--plan-time", o->plan_time, "Oracle: RRT* seconds per task at most")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_seconds());
   active
       ->add_option("--plan-iterations", o->plan_iterations,
                    "Oracle: RRT* iterations per plan at most (0: time only)")
@@ -540,7 +542,8 @@ void add_active_command(CLI::App& parent, int& exit_code) {
   active
       ->add_option("--oracle-noise", o->oracle_noise,
                    "Oracle: log-normal noise on the truth it plans under (imperfect expert)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(nonnegative_number());
   active
       ->add_option("--oracle-margin", o->oracle_margin,
                    "Oracle: plan as if the cylinder probe were this much thicker (m; < 0: one "

@@ -204,8 +204,8 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
     progress("trial " + std::to_string(trial) + ": " +
              std::to_string(row["demonstrations"].get<int>()) + " of the fixed set's pairs, " +
              "ranking " + (row["ranking_complete"].get<bool>() ? "complete" : "incomplete") + " [" +
-             fmt(seconds) + " s]; " + std::to_string(done) + " of " + std::to_string(mine) +
-             " in this shard done");
+             format_number(seconds) + " s]; " + std::to_string(done) + " of " +
+             std::to_string(mine) + " in this shard done");
     rows.push_back(std::move(row));
   }
   for (int trial = shard.index; trial < o.trials && !fixed; trial += shard.count) {
@@ -221,8 +221,8 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
                   ? std::to_string(row["demonstrations"].get<int>()) + " demonstrations, ranking " +
                         (row["ranking_complete"].get<bool>() ? "complete" : "incomplete")
                   : std::string("failed")) +
-             " [" + fmt(seconds["total"].get<double>()) + " s]; " + std::to_string(done) + " of " +
-             std::to_string(mine) + " in this shard done");
+             " [" + format_number(seconds["total"].get<double>()) + " s]; " + std::to_string(done) +
+             " of " + std::to_string(mine) + " in this shard done");
   }
   return finish_run(dir, header, rows, timing, t_start);
 }

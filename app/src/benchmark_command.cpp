@@ -16,6 +16,8 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
+#include "flag_checks.hpp"
+#include "number_format.hpp"
 #include "plan_command.hpp"
 #include "render_options.hpp"
 #include "sensei/app/version.hpp"
@@ -44,12 +46,6 @@ struct BenchmarkOptions {
   std::string out;
 };
 
-std::string number(double v) {
-  char s[32];
-  std::snprintf(s, sizeof s, "%g", v);
-  return s;
-}
-
 std::vector<planning::PlannerConfig> configurations(const BenchmarkOptions& o) {
   std::vector<planning::PlannerConfig> out;
   for (const std::string& name : o.planners) {
@@ -62,8 +58,8 @@ std::vector<planning::PlannerConfig> configurations(const BenchmarkOptions& o) {
         planning::PlannerConfig c;
         c.name = kind == planning::PlannerKind::kBITstar ? "sensei_BITstar"
                  : kind == planning::PlannerKind::kInformedRRTstar
-                     ? "sensei_InformedRRTstar_s" + number(s)
-                     : "sensei_RRTstar_s" + number(s);
+                     ? "sensei_InformedRRTstar_s" + format_number(s, "%g")
+                     : "sensei_RRTstar_s" + format_number(s, "%g");
         if (r > 0) c.name += "_refine" + std::to_string(r);
         c.settings.planner = kind;
         c.settings.time_limit = o.time;
@@ -108,10 +104,10 @@ cv::Mat trace_plot(const std::string& title, const std::vector<planning::Planner
     return m;
   }
   const double hi = std::max(1.5, std::min(worst / best, 3.0));  // y: best .. hi x best
-  put("x" + number(hi), {5, top + 5});
+  put("x" + format_number(hi, "%g"), {5, top + 5});
   put("x1", {5, top + h});
   put("0", {left, top + h + 16});
-  put(number(tmax) + " s", {left + w - 60, top + h + 16});
+  put(format_number(tmax, "%g") + " s", {left + w - 60, top + h + 16});
   const cv::Scalar palette[] = {{200, 80, 30},  {30, 30, 200}, {40, 150, 40},
                                 {150, 40, 150}, {0, 140, 200}, {120, 120, 120}};
   for (const auto& r : runs) {
@@ -238,11 +234,12 @@ int run_benchmark(const BenchmarkOptions& o) {
                          {"median_true_cost", std::isfinite(med) ? json(med) : json(nullptr)},
                          {"best_true_cost", std::isfinite(best) ? json(best) : json(nullptr)}});
       char line[256];
-      std::snprintf(line, sizeof line,
-                    "%-20s %-34s solved %d/%d  median true cost %-10s (%sx best)\n",
-                    tasks[t].name.c_str(), planners[p].name.c_str(), solved, n,
-                    std::isfinite(med) ? number(med).c_str() : "-",
-                    std::isfinite(med) && std::isfinite(best) ? number(med / best).c_str() : "-");
+      std::snprintf(
+          line, sizeof line, "%-20s %-34s solved %d/%d  median true cost %-10s (%sx best)\n",
+          tasks[t].name.c_str(), planners[p].name.c_str(), solved, n,
+          std::isfinite(med) ? format_number(med, "%g").c_str() : "-",
+          std::isfinite(med) && std::isfinite(best) ? format_number(med / best, "%g").c_str()
+                                                    : "-");
       table << line;
     }
   }
@@ -281,7 +278,9 @@ void add_benchmark_command(CLI::App& parent, int& exit_code) {
   c->add_option("--seeds", o->seeds, "Runs per task and configuration, seeds --seed, --seed + 1...")
       ->capture_default_str()
       ->check(CLI::Range(1u, 1000u));
-  c->add_option("--seed", o->first_seed, "First seed")->capture_default_str();
+  c->add_option("--seed", o->first_seed, "First seed")
+      ->capture_default_str()
+      ->check(whole_number(0));
   c->add_option("--planners", o->planners,
                 "Planners to compare (comma-separated): rrtstar, informed-rrtstar, bitstar")
       ->delimiter(',')

@@ -1,6 +1,7 @@
 #include "experiment_command.hpp"
 
 #include "experiment_internal.hpp"
+#include "flag_checks.hpp"
 
 namespace sensei::app {
 namespace experiment {
@@ -104,7 +105,7 @@ std::vector<PlanVariant> plan_variants(const ExperimentOptions& o, const engine:
   const std::vector<double> uniform(scene.objects.size(), 1.0);
   if (o.name == "table1") {
     for (int b = 1; b <= 2; ++b) {
-      std::string label = fmt(b * o.time) + " s/plan";
+      std::string label = format_number(b * o.time) + " s/plan";
       if (o.iterations > 0) label += ", <= " + std::to_string(b * o.iterations) + " iterations";
       variants.push_back(
           {"budget" + std::to_string(b), label, b * o.time, b * o.iterations, s_hat});
@@ -170,7 +171,8 @@ void run_one_plan(const TrialContext& c, std::size_t v, std::size_t k, int trial
         "plans/" + variants[v].id + "-" + tasks[k].name + "-" + std::to_string(trial) + ".csv";
     row["plan"] = plan_file;
     engine::write_file_atomically((dir / plan_file).string(), engine::format_path(r.path));
-    line += ", true cost " + fmt(e.total) + " (demonstration " + fmt(demo_evals[k].total) + ")";
+    line += ", true cost " + format_number(e.total) + " (demonstration " +
+            format_number(demo_evals[k].total) + ")";
     if (trial == 0 && o.pictures) {
       fs::create_directories(dir / "compare");
       write_png((dir / "compare" / (variants[v].id + "-" + tasks[k].name + ".png")).string(),
@@ -194,7 +196,8 @@ void run_one_plan(const TrialContext& c, std::size_t v, std::size_t k, int trial
                     {"iterations", r.iterations},
                     {"trace", trace}});
   rows.push_back(row);
-  progress(line + " [" + fmt(r.time) + " s, " + std::to_string(r.iterations) + " iterations]");
+  progress(line + " [" + format_number(r.time) + " s, " + std::to_string(r.iterations) +
+           " iterations]");
 }
 
 // The header of experiment.json (docs/formats.md, "Experiment directory") before its variants and
@@ -385,7 +388,8 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
                 "offset_v-, obstacle)")
       ->delimiter(',');
   e->add_option("--seed", o->seed, "Seed of the run (trial seeds derive from it)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(whole_number(0));
   e->add_option("--shard", o->shard, "Run every N-th trial starting at I (I/N)")
       ->capture_default_str();
   e->add_option("--out", o->out, "Output directory");

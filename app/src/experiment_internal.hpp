@@ -28,6 +28,7 @@
 #include "compare_command.hpp"
 #include "experts.hpp"
 #include "learn_command.hpp"
+#include "number_format.hpp"
 #include "render_options.hpp"
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/capture/recording.hpp"
@@ -91,8 +92,6 @@ void progress(const std::string& line);
 /// The seed of one plan: splitmix64 of the run seed, variant, task and trial, never 0, so a
 /// trial plans the same in whichever shard it runs.
 std::uint32_t trial_seed(std::uint32_t seed, int variant, int task, int trial);
-/// A number for tables and reports (printf %.6g).
-std::string fmt(double v);
 /// Mean and sample standard deviation (0 for fewer than two values); (0, 0) when empty.
 std::pair<double, double> mean_std(const std::vector<double>& v);
 /// A ground-truth evaluation as JSON (volumes in m^3, costs in S x m^3).

@@ -25,13 +25,13 @@ void report_preamble(std::ostringstream& md, const json& header) {
     md << "Sensitivities used for planning (" << header["sensitivities_source"].get<std::string>()
        << "):";
     for (const auto& [name, value] : header["sensitivities"].items())
-      md << " " << name << " = " << fmt(value);
+      md << " " << name << " = " << format_number(value);
     md << "\n\n";
   }
   for (const auto& note : header["notes"]) md << "- " << note.get<std::string>() << "\n";
   if (header["settings"].value("plan_margin_m", 0.0) > 0.0) {
     md << "\nPlans keep the oracle's margin: RRT* plans with the cylinder probe "
-       << fmt(1000 * header["settings"]["plan_margin_m"].get<double>())
+       << format_number(1000 * header["settings"]["plan_margin_m"].get<double>())
        << " mm thicker (`--plan-margin`); demonstrations and plans are measured with the true "
           "probe.\n\n";
   }
@@ -56,7 +56,7 @@ void active_report(std::ostringstream& md, const json& header, const Tables& t,
     md << "Each trial is `sensei active " << header["scene"].get<std::string>()
        << " --expert oracle --seed SEED --samples " << header["settings"]["samples"]
        << " --plan-iterations " << header["settings"]["iterations"] << " --plan-time "
-       << fmt(header["settings"]["time_s"])
+       << format_number(header["settings"]["time_s"])
        << (header["settings"]["conservative"].get<bool>() ? " --conservative" : "")
        << "` into `trials/TRIAL/` (seed per trial in trials.csv). Recovered values are learned "
           "within the bounds [0.1, 1000]; an object no demonstration deforms has no value "
@@ -66,9 +66,9 @@ void active_report(std::ostringstream& md, const json& header, const Tables& t,
   md << "## Time\n\n| trial | seconds | of which expert (oracle planning) | learning |\n"
         "|---|---|---|---|\n";
   for (const auto& r : timing) {
-    md << "| " << r["trial"] << " | " << fmt(r["seconds"].value("total", 0.0)) << " | "
-       << fmt(r["seconds"].value("expert", 0.0)) << " | "
-       << fmt(r["seconds"].value("learning", 0.0)) << " |\n";
+    md << "| " << r["trial"] << " | " << format_number(r["seconds"].value("total", 0.0)) << " | "
+       << format_number(r["seconds"].value("expert", 0.0)) << " | "
+       << format_number(r["seconds"].value("learning", 0.0)) << " |\n";
   }
   md << "\nFiles: `active_summary.json`, `active_counts.csv`, `active_sensitivities.csv`, "
         "`trials.csv`, `trials.json`, `timing.json`, `active.png`"
@@ -78,7 +78,7 @@ void active_report(std::ostringstream& md, const json& header, const Tables& t,
 
 // How the generalize experiment's scenarios are made, and where its obstacles sit.
 void generalize_report_intro(std::ostringstream& md, const json& header) {
-  const std::string cm = fmt(100 * header["settings"]["offset_m"].get<double>());
+  const std::string cm = format_number(100 * header["settings"]["offset_m"].get<double>());
   md << "\n## Generalisation (seed Fig. 6)\n\n"
      << "Per demonstrated task and scenario, plans with the recovered sensitivities and, as the "
         "baseline, with uniform ones (every S = 1), both under the same budget.\n\n"
@@ -108,8 +108,8 @@ void generalize_report_intro(std::ostringstream& md, const json& header) {
     const json& ob = g["obstacle"];
     md << "| " << task << " | " << g["u"].dump() << " | " << g["v"].dump() << " | "
        << (ob.contains("centre") ? ob["centre"].dump() : "-") << " | "
-       << (ob.contains("size_m") ? fmt(ob["size_m"]) : "-") << " | "
-       << (ob.contains("path_fraction") ? fmt(ob["path_fraction"]) : "-") << " | "
+       << (ob.contains("size_m") ? format_number(ob["size_m"]) : "-") << " | "
+       << (ob.contains("path_fraction") ? format_number(ob["path_fraction"]) : "-") << " | "
        << (ob.contains("demonstration_valid")
                ? (ob["demonstration_valid"].get<bool>() ? "no" : "yes")
                : std::string("-"))
@@ -129,8 +129,8 @@ void planning_time_section(std::ostringstream& md, const json& header, const jso
         its.push_back(r["iterations"]);
       }
     }
-    md << "| " << v.label << " | " << secs.size() << " | " << fmt(mean_std(secs).first) << " | "
-       << fmt(mean_std(its).first) << " |\n";
+    md << "| " << v.label << " | " << secs.size() << " | " << format_number(mean_std(secs).first)
+       << " | " << format_number(mean_std(its).first) << " |\n";
   }
 }
 
@@ -209,7 +209,8 @@ int finish_run(const fs::path& dir, const json& header, const json& rows, const 
                std::chrono::steady_clock::time_point t_start) {
   write_outputs(dir, header, rows, timing);
   progress("wrote " + dir.string() + "/report.md in " +
-           fmt(std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count()) +
+           format_number(
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count()) +
            " s");
   return kExitOk;
 }

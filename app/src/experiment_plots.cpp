@@ -54,7 +54,7 @@ cv::Mat class_bar_plot(const json& header, const json& rows) {
        {10, 20});
   cv::line(m, {left, top + height}, {m.cols - 10, top + height}, cv::Scalar(0, 0, 0));
   cv::line(m, {left, top}, {left, top + height}, cv::Scalar(0, 0, 0));
-  text(m, fmt(full), {5, top + 5});
+  text(m, format_number(full), {5, top + 5});
   text(m, "0", {50, top + height});
   for (std::size_t t = 0; t < values.size(); ++t) {
     const int x0 = left + 10 + static_cast<int>(t) * group;
@@ -115,10 +115,10 @@ cv::Mat cost_time_plot(const json& timing) {
   if (cmax - cmin < 1e-12) cmax = cmin + 1.0;
   text(m, "RRT* best objective (planning sensitivities) against planning time (s)", {10, 20});
   cv::rectangle(m, {left, top}, {left + w, top + h}, cv::Scalar(0, 0, 0));
-  text(m, fmt(cmax), {5, top + 5});
-  text(m, fmt(cmin), {5, top + h});
+  text(m, format_number(cmax), {5, top + 5});
+  text(m, format_number(cmin), {5, top + h});
   text(m, "0", {left, top + h + 16});
-  text(m, fmt(tmax) + " s", {left + w - 50, top + h + 16});
+  text(m, format_number(tmax) + " s", {left + w - 50, top + h + 16});
   const cv::Scalar palette[] = {{200, 80, 30}, {30, 30, 200}, {40, 150, 40}, {150, 40, 150}};
   for (const auto& r : timing) {
     const std::string v = r["variant"];
@@ -198,7 +198,7 @@ cv::Mat active_plot(const json& header, const json& rows) {
   for (double l = l0; l <= l1; l += 1.0) {
     const int y = y_of(std::pow(10.0, l));
     cv::line(m, {x0, y}, {x0 + w2, y}, cv::Scalar(220, 220, 220), 1);
-    text(m, fmt(std::pow(10.0, l)), {x0 - 45, y + 5}, 0.38);
+    text(m, format_number(std::pow(10.0, l)), {x0 - 45, y + 5}, 0.38);
   }
   const std::size_t n = s.values.size();
   const int slot = w2 / static_cast<int>(std::max<std::size_t>(n, 1));
@@ -264,7 +264,8 @@ cv::Mat generalize_bar_plot(const json& header, const json& rows) {
   const int left = 70, top = 40, height = 300;
   const int width = left + static_cast<int>(groups.size()) * group + 40;
   cv::Mat m(top + height + 185, std::max(width, 760), CV_8UC3, cv::Scalar(255, 255, 255));
-  text(m, "cost under the ground truth per class (S x m^3), scale 0 .. " + fmt(full), {10, 22});
+  text(m, "cost under the ground truth per class (S x m^3), scale 0 .. " + format_number(full),
+       {10, 22});
   for (std::size_t gi = 0; gi < groups.size(); ++gi) {
     const int x0 = left + 10 + static_cast<int>(gi) * group;
     for (std::size_t b = 0; b < groups[gi].bars.size(); ++b) {

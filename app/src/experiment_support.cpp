@@ -39,12 +39,6 @@ std::uint32_t trial_seed(std::uint32_t seed, int variant, int task, int trial) {
   return s == 0 ? 1 : s;
 }
 
-std::string fmt(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%.6g", v);
-  return b;
-}
-
 // Mean and sample standard deviation (0 for fewer than two values).
 std::pair<double, double> mean_std(const std::vector<double>& v) {
   if (v.empty()) return {0.0, 0.0};
@@ -120,7 +114,7 @@ std::vector<double> planning_values(const std::vector<std::optional<double>>& va
       notes.push_back(scene.objects[i].name +
                       " has no recovered value (no demonstration or sample "
                       "deforms it): planned with the upper bound " +
-                      fmt(fill));
+                      format_number(fill));
     }
   }
   return out;

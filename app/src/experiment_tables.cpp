@@ -73,10 +73,10 @@ Tables table1(const json& header, const json& rows) {
     csv << task << "," << d["pair"][0].get<std::string>() << "-" << d["pair"][1].get<std::string>();
     md << "| " << task << " |";
     for (const auto& c : labels) {
-      csv << "," << fmt(demo_eval["class_cost"][c]);
-      md << " " << c << " " << fmt(demo_eval["class_cost"][c]);
+      csv << "," << format_number(demo_eval["class_cost"][c]);
+      md << " " << c << " " << format_number(demo_eval["class_cost"][c]);
     }
-    csv << "," << fmt(demo_eval["total"]);
+    csv << "," << format_number(demo_eval["total"]);
     json entry = {{"task", task},
                   {"pair", d["pair"]},
                   {"demonstrated", demo_eval["class_cost"]},
@@ -90,8 +90,8 @@ Tables table1(const json& header, const json& rows) {
       json per_class = json::object();
       for (const auto& c : labels) {
         const auto [m, s] = mean_std(column(solved, "class_cost_flat", c));
-        csv << "," << fmt(m) << "," << fmt(s);
-        md << " " << c << " " << fmt(m) << " [" << fmt(s) << "]";
+        csv << "," << format_number(m) << "," << format_number(s);
+        md << " " << c << " " << format_number(m) << " [" << format_number(s) << "]";
         per_class[c] = {{"mean", m}, {"std", s}};
       }
       const auto tot = totals(solved);
@@ -113,12 +113,15 @@ Tables table1(const json& header, const json& rows) {
                          ? ratios[ratios.size() / 2]
                          : 0.5 * (ratios[ratios.size() / 2 - 1] + ratios[ratios.size() / 2]));
       const json ratio_max = ratios.empty() ? json(nullptr) : json(ratios.back());
-      auto fmt_or_na = [](const json& x) { return x.is_null() ? std::string("") : fmt(x); };
-      csv << "," << fmt(tm) << "," << fmt(ts) << "," << fmt(em) << "," << fmt(es) << ","
-          << fmt_or_na(ratio_median) << "," << fmt_or_na(ratio_max);
-      md << "; E " << fmt(em) << " [" << fmt(es) << "]";
+      auto fmt_or_na = [](const json& x) {
+        return x.is_null() ? std::string("") : format_number(x);
+      };
+      csv << "," << format_number(tm) << "," << format_number(ts) << "," << format_number(em) << ","
+          << format_number(es) << "," << fmt_or_na(ratio_median) << "," << fmt_or_na(ratio_max);
+      md << "; E " << format_number(em) << " [" << format_number(es) << "]";
       if (!ratios.empty()) {
-        md << ", plan/demo " << fmt(ratio_median) << " (max " << fmt(ratio_max) << ")";
+        md << ", plan/demo " << format_number(ratio_median) << " (max " << format_number(ratio_max)
+           << ")";
       }
       md << ", " << solved.size() << "/" << n << " solved";
       entry["planned"][v.id] = {{"trials", n},
@@ -178,8 +181,8 @@ Tables table2(const json& header, const json& rows) {
       } else {
         std::tie(m, s) = mean_std(column(solved, "volumes_flat", o));
       }
-      csv << "," << fmt(m) << "," << fmt(s);
-      md << " | " << fmt(m) << (single ? "" : " [" + fmt(s) + "]");
+      csv << "," << format_number(m) << "," << format_number(s);
+      md << " | " << format_number(m) << (single ? "" : " [" + format_number(s) + "]");
       entry["volumes_m3"][o] = {{"mean", m}, {"std", s}};
     }
     double m, s;
@@ -189,8 +192,8 @@ Tables table2(const json& header, const json& rows) {
     } else {
       std::tie(m, s) = mean_std(totals(solved));
     }
-    csv << "," << fmt(m) << "," << fmt(s) << "\n";
-    md << " | " << fmt(m) << (single ? "" : " [" + fmt(s) + "]") << " |\n";
+    csv << "," << format_number(m) << "," << format_number(s) << "\n";
+    md << " | " << format_number(m) << (single ? "" : " [" + format_number(s) + "]") << " |\n";
     entry["true_cost"] = {{"mean", m}, {"std", s}};
     table_rows.push_back(entry);
   };
@@ -238,9 +241,10 @@ std::string trials_csv(const json& header, const json& rows) {
     } else if (generalize) {
       csv << ",,,";
     }
-    for (const auto& o : objects) csv << "," << (solved ? fmt(r["volumes_flat"][o]) : "");
-    for (const auto& c : labels) csv << "," << (solved ? fmt(r["class_cost_flat"][c]) : "");
-    csv << "," << (solved ? fmt(r["evaluation"]["total"]) : "") << "\n";
+    for (const auto& o : objects) csv << "," << (solved ? format_number(r["volumes_flat"][o]) : "");
+    for (const auto& c : labels)
+      csv << "," << (solved ? format_number(r["class_cost_flat"][c]) : "");
+    csv << "," << (solved ? format_number(r["evaluation"]["total"]) : "") << "\n";
   }
   return csv.str();
 }
@@ -296,13 +300,15 @@ Tables table_active(const json& header, const json& rows) {
     const double mn = v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
     const double mx = v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
     csv << o["name"].get<std::string>() << "," << o["class"].get<std::string>() << ","
-        << fmt(o["truth"]) << "," << v.size() << "," << (v.empty() ? "" : fmt(m)) << ","
-        << (v.empty() ? "" : fmt(sd)) << "," << (v.empty() ? "" : fmt(mn)) << ","
-        << (v.empty() ? "" : fmt(mx)) << "\n";
+        << format_number(o["truth"]) << "," << v.size() << ","
+        << (v.empty() ? "" : format_number(m)) << "," << (v.empty() ? "" : format_number(sd)) << ","
+        << (v.empty() ? "" : format_number(mn)) << "," << (v.empty() ? "" : format_number(mx))
+        << "\n";
     md << "| " << o["name"].get<std::string>() << " | " << o["class"].get<std::string>() << " | "
-       << fmt(o["truth"]) << " | " << (v.empty() ? std::string("-") : fmt(m) + " [" + fmt(sd) + "]")
-       << " | " << v.size() << "/" << s.finished << " | " << (v.empty() ? "-" : fmt(mn)) << " | "
-       << (v.empty() ? "-" : fmt(mx)) << " |\n";
+       << format_number(o["truth"]) << " | "
+       << (v.empty() ? std::string("-") : format_number(m) + " [" + format_number(sd) + "]")
+       << " | " << v.size() << "/" << s.finished << " | " << (v.empty() ? "-" : format_number(mn))
+       << " | " << (v.empty() ? "-" : format_number(mx)) << " |\n";
     json entry = {{"object", o["name"]},
                   {"class", o["class"]},
                   {"truth", o["truth"]},
@@ -322,7 +328,7 @@ Tables table_active(const json& header, const json& rows) {
   }
   std::ostringstream summary;
   summary << s.finished << " of " << s.trials << " trials finished; demonstrations min " << lo
-          << ", median " << fmt(med) << ", max " << hi << " (adjacent pairs "
+          << ", median " << format_number(med) << ", max " << hi << " (adjacent pairs "
           << header["adjacent_pairs"].get<int>() << ", objects " << header["objects"].size()
           << "); ranking complete in " << s.complete << ", recovered "
           << "values ordered like the truth in " << s.ordered << ".";
@@ -360,7 +366,7 @@ std::string active_trials_csv(const json& header, const json& rows) {
     }
     for (const auto& o : header["objects"]) {
       const json v = done ? r["sensitivities"][o["name"].get<std::string>()] : json(nullptr);
-      csv << "," << (v.is_number() ? fmt(v.get<double>()) : "");
+      csv << "," << (v.is_number() ? format_number(v.get<double>()) : "");
     }
     csv << "\n";
   }
@@ -413,9 +419,10 @@ Tables table_generalize(const json& header, const json& rows) {
       const bool available = info["available"];
       csv << task << "," << id << "," << (available ? "true" : "false") << ","
           << d["deformed_class"].get<std::string>();
-      for (const auto& c : labels) csv << "," << fmt(d["evaluation"]["class_cost"][c]);
+      for (const auto& c : labels) csv << "," << format_number(d["evaluation"]["class_cost"][c]);
       md << "| " << task << " | " << id << " | deforms " << d["deformed_class"].get<std::string>();
-      for (const auto& c : labels) md << ", " << c << " " << fmt(d["evaluation"]["class_cost"][c]);
+      for (const auto& c : labels)
+        md << ", " << c << " " << format_number(d["evaluation"]["class_cost"][c]);
       json entry = {{"task", task},
                     {"scenario", id},
                     {"available", available},
@@ -448,12 +455,13 @@ Tables table_generalize(const json& header, const json& rows) {
         json per_class = json::object();
         for (const auto& c : labels) {
           const auto [m, s] = mean_std(column(solved, "class_cost_flat", c));
-          csv << "," << fmt(m) << "," << fmt(s);
-          if (!solved.empty()) md << "; " << c << " " << fmt(m) << " [" << fmt(s) << "]";
+          csv << "," << format_number(m) << "," << format_number(s);
+          if (!solved.empty())
+            md << "; " << c << " " << format_number(m) << " [" << format_number(s) << "]";
           per_class[c] = {{"mean", m}, {"std", s}};
         }
         const auto [tm, ts] = mean_std(totals(solved));
-        csv << "," << fmt(tm) << "," << fmt(ts);
+        csv << "," << format_number(tm) << "," << format_number(ts);
         entry["planned"][v.id] = {{"trials", all.size()},
                                   {"solved", solved.size()},
                                   {"valid", valid},

@@ -8,6 +8,7 @@
 #include <iostream>
 #include <random>
 #include <sstream>
+#include <stdexcept>
 
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/engine/error.hpp"
@@ -151,13 +152,18 @@ OracleExpert::OracleExpert(const engine::DeformationCost& cost, OracleSettings s
     }
     truth_.push_back(*truth[i]);
   }
-  if (!(settings_.time_limit > 0)) throw InputError("--plan-time", "", "expected seconds > 0");
-  if (settings_.restarts < 1) throw InputError("--oracle-restarts", "", "expected at least 1");
+  // The commands check their flags first; these guard the settings of any other caller.
+  if (!(settings_.time_limit > 0) || !std::isfinite(settings_.time_limit)) {
+    throw std::invalid_argument("oracle expert: time_limit must be a number of seconds > 0");
+  }
+  if (settings_.restarts < 1) {
+    throw std::invalid_argument("oracle expert: restarts must be at least 1");
+  }
   if (!(settings_.plateau_relative >= 0 && settings_.plateau_relative < 1)) {
-    throw InputError("--oracle-plateau-relative", "", "expected a fraction in [0, 1)");
+    throw std::invalid_argument("oracle expert: plateau_relative must be in [0, 1)");
   }
   if (!(settings_.noise >= 0) || !std::isfinite(settings_.noise)) {
-    throw InputError("--oracle-noise", "", "expected a number >= 0");
+    throw std::invalid_argument("oracle expert: noise must be a number >= 0");
   }
 }
 

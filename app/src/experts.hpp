@@ -116,7 +116,9 @@ nlohmann::json path_to_input_script(const engine::Scene& scene,
                                     const std::string& description);
 
 /// The oracle. `cost` (and its model and scene) must outlive it. Throws InputError naming the
-/// scene file when an object has no ground-truth sensitivity.
+/// scene file when an object has no ground-truth sensitivity, and std::invalid_argument on
+/// settings out of range (time_limit > 0 s, restarts >= 1, plateau_relative in [0, 1), noise >= 0;
+/// the commands check their flags before).
 class OracleExpert : public Expert {
  public:
   OracleExpert(const engine::DeformationCost& cost, OracleSettings settings);

@@ -128,10 +128,10 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
     int index;  // in the full list: trial seeds do not depend on --scenarios
   };
   const std::vector<ScenarioSpec> all_specs = {
-      {"offset_u+", "target +" + fmt(100 * offset) + " cm along u", 0, 1.0, 0},
-      {"offset_u-", "target -" + fmt(100 * offset) + " cm along u", 0, -1.0, 1},
-      {"offset_v+", "target +" + fmt(100 * offset) + " cm along v", 1, 1.0, 2},
-      {"offset_v-", "target -" + fmt(100 * offset) + " cm along v", 1, -1.0, 3},
+      {"offset_u+", "target +" + format_number(100 * offset) + " cm along u", 0, 1.0, 0},
+      {"offset_u-", "target -" + format_number(100 * offset) + " cm along u", 0, -1.0, 1},
+      {"offset_v+", "target +" + format_number(100 * offset) + " cm along v", 1, 1.0, 2},
+      {"offset_v-", "target -" + format_number(100 * offset) + " cm along v", 1, -1.0, 3},
       {"obstacle", "rigid cube beside the demonstrated line, blocking it", -1, 0.0, 4}};
   std::vector<ScenarioSpec> specs;
   for (const auto& s : all_specs) {
@@ -204,8 +204,8 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
       obstacle.pose.position = place.centre;
       obstacle.color = {0.85f, 0.1f, 0.1f};
       blocked->obstacles.push_back(obstacle);
-      progress(task.name + ": voxelising the scene with a " + fmt(200 * place.half) +
-               " cm rigid cube at " + fmt(100 * place.fraction) +
+      progress(task.name + ": voxelising the scene with a " + format_number(200 * place.half) +
+               " cm rigid cube at " + format_number(100 * place.fraction) +
                "% of the demonstration's tip path");
       blocked_model = std::make_unique<engine::VoxelModel>(*blocked);
       blocked_cost = std::make_unique<engine::DeformationCost>(*blocked_model);
@@ -295,7 +295,7 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
                             {"iterations", r.iterations},
                             {"trace", trace}});
           rows.push_back(row);
-          progress(line + " [" + fmt(r.time) + " s, " + std::to_string(r.iterations) +
+          progress(line + " [" + format_number(r.time) + " s, " + std::to_string(r.iterations) +
                    " iterations]");
         }
       }

@@ -11,6 +11,7 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
+#include "flag_checks.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -428,7 +429,9 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str();
   learn->add_option("--form", o->form, "Objective: ratio (seed Eq. 1) or loglik (PIIRL)")
       ->capture_default_str();
-  learn->add_option("--seed", o->seed, "Seed of the sample noise")->capture_default_str();
+  learn->add_option("--seed", o->seed, "Seed of the sample noise")
+      ->capture_default_str()
+      ->check(whole_number(0));
   learn->add_option("--threads", o->threads, "Worker threads (0: all cores)")
       ->capture_default_str();
   learn->add_option("--waypoints", o->waypoints, "Waypoints per path")->capture_default_str();

@@ -1,5 +1,6 @@
 #include "pipeline_command.hpp"
 
+#include "flag_checks.hpp"
 #include "pipeline_stages.hpp"
 
 namespace sensei::app {
@@ -97,50 +98,6 @@ int run_pipeline(const PipelineOptions& o) {
   for (const auto& p : problems) progress("error: " + p.get<std::string>());
   return ok ? kExitOk : kExitInvalidResult;
 }
-
-namespace {
-
-// Flag checks with one-line messages (CLI11's own ranges print the whole double range). They see
-// the text before conversion, so "-1" never wraps round into an unsigned seed.
-CLI::Validator whole_number(long minimum) {
-  return CLI::Validator(
-      [minimum](std::string& text) -> std::string {
-        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
-            text.size() > 18 || std::stol(text) < minimum) {
-          return "expected a whole number >= " + std::to_string(minimum) + ", got \"" + text + "\"";
-        }
-        return "";
-      },
-      "INT>=" + std::to_string(minimum));
-}
-
-CLI::Validator positive_seconds() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v)) {
-          return "expected seconds > 0, got \"" + text + "\"";
-        }
-        return "";
-      },
-      "SECONDS>0");
-}
-
-CLI::Validator finite_metres() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(v)) {
-          return "expected a number of metres, got \"" + text + "\"";
-        }
-        return "";
-      },
-      "METRES");
-}
-
-}  // namespace
 
 void add_pipeline_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<PipelineOptions>();

@@ -6,12 +6,6 @@
 namespace sensei::app::pipeline {
 using capture::read_demonstration;
 
-std::string num(double v, const char* format) {
-  char b[64];
-  std::snprintf(b, sizeof b, format, v);
-  return b;
-}
-
 void progress(const std::string& line) {
   std::cerr << kPrefix << ": " << line << "\n" << std::flush;
 }
@@ -23,8 +17,9 @@ std::string plan_csv(const TaskRun& t, const engine::Scene& scene, const std::st
   meta << "# plan scene=" << scene.name << " task=" << t.task.name << " demo=" << t.id
        << " sensitivities=" << s_origin << "\n# plan status=" << planning::to_string(t.plan.status)
        << " seed=" << t.plan.seed << " iterations=" << t.plan.iterations
-       << " time_s=" << num(t.plan.time, "%.9g") << " cost=" << num(t.plan.cost, "%.9g")
-       << "\n# plan software=sensei " << kVersion << "\n";
+       << " time_s=" << format_number(t.plan.time, "%.9g")
+       << " cost=" << format_number(t.plan.cost, "%.9g") << "\n# plan software=sensei " << kVersion
+       << "\n";
   csv.insert(csv.find('\n') + 1, meta.str());
   return csv;
 }
@@ -60,7 +55,7 @@ LearnedValues learned_values(const json& active, const engine::Scene& scene,
       notes.push_back(names[i] +
                       " has no recovered value (no demonstration or sample deforms it): planned "
                       "with the learner's upper bound " +
-                      num(fill));
+                      format_number(fill, "%.4g"));
     }
   }
   for (const auto& n : notes) progress("[1/4] note: " + n.get<std::string>());
@@ -123,9 +118,10 @@ void plan_tasks(std::vector<TaskRun>& runs, const PipelineOptions& o,
     const std::lock_guard<std::mutex> lock(progress_mutex);
     ++planned;
     progress("[2/4] " + t.id + ": " + planning::to_string(t.plan.status) + " after " +
-             std::to_string(t.plan.iterations) + " iterations in " + num(t.plan_seconds, "%.1f") +
-             " s" + (t.solved ? ", cost " + num(t.plan.cost) + " (learned S)" : "") + " [" +
-             std::to_string(planned) + " of " + std::to_string(n) + " done]");
+             std::to_string(t.plan.iterations) + " iterations in " +
+             format_number(t.plan_seconds, "%.1f") + " s" +
+             (t.solved ? ", cost " + format_number(t.plan.cost, "%.4g") + " (learned S)" : "") +
+             " [" + std::to_string(planned) + " of " + std::to_string(n) + " done]");
   };
   tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
   arena.execute([&] {
@@ -219,7 +215,7 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
     << " iterations, best of " << o.oracle_restarts << ") per demonstration; learning " << o.samples
     << " samples per demonstration; plans " << o.iterations
     << " RRT* iterations per task under the learned sensitivities, planned "
-    << (c.margin > 0 ? "with the probe " + num(1000 * c.margin) +
+    << (c.margin > 0 ? "with the probe " + format_number(1000 * c.margin, "%.4g") +
                            " mm thicker (--plan-margin; evaluated with the true probe). "
                      : std::string("with the true probe. "))
     << "Result: **" << (ok ? "ok" : "NOT ok") << "**";
@@ -238,13 +234,15 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
             ? (active["ordered_like_truth"].get<bool>() ? "yes" : "**no**")
             : "unknown")
     << " (sensitivities are identified up to scale, within the learner's bounds "
-    << num(LearnOptions{}.lower) << " to " << num(fill) << ").\n\n"
+    << format_number(LearnOptions{}.lower, "%.4g") << " to " << format_number(fill, "%.4g")
+    << ").\n\n"
     << "| object | class | ground truth S | learned S | planned with |\n"
     << "|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < names.size(); ++i) {
-    r << "| " << names[i] << " | " << scene.objects[i].class_label << " | " << num(truth[i])
-      << " | " << (learned[i] ? num(*learned[i]) : std::string("not identified")) << " | "
-      << num(s_plan[i]) << " |\n";
+    r << "| " << names[i] << " | " << scene.objects[i].class_label << " | "
+      << format_number(truth[i], "%.4g") << " | "
+      << (learned[i] ? format_number(*learned[i], "%.4g") : std::string("not identified")) << " | "
+      << format_number(s_plan[i], "%.4g") << " |\n";
   }
   for (const auto& note : notes) r << "\n- " << note.get<std::string>();
   r << "\n\nThe preference graph (arrows from the less to the more sensitive object):\n\n"
@@ -252,8 +250,9 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
     << "## Demonstrations and plans\n\n"
     << "Costs are per class under the ground truth (S x m^3, the voxel deformation cost). "
     << "Same behaviour: the plan deforms the class the demonstration deforms or a cheaper one "
-    << "(a class counts as deformed when its objects displace more than " << num(o.min_voxels)
-    << " voxel volumes, " << num(min_volume) << " m^3). " << same_count << " of " << n
+    << "(a class counts as deformed when its objects displace more than "
+    << format_number(o.min_voxels, "%.4g") << " voxel volumes, "
+    << format_number(min_volume, "%.4g") << " m^3). " << same_count << " of " << n
     << " tasks keep the demonstrated behaviour.\n\n| task | pair |";
   for (const auto& l : labels) r << " demo " << l << " |";
   for (const auto& l : labels) r << " plan " << l << " |";
@@ -262,9 +261,11 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
   r << "---|---|---|\n";
   for (const auto& t : runs) {
     r << "| " << t.id << " | " << t.a << " / " << t.b << " |";
-    for (double c : t.demo_eval.class_cost) r << " " << num(c) << " |";
+    for (double c : t.demo_eval.class_cost) r << " " << format_number(c, "%.4g") << " |";
     for (std::size_t k = 0; k < labels.size(); ++k) {
-      r << " " << (t.solved ? num(t.plan_eval.class_cost[k]) : std::string("no plan")) << " |";
+      r << " "
+        << (t.solved ? format_number(t.plan_eval.class_cost[k], "%.4g") : std::string("no plan"))
+        << " |";
     }
     r << " " << class_rank_label(scene, truth, t.demo_rank) << " / "
       << (t.solved ? class_rank_label(scene, truth, t.plan_rank) : std::string("-")) << " | "
@@ -407,12 +408,12 @@ json seconds_table(std::ostringstream& r, const std::vector<std::pair<std::strin
   json seconds = json::object();
   for (const auto& [stage, s] : stages) {
     seconds[stage] = s;
-    r << "| " << stage << " | " << num(s, "%.1f") << " |\n";
+    r << "| " << stage << " | " << format_number(s, "%.1f") << " |\n";
   }
   seconds["total"] = total;
-  r << "| total | " << num(total, "%.1f") << " |\n\n"
-    << "active: task generation and the oracle's demonstrations (" << num(s_tasks, "%.1f")
-    << " s and " << num(s_expert, "%.1f")
+  r << "| total | " << format_number(total, "%.1f") << " |\n\n"
+    << "active: task generation and the oracle's demonstrations (" << format_number(s_tasks, "%.1f")
+    << " s and " << format_number(s_expert, "%.1f")
     << " s); setup: voxel models and the preference graph. A re-run into the same folder reuses "
        "the demonstrations in active/demos/ of the same tasks (so its active stage takes "
        "seconds). Written by sensei "
@@ -431,11 +432,12 @@ void print_outcome(const PipelineOutcome& c, int solved, double total) {
   s << "sensei demo on " << scene.name << ": " << n << " demonstrations, ranking "
     << (complete ? "complete" : "incomplete") << "; learned:";
   for (std::size_t i = 0; i < names.size(); ++i) {
-    s << " " << names[i] << "=" << (learned[i] ? num(*learned[i]) : std::string("?"));
+    s << " " << names[i] << "="
+      << (learned[i] ? format_number(*learned[i], "%.4g") : std::string("?"));
   }
   s << "\n"
     << solved << " of " << n << " tasks planned, " << same_count << " of " << n
-    << " with the demonstrated behaviour; " << num(total, "%.0f") << " s\nreport "
+    << " with the demonstrated behaviour; " << format_number(total, "%.0f") << " s\nreport "
     << (dir / "report.md").string() << ", summary " << (dir / "summary.json").string() << "\n";
   std::cout << s.str();
 }

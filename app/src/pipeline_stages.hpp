@@ -25,6 +25,7 @@
 #include "compare_command.hpp"
 #include "experts.hpp"
 #include "learn_command.hpp"
+#include "number_format.hpp"
 #include "pipeline_command.hpp"
 #include "render_options.hpp"
 #include "sensei/app/capture/recording.hpp"
@@ -92,8 +93,6 @@ struct PipelineOutcome {
   fs::path dir;
 };
 
-/// `v` printed with `format` (printf).
-std::string num(double v, const char* format = "%.4g");
 /// One "sensei demo: ..." progress line on stderr.
 void progress(const std::string& line);
 /// The plan file: the path with a few comment lines after its version line (read_path skips them).

@@ -9,6 +9,8 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
+#include "flag_checks.hpp"
+#include "number_format.hpp"
 #include "render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -104,19 +106,14 @@ std::string format_plan(const planning::PlanResult& r, const engine::Scene& scen
   std::string csv = engine::format_path(r.path);
   // Plan metadata as comment lines right after the version line (read_path skips them).
   std::ostringstream meta;
-  char number[64];
-  auto num = [&](double v) {
-    std::snprintf(number, sizeof number, "%.9g", v);
-    return std::string(number);
-  };
   meta << "# plan scene=" << scene.name << " task=" << task.name << " sensitivities=" << s_file
        << "\n# plan status=" << planning::to_string(r.status) << " seed=" << r.seed
-       << " time_s=" << num(r.time) << " iterations=" << r.iterations
-       << "\n# plan cost=" << num(r.cost)
-       << " true_cost=" << (r.true_cost ? num(*r.true_cost) : "none") << "\n";
+       << " time_s=" << format_number(r.time, "%.9g") << " iterations=" << r.iterations
+       << "\n# plan cost=" << format_number(r.cost, "%.9g")
+       << " true_cost=" << (r.true_cost ? format_number(*r.true_cost, "%.9g") : "none") << "\n";
   meta << "# plan features_m3";
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    meta << " " << scene.objects[i].name << "=" << num(r.features[i]);
+    meta << " " << scene.objects[i].name << "=" << format_number(r.features[i], "%.9g");
   }
   meta << "\n# plan software=sensei " << kVersion << "\n";
   const std::size_t first_line = csv.find('\n') + 1;
@@ -255,7 +252,7 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
   plan->add_option("--time", options->time, "Planning time in seconds")
       ->required()
       ->check(CLI::PositiveNumber);
-  plan->add_option("--seed", options->seed, "Random seed (default 1)");
+  plan->add_option("--seed", options->seed, "Random seed (default 1)")->check(whole_number(0));
   plan->add_option("--iterations", options->iterations,
                    "Also stop after this many RRT* iterations (reproducible plans)");
   plan->add_option("--length-weight", options->length_weight,

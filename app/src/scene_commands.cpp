@@ -8,6 +8,7 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
+#include "number_format.hpp"
 #include "render_options.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
@@ -23,18 +24,13 @@ namespace {
 using engine::InputError;
 using nlohmann::json;
 
-std::string fmt(const char* format, double value) {
-  char buffer[64];
-  std::snprintf(buffer, sizeof buffer, format, value);
-  return buffer;
-}
-
 json vec_json(const Eigen::Vector3d& v) {
   return json::array({v.x(), v.y(), v.z()});
 }
 
 std::string vec_text(const Eigen::Vector3d& v) {
-  return "[" + fmt("%.4g", v.x()) + ", " + fmt("%.4g", v.y()) + ", " + fmt("%.4g", v.z()) + "]";
+  return "[" + format_number(v.x(), "%.4g") + ", " + format_number(v.y(), "%.4g") + ", " +
+         format_number(v.z(), "%.4g") + "]";
 }
 
 json probe_json(const engine::Scene& scene) {
@@ -130,8 +126,8 @@ void run_info(const InfoOptions& options) {
     const auto& v = model.object_voxels(static_cast<int>(i));
     std::snprintf(line, sizeof line, "%-12s %-6s %5.2f %8s %10zu %12.6f %12.6f\n", o.name.c_str(),
                   o.class_label.c_str(), o.deformability,
-                  o.sensitivity ? fmt("%.4g", *o.sensitivity).c_str() : "-", v.cells.size(),
-                  v.volume(), engine::shape_volume(o.shape));
+                  o.sensitivity ? format_number(*o.sensitivity, "%.4g").c_str() : "-",
+                  v.cells.size(), v.volume(), engine::shape_volume(o.shape));
     s << line;
   }
   for (std::size_t j = 0; j < scene.obstacles.size(); ++j) {
@@ -145,7 +141,7 @@ void run_info(const InfoOptions& options) {
     << " m:\n";
   for (const auto& pair : model.adjacency()) {
     s << "  " << scene.objects[pair.a].name << " - " << scene.objects[pair.b].name << "  (gap "
-      << fmt("%.4f", pair.gap) << " m)\n";
+      << format_number(pair.gap, "%.4f") << " m)\n";
   }
   std::cout << s.str();
 }
@@ -228,12 +224,12 @@ int run_cost(const CostOptions& options) {
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
       std::snprintf(line, sizeof line, "%-12s %-6s %10s %14.6e %14.6e\n",
                     scene.objects[i].name.c_str(), scene.objects[i].class_label.c_str(),
-                    s[i] ? fmt("%.4g", *s[i]).c_str() : "-", result.features[i],
+                    s[i] ? format_number(*s[i], "%.4g").c_str() : "-", result.features[i],
                     s_values[i] * result.features[i]);
       o << line;
     }
     if (result.valid) {
-      o << "\ntotal cost " << fmt("%.6e", total) << "\n";
+      o << "\ntotal cost " << format_number(total, "%.6e") << "\n";
     } else {
       o << "\nINVALID: the path overlaps rigid obstacle \"" << rigid_name
         << "\" (features above count material up to that point)\n";

@@ -10,6 +10,7 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
+#include "flag_checks.hpp"
 #include "render_options.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
@@ -228,7 +229,8 @@ void add_task_commands(CLI::App& parent, int& exit_code) {
       ->required();
   generate->add_option("--pair", options->pair, "The two objects A,B the task compares")
       ->required();
-  generate->add_option("--seed", options->seed, "Seed of the random choices (default 1)");
+  generate->add_option("--seed", options->seed, "Seed of the random choices (default 1)")
+      ->check(whole_number(0));
   generate->add_option("--out", options->out, "Task file to write (sensei-task v1)")->required();
   generate->add_option("--png", options->png, "Also render the task to this PNG");
   generate->add_option("--range", options->range,

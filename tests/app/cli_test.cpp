@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "run_sensei.hpp"
 
@@ -99,6 +100,24 @@ TEST(Cli, BadCommandLineIsExitTwoWithOneLine) {
     const RunResult r = run(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_EQ(r.err.find("sensei: error: "), 0u) << args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
+  }
+}
+
+// Every command checks its seed as text, so "-1" never wraps round into a huge unsigned seed;
+// numbers such as "nan" are refused before any work starts.
+TEST(Cli, NegativeSeedsAndNanNumbersAreRefusedByEveryCommand) {
+  const std::string task = " cube6 --task cube6-M1-H1 --sensitivities truth";
+  for (const std::string& args : std::vector<std::string>{
+           "plan" + task + " --time 1 --out x.csv --seed -1",
+           "benchmark cube6 --tasks cube6-M1-H1 --time 1 --out b --seed -1",
+           "learn x.demo --out s.json --seed -1", "active --out a --seed -1",
+           "demo --out d --seed -1", "experiment table1 --out e --seed -1",
+           "tasks generate cube6 --pair L1,M1 --out t.json --seed -1",
+           "active --out a --oracle-noise nan", "active --out a --plan-time nan"}) {
+    const RunResult r = run(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(r.err.find("sensei: error: --"), 0u) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
   }
 }

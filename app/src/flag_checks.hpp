@@ -1,0 +1,20 @@
+#pragma once
+/// \file
+/// \brief Flag checks shared by every command, with one-line messages (CLI11's own ranges print
+/// the whole double range). They see the flag's text before conversion, so "-1" never wraps
+/// round into an unsigned seed, and "nan" or "inf" never pass as a number.
+
+#include <CLI/CLI.hpp>
+
+namespace sensei::app {
+
+/// Digits only, at most 18 of them, with a value >= `minimum` ("INT>=minimum").
+CLI::Validator whole_number(long minimum);
+/// A finite number of seconds > 0.
+CLI::Validator positive_seconds();
+/// A finite number (metres; negative allowed).
+CLI::Validator finite_metres();
+/// A finite number >= 0.
+CLI::Validator nonnegative_number();
+
+}  // namespace sensei::app
