@@ -1,6 +1,12 @@
 # The `sensei` command-line application.
 configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sensei/app/version.hpp @ONLY)
 
+# Header-only helpers every app library shares: the wall clock of stage timings and number
+# formatting.
+add_library(sensei_app_common INTERFACE)
+add_library(sensei::app_common ALIAS sensei_app_common)
+target_include_directories(sensei_app_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
+
 # Capture: the demonstration file format (write, read, repair, replay) and the scripted input
 # device. Needs the engine only, so readers of .demo files (the fuzzers, tests) need neither the
 # CLI nor SDL2 or libspnav.
@@ -13,6 +19,20 @@ target_include_directories(sensei_capture
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/capture/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(sensei_capture PUBLIC sensei::engine PRIVATE nlohmann_json::nlohmann_json)
 
+# Live: the window (SDL2), the keyboard, game controllers and 3D mice (libspnav, through
+# spacenavd), their input configuration, and the replay viewer. The only app part that links
+# SDL2 and libspnav.
+add_library(sensei_live
+  live/src/input_config.cpp
+  live/src/live_view.cpp
+  live/src/live_devices.cpp
+)
+add_library(sensei::live ALIAS sensei_live)
+target_include_directories(sensei_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/live/include)
+target_link_libraries(sensei_live
+  PUBLIC sensei::capture sensei::engine_render sensei::app_common
+  PRIVATE SDL2::SDL2 PkgConfig::SPNAV nlohmann_json::nlohmann_json)
+
 add_library(sensei_app_lib
   src/assets.cpp
   src/cli.cpp
@@ -23,9 +43,6 @@ add_library(sensei_app_lib
   src/demo_commands.cpp
   src/demos_commands.cpp
   src/task_commands.cpp
-  src/input_config.cpp
-  src/live_view.cpp
-  src/live_devices.cpp
   src/learn_command.cpp
   src/plan_command.cpp
   src/benchmark_command.cpp
@@ -48,9 +65,8 @@ target_include_directories(sensei_app_lib
 target_compile_definitions(sensei_app_lib PRIVATE
   SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
-target_link_libraries(sensei_app_lib PUBLIC sensei::capture sensei::engine sensei::engine_render sensei::learning sensei::planning CLI11::CLI11)
-# The live window, game controllers (SDL2) and 3D mice (libspnav, through spacenavd).
-target_link_libraries(sensei_app_lib PRIVATE SDL2::SDL2 PkgConfig::SPNAV TBB::tbb)
+target_link_libraries(sensei_app_lib PUBLIC sensei::app_common sensei::capture sensei::live sensei::engine sensei::engine_render sensei::learning sensei::planning CLI11::CLI11)
+target_link_libraries(sensei_app_lib PRIVATE TBB::tbb)
 
 add_executable(sensei src/main.cpp)
 target_link_libraries(sensei PRIVATE sensei_app_lib)

@@ -18,11 +18,12 @@
 #include "cli.hpp"
 #include "experts.hpp"
 #include "flag_checks.hpp"
-#include "input_config.hpp"
 #include "learn_command.hpp"
 #include "render_options.hpp"
 #include "sensei/app/capture/recording.hpp"
+#include "sensei/app/live/input_config.hpp"
 #include "sensei/app/version.hpp"
+#include "sensei/app/wall_clock.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
@@ -32,12 +33,12 @@
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/learning/preference_graph.hpp"
 #include "sensei/learning/task_generation.hpp"
-#include "wall_clock.hpp"
 
 namespace sensei::app {
 using capture::Demonstration;
 using capture::read_demonstration;
 using capture::scene_hash;
+using live::read_input_config;
 
 namespace {
 

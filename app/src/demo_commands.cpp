@@ -6,11 +6,11 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
-#include "live_devices.hpp"
-#include "live_view.hpp"
 #include "render_options.hpp"
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/capture/recording.hpp"
+#include "sensei/app/live/live_devices.hpp"
+#include "sensei/app/live/live_view.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/task.hpp"
@@ -22,6 +22,13 @@ using capture::read_demonstration;
 using capture::record_demonstration;
 using capture::replay_demonstration;
 using capture::ReplayResult;
+using live::is_live_device;
+using live::LiveOptions;
+using live::open_live_device;
+using live::read_input_config;
+using live::replay_to_video;
+using live::ReplayViewOptions;
+using live::view_replay;
 
 namespace {
 

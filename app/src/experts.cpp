@@ -22,6 +22,8 @@ using capture::apply_command;
 using capture::Demonstration;
 using capture::record_demonstration;
 using capture::ScriptDevice;
+using live::is_live_device;
+using live::open_live_device;
 
 using engine::InputError;
 using nlohmann::json;

@@ -13,8 +13,8 @@
 #include <string>
 #include <vector>
 
-#include "live_devices.hpp"
 #include "sensei/app/capture/recording.hpp"
+#include "sensei/app/live/live_devices.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
@@ -25,6 +25,7 @@ namespace sensei::app {
 using capture::Demonstration;
 using capture::record_demonstration;
 using capture::ScriptDevice;
+using live::LiveOptions;
 
 /// \brief What an expert delivered for one task.
 struct ExpertResult {

@@ -25,11 +25,12 @@
 #include "compare_command.hpp"
 #include "experts.hpp"
 #include "learn_command.hpp"
-#include "number_format.hpp"
 #include "pipeline_command.hpp"
 #include "render_options.hpp"
 #include "sensei/app/capture/recording.hpp"
+#include "sensei/app/number_format.hpp"
 #include "sensei/app/version.hpp"
+#include "sensei/app/wall_clock.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
@@ -38,7 +39,6 @@
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/planning/planner.hpp"
-#include "wall_clock.hpp"
 
 namespace sensei::app::pipeline {
 using capture::Demonstration;

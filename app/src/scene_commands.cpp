@@ -8,8 +8,8 @@
 
 #include "assets.hpp"
 #include "cli.hpp"
-#include "number_format.hpp"
 #include "render_options.hpp"
+#include "sensei/app/number_format.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"

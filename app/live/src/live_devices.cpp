@@ -1,4 +1,4 @@
-#include "live_devices.hpp"
+#include "sensei/app/live/live_devices.hpp"
 
 #include <SDL.h>
 #include <spnav.h>
@@ -13,13 +13,13 @@
 #include <optional>
 #include <thread>
 
-#include "live_view.hpp"
+#include "sensei/app/live/live_view.hpp"
+#include "sensei/app/wall_clock.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
-#include "wall_clock.hpp"
 
-namespace sensei::app {
+namespace sensei::app::live {
 using capture::InputCommand;
 
 namespace {
@@ -353,4 +353,4 @@ std::unique_ptr<LiveDevice> open_live_device(const std::string& spec, const engi
   return std::make_unique<Live>(spec, std::move(source), scene, task, options);
 }
 
-}  // namespace sensei::app
+}  // namespace sensei::app::live

@@ -1,4 +1,4 @@
-#include "input_config.hpp"
+#include "sensei/app/live/input_config.hpp"
 
 #include <SDL.h>
 
@@ -7,7 +7,7 @@
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/json_reader.hpp"
 
-namespace sensei::app {
+namespace sensei::app::live {
 namespace {
 
 using engine::JsonReader;
@@ -189,4 +189,4 @@ InputConfig read_input_config(const std::string& file) {
   return c;
 }
 
-}  // namespace sensei::app
+}  // namespace sensei::app::live

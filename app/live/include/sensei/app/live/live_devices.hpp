@@ -9,12 +9,12 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-#include "input_config.hpp"
 #include "sensei/app/capture/input_device.hpp"
+#include "sensei/app/live/input_config.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
 
-namespace sensei::app {
+namespace sensei::app::live {
 using capture::InputDevice;
 
 /// \brief Options of the live window and its devices.
@@ -45,4 +45,4 @@ std::unique_ptr<LiveDevice> open_live_device(const std::string& spec, const engi
                                              const engine::DemonstrationTask& task,
                                              const LiveOptions& options);
 
-}  // namespace sensei::app
+}  // namespace sensei::app::live

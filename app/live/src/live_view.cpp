@@ -1,4 +1,4 @@
-#include "live_view.hpp"
+#include "sensei/app/live/live_view.hpp"
 
 #include <SDL.h>
 
@@ -10,12 +10,12 @@
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
+#include "sensei/app/wall_clock.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
-#include "wall_clock.hpp"
 
-namespace sensei::app {
+namespace sensei::app::live {
 using capture::same_pose_bits;
 using capture::scene_hash;
 using capture::task_simulation;
@@ -405,4 +405,4 @@ ReplayResult replay_to_video(const engine::Scene& scene, const Demonstration& de
   return result;
 }
 
-}  // namespace sensei::app
+}  // namespace sensei::app::live

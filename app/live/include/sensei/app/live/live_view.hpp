@@ -17,7 +17,7 @@
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/tet_mesh.hpp"
 
-namespace sensei::app {
+namespace sensei::app::live {
 using capture::Demonstration;
 using capture::ReplayResult;
 
@@ -109,4 +109,4 @@ ReplayResult replay_to_video(const engine::Scene& scene, const Demonstration& de
                              const std::string& video, const ReplayViewOptions& options,
                              int* frames);
 
-}  // namespace sensei::app
+}  // namespace sensei::app::live

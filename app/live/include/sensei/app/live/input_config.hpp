@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace sensei::app {
+namespace sensei::app::live {
 
 /// The six command components, in InputCommand order: vx, vy, vz (m/s), wx, wy, wz (rad/s).
 inline const std::array<const char*, 6> kCommandAxes = {"vx", "vy", "vz", "wx", "wy", "wz"};
@@ -53,4 +53,4 @@ struct InputConfig {
 /// naming file and field.
 InputConfig read_input_config(const std::string& file);
 
-}  // namespace sensei::app
+}  // namespace sensei::app::live

@@ -2,10 +2,10 @@
 
 #include <fstream>
 
-#include "input_config.hpp"
+#include "sensei/app/live/input_config.hpp"
 #include "sensei/engine/error.hpp"
 
-namespace sensei::app {
+namespace sensei::app::live {
 namespace {
 
 std::string write(const std::string& name, const std::string& text) {
@@ -87,4 +87,4 @@ TEST(InputConfig, BadConfigsAreClearErrorsNamingFileAndField) {
 }
 
 }  // namespace
-}  // namespace sensei::app
+}  // namespace sensei::app::live

@@ -26,17 +26,17 @@
 
 #include <SDL.h>
 
-#include "live_devices.hpp"
 #include "sensei/app/capture/recording.hpp"
+#include "sensei/app/live/live_devices.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
-#include "run_sensei.hpp"
+#include "../run_sensei.hpp"
 
-namespace sensei::app {
+namespace sensei::app::live {
 using capture::Demonstration;
-using capture::read_demonstration;
 using capture::InputCommand;
+using capture::read_demonstration;
 
 namespace {
 
@@ -490,4 +490,4 @@ TEST(ReplayVideo, WritesAValidMp4AndNeverAHalfWrittenOne) {
 }
 
 }  // namespace
-}  // namespace sensei::app
+}  // namespace sensei::app::live
