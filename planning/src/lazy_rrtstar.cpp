@@ -36,6 +36,149 @@ bool LazyRRTstar::draw_sample(ob::State* state, const RefinedHeuristic* heuristi
   return false;
 }
 
+// Lazy choose-parent (the class comment): `motion` keeps `nmotion` as its parent unless a cheaper
+// neighbour's motion to it is valid. valid[i] becomes 1 or -1 for each neighbour checked.
+void LazyRRTstar::choose_parent(Motion* motion, Motion* nmotion, const std::vector<Motion*>& nbh,
+                                const RefinedHeuristic* refined, std::vector<int>& valid) {
+  const std::size_t n = nbh.size();
+  std::vector<ob::Cost>& costs = costs_;
+  std::vector<ob::Cost>& inc_costs = inc_costs_;
+  costs.resize(n);
+  inc_costs.resize(n);
+
+  // Lazy choose-parent: every neighbour in one min-heap by its best-known value: its bound
+  // (level 0), its refined bound (level 1) or its cost (level 2). The minimum is refined one
+  // level at a time; a cost at the top is no dearer than any other candidate's, so the
+  // candidates reach the motion check in order of cost, as in OMPL.
+  struct Entry {
+    ob::Cost value;
+    int level;
+    std::size_t i;
+  };
+  std::vector<Entry> heap;
+  heap.reserve(n);
+  auto after = [&](const Entry& a, const Entry& b) {
+    return opt_->isCostBetterThan(b.value, a.value);
+  };
+  for (std::size_t i = 0; i < n; ++i) {
+    const ob::Cost bound =
+        opt_->combineCosts(nbh[i]->cost, opt_->motionCostHeuristic(nbh[i]->state, motion->state));
+    heap.push_back({bound, refined != nullptr ? 0 : 1, i});
+  }
+  std::make_heap(heap.begin(), heap.end(), after);
+  std::size_t costed_here = 0;
+  while (!heap.empty()) {
+    std::pop_heap(heap.begin(), heap.end(), after);
+    Entry top = heap.back();
+    heap.pop_back();
+    const std::size_t i = top.i;
+    if (!std::isfinite(top.value.value())) {
+      // Only infinite values are left: OMPL would check and reject them all (too far, or a
+      // rigid sweep); motion keeps nmotion as its parent.
+      for (std::size_t k = 0; k < n; ++k) {
+        if (valid[k] == 0) valid[k] = -1;
+      }
+      break;
+    }
+    if (top.level == 0) {
+      top.value = opt_->combineCosts(
+          nbh[i]->cost, refined->refinedMotionCostHeuristic(nbh[i]->state, motion->state));
+      top.level = 1;
+    } else if (top.level == 1) {
+      inc_costs[i] = opt_->motionCost(nbh[i]->state, motion->state);
+      costs[i] = opt_->combineCosts(nbh[i]->cost, inc_costs[i]);
+      ++costed_;
+      ++costed_here;
+      top.value = costs[i];
+      top.level = 2;
+    } else {
+      if (nbh[i] == nmotion || (si_->distance(nbh[i]->state, motion->state) < maxDistance_ &&
+                                si_->checkMotion(nbh[i]->state, motion->state))) {
+        motion->incCost = inc_costs[i];
+        motion->cost = costs[i];
+        motion->parent = nbh[i];
+        valid[i] = 1;
+        break;
+      }
+      valid[i] = -1;
+      continue;
+    }
+    heap.push_back(top);
+    std::push_heap(heap.begin(), heap.end(), after);
+  }
+  skipped_ += static_cast<long>(n - costed_here);
+}
+
+// Lazy rewire (the class comment); returns whether a neighbour was rewired through `motion`.
+bool LazyRRTstar::rewire(Motion* motion, const std::vector<Motion*>& nbh,
+                         const RefinedHeuristic* refined, const std::vector<int>& valid) {
+  const std::size_t n = nbh.size();
+  // Lazy rewire: a neighbour whose bound through the new state is not cheaper than its cost
+  // cannot be rewired, so its edge is not costed.
+  bool check_for_solution = false;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (nbh[i] == motion->parent) continue;
+    const ob::Cost bound =
+        opt_->combineCosts(motion->cost, opt_->motionCostHeuristic(motion->state, nbh[i]->state));
+    if (!opt_->isCostBetterThan(bound, nbh[i]->cost) ||
+        (refined != nullptr &&
+         !opt_->isCostBetterThan(
+             opt_->combineCosts(motion->cost,
+                                refined->refinedMotionCostHeuristic(motion->state, nbh[i]->state)),
+             nbh[i]->cost))) {
+      ++skipped_;
+      continue;
+    }
+    const ob::Cost inc = opt_->motionCost(motion->state, nbh[i]->state);
+    ++costed_;
+    const ob::Cost new_cost = opt_->combineCosts(motion->cost, inc);
+    if (!opt_->isCostBetterThan(new_cost, nbh[i]->cost)) continue;
+    const bool motion_valid = valid[i] == 0
+                                  ? si_->distance(nbh[i]->state, motion->state) < maxDistance_ &&
+                                        si_->checkMotion(motion->state, nbh[i]->state)
+                                  : valid[i] == 1;
+    if (!motion_valid) continue;
+    removeFromParent(nbh[i]);
+    nbh[i]->parent = motion;
+    nbh[i]->incCost = inc;
+    nbh[i]->cost = new_cost;
+    nbh[i]->parent->children.push_back(nbh[i]);
+    updateChildCosts(nbh[i]);
+    check_for_solution = true;
+  }
+  return check_for_solution;
+}
+
+// The cheapest goal motion becomes the best (OMPL's order: the first one found, then any cheaper).
+void LazyRRTstar::update_best_goal() {
+  if (!bestGoalMotion_ && !goalMotions_.empty()) {
+    bestGoalMotion_ = goalMotions_.front();
+    bestCost_ = bestGoalMotion_->cost;
+    return;
+  }
+  for (Motion* goal_motion : goalMotions_) {
+    if (opt_->isCostBetterThan(goal_motion->cost, bestCost_)) {
+      bestGoalMotion_ = goal_motion;
+      bestCost_ = bestGoalMotion_->cost;
+      if (opt_->isSatisfied(bestCost_)) break;
+    }
+  }
+}
+
+// Adds the tree path to `solution` to the problem definition (approximate when no goal motion
+// exists, `approx_dist` from the goal).
+void LazyRRTstar::publish(Motion* solution, double approx_dist) {
+  std::vector<Motion*> chain;
+  for (Motion* m = solution; m != nullptr; m = m->parent) chain.push_back(m);
+  auto path = std::make_shared<og::PathGeometric>(si_);
+  for (auto it = chain.rbegin(); it != chain.rend(); ++it) path->append((*it)->state);
+  ob::PlannerSolution psol(path);
+  psol.setPlannerName(getName());
+  if (!bestGoalMotion_) psol.setApproximate(approx_dist);
+  psol.setOptimized(opt_, solution->cost, opt_->isSatisfied(bestCost_));
+  pdef_->addSolutionPath(psol);
+}
+
 // The loop of og::RRTstar::solve (OMPL 1.5.2) for k-nearest, delayed collision checking and no
 // pruning, with the two lazy steps marked below.
 ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc) {
@@ -69,7 +212,6 @@ ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc)
   ob::State* xstate = si_->allocState();
 
   std::vector<Motion*> nbh;
-  std::vector<ob::Cost> costs, inc_costs;
   std::vector<int> valid;
 
   while (!ptc) {
@@ -96,109 +238,11 @@ ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc)
     motion->cost = opt_->combineCosts(nmotion->cost, motion->incCost);
     ++costed_;
     getNeighbors(motion, nbh);
-    const std::size_t n = nbh.size();
-    costs.resize(n);
-    inc_costs.resize(n);
-    valid.assign(n, 0);
-
-    // Lazy choose-parent: every neighbour in one min-heap by its best-known value: its bound
-    // (level 0), its refined bound (level 1) or its cost (level 2). The minimum is refined one
-    // level at a time; a cost at the top is no dearer than any other candidate's, so the
-    // candidates reach the motion check in order of cost, as in OMPL.
-    struct Entry {
-      ob::Cost value;
-      int level;
-      std::size_t i;
-    };
-    std::vector<Entry> heap;
-    heap.reserve(n);
-    auto after = [&](const Entry& a, const Entry& b) {
-      return opt_->isCostBetterThan(b.value, a.value);
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      const ob::Cost bound =
-          opt_->combineCosts(nbh[i]->cost, opt_->motionCostHeuristic(nbh[i]->state, motion->state));
-      heap.push_back({bound, refined != nullptr ? 0 : 1, i});
-    }
-    std::make_heap(heap.begin(), heap.end(), after);
-    std::size_t costed_here = 0;
-    while (!heap.empty()) {
-      std::pop_heap(heap.begin(), heap.end(), after);
-      Entry top = heap.back();
-      heap.pop_back();
-      const std::size_t i = top.i;
-      if (!std::isfinite(top.value.value())) {
-        // Only infinite values are left: OMPL would check and reject them all (too far, or a
-        // rigid sweep); motion keeps nmotion as its parent.
-        for (std::size_t k = 0; k < n; ++k) {
-          if (valid[k] == 0) valid[k] = -1;
-        }
-        break;
-      }
-      if (top.level == 0) {
-        top.value = opt_->combineCosts(
-            nbh[i]->cost, refined->refinedMotionCostHeuristic(nbh[i]->state, motion->state));
-        top.level = 1;
-      } else if (top.level == 1) {
-        inc_costs[i] = opt_->motionCost(nbh[i]->state, motion->state);
-        costs[i] = opt_->combineCosts(nbh[i]->cost, inc_costs[i]);
-        ++costed_;
-        ++costed_here;
-        top.value = costs[i];
-        top.level = 2;
-      } else {
-        if (nbh[i] == nmotion || (si_->distance(nbh[i]->state, motion->state) < maxDistance_ &&
-                                  si_->checkMotion(nbh[i]->state, motion->state))) {
-          motion->incCost = inc_costs[i];
-          motion->cost = costs[i];
-          motion->parent = nbh[i];
-          valid[i] = 1;
-          break;
-        }
-        valid[i] = -1;
-        continue;
-      }
-      heap.push_back(top);
-      std::push_heap(heap.begin(), heap.end(), after);
-    }
-    skipped_ += static_cast<long>(n - costed_here);
-
+    valid.assign(nbh.size(), 0);
+    choose_parent(motion, nmotion, nbh, refined, valid);
     nn_->add(motion);
     motion->parent->children.push_back(motion);
-
-    // Lazy rewire: a neighbour whose bound through the new state is not cheaper than its cost
-    // cannot be rewired, so its edge is not costed.
-    bool check_for_solution = false;
-    for (std::size_t i = 0; i < n; ++i) {
-      if (nbh[i] == motion->parent) continue;
-      const ob::Cost bound =
-          opt_->combineCosts(motion->cost, opt_->motionCostHeuristic(motion->state, nbh[i]->state));
-      if (!opt_->isCostBetterThan(bound, nbh[i]->cost) ||
-          (refined != nullptr &&
-           !opt_->isCostBetterThan(
-               opt_->combineCosts(
-                   motion->cost, refined->refinedMotionCostHeuristic(motion->state, nbh[i]->state)),
-               nbh[i]->cost))) {
-        ++skipped_;
-        continue;
-      }
-      const ob::Cost inc = opt_->motionCost(motion->state, nbh[i]->state);
-      ++costed_;
-      const ob::Cost new_cost = opt_->combineCosts(motion->cost, inc);
-      if (!opt_->isCostBetterThan(new_cost, nbh[i]->cost)) continue;
-      const bool motion_valid = valid[i] == 0
-                                    ? si_->distance(nbh[i]->state, motion->state) < maxDistance_ &&
-                                          si_->checkMotion(motion->state, nbh[i]->state)
-                                    : valid[i] == 1;
-      if (!motion_valid) continue;
-      removeFromParent(nbh[i]);
-      nbh[i]->parent = motion;
-      nbh[i]->incCost = inc;
-      nbh[i]->cost = new_cost;
-      nbh[i]->parent->children.push_back(nbh[i]);
-      updateChildCosts(nbh[i]);
-      check_for_solution = true;
-    }
+    bool check_for_solution = rewire(motion, nbh, refined, valid);
 
     double distance_from_goal;
     if (goal->isSatisfied(motion->state, &distance_from_goal)) {
@@ -206,20 +250,7 @@ ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc)
       goalMotions_.push_back(motion);
       check_for_solution = true;
     }
-    if (check_for_solution) {
-      if (!bestGoalMotion_ && !goalMotions_.empty()) {
-        bestGoalMotion_ = goalMotions_.front();
-        bestCost_ = bestGoalMotion_->cost;
-      } else {
-        for (Motion* goal_motion : goalMotions_) {
-          if (opt_->isCostBetterThan(goal_motion->cost, bestCost_)) {
-            bestGoalMotion_ = goal_motion;
-            bestCost_ = bestGoalMotion_->cost;
-            if (opt_->isSatisfied(bestCost_)) break;
-          }
-        }
-      }
-    }
+    if (check_for_solution) update_best_goal();
     if (goalMotions_.empty() && distance_from_goal < approx_dist) {
       approx_goal = motion;
       approx_dist = distance_from_goal;
@@ -230,15 +261,7 @@ ob::PlannerStatus LazyRRTstar::solve(const ob::PlannerTerminationCondition& ptc)
   Motion* solution = bestGoalMotion_ != nullptr ? bestGoalMotion_ : approx_goal;
   if (solution != nullptr) {
     ptc.terminate();
-    std::vector<Motion*> chain;
-    for (Motion* m = solution; m != nullptr; m = m->parent) chain.push_back(m);
-    auto path = std::make_shared<og::PathGeometric>(si_);
-    for (auto it = chain.rbegin(); it != chain.rend(); ++it) path->append((*it)->state);
-    ob::PlannerSolution psol(path);
-    psol.setPlannerName(getName());
-    if (!bestGoalMotion_) psol.setApproximate(approx_dist);
-    psol.setOptimized(opt_, solution->cost, opt_->isSatisfied(bestCost_));
-    pdef_->addSolutionPath(psol);
+    publish(solution, approx_dist);
   }
   si_->freeState(xstate);
   si_->freeState(rmotion->state);

@@ -8,6 +8,7 @@
 #include <ompl/geometric/planners/rrt/RRTstar.h>
 
 #include <cstdint>
+#include <vector>
 
 namespace sensei::planning {
 
@@ -70,10 +71,18 @@ class LazyRRTstar : public ompl::geometric::RRTstar {
  private:
   // A uniform sample; with informed sampling, one whose heuristic path cost is below the best.
   bool draw_sample(ompl::base::State* state, const RefinedHeuristic* heuristic);
+  // The two lazy steps of an iteration (lazy_rrtstar.cpp).
+  void choose_parent(Motion* motion, Motion* nmotion, const std::vector<Motion*>& nbh,
+                     const RefinedHeuristic* refined, std::vector<int>& valid);
+  bool rewire(Motion* motion, const std::vector<Motion*>& nbh, const RefinedHeuristic* refined,
+              const std::vector<int>& valid);
+  void update_best_goal();
+  void publish(Motion* solution, double approx_dist);
 
   bool lazy_ = true;
   bool informed_ = false;
   long costed_ = 0, skipped_ = 0, informed_rejections_ = 0;
+  std::vector<ompl::base::Cost> costs_, inc_costs_;  // choose-parent's scratch, per neighbour
 };
 
 }  // namespace sensei::planning

@@ -222,6 +222,77 @@ ob::PlannerTerminationCondition stop_condition(const PlannerProgress& planner,
   });
 }
 
+// The query's problem: the start, the tip goal region and the deformation objective. BIT*
+// connects samples at any distance (its neighbours are the k nearest of a batch) and uses
+// motionCostHeuristic as the cost-to-come of a sample as well, so its objective has no edge cap
+// and a path heuristic.
+ob::ProblemDefinitionPtr make_problem(const ob::SpaceInformationPtr& si, const Context& ctx,
+                                      const ob::ScopedState<>& start,
+                                      const std::vector<double>& sensitivities,
+                                      const PlanSettings& settings, double range) {
+  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
+  pdef->addStartState(start);
+  const bool batch = settings.planner == PlannerKind::kBITstar;
+  pdef->setGoal(
+      batch ? std::make_shared<TipGoal>(si, ctx, settings.seed * 4 + 2, settings.goal_samples)
+            : std::make_shared<TipGoal>(si, ctx, settings.seed * 4 + 2));
+  pdef->setOptimizationObjective(std::make_shared<DeformationObjective>(
+      si, ctx, sensitivities, settings.length_weight,
+      batch ? std::numeric_limits<double>::infinity() : range * (1.0 + 1e-9), batch));
+  return pdef;
+}
+
+// The planner of settings.planner, set up but for its problem.
+struct QueryPlanner {
+  ob::PlannerPtr planner;
+  std::shared_ptr<LazyRRTstar> rrt;  // null for BIT*
+  PlannerProgress progress;
+};
+QueryPlanner make_planner(const ob::SpaceInformationPtr& si, const PlanSettings& settings,
+                          double range) {
+  QueryPlanner q;
+  if (settings.planner == PlannerKind::kBITstar) {
+    auto bit = std::make_shared<og::BITstar>(si, "kBITstar");  // k-nearest BIT*
+    bit->setSamplesPerBatch(settings.batch_samples);
+    // OMPL 1.5.2's BIT* can prune the start and goal of a direct start-to-goal solution and then
+    // dereference them when publishing it (fixed upstream in OMPL 1.7): no graph pruning.
+    bit->setPruning(false);
+    const og::BITstar* b = bit.get();
+    q.progress = {[b] { return b->bestCost().value(); }, [b] { return b->numIterations(); }};
+    q.planner = bit;
+    return q;
+  }
+  q.rrt = std::make_shared<LazyRRTstar>(si, settings.seed * 4 + 3, settings.lazy_edge_costs,
+                                        settings.planner == PlannerKind::kInformedRRTstar);
+  q.rrt->setGoalBias(settings.goal_bias);
+  q.rrt->setRewireFactor(settings.rewire_factor);
+  q.rrt->setRange(range);
+  const LazyRRTstar* r = q.rrt.get();
+  q.progress = {[r] { return r->bestCost().value(); }, [r] { return r->numIterations(); }};
+  q.planner = q.rrt;
+  return q;
+}
+
+// The planner's and checker's counters of a finished query.
+void record_counters(const QueryPlanner& query, const ob::SpaceInformationPtr& si,
+                     const PunctureChecker& checker, const SweepCache& sweeps, PlanResult& result) {
+  ob::PlannerData data(si);
+  query.planner->getPlannerData(data);
+  result.tree_nodes = data.numVertices();
+  result.edge_records = checker.records().size();
+  result.bytes_per_node = result.tree_nodes == 0 ? 0.0
+                                                 : static_cast<double>(checker.record_bytes()) /
+                                                       static_cast<double>(result.tree_nodes);
+  result.edges_checked = checker.extensions();
+  result.edges_rejected = checker.rejected();
+  result.sweeps = sweeps.misses();
+  if (query.rrt) {
+    result.edge_costs = query.rrt->costed();
+    result.edge_costs_skipped = query.rrt->skipped();
+    result.informed_rejections = query.rrt->informed_rejections();
+  }
+}
+
 }  // namespace
 
 PlanResult plan(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
@@ -289,43 +360,12 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
     return result;
   }
 
-  auto pdef = std::make_shared<ob::ProblemDefinition>(si);
-  pdef->addStartState(start);
-  const bool batch = settings.planner == PlannerKind::kBITstar;
-  pdef->setGoal(
-      batch ? std::make_shared<TipGoal>(si, ctx, settings.seed * 4 + 2, settings.goal_samples)
-            : std::make_shared<TipGoal>(si, ctx, settings.seed * 4 + 2));
   const double range =
       settings.range > 0.0 ? settings.range : 0.05 * scene.workspace.diagonal().norm();
-  // BIT* connects samples at any distance (its neighbours are the k nearest of a batch), and
-  // uses motionCostHeuristic as the cost-to-come of a sample as well.
-  pdef->setOptimizationObjective(std::make_shared<DeformationObjective>(
-      si, ctx, sensitivities, settings.length_weight,
-      batch ? std::numeric_limits<double>::infinity() : range * (1.0 + 1e-9), batch));
-
-  std::shared_ptr<LazyRRTstar> rrt;
-  std::shared_ptr<og::BITstar> bit;
-  ob::PlannerPtr planner;
-  PlannerProgress progress;
-  if (batch) {
-    bit = std::make_shared<og::BITstar>(si, "kBITstar");  // k-nearest BIT*
-    bit->setSamplesPerBatch(settings.batch_samples);
-    // OMPL 1.5.2's BIT* can prune the start and goal of a direct start-to-goal solution and then
-    // dereference them when publishing it (fixed upstream in OMPL 1.7): no graph pruning.
-    bit->setPruning(false);
-    planner = bit;
-    progress = {[&bit] { return bit->bestCost().value(); },
-                [&bit] { return bit->numIterations(); }};
-  } else {
-    rrt = std::make_shared<LazyRRTstar>(si, settings.seed * 4 + 3, settings.lazy_edge_costs,
-                                        settings.planner == PlannerKind::kInformedRRTstar);
-    rrt->setGoalBias(settings.goal_bias);
-    rrt->setRewireFactor(settings.rewire_factor);
-    rrt->setRange(range);
-    planner = rrt;
-    progress = {[&rrt] { return rrt->bestCost().value(); },
-                [&rrt] { return rrt->numIterations(); }};
-  }
+  auto pdef = make_problem(si, ctx, start, sensitivities, settings, range);
+  const QueryPlanner query = make_planner(si, settings, range);
+  const ob::PlannerPtr& planner = query.planner;
+  const PlannerProgress& progress = query.progress;
   planner->setProblemDefinition(pdef);
   planner->setup();
 
@@ -334,23 +374,7 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
   planner->solve(ptc);
   result.time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   result.iterations = progress.iterations();
-  {
-    ob::PlannerData data(si);
-    planner->getPlannerData(data);
-    result.tree_nodes = data.numVertices();
-  }
-  result.edge_records = checker.records().size();
-  result.bytes_per_node = result.tree_nodes == 0 ? 0.0
-                                                 : static_cast<double>(checker.record_bytes()) /
-                                                       static_cast<double>(result.tree_nodes);
-  result.edges_checked = checker.extensions();
-  result.edges_rejected = checker.rejected();
-  result.sweeps = sweeps.misses();
-  if (rrt) {
-    result.edge_costs = rrt->costed();
-    result.edge_costs_skipped = rrt->skipped();
-    result.informed_rejections = rrt->informed_rejections();
-  }
+  record_counters(query, si, checker, sweeps, result);
   if (!pdef->hasExactSolution()) {
     result.status = PlanStatus::kNoSolution;
     return result;
