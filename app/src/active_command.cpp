@@ -363,6 +363,37 @@ void fill_active_document(json& document, const ActiveOptions& o, const engine::
 
 }  // namespace
 
+// Algorithm 1's questions until the collector has none left; each pair that tied on every one of
+// its tie_tries tasks is returned (undecided, not ranked by this pair).
+std::vector<std::pair<int, int>> ask_questions(learning::DemonstrationCollector& collector,
+                                               QuestionContext& context) {
+  const ActiveOptions& o = context.o;
+  const std::vector<std::string>& names = context.names;
+  const auto& progress = context.progress;
+  std::vector<std::pair<int, int>> undecided;
+  for (int q = 1;; ++q) {
+    const auto asked = collector.next();
+    if (!asked) break;
+    const int a = asked->a, b = asked->b;
+    // A tie tells nothing about the pair: ask again on a new task (its own seed), up to
+    // tie_tries tasks; when every one ties, the pair stays undecided (unranked).
+    learning::Preferred preferred = learning::Preferred::kTie;
+    for (int attempt = 1; attempt <= o.tie_tries && preferred == learning::Preferred::kTie;
+         ++attempt) {
+      preferred = ask_once(context, q, attempt, a, b, asked->reason);
+    }
+    if (preferred == learning::Preferred::kTie) {
+      preferred = learning::Preferred::kUndecided;
+      undecided.emplace_back(a, b);
+      progress("question " + std::to_string(q) + ": " + std::to_string(o.tie_tries) +
+               " tasks all tied: " + names[a] + " and " + names[b] +
+               " stay undecided (not ranked by this pair)");
+    }
+    collector.record(preferred);
+  }
+  return undecided;
+}
+
 json run_active_learning(const ActiveOptions& o) {
   const auto t_start = Clock::now();
   check_active_options(o);
@@ -416,27 +447,7 @@ json run_active_learning(const ActiveOptions& o) {
   QuestionContext context{o,          scene,      names,     generator, *expert,
                           thresholds, tasks_dir,  demos_dir, progress,  stage_seconds,
                           questions,  demo_files, reused};
-  std::vector<std::pair<int, int>> undecided;
-  for (int q = 1;; ++q) {
-    const auto asked = collector.next();
-    if (!asked) break;
-    const int a = asked->a, b = asked->b;
-    // A tie tells nothing about the pair: ask again on a new task (its own seed), up to
-    // tie_tries tasks; when every one ties, the pair stays undecided (unranked).
-    learning::Preferred preferred = learning::Preferred::kTie;
-    for (int attempt = 1; attempt <= o.tie_tries && preferred == learning::Preferred::kTie;
-         ++attempt) {
-      preferred = ask_once(context, q, attempt, a, b, asked->reason);
-    }
-    if (preferred == learning::Preferred::kTie) {
-      preferred = learning::Preferred::kUndecided;
-      undecided.emplace_back(a, b);
-      progress("question " + std::to_string(q) + ": " + std::to_string(o.tie_tries) +
-               " tasks all tied: " + names[a] + " and " + names[b] +
-               " stay undecided (not ranked by this pair)");
-    }
-    collector.record(preferred);
-  }
+  const std::vector<std::pair<int, int>> undecided = ask_questions(collector, context);
   if (reused > 0)
     progress("reused " + std::to_string(reused) + " demonstrations of an earlier run");
 

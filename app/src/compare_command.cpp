@@ -376,6 +376,36 @@ json evaluation_json(const engine::Scene& scene, const TruthEvaluation& e) {
   return {{"valid", e.valid}, {"objects", objects}, {"classes", classes}, {"total", e.total}};
 }
 
+// The comparison as a table on stdout: per object and class the cost of each, the totals and E.
+void print_comparison(const engine::Scene& scene, const engine::DemonstrationTask& task,
+                      const TruthEvaluation& d, const TruthEvaluation& p, double error,
+                      const CompareOptions& options, int frames) {
+  std::ostringstream o;
+  char line[160];
+  o << "compare " << task.name << " on " << scene.name
+    << " (costs under the ground truth, S x m^3)\n";
+  std::snprintf(line, sizeof line, "  %-12s %-5s %14s %14s\n", "object", "class", "demo", "plan");
+  o << line;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    std::snprintf(line, sizeof line, "  %-12s %-5s %14.6g %14.6g\n", scene.objects[i].name.c_str(),
+                  scene.objects[i].class_label.c_str(), d.object_cost[i], p.object_cost[i]);
+    o << line;
+  }
+  const auto labels = scene.class_labels();
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    std::snprintf(line, sizeof line, "  class %-6s       %14.6g %14.6g\n", labels[k].c_str(),
+                  d.class_cost[k], p.class_cost[k]);
+    o << line;
+  }
+  std::snprintf(line, sizeof line,
+                "  total              %14.6g %14.6g\nE = C_S(demo) - C_S(plan) = %.6g\n", d.total,
+                p.total, error);
+  o << line;
+  if (!options.png.empty()) o << "picture " << options.png << "\n";
+  if (frames > 0) o << "video " << options.video << ": " << frames << " frames\n";
+  std::cout << o.str();
+}
+
 int run_compare(const CompareOptions& options) {
   const Demonstration demo = read_demonstration(options.demo);
   if (demo.steps.empty()) throw engine::InputError(options.demo, "steps", "no recorded steps");
@@ -449,31 +479,7 @@ int run_compare(const CompareOptions& options) {
                       {"software_version", kVersion}};
     std::cout << out.dump(2) << "\n";
   } else {
-    std::ostringstream o;
-    char line[160];
-    o << "compare " << task.name << " on " << scene.name
-      << " (costs under the ground truth, S x m^3)\n";
-    std::snprintf(line, sizeof line, "  %-12s %-5s %14s %14s\n", "object", "class", "demo", "plan");
-    o << line;
-    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-      std::snprintf(line, sizeof line, "  %-12s %-5s %14.6g %14.6g\n",
-                    scene.objects[i].name.c_str(), scene.objects[i].class_label.c_str(),
-                    d.object_cost[i], p.object_cost[i]);
-      o << line;
-    }
-    const auto labels = scene.class_labels();
-    for (std::size_t k = 0; k < labels.size(); ++k) {
-      std::snprintf(line, sizeof line, "  class %-6s       %14.6g %14.6g\n", labels[k].c_str(),
-                    d.class_cost[k], p.class_cost[k]);
-      o << line;
-    }
-    std::snprintf(line, sizeof line,
-                  "  total              %14.6g %14.6g\nE = C_S(demo) - C_S(plan) = %.6g\n", d.total,
-                  p.total, error);
-    o << line;
-    if (!options.png.empty()) o << "picture " << options.png << "\n";
-    if (frames > 0) o << "video " << options.video << ": " << frames << " frames\n";
-    std::cout << o.str();
+    print_comparison(scene, task, d, p, error, options, frames);
   }
   return d.valid && p.valid ? kExitOk : kExitInvalidResult;
 }

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <set>
 
 #include "sensei/engine/error.hpp"
@@ -95,6 +96,59 @@ Eigen::Vector3f read_color(const JsonReader& r) {
   return c.cast<float>();
 }
 
+// The probe; `width` becomes its narrowest extent (the default adjacency gap).
+ProbeShape read_probe(const JsonReader& probe, double& probe_width) {
+  const std::string probe_type = probe.at("type").string();
+  if (probe_type == "cylinder") {
+    probe.check_keys({"type", "radius", "length"});
+    CylinderProbe c{probe.at("radius").positive_number(), probe.at("length").positive_number()};
+    probe_width = 2.0 * c.radius;
+    return c;
+  } else if (probe_type == "polygon") {
+    probe.check_keys({"type", "vertices"});
+    PolygonProbe p{read_polygon(probe.at("vertices"))};
+    Eigen::AlignedBox2d box;
+    for (const auto& v : p.vertices) box.extend(v);
+    probe_width = box.sizes().minCoeff();
+    return p;
+  } else {
+    probe.at("type").fail("expected \"cylinder\" or \"polygon\", got \"" + probe_type + "\"");
+  }
+  return CylinderProbe{};  // not reached: fail() throws
+}
+
+// One deformable object; `claim_name` checks its name and that no other body has it.
+DeformableObject read_object(const JsonReader& o,
+                             const std::function<std::string(const JsonReader&)>& claim_name,
+                             const std::filesystem::path& scene_dir) {
+  o.check_keys(
+      {"name", "class", "shape", "pose", "deformability", "sensitivity", "color", "fixed"});
+  DeformableObject object;
+  object.name = claim_name(o.at("name"));
+  object.class_label = o.has("class") ? o.at("class").string() : object.name;
+  object.shape = read_shape(o.at("shape"), scene_dir);
+  object.pose = read_pose(o.maybe("pose"));
+  if (auto d = o.maybe("deformability")) {
+    object.deformability = d->number_in(0.0, 1.0);
+    if (object.deformability == 0.0) {
+      d->fail("expected a number in (0, 1], got 0 (use an obstacle for rigid material)");
+    }
+  }
+  if (auto s = o.maybe("sensitivity")) object.sensitivity = s->positive_number();
+  if (auto c = o.maybe("color")) object.color = read_color(*c);
+  if (auto f = o.maybe("fixed")) {
+    for (const auto& region : f->array()) {
+      region.check_keys({"min", "max"});
+      FixedRegion fr{region.at("min").vector3(), region.at("max").vector3()};
+      if ((fr.min.array() > fr.max.array()).any()) {
+        region.fail("expected min <= max on every axis, got " + region.describe());
+      }
+      object.fixed.push_back(fr);
+    }
+  }
+  return object;
+}
+
 }  // namespace
 
 Pose read_probe_pose(const JsonReader& reader, ProbeKind kind) {
@@ -135,25 +189,8 @@ Scene load_scene(const std::string& file) {
   scene.voxel_size = root.at("voxel_size").positive_number();
   if (auto m = root.maybe("grid_margin")) scene.grid_margin = m->number_in(0.0, 10.0);
 
-  // The probe.
-  const auto probe = root.at("probe");
-  const std::string probe_type = probe.at("type").string();
   double probe_width = 0.0;
-  if (probe_type == "cylinder") {
-    probe.check_keys({"type", "radius", "length"});
-    CylinderProbe c{probe.at("radius").positive_number(), probe.at("length").positive_number()};
-    probe_width = 2.0 * c.radius;
-    scene.probe = c;
-  } else if (probe_type == "polygon") {
-    probe.check_keys({"type", "vertices"});
-    PolygonProbe p{read_polygon(probe.at("vertices"))};
-    Eigen::AlignedBox2d box;
-    for (const auto& v : p.vertices) box.extend(v);
-    probe_width = box.sizes().minCoeff();
-    scene.probe = p;
-  } else {
-    probe.at("type").fail("expected \"cylinder\" or \"polygon\", got \"" + probe_type + "\"");
-  }
+  scene.probe = read_probe(root.at("probe"), probe_width);
   scene.adjacency_gap = probe_width;
   if (auto g = root.maybe("adjacency_gap")) scene.adjacency_gap = g->positive_number();
 
@@ -181,32 +218,7 @@ Scene load_scene(const std::string& file) {
   };
 
   for (const auto& o : root.at("objects").array(1)) {
-    o.check_keys(
-        {"name", "class", "shape", "pose", "deformability", "sensitivity", "color", "fixed"});
-    DeformableObject object;
-    object.name = claim_name(o.at("name"));
-    object.class_label = o.has("class") ? o.at("class").string() : object.name;
-    object.shape = read_shape(o.at("shape"), scene_dir);
-    object.pose = read_pose(o.maybe("pose"));
-    if (auto d = o.maybe("deformability")) {
-      object.deformability = d->number_in(0.0, 1.0);
-      if (object.deformability == 0.0) {
-        d->fail("expected a number in (0, 1], got 0 (use an obstacle for rigid material)");
-      }
-    }
-    if (auto s = o.maybe("sensitivity")) object.sensitivity = s->positive_number();
-    if (auto c = o.maybe("color")) object.color = read_color(*c);
-    if (auto f = o.maybe("fixed")) {
-      for (const auto& region : f->array()) {
-        region.check_keys({"min", "max"});
-        FixedRegion fr{region.at("min").vector3(), region.at("max").vector3()};
-        if ((fr.min.array() > fr.max.array()).any()) {
-          region.fail("expected min <= max on every axis, got " + region.describe());
-        }
-        object.fixed.push_back(fr);
-      }
-    }
-    scene.objects.push_back(std::move(object));
+    scene.objects.push_back(read_object(o, claim_name, scene_dir));
   }
   if (auto obstacles = root.maybe("obstacles")) {
     for (const auto& o : obstacles->array()) {

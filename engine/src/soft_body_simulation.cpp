@@ -469,7 +469,78 @@ struct SoftBodySimulation::Impl {
     x = pose.apply(Eigen::Vector3d(target.x(), target.y(), local3.z()));
     return true;
   }
+  // One substep of an awake body (defined below the struct).
+  void substep(Body& body, const Pose& pose, const Eigen::Vector3d& axis, double h, double margin,
+               const Eigen::Vector3d& probe_velocity);
 };
+
+// One substep of an awake body with the probe at `pose` (axis its z): Bullet's prediction, probe
+// contact before and after the constraint solve, element contact and rigid obstacles.
+void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen::Vector3d& axis,
+                                       double h, double margin,
+                                       const Eigen::Vector3d& probe_velocity) {
+  btSoftBody& soft = *body.soft;
+  const btVector3 node_velocity = to_bt(probe_velocity);
+  std::vector<int>& contact = body.contact;             // nodes held by the probe during the solve
+  std::vector<btScalar>& contact_im = body.contact_im;  // their inverse masses, restored after
+  std::vector<Eigen::Vector3d>& contact_normal = body.contact_normal;
+  std::vector<int>& contact_kind = body.contact_kind;
+  Eigen::Vector3d normal;
+  predict_motion(soft, static_cast<btScalar>(h));
+  if (!body.solver_ready) prepare_solver(body);
+  // Contact before the solve: nodes in contact go to the probe's surface and are held there
+  // (inverse mass 0) while the links relax around them, so the solver cannot pull them back
+  // into the probe.
+  contact.clear();
+  contact_im.clear();
+  contact_normal.clear();
+  contact_kind.clear();
+  for (int n = 0; n < soft.m_nodes.size(); ++n) {
+    btSoftBody::Node& node = soft.m_nodes[n];
+    if (node.m_im == 0) continue;  // pinned
+    Eigen::Vector3d x = to_eigen(node.m_x);
+    const Contact kind = project(x, pose, axis, margin, normal);
+    if (kind == Contact::kNone) continue;
+    node.m_x = to_bt(x);
+    contact.push_back(n);
+    contact_im.push_back(node.m_im);
+    contact_normal.push_back(normal);
+    contact_kind.push_back(static_cast<int>(kind));
+    node.m_im = 0;
+  }
+  // Only the links ending on contact nodes change their constants (Bullet's
+  // updateLinkConstants recomputes all, to the same values for the others).
+  if (!contact.empty()) update_link_constants(body, contact);
+  solve_constraints(body);
+  // The probe carries what its tip pushes; along its side, material slides freely.
+  for (std::size_t c = 0; c < contact.size(); ++c) {
+    btSoftBody::Node& node = soft.m_nodes[contact[c]];
+    node.m_im = contact_im[c];
+    if (contact_kind[c] == static_cast<int>(Contact::kTip)) {
+      node.m_v = node_velocity;
+    } else {
+      const Eigen::Vector3d v = to_eigen(node.m_v), nrm = contact_normal[c];
+      node.m_v = to_bt(v - v.dot(nrm) * nrm + probe_velocity.dot(nrm) * nrm);
+    }
+  }
+  if (!contact.empty()) update_link_constants(body, contact);
+  // Contact after the solve: neighbours the links pulled in are pushed out as well.
+  for (int n = 0; n < soft.m_nodes.size(); ++n) {
+    btSoftBody::Node& node = soft.m_nodes[n];
+    if (node.m_im == 0) continue;
+    Eigen::Vector3d x = to_eigen(node.m_x);
+    const Eigen::Vector3d before = x;
+    if (project(x, pose, axis, margin, normal) != Contact::kNone && x != before) {
+      node.m_x = to_bt(x);
+      const Eigen::Vector3d v = to_eigen(node.m_v);
+      node.m_v = to_bt(v - v.dot(normal) * normal + probe_velocity.dot(normal) * normal);
+    }
+  }
+  // Element contact: nodes alone miss a probe that fits between them, so every tetrahedron
+  // the probe's axis still runs through is moved off it.
+  if (cylinder) push_tets_off_axis(body, pose, margin, probe_velocity);
+  if (has_rigid) push_out_of_obstacles(soft);
+}
 
 SoftBodySimulation::SoftBodySimulation(const Scene& scene) : impl_(std::make_unique<Impl>()) {
   Impl& m = *impl_;
@@ -606,7 +677,6 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   const double h = dt / substeps;
   const Pose from = m.probe;
   const Eigen::Vector3d probe_velocity = (probe_pose.position - from.position) / dt;
-  const btVector3 node_velocity = to_bt(probe_velocity);
   const double margin = m.settings.contact_margin;
   Eigen::AlignedBox3d reach = m.probe_bounds(from);
   reach.extend(m.probe_bounds(probe_pose));
@@ -639,69 +709,11 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
       }
       return;
     }
-    std::vector<int>& contact = body.contact;  // nodes held by the probe during the solve
-    std::vector<btScalar>& contact_im = body.contact_im;  // their inverse masses, restored after
-    std::vector<Eigen::Vector3d>& contact_normal = body.contact_normal;
-    std::vector<int>& contact_kind = body.contact_kind;
-    Eigen::Vector3d normal;
     for (int s = 1; s <= substeps; ++s) {
       const Pose pose =
           s == substeps ? probe_pose : interpolate(from, probe_pose, double(s) / substeps);
       const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
-      Impl::predict_motion(soft, static_cast<btScalar>(h));
-      if (!body.solver_ready) Impl::prepare_solver(body);
-      // Contact before the solve: nodes in contact go to the probe's surface and are held there
-      // (inverse mass 0) while the links relax around them, so the solver cannot pull them back
-      // into the probe.
-      contact.clear();
-      contact_im.clear();
-      contact_normal.clear();
-      contact_kind.clear();
-      for (int n = 0; n < soft.m_nodes.size(); ++n) {
-        btSoftBody::Node& node = soft.m_nodes[n];
-        if (node.m_im == 0) continue;  // pinned
-        Eigen::Vector3d x = to_eigen(node.m_x);
-        const Impl::Contact kind = m.project(x, pose, axis, margin, normal);
-        if (kind == Impl::Contact::kNone) continue;
-        node.m_x = to_bt(x);
-        contact.push_back(n);
-        contact_im.push_back(node.m_im);
-        contact_normal.push_back(normal);
-        contact_kind.push_back(static_cast<int>(kind));
-        node.m_im = 0;
-      }
-      // Only the links ending on contact nodes change their constants (Bullet's
-      // updateLinkConstants recomputes all, to the same values for the others).
-      if (!contact.empty()) Impl::update_link_constants(body, contact);
-      Impl::solve_constraints(body);
-      // The probe carries what its tip pushes; along its side, material slides freely.
-      for (std::size_t c = 0; c < contact.size(); ++c) {
-        btSoftBody::Node& node = soft.m_nodes[contact[c]];
-        node.m_im = contact_im[c];
-        if (contact_kind[c] == static_cast<int>(Impl::Contact::kTip)) {
-          node.m_v = node_velocity;
-        } else {
-          const Eigen::Vector3d v = to_eigen(node.m_v), nrm = contact_normal[c];
-          node.m_v = to_bt(v - v.dot(nrm) * nrm + probe_velocity.dot(nrm) * nrm);
-        }
-      }
-      if (!contact.empty()) Impl::update_link_constants(body, contact);
-      // Contact after the solve: neighbours the links pulled in are pushed out as well.
-      for (int n = 0; n < soft.m_nodes.size(); ++n) {
-        btSoftBody::Node& node = soft.m_nodes[n];
-        if (node.m_im == 0) continue;
-        Eigen::Vector3d x = to_eigen(node.m_x);
-        const Eigen::Vector3d before = x;
-        if (m.project(x, pose, axis, margin, normal) != Impl::Contact::kNone && x != before) {
-          node.m_x = to_bt(x);
-          const Eigen::Vector3d v = to_eigen(node.m_v);
-          node.m_v = to_bt(v - v.dot(normal) * normal + probe_velocity.dot(normal) * normal);
-        }
-      }
-      // Element contact: nodes alone miss a probe that fits between them, so every tetrahedron
-      // the probe's axis still runs through is moved off it.
-      if (m.cylinder) m.push_tets_off_axis(body, pose, margin, probe_velocity);
-      if (m.has_rigid) m.push_out_of_obstacles(soft);
+      m.substep(body, pose, axis, h, margin, probe_velocity);
       // No integrateMotion: it only updates node and face normals, which nothing here reads
       // (no Bullet collision, aerodynamics, pressure or volume force).
     }

@@ -253,6 +253,67 @@ void LiveWindow::show(const cv::Mat& frame) {
   SDL_RenderPresent(impl_->renderer);
 }
 
+namespace {
+
+// Where the replay viewer is and what it does.
+struct ReplayCursor {
+  double position = 0;  // frame, fractional while playing
+  double speed = 1;     // x real time
+  bool playing = true, quit = false;
+};
+
+// One key of the replay viewer (the keys its status line lists).
+void handle_replay_key(int code, int last_frame, ReplayCursor& c, LiveWindow& window) {
+  switch (code) {
+    case SDLK_ESCAPE:
+    case SDLK_q:
+      c.quit = true;
+      break;
+    case SDLK_SPACE:
+      c.playing = !c.playing;
+      if (c.playing && c.position >= last_frame) c.position = 0;
+      break;
+    case SDLK_PERIOD:
+    case SDLK_RIGHT:
+      c.playing = false;
+      c.position = std::min<double>(last_frame, std::floor(c.position) + 1);
+      break;
+    case SDLK_COMMA:
+    case SDLK_LEFT:
+      c.playing = false;
+      c.position = std::max(0.0, std::ceil(c.position) - 1);
+      break;
+    case SDLK_PAGEDOWN:
+      c.position = std::min<double>(last_frame, c.position + 30);
+      break;
+    case SDLK_PAGEUP:
+      c.position = std::max(0.0, c.position - 30);
+      break;
+    case SDLK_HOME:
+      c.position = 0;
+      break;
+    case SDLK_END:
+      c.position = last_frame;
+      break;
+    case SDLK_EQUALS:
+    case SDLK_PLUS:
+    case SDLK_KP_PLUS:
+      c.speed = std::min(16.0, c.speed * 2);
+      break;
+    case SDLK_MINUS:
+    case SDLK_KP_MINUS:
+      c.speed = std::max(1.0 / 16, c.speed / 2);
+      break;
+    case SDLK_r:
+      window.reset_camera();
+      break;
+    default:
+      break;
+  }
+}
+
+}  // namespace
+
 int view_replay(const engine::Scene& scene, const Demonstration& demo,
                 const ReplayViewOptions& options) {
   const engine::DemonstrationTask task = task_of(scene, demo);
@@ -279,8 +340,11 @@ int view_replay(const engine::Scene& scene, const Demonstration& demo,
       frames.push_back(SimSnapshot::of(sim));
     }
   };
-  double position = 0, speed = 1;
-  bool playing = true, quit = false;
+  ReplayCursor cursor;
+  double& position = cursor.position;
+  double& speed = cursor.speed;
+  bool& playing = cursor.playing;
+  bool& quit = cursor.quit;
   int shown = -1;
   engine::Camera shown_camera;
   std::string shown_status;
@@ -289,52 +353,7 @@ int view_replay(const engine::Scene& scene, const Demonstration& demo,
     for (const WindowEvent& e : window.pump()) {
       if (e.kind == WindowEvent::kQuit) quit = true;
       if (e.kind != WindowEvent::kKey) continue;
-      switch (e.code) {
-        case SDLK_ESCAPE:
-        case SDLK_q:
-          quit = true;
-          break;
-        case SDLK_SPACE:
-          playing = !playing;
-          if (playing && position >= last_frame) position = 0;
-          break;
-        case SDLK_PERIOD:
-        case SDLK_RIGHT:
-          playing = false;
-          position = std::min<double>(last_frame, std::floor(position) + 1);
-          break;
-        case SDLK_COMMA:
-        case SDLK_LEFT:
-          playing = false;
-          position = std::max(0.0, std::ceil(position) - 1);
-          break;
-        case SDLK_PAGEDOWN:
-          position = std::min<double>(last_frame, position + 30);
-          break;
-        case SDLK_PAGEUP:
-          position = std::max(0.0, position - 30);
-          break;
-        case SDLK_HOME:
-          position = 0;
-          break;
-        case SDLK_END:
-          position = last_frame;
-          break;
-        case SDLK_EQUALS:
-        case SDLK_PLUS:
-        case SDLK_KP_PLUS:
-          speed = std::min(16.0, speed * 2);
-          break;
-        case SDLK_MINUS:
-        case SDLK_KP_MINUS:
-          speed = std::max(1.0 / 16, speed / 2);
-          break;
-        case SDLK_r:
-          window.reset_camera();
-          break;
-        default:
-          break;
-      }
+      handle_replay_key(e.code, last_frame, cursor, window);
     }
     const double click = window.take_click();
     if (click >= 0) position = std::round(click * last_frame);
