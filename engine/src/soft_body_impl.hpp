@@ -1,0 +1,481 @@
+#pragma once
+// The state of SoftBodySimulation (internal to soft_body_simulation.cpp, its only includer): the
+// Bullet soft bodies with their solver scratch, the probe, the collision planes, and the contact
+// projections of probe, elements and rigid obstacles.
+
+#include <tbb/parallel_for.h>
+
+#include <BulletSoftBody/btSoftBody.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <sstream>
+
+#include "sensei/engine/distance_transform.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/soft_body_simulation.hpp"
+#include "sensei/engine/voxel_model.hpp"
+
+namespace sensei::engine {
+namespace {
+
+btVector3 to_bt(const Eigen::Vector3d& v) {
+  return btVector3(v.x(), v.y(), v.z());
+}
+Eigen::Vector3d to_eigen(const btVector3& v) {
+  return Eigen::Vector3d(v.x(), v.y(), v.z());
+}
+
+// Closest distance from p to triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
+double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
+                               const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
+  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
+  if (d1 <= 0 && d2 <= 0) return ap.norm();
+  const Eigen::Vector3d bp = p - b;
+  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
+  if (d3 >= 0 && d4 <= d3) return bp.norm();
+  const double vc = d1 * d4 - d3 * d2;
+  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).norm();
+  const Eigen::Vector3d cp = p - c;
+  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
+  if (d6 >= 0 && d5 <= d6) return cp.norm();
+  const double vb = d5 * d2 - d1 * d6;
+  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).norm();
+  const double va = d3 * d6 - d5 * d4;
+  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
+    return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).norm();
+  }
+  const double denom = 1.0 / (va + vb + vc);
+  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
+}
+
+bool tet_contains(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                  const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
+  auto side = [&](const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
+                  const Eigen::Vector3d& x3) {
+    const Eigen::Vector3d n = (x1 - x0).cross(x2 - x0);
+    return n.dot(x3 - x0) * n.dot(p - x0) >= 0;
+  };
+  return side(a, b, c, d) && side(a, b, d, c) && side(a, c, d, b) && side(b, c, d, a);
+}
+
+}  // namespace
+
+struct SoftBodySimulation::Impl {
+  struct Body {
+    TetMesh mesh;
+    std::unique_ptr<btSoftBody> soft;
+    std::vector<double> rest_volumes;
+    Eigen::AlignedBox3d rest_bounds;
+    Eigen::AlignedBox3d bounds;  // of the current node positions (refreshed after each step)
+    bool awake = false;
+    bool frozen = false;               // after a blow-up
+    std::vector<int> axis_candidates;  // scratch for push_tets_off_axis
+    // The link solver's compact copy of Bullet's links (filled after Bullet's first
+    // predictMotion has set the rest lengths): end nodes, c0 = (im_a + im_b) / kLST, c1 = rest
+    // length squared, and per node the links that end on it (CSR).
+    bool solver_ready = false;
+    std::vector<int> link_a, link_b;
+    std::vector<double> link_c0, link_c1, link_klst;
+    std::vector<int> node_link_start, node_links;
+    std::vector<double> x, im;  // scratch: node positions (3 per node) and inverse masses
+    // Scratch for the contact of one substep.
+    std::vector<int> contact;
+    std::vector<btScalar> contact_im;
+    std::vector<Eigen::Vector3d> contact_normal;
+    std::vector<int> contact_kind;
+  };
+
+  // Bullet's btSoftBody::predictMotion (3.24) without what Sensei's manual stepping never reads:
+  // bounds, node DBVT, clusters, pose, aerodynamics (kLF = kDG = 0: no force). The arithmetic on
+  // m_q, m_v and m_x is Bullet's, in Bullet's order, so node states are bit-identical. The first
+  // call goes to Bullet itself, which also sets the runtime constants (rest lengths, c0).
+  static void predict_motion(btSoftBody& soft, btScalar dt) {
+    if (soft.m_bUpdateRtCst) {
+      soft.predictMotion(dt);
+      return;
+    }
+    btSoftBody::SolverState& sst = soft.m_sst;
+    sst.sdt = dt * soft.m_cfg.timescale;
+    sst.isdt = 1 / sst.sdt;
+    sst.velmrg = sst.sdt * 3;
+    sst.radmrg = soft.getCollisionShape()->getMargin();
+    sst.updmrg = sst.radmrg * (btScalar)0.25;
+    const btVector3 gravity_dv = soft.m_worldInfo->m_gravity * sst.sdt;
+    const btScalar clamp_dv = soft.m_worldInfo->m_maxDisplacement / sst.sdt;
+    for (int i = 0, ni = soft.m_nodes.size(); i < ni; ++i) {
+      btSoftBody::Node& n = soft.m_nodes[i];
+      if (n.m_im > 0) n.m_v += gravity_dv;  // addVelocity
+      n.m_q = n.m_x;
+      btVector3 dv = n.m_f * n.m_im * sst.sdt;
+      for (int c = 0; c < 3; ++c) {
+        if (dv[c] > clamp_dv) dv[c] = clamp_dv;
+        if (dv[c] < -clamp_dv) dv[c] = -clamp_dv;
+      }
+      n.m_v += dv;
+      n.m_x += n.m_v * sst.sdt;
+      n.m_f = btVector3(0, 0, 0);
+    }
+  }
+
+  static void prepare_solver(Body& body) {
+    btSoftBody& soft = *body.soft;
+    const int links = soft.m_links.size(), nodes = soft.m_nodes.size();
+    const btSoftBody::Node* base = &soft.m_nodes[0];
+    body.link_a.resize(links);
+    body.link_b.resize(links);
+    body.link_c0.resize(links);
+    body.link_c1.resize(links);
+    body.link_klst.resize(links);
+    body.node_link_start.assign(nodes + 1, 0);
+    // Gauss-Seidel order without the waiting: a link's wave is one more than the latest wave of
+    // an earlier link sharing a node with it. Links of one wave share no node, so solving wave
+    // after wave (Bullet's order within a wave) gives every node the same updates in the same
+    // order, reading the same values: bit-identical, but independent links follow each other
+    // instead of chains that wait on the previous link's division.
+    std::vector<int> wave(links), node_wave(nodes, 0);
+    int waves = 0;
+    for (int l = 0; l < links; ++l) {
+      const int a = static_cast<int>(soft.m_links[l].m_n[0] - base);
+      const int b = static_cast<int>(soft.m_links[l].m_n[1] - base);
+      wave[l] = std::max(node_wave[a], node_wave[b]) + 1;
+      node_wave[a] = node_wave[b] = wave[l];
+      waves = std::max(waves, wave[l]);
+    }
+    std::vector<int> wave_start(waves + 2, 0);
+    for (int l = 0; l < links; ++l) ++wave_start[wave[l] + 1];
+    for (int w = 0; w <= waves; ++w) wave_start[w + 1] += wave_start[w];
+    std::vector<int> order(links);
+    for (int l = 0; l < links; ++l) order[wave_start[wave[l]]++] = l;  // stable within a wave
+    for (int k = 0; k < links; ++k) {
+      const btSoftBody::Link& link = soft.m_links[order[k]];
+      const int l = k;
+      body.link_a[l] = static_cast<int>(link.m_n[0] - base);
+      body.link_b[l] = static_cast<int>(link.m_n[1] - base);
+      body.link_c0[l] = link.m_c0;
+      body.link_c1[l] = link.m_c1;
+      body.link_klst[l] = link.m_material->m_kLST;
+      ++body.node_link_start[body.link_a[l] + 1];
+      ++body.node_link_start[body.link_b[l] + 1];
+    }
+    for (int n = 0; n < nodes; ++n) body.node_link_start[n + 1] += body.node_link_start[n];
+    body.node_links.resize(body.node_link_start[nodes]);
+    std::vector<int> fill(body.node_link_start.begin(), body.node_link_start.end() - 1);
+    for (int l = 0; l < links; ++l) {
+      body.node_links[fill[body.link_a[l]]++] = l;
+      body.node_links[fill[body.link_b[l]]++] = l;
+    }
+    body.x.resize(3 * static_cast<std::size_t>(nodes));
+    body.im.resize(nodes);
+    body.solver_ready = true;
+  }
+
+  // updateLinkConstants for the links ending on `nodes` only (the others' c0 cannot change).
+  static void update_link_constants(Body& body, const std::vector<int>& nodes) {
+    const btSoftBody& soft = *body.soft;
+    for (int n : nodes) {
+      for (int k = body.node_link_start[n]; k < body.node_link_start[n + 1]; ++k) {
+        const int l = body.node_links[k];
+        body.link_c0[l] = (soft.m_nodes[body.link_a[l]].m_im + soft.m_nodes[body.link_b[l]].m_im) /
+                          body.link_klst[l];
+      }
+    }
+  }
+
+  // Bullet's btSoftBody::solveConstraints (3.24) for a body with links only (no clusters,
+  // anchors, contacts, velocity or drift iterations): piterations x PSolve_Links, then
+  // v = (x - q) / dt * (1 - kDP). Same arithmetic in the same order, on compact arrays.
+  static void solve_constraints(Body& body) {
+    btSoftBody& soft = *body.soft;
+    const int nodes = soft.m_nodes.size(), links = static_cast<int>(body.link_a.size());
+    double* x = body.x.data();
+    double* im = body.im.data();
+    for (int i = 0; i < nodes; ++i) {
+      const btSoftBody::Node& n = soft.m_nodes[i];
+      x[3 * i] = n.m_x.x();
+      x[3 * i + 1] = n.m_x.y();
+      x[3 * i + 2] = n.m_x.z();
+      im[i] = n.m_im;
+    }
+    const int* la = body.link_a.data();
+    const int* lb = body.link_b.data();
+    const double* c0 = body.link_c0.data();
+    const double* c1 = body.link_c1.data();
+    const btScalar kst = 1;
+    for (int iteration = 0; iteration < soft.m_cfg.piterations; ++iteration) {
+      for (int l = 0; l < links; ++l) {
+        if (!(c0[l] > 0)) continue;
+        double* a = x + 3 * la[l];
+        double* b = x + 3 * lb[l];
+        const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
+        const double len = dx * dx + dy * dy + dz * dz;
+        if (c1[l] + len > SIMD_EPSILON) {
+          const double k = ((c1[l] - len) / (c0[l] * (c1[l] + len))) * kst;
+          const double ka = k * im[la[l]];
+          a[0] -= dx * ka;
+          a[1] -= dy * ka;
+          a[2] -= dz * ka;
+          const double kb = k * im[lb[l]];
+          b[0] += dx * kb;
+          b[1] += dy * kb;
+          b[2] += dz * kb;
+        }
+      }
+    }
+    const btScalar vc = soft.m_sst.isdt * (1 - soft.m_cfg.kDP);
+    for (int i = 0; i < nodes; ++i) {
+      btSoftBody::Node& n = soft.m_nodes[i];
+      n.m_x = btVector3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
+      n.m_v = (n.m_x - n.m_q) * vc;
+      n.m_f = btVector3(0, 0, 0);
+    }
+  }
+
+  Scene scene;
+  SimulationSettings settings;
+  btSoftBodyWorldInfo info;
+  std::vector<Body> bodies;
+  Pose probe;
+  int steps = 0;
+  bool cylinder = true;
+  double radius = 0, half_length = 0;
+  std::vector<Eigen::Vector2d> polygon;
+  double probe_reach = 0;  // bounding radius of the probe about its pose
+  std::vector<CollisionPlane> planes;
+  bool has_rigid = false;
+  Grid3<float> rigid_sdf;  // SDF of the rigid obstacles (m), when there are any
+
+  // Trilinear interpolation of the rigid SDF between cell centres, and its gradient.
+  double rigid_distance(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
+    const GridGeometry& g = rigid_sdf.geometry();
+    const Eigen::Vector3d f = (x - g.origin()) / g.resolution() - Eigen::Vector3d::Constant(0.5);
+    Eigen::Vector3i c;
+    Eigen::Vector3d w;
+    for (int a = 0; a < 3; ++a) {
+      const int n = g.dims()[a];
+      const double clamped = std::clamp(f[a], 0.0, std::max(0.0, n - 1.000001));
+      c[a] = std::min(static_cast<int>(std::floor(clamped)), std::max(0, n - 2));
+      w[a] = n == 1 ? 0.0 : clamped - c[a];
+    }
+    auto value = [&](int dx, int dy, int dz) {
+      const Eigen::Vector3i q =
+          (c + Eigen::Vector3i(dx, dy, dz)).cwiseMin(g.dims() - Eigen::Vector3i::Ones());
+      return static_cast<double>(rigid_sdf.at(q));
+    };
+    double v[2][2][2];
+    for (int i = 0; i < 2; ++i)
+      for (int j = 0; j < 2; ++j)
+        for (int k = 0; k < 2; ++k) v[i][j][k] = value(i, j, k);
+    auto lerp = [](double a, double b, double t) { return a + (b - a) * t; };
+    auto sample = [&](double tx, double ty, double tz) {
+      return lerp(lerp(lerp(v[0][0][0], v[1][0][0], tx), lerp(v[0][1][0], v[1][1][0], tx), ty),
+                  lerp(lerp(v[0][0][1], v[1][0][1], tx), lerp(v[0][1][1], v[1][1][1], tx), ty), tz);
+    };
+    if (gradient != nullptr) {
+      const double h = 1e-3;
+      *gradient =
+          Eigen::Vector3d(sample(w.x() + h, w.y(), w.z()) - sample(w.x() - h, w.y(), w.z()),
+                          sample(w.x(), w.y() + h, w.z()) - sample(w.x(), w.y() - h, w.z()),
+                          sample(w.x(), w.y(), w.z() + h) - sample(w.x(), w.y(), w.z() - h));
+    }
+    return sample(w.x(), w.y(), w.z());
+  }
+
+  // Pushes the free nodes of `soft` that entered a rigid obstacle back to its surface and stops
+  // their motion into it.
+  void push_out_of_obstacles(btSoftBody& soft) const {
+    for (int n = 0; n < soft.m_nodes.size(); ++n) {
+      btSoftBody::Node& node = soft.m_nodes[n];
+      if (node.m_im == 0) continue;
+      const Eigen::Vector3d x = to_eigen(node.m_x);
+      Eigen::Vector3d grad;
+      const double dist = rigid_distance(x, &grad);
+      if (dist >= 0 || grad.norm() < 1e-12) continue;
+      const Eigen::Vector3d nrm = grad.normalized();
+      node.m_x = to_bt(x - dist * nrm);
+      const Eigen::Vector3d v = to_eigen(node.m_v);
+      if (v.dot(nrm) < 0) node.m_v = to_bt(v - v.dot(nrm) * nrm);
+    }
+  }
+
+  Eigen::AlignedBox3d probe_bounds(const Pose& pose) const {
+    Eigen::AlignedBox3d box;
+    if (cylinder) {
+      const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
+      box.extend(pose.position + d * half_length);
+      box.extend(pose.position - d * half_length);
+      box.min().array() -= radius;
+      box.max().array() += radius;
+    } else {
+      box.extend(pose.position - Eigen::Vector3d::Constant(probe_reach));
+      box.extend(pose.position + Eigen::Vector3d::Constant(probe_reach));
+      box.min().z() = -1e300;
+      box.max().z() = 1e300;
+    }
+    return box;
+  }
+
+  // Contact of a node with the probe at `pose`: none, at the tip (carried) or at the side (it
+  // slides). The cylinder's end is rounded, a hemisphere of the probe's radius whose apex is the
+  // tip: material in front of the probe is pushed along the sphere's normal, so what lies off
+  // the axis slides off to the side as the probe goes on (at a face it dents the face; at a
+  // mitred edge it parts the two faces) instead of riding on a flat end for the whole insertion.
+  // A node inside the probe grown by `margin` is moved out the shortest way; a node within a
+  // second `margin` of it is in contact but stays where it is (so contact does not flicker from
+  // substep to substep). `normal` is the push direction.
+  enum class Contact { kNone, kTip, kSide };
+  static constexpr double kCarryCosine = 0.995;  // within about 6 degrees of the apex
+  Contact project(Eigen::Vector3d& x, const Pose& pose, double margin,
+                  Eigen::Vector3d& normal) const {
+    return project(x, pose, pose.rotation * Eigen::Vector3d::UnitZ(), margin, normal);
+  }
+  // The same with the probe's axis direction `d` (= pose.rotation * z) computed once by the caller.
+  Contact project(Eigen::Vector3d& x, const Pose& pose, const Eigen::Vector3d& d, double margin,
+                  Eigen::Vector3d& normal) const {
+    if (cylinder) {
+      const Eigen::Vector3d w = x - pose.position;
+      const double t = w.dot(d);
+      const double outer = radius + margin;
+      if (t < -half_length || t > half_length + 2 * margin) return Contact::kNone;
+      Eigen::Vector3d q = w - t * d;
+      const double rho = q.norm();
+      if (rho >= outer + margin) return Contact::kNone;
+      const double cap = half_length - radius;  // the rounded end's centre, on the axis
+      if (t > cap) {
+        const Eigen::Vector3d c = pose.position + cap * d;
+        const Eigen::Vector3d from_centre = x - c;
+        const double distance = from_centre.norm();
+        if (distance >= outer + margin) return Contact::kNone;
+        normal = distance < 1e-12 ? d : Eigen::Vector3d(from_centre / distance);
+        if (distance < outer) x = c + outer * normal;
+        // Right ahead of the apex the probe carries the node; elsewhere on the end it slides.
+        return normal.dot(d) > kCarryCosine ? Contact::kTip : Contact::kSide;
+      }
+      const double radial = outer - rho;
+      q = rho < 1e-12 ? d.unitOrthogonal() : Eigen::Vector3d(q / rho);  // fixed choice on the axis
+      normal = q;
+      if (radial > 0) x = pose.position + t * d + outer * q;
+      return Contact::kSide;
+    }
+    return project_planar(x, pose, margin, normal) ? Contact::kSide : Contact::kNone;
+  }
+
+  // Moves every tetrahedron of `body` that the probe axis at `pose` passes through off the axis:
+  // sideways (away from the axis, towards the tetrahedron's centroid) or, for one ahead of the
+  // tip, forwards, by just enough that all its nodes clear the axis by `margin`. Pinned nodes stay.
+  // A few passes, since moving one tetrahedron moves its neighbours' shared nodes.
+  void push_tets_off_axis(Body& body, const Pose& pose, double margin,
+                          const Eigen::Vector3d& probe_velocity) const {
+    btSoftBody& soft = *body.soft;
+    const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
+    const Eigen::Vector3d tail = pose.position - d * half_length;
+    const Eigen::Vector3d tip = pose.position + d * half_length;
+    const Eigen::Vector3d seg = tip - tail;
+    const Eigen::AlignedBox3d axis_box(tail.cwiseMin(tip), tail.cwiseMax(tip));
+    auto at = [&](int n) { return to_eigen(soft.m_nodes[n].m_x); };
+    static constexpr int kFace[4][4] = {{1, 2, 3, 0}, {0, 3, 2, 1}, {0, 1, 3, 2}, {0, 2, 1, 3}};
+    // Candidates: tetrahedra near the axis (their box grown by the largest push a pass can make).
+    std::vector<int>& candidates = body.axis_candidates;
+    candidates.clear();
+    const double slack = 2.0 * (radius + margin);
+    for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
+      const auto& tet = body.mesh.tets[t];
+      Eigen::AlignedBox3d box;
+      for (int k = 0; k < 4; ++k) box.extend(at(tet[k]));
+      box.min().array() -= slack;
+      box.max().array() += slack;
+      if (box.intersects(axis_box)) candidates.push_back(static_cast<int>(t));
+    }
+    for (int pass = 0; pass < 3 && !candidates.empty(); ++pass) {
+      bool moved = false;
+      for (int t : candidates) {
+        const auto& tet = body.mesh.tets[t];
+        const Eigen::Vector3d x[4] = {at(tet[0]), at(tet[1]), at(tet[2]), at(tet[3])};
+        Eigen::AlignedBox3d box;
+        for (const auto& v : x) box.extend(v);
+        if (!box.intersects(axis_box)) continue;
+        // Clip the axis segment s in [0, 1] by the tetrahedron's four faces.
+        double lo = 0.0, hi = 1.0;
+        for (const auto& f : kFace) {
+          Eigen::Vector3d nrm = (x[f[1]] - x[f[0]]).cross(x[f[2]] - x[f[0]]);
+          if (nrm.dot(x[f[3]] - x[f[0]]) > 0) nrm = -nrm;  // outward, even if inverted
+          const double c0 = nrm.dot(tail - x[f[0]]), c1 = nrm.dot(seg);
+          if (std::abs(c1) < 1e-300) {
+            if (c0 > 0) hi = -1.0;
+            continue;
+          }
+          const double s_cross = -c0 / c1;
+          if (c1 > 0) {
+            hi = std::min(hi, s_cross);
+          } else {
+            lo = std::max(lo, s_cross);
+          }
+          if (lo > hi) break;
+        }
+        if (lo > hi) continue;
+        const Eigen::Vector3d centroid = 0.25 * (x[0] + x[1] + x[2] + x[3]);
+        Eigen::Vector3d push;
+        double needed;
+        const Eigen::Vector3d cap = tip - radius * d;  // the rounded end's centre
+        if ((centroid - cap).dot(d) > 0) {
+          // Ahead of the end's centre: away from it, until every node lies beyond the plane that
+          // touches the end (grown by the margin) in that direction, which the axis never
+          // crosses. Straight ahead that is forwards; off the axis, partly to the side.
+          push = centroid - cap;
+          push = push.norm() > 1e-12 ? Eigen::Vector3d(push.normalized()) : d;
+          needed = 0.0;
+          for (const auto& v : x) needed = std::max(needed, radius + margin - (v - cap).dot(push));
+        } else {
+          const Eigen::Vector3d p = tail + seg * (0.5 * (lo + hi));
+          Eigen::Vector3d radial = centroid - p - (centroid - p).dot(d) * d;
+          push = radial.norm() > 1e-12 ? Eigen::Vector3d(radial.normalized()) : d.unitOrthogonal();
+          needed = 0.0;
+          for (const auto& v : x) needed = std::max(needed, margin - (v - p).dot(push));
+        }
+        if (needed <= 0) continue;
+        for (int k = 0; k < 4; ++k) {
+          btSoftBody::Node& node = soft.m_nodes[tet[k]];
+          if (node.m_im == 0) continue;
+          node.m_x = to_bt(x[k] + needed * push);
+          const Eigen::Vector3d v = to_eigen(node.m_v);
+          node.m_v = to_bt(v - v.dot(push) * push + probe_velocity.dot(push) * push);
+        }
+        moved = true;
+      }
+      if (!moved) break;
+    }
+  }
+
+  bool project_planar(Eigen::Vector3d& x, const Pose& pose, double margin,
+                      Eigen::Vector3d& normal) const {
+    // Planar probe: push out of the polygon in its plane, to the nearest edge.
+    const Eigen::Vector3d local3 = pose.inverse_apply(x);
+    const Eigen::Vector2d local = local3.head<2>();
+    if (!polygon_contains(polygon, local)) return false;
+    double best = 1e300;
+    Eigen::Vector2d target = local;
+    for (std::size_t i = 0, j = polygon.size() - 1; i < polygon.size(); j = i++) {
+      const Eigen::Vector2d a = polygon[j], b = polygon[i], ab = b - a;
+      const double s = std::clamp((local - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+      const Eigen::Vector2d c = a + s * ab;
+      const double dist = (local - c).norm();
+      if (dist < best) {
+        best = dist;
+        const Eigen::Vector2d out = (c - local).norm() > 1e-12
+                                        ? Eigen::Vector2d((c - local).normalized())
+                                        : Eigen::Vector2d(-ab.y(), ab.x()).normalized();
+        target = c + margin * out;
+        normal = pose.rotation * Eigen::Vector3d(out.x(), out.y(), 0.0);
+      }
+    }
+    x = pose.apply(Eigen::Vector3d(target.x(), target.y(), local3.z()));
+    return true;
+  }
+  // One substep of an awake body (defined below the struct).
+  void substep(Body& body, const Pose& pose, const Eigen::Vector3d& axis, double h, double margin,
+               const Eigen::Vector3d& probe_velocity);
+};
+
+}  // namespace sensei::engine
