@@ -40,7 +40,7 @@ add_library(sensei_app_lib
   src/scene_commands.cpp
   src/simulate_command.cpp
   src/render_options.cpp
-  src/demo_commands.cpp
+  src/record_replay_commands.cpp
   src/demos_commands.cpp
   src/task_commands.cpp
   src/learn_command.cpp
@@ -50,6 +50,8 @@ add_library(sensei_app_lib
   src/active_command.cpp
   src/preference_picture.cpp
   src/compare_command.cpp
+  src/comparison_views.cpp
+  src/truth_evaluation.cpp
   src/experiment_command.cpp
   src/experiment_support.cpp
   src/experiment_tables.cpp
@@ -57,7 +59,7 @@ add_library(sensei_app_lib
   src/experiment_outputs.cpp
   src/generalize_experiment.cpp
   src/active_experiment.cpp
-  src/pipeline_command.cpp
+  src/demo_command.cpp
   src/pipeline_stages.cpp
 )
 target_include_directories(sensei_app_lib

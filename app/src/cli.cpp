@@ -8,12 +8,12 @@
 #include "active_command.hpp"
 #include "benchmark_command.hpp"
 #include "compare_command.hpp"
-#include "demo_commands.hpp"
+#include "demo_command.hpp"
 #include "demos_commands.hpp"
 #include "experiment_command.hpp"
 #include "learn_command.hpp"
-#include "pipeline_command.hpp"
 #include "plan_command.hpp"
+#include "record_replay_commands.hpp"
 #include "scene_commands.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -37,7 +37,7 @@ int run_cli(int argc, char** argv) {
   int exit_code = kExitOk;
   add_scene_commands(app, exit_code);
   add_simulate_command(app, exit_code);
-  add_demo_commands(app, exit_code);
+  add_record_and_replay_commands(app, exit_code);
   add_demos_commands(app, exit_code);
   add_task_commands(app, exit_code);
   add_learn_command(app, exit_code);
@@ -46,7 +46,7 @@ int run_cli(int argc, char** argv) {
   add_active_command(app, exit_code);
   add_compare_command(app, exit_code);
   add_experiment_command(app, exit_code);
-  add_pipeline_command(app, exit_code);
+  add_demo_command(app, exit_code);
 
   try {
     app.parse(argc, argv);

@@ -25,7 +25,7 @@
 #include "active_command.hpp"
 #include "assets.hpp"
 #include "cli.hpp"
-#include "compare_command.hpp"
+#include "comparison_views.hpp"
 #include "experts.hpp"
 #include "learn_command.hpp"
 #include "render_options.hpp"

@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief The stages of `sensei demo` (the main job), used by pipeline_command.cpp: the learned
+/// \brief The stages of `sensei demo` (the main job), used by demo_command.cpp: the learned
 /// values, the tasks of the active run, their plans, the comparison of demonstration and plan under
 /// the ground truth, and the report and summary written from them (docs/formats.md, "Main job").
 
@@ -22,10 +22,10 @@
 #include "active_command.hpp"
 #include "assets.hpp"
 #include "cli.hpp"
-#include "compare_command.hpp"
+#include "comparison_views.hpp"
+#include "demo_command.hpp"
 #include "experts.hpp"
 #include "learn_command.hpp"
-#include "pipeline_command.hpp"
 #include "render_options.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/number_format.hpp"

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "compare_command.hpp"
+#include "truth_evaluation.hpp"
 #include "run_sensei.hpp"
 #include "sensei/engine/scene_loader.hpp"
 

@@ -1,4 +1,4 @@
-#include "demo_commands.hpp"
+#include "record_replay_commands.hpp"
 
 #include <iostream>
 #include <memory>
@@ -152,7 +152,7 @@ int run_replay(const ReplayOptions& options) {
 
 }  // namespace
 
-void add_demo_commands(CLI::App& parent, int& exit_code) {
+void add_record_and_replay_commands(CLI::App& parent, int& exit_code) {
   auto record_options = std::make_shared<RecordOptions>();
   CLI::App* record =
       parent.add_subcommand("record", "Record a demonstration of a task with an input device");

@@ -43,6 +43,6 @@ struct PipelineOptions {
 int run_pipeline(const PipelineOptions& options);
 
 /// Adds `demo` under `parent`; `exit_code` receives the run's result.
-void add_pipeline_command(CLI::App& parent, int& exit_code);
+void add_demo_command(CLI::App& parent, int& exit_code);
 
 }  // namespace sensei::app

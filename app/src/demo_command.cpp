@@ -1,4 +1,4 @@
-#include "pipeline_command.hpp"
+#include "demo_command.hpp"
 
 #include "flag_checks.hpp"
 #include "pipeline_stages.hpp"
@@ -99,7 +99,7 @@ int run_pipeline(const PipelineOptions& o) {
   return ok ? kExitOk : kExitInvalidResult;
 }
 
-void add_pipeline_command(CLI::App& parent, int& exit_code) {
+void add_demo_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<PipelineOptions>();
   CLI::App* c = parent.add_subcommand(
       "demo",

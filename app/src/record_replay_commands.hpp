@@ -7,6 +7,6 @@
 namespace sensei::app {
 
 /// Adds `record` and `replay` under `parent`; `exit_code` receives each run's result.
-void add_demo_commands(CLI::App& parent, int& exit_code);
+void add_record_and_replay_commands(CLI::App& parent, int& exit_code);
 
 }  // namespace sensei::app
