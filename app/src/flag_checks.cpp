@@ -18,43 +18,35 @@ CLI::Validator whole_number(long minimum) {
       "INT>=" + std::to_string(minimum));
 }
 
-CLI::Validator positive_seconds() {
+namespace {
+
+// A finite number (the whole text, as strtod reads it) for which `ok` holds; otherwise
+// "expected <what>, got "<text>"".
+CLI::Validator finite_number(bool (*ok)(double), const std::string& what, const std::string& name) {
   return CLI::Validator(
-      [](std::string& text) -> std::string {
+      [ok, what](std::string& text) -> std::string {
         char* end = nullptr;
         const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !(v > 0) || !std::isfinite(v)) {
-          return "expected seconds > 0, got \"" + text + "\"";
+        if (text.empty() || *end != '\0' || !std::isfinite(v) || !ok(v)) {
+          return "expected " + what + ", got \"" + text + "\"";
         }
         return "";
       },
-      "SECONDS>0");
+      name);
+}
+
+}  // namespace
+
+CLI::Validator positive_seconds() {
+  return finite_number([](double v) { return v > 0; }, "seconds > 0", "SECONDS>0");
 }
 
 CLI::Validator finite_metres() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !std::isfinite(v)) {
-          return "expected a number of metres, got \"" + text + "\"";
-        }
-        return "";
-      },
-      "METRES");
+  return finite_number([](double) { return true; }, "a number of metres", "METRES");
 }
 
 CLI::Validator nonnegative_number() {
-  return CLI::Validator(
-      [](std::string& text) -> std::string {
-        char* end = nullptr;
-        const double v = std::strtod(text.c_str(), &end);
-        if (text.empty() || *end != '\0' || !(v >= 0) || !std::isfinite(v)) {
-          return "expected a number >= 0, got \"" + text + "\"";
-        }
-        return "";
-      },
-      "NUMBER>=0");
+  return finite_number([](double v) { return v >= 0; }, "a number >= 0", "NUMBER>=0");
 }
 
 }  // namespace sensei::app
