@@ -187,17 +187,13 @@ void run_one_plan(const TrialContext& c, std::size_t v, std::size_t k, int trial
           tasks[k], demos[k], r.path.poses, truth, "", cv::Size(400, 300));
     }
   }
-  json trace = json::array();
-  for (const auto& [t, c] : r.best_cost_trace) trace.push_back({t, c});
-  timing.push_back({{"variant", variants[v].id},
-                    {"task", tasks[k].name},
-                    {"trial", trial},
-                    {"time_s", r.time},
-                    {"iterations", r.iterations},
-                    {"trace", trace}});
+  json entry = plan_timing(r);
+  entry["variant"] = variants[v].id;
+  entry["task"] = tasks[k].name;
+  entry["trial"] = trial;
+  timing.push_back(entry);
   rows.push_back(row);
-  progress(line + " [" + format_number(r.time) + " s, " + std::to_string(r.iterations) +
-           " iterations]");
+  progress(with_plan_time(line, r));
 }
 
 // The header of experiment.json (docs/formats.md, "Experiment directory") before its variants and

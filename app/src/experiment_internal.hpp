@@ -92,6 +92,11 @@ void progress(const std::string& line);
 /// The seed of one plan: splitmix64 of the run seed, variant, task and trial, never 0, so a
 /// trial plans the same in whichever shard it runs.
 std::uint32_t trial_seed(std::uint32_t seed, int variant, int task, int trial);
+/// One plan's timing entry: `time_s`, `iterations` and `trace` ([seconds, best objective] each
+/// time RRT* improved); the caller adds the plan's variant, task, scenario and trial.
+json plan_timing(const planning::PlanResult& r);
+/// `line` with the plan's seconds and iterations appended, for the progress line.
+std::string with_plan_time(const std::string& line, const planning::PlanResult& r);
 /// Mean and sample standard deviation (0 for fewer than two values); (0, 0) when empty.
 std::pair<double, double> mean_std(const std::vector<double>& v);
 /// A ground-truth evaluation as JSON (volumes in m^3, costs in S x m^3).

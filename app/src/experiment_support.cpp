@@ -39,6 +39,17 @@ std::uint32_t trial_seed(std::uint32_t seed, int variant, int task, int trial) {
   return s == 0 ? 1 : s;
 }
 
+json plan_timing(const planning::PlanResult& r) {
+  json trace = json::array();
+  for (const auto& [t, c] : r.best_cost_trace) trace.push_back({t, c});
+  return {{"time_s", r.time}, {"iterations", r.iterations}, {"trace", trace}};
+}
+
+std::string with_plan_time(const std::string& line, const planning::PlanResult& r) {
+  return line + " [" + format_number(r.time) + " s, " + std::to_string(r.iterations) +
+         " iterations]";
+}
+
 // Mean and sample standard deviation (0 for fewer than two values).
 std::pair<double, double> mean_std(const std::vector<double>& v) {
   if (v.empty()) return {0.0, 0.0};

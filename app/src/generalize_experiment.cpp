@@ -285,18 +285,14 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
                   scene, t, set.demos[k], r.path.poses, truth, "", cv::Size(400, 300));
             }
           }
-          json trace = json::array();
-          for (const auto& [ts, tc] : r.best_cost_trace) trace.push_back({ts, tc});
-          timing.push_back({{"variant", variants[vi].id},
-                            {"task", task.name},
-                            {"scenario", s.id},
-                            {"trial", trial},
-                            {"time_s", r.time},
-                            {"iterations", r.iterations},
-                            {"trace", trace}});
+          json entry = plan_timing(r);
+          entry["variant"] = variants[vi].id;
+          entry["task"] = task.name;
+          entry["scenario"] = s.id;
+          entry["trial"] = trial;
+          timing.push_back(entry);
           rows.push_back(row);
-          progress(line + " [" + format_number(r.time) + " s, " + std::to_string(r.iterations) +
-                   " iterations]");
+          progress(with_plan_time(line, r));
         }
       }
     }
