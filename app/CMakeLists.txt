@@ -1,11 +1,15 @@
 # The `sensei` command-line application.
-configure_file(src/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sensei/app/version.hpp @ONLY)
+configure_file(common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sensei/app/version.hpp @ONLY)
 
-# Header-only helpers every app library shares: the wall clock of stage timings and number
-# formatting.
-add_library(sensei_app_common INTERFACE)
+# Helpers every app library shares: exit codes, the wall clock of stage timings, number
+# formatting, the bundled assets, frame sizes and atomic PNG writes.
+add_library(sensei_app_common common/src/assets.cpp common/src/render_options.cpp)
 add_library(sensei::app_common ALIAS sensei_app_common)
-target_include_directories(sensei_app_common INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
+target_include_directories(sensei_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
+target_compile_definitions(sensei_app_common PRIVATE
+  SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
+  SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
+target_link_libraries(sensei_app_common PUBLIC sensei::engine sensei::engine_render)
 
 # Capture: the demonstration file format (write, read, repair, replay) and the scripted input
 # device. Needs the engine only, so readers of .demo files (the fuzzers, tests) need neither the
@@ -33,43 +37,65 @@ target_link_libraries(sensei_live
   PUBLIC sensei::capture sensei::engine_render sensei::app_common
   PRIVATE SDL2::SDL2 PkgConfig::SPNAV nlohmann_json::nlohmann_json)
 
-add_library(sensei_app_lib
-  src/assets.cpp
-  src/cli.cpp
-  src/flag_checks.cpp
-  src/scene_commands.cpp
-  src/simulate_command.cpp
-  src/render_options.cpp
-  src/record_replay_commands.cpp
-  src/demos_commands.cpp
-  src/task_commands.cpp
-  src/learn_command.cpp
-  src/plan_command.cpp
-  src/benchmark_command.cpp
-  src/experts.cpp
-  src/active_command.cpp
-  src/preference_picture.cpp
-  src/compare_command.cpp
-  src/comparison_views.cpp
-  src/truth_evaluation.cpp
-  src/experiment_command.cpp
-  src/experiment_support.cpp
-  src/experiment_tables.cpp
-  src/experiment_plots.cpp
-  src/experiment_outputs.cpp
-  src/generalize_experiment.cpp
-  src/active_experiment.cpp
-  src/demo_command.cpp
-  src/pipeline_stages.cpp
+# Pipeline: the main job's stages as functions a test can call: evaluation under the ground
+# truth, the experts (oracle and interactive), learning from demonstrations, the active-learning
+# run, the plans of the main job, comparison pictures and the preference graph.
+add_library(sensei_pipeline
+  pipeline/src/truth_evaluation.cpp
+  pipeline/src/planning_values.cpp
+  pipeline/src/experts.cpp
+  pipeline/src/learning_run.cpp
+  pipeline/src/preference_picture.cpp
+  pipeline/src/active_run.cpp
+  pipeline/src/comparison_views.cpp
+  pipeline/src/main_job_stages.cpp
+  pipeline/src/main_job.cpp
 )
-target_include_directories(sensei_app_lib
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_compile_definitions(sensei_app_lib PRIVATE
-  SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
-  SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
-target_link_libraries(sensei_app_lib PUBLIC sensei::app_common sensei::capture sensei::live sensei::engine sensei::engine_render sensei::learning sensei::planning CLI11::CLI11)
-target_link_libraries(sensei_app_lib PRIVATE TBB::tbb)
+add_library(sensei::pipeline ALIAS sensei_pipeline)
+target_include_directories(sensei_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/include)
+target_link_libraries(sensei_pipeline
+  PUBLIC sensei::app_common sensei::capture sensei::live sensei::engine sensei::engine_render
+         sensei::learning sensei::planning nlohmann_json::nlohmann_json
+  PRIVATE TBB::tbb)
 
-add_executable(sensei src/main.cpp)
-target_link_libraries(sensei PRIVATE sensei_app_lib)
+# Experiments: the seed's experiments (Table 1, generalisation, active learning over trials, the
+# planar environment), shards and their merge, and the tables, plots and outputs of a run.
+add_library(sensei_experiment
+  experiment/src/experiment_run.cpp
+  experiment/src/experiment_support.cpp
+  experiment/src/experiment_tables.cpp
+  experiment/src/experiment_plots.cpp
+  experiment/src/experiment_outputs.cpp
+  experiment/src/generalize_experiment.cpp
+  experiment/src/active_experiment.cpp
+)
+add_library(sensei::experiment ALIAS sensei_experiment)
+target_include_directories(sensei_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/experiment/include)
+target_link_libraries(sensei_experiment PUBLIC sensei::pipeline PRIVATE TBB::tbb)
+
+# The command line: one source file per command, each parsing its flags, calling the libraries
+# above and printing.
+add_library(sensei_cli
+  cli/src/cli.cpp
+  cli/src/flag_checks.cpp
+  cli/src/scene_command.cpp
+  cli/src/simulate_command.cpp
+  cli/src/record_command.cpp
+  cli/src/replay_command.cpp
+  cli/src/demos_command.cpp
+  cli/src/tasks_command.cpp
+  cli/src/learn_command.cpp
+  cli/src/plan_command.cpp
+  cli/src/benchmark_command.cpp
+  cli/src/active_command.cpp
+  cli/src/compare_command.cpp
+  cli/src/experiment_command.cpp
+  cli/src/demo_command.cpp
+)
+add_library(sensei::cli ALIAS sensei_cli)
+target_include_directories(sensei_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/src)
+target_link_libraries(sensei_cli PUBLIC sensei::experiment sensei::pipeline CLI11::CLI11)
+
+add_executable(sensei cli/src/main.cpp)
+target_link_libraries(sensei PRIVATE sensei_cli)
 install(TARGETS sensei RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

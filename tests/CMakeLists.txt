@@ -1,4 +1,5 @@
-# Tests mirror the source folders; pipeline tests live in integration/, benchmarks in bench/.
+# Tests mirror the source folders (tests/app/cli runs the `sensei` binary, one file per command);
+# benchmarks live in bench/.
 find_package(GTest REQUIRED)
 find_package(benchmark REQUIRED)
 include(GoogleTest)
@@ -73,22 +74,26 @@ sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp plannin
   engine/test_scenes.cpp
   LIBS sensei::planning)
 sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.cpp LIBS sensei::capture)
-# The app's domain logic in-process: experiment tables, seeds and shards (milliseconds).
-sensei_test(app_unit_tests LABEL unit SOURCES app/experiment_tables_test.cpp LIBS sensei_app_lib)
-sensei_test(app_tests LABEL integration SOURCES app/cli_test.cpp app/learn_command_test.cpp
-  app/plan_command_test.cpp app/compare_behaviour_test.cpp
-  LIBS sensei_app_lib nlohmann_json::nlohmann_json)
+# The app's domain logic in-process: experiment tables, seeds and shards, the oracle's settings
+# and noise, option errors and their flags (milliseconds).
+sensei_test(app_unit_tests LABEL unit
+  SOURCES app/experiment/experiment_tables_test.cpp app/pipeline/experts_test.cpp
+    app/cli/flag_checks_test.cpp engine/test_scenes.cpp
+  LIBS sensei::cli sensei::experiment)
+sensei_test(app_tests LABEL integration SOURCES app/cli/cli_test.cpp app/cli/learn_command_test.cpp
+  app/cli/plan_command_test.cpp app/cli/compare_command_test.cpp
+  LIBS sensei::pipeline nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
-sensei_test(app_demos_tests LABEL integration SOURCES app/demos_test.cpp LIBS nlohmann_json::nlohmann_json)
+sensei_test(app_demos_tests LABEL integration SOURCES app/cli/demos_command_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_demos_tests sensei)
 # Active learning with the experts; ActiveCommandLong.* runs `sensei active` on cube6 (minutes).
-sensei_test(app_active_tests LABEL slow SOURCES app/active_test.cpp LIBS sensei_app_lib nlohmann_json::nlohmann_json)
+sensei_test(app_active_tests LABEL slow SOURCES app/cli/active_command_test.cpp LIBS sensei::pipeline nlohmann_json::nlohmann_json)
 add_dependencies(app_active_tests sensei)
 # `sensei experiment` and `sensei compare`: runs the binary on short budgets.
-sensei_test(app_experiment_tests LABEL slow SOURCES app/experiment_test.cpp LIBS nlohmann_json::nlohmann_json)
+sensei_test(app_experiment_tests LABEL slow SOURCES app/cli/experiment_command_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_experiment_tests sensei)
 # `sensei demo`: one run of the whole pipeline on small budgets.
-sensei_test(app_pipeline_tests LABEL slow SOURCES app/pipeline_test.cpp engine/test_scenes.cpp
+sensei_test(app_pipeline_tests LABEL slow SOURCES app/cli/demo_command_test.cpp engine/test_scenes.cpp
   LIBS sensei::engine nlohmann_json::nlohmann_json)
 add_dependencies(app_pipeline_tests sensei)
 # Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
@@ -115,14 +120,14 @@ if(SENSEI_CLANGXX)
 else()
   message(STATUS "clang++ not found: the libFuzzer tests are not run")
 endif()
-sensei_test(app_task_tests LABEL integration SOURCES app/task_commands_test.cpp LIBS nlohmann_json::nlohmann_json)
+sensei_test(app_task_tests LABEL integration SOURCES app/cli/tasks_command_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_task_tests sensei)
 
 add_subdirectory(bench)
 
 # The live window under Xvfb, driven by xdotool (skipped when either is missing).
 find_package(X11 REQUIRED)
-add_executable(x11_grab app/x11_grab.cpp)
+add_executable(x11_grab app/live/x11_grab.cpp)
 target_link_libraries(x11_grab PRIVATE X11::X11 opencv_core opencv_imgcodecs)
 sensei_test(live_tests LABEL integration SOURCES app/live/live_test.cpp app/live/input_config_test.cpp
   LIBS sensei::live nlohmann_json::nlohmann_json SDL2::SDL2)

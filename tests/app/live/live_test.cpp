@@ -31,7 +31,7 @@
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
-#include "../run_sensei.hpp"
+#include "../cli/run_sensei.hpp"
 
 namespace sensei::app::live {
 using capture::Demonstration;

@@ -1,0 +1,121 @@
+#include <iostream>
+#include <memory>
+#include <sstream>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "flag_checks.hpp"
+#include "sensei/app/pipeline/active_run.hpp"
+
+namespace sensei::app::cli {
+using nlohmann::json;
+using pipeline::ActiveOptions;
+using pipeline::run_active_learning;
+
+namespace {
+
+int run_active(const ActiveOptions& o) {
+  const json d = run_active_learning(o);
+  std::ostringstream s;
+  s << "active learning on " << d["scene"].get<std::string>() << " ("
+    << d["expert"].get<std::string>() << "): " << d["questions"].size()
+    << " demonstrations, ranking "
+    << (d["ranking"]["complete"].get<bool>() ? "complete" : "incomplete") << ":";
+  for (const auto& level : d["ranking"]["levels"]) {
+    s << " {";
+    for (std::size_t k = 0; k < level.size(); ++k)
+      s << (k ? " " : "") << level[k].get<std::string>();
+    s << "}";
+  }
+  s << "\n";
+  if (d["sensitivities"].is_object()) {
+    s << "sensitivities:";
+    for (const auto& [n, v] : d["sensitivities"].items()) s << " " << n << "=" << v.get<double>();
+    s << "\n";
+  }
+  std::cout << s.str();
+  return d["ranking"]["complete"].get<bool>() && d["learning_error"].is_null() ? kExitOk
+                                                                               : kExitInvalidResult;
+}
+
+}  // namespace
+
+void add_active_command(CLI::App& parent, int& exit_code) {
+  auto o = std::make_shared<ActiveOptions>();
+  CLI::App* active = parent.add_subcommand(
+      "active",
+      "Active learning: ask an expert for the demonstrations that rank the objects, "
+      "then learn their sensitivities");
+  active->add_option("SCENE", o->scene, "Scene file, or the name of a bundled scene")->required();
+  active->add_option("--expert", o->expert, "oracle (plans under the scene's truth) or interactive")
+      ->required();
+  active->add_option("--out", o->out, "Run folder to write (tasks, demos, graph, results)")
+      ->required();
+  active->add_flag("--conservative", o->conservative, "Ask every adjacent pair once");
+  active->add_option("--seed", o->seed, "Seed of tie-breaks, tasks, plans and samples")
+      ->capture_default_str()
+      ->check(whole_number(0));
+  active->add_option("--samples", o->samples, "Noisy samples per demonstration for learning")
+      ->capture_default_str();
+  active
+      ->add_option("--features", o->features, "Features for preferences and learning: voxel or sim")
+      ->capture_default_str();
+  active->add_option("--plan-time", o->plan_time, "Oracle: RRT* seconds per task at most")
+      ->capture_default_str()
+      ->check(positive_seconds());
+  active
+      ->add_option("--plan-iterations", o->plan_iterations,
+                   "Oracle: RRT* iterations per plan at most (0: time only)")
+      ->capture_default_str();
+  active
+      ->add_option("--plan-plateau", o->plan_plateau,
+                   "Oracle: stop a plan once this many iterations improved its cost by < 1 % "
+                   "(0: run to --plan-iterations)")
+      ->capture_default_str();
+  active
+      ->add_option("--oracle-restarts", o->oracle_restarts,
+                   "Oracle: independent plans per task; the cheapest is demonstrated")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  active
+      ->add_option("--refine", o->refine,
+                   "Oracle: local moves refining each plan after RRT* (0: off)")
+      ->capture_default_str();
+  active
+      ->add_option("--plan-rounds", o->plan_rounds,
+                   "Learning: plan every demonstrated task with the learned values and learn again "
+                   "with the plans as alternatives, up to N times (0: off; sensei learn)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  active
+      ->add_option("--oracle-noise", o->oracle_noise,
+                   "Oracle: log-normal noise on the truth it plans under (imperfect expert)")
+      ->capture_default_str()
+      ->check(nonnegative_number());
+  active
+      ->add_option("--oracle-margin", o->oracle_margin,
+                   "Oracle: plan as if the cylinder probe were this much thicker (m; < 0: one "
+                   "voxel; 0: the true probe). Recordings always use the true probe")
+      ->capture_default_str();
+  active
+      ->add_option("--tie-tries", o->tie_tries,
+                   "Tasks tried per pair while its demonstrations tie; all tied: undecided")
+      ->capture_default_str();
+  active
+      ->add_option("--tie-relative", o->relative_tie,
+                   "A tie when the two objects' features differ by at most this fraction")
+      ->capture_default_str();
+  active
+      ->add_option("--tie-absolute", o->absolute_tie,
+                   "A tie when both features are at most this (m^3)")
+      ->capture_default_str();
+  active->add_flag("--fresh", o->fresh, "Do not reuse demonstrations found in the run folder");
+  active->add_option("--input", o->input, "Interactive: keyboard, gamepad or spacemouse")
+      ->capture_default_str();
+  active->add_option("--input-config", o->input_config, "Interactive: input config file");
+  active->add_option("--camera", o->camera, "Interactive: camera preset");
+  active->add_option("--size", o->size, "Interactive: window size WxH")->capture_default_str();
+  active->callback([o, &exit_code] { exit_code = run_active(*o); });
+}
+
+}  // namespace sensei::app::cli

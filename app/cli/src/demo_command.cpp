@@ -1,0 +1,74 @@
+#include <memory>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "flag_checks.hpp"
+#include "sensei/app/pipeline/main_job.hpp"
+
+namespace sensei::app::cli {
+using pipeline::PipelineOptions;
+using pipeline::run_pipeline;
+
+void add_demo_command(CLI::App& parent, int& exit_code) {
+  auto o = std::make_shared<PipelineOptions>();
+  CLI::App* c = parent.add_subcommand(
+      "demo",
+      "The main job with the oracle (cube6 unless SCENE is given): active learning, recovery, "
+      "a plan per demonstrated task, comparison and report (DIR/report.md, DIR/summary.json)");
+  c->add_option("SCENE", o->scene, "Scene file, or the name of a bundled scene")
+      ->capture_default_str();
+  c->add_option("--out", o->out, "Run folder (a re-run reuses its demonstrations)")
+      ->capture_default_str();
+  c->add_option("--seed", o->seed, "Random seed of the whole run")
+      ->capture_default_str()
+      ->check(whole_number(0));
+  c->add_option("--plan-iterations", o->plan_iterations,
+                "Oracle: RRT* iterations per demonstration at most")
+      ->capture_default_str()
+      ->check(whole_number(1));
+  c->add_option("--plan-plateau", o->plan_plateau,
+                "Oracle: stop a plan once this many iterations improved it by < 1 % (0: off)")
+      ->capture_default_str()
+      ->check(whole_number(0));
+  c->add_option("--oracle-restarts", o->oracle_restarts,
+                "Oracle: independent plans per task; the cheapest is demonstrated")
+      ->capture_default_str()
+      ->check(whole_number(1));
+  c->add_option("--plan-time", o->plan_time, "Oracle: RRT* seconds per demonstration at most")
+      ->capture_default_str()
+      ->check(positive_seconds());
+  c->add_option("--samples", o->samples, "Learning: noisy samples per demonstration")
+      ->capture_default_str()
+      ->check(whole_number(1));
+  c->add_option("--iterations", o->iterations, "Plans: RRT* iterations per task")
+      ->capture_default_str()
+      ->check(whole_number(1));
+  c->add_option("--time", o->time, "Plans: RRT* seconds per task at most (a safety net)")
+      ->capture_default_str()
+      ->check(positive_seconds());
+  c->add_option("--plan-margin", o->plan_margin,
+                "Plans: probe margin in m (< 0: one voxel; 0: the true probe)")
+      ->capture_default_str()
+      ->check(finite_metres());
+  c->add_option("--refine", o->refine,
+                "Plans and the oracle: local moves refining each path after RRT* (0: off)")
+      ->capture_default_str()
+      ->check(whole_number(0));
+  c->add_option("--plan-rounds", o->plan_rounds,
+                "Learning: plan every demonstrated task with the learned values and learn again "
+                "with the plans as alternatives, up to N times (0: off; sensei learn)")
+      ->capture_default_str()
+      ->check(whole_number(0));
+  c->add_option("--threads", o->threads, "Plans at once (0: one per core); the same plans on any")
+      ->capture_default_str()
+      ->check(whole_number(0));
+  c->add_option("--min-voxels", o->min_voxels,
+                "A class counts as deformed above this many voxel volumes")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  c->add_option("--size", o->size, "Size WxH of each half of the comparison pictures")
+      ->capture_default_str();
+  c->callback([o, &exit_code] { exit_code = run_pipeline(*o); });
+}
+
+}  // namespace sensei::app::cli

@@ -1,0 +1,72 @@
+#include "flag_checks.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+namespace sensei::app::cli {
+
+CLI::Validator whole_number(long minimum) {
+  return CLI::Validator(
+      [minimum](std::string& text) -> std::string {
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+            text.size() > 18 || std::stol(text) < minimum) {
+          return "expected a whole number >= " + std::to_string(minimum) + ", got \"" + text + "\"";
+        }
+        return "";
+      },
+      "INT>=" + std::to_string(minimum));
+}
+
+namespace {
+
+// A finite number (the whole text, as strtod reads it) for which `ok` holds; otherwise
+// "expected <what>, got "<text>"".
+CLI::Validator finite_number(bool (*ok)(double), const std::string& what, const std::string& name) {
+  return CLI::Validator(
+      [ok, what](std::string& text) -> std::string {
+        char* end = nullptr;
+        const double v = std::strtod(text.c_str(), &end);
+        if (text.empty() || *end != '\0' || !std::isfinite(v) || !ok(v)) {
+          return "expected " + what + ", got \"" + text + "\"";
+        }
+        return "";
+      },
+      name);
+}
+
+}  // namespace
+
+CLI::Validator positive_seconds() {
+  return finite_number([](double v) { return v > 0; }, "seconds > 0", "SECONDS>0");
+}
+
+CLI::Validator finite_metres() {
+  return finite_number([](double) { return true; }, "a number of metres", "METRES");
+}
+
+CLI::Validator nonnegative_number() {
+  return finite_number([](double v) { return v >= 0; }, "a number >= 0", "NUMBER>=0");
+}
+
+std::string flag_for_option(const CLI::App* command, const std::string& option) {
+  std::string dashed = "--" + option;
+  std::replace(dashed.begin(), dashed.end(), '_', '-');
+  std::string upper = option;
+  std::transform(upper.begin(), upper.end(), upper.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::toupper(c)); });
+  std::vector<std::string> candidates = {dashed, upper};
+  if (option == "relative_tie") candidates.insert(candidates.begin(), "--tie-relative");
+  if (option == "absolute_tie") candidates.insert(candidates.begin(), "--tie-absolute");
+  if (command != nullptr) {
+    for (const auto& name : candidates) {
+      if (command->get_option_no_throw(name) != nullptr) return name;
+    }
+  }
+  return candidates.front();
+}
+
+}  // namespace sensei::app::cli

@@ -1,0 +1,28 @@
+#pragma once
+/// \file
+/// \brief Flag checks shared by every command, with one-line messages (CLI11's own ranges print
+/// the whole double range). They see the flag's text before conversion, so "-1" never wraps
+/// round into an unsigned seed, and "nan" or "inf" never pass as a number.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace sensei::app::cli {
+
+/// Digits only, at most 18 of them, with a value >= `minimum` ("INT>=minimum").
+CLI::Validator whole_number(long minimum);
+/// A finite number of seconds > 0.
+CLI::Validator positive_seconds();
+/// A finite number (metres; negative allowed).
+CLI::Validator finite_metres();
+/// A finite number >= 0.
+CLI::Validator nonnegative_number();
+
+/// The flag of `command` that sets a run's option (OptionError::option()): "--" and the option
+/// with dashes for underscores ("plan_time" -> "--plan-time"), or the positional argument of
+/// that name in capitals ("scene" -> "SCENE"), whichever `command` has; "relative_tie" and
+/// "absolute_tie" are set by --tie-relative and --tie-absolute. Without a match (or a command):
+/// the "--" form.
+std::string flag_for_option(const CLI::App* command, const std::string& option);
+
+}  // namespace sensei::app::cli

@@ -1,0 +1,84 @@
+#include <iostream>
+#include <memory>
+
+#include "cli.hpp"
+#include "commands.hpp"
+#include "flag_checks.hpp"
+#include "sensei/app/pipeline/learning_run.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/path.hpp"
+
+namespace sensei::app::cli {
+using nlohmann::json;
+using pipeline::LearnOptions;
+using pipeline::learn_sensitivities;
+
+void add_learn_command(CLI::App& parent, int& exit_code) {
+  auto o = std::make_shared<LearnOptions>();
+  CLI::App* learn = parent.add_subcommand(
+      "learn", "Recover object sensitivities from demonstrations (seed Eq. 1 or PIIRL)");
+  learn->add_option("DEMO", o->demos, "Demonstration files (sensei-demo), all of one scene")
+      ->required();
+  learn->add_option("--out", o->out, "Sensitivities file to write")->required();
+  learn->add_option("--scene", o->scene, "Scene (default: the one the demonstrations name)");
+  learn->add_option("--samples", o->samples, "Noisy samples per demonstration")
+      ->capture_default_str();
+  learn->add_option("--features", o->features, "Feature extractor: voxel or sim")
+      ->capture_default_str();
+  learn->add_option("--form", o->form, "Objective: ratio (seed Eq. 1) or loglik (PIIRL)")
+      ->capture_default_str();
+  learn->add_option("--seed", o->seed, "Seed of the sample noise")
+      ->capture_default_str()
+      ->check(whole_number(0));
+  learn->add_option("--threads", o->threads, "Worker threads (0: all cores)")
+      ->capture_default_str();
+  learn->add_option("--waypoints", o->waypoints, "Waypoints per path")->capture_default_str();
+  learn
+      ->add_option("--noise", o->noise,
+                   "Per-DOF noise stddev, comma separated: x,y,z,rx,ry (m, rad; planar: x,y,theta)")
+      ->delimiter(',');
+  learn->add_option("--rounds", o->rounds, "Demonstration optimizer rounds (0: off)")
+      ->capture_default_str();
+  learn->add_option("--lower", o->lower, "Lower bound of every sensitivity")->capture_default_str();
+  learn->add_option("--upper", o->upper, "Upper bound of every sensitivity")->capture_default_str();
+  learn->add_option("--start", o->start, "Initial sensitivity of every object")
+      ->capture_default_str();
+  learn->add_option("--l1", o->l1, "L1 weight (loglik form only)")->capture_default_str();
+  learn->add_option("--algorithm", o->algorithm, "NLopt gradient algorithm")->capture_default_str();
+  learn
+      ->add_option("--plan-rounds", o->plan_rounds,
+                   "Plan every demonstrated task with the learned values and learn again with the "
+                   "plans as alternatives the expert did not take, up to N times (0: off)")
+      ->capture_default_str();
+  learn->add_option("--plan-iterations", o->plan_iterations, "RRT* iterations per plan of a round")
+      ->capture_default_str();
+  learn
+      ->add_option("--plan-tolerance", o->plan_tolerance,
+                   "Stop the rounds once no plan is cheaper than its demonstration by more than "
+                   "this fraction")
+      ->capture_default_str();
+  learn
+      ->add_option("--alternative-weight", o->alternative_weight,
+                   "Weight of the penalty on demonstrations dearer than an alternative")
+      ->capture_default_str();
+  learn->add_flag("--quiet", o->quiet, "No progress lines on stderr");
+  learn->callback([o, &exit_code] {
+    const json document = learn_sensitivities(*o);
+    engine::write_file_atomically(o->out, document.dump(2) + "\n");
+    if (!o->quiet) std::cerr << "sensei learn: wrote " << o->out << "\n";
+    std::cout << "sensitivities:";
+    for (const auto& name : document["ranking"]) {
+      std::cout << " " << name.get<std::string>() << "="
+                << document["sensitivities"][name.get<std::string>()].get<double>();
+    }
+    if (!document["unidentifiable"].empty()) {
+      std::cout << "; unidentifiable:";
+      for (const auto& name : document["unidentifiable"])
+        std::cout << " " << name.get<std::string>();
+    }
+    std::cout << "\n";
+    exit_code = kExitOk;
+  });
+}
+
+}  // namespace sensei::app::cli

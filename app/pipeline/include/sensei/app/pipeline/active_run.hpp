@@ -1,0 +1,62 @@
+#pragma once
+/// \file
+/// \brief `sensei active`: active learning (seed Sec. 4.2): Algorithm 1 asks for the
+/// demonstrations that rank the scene's objects, Algorithm 2 generates each task, an expert
+/// (oracle or a person) demonstrates it, and the sensitivities are learned from all of them
+/// (`docs/formats.md`, "Active learning run").
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <opencv2/core.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "sensei/app/pipeline/preference_picture.hpp"
+#include "sensei/engine/scene.hpp"
+
+namespace sensei::app::pipeline {
+
+/// \brief Everything `sensei active` takes (the CLI flags of the same names).
+struct ActiveOptions {
+  std::string scene;   ///< scene file or bundled scene name
+  std::string expert;  ///< "oracle" or "interactive"
+  std::string out;     ///< run folder (tasks/, demos/, preference.*, sensitivities.json)
+  std::string features = "voxel";  ///< "voxel" or "sim": preferences and learning
+  std::string input = "keyboard";  ///< interactive device
+  std::string input_config, camera;
+  std::string size = "960x720";     ///< interactive window WxH
+  bool conservative = false;        ///< ask every adjacent pair once
+  bool fresh = false;               ///< do not reuse demonstrations already in `out`
+  std::uint64_t seed = 1;           ///< tie-breaks, tasks, oracle plans and samples
+  int samples = 100;                ///< noisy samples per demonstration for learning (>= 1)
+  double plan_time = 600.0;         ///< oracle: RRT* seconds per task at most (> 0)
+  unsigned plan_iterations = 3000;  ///< oracle: RRT* iterations per plan at most (0: time only)
+  unsigned plan_plateau = 600;      ///< oracle: plateau window in iterations (0: to the cap)
+  int oracle_restarts = 1;          ///< oracle: independent plans per task, the cheapest wins
+  unsigned refine = 0;              ///< oracle: refinement moves after each RRT* plan (0: off)
+  int plan_rounds = 0;              ///< learning: plan rounds (LearnOptions::plan_rounds, >= 0)
+  double oracle_noise = 0.0;        ///< oracle: log-normal noise on the truth it plans under
+  double oracle_margin = 0.0;       ///< oracle: probe margin in m (< 0: one voxel; 0: none)
+  double relative_tie = 0.1;        ///< tie when the features differ by at most this fraction
+  double absolute_tie = 0.0;        ///< tie when both features are at most this (m^3)
+  /// Tasks tried per pair while demonstrations tie (>= 1); a pair whose every try ties stays
+  /// undecided (learning::Preferred::kUndecided), so the ranking says it is not known.
+  int tie_tries = 3;
+  /// Progress lines go to stderr as "<prefix>: ..."; empty: no progress lines.
+  std::string progress_prefix = "sensei active";
+};
+
+/// Whether `sensitivities` ({name: value}) order every two objects of different ground truth as
+/// the truth does (a missing value counts as wrong); nothing when an object has no truth.
+std::optional<bool> ordered_like_truth(const engine::Scene& scene,
+                                       const nlohmann::json& sensitivities);
+
+/// Runs active learning as `sensei active` does and writes the run folder, `active.json` last.
+/// Returns the active.json document (docs/formats.md, "Active learning run"): its "ranking"
+/// says whether the ranking is complete and "learning_error" is null when learning succeeded.
+/// Throws InputError for bad options, scenes or an expert that cannot demonstrate a task.
+nlohmann::json run_active_learning(const ActiveOptions& options);
+
+
+}  // namespace sensei::app::pipeline

@@ -1,0 +1,45 @@
+#pragma once
+/// \file
+/// \brief `sensei demo`: the main job in one command: on a scene (cube6 by default) with the oracle
+/// expert, active learning and recovery (`run_active_learning`), an RRT* plan of every demonstrated
+/// task under the learned sensitivities, the comparison of demonstration and plan under the ground
+/// truth, and a report (`DIR/report.md`) with its summary (`DIR/summary.json`, docs/formats.md,
+/// "Demo summary").
+
+#include <cstdint>
+#include <string>
+
+namespace sensei::app::pipeline {
+
+/// \brief Everything `sensei demo` takes (the CLI flags of the same names).
+struct PipelineOptions {
+  std::string scene = "cube6";      ///< scene file or bundled scene name (needs ground truth)
+  std::string out = "sensei-demo";  ///< run folder: active/, plans/, compare/, report.md, summary
+  std::uint64_t seed = 1;           ///< the oracle's tasks and plans, the samples, the plans
+  unsigned plan_iterations = 3000;  ///< oracle: RRT* iterations per plan at most (>= 1)
+  unsigned plan_plateau = 600;      ///< oracle: plateau window in iterations (0: to the cap)
+  int oracle_restarts = 1;          ///< oracle: independent plans per task, the cheapest wins
+  double plan_time = 600.0;         ///< oracle: RRT* seconds per demonstration at most (> 0)
+  int samples = 100;                ///< noisy samples per demonstration for learning (>= 1)
+  unsigned iterations = 600;        ///< plans: RRT* iterations per task (>= 1)
+  double time = 600.0;              ///< plans: RRT* seconds per task at most (> 0), a safety net
+  /// Plans: the cylinder probe is planned as this much thicker (m; < 0: one voxel; 0, the
+  /// default: the true probe). The plans are always evaluated with the true probe.
+  double plan_margin = 0.0;
+  unsigned refine = 0;  ///< plans and the oracle: refinement moves after RRT* (0: off)
+  int plan_rounds = 0;  ///< learning: plan rounds (LearnOptions::plan_rounds, >= 0)
+  int threads = 0;      ///< plans at once (0: one per core); the plans are the same
+  /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
+  /// many voxel volumes (scene voxel_size^3) in total.
+  double min_voxels = 0.5;
+  std::string size = "480x360";  ///< each half of the comparison pictures, WxH pixels
+};
+
+/// Runs the whole pipeline and writes `options.out` (summary.json last, atomically). Returns
+/// kExitOk when the ranking is complete, learning succeeded and every task has a plan;
+/// kExitInvalidResult otherwise (the summary is still written and says why). Throws InputError
+/// for bad option values.
+int run_pipeline(const PipelineOptions& options);
+
+
+}  // namespace sensei::app::pipeline

@@ -1,0 +1,142 @@
+#pragma once
+/// \file
+/// \brief The stages of `sensei demo` (the main job), used by demo_command.cpp: the learned
+/// values, the tasks of the active run, their plans, the comparison of demonstration and plan under
+/// the ground truth, and the report and summary written from them (docs/formats.md, "Main job").
+
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "sensei/app/pipeline/active_run.hpp"
+#include "sensei/app/assets.hpp"
+#include "sensei/app/exit_code.hpp"
+#include "sensei/app/pipeline/comparison_views.hpp"
+#include "sensei/app/pipeline/main_job.hpp"
+#include "sensei/app/pipeline/experts.hpp"
+#include "sensei/app/pipeline/learning_run.hpp"
+#include "sensei/app/render_options.hpp"
+#include "sensei/app/capture/recording.hpp"
+#include "sensei/app/number_format.hpp"
+#include "sensei/app/version.hpp"
+#include "sensei/app/wall_clock.hpp"
+#include "sensei/engine/deformation_cost.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/path.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/sensitivities.hpp"
+#include "sensei/engine/task.hpp"
+#include "sensei/engine/voxel_model.hpp"
+#include "sensei/planning/planner.hpp"
+
+namespace sensei::app::pipeline {
+using capture::Demonstration;
+
+namespace fs = std::filesystem;
+using engine::InputError;
+using nlohmann::json;
+
+/// The prefix of every progress line.
+inline const char* const kPrefix = "sensei demo";
+
+/// Everything about one demonstrated task, filled stage by stage.
+struct TaskRun {
+  std::string id;  // the demonstration's file stem, e.g. "01-M1-H1"
+  std::string a, b, reason, demo_file, task_file;
+  Demonstration demo;
+  engine::DemonstrationTask task;
+  std::vector<engine::Pose> demo_poses;
+  planning::PlanResult plan;
+  bool solved = false;
+  std::string plan_file, picture_file;
+  double plan_seconds = 0.0;
+  TruthEvaluation demo_eval, plan_eval;
+  int demo_rank = 0, plan_rank = 0;
+  bool same = false;
+};
+
+/// The learned values, and those the plans use: an object learning could not identify is planned
+/// with the learner's upper bound (with a note).
+struct LearnedValues {
+  std::vector<std::optional<double>> learned;  // per object, scene order
+  std::vector<double> s_plan;                  // per object, scene order
+  json notes = json::array();
+  std::string s_origin = "none";  // the sensitivities file, or "none"
+  double fill = 0.0;              // the upper bound unidentified objects are planned with
+};
+
+/// What the report and the summary are written from.
+struct PipelineOutcome {
+  const PipelineOptions& o;
+  const engine::Scene& scene;
+  const json& active;
+  const LearnedValues& values;
+  const std::vector<double>& truth;
+  const std::vector<std::string>& names;
+  const std::vector<std::string>& labels;
+  const std::vector<TaskRun>& runs;
+  const json& problems;
+  bool ok = false, complete = false;
+  int same_count = 0;
+  double min_volume = 0.0, margin = 0.0;
+  fs::path dir;
+};
+
+/// One "sensei demo: ..." progress line on stderr.
+void progress(const std::string& line);
+/// The plan file: the path with a few comment lines after its version line (read_path skips them).
+std::string plan_csv(const TaskRun& t, const engine::Scene& scene, const std::string& s_origin);
+/// Class label -> cost (S x m^3).
+json class_costs(const std::vector<std::string>& labels, const std::vector<double>& costs);
+/// `file` relative to `dir`, with forward slashes.
+std::string relative(const std::string& file, const fs::path& dir);
+/// The values the active run learned (its sensitivities file), and those the plans use.
+LearnedValues learned_values(const json& active, const engine::Scene& scene,
+                             const std::vector<std::string>& names);
+/// The active run's questions, each with its demonstration read back.
+std::vector<TaskRun> task_runs(const json& active, const engine::Scene& scene);
+/// [2/4] A plan of every task under `s_plan`, written to `plans_dir`. The plans are independent:
+/// each has its own seed and iteration cap, so they are the same in any order and on any number of
+/// threads.
+void plan_tasks(std::vector<TaskRun>& runs, const PipelineOptions& o,
+                const planning::PlanningModel& plan_model, const std::vector<double>& s_plan,
+                const engine::Scene& scene, const std::string& s_origin, const fs::path& plans_dir);
+/// [3/4] Demonstration and plan of every task under the ground truth, with a picture of each;
+/// returns how many keep the demonstrated behaviour.
+int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
+                  const engine::DeformationCost& cost, const std::vector<double>& truth,
+                  double min_volume, const fs::path& compare_dir, cv::Size view);
+/// The summary's per-task entries.
+json task_entries(const std::vector<TaskRun>& runs, const engine::Scene& scene,
+                  const std::vector<double>& truth, const std::vector<std::string>& labels);
+/// report.md up to its table of seconds per stage.
+void report_results(std::ostringstream& r, const PipelineOutcome& c);
+/// summary.json (docs/formats.md, "Main job").
+json summary_json(const PipelineOutcome& c, const json& tasks, const json& seconds,
+                  const fs::path& active_dir);
+/// The options run_pipeline checks itself (InputError naming the flag).
+void check_pipeline_options(const PipelineOptions& o);
+/// The active stage's options: the oracle, into `active_dir`.
+ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_dir);
+/// Why the run is not ok (empty when it is): an incomplete ranking, failed learning, tasks
+/// without a plan.
+json pipeline_problems(const json& active, bool complete, int solved, int n);
+/// report.md's table of seconds per stage (and its note); returns them as the summary's
+/// "seconds" (stage -> s, and "total").
+json seconds_table(std::ostringstream& r, const std::vector<std::pair<std::string, double>>& stages,
+                   double total, double s_tasks, double s_expert);
+/// The two lines `sensei demo` prints on stdout: ranking, learned values, plans, behaviour, time.
+void print_outcome(const PipelineOutcome& c, int solved, double total);
+
+}  // namespace sensei::app::pipeline

@@ -1,0 +1,101 @@
+#include "sensei/app/pipeline/main_job.hpp"
+
+#include "sensei/app/pipeline/main_job_stages.hpp"
+#include "sensei/app/option_error.hpp"
+
+namespace sensei::app::pipeline {
+
+
+int run_pipeline(const PipelineOptions& o) {
+  const auto t_start = Clock::now();
+  check_pipeline_options(o);
+  const cv::Size view = as_option("demo", "size", [&] { return parse_frame_size(o.size, "size"); });
+
+  const fs::path dir(o.out);
+  fs::create_directories(dir);
+  // A summary of an earlier run must not outlive a failed one.
+  fs::remove(dir / "summary.json");
+  const fs::path active_dir = dir / "active", plans_dir = dir / "plans",
+                 compare_dir = dir / "compare";
+
+  // [1/4] Active learning: Algorithms 1 and 2 with the oracle, and recovery.
+  progress("[1/4] active learning on " + o.scene + " with the oracle (" +
+           std::to_string(o.plan_iterations) + " RRT* iterations per demonstration, " +
+           std::to_string(o.samples) + " samples each for learning) into " + active_dir.string());
+  const ActiveOptions ao = active_options(o, active_dir);
+  auto t0 = Clock::now();
+  const json active = run_active_learning(ao);
+  const double active_wall = seconds_since(t0);
+  const double s_tasks = active["seconds"].value("tasks", 0.0);
+  const double s_expert = active["seconds"].value("expert", 0.0);
+  const double s_learning = active["seconds"].value("learning", 0.0);
+
+  t0 = Clock::now();
+  const engine::Scene scene =
+      engine::load_scene(as_option("demo", "scene", [&] { return resolve_asset(o.scene, "scenes", ".json", "scene"); }));
+  const std::vector<double> truth = truth_sensitivities(scene);
+  const auto labels = scene.class_labels();
+  std::vector<std::string> names;
+  for (const auto& ob : scene.objects) names.push_back(ob.name);
+
+  const LearnedValues values = learned_values(active, scene, names);
+  const auto& s_plan = values.s_plan;
+
+  std::vector<TaskRun> runs = task_runs(active, scene);
+  const engine::VoxelModel model(scene);
+  const engine::DeformationCost cost(model);
+  // Planned with the true probe unless --plan-margin asks for a thicker one; always evaluated
+  // with the true probe.
+  const MarginPlanningModel margin_model(cost, o.plan_margin, "demo", "plan_margin");
+  const planning::PlanningModel& plan_model = margin_model.planning();
+  const double setup_seconds = active_wall - s_tasks - s_expert - s_learning + seconds_since(t0);
+
+  // [2/4] A plan of every demonstrated task under the learned sensitivities.
+  t0 = Clock::now();
+  plan_tasks(runs, o, plan_model, s_plan, scene, values.s_origin, plans_dir);
+  const double planning_seconds = seconds_since(t0);
+
+  // [3/4] Demonstration and plan under the ground truth, side by side.
+  t0 = Clock::now();
+  const double voxel_volume = scene.voxel_size * scene.voxel_size * scene.voxel_size;
+  const double min_volume = o.min_voxels * voxel_volume;
+  const int n = static_cast<int>(runs.size());
+  const int same_count = compare_tasks(runs, scene, cost, truth, min_volume, compare_dir, view);
+  const double comparison_seconds = seconds_since(t0);
+
+  // [4/4] The report and the summary.
+  t0 = Clock::now();
+  progress("[4/4] writing " + (dir / "report.md").string() + " and " +
+           (dir / "summary.json").string());
+  const bool complete = active["ranking"]["complete"].get<bool>();
+  int solved = 0;
+  for (const auto& t : runs) solved += t.solved ? 1 : 0;
+  const json problems = pipeline_problems(active, complete, solved, n);
+  const bool ok = problems.empty();
+
+  const json tasks = task_entries(runs, scene, truth, labels);
+
+  const PipelineOutcome outcome{
+      o,    scene,    active, values,   truth,      names,      labels,
+      runs, problems, ok,     complete, same_count, min_volume, margin_model.margin(),
+      dir};
+  std::ostringstream r;
+  report_results(r, outcome);
+  const double report_seconds = seconds_since(t0);
+  const double total = seconds_since(t_start);
+  const std::vector<std::pair<std::string, double>> stages = {
+      {"active", s_tasks + s_expert},     {"learning", s_learning},
+      {"setup", setup_seconds},           {"planning", planning_seconds},
+      {"comparison", comparison_seconds}, {"report", report_seconds}};
+  const json seconds = seconds_table(r, stages, total, s_tasks, s_expert);
+  engine::write_file_atomically((dir / "report.md").string(), r.str());
+
+  const json summary = summary_json(outcome, tasks, seconds, active_dir);
+  engine::write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+
+  print_outcome(outcome, solved, total);
+  for (const auto& p : problems) progress("error: " + p.get<std::string>());
+  return ok ? kExitOk : kExitInvalidResult;
+}
+
+}  // namespace sensei::app::pipeline

@@ -1,0 +1,447 @@
+/// \file
+/// \brief The stages of `sensei demo` (see pipeline_stages.hpp).
+
+#include "sensei/app/pipeline/main_job_stages.hpp"
+
+#include "sensei/app/option_error.hpp"
+
+namespace sensei::app::pipeline {
+using capture::read_demonstration;
+
+void progress(const std::string& line) {
+  std::cerr << kPrefix << ": " << line << "\n" << std::flush;
+}
+
+// The plan file: the path with a few comment lines after its version line (read_path skips them).
+std::string plan_csv(const TaskRun& t, const engine::Scene& scene, const std::string& s_origin) {
+  std::string csv = engine::format_path(t.plan.path);
+  std::ostringstream meta;
+  meta << "# plan scene=" << scene.name << " task=" << t.task.name << " demo=" << t.id
+       << " sensitivities=" << s_origin << "\n# plan status=" << planning::to_string(t.plan.status)
+       << " seed=" << t.plan.seed << " iterations=" << t.plan.iterations
+       << " time_s=" << format_number(t.plan.time, "%.9g")
+       << " cost=" << format_number(t.plan.cost, "%.9g") << "\n# plan software=sensei " << kVersion
+       << "\n";
+  csv.insert(csv.find('\n') + 1, meta.str());
+  return csv;
+}
+
+json class_costs(const std::vector<std::string>& labels, const std::vector<double>& costs) {
+  json out = json::object();
+  for (std::size_t k = 0; k < labels.size(); ++k) out[labels[k]] = costs[k];
+  return out;
+}
+
+std::string relative(const std::string& file, const fs::path& dir) {
+  return fs::path(file).lexically_relative(dir).generic_string();
+}
+
+LearnedValues learned_values(const json& active, const engine::Scene& scene,
+                             const std::vector<std::string>& names) {
+  LearnedValues v;
+  const double fill = v.fill = LearnOptions{}.upper;
+  std::vector<std::optional<double>>& learned = v.learned;
+  learned.resize(names.size());
+  std::string& s_origin = v.s_origin;
+  if (active["sensitivities_file"].is_string()) {
+    s_origin = active["sensitivities_file"].get<std::string>();
+    learned = engine::sensitivities_for_scene(engine::read_sensitivities(s_origin), scene);
+  }
+  json& notes = v.notes;
+  std::vector<double>& s_plan = v.s_plan;
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (learned[i]) {
+      s_plan.push_back(*learned[i]);
+    } else {
+      s_plan.push_back(fill);
+      notes.push_back(names[i] +
+                      " has no recovered value (no demonstration or sample deforms it): planned "
+                      "with the learner's upper bound " +
+                      format_number(fill, "%.4g"));
+    }
+  }
+  for (const auto& n : notes) progress("[1/4] note: " + n.get<std::string>());
+  return v;
+}
+
+// The active run's questions, each with its demonstration read back.
+std::vector<TaskRun> task_runs(const json& active, const engine::Scene& scene) {
+  std::vector<TaskRun> runs;
+  for (const auto& q : active["questions"]) {
+    TaskRun t;
+    t.demo_file = q["demo"].get<std::string>();
+    t.task_file = q["task"].get<std::string>();
+    t.id = fs::path(t.demo_file).stem().string();
+    t.a = q["a"].get<std::string>();
+    t.b = q["b"].get<std::string>();
+    t.reason = q["reason"].get<std::string>();
+    t.demo = read_demonstration(t.demo_file);
+    t.task = demonstration_task(t.demo, scene);
+    t.demo_poses = demonstration_poses(t.demo, t.task);
+    runs.push_back(std::move(t));
+  }
+  return runs;
+}
+
+// [2/4] A plan of every task under `s_plan`, written to `plans_dir`. The plans are independent:
+// each has its own seed and iteration cap, so they are the same in any order and on any number of
+// threads.
+void plan_tasks(std::vector<TaskRun>& runs, const PipelineOptions& o,
+                const planning::PlanningModel& plan_model, const std::vector<double>& s_plan,
+                const engine::Scene& scene, const std::string& s_origin,
+                const fs::path& plans_dir) {
+  const int n = static_cast<int>(runs.size());
+  fs::create_directories(plans_dir);
+  std::mutex progress_mutex;
+  int planned = 0;
+  auto plan_one = [&](int k) {
+    TaskRun& t = runs[k];
+    {
+      const std::lock_guard<std::mutex> lock(progress_mutex);
+      progress("[2/4] planning " + t.id + " (task " + t.task.name + ", " + std::to_string(k + 1) +
+               " of " + std::to_string(n) + ", " + std::to_string(o.iterations) +
+               " RRT* iterations)...");
+    }
+    planning::PlanSettings settings;
+    settings.time_limit = o.time;
+    settings.max_iterations = o.iterations;
+    settings.refine_iterations = o.refine;
+    std::uint32_t seed =
+        static_cast<std::uint32_t>(question_seed(o.seed ^ 0x706c616eULL /* "plan" */, k + 1));
+    settings.seed = seed == 0 ? 1 : seed;
+    const auto tp = Clock::now();
+    t.plan = planning::plan(plan_model, t.task, s_plan, settings);
+    t.plan_seconds = seconds_since(tp);
+    t.solved = t.plan.status == planning::PlanStatus::kSolved;
+    if (t.solved) {
+      t.plan_file = (plans_dir / (t.id + ".csv")).string();
+      engine::write_file_atomically(t.plan_file, plan_csv(t, scene, s_origin));
+    }
+    const std::lock_guard<std::mutex> lock(progress_mutex);
+    ++planned;
+    progress("[2/4] " + t.id + ": " + planning::to_string(t.plan.status) + " after " +
+             std::to_string(t.plan.iterations) + " iterations in " +
+             format_number(t.plan_seconds, "%.1f") + " s" +
+             (t.solved ? ", cost " + format_number(t.plan.cost, "%.4g") + " (learned S)" : "") +
+             " [" + std::to_string(planned) + " of " + std::to_string(n) + " done]");
+  };
+  tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+  arena.execute([&] {
+    tbb::parallel_for(
+        0, n, [&](int k) { plan_one(k); }, tbb::simple_partitioner());
+  });
+}
+
+// [3/4] Demonstration and plan of every task under the ground truth, with a picture of each;
+// returns how many keep the demonstrated behaviour.
+int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
+                  const engine::DeformationCost& cost, const std::vector<double>& truth,
+                  double min_volume, const fs::path& compare_dir, cv::Size view) {
+  const int n = static_cast<int>(runs.size());
+  fs::create_directories(compare_dir);
+  int same_count = 0;
+  for (int k = 0; k < n; ++k) {
+    TaskRun& t = runs[k];
+    progress("[3/4] comparing " + t.id + " (" + std::to_string(k + 1) + " of " + std::to_string(n) +
+             ") under the ground truth...");
+    t.demo_eval = evaluate_under_truth(cost, t.demo_poses, truth);
+    t.demo_rank = deformed_class_rank(scene, truth, t.demo_eval, min_volume);
+    if (!t.solved) continue;
+    t.plan_eval = evaluate_under_truth(cost, t.plan.path.poses, truth);
+    t.plan_rank = deformed_class_rank(scene, truth, t.plan_eval, min_volume);
+    t.same = same_behaviour(scene, truth, t.demo_eval, t.plan_eval, min_volume);
+    same_count += t.same ? 1 : 0;
+    t.picture_file = (compare_dir / (t.id + ".png")).string();
+    write_png(t.picture_file, comparison_picture(scene, t.task, t.demo_poses, t.plan.path.poses,
+                                                 t.demo_eval, t.plan_eval, "", view));
+    progress("[3/4] " + t.id + ": demonstration deforms " +
+             class_rank_label(scene, truth, t.demo_rank) + ", plan " +
+             class_rank_label(scene, truth, t.plan_rank) + " -> " +
+             (t.same ? "same behaviour" : "NOT the same behaviour"));
+  }
+  return same_count;
+}
+
+// The summary's per-task entries.
+json task_entries(const std::vector<TaskRun>& runs, const engine::Scene& scene,
+                  const std::vector<double>& truth, const std::vector<std::string>& labels) {
+  json tasks = json::array();
+  for (const auto& t : runs) {
+    tasks.push_back(
+        {{"id", t.id},
+         {"task", t.task.name},
+         {"pair", {t.a, t.b}},
+         {"reason", t.reason},
+         {"demo", t.demo_file},
+         {"demo_reached", t.demo.reached},
+         {"plan", t.solved ? json(t.plan_file) : json(nullptr)},
+         {"plan_status", planning::to_string(t.plan.status)},
+         {"plan_seed", t.plan.seed},
+         {"plan_iterations", t.plan.iterations},
+         {"plan_seconds", t.plan_seconds},
+         {"picture", t.solved ? json(t.picture_file) : json(nullptr)},
+         {"demonstrated", class_costs(labels, t.demo_eval.class_cost)},
+         {"planned", t.solved ? class_costs(labels, t.plan_eval.class_cost) : json(nullptr)},
+         {"demonstrated_total", t.demo_eval.total},
+         {"planned_total", t.solved ? json(t.plan_eval.total) : json(nullptr)},
+         {"error", t.solved ? json(t.demo_eval.total - t.plan_eval.total) : json(nullptr)},
+         {"demonstrated_class", class_rank_label(scene, truth, t.demo_rank)},
+         {"planned_class",
+          t.solved ? json(class_rank_label(scene, truth, t.plan_rank)) : json(nullptr)},
+         {"same_behaviour", t.same}});
+  }
+  return tasks;
+}
+
+// report.md up to its table of seconds per stage.
+void report_results(std::ostringstream& r, const PipelineOutcome& c) {
+  const PipelineOptions& o = c.o;
+  const engine::Scene& scene = c.scene;
+  const json& active = c.active;
+  const std::vector<double>& truth = c.truth;
+  const std::vector<std::string>& names = c.names;
+  const std::vector<std::string>& labels = c.labels;
+  const std::vector<TaskRun>& runs = c.runs;
+  const json& problems = c.problems;
+  const auto& learned = c.values.learned;
+  const auto& s_plan = c.values.s_plan;
+  const json& notes = c.values.notes;
+  const double fill = c.values.fill;
+  const bool ok = c.ok, complete = c.complete;
+  const int n = static_cast<int>(runs.size()), same_count = c.same_count;
+  const double min_volume = c.min_volume;
+  const fs::path& dir = c.dir;
+  r << "# sensei demo: " << scene.name << " with the oracle expert\n\n"
+    << "Seed " << o.seed << "; oracle: RRT* until " << o.plan_plateau
+    << " iterations improve its cost by < 1 % (at most " << o.plan_iterations
+    << " iterations, best of " << o.oracle_restarts << ") per demonstration; learning " << o.samples
+    << " samples per demonstration; plans " << o.iterations
+    << " RRT* iterations per task under the learned sensitivities, planned "
+    << (c.margin > 0 ? "with the probe " + format_number(1000 * c.margin, "%.4g") +
+                           " mm thicker (--plan-margin; evaluated with the true probe). "
+                     : std::string("with the true probe. "))
+    << "Result: **" << (ok ? "ok" : "NOT ok") << "**";
+  for (const auto& p : problems) r << "; " << p.get<std::string>();
+  r << ".\n\n## Sensitivities\n\n"
+    << n << " demonstrations; ranking " << (complete ? "complete" : "**incomplete**")
+    << ", least sensitive first:";
+  for (const auto& level : active["ranking"]["levels"]) {
+    r << " {";
+    for (std::size_t k = 0; k < level.size(); ++k)
+      r << (k ? ", " : "") << level[k].get<std::string>();
+    r << "}";
+  }
+  r << ". Learned values order the objects like the ground truth: "
+    << (active["ordered_like_truth"].is_boolean()
+            ? (active["ordered_like_truth"].get<bool>() ? "yes" : "**no**")
+            : "unknown")
+    << " (sensitivities are identified up to scale, within the learner's bounds "
+    << format_number(LearnOptions{}.lower, "%.4g") << " to " << format_number(fill, "%.4g")
+    << ").\n\n"
+    << "| object | class | ground truth S | learned S | planned with |\n"
+    << "|---|---|---|---|---|\n";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    r << "| " << names[i] << " | " << scene.objects[i].class_label << " | "
+      << format_number(truth[i], "%.4g") << " | "
+      << (learned[i] ? format_number(*learned[i], "%.4g") : std::string("not identified")) << " | "
+      << format_number(s_plan[i], "%.4g") << " |\n";
+  }
+  for (const auto& note : notes) r << "\n- " << note.get<std::string>();
+  r << "\n\nThe preference graph (arrows from the less to the more sensitive object):\n\n"
+    << "![preference graph](active/preference.png)\n\n"
+    << "## Demonstrations and plans\n\n"
+    << "Costs are per class under the ground truth (S x m^3, the voxel deformation cost). "
+    << "Same behaviour: the plan deforms the class the demonstration deforms or a cheaper one "
+    << "(a class counts as deformed when its objects displace more than "
+    << format_number(o.min_voxels, "%.4g") << " voxel volumes, "
+    << format_number(min_volume, "%.4g") << " m^3). " << same_count << " of " << n
+    << " tasks keep the demonstrated behaviour.\n\n| task | pair |";
+  for (const auto& l : labels) r << " demo " << l << " |";
+  for (const auto& l : labels) r << " plan " << l << " |";
+  r << " deformed (demo / plan) | same behaviour | picture |\n|---|---|";
+  for (std::size_t k = 0; k < 2 * labels.size(); ++k) r << "---|";
+  r << "---|---|---|\n";
+  for (const auto& t : runs) {
+    r << "| " << t.id << " | " << t.a << " / " << t.b << " |";
+    for (double c : t.demo_eval.class_cost) r << " " << format_number(c, "%.4g") << " |";
+    for (std::size_t k = 0; k < labels.size(); ++k) {
+      r << " "
+        << (t.solved ? format_number(t.plan_eval.class_cost[k], "%.4g") : std::string("no plan"))
+        << " |";
+    }
+    r << " " << class_rank_label(scene, truth, t.demo_rank) << " / "
+      << (t.solved ? class_rank_label(scene, truth, t.plan_rank) : std::string("-")) << " | "
+      << (t.same ? "yes" : "**no**") << " | "
+      << (t.solved ? "[png](" + relative(t.picture_file, dir) + ")" : std::string("-")) << " |\n";
+  }
+  r << "\nDemonstrations: `active/demos/<task>.demo`; tasks: `active/tasks/<task>.json`; plans: "
+       "`plans/<task>.csv` (sensei-path); the active-learning run: `active/active.json`.\n\n"
+    << "## Seconds per stage\n\n| stage | seconds |\n|---|---|\n";
+}
+
+// summary.json (docs/formats.md, "Main job").
+json summary_json(const PipelineOutcome& c, const json& tasks, const json& seconds,
+                  const fs::path& active_dir) {
+  const PipelineOptions& o = c.o;
+  const engine::Scene& scene = c.scene;
+  const json& active = c.active;
+  const std::vector<double>& truth = c.truth;
+  const std::vector<std::string>& names = c.names;
+  const std::vector<std::string>& labels = c.labels;
+  const auto& learned = c.values.learned;
+  const auto& s_plan = c.values.s_plan;
+  const json& notes = c.values.notes;
+  const int n = static_cast<int>(c.runs.size());
+  const fs::path& dir = c.dir;
+  const json& problems = c.problems;
+  const bool ok = c.ok;
+  const int same_count = c.same_count;
+  const double min_volume = c.min_volume;
+  json sensitivities = json::object(), planning_s = json::object(), truth_json = json::object(),
+       object_class = json::object();
+  json unidentified = json::array();
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    if (learned[i]) {
+      sensitivities[names[i]] = *learned[i];
+    } else {
+      unidentified.push_back(names[i]);
+    }
+    planning_s[names[i]] = s_plan[i];
+    truth_json[names[i]] = truth[i];
+    object_class[names[i]] = scene.objects[i].class_label;
+  }
+  return {{"format", "sensei-demo-summary"},
+          {"version", 1},
+          {"scene", scene.name},
+          {"expert", "oracle"},
+          {"seed", o.seed},
+          {"ok", ok},
+          {"problems", problems},
+          {"sensitivities", sensitivities},
+          {"unidentified", unidentified},
+          {"planning_sensitivities", planning_s},
+          {"truth", truth_json},
+          {"object_class", object_class},
+          {"class_labels", labels},
+          {"ordered_like_truth", active["ordered_like_truth"]},
+          {"ranking", active["ranking"]},
+          {"learning_error", active["learning_error"]},
+          {"notes", notes},
+          {"demonstrations", n},
+          {"reused_demonstrations", active["reused"]},
+          {"same_behaviour_count", same_count},
+          {"min_volume_m3", min_volume},
+          {"tasks", tasks},
+          {"seconds", seconds},
+          {"settings",
+           {{"plan_iterations", o.plan_iterations},
+            {"plan_plateau", o.plan_plateau},
+            {"oracle_restarts", o.oracle_restarts},
+            {"refine", o.refine},
+            {"plan_rounds", o.plan_rounds},
+            {"scene", o.scene},
+            {"plan_time", o.plan_time},
+            {"samples", o.samples},
+            {"iterations", o.iterations},
+            {"plan_margin_m", c.margin},
+            {"time", o.time},
+            {"min_voxels", o.min_voxels},
+            {"threads", o.threads}}},
+          {"active", (active_dir / "active.json").string()},
+          {"report", (dir / "report.md").string()},
+          {"preference_graph", active["graph"]["png"]},
+          {"software_version", kVersion},
+          {"units", {{"cost", "S x m^3"}, {"seconds", "s (wall)"}}}};
+}
+
+// The options run_pipeline checks itself (InputError naming the flag).
+void check_pipeline_options(const PipelineOptions& o) {
+  if (o.out.empty()) throw OptionError("demo", "out", "expected a folder");
+  if (o.samples < 1) throw OptionError("demo", "samples", "expected at least 1");
+  if (o.plan_iterations < 1) throw OptionError("demo", "plan_iterations", "expected at least 1");
+  if (o.iterations < 1) throw OptionError("demo", "iterations", "expected at least 1");
+  if (!(o.plan_time > 0)) throw OptionError("demo", "plan_time", "expected seconds > 0");
+  if (!(o.time > 0)) throw OptionError("demo", "time", "expected seconds > 0");
+  if (o.threads < 0) throw OptionError("demo", "threads", "expected a number >= 0");
+  if (!std::isfinite(o.plan_margin))
+    throw OptionError("demo", "plan_margin", "expected a number of metres");
+  if (!(o.min_voxels >= 0)) throw OptionError("demo", "min_voxels", "expected a number >= 0");
+}
+
+// The active stage's options: the oracle, into `active_dir`.
+ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_dir) {
+  ActiveOptions ao;
+  ao.scene = o.scene;
+  ao.expert = "oracle";
+  ao.out = active_dir.string();
+  ao.seed = o.seed;
+  ao.samples = o.samples;
+  ao.plan_time = o.plan_time;
+  ao.plan_iterations = o.plan_iterations;
+  ao.plan_plateau = o.plan_plateau;
+  ao.oracle_restarts = o.oracle_restarts;
+  ao.refine = o.refine;
+  ao.plan_rounds = o.plan_rounds;
+  ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";
+  return ao;
+}
+
+// Why the run is not ok (empty when it is): an incomplete ranking, failed learning, tasks
+// without a plan.
+json pipeline_problems(const json& active, bool complete, int solved, int n) {
+  const bool learning_ok = active["learning_error"].is_null();
+  json problems = json::array();
+  if (!complete)
+    problems.push_back(
+        "the ranking is incomplete: the demonstrations do not order "
+        "every object (see active/active.json, \"ranking\")");
+  if (!learning_ok) {
+    problems.push_back("learning failed: " + active["learning_error"].get<std::string>());
+  }
+  if (solved < n) {
+    problems.push_back(std::to_string(n - solved) + " of " + std::to_string(n) +
+                       " tasks have no plan (raise --iterations or --time)");
+  }
+  return problems;
+}
+
+json seconds_table(std::ostringstream& r, const std::vector<std::pair<std::string, double>>& stages,
+                   double total, double s_tasks, double s_expert) {
+  json seconds = json::object();
+  for (const auto& [stage, s] : stages) {
+    seconds[stage] = s;
+    r << "| " << stage << " | " << format_number(s, "%.1f") << " |\n";
+  }
+  seconds["total"] = total;
+  r << "| total | " << format_number(total, "%.1f") << " |\n\n"
+    << "active: task generation and the oracle's demonstrations (" << format_number(s_tasks, "%.1f")
+    << " s and " << format_number(s_expert, "%.1f")
+    << " s); setup: voxel models and the preference graph. A re-run into the same folder reuses "
+       "the demonstrations in active/demos/ of the same tasks (so its active stage takes "
+       "seconds). Written by sensei "
+    << kVersion << ".\n";
+  return seconds;
+}
+
+void print_outcome(const PipelineOutcome& c, int solved, double total) {
+  const engine::Scene& scene = c.scene;
+  const std::vector<std::string>& names = c.names;
+  const auto& learned = c.values.learned;
+  const int n = static_cast<int>(c.runs.size()), same_count = c.same_count;
+  const bool complete = c.complete;
+  const fs::path& dir = c.dir;
+  std::ostringstream s;
+  s << "sensei demo on " << scene.name << ": " << n << " demonstrations, ranking "
+    << (complete ? "complete" : "incomplete") << "; learned:";
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    s << " " << names[i] << "="
+      << (learned[i] ? format_number(*learned[i], "%.4g") : std::string("?"));
+  }
+  s << "\n"
+    << solved << " of " << n << " tasks planned, " << same_count << " of " << n
+    << " with the demonstrated behaviour; " << format_number(total, "%.0f") << " s\nreport "
+    << (dir / "report.md").string() << ", summary " << (dir / "summary.json").string() << "\n";
+  std::cout << s.str();
+}
+
+}  // namespace sensei::app::pipeline

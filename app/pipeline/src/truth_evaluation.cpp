@@ -1,0 +1,117 @@
+#include "sensei/app/pipeline/truth_evaluation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/sensitivities.hpp"
+
+namespace sensei::app::pipeline {
+using nlohmann::json;
+
+std::vector<double> truth_sensitivities(const engine::Scene& scene) {
+  const auto values = engine::ground_truth_sensitivities(scene);
+  std::vector<double> out;
+  for (std::size_t i = 0; i < values.size(); ++i) {
+    if (!values[i]) {
+      throw engine::InputError(scene.source_file,
+                               "objects." + scene.objects[i].name + ".sensitivity",
+                               "no ground-truth sensitivity; costs under the ground truth need one "
+                               "per object");
+    }
+    out.push_back(*values[i]);
+  }
+  return out;
+}
+
+TruthEvaluation evaluate_under_truth(const engine::DeformationCost& cost,
+                                     const std::vector<engine::Pose>& poses,
+                                     const std::vector<double>& truth) {
+  const engine::Scene& scene = cost.model().scene();
+  const engine::CostEvaluation e = cost.path(poses);
+  TruthEvaluation out;
+  out.valid = e.valid;
+  out.volumes = e.features;
+  const auto labels = scene.class_labels();
+  out.class_cost.assign(labels.size(), 0.0);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const double c = truth[i] * e.features[i];
+    out.object_cost.push_back(c);
+    out.total += c;
+    const auto at = std::find(labels.begin(), labels.end(), scene.objects[i].class_label);
+    out.class_cost[static_cast<std::size_t>(at - labels.begin())] += c;
+  }
+  return out;
+}
+
+std::vector<int> class_ranks(const engine::Scene& scene, const std::vector<double>& truth) {
+  const auto labels = scene.class_labels();
+  std::vector<double> top(labels.size(), -std::numeric_limits<double>::infinity());
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const auto k = static_cast<std::size_t>(
+        std::find(labels.begin(), labels.end(), scene.objects[i].class_label) - labels.begin());
+    top[k] = std::max(top[k], truth[i]);
+  }
+  std::vector<int> rank(labels.size(), 1);
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    for (std::size_t j = 0; j < labels.size(); ++j) rank[k] += top[j] < top[k] ? 1 : 0;
+  }
+  return rank;
+}
+
+int deformed_class_rank(const engine::Scene& scene, const std::vector<double>& truth,
+                        const TruthEvaluation& e, double min_volume) {
+  const auto labels = scene.class_labels();
+  const std::vector<int> rank = class_ranks(scene, truth);
+  std::vector<double> volume(labels.size(), 0.0);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const auto k = static_cast<std::size_t>(
+        std::find(labels.begin(), labels.end(), scene.objects[i].class_label) - labels.begin());
+    volume[k] += e.volumes[i];
+  }
+  int deepest = 0;
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    if (volume[k] > min_volume) deepest = std::max(deepest, rank[k]);
+  }
+  return deepest;
+}
+
+std::string class_rank_label(const engine::Scene& scene, const std::vector<double>& truth,
+                             int rank) {
+  if (rank == 0) return "none";
+  const auto labels = scene.class_labels();
+  const std::vector<int> ranks = class_ranks(scene, truth);
+  std::string out;
+  for (std::size_t k = 0; k < labels.size(); ++k) {
+    if (ranks[k] == rank) out += (out.empty() ? "" : "/") + labels[k];
+  }
+  return out;
+}
+
+bool same_behaviour(const engine::Scene& scene, const std::vector<double>& truth,
+                    const TruthEvaluation& demo, const TruthEvaluation& plan, double min_volume) {
+  return deformed_class_rank(scene, truth, plan, min_volume) <=
+         deformed_class_rank(scene, truth, demo, min_volume);
+}
+
+std::vector<engine::Pose> demonstration_poses(const Demonstration& demo,
+                                              const engine::DemonstrationTask& task) {
+  std::vector<engine::Pose> poses = {task.start};
+  for (const auto& s : demo.steps) poses.push_back(s.pose);
+  return poses;
+}
+
+engine::DemonstrationTask demonstration_task(const Demonstration& demo,
+                                             const engine::Scene& scene) {
+  json document;
+  try {
+    document = json::parse(demo.task_json);
+  } catch (const json::exception& e) {
+    throw engine::InputError(demo.file, "task", std::string("not JSON: ") + e.what());
+  }
+  return engine::task_from_json(document, demo.file + ": task", scene);
+}
+
+}  // namespace sensei::app::pipeline
