@@ -14,12 +14,12 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "sensei/app/assets.hpp"
 #include "cli.hpp"
 #include "flag_checks.hpp"
+#include "sensei/app/assets.hpp"
+#include "sensei/app/number_format.hpp"
 #include "sensei/app/pipeline/planning_values.hpp"
 #include "sensei/app/render_options.hpp"
-#include "sensei/app/number_format.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"

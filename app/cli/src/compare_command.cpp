@@ -9,8 +9,8 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "sensei/app/assets.hpp"
 #include "cli.hpp"
+#include "sensei/app/assets.hpp"
 #include "sensei/app/pipeline/comparison_views.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"

@@ -10,8 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "sensei/app/assets.hpp"
 #include "cli.hpp"
+#include "sensei/app/assets.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"

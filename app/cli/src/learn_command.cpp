@@ -10,8 +10,8 @@
 
 namespace sensei::app::cli {
 using nlohmann::json;
-using pipeline::LearnOptions;
 using pipeline::learn_sensitivities;
+using pipeline::LearnOptions;
 
 void add_learn_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<LearnOptions>();

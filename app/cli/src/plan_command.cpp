@@ -7,11 +7,12 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "sensei/app/assets.hpp"
 #include "cli.hpp"
 #include "flag_checks.hpp"
-#include "sensei/app/render_options.hpp"
+#include "sensei/app/assets.hpp"
 #include "sensei/app/number_format.hpp"
+#include "sensei/app/pipeline/planning_values.hpp"
+#include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
@@ -20,7 +21,6 @@
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/engine/task.hpp"
-#include "sensei/app/pipeline/planning_values.hpp"
 #include "sensei/planning/planner.hpp"
 
 namespace sensei::app::cli {

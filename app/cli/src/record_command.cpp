@@ -4,13 +4,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "sensei/app/assets.hpp"
 #include "cli.hpp"
-#include "sensei/app/render_options.hpp"
+#include "sensei/app/assets.hpp"
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/live/live_devices.hpp"
 #include "sensei/app/live/live_view.hpp"
+#include "sensei/app/render_options.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/task.hpp"

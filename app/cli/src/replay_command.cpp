@@ -4,13 +4,13 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
-#include "sensei/app/assets.hpp"
 #include "cli.hpp"
-#include "sensei/app/render_options.hpp"
+#include "sensei/app/assets.hpp"
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/live/live_devices.hpp"
 #include "sensei/app/live/live_view.hpp"
+#include "sensei/app/render_options.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/task.hpp"
@@ -112,6 +112,5 @@ void add_replay_command(CLI::App& parent, int& exit_code) {
                      "Frame size WxH for --view and --video (default 960x720)");
   replay->callback([replay_options, &exit_code] { exit_code = run_replay(*replay_options); });
 }
-
 
 }  // namespace sensei::app::cli

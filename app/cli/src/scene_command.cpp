@@ -6,10 +6,10 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "sensei/app/assets.hpp"
 #include "cli.hpp"
-#include "sensei/app/render_options.hpp"
+#include "sensei/app/assets.hpp"
 #include "sensei/app/number_format.hpp"
+#include "sensei/app/render_options.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"

@@ -8,8 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
-#include "sensei/app/assets.hpp"
 #include "cli.hpp"
+#include "sensei/app/assets.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/feature_extractor.hpp"

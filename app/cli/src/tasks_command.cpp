@@ -8,9 +8,9 @@
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
-#include "sensei/app/assets.hpp"
 #include "cli.hpp"
 #include "flag_checks.hpp"
+#include "sensei/app/assets.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"

@@ -156,10 +156,9 @@ json fresh_trial(const ExperimentOptions& o, const engine::Scene& scene,
 
 int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
   const auto t_start = std::chrono::steady_clock::now();
-  const std::string scene_file =
-      as_option("experiment", "scene", [&] {
-        return resolve_asset(o.scene.empty() ? "cube6" : o.scene, "scenes", ".json", "scene");
-      });
+  const std::string scene_file = as_option("experiment", "scene", [&] {
+    return resolve_asset(o.scene.empty() ? "cube6" : o.scene, "scenes", ".json", "scene");
+  });
   const engine::Scene scene = engine::load_scene(scene_file);
   const std::vector<double> truth = truth_sensitivities(scene);
   const unsigned iterations = o.iterations > 0 ? o.iterations : 600;

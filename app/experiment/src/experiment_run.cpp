@@ -228,9 +228,9 @@ int run_experiment(const ExperimentOptions& o) {
       !o.scene.empty() ? o.scene : (o.name == "planar" ? "planar5" : "cube6");
   const auto t_start = std::chrono::steady_clock::now();
 
-  const engine::Scene scene =
-      engine::load_scene(as_option("experiment", "scene",
-                [&] { return resolve_asset(scene_name, "scenes", ".json", "scene"); }));
+  const engine::Scene scene = engine::load_scene(as_option("experiment", "scene", [&] {
+    return resolve_asset(scene_name, "scenes", ".json", "scene");
+  }));
   // The seed's learning bounds: [0.1, 1000] from 500 for the 5DoF probe (Sec. 5.1), [1, 200]
   // from 100 for the planar one (Sec. 5.3).
   const bool cube = scene.probe_kind() == engine::ProbeKind::kFiveDof;

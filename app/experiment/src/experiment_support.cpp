@@ -221,8 +221,8 @@ DemonstrationSet active_demonstrations(const fs::path& active_dir, const json& d
   for (const auto& name : select) {
     if (!matched.count(name)) {
       throw OptionError("experiment", "tasks",
-                       "no task \"" + name + "\" in the active run " + active_dir.string() +
-                           " (names: NN-A-B stems or task names)");
+                        "no task \"" + name + "\" in the active run " + active_dir.string() +
+                            " (names: NN-A-B stems or task names)");
     }
   }
   return set;

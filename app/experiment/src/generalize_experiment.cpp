@@ -209,9 +209,8 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
                "% of the demonstration's tip path");
       blocked_model = std::make_unique<engine::VoxelModel>(*blocked);
       blocked_cost = std::make_unique<engine::DeformationCost>(*blocked_model);
-      blocked_margin =
-          std::make_unique<MarginPlanningModel>(*blocked_cost, o.plan_margin, "experiment",
-                                                "plan_margin");
+      blocked_margin = std::make_unique<MarginPlanningModel>(*blocked_cost, o.plan_margin,
+                                                             "experiment", "plan_margin");
       const bool start_free = blocked_cost->configuration(task.start).valid;
       const bool demo_valid = evaluate_under_truth(*blocked_cost, set.poses[k], truth).valid;
       oinfo = {{"available", start_free && !demo_valid},

@@ -15,13 +15,13 @@
 #include <tuple>
 
 #include "sensei/app/assets.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
+#include "sensei/app/live/input_config.hpp"
+#include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/experts.hpp"
 #include "sensei/app/pipeline/learning_run.hpp"
 #include "sensei/app/render_options.hpp"
-#include "sensei/app/capture/recording.hpp"
-#include "sensei/app/live/input_config.hpp"
-#include "sensei/app/option_error.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/app/wall_clock.hpp"
 #include "sensei/engine/deformation_cost.hpp"
@@ -107,7 +107,8 @@ namespace {
 // The options run_active_learning checks itself (InputError naming the flag).
 void check_active_options(const ActiveOptions& o) {
   if (o.expert != "oracle" && o.expert != "interactive") {
-    throw OptionError("active", "expert", "expected oracle or interactive, got \"" + o.expert + "\"");
+    throw OptionError("active", "expert",
+                      "expected oracle or interactive, got \"" + o.expert + "\"");
   }
   if (o.features != "voxel" && o.features != "sim") {
     throw OptionError("active", "features", "expected voxel or sim, got \"" + o.features + "\"");

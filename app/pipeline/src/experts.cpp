@@ -43,9 +43,9 @@ void require_display(const std::string& run, const std::string& option, const st
   }
   throw OptionError(run, option,
                     what +
-                       " needs a display for the live window, and DISPLAY and WAYLAND_DISPLAY are "
-                       "unset; start one (e.g. 'Xvfb :99 &' and DISPLAY=:99) or use --expert "
-                       "oracle to run headless");
+                        " needs a display for the live window, and DISPLAY and WAYLAND_DISPLAY are "
+                        "unset; start one (e.g. 'Xvfb :99 &' and DISPLAY=:99) or use --expert "
+                        "oracle to run headless");
 }
 
 namespace {
@@ -145,7 +145,9 @@ MarginPlanningModel::MarginPlanningModel(const engine::DeformationCost& cost, do
 }
 
 OracleExpert::OracleExpert(const engine::DeformationCost& cost, OracleSettings settings)
-    : cost_(cost), settings_(settings), planning_(cost, settings.margin, "active", "oracle_margin") {
+    : cost_(cost),
+      settings_(settings),
+      planning_(cost, settings.margin, "active", "oracle_margin") {
   const engine::Scene& scene = cost.model().scene();
   const auto truth = engine::ground_truth_sensitivities(scene);
   for (std::size_t i = 0; i < truth.size(); ++i) {

@@ -10,8 +10,8 @@
 #include <optional>
 
 #include "sensei/app/assets.hpp"
-#include "sensei/app/exit_code.hpp"
 #include "sensei/app/capture/recording.hpp"
+#include "sensei/app/exit_code.hpp"
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -63,8 +63,7 @@ void check_options(const LearnOptions& o) {
     throw OptionError("learn", option, problem);
   };
   if (o.samples < 1) bad("samples", "expected at least 1, got " + std::to_string(o.samples));
-  if (o.waypoints < 3)
-    bad("waypoints", "expected at least 3, got " + std::to_string(o.waypoints));
+  if (o.waypoints < 3) bad("waypoints", "expected at least 3, got " + std::to_string(o.waypoints));
   if (o.rounds < 0) bad("rounds", "expected 0 or more, got " + std::to_string(o.rounds));
   if (o.threads < 0) bad("threads", "expected 0 (all cores) or more");
   if (o.form != "ratio" && o.form != "loglik") {
@@ -369,8 +368,8 @@ json learn_sensitivities(const LearnOptions& options) {
   const auto dofs = learning::SamplerSettings::dof_names(scene.probe_kind());
   if (!options.noise.empty() && options.noise.size() != dofs.size()) {
     throw OptionError("learn", "noise",
-                     "expected " + std::to_string(dofs.size()) + " numbers for this probe, got " +
-                         std::to_string(options.noise.size()));
+                      "expected " + std::to_string(dofs.size()) + " numbers for this probe, got " +
+                          std::to_string(options.noise.size()));
   }
   // Samples and features.
   const engine::VoxelModel model(scene);

@@ -1,10 +1,9 @@
 #include "sensei/app/pipeline/main_job.hpp"
 
-#include "sensei/app/pipeline/main_job_stages.hpp"
 #include "sensei/app/option_error.hpp"
+#include "sensei/app/pipeline/main_job_stages.hpp"
 
 namespace sensei::app::pipeline {
-
 
 int run_pipeline(const PipelineOptions& o) {
   const auto t_start = Clock::now();
@@ -31,8 +30,8 @@ int run_pipeline(const PipelineOptions& o) {
   const double s_learning = active["seconds"].value("learning", 0.0);
 
   t0 = Clock::now();
-  const engine::Scene scene =
-      engine::load_scene(as_option("demo", "scene", [&] { return resolve_asset(o.scene, "scenes", ".json", "scene"); }));
+  const engine::Scene scene = engine::load_scene(as_option(
+      "demo", "scene", [&] { return resolve_asset(o.scene, "scenes", ".json", "scene"); }));
   const std::vector<double> truth = truth_sensitivities(scene);
   const auto labels = scene.class_labels();
   std::vector<std::string> names;

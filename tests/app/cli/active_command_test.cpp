@@ -10,10 +10,10 @@
 #include <nlohmann/json.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "run_sensei.hpp"
+#include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/experts.hpp"
-#include "sensei/app/capture/input_device.hpp"
-#include "run_sensei.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
 namespace {

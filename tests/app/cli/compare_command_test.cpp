@@ -3,8 +3,8 @@
 
 #include <vector>
 
-#include "sensei/app/pipeline/truth_evaluation.hpp"
 #include "run_sensei.hpp"
+#include "sensei/app/pipeline/truth_evaluation.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
 namespace {

@@ -87,7 +87,8 @@ TEST(OracleExpert, RefusesBadSettingsNamingThem) {
 
 TEST(OptionError, AsOptionNamesTheOptionOfAHelperError) {
   try {
-    as_option("demo", "size", []() -> int { throw engine::InputError("size", "", "expected WxH"); });
+    as_option("demo", "size",
+              []() -> int { throw engine::InputError("size", "", "expected WxH"); });
     FAIL();
   } catch (const OptionError& e) {
     EXPECT_EQ(e.option(), "size");

@@ -22,17 +22,17 @@
 #include <sstream>
 #include <tuple>
 
-#include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/assets.hpp"
+#include "sensei/app/capture/input_device.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
+#include "sensei/app/number_format.hpp"
+#include "sensei/app/option_error.hpp"
+#include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/comparison_views.hpp"
 #include "sensei/app/pipeline/experts.hpp"
 #include "sensei/app/pipeline/learning_run.hpp"
 #include "sensei/app/render_options.hpp"
-#include "sensei/app/capture/input_device.hpp"
-#include "sensei/app/capture/recording.hpp"
-#include "sensei/app/number_format.hpp"
-#include "sensei/app/option_error.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/json_reader.hpp"

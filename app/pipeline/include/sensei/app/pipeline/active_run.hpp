@@ -58,5 +58,4 @@ std::optional<bool> ordered_like_truth(const engine::Scene& scene,
 /// Throws InputError for bad options, scenes or an expert that cannot demonstrate a task.
 nlohmann::json run_active_learning(const ActiveOptions& options);
 
-
 }  // namespace sensei::app::pipeline

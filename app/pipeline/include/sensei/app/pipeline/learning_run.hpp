@@ -42,5 +42,4 @@ struct LearnOptions {
 /// demonstrations or option values.
 nlohmann::json learn_sensitivities(const LearnOptions& options);
 
-
 }  // namespace sensei::app::pipeline

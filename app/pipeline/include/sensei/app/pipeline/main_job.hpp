@@ -41,5 +41,4 @@ struct PipelineOptions {
 /// for bad option values.
 int run_pipeline(const PipelineOptions& options);
 
-
 }  // namespace sensei::app::pipeline

@@ -19,16 +19,16 @@
 #include <optional>
 #include <sstream>
 
-#include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/assets.hpp"
+#include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
+#include "sensei/app/number_format.hpp"
+#include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/comparison_views.hpp"
-#include "sensei/app/pipeline/main_job.hpp"
 #include "sensei/app/pipeline/experts.hpp"
 #include "sensei/app/pipeline/learning_run.hpp"
+#include "sensei/app/pipeline/main_job.hpp"
 #include "sensei/app/render_options.hpp"
-#include "sensei/app/capture/recording.hpp"
-#include "sensei/app/number_format.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/app/wall_clock.hpp"
 #include "sensei/engine/deformation_cost.hpp"
