@@ -12,7 +12,8 @@ namespace sensei::app {
 std::filesystem::path assets_dir();
 
 /// `argument` when it names an existing file; else the bundled `assets/<folder>/<argument><ext>`
-/// when that exists; else throws InputError naming the argument, the flag and the bundled names.
+/// when that exists; else throws InputError(argument, flag, ...) listing the bundled names, `flag`
+/// being the flag or option the argument came from.
 std::string resolve_asset(const std::string& argument, const std::string& folder,
                           const std::string& extension, const std::string& flag);
 

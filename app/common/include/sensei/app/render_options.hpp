@@ -1,13 +1,14 @@
 #pragma once
 /// \file
-/// \brief Command-line helpers for pictures and videos.
+/// \brief Frame sizes and PNG files for pictures and videos.
 
 #include <opencv2/core.hpp>
 #include <string>
 
 namespace sensei::app {
 
-/// Parses "WxH" (each 16..4096); throws InputError naming `flag` otherwise.
+/// Parses "WxH" (each 16..4096); throws InputError(flag, "", ...) otherwise, `flag` being the flag
+/// or option the text came from.
 cv::Size parse_frame_size(const std::string& text, const std::string& flag);
 
 /// Writes `image` as PNG through a temporary file and a rename (never half-written). Throws

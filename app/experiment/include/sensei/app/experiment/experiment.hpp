@@ -1,6 +1,7 @@
 #pragma once
 /// \file
-/// \brief Internals of `sensei experiment`, shared by its source files (not a public API): the
+/// \brief The seed's experiments behind `sensei experiment`: run_experiment and
+/// merge_directories, and what their source files share (tested in tests/app/experiment): the
 /// options, shards and trial seeds, the demonstration sets, the tables and plots built from a
 /// run's header and rows (the same code for a run and for a merge of shards), the output writer,
 /// and the runs of the generalize and active experiments. Formats: docs/formats.md, "Experiment

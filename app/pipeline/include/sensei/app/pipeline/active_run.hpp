@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief `sensei active`: active learning (seed Sec. 4.2): Algorithm 1 asks for the
+/// \brief The active-learning run behind `sensei active` (seed Sec. 4.2): Algorithm 1 asks for the
 /// demonstrations that rank the scene's objects, Algorithm 2 generates each task, an expert
 /// (oracle or a person) demonstrates it, and the sensitivities are learned from all of them
 /// (`docs/formats.md`, "Active learning run").

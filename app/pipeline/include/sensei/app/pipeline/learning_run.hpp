@@ -1,7 +1,8 @@
 #pragma once
 /// \file
-/// \brief `sensei learn`: recover object sensitivities from recorded demonstrations (seed Sec. 4.1,
-/// 4.3, 5.1) and write them as a sensitivities file (`docs/formats.md`, "Sensitivities").
+/// \brief The learning run behind `sensei learn`: recover object sensitivities from recorded
+/// demonstrations (seed Sec. 4.1, 4.3, 5.1) as the document of a sensitivities file
+/// (`docs/formats.md`, "Sensitivities"). Bad options raise OptionError naming the option.
 
 #include <string>
 #include <vector>

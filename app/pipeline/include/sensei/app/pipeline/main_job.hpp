@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief `sensei demo`: the main job in one command: on a scene (cube6 by default) with the oracle
+/// \brief The main job behind `sensei demo`: on a scene (cube6 by default) with the oracle
 /// expert, active learning and recovery (`run_active_learning`), an RRT* plan of every demonstrated
 /// task under the learned sensitivities, the comparison of demonstration and plan under the ground
 /// truth, and a report (`DIR/report.md`) with its summary (`DIR/summary.json`, docs/formats.md,

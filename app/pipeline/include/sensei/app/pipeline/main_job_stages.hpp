@@ -1,6 +1,6 @@
 #pragma once
 /// \file
-/// \brief The stages of `sensei demo` (the main job), used by demo_command.cpp: the learned
+/// \brief The stages of the main job (`sensei demo`), used by run_pipeline (main_job.cpp): the learned
 /// values, the tasks of the active run, their plans, the comparison of demonstration and plan under
 /// the ground truth, and the report and summary written from them (docs/formats.md, "Main job").
 
