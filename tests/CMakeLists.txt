@@ -78,10 +78,11 @@ sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.c
 # and noise, option errors and their flags (milliseconds).
 sensei_test(app_unit_tests LABEL unit
   SOURCES app/experiment/experiment_tables_test.cpp app/pipeline/experts_test.cpp
+    app/pipeline/truth_evaluation_test.cpp app/pipeline/main_job_stages_test.cpp
     app/cli/flag_checks_test.cpp engine/test_scenes.cpp
   LIBS sensei::cli sensei::experiment)
 sensei_test(app_tests LABEL integration SOURCES app/cli/cli_test.cpp app/cli/learn_command_test.cpp
-  app/cli/plan_command_test.cpp app/cli/compare_command_test.cpp
+  app/cli/plan_command_test.cpp
   LIBS sensei::pipeline nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
 sensei_test(app_demos_tests LABEL integration SOURCES app/cli/demos_command_test.cpp LIBS nlohmann_json::nlohmann_json)

@@ -3,7 +3,7 @@
 
 #include <vector>
 
-#include "run_sensei.hpp"
+#include "../../engine/test_scenes.hpp"
 #include "sensei/app/pipeline/truth_evaluation.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
@@ -13,7 +13,7 @@ using sensei::app::pipeline::TruthEvaluation;
 
 const sensei::engine::Scene& cube6() {
   static const sensei::engine::Scene scene =
-      sensei::engine::load_scene(sensei::testing::asset_path("scenes/cube6.json"));
+      sensei::engine::load_scene(sensei::engine::testing::bundled("scenes/cube6.json"));
   return scene;
 }
 

@@ -1,0 +1,113 @@
+// The main job's stages on hand-built inputs (in-process, milliseconds): its option checks, the
+// active stage's options, the problems that make a run fail, the seconds table and the values
+// the plans use.
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <sstream>
+
+#include "../../engine/test_scenes.hpp"
+#include "sensei/app/option_error.hpp"
+#include "sensei/app/pipeline/main_job_stages.hpp"
+
+namespace sensei::app::pipeline {
+namespace {
+
+// The option a check refuses, or "" when it passes.
+std::string refused_option(const PipelineOptions& o) {
+  try {
+    check_pipeline_options(o);
+  } catch (const OptionError& e) {
+    return e.option();
+  }
+  return "";
+}
+
+TEST(MainJobStages, OptionChecksNameTheOption) {
+  EXPECT_EQ(refused_option(PipelineOptions{}), "");
+  PipelineOptions o;
+  o.samples = 0;
+  EXPECT_EQ(refused_option(o), "samples");
+  o = PipelineOptions{};
+  o.plan_margin = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(refused_option(o), "plan_margin");
+  o = PipelineOptions{};
+  o.out.clear();
+  EXPECT_EQ(refused_option(o), "out");
+  o = PipelineOptions{};
+  o.min_voxels = -1;
+  EXPECT_EQ(refused_option(o), "min_voxels");
+}
+
+TEST(MainJobStages, TheActiveStageRunsTheOracleWithTheJobsBudgets) {
+  PipelineOptions o;
+  o.scene = "my-scene.json";
+  o.seed = 9;
+  o.samples = 7;
+  o.plan_time = 12.5;
+  o.plan_iterations = 321;
+  o.oracle_restarts = 2;
+  o.refine = 40;
+  const ActiveOptions a = active_options(o, "run/active");
+  EXPECT_EQ(a.scene, "my-scene.json");
+  EXPECT_EQ(a.expert, "oracle");
+  EXPECT_EQ(a.out, "run/active");
+  EXPECT_EQ(a.seed, 9u);
+  EXPECT_EQ(a.samples, 7);
+  EXPECT_EQ(a.plan_time, 12.5);
+  EXPECT_EQ(a.plan_iterations, 321u);
+  EXPECT_EQ(a.oracle_restarts, 2);
+  EXPECT_EQ(a.refine, 40u);
+  EXPECT_EQ(a.progress_prefix, "sensei demo: [1/4] active");
+}
+
+TEST(MainJobStages, ProblemsSayWhyARunIsNotOk) {
+  json active = {{"learning_error", nullptr}};
+  EXPECT_TRUE(pipeline_problems(active, true, 5, 5).empty());
+  active["learning_error"] = "NLopt failed";
+  const json problems = pipeline_problems(active, false, 3, 5);
+  ASSERT_EQ(problems.size(), 3u);
+  EXPECT_NE(problems[0].get<std::string>().find("ranking is incomplete"), std::string::npos);
+  EXPECT_EQ(problems[1], "learning failed: NLopt failed");
+  EXPECT_EQ(problems[2].get<std::string>().rfind("2 of 5 tasks have no plan", 0), 0u);
+}
+
+TEST(MainJobStages, SecondsTableAndSummaryAgree) {
+  std::ostringstream r;
+  const json seconds = seconds_table(r, {{"active", 12.34}, {"planning", 5.0}}, 17.5, 3.0, 9.0);
+  EXPECT_EQ(seconds["active"], 12.34);
+  EXPECT_EQ(seconds["planning"], 5.0);
+  EXPECT_EQ(seconds["total"], 17.5);
+  const std::string text = r.str();
+  EXPECT_NE(text.find("| active | 12.3 |"), std::string::npos);
+  EXPECT_NE(text.find("| planning | 5.0 |"), std::string::npos);
+  EXPECT_NE(text.find("| total | 17.5 |"), std::string::npos);
+  EXPECT_EQ(class_costs({"L", "H"}, {1.5, 20.0}), (json{{"L", 1.5}, {"H", 20.0}}));
+  EXPECT_EQ(relative("/a/b/c/d.png", "/a/b"), "c/d.png");
+}
+
+TEST(MainJobStages, ObjectsWithoutALearnedValueArePlannedWithTheUpperBound) {
+  nlohmann::json s = engine::testing::minimal_scene_json();
+  s["objects"] = {engine::testing::box_object("A", {-0.3, 0, 0}, {0.2, 0.2, 0.2}, 1.0),
+                  engine::testing::box_object("B", {0.3, 0, 0}, {0.2, 0.2, 0.2}, 5.0)};
+  const engine::Scene scene = engine::testing::load_scene_json(s, "stages.json");
+  const std::string file = engine::testing::write_temp_file(
+      "learned.json",
+      R"({"format": "sensei-sensitivities", "version": 1, "sensitivities": {"A": 3.5}})");
+  const LearnedValues v = learned_values({{"sensitivities_file", file}}, scene, {"A", "B"});
+  EXPECT_EQ(v.s_origin, file);
+  ASSERT_EQ(v.learned.size(), 2u);
+  EXPECT_EQ(v.learned[0], 3.5);
+  EXPECT_FALSE(v.learned[1].has_value());
+  EXPECT_EQ(v.s_plan, (std::vector<double>{3.5, v.fill}));
+  EXPECT_EQ(v.fill, LearnOptions{}.upper);
+  ASSERT_EQ(v.notes.size(), 1u);
+  EXPECT_EQ(v.notes[0].get<std::string>().rfind("B has no recovered value", 0), 0u);
+  // No sensitivities file (learning failed): every object gets the bound.
+  const LearnedValues none = learned_values(json::object(), scene, {"A", "B"});
+  EXPECT_EQ(none.s_origin, "none");
+  EXPECT_EQ(none.s_plan, (std::vector<double>{none.fill, none.fill}));
+}
+
+}  // namespace
+}  // namespace sensei::app::pipeline
