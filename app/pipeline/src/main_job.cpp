@@ -10,6 +10,9 @@ int run_pipeline(const PipelineOptions& o) {
   check_pipeline_options(o);
   const cv::Size view = as_option("demo", "size", [&] { return parse_frame_size(o.size, "size"); });
 
+  // A bad scene fails before anything is written.
+  const engine::Scene scene = engine::load_scene(as_option(
+      "demo", "scene", [&] { return resolve_asset(o.scene, "scenes", ".json", "scene"); }));
   const fs::path dir(o.out);
   fs::create_directories(dir);
   // A summary of an earlier run must not outlive a failed one.
@@ -30,8 +33,6 @@ int run_pipeline(const PipelineOptions& o) {
   const double s_learning = active["seconds"].value("learning", 0.0);
 
   t0 = Clock::now();
-  const engine::Scene scene = engine::load_scene(as_option(
-      "demo", "scene", [&] { return resolve_asset(o.scene, "scenes", ".json", "scene"); }));
   const std::vector<double> truth = truth_sensitivities(scene);
   const auto labels = scene.class_labels();
   std::vector<std::string> names;

@@ -122,6 +122,30 @@ TEST(Cli, NegativeSeedsAndNanNumbersAreRefusedByEveryCommand) {
   }
 }
 
+// A run checks its own options (a bad value that passes the flag's syntax) and names the option;
+// the command reports it under its own flag or positional argument, exit 3, writing nothing.
+TEST(Cli, OptionErrorsOfARunNameTheFlagOfTheCommand) {
+  const std::string out = scratch() + "/option-errors";
+  struct Case {
+    std::string args, message;
+  };
+  for (const Case& c : std::vector<Case>{
+           {"active cube6 --expert oracle --tie-relative 1.5 --out " + out,
+            "sensei: error: --tie-relative: expected a fraction in [0, 1)\n"},
+           {"active cube6 --expert wizard --out " + out,
+            "sensei: error: --expert: expected oracle or interactive, got \"wizard\"\n"},
+           {"demo no-such-scene --out " + out,
+            "sensei: error: SCENE: \"no-such-scene\": no such file"},
+           {"experiment table1 --scene no-such-scene --sensitivities truth --out " + out,
+            "sensei: error: --scene: \"no-such-scene\": no such file"}}) {
+    const RunResult r = run(c.args);
+    EXPECT_EQ(r.exit_code, 3) << c.args << ": " << r.err;
+    EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << c.args << ": " << r.err;
+    EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out)) << c.args;
+  }
+}
+
 TEST(Cli, BadInputFileIsExitThreeNamingFileAndField) {
   const std::string bad = scratch() + "/bad-scene.json";
   std::ofstream(bad) << R"({"format": "sensei-scene", "version": 1, "name": "x"})";
