@@ -63,12 +63,38 @@ bool tet_contains(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eige
 
 }  // namespace
 
-struct SoftBodySimulation::Impl {
+// What a simulation never changes (SoftBodyModel, public as an opaque type): the scene and its
+// settings, the probe's shape, the rigid obstacles' SDF, and per deformable object its rest mesh,
+// rest volumes, lumped node masses and links. Shared read-only by every simulation built on it.
+struct SoftBodyModel {
   struct Body {
     TetMesh mesh;
-    std::unique_ptr<btSoftBody> soft;
     std::vector<double> rest_volumes;
+    std::vector<btScalar> masses;  // lumped, per node; 0 for pinned nodes
     Eigen::AlignedBox3d rest_bounds;
+    std::vector<std::pair<int, int>> edges;  // the unique edges of the tets: Bullet's links
+  };
+  Scene scene;
+  SimulationSettings settings;
+  bool cylinder = true;
+  double radius = 0, half_length = 0;
+  std::vector<Eigen::Vector2d> polygon;
+  double probe_reach = 0;  // bounding radius of the probe about its pose
+  bool has_rigid = false;
+  Grid3<float> rigid_sdf;  // SDF of the rigid obstacles (m), when there are any
+  std::vector<Body> bodies;
+};
+
+struct SoftBodySimulation::Impl {
+  explicit Impl(std::shared_ptr<const SoftBodyModel> shared) : model(std::move(shared)) {}
+
+  struct Body {
+    explicit Body(const SoftBodyModel::Body& rest)
+        : mesh(rest.mesh), rest_volumes(rest.rest_volumes), rest_bounds(rest.rest_bounds) {}
+    const TetMesh& mesh;  // of the model
+    std::unique_ptr<btSoftBody> soft;
+    const std::vector<double>& rest_volumes;  // of the model
+    const Eigen::AlignedBox3d& rest_bounds;   // of the model
     Eigen::AlignedBox3d bounds;  // of the current node positions (refreshed after each step)
     bool awake = false;
     bool frozen = false;               // after a blow-up
@@ -233,19 +259,23 @@ struct SoftBodySimulation::Impl {
     }
   }
 
-  Scene scene;
-  SimulationSettings settings;
+  // The model, and references into it under the names the stepping code uses.
+  std::shared_ptr<const SoftBodyModel> model;
+  const Scene& scene = model->scene;
+  const SimulationSettings& settings = model->settings;
+  const bool& cylinder = model->cylinder;
+  const double& radius = model->radius;
+  const double& half_length = model->half_length;
+  const std::vector<Eigen::Vector2d>& polygon = model->polygon;
+  const double& probe_reach = model->probe_reach;
+  const bool& has_rigid = model->has_rigid;
+  const Grid3<float>& rigid_sdf = model->rigid_sdf;
+  // The state.
   btSoftBodyWorldInfo info;
   std::vector<Body> bodies;
   Pose probe;
   int steps = 0;
-  bool cylinder = true;
-  double radius = 0, half_length = 0;
-  std::vector<Eigen::Vector2d> polygon;
-  double probe_reach = 0;  // bounding radius of the probe about its pose
   std::vector<CollisionPlane> planes;
-  bool has_rigid = false;
-  Grid3<float> rigid_sdf;  // SDF of the rigid obstacles (m), when there are any
 
   // Trilinear interpolation of the rigid SDF between cell centres, and its gradient.
   double rigid_distance(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {

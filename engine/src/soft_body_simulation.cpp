@@ -72,15 +72,11 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
   if (has_rigid) push_out_of_obstacles(soft);
 }
 
-SoftBodySimulation::SoftBodySimulation(const Scene& scene) : impl_(std::make_unique<Impl>()) {
-  Impl& m = *impl_;
+std::shared_ptr<const SoftBodyModel> make_soft_body_model(const Scene& scene) {
+  auto model = std::make_shared<SoftBodyModel>();
+  SoftBodyModel& m = *model;
   m.scene = scene;
   m.settings = scene.simulation;
-  m.info.m_gravity.setZero();
-  m.info.air_density = 0;
-  // A node may move at most this far per substep from forces (a guard against explosions).
-  m.info.m_maxDisplacement = 0.05;
-  m.probe = scene.start;
   if (const auto* c = std::get_if<CylinderProbe>(&scene.probe)) {
     m.cylinder = true;
     m.radius = c->radius;
@@ -104,7 +100,7 @@ SoftBodySimulation::SoftBodySimulation(const Scene& scene) : impl_(std::make_uni
 
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const DeformableObject& object = scene.objects[i];
-    Impl::Body body;
+    SoftBodyModel::Body body;
     body.mesh = tetrahedralize(object.shape, object.pose, m.settings.node_spacing, object.fixed);
     if (body.mesh.tets.empty()) {
       std::ostringstream s;
@@ -114,35 +110,64 @@ SoftBodySimulation::SoftBodySimulation(const Scene& scene) : impl_(std::make_uni
     }
     const TetMesh& mesh = body.mesh;
     // Lumped masses: a quarter of each tetrahedron's mass to each of its nodes; pinned nodes 0.
-    std::vector<btScalar> masses(mesh.nodes.size(), 0.0);
+    body.masses.assign(mesh.nodes.size(), 0.0);
     for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
       const double v = mesh.tet_volume(t, mesh.nodes);
       body.rest_volumes.push_back(v);
-      for (int k = 0; k < 4; ++k) masses[mesh.tets[t][k]] += 0.25 * v * m.settings.density;
+      for (int k = 0; k < 4; ++k) body.masses[mesh.tets[t][k]] += 0.25 * v * m.settings.density;
     }
-    std::vector<btVector3> positions;
     for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
-      positions.push_back(to_bt(mesh.nodes[n]));
       body.rest_bounds.extend(mesh.nodes[n]);
-      body.bounds.extend(to_eigen(positions.back()));
-      if (mesh.fixed[n]) masses[n] = 0;
+      if (mesh.fixed[n]) body.masses[n] = 0;
     }
-    body.soft = std::make_unique<btSoftBody>(&m.info, static_cast<int>(positions.size()),
-                                             positions.data(), masses.data());
-    btSoftBody& soft = *body.soft;
-    btSoftBody::Material* material = soft.m_materials[0];
-    material->m_kLST = m.settings.stiffness * object.deformability;
     // All stiffness in Bullet's classic solver comes from links: the unique edges of the tets.
-    std::vector<std::pair<int, int>> edges;
     for (const auto& tet : mesh.tets) {
       for (int a = 0; a < 4; ++a) {
         for (int b = a + 1; b < 4; ++b)
-          edges.emplace_back(std::min(tet[a], tet[b]), std::max(tet[a], tet[b]));
+          body.edges.emplace_back(std::min(tet[a], tet[b]), std::max(tet[a], tet[b]));
       }
     }
-    std::sort(edges.begin(), edges.end());
-    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
-    for (const auto& [a, b] : edges) soft.appendLink(a, b, material, false);
+    std::sort(body.edges.begin(), body.edges.end());
+    body.edges.erase(std::unique(body.edges.begin(), body.edges.end()), body.edges.end());
+    m.bodies.push_back(std::move(body));
+  }
+  return model;
+}
+
+SoftBodySimulation::SoftBodySimulation(const Scene& scene)
+    : SoftBodySimulation(make_soft_body_model(scene)) {}
+
+SoftBodySimulation::SoftBodySimulation(std::shared_ptr<const SoftBodyModel> model) {
+  if (model == nullptr) throw std::invalid_argument("SoftBodySimulation: no model");
+  impl_ = std::make_unique<Impl>(std::move(model));
+  build_state();
+}
+
+// The state of a fresh simulation: every body at rest as a Bullet soft body, the probe at the
+// scene's start, no step taken.
+void SoftBodySimulation::build_state() {
+  Impl& m = *impl_;
+  m.info.m_gravity.setZero();
+  m.info.air_density = 0;
+  // A node may move at most this far per substep from forces (a guard against explosions).
+  m.info.m_maxDisplacement = 0.05;
+  m.probe = m.scene.start;
+  for (std::size_t i = 0; i < m.scene.objects.size(); ++i) {
+    const DeformableObject& object = m.scene.objects[i];
+    const SoftBodyModel::Body& rest = m.model->bodies[i];
+    Impl::Body body(rest);
+    const TetMesh& mesh = rest.mesh;
+    std::vector<btVector3> positions;
+    for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
+      positions.push_back(to_bt(mesh.nodes[n]));
+      body.bounds.extend(to_eigen(positions.back()));
+    }
+    body.soft = std::make_unique<btSoftBody>(&m.info, static_cast<int>(positions.size()),
+                                             positions.data(), rest.masses.data());
+    btSoftBody& soft = *body.soft;
+    btSoftBody::Material* material = soft.m_materials[0];
+    material->m_kLST = m.settings.stiffness * object.deformability;
+    for (const auto& [a, b] : rest.edges) soft.appendLink(a, b, material, false);
     for (const auto& f : mesh.boundary_faces) soft.appendFace(f[0], f[1], f[2], material);
     for (const auto& t : mesh.tets) soft.appendTetra(t[0], t[1], t[2], t[3], material);
     soft.m_cfg.piterations = m.settings.solver_iterations;
@@ -151,6 +176,17 @@ SoftBodySimulation::SoftBodySimulation(const Scene& scene) : impl_(std::make_uni
     soft.getCollisionShape()->setMargin(m.settings.contact_margin);
     m.bodies.push_back(std::move(body));
   }
+}
+
+void SoftBodySimulation::reset() {
+  std::vector<CollisionPlane> planes = std::move(impl_->planes);
+  impl_ = std::make_unique<Impl>(impl_->model);
+  impl_->planes = std::move(planes);
+  build_state();
+}
+
+const std::shared_ptr<const SoftBodyModel>& SoftBodySimulation::model() const {
+  return impl_->model;
 }
 
 SoftBodySimulation::~SoftBodySimulation() = default;

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/feature_extractor.hpp"
 #include "sensei/engine/path.hpp"
@@ -155,6 +157,42 @@ TEST_F(SoftBodySimulationTest, SamePathTwiceIsBitIdentical) {
   EXPECT_EQ(a.features, b.features);
   EXPECT_EQ(a.steps, b.steps);
   EXPECT_GT(a.steps, 10);
+}
+
+// The model/state split: simulations over one shared model, and a reset one, step bit for bit as
+// a fresh simulation does, with and without rigid obstacles.
+TEST_F(SoftBodySimulationTest, SharedModelsAndResetsStepBitIdenticallyToAFreshSimulation) {
+  nlohmann::json walled = two_slabs();
+  walled["obstacles"] = {{{"name", "wall"},
+                          {"shape", {{"type", "box"}, {"size", {0.05, 0.4, 0.2}}}},
+                          {"pose", {{"position", {-0.36, 0, 0}}}}}};
+  for (const Scene& scene : {scene_, testing::load_scene_json(walled, "walled-slabs.json")}) {
+    const std::vector<Pose> path = push(0.04);
+    auto run = [&](SoftBodySimulation& sim) {
+      for (int i = 1; i <= 40; ++i) sim.step(interpolate(path[0], path[1], i / 40.0));
+      return sim.state_hash();
+    };
+    Scene from_top = scene;
+    from_top.start = path[0];
+    SoftBodySimulation fresh(from_top);
+    const std::uint64_t at_rest = fresh.state_hash();
+    const std::uint64_t pushed = run(fresh);
+    ASSERT_NE(pushed, at_rest);  // the push deformed something
+    const auto model = make_soft_body_model(from_top);
+    SoftBodySimulation a(model), b(model);
+    EXPECT_EQ(a.model(), b.model());
+    EXPECT_EQ(a.state_hash(), at_rest);
+    EXPECT_EQ(run(a), pushed);
+    EXPECT_EQ(run(b), pushed);  // b was not touched by a's steps
+    a.reset();
+    EXPECT_EQ(a.steps(), 0);
+    EXPECT_EQ(a.time(), 0.0);
+    EXPECT_EQ(a.probe_pose().position, path[0].position);
+    EXPECT_EQ(a.state_hash(), at_rest);
+    EXPECT_EQ(a.deformation_volumes(), std::vector<double>(scene.objects.size(), 0.0));
+    EXPECT_EQ(run(a), pushed);
+  }
+  EXPECT_THROW(SoftBodySimulation(std::shared_ptr<const SoftBodyModel>()), std::invalid_argument);
 }
 
 TEST_F(SoftBodySimulationTest, PinnedNodesNeverMoveAndFarBodiesSleep) {

@@ -42,16 +42,37 @@ struct StepReport {
   bool blocked = false;  ///< the commanded pose crossed a collision plane; the probe stopped short
 };
 
-/// \brief A running soft-body simulation of one scene (mutable state; not thread-safe).
+/// \brief What a simulation of one scene never changes: the scene and its simulation settings,
+/// the probe's shape, every deformable object's rest mesh at `simulation.node_spacing` (with its
+/// rest volumes, lumped node masses and links), and the rigid obstacles' SDF. Immutable once
+/// built, so any number of simulations (on any threads) share one (the model/data split of
+/// MuJoCo's mjModel and mjData). Opaque: made by make_soft_body_model().
+struct SoftBodyModel;
+
+/// Builds the model of `scene` (the expensive part of a simulation: meshing, and a voxel model
+/// and SDF when the scene has rigid obstacles). Throws InputError (naming the scene file and the
+/// object) when an object is too small for one lattice cube.
+std::shared_ptr<const SoftBodyModel> make_soft_body_model(const Scene& scene);
+
+/// \brief A running soft-body simulation of one scene: the state (node positions and velocities,
+/// the probe, the time) over a shared immutable SoftBodyModel. Not thread-safe; one per thread.
 class SoftBodySimulation {
  public:
-  /// Meshes every deformable object at the scene's `simulation.node_spacing` and builds its
-  /// soft body, probe at the scene's start pose. Throws InputError (naming the scene file and the
-  /// object) when an object is too small for one lattice cube.
+  /// A fresh simulation: every body at rest, probe at the scene's start pose, time 0. Builds the
+  /// scene's model (make_soft_body_model, whose InputError it passes on).
   explicit SoftBodySimulation(const Scene& scene);
+  /// A fresh simulation over a model already built (never null; std::invalid_argument if it is),
+  /// bit for bit the same as one built from the model's scene.
+  explicit SoftBodySimulation(std::shared_ptr<const SoftBodyModel> model);
   ~SoftBodySimulation();
   SoftBodySimulation(const SoftBodySimulation&) = delete;
   SoftBodySimulation& operator=(const SoftBodySimulation&) = delete;
+
+  /// Back to the fresh state (time 0, probe at the start, bodies at rest), keeping the model and
+  /// the collision planes: the steps that follow are bit-identical to those of a new simulation.
+  void reset();
+  /// The model this simulation runs on (shareable with other simulations).
+  const std::shared_ptr<const SoftBodyModel>& model() const;
 
   const Scene& scene() const;
   /// Simulated time (s) and steps so far.
@@ -89,6 +110,7 @@ class SoftBodySimulation {
   std::uint64_t state_hash() const;
 
  private:
+  void build_state();
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
