@@ -18,8 +18,11 @@ PathFeatures VoxelFeatureExtractor::extract(const std::vector<Pose>& poses) cons
   return out;
 }
 
+SimulatedFeatureExtractor::SimulatedFeatureExtractor(const Scene& scene)
+    : model_(make_soft_body_model(scene)) {}
+
 PathFeatures SimulatedFeatureExtractor::extract(const std::vector<Pose>& poses) const {
-  const SimulatedPath result = simulate_path(scene_, poses);
+  const SimulatedPath result = simulate_path(model_, poses);
   PathFeatures out;
   out.extractor = name();
   out.features = result.features;

@@ -273,6 +273,7 @@ struct SoftBodySimulation::Impl {
   // The state.
   btSoftBodyWorldInfo info;
   std::vector<Body> bodies;
+  Pose start;  // where the probe starts (and returns to on reset)
   Pose probe;
   int steps = 0;
   std::vector<CollisionPlane> planes;

@@ -137,9 +137,14 @@ std::shared_ptr<const SoftBodyModel> make_soft_body_model(const Scene& scene) {
 SoftBodySimulation::SoftBodySimulation(const Scene& scene)
     : SoftBodySimulation(make_soft_body_model(scene)) {}
 
-SoftBodySimulation::SoftBodySimulation(std::shared_ptr<const SoftBodyModel> model) {
+SoftBodySimulation::SoftBodySimulation(std::shared_ptr<const SoftBodyModel> model)
+    : SoftBodySimulation(model, model ? model->scene.start : Pose{}) {}
+
+SoftBodySimulation::SoftBodySimulation(std::shared_ptr<const SoftBodyModel> model,
+                                       const Pose& start) {
   if (model == nullptr) throw std::invalid_argument("SoftBodySimulation: no model");
   impl_ = std::make_unique<Impl>(std::move(model));
+  impl_->start = start;
   build_state();
 }
 
@@ -151,7 +156,7 @@ void SoftBodySimulation::build_state() {
   m.info.air_density = 0;
   // A node may move at most this far per substep from forces (a guard against explosions).
   m.info.m_maxDisplacement = 0.05;
-  m.probe = m.scene.start;
+  m.probe = m.start;
   for (std::size_t i = 0; i < m.scene.objects.size(); ++i) {
     const DeformableObject& object = m.scene.objects[i];
     const SoftBodyModel::Body& rest = m.model->bodies[i];
@@ -180,7 +185,9 @@ void SoftBodySimulation::build_state() {
 
 void SoftBodySimulation::reset() {
   std::vector<CollisionPlane> planes = std::move(impl_->planes);
+  const Pose start = impl_->start;
   impl_ = std::make_unique<Impl>(impl_->model);
+  impl_->start = start;
   impl_->planes = std::move(planes);
   build_state();
 }
@@ -438,11 +445,17 @@ void SimulatedFeatureTracker::update(const SoftBodySimulation& sim) {
 SimulatedPath simulate_path(
     const Scene& scene, const std::vector<Pose>& poses,
     const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step) {
+  if (poses.empty()) return SimulatedPath{};
+  return simulate_path(make_soft_body_model(scene), poses, on_step);
+}
+
+SimulatedPath simulate_path(
+    const std::shared_ptr<const SoftBodyModel>& model, const std::vector<Pose>& poses,
+    const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step) {
   SimulatedPath out;
   if (poses.empty()) return out;
-  Scene start_here = scene;
-  start_here.start = poses.front();
-  SoftBodySimulation sim(start_here);
+  const Scene& scene = model->scene;
+  SoftBodySimulation sim(model, poses.front());
   const std::size_t n = scene.objects.size();
   SimulatedFeatureTracker tracker(n);
   std::vector<bool> warned(n, false);

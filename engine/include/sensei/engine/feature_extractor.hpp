@@ -44,17 +44,20 @@ class VoxelFeatureExtractor : public FeatureExtractor {
   DeformationCost cost_;
 };
 
+struct SoftBodyModel;  // soft_body_simulation.hpp
+
 /// \brief The simulated extractor: executes the path in the soft-body simulation
 /// (simulate_path) and returns each object's simulated feature (m^3, docs/design.md).
 class SimulatedFeatureExtractor : public FeatureExtractor {
  public:
-  /// \param scene copied; the simulation is built afresh for every path
-  explicit SimulatedFeatureExtractor(const Scene& scene) : scene_(scene) {}
+  /// Builds the scene's simulation model once (make_soft_body_model, whose InputError it passes
+  /// on); every path then runs in a fresh state over it.
+  explicit SimulatedFeatureExtractor(const Scene& scene);
   std::string name() const override { return "sim"; }
   PathFeatures extract(const std::vector<Pose>& poses) const override;
 
  private:
-  Scene scene_;
+  std::shared_ptr<const SoftBodyModel> model_;
 };
 
 /// The extractor names this build provides.

@@ -64,12 +64,16 @@ class SoftBodySimulation {
   /// A fresh simulation over a model already built (never null; std::invalid_argument if it is),
   /// bit for bit the same as one built from the model's scene.
   explicit SoftBodySimulation(std::shared_ptr<const SoftBodyModel> model);
+  /// The same with the probe starting at `start` instead of the scene's start pose (scene() still
+  /// returns the model's scene). Bit for bit a simulation of the scene with that start pose.
+  SoftBodySimulation(std::shared_ptr<const SoftBodyModel> model, const Pose& start);
   ~SoftBodySimulation();
   SoftBodySimulation(const SoftBodySimulation&) = delete;
   SoftBodySimulation& operator=(const SoftBodySimulation&) = delete;
 
-  /// Back to the fresh state (time 0, probe at the start, bodies at rest), keeping the model and
-  /// the collision planes: the steps that follow are bit-identical to those of a new simulation.
+  /// Back to the fresh state (time 0, probe at its start pose, bodies at rest), keeping the model
+  /// and the collision planes: the steps that follow are bit-identical to those of a new
+  /// simulation.
   void reset();
   /// The model this simulation runs on (shareable with other simulations).
   const std::shared_ptr<const SoftBodyModel>& model() const;
@@ -141,13 +145,19 @@ struct SimulatedPath {
   std::uint64_t state_hash = 0;       ///< of the final node positions
 };
 
-/// Executes `poses` in a fresh simulation of `scene`: the probe moves along the path at
-/// `simulation.probe_speed` (linear position, slerped orientation; rotation counted at the
-/// probe's half length), one pose per time step, ending exactly on the last pose. The simulated
-/// feature of object i is the sum over steps of the increases of its deformation volume.
-/// `on_step`, when given, is called after every step with the simulation and the probe's pose.
+/// Executes `poses` in a fresh simulation of `scene` (of `model`, in the overload below): the probe
+/// moves along the path at `simulation.probe_speed` (linear position, slerped orientation; rotation
+/// counted at the probe's half length), one pose per time step, ending exactly on the last pose.
+/// The simulated feature of object i is the sum over steps of the increases of its deformation
+/// volume. `on_step`, when given, is called after every step with the simulation and the probe's
+/// pose.
 SimulatedPath simulate_path(
     const Scene& scene, const std::vector<Pose>& poses,
+    const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step = nullptr);
+/// The same on a model built once (make_soft_body_model), which many paths, on any threads, may
+/// share: the result is bit for bit that of the overload above on the model's scene.
+SimulatedPath simulate_path(
+    const std::shared_ptr<const SoftBodyModel>& model, const std::vector<Pose>& poses,
     const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step = nullptr);
 
 }  // namespace sensei::engine
