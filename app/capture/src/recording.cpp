@@ -141,6 +141,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
   demo.device = device.name();
   demo.time_step = scene.simulation.time_step;
   demo.software_version = kVersion;
+  demo.simulator_version = engine::kSimulatorVersion;
   char date[32];
   const std::time_t now = std::time(nullptr);
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
@@ -164,6 +165,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
               {"seed", 0},
               {"time_step", demo.time_step},
               {"simulation", scene.simulation.to_json()},
+              {"simulator_version", demo.simulator_version},
               {"software_version", demo.software_version},
               {"date", demo.date}});
   std::fflush(file);
@@ -262,6 +264,13 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
         demo.device = j.at("device").get<std::string>();
         demo.time_step = j.at("time_step").get<double>();
         demo.software_version = j.at("software_version").get<std::string>();
+        if (j.contains("simulator_version")) {
+          demo.simulator_version = integer_field(j, "simulator_version", file, where);
+          if (demo.simulator_version < 1) {
+            throw InputError(file, where + ": simulator_version",
+                             "expected a version >= 1, got " + j["simulator_version"].dump());
+          }
+        }
         demo.date = j.at("date").get<std::string>();
         continue;
       }
@@ -320,6 +329,14 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
     throw InputError(demo.file, "scene_hash",
                      "recorded in scene \"" + demo.scene_name + "\" (" + demo.scene_hash +
                          "), not in this one \"" + scene.name + "\" (" + scene_hash(scene) + ")");
+  }
+  if (demo.simulator_version != engine::kSimulatorVersion) {
+    throw InputError(demo.file, "simulator_version",
+                     "recorded with simulator version " + std::to_string(demo.simulator_version) +
+                         ", and this build simulates version " +
+                         std::to_string(engine::kSimulatorVersion) +
+                         ", which would not reproduce it bit for bit: replay it with a build of "
+                         "that version, or record it again");
   }
   const engine::DemonstrationTask task =
       engine::task_from_json(json::parse(demo.task_json), demo.file + ": task", scene);

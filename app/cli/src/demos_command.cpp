@@ -38,6 +38,7 @@ json describe(const Demonstration& demo) {
             {"device", demo.device},
             {"date", demo.date},
             {"software_version", demo.software_version},
+            {"simulator_version", demo.simulator_version},
             {"time_step", demo.time_step},
             {"steps", demo.steps.size()},
             {"seconds", static_cast<double>(demo.steps.size()) * demo.time_step},

@@ -130,6 +130,7 @@ int run_simulate(const SimulateOptions& options) {
         {"state_hash", hash},
         {"settings", scene.simulation.to_json()},
         {"software_version", kVersion},
+        {"simulator_version", engine::kSimulatorVersion},
         {"video", options.video.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.video)},
         {"video_frames", frames},
         {"units", {{"sim_features", "m^3"}, {"voxel_features", "m^3"}, {"axis_depth", "m"}}}};

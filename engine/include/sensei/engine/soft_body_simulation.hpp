@@ -34,6 +34,11 @@
 
 namespace sensei::engine {
 
+/// The version of the physics: raised whenever a change of the simulation changes any bit of a
+/// simulated state (a different contact, solver or integration). Recordings carry it, so that a
+/// replay never runs a recording through other physics than the one it was made with.
+inline constexpr int kSimulatorVersion = 1;
+
 /// \brief What one step found wrong (empty `problem` when all is well).
 struct StepReport {
   int step = 0;          ///< index of the step (0-based)

@@ -33,6 +33,9 @@ struct Demonstration {
   std::string device;
   double time_step = 0.0;
   std::string software_version;
+  /// The physics it was recorded with (engine::kSimulatorVersion of the recording build); files
+  /// without the field were written before it existed, by simulator version 1.
+  int simulator_version = 1;
   std::string date;
   std::vector<RecordedStep> steps;
   bool complete = false;  ///< has its end record
@@ -86,12 +89,13 @@ struct ReplayResult {
   std::map<std::string, double> sim_features, voxel_features;
 };
 
-/// Re-runs the recorded commands headless in `scene` and compares every pose bit for bit and the
-/// final features; `observer`, when set, sees the simulation after every step. Throws InputError
-/// when the demonstration was recorded in another scene.
 /// Called after every replayed step with the simulation (e.g. to render a video).
 using StepObserver = std::function<void(const engine::SoftBodySimulation&)>;
 
+/// Re-runs the recorded commands headless in `scene` and compares every pose bit for bit and the
+/// final features; `observer`, when set, sees the simulation after every step. Throws InputError
+/// when the demonstration was recorded in another scene, or by another simulator version than
+/// engine::kSimulatorVersion (field `simulator_version`): it is never replayed with other physics.
 ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstration& demo,
                                   const StepObserver& observer = {});
 
