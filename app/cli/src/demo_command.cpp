@@ -40,6 +40,10 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
   c->add_option("--samples", o->samples, "Learning: noisy samples per demonstration")
       ->capture_default_str()
       ->check(whole_number(1));
+  c->add_option("--features", o->features,
+                "Features of the preferences and of learning: voxel (the deformation model) or "
+                "sim (the soft-body simulation; minutes per hundred paths)")
+      ->capture_default_str();
   c->add_option("--iterations", o->iterations, "Plans: RRT* iterations per task")
       ->capture_default_str()
       ->check(whole_number(1));

@@ -215,7 +215,8 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
     << "Seed " << o.seed << "; oracle: RRT* until " << o.plan_plateau
     << " iterations improve its cost by < 1 % (at most " << o.plan_iterations
     << " iterations, best of " << o.oracle_restarts << ") per demonstration; learning " << o.samples
-    << " samples per demonstration; plans " << o.iterations
+    << " samples per demonstration, " << (o.features == "sim" ? "simulated" : "voxel")
+    << " features (--features " << o.features << "); plans " << o.iterations
     << " RRT* iterations per task under the learned sensitivities, planned "
     << (c.margin > 0 ? "with the probe " + format_number(1000 * c.margin, "%.4g") +
                            " mm thicker (--plan-margin; evaluated with the true probe). "
@@ -342,6 +343,7 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
             {"scene", o.scene},
             {"plan_time", o.plan_time},
             {"samples", o.samples},
+            {"features", o.features},
             {"iterations", o.iterations},
             {"plan_margin_m", c.margin},
             {"time", o.time},
@@ -358,6 +360,8 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
 void check_pipeline_options(const PipelineOptions& o) {
   if (o.out.empty()) throw OptionError("demo", "out", "expected a folder");
   if (o.samples < 1) throw OptionError("demo", "samples", "expected at least 1");
+  if (o.features != "voxel" && o.features != "sim")
+    throw OptionError("demo", "features", "expected voxel or sim, got \"" + o.features + "\"");
   if (o.plan_iterations < 1) throw OptionError("demo", "plan_iterations", "expected at least 1");
   if (o.iterations < 1) throw OptionError("demo", "iterations", "expected at least 1");
   if (!(o.plan_time > 0)) throw OptionError("demo", "plan_time", "expected seconds > 0");
@@ -376,6 +380,7 @@ ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_di
   ao.out = active_dir.string();
   ao.seed = o.seed;
   ao.samples = o.samples;
+  ao.features = o.features;
   ao.plan_time = o.plan_time;
   ao.plan_iterations = o.plan_iterations;
   ao.plan_plateau = o.plan_plateau;

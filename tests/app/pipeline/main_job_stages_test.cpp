@@ -37,6 +37,9 @@ TEST(MainJobStages, OptionChecksNameTheOption) {
   o = PipelineOptions{};
   o.min_voxels = -1;
   EXPECT_EQ(refused_option(o), "min_voxels");
+  o = PipelineOptions{};
+  o.features = "sims";
+  EXPECT_EQ(refused_option(o), "features");
 }
 
 TEST(MainJobStages, TheActiveStageRunsTheOracleWithTheJobsBudgets) {
@@ -48,6 +51,7 @@ TEST(MainJobStages, TheActiveStageRunsTheOracleWithTheJobsBudgets) {
   o.plan_iterations = 321;
   o.oracle_restarts = 2;
   o.refine = 40;
+  o.features = "sim";
   const ActiveOptions a = active_options(o, "run/active");
   EXPECT_EQ(a.scene, "my-scene.json");
   EXPECT_EQ(a.expert, "oracle");
@@ -58,6 +62,7 @@ TEST(MainJobStages, TheActiveStageRunsTheOracleWithTheJobsBudgets) {
   EXPECT_EQ(a.plan_iterations, 321u);
   EXPECT_EQ(a.oracle_restarts, 2);
   EXPECT_EQ(a.refine, 40u);
+  EXPECT_EQ(a.features, "sim");
   EXPECT_EQ(a.progress_prefix, "sensei demo: [1/4] active");
 }
 

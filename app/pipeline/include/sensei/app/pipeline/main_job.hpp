@@ -21,8 +21,11 @@ struct PipelineOptions {
   int oracle_restarts = 1;          ///< oracle: independent plans per task, the cheapest wins
   double plan_time = 600.0;         ///< oracle: RRT* seconds per demonstration at most (> 0)
   int samples = 100;                ///< noisy samples per demonstration for learning (>= 1)
-  unsigned iterations = 600;        ///< plans: RRT* iterations per task (>= 1)
-  double time = 600.0;              ///< plans: RRT* seconds per task at most (> 0), a safety net
+  /// The features the preferences are read from and learning uses: "voxel" (the deformation
+  /// model's displaced volume) or "sim" (the soft-body simulation's, the seed's choice, slower).
+  std::string features = "voxel";
+  unsigned iterations = 600;  ///< plans: RRT* iterations per task (>= 1)
+  double time = 600.0;        ///< plans: RRT* seconds per task at most (> 0), a safety net
   /// Plans: the cylinder probe is planned as this much thicker (m; < 0: one voxel; 0, the
   /// default: the true probe). The plans are always evaluated with the true probe.
   double plan_margin = 0.0;
