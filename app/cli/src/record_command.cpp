@@ -9,7 +9,6 @@
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/live/live_devices.hpp"
-#include "sensei/app/live/live_view.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
@@ -18,17 +17,11 @@
 namespace sensei::app::cli {
 using capture::Demonstration;
 using capture::open_input_device;
-using capture::read_demonstration;
 using capture::record_demonstration;
-using capture::replay_demonstration;
-using capture::ReplayResult;
 using live::is_live_device;
 using live::LiveOptions;
 using live::open_live_device;
 using live::read_input_config;
-using live::replay_to_video;
-using live::ReplayViewOptions;
-using live::view_replay;
 
 namespace {
 
