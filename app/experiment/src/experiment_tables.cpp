@@ -3,7 +3,61 @@
 
 #include "sensei/app/experiment/experiment.hpp"
 
+#include <stdexcept>
+
 namespace sensei::app::experiment {
+
+// ---------------------------------------------------------------------------------------------
+// A table's cells, written to the CSV and the JSON at once.
+
+void TableBuilder::cell(const std::string& csv, const std::string& pointer, const json& value) {
+  if (!pointer.empty()) row_[json::json_pointer(pointer)] = value;
+  if (csv.empty()) return;
+  if (first_row_) {
+    headers_.push_back(csv);
+  } else if (cells_ >= headers_.size() || headers_[cells_] != csv) {
+    throw std::logic_error("table row: column \"" + csv + "\" out of order");
+  }
+  std::string text;
+  if (value.is_string()) {
+    text = value.get<std::string>();
+  } else if (value.is_boolean()) {
+    text = value.get<bool>() ? "true" : "false";
+  } else if (value.is_number_integer()) {
+    text = value.dump();
+  } else if (value.is_number()) {
+    text = format_number(value.get<double>());
+  }
+  line_ += (cells_ ? "," : "") + text;
+  ++cells_;
+}
+
+void TableBuilder::end_row() {
+  if (!first_row_ && cells_ != headers_.size()) {
+    throw std::logic_error("table row: " + std::to_string(cells_) + " cells, expected " +
+                           std::to_string(headers_.size()));
+  }
+  first_row_ = false;
+  lines_ += line_ + "\n";
+  line_.clear();
+  cells_ = 0;
+  rows_.push_back(std::move(row_));
+  row_ = json::object();
+}
+
+std::string TableBuilder::key(const std::string& name) {
+  std::string out;
+  for (char c : name)
+    out += c == '~' ? std::string("~0") : c == '/' ? std::string("~1") : std::string(1, c);
+  return out;
+}
+
+std::string TableBuilder::csv() const {
+  if (headers_.empty()) return "";
+  std::string header;
+  for (const auto& h : headers_) header += (header.empty() ? "" : ",") + h;
+  return header + "\n" + lines_;
+}
 
 // ---------------------------------------------------------------------------------------------
 // Tables from the header and the trial rows (the same code for a run and for a merge).
@@ -49,50 +103,41 @@ Tables table1(const json& header, const json& rows) {
   const auto variants = variants_of(header);
   std::vector<std::string> labels = header["class_labels"];
   Tables t;
-  std::ostringstream csv, md;
-  csv << "task,pair";
-  for (const auto& c : labels) csv << ",demo_" << c;
-  csv << ",demo_total";
-  for (const auto& v : variants) {
-    csv << "," << v.id << "_trials," << v.id << "_solved";
-    for (const auto& c : labels)
-      csv << "," << v.id << "_" << c << "_mean," << v.id << "_" << c << "_std";
-    csv << "," << v.id << "_total_mean," << v.id << "_total_std," << v.id << "_E_mean," << v.id
-        << "_E_std," << v.id << "_ratio_median," << v.id << "_ratio_max";
-  }
-  csv << "\n";
+  TableBuilder table;
+  std::ostringstream md;
   md << "| task | demonstrated";
   for (const auto& v : variants) md << " | " << v.label;
   md << " |\n|---|---";
   for (std::size_t k = 0; k < variants.size(); ++k) md << "|---";
   md << "|\n";
-  json table_rows = json::array();
   for (const auto& d : header["demonstrations"]) {
     const std::string task = d["task"];
     const json& demo_eval = d["evaluation"];
-    csv << task << "," << d["pair"][0].get<std::string>() << "-" << d["pair"][1].get<std::string>();
+    table.cell("task", "/task", task);
+    table.cell("pair", "", d["pair"][0].get<std::string>() + "-" + d["pair"][1].get<std::string>());
+    table.cell("", "/pair", d["pair"]);
+    table.cell("", "/demonstrated", demo_eval["class_cost"]);
     md << "| " << task << " |";
     for (const auto& c : labels) {
-      csv << "," << format_number(demo_eval["class_cost"][c]);
+      table.cell("demo_" + c, "", demo_eval["class_cost"][c]);
       md << " " << c << " " << format_number(demo_eval["class_cost"][c]);
     }
-    csv << "," << format_number(demo_eval["total"]);
-    json entry = {{"task", task},
-                  {"pair", d["pair"]},
-                  {"demonstrated", demo_eval["class_cost"]},
-                  {"demonstrated_total", demo_eval["total"]},
-                  {"planned", json::object()}};
+    table.cell("demo_total", "/demonstrated_total", demo_eval["total"]);
+    table.cell("", "/planned", json::object());
     for (const auto& v : variants) {
+      const std::string at = "/planned/" + TableBuilder::key(v.id);
       const auto solved = rows_of(rows, v.id, task);
       const std::size_t n = count_rows(rows, v.id, task);
-      csv << "," << n << "," << solved.size();
+      table.cell(v.id + "_trials", at + "/trials", n);
+      table.cell(v.id + "_solved", at + "/solved", solved.size());
       md << " |";
-      json per_class = json::object();
+      table.cell("", at + "/class_cost", json::object());
       for (const auto& c : labels) {
         const auto [m, s] = mean_std(column(solved, "class_cost_flat", c));
-        csv << "," << format_number(m) << "," << format_number(s);
+        table.cell(v.id + "_" + c + "_mean", at + "/class_cost/" + TableBuilder::key(c) + "/mean",
+                   m);
+        table.cell(v.id + "_" + c + "_std", at + "/class_cost/" + TableBuilder::key(c) + "/std", s);
         md << " " << c << " " << format_number(m) << " [" << format_number(s) << "]";
-        per_class[c] = {{"mean", m}, {"std", s}};
       }
       const auto tot = totals(solved);
       const auto [tm, ts] = mean_std(tot);
@@ -113,29 +158,24 @@ Tables table1(const json& header, const json& rows) {
                          ? ratios[ratios.size() / 2]
                          : 0.5 * (ratios[ratios.size() / 2 - 1] + ratios[ratios.size() / 2]));
       const json ratio_max = ratios.empty() ? json(nullptr) : json(ratios.back());
-      auto fmt_or_na = [](const json& x) {
-        return x.is_null() ? std::string("") : format_number(x);
-      };
-      csv << "," << format_number(tm) << "," << format_number(ts) << "," << format_number(em) << ","
-          << format_number(es) << "," << fmt_or_na(ratio_median) << "," << fmt_or_na(ratio_max);
+      table.cell(v.id + "_total_mean", at + "/total/mean", tm);
+      table.cell(v.id + "_total_std", at + "/total/std", ts);
+      table.cell(v.id + "_E_mean", at + "/error/mean", em);
+      table.cell(v.id + "_E_std", at + "/error/std", es);
+      table.cell(v.id + "_ratio_median", at + "/ratio/median", ratio_median);
+      table.cell(v.id + "_ratio_max", at + "/ratio/max", ratio_max);
       md << "; E " << format_number(em) << " [" << format_number(es) << "]";
       if (!ratios.empty()) {
         md << ", plan/demo " << format_number(ratio_median) << " (max " << format_number(ratio_max)
            << ")";
       }
       md << ", " << solved.size() << "/" << n << " solved";
-      entry["planned"][v.id] = {{"trials", n},
-                                {"solved", solved.size()},
-                                {"class_cost", per_class},
-                                {"total", {{"mean", tm}, {"std", ts}}},
-                                {"error", {{"mean", em}, {"std", es}}},
-                                {"ratio", {{"median", ratio_median}, {"max", ratio_max}}}};
     }
-    csv << "\n";
+    table.end_row();
     md << " |\n";
-    table_rows.push_back(entry);
   }
-  t.csvs = {{"table1.csv", csv.str()}};
+  const json table_rows = table.rows();
+  t.csvs = {{"table1.csv", table.csv()}};
   t.markdown = md.str();
   t.table = {{"format", "sensei-table"}, {"version", kFormatVersion},
              {"table", "table1"},        {"units", "cost under the ground truth, S x m^3"},
@@ -153,26 +193,20 @@ Tables table2(const json& header, const json& rows) {
   const json& demo = header["demonstrations"][0];
   const std::string task = demo["task"];
   Tables t;
-  std::ostringstream csv, md;
-  csv << "row,trials,solved";
+  TableBuilder table;
+  std::ostringstream md;
   md << "| row";
-  for (const auto& o : objects) {
-    csv << "," << o << "_mean," << o << "_std";
-    md << " | " << o;
-  }
-  csv << ",true_cost_mean,true_cost_std\n";
+  for (const auto& o : objects) md << " | " << o;
   md << " | cost under the truth |\n|---";
   for (std::size_t k = 0; k <= objects.size(); ++k) md << "|---";
   md << "|\n";
-  json table_rows = json::array();
   auto emit = [&](const std::string& id, const std::string& label, std::size_t n,
                   const std::vector<const json*>& solved, const json* single) {
-    csv << id << "," << n << "," << (single ? 1 : solved.size());
+    table.cell("row", "/row", id);
+    table.cell("trials", "/trials", n);
+    table.cell("solved", "/solved", single ? 1 : solved.size());
+    table.cell("", "/volumes_m3", json::object());
     md << "| " << label;
-    json entry = {{"row", id},
-                  {"trials", n},
-                  {"solved", single ? 1 : solved.size()},
-                  {"volumes_m3", json::object()}};
     for (const auto& o : objects) {
       double m, s;
       if (single) {
@@ -181,9 +215,9 @@ Tables table2(const json& header, const json& rows) {
       } else {
         std::tie(m, s) = mean_std(column(solved, "volumes_flat", o));
       }
-      csv << "," << format_number(m) << "," << format_number(s);
+      table.cell(o + "_mean", "/volumes_m3/" + TableBuilder::key(o) + "/mean", m);
+      table.cell(o + "_std", "/volumes_m3/" + TableBuilder::key(o) + "/std", s);
       md << " | " << format_number(m) << (single ? "" : " [" + format_number(s) + "]");
-      entry["volumes_m3"][o] = {{"mean", m}, {"std", s}};
     }
     double m, s;
     if (single) {
@@ -192,10 +226,10 @@ Tables table2(const json& header, const json& rows) {
     } else {
       std::tie(m, s) = mean_std(totals(solved));
     }
-    csv << "," << format_number(m) << "," << format_number(s) << "\n";
+    table.cell("true_cost_mean", "/true_cost/mean", m);
+    table.cell("true_cost_std", "/true_cost/std", s);
     md << " | " << format_number(m) << (single ? "" : " [" + format_number(s) + "]") << " |\n";
-    entry["true_cost"] = {{"mean", m}, {"std", s}};
-    table_rows.push_back(entry);
+    table.end_row();
   };
   emit(variants[0].id, variants[0].label, count_rows(rows, variants[0].id, task),
        rows_of(rows, variants[0].id, task), nullptr);
@@ -204,7 +238,8 @@ Tables table2(const json& header, const json& rows) {
     emit(variants[k].id, variants[k].label, count_rows(rows, variants[k].id, task),
          rows_of(rows, variants[k].id, task), nullptr);
   }
-  t.csvs = {{"table2.csv", csv.str()}};
+  const json table_rows = table.rows();
+  t.csvs = {{"table2.csv", table.csv()}};
   t.markdown = md.str();
   t.table = {{"format", "sensei-table"},
              {"version", kFormatVersion},
@@ -283,14 +318,13 @@ double median_of(std::vector<int> v) {
 Tables table_active(const json& header, const json& rows) {
   const ActiveSummary s = summarise_active(header, rows);
   Tables t;
-  std::ostringstream csv, md;
+  std::ostringstream md;
   json counts = json::array();
   for (const auto& [n, k] : s.histogram) counts.push_back({{"demonstrations", n}, {"trials", k}});
   const int lo = s.counts.empty() ? 0 : *std::min_element(s.counts.begin(), s.counts.end());
   const int hi = s.counts.empty() ? 0 : *std::max_element(s.counts.begin(), s.counts.end());
   const double med = median_of(s.counts);
-  json objects = json::array();
-  csv << "object,class,truth,trials_identified,mean,std,min,max\n";
+  TableBuilder sensitivities;
   md << "| object | class | truth | recovered mean [std] | identified in | min | max |\n"
         "|---|---|---|---|---|---|---|\n";
   for (std::size_t i = 0; i < header["objects"].size(); ++i) {
@@ -299,26 +333,23 @@ Tables table_active(const json& header, const json& rows) {
     const auto [m, sd] = mean_std(v);
     const double mn = v.empty() ? 0.0 : *std::min_element(v.begin(), v.end());
     const double mx = v.empty() ? 0.0 : *std::max_element(v.begin(), v.end());
-    csv << o["name"].get<std::string>() << "," << o["class"].get<std::string>() << ","
-        << format_number(o["truth"]) << "," << v.size() << ","
-        << (v.empty() ? "" : format_number(m)) << "," << (v.empty() ? "" : format_number(sd)) << ","
-        << (v.empty() ? "" : format_number(mn)) << "," << (v.empty() ? "" : format_number(mx))
-        << "\n";
+    auto or_null = [&](double x) { return v.empty() ? json(nullptr) : json(x); };
+    sensitivities.cell("object", "/object", o["name"]);
+    sensitivities.cell("class", "/class", o["class"]);
+    sensitivities.cell("truth", "/truth", o["truth"]);
+    sensitivities.cell("trials_identified", "/trials_identified", v.size());
+    sensitivities.cell("mean", "/mean", or_null(m));
+    sensitivities.cell("std", "/std", or_null(sd));
+    sensitivities.cell("min", "/min", or_null(mn));
+    sensitivities.cell("max", "/max", or_null(mx));
+    sensitivities.end_row();
     md << "| " << o["name"].get<std::string>() << " | " << o["class"].get<std::string>() << " | "
        << format_number(o["truth"]) << " | "
        << (v.empty() ? std::string("-") : format_number(m) + " [" + format_number(sd) + "]")
        << " | " << v.size() << "/" << s.finished << " | " << (v.empty() ? "-" : format_number(mn))
        << " | " << (v.empty() ? "-" : format_number(mx)) << " |\n";
-    json entry = {{"object", o["name"]},
-                  {"class", o["class"]},
-                  {"truth", o["truth"]},
-                  {"trials_identified", v.size()}};
-    entry["mean"] = v.empty() ? json(nullptr) : json(m);
-    entry["std"] = v.empty() ? json(nullptr) : json(sd);
-    entry["min"] = v.empty() ? json(nullptr) : json(mn);
-    entry["max"] = v.empty() ? json(nullptr) : json(mx);
-    objects.push_back(entry);
   }
+  const json objects = sensitivities.rows();
   std::ostringstream counts_csv, counts_md;
   counts_csv << "demonstrations,trials\n";
   counts_md << "| demonstrations | trials |\n|---|---|\n";
@@ -344,7 +375,8 @@ Tables table_active(const json& header, const json& rows) {
       {"demonstrations", {{"min", lo}, {"median", med}, {"max", hi}, {"distribution", counts}}},
       {"adjacent_pairs", header["adjacent_pairs"]},
       {"sensitivities", objects}};
-  t.csvs = {{"active_counts.csv", counts_csv.str()}, {"active_sensitivities.csv", csv.str()}};
+  t.csvs = {{"active_counts.csv", counts_csv.str()},
+            {"active_sensitivities.csv", sensitivities.csv()}};
   return t;
 }
 
@@ -393,23 +425,13 @@ Tables table_generalize(const json& header, const json& rows) {
   const auto variants = variants_of(header);
   std::vector<std::string> labels = header["class_labels"];
   Tables t;
-  std::ostringstream csv, md;
-  csv << "task,scenario,available,demo_class";
-  for (const auto& c : labels) csv << ",demo_" << c;
-  for (const auto& v : variants) {
-    csv << "," << v.id << "_trials," << v.id << "_solved," << v.id << "_valid," << v.id
-        << "_same_behaviour," << v.id << "_deformed";
-    for (const auto& c : labels)
-      csv << "," << v.id << "_" << c << "_mean," << v.id << "_" << c << "_std";
-    csv << "," << v.id << "_total_mean," << v.id << "_total_std";
-  }
-  csv << "\n";
+  TableBuilder table;
+  std::ostringstream md;
   md << "| task | scenario | demonstration";
   for (const auto& v : variants) md << " | " << v.label;
   md << " |\n|---|---|---";
   for (std::size_t k = 0; k < variants.size(); ++k) md << "|---";
   md << "|\n";
-  json table_rows = json::array();
   for (const auto& d : header["demonstrations"]) {
     const std::string task = d["task"];
     const json& g = header["generalize"][task];
@@ -417,20 +439,19 @@ Tables table_generalize(const json& header, const json& rows) {
       const std::string id = sc["id"];
       const json& info = g[id];
       const bool available = info["available"];
-      csv << task << "," << id << "," << (available ? "true" : "false") << ","
-          << d["deformed_class"].get<std::string>();
-      for (const auto& c : labels) csv << "," << format_number(d["evaluation"]["class_cost"][c]);
+      table.cell("task", "/task", task);
+      table.cell("scenario", "/scenario", id);
+      table.cell("available", "/available", available);
+      table.cell("demo_class", "/demonstrated_class", d["deformed_class"]);
+      table.cell("", "/demonstrated", d["evaluation"]["class_cost"]);
+      for (const auto& c : labels) table.cell("demo_" + c, "", d["evaluation"]["class_cost"][c]);
       md << "| " << task << " | " << id << " | deforms " << d["deformed_class"].get<std::string>();
       for (const auto& c : labels)
         md << ", " << c << " " << format_number(d["evaluation"]["class_cost"][c]);
-      json entry = {{"task", task},
-                    {"scenario", id},
-                    {"available", available},
-                    {"demonstrated", d["evaluation"]["class_cost"]},
-                    {"demonstrated_class", d["deformed_class"]},
-                    {"planned", json::object()}};
-      if (!available) entry["note"] = info["note"];
+      if (!available) table.cell("", "/note", info["note"]);
+      table.cell("", "/planned", json::object());
       for (const auto& v : variants) {
+        const std::string at = "/planned/" + TableBuilder::key(v.id);
         const auto all = scenario_rows(rows, v.id, task, id, false);
         const auto solved = scenario_rows(rows, v.id, task, id, true);
         int valid = 0, same = 0;
@@ -443,8 +464,12 @@ Tables table_generalize(const json& header, const json& rows) {
         std::string deformed_text;
         for (const auto& [c, n] : deformed)
           deformed_text += (deformed_text.empty() ? "" : " ") + c + ":" + std::to_string(n);
-        csv << "," << all.size() << "," << solved.size() << "," << valid << "," << same << ","
-            << deformed_text;
+        table.cell(v.id + "_trials", at + "/trials", all.size());
+        table.cell(v.id + "_solved", at + "/solved", solved.size());
+        table.cell(v.id + "_valid", at + "/valid", valid);
+        table.cell(v.id + "_same_behaviour", at + "/same_behaviour", same);
+        table.cell(v.id + "_deformed", "", deformed_text);
+        table.cell("", at + "/deformed_class", deformed);
         md << " | ";
         if (!available) {
           md << "n/a";
@@ -452,30 +477,25 @@ Tables table_generalize(const json& header, const json& rows) {
           md << solved.size() << "/" << all.size() << " solved, " << valid << " valid, " << same
              << " same behaviour; deforms " << (deformed_text.empty() ? "-" : deformed_text);
         }
-        json per_class = json::object();
+        table.cell("", at + "/class_cost", json::object());
         for (const auto& c : labels) {
           const auto [m, s] = mean_std(column(solved, "class_cost_flat", c));
-          csv << "," << format_number(m) << "," << format_number(s);
+          const std::string cost_at = at + "/class_cost/" + TableBuilder::key(c);
+          table.cell(v.id + "_" + c + "_mean", cost_at + "/mean", m);
+          table.cell(v.id + "_" + c + "_std", cost_at + "/std", s);
           if (!solved.empty())
             md << "; " << c << " " << format_number(m) << " [" << format_number(s) << "]";
-          per_class[c] = {{"mean", m}, {"std", s}};
         }
         const auto [tm, ts] = mean_std(totals(solved));
-        csv << "," << format_number(tm) << "," << format_number(ts);
-        entry["planned"][v.id] = {{"trials", all.size()},
-                                  {"solved", solved.size()},
-                                  {"valid", valid},
-                                  {"same_behaviour", same},
-                                  {"deformed_class", deformed},
-                                  {"class_cost", per_class},
-                                  {"total", {{"mean", tm}, {"std", ts}}}};
+        table.cell(v.id + "_total_mean", at + "/total/mean", tm);
+        table.cell(v.id + "_total_std", at + "/total/std", ts);
       }
-      csv << "\n";
+      table.end_row();
       md << " |\n";
-      table_rows.push_back(entry);
     }
   }
-  t.csvs = {{"generalize.csv", csv.str()}};
+  const json table_rows = table.rows();
+  t.csvs = {{"generalize.csv", table.csv()}};
   t.markdown = md.str();
   t.table = {{"format", "sensei-table"},
              {"version", kFormatVersion},

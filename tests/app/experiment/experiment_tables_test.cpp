@@ -2,6 +2,8 @@
 // means, errors and ratios, and the same numbers in CSV, Markdown and JSON.
 #include <gtest/gtest.h>
 
+#include <stdexcept>
+
 #include <cmath>
 #include <sstream>
 #include <string>
@@ -117,6 +119,27 @@ TEST(Shards, ParseAndRefuseBadSpecifications) {
   for (const char* bad : {"3/3", "-1/2", "1/0", "1", "1/2x", ""}) {
     EXPECT_ANY_THROW(parse_shard(bad)) << bad;
   }
+}
+
+TEST(TableBuilder, OneCellWritesTheCsvAndTheJsonOfItsColumn) {
+  TableBuilder table;
+  for (int k = 0; k < 2; ++k) {
+    table.cell("name", "/name", k == 0 ? "a/b" : "c");
+    table.cell("count", "/counts/" + TableBuilder::key("x/y~z"), k + 3);
+    table.cell("mean", "/mean", k == 0 ? json(0.125) : json(nullptr));
+    table.cell("ok", "", k == 0);
+    table.cell("", "/extra", json::array({1, 2}));
+    table.end_row();
+  }
+  EXPECT_EQ(table.csv(), "name,count,mean,ok\na/b,3,0.125,true\nc,4,,false\n");
+  EXPECT_EQ(
+      table.rows()[0],
+      (json{{"name", "a/b"}, {"counts", {{"x/y~z", 3}}}, {"mean", 0.125}, {"extra", {1, 2}}}));
+  EXPECT_TRUE(table.rows()[1]["mean"].is_null());
+  // Later rows must give the first row's columns in its order.
+  EXPECT_THROW(table.cell("count", "/count", 1), std::logic_error);
+  TableBuilder empty;
+  EXPECT_EQ(empty.csv(), "");
 }
 
 TEST(MeanStd, SampleStandardDeviation) {

@@ -172,6 +172,34 @@ std::vector<double> totals(const std::vector<const json*>& rows);
 /// Rows of (variant, task), solved or not.
 std::size_t count_rows(const json& rows, const std::string& variant, const std::string& task);
 
+/// \brief The rows of one table as cells, each written to the CSV and to the JSON from one call:
+/// a column is added in one place. The first row fixes the columns; every later row gives the
+/// same CSV headers in the same order (std::logic_error otherwise). The tables lay out their
+/// Markdown, which is for reading, from the same values.
+class TableBuilder {
+ public:
+  /// A cell of the current row: under the CSV header `csv` (empty: not in the CSV) and at the
+  /// JSON pointer `pointer` of the row's object (e.g. "/planned/budget1/total/mean"; empty: not
+  /// in the JSON). In the CSV, strings are written as they are, booleans as true/false, integers
+  /// in full, other numbers by format_number and null as an empty field.
+  void cell(const std::string& csv, const std::string& pointer, const json& value);
+  /// Ends the current row.
+  void end_row();
+  /// `name` as one step of a JSON pointer ("/" and "~" escaped), e.g. a class label or an id.
+  static std::string key(const std::string& name);
+  /// The CSV: the header line, then a line per row ("" when there is no row).
+  std::string csv() const;
+  /// The rows' JSON objects.
+  const json& rows() const { return rows_; }
+
+ private:
+  std::vector<std::string> headers_;
+  std::string lines_, line_;
+  std::size_t cells_ = 0;  // CSV cells of the current row
+  bool first_row_ = true;
+  json row_ = json::object(), rows_ = json::array();
+};
+
 struct Tables {
   std::vector<std::pair<std::string, std::string>> csvs;  // file name, text
   json table;
