@@ -1,5 +1,5 @@
 /// \file
-/// \brief The stages of `sensei demo` (see pipeline_stages.hpp).
+/// \brief The stages of the main job, `sensei demo` (see main_job_stages.hpp).
 
 #include "sensei/app/pipeline/main_job_stages.hpp"
 
