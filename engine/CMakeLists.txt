@@ -17,6 +17,8 @@ add_library(sensei_engine
   src/simulation_settings.cpp
   src/tet_mesh.cpp
   src/feature_extractor.cpp
+  src/soft_body_active.cpp
+  src/soft_body_contact.cpp
   src/soft_body_simulation.cpp
   src/collision_planes.cpp
   src/task.cpp

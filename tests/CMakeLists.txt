@@ -44,6 +44,7 @@ sensei_test(engine_tests LABEL unit
     engine/tet_mesh_test.cpp
     engine/feature_extractor_test.cpp
     engine/soft_body_simulation_test.cpp
+    engine/soft_body_contact_test.cpp
     engine/collision_planes_test.cpp
     engine/task_test.cpp
     engine/json_reader_test.cpp

@@ -11,14 +11,15 @@ nlohmann::json SimulationSettings::to_json() const {
           {"stiffness", stiffness},
           {"damping", damping},
           {"density", density},
-          {"probe_speed", probe_speed}};
+          {"probe_speed", probe_speed},
+          {"active_radius", active_radius}};
 }
 
 SimulationSettings read_simulation_settings(const std::optional<JsonReader>& block) {
   SimulationSettings s;
   if (!block) return s;
   block->check_keys({"time_step", "substeps", "solver_iterations", "node_spacing", "contact_margin",
-                     "stiffness", "damping", "density", "probe_speed"});
+                     "stiffness", "damping", "density", "probe_speed", "active_radius"});
   auto integer_in = [](const JsonReader& r, long lo, long hi) {
     const long v = r.integer();
     if (v < lo || v > hi) {
@@ -42,6 +43,7 @@ SimulationSettings read_simulation_settings(const std::optional<JsonReader>& blo
   if (auto v = block->maybe("damping")) s.damping = v->number_in(0.0, 1.0);
   if (auto v = block->maybe("density")) s.density = v->positive_number();
   if (auto v = block->maybe("probe_speed")) s.probe_speed = v->positive_number();
+  if (auto v = block->maybe("active_radius")) s.active_radius = v->number_in(0.0, 100.0);
   return s;
 }
 

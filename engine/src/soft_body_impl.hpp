@@ -10,55 +10,28 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 #include <sstream>
+#include <unordered_set>
 
 #include "sensei/engine/distance_transform.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/probe_rasterizer.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
 #include "sensei/engine/voxel_model.hpp"
+#include "tet_geometry.hpp"
 
 namespace sensei::engine {
 namespace {
+
+using detail::point_triangle_distance;
+using detail::tet_contains;
 
 btVector3 to_bt(const Eigen::Vector3d& v) {
   return btVector3(v.x(), v.y(), v.z());
 }
 Eigen::Vector3d to_eigen(const btVector3& v) {
   return Eigen::Vector3d(v.x(), v.y(), v.z());
-}
-
-// Closest distance from p to triangle abc (Ericson, Real-Time Collision Detection, 5.1.5).
-double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
-                               const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = p - a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0 && d2 <= 0) return ap.norm();
-  const Eigen::Vector3d bp = p - b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0 && d4 <= d3) return bp.norm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0 && d1 >= 0 && d3 <= 0) return (p - (a + ab * (d1 / (d1 - d3)))).norm();
-  const Eigen::Vector3d cp = p - c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0 && d5 <= d6) return cp.norm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0 && d2 >= 0 && d6 <= 0) return (p - (a + ac * (d2 / (d2 - d6)))).norm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0 && (d4 - d3) >= 0 && (d5 - d6) >= 0) {
-    return (p - (b + (c - b) * ((d4 - d3) / ((d4 - d3) + (d5 - d6))))).norm();
-  }
-  const double denom = 1.0 / (va + vb + vc);
-  return (p - (a + ab * (vb * denom) + ac * (vc * denom))).norm();
-}
-
-bool tet_contains(const Eigen::Vector3d& p, const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                  const Eigen::Vector3d& c, const Eigen::Vector3d& d) {
-  auto side = [&](const Eigen::Vector3d& x0, const Eigen::Vector3d& x1, const Eigen::Vector3d& x2,
-                  const Eigen::Vector3d& x3) {
-    const Eigen::Vector3d n = (x1 - x0).cross(x2 - x0);
-    return n.dot(x3 - x0) * n.dot(p - x0) >= 0;
-  };
-  return side(a, b, c, d) && side(a, b, d, c) && side(a, c, d, b) && side(b, c, d, a);
 }
 
 }  // namespace
@@ -73,6 +46,7 @@ struct SoftBodyModel {
     std::vector<btScalar> masses;  // lumped, per node; 0 for pinned nodes
     Eigen::AlignedBox3d rest_bounds;
     std::vector<std::pair<int, int>> edges;  // the unique edges of the tets: Bullet's links
+    std::vector<int> boundary_nodes;         // nodes on a boundary face, ascending
   };
   Scene scene;
   SimulationSettings settings;
@@ -83,6 +57,25 @@ struct SoftBodyModel {
   bool has_rigid = false;
   Grid3<float> rigid_sdf;  // SDF of the rigid obstacles (m), when there are any
   std::vector<Body> bodies;
+  // Soft-soft contact: the pairs of bodies whose rest boxes come within a lattice spacing, each
+  // with what of either side can take part: per side, its boundary nodes that lie (at rest) in
+  // the other's rest box grown by two lattice spacings, and its tetrahedra and boundary faces
+  // whose rest boxes meet the other's grown box. Contact further from the other body's rest
+  // place than that is not looked for.
+  struct ContactSide {
+    std::vector<int> nodes, tets, faces;
+  };
+  struct ContactPair {
+    int a = 0, b = 0;
+    ContactSide side[2];  // of a, of b
+  };
+  std::vector<ContactPair> contact_pairs;
+  // Displaced material (the simulated feature): the scene's voxel grid and the probe grown by the
+  // contact margin, as the contact sees it (a cylinder: radius + margin, its end's apex margin
+  // ahead of the tip, so the grown cylinder's centre lies margin / 2 ahead of the pose's).
+  GridGeometry feature_grid;
+  std::optional<ProbeRasterizer> grown_probe;
+  std::vector<std::vector<std::uint32_t>> rest_cells;  // per body: its cells at rest, ascending
 };
 
 struct SoftBodySimulation::Impl {
@@ -90,14 +83,35 @@ struct SoftBodySimulation::Impl {
 
   struct Body {
     explicit Body(const SoftBodyModel::Body& rest)
-        : mesh(rest.mesh), rest_volumes(rest.rest_volumes), rest_bounds(rest.rest_bounds) {}
+        : mesh(rest.mesh),
+          rest_volumes(rest.rest_volumes),
+          rest_bounds(rest.rest_bounds),
+          boundary_nodes(rest.boundary_nodes) {}
     const TetMesh& mesh;  // of the model
     std::unique_ptr<btSoftBody> soft;
     const std::vector<double>& rest_volumes;  // of the model
     const Eigen::AlignedBox3d& rest_bounds;   // of the model
+    const std::vector<int>& boundary_nodes;   // of the model
     Eigen::AlignedBox3d bounds;  // of the current node positions (refreshed after each step)
     bool awake = false;
-    bool frozen = false;               // after a blow-up
+    bool touched = false;  // moved by another body's contact: stepped next step
+    bool frozen = false;   // after a blow-up
+    // Node positions after the last step (refresh_geometry), and a cache of the tetrahedra's
+    // boxes at them: current_tet_boxes recomputes those of tetrahedra whose nodes moved since.
+    std::vector<Eigen::Vector3d> positions;
+    mutable std::vector<Eigen::AlignedBox3d> tet_boxes;
+    mutable bool all_tet_boxes_stale = true;
+    mutable std::vector<char> tet_box_stale;
+    mutable std::vector<int> stale_tets;
+    // The active region (simulation.active_radius > 0, soft_body_active.cpp): per node whether it
+    // moves this step; a held node has inverse mass 0 and no velocity. `own_im` are the nodes'
+    // own inverse masses; `kicked` marks nodes another body's contact moved since the last step.
+    bool region_limited = false;
+    bool region_lists_stale = true;
+    std::vector<char> active, kicked;
+    std::vector<btScalar> own_im;
+    std::vector<int> active_links;     // solver link indices with a moving end, in solver order
+    std::vector<int> active_tets;      // tetrahedra with a moving node
     std::vector<int> axis_candidates;  // scratch for push_tets_off_axis
     // The link solver's compact copy of Bullet's links (filled after Bullet's first
     // predictMotion has set the rest lengths): end nodes, c0 = (im_a + im_b) / kLST, c1 = rest
@@ -230,8 +244,13 @@ struct SoftBodySimulation::Impl {
     const double* c0 = body.link_c0.data();
     const double* c1 = body.link_c1.data();
     const btScalar kst = 1;
+    // With an active region, only the links with a moving end (the others, between held nodes,
+    // have c0 = 0 and would be skipped anyway), in the same order.
+    const int* only = body.region_limited ? body.active_links.data() : nullptr;
+    const int count = body.region_limited ? static_cast<int>(body.active_links.size()) : links;
     for (int iteration = 0; iteration < soft.m_cfg.piterations; ++iteration) {
-      for (int l = 0; l < links; ++l) {
+      for (int k = 0; k < count; ++k) {
+        const int l = only != nullptr ? only[k] : k;
         if (!(c0[l] > 0)) continue;
         double* a = x + 3 * la[l];
         double* b = x + 3 * lb[l];
@@ -277,6 +296,46 @@ struct SoftBodySimulation::Impl {
   Pose probe;
   int steps = 0;
   std::vector<CollisionPlane> planes;
+  // Displaced material: the cells inside the grown probe now (ascending), and per body the cells
+  // it held when the probe entered them.
+  std::vector<std::size_t> probe_cells;
+  std::vector<std::unordered_set<std::size_t>> displaced_cells;
+  std::vector<std::size_t> held_cells;  // per body: how many of its cells its material held
+
+  // Defined in soft_body_active.cpp.
+  // Chooses the nodes of an awake `body` that move in the step of the probe from `from` to `to`:
+  // those within simulation.active_radius of the probe's axis at either pose, those still moving
+  // and those another body's contact moved; the others are held for the step.
+  void select_active(Body& body, const Pose& from, const Pose& to) const;
+  // Every node of `body` free again (a body going to sleep).
+  static void release_all(Body& body);
+  // The solver's active links and the active tetrahedra, after the active nodes changed.
+  static void rebuild_active_lists(Body& body);
+
+  // Defined in soft_body_contact.cpp.
+  // Copies `body`'s node positions and its bounds from Bullet's nodes (after nodes moved: with
+  // an active region only its tetrahedra can have moved).
+  static void refresh_geometry(Body& body);
+  // The boxes of `body`'s tetrahedra at its positions.
+  static const std::vector<Eigen::AlignedBox3d>& current_tet_boxes(const Body& body);
+  // The cells of the feature grid inside the grown probe at `pose`, ascending.
+  std::vector<std::size_t> grown_probe_cells(const Pose& pose) const;
+  // Moves the probe's cells to those at `pose` (before the bodies move to it): each cell it
+  // enters is displaced material of every body whose material holds the cell's centre now, and a
+  // cell no material holds is displaced material of the body that held it at rest.
+  void count_displaced(const Pose& pose);
+  // Soft-soft contact after a step, the probe at `pose`: boundary nodes of one body inside
+  // another are moved out to its surface (the correction shared with the face's nodes by inverse
+  // mass); then the probe and the obstacles, which do not yield, push the bodies moved off them
+  // again. Bodies moved are stepped at the next step.
+  void resolve_body_contacts(const Pose& pose, double margin,
+                             const Eigen::Vector3d& probe_velocity);
+  // Nodes of `from` (among from_side's) inside `into` (among into_side's tetrahedra and faces)
+  // within `region`, the probe at `pose` (axis its z); returns whether any node moved.
+  bool push_nodes_out(Body& from, const SoftBodyModel::ContactSide& from_side, Body& into,
+                      const SoftBodyModel::ContactSide& into_side,
+                      const Eigen::AlignedBox3d& region, const Pose& pose,
+                      const Eigen::Vector3d& axis);
 
   // Trilinear interpolation of the rigid SDF between cell centres, and its gradient.
   double rigid_distance(const Eigen::Vector3d& x, Eigen::Vector3d* gradient) const {
@@ -411,13 +470,18 @@ struct SoftBodySimulation::Impl {
     std::vector<int>& candidates = body.axis_candidates;
     candidates.clear();
     const double slack = 2.0 * (radius + margin);
-    for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
+    auto consider = [&](int t) {
       const auto& tet = body.mesh.tets[t];
       Eigen::AlignedBox3d box;
       for (int k = 0; k < 4; ++k) box.extend(at(tet[k]));
       box.min().array() -= slack;
       box.max().array() += slack;
-      if (box.intersects(axis_box)) candidates.push_back(static_cast<int>(t));
+      if (box.intersects(axis_box)) candidates.push_back(t);
+    };
+    if (body.region_limited) {  // the axis lies inside the active region
+      for (int t : body.active_tets) consider(t);
+    } else {
+      for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) consider(static_cast<int>(t));
     }
     for (int pass = 0; pass < 3 && !candidates.empty(); ++pass) {
       bool moved = false;
@@ -504,7 +568,11 @@ struct SoftBodySimulation::Impl {
     x = pose.apply(Eigen::Vector3d(target.x(), target.y(), local3.z()));
     return true;
   }
-  // One substep of an awake body (defined below the struct).
+  // The probe's node and element contact after the solve, then the rigid obstacles' (defined in
+  // soft_body_simulation.cpp, as is substep).
+  void push_off_probe_and_obstacles(Body& body, const Pose& pose, const Eigen::Vector3d& axis,
+                                    double margin, const Eigen::Vector3d& probe_velocity);
+  // One substep of an awake body.
   void substep(Body& body, const Pose& pose, const Eigen::Vector3d& axis, double h, double margin,
                const Eigen::Vector3d& probe_velocity);
 };

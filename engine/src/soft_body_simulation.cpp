@@ -1,8 +1,86 @@
 #include "sensei/engine/soft_body_simulation.hpp"
 
+#include "sensei/engine/voxelizer.hpp"
 #include "soft_body_impl.hpp"
 
 namespace sensei::engine {
+namespace {
+
+// The probe as the contact sees it, grown by `margin` (docs/design.md, "Displaced material"): a
+// cylinder of radius + margin whose length reaches margin past the tip (its rounded end is cut
+// by grown_probe_cells); a polygon with every edge moved out by `margin` (mitred corners).
+ProbeShape grown_probe_shape(const ProbeShape& probe, double margin) {
+  if (const auto* c = std::get_if<CylinderProbe>(&probe)) {
+    return CylinderProbe{c->radius + margin, c->length + margin};
+  }
+  const std::vector<Eigen::Vector2d>& v = std::get<PolygonProbe>(probe).vertices;
+  const std::size_t n = v.size();
+  double area = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d& a = v[i];
+    const Eigen::Vector2d& b = v[(i + 1) % n];
+    area += a.x() * b.y() - b.x() * a.y();
+  }
+  const double outward = area >= 0 ? 1.0 : -1.0;  // counter-clockwise: the right-hand normal
+  auto normal = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    const Eigen::Vector2d e = (b - a).normalized();
+    return Eigen::Vector2d(outward * e.y(), -outward * e.x());
+  };
+  PolygonProbe grown;
+  for (std::size_t i = 0; i < n; ++i) {
+    const Eigen::Vector2d n1 = normal(v[(i + n - 1) % n], v[i]);
+    const Eigen::Vector2d n2 = normal(v[i], v[(i + 1) % n]);
+    const double c = std::max(1.0 + n1.dot(n2), 0.1);  // a needle-sharp corner is capped
+    grown.vertices.push_back(v[i] + margin * (n1 + n2) / c);
+  }
+  return grown;
+}
+
+Eigen::AlignedBox3d grown_box(Eigen::AlignedBox3d box, double by) {
+  box.min().array() -= by;
+  box.max().array() += by;
+  return box;
+}
+
+// What of `body` can touch a body whose rest box is `other` (SoftBodyModel::ContactPair).
+SoftBodyModel::ContactSide contact_side(const SoftBodyModel::Body& body,
+                                        const Eigen::AlignedBox3d& other, double reach) {
+  SoftBodyModel::ContactSide side;
+  const Eigen::AlignedBox3d near = grown_box(other, reach);
+  const TetMesh& mesh = body.mesh;
+  for (std::size_t n = 0; n < mesh.nodes.size(); ++n)
+    if (near.contains(mesh.nodes[n])) side.nodes.push_back(static_cast<int>(n));
+  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 4; ++k) box.extend(mesh.nodes[mesh.tets[t][k]]);
+    if (box.intersects(near)) side.tets.push_back(static_cast<int>(t));
+  }
+  for (std::size_t f = 0; f < mesh.boundary_faces.size(); ++f) {
+    Eigen::AlignedBox3d box;
+    for (int k = 0; k < 3; ++k) box.extend(mesh.nodes[mesh.boundary_faces[f][k]]);
+    if (box.intersects(near)) side.faces.push_back(static_cast<int>(f));
+  }
+  return side;
+}
+
+// Soft-soft contact can only happen between bodies whose rest boxes nearly touch.
+void add_contact_pairs(SoftBodyModel& m) {
+  const double spacing = m.settings.node_spacing;
+  for (std::size_t a = 0; a < m.bodies.size(); ++a) {
+    const Eigen::AlignedBox3d grown = grown_box(m.bodies[a].rest_bounds, spacing);
+    for (std::size_t b = a + 1; b < m.bodies.size(); ++b) {
+      if (!grown.intersects(m.bodies[b].rest_bounds)) continue;
+      SoftBodyModel::ContactPair pair;
+      pair.a = static_cast<int>(a);
+      pair.b = static_cast<int>(b);
+      pair.side[0] = contact_side(m.bodies[a], m.bodies[b].rest_bounds, 2 * spacing);
+      pair.side[1] = contact_side(m.bodies[b], m.bodies[a].rest_bounds, 2 * spacing);
+      m.contact_pairs.push_back(std::move(pair));
+    }
+  }
+}
+
+}  // namespace
 
 // One substep of an awake body with the probe at `pose` (axis its z): Bullet's prediction, probe
 // contact before and after the constraint solve, element contact and rigid obstacles.
@@ -18,6 +96,7 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
   Eigen::Vector3d normal;
   predict_motion(soft, static_cast<btScalar>(h));
   if (!body.solver_ready) prepare_solver(body);
+  if (body.region_limited && body.region_lists_stale) rebuild_active_lists(body);
   // Contact before the solve: nodes in contact go to the probe's surface and are held there
   // (inverse mass 0) while the links relax around them, so the solver cannot pull them back
   // into the probe.
@@ -55,6 +134,15 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
   }
   if (!contact.empty()) update_link_constants(body, contact);
   // Contact after the solve: neighbours the links pulled in are pushed out as well.
+  push_off_probe_and_obstacles(body, pose, axis, margin, probe_velocity);
+}
+
+void SoftBodySimulation::Impl::push_off_probe_and_obstacles(Body& body, const Pose& pose,
+                                                            const Eigen::Vector3d& axis,
+                                                            double margin,
+                                                            const Eigen::Vector3d& probe_velocity) {
+  btSoftBody& soft = *body.soft;
+  Eigen::Vector3d normal;
   for (int n = 0; n < soft.m_nodes.size(); ++n) {
     btSoftBody::Node& node = soft.m_nodes[n];
     if (node.m_im == 0) continue;
@@ -129,8 +217,18 @@ std::shared_ptr<const SoftBodyModel> make_soft_body_model(const Scene& scene) {
     }
     std::sort(body.edges.begin(), body.edges.end());
     body.edges.erase(std::unique(body.edges.begin(), body.edges.end()), body.edges.end());
+    for (const auto& f : mesh.boundary_faces)
+      body.boundary_nodes.insert(body.boundary_nodes.end(), f.begin(), f.end());
+    std::sort(body.boundary_nodes.begin(), body.boundary_nodes.end());
+    body.boundary_nodes.erase(std::unique(body.boundary_nodes.begin(), body.boundary_nodes.end()),
+                              body.boundary_nodes.end());
     m.bodies.push_back(std::move(body));
   }
+  add_contact_pairs(m);
+  m.feature_grid = voxel_grid_geometry(scene);
+  for (const DeformableObject& object : scene.objects)
+    m.rest_cells.push_back(voxelize(object.shape, object.pose, m.feature_grid));
+  m.grown_probe.emplace(grown_probe_shape(scene.probe, m.settings.contact_margin), m.feature_grid);
   return model;
 }
 
@@ -163,10 +261,7 @@ void SoftBodySimulation::build_state() {
     Impl::Body body(rest);
     const TetMesh& mesh = rest.mesh;
     std::vector<btVector3> positions;
-    for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
-      positions.push_back(to_bt(mesh.nodes[n]));
-      body.bounds.extend(to_eigen(positions.back()));
-    }
+    for (std::size_t n = 0; n < mesh.nodes.size(); ++n) positions.push_back(to_bt(mesh.nodes[n]));
     body.soft = std::make_unique<btSoftBody>(&m.info, static_cast<int>(positions.size()),
                                              positions.data(), rest.masses.data());
     btSoftBody& soft = *body.soft;
@@ -179,8 +274,14 @@ void SoftBodySimulation::build_state() {
     soft.m_cfg.kDP = m.settings.damping;
     soft.m_cfg.collisions = 0;  // Sensei's own probe contact replaces Bullet's
     soft.getCollisionShape()->setMargin(m.settings.contact_margin);
+    Impl::refresh_geometry(body);
     m.bodies.push_back(std::move(body));
   }
+  // The probe's start: what it holds there is displaced from the outset.
+  m.displaced_cells.assign(m.bodies.size(), {});
+  m.held_cells.assign(m.bodies.size(), 0);
+  m.probe_cells.clear();
+  m.count_displaced(m.start);
 }
 
 void SoftBodySimulation::reset() {
@@ -254,8 +355,12 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   Eigen::AlignedBox3d reach = m.probe_bounds(from);
   reach.extend(m.probe_bounds(probe_pose));
 
-  // Bodies do not touch each other (no soft-soft contact), so they step in parallel; each body's
-  // arithmetic is the same whatever the thread count, and problems are reported in body order.
+  // The cells the probe enters at this step are displaced material of the bodies holding them
+  // before they move.
+  m.count_displaced(probe_pose);
+  // Bodies step in parallel (they meet only in the contact pass after the step, in pair order);
+  // each body's arithmetic is the same whatever the thread count, and problems are reported in
+  // body order.
   std::vector<std::string> problems(m.bodies.size());
   auto step_body = [&](std::size_t b) {
     Impl::Body& body = m.bodies[b];
@@ -275,13 +380,16 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
     }
     bounds.min().array() -= margin;
     bounds.max().array() += margin;
-    body.awake = bounds.intersects(reach) || (was_awake && max_speed > 1e-10);
+    body.awake = body.touched || bounds.intersects(reach) || (was_awake && max_speed > 1e-10);
+    body.touched = false;
     if (!body.awake) {
       if (was_awake) {
+        Impl::release_all(body);
         for (int n = 0; n < soft.m_nodes.size(); ++n) soft.m_nodes[n].m_v.setZero();
       }
       return;
     }
+    if (m.settings.active_radius > 0) m.select_active(body, from, probe_pose);
     for (int s = 1; s <= substeps; ++s) {
       const Pose pose =
           s == substeps ? probe_pose : interpolate(from, probe_pose, double(s) / substeps);
@@ -290,8 +398,7 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
       // No integrateMotion: it only updates node and face normals, which nothing here reads
       // (no Bullet collision, aerodynamics, pressure or volume force).
     }
-    body.bounds.setEmpty();
-    for (int n = 0; n < soft.m_nodes.size(); ++n) body.bounds.extend(to_eigen(soft.m_nodes[n].m_x));
+    Impl::refresh_geometry(body);
     // Blow-up: a node that is not finite, or has run far from the body's rest bounds.
     Eigen::AlignedBox3d allowed = body.rest_bounds;
     allowed.min().array() -= 1.0;
@@ -317,6 +424,7 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
     m.bodies[b].frozen = true;
     break;
   }
+  m.resolve_body_contacts(probe_pose, margin, probe_velocity);
   m.probe = probe_pose;
   ++m.steps;
   return report;
@@ -356,10 +464,8 @@ double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
   for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
     const auto& body = m.bodies[bi];
     if (!body.bounds.intersects(axis_box)) continue;
-    std::vector<Eigen::Vector3d> x;
-    x.reserve(body.soft->m_nodes.size());
-    for (int n = 0; n < body.soft->m_nodes.size(); ++n)
-      x.push_back(to_eigen(body.soft->m_nodes[n].m_x));
+    const std::vector<Eigen::Vector3d>& x = body.positions;  // current after every step
+    const std::vector<Eigen::AlignedBox3d>& tet_boxes = Impl::current_tet_boxes(body);
     // Tetrahedra whose boxes meet the axis segment's box. A sample can lie in a tetrahedron only
     // inside its box: each box, grown by 1 um against rounding, rules out the rest before the
     // exact test. A flat tetrahedron (some face through the fourth node) passes tet_contains'
@@ -367,18 +473,11 @@ double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
     std::vector<int> candidates;
     std::vector<Eigen::AlignedBox3d> boxes;
     for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
-      Eigen::AlignedBox3d tb;
-      for (int k = 0; k < 4; ++k) tb.extend(x[body.mesh.tets[t][k]]);
+      Eigen::AlignedBox3d tb = tet_boxes[t];
       if (!tb.intersects(axis_box)) continue;
       candidates.push_back(static_cast<int>(t));
       const auto& q = body.mesh.tets[t];
-      const Eigen::Vector3d& x0 = x[q[0]];
-      const Eigen::Vector3d &x1 = x[q[1]], &x2 = x[q[2]], &x3 = x[q[3]];
-      const bool flat = (x1 - x0).cross(x2 - x0).dot(x3 - x0) == 0 ||
-                        (x1 - x0).cross(x3 - x0).dot(x2 - x0) == 0 ||
-                        (x2 - x0).cross(x3 - x0).dot(x1 - x0) == 0 ||
-                        (x2 - x1).cross(x3 - x1).dot(x0 - x1) == 0;
-      if (flat) {
+      if (detail::tet_is_flat(x[q[0]], x[q[1]], x[q[2]], x[q[3]])) {
         tb = Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1e300),
                                  Eigen::Vector3d::Constant(1e300));
       } else {
@@ -432,14 +531,23 @@ std::uint64_t SoftBodySimulation::state_hash() const {
   return hash;
 }
 
+std::vector<double> SoftBodySimulation::displaced_volumes() const {
+  const double cell = impl_->model->feature_grid.cell_volume();
+  std::vector<double> out;
+  out.reserve(impl_->displaced_cells.size());
+  for (const auto& cells : impl_->displaced_cells) out.push_back(cell * cells.size());
+  return out;
+}
+
+std::vector<double> SoftBodySimulation::held_displaced_volumes() const {
+  const double cell = impl_->model->feature_grid.cell_volume();
+  std::vector<double> out;
+  for (std::size_t held : impl_->held_cells) out.push_back(cell * held);
+  return out;
+}
+
 void SimulatedFeatureTracker::update(const SoftBodySimulation& sim) {
-  // Only bodies stepped this step can have changed.
-  for (std::size_t i = 0; i < features_.size(); ++i) {
-    if (!sim.awake(static_cast<int>(i))) continue;
-    const double now = sim.deformation_volume(static_cast<int>(i));
-    features_[i] += std::max(0.0, now - last_[i]);
-    last_[i] = now;
-  }
+  features_ = sim.displaced_volumes();
 }
 
 SimulatedPath simulate_path(
@@ -499,6 +607,7 @@ SimulatedPath simulate_path(
   }
   if (poses.size() == 1) after_step(poses.front(), sim.step(poses.front()));
   out.features = tracker.features();
+  out.held_features = sim.held_displaced_volumes();
   out.final_deformation = sim.deformation_volumes();
   out.steps = sim.steps();
   out.simulated_seconds = sim.time();

@@ -13,7 +13,9 @@ namespace {
 // Large enough for fine scenes, small enough that owners + SDF stay within a few GiB.
 constexpr double kMaxCells = 400e6;
 
-GridGeometry grid_for(const Scene& scene) {
+}  // namespace
+
+GridGeometry voxel_grid_geometry(const Scene& scene) {
   Eigen::AlignedBox3d material;
   for (const auto& o : scene.objects) material.extend(shape_bounds(o.shape, o.pose));
   for (const auto& o : scene.obstacles) material.extend(shape_bounds(o.shape, o.pose));
@@ -36,9 +38,7 @@ GridGeometry grid_for(const Scene& scene) {
   return GridGeometry(origin, r, cells.cast<int>());
 }
 
-}  // namespace
-
-VoxelModel::VoxelModel(const Scene& scene) : scene_(scene), owners_(grid_for(scene), 0) {
+VoxelModel::VoxelModel(const Scene& scene) : scene_(scene), owners_(voxel_grid_geometry(scene), 0) {
   const GridGeometry& g = owners_.geometry();
   const std::size_t n = scene_.objects.size();
   owner_deformability_.fill(0.0);

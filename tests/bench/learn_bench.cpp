@@ -3,6 +3,8 @@
 // `./run.sh bench` pins it to one core; for the 2-core figures of docs/results.md run it unpinned.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "sensei/engine/feature_extractor.hpp"
@@ -89,12 +91,79 @@ void BM_VoxelFeatures1200(benchmark::State& state) {
 }
 BENCHMARK(BM_VoxelFeatures1200)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
-// The simulated extractor is slow: 3 demonstrations x 1 sample = 6 paths; multiply paths_per_s
-// out to 1,200 paths.
+// The simulated extractor on 3 demonstrations x 1 sample = 6 paths (a quick figure; the 1,200
+// paths are BM_SimFeatures1200).
 void BM_SimFeatures6(benchmark::State& state) {
   run_features(state, "sim", 1, 1);
 }
 BENCHMARK(BM_SimFeatures6)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// Spearman's rank correlation of two equally long series (ties get their average rank); NaN when
+// either is constant.
+double rank_correlation(const std::vector<double>& a, const std::vector<double>& b) {
+  auto ranks = [](const std::vector<double>& v) {
+    std::vector<std::size_t> order(v.size());
+    for (std::size_t i = 0; i < v.size(); ++i) order[i] = i;
+    std::sort(order.begin(), order.end(),
+              [&](std::size_t x, std::size_t y) { return v[x] < v[y]; });
+    std::vector<double> r(v.size());
+    for (std::size_t i = 0; i < order.size();) {
+      std::size_t j = i;
+      while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
+      for (std::size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * (i + j);
+      i = j + 1;
+    }
+    return r;
+  };
+  const std::vector<double> ra = ranks(a), rb = ranks(b);
+  const double n = static_cast<double>(a.size());
+  double ma = 0, mb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) ma += ra[i] / n, mb += rb[i] / n;
+  double sab = 0, saa = 0, sbb = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    sab += (ra[i] - ma) * (rb[i] - mb);
+    saa += (ra[i] - ma) * (ra[i] - ma);
+    sbb += (rb[i] - mb) * (rb[i] - mb);
+  }
+  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : std::nan("");
+}
+
+// 12 demonstrations x 100 samples = 1,212 paths through the simulator (the time), then the same
+// paths (same sampler seed) through the voxel model: per object, the rank correlation of the
+// simulated and the voxel feature over the 1,212 paths (counter rho_<object>).
+void BM_SimFeatures1200(benchmark::State& state) {
+  learning::SamplerSettings settings;
+  settings.samples = 100;
+  const learning::PathSampler sampler(cube6().scene(), settings, &cube6());
+  const auto demos = cube6_demos(4, settings.waypoints);
+  learning::SamplingOptions options;
+  options.optimizer_rounds = 0;
+  learning::SamplingReport sim;
+  for (auto _ : state) {
+    const auto extractor = engine::make_feature_extractor("sim", cube6());
+    sim = learning::sample_demonstrations(demos, sampler, *extractor, options);
+  }
+  const auto voxel_extractor = engine::make_feature_extractor("voxel", cube6());
+  const auto voxel = learning::sample_demonstrations(demos, sampler, *voxel_extractor, options);
+  const engine::Scene& scene = cube6().scene();
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    std::vector<double> a, b;
+    for (std::size_t k = 0; k < sim.demos.size(); ++k) {
+      a.push_back(sim.demos[k].demo.features[i]);
+      b.push_back(voxel.demos[k].demo.features[i]);
+      for (std::size_t l = 0; l < sim.demos[k].sample_features.size(); ++l) {
+        if (sim.demos[k].sample_features[l].features.empty() ||
+            voxel.demos[k].sample_features[l].features.empty())
+          continue;
+        a.push_back(sim.demos[k].sample_features[l].features[i]);
+        b.push_back(voxel.demos[k].sample_features[l].features[i]);
+      }
+    }
+    state.counters["rho_" + scene.objects[i].name] = rank_correlation(a, b);
+  }
+  state.counters["paths"] = static_cast<double>(sim.paths_evaluated);
+}
+BENCHMARK(BM_SimFeatures1200)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 // Synthetic recovery input of cube6's shape: 12 demonstrations (adjacent pairs of 6 objects),
 // 100 samples each, optimal under S = (0.2, 0.2, 0.4, 0.4, 0.8, 0.8).

@@ -108,16 +108,18 @@ int run_simulate(const SimulateOptions& options) {
   std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(sim.state_hash));
 
   if (options.as_json) {
-    nlohmann::json sim_features = nlohmann::json::object(),
+    nlohmann::json sim_features = nlohmann::json::object(), sim_held = nlohmann::json::object(),
                    voxel_features = nlohmann::json::object();
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
       sim_features[scene.objects[i].name] = sim.features[i];
+      sim_held[scene.objects[i].name] = sim.held_features[i];
       voxel_features[scene.objects[i].name] = voxel.features[i];
     }
     const nlohmann::json out = {
         {"scene", scene.name},
         {"path", path_file},
         {"sim_features", sim_features},
+        {"sim_features_held", sim_held},
         {"voxel_features", voxel_features},
         {"warnings", warnings},
         {"axis_depth", sim.max_axis_depth},
@@ -133,7 +135,11 @@ int run_simulate(const SimulateOptions& options) {
         {"simulator_version", engine::kSimulatorVersion},
         {"video", options.video.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.video)},
         {"video_frames", frames},
-        {"units", {{"sim_features", "m^3"}, {"voxel_features", "m^3"}, {"axis_depth", "m"}}}};
+        {"units",
+         {{"sim_features", "m^3"},
+          {"sim_features_held", "m^3"},
+          {"voxel_features", "m^3"},
+          {"axis_depth", "m"}}}};
     std::cout << out.dump(2) << "\n";
   } else {
     std::ostringstream o;
@@ -141,11 +147,13 @@ int run_simulate(const SimulateOptions& options) {
       << sim.simulated_seconds << " s simulated in " << wall << " s\n";
     o << "settings: " << scene.simulation.to_json().dump() << "\n\n";
     char line[256];
-    std::snprintf(line, sizeof line, "%-12s %16s %16s\n", "object", "sim feature m^3", "voxel m^3");
+    std::snprintf(line, sizeof line, "%-12s %16s %16s %16s\n", "object", "sim feature m^3",
+                  "of it held m^3", "voxel m^3");
     o << line;
     for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-      std::snprintf(line, sizeof line, "%-12s %16.6e %16.6e\n", scene.objects[i].name.c_str(),
-                    sim.features[i], voxel.features[i]);
+      std::snprintf(line, sizeof line, "%-12s %16.6e %16.6e %16.6e\n",
+                    scene.objects[i].name.c_str(), sim.features[i], sim.held_features[i],
+                    voxel.features[i]);
       o << line;
     }
     o << "\naxis depth (deepest point of the probe axis inside material): " << sim.max_axis_depth

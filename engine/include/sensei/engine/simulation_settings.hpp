@@ -23,6 +23,10 @@ struct SimulationSettings {
   double damping = 0.05;           ///< Bullet damping coefficient in [0, 1]
   double density = 1000.0;         ///< kg/m^3, sets node masses (> 0)
   double probe_speed = 0.1;        ///< m/s at which paths are executed (> 0)
+  /// Active region (m, >= 0): in each step only the nodes within this distance of the probe's
+  /// axis, or still moving, move; the rest of the body is held for the step. 0: every node of a
+  /// body near the probe moves.
+  double active_radius = 0.3;
 
   /// The settings as JSON (the same fields as the scene's `simulation` block).
   nlohmann::json to_json() const;

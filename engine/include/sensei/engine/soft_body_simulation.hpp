@@ -19,7 +19,8 @@
 /// order (docs/bullet-notes.md, section 6): node states are bit-identical to stepping through
 /// btSoftBody::predictMotion / solveConstraints / integrateMotion, only cheaper.
 ///
-/// Not modelled yet: contact of soft bodies with each other.
+/// After each step, boundary nodes of a body that lie inside another body are moved out to its
+/// surface, the correction shared with that surface's nodes by inverse mass (soft-soft contact).
 
 #include <cstdint>
 #include <functional>
@@ -37,7 +38,9 @@ namespace sensei::engine {
 /// The version of the physics: raised whenever a change of the simulation changes any bit of a
 /// simulated state (a different contact, solver or integration). Recordings carry it, so that a
 /// replay never runs a recording through other physics than the one it was made with.
-inline constexpr int kSimulatorVersion = 1;
+/// Version 2: soft-soft contact, and the feature is the displaced material (version 1: no contact
+/// between bodies, the feature the increase of the tetrahedra's volume change).
+inline constexpr int kSimulatorVersion = 2;
 
 /// \brief What one step found wrong (empty `problem` when all is well).
 struct StepReport {
@@ -101,7 +104,18 @@ class SoftBodySimulation {
   const TetMesh& rest_mesh(int i) const;
   /// Current node positions of object `i` (m).
   std::vector<Eigen::Vector3d> node_positions(int i) const;
-  /// Per object: sum over its tetrahedra of |current volume - rest volume| (m^3).
+  /// Per object: its displaced material since the start (m^3), the simulated feature. When the
+  /// probe, grown by `contact_margin` as its contact is, enters a cell of the scene's voxel grid,
+  /// the cell is displaced material of every object whose material (its deformed tetrahedra)
+  /// holds the cell's centre; a cell no material holds is displaced material of the object that
+  /// held it at rest (its material was moved off it). Each cell counts once per object. The
+  /// probe's cells at its start pose count as entered at the start.
+  std::vector<double> displaced_volumes() const;
+  /// The part of displaced_volumes() in cells the object's deformed material held (the rest was
+  /// counted for the object that held the cell at rest), m^3.
+  std::vector<double> held_displaced_volumes() const;
+  /// Per object: sum over its tetrahedra of |current volume - rest volume| (m^3), a measure of
+  /// strain (the HUD's bars), not the feature.
   std::vector<double> deformation_volumes() const;
   /// The same for object `i` alone.
   double deformation_volume(int i) const;
@@ -124,23 +138,26 @@ class SoftBodySimulation {
   std::unique_ptr<Impl> impl_;
 };
 
-/// \brief Accumulates the simulated feature of every object as a simulation runs: the sum over
-/// steps of the increases of its deformation volume (docs/design.md).
+/// \brief Follows the simulated feature of every object as a simulation runs: its displaced
+/// material (SoftBodySimulation::displaced_volumes, docs/design.md).
 class SimulatedFeatureTracker {
  public:
-  explicit SimulatedFeatureTracker(std::size_t objects)
-      : features_(objects, 0.0), last_(objects, 0.0) {}
+  explicit SimulatedFeatureTracker(std::size_t objects) : features_(objects, 0.0) {}
   /// Call after every step.
   void update(const SoftBodySimulation& sim);
+  /// Per object (scene order), m^3.
   const std::vector<double>& features() const { return features_; }
 
  private:
-  std::vector<double> features_, last_;
+  std::vector<double> features_;
 };
 
 /// \brief The outcome of executing a probe path in the simulation.
 struct SimulatedPath {
-  std::vector<double> features;  ///< per object: the simulated feature (docs/design.md), m^3
+  std::vector<double> features;  ///< per object: the displaced material (docs/design.md), m^3
+  /// per object: the part of `features` in cells its deformed material held, m^3
+  /// (SoftBodySimulation::held_displaced_volumes)
+  std::vector<double> held_features;
   std::vector<double> final_deformation;  ///< per object: deformation volume at the end, m^3
   double max_axis_depth = 0.0;            ///< deepest the probe axis went inside material, m
   int deepest_object = -1;                ///< where that was
@@ -153,9 +170,9 @@ struct SimulatedPath {
 /// Executes `poses` in a fresh simulation of `scene` (of `model`, in the overload below): the probe
 /// moves along the path at `simulation.probe_speed` (linear position, slerped orientation; rotation
 /// counted at the probe's half length), one pose per time step, ending exactly on the last pose.
-/// The simulated feature of object i is the sum over steps of the increases of its deformation
-/// volume. `on_step`, when given, is called after every step with the simulation and the probe's
-/// pose.
+/// The simulated feature of object i is its displaced material at the end
+/// (SoftBodySimulation::displaced_volumes). `on_step`, when given, is called after every step with
+/// the simulation and the probe's pose.
 SimulatedPath simulate_path(
     const Scene& scene, const std::vector<Pose>& poses,
     const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step = nullptr);

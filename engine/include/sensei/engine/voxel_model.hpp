@@ -33,6 +33,11 @@ struct AdjacentPair {
   double gap = 0.0;  ///< smallest distance between their voxel centres (m)
 };
 
+/// The grid a VoxelModel of `scene` uses: cells of `voxel_size` covering all material plus the
+/// scene's `grid_margin` (planar scenes: exactly the workspace's z range), without voxelising.
+/// Throws InputError (naming the scene file and `voxel_size`) when it would exceed the cell limit.
+GridGeometry voxel_grid_geometry(const Scene& scene);
+
 /// \brief A scene voxelised at its `voxel_size`. Immutable once built; safe to share between
 /// threads (the SDFs are computed on first use under a lock).
 ///
