@@ -19,6 +19,8 @@ add_library(sensei_engine
   src/feature_extractor.cpp
   src/soft_body_active.cpp
   src/soft_body_contact.cpp
+  src/soft_body_model.cpp
+  src/soft_body_queries.cpp
   src/soft_body_simulation.cpp
   src/collision_planes.cpp
   src/task.cpp

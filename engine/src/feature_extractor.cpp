@@ -21,8 +21,28 @@ PathFeatures VoxelFeatureExtractor::extract(const std::vector<Pose>& poses) cons
 SimulatedFeatureExtractor::SimulatedFeatureExtractor(const Scene& scene)
     : model_(make_soft_body_model(scene)) {}
 
+SimulatedFeatureExtractor::~SimulatedFeatureExtractor() = default;
+
 PathFeatures SimulatedFeatureExtractor::extract(const std::vector<Pose>& poses) const {
-  const SimulatedPath result = simulate_path(model_, poses);
+  if (poses.empty()) {
+    PathFeatures out;
+    out.extractor = name();
+    return out;
+  }
+  std::unique_ptr<SoftBodySimulation> sim;
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    if (!idle_.empty()) {
+      sim = std::move(idle_.back());
+      idle_.pop_back();
+    }
+  }
+  if (!sim) sim = std::make_unique<SoftBodySimulation>(model_, poses.front());
+  const SimulatedPath result = simulate_path(*sim, poses);
+  {
+    const std::lock_guard<std::mutex> lock(mutex_);
+    idle_.push_back(std::move(sim));
+  }
   PathFeatures out;
   out.extractor = name();
   out.features = result.features;

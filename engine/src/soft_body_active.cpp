@@ -75,6 +75,10 @@ void SoftBodySimulation::Impl::release_all(Body& body) {
 }
 
 void SoftBodySimulation::Impl::rebuild_active_lists(Body& body) {
+  body.active_nodes.clear();
+  for (std::size_t n = 0; n < body.active.size(); ++n) {
+    if (body.active[n] && body.own_im[n] != 0) body.active_nodes.push_back(static_cast<int>(n));
+  }
   body.active_links.clear();
   for (std::size_t l = 0; l < body.link_a.size(); ++l) {
     if (body.active[body.link_a[l]] || body.active[body.link_b[l]])

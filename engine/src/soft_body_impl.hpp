@@ -110,6 +110,7 @@ struct SoftBodySimulation::Impl {
     bool region_lists_stale = true;
     std::vector<char> active, kicked;
     std::vector<btScalar> own_im;
+    std::vector<int> active_nodes;     // the moving nodes, ascending
     std::vector<int> active_links;     // solver link indices with a moving end, in solver order
     std::vector<int> active_tets;      // tetrahedra with a moving node
     std::vector<int> axis_candidates;  // scratch for push_tets_off_axis
@@ -301,6 +302,17 @@ struct SoftBodySimulation::Impl {
   std::vector<std::size_t> probe_cells;
   std::vector<std::unordered_set<std::size_t>> displaced_cells;
   std::vector<std::size_t> held_cells;  // per body: how many of its cells its material held
+
+  // The nodes a substep's contact looks at, ascending: with an active region its moving nodes
+  // (the held ones have inverse mass 0 and are skipped anyway), else all.
+  static int free_node_count(const Body& body) {
+    return body.region_limited && !body.region_lists_stale
+               ? static_cast<int>(body.active_nodes.size())
+               : body.soft->m_nodes.size();
+  }
+  static int free_node(const Body& body, int k) {
+    return body.region_limited && !body.region_lists_stale ? body.active_nodes[k] : k;
+  }
 
   // Defined in soft_body_active.cpp.
   // Chooses the nodes of an awake `body` that move in the step of the probe from `from` to `to`:

@@ -4,83 +4,6 @@
 #include "soft_body_impl.hpp"
 
 namespace sensei::engine {
-namespace {
-
-// The probe as the contact sees it, grown by `margin` (docs/design.md, "Displaced material"): a
-// cylinder of radius + margin whose length reaches margin past the tip (its rounded end is cut
-// by grown_probe_cells); a polygon with every edge moved out by `margin` (mitred corners).
-ProbeShape grown_probe_shape(const ProbeShape& probe, double margin) {
-  if (const auto* c = std::get_if<CylinderProbe>(&probe)) {
-    return CylinderProbe{c->radius + margin, c->length + margin};
-  }
-  const std::vector<Eigen::Vector2d>& v = std::get<PolygonProbe>(probe).vertices;
-  const std::size_t n = v.size();
-  double area = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d& a = v[i];
-    const Eigen::Vector2d& b = v[(i + 1) % n];
-    area += a.x() * b.y() - b.x() * a.y();
-  }
-  const double outward = area >= 0 ? 1.0 : -1.0;  // counter-clockwise: the right-hand normal
-  auto normal = [&](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
-    const Eigen::Vector2d e = (b - a).normalized();
-    return Eigen::Vector2d(outward * e.y(), -outward * e.x());
-  };
-  PolygonProbe grown;
-  for (std::size_t i = 0; i < n; ++i) {
-    const Eigen::Vector2d n1 = normal(v[(i + n - 1) % n], v[i]);
-    const Eigen::Vector2d n2 = normal(v[i], v[(i + 1) % n]);
-    const double c = std::max(1.0 + n1.dot(n2), 0.1);  // a needle-sharp corner is capped
-    grown.vertices.push_back(v[i] + margin * (n1 + n2) / c);
-  }
-  return grown;
-}
-
-Eigen::AlignedBox3d grown_box(Eigen::AlignedBox3d box, double by) {
-  box.min().array() -= by;
-  box.max().array() += by;
-  return box;
-}
-
-// What of `body` can touch a body whose rest box is `other` (SoftBodyModel::ContactPair).
-SoftBodyModel::ContactSide contact_side(const SoftBodyModel::Body& body,
-                                        const Eigen::AlignedBox3d& other, double reach) {
-  SoftBodyModel::ContactSide side;
-  const Eigen::AlignedBox3d near = grown_box(other, reach);
-  const TetMesh& mesh = body.mesh;
-  for (std::size_t n = 0; n < mesh.nodes.size(); ++n)
-    if (near.contains(mesh.nodes[n])) side.nodes.push_back(static_cast<int>(n));
-  for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-    Eigen::AlignedBox3d box;
-    for (int k = 0; k < 4; ++k) box.extend(mesh.nodes[mesh.tets[t][k]]);
-    if (box.intersects(near)) side.tets.push_back(static_cast<int>(t));
-  }
-  for (std::size_t f = 0; f < mesh.boundary_faces.size(); ++f) {
-    Eigen::AlignedBox3d box;
-    for (int k = 0; k < 3; ++k) box.extend(mesh.nodes[mesh.boundary_faces[f][k]]);
-    if (box.intersects(near)) side.faces.push_back(static_cast<int>(f));
-  }
-  return side;
-}
-
-// Soft-soft contact can only happen between bodies whose rest boxes nearly touch.
-void add_contact_pairs(SoftBodyModel& m) {
-  const double spacing = m.settings.node_spacing;
-  for (std::size_t a = 0; a < m.bodies.size(); ++a) {
-    const Eigen::AlignedBox3d grown = grown_box(m.bodies[a].rest_bounds, spacing);
-    for (std::size_t b = a + 1; b < m.bodies.size(); ++b) {
-      if (!grown.intersects(m.bodies[b].rest_bounds)) continue;
-      SoftBodyModel::ContactPair pair;
-      pair.a = static_cast<int>(a);
-      pair.b = static_cast<int>(b);
-      pair.side[0] = contact_side(m.bodies[a], m.bodies[b].rest_bounds, 2 * spacing);
-      pair.side[1] = contact_side(m.bodies[b], m.bodies[a].rest_bounds, 2 * spacing);
-      m.contact_pairs.push_back(std::move(pair));
-    }
-  }
-}
-
-}  // namespace
 
 // One substep of an awake body with the probe at `pose` (axis its z): Bullet's prediction, probe
 // contact before and after the constraint solve, element contact and rigid obstacles.
@@ -104,9 +27,11 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
   contact_im.clear();
   contact_normal.clear();
   contact_kind.clear();
-  for (int n = 0; n < soft.m_nodes.size(); ++n) {
+  const int free_nodes = free_node_count(body);
+  for (int k = 0; k < free_nodes; ++k) {
+    const int n = free_node(body, k);
     btSoftBody::Node& node = soft.m_nodes[n];
-    if (node.m_im == 0) continue;  // pinned
+    if (node.m_im == 0) continue;  // pinned or held
     Eigen::Vector3d x = to_eigen(node.m_x);
     const Contact kind = project(x, pose, axis, margin, normal);
     if (kind == Contact::kNone) continue;
@@ -143,7 +68,9 @@ void SoftBodySimulation::Impl::push_off_probe_and_obstacles(Body& body, const Po
                                                             const Eigen::Vector3d& probe_velocity) {
   btSoftBody& soft = *body.soft;
   Eigen::Vector3d normal;
-  for (int n = 0; n < soft.m_nodes.size(); ++n) {
+  const int free_nodes = free_node_count(body);
+  for (int k = 0; k < free_nodes; ++k) {
+    const int n = free_node(body, k);
     btSoftBody::Node& node = soft.m_nodes[n];
     if (node.m_im == 0) continue;
     Eigen::Vector3d x = to_eigen(node.m_x);
@@ -159,79 +86,6 @@ void SoftBodySimulation::Impl::push_off_probe_and_obstacles(Body& body, const Po
   if (cylinder) push_tets_off_axis(body, pose, margin, probe_velocity);
   if (has_rigid) push_out_of_obstacles(soft);
 }
-
-std::shared_ptr<const SoftBodyModel> make_soft_body_model(const Scene& scene) {
-  auto model = std::make_shared<SoftBodyModel>();
-  SoftBodyModel& m = *model;
-  m.scene = scene;
-  m.settings = scene.simulation;
-  if (const auto* c = std::get_if<CylinderProbe>(&scene.probe)) {
-    m.cylinder = true;
-    m.radius = c->radius;
-    m.half_length = 0.5 * c->length;
-    m.probe_reach = probe_bounding_radius(scene.probe, 0.0);
-  } else {
-    m.cylinder = false;
-    m.polygon = std::get<PolygonProbe>(scene.probe).vertices;
-    m.probe_reach = probe_bounding_radius(scene.probe, 0.0);
-  }
-
-  if (!scene.obstacles.empty()) {
-    const VoxelModel voxels(scene);
-    std::vector<std::uint8_t> rigid(voxels.grid().cell_count(), 0);
-    for (std::size_t c = 0; c < rigid.size(); ++c) {
-      rigid[c] = voxels.material_of_owner(voxels.owners()[c]) == Material::kRigid;
-    }
-    m.rigid_sdf = signed_distance_field(voxels.grid(), rigid);
-    m.has_rigid = true;
-  }
-
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const DeformableObject& object = scene.objects[i];
-    SoftBodyModel::Body body;
-    body.mesh = tetrahedralize(object.shape, object.pose, m.settings.node_spacing, object.fixed);
-    if (body.mesh.tets.empty()) {
-      std::ostringstream s;
-      s << "\"" << object.name << "\" holds no lattice cube at simulation.node_spacing "
-        << m.settings.node_spacing << " m (use a smaller node_spacing)";
-      throw InputError(scene.source_file, "objects[" + std::to_string(i) + "]", s.str());
-    }
-    const TetMesh& mesh = body.mesh;
-    // Lumped masses: a quarter of each tetrahedron's mass to each of its nodes; pinned nodes 0.
-    body.masses.assign(mesh.nodes.size(), 0.0);
-    for (std::size_t t = 0; t < mesh.tets.size(); ++t) {
-      const double v = mesh.tet_volume(t, mesh.nodes);
-      body.rest_volumes.push_back(v);
-      for (int k = 0; k < 4; ++k) body.masses[mesh.tets[t][k]] += 0.25 * v * m.settings.density;
-    }
-    for (std::size_t n = 0; n < mesh.nodes.size(); ++n) {
-      body.rest_bounds.extend(mesh.nodes[n]);
-      if (mesh.fixed[n]) body.masses[n] = 0;
-    }
-    // All stiffness in Bullet's classic solver comes from links: the unique edges of the tets.
-    for (const auto& tet : mesh.tets) {
-      for (int a = 0; a < 4; ++a) {
-        for (int b = a + 1; b < 4; ++b)
-          body.edges.emplace_back(std::min(tet[a], tet[b]), std::max(tet[a], tet[b]));
-      }
-    }
-    std::sort(body.edges.begin(), body.edges.end());
-    body.edges.erase(std::unique(body.edges.begin(), body.edges.end()), body.edges.end());
-    for (const auto& f : mesh.boundary_faces)
-      body.boundary_nodes.insert(body.boundary_nodes.end(), f.begin(), f.end());
-    std::sort(body.boundary_nodes.begin(), body.boundary_nodes.end());
-    body.boundary_nodes.erase(std::unique(body.boundary_nodes.begin(), body.boundary_nodes.end()),
-                              body.boundary_nodes.end());
-    m.bodies.push_back(std::move(body));
-  }
-  add_contact_pairs(m);
-  m.feature_grid = voxel_grid_geometry(scene);
-  for (const DeformableObject& object : scene.objects)
-    m.rest_cells.push_back(voxelize(object.shape, object.pose, m.feature_grid));
-  m.grown_probe.emplace(grown_probe_shape(scene.probe, m.settings.contact_margin), m.feature_grid);
-  return model;
-}
-
 SoftBodySimulation::SoftBodySimulation(const Scene& scene)
     : SoftBodySimulation(make_soft_body_model(scene)) {}
 
@@ -285,12 +139,48 @@ void SoftBodySimulation::build_state() {
 }
 
 void SoftBodySimulation::reset() {
-  std::vector<CollisionPlane> planes = std::move(impl_->planes);
-  const Pose start = impl_->start;
-  impl_ = std::make_unique<Impl>(impl_->model);
-  impl_->start = start;
-  impl_->planes = std::move(planes);
-  build_state();
+  reset(impl_->start);
+}
+
+// Back to the fresh state in place: every node at its rest position with no velocity or force
+// and its own inverse mass (as btSoftBody's constructor sets it), the links' constants from those
+// masses, the probe at `start`. Bullet's rest lengths, set at the first step from the rest
+// positions, stay as they are.
+void SoftBodySimulation::reset(const Pose& start) {
+  Impl& m = *impl_;
+  m.start = start;
+  m.probe = start;
+  m.steps = 0;
+  for (std::size_t i = 0; i < m.bodies.size(); ++i) {
+    Impl::Body& body = m.bodies[i];
+    const SoftBodyModel::Body& rest = m.model->bodies[i];
+    btSoftBody& soft = *body.soft;
+    for (int n = 0; n < soft.m_nodes.size(); ++n) {
+      btSoftBody::Node& node = soft.m_nodes[n];
+      node.m_x = to_bt(rest.mesh.nodes[n]);
+      node.m_q = node.m_x;
+      node.m_v.setZero();
+      node.m_f.setZero();
+      node.m_im = rest.masses[n] > 0 ? 1 / rest.masses[n] : 0;
+    }
+    if (body.solver_ready) {
+      for (std::size_t l = 0; l < body.link_a.size(); ++l) {
+        body.link_c0[l] = (soft.m_nodes[body.link_a[l]].m_im + soft.m_nodes[body.link_b[l]].m_im) /
+                          body.link_klst[l];
+      }
+    }
+    body.awake = body.touched = body.frozen = false;
+    body.region_limited = false;
+    body.region_lists_stale = true;
+    std::fill(body.active.begin(), body.active.end(), 1);
+    std::fill(body.kicked.begin(), body.kicked.end(), 0);
+    Impl::refresh_geometry(body);
+    body.all_tet_boxes_stale = true;
+  }
+  for (auto& cells : m.displaced_cells) cells.clear();
+  std::fill(m.held_cells.begin(), m.held_cells.end(), 0);
+  m.probe_cells.clear();
+  m.count_displaced(m.start);
 }
 
 const std::shared_ptr<const SoftBodyModel>& SoftBodySimulation::model() const {
@@ -428,191 +318,6 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   m.probe = probe_pose;
   ++m.steps;
   return report;
-}
-
-double SoftBodySimulation::deformation_volume(int i) const {
-  const auto& body = impl_->bodies[i];
-  std::vector<Eigen::Vector3d> x;
-  x.reserve(body.soft->m_nodes.size());
-  for (int n = 0; n < body.soft->m_nodes.size(); ++n)
-    x.push_back(to_eigen(body.soft->m_nodes[n].m_x));
-  double total = 0;
-  for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
-    total += std::abs(body.mesh.tet_volume(t, x) - body.rest_volumes[t]);
-  }
-  return total;
-}
-
-std::vector<double> SoftBodySimulation::deformation_volumes() const {
-  std::vector<double> out;
-  for (std::size_t i = 0; i < impl_->bodies.size(); ++i)
-    out.push_back(deformation_volume(static_cast<int>(i)));
-  return out;
-}
-
-double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
-  const Impl& m = *impl_;
-  if (object != nullptr) *object = -1;
-  if (!m.cylinder) return 0.0;
-  const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d a = pose.position - d * m.half_length,
-                        b = pose.position + d * m.half_length;
-  Eigen::AlignedBox3d axis_box(a.cwiseMin(b), a.cwiseMax(b));
-  const int samples =
-      std::max(2, static_cast<int>(std::ceil(2 * m.half_length / (0.25 * m.radius))));
-  double deepest = 0.0;
-  for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
-    const auto& body = m.bodies[bi];
-    if (!body.bounds.intersects(axis_box)) continue;
-    const std::vector<Eigen::Vector3d>& x = body.positions;  // current after every step
-    const std::vector<Eigen::AlignedBox3d>& tet_boxes = Impl::current_tet_boxes(body);
-    // Tetrahedra whose boxes meet the axis segment's box. A sample can lie in a tetrahedron only
-    // inside its box: each box, grown by 1 um against rounding, rules out the rest before the
-    // exact test. A flat tetrahedron (some face through the fourth node) passes tet_contains'
-    // sign test for more points, so it is always tested.
-    std::vector<int> candidates;
-    std::vector<Eigen::AlignedBox3d> boxes;
-    for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
-      Eigen::AlignedBox3d tb = tet_boxes[t];
-      if (!tb.intersects(axis_box)) continue;
-      candidates.push_back(static_cast<int>(t));
-      const auto& q = body.mesh.tets[t];
-      if (detail::tet_is_flat(x[q[0]], x[q[1]], x[q[2]], x[q[3]])) {
-        tb = Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1e300),
-                                 Eigen::Vector3d::Constant(1e300));
-      } else {
-        tb.min().array() -= 1e-6;
-        tb.max().array() += 1e-6;
-      }
-      boxes.push_back(tb);
-    }
-    if (candidates.empty()) continue;
-    for (int s = 0; s < samples; ++s) {
-      const Eigen::Vector3d p = a + (b - a) * (double(s) / (samples - 1));
-      bool inside = false;
-      for (std::size_t c = 0; c < candidates.size(); ++c) {
-        if (!boxes[c].contains(p)) continue;
-        const auto& q = body.mesh.tets[candidates[c]];
-        if (tet_contains(p, x[q[0]], x[q[1]], x[q[2]], x[q[3]])) {
-          inside = true;
-          break;
-        }
-      }
-      if (!inside) continue;
-      double depth = 1e300;
-      for (const auto& f : body.mesh.boundary_faces) {
-        depth = std::min(depth, point_triangle_distance(p, x[f[0]], x[f[1]], x[f[2]]));
-      }
-      if (depth > deepest) {
-        deepest = depth;
-        if (object != nullptr) *object = static_cast<int>(bi);
-      }
-    }
-  }
-  return deepest;
-}
-
-std::uint64_t SoftBodySimulation::state_hash() const {
-  std::uint64_t hash = 1469598103934665603ull;
-  for (const auto& body : impl_->bodies) {
-    for (int n = 0; n < body.soft->m_nodes.size(); ++n) {
-      const btVector3& x = body.soft->m_nodes[n].m_x;
-      for (int k = 0; k < 3; ++k) {
-        double v = x[k];
-        std::uint64_t bits;
-        std::memcpy(&bits, &v, sizeof bits);
-        for (int byte = 0; byte < 8; ++byte) {
-          hash ^= (bits >> (8 * byte)) & 0xff;
-          hash *= 1099511628211ull;
-        }
-      }
-    }
-  }
-  return hash;
-}
-
-std::vector<double> SoftBodySimulation::displaced_volumes() const {
-  const double cell = impl_->model->feature_grid.cell_volume();
-  std::vector<double> out;
-  out.reserve(impl_->displaced_cells.size());
-  for (const auto& cells : impl_->displaced_cells) out.push_back(cell * cells.size());
-  return out;
-}
-
-std::vector<double> SoftBodySimulation::held_displaced_volumes() const {
-  const double cell = impl_->model->feature_grid.cell_volume();
-  std::vector<double> out;
-  for (std::size_t held : impl_->held_cells) out.push_back(cell * held);
-  return out;
-}
-
-void SimulatedFeatureTracker::update(const SoftBodySimulation& sim) {
-  features_ = sim.displaced_volumes();
-}
-
-SimulatedPath simulate_path(
-    const Scene& scene, const std::vector<Pose>& poses,
-    const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step) {
-  if (poses.empty()) return SimulatedPath{};
-  return simulate_path(make_soft_body_model(scene), poses, on_step);
-}
-
-SimulatedPath simulate_path(
-    const std::shared_ptr<const SoftBodyModel>& model, const std::vector<Pose>& poses,
-    const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step) {
-  SimulatedPath out;
-  if (poses.empty()) return out;
-  const Scene& scene = model->scene;
-  SoftBodySimulation sim(model, poses.front());
-  const std::size_t n = scene.objects.size();
-  SimulatedFeatureTracker tracker(n);
-  std::vector<bool> warned(n, false);
-  const double step_length = scene.simulation.probe_speed * scene.simulation.time_step;
-  const double lever = std::holds_alternative<CylinderProbe>(scene.probe)
-                           ? 0.5 * std::get<CylinderProbe>(scene.probe).length
-                           : probe_bounding_radius(scene.probe, 0.0);
-  const double pass_through_depth = std::holds_alternative<CylinderProbe>(scene.probe)
-                                        ? std::get<CylinderProbe>(scene.probe).radius
-                                        : 1e300;
-  auto after_step = [&](const Pose& pose, const StepReport& report) {
-    if (!report.problem.empty()) {
-      out.warnings.push_back("step " + std::to_string(report.step) + ": " + report.problem);
-    }
-    tracker.update(sim);
-    if (on_step) on_step(sim, pose);
-    int object = -1;
-    const double depth = sim.axis_depth(pose, &object);
-    if (depth > out.max_axis_depth) {
-      out.max_axis_depth = depth;
-      out.deepest_object = object;
-    }
-    if (object >= 0 && depth > pass_through_depth && !warned[object]) {
-      warned[object] = true;
-      std::ostringstream s;
-      s << "step " << report.step << ": pass-through: the probe axis is " << depth << " m inside \""
-        << scene.objects[object].name << "\" (more than the probe radius)";
-      out.warnings.push_back(s.str());
-    }
-  };
-  for (std::size_t k = 1; k < poses.size(); ++k) {
-    const Pose& a = poses[k - 1];
-    const Pose& b = poses[k];
-    const double travel =
-        (b.position - a.position).norm() + lever * rotation_distance(a.rotation, b.rotation);
-    const int steps = std::max(1, static_cast<int>(std::ceil(travel / step_length)));
-    for (int i = 1; i <= steps; ++i) {
-      const Pose pose = i == steps ? b : interpolate(a, b, double(i) / steps);
-      after_step(pose, sim.step(pose));
-    }
-  }
-  if (poses.size() == 1) after_step(poses.front(), sim.step(poses.front()));
-  out.features = tracker.features();
-  out.held_features = sim.held_displaced_volumes();
-  out.final_deformation = sim.deformation_volumes();
-  out.steps = sim.steps();
-  out.simulated_seconds = sim.time();
-  out.state_hash = sim.state_hash();
-  return out;
 }
 
 }  // namespace sensei::engine

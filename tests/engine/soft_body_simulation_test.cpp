@@ -195,6 +195,25 @@ TEST_F(SoftBodySimulationTest, SharedModelsAndResetsStepBitIdenticallyToAFreshSi
   EXPECT_THROW(SoftBodySimulation(std::shared_ptr<const SoftBodyModel>()), std::invalid_argument);
 }
 
+// One simulation reused path after path (reset to each path's start) gives every path's result
+// bit for bit, whatever ran in it before.
+TEST_F(SoftBodySimulationTest, AReusedSimulationGivesEachPathAsAFreshOne) {
+  const auto model = make_soft_body_model(scene_);
+  const std::vector<std::vector<Pose>> paths = {push(0.04), push(0.02, 0.16), push(0.03, -0.1)};
+  SoftBodySimulation reused(model);
+  for (int round = 0; round < 2; ++round) {
+    for (const auto& path : paths) {
+      const SimulatedPath fresh = simulate_path(model, path);
+      const SimulatedPath again = simulate_path(reused, path);
+      EXPECT_EQ(again.state_hash, fresh.state_hash);
+      EXPECT_EQ(again.features, fresh.features);
+      EXPECT_EQ(again.held_features, fresh.held_features);
+      EXPECT_EQ(again.steps, fresh.steps);
+      EXPECT_GT(fresh.features[0] + fresh.features[1], 0.0);
+    }
+  }
+}
+
 TEST_F(SoftBodySimulationTest, PinnedNodesNeverMoveAndFarBodiesSleep) {
   const auto path = push(0.04);
   scene_.start = path[0];

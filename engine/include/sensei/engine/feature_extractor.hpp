@@ -5,6 +5,7 @@
 /// soft-body simulation's volume change) executes the path in the simulator.
 
 #include <memory>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -44,20 +45,25 @@ class VoxelFeatureExtractor : public FeatureExtractor {
   DeformationCost cost_;
 };
 
-struct SoftBodyModel;  // soft_body_simulation.hpp
+struct SoftBodyModel;      // soft_body_simulation.hpp
+class SoftBodySimulation;  // soft_body_simulation.hpp
 
 /// \brief The simulated extractor: executes the path in the soft-body simulation
 /// (simulate_path) and returns each object's simulated feature (m^3, docs/design.md).
 class SimulatedFeatureExtractor : public FeatureExtractor {
  public:
   /// Builds the scene's simulation model once (make_soft_body_model, whose InputError it passes
-  /// on); every path then runs in a fresh state over it.
+  /// on); every path then runs in a state over it, reset for the path (states are kept for
+  /// reuse, at most one per concurrent call). Thread-safe.
   explicit SimulatedFeatureExtractor(const Scene& scene);
+  ~SimulatedFeatureExtractor() override;
   std::string name() const override { return "sim"; }
   PathFeatures extract(const std::vector<Pose>& poses) const override;
 
  private:
   std::shared_ptr<const SoftBodyModel> model_;
+  mutable std::mutex mutex_;
+  mutable std::vector<std::unique_ptr<SoftBodySimulation>> idle_;  // states not in use
 };
 
 /// The extractor names this build provides.

@@ -81,8 +81,11 @@ class SoftBodySimulation {
 
   /// Back to the fresh state (time 0, probe at its start pose, bodies at rest), keeping the model
   /// and the collision planes: the steps that follow are bit-identical to those of a new
-  /// simulation.
+  /// simulation. Cheap (no Bullet body is rebuilt).
   void reset();
+  /// The same with the probe starting at `start` from now on: bit for bit a new simulation over
+  /// the model with that start pose.
+  void reset(const Pose& start);
   /// The model this simulation runs on (shareable with other simulations).
   const std::shared_ptr<const SoftBodyModel>& model() const;
 
@@ -180,6 +183,12 @@ SimulatedPath simulate_path(
 /// share: the result is bit for bit that of the overload above on the model's scene.
 SimulatedPath simulate_path(
     const std::shared_ptr<const SoftBodyModel>& model, const std::vector<Pose>& poses,
+    const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step = nullptr);
+/// The same in `sim`, reset to start at the path's first pose (its collision planes are kept;
+/// pass a simulation without planes for the overloads' result): a simulation reused path after
+/// path gives each path's result bit for bit.
+SimulatedPath simulate_path(
+    SoftBodySimulation& sim, const std::vector<Pose>& poses,
     const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step = nullptr);
 
 }  // namespace sensei::engine

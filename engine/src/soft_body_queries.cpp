@@ -1,0 +1,212 @@
+// What a SoftBodySimulation reports about its state, and simulate_path.
+
+#include "sensei/engine/soft_body_simulation.hpp"
+
+#include "sensei/engine/voxelizer.hpp"
+#include "soft_body_impl.hpp"
+
+namespace sensei::engine {
+
+double SoftBodySimulation::deformation_volume(int i) const {
+  const auto& body = impl_->bodies[i];
+  std::vector<Eigen::Vector3d> x;
+  x.reserve(body.soft->m_nodes.size());
+  for (int n = 0; n < body.soft->m_nodes.size(); ++n)
+    x.push_back(to_eigen(body.soft->m_nodes[n].m_x));
+  double total = 0;
+  for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
+    total += std::abs(body.mesh.tet_volume(t, x) - body.rest_volumes[t]);
+  }
+  return total;
+}
+
+std::vector<double> SoftBodySimulation::deformation_volumes() const {
+  std::vector<double> out;
+  for (std::size_t i = 0; i < impl_->bodies.size(); ++i)
+    out.push_back(deformation_volume(static_cast<int>(i)));
+  return out;
+}
+
+double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
+  const Impl& m = *impl_;
+  if (object != nullptr) *object = -1;
+  if (!m.cylinder) return 0.0;
+  const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d a = pose.position - d * m.half_length,
+                        b = pose.position + d * m.half_length;
+  Eigen::AlignedBox3d axis_box(a.cwiseMin(b), a.cwiseMax(b));
+  const int samples =
+      std::max(2, static_cast<int>(std::ceil(2 * m.half_length / (0.25 * m.radius))));
+  double deepest = 0.0;
+  for (std::size_t bi = 0; bi < m.bodies.size(); ++bi) {
+    const auto& body = m.bodies[bi];
+    if (!body.bounds.intersects(axis_box)) continue;
+    const std::vector<Eigen::Vector3d>& x = body.positions;  // current after every step
+    const std::vector<Eigen::AlignedBox3d>& tet_boxes = Impl::current_tet_boxes(body);
+    // Tetrahedra whose boxes meet the axis segment's box. A sample can lie in a tetrahedron only
+    // inside its box: each box, grown by 1 um against rounding, rules out the rest before the
+    // exact test. A flat tetrahedron (some face through the fourth node) passes tet_contains'
+    // sign test for more points, so it is always tested.
+    std::vector<int> candidates;
+    std::vector<Eigen::AlignedBox3d> boxes;
+    // At the probe's own pose, with an active region at least two lattice spacings wide, a
+    // tetrahedron holding a point of the axis has a moving node (its nodes lie within a spacing
+    // or so of the point): only those need looking at.
+    const bool only_active = body.region_limited && !body.region_lists_stale &&
+                             m.settings.active_radius >= 2 * m.settings.node_spacing &&
+                             pose.position == m.probe.position &&
+                             pose.rotation.coeffs() == m.probe.rotation.coeffs();
+    const std::size_t count = only_active ? body.active_tets.size() : body.mesh.tets.size();
+    for (std::size_t k = 0; k < count; ++k) {
+      const std::size_t t = only_active ? static_cast<std::size_t>(body.active_tets[k]) : k;
+      Eigen::AlignedBox3d tb = tet_boxes[t];
+      if (!tb.intersects(axis_box)) continue;
+      candidates.push_back(static_cast<int>(t));
+      const auto& q = body.mesh.tets[t];
+      if (detail::tet_is_flat(x[q[0]], x[q[1]], x[q[2]], x[q[3]])) {
+        tb = Eigen::AlignedBox3d(Eigen::Vector3d::Constant(-1e300),
+                                 Eigen::Vector3d::Constant(1e300));
+      } else {
+        tb.min().array() -= 1e-6;
+        tb.max().array() += 1e-6;
+      }
+      boxes.push_back(tb);
+    }
+    if (candidates.empty()) continue;
+    for (int s = 0; s < samples; ++s) {
+      const Eigen::Vector3d p = a + (b - a) * (double(s) / (samples - 1));
+      bool inside = false;
+      for (std::size_t c = 0; c < candidates.size(); ++c) {
+        if (!boxes[c].contains(p)) continue;
+        const auto& q = body.mesh.tets[candidates[c]];
+        if (tet_contains(p, x[q[0]], x[q[1]], x[q[2]], x[q[3]])) {
+          inside = true;
+          break;
+        }
+      }
+      if (!inside) continue;
+      double depth = 1e300;
+      for (const auto& f : body.mesh.boundary_faces) {
+        depth = std::min(depth, point_triangle_distance(p, x[f[0]], x[f[1]], x[f[2]]));
+      }
+      if (depth > deepest) {
+        deepest = depth;
+        if (object != nullptr) *object = static_cast<int>(bi);
+      }
+    }
+  }
+  return deepest;
+}
+
+std::uint64_t SoftBodySimulation::state_hash() const {
+  std::uint64_t hash = 1469598103934665603ull;
+  for (const auto& body : impl_->bodies) {
+    for (int n = 0; n < body.soft->m_nodes.size(); ++n) {
+      const btVector3& x = body.soft->m_nodes[n].m_x;
+      for (int k = 0; k < 3; ++k) {
+        double v = x[k];
+        std::uint64_t bits;
+        std::memcpy(&bits, &v, sizeof bits);
+        for (int byte = 0; byte < 8; ++byte) {
+          hash ^= (bits >> (8 * byte)) & 0xff;
+          hash *= 1099511628211ull;
+        }
+      }
+    }
+  }
+  return hash;
+}
+
+std::vector<double> SoftBodySimulation::displaced_volumes() const {
+  const double cell = impl_->model->feature_grid.cell_volume();
+  std::vector<double> out;
+  out.reserve(impl_->displaced_cells.size());
+  for (const auto& cells : impl_->displaced_cells) out.push_back(cell * cells.size());
+  return out;
+}
+
+std::vector<double> SoftBodySimulation::held_displaced_volumes() const {
+  const double cell = impl_->model->feature_grid.cell_volume();
+  std::vector<double> out;
+  for (std::size_t held : impl_->held_cells) out.push_back(cell * held);
+  return out;
+}
+
+void SimulatedFeatureTracker::update(const SoftBodySimulation& sim) {
+  features_ = sim.displaced_volumes();
+}
+
+SimulatedPath simulate_path(
+    const Scene& scene, const std::vector<Pose>& poses,
+    const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step) {
+  if (poses.empty()) return SimulatedPath{};
+  return simulate_path(make_soft_body_model(scene), poses, on_step);
+}
+
+SimulatedPath simulate_path(
+    const std::shared_ptr<const SoftBodyModel>& model, const std::vector<Pose>& poses,
+    const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step) {
+  if (poses.empty()) return SimulatedPath{};
+  SoftBodySimulation sim(model, poses.front());
+  return simulate_path(sim, poses, on_step);
+}
+
+SimulatedPath simulate_path(
+    SoftBodySimulation& sim, const std::vector<Pose>& poses,
+    const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step) {
+  SimulatedPath out;
+  if (poses.empty()) return out;
+  sim.reset(poses.front());
+  const Scene& scene = sim.scene();
+  const std::size_t n = scene.objects.size();
+  SimulatedFeatureTracker tracker(n);
+  std::vector<bool> warned(n, false);
+  const double step_length = scene.simulation.probe_speed * scene.simulation.time_step;
+  const double lever = std::holds_alternative<CylinderProbe>(scene.probe)
+                           ? 0.5 * std::get<CylinderProbe>(scene.probe).length
+                           : probe_bounding_radius(scene.probe, 0.0);
+  const double pass_through_depth = std::holds_alternative<CylinderProbe>(scene.probe)
+                                        ? std::get<CylinderProbe>(scene.probe).radius
+                                        : 1e300;
+  auto after_step = [&](const Pose& pose, const StepReport& report) {
+    if (!report.problem.empty()) {
+      out.warnings.push_back("step " + std::to_string(report.step) + ": " + report.problem);
+    }
+    tracker.update(sim);
+    if (on_step) on_step(sim, pose);
+    int object = -1;
+    const double depth = sim.axis_depth(pose, &object);
+    if (depth > out.max_axis_depth) {
+      out.max_axis_depth = depth;
+      out.deepest_object = object;
+    }
+    if (object >= 0 && depth > pass_through_depth && !warned[object]) {
+      warned[object] = true;
+      std::ostringstream s;
+      s << "step " << report.step << ": pass-through: the probe axis is " << depth << " m inside \""
+        << scene.objects[object].name << "\" (more than the probe radius)";
+      out.warnings.push_back(s.str());
+    }
+  };
+  for (std::size_t k = 1; k < poses.size(); ++k) {
+    const Pose& a = poses[k - 1];
+    const Pose& b = poses[k];
+    const double travel =
+        (b.position - a.position).norm() + lever * rotation_distance(a.rotation, b.rotation);
+    const int steps = std::max(1, static_cast<int>(std::ceil(travel / step_length)));
+    for (int i = 1; i <= steps; ++i) {
+      const Pose pose = i == steps ? b : interpolate(a, b, double(i) / steps);
+      after_step(pose, sim.step(pose));
+    }
+  }
+  if (poses.size() == 1) after_step(poses.front(), sim.step(poses.front()));
+  out.features = tracker.features();
+  out.held_features = sim.held_displaced_volumes();
+  out.final_deformation = sim.deformation_volumes();
+  out.steps = sim.steps();
+  out.simulated_seconds = sim.time();
+  out.state_hash = sim.state_hash();
+  return out;
+}
+
+}  // namespace sensei::engine
