@@ -30,10 +30,10 @@ install_packages() {
   fi
 }
 
-configure_and_build() {  # $1 = build dir, $2.. = extra cmake args
+configure_and_build() {  # $1 = build dir, $2.. = extra cmake args; $TARGET: one target only
   local dir=$1; shift
   cmake -S "$ROOT" -B "$dir" -DCMAKE_BUILD_TYPE=Release "$@" >/dev/null
-  cmake --build "$dir" --parallel "$JOBS"
+  cmake --build "$dir" --parallel "$JOBS" ${TARGET:+--target "$TARGET"}
 }
 
 # The main job: `sensei demo` runs the whole pipeline on cube6 with the oracle expert in
@@ -59,7 +59,7 @@ case "$cmd" in
     ;;
   demo)
     install_packages
-    configure_and_build build
+    TARGET=sensei configure_and_build build  # the main job needs the CLI only
     run_demo "$ROOT/build/app/sensei"
     ;;
   test)
