@@ -43,8 +43,11 @@ LearnedValues learned_values(const json& active, const engine::Scene& scene,
   std::vector<std::optional<double>>& learned = v.learned;
   learned.resize(names.size());
   std::string& s_origin = v.s_origin;
-  if (active["sensitivities_file"].is_string()) {
-    s_origin = active["sensitivities_file"].get<std::string>();
+  // find, not operator[]: on a const document operator[] of a missing key is undefined
+  // behaviour (an active run whose learning failed has no sensitivities file).
+  const auto file = active.find("sensitivities_file");
+  if (file != active.end() && file->is_string()) {
+    s_origin = file->get<std::string>();
     learned = engine::sensitivities_for_scene(engine::read_sensitivities(s_origin), scene);
   }
   json& notes = v.notes;
