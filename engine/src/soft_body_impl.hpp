@@ -46,7 +46,6 @@ struct SoftBodyModel {
     std::vector<btScalar> masses;  // lumped, per node; 0 for pinned nodes
     Eigen::AlignedBox3d rest_bounds;
     std::vector<std::pair<int, int>> edges;  // the unique edges of the tets: Bullet's links
-    std::vector<int> boundary_nodes;         // nodes on a boundary face, ascending
   };
   Scene scene;
   SimulationSettings settings;
@@ -83,15 +82,11 @@ struct SoftBodySimulation::Impl {
 
   struct Body {
     explicit Body(const SoftBodyModel::Body& rest)
-        : mesh(rest.mesh),
-          rest_volumes(rest.rest_volumes),
-          rest_bounds(rest.rest_bounds),
-          boundary_nodes(rest.boundary_nodes) {}
+        : mesh(rest.mesh), rest_volumes(rest.rest_volumes), rest_bounds(rest.rest_bounds) {}
     const TetMesh& mesh;  // of the model
     std::unique_ptr<btSoftBody> soft;
     const std::vector<double>& rest_volumes;  // of the model
     const Eigen::AlignedBox3d& rest_bounds;   // of the model
-    const std::vector<int>& boundary_nodes;   // of the model
     Eigen::AlignedBox3d bounds;  // of the current node positions (refreshed after each step)
     bool awake = false;
     bool touched = false;  // moved by another body's contact: stepped next step
@@ -336,7 +331,7 @@ struct SoftBodySimulation::Impl {
   // enters is displaced material of every body whose material holds the cell's centre now, and a
   // cell no material holds is displaced material of the body that held it at rest.
   void count_displaced(const Pose& pose);
-  // Soft-soft contact after a step, the probe at `pose`: boundary nodes of one body inside
+  // Soft-soft contact after a step, the probe at `pose`: nodes of one body inside
   // another are moved out to its surface (the correction shared with the face's nodes by inverse
   // mass); then the probe and the obstacles, which do not yield, push the bodies moved off them
   // again. Bodies moved are stepped at the next step.

@@ -141,11 +141,6 @@ std::shared_ptr<const SoftBodyModel> make_soft_body_model(const Scene& scene) {
     }
     std::sort(body.edges.begin(), body.edges.end());
     body.edges.erase(std::unique(body.edges.begin(), body.edges.end()), body.edges.end());
-    for (const auto& f : mesh.boundary_faces)
-      body.boundary_nodes.insert(body.boundary_nodes.end(), f.begin(), f.end());
-    std::sort(body.boundary_nodes.begin(), body.boundary_nodes.end());
-    body.boundary_nodes.erase(std::unique(body.boundary_nodes.begin(), body.boundary_nodes.end()),
-                              body.boundary_nodes.end());
     m.bodies.push_back(std::move(body));
   }
   add_contact_pairs(m);

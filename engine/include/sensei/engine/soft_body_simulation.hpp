@@ -19,7 +19,7 @@
 /// order (docs/bullet-notes.md, section 6): node states are bit-identical to stepping through
 /// btSoftBody::predictMotion / solveConstraints / integrateMotion, only cheaper.
 ///
-/// After each step, boundary nodes of a body that lie inside another body are moved out to its
+/// After each step, nodes of a body that lie inside another body are moved out to its
 /// surface, the correction shared with that surface's nodes by inverse mass (soft-soft contact).
 
 #include <cstdint>
