@@ -69,6 +69,12 @@ find_package(NLopt 2.7 REQUIRED CONFIG)  # target NLopt::nlopt; nlopt.hpp is a h
 # Live window, gamepad (SDL2) and 3D mouse (libspnav, talks to spacenavd).
 find_package(SDL2 REQUIRED)
 pkg_check_modules(SPNAV REQUIRED IMPORTED_TARGET spnav)
+# Graphviz (libgvc): the preference graph's layout.
+pkg_check_modules(GVC REQUIRED IMPORTED_TARGET libgvc)
+# PLplot: the experiments' plots (PNG through its cairo driver, SVG).
+pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
+# cmark-gfm: report.md as report.html.
+pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
 
 # Modules, in dependency order: engine <- planning, learning <- app.
 add_subdirectory(engine)

@@ -3,13 +3,15 @@ configure_file(common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sense
 
 # Helpers every app library shares: exit codes, the wall clock of stage timings, number
 # formatting, the bundled assets, frame sizes and atomic PNG writes.
-add_library(sensei_app_common common/src/assets.cpp common/src/render_options.cpp)
+add_library(sensei_app_common common/src/assets.cpp common/src/html_report.cpp
+  common/src/render_options.cpp)
 add_library(sensei::app_common ALIAS sensei_app_common)
 target_include_directories(sensei_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
 target_compile_definitions(sensei_app_common PRIVATE
   SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
-target_link_libraries(sensei_app_common PUBLIC sensei::engine sensei::engine_render)
+target_link_libraries(sensei_app_common PUBLIC sensei::engine sensei::engine_render
+  PRIVATE PkgConfig::CMARK)
 
 # Capture: the demonstration file format (write, read, repair, replay) and the scripted input
 # device. Needs the engine only, so readers of .demo files (the fuzzers, tests) need neither the
@@ -56,7 +58,7 @@ target_include_directories(sensei_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pi
 target_link_libraries(sensei_pipeline
   PUBLIC sensei::app_common sensei::capture sensei::live sensei::engine sensei::engine_render
          sensei::learning sensei::planning nlohmann_json::nlohmann_json
-  PRIVATE TBB::tbb)
+  PRIVATE TBB::tbb PkgConfig::GVC)
 
 # Experiments: the seed's experiments (Table 1, generalisation, active learning over trials, the
 # planar environment), shards and their merge, and the tables, plots and outputs of a run.
@@ -71,7 +73,7 @@ add_library(sensei_experiment
 )
 add_library(sensei::experiment ALIAS sensei_experiment)
 target_include_directories(sensei_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/experiment/include)
-target_link_libraries(sensei_experiment PUBLIC sensei::pipeline PRIVATE TBB::tbb)
+target_link_libraries(sensei_experiment PUBLIC sensei::pipeline PRIVATE TBB::tbb PkgConfig::PLPLOT)
 
 # The command line: one source file per command, each parsing its flags, calling the libraries
 # above and printing.

@@ -36,6 +36,7 @@ target_link_libraries(sensei_engine
 # run time (dlopen) so that a missing library is a clear error, not a binary that will not start;
 # its headers are not needed.
 add_library(sensei_engine_render
+  src/action_view.cpp
   src/renderer.cpp
   src/scene_view.cpp
 )

@@ -52,7 +52,8 @@ sensei_test(engine_tests LABEL unit
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
 # Offscreen rendering, scene views and video: the only engine part that links OpenCV.
-sensei_test(engine_render_tests LABEL unit SOURCES engine/renderer_test.cpp engine/test_scenes.cpp
+sensei_test(engine_render_tests LABEL unit SOURCES engine/renderer_test.cpp
+  engine/action_view_test.cpp engine/test_scenes.cpp
   LIBS sensei::engine_render)
 
 sensei_test(learning_tests LABEL unit
@@ -87,6 +88,9 @@ sensei_test(app_tests LABEL integration SOURCES app/cli/cli_test.cpp app/cli/lea
   app/cli/plan_command_test.cpp
   LIBS sensei::pipeline nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
+# report.html: the conversion, and the page in headless Chromium (seconds).
+sensei_test(app_report_tests LABEL integration SOURCES app/common/html_report_test.cpp
+  LIBS sensei::app_common nlohmann_json::nlohmann_json)
 sensei_test(app_demos_tests LABEL integration SOURCES app/cli/demos_command_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_demos_tests sensei)
 # Active learning with the experts; ActiveCommandLong.* runs `sensei active` on cube6 (minutes).

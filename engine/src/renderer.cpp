@@ -79,17 +79,22 @@ layout(location = 0) in vec3 position;
 layout(location = 1) in vec3 normal;
 uniform mat4 mvp;
 out vec3 face_normal;
+out vec3 world;
 void main() {
   face_normal = normal;
+  world = position;
   gl_Position = mvp * vec4(position, 1.0);
 })";
 
 const char* kFragmentShader = R"(#version 330 core
 in vec3 face_normal;
+in vec3 world;
 uniform vec4 color;
 uniform vec3 light;
+uniform vec4 cut;
 out vec4 fragment;
 void main() {
+  if (dot(cut.xyz, world) + cut.w < 0.0) discard;
   float lit = 0.35 + 0.65 * abs(dot(normalize(face_normal), light));
   fragment = vec4(color.rgb * lit, color.a);
 })";
@@ -138,7 +143,7 @@ struct OffscreenRenderer::Impl {
   int width = 0, height = 0;
   std::vector<unsigned char> buffer;
   GLuint program = 0, vao = 0, vbo = 0;
-  GLint mvp_location = -1, color_location = -1, light_location = -1;
+  GLint mvp_location = -1, color_location = -1, light_location = -1, cut_location = -1;
 
   template <class F>
   void load(F& f, const char* name, bool osmesa) {
@@ -252,6 +257,7 @@ OffscreenRenderer::OffscreenRenderer(int width, int height) : impl_(std::make_un
   m.mvp_location = m.gl.glGetUniformLocation(m.program, "mvp");
   m.color_location = m.gl.glGetUniformLocation(m.program, "color");
   m.light_location = m.gl.glGetUniformLocation(m.program, "light");
+  m.cut_location = m.gl.glGetUniformLocation(m.program, "cut");
   m.gl.glGenVertexArrays(1, &m.vao);
   m.gl.glGenBuffers(1, &m.vbo);
 }
@@ -319,6 +325,7 @@ cv::Mat OffscreenRenderer::render(const std::vector<RenderMesh>& meshes, const C
     gl.glEnableVertexAttribArray(0);
     gl.glEnableVertexAttribArray(1);
     gl.glUniform4f(m.color_location, mesh.color[0], mesh.color[1], mesh.color[2], mesh.color[3]);
+    gl.glUniform4f(m.cut_location, mesh.cut[0], mesh.cut[1], mesh.cut[2], mesh.cut[3]);
     gl.glDrawArrays(kGlTriangles, 0, static_cast<GLsizei>(vertices.size() / 6));
   };
   for (const auto& mesh : meshes) {

@@ -232,10 +232,40 @@ void draw_hud(cv::Mat& frame, const std::vector<std::string>& lines,
   }
 }
 
-VideoRecorder::VideoRecorder(const std::string& file, double fps, cv::Size size)
-    : file_(file), temporary_(file + ".partial.mp4") {
-  if (!writer_.open(temporary_, cv::VideoWriter::fourcc('m', 'p', '4', 'v'), fps, size)) {
-    throw std::runtime_error(file + ": cannot open the video for writing (OpenCV mp4v)");
+const char* codec_name(VideoCodec codec) {
+  return codec == VideoCodec::kH264 ? "H.264" : "MPEG-4 Part 2 (mp4v)";
+}
+
+namespace {
+
+int fourcc_of(VideoCodec codec) {
+  return codec == VideoCodec::kH264 ? cv::VideoWriter::fourcc('a', 'v', 'c', '1')
+                                    : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
+}
+
+}  // namespace
+
+VideoRecorder::VideoRecorder(const std::string& file, double fps, cv::Size size,
+                             VideoCodec preferred)
+    : file_(file), temporary_(file + ".partial.mp4"), size_(size), codec_(preferred) {
+  // H.264 in 4:2:0 needs even sizes.
+  const cv::Size even(size.width & ~1, size.height & ~1);
+  if (preferred == VideoCodec::kH264 &&
+      writer_.open(temporary_, cv::CAP_FFMPEG, fourcc_of(VideoCodec::kH264), fps, even)) {
+    size_ = even;
+    return;
+  }
+  if (preferred == VideoCodec::kH264) {
+    note_ = file +
+            ": no H.264 encoder in OpenCV's FFmpeg, written as MPEG-4 Part 2 (mp4v), "
+            "which browsers do not play";
+    std::remove(temporary_.c_str());
+  }
+  codec_ = VideoCodec::kMpeg4Part2;
+  size_ = size;
+  if (!writer_.open(temporary_, fourcc_of(codec_), fps, size)) {
+    throw std::runtime_error(file + ": cannot open the video for writing (OpenCV, " +
+                             std::string(codec_name(codec_)) + ")");
   }
 }
 
@@ -247,7 +277,11 @@ VideoRecorder::~VideoRecorder() {
 }
 
 void VideoRecorder::write(const cv::Mat& frame) {
-  writer_.write(frame);
+  if (frame.cols == size_.width && frame.rows == size_.height) {
+    writer_.write(frame);
+  } else {
+    writer_.write(frame(cv::Rect(0, 0, size_.width, size_.height)));  // an odd size, cut to even
+  }
   ++frames_;
 }
 

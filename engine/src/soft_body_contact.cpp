@@ -309,33 +309,39 @@ bool SoftBodySimulation::Impl::push_nodes_out(Body& from,
 
 void SoftBodySimulation::Impl::resolve_body_contacts(const Pose& pose, double margin,
                                                      const Eigen::Vector3d& probe_velocity) {
-  std::vector<char> moved(bodies.size(), 0);
   const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
-  for (const SoftBodyModel::ContactPair& pair : model->contact_pairs) {
-    Body& first = bodies[pair.a];
-    Body& second = bodies[pair.b];
-    if (first.frozen || second.frozen || !(first.awake || second.awake)) continue;
-    const Eigen::AlignedBox3d region = first.bounds.intersection(second.bounds);
-    if (region.isEmpty()) continue;
-    // Positions are kept current as nodes move; boxes are refreshed once all pairs are done.
-    const bool moved_first =
-        push_nodes_out(first, pair.side[0], second, pair.side[1], region, pose, axis);
-    const bool moved_second =
-        push_nodes_out(second, pair.side[1], first, pair.side[0], region, pose, axis);
-    if (moved_first || moved_second) moved[pair.a] = moved[pair.b] = 1;
-  }
   Eigen::AlignedBox3d reach = probe_bounds(pose);
   reach.min().array() -= margin;
   reach.max().array() += margin;
-  for (std::size_t b = 0; b < bodies.size(); ++b) {
-    if (!moved[b]) continue;
-    Body& body = bodies[b];
-    refresh_geometry(body);
-    if (body.bounds.intersects(reach) || has_rigid) {
-      push_off_probe_and_obstacles(body, pose, axis, margin, probe_velocity);
-      refresh_geometry(body);
+  // Pushing one body's nodes out moves the other's faces, and the probe's contact, run again on
+  // what moved, can press material back in: rounds until nothing moves, at most kContactRounds.
+  for (int round = 0; round < kContactRounds; ++round) {
+    std::vector<char> moved(bodies.size(), 0);
+    bool any = false;
+    for (const SoftBodyModel::ContactPair& pair : model->contact_pairs) {
+      Body& first = bodies[pair.a];
+      Body& second = bodies[pair.b];
+      if (first.frozen || second.frozen || !(first.awake || second.awake)) continue;
+      const Eigen::AlignedBox3d region = first.bounds.intersection(second.bounds);
+      if (region.isEmpty()) continue;
+      // Positions are kept current as nodes move; boxes are refreshed once all pairs are done.
+      const bool moved_first =
+          push_nodes_out(first, pair.side[0], second, pair.side[1], region, pose, axis);
+      const bool moved_second =
+          push_nodes_out(second, pair.side[1], first, pair.side[0], region, pose, axis);
+      if (moved_first || moved_second) moved[pair.a] = moved[pair.b] = 1, any = true;
     }
-    body.touched = true;
+    if (!any) break;
+    for (std::size_t b = 0; b < bodies.size(); ++b) {
+      if (!moved[b]) continue;
+      Body& body = bodies[b];
+      refresh_geometry(body);
+      if (body.bounds.intersects(reach) || has_rigid) {
+        push_off_probe_and_obstacles(body, pose, axis, margin, probe_velocity);
+        refresh_geometry(body);
+      }
+      body.touched = true;
+    }
   }
 }
 

@@ -334,7 +334,9 @@ struct SoftBodySimulation::Impl {
   // Soft-soft contact after a step, the probe at `pose`: nodes of one body inside
   // another are moved out to its surface (the correction shared with the face's nodes by inverse
   // mass); then the probe and the obstacles, which do not yield, push the bodies moved off them
-  // again. Bodies moved are stepped at the next step.
+  // again; in rounds until nothing moves, at most kContactRounds. Bodies moved are stepped at the
+  // next step.
+  static constexpr int kContactRounds = 4;
   void resolve_body_contacts(const Pose& pose, double margin,
                              const Eigen::Vector3d& probe_velocity);
   // Nodes of `from` (among from_side's) inside `into` (among into_side's tetrahedra and faces)

@@ -400,7 +400,8 @@ std::string preference_graph_dot(const PreferenceGraph& graph,
   }
   std::ostringstream dot;
   dot << "// Sensei preference graph: edges point from the less to the more sensitive object.\n";
-  dot << "digraph " << quoted(title) << " {\n  rankdir=LR;\n  node [shape=ellipse];\n";
+  dot << "digraph " << quoted(title) << " {\n  rankdir=LR;\n  label=" << quoted(title)
+      << ";\n  labelloc=t;\n  node [shape=ellipse];\n";
   for (int o = 0; o < n; ++o) {
     dot << "  n" << o << " [label=" << quoted(names[o]);
     if (!graph.contains(o)) dot << ", style=dashed, color=gray, fontcolor=gray";

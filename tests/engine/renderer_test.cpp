@@ -101,23 +101,57 @@ TEST_F(RendererTest, TranslucentPlanesAndHudChangeTheFrame) {
   EXPECT_GT(cv::norm(with_plane, with_hud, cv::NORM_L1), 0.0);
 }
 
-TEST_F(RendererTest, AnMp4OfNFramesDecodesToNFrames) {
+// The fourcc a decoder reports for `file`, e.g. "avc1"; empty when it does not open.
+std::string decoded_fourcc(const std::string& file, int* frames) {
+  cv::VideoCapture capture(file);
+  if (!capture.isOpened()) return "";
+  *frames = 0;
+  cv::Mat frame;
+  while (capture.read(frame)) ++*frames;
+  const int code = static_cast<int>(capture.get(cv::CAP_PROP_FOURCC));
+  return {static_cast<char>(code & 255), static_cast<char>((code >> 8) & 255),
+          static_cast<char>((code >> 16) & 255), static_cast<char>((code >> 24) & 255)};
+}
+
+TEST_F(RendererTest, AnMp4OfNFramesDecodesToNFramesOfH264) {
   OffscreenRenderer renderer(320, 240);
   const std::string file = testing::temp_dir() + "/frames.mp4";
   {
     VideoRecorder video(file, 30.0, cv::Size(320, 240));
+    // Debian's OpenCV writes H.264 through FFmpeg's libx264 (installed with it).
+    EXPECT_EQ(video.codec(), VideoCodec::kH264) << video.note();
+    EXPECT_TRUE(video.note().empty());
     for (int i = 0; i < 12; ++i) {
       const Camera camera = make_camera(scene_, i % 2 ? "iso" : "front");
       video.write(renderer.render(scene_meshes(scene_), camera));
     }
     EXPECT_EQ(video.finish(), 12);
   }
-  cv::VideoCapture capture(file);
-  ASSERT_TRUE(capture.isOpened());
   int frames = 0;
-  cv::Mat frame;
-  while (capture.read(frame)) ++frames;
+  EXPECT_EQ(decoded_fourcc(file, &frames), "avc1");
   EXPECT_EQ(frames, 12);
+}
+
+TEST_F(RendererTest, OddFrameSizesAndTheMpeg4FallbackDecodeToo) {
+  const std::string h264 = testing::temp_dir() + "/odd.mp4",
+                    mp4v = testing::temp_dir() + "/fallback.mp4";
+  {
+    VideoRecorder video(h264, 30.0, cv::Size(65, 47));  // H.264 needs even sizes: 64x46
+    VideoRecorder fallback(mp4v, 30.0, cv::Size(64, 48), VideoCodec::kMpeg4Part2);
+    EXPECT_EQ(fallback.codec(), VideoCodec::kMpeg4Part2);
+    for (int i = 0; i < 5; ++i) {
+      video.write(cv::Mat(47, 65, CV_8UC3, cv::Scalar(40 * i, 100, 200)));
+      fallback.write(cv::Mat(48, 64, CV_8UC3, cv::Scalar(40 * i, 100, 200)));
+    }
+    EXPECT_EQ(video.finish(), 5);
+    EXPECT_EQ(fallback.finish(), 5);
+  }
+  int frames = 0;
+  EXPECT_EQ(decoded_fourcc(h264, &frames), "avc1");
+  EXPECT_EQ(frames, 5);
+  EXPECT_EQ(decoded_fourcc(mp4v, &frames), "mp4v");
+  EXPECT_EQ(frames, 5);
+  EXPECT_STREQ(codec_name(VideoCodec::kH264), "H.264");
 }
 
 TEST_F(RendererTest, AnUnfinishedVideoLeavesNoFile) {

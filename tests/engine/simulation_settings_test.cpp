@@ -9,7 +9,7 @@ namespace {
 
 TEST(SimulationSettings, DefaultsWhenTheSceneHasNoBlock) {
   const Scene scene = testing::load_scene_json(testing::minimal_scene_json());
-  EXPECT_DOUBLE_EQ(scene.simulation.time_step, 1.0 / 240.0);
+  EXPECT_DOUBLE_EQ(scene.simulation.time_step, 1.0 / 60.0);
   EXPECT_DOUBLE_EQ(scene.simulation.node_spacing, 0.05);
   EXPECT_EQ(scene.simulation.to_json()["substeps"], 3);
 }

@@ -108,5 +108,30 @@ TEST(SoftBodyContact, FacesPressedTogetherAtAClosedSeamStayOutOfEachOther) {
   EXPECT_GT(xp_moved, 1e-3) << "YP never pressed on XP: the test shows no contact";
 }
 
+TEST(SoftBodyContact, ASlabPushedIntoItsNeighbourPushesItInsteadOfPassingIntoIt) {
+  const Scene scene = testing::load_scene_json(pressed_slabs(), "pressed-slabs.json");
+  const int a = scene.object_index("A"), b = scene.object_index("B");
+  const double half = 0.5 * std::get<CylinderProbe>(scene.probe).length;
+  // The probe's tip goes from 2 cm before A's outer face (x = -0.041) to 2.6 cm into A.
+  const Pose from = pose_from_axis({-0.061 - half, 0, 0}, {1, 0, 0});
+  const Pose to = pose_from_axis({-0.015 - half, 0, 0}, {1, 0, 0});
+  Scene started = scene;
+  started.start = from;
+  SoftBodySimulation sim(started);
+  const std::vector<Eigen::Vector3d> b_rest = sim.node_positions(b);
+  double deepest = 0.0, b_moved = 0.0;
+  const int steps = 120;
+  for (int i = 1; i <= steps + 30; ++i) {  // the push, then 30 steps holding it
+    sim.step(interpolate(from, to, std::min(1.0, double(i) / steps)));
+    if (i % 5 != 0) continue;
+    deepest = std::max({deepest, deepest_node_inside(sim, a, b), deepest_node_inside(sim, b, a)});
+    const auto x = sim.node_positions(b);
+    for (std::size_t n = 0; n < x.size(); ++n)
+      b_moved = std::max(b_moved, (x[n] - b_rest[n]).norm());
+  }
+  EXPECT_LE(deepest, scene.simulation.contact_margin);
+  EXPECT_GT(b_moved, 1e-3) << "A never pressed on B: the test shows no contact";
+}
+
 }  // namespace
 }  // namespace sensei::engine

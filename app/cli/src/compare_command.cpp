@@ -106,7 +106,7 @@ int run_compare(const CompareOptions& options) {
   const cv::Size view = parse_frame_size(options.size, "--size");
   if (!options.png.empty()) {
     write_png(options.png,
-              comparison_picture(scene, task, demo_poses, plan.poses, d, p, options.camera, view));
+              comparison_picture(cost, task, demo_poses, plan.poses, d, p, options.camera, view));
   }
   int frames = 0;
   if (!options.video.empty()) {

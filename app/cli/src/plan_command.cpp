@@ -59,6 +59,7 @@ int render_plan_video(const PlanOptions& options, const engine::DeformationCost&
       scene, options.camera.empty() ? engine::default_camera(scene) : options.camera);
   engine::OffscreenRenderer renderer(size.width, size.height);
   engine::VideoRecorder recorder(options.video, 30.0, size);
+  print_video_note(recorder);
   std::vector<engine::RenderMesh> still = engine::scene_meshes(scene);
   still.push_back(
       engine::marker_mesh(task.target, std::max(task.tolerance, 0.005), engine::kTargetColor));

@@ -10,6 +10,7 @@
 
 #include "cli.hpp"
 #include "sensei/app/assets.hpp"
+#include "sensei/app/live/live_view.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/feature_extractor.hpp"
@@ -30,44 +31,42 @@ struct SimulateOptions {
   std::string size = "640x480";
 };
 
-// Renders a video of the run: one frame every `every` steps, with a HUD of time and per-object
-// deformation bars.
+// Renders a video of the run, one frame every `every` steps: by default the action view (the
+// camera following the tip towards the path's last tip, cut away through the probe's axis,
+// surfaces coloured by displacement, the tip's trail) with the overview inset; with --camera,
+// that camera with the action view inset. The HUD has time and per-object deformation bars.
 class RunVideo {
  public:
-  RunVideo(const engine::Scene& scene, const SimulateOptions& options)
+  RunVideo(const engine::Scene& scene, const SimulateOptions& options,
+           const std::vector<engine::Pose>& poses)
       : scene_(scene),
         size_(parse_frame_size(options.size, "--size")),
         camera_(engine::make_camera(
             scene, options.camera.empty() ? engine::default_camera(scene) : options.camera)),
-        renderer_(size_.width, size_.height),
+        layout_(options.camera.empty() ? live::FrameLayout::kActionWithOverviewInset
+                                       : live::FrameLayout::kOverviewWithActionInset),
         every_(
             std::max(1, static_cast<int>(std::lround(1.0 / (30.0 * scene.simulation.time_step))))),
-        recorder_(options.video, 1.0 / (every_ * scene.simulation.time_step), size_) {}
+        recorder_(options.video, 1.0 / (every_ * scene.simulation.time_step), size_) {
+    print_video_note(recorder_);
+    // A path has no task: the view heads for where the path ends.
+    focus_.name = "path";
+    focus_.scene = scene.name;
+    focus_.start = poses.front();
+    focus_.target = engine::probe_tip(scene, poses.back());
+  }
 
-  void on_step(const engine::SoftBodySimulation& sim, const engine::Pose& pose) {
+  const char* codec() const { return engine::codec_name(recorder_.codec()); }
+
+  void on_step(const engine::SoftBodySimulation& sim) {
     if (sim.steps() % every_ != 0) return;
-    std::vector<engine::RenderMesh> meshes;
-    std::vector<engine::HudBar> bars;
-    for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
-      const auto& o = scene_.objects[i];
-      meshes.push_back(engine::deformed_mesh(
-          sim.rest_mesh(static_cast<int>(i)), sim.node_positions(static_cast<int>(i)),
-          Eigen::Vector4f(o.color.x(), o.color.y(), o.color.z(), 1.0f)));
-      const double volume = sim.deformation_volume(static_cast<int>(i));
-      full_scale_ = std::max(full_scale_, volume);
-      bars.push_back({o.name, volume, 0.0, o.color});
-    }
-    for (auto& bar : bars) bar.full_scale = std::max(full_scale_, 1e-9);
-    for (const auto& o : scene_.obstacles) {
-      meshes.push_back(engine::shape_mesh(
-          o.shape, o.pose, Eigen::Vector4f(o.color.x(), o.color.y(), o.color.z(), 1.0f)));
-    }
-    meshes.push_back(engine::probe_mesh(scene_, pose));
-    cv::Mat frame = renderer_.render(meshes, camera_);
+    if (!renderer_)
+      renderer_ = std::make_unique<live::TaskFrameRenderer>(scene_, focus_, sim, size_);
     char time_line[64];
     std::snprintf(time_line, sizeof time_line, "t = %.2f s  (step %d)", sim.time(), sim.steps());
-    engine::draw_hud(frame, {scene_.name, time_line, "bars: deformation volume per object"}, bars);
-    recorder_.write(frame);
+    recorder_.write(renderer_->render(
+        live::SimSnapshot::of(sim), camera_,
+        {scene_.name, time_line, "bars: deformation volume per object"}, layout_));
   }
 
   int finish() { return recorder_.finish(); }
@@ -76,10 +75,11 @@ class RunVideo {
   const engine::Scene& scene_;
   cv::Size size_;
   engine::Camera camera_;
-  engine::OffscreenRenderer renderer_;
+  live::FrameLayout layout_;
   int every_;
   engine::VideoRecorder recorder_;
-  double full_scale_ = 0.0;
+  engine::DemonstrationTask focus_;
+  std::unique_ptr<live::TaskFrameRenderer> renderer_;
 };
 
 int run_simulate(const SimulateOptions& options) {
@@ -92,11 +92,11 @@ int run_simulate(const SimulateOptions& options) {
   const engine::VoxelModel model(scene);
   const engine::PathFeatures voxel = engine::VoxelFeatureExtractor(model).extract(path.poses);
   std::unique_ptr<RunVideo> video;
-  if (!options.video.empty()) video = std::make_unique<RunVideo>(scene, options);
+  if (!options.video.empty()) video = std::make_unique<RunVideo>(scene, options, path.poses);
   const auto start = std::chrono::steady_clock::now();
   const engine::SimulatedPath sim = engine::simulate_path(
-      scene, path.poses, [&](const engine::SoftBodySimulation& s, const engine::Pose& pose) {
-        if (video) video->on_step(s, pose);
+      scene, path.poses, [&](const engine::SoftBodySimulation& s, const engine::Pose&) {
+        if (video) video->on_step(s);
       });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -135,6 +135,7 @@ int run_simulate(const SimulateOptions& options) {
         {"simulator_version", engine::kSimulatorVersion},
         {"video", options.video.empty() ? nlohmann::json(nullptr) : nlohmann::json(options.video)},
         {"video_frames", frames},
+        {"video_codec", video ? nlohmann::json(video->codec()) : nlohmann::json(nullptr)},
         {"units",
          {{"sim_features", "m^3"},
           {"sim_features_held", "m^3"},
@@ -158,7 +159,9 @@ int run_simulate(const SimulateOptions& options) {
     }
     o << "\naxis depth (deepest point of the probe axis inside material): " << sim.max_axis_depth
       << " m\nstate hash " << hash << "\n";
-    if (video) o << "video " << options.video << ": " << frames << " frames\n";
+    if (video) {
+      o << "video " << options.video << ": " << frames << " frames, " << video->codec() << "\n";
+    }
     for (const auto& w : warnings) o << "WARNING: " << w << "\n";
     std::cout << o.str();
   }

@@ -27,4 +27,8 @@ void write_png(const std::string& file, const cv::Mat& image) {
   engine::write_file_atomically(file, std::string(bytes.begin(), bytes.end()));
 }
 
+void print_video_note(const engine::VideoRecorder& recorder) {
+  if (!recorder.note().empty()) std::fprintf(stderr, "sensei: note: %s\n", recorder.note().c_str());
+}
+
 }  // namespace sensei::app

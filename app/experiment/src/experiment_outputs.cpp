@@ -3,7 +3,10 @@
 
 #include "sensei/app/experiment/experiment.hpp"
 
+#include <algorithm>
 #include <stdexcept>
+
+#include "sensei/app/html_report.hpp"
 
 namespace sensei::app::experiment {
 
@@ -73,7 +76,7 @@ void active_report(std::ostringstream& md, const json& header, const Tables& t,
        << format_number(r["seconds"].value("learning", 0.0)) << " |\n";
   }
   md << "\nFiles: `active_summary.json`, `active_counts.csv`, `active_sensitivities.csv`, "
-        "`trials.csv`, `trials.json`, `timing.json`, `active.png`"
+        "`trials.csv`, `trials.json`, `timing.json`, `active.png` and `.svg`"
      << (fixed ? "" : ", `trials/TRIAL/` (each a `sensei active` run folder)")
      << " (docs/formats.md, \"Experiment directory\").\n";
 }
@@ -120,6 +123,28 @@ void generalize_report_intro(std::ostringstream& md, const json& header) {
 }
 
 // Mean planning time and iterations per variant.
+// The plots, then every comparison picture (shown) and video (linked) in compare/, by name.
+void pictures_section(std::ostringstream& md, const fs::path& dir, const std::vector<Plot>& plots) {
+  md << "\n## Pictures\n\n";
+  for (const auto& plot : plots)
+    md << "![" << plot.name << "](" << plot.name << ".png) ([SVG](" << plot.name << ".svg))\n\n";
+  std::vector<std::string> compare;
+  if (fs::is_directory(dir / "compare")) {
+    for (const auto& entry : fs::directory_iterator(dir / "compare")) {
+      const std::string ext = entry.path().extension().string();
+      if (ext == ".png" || ext == ".mp4") compare.push_back(entry.path().filename().string());
+    }
+  }
+  std::sort(compare.begin(), compare.end());
+  if (compare.empty()) return;
+  md << "Demonstration (left) against plan (right), first trial of each variant and task "
+        "(`compare/`):\n\n";
+  for (const auto& file : compare) {
+    const bool video = fs::path(file).extension() == ".mp4";
+    md << (video ? "[" : "![") << "compare/" << file << "](compare/" << file << ")\n\n";
+  }
+}
+
 void planning_time_section(std::ostringstream& md, const json& header, const json& timing) {
   md << "## Planning time\n\n| variant | trials | mean time (s) | mean iterations "
         "|\n|---|---|---|---|\n";
@@ -143,25 +168,25 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
   const std::string experiment = header["experiment"];
   Tables t;
   std::string table_name, trials_text;
-  std::vector<std::pair<std::string, cv::Mat>> plots;  // file, image
+  std::vector<Plot> plots;
   if (experiment == "table1" || experiment == "planar") {
     const bool t1 = experiment == "table1";
     t = t1 ? table1(header, rows) : table2(header, rows);
     table_name = t1 ? "table1" : "table2";
     trials_text = trials_csv(header, rows);
-    if (t1) plots.push_back({"class_costs.png", class_bar_plot(header, rows)});
-    plots.push_back({"cost_vs_time.png", cost_time_plot(timing)});
+    if (t1) plots.push_back(class_bar_plot(header, rows));
+    plots.push_back(cost_time_plot(timing));
   } else if (experiment == "generalize") {
     t = table_generalize(header, rows);
     table_name = "generalize";
     trials_text = trials_csv(header, rows);
-    plots.push_back({"class_costs.png", generalize_bar_plot(header, rows)});
-    plots.push_back({"cost_vs_time.png", cost_time_plot(timing)});
+    plots.push_back(generalize_bar_plot(header, rows));
+    plots.push_back(cost_time_plot(timing));
   } else if (experiment == "active") {
     t = table_active(header, rows);
     table_name = "active_summary";
     trials_text = active_trials_csv(header, rows);
-    plots.push_back({"active.png", active_plot(header, rows)});
+    plots.push_back(active_plot(header, rows));
   }
   write_json(dir / "experiment.json", header);
   write_json(dir / "trials.json", {{"format", "sensei-trials"},
@@ -176,14 +201,16 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
   for (const auto& [file, text] : t.csvs)
     engine::write_file_atomically((dir / file).string(), text);
   write_json(dir / (table_name + ".json"), t.table);
-  for (const auto& [file, image] : plots) write_png((dir / file).string(), image);
+  for (const auto& plot : plots) write_plot(dir, plot);
 
   // report.md
   std::ostringstream md;
   report_preamble(md, header);
   if (experiment == "active") {
     active_report(md, header, t, timing);
+    pictures_section(md, dir, plots);
     engine::write_file_atomically((dir / "report.md").string(), md.str());
+    write_html_report(dir.string(), "sensei experiment " + experiment);
     return;
   }
   if (experiment == "generalize") {
@@ -202,9 +229,11 @@ void write_outputs(const fs::path& dir, const json& header, const json& rows, co
   md << "\nFiles: `" << table_name << ".csv`, `" << table_name
      << ".json`, `trials.csv`, "
         "`trials.json`, `timing.json`, `cost_vs_time.png`"
-     << (experiment != "planar" ? ", `class_costs.png`" : "")
+     << (experiment != "planar" ? ", `class_costs.png`" : "") << " (each also as `.svg`)"
      << ", `demos/`, `plans/`, `compare/` (docs/formats.md, \"Experiment directory\").\n";
+  pictures_section(md, dir, plots);
   engine::write_file_atomically((dir / "report.md").string(), md.str());
+  write_html_report(dir.string(), "sensei experiment " + experiment);
 }
 
 int finish_run(const fs::path& dir, const json& header, const json& rows, const json& timing,

@@ -1,311 +1,320 @@
 /// \file
-/// \brief `sensei experiment`: plots drawn with OpenCV.
+/// \brief `sensei experiment`: plots drawn by PLplot, each written as PNG (pngcairo) and SVG.
+
+#include <plplot/plstream.h>
 
 #include "sensei/app/experiment/experiment.hpp"
 
 namespace sensei::app::experiment {
+namespace {
 
-// ---------------------------------------------------------------------------------------------
-// Plots (OpenCV drawing).
+// PLplot's colour map 0 entries, set one per colour used.
+class Palette {
+ public:
+  explicit Palette(plstream& pls) : pls_(pls) { pls_.scmap0n(64); }
+  // Selects an RGB colour in [0, 1] for what is drawn next.
+  void use(double r, double g, double b) {
+    const int i = next_++ % 60 + 2;
+    pls_.scol0(i, static_cast<int>(255 * r), static_cast<int>(255 * g), static_cast<int>(255 * b));
+    pls_.col0(i);
+  }
+  void use(const json& rgb) {
+    use(rgb[0].get<double>(), rgb[1].get<double>(), rgb[2].get<double>());
+  }
+  void black() { pls_.col0(1); }
 
-cv::Scalar bgr(const json& rgb) {
-  return cv::Scalar(255.0 * rgb[2].get<double>(), 255.0 * rgb[1].get<double>(),
-                    255.0 * rgb[0].get<double>());
+ private:
+  plstream& pls_;
+  int next_ = 0;
+};
+
+void rectangle(plstream& pls, double x0, double x1, double y0, double y1) {
+  PLFLT x[] = {x0, x1, x1, x0}, y[] = {y0, y0, y1, y1};
+  pls.fill(4, x, y);
 }
 
-void text(cv::Mat& m, const std::string& s, cv::Point at, double scale) {
-  cv::putText(m, s, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
+void outline(plstream& pls, double x0, double x1, double y0, double y1) {
+  PLFLT x[] = {x0, x1, x1, x0, x0}, y[] = {y0, y0, y1, y1, y0};
+  pls.line(5, x, y);
 }
 
-// Per task: one group of bars per row (demonstration, then each variant's mean), stacked by class.
-cv::Mat class_bar_plot(const json& header, const json& rows) {
-  const auto variants = variants_of(header);
-  std::vector<std::string> labels = header["class_labels"];
-  const json& colors = header["class_colors"];
-  const auto& demos = header["demonstrations"];
-  const int bar = 26, gap = 14, group = static_cast<int>(variants.size() + 1) * bar + gap;
-  const int left = 70, top = 40, height = 300;
-  const int width = left + static_cast<int>(demos.size()) * group + 40;
-  cv::Mat m(top + height + 90, std::max(width, 760), CV_8UC3, cv::Scalar(255, 255, 255));
+// Groups of stacked per-class bars (`bars[group][bar][class]`), the groups named below the axis
+// (vertical when `vertical_names`), the bars "D", "1", "2", ... and a class and variant legend.
+void stacked_bars(plstream& pls, const std::string& title,
+                  const std::vector<std::vector<std::vector<double>>>& bars,
+                  const std::vector<std::string>& group_names, bool vertical_names,
+                  const std::vector<std::string>& labels, const json& colors,
+                  const std::vector<Variant>& variants) {
+  Palette palette(pls);
   double full = 1e-12;
-  std::vector<std::vector<std::vector<double>>> values;  // task, bar, class
-  for (const auto& d : demos) {
-    std::vector<std::vector<double>> task_values;
+  std::size_t per_group = 1;
+  for (const auto& g : bars) {
+    per_group = std::max(per_group, g.size());
+    for (const auto& b : g) {
+      double sum = 0.0;
+      for (double v : b) sum += v;
+      full = std::max(full, sum);
+    }
+  }
+  const double slot = static_cast<double>(per_group) + 1.0;  // a bar's gap per group
+  pls.adv(0);
+  pls.vpor(0.08, 0.98, vertical_names ? 0.36 : 0.26, 0.9);
+  pls.wind(0.0, slot * static_cast<double>(bars.size()), 0.0, 1.05 * full);
+  palette.black();
+  pls.box("bc", 0.0, 0, "bcnstv", 0.0, 0);
+  pls.mtex("t", 2.0, 0.5, 0.5, title.c_str());
+  pls.mtex("l", 5.0, 0.5, 0.5, "S x m^3");
+  pls.schr(0, 0.7);
+  for (std::size_t g = 0; g < bars.size(); ++g) {
+    const double x0 = slot * static_cast<double>(g) + 0.5;
+    for (std::size_t b = 0; b < bars[g].size(); ++b) {
+      double base = 0.0;
+      const double x = x0 + static_cast<double>(b);
+      for (std::size_t c = 0; c < labels.size(); ++c) {
+        const double v = bars[g][b][c];
+        if (v > 0) {
+          palette.use(colors[labels[c]]);
+          rectangle(pls, x + 0.08, x + 0.92, base, base + v);
+        }
+        base += v;
+      }
+      palette.black();
+      outline(pls, x + 0.08, x + 0.92, 0.0, base);
+      pls.ptex(x + 0.5, -0.04 * full, 1.0, 0.0, 0.5, b == 0 ? "D" : std::to_string(b).c_str());
+    }
+    const double centre = x0 + 0.5 * static_cast<double>(bars[g].size());
+    if (vertical_names) {
+      pls.ptex(centre, -0.09 * full, 0.0, -1.0, 0.0, group_names[g].c_str());
+    } else {
+      pls.ptex(centre, -0.10 * full, 1.0, 0.0, 0.5, group_names[g].c_str());
+    }
+  }
+  // Legend: a square per class, then what the bars are.
+  pls.schr(0, 0.8);
+  pls.vpor(0.08, 0.98, 0.02, vertical_names ? 0.08 : 0.12);
+  pls.wind(0.0, 1.0, 0.0, 1.0);
+  double x = 0.0;
+  for (const auto& c : labels) {
+    palette.use(colors[c]);
+    rectangle(pls, x, x + 0.015, 0.35, 0.75);
+    palette.black();
+    pls.ptex(x + 0.02, 0.45, 1.0, 0.0, 0.0, c.c_str());
+    x += 0.06;
+  }
+  std::string legend = "D demonstration";
+  for (std::size_t k = 0; k < variants.size(); ++k) {
+    legend += ", " + std::to_string(k + 1) + " " + variants[k].label;
+  }
+  pls.ptex(x + 0.02, 0.45, 1.0, 0.0, 0.0, legend.c_str());
+}
+
+// A temporary name next to `file` for PLplot to write into (PLplot reads '%' in file names).
+std::string temporary_for(const fs::path& file) {
+  return (file.parent_path() / ("." + file.filename().string() + ".tmp")).string();
+}
+
+}  // namespace
+
+void write_plot(const fs::path& dir, const Plot& plot) {
+  for (const auto& [device, extension] :
+       std::vector<std::pair<std::string, std::string>>{{"pngcairo", ".png"}, {"svg", ".svg"}}) {
+    const fs::path file = dir / (plot.name + extension);
+    const std::string tmp = temporary_for(file);
+    {
+      plstream pls;
+      pls.sdev(device.c_str());
+      pls.sfnam(tmp.c_str());
+      pls.spage(0, 0, plot.width, plot.height, 0, 0);
+      pls.scolbg(255, 255, 255);
+      pls.scol0(1, 0, 0, 0);
+      pls.init();
+      plot.draw(pls);
+    }  // the stream's destructor closes the file
+    std::error_code error;
+    fs::rename(tmp, file, error);
+    if (error) {
+      fs::remove(tmp, error);
+      throw std::runtime_error(file.string() + ": cannot write the plot");
+    }
+  }
+}
+
+Plot class_bar_plot(const json& header, const json& rows) {
+  const auto variants = variants_of(header);
+  const std::vector<std::string> labels = header["class_labels"];
+  std::vector<std::vector<std::vector<double>>> bars;  // task, bar, class
+  std::vector<std::string> names;
+  for (const auto& d : header["demonstrations"]) {
+    std::vector<std::vector<double>> task_bars;
     std::vector<double> dv;
     for (const auto& c : labels) dv.push_back(d["evaluation"]["class_cost"][c]);
-    task_values.push_back(dv);
+    task_bars.push_back(dv);
     for (const auto& v : variants) {
       const auto solved = rows_of(rows, v.id, d["task"]);
       std::vector<double> pv;
       for (const auto& c : labels)
         pv.push_back(mean_std(column(solved, "class_cost_flat", c)).first);
-      task_values.push_back(pv);
+      task_bars.push_back(pv);
     }
-    for (const auto& b : task_values) {
-      double s = 0.0;
-      for (double x : b) s += x;
-      full = std::max(full, s);
-    }
-    values.push_back(task_values);
+    bars.push_back(task_bars);
+    const std::string name = d["task"];
+    names.push_back(name.substr(name.find('-') + 1));
   }
-  text(m,
-       "cost under the ground truth per class (S x m^3): bar 1 demonstration, then " +
-           std::to_string(variants.size()) + " planned mean(s)",
-       {10, 20});
-  cv::line(m, {left, top + height}, {m.cols - 10, top + height}, cv::Scalar(0, 0, 0));
-  cv::line(m, {left, top}, {left, top + height}, cv::Scalar(0, 0, 0));
-  text(m, format_number(full), {5, top + 5});
-  text(m, "0", {50, top + height});
-  for (std::size_t t = 0; t < values.size(); ++t) {
-    const int x0 = left + 10 + static_cast<int>(t) * group;
-    for (std::size_t b = 0; b < values[t].size(); ++b) {
-      double base = 0.0;
-      const int x = x0 + static_cast<int>(b) * bar;
-      for (std::size_t c = 0; c < labels.size(); ++c) {
-        const double v = values[t][b][c];
-        const int y1 = top + height - static_cast<int>(std::lround(height * base / full));
-        const int y2 = top + height - static_cast<int>(std::lround(height * (base + v) / full));
-        if (y1 > y2) {
-          cv::rectangle(m, {x + 2, y2}, {x + bar - 3, y1}, bgr(colors[labels[c]]), cv::FILLED);
-        }
-        base += v;
-      }
-      cv::rectangle(m, {x + 2, top + height - static_cast<int>(std::lround(height * base / full))},
-                    {x + bar - 3, top + height},
-                    b == 0 ? cv::Scalar(0, 0, 0) : cv::Scalar(90, 90, 90), 1);
-      text(m, b == 0 ? "D" : std::to_string(b), {x + 8, top + height + 16}, 0.4);
-    }
-    const std::string name = demos[t]["task"];
-    text(m, name.substr(name.find('-') + 1), {x0, top + height + 34}, 0.38);
-  }
-  int x = left;
-  for (const auto& c : labels) {
-    cv::rectangle(m, {x, top + height + 52}, {x + 14, top + height + 66}, bgr(colors[c]),
-                  cv::FILLED);
-    text(m, c, {x + 18, top + height + 64});
-    x += 50;
-  }
-  int y = top + height + 84;
-  std::string legend = "D demonstration";
-  for (std::size_t k = 0; k < variants.size(); ++k) {
-    legend += ", " + std::to_string(k + 1) + " " + variants[k].label;
-  }
-  text(m, legend, {left, y}, 0.38);
-  return m;
+  const json colors = header["class_colors"];
+  const std::string title = "cost under the ground truth per class: D demonstration, then " +
+                            std::to_string(variants.size()) + " planned mean(s)";
+  const int width = std::max(760, 110 + 30 * static_cast<int>(bars.size() * (variants.size() + 2)));
+  return {"class_costs", width, 460, [=](plstream& pls) {
+            stacked_bars(pls, title, bars, names, false, labels, colors, variants);
+          }};
 }
 
-// RRT*'s best objective against planning time, one polyline per trial, one colour per variant.
-cv::Mat cost_time_plot(const json& timing) {
-  const int left = 80, top = 40, w = 560, h = 300;
-  cv::Mat m(top + h + 60, left + w + 30, CV_8UC3, cv::Scalar(255, 255, 255));
-  double tmax = 1e-9, cmin = 1e300, cmax = -1e300;
-  std::vector<std::string> variant_ids;
-  for (const auto& r : timing) {
-    const std::string v = r["variant"];
-    if (std::find(variant_ids.begin(), variant_ids.end(), v) == variant_ids.end())
-      variant_ids.push_back(v);
-    for (const auto& p : r["trace"]) {
-      tmax = std::max(tmax, p[0].get<double>());
-      cmin = std::min(cmin, p[1].get<double>());
-      cmax = std::max(cmax, p[1].get<double>());
-    }
-    tmax = std::max(tmax, r["time_s"].get<double>());
-  }
-  if (cmin > cmax) cmin = 0.0, cmax = 1.0;
-  if (cmax - cmin < 1e-12) cmax = cmin + 1.0;
-  text(m, "RRT* best objective (planning sensitivities) against planning time (s)", {10, 20});
-  cv::rectangle(m, {left, top}, {left + w, top + h}, cv::Scalar(0, 0, 0));
-  text(m, format_number(cmax), {5, top + 5});
-  text(m, format_number(cmin), {5, top + h});
-  text(m, "0", {left, top + h + 16});
-  text(m, format_number(tmax) + " s", {left + w - 50, top + h + 16});
-  const cv::Scalar palette[] = {{200, 80, 30}, {30, 30, 200}, {40, 150, 40}, {150, 40, 150}};
-  for (const auto& r : timing) {
-    const std::string v = r["variant"];
-    const std::size_t k = static_cast<std::size_t>(
-        std::find(variant_ids.begin(), variant_ids.end(), v) - variant_ids.begin());
-    std::vector<cv::Point> pts;
-    double last = 0.0;
-    for (const auto& p : r["trace"]) {
-      const int x = left + static_cast<int>(std::lround(w * p[0].get<double>() / tmax));
-      const int y =
-          top + h - static_cast<int>(std::lround(h * (p[1].get<double>() - cmin) / (cmax - cmin)));
-      if (!pts.empty()) pts.emplace_back(x, pts.back().y);  // step function
-      pts.emplace_back(x, y);
-      last = p[1];
-    }
-    if (!pts.empty()) {
-      const int xe = left + static_cast<int>(std::lround(w * r["time_s"].get<double>() / tmax));
-      pts.emplace_back(xe, pts.back().y);
-      cv::polylines(m, pts, false, palette[k % 4], 1, cv::LINE_AA);
-    }
-    (void)last;
-  }
-  for (std::size_t k = 0; k < variant_ids.size(); ++k) {
-    const int x = left + static_cast<int>(k) * 140;
-    cv::line(m, {x, top + h + 40}, {x + 20, top + h + 40}, palette[k % 4], 2);
-    text(m, variant_ids[k], {x + 24, top + h + 44});
-  }
-  return m;
+Plot cost_time_plot(const json& timing) {
+  return {"cost_vs_time", 760, 440, [timing](plstream& pls) {
+            Palette palette(pls);
+            double tmax = 1e-9, cmin = 1e300, cmax = -1e300;
+            std::vector<std::string> variant_ids;
+            for (const auto& r : timing) {
+              const std::string v = r["variant"];
+              if (std::find(variant_ids.begin(), variant_ids.end(), v) == variant_ids.end())
+                variant_ids.push_back(v);
+              for (const auto& p : r["trace"]) {
+                tmax = std::max(tmax, p[0].get<double>());
+                cmin = std::min(cmin, p[1].get<double>());
+                cmax = std::max(cmax, p[1].get<double>());
+              }
+              tmax = std::max(tmax, r["time_s"].get<double>());
+            }
+            if (cmin > cmax) cmin = 0.0, cmax = 1.0;
+            if (cmax - cmin < 1e-12) cmax = cmin + 1.0;
+            const double pad = 0.05 * (cmax - cmin);
+            pls.env(0.0, tmax, cmin - pad, cmax + pad, 0, 0);
+            pls.lab("planning time (s)", "best objective",
+                    "RRT*'s best objective (planning sensitivities) against planning time");
+            static const double kColours[4][3] = {
+                {0.12, 0.31, 0.78}, {0.78, 0.12, 0.12}, {0.16, 0.59, 0.16}, {0.59, 0.16, 0.59}};
+            for (const auto& r : timing) {
+              const std::size_t k =
+                  static_cast<std::size_t>(std::find(variant_ids.begin(), variant_ids.end(),
+                                                     r["variant"].get<std::string>()) -
+                                           variant_ids.begin());
+              std::vector<PLFLT> x, y;
+              for (const auto& p : r["trace"]) {
+                if (!y.empty()) x.push_back(p[0].get<double>()), y.push_back(y.back());  // steps
+                x.push_back(p[0].get<double>());
+                y.push_back(p[1].get<double>());
+              }
+              if (x.empty()) continue;
+              x.push_back(r["time_s"].get<double>());
+              y.push_back(y.back());
+              palette.use(kColours[k % 4][0], kColours[k % 4][1], kColours[k % 4][2]);
+              pls.line(static_cast<PLINT>(x.size()), x.data(), y.data());
+            }
+            for (std::size_t k = 0; k < variant_ids.size(); ++k) {
+              palette.use(kColours[k % 4][0], kColours[k % 4][1], kColours[k % 4][2]);
+              pls.mtex("t", 0.6, 0.02 + 0.2 * static_cast<double>(k), 0.0,
+                       ("- " + variant_ids[k]).c_str());
+            }
+          }};
 }
 
-// Left: histogram of demonstration counts; right: per object the recovered S (mean, +-std as a
-// whisker, every trial's value as a dot) on a log axis, the truth as a black tick.
-cv::Mat active_plot(const json& header, const json& rows) {
+Plot active_plot(const json& header, const json& rows) {
   const ActiveSummary s = summarise_active(header, rows);
-  const int h = 300, top = 50, left = 60;
-  cv::Mat m(top + h + 70, 980, CV_8UC3, cv::Scalar(255, 255, 255));
-  // Histogram.
-  text(m, "demonstrations per trial", {left, 25}, 0.5);
-  const int w1 = 330;
-  cv::rectangle(m, {left, top}, {left + w1, top + h}, cv::Scalar(0, 0, 0));
-  if (!s.histogram.empty()) {
-    // The axis spans at least [objects - 1, adjacent pairs], the possible counts.
-    const int lo =
-        std::min(s.histogram.begin()->first, static_cast<int>(header["objects"].size()) - 1);
-    const int hi = std::max(s.histogram.rbegin()->first, header["adjacent_pairs"].get<int>());
-    int most = 1;
-    for (const auto& [n, k] : s.histogram) most = std::max(most, k);
-    const int bins = hi - lo + 1, bw = std::max(8, w1 / (bins + 1));
-    for (int n = lo; n <= hi; ++n) {
-      const int k = s.histogram.count(n) ? s.histogram.at(n) : 0;
-      const int x = left + (n - lo) * bw + bw / 2;
-      const int y = top + h - h * k / most;
-      if (k > 0)
-        cv::rectangle(m, {x + 2, y}, {x + bw - 3, top + h}, cv::Scalar(200, 120, 40), cv::FILLED);
-      text(m, std::to_string(n), {x + bw / 2 - 6, top + h + 18}, 0.42);
-      if (k > 0) text(m, std::to_string(k), {x + bw / 2 - 5, y - 4}, 0.4);
-    }
-  }
-  text(m, "count", {left + w1 / 2 - 20, top + h + 40}, 0.42);
-  // Sensitivities on a log axis.
-  const int x0 = 470, w2 = 470;
-  double vmin = 1e300, vmax = -1e300;
-  for (std::size_t i = 0; i < s.values.size(); ++i) {
-    const double truth = header["objects"][i]["truth"];
-    vmin = std::min(vmin, truth);
-    vmax = std::max(vmax, truth);
-    for (double v : s.values[i]) vmin = std::min(vmin, v), vmax = std::max(vmax, v);
-  }
-  const double l0 = std::floor(std::log10(vmin)), l1 = std::ceil(std::log10(vmax)) + 1e-9;
-  auto y_of = [&](double v) {
-    const double l = std::log10(std::max(v, 1e-300));
-    return top + h - static_cast<int>(std::lround(h * (l - l0) / std::max(l1 - l0, 1e-9)));
-  };
-  text(m, "recovered S per object (log axis): mean +- std, dots = trials, black = truth",
-       {x0 - 30, 25}, 0.42);
-  cv::rectangle(m, {x0, top}, {x0 + w2, top + h}, cv::Scalar(0, 0, 0));
-  for (double l = l0; l <= l1; l += 1.0) {
-    const int y = y_of(std::pow(10.0, l));
-    cv::line(m, {x0, y}, {x0 + w2, y}, cv::Scalar(220, 220, 220), 1);
-    text(m, format_number(std::pow(10.0, l)), {x0 - 45, y + 5}, 0.38);
-  }
-  const std::size_t n = s.values.size();
-  const int slot = w2 / static_cast<int>(std::max<std::size_t>(n, 1));
-  for (std::size_t i = 0; i < n; ++i) {
-    const json& o = header["objects"][i];
-    const int cx = x0 + static_cast<int>(i) * slot + slot / 2;
-    const cv::Scalar color = bgr(header["class_colors"][o["class"].get<std::string>()]);
-    const auto& v = s.values[i];
-    if (!v.empty()) {
-      const auto [mean, sd] = mean_std(v);
-      const int ym = y_of(mean);
-      cv::rectangle(m, {cx - slot / 4, ym}, {cx + slot / 4, top + h}, color, cv::FILLED);
-      const int ya = y_of(mean + sd), yb = y_of(std::max(mean - sd, std::pow(10.0, l0)));
-      cv::line(m, {cx, ya}, {cx, yb}, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-      cv::line(m, {cx - 5, ya}, {cx + 5, ya}, cv::Scalar(0, 0, 0), 1);
-      cv::line(m, {cx - 5, yb}, {cx + 5, yb}, cv::Scalar(0, 0, 0), 1);
-      for (double x : v)
-        cv::circle(m, {cx + slot / 3, y_of(x)}, 2, cv::Scalar(60, 60, 60), cv::FILLED);
-    }
-    const int yt = y_of(o["truth"].get<double>());
-    cv::line(m, {cx - slot / 3, yt}, {cx + slot / 3, yt}, cv::Scalar(0, 0, 0), 2);
-    text(m, o["name"].get<std::string>() + (v.empty() ? " (-)" : ""), {cx - 12, top + h + 18},
-         0.42);
-  }
-  return m;
+  return {"active", 980, 440, [s, header](plstream& pls) {
+            Palette palette(pls);
+            // Left: demonstrations per trial. The axis spans at least [objects - 1, adjacent
+            // pairs], the possible counts.
+            pls.adv(0);
+            pls.vpor(0.07, 0.42, 0.15, 0.88);
+            int lo = static_cast<int>(header["objects"].size()) - 1;
+            int hi = header["adjacent_pairs"].get<int>();
+            int most = 1;
+            for (const auto& [n, k] : s.histogram) {
+              lo = std::min(lo, n), hi = std::max(hi, n), most = std::max(most, k);
+            }
+            pls.wind(lo - 0.6, hi + 0.6, 0.0, 1.1 * most);
+            palette.black();
+            pls.box("bcnt", 1.0, 0, "bcnstv", 0.0, 0);
+            pls.lab("demonstrations", "trials", "demonstrations per trial");
+            for (const auto& [n, k] : s.histogram) {
+              palette.use(0.16, 0.47, 0.78);
+              rectangle(pls, n - 0.4, n + 0.4, 0.0, k);
+              palette.black();
+              pls.ptex(n, k + 0.03 * most, 1.0, 0.0, 0.5, std::to_string(k).c_str());
+            }
+            // Right: recovered S per object on a log axis.
+            double vmin = 1e300, vmax = -1e300;
+            for (std::size_t i = 0; i < s.values.size(); ++i) {
+              const double truth = header["objects"][i]["truth"];
+              vmin = std::min(vmin, truth), vmax = std::max(vmax, truth);
+              for (double v : s.values[i]) vmin = std::min(vmin, v), vmax = std::max(vmax, v);
+            }
+            const double l0 = std::floor(std::log10(vmin)), l1 = std::ceil(std::log10(vmax) + 1e-9);
+            const std::size_t n = s.values.size();
+            pls.vpor(0.52, 0.98, 0.15, 0.88);
+            pls.wind(-0.5, static_cast<double>(n) - 0.5, l0, std::max(l1, l0 + 1));
+            palette.black();
+            pls.box("bc", 0.0, 0, "bcnstvl", 0.0, 0);
+            pls.lab("", "S", "recovered S per object: mean +- std, dots trials, black truth");
+            pls.schr(0, 0.8);
+            for (std::size_t i = 0; i < n; ++i) {
+              const json& o = header["objects"][i];
+              const double x = static_cast<double>(i);
+              const auto& v = s.values[i];
+              if (!v.empty()) {
+                const auto [mean, sd] = mean_std(v);
+                palette.use(header["class_colors"][o["class"].get<std::string>()]);
+                rectangle(pls, x - 0.25, x + 0.25, l0, std::log10(mean));
+                palette.black();
+                const double top = std::log10(mean + sd);
+                const double bottom = std::log10(std::max(mean - sd, std::pow(10.0, l0)));
+                pls.join(x, bottom, x, top);
+                pls.join(x - 0.08, top, x + 0.08, top);
+                pls.join(x - 0.08, bottom, x + 0.08, bottom);
+                std::vector<PLFLT> px(v.size(), x + 0.33), py;
+                for (double value : v) py.push_back(std::log10(value));
+                pls.poin(static_cast<PLINT>(px.size()), px.data(), py.data(), 17);
+              }
+              palette.black();
+              pls.width(2.0);
+              const double t = std::log10(o["truth"].get<double>());
+              pls.join(x - 0.35, t, x + 0.35, t);
+              pls.width(1.0);
+              pls.mtex("b", 1.2, (x + 0.5) / static_cast<double>(n), 0.5,
+                       (o["name"].get<std::string>() + (v.empty() ? " (-)" : "")).c_str());
+            }
+          }};
 }
 
-// Per task and scenario one group of stacked per-class bars: the demonstration, then each
-// variant's mean over solved trials.
-cv::Mat generalize_bar_plot(const json& header, const json& rows) {
+Plot generalize_bar_plot(const json& header, const json& rows) {
   const auto variants = variants_of(header);
-  std::vector<std::string> labels = header["class_labels"];
-  const json& colors = header["class_colors"];
-  struct Group {
-    std::string name;
-    std::vector<std::vector<double>> bars;
-  };
-  std::vector<Group> groups;
-  double full = 1e-12;
+  const std::vector<std::string> labels = header["class_labels"];
+  std::vector<std::vector<std::vector<double>>> bars;
+  std::vector<std::string> names;
   for (const auto& d : header["demonstrations"]) {
     for (const auto& sc : header["scenarios"]) {
-      Group g;
-      g.name = d["task"].get<std::string>() + " " + sc["id"].get<std::string>();
+      std::vector<std::vector<double>> group;
       std::vector<double> dv;
       for (const auto& c : labels) dv.push_back(d["evaluation"]["class_cost"][c]);
-      g.bars.push_back(dv);
+      group.push_back(dv);
       for (const auto& v : variants) {
         const auto solved = scenario_rows(rows, v.id, d["task"], sc["id"], true);
         std::vector<double> pv;
         for (const auto& c : labels)
           pv.push_back(mean_std(column(solved, "class_cost_flat", c)).first);
-        g.bars.push_back(pv);
+        group.push_back(pv);
       }
-      for (const auto& b : g.bars) {
-        double s = 0.0;
-        for (double x : b) s += x;
-        full = std::max(full, s);
-      }
-      groups.push_back(g);
+      bars.push_back(group);
+      const std::string name = d["task"].get<std::string>();
+      names.push_back(name.substr(name.find('-') + 1) + " " + sc["id"].get<std::string>());
     }
   }
-  const int bar = 18, gap = 12, group = static_cast<int>(variants.size() + 1) * bar + gap;
-  const int left = 70, top = 40, height = 300;
-  const int width = left + static_cast<int>(groups.size()) * group + 40;
-  cv::Mat m(top + height + 185, std::max(width, 760), CV_8UC3, cv::Scalar(255, 255, 255));
-  text(m, "cost under the ground truth per class (S x m^3), scale 0 .. " + format_number(full),
-       {10, 22});
-  for (std::size_t gi = 0; gi < groups.size(); ++gi) {
-    const int x0 = left + 10 + static_cast<int>(gi) * group;
-    for (std::size_t b = 0; b < groups[gi].bars.size(); ++b) {
-      double base = 0.0;
-      const int x = x0 + static_cast<int>(b) * bar;
-      for (std::size_t c = 0; c < labels.size(); ++c) {
-        const double v = groups[gi].bars[b][c];
-        const int y1 = top + height - static_cast<int>(std::lround(height * base / full));
-        const int y2 = top + height - static_cast<int>(std::lround(height * (base + v) / full));
-        if (y1 > y2)
-          cv::rectangle(m, {x + 1, y2}, {x + bar - 2, y1}, bgr(colors[labels[c]]), cv::FILLED);
-        base += v;
-      }
-      cv::rectangle(m, {x + 1, top + height - static_cast<int>(std::lround(height * base / full))},
-                    {x + bar - 2, top + height},
-                    b == 0 ? cv::Scalar(0, 0, 0) : cv::Scalar(90, 90, 90), 1);
-      text(m, b == 0 ? "D" : std::to_string(b), {x + 4, top + height + 14}, 0.35);
-    }
-    // The group's name, rotated: drawn into a strip and turned.
-    cv::Mat strip(16, 130, CV_8UC3, cv::Scalar(255, 255, 255));
-    cv::putText(strip, groups[gi].name.substr(groups[gi].name.find('-') + 1), {0, 12},
-                cv::FONT_HERSHEY_SIMPLEX, 0.32, cv::Scalar(0, 0, 0), 1, cv::LINE_AA);
-    cv::Mat turned;
-    cv::rotate(strip, turned, cv::ROTATE_90_COUNTERCLOCKWISE);
-    const int tx = x0 + group / 2 - 8, ty = top + height + 20;
-    if (tx + turned.cols <= m.cols && ty + turned.rows <= m.rows)
-      turned.copyTo(m(cv::Rect(tx, ty, turned.cols, turned.rows)));
-  }
-  int x = left;
-  const int ly = top + height + 170;
-  for (const auto& c : labels) {
-    cv::rectangle(m, {x, ly - 12}, {x + 14, ly + 2}, bgr(colors[c]), cv::FILLED);
-    text(m, c, {x + 18, ly});
-    x += 50;
-  }
-  std::string legend = "D demonstration";
-  for (std::size_t k = 0; k < variants.size(); ++k)
-    legend += ", " + std::to_string(k + 1) + " " + variants[k].label;
-  text(m, legend, {x + 10, ly}, 0.38);
-  return m;
+  const json colors = header["class_colors"];
+  const int width = std::max(760, 110 + 22 * static_cast<int>(bars.size() * (variants.size() + 2)));
+  return {"class_costs", width, 520, [=](plstream& pls) {
+            stacked_bars(pls, "cost under the ground truth per class, per task and scenario", bars,
+                         names, true, labels, colors, variants);
+          }};
 }
 
 }  // namespace sensei::app::experiment

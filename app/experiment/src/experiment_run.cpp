@@ -143,7 +143,7 @@ void run_one_plan(const TrialContext& c, std::size_t v, std::size_t k, int trial
     if (trial == 0 && o.pictures) {
       fs::create_directories(dir / "compare");
       write_png((dir / "compare" / (variants[v].id + "-" + tasks[k].name + ".png")).string(),
-                comparison_picture(scene, tasks[k], demo_poses[k], r.path.poses, demo_evals[k], e,
+                comparison_picture(cost, tasks[k], demo_poses[k], r.path.poses, demo_evals[k], e,
                                    "", cv::Size(400, 300)));
     }
     if (trial == 0 && o.videos) {

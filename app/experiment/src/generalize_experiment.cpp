@@ -234,7 +234,6 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
           const engine::DemonstrationTask& t = *scenario_tasks[si];
           const engine::DeformationCost& c = s.axis < 0 ? *blocked_cost : cost;
           const planning::PlanningModel& pm = s.axis < 0 ? blocked_margin->planning() : plan_model;
-          const engine::Scene& sc = s.axis < 0 ? *blocked : scene;
           planning::PlanSettings ps;
           ps.time_limit = variants[vi].time;
           ps.max_iterations = variants[vi].iterations;
@@ -271,7 +270,7 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
               write_png(
                   (dir / "compare" / (variants[vi].id + "-" + task.name + "-" + s.id + ".png"))
                       .string(),
-                  comparison_picture(sc, t, set.poses[k], r.path.poses, demo_evals[k], e, "",
+                  comparison_picture(c, t, set.poses[k], r.path.poses, demo_evals[k], e, "",
                                      cv::Size(400, 300)));
             }
             // Videos replay the recording in the scene: with the obstacle in place the recorded

@@ -312,7 +312,8 @@ class Live : public LiveDevice {
                                           ")  bars: deformation, * = probed pair",
                                       line, target};
     lines.insert(lines.end(), help_.begin(), help_.end());
-    window_.show(renderer_->render(*state_, window_.camera(), lines));
+    window_.show(
+        renderer_->render(*state_, window_.camera(), lines, FrameLayout::kOverviewWithActionInset));
     last_frame_ = Clock::now();
   }
 

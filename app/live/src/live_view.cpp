@@ -10,7 +10,9 @@
 #include <opencv2/imgproc.hpp>
 #include <thread>
 
+#include "sensei/app/render_options.hpp"
 #include "sensei/app/wall_clock.hpp"
+#include "sensei/engine/action_view.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
@@ -76,30 +78,73 @@ double TaskFrameRenderer::distance_to_target(const engine::Pose& pose) const {
   return d.norm();
 }
 
-cv::Mat TaskFrameRenderer::render(const SimSnapshot& state, const engine::Camera& camera,
-                                  const std::vector<std::string>& hud_lines) {
+cv::Mat TaskFrameRenderer::draw(const SimSnapshot& state, const engine::Camera& camera,
+                                engine::OffscreenRenderer& r, const Eigen::Vector4f& cut,
+                                bool action) {
   std::vector<engine::RenderMesh> meshes;
-  std::vector<engine::HudBar> bars;
+  const double full_displacement = engine::displacement_full_scale(scene_);
   for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
     const auto& o = scene_.objects[i];
     const Eigen::Vector4f color(o.color.x(), o.color.y(), o.color.z(), 1.0f);
-    meshes.push_back(engine::deformed_mesh(rest_[i], state.nodes[i], color));
-    full_scale_ = std::max(full_scale_, state.volumes[i]);
-    const bool probed = o.name == task_.pair.first || o.name == task_.pair.second;
-    bars.push_back({o.name + (probed ? " *" : ""), state.volumes[i], 0.0, o.color});
+    if (action) {
+      for (auto& m :
+           engine::displacement_meshes(rest_[i], state.nodes[i], color, full_displacement, cut))
+        meshes.push_back(std::move(m));
+    } else {
+      meshes.push_back(engine::deformed_mesh(rest_[i], state.nodes[i], color));
+    }
   }
-  for (auto& bar : bars) bar.full_scale = std::max(full_scale_, 1e-9);
   for (const auto& o : scene_.obstacles) {
     meshes.push_back(engine::shape_mesh(
         o.shape, o.pose, Eigen::Vector4f(o.color.x(), o.color.y(), o.color.z(), 1.0f)));
+    meshes.back().cut = cut;
   }
   meshes.push_back(engine::probe_mesh(scene_, state.probe));
   meshes.push_back(
       engine::marker_mesh(task_.target, std::max(task_.tolerance, 0.01), engine::kTargetColor));
   const double half = 0.6 * scene_.workspace.sizes().maxCoeff();
-  for (const auto& plane : task_.planes)
-    meshes.push_back(engine::plane_mesh(plane, half, engine::kPlaneColor));
-  cv::Mat frame = renderer_.render(meshes, camera);
+  if (!action) {
+    for (const auto& plane : task_.planes)
+      meshes.push_back(engine::plane_mesh(plane, half, engine::kPlaneColor));
+  }
+  cv::Mat frame = r.render(meshes, camera);
+  std::vector<Eigen::Vector3d> tips;
+  for (const auto& [step, tip] : trail_) tips.push_back(tip);
+  engine::draw_trail(frame, camera, tips, cv::Scalar(20, 20, 20), action ? 2 : 1);
+  return frame;
+}
+
+cv::Mat TaskFrameRenderer::render(const SimSnapshot& state, const engine::Camera& camera,
+                                  const std::vector<std::string>& hud_lines, FrameLayout layout) {
+  while (!trail_.empty() && trail_.back().first > state.step) trail_.pop_back();
+  if (trail_.empty() || trail_.back().first < state.step)
+    trail_.emplace_back(state.step, engine::probe_tip(scene_, state.probe));
+  std::vector<engine::HudBar> bars;
+  for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
+    const auto& o = scene_.objects[i];
+    full_scale_ = std::max(full_scale_, state.volumes[i]);
+    const bool probed = o.name == task_.pair.first || o.name == task_.pair.second;
+    bars.push_back({o.name + (probed ? " *" : ""), state.volumes[i], 0.0, o.color});
+  }
+  for (auto& bar : bars) bar.full_scale = std::max(full_scale_, 1e-9);
+  const engine::ActionView action = engine::action_view(scene_, state.probe, task_.target);
+  const bool action_main = layout == FrameLayout::kActionWithOverviewInset;
+  cv::Mat frame = action_main ? draw(state, action.camera, renderer_, action.cut, true)
+                              : draw(state, camera, renderer_, Eigen::Vector4f(0, 0, 0, 1), false);
+  if (layout != FrameLayout::kOverview) {
+    const cv::Size inset(std::max(16, size_.width / 3), std::max(16, size_.height / 3));
+    if (!inset_renderer_)
+      inset_renderer_ = std::make_unique<engine::OffscreenRenderer>(inset.width, inset.height);
+    const cv::Mat small =
+        action_main ? draw(state, camera, *inset_renderer_, Eigen::Vector4f(0, 0, 0, 1), false)
+                    : draw(state, action.camera, *inset_renderer_, action.cut, true);
+    // Bottom right: the HUD's text is top left, its bars bottom left, the timeline along the
+    // bottom edge.
+    const cv::Rect where(frame.cols - small.cols - 4, frame.rows - small.rows - 12, small.cols,
+                         small.rows);
+    small.copyTo(frame(where));
+    cv::rectangle(frame, where, cv::Scalar(60, 60, 60), 1);
+  }
   engine::draw_hud(frame, hud_lines, bars);
   return frame;
 }
@@ -379,7 +424,8 @@ int view_replay(const engine::Scene& scene, const Demonstration& demo,
                    : "  poses match the recording so far"),
           "Space pause  , . frame  PgUp PgDn 1 s  Home End  click: scrub  = - speed  R view  "
           "Esc quit"};
-      cv::Mat frame = renderer.render(state, window.camera(), lines);
+      cv::Mat frame =
+          renderer.render(state, window.camera(), lines, FrameLayout::kOverviewWithActionInset);
       const int x = static_cast<int>(frame.cols * (last_frame ? position / last_frame : 1.0));
       cv::rectangle(frame, cv::Rect(0, frame.rows - 6, frame.cols, 6), cv::Scalar(90, 90, 90),
                     cv::FILLED);
@@ -412,13 +458,17 @@ ReplayResult replay_to_video(const engine::Scene& scene, const Demonstration& de
           renderer = std::make_unique<TaskFrameRenderer>(scene, task, sim, options.size);
           recorder = std::make_unique<engine::VideoRecorder>(video, 1.0 / (every * demo.time_step),
                                                              options.size);
+          print_video_note(*recorder);
         }
         const SimSnapshot state = SimSnapshot::of(sim);
         recorder->write(renderer->render(
             state, camera,
             {"replay " + demo.file + "  (task " + task.name + ")",
              format("t = %.2f s  step %.0f", state.time, state.step),
-             format("tip to target %.1f mm", 1000 * renderer->distance_to_target(state.probe))}));
+             format("tip to target %.1f mm", 1000 * renderer->distance_to_target(state.probe))},
+            // The action view unless a camera was asked for; then that camera, with the inset.
+            options.camera.empty() ? FrameLayout::kActionWithOverviewInset
+                                   : FrameLayout::kOverviewWithActionInset));
       });
   *frames = recorder ? recorder->finish() : 0;
   return result;

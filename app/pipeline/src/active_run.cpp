@@ -253,22 +253,18 @@ learning::Preferred ask_once(QuestionContext& c, int q, int attempt, int a, int 
   return preferred;
 }
 
-// The preference graph as DOT and as a picture; returns the two files.
+// The preference graph as DOT and as pictures laid out by Graphviz (PNG and SVG); returns the
+// DOT and PNG files.
 std::pair<std::string, std::string> write_preference_graph(
     const fs::path& dir, const learning::CollectionResult& collected,
     const std::vector<std::string>& names, const engine::Scene& scene) {
   const std::string dot_file = (dir / "preference.dot").string();
   const std::string png_file = (dir / "preference.png").string();
-  engine::write_file_atomically(dot_file, learning::preference_graph_dot(
-                                              collected.graph, names, scene.name + " preferences"));
-  std::vector<std::tuple<int, int, bool>> edges;
-  for (const auto& e : collected.graph.edges()) {
-    edges.emplace_back(e.less(), e.more(), e.outcome == learning::Preferred::kTie);
-  }
-  write_png_via_dot(
-      dot_file, png_file,
-      draw_preference_graph(names, collected.ranking.depth, edges,
-                            scene.name + ": " + std::to_string(edges.size()) + " demonstrations"));
+  const std::string dot = learning::preference_graph_dot(
+      collected.graph, names,
+      scene.name + ": " + std::to_string(collected.graph.edges().size()) + " demonstrations");
+  engine::write_file_atomically(dot_file, dot);
+  render_dot(dot, png_file, (dir / "preference.svg").string());
   return {dot_file, png_file};
 }
 

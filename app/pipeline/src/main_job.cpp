@@ -1,5 +1,6 @@
 #include "sensei/app/pipeline/main_job.hpp"
 
+#include "sensei/app/html_report.hpp"
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/main_job_stages.hpp"
 
@@ -89,6 +90,7 @@ int run_pipeline(const PipelineOptions& o) {
       {"comparison", comparison_seconds}, {"report", report_seconds}};
   const json seconds = seconds_table(r, stages, total, s_tasks, s_expert);
   engine::write_file_atomically((dir / "report.md").string(), r.str());
+  write_html_report(dir.string(), "sensei demo: " + scene.name);
 
   const json summary = summary_json(outcome, tasks, seconds, active_dir);
   engine::write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");

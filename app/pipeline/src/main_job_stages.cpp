@@ -155,7 +155,7 @@ int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
     t.same = same_behaviour(scene, truth, t.demo_eval, t.plan_eval, min_volume);
     same_count += t.same ? 1 : 0;
     t.picture_file = (compare_dir / (t.id + ".png")).string();
-    write_png(t.picture_file, comparison_picture(scene, t.task, t.demo_poses, t.plan.path.poses,
+    write_png(t.picture_file, comparison_picture(cost, t.task, t.demo_poses, t.plan.path.poses,
                                                  t.demo_eval, t.plan_eval, "", view));
     progress("[3/4] " + t.id + ": demonstration deforms " +
              class_rank_label(scene, truth, t.demo_rank) + ", plan " +
@@ -280,7 +280,13 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
   }
   r << "\nDemonstrations: `active/demos/<task>.demo`; tasks: `active/tasks/<task>.json`; plans: "
        "`plans/<task>.csv` (sensei-path); the active-learning run: `active/active.json`.\n\n"
-    << "## Seconds per stage\n\n| stage | seconds |\n|---|---|\n";
+    << "## Demonstration against plan\n\n"
+    << "Each picture: the demonstration (left) and the plan (right), their costs per class "
+       "below.\n\n";
+  for (const auto& t : runs) {
+    if (t.solved) r << "![" << t.id << "](" << relative(t.picture_file, dir) << ")\n\n";
+  }
+  r << "## Seconds per stage\n\n| stage | seconds |\n|---|---|\n";
 }
 
 // summary.json (docs/formats.md, "Main job").
@@ -354,6 +360,7 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
             {"threads", o.threads}}},
           {"active", (active_dir / "active.json").string()},
           {"report", (dir / "report.md").string()},
+          {"report_html", (dir / "report.html").string()},
           {"preference_graph", active["graph"]["png"]},
           {"software_version", kVersion},
           {"units", {{"cost", "S x m^3"}, {"seconds", "s (wall)"}}}};

@@ -46,6 +46,25 @@ TruthEvaluation evaluate_under_truth(const engine::DeformationCost& cost,
   return out;
 }
 
+DisplacedCells displaced_cells(const engine::DeformationCost& cost,
+                               const std::vector<engine::Pose>& poses) {
+  const engine::VoxelModel& model = cost.model();
+  DisplacedCells out;
+  out.cell_size = model.grid().resolution();
+  if (poses.empty()) return out;
+  engine::DisplacedVoxels displaced(model.grid());
+  bool valid = cost.displace(poses.front(), displaced).valid;
+  for (std::size_t k = 1; valid && k < poses.size(); ++k)
+    valid = cost.motion(poses[k - 1], poses[k], displaced).valid;
+  for (const std::uint32_t cell : displaced.cells()) {
+    const int object = model.object_of_owner(model.owners()[cell]);
+    if (object < 0) continue;
+    out.centres.push_back(model.grid().centre(model.grid().coordinates(cell)));
+    out.objects.push_back(object);
+  }
+  return out;
+}
+
 std::vector<int> class_ranks(const engine::Scene& scene, const std::vector<double>& truth) {
   const auto labels = scene.class_labels();
   std::vector<double> top(labels.size(), -std::numeric_limits<double>::infinity());

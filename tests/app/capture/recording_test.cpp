@@ -53,7 +53,7 @@ TEST(Recording, CarriesTheSimulatorVersionAndReplaysOnlyWithThatPhysics) {
   const engine::Scene scene = engine::load_scene(assets("scenes/planar5.json"));
   const Demonstration demo = read_demonstration(recorded_file(), false);
   EXPECT_EQ(demo.simulator_version, engine::kSimulatorVersion);
-  EXPECT_GT(demo.steps.size(), 10u);
+  EXPECT_GE(demo.steps.size(), 5u);  // 0.1 s of script at 60 steps/s
   EXPECT_LT(replay_demonstration(scene, demo).first_divergence, 0);
 
   // Written before the field existed: simulator version 1.

@@ -8,13 +8,17 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
+#include <regex>
 
 #include "run_sensei.hpp"
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/experts.hpp"
+#include "sensei/app/pipeline/preference_picture.hpp"
 #include "sensei/engine/scene_loader.hpp"
+#include "sensei/learning/preference_graph.hpp"
 
 namespace {
 
@@ -70,16 +74,56 @@ TEST(OracleScript, PlaysThePlanThroughEveryWaypointToItsEnd) {
   }
 }
 
-TEST(PreferencePicture, DrawsEveryObjectIncludingMissingOnes) {
-  const cv::Mat image = sensei::app::pipeline::draw_preference_graph(
-      {"A", "B", "C", "D"}, {0, 1, 1, -1}, {{0, 1, false}, {0, 2, false}, {1, 2, true}}, "t");
+// The centres of the SVG's text elements whose text starts with '#' (the edge labels).
+std::vector<cv::Point2d> edge_label_centres(const std::string& svg) {
+  std::vector<cv::Point2d> out;
+  const std::regex text(R"re(<text[^>]* x="([-0-9.]+)" y="([-0-9.]+)"[^>]*>#[0-9]+</text>)re");
+  for (auto it = std::sregex_iterator(svg.begin(), svg.end(), text); it != std::sregex_iterator();
+       ++it) {
+    out.emplace_back(std::stod((*it)[1]), std::stod((*it)[2]));
+  }
+  return out;
+}
+
+TEST(PreferencePicture, GraphvizDrawsEveryObjectAndNoTwoEdgeLabelsOverlap) {
+  // An octahedron of questions (every face of a cube against its four neighbours), a layout of
+  // the test's own, with a tie, and an object no question reached.
+  const sensei::learning::AdjacencyGraph adjacency(7, {{0, 2},
+                                                       {0, 3},
+                                                       {0, 4},
+                                                       {0, 5},
+                                                       {1, 2},
+                                                       {1, 3},
+                                                       {1, 4},
+                                                       {1, 5},
+                                                       {2, 4},
+                                                       {2, 5},
+                                                       {3, 4},
+                                                       {3, 5}});
+  const auto collected = sensei::learning::collect_demonstrations(
+      adjacency, {}, sensei::learning::sensitivity_oracle({0.1, 0.1, 0.3, 0.5, 0.7, 0.9, 1.0}));
+  const std::vector<std::string> names = {"Lx", "Ly", "Ma", "Mb", "Hx", "Hy", "unreached"};
+  const std::string dot = sensei::learning::preference_graph_dot(collected.graph, names, "t");
+  const std::string png = scratch() + "/graph.png", svg = scratch() + "/graph.svg";
+  sensei::app::pipeline::render_dot(dot, png, svg);
+  const cv::Mat image = cv::imread(png);
   ASSERT_FALSE(image.empty());
-  EXPECT_EQ(image.type(), CV_8UC3);
-  EXPECT_GT(image.cols, 3 * 150);  // two depth columns and the missing one
-  // Not blank: circles and arrows drew dark pixels.
-  cv::Mat grey;
-  cv::cvtColor(image, grey, cv::COLOR_BGR2GRAY);
-  EXPECT_GT(cv::countNonZero(grey < 100), 200);
+  EXPECT_GT(image.cols, 100);
+  std::ifstream in(svg);
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  for (const auto& name : names) EXPECT_NE(text.find(">" + name + "<"), std::string::npos) << name;
+  const auto labels = edge_label_centres(text);
+  ASSERT_EQ(labels.size(), collected.graph.edges().size());
+  // A label is at most "#12": about 24 x 14 points at Graphviz's 14-point font.
+  for (std::size_t a = 0; a < labels.size(); ++a) {
+    for (std::size_t b = a + 1; b < labels.size(); ++b) {
+      const cv::Point2d d = labels[a] - labels[b];
+      EXPECT_TRUE(std::abs(d.x) >= 24 || std::abs(d.y) >= 14)
+          << "labels " << a + 1 << " and " << b + 1 << " overlap";
+    }
+  }
+  EXPECT_FALSE(std::ifstream(png + ".tmp").good());
+  EXPECT_THROW(sensei::app::pipeline::render_dot("digraph {", png, svg), std::runtime_error);
 }
 
 TEST(ActiveCommand, InteractiveWithoutADisplayIsAClearError) {

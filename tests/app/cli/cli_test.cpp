@@ -214,7 +214,8 @@ TEST(Cli, SimulateRendersAVideoOfTheRun) {
       run("simulate cube6 --path cube6-face-push --json --size 160x120 --video " + mp4);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_GT(j["video_frames"].get<int>(), 10);  // 433 steps at 240 Hz, 30 frames/s
+  EXPECT_GT(j["video_frames"].get<int>(), 10);  // 109 steps at 60 Hz (1.8 s), 30 frames/s
+  EXPECT_EQ(j["video_codec"], "H.264");
   EXPECT_GT(slurp(mp4).size(), 1000u);
 }
 

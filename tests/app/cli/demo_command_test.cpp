@@ -131,8 +131,19 @@ void summary_has_every_field_with_its_type() {
   }
   int pictures = 0;
   for (const auto& t : s["tasks"]) pictures += t["picture"].is_null() ? 0 : 1;
-  EXPECT_EQ(links, pictures + 1);
+  // The table links each picture, the section below it shows it, and the preference graph.
+  EXPECT_EQ(links, 2 * pictures + 1);
   EXPECT_TRUE(fs::exists(dir_ + "/active/preference.png"));
+  EXPECT_NE(sensei::testing::slurp(dir_ + "/active/preference.svg").find("<svg"),
+            std::string::npos);
+  // report.html: the same report, every picture an image with the same relative link.
+  const std::string html = sensei::testing::slurp(dir_ + "/report.html");
+  EXPECT_NE(html.find("<img src=\"active/preference.png\""), std::string::npos);
+  int images = 0;
+  for (std::size_t at = html.find("<img src=\"compare/"); at != std::string::npos;
+       at = html.find("<img src=\"compare/", at + 1))
+    ++images;
+  EXPECT_EQ(images, pictures);
 }
 
 void one_task_per_demonstration_with_scene_objects_and_non_negative_costs() {

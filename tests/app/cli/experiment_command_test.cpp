@@ -137,9 +137,15 @@ void TablesHaveOneRowPerTaskAndConsistentNonNegativeCosts() {
   std::getline(csv, line);
   EXPECT_FALSE(std::getline(csv, extra) && !extra.empty());
   EXPECT_EQ(std::count(head.begin(), head.end(), ','), std::count(line.begin(), line.end(), ','));
-  for (const char* f : {"report.md", "class_costs.png", "cost_vs_time.png", "trials.csv"}) {
+  for (const char* f : {"report.md", "report.html", "class_costs.png", "cost_vs_time.png",
+                        "class_costs.svg", "cost_vs_time.svg", "trials.csv"}) {
     EXPECT_TRUE(fs::exists(fs::path(all_) / f)) << f;
   }
+  // The plots are PLplot's: a PNG that decodes and an SVG; the report shows them.
+  EXPECT_NE(slurp(fs::path(all_) / "cost_vs_time.svg").find("<svg"), std::string::npos);
+  const std::string html = slurp(fs::path(all_) / "report.html");
+  EXPECT_NE(html.find("<img src=\"class_costs.png\""), std::string::npos);
+  EXPECT_NE(html.find("<table>"), std::string::npos);
 }
 
 void MergedShardsGiveExactlyTheUnshardedTables() {
@@ -495,6 +501,11 @@ TEST(Experiment, PlanarTable2WithLearnedSensitivities) {
     EXPECT_GT(fs::file_size(fs::path(dir) / f), 1000u) << f;
   }
   EXPECT_TRUE(fs::exists(fs::path(dir) / "report.md"));
+  // report.html plays the side-by-side videos of compare/.
+  EXPECT_NE(slurp(fs::path(dir) / "report.html")
+                .find("<video controls preload=\"metadata\" "
+                      "src=\"compare/recovered-planar5-O1-O2.mp4\""),
+            std::string::npos);
   // --plan-rounds learns with one plan round: the planned demonstration becomes an alternative.
   const json header = json::parse(slurp(fs::path(dir) / "experiment.json"));
   EXPECT_EQ(header["settings"]["plan_rounds"], 1);

@@ -41,6 +41,9 @@ struct RenderMesh {
   std::vector<Eigen::Vector3f> positions;
   std::vector<Eigen::Vector3i> triangles;  ///< indices into positions
   Eigen::Vector4f color{0.7f, 0.7f, 0.7f, 1.0f};
+  /// A cutaway (a, b, c, d): only the points p with (a, b, c) . p + d >= 0 (p in m) are drawn.
+  /// The default (0, 0, 0, 1) draws everything.
+  Eigen::Vector4f cut{0.0f, 0.0f, 0.0f, 1.0f};
 };
 
 /// \brief Renders lists of meshes into frames of a fixed size (pixels).

@@ -57,20 +57,41 @@ struct HudBar {
 void draw_hud(cv::Mat& frame, const std::vector<std::string>& lines,
               const std::vector<HudBar>& bars);
 
-/// \brief Writes frames to an MP4 file (OpenCV VideoWriter, 'mp4v'): into a temporary file that
-/// finish() renames, so an interrupted run leaves no half-written video.
+/// \brief Writes frames to an MP4 file (OpenCV VideoWriter, H.264 by default): into a temporary
+/// file that finish() renames, so an interrupted run leaves no half-written video.
+/// The encoder of an MP4 written by VideoRecorder.
+enum class VideoCodec {
+  kH264,        ///< H.264 (fourcc avc1, FFmpeg's libx264): plays in browsers and common players
+  kMpeg4Part2,  ///< MPEG-4 Part 2 (fourcc mp4v, OpenCV's own): the fallback, few players take it
+};
+
+/// "H.264" or "MPEG-4 Part 2 (mp4v)".
+const char* codec_name(VideoCodec codec);
+
 class VideoRecorder {
  public:
-  /// Throws std::runtime_error when the file cannot be opened for writing.
-  VideoRecorder(const std::string& file, double fps, cv::Size size);
+  /// Opens `file` (written as `file`.partial.mp4 and renamed by finish()) with the `preferred`
+  /// codec, or with MPEG-4 Part 2 when OpenCV's FFmpeg has no H.264 encoder (then note() says so).
+  /// H.264 frames need even sizes: an odd width or height is written one pixel smaller.
+  /// Throws std::runtime_error when no codec can write the file.
+  VideoRecorder(const std::string& file, double fps, cv::Size size,
+                VideoCodec preferred = VideoCodec::kH264);
   ~VideoRecorder();
+  /// Appends a BGR frame of the size given to the constructor.
   void write(const cv::Mat& frame);
   /// Closes the video and moves it into place; returns the number of frames written.
   int finish();
+  /// The codec the file is being written with.
+  VideoCodec codec() const { return codec_; }
+  /// One line when the preferred codec was unavailable and another was used; empty otherwise.
+  const std::string& note() const { return note_; }
 
  private:
   std::string file_, temporary_;
   cv::VideoWriter writer_;
+  cv::Size size_;
+  VideoCodec codec_ = VideoCodec::kH264;
+  std::string note_;
   int frames_ = 0;
   bool finished_ = false;
 };

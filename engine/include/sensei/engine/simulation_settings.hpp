@@ -14,15 +14,18 @@ namespace sensei::engine {
 /// those of the seed's capture set-up as measured on Debian 12's Bullet 3.24
 /// (docs/bullet-notes.md).
 struct SimulationSettings {
-  double time_step = 1.0 / 240.0;  ///< s per simulation step (> 0, <= 0.1)
-  int substeps = 3;                ///< contact projections per step (1..64)
-  int solver_iterations = 4;       ///< Bullet position-solver iterations (1..100)
-  double node_spacing = 0.05;      ///< tetrahedral lattice spacing of soft bodies (m, > 0)
-  double contact_margin = 0.002;   ///< gap kept between the probe surface and nodes (m, >= 0)
-  double stiffness = 0.5;          ///< linear stiffness of a D = 1 object, in (0, 1]; D scales it
-  double damping = 0.05;           ///< Bullet damping coefficient in [0, 1]
-  double density = 1000.0;         ///< kg/m^3, sets node masses (> 0)
-  double probe_speed = 0.1;        ///< m/s at which paths are executed (> 0)
+  /// s per simulation step (> 0, <= 0.1). Within a step the probe moves at most half its radius
+  /// per substep (more substeps are taken when it would move further), so a longer step does not
+  /// let it tunnel through material.
+  double time_step = 1.0 / 60.0;
+  int substeps = 3;               ///< contact projections per step (1..64)
+  int solver_iterations = 4;      ///< Bullet position-solver iterations (1..100)
+  double node_spacing = 0.05;     ///< tetrahedral lattice spacing of soft bodies (m, > 0)
+  double contact_margin = 0.002;  ///< gap kept between the probe surface and nodes (m, >= 0)
+  double stiffness = 0.5;         ///< linear stiffness of a D = 1 object, in (0, 1]; D scales it
+  double damping = 0.05;          ///< Bullet damping coefficient in [0, 1]
+  double density = 1000.0;        ///< kg/m^3, sets node masses (> 0)
+  double probe_speed = 0.1;       ///< m/s at which paths are executed (> 0)
   /// Active region (m, >= 0): in each step only the nodes within this distance of the probe's
   /// axis, or still moving, move; the rest of the body is held for the step. 0: every node of a
   /// body near the probe moves.

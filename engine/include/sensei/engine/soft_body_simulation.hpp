@@ -39,8 +39,9 @@ namespace sensei::engine {
 /// simulated state (a different contact, solver or integration). Recordings carry it, so that a
 /// replay never runs a recording through other physics than the one it was made with.
 /// Version 2: soft-soft contact, and the feature is the displaced material (version 1: no contact
-/// between bodies, the feature the increase of the tetrahedra's volume change).
-inline constexpr int kSimulatorVersion = 2;
+/// between bodies, the feature the increase of the tetrahedra's volume change). Version 3: the
+/// default step is 1/60 s (version 2: 1/240 s), so a path takes a quarter of the steps.
+inline constexpr int kSimulatorVersion = 3;
 
 /// \brief What one step found wrong (empty `problem` when all is well).
 struct StepReport {

@@ -236,8 +236,8 @@ std::function<Preferred(int, int)> sensitivity_oracle(std::vector<double> sensit
 
 /// G as Graphviz DOT: one node per object (named by `names`, dashed when not in G), one edge per
 /// demonstration from the less to the more sensitive object, labelled with its order (#1, #2,
-/// ...); ties dashed and undirected; objects of one depth on one rank. `names` has one entry per
-/// object.
+/// ...); ties dashed and undirected; objects of one depth on one rank; `title` names the graph
+/// and is drawn above it. `names` has one entry per object.
 std::string preference_graph_dot(const PreferenceGraph& graph,
                                  const std::vector<std::string>& names,
                                  const std::string& title = "preferences");

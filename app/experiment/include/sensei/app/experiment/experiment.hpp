@@ -13,6 +13,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <iostream>
 #include <limits>
 #include <map>
@@ -45,6 +46,8 @@
 #include "sensei/learning/preference_graph.hpp"
 #include "sensei/learning/task_generation.hpp"
 #include "sensei/planning/planner.hpp"
+
+class plstream;  // PLplot's C++ stream (experiment_plots.cpp)
 
 namespace sensei::app::experiment {
 // The experiments are built on the main job's stages: learning, the experts, the active run and
@@ -267,18 +270,24 @@ void sort_rows(const json& header, Rows& rows) {
 
 // ---- plots (experiment_plots.cpp) --------------------------------------------------------
 
-/// An [r, g, b] JSON colour in [0, 1] as OpenCV BGR.
-cv::Scalar bgr(const json& rgb);
-/// Text on `m` at `at` (OpenCV Hershey simplex).
-void text(cv::Mat& m, const std::string& s, cv::Point at, double scale = 0.42);
+/// \brief A plot: drawn by `draw` on a PLplot stream already set up (white background, colour 1
+/// black, `width` x `height` pixels), once per output format.
+struct Plot {
+  std::string name;  ///< file name without extension, e.g. "class_costs"
+  int width = 760, height = 440;
+  std::function<void(plstream&)> draw;
+};
+/// Writes `dir`/NAME.png (PLplot's pngcairo) and `dir`/NAME.svg, each through a temporary file and
+/// a rename. Throws std::runtime_error naming the file when it cannot be written.
+void write_plot(const fs::path& dir, const Plot& plot);
 /// Per task stacked per-class bars: the demonstration, then each variant's mean.
-cv::Mat class_bar_plot(const json& header, const json& rows);
+Plot class_bar_plot(const json& header, const json& rows);
 /// RRT*'s best objective against planning time, per plan.
-cv::Mat cost_time_plot(const json& timing);
+Plot cost_time_plot(const json& timing);
 /// Demonstration counts and per-object values of the active experiment.
-cv::Mat active_plot(const json& header, const json& rows);
+Plot active_plot(const json& header, const json& rows);
 /// Per task and scenario stacked per-class bars of the generalize experiment.
-cv::Mat generalize_bar_plot(const json& header, const json& rows);
+Plot generalize_bar_plot(const json& header, const json& rows);
 
 // ---- outputs and runs -------------------------------------------------------------------
 

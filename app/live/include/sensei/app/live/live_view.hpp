@@ -32,6 +32,15 @@ struct SimSnapshot {
   static SimSnapshot of(const engine::SoftBodySimulation& simulation);
 };
 
+/// \brief How a frame combines the overview (the camera given) with the action view
+/// (engine::action_view: following the tip towards the target, cut away through the probe's
+/// axis, surfaces coloured by displacement, the tip's trail).
+enum class FrameLayout {
+  kOverview,                 ///< the overview alone
+  kOverviewWithActionInset,  ///< the overview, the action view inset bottom right (a third as wide)
+  kActionWithOverviewInset,  ///< the action view, the overview inset bottom right
+};
+
 /// \brief Renders frames of a task: deformed objects, obstacles, the probe, the target marker and
 /// the funnel's collision planes, with a HUD (given text lines; bars of deformation volume per
 /// object, full scale the largest seen so far).
@@ -40,9 +49,11 @@ class TaskFrameRenderer {
   /// `simulation` gives the rest meshes (copied). Throws RenderError when OSMesa is missing.
   TaskFrameRenderer(const engine::Scene& scene, const engine::DemonstrationTask& task,
                     const engine::SoftBodySimulation& simulation, cv::Size size);
-  /// 8-bit BGR frame of `size`.
+  /// 8-bit BGR frame of `size`, laid out as `layout` says. The tip's trail is the tips of the
+  /// states rendered so far, up to `state`'s step (a state of an earlier step shortens it).
   cv::Mat render(const SimSnapshot& state, const engine::Camera& camera,
-                 const std::vector<std::string>& hud_lines);
+                 const std::vector<std::string>& hud_lines,
+                 FrameLayout layout = FrameLayout::kOverview);
   /// Distance (m) from the probe tip at `pose` to the target (x, y only for planar scenes).
   double distance_to_target(const engine::Pose& pose) const;
   cv::Size size() const { return size_; }
@@ -50,9 +61,14 @@ class TaskFrameRenderer {
  private:
   const engine::Scene& scene_;
   const engine::DemonstrationTask& task_;
+  // The meshes of `state` as `camera` sees them (the action view's when `action`).
+  cv::Mat draw(const SimSnapshot& state, const engine::Camera& camera, engine::OffscreenRenderer& r,
+               const Eigen::Vector4f& cut, bool action);
   std::vector<engine::TetMesh> rest_;
   cv::Size size_;
   engine::OffscreenRenderer renderer_;
+  std::unique_ptr<engine::OffscreenRenderer> inset_renderer_;
+  std::vector<std::pair<int, Eigen::Vector3d>> trail_;  ///< (step, tip) of the states rendered
   double full_scale_ = 0.0;
 };
 

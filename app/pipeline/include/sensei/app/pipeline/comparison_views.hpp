@@ -10,10 +10,17 @@
 
 namespace sensei::app::pipeline {
 
-/// The side-by-side picture (seed Fig. 5): the scene at rest with the probe at the last pose of
-/// each path and each probe centre's path drawn as a polyline, demonstration left, plan right,
-/// and per-class cost bars below. `view` is each half's size in pixels.
-cv::Mat comparison_picture(const engine::Scene& scene, const engine::DemonstrationTask& task,
+/// The comparison picture (seed Fig. 5): both paths in the same frame, the demonstration in red
+/// and the plan in blue (each probe at its last pose, its tip's path as a line, the voxel cells
+/// it displaces as small cubes in the colour of their object, shaded towards its source's
+/// colour: the demonstration's full size, the plan's smaller, inside them). Left: the action
+/// view (engine::action_view of the demonstration's last pose towards the mean of the displaced
+/// cells, or the target when there are none; cut away through
+/// its axis, the probes translucent so the cells inside them show); right: `camera` (a preset or
+/// free camera; empty: the scene's default). Below: per-class cost bars under the ground truth.
+/// `view` is each half's size in pixels.
+cv::Mat comparison_picture(const engine::DeformationCost& cost,
+                           const engine::DemonstrationTask& task,
                            const std::vector<engine::Pose>& demo,
                            const std::vector<engine::Pose>& plan, const TruthEvaluation& demo_eval,
                            const TruthEvaluation& plan_eval, const std::string& camera,

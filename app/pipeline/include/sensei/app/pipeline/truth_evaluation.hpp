@@ -20,6 +20,18 @@ using capture::Demonstration;
 /// file when an object has none (costs "under the ground truth" need every one).
 std::vector<double> truth_sensitivities(const engine::Scene& scene);
 
+/// \brief The deformable voxel cells a path displaces (what its features count).
+struct DisplacedCells {
+  std::vector<Eigen::Vector3d> centres;  ///< cell centres (m), in the order first displaced
+  std::vector<int> objects;              ///< the object index of each cell
+  double cell_size = 0.0;                ///< the voxel edge (m)
+};
+
+/// The cells `poses` displace as DeformationCost::path counts them: displace() at the first pose,
+/// then motion() along each segment into one set, stopping at a rigid overlap.
+DisplacedCells displaced_cells(const engine::DeformationCost& cost,
+                               const std::vector<engine::Pose>& poses);
+
 /// \brief A path evaluated under the ground truth with the voxel deformation cost.
 struct TruthEvaluation {
   bool valid = true;                ///< false when the path overlaps rigid material
