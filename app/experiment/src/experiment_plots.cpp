@@ -57,14 +57,20 @@ void stacked_bars(plstream& pls, const std::string& title,
     }
   }
   const double slot = static_cast<double>(per_group) + 1.0;  // a bar's gap per group
+  const double width = slot * static_cast<double>(bars.size());
   pls.adv(0);
-  pls.vpor(0.08, 0.98, vertical_names ? 0.36 : 0.26, 0.9);
-  pls.wind(0.0, slot * static_cast<double>(bars.size()), 0.0, 1.05 * full);
+  pls.vpor(0.11, 0.98, vertical_names ? 0.36 : 0.26, 0.9);
+  pls.wind(0.0, width, 0.0, 1.05 * full);
   palette.black();
   pls.box("bc", 0.0, 0, "bcnstv", 0.0, 0);
   pls.mtex("t", 2.0, 0.5, 0.5, title.c_str());
-  pls.mtex("l", 5.0, 0.5, 0.5, "S x m^3");
+  pls.mtex("l", 6.0, 0.5, 0.5, "S x m^3");
   pls.schr(0, 0.7);
+  // Labels below the axis go through mtex (outside the window, where ptex would be clipped);
+  // `at` is a world x.
+  auto below = [&](double at, double disp, const std::string& text, bool vertical) {
+    pls.mtex(vertical ? "bv" : "b", disp, at / width, vertical ? 1.0 : 0.5, text.c_str());
+  };
   for (std::size_t g = 0; g < bars.size(); ++g) {
     const double x0 = slot * static_cast<double>(g) + 0.5;
     for (std::size_t b = 0; b < bars[g].size(); ++b) {
@@ -80,14 +86,10 @@ void stacked_bars(plstream& pls, const std::string& title,
       }
       palette.black();
       outline(pls, x + 0.08, x + 0.92, 0.0, base);
-      pls.ptex(x + 0.5, -0.04 * full, 1.0, 0.0, 0.5, b == 0 ? "D" : std::to_string(b).c_str());
+      below(x + 0.5, 1.2, b == 0 ? "D" : std::to_string(b), false);
     }
-    const double centre = x0 + 0.5 * static_cast<double>(bars[g].size());
-    if (vertical_names) {
-      pls.ptex(centre, -0.09 * full, 0.0, -1.0, 0.0, group_names[g].c_str());
-    } else {
-      pls.ptex(centre, -0.10 * full, 1.0, 0.0, 0.5, group_names[g].c_str());
-    }
+    below(x0 + 0.5 * static_cast<double>(bars[g].size()), vertical_names ? 2.6 : 2.8,
+          group_names[g], vertical_names);
   }
   // Legend: a square per class, then what the bars are.
   pls.schr(0, 0.8);
