@@ -72,6 +72,10 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   c->add_option("--size", o->size, "Size WxH of each half of the comparison pictures")
       ->capture_default_str();
+  c->add_option("--videos", o->videos,
+                "Side-by-side videos of the first N planned tasks (about 7 s each on cube6)")
+      ->capture_default_str()
+      ->check(whole_number(0));
   c->callback([o, &exit_code] { exit_code = run_pipeline(*o); });
 }
 

@@ -139,7 +139,7 @@ void plan_tasks(std::vector<TaskRun>& runs, const PipelineOptions& o,
 // returns how many keep the demonstrated behaviour.
 int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
                   const engine::DeformationCost& cost, const std::vector<double>& truth,
-                  double min_volume, const fs::path& compare_dir, cv::Size view) {
+                  double min_volume, const fs::path& compare_dir, cv::Size view, int videos) {
   const int n = static_cast<int>(runs.size());
   fs::create_directories(compare_dir);
   int same_count = 0;
@@ -157,6 +157,12 @@ int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
     t.picture_file = (compare_dir / (t.id + ".png")).string();
     write_png(t.picture_file, comparison_picture(cost, t.task, t.demo_poses, t.plan.path.poses,
                                                  t.demo_eval, t.plan_eval, "", view));
+    if (videos-- > 0) {
+      progress("[3/4] " + t.id + ": rendering the side-by-side video...");
+      t.video_file = (compare_dir / (t.id + ".mp4")).string();
+      write_comparison_video(t.video_file, scene, t.task, t.demo, t.plan.path.poses, truth, "",
+                             view);
+    }
     progress("[3/4] " + t.id + ": demonstration deforms " +
              class_rank_label(scene, truth, t.demo_rank) + ", plan " +
              class_rank_label(scene, truth, t.plan_rank) + " -> " +
@@ -183,6 +189,7 @@ json task_entries(const std::vector<TaskRun>& runs, const engine::Scene& scene,
          {"plan_iterations", t.plan.iterations},
          {"plan_seconds", t.plan_seconds},
          {"picture", t.solved ? json(t.picture_file) : json(nullptr)},
+         {"video", t.video_file.empty() ? json(nullptr) : json(t.video_file)},
          {"demonstrated", class_costs(labels, t.demo_eval.class_cost)},
          {"planned", t.solved ? class_costs(labels, t.plan_eval.class_cost) : json(nullptr)},
          {"demonstrated_total", t.demo_eval.total},
@@ -285,6 +292,11 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
        "below.\n\n";
   for (const auto& t : runs) {
     if (t.solved) r << "![" << t.id << "](" << relative(t.picture_file, dir) << ")\n\n";
+    if (!t.video_file.empty()) {
+      const std::string video = relative(t.video_file, dir);
+      r << "Video, the demonstration replayed (left) and the plan simulated (right): [" << video
+        << "](" << video << ")\n\n";
+    }
   }
   r << "## Seconds per stage\n\n| stage | seconds |\n|---|---|\n";
 }

@@ -12,6 +12,7 @@
 #include <string>
 
 #include "../../engine/test_scenes.hpp"
+#include "../common/browser_check.hpp"
 #include "run_sensei.hpp"
 
 namespace {
@@ -129,10 +130,15 @@ void summary_has_every_field_with_its_type() {
     EXPECT_TRUE(fs::exists(dir_ + "/" + target)) << target;
     ++links;
   }
-  int pictures = 0;
-  for (const auto& t : s["tasks"]) pictures += t["picture"].is_null() ? 0 : 1;
-  // The table links each picture, the section below it shows it, and the preference graph.
-  EXPECT_EQ(links, 2 * pictures + 1);
+  int pictures = 0, videos = 0;
+  for (const auto& t : s["tasks"]) {
+    pictures += t["picture"].is_null() ? 0 : 1;
+    videos += t.contains("video") && !t["video"].is_null() ? 1 : 0;
+  }
+  // The table links each picture, the section below it shows it (and the first two tasks'
+  // videos, --videos 2 by default), and the preference graph.
+  EXPECT_EQ(videos, std::min(2, pictures));
+  EXPECT_EQ(links, 2 * pictures + videos + 1);
   EXPECT_TRUE(fs::exists(dir_ + "/active/preference.png"));
   EXPECT_NE(sensei::testing::slurp(dir_ + "/active/preference.svg").find("<svg"),
             std::string::npos);
@@ -144,6 +150,18 @@ void summary_has_every_field_with_its_type() {
        at = html.find("<img src=\"compare/", at + 1))
     ++images;
   EXPECT_EQ(images, pictures);
+  int players = 0;
+  for (std::size_t at = html.find("<video controls"); at != std::string::npos;
+       at = html.find("<video controls", at + 1))
+    ++players;
+  EXPECT_EQ(players, videos);
+  // And in a real browser, from its folder: every picture loads, every video plays.
+  const nlohmann::json loaded = sensei::app::testing::open_in_chromium(dir_ + "/report.html");
+  ASSERT_TRUE(loaded.is_object());
+  EXPECT_EQ(loaded["images"].size(), static_cast<std::size_t>(pictures + 1));
+  for (const auto& image : loaded["images"]) EXPECT_TRUE(image["ok"].get<bool>()) << image;
+  EXPECT_EQ(loaded["videos"].size(), static_cast<std::size_t>(videos));
+  for (const auto& video : loaded["videos"]) EXPECT_TRUE(video["ok"].get<bool>()) << video;
 }
 
 void one_task_per_demonstration_with_scene_objects_and_non_negative_costs() {

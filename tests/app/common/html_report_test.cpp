@@ -12,6 +12,7 @@
 #include <regex>
 #include <string>
 
+#include "browser_check.hpp"
 #include "sensei/app/html_report.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/engine/scene_view.hpp"
@@ -20,11 +21,6 @@ namespace sensei::app {
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string slurp(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  return std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-}
 
 fs::path fresh_dir(const std::string& name) {
   const fs::path dir =
@@ -81,63 +77,9 @@ TEST(HtmlReport, AMissingReportIsAnErrorNamingTheFile) {
   EXPECT_FALSE(fs::exists(dir / "report.html"));
 }
 
-// The test's own instrumentation, added to a copy of the page: once every video has data (or
-// failed, or 8 s passed), the page's body gets a <pre id="loaded"> with what loaded.
-constexpr const char* kProbe = R"js(<script>
-window.addEventListener('load', () => {
-  const videos = [...document.querySelectorAll('video')];
-  const ready = v => new Promise(done => {
-    if (v.readyState >= 2) return done();
-    v.addEventListener('loadeddata', done); v.addEventListener('error', done);
-    setTimeout(done, 8000);
-  });
-  Promise.all(videos.map(ready)).then(() => {
-    const out = {
-      images: [...document.images].map(i => ({src: i.getAttribute('src'),
-                                              ok: i.complete && i.naturalWidth > 0})),
-      videos: videos.map(v => ({src: v.getAttribute('src'), ok: v.readyState >= 2 && v.videoWidth > 0,
-                                error: v.error ? v.error.code : 0})),
-      tables: document.querySelectorAll('table').length};
-    const pre = document.createElement('pre');
-    pre.id = 'loaded';
-    pre.textContent = JSON.stringify(out);
-    document.body.appendChild(pre);
-  });
-});
-</script>)js";
-
-std::string chromium(const fs::path& dir, const std::string& arguments) {
-  const std::string command =
-      "chromium --headless --no-sandbox --disable-gpu --no-first-run "
-      "--user-data-dir='" +
-      (dir / "chromium-profile").string() + "' --virtual-time-budget=15000 " + arguments +
-      " 2>/dev/null";
-  std::FILE* pipe = ::popen(command.c_str(), "r");
-  if (pipe == nullptr) return "";
-  std::string out;
-  char buffer[4096];
-  for (std::size_t n; (n = std::fread(buffer, 1, sizeof buffer, pipe)) > 0;) out.append(buffer, n);
-  ::pclose(pipe);
-  return out;
-}
-
 TEST(HtmlReport, HeadlessChromiumLoadsEveryPictureAndPlaysEveryVideo) {
-  ASSERT_EQ(std::system("command -v chromium >/dev/null 2>&1"), 0)
-      << "Debian's chromium is not installed (./run.sh test installs it)";
   const fs::path dir = write_sample_report("browser");
-  std::string page = slurp(dir / "report.html");
-  ASSERT_NE(page.find("</body>"), std::string::npos);
-  page.insert(page.find("</body>"), kProbe);
-  std::ofstream(dir / "probe.html") << page;
-  const std::string dom =
-      chromium(dir, "--dump-dom 'file://" + (dir / "probe.html").string() + "'");
-  std::smatch found;
-  ASSERT_TRUE(std::regex_search(dom, found, std::regex("<pre id=\"loaded\">([^<]*)</pre>")))
-      << "the page did not finish loading:\n"
-      << dom.substr(0, 2000);
-  std::string text = found[1];
-  text = std::regex_replace(text, std::regex("&quot;"), "\"");
-  const auto loaded = nlohmann::json::parse(text);
+  const auto loaded = testing::open_in_chromium(dir / "report.html");
   EXPECT_EQ(loaded["tables"], 1);
   ASSERT_EQ(loaded["images"].size(), 1u);
   EXPECT_TRUE(loaded["images"][0]["ok"].get<bool>()) << loaded.dump();
@@ -146,8 +88,7 @@ TEST(HtmlReport, HeadlessChromiumLoadsEveryPictureAndPlaysEveryVideo) {
 
   // And a screenshot of the page itself, as a user sees it.
   const fs::path shot = dir / "screenshot.png";
-  chromium(dir, "--window-size=1000,800 --screenshot='" + shot.string() + "' 'file://" +
-                    (dir / "report.html").string() + "'");
+  testing::chromium_screenshot(dir / "report.html", shot, 1000, 800);
   const cv::Mat image = cv::imread(shot.string());
   ASSERT_FALSE(image.empty()) << "no screenshot";
   EXPECT_EQ(image.cols, 1000);

@@ -36,6 +36,9 @@ struct PipelineOptions {
   /// many voxel volumes (scene voxel_size^3) in total.
   double min_voxels = 0.5;
   std::string size = "480x360";  ///< each half of the comparison pictures, WxH pixels
+  /// Side-by-side videos (demonstration replayed, plan simulated) of the first this many planned
+  /// tasks (>= 0), about 7 s each on cube6.
+  int videos = 2;
 };
 
 /// Runs the whole pipeline and writes `options.out` (summary.json last, atomically). Returns

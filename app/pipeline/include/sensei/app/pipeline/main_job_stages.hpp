@@ -1,8 +1,9 @@
 #pragma once
 /// \file
-/// \brief The stages of the main job (`sensei demo`), used by run_pipeline (main_job.cpp): the learned
-/// values, the tasks of the active run, their plans, the comparison of demonstration and plan under
-/// the ground truth, and the report and summary written from them (docs/formats.md, "Main job").
+/// \brief The stages of the main job (`sensei demo`), used by run_pipeline (main_job.cpp): the
+/// learned values, the tasks of the active run, their plans, the comparison of demonstration and
+/// plan under the ground truth, and the report and summary written from them (docs/formats.md,
+/// "Main job").
 
 #include <tbb/parallel_for.h>
 #include <tbb/partitioner.h>
@@ -59,7 +60,7 @@ struct TaskRun {
   std::vector<engine::Pose> demo_poses;
   planning::PlanResult plan;
   bool solved = false;
-  std::string plan_file, picture_file;
+  std::string plan_file, picture_file, video_file;  // video_file empty: no video
   double plan_seconds = 0.0;
   TruthEvaluation demo_eval, plan_eval;
   int demo_rank = 0, plan_rank = 0;
@@ -112,11 +113,12 @@ std::vector<TaskRun> task_runs(const json& active, const engine::Scene& scene);
 void plan_tasks(std::vector<TaskRun>& runs, const PipelineOptions& o,
                 const planning::PlanningModel& plan_model, const std::vector<double>& s_plan,
                 const engine::Scene& scene, const std::string& s_origin, const fs::path& plans_dir);
-/// [3/4] Demonstration and plan of every task under the ground truth, with a picture of each;
-/// returns how many keep the demonstrated behaviour.
+/// [3/4] Demonstration and plan of every task under the ground truth, with a picture of each and a
+/// side-by-side video of the first `videos` planned tasks; returns how many keep the demonstrated
+/// behaviour.
 int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
                   const engine::DeformationCost& cost, const std::vector<double>& truth,
-                  double min_volume, const fs::path& compare_dir, cv::Size view);
+                  double min_volume, const fs::path& compare_dir, cv::Size view, int videos);
 /// The summary's per-task entries.
 json task_entries(const std::vector<TaskRun>& runs, const engine::Scene& scene,
                   const std::vector<double>& truth, const std::vector<std::string>& labels);
