@@ -110,7 +110,7 @@ int run_compare(const CompareOptions& options) {
   }
   int frames = 0;
   if (!options.video.empty()) {
-    frames = write_comparison_video(options.video, scene, task, demo, plan.poses, truth,
+    frames = write_comparison_video(options.video, cost, task, demo, plan.poses, truth,
                                     options.camera, view);
   }
 

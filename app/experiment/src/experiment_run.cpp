@@ -150,7 +150,7 @@ void run_one_plan(const TrialContext& c, std::size_t v, std::size_t k, int trial
       fs::create_directories(dir / "compare");
       progress("rendering the side-by-side video of " + tasks[k].name);
       write_comparison_video(
-          (dir / "compare" / (variants[v].id + "-" + tasks[k].name + ".mp4")).string(), scene,
+          (dir / "compare" / (variants[v].id + "-" + tasks[k].name + ".mp4")).string(), cost,
           tasks[k], demos[k], r.path.poses, truth, "", cv::Size(400, 300));
     }
   }

@@ -281,7 +281,7 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
               write_comparison_video(
                   (dir / "compare" / (variants[vi].id + "-" + task.name + "-" + s.id + ".mp4"))
                       .string(),
-                  scene, t, set.demos[k], r.path.poses, truth, "", cv::Size(400, 300));
+                  c, t, set.demos[k], r.path.poses, truth, "", cv::Size(400, 300));
             }
           }
           json entry = plan_timing(r);

@@ -192,11 +192,13 @@ namespace {
 class HalfVideo {
  public:
   static constexpr std::size_t kMaxFrames = 600;
-  HalfVideo(const engine::Scene& scene, const engine::DemonstrationTask& task,
+  HalfVideo(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
             engine::OffscreenRenderer& renderer, const engine::Camera& camera, bool follow,
             std::string title, const Eigen::Vector4f& color, std::vector<Eigen::Vector3d> other,
             const Eigen::Vector4f& other_color)
-      : scene_(scene),
+      : cost_(cost),
+        scene_(cost.model().scene()),
+        displaced_(cost.model().grid()),
         task_(task),
         renderer_(renderer),
         camera_(camera),
@@ -206,13 +208,20 @@ class HalfVideo {
         other_(std::move(other)),
         other_color_(other_color),
         every_(
-            std::max(1, static_cast<int>(std::lround(1.0 / (30.0 * scene.simulation.time_step))))),
-        tracker_(scene.objects.size()) {}
+            std::max(1, static_cast<int>(std::lround(1.0 / (30.0 * scene_.simulation.time_step))))),
+        tracker_(scene_.objects.size()) {}
 
   void on_step(const engine::SoftBodySimulation& sim, const engine::Pose& pose,
                const std::vector<double>& truth) {
     tracker_.update(sim);
     tips_.push_back(engine::probe_tip(scene_, pose));
+    // The voxel cells displaced so far, as the voxel cost counts them along the poses executed.
+    if (tips_.size() == 1) {
+      cost_.displace(pose, displaced_);
+    } else {
+      cost_.motion(last_, pose, displaced_);
+    }
+    last_ = pose;
     if (sim.steps() % every_ != 0) return;
     const engine::ActionView action = engine::action_view(scene_, pose, task_.target);
     const engine::Camera& camera = follow_ ? action.camera : camera_;
@@ -243,6 +252,8 @@ class HalfVideo {
         engine::marker_mesh(task_.target, std::max(task_.tolerance, 0.005), engine::kTargetColor));
     meshes.push_back(engine::probe_mesh(scene_, pose));
     meshes.back().color = color_;
+    meshes.back().color[3] = 0.3f;  // translucent: the displaced cells lie inside it
+    add_cell_cubes(meshes, scene_, cells_so_far(), cost_.model().grid().resolution(), color_);
     cv::Mat frame = renderer_.render(meshes, camera);
     engine::draw_trail(frame, camera, other_, bgr4(other_color_), 1);
     engine::draw_trail(frame, camera, tips_, bgr4(color_), 2);
@@ -261,7 +272,25 @@ class HalfVideo {
   int every() const { return every_; }
 
  private:
+  // The displaced cells as centres and objects, converting only the cells new since last time.
+  const DisplacedCells& cells_so_far() {
+    const engine::VoxelModel& model = cost_.model();
+    const auto& cells = displaced_.cells();
+    for (; converted_ < cells.size(); ++converted_) {
+      const int object = model.object_of_owner(model.owners()[cells[converted_]]);
+      if (object < 0) continue;
+      cells_.centres.push_back(model.grid().centre(model.grid().coordinates(cells[converted_])));
+      cells_.objects.push_back(object);
+    }
+    return cells_;
+  }
+
+  const engine::DeformationCost& cost_;
   const engine::Scene& scene_;
+  engine::DisplacedVoxels displaced_;
+  DisplacedCells cells_;
+  std::size_t converted_ = 0;
+  engine::Pose last_;
   const engine::DemonstrationTask& task_;
   engine::OffscreenRenderer& renderer_;
   const engine::Camera& camera_;
@@ -278,19 +307,20 @@ class HalfVideo {
 
 }  // namespace
 
-int write_comparison_video(const std::string& file, const engine::Scene& scene,
+int write_comparison_video(const std::string& file, const engine::DeformationCost& cost,
                            const engine::DemonstrationTask& task, const Demonstration& demo,
                            const std::vector<engine::Pose>& plan, const std::vector<double>& truth,
                            const std::string& camera_spec, cv::Size view) {
+  const engine::Scene& scene = cost.model().scene();
   const engine::Camera camera =
       engine::make_camera(scene, camera_spec.empty() ? engine::default_camera(scene) : camera_spec);
   engine::OffscreenRenderer renderer(view.width, view.height);
   std::vector<engine::Pose> demo_poses;
   for (const auto& step : demo.steps) demo_poses.push_back(step.pose);
   const bool follow = camera_spec.empty();
-  HalfVideo left(scene, task, renderer, camera, follow, "demonstration (red) / " + task.name,
+  HalfVideo left(cost, task, renderer, camera, follow, "demonstration (red) / " + task.name,
                  kDemoColor, tips_of(scene, plan), kPlanColor);
-  HalfVideo right(scene, task, renderer, camera, follow, "plan (blue) / " + task.name, kPlanColor,
+  HalfVideo right(cost, task, renderer, camera, follow, "plan (blue) / " + task.name, kPlanColor,
                   tips_of(scene, demo_poses), kDemoColor);
   std::cerr << "compare: replaying the demonstration (" << demo.steps.size() << " steps)\n";
   replay_demonstration(scene, demo, [&](const engine::SoftBodySimulation& sim) {

@@ -160,7 +160,7 @@ int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
     if (videos-- > 0) {
       progress("[3/4] " + t.id + ": rendering the side-by-side video...");
       t.video_file = (compare_dir / (t.id + ".mp4")).string();
-      write_comparison_video(t.video_file, scene, t.task, t.demo, t.plan.path.poses, truth, "",
+      write_comparison_video(t.video_file, cost, t.task, t.demo, t.plan.path.poses, truth, "",
                              view);
     }
     progress("[3/4] " + t.id + ": demonstration deforms " +

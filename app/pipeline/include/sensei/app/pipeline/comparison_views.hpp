@@ -28,8 +28,11 @@ cv::Mat comparison_picture(const engine::DeformationCost& cost,
 
 /// Writes the side-by-side video: `demo` replayed in the simulation (left) and `plan` executed
 /// with engine::simulate_path (right), each half `view` pixels, about 30 frames per simulated
-/// second, the shorter half holding its last frame. Returns the frames written.
-int write_comparison_video(const std::string& file, const engine::Scene& scene,
+/// second, the shorter half holding its last frame. Each half follows its own tip in the action
+/// view (with `camera`: that camera), coloured by displacement, its probe translucent in its
+/// source's colour (red, blue) with the voxel cells displaced so far as cubes (`cost`'s voxel
+/// model), its tip's path, and the other half's whole path thin. Returns the frames written.
+int write_comparison_video(const std::string& file, const engine::DeformationCost& cost,
                            const engine::DemonstrationTask& task, const Demonstration& demo,
                            const std::vector<engine::Pose>& plan, const std::vector<double>& truth,
                            const std::string& camera, cv::Size view);
