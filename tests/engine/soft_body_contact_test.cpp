@@ -83,54 +83,50 @@ nlohmann::json pinned_box() {
   return j;
 }
 
-TEST(SoftBodyContact, FacesPressedTogetherAtAClosedSeamStayOutOfEachOther) {
-  const Scene scene = testing::load_scene_json(pinned_box(), "pinned-box.json");
-  const int xp = scene.object_index("XP"), yp = scene.object_index("YP");
-  const double half = 0.3;  // the probe's half length
-  const Pose from = pose_from_axis({0.35, 0.45 + half, 0}, {0, -1, 0});
-  const Pose to = pose_from_axis({0.35, 0.36 + half, 0}, {0, -1, 0});
+// What a push from `from` to `to` in `steps` steps, then `hold` steps holding it, did to
+// objects `pushed` and `neighbour`, checked every `every` steps.
+struct PushOutcome {
+  double deepest = 0.0;          ///< deepest node of either inside the other (m)
+  double neighbour_moved = 0.0;  ///< farthest a node of `neighbour` moved from rest (m)
+};
+PushOutcome push(const Scene& scene, int pushed, int neighbour, const Pose& from, const Pose& to,
+                 int steps, int hold, int every) {
   Scene started = scene;
   started.start = from;
   SoftBodySimulation sim(started);
-  const std::vector<Eigen::Vector3d> xp_rest = sim.node_positions(xp);
-  double deepest = 0.0, xp_moved = 0.0;
-  const int steps = 240;
-  for (int i = 1; i <= steps + 60; ++i) {  // the push, then 60 steps holding it
+  const std::vector<Eigen::Vector3d> rest = sim.node_positions(neighbour);
+  PushOutcome out;
+  for (int i = 1; i <= steps + hold; ++i) {
     sim.step(interpolate(from, to, std::min(1.0, double(i) / steps)));
-    if (i % 10 != 0) continue;
-    deepest =
-        std::max({deepest, deepest_node_inside(sim, xp, yp), deepest_node_inside(sim, yp, xp)});
-    const auto x = sim.node_positions(xp);
+    if (i % every != 0) continue;
+    out.deepest = std::max({out.deepest, deepest_node_inside(sim, pushed, neighbour),
+                            deepest_node_inside(sim, neighbour, pushed)});
+    const auto x = sim.node_positions(neighbour);
     for (std::size_t n = 0; n < x.size(); ++n)
-      xp_moved = std::max(xp_moved, (x[n] - xp_rest[n]).norm());
+      out.neighbour_moved = std::max(out.neighbour_moved, (x[n] - rest[n]).norm());
   }
-  EXPECT_LE(deepest, scene.simulation.contact_margin);
-  EXPECT_GT(xp_moved, 1e-3) << "YP never pressed on XP: the test shows no contact";
+  return out;
+}
+
+TEST(SoftBodyContact, FacesPressedTogetherAtAClosedSeamStayOutOfEachOther) {
+  const Scene scene = testing::load_scene_json(pinned_box(), "pinned-box.json");
+  const double half = 0.3;  // the probe's half length
+  const PushOutcome r = push(scene, scene.object_index("YP"), scene.object_index("XP"),
+                             pose_from_axis({0.35, 0.45 + half, 0}, {0, -1, 0}),
+                             pose_from_axis({0.35, 0.36 + half, 0}, {0, -1, 0}), 240, 60, 10);
+  EXPECT_LE(r.deepest, scene.simulation.contact_margin);
+  EXPECT_GT(r.neighbour_moved, 1e-3) << "YP never pressed on XP: the test shows no contact";
 }
 
 TEST(SoftBodyContact, ASlabPushedIntoItsNeighbourPushesItInsteadOfPassingIntoIt) {
   const Scene scene = testing::load_scene_json(pressed_slabs(), "pressed-slabs.json");
-  const int a = scene.object_index("A"), b = scene.object_index("B");
   const double half = 0.5 * std::get<CylinderProbe>(scene.probe).length;
   // The probe's tip goes from 2 cm before A's outer face (x = -0.041) to 2.6 cm into A.
-  const Pose from = pose_from_axis({-0.061 - half, 0, 0}, {1, 0, 0});
-  const Pose to = pose_from_axis({-0.015 - half, 0, 0}, {1, 0, 0});
-  Scene started = scene;
-  started.start = from;
-  SoftBodySimulation sim(started);
-  const std::vector<Eigen::Vector3d> b_rest = sim.node_positions(b);
-  double deepest = 0.0, b_moved = 0.0;
-  const int steps = 120;
-  for (int i = 1; i <= steps + 30; ++i) {  // the push, then 30 steps holding it
-    sim.step(interpolate(from, to, std::min(1.0, double(i) / steps)));
-    if (i % 5 != 0) continue;
-    deepest = std::max({deepest, deepest_node_inside(sim, a, b), deepest_node_inside(sim, b, a)});
-    const auto x = sim.node_positions(b);
-    for (std::size_t n = 0; n < x.size(); ++n)
-      b_moved = std::max(b_moved, (x[n] - b_rest[n]).norm());
-  }
-  EXPECT_LE(deepest, scene.simulation.contact_margin);
-  EXPECT_GT(b_moved, 1e-3) << "A never pressed on B: the test shows no contact";
+  const PushOutcome r = push(scene, scene.object_index("A"), scene.object_index("B"),
+                             pose_from_axis({-0.061 - half, 0, 0}, {1, 0, 0}),
+                             pose_from_axis({-0.015 - half, 0, 0}, {1, 0, 0}), 120, 30, 5);
+  EXPECT_LE(r.deepest, scene.simulation.contact_margin);
+  EXPECT_GT(r.neighbour_moved, 1e-3) << "A never pressed on B: the test shows no contact";
 }
 
 }  // namespace
