@@ -30,7 +30,8 @@ class DemosTest : public ::testing::Test {
 
 TEST_F(DemosTest, RepairRecoversACutRecordingThatThenReplaysBitForBit) {
   // Cut in the middle of a step record, as a kill would.
-  const std::size_t cut = full_.size() / 2;
+  // Cut inside a record, 5 bytes before a line's end, wherever the recording's lines fall.
+  const std::size_t cut = full_.find('\n', full_.size() / 2) - 5;
   ASSERT_NE(full_[cut - 1], '\n');
   write("cut.demo", full_.substr(0, cut));
   const RunResult replay_cut = run_sensei("replay " + dir_ + "/cut.demo");
@@ -139,7 +140,10 @@ TEST_F(DemosTest, ListAndShowDescribeEveryFile) {
   const std::string list_dir = dir_ + "/list";
   std::filesystem::create_directories(list_dir);
   std::ofstream(list_dir + "/a.demo", std::ios::binary) << full_;
-  std::ofstream(list_dir + "/b.demo", std::ios::binary) << full_.substr(0, full_.size() / 3);
+  // Cut inside a record (5 bytes before a line's end), wherever the recording's lines fall: a cut
+  // on a line's end would be a clean, incomplete prefix instead.
+  const std::size_t cut = full_.find('\n', full_.size() / 3) - 5;
+  std::ofstream(list_dir + "/b.demo", std::ios::binary) << full_.substr(0, cut);
   std::ofstream(list_dir + "/c.demo", std::ios::binary) << "{}\n";
   std::ofstream(list_dir + "/notes.txt") << "ignored";
   const RunResult r = run_sensei("demos list " + list_dir + " --json");
