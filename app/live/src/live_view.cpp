@@ -127,7 +127,10 @@ cv::Mat TaskFrameRenderer::render(const SimSnapshot& state, const engine::Camera
     bars.push_back({o.name + (probed ? " *" : ""), state.volumes[i], 0.0, o.color});
   }
   for (auto& bar : bars) bar.full_scale = std::max(full_scale_, 1e-9);
-  const engine::ActionView action = engine::action_view(scene_, state.probe, task_.target);
+  // The action view only when the layout shows it.
+  const engine::ActionView action = layout == FrameLayout::kOverview
+                                        ? engine::ActionView{}
+                                        : engine::action_view(scene_, state.probe, task_.target);
   const bool action_main = layout == FrameLayout::kActionWithOverviewInset;
   cv::Mat frame = action_main ? draw(state, action.camera, renderer_, action.cut, true)
                               : draw(state, camera, renderer_, Eigen::Vector4f(0, 0, 0, 1), false);

@@ -274,14 +274,7 @@ class HalfVideo {
  private:
   // The displaced cells as centres and objects, converting only the cells new since last time.
   const DisplacedCells& cells_so_far() {
-    const engine::VoxelModel& model = cost_.model();
-    const auto& cells = displaced_.cells();
-    for (; converted_ < cells.size(); ++converted_) {
-      const int object = model.object_of_owner(model.owners()[cells[converted_]]);
-      if (object < 0) continue;
-      cells_.centres.push_back(model.grid().centre(model.grid().coordinates(cells[converted_])));
-      cells_.objects.push_back(object);
-    }
+    converted_ = append_displaced_cells(cost_.model(), displaced_, converted_, cells_);
     return cells_;
   }
 

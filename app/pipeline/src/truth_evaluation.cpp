@@ -56,13 +56,21 @@ DisplacedCells displaced_cells(const engine::DeformationCost& cost,
   bool valid = cost.displace(poses.front(), displaced).valid;
   for (std::size_t k = 1; valid && k < poses.size(); ++k)
     valid = cost.motion(poses[k - 1], poses[k], displaced).valid;
-  for (const std::uint32_t cell : displaced.cells()) {
-    const int object = model.object_of_owner(model.owners()[cell]);
+  append_displaced_cells(model, displaced, 0, out);
+  return out;
+}
+
+std::size_t append_displaced_cells(const engine::VoxelModel& model,
+                                   const engine::DisplacedVoxels& displaced, std::size_t from,
+                                   DisplacedCells& out) {
+  const auto& cells = displaced.cells();
+  for (std::size_t k = from; k < cells.size(); ++k) {
+    const int object = model.object_of_owner(model.owners()[cells[k]]);
     if (object < 0) continue;
-    out.centres.push_back(model.grid().centre(model.grid().coordinates(cell)));
+    out.centres.push_back(model.grid().centre(model.grid().coordinates(cells[k])));
     out.objects.push_back(object);
   }
-  return out;
+  return cells.size();
 }
 
 std::vector<int> class_ranks(const engine::Scene& scene, const std::vector<double>& truth) {

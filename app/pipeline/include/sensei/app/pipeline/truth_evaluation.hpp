@@ -27,6 +27,13 @@ struct DisplacedCells {
   double cell_size = 0.0;                ///< the voxel edge (m)
 };
 
+/// Appends to `out` the deformable cells of `displaced` from its `from`-th cell on (in the order
+/// first displaced), as centres and objects; returns the number of cells of `displaced`, where
+/// the next call goes on from.
+std::size_t append_displaced_cells(const engine::VoxelModel& model,
+                                   const engine::DisplacedVoxels& displaced, std::size_t from,
+                                   DisplacedCells& out);
+
 /// The cells `poses` displace as DeformationCost::path counts them: displace() at the first pose,
 /// then motion() along each segment into one set, stopping at a rigid overlap.
 DisplacedCells displaced_cells(const engine::DeformationCost& cost,
