@@ -2,10 +2,14 @@
 add_library(sensei_learning
   src/smooth_noise.cpp
   src/preference_graph.cpp
+  src/information_selector.cpp
+  src/selector_comparison.cpp
   src/task_generation.cpp
   src/path_sampler.cpp
   src/demonstration_samples.cpp
   src/recovery.cpp
+  src/bootstrap.cpp
+  src/bootstrap_coverage.cpp
 )
 add_library(sensei::learning ALIAS sensei_learning)
 target_include_directories(sensei_learning PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

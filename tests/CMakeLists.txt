@@ -62,12 +62,14 @@ sensei_test(learning_tests LABEL unit
     learning/path_sampler_test.cpp
     learning/demonstration_samples_test.cpp
     learning/recovery_test.cpp
+    learning/bootstrap_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::learning TBB::tbb)
 # Active learning: Algorithm 1 and Algorithm 2.
 sensei_test(learning_active_tests LABEL unit
   SOURCES
     learning/preference_graph_test.cpp
+    learning/information_selector_test.cpp
     learning/task_generation_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::learning)

@@ -1,5 +1,7 @@
 #include "sensei/learning/preference_graph.hpp"
 
+#include "sensei/learning/information_selector.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -249,8 +251,20 @@ const char* ask_reason_name(AskReason reason) {
       return "new component";
     case AskReason::kConservative:
       return "conservative";
+    case AskReason::kInformation:
+      return "information";
   }
   return "?";
+}
+
+const char* selector_name(QuestionSelector selector) {
+  return selector == QuestionSelector::kInformation ? "information" : "heuristic";
+}
+
+QuestionSelector selector_from_name(const std::string& name) {
+  if (name == "heuristic") return QuestionSelector::kHeuristic;
+  if (name == "information") return QuestionSelector::kInformation;
+  throw std::invalid_argument("expected heuristic or information, got \"" + name + "\"");
 }
 
 DemonstrationCollector::DemonstrationCollector(AdjacencyGraph adjacency, CollectionOptions options)
@@ -287,6 +301,14 @@ std::optional<AskedPair> DemonstrationCollector::choose() {
     if (asked_.size() >= pairs.size()) return std::nullopt;
     const auto& [a, b] = pairs[asked_.size()];
     return AskedPair{a, b, AskReason::kConservative, Preferred::kTie};
+  }
+
+  if (options_.selector == QuestionSelector::kInformation) {
+    std::vector<std::pair<int, int>> asked;
+    for (const AskedPair& q : asked_) asked.emplace_back(q.a, q.b);
+    const auto pick = most_informative_pair(graph_, adjacency_, asked, rng_);
+    if (!pick) return std::nullopt;
+    return AskedPair{pick->a, pick->b, AskReason::kInformation, Preferred::kTie};
   }
 
   // First pair, or a restart in another component: the object of highest degree among those not

@@ -146,13 +146,25 @@ struct Ranking {
 /// The ranking of `graph` over `adjacency` (same object count).
 Ranking ranking_of(const PreferenceGraph& graph, const AdjacencyGraph& adjacency);
 
+/// How the next pair is chosen: Algorithm 1's graph heuristics (the seed's), or by expected
+/// information (learning/information_selector.hpp; beyond the seed).
+enum class QuestionSelector { kHeuristic, kInformation };
+
+/// "heuristic" / "information".
+const char* selector_name(QuestionSelector selector);
+/// The selector named `name`; throws std::invalid_argument for another name.
+QuestionSelector selector_from_name(const std::string& name);
+
 /// \brief Options of Algorithm 1.
 struct CollectionOptions {
   /// Ask every adjacent pair once, in AdjacencyGraph::pairs() order (the seed's conservative
   /// approach: 12 demonstrations on cube6).
   bool conservative = false;
-  /// Seed of the random tie-breaks among equally good objects (argmax of degree or depth).
+  /// Seed of the random tie-breaks among equally good objects (argmax of degree or depth) or
+  /// equally informative pairs.
   std::uint64_t seed = 1;
+  /// Ignored when `conservative`.
+  QuestionSelector selector = QuestionSelector::kHeuristic;
 };
 
 /// Why a pair was asked.
@@ -162,6 +174,7 @@ enum class AskReason {
   kEnsureRanking,  ///< EnsureRanking: two adjacent objects of G that no path ranks yet
   kNewComponent,   ///< G cannot grow but objects remain: start again in another part of A
   kConservative,   ///< conservative mode
+  kInformation,    ///< the information selector: the unranked adjacent pair of most information
 };
 const char* ask_reason_name(AskReason reason);
 
@@ -184,6 +197,10 @@ struct AskedPair {
 /// objects are broken uniformly at random from a std::mt19937_64 seeded with options.seed.
 /// Extension: when G has no node with a neighbour outside G but objects with neighbours remain
 /// (A is disconnected), the first-pair rule starts again on the remaining objects (kNewComponent).
+///
+/// With QuestionSelector::kInformation, every pair is instead the unranked, unasked adjacent
+/// pair whose answer carries the most expected information (most_informative_pair), until every
+/// adjacent pair is ranked or asked.
 ///
 /// Ends after at most |A| pairs (a pair is never asked twice).
 class DemonstrationCollector {

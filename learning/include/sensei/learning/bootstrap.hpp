@@ -1,0 +1,105 @@
+#pragma once
+/// \file
+/// \brief How well the demonstrations pin each recovered sensitivity (beyond the seed): a
+/// two-stage bootstrap of recover() (learning/recovery.hpp).
+///
+/// Resampling scheme. One draw picks K demonstrations from the K given, uniformly with
+/// replacement (a demonstration drawn twice counts twice); for every demonstration picked it picks
+/// L samples from its L samples, uniformly with replacement (its alternatives are kept whole);
+/// then recover() runs on the draw with the point estimate's settings. Draw d uses its own
+/// std::mt19937_64 seeded from (seed, d), so the draws and everything computed from them are the
+/// same for any thread count.
+///
+/// Sensitivities are identified only up to scale (Eq. 1 is scale-free), so besides the interval
+/// of each value the result gives the interval of each value divided by the reference object's
+/// value in the same draw; the reference is the most sensitive object of the point estimate (the
+/// least sensitive one is often at the lower bound or near 0 in some draws, and a ratio to a value
+/// near 0 tells little: docs/results.md). Two objects whose ratio intervals overlap are "not
+/// separated by the data". Intervals are read from the (1 - level) / 2 and (1 + level) / 2
+/// quantiles of the draws (linear interpolation between order statistics) as IntervalMethod says.
+
+#include <cstdint>
+#include <optional>
+#include <utility>
+#include <vector>
+
+#include "sensei/learning/demonstration_samples.hpp"
+#include "sensei/learning/recovery.hpp"
+
+namespace sensei::learning {
+
+/// How an interval is read from the draws (on the log scale, where a ratio and its inverse are
+/// symmetric; t is the point estimate's log, q_lo and q_hi the draws' quantiles):
+/// - kBasic (default): [2 t - q_hi, 2 t - q_lo], the "basic" bootstrap interval, which corrects
+///   for the estimator's bias. On synthetic problems (bootstrap_coverage.hpp) its 90 % intervals
+///   held the true ratio more often than the percentile intervals did (docs/results.md).
+/// - kPercentile: [q_lo, q_hi].
+enum class IntervalMethod { kBasic, kPercentile };
+
+/// \brief Settings of bootstrap_recovery().
+struct BootstrapSettings {
+  int draws = 200;               ///< bootstrap draws, >= 2
+  double level = 0.9;            ///< coverage of every interval, in (0, 1)
+  std::uint64_t seed = 1;        ///< seed of the resampling
+  bool resample_samples = true;  ///< second stage on (false: demonstrations only)
+  IntervalMethod method = IntervalMethod::kBasic;
+};
+
+/// Throws std::invalid_argument naming the setting when `settings` are out of range.
+void check_settings(const BootstrapSettings& settings);
+
+/// \brief A closed interval [low, high].
+struct Interval {
+  double low = 0.0, high = 0.0;
+  bool contains(double x) const { return low <= x && x <= high; }
+  bool overlaps(const Interval& o) const { return low <= o.high && o.low <= high; }
+};
+
+/// \brief What the draws say about one object.
+struct ObjectSpread {
+  int draws_with_value = 0;               ///< draws in which the object was identifiable
+  std::optional<Interval> value;          ///< interval of S_i (same units as the bounds)
+  std::optional<Interval> ratio;          ///< interval of S_i / S_reference
+  double at_lower = 0.0, at_upper = 0.0;  ///< share of its draws at the lower / upper bound
+};
+
+/// \brief The outcome of bootstrap_recovery().
+struct BootstrapResult {
+  int draws = 0;
+  double level = 0.0;
+  /// The most sensitive object of the point estimate (lowest index among equals); -1 when the
+  /// point estimate has no value.
+  int reference = -1;
+  std::vector<ObjectSpread> objects;  ///< one per object
+  /// Per draw, per object: the recovered value, or empty when unidentifiable in that draw.
+  std::vector<std::vector<std::optional<double>>> values;
+  /// Pairs (i < j) of objects with a value in the point estimate: separated when their ratio
+  /// intervals do not overlap (the reference's ratio is exactly 1).
+  std::vector<std::pair<int, int>> separated, not_separated;
+  /// below[i][j]: share of the draws with both values in which S_i < S_j (n x n; 0 on the
+  /// diagonal and where no draw has both).
+  std::vector<std::vector<double>> below;
+};
+
+/// The q-quantile (q in [0, 1]) of `values` with linear interpolation between order statistics
+/// (Hyndman and Fan's type 7, R's default). Throws std::invalid_argument for no values or q out of
+/// range.
+double quantile(std::vector<double> values, double q);
+
+/// Resamples `sets` (one per demonstration, `object_count` features each) as above and recovers
+/// every draw with `recovery`; `point` is recover()'s result on the original sets (for the
+/// reference and the separated pairs). Throws std::invalid_argument for bad settings or features.
+BootstrapResult bootstrap_recovery(const std::vector<FeatureSet>& sets, std::size_t object_count,
+                                   const RecoverySettings& recovery,
+                                   const BootstrapSettings& settings, const RecoveryResult& point);
+
+/// Values to plan with under the uncertainty: per object, S_base x the q-quantile of S_i / S_base
+/// over the draws, where the base is the least sensitive object of the point estimate (lowest
+/// index among equals) and S_base its point value, so the scale is the point estimate's and the
+/// base keeps its value. q = 0.95 is cautious: every object costs as much, relative to the least
+/// sensitive one, as 95 % of the draws allow. Empty for an object without a value in the point
+/// estimate or in every draw. Throws std::invalid_argument for q outside [0, 1].
+std::vector<std::optional<double>> quantile_values(const BootstrapResult& result,
+                                                   const RecoveryResult& point, double q);
+
+}  // namespace sensei::learning
