@@ -4,14 +4,14 @@ configure_file(common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sense
 # Helpers every app library shares: exit codes, the wall clock of stage timings, number
 # formatting, the bundled assets, frame sizes and atomic PNG writes.
 add_library(sensei_app_common common/src/assets.cpp common/src/html_report.cpp
-  common/src/render_options.cpp)
+  common/src/plot.cpp common/src/render_options.cpp)
 add_library(sensei::app_common ALIAS sensei_app_common)
 target_include_directories(sensei_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
 target_compile_definitions(sensei_app_common PRIVATE
   SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
 target_link_libraries(sensei_app_common PUBLIC sensei::engine sensei::engine_render
-  PRIVATE PkgConfig::CMARK)
+  PRIVATE PkgConfig::CMARK PkgConfig::PLPLOT)
 
 # Capture: the demonstration file format (write, read, repair, replay) and the scripted input
 # device. Needs the engine only, so readers of .demo files (the fuzzers, tests) need neither the
@@ -45,6 +45,7 @@ target_link_libraries(sensei_live
 add_library(sensei_pipeline
   pipeline/src/truth_evaluation.cpp
   pipeline/src/planning_values.cpp
+  pipeline/src/uncertainty.cpp
   pipeline/src/experts.cpp
   pipeline/src/learning_run.cpp
   pipeline/src/preference_picture.cpp
@@ -58,7 +59,7 @@ target_include_directories(sensei_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pi
 target_link_libraries(sensei_pipeline
   PUBLIC sensei::app_common sensei::capture sensei::live sensei::engine sensei::engine_render
          sensei::learning sensei::planning nlohmann_json::nlohmann_json
-  PRIVATE TBB::tbb PkgConfig::GVC)
+  PRIVATE TBB::tbb PkgConfig::GVC PkgConfig::PLPLOT)
 
 # Experiments: the seed's experiments (Table 1, generalisation, active learning over trials, the
 # planar environment), shards and their merge, and the tables, plots and outputs of a run.
@@ -70,6 +71,8 @@ add_library(sensei_experiment
   experiment/src/experiment_outputs.cpp
   experiment/src/generalize_experiment.cpp
   experiment/src/active_experiment.cpp
+  experiment/src/uncertainty_experiments.cpp
+  experiment/src/uncertainty_plans.cpp
 )
 add_library(sensei::experiment ALIAS sensei_experiment)
 target_include_directories(sensei_experiment PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/experiment/include)

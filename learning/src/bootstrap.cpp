@@ -50,8 +50,10 @@ std::vector<FeatureSet> resample(const std::vector<FeatureSet>& sets, bool sampl
 // The interval of a positive quantity from its draws and its point estimate, on the log scale
 // (where ratios are symmetric): percentile [q_lo, q_hi], or basic [2 t - q_hi, 2 t - q_lo] with
 // t the point estimate's log.
+// Both are clamped to [floor, ceiling], the range the draws can take.
 std::optional<Interval> log_interval(const std::vector<double>& draws, double point,
-                                     const BootstrapSettings& settings) {
+                                     const BootstrapSettings& settings, double floor,
+                                     double ceiling) {
   if (draws.empty() || !(point > 0.0)) return std::nullopt;
   std::vector<double> logs;
   logs.reserve(draws.size());
@@ -60,7 +62,8 @@ std::optional<Interval> log_interval(const std::vector<double>& draws, double po
   const double hi = quantile(logs, 0.5 * (1.0 + settings.level));
   if (settings.method == IntervalMethod::kPercentile) return Interval{std::exp(lo), std::exp(hi)};
   const double t = std::log(point);
-  return Interval{std::exp(2.0 * t - hi), std::exp(2.0 * t - lo)};
+  return Interval{std::clamp(std::exp(2.0 * t - hi), floor, ceiling),
+                  std::clamp(std::exp(2.0 * t - lo), floor, ceiling)};
 }
 
 }  // namespace
@@ -129,10 +132,12 @@ BootstrapResult bootstrap_recovery(const std::vector<FeatureSet>& sets, std::siz
       o.at_upper /= static_cast<double>(values.size());
     }
     if (point.sensitivities[i]) {
-      o.value = log_interval(values, *point.sensitivities[i], settings);
+      o.value =
+          log_interval(values, *point.sensitivities[i], settings, recovery.lower, recovery.upper);
       if (out.reference >= 0) {
         o.ratio = log_interval(
-            ratios, *point.sensitivities[i] / *point.sensitivities[out.reference], settings);
+            ratios, *point.sensitivities[i] / *point.sensitivities[out.reference], settings,
+            recovery.lower / recovery.upper, recovery.upper / recovery.lower);
       }
     }
   }

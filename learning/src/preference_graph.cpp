@@ -1,13 +1,13 @@
 #include "sensei/learning/preference_graph.hpp"
 
-#include "sensei/learning/information_selector.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+
+#include "sensei/learning/information_selector.hpp"
 
 namespace sensei::learning {
 

@@ -52,6 +52,16 @@ void add_active_command(CLI::App& parent, int& exit_code) {
   active->add_option("--out", o->out, "Run folder to write (tasks, demos, graph, results)")
       ->required();
   active->add_flag("--conservative", o->conservative, "Ask every adjacent pair once");
+  active
+      ->add_option("--selector", o->selector,
+                   "How the next pair is chosen: heuristic (Algorithm 1) or information "
+                   "(the pair whose answer is least predictable)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"heuristic", "information"}));
+  active
+      ->add_option("--bootstrap", o->bootstrap,
+                   "Bootstrap draws for the learned values' intervals (0: none, else at least 2)")
+      ->capture_default_str();
   active->add_option("--seed", o->seed, "Seed of tie-breaks, tasks, plans and samples")
       ->capture_default_str()
       ->check(whole_number(0));

@@ -72,6 +72,13 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
       ->check(CLI::NonNegativeNumber);
   c->add_option("--size", o->size, "Size WxH of each half of the comparison pictures")
       ->capture_default_str();
+  c->add_option("--selector", o->selector,
+                "Active learning: heuristic (Algorithm 1) or information (expected information)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"heuristic", "information"}));
+  c->add_option("--bootstrap", o->bootstrap,
+                "Bootstrap draws for the learned values' intervals (0: none, else at least 2)")
+      ->capture_default_str();
   c->add_option("--videos", o->videos,
                 "Side-by-side videos of the first N planned tasks (about 7 s each on cube6)")
       ->capture_default_str()

@@ -1,6 +1,9 @@
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <stdexcept>
+#include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "commands.hpp"
@@ -17,10 +20,22 @@ namespace {
 
 // Checks the options every experiment but `active` shares (CLI::ValidationError naming the flag).
 void check_experiment_flags(const ExperimentOptions& o) {
-  if (o.name != "table1" && o.name != "planar" && o.name != "active" && o.name != "generalize") {
-    throw CLI::ValidationError(
-        "NAME", "expected table1, planar, active, generalize or merge, got \"" + o.name + "\"");
+  static const std::vector<std::string> names = {
+      "table1", "planar", "active", "generalize", "selectors", "coverage", "uncertainty"};
+  if (std::find(names.begin(), names.end(), o.name) == names.end()) {
+    throw CLI::ValidationError("NAME",
+                               "expected table1, planar, active, generalize, selectors, coverage, "
+                               "uncertainty or merge, got \"" +
+                                   o.name + "\"");
   }
+  if (o.environments < 1) throw CLI::ValidationError("--environments", "expected at least 1");
+  if (o.problems < 1) throw CLI::ValidationError("--problems", "expected at least 1");
+  if (o.draws < 2) throw CLI::ValidationError("--draws", "expected at least 2");
+  if (!(o.level > 0.0 && o.level < 1.0))
+    throw CLI::ValidationError("--level", "expected a number in (0, 1)");
+  if (o.planned_draws < 1) throw CLI::ValidationError("--planned-draws", "expected at least 1");
+  if (!(o.quantile >= 0.0 && o.quantile <= 1.0))
+    throw CLI::ValidationError("--quantile", "expected a number in [0, 1]");
   if (o.out.empty()) throw CLI::RequiredError("--out");
   if (o.trials < 1) throw CLI::ValidationError("--trials", "expected at least 1");
   if (!(o.time > 0.0)) throw CLI::ValidationError("--time", "expected a positive number");
@@ -55,7 +70,9 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<ExperimentOptions>();
   CLI::App* e = parent.add_subcommand(
       "experiment", "The seed's experiments (table1, active, generalize, planar) and merge");
-  e->add_option("NAME", o->name, "table1, active, generalize or planar");
+  e->add_option("NAME", o->name,
+                "table1, active, generalize, planar; beyond the seed: selectors, coverage, "
+                "uncertainty");
   e->add_option("--trials", o->trials, "Planning trials per task and budget")
       ->capture_default_str();
   CLI::Option* time_option =
@@ -108,6 +125,21 @@ void add_experiment_command(CLI::App& parent, int& exit_code) {
   e->add_flag("!--no-pictures", o->pictures, "No side-by-side pictures in compare/");
   e->add_flag("--videos", o->videos,
               "Also write side-by-side videos (trial 0 of each variant and task) to compare/");
+  e->add_option("--environments", o->environments,
+                "selectors: random environments per graph family")
+      ->capture_default_str();
+  e->add_option("--problems", o->problems, "coverage: synthetic problems per configuration")
+      ->capture_default_str();
+  e->add_option("--draws", o->draws, "coverage: bootstrap draws per problem")
+      ->capture_default_str();
+  e->add_option("--level", o->level, "coverage: the intervals' coverage")->capture_default_str();
+  e->add_option("--planned-draws", o->planned_draws,
+                "uncertainty: bootstrap draws planned per task (with --from-active)")
+      ->capture_default_str();
+  e->add_option("--quantile", o->quantile,
+                "uncertainty: the quantile of the cautious plan (each object's ratio to the least "
+                "sensitive one)")
+      ->capture_default_str();
   auto merge_dirs = std::make_shared<std::vector<std::string>>();
   auto merge_out = std::make_shared<std::string>();
   CLI::App* m = e->add_subcommand("merge", "Combine shard directories into the tables of one run");

@@ -5,6 +5,7 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "sensei/app/pipeline/learning_run.hpp"
+#include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
 
@@ -61,6 +62,12 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
       ->add_option("--alternative-weight", o->alternative_weight,
                    "Weight of the penalty on demonstrations dearer than an alternative")
       ->capture_default_str();
+  learn
+      ->add_option("--bootstrap", o->bootstrap,
+                   "Bootstrap draws for each value's interval (0: none, else at least 2)")
+      ->capture_default_str();
+  learn->add_option("--level", o->level, "Coverage of the intervals, in (0, 1)")
+      ->capture_default_str();
   learn->add_flag("--quiet", o->quiet, "No progress lines on stderr");
   learn->callback([o, &exit_code] {
     const json document = learn_sensitivities(*o);
@@ -77,6 +84,10 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
         std::cout << " " << name.get<std::string>();
     }
     std::cout << "\n";
+    if (document.contains("uncertainty")) {
+      std::cout << pipeline::uncertainty_text(document["uncertainty"], document["sensitivities"],
+                                              document["ranking"]);
+    }
     exit_code = kExitOk;
   });
 }

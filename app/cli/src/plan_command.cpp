@@ -5,6 +5,7 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <sstream>
 
 #include "cli.hpp"
@@ -12,6 +13,7 @@
 #include "sensei/app/assets.hpp"
 #include "sensei/app/number_format.hpp"
 #include "sensei/app/pipeline/planning_values.hpp"
+#include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -31,6 +33,7 @@ struct PlanOptions {
   std::string scene;
   std::string task;
   std::string sensitivities;
+  std::optional<double> quantile;  // plan at this quantile of the file's bootstrap draws
   double time = 10.0;
   unsigned iterations = 0;
   std::uint32_t seed = 1;
@@ -129,7 +132,16 @@ int run_plan(const PlanOptions& options) {
   const std::string task_file = resolve_asset(options.task, "tasks", ".json", "--task");
   const engine::Scene scene = engine::load_scene(scene_file);
   const engine::DemonstrationTask task = engine::read_task(task_file, scene);
-  const std::vector<double> s = planning_sensitivities(options.sensitivities, scene);
+  const std::vector<double> s = options.quantile
+                                    ? pipeline::quantile_planning_sensitivities(
+                                          options.sensitivities, scene, *options.quantile)
+                                    : planning_sensitivities(options.sensitivities, scene);
+  if (options.quantile) {
+    std::fprintf(stderr, "plan: at quantile %g of the bootstrap draws:", *options.quantile);
+    for (std::size_t i = 0; i < s.size(); ++i)
+      std::fprintf(stderr, " %s=%.4g", scene.objects[i].name.c_str(), s[i]);
+    std::fprintf(stderr, "\n");
+  }
 
   const engine::VoxelModel model(scene);
   const engine::DeformationCost cost(model);
@@ -231,6 +243,10 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
   plan->add_option("--sensitivities", options->sensitivities,
                    "Sensitivities file, or 'truth' for the scene's own values")
       ->required();
+  plan->add_option("--quantile", options->quantile,
+                   "Plan with this quantile (0-1) of the sensitivities file's bootstrap draws: "
+                   "each object's ratio to the least sensitive one (0.95: cautious)")
+      ->check(CLI::Range(0.0, 1.0));
   plan->add_option("--time", options->time, "Planning time in seconds")
       ->required()
       ->check(CLI::PositiveNumber);

@@ -110,36 +110,7 @@ void stacked_bars(plstream& pls, const std::string& title,
   pls.ptex(x + 0.02, 0.45, 1.0, 0.0, 0.0, legend.c_str());
 }
 
-// A temporary name next to `file` for PLplot to write into (PLplot reads '%' in file names).
-std::string temporary_for(const fs::path& file) {
-  return (file.parent_path() / ("." + file.filename().string() + ".tmp")).string();
-}
-
 }  // namespace
-
-void write_plot(const fs::path& dir, const Plot& plot) {
-  for (const auto& [device, extension] :
-       std::vector<std::pair<std::string, std::string>>{{"pngcairo", ".png"}, {"svg", ".svg"}}) {
-    const fs::path file = dir / (plot.name + extension);
-    const std::string tmp = temporary_for(file);
-    {
-      plstream pls;
-      pls.sdev(device.c_str());
-      pls.sfnam(tmp.c_str());
-      pls.spage(0, 0, plot.width, plot.height, 0, 0);
-      pls.scolbg(255, 255, 255);
-      pls.scol0(1, 0, 0, 0);
-      pls.init();
-      plot.draw(pls);
-    }  // the stream's destructor closes the file
-    std::error_code error;
-    fs::rename(tmp, file, error);
-    if (error) {
-      fs::remove(tmp, error);
-      throw std::runtime_error(file.string() + ": cannot write the plot");
-    }
-  }
-}
 
 Plot class_bar_plot(const json& header, const json& rows) {
   const auto variants = variants_of(header);

@@ -223,6 +223,8 @@ std::vector<TruthEvaluation> add_demonstrations(json& header, const engine::Scen
 int run_experiment(const ExperimentOptions& o) {
   const Shard shard = parse_shard(o.shard);
   if (o.name == "active") return run_active_experiment(o, shard);
+  if (o.name == "selectors" || o.name == "coverage" || o.name == "uncertainty")
+    return run_uncertainty_experiment(o);
   // cube6 (planar: planar5) unless --scene names another.
   const std::string scene_name =
       !o.scene.empty() ? o.scene : (o.name == "planar" ? "planar5" : "cube6");

@@ -21,6 +21,7 @@
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/experts.hpp"
 #include "sensei/app/pipeline/learning_run.hpp"
+#include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/app/wall_clock.hpp"
@@ -119,6 +120,13 @@ void check_active_options(const ActiveOptions& o) {
   }
   if (!(o.absolute_tie >= 0)) throw OptionError("active", "absolute_tie", "expected m^3 >= 0");
   if (o.tie_tries < 1) throw OptionError("active", "tie_tries", "expected at least 1");
+  if (o.selector != "heuristic" && o.selector != "information") {
+    throw OptionError("active", "selector",
+                      "expected heuristic or information, got \"" + o.selector + "\"");
+  }
+  if (o.bootstrap < 0 || o.bootstrap == 1) {
+    throw OptionError("active", "bootstrap", "expected 0 (no intervals) or at least 2 draws");
+  }
 }
 
 // The oracle (planning under the truth) or the interactive expert (a live window).
@@ -272,6 +280,7 @@ std::pair<std::string, std::string> write_preference_graph(
 // the objects like the truth, and why learning failed (empty when it did not).
 struct LearnedOutcome {
   json sensitivities = nullptr, ordered = nullptr;
+  json uncertainty = nullptr;  // the sensitivities file's `uncertainty` block, when learned
   std::string learning_error;
 };
 
@@ -291,10 +300,16 @@ LearnedOutcome learn_from_demonstrations(const ActiveOptions& o, const engine::S
   learn.features = o.features;
   learn.seed = o.seed;
   learn.plan_rounds = o.plan_rounds;
+  learn.bootstrap = o.bootstrap;
   try {
     const json learned = learn_sensitivities(learn);
     engine::write_file_atomically(sens_file, learned.dump(2) + "\n");
     sensitivities = learned["sensitivities"];
+    if (learned.contains("uncertainty") && !sensitivities.empty()) {
+      out.uncertainty = learned["uncertainty"];
+      write_uncertainty_plot(fs::path(sens_file).parent_path().string(), "intervals",
+                             learned["uncertainty"], sensitivities, scene);
+    }
     if (sensitivities.empty()) {
       learning_error =
           "no demonstration deformed any object (every feature 0), so no sensitivity is "
@@ -330,10 +345,15 @@ void fill_active_document(json& document, const ActiveOptions& o, const engine::
   document["scene_hash"] = scene_hash(scene);
   document["expert"] = expert_name;
   document["conservative"] = o.conservative;
+  document["selector"] = o.conservative ? "conservative" : o.selector;
   document["seed"] = o.seed;
   document["sensitivities"] = sensitivities;
   document["sensitivities_file"] = sensitivities.is_null() ? json(nullptr) : json(sens_file);
   document["ordered_like_truth"] = ordered;
+  document["intervals_picture"] =
+      learned.uncertainty.is_null()
+          ? json(nullptr)
+          : json((fs::path(sens_file).parent_path() / "intervals.png").string());
   document["learning_error"] = learning_error.empty() ? json(nullptr) : json(learning_error);
   document["questions"] = questions;
   json undecided_pairs = json::array();
@@ -354,7 +374,8 @@ void fill_active_document(json& document, const ActiveOptions& o, const engine::
                           {"oracle_margin", o.oracle_margin},
                           {"tie_relative", o.relative_tie},
                           {"tie_absolute", o.absolute_tie},
-                          {"tie_tries", o.tie_tries}};
+                          {"tie_tries", o.tie_tries},
+                          {"bootstrap", o.bootstrap}};
   document["software_version"] = kVersion;
 }
 
@@ -434,6 +455,7 @@ json run_active_learning(const ActiveOptions& o) {
   learning::CollectionOptions collection;
   collection.conservative = o.conservative;
   collection.seed = o.seed;
+  collection.selector = learning::selector_from_name(o.selector);
   learning::DemonstrationCollector collector(adjacency, collection);
   learning::PreferenceThresholds thresholds;
   thresholds.relative = o.relative_tie;

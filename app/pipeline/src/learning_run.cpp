@@ -13,6 +13,7 @@
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
 #include "sensei/app/option_error.hpp"
+#include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/feature_extractor.hpp"
@@ -21,6 +22,7 @@
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
+#include "sensei/learning/bootstrap.hpp"
 #include "sensei/learning/demonstration_samples.hpp"
 #include "sensei/learning/path_sampler.hpp"
 #include "sensei/learning/recovery.hpp"
@@ -83,6 +85,11 @@ void check_options(const LearnOptions& o) {
   if (!(o.plan_tolerance >= 0.0 && o.plan_tolerance < 1.0)) {
     bad("plan_tolerance", "expected a number in [0, 1)");
   }
+  if (o.bootstrap < 0 || o.bootstrap == 1) {
+    bad("bootstrap",
+        "expected 0 (no intervals) or at least 2 draws, got " + std::to_string(o.bootstrap));
+  }
+  if (!(o.level > 0.0 && o.level < 1.0)) bad("level", "expected a number in (0, 1)");
   if (!(o.alternative_weight >= 0.0) || !std::isfinite(o.alternative_weight)) {
     bad("alternative_weight", "expected a finite number >= 0");
   }
@@ -337,7 +344,9 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
             {"plan_rounds", options.plan_rounds},
             {"plan_iterations", options.plan_iterations},
             {"plan_tolerance", options.plan_tolerance},
-            {"alternative_weight", options.alternative_weight}}},
+            {"alternative_weight", options.alternative_weight},
+            {"bootstrap", options.bootstrap},
+            {"level", options.level}}},
           {"software_version", kVersion}};
 }
 
@@ -413,8 +422,23 @@ json learn_sensitivities(const LearnOptions& options) {
              "; the values written are the best point it reached");
   }
 
-  return learn_document(options, scene, demos, std::move(learner.demo_info), report, result, rounds,
-                        sampler);
+  json document = learn_document(options, scene, demos, std::move(learner.demo_info), report,
+                                 result, rounds, sampler);
+  if (options.bootstrap > 0) {
+    learning::BootstrapSettings b;
+    b.draws = options.bootstrap;
+    b.level = options.level;
+    b.seed = options.seed;
+    const auto t1 = std::chrono::steady_clock::now();
+    const learning::BootstrapResult spread =
+        learning::bootstrap_recovery(sets, scene.objects.size(), settings, b, result);
+    progress(std::to_string(b.draws) + " bootstrap draws in " +
+             std::to_string(
+                 std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count()) +
+             " s");
+    document["uncertainty"] = uncertainty_json(spread, b, scene);
+  }
+  return document;
 }
 
 }  // namespace sensei::app::pipeline

@@ -61,7 +61,8 @@ int run_pipeline(const PipelineOptions& o) {
   const double voxel_volume = scene.voxel_size * scene.voxel_size * scene.voxel_size;
   const double min_volume = o.min_voxels * voxel_volume;
   const int n = static_cast<int>(runs.size());
-  const int same_count = compare_tasks(runs, scene, cost, truth, min_volume, compare_dir, view, o.videos);
+  const int same_count =
+      compare_tasks(runs, scene, cost, truth, min_volume, compare_dir, view, o.videos);
   const double comparison_seconds = seconds_since(t0);
 
   // [4/4] The report and the summary.

@@ -4,6 +4,8 @@
 #include "sensei/app/pipeline/main_job_stages.hpp"
 
 #include "sensei/app/option_error.hpp"
+#include "sensei/app/pipeline/uncertainty.hpp"
+#include "sensei/engine/json_reader.hpp"
 
 namespace sensei::app::pipeline {
 using capture::read_demonstration;
@@ -49,6 +51,11 @@ LearnedValues learned_values(const json& active, const engine::Scene& scene,
   if (file != active.end() && file->is_string()) {
     s_origin = file->get<std::string>();
     learned = engine::sensitivities_for_scene(engine::read_sensitivities(s_origin), scene);
+    const json document = engine::JsonReader::parse_file(s_origin);
+    if (document.contains("uncertainty")) {
+      v.uncertainty = document["uncertainty"];
+      v.uncertainty.erase("draw_values");
+    }
   }
   json& notes = v.notes;
   std::vector<double>& s_plan = v.s_plan;
@@ -259,8 +266,14 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
   }
   for (const auto& note : notes) r << "\n- " << note.get<std::string>();
   r << "\n\nThe preference graph (arrows from the less to the more sensitive object):\n\n"
-    << "![preference graph](active/preference.png)\n\n"
-    << "## Demonstrations and plans\n\n"
+    << "![preference graph](active/preference.png)\n\n";
+  if (!c.values.uncertainty.is_null()) {
+    json sensitivities = json::object();
+    for (std::size_t i = 0; i < names.size(); ++i)
+      if (learned[i]) sensitivities[names[i]] = *learned[i];
+    r << uncertainty_markdown(c.values.uncertainty, sensitivities, names, "active/intervals.png");
+  }
+  r << "## Demonstrations and plans\n\n"
     << "Costs are per class under the ground truth (S x m^3, the voxel deformation cost). "
     << "Same behaviour: the plan deforms the class the demonstration deforms or a cheaper one "
     << "(a class counts as deformed when its objects displace more than "
@@ -346,6 +359,7 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
           {"object_class", object_class},
           {"class_labels", labels},
           {"ordered_like_truth", active["ordered_like_truth"]},
+          {"uncertainty", c.values.uncertainty},
           {"ranking", active["ranking"]},
           {"learning_error", active["learning_error"]},
           {"notes", notes},
@@ -369,7 +383,9 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
             {"plan_margin_m", c.margin},
             {"time", o.time},
             {"min_voxels", o.min_voxels},
-            {"threads", o.threads}}},
+            {"threads", o.threads},
+            {"selector", o.selector},
+            {"bootstrap", o.bootstrap}}},
           {"active", (active_dir / "active.json").string()},
           {"report", (dir / "report.md").string()},
           {"report_html", (dir / "report.html").string()},
@@ -392,6 +408,8 @@ void check_pipeline_options(const PipelineOptions& o) {
   if (!std::isfinite(o.plan_margin))
     throw OptionError("demo", "plan_margin", "expected a number of metres");
   if (!(o.min_voxels >= 0)) throw OptionError("demo", "min_voxels", "expected a number >= 0");
+  if (o.bootstrap < 0 || o.bootstrap == 1)
+    throw OptionError("demo", "bootstrap", "expected 0 (no intervals) or at least 2 draws");
 }
 
 // The active stage's options: the oracle, into `active_dir`.
@@ -409,6 +427,8 @@ ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_di
   ao.oracle_restarts = o.oracle_restarts;
   ao.refine = o.refine;
   ao.plan_rounds = o.plan_rounds;
+  ao.selector = o.selector;
+  ao.bootstrap = o.bootstrap;
   ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";
   return ao;
 }

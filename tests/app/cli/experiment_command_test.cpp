@@ -448,6 +448,34 @@ void GeneralizeTablesPicturesAndShards() {
   }
 }
 
+// `experiment uncertainty` on the run's first task: the learned values, the cautious quantile
+// and three bootstrap draws planned.
+void UncertaintyPlansAcrossTheRunsDraws() {
+  const std::string dir = scratch() + "/unc";
+  const RunResult r = run("experiment uncertainty --from-active '" + all_ + "/trials/0' --tasks " +
+                          first_task_ + " --planned-draws 3 --iterations 250 --out '" + dir + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json u = json::parse(slurp(fs::path(dir) / "uncertainty.json"));
+  EXPECT_EQ(u["format"], "sensei-uncertainty-plans");
+  ASSERT_EQ(u["variants"].size(), 5u);  // learned, quantile, 3 draws
+  EXPECT_EQ(u["variants"][0]["name"], "learned");
+  ASSERT_EQ(u["tasks"].size(), 1u);
+  const json& t = u["tasks"][0];
+  ASSERT_EQ(t["draws"].size(), 3u);
+  int changed = 0;
+  for (const auto& rank : t["draws"]) {
+    EXPECT_GE(rank.get<int>(), -1);
+    EXPECT_LE(rank.get<int>(), 3);  // cube6's classes L, M, H
+    changed += rank.get<int>() >= 0 && rank != t["learned"];
+  }
+  EXPECT_EQ(t["draws_changed"], changed);
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "report.html"));
+  // The run's learned values carry their intervals, drawn beside its preference graph.
+  const json s = json::parse(slurp(fs::path(all_) / "trials" / "0" / "sensitivities.json"));
+  EXPECT_EQ(s["uncertainty"]["draws"], 200);
+  EXPECT_GT(fs::file_size(fs::path(all_) / "trials" / "0" / "intervals.png"), 1000u);
+}
+
 }  // namespace active_runs
 
 TEST(ActiveRuns, TrialsShardsTable1AndGeneralizeFromTheRun) {
@@ -468,6 +496,46 @@ TEST(ActiveRuns, TrialsShardsTable1AndGeneralizeFromTheRun) {
     SCOPED_TRACE("Table1FromActiveUsesTheRunsDemonstrations");
     active_runs::Table1FromActiveUsesTheRunsDemonstrations();
   }
+  {
+    SCOPED_TRACE("UncertaintyPlansAcrossTheRunsDraws");
+    active_runs::UncertaintyPlansAcrossTheRunsDraws();
+  }
+}
+
+TEST(Experiment, SelectorsAndCoverageWriteTheirTablesAndPlots) {
+  const std::string sel = scratch() + "/sel";
+  const RunResult r = run("experiment selectors --environments 12 --out '" + sel + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json j = json::parse(slurp(fs::path(sel) / "selectors.json"));
+  ASSERT_EQ(j["families"].size(), 8u);  // six graph families, cube6 and planar5
+  for (const auto& f : j["families"]) {
+    EXPECT_EQ(f["heuristic"].size(), 12u) << f["family"];
+    EXPECT_EQ(f["wrong"], 0) << f["family"];
+    for (std::size_t e = 0; e < 12; ++e) {
+      EXPECT_GE(f["heuristic"][e].get<int>(), 1);
+      EXPECT_GE(f["information"][e].get<int>(), 1);
+    }
+  }
+  for (const char* f : {"report.md", "report.html", "selectors.svg"})
+    EXPECT_TRUE(fs::exists(fs::path(sel) / f)) << f;
+  EXPECT_GT(fs::file_size(fs::path(sel) / "selectors.png"), 1000u);
+  // The same seed gives the same questions.
+  const std::string again = scratch() + "/sel2";
+  ASSERT_EQ(run("experiment selectors --environments 12 --out '" + again + "'").exit_code, 0);
+  EXPECT_EQ(json::parse(slurp(fs::path(again) / "selectors.json"))["families"], j["families"]);
+
+  const std::string cov = scratch() + "/cov";
+  const RunResult c = run("experiment coverage --problems 4 --draws 20 --out '" + cov + "'");
+  ASSERT_EQ(c.exit_code, 0) << c.err;
+  const json k = json::parse(slurp(fs::path(cov) / "coverage.json"));
+  ASSERT_EQ(k["rows"].size(), 10u);  // five configurations, two interval methods
+  for (const auto& row : k["rows"]) {
+    EXPECT_EQ(row["problems"], 4);
+    EXPECT_LE(row["covered"].get<int>(), row["intervals"].get<int>());
+    EXPECT_EQ(row["intervals"].get<int>(), 4 * (row["objects"].get<int>() - 1));
+  }
+  EXPECT_EQ(run("experiment coverage --draws 1 --out '" + scratch() + "/c1'").exit_code, 2);
+  EXPECT_EQ(run("experiment uncertainty --out '" + scratch() + "/u1'").exit_code, 3);
 }
 
 TEST(Experiment, PlanarTable2WithLearnedSensitivities) {

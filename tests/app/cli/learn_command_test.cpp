@@ -64,6 +64,30 @@ TEST(LearnCommand, Cube6DemonstrationsRankLBelowMBelowHWithIdenticalFilesForAnyT
   EXPECT_EQ(j["status"].get<std::string>().rfind("NLOPT_", 0), 0u);
   for (const auto& p : j["preferences"]) EXPECT_EQ(p["consistent"], true) << p.dump();
 
+  // Intervals from 200 bootstrap draws (the same for any thread count, as the files show), the
+  // values' ratios to the most sensitive object, and the draws themselves for plans.
+  const auto& u = j["uncertainty"];
+  EXPECT_EQ(u["draws"], 200);
+  EXPECT_EQ(u["level"], 0.9);
+  EXPECT_EQ(u["method"], "basic");
+  EXPECT_EQ(u["reference"], "H1");
+  EXPECT_EQ(u["draw_values"].size(), 200u);
+  for (const std::string name : {"L1", "M1", "H1"}) {
+    const auto& o = u["objects"][name];
+    ASSERT_TRUE(o["value"].is_array()) << name;
+    EXPECT_LE(o["value"][0].get<double>(), s[name].get<double>() * (1 + 1e-12)) << name;
+    EXPECT_GE(o["value"][1].get<double>(), s[name].get<double>() * (1 - 1e-12)) << name;
+    EXPECT_GE(o["value"][0].get<double>(), 0.1) << name;
+    EXPECT_LE(o["value"][1].get<double>(), 1000.0) << name;
+  }
+  EXPECT_DOUBLE_EQ(u["objects"]["H1"]["ratio"][0].get<double>(), 1.0);
+  EXPECT_TRUE(u["objects"]["H2"]["value"].is_null());                // unidentifiable
+  EXPECT_EQ(u["separated"].size() + u["not_separated"].size(), 3u);  // pairs of L1, M1, H1
+  EXPECT_NE(r1.out.find("90 % intervals (200 bootstrap draws, basic); ratio to H1"),
+            std::string::npos)
+      << r1.out;
+  EXPECT_NE(r1.out.find("not separated by the data:"), std::string::npos) << r1.out;
+
   // The file is what `sensei scene cost` reads.
   const RunResult cost =
       run("scene cost cube6 --path cube6-seam-push --json --sensitivities " + one);
@@ -113,6 +137,46 @@ TEST(LearnCommand, PlanRoundsAddEachTasksPlanAsAnAlternativeWithIdenticalFilesFo
   EXPECT_FALSE(std::filesystem::exists(never));
 }
 
+TEST(LearnCommand, NoBootstrapWritesNoUncertaintyAndPlansAtAQuantileNeedOne) {
+  const std::string demos = demo("cube6-L1-M1") + " " + demo("cube6-M1-H1");
+  const std::string none = scratch() + "/none.json";
+  const RunResult r = run("learn " + demos + " --samples 20 --bootstrap 0 --quiet --out " + none);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(nlohmann::json::parse(slurp(none)).contains("uncertainty"));
+  EXPECT_EQ(r.out.find("intervals"), std::string::npos) << r.out;
+  const std::string plan = scratch() + "/q.csv";
+  const RunResult refused = run("plan cube6 --task cube6-L1-M1 --sensitivities " + none +
+                                " --quantile 0.95 --time 5 --iterations 50 --out " + plan);
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_NE(refused.err.find("uncertainty"), std::string::npos) << refused.err;
+  EXPECT_FALSE(std::filesystem::exists(plan));
+  // A file with draws for every object (the bundled demonstrations touch only L1, M1, H1): at
+  // the median, each object's ratio to L1 (the least sensitive) is the median of its draws'.
+  const std::string drawn = scratch() + "/drawn.json";
+  std::ofstream(drawn) << R"({"format": "sensei-sensitivities", "version": 1,
+    "sensitivities": {"L1": 1, "L2": 1.5, "M1": 3, "M2": 4, "H1": 8, "H2": 8},
+    "uncertainty": {"draw_values": [
+      {"L1": 1, "L2": 2, "M1": 4, "M2": 4, "H1": 8, "H2": 8},
+      {"L1": 2, "L2": 2, "M1": 4, "M2": 8, "H1": 16, "H2": 8},
+      {"L1": 1, "L2": 1, "M1": 2, "M2": 2, "H1": 4, "H2": 4}]}})";
+  const RunResult planned = run("plan cube6 --task cube6-L1-M1 --sensitivities " + drawn +
+                                " --quantile 0.5 --time 5 --iterations 50 --out " + plan);
+  ASSERT_EQ(planned.exit_code, 0) << planned.err;
+  EXPECT_NE(planned.err.find("at quantile 0.5 of the bootstrap draws: L1=1 L2=1 M1=2 M2=4 H1=8 "
+                             "H2=4"),
+            std::string::npos)
+      << planned.err;
+  EXPECT_TRUE(std::filesystem::exists(plan));
+  // A draw naming an object the scene does not have.
+  const std::string foreign = scratch() + "/foreign.json";
+  std::ofstream(foreign) << R"({"format": "sensei-sensitivities", "version": 1,
+    "sensitivities": {"L1": 1}, "uncertainty": {"draw_values": [{"L1": 1}, {"X9": 2}]}})";
+  const RunResult bad = run("plan cube6 --task cube6-L1-M1 --sensitivities " + foreign +
+                            " --quantile 0.5 --time 5 --iterations 50 --out " + plan + "2");
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.err.find("X9"), std::string::npos) << bad.err;
+}
+
 TEST(LearnCommand, BadOptionsAndInputsAreReportedNotCrashed) {
   const std::string d = demo("cube6-L1-M1"), out = scratch() + "/never.json";
   const RunResult form = run("learn " + d + " --form bogus --out " + out);
@@ -122,6 +186,10 @@ TEST(LearnCommand, BadOptionsAndInputsAreReportedNotCrashed) {
   EXPECT_EQ(run("learn " + d + " --noise 0.1,0.1 --out " + out).exit_code, 3);
   EXPECT_EQ(run("learn " + d + " --algorithm LN_COBYLA --out " + out).exit_code, 3);
   EXPECT_EQ(run("learn " + d).exit_code, 2);  // --out missing
+  const RunResult one_draw = run("learn " + d + " --bootstrap 1 --out " + out);
+  EXPECT_EQ(one_draw.exit_code, 3);
+  EXPECT_NE(one_draw.err.find("--bootstrap"), std::string::npos) << one_draw.err;
+  EXPECT_EQ(run("learn " + d + " --level 1 --out " + out).exit_code, 3);
   const RunResult not_demo =
       run("learn " + std::string(SENSEI_ASSETS_DIR) + "/tasks/cube6-L1-M1.json --out " + out);
   EXPECT_EQ(not_demo.exit_code, 3);

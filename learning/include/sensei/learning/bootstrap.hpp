@@ -34,6 +34,8 @@ namespace sensei::learning {
 ///   for the estimator's bias. On synthetic problems (bootstrap_coverage.hpp) its 90 % intervals
 ///   held the true ratio more often than the percentile intervals did (docs/results.md).
 /// - kPercentile: [q_lo, q_hi].
+/// Either is clamped to the range the draws can take: the recovery bounds for a value, [lower /
+/// upper, upper / lower] for a ratio.
 enum class IntervalMethod { kBasic, kPercentile };
 
 /// \brief Settings of bootstrap_recovery().

@@ -34,6 +34,7 @@
 #include "sensei/app/pipeline/comparison_views.hpp"
 #include "sensei/app/pipeline/experts.hpp"
 #include "sensei/app/pipeline/learning_run.hpp"
+#include "sensei/app/plot.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -83,6 +84,12 @@ struct ExperimentOptions {
   int plan_rounds = 0;                 // learning: plan rounds (LearnOptions::plan_rounds)
   std::vector<std::string> scenarios;  // generalize: the scenarios to plan (empty: all)
   bool time_given = false;             // --time on the command line (active's default differs)
+  int environments = 200;              // selectors: random environments per graph family
+  int problems = 200;                  // coverage: synthetic problems per configuration
+  int draws = 200;                     // coverage: bootstrap draws per problem
+  double level = 0.9;                  // coverage: the intervals' coverage
+  int planned_draws = 10;              // uncertainty: bootstrap draws planned per task
+  double quantile = 0.95;              // uncertainty: the cautious plan's quantile
 };
 
 /// Runs the experiment `options.name` (table1, planar, active or generalize) into `options.out`,
@@ -270,16 +277,8 @@ void sort_rows(const json& header, Rows& rows) {
 
 // ---- plots (experiment_plots.cpp) --------------------------------------------------------
 
-/// \brief A plot: drawn by `draw` on a PLplot stream already set up (white background, colour 1
-/// black, `width` x `height` pixels), once per output format.
-struct Plot {
-  std::string name;  ///< file name without extension, e.g. "class_costs"
-  int width = 760, height = 440;
-  std::function<void(plstream&)> draw;
-};
-/// Writes `dir`/NAME.png (PLplot's pngcairo) and `dir`/NAME.svg, each through a temporary file and
-/// a rename. Throws std::runtime_error naming the file when it cannot be written.
-void write_plot(const fs::path& dir, const Plot& plot);
+using app::Plot;
+using app::write_plot;
 /// Per task stacked per-class bars: the demonstration, then each variant's mean.
 Plot class_bar_plot(const json& header, const json& rows);
 /// RRT*'s best objective against planning time, per plan.
@@ -311,5 +310,10 @@ int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine:
                    std::chrono::steady_clock::time_point t_start);
 /// `experiment active` (active_experiment.cpp).
 int run_active_experiment(const ExperimentOptions& o, const Shard& shard);
+/// `experiment selectors`, `coverage` or `uncertainty` (uncertainty_experiments.cpp; beyond the
+/// seed): no shards, their own outputs (docs/formats.md, "Experiment directory").
+int run_uncertainty_experiment(const ExperimentOptions& o);
+/// `experiment uncertainty` (uncertainty_plans.cpp).
+int run_plans_across_draws(const ExperimentOptions& o);
 
 }  // namespace sensei::app::experiment

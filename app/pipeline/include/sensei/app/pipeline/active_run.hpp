@@ -25,8 +25,14 @@ struct ActiveOptions {
   std::string features = "voxel";  ///< "voxel" or "sim": preferences and learning
   std::string input = "keyboard";  ///< interactive device
   std::string input_config, camera;
-  std::string size = "960x720";     ///< interactive window WxH
-  bool conservative = false;        ///< ask every adjacent pair once
+  std::string size = "960x720";  ///< interactive window WxH
+  bool conservative = false;     ///< ask every adjacent pair once
+  /// How the next pair is chosen: "heuristic" (Algorithm 1) or "information"
+  /// (learning/information_selector.hpp); ignored when `conservative`.
+  std::string selector = "heuristic";
+  /// Bootstrap draws for the learned values' intervals (LearnOptions::bootstrap; 0: none): the
+  /// sensitivities file has an `uncertainty` block and the run folder `intervals.png`, `.svg`.
+  int bootstrap = 200;
   bool fresh = false;               ///< do not reuse demonstrations already in `out`
   std::uint64_t seed = 1;           ///< tie-breaks, tasks, oracle plans and samples
   int samples = 100;                ///< noisy samples per demonstration for learning (>= 1)

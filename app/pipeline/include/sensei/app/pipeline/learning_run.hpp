@@ -35,7 +35,11 @@ struct LearnOptions {
   unsigned plan_iterations = 1000;  ///< RRT* iterations per plan of a round (>= 1)
   double plan_tolerance = 0.05;     ///< in [0, 1)
   double alternative_weight = 1.0;  ///< the alternatives' penalty weight (>= 0)
-  bool quiet = false;               ///< no progress lines
+  /// Bootstrap draws for the values' intervals (learning/bootstrap.hpp; 0: none, else >= 2): the
+  /// document then has an `uncertainty` block.
+  int bootstrap = 200;
+  double level = 0.9;  ///< the intervals' coverage, in (0, 1)
+  bool quiet = false;  ///< no progress lines
 };
 
 /// Runs the whole learning pipeline and returns the document `sensei learn` writes (without

@@ -39,6 +39,10 @@ struct PipelineOptions {
   /// Side-by-side videos (demonstration replayed, plan simulated) of the first this many planned
   /// tasks (>= 0), about 7 s each on cube6.
   int videos = 2;
+  /// Active learning's question selector: "heuristic" (Algorithm 1) or "information".
+  std::string selector = "heuristic";
+  /// Bootstrap draws for the learned values' intervals (0: none, else >= 2).
+  int bootstrap = 200;
 };
 
 /// Runs the whole pipeline and writes `options.out` (summary.json last, atomically). Returns

@@ -75,6 +75,7 @@ struct LearnedValues {
   json notes = json::array();
   std::string s_origin = "none";  // the sensitivities file, or "none"
   double fill = 0.0;              // the upper bound unidentified objects are planned with
+  json uncertainty = nullptr;     // the file's `uncertainty` block without its draws, if any
 };
 
 /// What the report and the summary are written from.
