@@ -82,7 +82,7 @@ Plot selectors_plot(const std::vector<FamilyRuns>& families) {
     }
     const double width = static_cast<double>(families.size());
     pls.adv(0);
-    pls.vpor(0.08, 0.98, 0.2, 0.9);
+    pls.vpor(0.1, 0.98, 0.2, 0.9);
     pls.wind(0.0, width, 0.0, 1.1 * top);
     pls.col0(1);
     pls.box("bc", 0.0, 0, "bcnstv", 0.0, 0);

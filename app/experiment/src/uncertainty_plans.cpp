@@ -45,6 +45,81 @@ struct PlannedValues {
   std::vector<double> s;
 };
 
+// The plans' behaviour per task and variant (`rank`, `same`: index task x variants + variant;
+// -1: no plan) as report.md, report.html and uncertainty.json in `dir`; returns (draw plans that
+// changed behaviour, draw plans).
+std::pair<int, int> write_plans_across_draws(
+    const ExperimentOptions& o, const fs::path& dir, const engine::Scene& scene,
+    const std::vector<double>& truth, const DemonstrationSet& set,
+    const std::vector<PlannedValues>& variants, std::size_t draws, unsigned iterations,
+    const std::vector<int>& rank, const std::vector<char>& same,
+    const std::vector<int>& demo_rank) {
+  const std::size_t tasks = set.tasks.size(), per = variants.size();
+  std::ostringstream md;
+  md << "# Plans across the bootstrap draws\n\nThe tasks of the active run `" << o.from_active
+     << "`, each planned (RRT*, " << iterations << " iterations, seed " << o.seed
+     << " + task) under the learned values, under the quantile " << format_number(o.quantile)
+     << " of the bootstrap draws (each object's ratio to the least sensitive one), and under "
+        "each of the first "
+     << draws
+     << " draws. Behaviour: the most sensitive class a path deforms (more than half a voxel). "
+        "Changed: the behaviour differs from the plan under the learned values.\n\n"
+     << "| task | demonstration | learned | quantile | draws changed | draws keeping the "
+        "demonstrated behaviour |\n|---|---|---|---|---|---|\n";
+  json rows = json::array();
+  int changed_total = 0, draw_plans = 0, kept_total = 0;
+  for (std::size_t k = 0; k < tasks; ++k) {
+    auto label = [&](int r) {
+      return r < 0 ? std::string("no plan") : class_rank_label(scene, truth, r);
+    };
+    int changed = 0, kept = 0, solved = 0;
+    json ranks = json::array();
+    for (std::size_t v = 2; v < per; ++v) {
+      const int r = rank[k * per + v];
+      ranks.push_back(r);
+      if (r < 0) continue;
+      ++solved;
+      changed += r != rank[k * per];
+      kept += same[k * per + v];
+    }
+    changed_total += changed;
+    kept_total += kept;
+    draw_plans += solved;
+    md << "| " << set.tasks[k].name << " | " << label(demo_rank[k]) << " | " << label(rank[k * per])
+       << " | " << label(rank[k * per + 1]) << " | " << changed << " of " << solved << " | " << kept
+       << " of " << solved << " |\n";
+    rows.push_back({{"task", set.tasks[k].name},
+                    {"demonstration", demo_rank[k]},
+                    {"learned", rank[k * per]},
+                    {"quantile", rank[k * per + 1]},
+                    {"learned_keeps_demonstrated", static_cast<bool>(same[k * per])},
+                    {"quantile_keeps_demonstrated", static_cast<bool>(same[k * per + 1])},
+                    {"draws", ranks},
+                    {"draws_changed", changed},
+                    {"draws_keeping_demonstrated", kept}});
+  }
+  md << "\nOver all tasks, " << changed_total << " of " << draw_plans
+     << " plans under a bootstrap draw changed behaviour ("
+     << format_number(draw_plans > 0 ? 100.0 * changed_total / draw_plans : 0.0, "%.3g") << " %); "
+     << kept_total << " kept the demonstrated behaviour.\n";
+  json planned = json::array();
+  for (const auto& v : variants) planned.push_back({{"name", v.name}, {"sensitivities", v.s}});
+  write_json(dir / "uncertainty.json", {{"format", "sensei-uncertainty-plans"},
+                                        {"version", 1},
+                                        {"from_active", o.from_active},
+                                        {"quantile", o.quantile},
+                                        {"iterations", iterations},
+                                        {"seed", o.seed},
+                                        {"variants", planned},
+                                        {"tasks", rows},
+                                        {"draws_changed", changed_total},
+                                        {"draw_plans", draw_plans},
+                                        {"software_version", kVersion}});
+  engine::write_file_atomically((dir / "report.md").string(), md.str());
+  write_html_report(dir.string(), "sensei experiment uncertainty");
+  return {changed_total, draw_plans};
+}
+
 }  // namespace
 
 int run_plans_across_draws(const ExperimentOptions& o) {
@@ -106,68 +181,8 @@ int run_plans_across_draws(const ExperimentOptions& o) {
     if (v == 0) demo_rank[k] = deformed_class_rank(scene, truth, demo, min_volume);
   });
 
-  std::ostringstream md;
-  md << "# Plans across the bootstrap draws\n\nThe tasks of the active run `" << o.from_active
-     << "`, each planned (RRT*, " << iterations << " iterations, seed " << o.seed
-     << " + task) under the learned values, under the quantile " << format_number(o.quantile)
-     << " of the bootstrap draws (each object's ratio to the least sensitive one), and under "
-        "each of the first "
-     << draws.size()
-     << " draws. Behaviour: the most sensitive class a path deforms (more than half a voxel). "
-        "Changed: the behaviour differs from the plan under the learned values.\n\n"
-     << "| task | demonstration | learned | quantile | draws changed | draws keeping the "
-        "demonstrated behaviour |\n|---|---|---|---|---|---|\n";
-  json rows = json::array();
-  int changed_total = 0, draw_plans = 0, kept_total = 0;
-  for (std::size_t k = 0; k < tasks; ++k) {
-    auto label = [&](int r) {
-      return r < 0 ? std::string("no plan") : class_rank_label(scene, truth, r);
-    };
-    int changed = 0, kept = 0, solved = 0;
-    json ranks = json::array();
-    for (std::size_t v = 2; v < per; ++v) {
-      const int r = rank[k * per + v];
-      ranks.push_back(r);
-      if (r < 0) continue;
-      ++solved;
-      changed += r != rank[k * per];
-      kept += same[k * per + v];
-    }
-    changed_total += changed;
-    kept_total += kept;
-    draw_plans += solved;
-    md << "| " << set.tasks[k].name << " | " << label(demo_rank[k]) << " | " << label(rank[k * per])
-       << " | " << label(rank[k * per + 1]) << " | " << changed << " of " << solved << " | " << kept
-       << " of " << solved << " |\n";
-    rows.push_back({{"task", set.tasks[k].name},
-                    {"demonstration", demo_rank[k]},
-                    {"learned", rank[k * per]},
-                    {"quantile", rank[k * per + 1]},
-                    {"learned_keeps_demonstrated", static_cast<bool>(same[k * per])},
-                    {"quantile_keeps_demonstrated", static_cast<bool>(same[k * per + 1])},
-                    {"draws", ranks},
-                    {"draws_changed", changed},
-                    {"draws_keeping_demonstrated", kept}});
-  }
-  md << "\nOver all tasks, " << changed_total << " of " << draw_plans
-     << " plans under a bootstrap draw changed behaviour ("
-     << format_number(draw_plans > 0 ? 100.0 * changed_total / draw_plans : 0.0, "%.3g") << " %); "
-     << kept_total << " kept the demonstrated behaviour.\n";
-  json planned = json::array();
-  for (const auto& v : variants) planned.push_back({{"name", v.name}, {"sensitivities", v.s}});
-  write_json(dir / "uncertainty.json", {{"format", "sensei-uncertainty-plans"},
-                                        {"version", 1},
-                                        {"from_active", o.from_active},
-                                        {"quantile", o.quantile},
-                                        {"iterations", iterations},
-                                        {"seed", o.seed},
-                                        {"variants", planned},
-                                        {"tasks", rows},
-                                        {"draws_changed", changed_total},
-                                        {"draw_plans", draw_plans},
-                                        {"software_version", kVersion}});
-  engine::write_file_atomically((dir / "report.md").string(), md.str());
-  write_html_report(dir.string(), "sensei experiment uncertainty");
+  const auto [changed_total, draw_plans] = write_plans_across_draws(
+      o, dir, scene, truth, set, variants, draws.size(), iterations, rank, same, demo_rank);
   progress("uncertainty: " + std::to_string(changed_total) + " of " + std::to_string(draw_plans) +
            " draw plans changed behaviour; " +
            format_number(

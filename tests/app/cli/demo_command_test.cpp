@@ -136,9 +136,18 @@ void summary_has_every_field_with_its_type() {
     videos += t.contains("video") && !t["video"].is_null() ? 1 : 0;
   }
   // The table links each picture, the section below it shows it (and the first two tasks'
-  // videos, --videos 2 by default), and the preference graph.
+  // videos, --videos 2 by default), the preference graph, and the values' intervals (the
+  // learner's 200 bootstrap draws by default).
   EXPECT_EQ(videos, std::min(2, pictures));
-  EXPECT_EQ(links, 2 * pictures + videos + 1);
+  const int intervals = s["uncertainty"].is_null() ? 0 : 1;
+  EXPECT_EQ(intervals, s["sensitivities"].empty() ? 0 : 1);
+  EXPECT_EQ(links, 2 * pictures + videos + 1 + intervals);
+  if (intervals == 1) {
+    EXPECT_NE(report.find("](active/intervals.png)"), std::string::npos) << report;
+    EXPECT_NE(report.find("## How sure are the values"), std::string::npos);
+    EXPECT_EQ(s["uncertainty"]["draws"], 200);
+    EXPECT_FALSE(s["uncertainty"].contains("draw_values"));  // those stay in the file
+  }
   EXPECT_TRUE(fs::exists(dir_ + "/active/preference.png"));
   EXPECT_NE(sensei::testing::slurp(dir_ + "/active/preference.svg").find("<svg"),
             std::string::npos);
@@ -158,7 +167,7 @@ void summary_has_every_field_with_its_type() {
   // And in a real browser, from its folder: every picture loads, every video plays.
   const nlohmann::json loaded = sensei::app::testing::open_in_chromium(dir_ + "/report.html");
   ASSERT_TRUE(loaded.is_object());
-  EXPECT_EQ(loaded["images"].size(), static_cast<std::size_t>(pictures + 1));
+  EXPECT_EQ(loaded["images"].size(), static_cast<std::size_t>(pictures + 1 + intervals));
   for (const auto& image : loaded["images"]) EXPECT_TRUE(image["ok"].get<bool>()) << image;
   EXPECT_EQ(loaded["videos"].size(), static_cast<std::size_t>(videos));
   for (const auto& video : loaded["videos"]) EXPECT_TRUE(video["ok"].get<bool>()) << video;
