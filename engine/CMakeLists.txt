@@ -2,6 +2,7 @@
 add_library(sensei_engine
   src/error.cpp
   src/json_reader.cpp
+  src/input_file.cpp
   src/geometry.cpp
   src/mesh.cpp
   src/scene.cpp

@@ -90,6 +90,10 @@ sensei_test(app_tests LABEL integration SOURCES app/cli/cli_test.cpp app/cli/lea
   app/cli/plan_command_test.cpp
   LIBS sensei::pipeline nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
+# Full disks (RLIMIT_FSIZE), links at outputs, deep JSON, FIFOs and devices, huge speeds.
+sensei_test(app_reliability_tests LABEL integration SOURCES app/cli/reliability_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_reliability_tests sensei)
 # report.html: the conversion, and the page in headless Chromium (seconds).
 sensei_test(app_report_tests LABEL integration SOURCES app/common/html_report_test.cpp
   LIBS sensei::app_common nlohmann_json::nlohmann_json)

@@ -6,6 +6,7 @@
 #include <sstream>
 
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/input_file.hpp"
 
 namespace sensei::engine {
 namespace {
@@ -23,33 +24,45 @@ std::string join_path(const std::string& base, const std::string& key) {
   return base.empty() ? key : base + "." + key;
 }
 
+// Appends a compact JSON rendering of `v` to `out`, stopping once `out` holds more than `limit`
+// characters (so a huge or deep value costs no more than a short one).
+void preview(const nlohmann::json& v, std::string& out, std::size_t limit, int depth) {
+  if (out.size() > limit) return;
+  if (depth > 8) {
+    out += "...";
+    return;
+  }
+  if (v.is_array()) {
+    out += '[';
+    bool first = true;
+    for (const auto& e : v) {
+      if (out.size() > limit) break;
+      if (!first) out += ',';
+      first = false;
+      preview(e, out, limit, depth + 1);
+    }
+    out += ']';
+  } else if (v.is_object()) {
+    out += '{';
+    bool first = true;
+    for (auto it = v.begin(); it != v.end() && out.size() <= limit; ++it) {
+      if (!first) out += ',';
+      first = false;
+      out += nlohmann::json(it.key().substr(0, limit)).dump() + ':';
+      preview(it.value(), out, limit, depth + 1);
+    }
+    out += '}';
+  } else if (v.is_string()) {
+    out += nlohmann::json(v.get_ref<const std::string&>().substr(0, limit + 1)).dump();
+  } else {
+    out += v.dump();
+  }
+}
+
 }  // namespace
 
 nlohmann::json JsonReader::parse_file(const std::string& file) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw InputError(file, "", "cannot open file for reading");
-  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  if (in.bad()) throw InputError(file, "", "read error");
-  try {
-    return nlohmann::json::parse(text);
-  } catch (const nlohmann::json::parse_error& e) {
-    // Turn the byte offset into line and column for the message.
-    std::size_t line = 1, column = 1;
-    const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
-    for (std::size_t i = 0; i < end; ++i) {
-      if (text[i] == '\n') {
-        ++line;
-        column = 1;
-      } else {
-        ++column;
-      }
-    }
-    throw InputError(file, "line " + std::to_string(line) + " column " + std::to_string(column),
-                     "invalid JSON (expected a complete JSON document)");
-  } catch (const nlohmann::json::exception& e) {
-    // Found by tests/fuzz: a number too large for a double (out_of_range.406) is no parse_error.
-    throw InputError(file, "", std::string("invalid JSON: ") + e.what());
-  }
+  return parse_json_text(read_input_file(file, kMaxJsonFileBytes), file);
 }
 
 JsonReader::JsonReader(const nlohmann::json& value, std::string file, std::string path)
@@ -169,10 +182,7 @@ void JsonReader::fail(const std::string& problem) const {
 
 std::string JsonReader::describe() const {
   std::string text;
-  if (value_->is_object() || value_->is_array() || value_->is_string() || value_->is_number() ||
-      value_->is_boolean() || value_->is_null()) {
-    text = value_->dump();
-  }
+  preview(*value_, text, 60, 0);
   if (text.size() > 60) text = text.substr(0, 57) + "...";
   if (value_->is_object() || value_->is_array()) return type_name(*value_) + " " + text;
   return text;

@@ -9,6 +9,7 @@
 #include <utility>
 
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/input_file.hpp"
 
 namespace sensei::engine {
 
@@ -33,6 +34,7 @@ std::size_t TriangleMesh::open_edge_count() const {
 }
 
 TriangleMesh load_mesh(const std::string& file, const Eigen::Vector3d& scale) {
+  check_input_file(file, kMaxMeshFileBytes);  // a FIFO would block assimp for ever
   Assimp::Importer importer;
   // Drop normals and UVs before welding so that vertices split only for shading are joined again.
   importer.SetPropertyInteger(AI_CONFIG_PP_RVC_FLAGS, aiComponent_NORMALS | aiComponent_TEXCOORDS |

@@ -1,15 +1,21 @@
 #include "sensei/engine/path.hpp"
 
+#include <fcntl.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/input_file.hpp"
 
 namespace sensei::engine {
 namespace {
@@ -33,8 +39,7 @@ std::vector<std::string> split(const std::string& line) {
 }  // namespace
 
 ProbePath read_path(const std::string& file) {
-  std::ifstream in(file);
-  if (!in) throw InputError(file, "", "cannot open file for reading");
+  std::istringstream in(read_input_file(file, kMaxTextFileBytes));
   ProbePath path;
   std::string raw;
   int line_no = 0;
@@ -91,7 +96,9 @@ ProbePath read_path(const std::string& file) {
       if (fields[c].empty() || end != begin + fields[c].size() || errno == ERANGE ||
           !std::isfinite(v[c])) {
         throw InputError(file, where() + " column " + std::to_string(c + 1),
-                         "expected a finite number, got \"" + fields[c] + "\"");
+                         "expected a finite number, got \"" +
+                             (fields[c].size() > 40 ? fields[c].substr(0, 37) + "..." : fields[c]) +
+                             "\"");
       }
     }
     if (path.kind == ProbeKind::kFiveDof) {
@@ -141,20 +148,106 @@ std::string format_path(const ProbePath& path) {
   return out.str();
 }
 
+void check_output_path(const std::string& file) {
+  struct stat st {};
+  if (::lstat(file.c_str(), &st) != 0) return;  // nothing there yet
+  if (S_ISLNK(st.st_mode))
+    throw std::runtime_error(file + ": is a symbolic link; not replaced (write to its target)");
+  if (!S_ISREG(st.st_mode))
+    throw std::runtime_error(file + ": is not a regular file; not replaced");
+}
+
+void sync_folder_of(const std::string& file) {
+  std::string folder = std::filesystem::path(file).parent_path().string();
+  if (folder.empty()) folder = ".";
+  const int fd = ::open(folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0)
+    throw std::runtime_error(folder + ": cannot open the folder: " + std::strerror(errno));
+  const int rc = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  if (rc != 0 && error != EINVAL)  // EINVAL: a file system without folder fsync
+    throw std::runtime_error(folder + ": cannot sync the folder: " + std::strerror(error));
+}
+
+std::string private_folder_beside(const std::string& file) {
+  std::string folder = std::filesystem::path(file).parent_path().string();
+  if (folder.empty()) folder = ".";
+  std::string name = folder + "/.sensei-XXXXXX";
+  if (::mkdtemp(name.data()) == nullptr) {
+    throw std::runtime_error(file +
+                             ": cannot make a temporary folder beside it: " + std::strerror(errno));
+  }
+  return name;
+}
+
+void move_into_place(const std::string& written, const std::string& file) {
+  const std::filesystem::path folder = std::filesystem::path(written).parent_path();
+  auto cleanup = [&] {
+    std::error_code ignored;
+    std::filesystem::remove_all(folder, ignored);
+  };
+  try {
+    struct stat st {};
+    if (::lstat(written.c_str(), &st) != 0 || !S_ISREG(st.st_mode) || st.st_size == 0)
+      throw std::runtime_error(file + ": nothing was written (is the disk full?)");
+    const int fd = ::open(written.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+    if (fd < 0 || ::fsync(fd) != 0) {
+      const std::string reason = std::strerror(errno);
+      if (fd >= 0) ::close(fd);
+      throw std::runtime_error(file + ": cannot sync the file: " + reason);
+    }
+    ::close(fd);
+    check_output_path(file);
+    if (std::rename(written.c_str(), file.c_str()) != 0)
+      throw std::runtime_error(file + ": cannot replace: " + std::strerror(errno));
+    sync_folder_of(file);
+  } catch (...) {
+    cleanup();
+    throw;
+  }
+  cleanup();
+}
+
 void write_file_atomically(const std::string& file, const std::string& content) {
+  check_output_path(file);
   const std::string temporary = file + ".tmp";
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    if (!out) throw std::runtime_error(temporary + ": cannot open for writing");
-    out << content;
-    out.flush();
-    if (!out) throw std::runtime_error(temporary + ": write failed");
+  const int flags = O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC;
+  int fd = ::open(temporary.c_str(), flags, 0644);
+  if (fd < 0 && errno == EEXIST) {
+    // Left by a crashed run, or planted: unlink never follows a link, so remove and retry once.
+    ::unlink(temporary.c_str());
+    fd = ::open(temporary.c_str(), flags, 0644);
+  }
+  if (fd < 0)
+    throw std::runtime_error(temporary + ": cannot open for writing: " + std::strerror(errno));
+  auto fail = [&](const std::string& what) {
+    const std::string reason = std::strerror(errno);
+    ::close(fd);
+    ::unlink(temporary.c_str());
+    throw std::runtime_error(file + ": " + what + ": " + reason);
+  };
+  for (std::size_t done = 0; done < content.size();) {
+    const ssize_t n = ::write(fd, content.data() + done, content.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) {
+      if (n == 0) errno = EIO;
+      fail("write failed");
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::fsync(fd) != 0) fail("cannot sync the file");
+  if (::close(fd) != 0) {
+    const std::string reason = std::strerror(errno);
+    ::unlink(temporary.c_str());
+    throw std::runtime_error(file + ": write failed: " + reason);
   }
   if (std::rename(temporary.c_str(), file.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
-    std::remove(temporary.c_str());
+    ::unlink(temporary.c_str());
     throw std::runtime_error(file + ": cannot replace: " + reason);
   }
+  sync_folder_of(file);
 }
 
 }  // namespace sensei::engine

@@ -192,7 +192,16 @@ Scene load_scene(const std::string& file) {
   double probe_width = 0.0;
   scene.probe = read_probe(root.at("probe"), probe_width);
   scene.adjacency_gap = probe_width;
-  if (auto g = root.maybe("adjacency_gap")) scene.adjacency_gap = g->positive_number();
+  if (auto g = root.maybe("adjacency_gap")) {
+    // Objects further apart than the workspace is wide cannot be compared by one insertion; the
+    // bound also keeps the gap's voxel count far from integer overflow.
+    const double widest = (ws_max - ws_min).maxCoeff();
+    scene.adjacency_gap = g->positive_number();
+    if (scene.adjacency_gap > widest) {
+      g->fail("expected at most the workspace's width " + std::to_string(widest) + " m, got " +
+              g->describe());
+    }
+  }
 
   // The start pose, in the parametrisation of the probe.
   const auto start = root.at("start");

@@ -2,11 +2,14 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <opencv2/imgproc.hpp>
+#include <opencv2/videoio.hpp>
 #include <sstream>
 #include <stdexcept>
 
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/path.hpp"
 
 namespace sensei::engine {
 namespace {
@@ -247,7 +250,10 @@ int fourcc_of(VideoCodec codec) {
 
 VideoRecorder::VideoRecorder(const std::string& file, double fps, cv::Size size,
                              VideoCodec preferred)
-    : file_(file), temporary_(file + ".partial.mp4"), size_(size), codec_(preferred) {
+    : file_(file), size_(size), codec_(preferred) {
+  check_output_path(file);
+  // OpenCV writes by name: into a private folder beside the file, moved into place by finish().
+  temporary_ = private_folder_beside(file) + "/video.mp4";
   // H.264 in 4:2:0 needs even sizes.
   const cv::Size even(size.width & ~1, size.height & ~1);
   if (preferred == VideoCodec::kH264 &&
@@ -264,6 +270,8 @@ VideoRecorder::VideoRecorder(const std::string& file, double fps, cv::Size size,
   codec_ = VideoCodec::kMpeg4Part2;
   size_ = size;
   if (!writer_.open(temporary_, fourcc_of(codec_), fps, size)) {
+    std::error_code ignored;
+    std::filesystem::remove_all(std::filesystem::path(temporary_).parent_path(), ignored);
     throw std::runtime_error(file + ": cannot open the video for writing (OpenCV, " +
                              std::string(codec_name(codec_)) + ")");
   }
@@ -272,7 +280,8 @@ VideoRecorder::VideoRecorder(const std::string& file, double fps, cv::Size size,
 VideoRecorder::~VideoRecorder() {
   if (!finished_) {
     writer_.release();
-    std::remove(temporary_.c_str());
+    std::error_code ignored;
+    std::filesystem::remove_all(std::filesystem::path(temporary_).parent_path(), ignored);
   }
 }
 
@@ -287,11 +296,23 @@ void VideoRecorder::write(const cv::Mat& frame) {
 
 int VideoRecorder::finish() {
   writer_.release();
-  if (std::rename(temporary_.c_str(), file_.c_str()) != 0) {
-    std::remove(temporary_.c_str());
-    throw std::runtime_error(file_ + ": cannot move the finished video into place");
+  finished_ = true;  // from here on, move_into_place cleans up
+  // OpenCV reports no write errors: a full disk leaves an MP4 without its index. Count the frames
+  // it decodes to before it replaces anything.
+  int decoded = 0;
+  {
+    cv::VideoCapture check(temporary_);
+    cv::Mat frame;
+    while (check.isOpened() && check.read(frame)) ++decoded;
   }
-  finished_ = true;
+  if (decoded < frames_) {
+    std::error_code ignored;
+    std::filesystem::remove_all(std::filesystem::path(temporary_).parent_path(), ignored);
+    throw std::runtime_error(file_ + ": the video was not written completely (" +
+                             std::to_string(decoded) + " of " + std::to_string(frames_) +
+                             " frames decode; is the disk full?)");
+  }
+  move_into_place(temporary_, file_);
   return frames_;
 }
 

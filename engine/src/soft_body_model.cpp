@@ -8,6 +8,10 @@
 namespace sensei::engine {
 namespace {
 
+// Lattice nodes per object at most (about 1 GB of Bullet nodes, links and tetrahedra); cube6 at
+// the default 5 cm spacing has about 2,000.
+constexpr double kMaxLatticeNodes = 4e6;
+
 // The probe as the contact sees it, grown by `margin` (docs/design.md, "Displaced material"): a
 // cylinder of radius + margin whose length reaches margin past the tip (its rounded end is cut
 // by grown_probe_cells); a polygon with every edge moved out by `margin` (mitred corners).
@@ -113,6 +117,18 @@ std::shared_ptr<const SoftBodyModel> make_soft_body_model(const Scene& scene) {
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const DeformableObject& object = scene.objects[i];
     SoftBodyModel::Body body;
+    {
+      // The lattice's node count before any is allocated: the object's box over the spacing.
+      const Eigen::AlignedBox3d box = shape_bounds(object.shape, object.pose);
+      const Eigen::Vector3d n = (box.sizes() / m.settings.node_spacing).array() + 2.0;
+      if (n.prod() > kMaxLatticeNodes) {
+        std::ostringstream s;
+        s << "\"" << object.name << "\" would need about " << n.prod()
+          << " lattice nodes at simulation.node_spacing " << m.settings.node_spacing << " m (limit "
+          << kMaxLatticeNodes << ")";
+        throw InputError(scene.source_file, "simulation.node_spacing", s.str());
+      }
+    }
     body.mesh = tetrahedralize(object.shape, object.pose, m.settings.node_spacing, object.fixed);
     if (body.mesh.tets.empty()) {
       std::ostringstream s;

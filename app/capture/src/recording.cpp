@@ -1,5 +1,8 @@
 #include "sensei/app/capture/recording.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <chrono>
 #include <climits>
 #include <cstdint>
@@ -15,11 +18,91 @@
 #include "sensei/app/version.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/input_file.hpp"
 #include "sensei/engine/path.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
 
 namespace sensei::app::capture {
 namespace {
+
+// Physical bounds on a command: beyond them the probe would cross the workspace in a step and the
+// simulation would take minutes per step (found by hand: 1e5 m/s took 51 s a step).
+constexpr double kMaxPoseCoordinate = 1000.0;  // m
+
+// The recording's file: records are buffered and written by flush(), every write checked. When a
+// write fails (a full disk), the file is cut back to its last complete record, so that it holds
+// an exact prefix of the recording, and the error says how many records it keeps.
+class RecordFile {
+ public:
+  RecordFile(const std::string& file, bool force) : file_(file) {
+    engine::check_output_path(file);  // a link or a device is never written through
+    if (force) ::unlink(file.c_str());
+    fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
+    if (fd_ < 0) {
+      throw std::runtime_error(file + ": cannot open for writing: " + std::strerror(errno));
+    }
+  }
+  RecordFile(const RecordFile&) = delete;
+  RecordFile& operator=(const RecordFile&) = delete;
+  ~RecordFile() {
+    if (fd_ >= 0) ::close(fd_);
+  }
+  void add(const std::string& line) {
+    pending_ += line;
+    ++pending_records_;
+  }
+  void flush() {
+    for (std::size_t done = 0; done < pending_.size();) {
+      const ssize_t n = ::write(fd_, pending_.data() + done, pending_.size() - done);
+      if (n < 0 && errno == EINTR) continue;
+      if (n <= 0) fail(n == 0 ? EIO : errno);
+      done += static_cast<std::size_t>(n);
+    }
+    committed_ += static_cast<off_t>(pending_.size());
+    records_ += pending_records_;
+    pending_.clear();
+    pending_records_ = 0;
+  }
+  // flush(), then the file and its folder to disk, and close.
+  void finish() {
+    flush();
+    if (::fsync(fd_) != 0) fail(errno);
+    const int fd = fd_;
+    fd_ = -1;
+    if (::close(fd) != 0) {
+      throw std::runtime_error(file_ + ": write failed: " + std::strerror(errno));
+    }
+    engine::sync_folder_of(file_);
+  }
+
+ private:
+  [[noreturn]] void fail(int error) {
+    if (::ftruncate(fd_, committed_) == 0) ::fsync(fd_);
+    throw std::runtime_error(file_ + ": write failed (" + std::strerror(error) + ") after " +
+                             std::to_string(records_) + " complete records (the header and " +
+                             std::to_string(records_ > 0 ? records_ - 1 : 0) +
+                             " steps); the file keeps them, and `sensei demos repair` ends it");
+  }
+  std::string file_;
+  int fd_ = -1;
+  std::string pending_;
+  int pending_records_ = 0;
+  off_t committed_ = 0;
+  int records_ = 0;
+};
+
+std::string command_problem(const InputCommand& c) {
+  if (!c.velocity.allFinite() || !c.angular.allFinite()) return "expected finite velocities";
+  if (c.velocity.norm() > kMaxProbeSpeed) {
+    return "probe speed " + std::to_string(c.velocity.norm()) + " m/s is above the limit of " +
+           std::to_string(kMaxProbeSpeed) + " m/s";
+  }
+  if (c.angular.norm() > kMaxProbeAngularSpeed) {
+    return "angular speed " + std::to_string(c.angular.norm()) + " rad/s is above the limit of " +
+           std::to_string(kMaxProbeAngularSpeed) + " rad/s";
+  }
+  return "";
+}
 
 using engine::InputError;
 using nlohmann::json;
@@ -147,15 +230,8 @@ Demonstration record_demonstration(const engine::Scene& scene,
   std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
   demo.date = date;
 
-  std::FILE* file = std::fopen(out.c_str(), "w");
-  if (file == nullptr) throw std::runtime_error(out + ": cannot open for writing");
-  auto write_line = [&](const json& j) {
-    const std::string line = j.dump() + "\n";
-    if (std::fwrite(line.data(), 1, line.size(), file) != line.size()) {
-      std::fclose(file);
-      throw std::runtime_error(out + ": write failed");
-    }
-  };
+  RecordFile file(out, force);
+  auto write_line = [&](const json& j) { file.add(j.dump() + "\n"); };
   write_line({{"format", "sensei-demo"},
               {"version", Demonstration::kFormatVersion},
               {"scene", demo.scene_name},
@@ -168,7 +244,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
               {"simulator_version", demo.simulator_version},
               {"software_version", demo.software_version},
               {"date", demo.date}});
-  std::fflush(file);
+  file.flush();
 
   const auto simulation = task_simulation(scene, task);
   engine::SoftBodySimulation& sim = *simulation;
@@ -178,6 +254,10 @@ Demonstration record_demonstration(const engine::Scene& scene,
   demo.status = "finished";
   for (int k = 0; k * dt < max_seconds; ++k) {
     const InputCommand command = device.poll(k * dt, dt);
+    if (const std::string problem = command_problem(command); !problem.empty()) {
+      file.flush();
+      throw InputError(device.name(), "step " + std::to_string(k), problem);
+    }
     if (command.discard) {
       demo.status = "discarded";
       break;
@@ -191,14 +271,14 @@ Demonstration record_demonstration(const engine::Scene& scene,
     // flushes too (a live device holds the next step back while paused).
     if (command.pause ||
         std::chrono::steady_clock::now() - last_flush >= std::chrono::milliseconds(50)) {
-      std::fflush(file);
+      file.flush();
       last_flush = std::chrono::steady_clock::now();
     }
     if (command.finish || engine::target_reached(scene, task, sim.probe_pose())) break;
   }
   // Every step is on disk before the end features are computed (building the voxel model takes
   // a second): a kill during that time must not cost the last steps (found by the kill test).
-  std::fflush(file);
+  file.flush();
   demo.sim_features = by_name(scene, tracker.features());
   demo.voxel_features = by_name(scene, voxel_features(scene, demo.steps, task.start));
   write_line({{"end",
@@ -208,14 +288,14 @@ Demonstration record_demonstration(const engine::Scene& scene,
                                 engine::target_reached(scene, task, demo.steps.back().pose)},
                 {"sim_features", demo.sim_features},
                 {"voxel_features", demo.voxel_features}}}});
-  std::fflush(file);
-  std::fclose(file);
+  file.finish();
   demo.complete = true;
   demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
   return demo;
 }
 
 Demonstration read_demonstration(const std::string& file, bool allow_truncated_tail) {
+  engine::check_input_file(file, engine::kMaxRecordingFileBytes);
   std::ifstream in(file);
   if (!in) throw InputError(file, "", "cannot open file for reading");
   Demonstration demo;
@@ -237,8 +317,8 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
     const std::string where = "line " + std::to_string(line_no);
     json j;
     try {
-      j = json::parse(lines[i]);
-    } catch (const json::exception&) {  // parse_error, or out_of_range for a huge number
+      j = engine::parse_json_text(lines[i], file, where);
+    } catch (const InputError& e) {  // bad JSON, a huge number, or nested too deep
       // A kill cuts the last record before its newline; a bad line that ends in one is corrupt.
       const bool cut = i + 1 == lines.size() && !ends_with_newline;
       if (cut && allow_truncated_tail) break;
@@ -247,7 +327,7 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
             file, where,
             "truncated record (the recording was interrupted; run 'sensei demos repair')");
       }
-      throw InputError(file, where, "invalid JSON record");
+      throw InputError(file, e.field(), "invalid JSON record (" + e.problem() + ")");
     }
     try {
       if (i == 0) {
@@ -284,6 +364,7 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
                            "expected \"finished\", \"discarded\" or \"interrupted\"");
         }
         demo.reached = e.at("reached").get<bool>();
+        demo.end_steps = integer_field(e, "steps", file, where + ": end");
         for (const auto& [name, value] : e.at("sim_features").items())
           demo.sim_features[name] = value.get<double>();
         for (const auto& [name, value] : e.at("voxel_features").items())
@@ -311,6 +392,11 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
       step.pose.position = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
       step.pose.rotation = Eigen::Quaterniond(p[3].get<double>(), p[4].get<double>(),
                                               p[5].get<double>(), p[6].get<double>());
+      if (const std::string problem = command_problem(step.command); !problem.empty())
+        throw InputError(file, where + ": c", problem);
+      if (!step.pose.position.allFinite() || !step.pose.rotation.coeffs().allFinite() ||
+          step.pose.position.cwiseAbs().maxCoeff() > kMaxPoseCoordinate)
+        throw InputError(file, where + ": p", "expected a finite pose within 1 km of the origin");
       demo.steps.push_back(step);
     } catch (const json::exception& ex) {
       throw InputError(file, where, std::string("malformed record: ") + ex.what());
@@ -354,9 +440,30 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
   result.steps = static_cast<int>(replayed.size());
   result.sim_features = by_name(scene, sim);
   result.voxel_features = by_name(scene, voxel_features(scene, replayed, task.start));
+  result.reached = !replayed.empty() && engine::target_reached(scene, task, replayed.back().pose);
   if (demo.complete) {
     result.features_match =
         result.sim_features == demo.sim_features && result.voxel_features == demo.voxel_features;
+  }
+  std::vector<std::string>& problems = result.problems;
+  if (!demo.complete) {
+    problems.push_back("no end record: the recording is incomplete (run `sensei demos repair`)");
+  } else {
+    if (demo.end_steps != static_cast<int>(demo.steps.size())) {
+      problems.push_back("the end record says " + std::to_string(demo.end_steps) +
+                         " steps, the file holds " + std::to_string(demo.steps.size()));
+    }
+    if (demo.reached != result.reached) {
+      problems.push_back(std::string("the end record says the target was ") +
+                         (demo.reached ? "" : "not ") + "reached, the replay says it was" +
+                         (result.reached ? "" : " not"));
+    }
+    if (!result.features_match) problems.push_back("the end record's features differ");
+  }
+  if (demo.time_step != scene.simulation.time_step) {
+    problems.push_back("the header's time_step " + std::to_string(demo.time_step) +
+                       " s is not the scene's " + std::to_string(scene.simulation.time_step) +
+                       " s");
   }
   return result;
 }

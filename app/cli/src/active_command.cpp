@@ -86,7 +86,7 @@ void add_active_command(CLI::App& parent, int& exit_code) {
       ->add_option("--oracle-restarts", o->oracle_restarts,
                    "Oracle: independent plans per task; the cheapest is demonstrated")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   active
       ->add_option("--refine", o->refine,
                    "Oracle: local moves refining each plan after RRT* (0: off)")

@@ -274,7 +274,7 @@ void add_benchmark_command(CLI::App& parent, int& exit_code) {
   c->add_option("--sensitivities", o->sensitivities,
                 "Sensitivities file, or 'truth' for the scene's own values")
       ->capture_default_str();
-  c->add_option("--time", o->time, "Seconds per run")->required()->check(CLI::PositiveNumber);
+  c->add_option("--time", o->time, "Seconds per run")->required()->check(positive_number());
   c->add_option("--iterations", o->iterations, "Also stop each run after this many iterations");
   c->add_option("--seeds", o->seeds, "Runs per task and configuration, seeds --seed, --seed + 1...")
       ->capture_default_str()
@@ -290,7 +290,7 @@ void add_benchmark_command(CLI::App& parent, int& exit_code) {
   c->add_option("--rewire-factors", o->rewire_factors,
                 "RRT* rewire factors to compare (comma-separated; OMPL's default 1.1)")
       ->delimiter(',')
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   c->add_option("--refine", o->refine,
                 "Refinement moves after RRT* to compare (comma-separated; 0: none)")
       ->delimiter(',');

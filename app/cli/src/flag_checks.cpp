@@ -44,6 +44,10 @@ CLI::Validator positive_seconds() {
   return finite_number([](double v) { return v > 0; }, "seconds > 0", "SECONDS>0");
 }
 
+CLI::Validator positive_number() {
+  return finite_number([](double v) { return v > 0; }, "a positive number", "NUMBER>0");
+}
+
 CLI::Validator finite_metres() {
   return finite_number([](double) { return true; }, "a number of metres", "METRES");
 }

@@ -17,6 +17,8 @@ CLI::Validator positive_seconds();
 CLI::Validator finite_metres();
 /// A finite number >= 0.
 CLI::Validator nonnegative_number();
+/// A finite number > 0 (CLI::PositiveNumber lets "nan" and "inf" through).
+CLI::Validator positive_number();
 
 /// The flag of `command` that sets a run's option (OptionError::option()): "--" and the option
 /// with dashes for underscores ("plan_time" -> "--plan-time"), or the positional argument of

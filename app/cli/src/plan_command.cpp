@@ -249,7 +249,7 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
       ->check(CLI::Range(0.0, 1.0));
   plan->add_option("--time", options->time, "Planning time in seconds")
       ->required()
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   plan->add_option("--seed", options->seed, "Random seed (default 1)")->check(whole_number(0));
   plan->add_option("--iterations", options->iterations,
                    "Also stop after this many RRT* iterations (reproducible plans)");
@@ -271,7 +271,7 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
   plan->add_option("--rewire-factor", options->rewire_factor,
                    "Scale of RRT*'s k nearest neighbours, k = s * 2^(d+1) e (1 + 1/d) log n "
                    "(OMPL's; default 1.1)")
-      ->check(CLI::PositiveNumber);
+      ->check(positive_number());
   plan->add_option("--refine", options->refine,
                    "Refine the path with this many local moves after RRT* (0: off), same cost "
                    "and checks")

@@ -46,7 +46,7 @@ int run_replay(const ReplayOptions& options) {
   const ReplayResult r = options.video.empty()
                              ? replay_demonstration(scene, demo)
                              : replay_to_video(scene, demo, options.video, view, &frames);
-  const bool ok = r.first_divergence < 0 && r.features_match &&
+  const bool ok = r.first_divergence < 0 && r.features_match && r.problems.empty() &&
                   static_cast<std::size_t>(r.steps) == demo.steps.size();
   if (options.as_json) {
     std::cout << nlohmann::json({{"demo", demo.file},
@@ -54,6 +54,7 @@ int run_replay(const ReplayOptions& options) {
                                  {"first_divergence", r.first_divergence},
                                  {"features_match", r.features_match},
                                  {"identical", ok},
+                                 {"problems", r.problems},
                                  {"video", options.video.empty() ? nlohmann::json(nullptr)
                                                                  : nlohmann::json(options.video)},
                                  {"video_frames", frames},
@@ -66,15 +67,18 @@ int run_replay(const ReplayOptions& options) {
               << (ok ? "identical to the recording, bit for bit"
                   : r.first_divergence >= 0
                       ? "first diverges at step " + std::to_string(r.first_divergence)
-                      : std::string("poses match, final features differ"))
+                  : r.problems.empty() ? std::string("poses match, final features differ")
+                                       : "poses match; " + r.problems.front())
               << "\n";
     if (!options.video.empty())
       std::cout << "video " << options.video << ": " << frames << " frames\n";
   }
   if (options.check && !ok) {
-    std::cerr << "sensei: error: " << demo.file << ": replay diverges"
-              << (r.first_divergence >= 0 ? " at step " + std::to_string(r.first_divergence)
-                                          : " in its features")
+    std::cerr << "sensei: error: " << demo.file << ": "
+              << (r.first_divergence >= 0
+                      ? "replay diverges at step " + std::to_string(r.first_divergence)
+                  : r.problems.empty() ? std::string("replay diverges in its features")
+                                       : r.problems.front())
               << "\n";
     return kExitInvalidResult;
   }

@@ -33,6 +33,11 @@ std::string resolve_asset(const std::string& argument, const std::string& folder
                           const std::string& extension, const std::string& flag) {
   std::error_code ec;
   if (fs::is_regular_file(argument, ec)) return argument;
+  if (fs::is_directory(argument, ec))
+    throw engine::InputError(argument, flag, "expected a file, got a directory");
+  if (fs::exists(argument, ec))  // a FIFO would block, a device would never end
+    throw engine::InputError(argument, flag,
+                             "expected a regular file, got a FIFO, socket or device");
   const fs::path bundled = assets_dir() / folder / (argument + extension);
   if (argument.find('/') == std::string::npos && fs::is_regular_file(bundled, ec)) {
     return bundled.string();

@@ -3,25 +3,18 @@
 #include <plplot/plstream.h>
 
 #include <stdexcept>
-#include <system_error>
 #include <utility>
 #include <vector>
 
+#include "sensei/engine/path.hpp"
+
 namespace sensei::app {
-namespace {
-
-// A temporary name next to `file` for PLplot to write into (PLplot reads '%' in file names).
-std::string temporary_for(const std::filesystem::path& file) {
-  return (file.parent_path() / ("." + file.filename().string() + ".tmp")).string();
-}
-
-}  // namespace
-
 void write_plot(const std::filesystem::path& dir, const Plot& plot) {
   for (const auto& [device, extension] :
        std::vector<std::pair<std::string, std::string>>{{"pngcairo", ".png"}, {"svg", ".svg"}}) {
     const std::filesystem::path file = dir / (plot.name + extension);
-    const std::string tmp = temporary_for(file);
+    // PLplot writes by name (and reads '%' in names): into a private folder, then into place.
+    const std::string tmp = engine::private_folder_beside(file.string()) + "/plot" + extension;
     {
       plstream pls;
       pls.sdev(device.c_str());
@@ -32,12 +25,7 @@ void write_plot(const std::filesystem::path& dir, const Plot& plot) {
       pls.init();
       plot.draw(pls);
     }  // the stream's destructor closes the file
-    std::error_code error;
-    std::filesystem::rename(tmp, file, error);
-    if (error) {
-      std::filesystem::remove(tmp, error);
-      throw std::runtime_error(file.string() + ": cannot write the plot");
-    }
+    engine::move_into_place(tmp, file.string());
   }
 }
 

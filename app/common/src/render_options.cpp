@@ -11,10 +11,17 @@
 namespace sensei::app {
 
 cv::Size parse_frame_size(const std::string& text, const std::string& flag) {
-  int w = 0, h = 0;
-  char tail = 0;
-  if (std::sscanf(text.c_str(), "%dx%d%c", &w, &h, &tail) != 2 || w < 16 || h < 16 || w > 4096 ||
-      h > 4096) {
+  // Digits only (no sign, no overflow: sscanf's %d would wrap 4294967312 to 16).
+  auto side = [](const std::string& digits) {
+    if (digits.empty() || digits.size() > 5 ||
+        digits.find_first_not_of("0123456789") != std::string::npos)
+      return -1;
+    return std::stoi(digits);
+  };
+  const std::size_t x = text.find('x');
+  const int w = x == std::string::npos ? -1 : side(text.substr(0, x));
+  const int h = x == std::string::npos ? -1 : side(text.substr(x + 1));
+  if (w < 16 || h < 16 || w > 4096 || h > 4096) {
     throw engine::InputError(flag, "",
                              "expected WxH with 16..4096 pixels per side, got \"" + text + "\"");
   }

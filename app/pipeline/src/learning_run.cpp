@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -363,6 +364,13 @@ json learn_sensitivities(const LearnOptions& options) {
     threads.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
   }
 
+  for (const auto& demo : options.demos) {
+    std::error_code error;
+    if (std::filesystem::equivalent(demo, options.out, error)) {
+      throw OptionError("learn", "out",
+                        "\"" + options.out + "\" is also an input demonstration; not replaced");
+    }
+  }
   const std::vector<Demonstration> recordings = read_recordings(options.demos);
   const std::string scene_file = as_option("learn", "scene", [&] {
     return resolve_asset(options.scene.empty() ? recordings.front().scene_name : options.scene,

@@ -8,6 +8,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include "sensei/engine/path.hpp"
+
 namespace sensei::app::pipeline {
 namespace {
 
@@ -25,17 +27,14 @@ struct GraphDeleter {
 
 // Renders the laid-out `graph` as `format` into `file` via `file`.tmp and a rename.
 void render_to(GVC_t* context, Agraph_t* graph, const char* format, const std::string& file) {
-  const std::string tmp = file + ".tmp";
+  const std::string folder = engine::private_folder_beside(file);
+  const std::string tmp = folder + "/picture." + format;
   if (gvRenderFilename(context, graph, format, tmp.c_str()) != 0 || !fs::exists(tmp)) {
-    std::remove(tmp.c_str());
+    std::error_code ignored;
+    fs::remove_all(folder, ignored);
     throw std::runtime_error(file + ": Graphviz could not write the " + format + " picture");
   }
-  std::error_code error;
-  fs::rename(tmp, file, error);
-  if (error) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error(file + ": cannot move the picture into place: " + error.message());
-  }
+  engine::move_into_place(tmp, file);
 }
 
 }  // namespace

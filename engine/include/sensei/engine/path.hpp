@@ -33,8 +33,30 @@ void check_path_fits_scene(const ProbePath& path, const std::string& file, const
 std::string format_path(const ProbePath& path);
 
 /// Writes `content` to `file` through a temporary file and a rename, so that `file` is either
-/// the old or the complete new content, never half-written. Throws std::runtime_error on I/O
-/// failure.
+/// the old or the complete new content, never half-written: the temporary (`file`.tmp) is created
+/// afresh (O_EXCL, O_NOFOLLOW: a symbolic link planted there is removed, never followed), every
+/// write is checked, the file and then its folder are fsync'ed. Refuses (check_output_path) to
+/// replace a symbolic link or anything but a regular file. Throws std::runtime_error naming the
+/// file and the reason (e.g. "No space left on device"); nothing is left behind on failure.
 void write_file_atomically(const std::string& file, const std::string& content);
+
+/// Throws std::runtime_error when `file` exists and is a symbolic link or not a regular file
+/// (a folder, FIFO or device): outputs replace regular files only.
+void check_output_path(const std::string& file);
+
+/// A fresh folder (mode 0700, `.sensei-XXXXXX`) beside `file`, for a library that writes files
+/// by name (PLplot, Graphviz, OpenCV's video writer): nobody else can plant a link in it. Throws
+/// std::runtime_error when it cannot be made.
+std::string private_folder_beside(const std::string& file);
+
+/// Moves `written` (a file a library wrote into private_folder_beside(`file`)) into place: it
+/// must be a non-empty regular file; it is fsync'ed, renamed over `file` (check_output_path
+/// first) and the folder synced; the private folder is removed, also on failure. Throws
+/// std::runtime_error naming `file` and the reason.
+void move_into_place(const std::string& written, const std::string& file);
+
+/// fsync()s the folder holding `file`, so that a rename into it survives a crash. Throws
+/// std::runtime_error naming the folder on failure.
+void sync_folder_of(const std::string& file);
 
 }  // namespace sensei::engine

@@ -70,7 +70,8 @@ const char* codec_name(VideoCodec codec);
 
 class VideoRecorder {
  public:
-  /// Opens `file` (written as `file`.partial.mp4 and renamed by finish()) with the `preferred`
+  /// Opens `file` (written into a private folder beside it and moved into place by finish(), never
+  /// through a symbolic link: check_output_path) with the `preferred`
   /// codec, or with MPEG-4 Part 2 when OpenCV's FFmpeg has no H.264 encoder (then note() says so).
   /// H.264 frames need even sizes: an odd width or height is written one pixel smaller.
   /// Throws std::runtime_error when no codec can write the file.
@@ -79,7 +80,9 @@ class VideoRecorder {
   ~VideoRecorder();
   /// Appends a BGR frame of the size given to the constructor.
   void write(const cv::Mat& frame);
-  /// Closes the video and moves it into place; returns the number of frames written.
+  /// Closes the video, checks that it decodes to every frame written (OpenCV reports no write
+  /// errors, so a full disk shows only there) and moves it into place; returns the number of
+  /// frames written. Throws std::runtime_error, leaving nothing behind, when it does not.
   int finish();
   /// The codec the file is being written with.
   VideoCodec codec() const { return codec_; }

@@ -17,6 +17,11 @@
 
 namespace sensei::app::capture {
 
+/// Physical bounds on a device command, checked when recording (the device's command is refused
+/// with an InputError naming the device and step) and when reading a recording.
+inline constexpr double kMaxProbeSpeed = 10.0;         ///< m/s
+inline constexpr double kMaxProbeAngularSpeed = 50.0;  ///< rad/s
+
 /// \brief One recorded simulation step: the raw device command and the probe pose after it.
 struct RecordedStep {
   InputCommand command;
@@ -41,6 +46,7 @@ struct Demonstration {
   bool complete = false;  ///< has its end record
   std::string status;     ///< "finished", "discarded" or "interrupted" (repaired) when complete
   bool reached = false;   ///< the end record says the tip reached the target
+  int end_steps = -1;     ///< the step count the end record gives (-1 without one)
   std::map<std::string, double> sim_features, voxel_features;  ///< object -> value, when complete
 };
 
@@ -86,6 +92,11 @@ struct ReplayResult {
   int steps = 0;
   int first_divergence = -1;  ///< first step whose pose differs bit for bit, -1 when none
   bool features_match = true;
+  bool reached = false;  ///< the replayed tip ends at the task's target
+  /// What the file claims and the replay does not bear out, one sentence each: no end record,
+  /// the end record's step count, `reached` or features, a header `time_step` other than the
+  /// scene's. Empty for a complete recording the replay reproduces. `replay --check` fails on any.
+  std::vector<std::string> problems;
   std::map<std::string, double> sim_features, voxel_features;
 };
 

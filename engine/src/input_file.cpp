@@ -1,0 +1,113 @@
+#include "sensei/engine/input_file.hpp"
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <system_error>
+
+#include "sensei/engine/error.hpp"
+
+namespace sensei::engine {
+namespace {
+
+std::string megabytes(std::uintmax_t bytes) {
+  return std::to_string(bytes >> 20) + " MiB";
+}
+
+// "line L column C" of byte `offset` of `text` (1-based), after `where` when given.
+std::string position(const std::string& text, std::size_t offset, const std::string& where) {
+  std::size_t line = 1, column = 1;
+  for (std::size_t i = 0; i < offset && i < text.size(); ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  const std::string at = "line " + std::to_string(line) + " column " + std::to_string(column);
+  return where.empty() ? at : where + " " + at;
+}
+
+// The offset of the first bracket that opens a value nested deeper than kMaxJsonDepth, or npos.
+std::size_t too_deep(const std::string& text) {
+  int depth = 0;
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '[' || c == '{') {
+      if (++depth > kMaxJsonDepth) return i;
+    } else if (c == ']' || c == '}') {
+      --depth;
+    }
+  }
+  return std::string::npos;
+}
+
+}  // namespace
+
+void check_input_file(const std::string& file, std::uintmax_t max_bytes) {
+  std::error_code error;
+  const auto status = std::filesystem::status(file, error);
+  if (error || !std::filesystem::exists(status))
+    throw InputError(file, "", "cannot open file for reading (no such file)");
+  if (!std::filesystem::is_regular_file(status)) {
+    throw InputError(file, "",
+                     std::filesystem::is_directory(status)
+                         ? "expected a file, got a directory"
+                         : "expected a regular file, got a FIFO, socket or device");
+  }
+  const std::uintmax_t size = std::filesystem::file_size(file, error);
+  if (error) throw InputError(file, "", "cannot read the file's size: " + error.message());
+  if (size > max_bytes) {
+    throw InputError(file, "",
+                     "file of " + std::to_string(size) + " bytes is larger than the limit of " +
+                         megabytes(max_bytes));
+  }
+}
+
+std::string read_input_file(const std::string& file, std::uintmax_t max_bytes) {
+  check_input_file(file, max_bytes);
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw InputError(file, "", "cannot open file for reading");
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (in.bad()) throw InputError(file, "", "read error");
+  if (text.size() > max_bytes) {  // grew while being read
+    throw InputError(file, "", "file is larger than the limit of " + megabytes(max_bytes));
+  }
+  return text;
+}
+
+nlohmann::json parse_json_text(const std::string& text, const std::string& file,
+                               const std::string& where) {
+  if (const std::size_t at = too_deep(text); at != std::string::npos) {
+    throw InputError(file, position(text, at, where),
+                     "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
+  }
+  try {
+    return nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error& e) {
+    const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
+    throw InputError(file, position(text, end, where),
+                     "invalid JSON (expected a complete JSON document)");
+  } catch (const nlohmann::json::exception& e) {
+    // Found by tests/fuzz: a number too large for a double (out_of_range.406) is no parse_error.
+    std::string what = e.what();
+    if (what.size() > 200) what = what.substr(0, 197) + "...";
+    throw InputError(file, where, "invalid JSON: " + what);
+  }
+}
+
+}  // namespace sensei::engine

@@ -1,0 +1,184 @@
+// Hostile and clumsy inputs and outputs, as a user's shell produces them: a disk that fills
+// (RLIMIT_FSIZE, set by `ulimit -f` with SIGXFSZ ignored, so writes fail with EFBIG as on a full
+// disk), symbolic links at outputs, JSON nested 100,000 deep, FIFOs and devices as inputs.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+#include "run_sensei.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using sensei::testing::RunResult;
+using sensei::testing::scratch;
+using sensei::testing::slurp;
+
+RunResult run(const std::string& args, const std::string& env = "") {
+  return sensei::testing::run_sensei(args, SENSEI_BINARY, ".", env);
+}
+
+// A shell prefix limiting the files the command writes to `kilobytes`.
+std::string disk_of(int kilobytes) {
+  return "trap '' XFSZ; ulimit -f " + std::to_string(2 * kilobytes) + ";";
+}
+
+// Every entry of `dir` (names), to see that nothing was left behind.
+std::string listing(const std::string& dir) {
+  std::string out;
+  for (const auto& e : fs::directory_iterator(dir)) out += e.path().filename().string() + " ";
+  return out;
+}
+
+TEST(FullDisk, ARecordingKeepsItsCompleteRecordsAndSaysWhereItStopped) {
+  const std::string dir = scratch() + "/full-record";
+  fs::create_directories(dir);
+  const std::string out = dir + "/x.demo";
+  const RunResult r =
+      run("record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 --out " + out, disk_of(16));
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.err.find("write failed"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("complete records"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("finished"), std::string::npos) << r.out;
+  ASSERT_TRUE(fs::exists(out));
+  // Every line is a whole record: the file is an exact prefix, which repair ends.
+  std::istringstream lines(slurp(out));
+  std::string line;
+  int records = 0;
+  while (std::getline(lines, line)) {
+    EXPECT_NO_THROW(nlohmann::json::parse(line)) << "line " << records + 1;
+    ++records;
+  }
+  EXPECT_GT(records, 10);
+  EXPECT_EQ(slurp(out).back(), '\n');
+  const RunResult repaired = run("demos repair " + out);
+  ASSERT_EQ(repaired.exit_code, 0) << repaired.err;
+  const RunResult check = run("replay --check " + out);
+  EXPECT_EQ(check.exit_code, 0) << check.err;
+}
+
+TEST(FullDisk, AtomicOutputsAndVideosFailWithoutLeavingAnythingBehind) {
+  const std::string dir = scratch() + "/full-out";
+  fs::create_directories(dir);
+  const RunResult png =
+      run("scene render cube6 --out " + dir + "/r.png --size 800x600", disk_of(8));
+  EXPECT_NE(png.exit_code, 0);
+  EXPECT_NE(png.err.find("r.png"), std::string::npos) << png.err;
+  const RunResult video =
+      run("simulate cube6 --path cube6-face-push --video " + dir + "/v.mp4 --size 320x240",
+          disk_of(16));
+  EXPECT_NE(video.exit_code, 0) << video.out;
+  EXPECT_NE(video.err.find("v.mp4"), std::string::npos) << video.err;
+  EXPECT_EQ(listing(dir), "");
+  // With room, both are written.
+  EXPECT_EQ(run("scene render cube6 --out " + dir + "/r.png --size 320x240").exit_code, 0);
+  EXPECT_TRUE(fs::exists(dir + "/r.png"));
+}
+
+TEST(Outputs, SymbolicLinksAtAnOutputOrItsTemporaryAreNeverFollowed) {
+  const std::string dir = scratch() + "/links";
+  fs::create_directories(dir);
+  const std::string precious = dir + "/precious.txt";
+  std::ofstream(precious) << "keep me\n";
+  fs::create_symlink(precious, dir + "/link.demo");
+  const RunResult forced =
+      run("record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 --force "
+          "--out " +
+          dir + "/link.demo");
+  EXPECT_NE(forced.exit_code, 0);
+  EXPECT_NE(forced.err.find("symbolic link"), std::string::npos) << forced.err;
+  fs::create_symlink(dir + "/nowhere.txt", dir + "/dangling.demo");
+  EXPECT_NE(run("record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 --out " + dir +
+                "/dangling.demo")
+                .exit_code,
+            0);
+  EXPECT_FALSE(fs::exists(dir + "/nowhere.txt"));
+  // A link planted at OUT.tmp is removed, not written through.
+  fs::create_symlink(precious, dir + "/r.png.tmp");
+  ASSERT_EQ(run("scene render cube6 --out " + dir + "/r.png --size 160x120").exit_code, 0);
+  EXPECT_EQ(slurp(precious), "keep me\n");
+  EXPECT_FALSE(fs::is_symlink(dir + "/r.png"));
+  // A link at OUT itself is not replaced.
+  const RunResult at_out = run("scene render cube6 --out " + dir + "/link.demo --size 160x120");
+  EXPECT_NE(at_out.exit_code, 0);
+  EXPECT_EQ(slurp(precious), "keep me\n");
+}
+
+TEST(Inputs, DeepJsonFifosAndDevicesGetOneLineErrors) {
+  const std::string dir = scratch() + "/inputs";
+  fs::create_directories(dir);
+  const std::string deep = dir + "/deep.json";
+  std::ofstream(deep) << std::string(100000, '[') << std::string(100000, ']');
+  const RunResult r = run("scene info " + deep);
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("nested deeper than 64 levels"), std::string::npos) << r.err;
+  EXPECT_LT(r.err.size(), 300u);
+  // A demonstration header nested too deep.
+  const std::string demo = dir + "/deep.demo";
+  std::ofstream(demo) << "{\"format\": \"sensei-demo\", \"task\": " << std::string(100000, '[')
+                      << std::string(100000, ']') << "}\n";
+  const RunResult d = run("replay --check " + demo);
+  EXPECT_EQ(d.exit_code, 3);
+  EXPECT_NE(d.err.find("nested deeper"), std::string::npos) << d.err;
+  // Devices and FIFOs are not read (they would never end, or block).
+  const RunResult zero = run("replay /dev/zero");
+  EXPECT_EQ(zero.exit_code, 3);
+  EXPECT_NE(zero.err.find("regular file"), std::string::npos) << zero.err;
+  const std::string fifo = dir + "/fifo.csv";
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const RunResult f = run("scene cost cube6 --path " + fifo, "timeout 20");
+  EXPECT_EQ(f.exit_code, 3);
+  EXPECT_NE(f.err.find("regular file"), std::string::npos) << f.err;
+}
+
+TEST(Inputs, HugeSpeedsAreRefusedAndLearnNeverReplacesItsInput) {
+  const std::string dir = scratch() + "/speeds";
+  fs::create_directories(dir);
+  const std::string good = dir + "/good.demo";
+  ASSERT_EQ(
+      run("record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 --out " + good).exit_code, 0);
+  const std::string header = slurp(good).substr(0, slurp(good).find('\n') + 1);
+  const std::string fast = dir + "/fast.demo";
+  std::ofstream(fast) << header << R"({"s":0,"c":[-1e6,-1e6,0,0,0,0],"e":0,"p":[0,0,0,1,0,0,0]})"
+                      << "\n";
+  const RunResult r = run("replay --check " + fast, "timeout 20");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("above the limit of 10"), std::string::npos) << r.err;
+  const std::string before = slurp(good);
+  const RunResult same = run("learn " + good + " --samples 5 --out " + good);
+  EXPECT_EQ(same.exit_code, 3);
+  EXPECT_NE(same.err.find("also an input"), std::string::npos) << same.err;
+  EXPECT_EQ(slurp(good), before);
+  // Flags: not-a-number and overflowing sizes are refused before any work.
+  const RunResult nan =
+      run("plan cube6 --task cube6-L1-M1 --sensitivities truth --time nan --out " + dir + "/p.csv");
+  EXPECT_EQ(nan.exit_code, 2);
+  EXPECT_NE(nan.err.find("--time"), std::string::npos) << nan.err;
+  const RunResult size =
+      run("simulate cube6 --path cube6-face-push --video " + dir + "/v.mp4 --size 4294967312x16");
+  EXPECT_NE(size.exit_code, 0);
+  EXPECT_NE(size.err.find("16..4096"), std::string::npos) << size.err;
+  // A header-only recording, and an end record that lies about the target, fail the check.
+  const std::string header_only = dir + "/header.demo";
+  std::ofstream(header_only) << header;
+  const RunResult h = run("replay --check " + header_only);
+  EXPECT_EQ(h.exit_code, 4);
+  EXPECT_NE(h.err.find("no end record"), std::string::npos) << h.err;
+  std::string lie = slurp(good);
+  const std::size_t at = lie.find("\"reached\":true");
+  if (at != std::string::npos) {
+    lie.replace(at, 15, "\"reached\":false");
+    const std::string lying = dir + "/lying.demo";
+    std::ofstream(lying) << lie;
+    const RunResult l = run("replay --check " + lying);
+    EXPECT_EQ(l.exit_code, 4);
+    EXPECT_NE(l.err.find("reached"), std::string::npos) << l.err;
+  }
+}
+
+}  // namespace
