@@ -25,6 +25,7 @@ std::string position(const std::string& text, std::size_t offset, const std::str
       ++column;
     }
   }
+  if (!where.empty() && line == 1) return where + " column " + std::to_string(column);
   const std::string at = "line " + std::to_string(line) + " column " + std::to_string(column);
   return where.empty() ? at : where + " " + at;
 }

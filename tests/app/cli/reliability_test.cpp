@@ -172,7 +172,7 @@ TEST(Inputs, HugeSpeedsAreRefusedAndLearnNeverReplacesItsInput) {
   std::string lie = slurp(good);
   const std::size_t at = lie.find("\"reached\":true");
   if (at != std::string::npos) {
-    lie.replace(at, 15, "\"reached\":false");
+    lie.replace(at, 14, "\"reached\":false");
     const std::string lying = dir + "/lying.demo";
     std::ofstream(lying) << lie;
     const RunResult l = run("replay --check " + lying);
