@@ -24,6 +24,12 @@ std::string join_path(const std::string& base, const std::string& key) {
   return base.empty() ? key : base + "." + key;
 }
 
+// A scalar as JSON text; bytes that are not UTF-8 (or a character cut by a preview) print as
+// U+FFFD instead of throwing.
+std::string dump(const nlohmann::json& v) {
+  return v.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
+}
+
 // Appends a compact JSON rendering of `v` to `out`, stopping once `out` holds more than `limit`
 // characters (so a huge or deep value costs no more than a short one).
 void preview(const nlohmann::json& v, std::string& out, std::size_t limit, int depth) {
@@ -48,14 +54,14 @@ void preview(const nlohmann::json& v, std::string& out, std::size_t limit, int d
     for (auto it = v.begin(); it != v.end() && out.size() <= limit; ++it) {
       if (!first) out += ',';
       first = false;
-      out += nlohmann::json(it.key().substr(0, limit)).dump() + ':';
+      out += dump(nlohmann::json(it.key().substr(0, limit))) + ':';
       preview(it.value(), out, limit, depth + 1);
     }
     out += '}';
   } else if (v.is_string()) {
-    out += nlohmann::json(v.get_ref<const std::string&>().substr(0, limit + 1)).dump();
+    out += dump(nlohmann::json(v.get_ref<const std::string&>().substr(0, limit + 1)));
   } else {
-    out += v.dump();
+    out += dump(v);
   }
 }
 

@@ -327,7 +327,7 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
             file, where,
             "truncated record (the recording was interrupted; run 'sensei demos repair')");
       }
-      throw InputError(file, e.field(), "invalid JSON record (" + e.problem() + ")");
+      throw InputError(file, where, "invalid JSON record (" + e.problem() + ")");
     }
     try {
       if (i == 0) {
