@@ -294,6 +294,39 @@ Demonstration record_demonstration(const engine::Scene& scene,
   return demo;
 }
 
+namespace {
+
+// A step record's command and pose (`where`: "line N"); throws InputError for a malformed one, a
+// command beyond the physical bounds or a pose that is not finite or far away, and
+// json::exception for a value of the wrong type.
+RecordedStep parse_step_record(const json& j, const std::string& file, const std::string& where) {
+  const auto& c = j.at("c");
+  const auto& p = j.at("p");
+  if (c.size() != 6 || p.size() != 7)
+    throw InputError(file, where, "expected 6 command and 7 pose numbers");
+  RecordedStep step;
+  step.command.velocity = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
+  step.command.angular = {c[3].get<double>(), c[4].get<double>(), c[5].get<double>()};
+  const int e = integer_field(j, "e", file, where);
+  step.command.finish = e & 1;
+  step.command.discard = e & 2;
+  step.command.pause = e & 4;
+  step.command.speed_up = e & 8;
+  step.command.speed_down = e & 16;
+  step.command.reset_view = e & 32;
+  step.pose.position = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
+  step.pose.rotation = Eigen::Quaterniond(p[3].get<double>(), p[4].get<double>(),
+                                          p[5].get<double>(), p[6].get<double>());
+  if (const std::string problem = command_problem(step.command); !problem.empty())
+    throw InputError(file, where + ": c", problem);
+  if (!step.pose.position.allFinite() || !step.pose.rotation.coeffs().allFinite() ||
+      step.pose.position.cwiseAbs().maxCoeff() > kMaxPoseCoordinate)
+    throw InputError(file, where + ": p", "expected a finite pose within 1 km of the origin");
+  return step;
+}
+
+}  // namespace
+
 Demonstration read_demonstration(const std::string& file, bool allow_truncated_tail) {
   engine::check_input_file(file, engine::kMaxRecordingFileBytes);
   std::ifstream in(file);
@@ -375,28 +408,7 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
       if (integer_field(j, "s", file, where) != static_cast<int>(demo.steps.size())) {
         throw InputError(file, where + ": s", "expected step " + std::to_string(demo.steps.size()));
       }
-      const auto& c = j.at("c");
-      const auto& p = j.at("p");
-      if (c.size() != 6 || p.size() != 7)
-        throw InputError(file, where, "expected 6 command and 7 pose numbers");
-      RecordedStep step;
-      step.command.velocity = {c[0].get<double>(), c[1].get<double>(), c[2].get<double>()};
-      step.command.angular = {c[3].get<double>(), c[4].get<double>(), c[5].get<double>()};
-      const int e = integer_field(j, "e", file, where);
-      step.command.finish = e & 1;
-      step.command.discard = e & 2;
-      step.command.pause = e & 4;
-      step.command.speed_up = e & 8;
-      step.command.speed_down = e & 16;
-      step.command.reset_view = e & 32;
-      step.pose.position = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
-      step.pose.rotation = Eigen::Quaterniond(p[3].get<double>(), p[4].get<double>(),
-                                              p[5].get<double>(), p[6].get<double>());
-      if (const std::string problem = command_problem(step.command); !problem.empty())
-        throw InputError(file, where + ": c", problem);
-      if (!step.pose.position.allFinite() || !step.pose.rotation.coeffs().allFinite() ||
-          step.pose.position.cwiseAbs().maxCoeff() > kMaxPoseCoordinate)
-        throw InputError(file, where + ": p", "expected a finite pose within 1 km of the origin");
+      const RecordedStep step = parse_step_record(j, file, where);
       demo.steps.push_back(step);
     } catch (const json::exception& ex) {
       throw InputError(file, where, std::string("malformed record: ") + ex.what());

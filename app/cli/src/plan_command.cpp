@@ -127,21 +127,25 @@ std::string format_plan(const planning::PlanResult& r, const engine::Scene& scen
   return csv;
 }
 
+// The values to plan with: the file's, or with --quantile those at that quantile of its bootstrap
+// draws (printed on stderr).
+std::vector<double> plan_sensitivities(const PlanOptions& options, const engine::Scene& scene) {
+  if (!options.quantile) return planning_sensitivities(options.sensitivities, scene);
+  const std::vector<double> s =
+      pipeline::quantile_planning_sensitivities(options.sensitivities, scene, *options.quantile);
+  std::fprintf(stderr, "plan: at quantile %g of the bootstrap draws:", *options.quantile);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    std::fprintf(stderr, " %s=%.4g", scene.objects[i].name.c_str(), s[i]);
+  std::fprintf(stderr, "\n");
+  return s;
+}
+
 int run_plan(const PlanOptions& options) {
   const std::string scene_file = resolve_asset(options.scene, "scenes", ".json", "SCENE");
   const std::string task_file = resolve_asset(options.task, "tasks", ".json", "--task");
   const engine::Scene scene = engine::load_scene(scene_file);
   const engine::DemonstrationTask task = engine::read_task(task_file, scene);
-  const std::vector<double> s = options.quantile
-                                    ? pipeline::quantile_planning_sensitivities(
-                                          options.sensitivities, scene, *options.quantile)
-                                    : planning_sensitivities(options.sensitivities, scene);
-  if (options.quantile) {
-    std::fprintf(stderr, "plan: at quantile %g of the bootstrap draws:", *options.quantile);
-    for (std::size_t i = 0; i < s.size(); ++i)
-      std::fprintf(stderr, " %s=%.4g", scene.objects[i].name.c_str(), s[i]);
-    std::fprintf(stderr, "\n");
-  }
+  const std::vector<double> s = plan_sensitivities(options, scene);
 
   const engine::VoxelModel model(scene);
   const engine::DeformationCost cost(model);

@@ -211,6 +211,19 @@ json task_entries(const std::vector<TaskRun>& runs, const engine::Scene& scene,
 }
 
 // report.md up to its table of seconds per stage.
+namespace {
+
+// The report's "How sure are the values" section, when learning drew bootstrap intervals.
+void report_uncertainty(std::ostringstream& r, const PipelineOutcome& c) {
+  if (c.values.uncertainty.is_null()) return;
+  json sensitivities = json::object();
+  for (std::size_t i = 0; i < c.names.size(); ++i)
+    if (c.values.learned[i]) sensitivities[c.names[i]] = *c.values.learned[i];
+  r << uncertainty_markdown(c.values.uncertainty, sensitivities, c.names, "active/intervals.png");
+}
+
+}  // namespace
+
 void report_results(std::ostringstream& r, const PipelineOutcome& c) {
   const PipelineOptions& o = c.o;
   const engine::Scene& scene = c.scene;
@@ -267,12 +280,7 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
   for (const auto& note : notes) r << "\n- " << note.get<std::string>();
   r << "\n\nThe preference graph (arrows from the less to the more sensitive object):\n\n"
     << "![preference graph](active/preference.png)\n\n";
-  if (!c.values.uncertainty.is_null()) {
-    json sensitivities = json::object();
-    for (std::size_t i = 0; i < names.size(); ++i)
-      if (learned[i]) sensitivities[names[i]] = *learned[i];
-    r << uncertainty_markdown(c.values.uncertainty, sensitivities, names, "active/intervals.png");
-  }
+  report_uncertainty(r, c);
   r << "## Demonstrations and plans\n\n"
     << "Costs are per class under the ground truth (S x m^3, the voxel deformation cost). "
     << "Same behaviour: the plan deforms the class the demonstration deforms or a cheaper one "
