@@ -354,6 +354,11 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
     } catch (const InputError& e) {  // bad JSON, a huge number, or nested too deep
       // A kill cuts the last record before its newline; a bad line that ends in one is corrupt.
       const bool cut = i + 1 == lines.size() && !ends_with_newline;
+      if (cut && demo.complete) {  // after the end record: no recording's tail, repair or not
+        throw InputError(file, where,
+                         "data after the end record (remove it; the recording "
+                         "itself is complete)");
+      }
       if (cut && allow_truncated_tail) break;
       if (cut) {
         throw InputError(
@@ -500,8 +505,14 @@ RepairResult repair_demonstration(const engine::Scene& scene, const std::string&
   std::ifstream in(file, std::ios::binary);
   const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
   std::size_t keep = 0;
+  std::string newline;  // a last record cut exactly before its newline is whole: it gets one
   for (std::size_t line = 0; line < demo.steps.size() + 1; ++line) {
     keep = bytes.find('\n', keep);
+    if (keep == std::string::npos && line == demo.steps.size()) {
+      keep = bytes.size();
+      newline = "\n";
+      break;
+    }
     if (keep == std::string::npos) {
       throw InputError(file, "line " + std::to_string(line + 1), "record without its newline");
     }
@@ -523,7 +534,7 @@ RepairResult repair_demonstration(const engine::Scene& scene, const std::string&
                       {"reached", demo.reached},
                       {"sim_features", demo.sim_features},
                       {"voxel_features", demo.voxel_features}}}};
-  engine::write_file_atomically(out, bytes.substr(0, keep) + end.dump() + "\n");
+  engine::write_file_atomically(out, bytes.substr(0, keep) + newline + end.dump() + "\n");
   return result;
 }
 

@@ -29,12 +29,20 @@ using nlohmann::json;
 
 // What `demos list` and `demos show` print of one demonstration.
 json describe(const Demonstration& demo) {
+  // The embedded task is checked only against its scene (on replay): here, what it says, shown
+  // only when it has the right types.
   const json task = json::parse(demo.task_json);
+  const json name = task.is_object() && task.contains("name") && task["name"].is_string()
+                        ? task["name"]
+                        : json("");
+  const json pair = task.is_object() && task.contains("pair") && task["pair"].is_array()
+                        ? task["pair"]
+                        : json::array();
   json j = {{"file", demo.file},
             {"scene", demo.scene_name},
             {"scene_hash", demo.scene_hash},
-            {"task", task.value("name", "")},
-            {"pair", task.value("pair", json::array())},
+            {"task", name},
+            {"pair", pair},
             {"device", demo.device},
             {"date", demo.date},
             {"software_version", demo.software_version},

@@ -181,4 +181,42 @@ TEST(Inputs, HugeSpeedsAreRefusedAndLearnNeverReplacesItsInput) {
   }
 }
 
+TEST(Recordings, ReplayAndRepairAgreeOnEveryTailAndListShowsOddHeaders) {
+  const std::string dir = scratch() + "/tails";
+  fs::create_directories(dir);
+  const std::string good = dir + "/good.demo";
+  ASSERT_EQ(
+      run("record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 --out " + good).exit_code, 0);
+  const std::string text = slurp(good);
+  // A kill right before a step record's newline: the record is whole, repair keeps it.
+  const std::size_t end = text.rfind("{\"end\"");
+  ASSERT_NE(end, std::string::npos);
+  const std::string cut = dir + "/cut.demo";
+  std::ofstream(cut) << text.substr(0, end - 1);  // without the last step's newline
+  const RunResult repaired = run("demos repair " + cut);
+  ASSERT_EQ(repaired.exit_code, 0) << repaired.err;
+  EXPECT_EQ(run("replay --check " + cut).exit_code, 0);
+  // Bytes after a complete recording's end record: both refuse, naming the line.
+  const std::string garbage = dir + "/garbage.demo";
+  std::ofstream(garbage) << text << "garbage";
+  const RunResult replay = run("replay " + garbage), repair = run("demos repair " + garbage);
+  EXPECT_EQ(replay.exit_code, 3);
+  EXPECT_EQ(repair.exit_code, 3);
+  EXPECT_NE(replay.err.find("after the end record"), std::string::npos) << replay.err;
+  EXPECT_NE(repair.err.find("after the end record"), std::string::npos) << repair.err;
+  // A header whose task name is a number: listed, and refused by replay naming the field.
+  nlohmann::json header = nlohmann::json::parse(text.substr(0, text.find('\n')));
+  header["task"]["name"] = 5;
+  const std::string odd = dir + "/odd.demo";
+  std::ofstream(odd) << header.dump() << text.substr(text.find('\n'));
+  fs::remove(cut);
+  fs::remove(garbage);
+  const RunResult list = run("demos list " + dir);
+  EXPECT_EQ(list.exit_code, 0) << list.err;
+  EXPECT_NE(list.out.find("odd.demo"), std::string::npos) << list.out;
+  const RunResult refused = run("replay " + odd);
+  EXPECT_EQ(refused.exit_code, 3);
+  EXPECT_NE(refused.err.find("task: name"), std::string::npos) << refused.err;
+}
+
 }  // namespace
