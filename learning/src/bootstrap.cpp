@@ -8,21 +8,15 @@
 #include <stdexcept>
 #include <string>
 
+#include "sensei/engine/seeding.hpp"
+
 namespace sensei::learning {
 namespace {
-
-// SplitMix64's finaliser: well-spread seeds for the draws' generators from (seed, draw).
-std::uint64_t mix(std::uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 // Uniform in [0, n) from 53 random bits (the same on every standard library, unlike
 // std::uniform_int_distribution).
 std::size_t pick(std::mt19937_64& rng, std::size_t n) {
-  const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  const double u = engine::uniform01(rng);
   return std::min(n - 1, static_cast<std::size_t>(u * static_cast<double>(n)));
 }
 
@@ -103,7 +97,8 @@ BootstrapResult bootstrap_recovery(const std::vector<FeatureSet>& sets, std::siz
   out.level = settings.level;
   out.values.assign(settings.draws, std::vector<std::optional<double>>(object_count));
   tbb::parallel_for(0, settings.draws, [&](int d) {
-    std::mt19937_64 rng(mix(settings.seed ^ mix(static_cast<std::uint64_t>(d) + 1)));
+    std::mt19937_64 rng(
+        engine::splitmix64(settings.seed ^ engine::splitmix64(static_cast<std::uint64_t>(d) + 1)));
     const std::vector<FeatureSet> draw = resample(sets, settings.resample_samples, rng);
     out.values[d] = recover(draw, object_count, recovery).sensitivities;
   });

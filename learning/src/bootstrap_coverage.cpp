@@ -5,15 +5,10 @@
 #include <random>
 #include <stdexcept>
 
+#include "sensei/engine/seeding.hpp"
+
 namespace sensei::learning {
-namespace {
-
-// Uniform in [0, 1) from 53 random bits (the same on every standard library).
-double uniform(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 SyntheticProblem synthetic_problem(const SyntheticSettings& s, std::uint64_t seed) {
   if (s.objects < 2 || s.demos < 1 || s.candidates < 2 || !(s.spread > 1.0) ||
@@ -30,7 +25,7 @@ SyntheticProblem synthetic_problem(const SyntheticSettings& s, std::uint64_t see
     throw std::invalid_argument("synthetic problem: expected one positive truth per object");
   }
   for (int i = 0; i < s.objects; ++i) {
-    const double random = std::exp(uniform(rng) * std::log(s.spread));
+    const double random = std::exp(engine::uniform01(rng) * std::log(s.spread));
     out.truth.push_back(s.truth.empty() ? random : s.truth[i]);
   }
   std::vector<std::vector<std::vector<double>>> candidates(s.demos);
@@ -39,7 +34,7 @@ SyntheticProblem synthetic_problem(const SyntheticSettings& s, std::uint64_t see
     for (int c = 0; c < s.candidates; ++c) {
       std::vector<double> v(s.objects, 0.0);
       for (int i = 0; i < s.objects; ++i) {
-        if (uniform(rng) < 0.5) v[i] = -std::log(1.0 - uniform(rng));
+        if (engine::uniform01(rng) < 0.5) v[i] = -std::log(1.0 - engine::uniform01(rng));
       }
       for (int i = 0; i < s.objects; ++i) total += out.truth[i] * v[i];
       demo.push_back(std::move(v));
@@ -57,7 +52,7 @@ SyntheticProblem synthetic_problem(const SyntheticSettings& s, std::uint64_t see
       lowest = std::min(lowest, cost);
     }
     for (double& w : weight) sum += (w = std::exp(lowest - w));
-    double u = uniform(rng) * sum;
+    double u = engine::uniform01(rng) * sum;
     std::size_t chosen = 0;
     while (chosen + 1 < weight.size() && u >= weight[chosen]) u -= weight[chosen++];
     FeatureSet set;

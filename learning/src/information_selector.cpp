@@ -6,6 +6,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "sensei/engine/seeding.hpp"
+
 namespace sensei::learning {
 namespace {
 
@@ -123,7 +125,7 @@ std::optional<InformativePair> most_informative_pair(const PreferenceGraph& grap
     if (!best.empty() && pair.information > best.front().information + 1e-12) best.clear();
     best.push_back(pair);
   }
-  const double u = static_cast<double>(rng() >> 11) * 0x1.0p-53;
+  const double u = engine::uniform01(rng);
   return best[std::min(best.size() - 1, static_cast<std::size_t>(u * best.size()))];
 }
 

@@ -5,6 +5,8 @@
 #include <random>
 #include <stdexcept>
 
+#include "sensei/engine/seeding.hpp"
+
 namespace sensei::learning {
 namespace {
 
@@ -12,9 +14,6 @@ namespace {
 // standard library).
 int uniform_int(std::mt19937_64& rng, int lo, int hi) {
   return lo + static_cast<int>(rng() % static_cast<std::uint64_t>(hi - lo + 1));
-}
-double uniform(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
 bool connected(int n, const std::vector<std::pair<int, int>>& pairs) {
@@ -42,12 +41,12 @@ std::vector<std::pair<int, int>> family_pairs(const std::string& family, std::mt
         if (a / 2 != b / 2) pairs.emplace_back(a, b);
   } else if (family == "random") {
     n = uniform_int(rng, 5, 10);
-    const double p = 0.3 + 0.4 * uniform(rng);
+    const double p = 0.3 + 0.4 * engine::uniform01(rng);
     do {
       pairs.clear();
       for (int a = 0; a < n; ++a)
         for (int b = a + 1; b < n; ++b)
-          if (uniform(rng) < p) pairs.emplace_back(a, b);
+          if (engine::uniform01(rng) < p) pairs.emplace_back(a, b);
     } while (!connected(n, pairs));
   } else if (family == "tree") {
     n = uniform_int(rng, 5, 12);

@@ -11,6 +11,7 @@
 #include "sensei/engine/collision_planes.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/seeding.hpp"
 #include "sensei/learning/smooth_noise.hpp"
 
 namespace sensei::learning {
@@ -26,10 +27,6 @@ constexpr double kPi = 3.14159265358979323846;
 
 std::string scene_file(const engine::Scene& scene) {
   return scene.source_file.empty() ? scene.name : scene.source_file;
-}
-
-double uniform01(std::mt19937_64& rng) {
-  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
 const engine::CylinderProbe& cylinder_of(const engine::Scene& scene) {
@@ -459,7 +456,7 @@ GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
     Eigen::Vector3d dir(standard_normal(rng), standard_normal(rng), standard_normal(rng));
     if (dir.norm() < 1e-9) continue;
     dir.normalize();
-    const double distance = s.range_min + uniform01(rng) * (s.range_max - s.range_min);
+    const double distance = s.range_min + engine::uniform01(rng) * (s.range_max - s.range_min);
     const Eigen::Vector3d target = edge + dir * distance;
     const Eigen::Vector3i cell = grid.cell_of(target);
     if (!grid.in_bounds(cell)) {

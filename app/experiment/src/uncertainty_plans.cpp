@@ -163,7 +163,13 @@ int run_plans_across_draws(const ExperimentOptions& o) {
   const std::size_t tasks = set.tasks.size(), per = variants.size();
   std::vector<int> rank(tasks * per, -1);
   std::vector<char> same(tasks * per, 0);
+  // Each demonstration once, not once per plan of its task.
+  std::vector<TruthEvaluation> demos(tasks);
   std::vector<int> demo_rank(tasks, 0);
+  tbb::parallel_for(std::size_t{0}, tasks, [&](std::size_t k) {
+    demos[k] = evaluate_under_truth(cost, set.poses[k], truth);
+    demo_rank[k] = deformed_class_rank(scene, truth, demos[k], min_volume);
+  });
   const unsigned iterations = o.iterations > 0 ? o.iterations : 600;
   tbb::parallel_for(std::size_t{0}, tasks * per, [&](std::size_t job) {
     const std::size_t k = job / per, v = job % per;
@@ -174,11 +180,9 @@ int run_plans_across_draws(const ExperimentOptions& o) {
     const planning::PlanResult plan =
         planning::plan(planning_model, set.tasks[k], variants[v].s, ps);
     if (plan.status != planning::PlanStatus::kSolved) return;
-    const TruthEvaluation demo = evaluate_under_truth(cost, set.poses[k], truth);
     const TruthEvaluation e = evaluate_under_truth(cost, plan.path.poses, truth);
     rank[job] = deformed_class_rank(scene, truth, e, min_volume);
-    same[job] = same_behaviour(scene, truth, demo, e, min_volume);
-    if (v == 0) demo_rank[k] = deformed_class_rank(scene, truth, demo, min_volume);
+    same[job] = same_behaviour(scene, truth, demos[k], e, min_volume);
   });
 
   const auto [changed_total, draw_plans] = write_plans_across_draws(

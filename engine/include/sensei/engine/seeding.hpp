@@ -6,6 +6,7 @@
 /// trial...) do not depend on thread count or on the order in which they are drawn.
 
 #include <cstdint>
+#include <random>
 
 namespace sensei::engine {
 
@@ -19,6 +20,12 @@ constexpr std::uint64_t splitmix64(std::uint64_t x) {
   x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ull;
   x = (x ^ (x >> 27)) * 0x94d049bb133111ebull;
   return x ^ (x >> 31);
+}
+
+/// A uniform draw in [0, 1) from the generator's top 53 bits: the same on every standard library
+/// (std::uniform_real_distribution's output is not specified).
+inline double uniform01(std::mt19937_64& rng) {
+  return static_cast<double>(rng() >> 11) * 0x1.0p-53;
 }
 
 }  // namespace sensei::engine
