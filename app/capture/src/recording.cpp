@@ -107,6 +107,34 @@ std::string command_problem(const InputCommand& c) {
 using engine::InputError;
 using nlohmann::json;
 
+// FNV-1a (64 bit) over bytes fed in pieces; hex() gives its 16 hex digits.
+class Fnv1a {
+ public:
+  void add(const std::string& bytes) {
+    for (unsigned char c : bytes) {
+      hash_ ^= c;
+      hash_ *= 1099511628211ull;
+    }
+  }
+  std::string hex() const {
+    char text[17];
+    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash_));
+    return text;
+  }
+
+ private:
+  std::uint64_t hash_ = 1469598103934665603ull;
+};
+
+// The end record with its checksum: FNV-1a over every byte before the end record, then over the
+// end record as written without the checksum. An edit anywhere in the file changes it.
+json end_record_with_checksum(Fnv1a preceding, const json& end) {
+  preceding.add(json{{"end", end}}.dump());
+  json with = end;
+  with["checksum"] = preceding.hex();
+  return {{"end", with}};
+}
+
 int flags_of(const InputCommand& c) {
   return (c.finish ? 1 : 0) | (c.discard ? 2 : 0) | (c.pause ? 4 : 0) | (c.speed_up ? 8 : 0) |
          (c.speed_down ? 16 : 0) | (c.reset_view ? 32 : 0);
@@ -194,15 +222,9 @@ bool same_pose_bits(const engine::Pose& a, const engine::Pose& b) {
 
 std::string scene_hash(const engine::Scene& scene) {
   std::ifstream in(scene.source_file, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::uint64_t h = 1469598103934665603ull;
-  for (unsigned char c : bytes) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(h));
-  return text;
+  Fnv1a hash;
+  hash.add(std::string((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>()));
+  return hash.hex();
 }
 
 Demonstration record_demonstration(const engine::Scene& scene,
@@ -231,7 +253,11 @@ Demonstration record_demonstration(const engine::Scene& scene,
   demo.date = date;
 
   RecordFile file(out, force);
-  auto write_line = [&](const json& j) { file.add(j.dump() + "\n"); };
+  Fnv1a written;  // every byte before the end record, for its checksum
+  auto write_line = [&](const json& j) {
+    file.add(j.dump() + "\n");
+    written.add(j.dump() + "\n");
+  };
   write_line({{"format", "sensei-demo"},
               {"version", Demonstration::kFormatVersion},
               {"scene", demo.scene_name},
@@ -240,6 +266,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
               {"device", demo.device},
               {"seed", 0},
               {"time_step", demo.time_step},
+              {"max_seconds", max_seconds},
               {"simulation", scene.simulation.to_json()},
               {"simulator_version", demo.simulator_version},
               {"software_version", demo.software_version},
@@ -281,16 +308,17 @@ Demonstration record_demonstration(const engine::Scene& scene,
   file.flush();
   demo.sim_features = by_name(scene, tracker.features());
   demo.voxel_features = by_name(scene, voxel_features(scene, demo.steps, task.start));
-  write_line({{"end",
-               {{"status", demo.status},
-                {"steps", demo.steps.size()},
-                {"reached", !demo.steps.empty() &&
-                                engine::target_reached(scene, task, demo.steps.back().pose)},
-                {"sim_features", demo.sim_features},
-                {"voxel_features", demo.voxel_features}}}});
+  demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
+  file.add(end_record_with_checksum(written, {{"status", demo.status},
+                                              {"steps", demo.steps.size()},
+                                              {"reached", demo.reached},
+                                              {"sim_features", demo.sim_features},
+                                              {"voxel_features", demo.voxel_features}})
+               .dump() +
+           "\n");
   file.finish();
   demo.complete = true;
-  demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
+  demo.max_seconds = max_seconds;
   return demo;
 }
 
@@ -325,6 +353,25 @@ RecordedStep parse_step_record(const json& j, const std::string& file, const std
   return step;
 }
 
+// What contradicts the end record's status: a take ends "finished" at a finish command, at the
+// target or at the time limit, and "discarded" only before all of them (a recording stops at
+// each). Empty when the status is consistent, or when the file does not say its time limit.
+std::string status_problem(const Demonstration& demo, bool reached, double time_step) {
+  const bool finish_command = !demo.steps.empty() && demo.steps.back().command.finish;
+  const bool time_limit = demo.max_seconds > 0.0 &&
+                          static_cast<double>(demo.steps.size()) * time_step >= demo.max_seconds;
+  const bool stopped = finish_command || reached || time_limit;
+  if (demo.status == "finished" && !stopped && demo.max_seconds > 0.0) {
+    return "the end record says \"finished\", but the take stops short of the target, without "
+           "a finish command, before its time limit: it was discarded";
+  }
+  if (demo.status == "discarded" && stopped) {
+    return "the end record says \"discarded\", but the take stopped by itself (finish "
+           "command, target or time limit)";
+  }
+  return "";
+}
+
 }  // namespace
 
 Demonstration read_demonstration(const std::string& file, bool allow_truncated_tail) {
@@ -337,6 +384,7 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
   int line_no = 0;
   std::vector<std::string> lines;
   while (std::getline(in, line)) lines.push_back(line);
+  Fnv1a preceding;  // the bytes before the end record, for its checksum
   const bool ends_with_newline = [&] {
     std::ifstream raw(file, std::ios::binary | std::ios::ate);
     if (raw.tellg() <= 0) return true;
@@ -390,11 +438,26 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
           }
         }
         demo.date = j.at("date").get<std::string>();
+        if (j.contains("max_seconds")) {
+          demo.max_seconds = j["max_seconds"].get<double>();
+          if (!(demo.max_seconds > 0.0 && demo.max_seconds <= 1e7)) {
+            throw InputError(file, where + ": max_seconds",
+                             "expected a time limit in (0, 1e7] s, got " + j["max_seconds"].dump());
+          }
+        }
+        preceding.add(lines[i] + "\n");
         continue;
       }
       if (j.contains("end")) {
         const json& e = j["end"];
         demo.complete = true;
+        if (e.contains("checksum")) {
+          json unsigned_end = e;
+          unsigned_end.erase("checksum");
+          demo.has_checksum = true;
+          demo.checksum_matches =
+              e["checksum"] == end_record_with_checksum(preceding, unsigned_end)["end"]["checksum"];
+        }
         demo.status = e.at("status").get<std::string>();
         if (demo.status != "finished" && demo.status != "discarded" &&
             demo.status != "interrupted") {
@@ -415,6 +478,7 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
       }
       const RecordedStep step = parse_step_record(j, file, where);
       demo.steps.push_back(step);
+      preceding.add(lines[i] + "\n");
     } catch (const json::exception& ex) {
       throw InputError(file, where, std::string("malformed record: ") + ex.what());
     }
@@ -476,6 +540,14 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
                          (result.reached ? "" : " not"));
     }
     if (!result.features_match) problems.push_back("the end record's features differ");
+    if (demo.has_checksum && !demo.checksum_matches) {
+      problems.push_back(
+          "the end record's checksum does not match the file: it was edited "
+          "after it was recorded");
+    }
+    if (const std::string p = status_problem(demo, result.reached, scene.simulation.time_step);
+        !p.empty())
+      problems.push_back(p);
   }
   if (demo.time_step != scene.simulation.time_step) {
     problems.push_back("the header's time_step " + std::to_string(demo.time_step) +
@@ -528,12 +600,14 @@ RepairResult repair_demonstration(const engine::Scene& scene, const std::string&
   demo.sim_features = replay.sim_features;
   demo.voxel_features = replay.voxel_features;
   demo.file = out;
-  const json end = {{"end",
-                     {{"status", demo.status},
-                      {"steps", demo.steps.size()},
-                      {"reached", demo.reached},
-                      {"sim_features", demo.sim_features},
-                      {"voxel_features", demo.voxel_features}}}};
+  Fnv1a kept;
+  kept.add(bytes.substr(0, keep) + newline);
+  const json end = end_record_with_checksum(kept, {{"status", demo.status},
+                                                   {"steps", demo.steps.size()},
+                                                   {"reached", demo.reached},
+                                                   {"sim_features", demo.sim_features},
+                                                   {"voxel_features", demo.voxel_features}});
+  demo.has_checksum = true;
   engine::write_file_atomically(out, bytes.substr(0, keep) + newline + end.dump() + "\n");
   return result;
 }

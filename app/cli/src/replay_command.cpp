@@ -3,6 +3,8 @@
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "cli.hpp"
 #include "sensei/app/assets.hpp"
@@ -21,6 +23,13 @@ using live::ReplayViewOptions;
 using live::view_replay;
 
 namespace {
+
+// Every problem the replay found, in one line.
+std::string joined(const std::vector<std::string>& problems) {
+  std::string out;
+  for (const auto& p : problems) out += (out.empty() ? "" : "; ") + p;
+  return out;
+}
 
 struct ReplayOptions {
   std::string demo, scene;
@@ -68,7 +77,7 @@ int run_replay(const ReplayOptions& options) {
                   : r.first_divergence >= 0
                       ? "first diverges at step " + std::to_string(r.first_divergence)
                   : r.problems.empty() ? std::string("poses match, final features differ")
-                                       : "poses match; " + r.problems.front())
+                                       : "poses match; " + joined(r.problems))
               << "\n";
     if (!options.video.empty())
       std::cout << "video " << options.video << ": " << frames << " frames\n";
@@ -78,7 +87,7 @@ int run_replay(const ReplayOptions& options) {
               << (r.first_divergence >= 0
                       ? "replay diverges at step " + std::to_string(r.first_divergence)
                   : r.problems.empty() ? std::string("replay diverges in its features")
-                                       : r.problems.front())
+                                       : joined(r.problems))
               << "\n";
     return kExitInvalidResult;
   }

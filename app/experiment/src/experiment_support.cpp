@@ -194,6 +194,10 @@ DemonstrationSet active_demonstrations(const fs::path& active_dir, const json& d
               (demo.complete ? "status " + demo.status : std::string("no end record")) +
               "): the active run did not finish it");
     }
+    if (!demo.checksum_matches) {
+      throw InputError(demo_file.string(), "end.checksum",
+                       "does not match the file: it was edited after it was recorded");
+    }
     if (demo.scene_hash != scene_hash(scene)) {
       throw InputError(demo_file.string(), "scene_hash",
                        "recorded in another scene than the bundled " + scene.name);

@@ -74,7 +74,9 @@ bool reusable(const std::string& file, const engine::Scene& scene,
   if (!fs::exists(file)) return false;
   try {
     Demonstration d = read_demonstration(file);
-    if (!d.complete || d.status != "finished" || d.scene_hash != scene_hash(scene)) return false;
+    if (!d.complete || d.status != "finished" || !d.checksum_matches ||
+        d.scene_hash != scene_hash(scene))
+      return false;
     if (json::parse(d.task_json) != json::parse(engine::format_task(task, scene))) return false;
     *demo = std::move(d);
     return true;

@@ -198,6 +198,11 @@ std::vector<Demonstration> read_recordings(const std::vector<std::string>& files
     if (d.status != "finished") {
       throw InputError(file, "end.status", "expected \"finished\", got \"" + d.status + "\"");
     }
+    if (!d.checksum_matches) {
+      throw InputError(file, "end.checksum",
+                       "does not match the file: it was edited after it was recorded (`sensei "
+                       "replay --check` says what no longer holds)");
+    }
     if (!recordings.empty() && d.scene_name != recordings.front().scene_name) {
       throw InputError(file, "scene",
                        "expected \"" + recordings.front().scene_name + "\" like " +

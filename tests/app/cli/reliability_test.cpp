@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <cstdint>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -217,6 +219,78 @@ TEST(Recordings, ReplayAndRepairAgreeOnEveryTailAndListShowsOddHeaders) {
   const RunResult refused = run("replay " + odd);
   EXPECT_EQ(refused.exit_code, 3);
   EXPECT_NE(refused.err.find("task: name"), std::string::npos) << refused.err;
+}
+
+// `text` (a recording) with its end record replaced by `end`, signed as the recorder signs it:
+// what a careful forger writes.
+std::string with_signed_end(const std::string& text, nlohmann::json end) {
+  const std::string before = text.substr(0, text.rfind("{\"end\""));
+  end.erase("checksum");
+  std::uint64_t hash = 1469598103934665603ull;
+  for (unsigned char c : before + nlohmann::json{{"end", end}}.dump()) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  char hex[17];
+  std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(hash));
+  end["checksum"] = hex;
+  return before + nlohmann::json{{"end", end}}.dump() + "\n";
+}
+
+TEST(Recordings, EditsAfterRecordingFailTheCheckAndLearnRefusesThem) {
+  const std::string dir = scratch() + "/edits";
+  fs::create_directories(dir);
+  const std::string good = dir + "/good.demo";
+  ASSERT_EQ(
+      run("record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 --out " + good).exit_code, 0);
+  ASSERT_EQ(run("replay --check " + good).exit_code, 0);
+  const std::string text = slurp(good);
+  const std::pair<std::string, std::string> edits[] = {
+      {"\"status\":\"finished\"", "\"status\":\"discarded\""},
+      {"\"reached\":true", "\"reached\":false"},
+      {"\"steps\":258", "\"steps\":257"},
+      {"\"pair\":[\"L1\",\"M1\"]", "\"pair\":[\"M1\",\"L1\"]"},
+      {"\"time_step\":0.016666666666666666", "\"time_step\":0.01666666666666667"}};
+  for (const auto& [from, to] : edits) {
+    std::string edited = text;
+    const std::size_t at = edited.find(from);
+    ASSERT_NE(at, std::string::npos) << from;
+    edited.replace(at, from.size(), to);
+    const std::string file = dir + "/edited.demo";
+    std::ofstream(file) << edited;
+    const RunResult check = run("replay --check " + file);
+    EXPECT_EQ(check.exit_code, 4) << to << "\n" << check.out << check.err;
+    EXPECT_NE(check.out.find("checksum does not match"), std::string::npos) << to << check.out;
+    if (to.find("finished") != std::string::npos || to.find("discarded") != std::string::npos)
+      continue;
+    const RunResult learn = run("learn " + file + " --out " + dir + "/s.json");
+    EXPECT_EQ(learn.exit_code, 3) << to << learn.err;
+    EXPECT_NE(learn.err.find("end.checksum"), std::string::npos) << learn.err;
+    EXPECT_FALSE(fs::exists(dir + "/s.json"));
+  }
+  // A discarded take relabelled "finished" and signed again: the take itself says otherwise.
+  const std::string script = dir + "/discard.json";
+  std::ofstream(script) << R"({"format": "sensei-input-script", "version": 1, "commands": [
+      {"duration": 1.0, "velocity": [-0.07, -0.07, 0.0]}, {"event": "discard"}]})";
+  const std::string discarded = dir + "/discarded.demo";
+  ASSERT_EQ(run("record cube6 --task cube6-L1-M1 --input script:" + script + " --out " + discarded)
+                .exit_code,
+            0);
+  const std::string taken = slurp(discarded);
+  nlohmann::json end = nlohmann::json::parse(taken.substr(taken.rfind("{\"end\"")))["end"];
+  ASSERT_EQ(end["status"], "discarded");
+  end["status"] = "finished";
+  const std::string relabelled = dir + "/relabelled.demo";
+  std::ofstream(relabelled) << with_signed_end(taken, end);
+  const RunResult check = run("replay --check " + relabelled);
+  EXPECT_EQ(check.exit_code, 4) << check.out << check.err;
+  EXPECT_EQ(check.out.find("checksum"), std::string::npos) << check.out;  // signed again
+  EXPECT_NE(check.out.find("it was discarded"), std::string::npos) << check.out;
+  // The same signing of the untouched end record is the recorder's own: the check passes.
+  const std::string resigned = dir + "/resigned.demo";
+  std::ofstream(resigned) << with_signed_end(
+      text, nlohmann::json::parse(text.substr(text.rfind("{\"end\"")))["end"]);
+  EXPECT_EQ(slurp(resigned), text);
 }
 
 }  // namespace

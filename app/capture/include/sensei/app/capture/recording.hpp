@@ -47,6 +47,13 @@ struct Demonstration {
   std::string status;     ///< "finished", "discarded" or "interrupted" (repaired) when complete
   bool reached = false;   ///< the end record says the tip reached the target
   int end_steps = -1;     ///< the step count the end record gives (-1 without one)
+  /// The recording's time limit in simulated seconds (header `max_seconds`); 0 for files
+  /// written before the field existed.
+  double max_seconds = 0.0;
+  /// The end record carries a checksum (FNV-1a over the file's bytes; files written before it
+  /// existed have none), and whether it matches: false means the file was edited after recording.
+  bool has_checksum = false;
+  bool checksum_matches = true;
   std::map<std::string, double> sim_features, voxel_features;  ///< object -> value, when complete
 };
 
@@ -94,8 +101,9 @@ struct ReplayResult {
   bool features_match = true;
   bool reached = false;  ///< the replayed tip ends at the task's target
   /// What the file claims and the replay does not bear out, one sentence each: no end record,
-  /// the end record's step count, `reached` or features, a header `time_step` other than the
-  /// scene's. Empty for a complete recording the replay reproduces. `replay --check` fails on any.
+  /// the end record's step count, `reached`, features or checksum, a status the take contradicts
+  /// (a "finished" take that stops short of every stopping reason), a header `time_step` other
+  /// than the scene's. Empty for a complete recording the replay reproduces. `replay --check` fails on any.
   std::vector<std::string> problems;
   std::map<std::string, double> sim_features, voxel_features;
 };
