@@ -22,7 +22,15 @@ bool valid_name(const std::string& name) {
   });
 }
 
+// Every voxel inside a polygon's bounds tests every edge, so a polygon's vertex count multiplies
+// the voxelization's time: a CAD outline needs hundreds, not hundreds of thousands.
+constexpr std::size_t kMaxPolygonVertices = 10000;
+
 std::vector<Eigen::Vector2d> read_polygon(const JsonReader& r) {
+  if (r.json().is_array() && r.json().size() > kMaxPolygonVertices) {
+    r.fail("expected at most " + std::to_string(kMaxPolygonVertices) + " vertices, got " +
+           std::to_string(r.json().size()));
+  }
   std::vector<Eigen::Vector2d> vertices;
   for (const auto& v : r.array(3)) vertices.push_back(v.vector2());
   if (std::abs(polygon_area(vertices)) <= 1e-12) r.fail("expected a polygon with non-zero area");

@@ -1,5 +1,7 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include <string>
 #include <vector>
 
@@ -155,6 +157,16 @@ INSTANTIATE_TEST_SUITE_P(
                                               {"vertices", {{0, 0}, {2, 0}, {0, 1}, {1, 3}}}};
                 },
                 "objects[0].shape.vertices", "edges cross"},
+        BadCase{"polygon_vertices",
+                [](auto& j) {
+                  nlohmann::json vertices = nlohmann::json::array();
+                  for (int k = 0; k < 10001; ++k)
+                    vertices.push_back(
+                        {std::cos(k * 2 * M_PI / 10001), std::sin(k * 2 * M_PI / 10001)});
+                  j["objects"][0]["shape"] = {
+                      {"type", "extruded_polygon"}, {"height", 0.1}, {"vertices", vertices}};
+                },
+                "objects[0].shape.vertices", "at most 10000 vertices, got 10001"},
         BadCase{"mesh_missing",
                 [](auto& j) {
                   j["objects"][0]["shape"] = {{"type", "mesh"}, {"file", "no-such-mesh.obj"}};
@@ -177,6 +189,39 @@ TEST(SceneLoader, SyntaxErrorNamesLineAndColumn) {
     EXPECT_NE(std::string(e.what()).find("line 3"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("invalid JSON"), std::string::npos) << e.what();
   }
+}
+
+// The binned check agrees with testing every pair, on outlines with thousands of vertices
+// (circles, with one crossing made by swapping neighbours or far vertices) and on small ones.
+TEST(Polygon, SelfIntersectionFoundAmongThousandsOfEdges) {
+  auto circle = [](int n) {
+    std::vector<Eigen::Vector2d> v;
+    for (int k = 0; k < n; ++k)
+      v.emplace_back(std::cos(k * 2 * M_PI / n), std::sin(k * 2 * M_PI / n));
+    return v;
+  };
+  EXPECT_FALSE(polygon_self_intersects(circle(10000)));
+  std::vector<Eigen::Vector2d> swapped = circle(10000);
+  std::swap(swapped[5000], swapped[5001]);
+  EXPECT_TRUE(polygon_self_intersects(swapped));
+  std::vector<Eigen::Vector2d> far = circle(10000);
+  std::swap(far[10], far[7000]);  // two long edges across the whole circle
+  EXPECT_TRUE(polygon_self_intersects(far));
+  EXPECT_FALSE(polygon_self_intersects({{0, 0}, {2, 0}, {2, 1}, {0, 1}}));
+  EXPECT_TRUE(polygon_self_intersects({{0, 0}, {2, 0}, {0, 1}, {2, 1}}));  // a bow tie
+  // a vertex touching a non-adjacent edge counts as touching
+  EXPECT_TRUE(polygon_self_intersects({{0, 0}, {4, 0}, {4, 4}, {2, 0}, {0, 4}}));
+  // a comb: long thin teeth whose bounding boxes share cells, and none cross
+  std::vector<Eigen::Vector2d> comb;
+  for (int t = 0; t < 2000; ++t) {
+    comb.emplace_back(2.0 * t, 0.0);
+    comb.emplace_back(2.0 * t, 100.0);
+    comb.emplace_back(2.0 * t + 1.0, 100.0);
+    comb.emplace_back(2.0 * t + 1.0, 0.0);
+  }
+  comb.emplace_back(4000.0, -1.0);
+  comb.emplace_back(0.0, -1.0);
+  EXPECT_FALSE(polygon_self_intersects(comb));
 }
 
 TEST(SceneLoader, MissingFileIsAnInputError) {
