@@ -12,6 +12,14 @@ namespace {
 
 // Large enough for fine scenes, small enough that owners + SDF stay within a few GiB.
 constexpr double kMaxCells = 400e6;
+// The memory the grids of a scene reach (bytes per cell): one owner byte, the environment's
+// float distance field, one per object (task generation builds them pair by pair, and keeps
+// them), and while a field is built two byte masks and two float transforms. Measured:
+// `tasks generate` on the 6-object cube at 49.8 M cells peaks at 1.3 GB (26 bytes per cell with
+// two object fields).
+constexpr double kGridBytesPerCellFixed = 1 + 4 + (1 + 1 + 4 + 4);
+constexpr double kGridBytesPerObject = 4;
+constexpr double kMaxGridBytes = 8.0 * (1ull << 30);
 
 }  // namespace
 
@@ -33,6 +41,17 @@ GridGeometry voxel_grid_geometry(const Scene& scene) {
     std::ostringstream s;
     s << "the voxel grid would have " << cells.prod() << " cells (limit " << kMaxCells
       << "); use a larger voxel_size";
+    throw InputError(scene.source_file, "voxel_size", s.str());
+  }
+  const double bytes =
+      cells.prod() *
+      (kGridBytesPerCellFixed + kGridBytesPerObject * static_cast<double>(scene.objects.size()));
+  if (bytes > kMaxGridBytes) {
+    std::ostringstream s;
+    s.precision(3);
+    s << "the voxel grid would have " << cells.prod() << " cells, whose distance fields need "
+      << bytes / (1ull << 30) << " GiB (limit " << kMaxGridBytes / (1ull << 30)
+      << " GiB); use a larger voxel_size";
     throw InputError(scene.source_file, "voxel_size", s.str());
   }
   return GridGeometry(origin, r, cells.cast<int>());

@@ -188,6 +188,27 @@ TEST(VoxelModel, ABodyThinnerThanAVoxelIsRejected) {
   EXPECT_THROW(VoxelModel(testing::load_scene_json(j)), InputError);
 }
 
+// The same 2.7e8-cell grid: within the cell limit, and the memory its fields need grows with the
+// objects. One object needs 5 GiB, twenty need 25 GiB: refused before anything is allocated.
+TEST(VoxelModel, AGridWhoseDistanceFieldsNeedTooMuchMemoryIsRefusedUpFront) {
+  nlohmann::json j = testing::minimal_scene_json();
+  j["voxel_size"] = 0.0025;
+  j["objects"][0] = testing::box_object("A", {0, 0, 0}, {1.6, 1.6, 1.6}, 1.0);
+  const GridGeometry one = voxel_grid_geometry(testing::load_scene_json(j, "one.json"));
+  EXPECT_GT(one.cell_count(), 2.5e8);
+  for (int k = 0; k < 19; ++k) {
+    j["objects"].push_back(testing::box_object("B" + std::to_string(k), {-0.75 + 0.08 * k, 0.9, 0},
+                                               {0.02, 0.02, 0.02}, 1.0));
+  }
+  try {
+    voxel_grid_geometry(testing::load_scene_json(j, "twenty.json"));
+    FAIL() << "20 objects at 2.7e8 cells were accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.field(), "voxel_size");
+    EXPECT_NE(e.problem().find("(limit 8 GiB)"), std::string::npos) << e.what();
+  }
+}
+
 TEST(VoxelModel, AdjacencyFollowsTheGap) {
   nlohmann::json j = testing::minimal_scene_json();
   j["objects"].push_back(testing::box_object("near", {0.13, 0, 0}, {0.04, 0.2, 0.2}, 1.0));

@@ -35,7 +35,9 @@ struct AdjacentPair {
 
 /// The grid a VoxelModel of `scene` uses: cells of `voxel_size` covering all material plus the
 /// scene's `grid_margin` (planar scenes: exactly the workspace's z range), without voxelising.
-/// Throws InputError (naming the scene file and `voxel_size`) when it would exceed the cell limit.
+/// Throws InputError (naming the scene file and `voxel_size`) when it would exceed the cell limit
+/// (4e8 cells) or when its distance fields would need more than 8 GiB (15 bytes per cell plus 4
+/// per object), before anything is allocated.
 GridGeometry voxel_grid_geometry(const Scene& scene);
 
 /// \brief A scene voxelised at its `voxel_size`. Immutable once built; safe to share between
