@@ -124,7 +124,9 @@ void add_active_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str();
   active->add_option("--input-config", o->input_config, "Interactive: input config file");
   active->add_option("--camera", o->camera, "Interactive: camera preset");
-  active->add_option("--size", o->size, "Interactive: window size WxH")->capture_default_str();
+  active->add_option("--size", o->size, "Interactive: window size WxH")
+      ->capture_default_str()
+      ->check(frame_size());
   active->callback([o, &exit_code] { exit_code = run_active(*o); });
 }
 

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "flag_checks.hpp"
 #include "sensei/app/assets.hpp"
 #include "sensei/app/pipeline/comparison_views.hpp"
 #include "sensei/app/render_options.hpp"
@@ -168,7 +169,8 @@ void add_compare_command(CLI::App& parent, int& exit_code) {
   c->add_option("--png", options->png, "Write the side-by-side picture to this PNG");
   c->add_option("--video", options->video, "Write both executions side by side to this MP4");
   c->add_option("--camera", options->camera, "Camera preset or ex,ey,ez:tx,ty,tz");
-  c->add_option("--size", options->size, "Size WxH of each half (default 480x360)");
+  c->add_option("--size", options->size, "Size WxH of each half (default 480x360)")
+      ->check(frame_size());
   c->add_flag("--json", options->as_json, "Print the comparison as JSON");
   c->callback([options, &exit_code] { exit_code = run_compare(*options); });
 }

@@ -71,7 +71,8 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   c->add_option("--size", o->size, "Size WxH of each half of the comparison pictures")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(frame_size());
   c->add_option("--selector", o->selector,
                 "Active learning: heuristic (Algorithm 1) or information (expected information)")
       ->capture_default_str()

@@ -7,6 +7,9 @@
 #include <string>
 #include <vector>
 
+#include "sensei/app/render_options.hpp"
+#include "sensei/engine/error.hpp"
+
 namespace sensei::app::cli {
 
 CLI::Validator whole_number(long minimum) {
@@ -46,6 +49,19 @@ CLI::Validator positive_seconds() {
 
 CLI::Validator positive_number() {
   return finite_number([](double v) { return v > 0; }, "a positive number", "NUMBER>0");
+}
+
+CLI::Validator frame_size() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        try {
+          parse_frame_size(text, "");
+          return "";
+        } catch (const engine::InputError& e) {
+          return e.problem();
+        }
+      },
+      "WxH");
 }
 
 CLI::Validator finite_metres() {

@@ -19,6 +19,9 @@ CLI::Validator finite_metres();
 CLI::Validator nonnegative_number();
 /// A finite number > 0 (CLI::PositiveNumber lets "nan" and "inf" through).
 CLI::Validator positive_number();
+/// A frame size "WxH", 16..4096 pixels per side (parse_frame_size), checked while the command
+/// line is parsed: a bad size exits 2 before any work.
+CLI::Validator frame_size();
 
 /// The flag of `command` that sets a run's option (OptionError::option()): "--" and the option
 /// with dashes for underscores ("plan_time" -> "--plan-time"), or the positional argument of

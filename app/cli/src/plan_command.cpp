@@ -285,7 +285,8 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
   plan->add_option("--video", options->video,
                    "Also render the plan to this MP4 (30 frames/s), when one is found");
   plan->add_option("--camera", options->camera, "Camera preset or ex,ey,ez:tx,ty,tz for --video");
-  plan->add_option("--size", options->size, "Video frame size WxH (default 640x480)");
+  plan->add_option("--size", options->size, "Video frame size WxH (default 640x480)")
+      ->check(frame_size());
   plan->callback([options, &exit_code] { exit_code = run_plan(*options); });
 }
 

@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 
 #include "cli.hpp"
+#include "flag_checks.hpp"
 #include "sensei/app/assets.hpp"
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/capture/recording.hpp"
@@ -103,7 +104,8 @@ void add_record_command(CLI::App& parent, int& exit_code) {
                      "Gains and mappings of the live devices (sensei-input-config JSON)");
   record->add_option("--camera", record_options->camera,
                      "Live window camera: preset or ex,ey,ez:tx,ty,tz");
-  record->add_option("--size", record_options->size, "Live window size WxH (default 960x720)");
+  record->add_option("--size", record_options->size, "Live window size WxH (default 960x720)")
+      ->check(frame_size());
   record->add_option("--out", record_options->out, "Demonstration file to write")->required();
   record->add_flag("--force", record_options->force, "Overwrite an existing demonstration");
   record->add_flag("--json", record_options->as_json, "Print a JSON summary");

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "cli.hpp"
+#include "flag_checks.hpp"
 #include "sensei/app/assets.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/live/live_view.hpp"
@@ -111,8 +112,10 @@ void add_replay_command(CLI::App& parent, int& exit_code) {
                      "Also render the replay to this MP4 (30 frames per simulated second)");
   replay->add_option("--camera", replay_options->camera,
                      "Camera preset or ex,ey,ez:tx,ty,tz for --view and --video");
-  replay->add_option("--size", replay_options->size,
-                     "Frame size WxH for --view and --video (default 960x720)");
+  replay
+      ->add_option("--size", replay_options->size,
+                   "Frame size WxH for --view and --video (default 960x720)")
+      ->check(frame_size());
   replay->callback([replay_options, &exit_code] { exit_code = run_replay(*replay_options); });
 }
 

@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "flag_checks.hpp"
 #include "sensei/app/assets.hpp"
 #include "sensei/app/number_format.hpp"
 #include "sensei/app/render_options.hpp"
@@ -304,7 +305,8 @@ void add_scene_command(CLI::App& parent, int& exit_code) {
   render->add_option("--out", render_options->out, "PNG file to write")->required();
   render->add_option("--camera", render_options->camera,
                      "Camera preset (iso, front, side, top) or free camera ex,ey,ez:tx,ty,tz");
-  render->add_option("--size", render_options->size, "Frame size WxH (default 640x480)");
+  render->add_option("--size", render_options->size, "Frame size WxH (default 640x480)")
+      ->check(frame_size());
   render->callback([render_options, &exit_code] {
     run_render(*render_options);
     exit_code = kExitOk;

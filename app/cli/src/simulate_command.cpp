@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "cli.hpp"
+#include "flag_checks.hpp"
 #include "sensei/app/assets.hpp"
 #include "sensei/app/live/live_view.hpp"
 #include "sensei/app/render_options.hpp"
@@ -183,7 +184,8 @@ void add_simulate_command(CLI::App& parent, int& exit_code) {
   simulate->add_option("--video", options->video, "Also render the run to this MP4 (30 frames/s)");
   simulate->add_option("--camera", options->camera,
                        "Camera preset or ex,ey,ez:tx,ty,tz for --video");
-  simulate->add_option("--size", options->size, "Video frame size WxH (default 640x480)");
+  simulate->add_option("--size", options->size, "Video frame size WxH (default 640x480)")
+      ->check(frame_size());
   simulate->callback([options, &exit_code] { exit_code = run_simulate(*options); });
 }
 

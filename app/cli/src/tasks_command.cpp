@@ -258,7 +258,8 @@ void add_tasks_command(CLI::App& parent, int& exit_code) {
       ->check(CLI::Range(1.0, 1e9))
       ->capture_default_str();
   generate->add_option("--camera", options->camera, "Camera preset or free camera for --png");
-  generate->add_option("--size", options->size, "Frame size WxH for --png (default 640x480)");
+  generate->add_option("--size", options->size, "Frame size WxH for --png (default 640x480)")
+      ->check(frame_size());
   generate->add_flag("--json", options->as_json, "Print a JSON summary");
   generate->callback([options, &exit_code] { exit_code = run_generate(*options); });
 }

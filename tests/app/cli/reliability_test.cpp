@@ -163,8 +163,14 @@ TEST(Inputs, HugeSpeedsAreRefusedAndLearnNeverReplacesItsInput) {
   EXPECT_NE(nan.err.find("--time"), std::string::npos) << nan.err;
   const RunResult size =
       run("simulate cube6 --path cube6-face-push --video " + dir + "/v.mp4 --size 4294967312x16");
-  EXPECT_NE(size.exit_code, 0);
+  EXPECT_EQ(size.exit_code, 2);
   EXPECT_NE(size.err.find("16..4096"), std::string::npos) << size.err;
+  // A size too large for a video is refused while parsing, not after the planning it follows.
+  const RunResult huge = run("plan cube6 --task cube6-L1-M1 --sensitivities truth --time 30 --out " +
+                             dir + "/p.csv --video " + dir + "/p.mp4 --size 100000x100000");
+  EXPECT_EQ(huge.exit_code, 2);
+  EXPECT_NE(huge.err.find("--size"), std::string::npos) << huge.err;
+  EXPECT_FALSE(fs::exists(dir + "/p.csv"));
   // A header-only recording, and an end record that lies about the target, fail the check.
   const std::string header_only = dir + "/header.demo";
   std::ofstream(header_only) << header;
