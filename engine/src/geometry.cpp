@@ -19,11 +19,19 @@ Eigen::Quaterniond rotation_from_rpy(const Eigen::Vector3d& rpy) {
       .normalized();
 }
 
+Eigen::Vector3d unit_direction(const Eigen::Vector3d& v) {
+  // normalized() squares the components: (1e308, 1e308, 0) overflows to a zero vector, and
+  // components below 1e-154 underflow. Ordinary vectors keep normalized()'s bits, which
+  // recordings replay against.
+  const double norm = v.norm();
+  return std::isfinite(norm) && norm > 1e-150 ? v.normalized() : v.stableNormalized();
+}
+
 Pose pose_from_axis(const Eigen::Vector3d& position, const Eigen::Vector3d& axis) {
   Pose pose;
   pose.position = position;
-  pose.rotation =
-      Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), axis.normalized()).normalized();
+  pose.rotation = Eigen::Quaterniond::FromTwoVectors(Eigen::Vector3d::UnitZ(), unit_direction(axis))
+                      .normalized();
   return pose;
 }
 

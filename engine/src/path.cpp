@@ -20,6 +20,8 @@
 namespace sensei::engine {
 namespace {
 
+constexpr double kMaxPathCoordinate = 1000.0;  // m, as for recorded poses
+
 std::string trim(const std::string& s) {
   const auto b = s.find_first_not_of(" \t\r");
   if (b == std::string::npos) return "";
@@ -99,6 +101,14 @@ ProbePath read_path(const std::string& file) {
                          "expected a finite number, got \"" +
                              (fields[c].size() > 40 ? fields[c].substr(0, 37) + "..." : fields[c]) +
                              "\"");
+      }
+    }
+    // Positions far away would make a step of the cost's interpolation count overflow.
+    for (std::size_t c = 0; c < (path.kind == ProbeKind::kFiveDof ? 3u : 2u); ++c) {
+      if (std::abs(v[c]) > kMaxPathCoordinate) {
+        throw InputError(
+            file, where() + " column " + std::to_string(c + 1),
+            "expected a position within 1 km of the origin, got " + fields[c].substr(0, 40));
       }
     }
     if (path.kind == ProbeKind::kFiveDof) {

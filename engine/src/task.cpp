@@ -80,7 +80,7 @@ DemonstrationTask task_from_json(const nlohmann::json& document, const std::stri
       const auto n = p.at("normal");
       const Eigen::Vector3d normal = n.vector3();
       if (normal.norm() < 1e-9) n.fail("expected a non-zero normal, got " + n.describe());
-      plane.normal = normal.normalized();
+      plane.normal = unit_direction(normal);
       task.planes.push_back(plane);
     }
   }

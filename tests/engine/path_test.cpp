@@ -84,8 +84,23 @@ INSTANTIATE_TEST_SUITE_P(
                 "line 3 column 2: expected a finite number, got \"zero\""},
         BadPath{"nan", "# sensei-path 1\nx,y,theta\n0,nan,0\n", "expected a finite number"},
         BadPath{"axis", "# sensei-path 1\nx,y,z,dx,dy,dz\n0,0,0,0,0,0\n", "non-zero axis"},
-        BadPath{"noposes", "# sensei-path 1\nx,y,theta\n", "no poses"}),
+        BadPath{"noposes", "# sensei-path 1\nx,y,theta\n", "no poses"},
+        BadPath{"far", "# sensei-path 1\nx,y,z,dx,dy,dz\n1e308,0,0,1,0,0\n",
+                "line 3 column 1: expected a position within 1 km of the origin"}),
     [](const auto& info) { return info.param.label; });
+
+// An axis of huge components is a direction like any other, not a zero vector.
+TEST(Path, AxesOfHugeComponentsKeepTheirDirection) {
+  const ProbePath path = read_path(testing::write_temp_file(
+      "huge-axis.csv", "# sensei-path 1\nx,y,z,dx,dy,dz\n0,0,0,1e308,1e308,0\n"));
+  const Eigen::Vector3d huge = path.poses[0].rotation * Eigen::Vector3d::UnitZ();
+  EXPECT_NEAR((huge - Eigen::Vector3d(1, 1, 0).normalized()).norm(), 0, 1e-15);
+  EXPECT_NEAR((unit_direction({1e-160, 0, 1e-160}) - Eigen::Vector3d(1, 0, 1).normalized()).norm(),
+              0, 1e-15);
+  // Ordinary vectors keep normalized()'s bits, which recordings replay against.
+  const Eigen::Vector3d v(0.3, -0.7, 0.2);
+  EXPECT_EQ(unit_direction(v), v.normalized());
+}
 
 TEST(Path, WrongKindForTheSceneIsRejected) {
   ProbePath planar;

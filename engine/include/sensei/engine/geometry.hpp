@@ -26,6 +26,11 @@ struct Pose {
 /// Rx(roll)).
 Eigen::Quaterniond rotation_from_rpy(const Eigen::Vector3d& rpy);
 
+/// `v` scaled to length 1 (v must be non-zero and finite): as `v.normalized()`, bit for bit, for
+/// ordinary vectors, and without overflow or underflow for huge or tiny ones, where
+/// normalized() would return zero.
+Eigen::Vector3d unit_direction(const Eigen::Vector3d& v);
+
 /// The 5DoF pose of an axially symmetric probe: centre `position`, local +z along `axis` (need not
 /// be normalised, must be non-zero). The roll about the axis is the minimal rotation from +z, so
 /// the same axis always gives the same quaternion.
