@@ -112,7 +112,8 @@ add_dependencies(app_pipeline_tests sensei)
 # Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
 sensei_test(app_kill_tests LABEL integration SOURCES app/capture/kill_test.cpp LIBS sensei::capture)
 
-# libFuzzer targets, one per parser (recording, task, input script): when clang is installed, the
+# libFuzzer targets, one per reader (recording, task, input script, scene, mesh, sensitivities,
+# path, input configuration): when clang is installed, the
 # `fuzz_build` test builds the instrumented configuration in <build>/fuzz, then each target runs
 # for a bounded time from a fixed seed, starting from the corpus in tests/fuzz/corpus/.
 find_program(SENSEI_CLANGXX NAMES clang++-14 clang++)
@@ -122,7 +123,7 @@ if(SENSEI_CLANGXX)
     COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DFUZZ_DIR=${fuzz_dir}
             -DCLANGXX=${SENSEI_CLANGXX} -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/build_fuzzers.cmake)
   set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzzers TIMEOUT 1800 LABELS fuzz)
-  foreach(target demo task script)
+  foreach(target demo task script scene mesh sensitivities path input_config)
     add_test(NAME fuzz_${target}
       COMMAND ${fuzz_dir}/tests/fuzz/${target}_fuzz -seed=1 -max_total_time=20 -timeout=10
               -rss_limit_mb=2048 -artifact_prefix=${fuzz_dir}/artifacts/${target}-

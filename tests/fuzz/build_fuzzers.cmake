@@ -16,11 +16,12 @@ include(ProcessorCount)
 ProcessorCount(jobs)
 execute_process(
   COMMAND ${CMAKE_COMMAND} --build ${FUZZ_DIR} --parallel ${jobs}
-          --target demo_fuzz task_fuzz script_fuzz
+          --target demo_fuzz task_fuzz script_fuzz scene_fuzz mesh_fuzz sensitivities_fuzz path_fuzz
+          input_config_fuzz
   RESULT_VARIABLE built)
 if(NOT built EQUAL 0)
   message(FATAL_ERROR "building the fuzz targets failed")
 endif()
-foreach(target demo task script)
+foreach(target demo task script scene mesh sensitivities path input_config)
   file(MAKE_DIRECTORY ${FUZZ_DIR}/corpus/${target} ${FUZZ_DIR}/artifacts)
 endforeach()

@@ -15,15 +15,22 @@
 
 namespace sensei::fuzz {
 
-inline std::string input_file(const char* kind) {
+// The folder the inputs are written to: $SENSEI_FUZZ_DIR, or /dev/shm.
+inline const std::string& input_folder() {
   static const std::string dir =
       std::getenv("SENSEI_FUZZ_DIR") ? std::getenv("SENSEI_FUZZ_DIR") : "/dev/shm";
-  return dir + "/sensei-fuzz-" + kind + "-" + std::to_string(::getpid());
+  return dir;
+}
+
+// The per-process input file of `kind`, ending in `extension` (".obj": formats found by name).
+inline std::string input_file(const char* kind, const char* extension = "") {
+  return input_folder() + "/sensei-fuzz-" + kind + "-" + std::to_string(::getpid()) + extension;
 }
 
 template <class Parse>
-int parse_bytes(const char* kind, const std::uint8_t* data, std::size_t size, Parse&& parse) {
-  const std::string file = input_file(kind);
+int parse_bytes(const char* kind, const std::uint8_t* data, std::size_t size, Parse&& parse,
+                const char* extension = "") {
+  const std::string file = input_file(kind, extension);
   {
     std::ofstream out(file, std::ios::binary | std::ios::trunc);
     out.write(reinterpret_cast<const char*>(data), static_cast<std::streamsize>(size));
