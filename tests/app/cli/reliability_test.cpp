@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -62,6 +63,59 @@ TEST(FullDisk, ARecordingKeepsItsCompleteRecordsAndSaysWhereItStopped) {
   ASSERT_EQ(repaired.exit_code, 0) << repaired.err;
   const RunResult check = run("replay --check " + out);
   EXPECT_EQ(check.exit_code, 0) << check.err;
+}
+
+// A shell prefix running the command with a tmpfs of `bytes` mounted at `mount` (an empty
+// folder), in a mount namespace of its own: the disk really fills (ENOSPC). Afterwards the
+// tmpfs's files are copied to `save` and their names listed in `save`/listing.
+std::string on_tmpfs(int bytes, const std::string& mount, const std::string& save) {
+  return "unshare -m sh -c 'mount -t tmpfs -o size=" + std::to_string(bytes) + " tmpfs " + mount +
+         " && \"$0\" \"$@\"; rc=$?; ls -A " + mount + " > " + save + "/listing; cp -a " + mount +
+         "/. " + save + "/; exit $rc'";
+}
+
+// Mounting needs root (CAP_SYS_ADMIN), which `./run.sh test` has on the machines it targets.
+bool can_mount_tmpfs() {
+  const std::string dir = scratch() + "/mount-probe";
+  fs::create_directories(dir);
+  return std::system(
+             ("unshare -m sh -c 'mount -t tmpfs -o size=65536 tmpfs " + dir + "' >/dev/null 2>&1")
+                 .c_str()) == 0;
+}
+
+TEST(FullDisk, OnARealSmallTmpfsRecordingsAndVideosFailLoudlyAndLoseNothing) {
+  if (!can_mount_tmpfs()) GTEST_SKIP() << "cannot mount a tmpfs here (needs root)";
+  const std::string mount = scratch() + "/tmpfs", save = scratch() + "/tmpfs-saved";
+  fs::create_directories(mount);
+  fs::create_directories(save);
+  // A recording that needs about 60 KB, on 32 KB.
+  const RunResult r =
+      run("record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 --out " + mount + "/x.demo",
+          on_tmpfs(32768, mount, save));
+  EXPECT_NE(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.err.find("No space left on device"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("complete records"), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("finished"), std::string::npos) << r.out;
+  const std::string kept = save + "/x.demo";
+  ASSERT_TRUE(fs::exists(kept)) << slurp(save + "/listing");
+  EXPECT_EQ(slurp(kept).back(), '\n');  // cut back to its last complete record
+  ASSERT_EQ(run("demos repair " + kept).exit_code, 0);
+  EXPECT_EQ(run("replay --check " + kept).exit_code, 0);
+  // A video (20 KB when there is room) on 16 KB: refused, and nothing is left on the tmpfs.
+  fs::remove_all(save);
+  fs::create_directories(save);
+  const RunResult video =
+      run("simulate cube6 --path cube6-face-push --video " + mount + "/v.mp4 --size 320x240",
+          on_tmpfs(16384, mount, save));
+  EXPECT_NE(video.exit_code, 0) << video.out;
+  EXPECT_NE(video.err.find("v.mp4"), std::string::npos) << video.err;
+  EXPECT_EQ(slurp(save + "/listing"), "");
+  // A picture on 8 KB: the same.
+  const RunResult png = run("scene render cube6 --out " + mount + "/r.png --size 800x600",
+                            on_tmpfs(8192, mount, save));
+  EXPECT_NE(png.exit_code, 0);
+  EXPECT_NE(png.err.find("r.png"), std::string::npos) << png.err;
+  EXPECT_EQ(slurp(save + "/listing"), "");
 }
 
 TEST(FullDisk, AtomicOutputsAndVideosFailWithoutLeavingAnythingBehind) {
@@ -166,8 +220,9 @@ TEST(Inputs, HugeSpeedsAreRefusedAndLearnNeverReplacesItsInput) {
   EXPECT_EQ(size.exit_code, 2);
   EXPECT_NE(size.err.find("16..4096"), std::string::npos) << size.err;
   // A size too large for a video is refused while parsing, not after the planning it follows.
-  const RunResult huge = run("plan cube6 --task cube6-L1-M1 --sensitivities truth --time 30 --out " +
-                             dir + "/p.csv --video " + dir + "/p.mp4 --size 100000x100000");
+  const RunResult huge =
+      run("plan cube6 --task cube6-L1-M1 --sensitivities truth --time 30 --out " + dir +
+          "/p.csv --video " + dir + "/p.mp4 --size 100000x100000");
   EXPECT_EQ(huge.exit_code, 2);
   EXPECT_NE(huge.err.find("--size"), std::string::npos) << huge.err;
   EXPECT_FALSE(fs::exists(dir + "/p.csv"));
