@@ -230,10 +230,15 @@ TEST(Cli, RecordThenReplayCheckIsBitIdentical) {
   EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
   const RunResult rb = run(record + b + " --force");
   ASSERT_EQ(rb.exit_code, 0) << rb.err;
-  // Two recordings of the same script are byte-identical apart from the date.
+  // Two recordings of the same script are byte-identical apart from the date (and the end
+  // record's checksum, which covers the date).
   auto without_date = [](std::string text) {
-    const auto at = text.find("\"date\":\"");
-    if (at != std::string::npos) text.erase(at, text.find('"', at + 8) - at + 1);
+    for (const char* key : {"\"date\":\"", "\"checksum\":\""}) {
+      const auto at = text.find(key);
+      const std::size_t length = std::string(key).size();
+      EXPECT_NE(at, std::string::npos) << key;
+      if (at != std::string::npos) text.erase(at, text.find('"', at + length) - at + 1);
+    }
     return text;
   };
   EXPECT_EQ(without_date(slurp(a)), without_date(slurp(b)));
