@@ -122,6 +122,9 @@ struct SoftBodySimulation::Impl {
     std::vector<btScalar> contact_im;
     std::vector<Eigen::Vector3d> contact_normal;
     std::vector<int> contact_kind;
+    // Nodes the probe pushed inside the solver's iterations, with the push's direction.
+    std::vector<int> pushed;
+    std::vector<Eigen::Vector3d> pushed_normal;
   };
 
   // Bullet's btSoftBody::predictMotion (3.24) without what Sensei's manual stepping never reads:
@@ -222,8 +225,12 @@ struct SoftBodySimulation::Impl {
 
   // Bullet's btSoftBody::solveConstraints (3.24) for a body with links only (no clusters,
   // anchors, contacts, velocity or drift iterations): piterations x PSolve_Links, then
-  // v = (x - q) / dt * (1 - kDP). Same arithmetic in the same order, on compact arrays.
-  static void solve_constraints(Body& body) {
+  // v = (x - q) / dt * (1 - kDP). Same arithmetic in the same order, on compact arrays; after
+  // each iteration's sweep, `contact(x, im)` projects what it must out of the probe on the
+  // compact positions x (3 per node) with inverse masses im (position-based contact, as a
+  // constraint of the iterations: the links and the probe settle together within the substep).
+  template <class Contact>
+  static void solve_constraints(Body& body, Contact&& contact) {
     btSoftBody& soft = *body.soft;
     const int nodes = soft.m_nodes.size(), links = static_cast<int>(body.link_a.size());
     double* x = body.x.data();
@@ -264,6 +271,7 @@ struct SoftBodySimulation::Impl {
           b[2] += dz * kb;
         }
       }
+      contact(x, im);
     }
     const btScalar vc = soft.m_sst.isdt * (1 - soft.m_cfg.kDP);
     for (int i = 0; i < nodes; ++i) {

@@ -45,7 +45,38 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
   // Only the links ending on contact nodes change their constants (Bullet's
   // updateLinkConstants recomputes all, to the same values for the others).
   if (!contact.empty()) update_link_constants(body, contact);
-  solve_constraints(body);
+  // Contact inside the iterations: a free node a link sweep pulled into the probe goes back to
+  // its surface before the next sweep. Pushed only after the solve, such nodes left their links
+  // stretched, and the next solve pulled them back in, faster each substep: on a 2.5 cm lattice
+  // links reached 12 rest lengths and nodes 59 m/s, and the coarse 5 cm lattice let the seam's
+  // neighbour follow the probe (its feature 85 % above the fine lattices').
+  std::vector<int>& pushed = body.pushed;
+  std::vector<Eigen::Vector3d>& pushed_normal = body.pushed_normal;
+  pushed.clear();
+  pushed_normal.clear();
+  solve_constraints(body, [&](double* x, const double* im) {
+    for (int k = 0; k < free_nodes; ++k) {
+      const int n = free_node(body, k);
+      if (im[n] == 0) continue;  // pinned, held by the probe, or outside the active region
+      double* p = x + 3 * n;
+      Eigen::Vector3d position(p[0], p[1], p[2]);
+      const Eigen::Vector3d before = position;
+      if (project(position, pose, axis, margin, normal) == Contact::kNone || position == before)
+        continue;
+      p[0] = position.x();
+      p[1] = position.y();
+      p[2] = position.z();
+      pushed.push_back(n);
+      pushed_normal.push_back(normal);
+    }
+  });
+  // A node pushed inside the iterations moves with the probe along the push and slides across
+  // it (the last push of a node decides), as at the probe after the solve.
+  for (std::size_t c = 0; c < pushed.size(); ++c) {
+    btSoftBody::Node& node = soft.m_nodes[pushed[c]];
+    const Eigen::Vector3d v = to_eigen(node.m_v), nrm = pushed_normal[c];
+    node.m_v = to_bt(v - v.dot(nrm) * nrm + probe_velocity.dot(nrm) * nrm);
+  }
   // The probe carries what its tip pushes; along its side, material slides freely.
   for (std::size_t c = 0; c < contact.size(); ++c) {
     btSoftBody::Node& node = soft.m_nodes[contact[c]];

@@ -74,25 +74,26 @@ TEST_F(SoftBodySimulationTest, APassThroughIsReportedWithStepAndObject) {
 }
 
 TEST_F(SoftBodySimulationTest, ABlowUpIsReportedWithStepAndObjectAndFreezesTheBody) {
-  // Inside slab A, the probe is yanked 5 m sideways in one step, through slab B: B's material in
-  // its way is flung off with it. That must be caught, named, and the body frozen. (Rammed on
-  // along its axis instead, the probe's rounded end lets the material slide aside.)
-  const auto path = push(0.02);
-  scene_.start = path[0];
+  // The probe lies across slab A (its axis along y spans the slab's width) and is yanked 5 m
+  // sideways in one step: the material in front of it cannot slide round it, and the pinned
+  // bottom layer holds the rest, so A's nodes are carried metres from their body. That must be
+  // caught, named, and the body frozen. (Yanked upright through B instead, the material slides
+  // aside round the probe and nothing blows up: the contact inside the solver's iterations.)
+  const Pose lying = pose_from_axis({-0.16, 0.0, 0.0}, {0, 1, 0});
+  scene_.start = lying;
   SoftBodySimulation sim(scene_);
-  for (int i = 1; i <= 50; ++i)
-    EXPECT_TRUE(sim.step(interpolate(path[0], path[1], i / 50.0)).problem.empty());
-  Pose yanked = path[1];
+  for (int i = 1; i <= 5; ++i) EXPECT_TRUE(sim.step(lying).problem.empty()) << i;
+  Pose yanked = lying;
   yanked.position.x() += 5.0;
   const StepReport report = sim.step(yanked);
-  EXPECT_EQ(report.step, 50);
-  EXPECT_EQ(report.object, 1);
+  EXPECT_EQ(report.step, 5);
+  EXPECT_EQ(report.object, 0);
   EXPECT_NE(report.problem.find("blow-up"), std::string::npos) << report.problem;
-  EXPECT_NE(report.problem.find("\"B\""), std::string::npos) << report.problem;
-  const auto frozen = sim.node_positions(1);
-  sim.step(path[1]);
-  EXPECT_EQ(sim.node_positions(1), frozen);
-  EXPECT_FALSE(sim.awake(1));
+  EXPECT_NE(report.problem.find("\"A\""), std::string::npos) << report.problem;
+  const auto frozen = sim.node_positions(0);
+  sim.step(lying);
+  EXPECT_EQ(sim.node_positions(0), frozen);
+  EXPECT_FALSE(sim.awake(0));
 }
 
 TEST_F(SoftBodySimulationTest, TheProbeCannotCrossACollisionPlane) {
@@ -147,6 +148,33 @@ TEST(SoftBodySimulation, Cube6PushesKeepTheAxisOutAtDefaultSettings) {
       EXPECT_EQ(result.features[scene.object_index("M1")], 0.0);  // only the indented face
     }
     EXPECT_TRUE(result.warnings.empty()) << name << ": " << result.warnings.front();
+  }
+}
+
+// The simulated feature converges as the lattice is refined: at 5 and 3.5 cm every object's
+// feature on both bundled pushes lies within 20 % of the 2.5 cm one, with no pass-through and
+// no blow-up at any spacing (the seam push's neighbour M1 was 85 % above at 5 cm, and the face
+// push passed through at 3.5 cm, before the probe's contact ran inside the solver's iterations).
+TEST(SoftBodySimulation, Cube6FeaturesConvergeAsTheLatticeIsRefined) {
+  const Scene scene = load_scene(testing::bundled("scenes/cube6.json"));
+  for (const std::string name : {"cube6-seam-push", "cube6-face-push"}) {
+    const ProbePath path = read_path(testing::bundled("paths/" + name + ".csv"));
+    std::vector<std::vector<double>> features;
+    for (const double spacing : {0.05, 0.035, 0.025}) {
+      Scene refined = scene;
+      refined.simulation.node_spacing = spacing;
+      const SimulatedPath result = simulate_path(refined, path.poses);
+      EXPECT_TRUE(result.warnings.empty())
+          << name << " " << spacing << ": " << result.warnings.front();
+      features.push_back(result.features);
+    }
+    for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+      const double finest = features.back()[o];
+      for (std::size_t k = 0; k + 1 < features.size(); ++k) {
+        EXPECT_NEAR(features[k][o], finest, 0.2 * finest)
+            << name << " " << scene.objects[o].name << " lattice " << k;
+      }
+    }
   }
 }
 

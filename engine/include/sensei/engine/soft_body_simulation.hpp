@@ -41,7 +41,8 @@ namespace sensei::engine {
 /// Version 2: soft-soft contact, and the feature is the displaced material (version 1: no contact
 /// between bodies, the feature the increase of the tetrahedra's volume change). Version 3: the
 /// default step is 1/60 s (version 2: 1/240 s), so a path takes a quarter of the steps.
-inline constexpr int kSimulatorVersion = 3;
+/// Version 4: the probe's node contact also runs inside the link solver's iterations.
+inline constexpr int kSimulatorVersion = 4;
 
 /// \brief What one step found wrong (empty `problem` when all is well).
 struct StepReport {
