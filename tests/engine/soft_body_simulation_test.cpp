@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <stdexcept>
 
 #include "sensei/engine/error.hpp"
@@ -151,8 +152,8 @@ TEST(SoftBodySimulation, Cube6PushesKeepTheAxisOutAtDefaultSettings) {
   }
 }
 
-// The simulated feature converges as the lattice is refined: at 5 and 3.5 cm every object's
-// feature on both bundled pushes lies within 20 % of the 2.5 cm one, with no pass-through and
+// The simulated feature converges as the lattice is refined: from 5 and from 3.5 cm to 2.5 cm
+// every object's feature on both bundled pushes changes by at most 20 %, with no pass-through and
 // no blow-up at any spacing (the seam push's neighbour M1 was 85 % above at 5 cm, and the face
 // push passed through at 3.5 cm, before the probe's contact ran inside the solver's iterations).
 TEST(SoftBodySimulation, Cube6FeaturesConvergeAsTheLatticeIsRefined) {
@@ -168,11 +169,13 @@ TEST(SoftBodySimulation, Cube6FeaturesConvergeAsTheLatticeIsRefined) {
           << name << " " << spacing << ": " << result.warnings.front();
       features.push_back(result.features);
     }
+    // The change on refining to 2.5 cm, relative to the coarser lattice's value.
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
       const double finest = features.back()[o];
       for (std::size_t k = 0; k + 1 < features.size(); ++k) {
-        EXPECT_NEAR(features[k][o], finest, 0.2 * finest)
-            << name << " " << scene.objects[o].name << " lattice " << k;
+        EXPECT_LE(std::abs(finest - features[k][o]), 0.2 * features[k][o])
+            << name << " " << scene.objects[o].name << " lattice " << k << ": " << features[k][o]
+            << " -> " << finest;
       }
     }
   }
