@@ -15,6 +15,7 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 
+#include "record_file.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
@@ -28,68 +29,6 @@ namespace {
 // Physical bounds on a command: beyond them the probe would cross the workspace in a step and the
 // simulation would take minutes per step (found by hand: 1e5 m/s took 51 s a step).
 constexpr double kMaxPoseCoordinate = 1000.0;  // m
-
-// The recording's file: records are buffered and written by flush(), every write checked. When a
-// write fails (a full disk), the file is cut back to its last complete record, so that it holds
-// an exact prefix of the recording, and the error says how many records it keeps.
-class RecordFile {
- public:
-  RecordFile(const std::string& file, bool force) : file_(file) {
-    engine::check_output_path(file);  // a link or a device is never written through
-    if (force) ::unlink(file.c_str());
-    fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
-    if (fd_ < 0) {
-      throw std::runtime_error(file + ": cannot open for writing: " + std::strerror(errno));
-    }
-  }
-  RecordFile(const RecordFile&) = delete;
-  RecordFile& operator=(const RecordFile&) = delete;
-  ~RecordFile() {
-    if (fd_ >= 0) ::close(fd_);
-  }
-  void add(const std::string& line) {
-    pending_ += line;
-    ++pending_records_;
-  }
-  void flush() {
-    for (std::size_t done = 0; done < pending_.size();) {
-      const ssize_t n = ::write(fd_, pending_.data() + done, pending_.size() - done);
-      if (n < 0 && errno == EINTR) continue;
-      if (n <= 0) fail(n == 0 ? EIO : errno);
-      done += static_cast<std::size_t>(n);
-    }
-    committed_ += static_cast<off_t>(pending_.size());
-    records_ += pending_records_;
-    pending_.clear();
-    pending_records_ = 0;
-  }
-  // flush(), then the file and its folder to disk, and close.
-  void finish() {
-    flush();
-    if (::fsync(fd_) != 0) fail(errno);
-    const int fd = fd_;
-    fd_ = -1;
-    if (::close(fd) != 0) {
-      throw std::runtime_error(file_ + ": write failed: " + std::strerror(errno));
-    }
-    engine::sync_folder_of(file_);
-  }
-
- private:
-  [[noreturn]] void fail(int error) {
-    if (::ftruncate(fd_, committed_) == 0) ::fsync(fd_);
-    throw std::runtime_error(file_ + ": write failed (" + std::strerror(error) + ") after " +
-                             std::to_string(records_) + " complete records (the header and " +
-                             std::to_string(records_ > 0 ? records_ - 1 : 0) +
-                             " steps); the file keeps them, and `sensei demos repair` ends it");
-  }
-  std::string file_;
-  int fd_ = -1;
-  std::string pending_;
-  int pending_records_ = 0;
-  off_t committed_ = 0;
-  int records_ = 0;
-};
 
 std::string command_problem(const InputCommand& c) {
   if (!c.velocity.allFinite() || !c.angular.allFinite()) return "expected finite velocities";
@@ -106,25 +45,6 @@ std::string command_problem(const InputCommand& c) {
 
 using engine::InputError;
 using nlohmann::json;
-
-// FNV-1a (64 bit) over bytes fed in pieces; hex() gives its 16 hex digits.
-class Fnv1a {
- public:
-  void add(const std::string& bytes) {
-    for (unsigned char c : bytes) {
-      hash_ ^= c;
-      hash_ *= 1099511628211ull;
-    }
-  }
-  std::string hex() const {
-    char text[17];
-    std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash_));
-    return text;
-  }
-
- private:
-  std::uint64_t hash_ = 1469598103934665603ull;
-};
 
 // The end record with its checksum: FNV-1a over every byte before the end record, then over the
 // end record as written without the checksum. An edit anywhere in the file changes it.
@@ -372,6 +292,64 @@ std::string status_problem(const Demonstration& demo, bool reached, double time_
   return "";
 }
 
+// The header record's fields into `demo` (`where`: "line N"); throws InputError for a wrong
+// format, version or field, and json::exception for a value of the wrong type.
+void read_header(const json& j, const std::string& file, const std::string& where,
+                 Demonstration& demo) {
+  if (j.value("format", "") != "sensei-demo") {
+    throw InputError(file, where + ": format", "expected \"sensei-demo\"");
+  }
+  if (!j.contains("version") ||
+      integer_field(j, "version", file, where) != Demonstration::kFormatVersion) {
+    throw InputError(file, where + ": version", "expected 1, got " + j["version"].dump());
+  }
+  demo.scene_name = j.at("scene").get<std::string>();
+  demo.scene_hash = j.at("scene_hash").get<std::string>();
+  demo.task_json = j.at("task").dump(2) + "\n";
+  demo.device = j.at("device").get<std::string>();
+  demo.time_step = j.at("time_step").get<double>();
+  demo.software_version = j.at("software_version").get<std::string>();
+  if (j.contains("simulator_version")) {
+    demo.simulator_version = integer_field(j, "simulator_version", file, where);
+    if (demo.simulator_version < 1) {
+      throw InputError(file, where + ": simulator_version",
+                       "expected a version >= 1, got " + j["simulator_version"].dump());
+    }
+  }
+  demo.date = j.at("date").get<std::string>();
+  if (j.contains("max_seconds")) {
+    demo.max_seconds = j["max_seconds"].get<double>();
+    if (!(demo.max_seconds > 0.0 && demo.max_seconds <= 1e7)) {
+      throw InputError(file, where + ": max_seconds",
+                       "expected a time limit in (0, 1e7] s, got " + j["max_seconds"].dump());
+    }
+  }
+}
+
+// The end record `e` into `demo`, its checksum checked against `preceding` (the bytes before it).
+void read_end_record(const json& e, const std::string& file, const std::string& where,
+                     const Fnv1a& preceding, Demonstration& demo) {
+  demo.complete = true;
+  if (e.contains("checksum")) {
+    json unsigned_end = e;
+    unsigned_end.erase("checksum");
+    demo.has_checksum = true;
+    demo.checksum_matches =
+        e["checksum"] == end_record_with_checksum(preceding, unsigned_end)["end"]["checksum"];
+  }
+  demo.status = e.at("status").get<std::string>();
+  if (demo.status != "finished" && demo.status != "discarded" && demo.status != "interrupted") {
+    throw InputError(file, where + ": end.status",
+                     "expected \"finished\", \"discarded\" or \"interrupted\"");
+  }
+  demo.reached = e.at("reached").get<bool>();
+  demo.end_steps = integer_field(e, "steps", file, where + ": end");
+  for (const auto& [name, value] : e.at("sim_features").items())
+    demo.sim_features[name] = value.get<double>();
+  for (const auto& [name, value] : e.at("voxel_features").items())
+    demo.voxel_features[name] = value.get<double>();
+}
+
 }  // namespace
 
 Demonstration read_demonstration(const std::string& file, bool allow_truncated_tail) {
@@ -417,59 +395,12 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
     }
     try {
       if (i == 0) {
-        if (j.value("format", "") != "sensei-demo") {
-          throw InputError(file, where + ": format", "expected \"sensei-demo\"");
-        }
-        if (!j.contains("version") ||
-            integer_field(j, "version", file, where) != Demonstration::kFormatVersion) {
-          throw InputError(file, where + ": version", "expected 1, got " + j["version"].dump());
-        }
-        demo.scene_name = j.at("scene").get<std::string>();
-        demo.scene_hash = j.at("scene_hash").get<std::string>();
-        demo.task_json = j.at("task").dump(2) + "\n";
-        demo.device = j.at("device").get<std::string>();
-        demo.time_step = j.at("time_step").get<double>();
-        demo.software_version = j.at("software_version").get<std::string>();
-        if (j.contains("simulator_version")) {
-          demo.simulator_version = integer_field(j, "simulator_version", file, where);
-          if (demo.simulator_version < 1) {
-            throw InputError(file, where + ": simulator_version",
-                             "expected a version >= 1, got " + j["simulator_version"].dump());
-          }
-        }
-        demo.date = j.at("date").get<std::string>();
-        if (j.contains("max_seconds")) {
-          demo.max_seconds = j["max_seconds"].get<double>();
-          if (!(demo.max_seconds > 0.0 && demo.max_seconds <= 1e7)) {
-            throw InputError(file, where + ": max_seconds",
-                             "expected a time limit in (0, 1e7] s, got " + j["max_seconds"].dump());
-          }
-        }
+        read_header(j, file, where, demo);
         preceding.add(lines[i] + "\n");
         continue;
       }
       if (j.contains("end")) {
-        const json& e = j["end"];
-        demo.complete = true;
-        if (e.contains("checksum")) {
-          json unsigned_end = e;
-          unsigned_end.erase("checksum");
-          demo.has_checksum = true;
-          demo.checksum_matches =
-              e["checksum"] == end_record_with_checksum(preceding, unsigned_end)["end"]["checksum"];
-        }
-        demo.status = e.at("status").get<std::string>();
-        if (demo.status != "finished" && demo.status != "discarded" &&
-            demo.status != "interrupted") {
-          throw InputError(file, where + ": end.status",
-                           "expected \"finished\", \"discarded\" or \"interrupted\"");
-        }
-        demo.reached = e.at("reached").get<bool>();
-        demo.end_steps = integer_field(e, "steps", file, where + ": end");
-        for (const auto& [name, value] : e.at("sim_features").items())
-          demo.sim_features[name] = value.get<double>();
-        for (const auto& [name, value] : e.at("voxel_features").items())
-          demo.voxel_features[name] = value.get<double>();
+        read_end_record(j["end"], file, where, preceding, demo);
         continue;
       }
       if (demo.complete) throw InputError(file, where, "record after the end record");
