@@ -103,7 +103,8 @@ struct ReplayResult {
   /// What the file claims and the replay does not bear out, one sentence each: no end record,
   /// the end record's step count, `reached`, features or checksum, a status the take contradicts
   /// (a "finished" take that stops short of every stopping reason), a header `time_step` other
-  /// than the scene's. Empty for a complete recording the replay reproduces. `replay --check` fails on any.
+  /// than the scene's. Empty for a complete recording the replay reproduces. `replay --check` fails
+  /// on any.
   std::vector<std::string> problems;
   std::map<std::string, double> sim_features, voxel_features;
 };
