@@ -3,6 +3,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <tbb/task_arena.h>
+
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/feature_extractor.hpp"
 #include "sensei/engine/path.hpp"
@@ -179,6 +181,24 @@ TEST(SoftBodySimulation, Cube6FeaturesConvergeAsTheLatticeIsRefined) {
       }
     }
   }
+}
+
+// Bodies step in parallel, then touch in a fixed pair order: the state is the same bit for bit
+// whatever the thread count (cube6's seam push: two faces pressed together, the rest asleep).
+TEST(SoftBodySimulation, TheStateDoesNotDependOnTheThreadCount) {
+  const Scene scene = load_scene(testing::bundled("scenes/cube6.json"));
+  const ProbePath path = read_path(testing::bundled("paths/cube6-seam-push.csv"));
+  auto run = [&](int threads) {
+    tbb::task_arena arena(threads);
+    SimulatedPath result;
+    arena.execute([&] { result = simulate_path(scene, path.poses); });
+    return result;
+  };
+  const SimulatedPath one = run(1), two = run(2);
+  EXPECT_EQ(one.state_hash, two.state_hash);
+  EXPECT_EQ(one.features, two.features);
+  EXPECT_EQ(one.held_features, two.held_features);
+  EXPECT_GT(one.features[scene.object_index("M1")], 0.0);
 }
 
 TEST_F(SoftBodySimulationTest, SamePathTwiceIsBitIdentical) {
