@@ -105,6 +105,9 @@ TEST(PreferencePicture, GraphvizDrawsEveryObjectAndNoTwoEdgeLabelsOverlap) {
   const std::vector<std::string> names = {"Lx", "Ly", "Ma", "Mb", "Hx", "Hy", "unreached"};
   const std::string dot = sensei::learning::preference_graph_dot(collected.graph, names, "t");
   const std::string png = scratch() + "/graph.png", svg = scratch() + "/graph.svg";
+  // Drawn twice in one process, as an active run draws after every trial: under
+  // AddressSanitizer a fresh Graphviz context per drawing read freed font data the second time.
+  sensei::app::pipeline::render_dot(dot, png, svg);
   sensei::app::pipeline::render_dot(dot, png, svg);
   const cv::Mat image = cv::imread(png);
   ASSERT_FALSE(image.empty());
