@@ -301,7 +301,10 @@ void read_header(const json& j, const std::string& file, const std::string& wher
   }
   if (!j.contains("version") ||
       integer_field(j, "version", file, where) != Demonstration::kFormatVersion) {
-    throw InputError(file, where + ": version", "expected 1, got " + j["version"].dump());
+    // j is const: operator[] on a missing key would be undefined (found by the fuzzer)
+    throw InputError(file, where + ": version",
+                     "expected 1, got " +
+                         (j.contains("version") ? j.at("version").dump() : std::string("nothing")));
   }
   demo.scene_name = j.at("scene").get<std::string>();
   demo.scene_hash = j.at("scene_hash").get<std::string>();
@@ -313,15 +316,15 @@ void read_header(const json& j, const std::string& file, const std::string& wher
     demo.simulator_version = integer_field(j, "simulator_version", file, where);
     if (demo.simulator_version < 1) {
       throw InputError(file, where + ": simulator_version",
-                       "expected a version >= 1, got " + j["simulator_version"].dump());
+                       "expected a version >= 1, got " + j.at("simulator_version").dump());
     }
   }
   demo.date = j.at("date").get<std::string>();
   if (j.contains("max_seconds")) {
-    demo.max_seconds = j["max_seconds"].get<double>();
+    demo.max_seconds = j.at("max_seconds").get<double>();
     if (!(demo.max_seconds > 0.0 && demo.max_seconds <= 1e7)) {
       throw InputError(file, where + ": max_seconds",
-                       "expected a time limit in (0, 1e7] s, got " + j["max_seconds"].dump());
+                       "expected a time limit in (0, 1e7] s, got " + j.at("max_seconds").dump());
     }
   }
 }
@@ -335,7 +338,7 @@ void read_end_record(const json& e, const std::string& file, const std::string& 
     unsigned_end.erase("checksum");
     demo.has_checksum = true;
     demo.checksum_matches =
-        e["checksum"] == end_record_with_checksum(preceding, unsigned_end)["end"]["checksum"];
+        e.at("checksum") == end_record_with_checksum(preceding, unsigned_end)["end"]["checksum"];
   }
   demo.status = e.at("status").get<std::string>();
   if (demo.status != "finished" && demo.status != "discarded" && demo.status != "interrupted") {
