@@ -112,6 +112,21 @@ add_dependencies(app_pipeline_tests sensei)
 # Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
 sensei_test(app_kill_tests LABEL integration SOURCES app/capture/kill_test.cpp LIBS sensei::capture)
 
+# Under the sanitizers only: a leak in Sensei's own code still fails a test whatever
+# tests/lsan.supp suppresses (the canary leaks a buffer and must fail), and the canary without
+# the leak passes, so the failure is the leak's.
+if(SENSEI_SANITIZE)
+  find_package(Threads REQUIRED)
+  add_executable(leak_canary sanitizer/leak_canary.cpp)
+  target_link_libraries(leak_canary PRIVATE Threads::Threads)
+  set(canary_env "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+  add_test(NAME sanitizer_leak_in_sensei_fails COMMAND leak_canary leak)
+  set_tests_properties(sanitizer_leak_in_sensei_fails PROPERTIES WILL_FAIL TRUE LABELS unit
+    ENVIRONMENT "${canary_env}")
+  add_test(NAME sanitizer_no_leak_passes COMMAND leak_canary free)
+  set_tests_properties(sanitizer_no_leak_passes PROPERTIES LABELS unit ENVIRONMENT "${canary_env}")
+endif()
+
 # libFuzzer targets, one per reader (recording, task, input script, scene, mesh, sensitivities,
 # path, input configuration): when clang is installed, the
 # `fuzz_build` test builds the instrumented configuration in <build>/fuzz, then each target runs
