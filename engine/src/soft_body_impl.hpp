@@ -324,6 +324,8 @@ struct SoftBodySimulation::Impl {
   void select_active(Body& body, const Pose& from, const Pose& to) const;
   // Every node of `body` free again (a body going to sleep).
   static void release_all(Body& body);
+  // A blow-up of body `b` (a node not finite, or 1 m from its rest bounds), or empty.
+  std::string blow_up(std::size_t b) const;
   // The solver's active links and the active tetrahedra, after the active nodes changed.
   static void rebuild_active_lists(Body& body);
 

@@ -253,6 +253,24 @@ std::vector<Eigen::Vector3d> SoftBodySimulation::node_positions(int i) const {
   return out;
 }
 
+// Blow-up: a node of body `b` that is not finite, or has run more than 1 m from the body's rest
+// bounds; empty when there is none.
+std::string SoftBodySimulation::Impl::blow_up(std::size_t b) const {
+  const btSoftBody& soft = *bodies[b].soft;
+  Eigen::AlignedBox3d allowed = bodies[b].rest_bounds;
+  allowed.min().array() -= 1.0;
+  allowed.max().array() += 1.0;
+  for (int n = 0; n < soft.m_nodes.size(); ++n) {
+    const Eigen::Vector3d x = to_eigen(soft.m_nodes[n].m_x);
+    const Eigen::Vector3d v = to_eigen(soft.m_nodes[n].m_v);
+    const bool finite = x.allFinite() && v.allFinite();
+    if (finite && allowed.contains(x)) continue;
+    return "blow-up: node " + std::to_string(n) + " of \"" + scene.objects[b].name +
+           (finite ? "\" ran more than 1 m from its body" : "\" is not finite");
+  }
+  return {};
+}
+
 StepReport SoftBodySimulation::step(const Pose& commanded) {
   Impl& m = *impl_;
   StepReport report;
@@ -320,22 +338,7 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
       // (no Bullet collision, aerodynamics, pressure or volume force).
     }
     Impl::refresh_geometry(body);
-    // Blow-up: a node that is not finite, or has run far from the body's rest bounds.
-    Eigen::AlignedBox3d allowed = body.rest_bounds;
-    allowed.min().array() -= 1.0;
-    allowed.max().array() += 1.0;
-    std::string& problem = problems[b];
-    for (int n = 0; n < soft.m_nodes.size() && problem.empty(); ++n) {
-      const Eigen::Vector3d x = to_eigen(soft.m_nodes[n].m_x);
-      const Eigen::Vector3d v = to_eigen(soft.m_nodes[n].m_v);
-      if (!x.allFinite() || !v.allFinite()) {
-        problem = "blow-up: node " + std::to_string(n) + " of \"" + m.scene.objects[b].name +
-                  "\" is not finite";
-      } else if (!allowed.contains(x)) {
-        problem = "blow-up: node " + std::to_string(n) + " of \"" + m.scene.objects[b].name +
-                  "\" ran more than 1 m from its body";
-      }
-    }
+    problems[b] = m.blow_up(b);
   };
   tbb::parallel_for(std::size_t{0}, m.bodies.size(), step_body);
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
@@ -346,6 +349,16 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
     break;
   }
   m.resolve_body_contacts(probe_pose, margin, probe_velocity);
+  // The contact between bodies moves nodes too, of sleeping bodies among them: a blow-up it
+  // causes is reported at this step, not left for the next step's solve to pull back unseen.
+  for (std::size_t b = 0; b < m.bodies.size() && report.problem.empty(); ++b) {
+    Impl::Body& body = m.bodies[b];
+    if (body.frozen || !(body.awake || body.touched)) continue;
+    report.problem = m.blow_up(b);
+    if (report.problem.empty()) continue;
+    report.object = static_cast<int>(b);
+    body.frozen = true;
+  }
   m.probe = probe_pose;
   ++m.steps;
   return report;

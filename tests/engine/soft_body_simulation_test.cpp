@@ -99,6 +99,59 @@ TEST_F(SoftBodySimulationTest, ABlowUpIsReportedWithStepAndObjectAndFreezesTheBo
   EXPECT_FALSE(sim.awake(0));
 }
 
+// Whatever moves a node, the solver or the contact between bodies after it, a node that ends a
+// step more than 1 m from its body's rest bounds is reported at that step. A closed box of other
+// proportions than cube6 on a 2 cm lattice, 8 solver iterations, the probe pushed 0.45 m along a
+// mitred seam: the bodies pressed together there go unstable, and before the blow-up check also
+// ran after the contact pass, nodes the contact threw metres away came back in the next step's
+// solve, unreported.
+TEST(SoftBodySimulation, ANodeFarFromItsBodyAfterAnyStepIsReportedAtThatStep) {
+  nlohmann::json j = testing::closed_box_json(
+      {0.35, 0.45, 0.3}, 0.08, 0.002,
+      {{"L", 0.2}, {"M", 0.4}, {"H", 0.8}, {"L", 0.2}, {"M", 0.4}, {"H", 0.8}});
+  for (auto& o : j["objects"])
+    o["fixed"] = {{{"min", {-0.15, -0.15, -0.04}}, {"max", {0.15, 0.15, -0.02}}}};
+  j["simulation"] = {{"node_spacing", 0.02}, {"solver_iterations", 8}};
+  Scene scene = testing::load_scene_json(j, "box-seam-sim.json");
+  // Along the XP/YP mitre (x - y = -0.1), 5 mm towards XP, the tip (0.3 m ahead of the pose)
+  // ending at the inner corner (0.3535, 0.4465, 0).
+  const ProbePath path = read_path(
+      testing::write_temp_file("box-seam.csv",
+                               "# sensei-path 1\n"
+                               "x,y,z,dx,dy,dz\n"
+                               "0.883830086,0.976830086,0,-0.707106781,-0.707106781,0\n"
+                               "0.565632034,0.658632034,0,-0.707106781,-0.707106781,0\n"));
+  std::vector<Eigen::AlignedBox3d> allowed;
+  int far = -1;
+  const SimulatedPath result =
+      simulate_path(scene, path.poses, [&](const SoftBodySimulation& sim, const Pose&) {
+        if (allowed.empty()) {
+          // The check's own bound: 1 m beyond the rest bounds, here the nodes' bounds after the
+          // first step, which the probe does not reach.
+          for (std::size_t b = 0; b < scene.objects.size(); ++b) {
+            Eigen::AlignedBox3d box;
+            for (const Eigen::Vector3d& x : sim.node_positions(static_cast<int>(b))) box.extend(x);
+            allowed.emplace_back(box.min().array() - 1.0, box.max().array() + 1.0);
+          }
+        }
+        for (std::size_t b = 0; b < scene.objects.size() && far < 0; ++b) {
+          for (const Eigen::Vector3d& x : sim.node_positions(static_cast<int>(b))) {
+            if (!allowed[b].contains(x)) far = sim.steps() - 1;
+          }
+        }
+      });
+  int reported = -1;
+  for (const std::string& warning : result.warnings) {
+    if (warning.find("blow-up") != std::string::npos && reported < 0)
+      reported = std::stoi(warning.substr(5));  // "step N: ..."
+  }
+  // A node ran away in this scenario (otherwise the test shows nothing), and it was reported at
+  // the same step or before.
+  ASSERT_GE(far, 0) << "no node ran away: the scenario no longer tests the check";
+  EXPECT_GE(reported, 0);
+  EXPECT_LE(reported, far);
+}
+
 TEST_F(SoftBodySimulationTest, TheProbeCannotCrossACollisionPlane) {
   const auto path = push(0.04);
   scene_.start = path[0];
