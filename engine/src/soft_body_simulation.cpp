@@ -351,9 +351,10 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   m.resolve_body_contacts(probe_pose, margin, probe_velocity);
   // The contact between bodies moves nodes too, of sleeping bodies among them: a blow-up it
   // causes is reported at this step, not left for the next step's solve to pull back unseen.
+  // Only the bodies it moved (`touched`) need the check again; the others were checked above.
   for (std::size_t b = 0; b < m.bodies.size() && report.problem.empty(); ++b) {
     Impl::Body& body = m.bodies[b];
-    if (body.frozen || !(body.awake || body.touched)) continue;
+    if (body.frozen || !body.touched) continue;
     report.problem = m.blow_up(b);
     if (report.problem.empty()) continue;
     report.object = static_cast<int>(b);
