@@ -30,6 +30,7 @@ target_link_libraries(sensei_capture PUBLIC sensei::engine PRIVATE nlohmann_json
 # SDL2 and libspnav.
 add_library(sensei_live
   live/src/input_config.cpp
+  live/src/probe_controls.cpp
   live/src/live_view.cpp
   live/src/live_devices.cpp
 )

@@ -182,22 +182,43 @@ CostEvaluation DeformationCost::motion(const Pose& a, const Pose& b,
 }
 
 CostEvaluation DeformationCost::path(const std::vector<Pose>& poses) const {
-  CostEvaluation total;
-  total.features.assign(model_.object_count(), 0.0);
-  if (poses.empty()) return total;
-  DisplacedVoxels displaced(model_.grid());
-  auto add = [&](const CostEvaluation& part) {
-    for (std::size_t i = 0; i < part.features.size(); ++i) total.features[i] += part.features[i];
-    if (!part.valid && total.valid) {
-      total.valid = false;
-      total.rigid_obstacle = part.rigid_obstacle;
-    }
-  };
-  add(displace(poses.front(), displaced));
-  for (std::size_t k = 1; k < poses.size() && total.valid; ++k) {
-    add(motion(poses[k - 1], poses[k], displaced));
+  PathFeatureTracker tracker(*this);
+  if (poses.empty()) {
+    CostEvaluation empty;
+    empty.features.assign(model_.object_count(), 0.0);
+    return empty;
   }
-  return total;
+  tracker.start(poses.front());
+  for (std::size_t k = 1; k < poses.size() && tracker.evaluation().valid; ++k) tracker.add(poses[k]);
+  return tracker.evaluation();
+}
+
+PathFeatureTracker::PathFeatureTracker(const DeformationCost& cost)
+    : cost_(cost), displaced_(cost.model().grid()) {
+  total_.features.assign(cost.model().object_count(), 0.0);
+}
+
+void PathFeatureTracker::start(const Pose& pose) {
+  displaced_.clear();
+  total_ = CostEvaluation{};
+  total_.features.assign(cost_.model().object_count(), 0.0);
+  accumulate(cost_.displace(pose, displaced_));
+  last_ = pose;
+  started_ = true;
+}
+
+void PathFeatureTracker::add(const Pose& pose) {
+  if (!started_ || !total_.valid) return;
+  accumulate(cost_.motion(last_, pose, displaced_));
+  last_ = pose;
+}
+
+void PathFeatureTracker::accumulate(const CostEvaluation& part) {
+  for (std::size_t i = 0; i < part.features.size(); ++i) total_.features[i] += part.features[i];
+  if (!part.valid && total_.valid) {
+    total_.valid = false;
+    total_.rigid_obstacle = part.rigid_obstacle;
+  }
 }
 
 }  // namespace sensei::engine

@@ -77,8 +77,8 @@ int integer_field(const json& record, const char* key, const std::string& file,
   return value.get<int>();
 }
 
-json step_json(int step, const InputCommand& c, const engine::Pose& p) {
-  return {{"s", step},
+json step_json(int step, const InputCommand& c, const engine::Pose& p, bool blocked) {
+  json j = {{"s", step},
           {"c",
            {c.velocity.x(), c.velocity.y(), c.velocity.z(), c.angular.x(), c.angular.y(),
             c.angular.z()}},
@@ -86,6 +86,8 @@ json step_json(int step, const InputCommand& c, const engine::Pose& p) {
           {"p",
            {p.position.x(), p.position.y(), p.position.z(), p.rotation.w(), p.rotation.x(),
             p.rotation.y(), p.rotation.z()}}};
+  if (blocked) j["b"] = 1;
+  return j;
 }
 
 std::map<std::string, double> by_name(const engine::Scene& scene, const std::vector<double>& f) {
@@ -199,6 +201,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
   const double dt = scene.simulation.time_step;
   auto last_flush = std::chrono::steady_clock::now();
   demo.status = "finished";
+  device.on_start(sim);
   for (int k = 0; k * dt < max_seconds; ++k) {
     const InputCommand command = device.poll(k * dt, dt);
     if (const std::string problem = command_problem(command); !problem.empty()) {
@@ -209,11 +212,12 @@ Demonstration record_demonstration(const engine::Scene& scene,
       demo.status = "discarded";
       break;
     }
-    sim.step(apply_command(sim.probe_pose(), command, dt, scene.probe_kind()));
+    const engine::StepReport report =
+        sim.step(apply_command(sim.probe_pose(), command, dt, scene.probe_kind()));
     tracker.update(sim);
-    device.after_step(sim);
-    demo.steps.push_back({command, sim.probe_pose()});
-    write_line(step_json(k, command, sim.probe_pose()));
+    device.after_step(sim, report);
+    demo.steps.push_back({command, sim.probe_pose(), report.blocked});
+    write_line(step_json(k, command, sim.probe_pose(), report.blocked));
     // Flush at least every 100 ms of wall time: a kill loses no more than that. A pause event
     // flushes too (a live device holds the next step back while paused).
     if (command.pause ||
@@ -229,16 +233,21 @@ Demonstration record_demonstration(const engine::Scene& scene,
   demo.sim_features = by_name(scene, tracker.features());
   demo.voxel_features = by_name(scene, voxel_features(scene, demo.steps, task.start));
   demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
-  file.add(end_record_with_checksum(written, {{"status", demo.status},
-                                              {"steps", demo.steps.size()},
-                                              {"reached", demo.reached},
-                                              {"sim_features", demo.sim_features},
-                                              {"voxel_features", demo.voxel_features}})
-               .dump() +
-           "\n");
+  demo.max_seconds = max_seconds;
+  if (demo.status == "finished") {
+    const TakeVerdict verdict = device.review(demo);
+    if (verdict == TakeVerdict::kRedo) demo.status = "discarded";
+    demo.confirmed_short = verdict == TakeVerdict::kKeepConfirmed && !demo.reached;
+  }
+  json end = {{"status", demo.status},
+              {"steps", demo.steps.size()},
+              {"reached", demo.reached},
+              {"sim_features", demo.sim_features},
+              {"voxel_features", demo.voxel_features}};
+  if (demo.confirmed_short) end["confirmed_short"] = true;
+  file.add(end_record_with_checksum(written, end).dump() + "\n");
   file.finish();
   demo.complete = true;
-  demo.max_seconds = max_seconds;
   return demo;
 }
 
@@ -262,6 +271,7 @@ RecordedStep parse_step_record(const json& j, const std::string& file, const std
   step.command.speed_up = e & 8;
   step.command.speed_down = e & 16;
   step.command.reset_view = e & 32;
+  if (j.contains("b")) step.blocked = integer_field(j, "b", file, where) != 0;
   step.pose.position = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
   step.pose.rotation = Eigen::Quaterniond(p[3].get<double>(), p[4].get<double>(),
                                           p[5].get<double>(), p[6].get<double>());
@@ -346,6 +356,7 @@ void read_end_record(const json& e, const std::string& file, const std::string& 
                      "expected \"finished\", \"discarded\" or \"interrupted\"");
   }
   demo.reached = e.at("reached").get<bool>();
+  if (e.contains("confirmed_short")) demo.confirmed_short = e.at("confirmed_short").get<bool>();
   demo.end_steps = integer_field(e, "steps", file, where + ": end");
   for (const auto& [name, value] : e.at("sim_features").items())
     demo.sim_features[name] = value.get<double>();

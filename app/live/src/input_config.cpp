@@ -23,10 +23,16 @@ std::vector<AxisTerm> terms(std::initializer_list<const char*> names) {
   return out;
 }
 
-int component_index(const JsonReader& field, const std::string& name) {
-  for (std::size_t i = 0; i < kCommandAxes.size(); ++i)
-    if (name == kCommandAxes[i]) return static_cast<int>(i);
-  field.fail("unknown command component \"" + name + "\" (expected vx, vy, vz, wx, wy or wz)");
+int component_index(const JsonReader& field, const std::string& name, ControlFrame frame) {
+  const auto& names = frame == ControlFrame::kProbe ? kProbeAxes : kCommandAxes;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (name == names[i]) return static_cast<int>(i);
+  field.fail("unknown command component \"" + name + "\" of the " + control_frame_name(frame) +
+             " frame (expected " +
+             (frame == ControlFrame::kProbe
+                  ? "slide_x, slide_y, advance, pivot_x, pivot_y or roll"
+                  : "vx, vy, vz, wx, wy or wz") +
+             ")");
 }
 
 bool is_event(const std::string& name) {
@@ -70,19 +76,36 @@ void check_event(const JsonReader& r, const std::string& name) {
 
 }  // namespace
 
-InputConfig InputConfig::defaults() {
+InputConfig InputConfig::defaults(ControlFrame frame) {
   InputConfig c;
-  c.keys = {{{"Right", "Left"},
-             {"Up", "Down"},
-             {"PageUp", "PageDown"},
-             {"W", "S"},
-             {"D", "A"},
-             {"Q", "E"}}};
+  c.frame = frame;
+  if (frame == ControlFrame::kWorld) {
+    c.keys = {{{"Right", "Left"},
+               {"Up", "Down"},
+               {"PageUp", "PageDown"},
+               {"W", "S"},
+               {"D", "A"},
+               {"Q", "E"}}};
+    c.gamepad_axes = {terms({"leftx"}),  terms({"-lefty"}), terms({"righttrigger", "-lefttrigger"}),
+                      terms({"-righty"}), terms({}),        terms({"rightx"})};
+    c.spacemouse_axes = {terms({"x"}),  terms({"-z"}),  terms({"y"}),
+                         terms({"rx"}), terms({"-rz"}), terms({"ry"})};
+  } else {
+    // slide_x, slide_y, advance, pivot_x, pivot_y, roll
+    c.keys = {{{"Right", "Left"},
+               {"PageUp", "PageDown"},
+               {"Up", "Down"},
+               {"W", "S"},
+               {"D", "A"},
+               {"Q", "E"}}};
+    c.gamepad_axes = {terms({"leftx"}),  terms({"righttrigger", "-lefttrigger"}), terms({"-lefty"}),
+                      terms({"-righty"}), terms({"rightx"}),                      terms({})};
+    c.spacemouse_axes = {terms({"x"}),  terms({"y"}),   terms({"-z"}),
+                         terms({"rx"}), terms({"ry"}), terms({"rz"})};
+  }
   c.event_keys = {{"finish", "Return"}, {"discard", "Backspace"}, {"pause", "Space"},
                   {"speed_up", "="},    {"speed_down", "-"},      {"reset_view", "Home"},
                   {"quit", "Escape"}};
-  c.gamepad_axes = {terms({"leftx"}),   terms({"-lefty"}), terms({"righttrigger", "-lefttrigger"}),
-                    terms({"-righty"}), terms({}),         terms({"rightx"})};
   c.gamepad_buttons = {{"finish", "a"},
                        {"discard", "b"},
                        {"pause", "start"},
@@ -90,19 +113,37 @@ InputConfig InputConfig::defaults() {
                        {"speed_down", "leftshoulder"},
                        {"reset_view", "back"},
                        {"quit", "guide"}};
-  c.spacemouse_axes = {terms({"x"}),  terms({"-z"}),  terms({"y"}),
-                       terms({"rx"}), terms({"-rz"}), terms({"ry"})};
   c.spacemouse_buttons = {{"finish", 0}, {"discard", 1}};
   return c;
 }
 
-InputConfig read_input_config(const std::string& file) {
+KeyboardMapping::KeyboardMapping(const InputConfig& config) {
+  for (std::size_t i = 0; i < keys_.size(); ++i) {
+    for (int j = 0; j < 2; ++j) {
+      keys_[i][j] = config.keys[i][j].empty()
+                        ? SDL_SCANCODE_UNKNOWN
+                        : SDL_GetScancodeFromName(config.keys[i][j].c_str());
+    }
+  }
+  for (const auto& [event, key] : config.event_keys)
+    event_keys_[event] = key.empty() ? SDL_SCANCODE_UNKNOWN : SDL_GetScancodeFromName(key.c_str());
+}
+
+int KeyboardMapping::event_key(const std::string& event) const {
+  const auto it = event_keys_.find(event);
+  return it == event_keys_.end() ? SDL_SCANCODE_UNKNOWN : it->second;
+}
+
+InputConfig read_input_config(const std::string& file, ControlFrame frame) {
   const nlohmann::json document = JsonReader::parse_file(file);
   const JsonReader root(document, file);
-  root.check_keys(
-      {"format", "version", "description", "gains", "keyboard", "gamepad", "spacemouse"});
+  root.check_keys({"format", "version", "description", "frame", "gains", "keyboard", "gamepad",
+                   "spacemouse"});
   root.expect_format("sensei-input-config", InputConfig::kFormatVersion);
-  InputConfig c = InputConfig::defaults();
+  if (auto f = root.maybe("frame")) {
+    if (!parse_control_frame(f->string(), frame)) f->fail("expected \"probe\" or \"world\"");
+  }
+  InputConfig c = InputConfig::defaults(frame);
   if (auto g = root.maybe("gains")) {
     g->check_keys({"linear", "angular"});
     if (auto v = g->maybe("linear")) c.linear_gain = v->positive_number();
@@ -113,7 +154,7 @@ InputConfig read_input_config(const std::string& file) {
     if (auto axes = k->maybe("axes")) {
       for (const auto& [name, value] : axes->json().items()) {
         const JsonReader field = axes->at(name);
-        const int i = component_index(field, name);
+        const int i = component_index(field, name, frame);
         const auto pair = field.array(2);
         if (pair.size() != 2) field.fail("expected [key for +, key for -]");
         c.keys[i] = {key_name(pair[0]), key_name(pair[1])};
@@ -138,7 +179,7 @@ InputConfig read_input_config(const std::string& file) {
     if (auto axes = g->maybe("axes")) {
       for (const auto& [name, value] : axes->json().items()) {
         const JsonReader field = axes->at(name);
-        c.gamepad_axes[component_index(field, name)] = axis_terms(
+        c.gamepad_axes[component_index(field, name, frame)] = axis_terms(
             field,
             [](const std::string& a) {
               return SDL_GameControllerGetAxisFromString(a.c_str()) != SDL_CONTROLLER_AXIS_INVALID;
@@ -167,7 +208,7 @@ InputConfig read_input_config(const std::string& file) {
     if (auto axes = s->maybe("axes")) {
       for (const auto& [name, value] : axes->json().items()) {
         const JsonReader field = axes->at(name);
-        c.spacemouse_axes[component_index(field, name)] = axis_terms(
+        c.spacemouse_axes[component_index(field, name, frame)] = axis_terms(
             field,
             [](const std::string& a) {
               return std::find_if(kSpacemouseAxes.begin(), kSpacemouseAxes.end(),

@@ -256,7 +256,7 @@ class Live : public LiveDevice {
     return c;
   }
 
-  void after_step(const engine::SoftBodySimulation& sim) override {
+  void after_step(const engine::SoftBodySimulation& sim, const engine::StepReport&) override {
     if (!renderer_) {
       renderer_ = std::make_unique<TaskFrameRenderer>(scene_, task_, sim, options_.size);
     }

@@ -123,4 +123,30 @@ class DeformationCost {
   ProbeRasterizer rasterizer_;
 };
 
+/// \brief The path cost of a path that grows one pose at a time (a live take): after start(p0)
+/// and add(p1) ... add(pk), features() equals DeformationCost::path({p0, ..., pk}).features bit
+/// for bit (path() is computed with this class). Memory: one DisplacedVoxels of the model's grid.
+class PathFeatureTracker {
+ public:
+  /// `cost` must outlive the tracker.
+  explicit PathFeatureTracker(const DeformationCost& cost);
+  /// Starts a new path at `pose` (forgets the previous one).
+  void start(const Pose& pose);
+  /// Extends the path to `pose` (start() must have been called). After the first rigid overlap
+  /// the features stop growing and valid() is false, as in DeformationCost::path.
+  void add(const Pose& pose);
+  /// V_i (m^3) of the path so far, indexed like Scene::objects.
+  const Features& features() const { return total_.features; }
+  /// The whole evaluation so far (valid, rigid_obstacle, features).
+  const CostEvaluation& evaluation() const { return total_; }
+
+ private:
+  void accumulate(const CostEvaluation& part);
+  const DeformationCost& cost_;
+  DisplacedVoxels displaced_;
+  CostEvaluation total_;
+  Pose last_;
+  bool started_ = false;
+};
+
 }  // namespace sensei::engine

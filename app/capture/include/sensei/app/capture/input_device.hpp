@@ -13,9 +13,11 @@
 
 namespace sensei::engine {
 class SoftBodySimulation;
+struct StepReport;
 }
 
 namespace sensei::app::capture {
+struct Demonstration;
 
 /// \brief What a device asks for during one simulation step.
 struct InputCommand {
@@ -29,6 +31,14 @@ struct InputCommand {
   bool reset_view = false;                             ///< camera back to its preset
 };
 
+/// \brief What the person decides when a take has ended (InputDevice::review).
+enum class TakeVerdict {
+  kKeep,          ///< keep the take as recorded
+  kKeepConfirmed, ///< keep it, and confirm a take that stopped short of the target as an answer
+  kRedo,          ///< throw it away and record the task again (the file is written as discarded)
+  kQuit,          ///< keep it as recorded and stop: no more takes or questions after it
+};
+
 /// \brief A source of probe commands, polled once per simulation step.
 class InputDevice {
  public:
@@ -37,9 +47,18 @@ class InputDevice {
   virtual std::string name() const = 0;
   /// The command for the step that starts at simulated time `time` (s) and lasts `dt` (s).
   virtual InputCommand poll(double time, double dt) = 0;
-  /// Called after every simulation step with the simulation (live devices draw the window from
-  /// it); the default does nothing.
-  virtual void after_step(const engine::SoftBodySimulation& /*simulation*/) {}
+  /// Called once per take before its first poll, with the simulation at the task's start (live
+  /// devices show the first frame from it); the default does nothing.
+  virtual void on_start(const engine::SoftBodySimulation& /*simulation*/) {}
+  /// Called after every simulation step with the simulation and the step's report (live devices
+  /// draw the window from it and say when a collision plane blocked the motion); the default
+  /// does nothing.
+  virtual void after_step(const engine::SoftBodySimulation& /*simulation*/,
+                          const engine::StepReport& /*report*/) {}
+  /// Called when a take has ended by itself or by a finish event (not after a discard), with the
+  /// take as it will be written (steps, status, reached, both features; no end record yet).
+  /// Live devices show a summary and ask; the default keeps the take.
+  virtual TakeVerdict review(const Demonstration& /*take*/) { return TakeVerdict::kKeep; }
 };
 
 /// Opens a device by spec: `script:FILE` (docs/formats.md, "Input script"). The live devices

@@ -26,6 +26,8 @@ inline constexpr double kMaxProbeAngularSpeed = 50.0;  ///< rad/s
 struct RecordedStep {
   InputCommand command;
   engine::Pose pose;
+  /// A collision plane stopped the commanded motion short in this step (step field `b`).
+  bool blocked = false;
 };
 
 /// \brief A demonstration as read from its file.
@@ -46,6 +48,10 @@ struct Demonstration {
   bool complete = false;  ///< has its end record
   std::string status;     ///< "finished", "discarded" or "interrupted" (repaired) when complete
   bool reached = false;   ///< the end record says the tip reached the target
+  /// The person kept a take that stopped short of the target and confirmed it as an answer
+  /// (end field `confirmed_short`; absent: false). Active learning takes a take as an answer
+  /// only when it reached the target or carries this confirmation.
+  bool confirmed_short = false;
   int end_steps = -1;     ///< the step count the end record gives (-1 without one)
   /// The recording's time limit in simulated seconds (header `max_seconds`); 0 for files
   /// written before the field existed.
@@ -66,8 +72,11 @@ std::string scene_hash(const engine::Scene& scene);
 
 /// Records `task` in `scene` from `device` into `out` (append-only, flushed every 100 ms of wall
 /// time and at the end) until the device finishes or discards, or the tip reaches the target
-/// (`max_seconds` of simulated time at most). Refuses to overwrite an existing file unless `force`.
-/// Returns the demonstration as written.
+/// (`max_seconds` of simulated time at most). Steps whose motion a collision plane stopped short
+/// are marked (`b`). A take that ended without a discard goes to device.review() before its end
+/// record is written: kRedo writes it as discarded, kKeepConfirmed on a take short of the target
+/// writes `confirmed_short`. Refuses to overwrite an existing file unless `force`. Returns the
+/// demonstration as written.
 Demonstration record_demonstration(const engine::Scene& scene,
                                    const engine::DemonstrationTask& task, InputDevice& device,
                                    const std::string& out, bool force, double max_seconds = 120.0);
