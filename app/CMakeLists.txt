@@ -33,6 +33,7 @@ add_library(sensei_live
   live/src/probe_controls.cpp
   live/src/live_view.cpp
   live/src/live_devices.cpp
+  live/src/live_take.cpp
 )
 add_library(sensei::live ALIAS sensei_live)
 target_include_directories(sensei_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/live/include)

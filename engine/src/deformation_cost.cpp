@@ -189,7 +189,8 @@ CostEvaluation DeformationCost::path(const std::vector<Pose>& poses) const {
     return empty;
   }
   tracker.start(poses.front());
-  for (std::size_t k = 1; k < poses.size() && tracker.evaluation().valid; ++k) tracker.add(poses[k]);
+  for (std::size_t k = 1; k < poses.size() && tracker.evaluation().valid; ++k)
+    tracker.add(poses[k]);
   return tracker.evaluation();
 }
 

@@ -79,13 +79,13 @@ int integer_field(const json& record, const char* key, const std::string& file,
 
 json step_json(int step, const InputCommand& c, const engine::Pose& p, bool blocked) {
   json j = {{"s", step},
-          {"c",
-           {c.velocity.x(), c.velocity.y(), c.velocity.z(), c.angular.x(), c.angular.y(),
-            c.angular.z()}},
-          {"e", flags_of(c)},
-          {"p",
-           {p.position.x(), p.position.y(), p.position.z(), p.rotation.w(), p.rotation.x(),
-            p.rotation.y(), p.rotation.z()}}};
+            {"c",
+             {c.velocity.x(), c.velocity.y(), c.velocity.z(), c.angular.x(), c.angular.y(),
+              c.angular.z()}},
+            {"e", flags_of(c)},
+            {"p",
+             {p.position.x(), p.position.y(), p.position.z(), p.rotation.w(), p.rotation.x(),
+              p.rotation.y(), p.rotation.z()}}};
   if (blocked) j["b"] = 1;
   return j;
 }
@@ -201,7 +201,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
   const double dt = scene.simulation.time_step;
   auto last_flush = std::chrono::steady_clock::now();
   demo.status = "finished";
-  device.on_start(sim);
+  device.on_start(sim, max_seconds);
   for (int k = 0; k * dt < max_seconds; ++k) {
     const InputCommand command = device.poll(k * dt, dt);
     if (const std::string problem = command_problem(command); !problem.empty()) {

@@ -123,6 +123,20 @@ void add_active_command(CLI::App& parent, int& exit_code) {
   active->add_option("--input", o->input, "Interactive: keyboard, gamepad or spacemouse")
       ->capture_default_str();
   active->add_option("--input-config", o->input_config, "Interactive: input config file");
+  active
+      ->add_option("--controls", o->controls,
+                   "Interactive: keys move the probe in its own frame (probe: advance along the "
+                   "shaft, slide, pivot about the tip) or along the world's axes (world)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"probe", "world"}));
+  active->add_flag("--accept-short", o->accept_short,
+                   "Interactive: a take short of the target is an answer without confirming it");
+  active->add_flag("--hide-names", o->hide_names,
+                   "Interactive: the window labels objects by number (names may reveal classes)");
+  active
+      ->add_option("--redo", o->redo,
+                   "Ask question N again instead of reusing its answer (repeatable)")
+      ->check(CLI::PositiveNumber);
   active->add_option("--camera", o->camera, "Interactive: camera preset");
   active->add_option("--size", o->size, "Interactive: window size WxH")
       ->capture_default_str()

@@ -60,6 +60,9 @@ int run_cli(int argc, char** argv) {
   } catch (const engine::InputError& e) {
     std::cerr << "sensei: error: " << e.what() << "\n";
     return kExitBadInput;
+  } catch (const StoppedByPerson& e) {
+    std::cerr << "sensei: " << e.what() << "\n";
+    return kExitStopped;
   } catch (const std::bad_alloc&) {
     std::cerr << "sensei: error: out of memory\n";
     return kExitFailure;

@@ -30,6 +30,7 @@ struct RecordOptions {
   std::string scene, task, input, out;
   bool force = false, as_json = false;
   std::string input_config, camera, size = "960x720";  // live devices only
+  std::string controls = "probe";
 };
 
 // "script:NAME" may name a bundled input script.
@@ -57,7 +58,10 @@ int run_record(const RecordOptions& options) {
   Demonstration demo;
   if (is_live_device(options.input)) {
     LiveOptions live;
-    if (!options.input_config.empty()) live.config = read_input_config(options.input_config);
+    live::ControlFrame frame = live::ControlFrame::kProbe;
+    live::parse_control_frame(options.controls, frame);  // checked by the flag
+    live.config = options.input_config.empty() ? live::InputConfig::defaults(frame)
+                                               : read_input_config(options.input_config, frame);
     live.camera = options.camera;
     live.size = parse_frame_size(options.size, "--size");
     auto device = open_live_device(options.input, scene, task, live);
@@ -66,6 +70,12 @@ int run_record(const RecordOptions& options) {
       demo = record_demonstration(scene, task, *device, options.out, options.force || take > 1);
       if (demo.status != "discarded" || !device->redo_requested()) break;
       std::cerr << "take " << take << " discarded; recording again into " << options.out << "\n";
+    }
+    if (demo.status == "finished" && !demo.reached) {
+      std::cerr << "note: the take stopped short of the target"
+                << (demo.confirmed_short ? " (confirmed as an answer)"
+                                         : "; active learning would not take it as an answer")
+                << "\n";
     }
   } else {
     if (!options.input_config.empty()) {
@@ -102,6 +112,12 @@ void add_record_command(CLI::App& parent, int& exit_code) {
       ->required();
   record->add_option("--input-config", record_options->input_config,
                      "Gains and mappings of the live devices (sensei-input-config JSON)");
+  record
+      ->add_option("--controls", record_options->controls,
+                   "Live devices move the probe in its own frame (probe: advance along the shaft, "
+                   "slide, pivot about the tip) or along the world's axes (world)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"probe", "world"}));
   record->add_option("--camera", record_options->camera,
                      "Live window camera: preset or ex,ey,ez:tx,ty,tz");
   record->add_option("--size", record_options->size, "Live window size WxH (default 960x720)")

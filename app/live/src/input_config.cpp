@@ -29,9 +29,8 @@ int component_index(const JsonReader& field, const std::string& name, ControlFra
     if (name == names[i]) return static_cast<int>(i);
   field.fail("unknown command component \"" + name + "\" of the " + control_frame_name(frame) +
              " frame (expected " +
-             (frame == ControlFrame::kProbe
-                  ? "slide_x, slide_y, advance, pivot_x, pivot_y or roll"
-                  : "vx, vy, vz, wx, wy or wz") +
+             (frame == ControlFrame::kProbe ? "slide_x, slide_y, advance, pivot_x, pivot_y or roll"
+                                            : "vx, vy, vz, wx, wy or wz") +
              ")");
 }
 
@@ -69,8 +68,9 @@ std::vector<AxisTerm> axis_terms(const JsonReader& r, Valid valid, const std::st
 
 void check_event(const JsonReader& r, const std::string& name) {
   if (!is_event(name)) {
-    r.fail("unknown event \"" + name +
-           "\" (expected finish, discard, pause, speed_up, speed_down, reset_view or quit)");
+    r.fail(
+        "unknown event \"" + name +
+        "\" (expected finish, discard, pause, speed_up, speed_down, reset_view, quit or confirm)");
   }
 }
 
@@ -86,8 +86,9 @@ InputConfig InputConfig::defaults(ControlFrame frame) {
                {"W", "S"},
                {"D", "A"},
                {"Q", "E"}}};
-    c.gamepad_axes = {terms({"leftx"}),  terms({"-lefty"}), terms({"righttrigger", "-lefttrigger"}),
-                      terms({"-righty"}), terms({}),        terms({"rightx"})};
+    c.gamepad_axes = {
+        terms({"leftx"}),   terms({"-lefty"}), terms({"righttrigger", "-lefttrigger"}),
+        terms({"-righty"}), terms({}),         terms({"rightx"})};
     c.spacemouse_axes = {terms({"x"}),  terms({"-z"}),  terms({"y"}),
                          terms({"rx"}), terms({"-rz"}), terms({"ry"})};
   } else {
@@ -98,21 +99,23 @@ InputConfig InputConfig::defaults(ControlFrame frame) {
                {"W", "S"},
                {"D", "A"},
                {"Q", "E"}}};
-    c.gamepad_axes = {terms({"leftx"}),  terms({"righttrigger", "-lefttrigger"}), terms({"-lefty"}),
-                      terms({"-righty"}), terms({"rightx"}),                      terms({})};
-    c.spacemouse_axes = {terms({"x"}),  terms({"y"}),   terms({"-z"}),
+    c.gamepad_axes = {terms({"leftx"}),  terms({"righttrigger", "-lefttrigger"}),
+                      terms({"-lefty"}), terms({"-righty"}),
+                      terms({"rightx"}), terms({})};
+    c.spacemouse_axes = {terms({"x"}),  terms({"y"}),  terms({"-z"}),
                          terms({"rx"}), terms({"ry"}), terms({"rz"})};
   }
   c.event_keys = {{"finish", "Return"}, {"discard", "Backspace"}, {"pause", "Space"},
                   {"speed_up", "="},    {"speed_down", "-"},      {"reset_view", "Home"},
-                  {"quit", "Escape"}};
+                  {"quit", "Escape"},   {"confirm", "Y"}};
   c.gamepad_buttons = {{"finish", "a"},
                        {"discard", "b"},
                        {"pause", "start"},
                        {"speed_up", "rightshoulder"},
                        {"speed_down", "leftshoulder"},
                        {"reset_view", "back"},
-                       {"quit", "guide"}};
+                       {"quit", "guide"},
+                       {"confirm", "y"}};
   c.spacemouse_buttons = {{"finish", 0}, {"discard", 1}};
   return c;
 }
@@ -120,9 +123,8 @@ InputConfig InputConfig::defaults(ControlFrame frame) {
 KeyboardMapping::KeyboardMapping(const InputConfig& config) {
   for (std::size_t i = 0; i < keys_.size(); ++i) {
     for (int j = 0; j < 2; ++j) {
-      keys_[i][j] = config.keys[i][j].empty()
-                        ? SDL_SCANCODE_UNKNOWN
-                        : SDL_GetScancodeFromName(config.keys[i][j].c_str());
+      keys_[i][j] = config.keys[i][j].empty() ? SDL_SCANCODE_UNKNOWN
+                                              : SDL_GetScancodeFromName(config.keys[i][j].c_str());
     }
   }
   for (const auto& [event, key] : config.event_keys)
@@ -137,8 +139,8 @@ int KeyboardMapping::event_key(const std::string& event) const {
 InputConfig read_input_config(const std::string& file, ControlFrame frame) {
   const nlohmann::json document = JsonReader::parse_file(file);
   const JsonReader root(document, file);
-  root.check_keys({"format", "version", "description", "frame", "gains", "keyboard", "gamepad",
-                   "spacemouse"});
+  root.check_keys(
+      {"format", "version", "description", "frame", "gains", "keyboard", "gamepad", "spacemouse"});
   root.expect_format("sensei-input-config", InputConfig::kFormatVersion);
   if (auto f = root.maybe("frame")) {
     if (!parse_control_frame(f->string(), frame)) f->fail("expected \"probe\" or \"world\"");

@@ -6,66 +6,24 @@
 #include <algorithm>
 #include <array>
 #include <cerrno>
-#include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstring>
-#include <optional>
-#include <thread>
 
-#include "sensei/app/live/live_view.hpp"
-#include "sensei/app/wall_clock.hpp"
+#include "live_sources.hpp"
 #include "sensei/engine/error.hpp"
-#include "sensei/engine/scene_view.hpp"
-#include "sensei/engine/soft_body_simulation.hpp"
 
 namespace sensei::app::live {
-using capture::InputCommand;
+namespace detail {
 
 namespace {
 
 using engine::InputError;
-using Deflection = std::array<double, 6>;
 
 double dead(double v, double zone) {
   v = std::clamp(v, -1.0, 1.0);
   if (std::abs(v) <= zone) return 0.0;
   return (v > 0 ? 1 : -1) * (std::abs(v) - zone) / (1 - zone);
 }
-
-// What moves the probe; the live device adds the window, the pacing and the keyboard's events.
-class Source {
- public:
-  virtual ~Source() = default;
-  virtual Deflection deflection(const LiveWindow& window) = 0;
-  // Device buttons seen in window events, and events the device reports itself.
-  virtual void on_event(const WindowEvent& /*e*/, std::vector<std::string>& /*raised*/) {}
-  virtual void poll_device(std::vector<std::string>& /*raised*/) {}
-  virtual std::string describe() const = 0;
-};
-
-class KeyboardSource : public Source {
- public:
-  explicit KeyboardSource(const InputConfig& c) {
-    for (std::size_t i = 0; i < 6; ++i) {
-      for (int j = 0; j < 2; ++j) {
-        keys_[i][j] = c.keys[i][j].empty() ? SDL_SCANCODE_UNKNOWN
-                                           : SDL_GetScancodeFromName(c.keys[i][j].c_str());
-      }
-    }
-  }
-  Deflection deflection(const LiveWindow& window) override {
-    Deflection d{};
-    for (std::size_t i = 0; i < 6; ++i)
-      d[i] =
-          (window.key_held(keys_[i][0]) ? 1.0 : 0.0) - (window.key_held(keys_[i][1]) ? 1.0 : 0.0);
-    return d;
-  }
-  std::string describe() const override { return "keyboard"; }
-
- private:
-  std::array<std::array<int, 2>, 6> keys_{};
-};
 
 class GamepadSource : public Source {
  public:
@@ -113,7 +71,7 @@ class GamepadSource : public Source {
     SDL_GameControllerClose(controller_);
     SDL_QuitSubSystem(SDL_INIT_GAMECONTROLLER);
   }
-  Deflection deflection(const LiveWindow&) override {
+  Deflection deflection() override {
     Deflection d{};
     for (std::size_t i = 0; i < 6; ++i) {
       for (const AxisTerm& t : config_.gamepad_axes[i]) {
@@ -167,7 +125,7 @@ class SpacemouseSource : public Source {
       }
     }
   }
-  Deflection deflection(const LiveWindow&) override {
+  Deflection deflection() override {
     static const char* names[6] = {"x", "y", "z", "rx", "ry", "rz"};
     Deflection d{};
     for (std::size_t i = 0; i < 6; ++i) {
@@ -187,152 +145,40 @@ class SpacemouseSource : public Source {
   Deflection raw_{};
 };
 
-class Live : public LiveDevice {
- public:
-  Live(std::string spec, std::unique_ptr<Source> source, const engine::Scene& scene,
-       const engine::DemonstrationTask& task, const LiveOptions& options)
-      : spec_(std::move(spec)),
-        source_(std::move(source)),
-        scene_(scene),
-        task_(task),
-        options_(options),
-        window_("sensei record " + task.name + " (" + spec_ + ")", options.size,
-                engine::make_camera(
-                    scene, options.camera.empty() ? engine::default_camera(scene) : options.camera,
-                    "--camera"),
-                "--input " + spec_) {
-    for (const auto& [event, key] : options.config.event_keys)
-      if (!key.empty()) event_keys_.push_back({SDL_GetKeyFromName(key.c_str()), event});
-    const auto& k = options.config.keys;
-    auto pair = [&](int i) { return k[i][0] + "/" + k[i][1]; };
-    auto key = [&](const char* e) {
-      auto it = options.config.event_keys.find(e);
-      return it == options.config.event_keys.end() ? std::string("-") : it->second;
-    };
-    help_ = {"keys: x " + pair(0) + "  y " + pair(1) + "  z " + pair(2) + "  turn " + pair(3) +
-                 " " + pair(4) + " " + pair(5),
-             key("finish") + " finish  " + key("discard") + " redo  " + key("pause") + " pause  " +
-                 key("speed_up") + " " + key("speed_down") + " speed",
-             key("reset_view") + " reset view  " + key("quit") +
-                 " quit  mouse: drag to orbit, wheel to zoom"};
-  }
-
-  std::string name() const override { return spec_; }
-  bool redo_requested() const override { return redo_; }
-
-  InputCommand poll(double time, double dt) override {
-    (void)dt;
-    if (time == 0.0) {  // a new take
-      anchor_wall_ = Clock::now();
-      anchor_sim_ = 0.0;
-      paused_ = redo_ = false;
-      state_.reset();
-    }
-    InputCommand c;
-    for (;;) {
-      handle_events(c);
-      if (c.finish || c.discard || c.pause) break;  // a pause returns at once: flushed first
-      if (paused_) {
-        draw_if_due(time);
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
-        continue;
-      }
-      const double due = (time - anchor_sim_) / speed_, elapsed = seconds_since(anchor_wall_);
-      if (elapsed < due) {
-        draw_if_due(time);
-        std::this_thread::sleep_for(std::chrono::duration<double>(std::min(due - elapsed, 0.005)));
-        continue;
-      }
-      if (elapsed > due + 0.25) reanchor(time);  // fell behind: go on at real time, no rush
-      break;
-    }
-    if (c.pause && !paused_) reanchor(time);  // resumed
-    if (c.speed_up || c.speed_down) reanchor(time);
-    const Deflection d = source_->deflection(window_);
-    const double lin = options_.config.linear_gain, ang = options_.config.angular_gain;
-    c.velocity = lin * Eigen::Vector3d(d[0], d[1], d[2]);
-    c.angular = ang * Eigen::Vector3d(d[3], d[4], d[5]);
-    last_time_ = time;
-    return c;
-  }
-
-  void after_step(const engine::SoftBodySimulation& sim, const engine::StepReport&) override {
-    if (!renderer_) {
-      renderer_ = std::make_unique<TaskFrameRenderer>(scene_, task_, sim, options_.size);
-    }
-    // 30 frames/s; when the simulation falls behind real time, 5 frames/s until it catches up.
-    const bool behind = seconds_since(anchor_wall_) > (sim.time() - anchor_sim_) / speed_ + 0.02;
-    if (state_ && seconds_since(last_frame_) < (behind ? 0.2 : 1.0 / 30)) return;
-    state_ = SimSnapshot::of(sim);
-    draw();
-  }
-
- private:
-  void reanchor(double time) {
-    anchor_wall_ = Clock::now();
-    anchor_sim_ = time;
-  }
-
-  void handle_events(InputCommand& c) {
-    std::vector<std::string> raised;
-    for (const WindowEvent& e : window_.pump()) {
-      if (e.kind == WindowEvent::kQuit) raised.push_back("quit");
-      if (e.kind == WindowEvent::kKey) {
-        for (const auto& [key, event] : event_keys_)
-          if (key == e.code) raised.push_back(event);
-      }
-      source_->on_event(e, raised);
-    }
-    source_->poll_device(raised);
-    for (const std::string& event : raised) {
-      if (event == "finish") c.finish = true;
-      if (event == "discard") c.discard = redo_ = true;
-      if (event == "quit") c.discard = true, redo_ = false;
-      if (event == "pause") c.pause = true, paused_ = !paused_;
-      if (event == "speed_up") c.speed_up = true, speed_ = std::min(8.0, speed_ * 2);
-      if (event == "speed_down") c.speed_down = true, speed_ = std::max(0.125, speed_ / 2);
-      if (event == "reset_view") c.reset_view = true, window_.reset_camera();
-    }
-    if (!raised.empty()) last_frame_ = {};  // redraw with the new state soon
-  }
-
-  void draw_if_due(double) {
-    if (state_ && seconds_since(last_frame_) >= 1.0 / 30) draw();
-  }
-
-  void draw() {
-    char line[200];
-    const double distance = renderer_->distance_to_target(state_->probe);
-    std::snprintf(line, sizeof line, "t = %.2f s  step %d  speed %gx%s", state_->time, state_->step,
-                  speed_, paused_ ? "  PAUSED" : "");
-    char target[200];
-    std::snprintf(target, sizeof target, "tip to target %.1f mm (reach within %.1f mm)",
-                  1000 * distance, 1000 * task_.tolerance);
-    std::vector<std::string> lines = {"task " + task_.name + "  (" + source_->describe() +
-                                          ")  bars: deformation, * = probed pair",
-                                      line, target};
-    lines.insert(lines.end(), help_.begin(), help_.end());
-    window_.show(
-        renderer_->render(*state_, window_.camera(), lines, FrameLayout::kOverviewWithActionInset));
-    last_frame_ = Clock::now();
-  }
-
-  std::string spec_;
-  std::unique_ptr<Source> source_;
-  const engine::Scene& scene_;
-  const engine::DemonstrationTask& task_;
-  LiveOptions options_;
-  LiveWindow window_;
-  std::unique_ptr<TaskFrameRenderer> renderer_;
-  std::optional<SimSnapshot> state_;
-  std::vector<std::pair<int, std::string>> event_keys_;
-  std::vector<std::string> help_;
-  Clock::time_point anchor_wall_ = Clock::now(), last_frame_{};
-  double anchor_sim_ = 0.0, speed_ = 1.0, last_time_ = 0.0;
-  bool paused_ = false, redo_ = false;
-};
-
 }  // namespace
+
+Deflection KeyboardSource::deflection() {
+  const Deflection d = mapping_.deflection([&](int scancode) {
+    return scancode != SDL_SCANCODE_UNKNOWN &&
+           (std::find(held_.begin(), held_.end(), scancode) != held_.end() ||
+            std::find(tapped_.begin(), tapped_.end(), scancode) != tapped_.end());
+  });
+  tapped_.clear();
+  return d;
+}
+
+void KeyboardSource::on_event(const WindowEvent& e, std::vector<std::string>& /*raised*/) {
+  if (e.kind == WindowEvent::kFocusLost) {
+    held_.clear();
+  } else if (e.kind == WindowEvent::kKey) {
+    if (std::find(held_.begin(), held_.end(), e.scancode) == held_.end())
+      held_.push_back(e.scancode);
+    if (std::find(tapped_.begin(), tapped_.end(), e.scancode) == tapped_.end())
+      tapped_.push_back(e.scancode);
+  } else if (e.kind == WindowEvent::kKeyUp) {
+    held_.erase(std::remove(held_.begin(), held_.end(), e.scancode), held_.end());
+  }
+}
+
+std::unique_ptr<Source> make_gamepad_source(const InputConfig& config) {
+  return std::make_unique<GamepadSource>(config);
+}
+
+std::unique_ptr<Source> make_spacemouse_source(const InputConfig& config) {
+  return std::make_unique<SpacemouseSource>(config);
+}
+
+}  // namespace detail
 
 bool is_live_device(const std::string& spec) {
   return spec == "keyboard" || spec == "gamepad" || spec == "spacemouse";
@@ -341,17 +187,17 @@ bool is_live_device(const std::string& spec) {
 std::unique_ptr<LiveDevice> open_live_device(const std::string& spec, const engine::Scene& scene,
                                              const engine::DemonstrationTask& task,
                                              const LiveOptions& options) {
-  std::unique_ptr<Source> source;
+  std::unique_ptr<detail::Source> source;
   if (spec == "keyboard") {
-    source = std::make_unique<KeyboardSource>(options.config);
+    source = std::make_unique<detail::KeyboardSource>(options.config);
   } else if (spec == "gamepad") {
-    source = std::make_unique<GamepadSource>(options.config);
+    source = detail::make_gamepad_source(options.config);
   } else if (spec == "spacemouse") {
-    source = std::make_unique<SpacemouseSource>(options.config);
+    source = detail::make_spacemouse_source(options.config);
   } else {
-    throw InputError("--input", "", "\"" + spec + "\" is not a live device");
+    throw engine::InputError("--input", "", "\"" + spec + "\" is not a live device");
   }
-  return std::make_unique<Live>(spec, std::move(source), scene, task, options);
+  return detail::make_live_device(spec, std::move(source), scene, task, options);
 }
 
 }  // namespace sensei::app::live

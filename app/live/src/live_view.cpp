@@ -102,10 +102,11 @@ cv::Mat TaskFrameRenderer::draw(const SimSnapshot& state, const engine::Camera& 
   meshes.push_back(engine::probe_mesh(scene_, state.probe));
   meshes.push_back(
       engine::marker_mesh(task_.target, std::max(task_.tolerance, 0.01), engine::kTargetColor));
-  const double half = 0.6 * scene_.workspace.sizes().maxCoeff();
   if (!action) {
+    Eigen::Vector4f faint = engine::kPlaneColor;
+    faint.w() = std::min(faint.w(), 0.12f);
     for (const auto& plane : task_.planes)
-      meshes.push_back(engine::plane_mesh(plane, half, engine::kPlaneColor));
+      meshes.push_back(engine::plane_mesh(plane_square(plane), plane_half_size(), faint));
   }
   cv::Mat frame = r.render(meshes, camera);
   std::vector<Eigen::Vector3d> tips;
@@ -116,9 +117,6 @@ cv::Mat TaskFrameRenderer::draw(const SimSnapshot& state, const engine::Camera& 
 
 cv::Mat TaskFrameRenderer::render(const SimSnapshot& state, const engine::Camera& camera,
                                   const std::vector<std::string>& hud_lines, FrameLayout layout) {
-  while (!trail_.empty() && trail_.back().first > state.step) trail_.pop_back();
-  if (trail_.empty() || trail_.back().first < state.step)
-    trail_.emplace_back(state.step, engine::probe_tip(scene_, state.probe));
   std::vector<engine::HudBar> bars;
   for (std::size_t i = 0; i < scene_.objects.size(); ++i) {
     const auto& o = scene_.objects[i];
@@ -127,6 +125,15 @@ cv::Mat TaskFrameRenderer::render(const SimSnapshot& state, const engine::Camera
     bars.push_back({o.name + (probed ? " *" : ""), state.volumes[i], 0.0, o.color});
   }
   for (auto& bar : bars) bar.full_scale = std::max(full_scale_, 1e-9);
+  return render(state, camera, hud_lines, bars, layout);
+}
+
+cv::Mat TaskFrameRenderer::render(const SimSnapshot& state, const engine::Camera& camera,
+                                  const std::vector<std::string>& hud_lines,
+                                  const std::vector<engine::HudBar>& bars, FrameLayout layout) {
+  while (!trail_.empty() && trail_.back().first > state.step) trail_.pop_back();
+  if (trail_.empty() || trail_.back().first < state.step)
+    trail_.emplace_back(state.step, engine::probe_tip(scene_, state.probe));
   // The action view only when the layout shows it.
   const engine::ActionView action = layout == FrameLayout::kOverview
                                         ? engine::ActionView{}
@@ -134,6 +141,7 @@ cv::Mat TaskFrameRenderer::render(const SimSnapshot& state, const engine::Camera
   const bool action_main = layout == FrameLayout::kActionWithOverviewInset;
   cv::Mat frame = action_main ? draw(state, action.camera, renderer_, action.cut, true)
                               : draw(state, camera, renderer_, Eigen::Vector4f(0, 0, 0, 1), false);
+  draw_overlay(frame, state, action_main ? action.camera : camera, action_main);
   if (layout != FrameLayout::kOverview) {
     const cv::Size inset(std::max(16, size_.width / 3), std::max(16, size_.height / 3));
     if (!inset_renderer_)
@@ -150,6 +158,59 @@ cv::Mat TaskFrameRenderer::render(const SimSnapshot& state, const engine::Camera
   }
   engine::draw_hud(frame, hud_lines, bars);
   return frame;
+}
+
+double TaskFrameRenderer::plane_half_size() const {
+  // Large enough to show the funnel between the start and the target, not the whole workspace.
+  const double reach = (task_.target - engine::probe_tip(scene_, task_.start)).norm();
+  return std::clamp(0.6 * reach, 0.05, 0.6 * scene_.workspace.sizes().maxCoeff());
+}
+
+engine::CollisionPlane TaskFrameRenderer::plane_square(const engine::CollisionPlane& plane) const {
+  // Centred where the start-to-target segment's midpoint projects onto the plane.
+  const Eigen::Vector3d mid = 0.5 * (task_.target + engine::probe_tip(scene_, task_.start));
+  const Eigen::Vector3d n = plane.normal.normalized();
+  return {mid - n.dot(mid - plane.point) * n, plane.normal};
+}
+
+void TaskFrameRenderer::draw_overlay(cv::Mat& frame, const SimSnapshot& state,
+                                     const engine::Camera& camera, bool action) const {
+  const double scale = std::max(0.35, frame.rows / 1200.0);
+  if (!action) {
+    for (const auto& plane : task_.planes) {
+      const engine::CollisionPlane square = plane_square(plane);
+      const Eigen::Vector3d n = square.normal.normalized();
+      const Eigen::Vector3d u = n.unitOrthogonal(), v = n.cross(u);
+      const double h = plane_half_size();
+      const Eigen::Vector3d corners[4] = {square.point + h * (u + v), square.point + h * (u - v),
+                                          square.point + h * (-u - v), square.point + h * (v - u)};
+      for (int i = 0; i < 4; ++i) {
+        Eigen::Vector2d a, b;
+        if (camera.project(corners[i], frame.cols, frame.rows, &a) &&
+            camera.project(corners[(i + 1) % 4], frame.cols, frame.rows, &b)) {
+          cv::line(frame, cv::Point(static_cast<int>(a.x()), static_cast<int>(a.y())),
+                   cv::Point(static_cast<int>(b.x()), static_cast<int>(b.y())),
+                   cv::Scalar(150, 150, 150), 1, cv::LINE_AA);
+        }
+      }
+    }
+  }
+  Eigen::Vector2d px;
+  if (!camera.project(task_.target, frame.cols, frame.rows, &px)) return;
+  const cv::Point c(static_cast<int>(std::lround(px.x())), static_cast<int>(std::lround(px.y())));
+  const int r = std::max(6, static_cast<int>(12 * scale * 2));
+  const cv::Scalar ring(0, 0, 230);
+  cv::circle(frame, c, r, cv::Scalar(255, 255, 255), 3, cv::LINE_AA);
+  cv::circle(frame, c, r, ring, 2, cv::LINE_AA);
+  cv::line(frame, c - cv::Point(r + 4, 0), c - cv::Point(r / 2, 0), ring, 2, cv::LINE_AA);
+  cv::line(frame, c + cv::Point(r / 2, 0), c + cv::Point(r + 4, 0), ring, 2, cv::LINE_AA);
+  cv::line(frame, c - cv::Point(0, r + 4), c - cv::Point(0, r / 2), ring, 2, cv::LINE_AA);
+  cv::line(frame, c + cv::Point(0, r / 2), c + cv::Point(0, r + 4), ring, 2, cv::LINE_AA);
+  const std::string text = format("target %.0f mm", 1000 * distance_to_target(state.probe));
+  const cv::Point at = c + cv::Point(r + 6, -r / 2);
+  cv::putText(frame, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, cv::Scalar(255, 255, 255), 3,
+              cv::LINE_AA);
+  cv::putText(frame, text, at, cv::FONT_HERSHEY_SIMPLEX, scale, ring, 1, cv::LINE_AA);
 }
 
 struct LiveWindow::Impl {
@@ -222,13 +283,20 @@ std::vector<WindowEvent> LiveWindow::pump() {
         break;
       case SDL_WINDOWEVENT:
         if (e.window.event == SDL_WINDOWEVENT_CLOSE) events.push_back({WindowEvent::kQuit, 0});
+        if (e.window.event == SDL_WINDOWEVENT_FOCUS_LOST)
+          events.push_back({WindowEvent::kFocusLost, 0, 0, e.window.timestamp});
         break;
       case SDL_KEYDOWN:
-        if (!e.key.repeat)
-          events.push_back({WindowEvent::kKey, static_cast<int>(e.key.keysym.sym)});
+      case SDL_KEYUP:
+        if (!e.key.repeat) {
+          events.push_back({e.type == SDL_KEYDOWN ? WindowEvent::kKey : WindowEvent::kKeyUp,
+                            static_cast<int>(e.key.keysym.sym),
+                            static_cast<int>(e.key.keysym.scancode), e.key.timestamp});
+        }
         break;
       case SDL_CONTROLLERBUTTONDOWN:
-        events.push_back({WindowEvent::kControllerButton, e.cbutton.button});
+        events.push_back(
+            {WindowEvent::kControllerButton, e.cbutton.button, 0, e.cbutton.timestamp});
         break;
       case SDL_MOUSEBUTTONDOWN:
         if (e.button.button == SDL_BUTTON_LEFT) impl_->dragging = true, impl_->dragged = false;
@@ -269,6 +337,10 @@ std::vector<WindowEvent> LiveWindow::pump() {
     }
   }
   return events;
+}
+
+std::uint32_t window_clock_ms() {
+  return SDL_GetTicks();
 }
 
 bool LiveWindow::key_held(int scancode) const {

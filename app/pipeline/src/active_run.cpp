@@ -2,6 +2,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -67,15 +68,15 @@ std::vector<double> features_of(const engine::Scene& scene, const Demonstration&
   return v;
 }
 
-// A demonstration from an earlier run of the same folder, when it is complete, finished and of
-// exactly this task in this scene.
+// A demonstration from an earlier run of the same folder, when it is an answer (is_answer: a
+// person's take reached the target or was confirmed short), unedited and of exactly this task in
+// this scene.
 bool reusable(const std::string& file, const engine::Scene& scene,
-              const engine::DemonstrationTask& task, Demonstration* demo) {
+              const engine::DemonstrationTask& task, bool accept_short, Demonstration* demo) {
   if (!fs::exists(file)) return false;
   try {
     Demonstration d = read_demonstration(file);
-    if (!d.complete || d.status != "finished" || !d.checksum_matches ||
-        d.scene_hash != scene_hash(scene))
+    if (!is_answer(d, accept_short) || !d.checksum_matches || d.scene_hash != scene_hash(scene))
       return false;
     if (json::parse(d.task_json) != json::parse(engine::format_task(task, scene))) return false;
     *demo = std::move(d);
@@ -133,7 +134,8 @@ void check_active_options(const ActiveOptions& o) {
 
 // The oracle (planning under the truth) or the interactive expert (a live window).
 std::unique_ptr<Expert> make_expert(const ActiveOptions& o, const engine::Scene& scene,
-                                    const engine::DeformationCost& cost, const LiveOptions& live) {
+                                    const engine::DeformationCost& cost, const LiveOptions& live,
+                                    int max_questions) {
   std::unique_ptr<Expert> expert;
   if (o.expert == "oracle") {
     OracleSettings settings;
@@ -147,7 +149,8 @@ std::unique_ptr<Expert> make_expert(const ActiveOptions& o, const engine::Scene&
     settings.margin = o.oracle_margin;
     expert = std::make_unique<OracleExpert>(cost, settings);
   } else {
-    expert = std::make_unique<InteractiveExpert>(scene, o.input, live);
+    expert =
+        std::make_unique<InteractiveExpert>(scene, o.input, live, max_questions, o.accept_short);
   }
   return expert;
 }
@@ -215,7 +218,10 @@ learning::Preferred ask_once(QuestionContext& c, int q, int attempt, int a, int 
   const std::string demo_file = (demos_dir / (stem + ".demo")).string();
   t0 = Clock::now();
   ExpertResult result;
-  const bool again = !o.fresh && reusable(demo_file, scene, generated.task, &result.demo);
+  const bool redo = std::find(o.redo.begin(), o.redo.end(), q) != o.redo.end();
+  if (redo) progress(ask + ": asked again (--redo)");
+  const bool again =
+      !o.fresh && !redo && reusable(demo_file, scene, generated.task, o.accept_short, &result.demo);
   if (again) {
     ++c.reused;
     result.demo_file = demo_file;
@@ -260,6 +266,12 @@ learning::Preferred ask_once(QuestionContext& c, int q, int attempt, int a, int 
                          {"notes", result.notes},
                          {"expert", result.details},
                          {"seconds", expert_seconds}});
+  // After every answer: an interrupted run leaves a readable account of what was asked.
+  engine::write_file_atomically(
+      (demos_dir.parent_path() / "progress.json").string(),
+      json({{"format", "sensei-active-progress"}, {"version", 1}, {"questions", c.questions}})
+              .dump(2) +
+          "\n");
   return preferred;
 }
 
@@ -420,9 +432,16 @@ json run_active_learning(const ActiveOptions& o) {
   LiveOptions live;
   if (o.expert == "interactive") {
     require_display("active", "expert", "the interactive expert");
-    if (!o.input_config.empty()) live.config = read_input_config(o.input_config);
+    live::ControlFrame frame = live::ControlFrame::kProbe;
+    if (!live::parse_control_frame(o.controls, frame))
+      throw OptionError("active", "controls",
+                        "expected probe or world, got \"" + o.controls + "\"");
+    live.config = o.input_config.empty() ? live::InputConfig::defaults(frame)
+                                         : read_input_config(o.input_config, frame);
     live.camera = o.camera;
     live.size = as_option("active", "size", [&] { return parse_frame_size(o.size, "size"); });
+    live.features = o.features;
+    live.hide_names = o.hide_names;
   }
   const std::string scene_file = as_option(
       "active", "scene", [&] { return resolve_asset(o.scene, "scenes", ".json", "scene"); });
@@ -452,7 +471,9 @@ json run_active_learning(const ActiveOptions& o) {
   std::map<std::string, double> stage_seconds = {
       {"model", seconds_since(t0)}, {"tasks", 0.0}, {"expert", 0.0}, {"learning", 0.0}};
 
-  const std::unique_ptr<Expert> expert = make_expert(o, scene, cost, live);
+  // Each question asks a distinct adjacent pair: there are at most as many as pairs.
+  const std::unique_ptr<Expert> expert =
+      make_expert(o, scene, cost, live, static_cast<int>(adjacency.pairs().size()));
 
   learning::CollectionOptions collection;
   collection.conservative = o.conservative;

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "sensei/app/capture/input_device.hpp"
+#include "sensei/app/exit_code.hpp"
 #include "sensei/app/option_error.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
@@ -276,8 +277,12 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
 }
 
 InteractiveExpert::InteractiveExpert(const engine::Scene& scene, std::string device,
-                                     LiveOptions options)
-    : scene_(scene), device_(std::move(device)), options_(std::move(options)) {
+                                     LiveOptions options, int max_questions, bool accept_short)
+    : scene_(scene),
+      device_(std::move(device)),
+      options_(std::move(options)),
+      max_questions_(max_questions),
+      accept_short_(accept_short) {
   require_display("active", "expert", "the interactive expert");
   if (!is_live_device(device_)) {
     throw OptionError(
@@ -289,15 +294,35 @@ InteractiveExpert::InteractiveExpert(const engine::Scene& scene, std::string dev
 ExpertResult InteractiveExpert::demonstrate(const engine::DemonstrationTask& task,
                                             const std::string& out, const std::string& /*work_dir*/,
                                             int question) {
+  const std::string pair = options_.hide_names ? std::string("the two objects marked *")
+                                               : task.pair.first + " and " + task.pair.second;
+  LiveOptions options = options_;
+  options.banner = {
+      "question " + std::to_string(question) +
+          (max_questions_ > 0 ? " of at most " + std::to_string(max_questions_) : ""),
+      "reach the target between " + pair + ": push into the one you would rather deform"};
   std::cerr << "sensei active: question " << question << ": please demonstrate task " << task.name
             << " (push into the object you would rather deform) in the window\n";
-  auto device = open_live_device(device_, scene_, task, options_);
+  auto device = open_live_device(device_, scene_, task, options);
   ExpertResult result;
   result.demo_file = out;
   for (int take = 1;; ++take) {
     result.demo = record_demonstration(scene_, task, *device, out, true);
-    if (result.demo.status != "discarded" || !device->redo_requested()) break;
-    std::cerr << "take " << take << " discarded; recording again into " << out << "\n";
+    if (device->quit_requested()) {
+      throw StoppedByPerson("stopped in the live window at question " + std::to_string(question) +
+                            " (its take is not an answer yet); the answers before it are kept: "
+                            "run the same command again to go on");
+    }
+    if (result.demo.status == "discarded" && device->redo_requested()) {
+      std::cerr << "take " << take << " discarded; recording again into " << out << "\n";
+      continue;
+    }
+    if (result.demo.status == "finished" && !is_answer(result.demo, accept_short_)) {
+      std::cerr << "take " << take << " stopped short of the target and was not confirmed as an "
+                << "answer; recording again into " << out << "\n";
+      continue;
+    }
+    break;
   }
   if (result.demo.status != "finished") {
     throw InputError(out, "end.status",
@@ -308,10 +333,18 @@ ExpertResult InteractiveExpert::demonstrate(const engine::DemonstrationTask& tas
   result.distance_to_target = tip_distance(scene_, task, last);
   if (!result.demo.reached) {
     result.notes.push_back("finished without reaching the target (tip " +
-                           std::to_string(result.distance_to_target) + " m from it)");
+                           std::to_string(result.distance_to_target) + " m from it), " +
+                           (result.demo.confirmed_short ? "confirmed as an answer by the person"
+                                                        : "accepted by --accept-short"));
   }
   result.details = {{"device", device_}};
   return result;
+}
+
+bool is_answer(const Demonstration& demo, bool accept_short) {
+  const bool scripted = demo.device.rfind("script:", 0) == 0;
+  return demo.complete && demo.status == "finished" &&
+         (demo.reached || demo.confirmed_short || accept_short || scripted);
 }
 
 }  // namespace sensei::app::pipeline

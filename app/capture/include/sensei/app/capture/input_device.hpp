@@ -14,7 +14,7 @@
 namespace sensei::engine {
 class SoftBodySimulation;
 struct StepReport;
-}
+}  // namespace sensei::engine
 
 namespace sensei::app::capture {
 struct Demonstration;
@@ -33,10 +33,10 @@ struct InputCommand {
 
 /// \brief What the person decides when a take has ended (InputDevice::review).
 enum class TakeVerdict {
-  kKeep,          ///< keep the take as recorded
-  kKeepConfirmed, ///< keep it, and confirm a take that stopped short of the target as an answer
-  kRedo,          ///< throw it away and record the task again (the file is written as discarded)
-  kQuit,          ///< keep it as recorded and stop: no more takes or questions after it
+  kKeep,           ///< keep the take as recorded
+  kKeepConfirmed,  ///< keep it, and confirm a take that stopped short of the target as an answer
+  kRedo,           ///< throw it away and record the task again (the file is written as discarded)
+  kQuit,           ///< keep it as recorded and stop: no more takes or questions after it
 };
 
 /// \brief A source of probe commands, polled once per simulation step.
@@ -47,9 +47,10 @@ class InputDevice {
   virtual std::string name() const = 0;
   /// The command for the step that starts at simulated time `time` (s) and lasts `dt` (s).
   virtual InputCommand poll(double time, double dt) = 0;
-  /// Called once per take before its first poll, with the simulation at the task's start (live
-  /// devices show the first frame from it); the default does nothing.
-  virtual void on_start(const engine::SoftBodySimulation& /*simulation*/) {}
+  /// Called once per take before its first poll, with the simulation at the task's start and
+  /// the take's time limit in simulated seconds (live devices show the first frame and the time
+  /// left); the default does nothing.
+  virtual void on_start(const engine::SoftBodySimulation& /*simulation*/, double /*max_seconds*/) {}
   /// Called after every simulation step with the simulation and the step's report (live devices
   /// draw the window from it and say when a collision plane blocked the motion); the default
   /// does nothing.

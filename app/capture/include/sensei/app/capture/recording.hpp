@@ -52,7 +52,7 @@ struct Demonstration {
   /// (end field `confirmed_short`; absent: false). Active learning takes a take as an answer
   /// only when it reached the target or carries this confirmation.
   bool confirmed_short = false;
-  int end_steps = -1;     ///< the step count the end record gives (-1 without one)
+  int end_steps = -1;  ///< the step count the end record gives (-1 without one)
   /// The recording's time limit in simulated seconds (header `max_seconds`); 0 for files
   /// written before the field existed.
   double max_seconds = 0.0;

@@ -16,8 +16,8 @@ namespace sensei::app::live {
 /// wy, wz (rad/s). The probe frame names its six kProbeAxes (probe_controls.hpp).
 inline const std::array<const char*, 6> kCommandAxes = {"vx", "vy", "vz", "wx", "wy", "wz"};
 /// The events a device can raise, besides motion.
-inline const std::array<const char*, 7> kDeviceEvents = {
-    "finish", "discard", "pause", "speed_up", "speed_down", "reset_view", "quit"};
+inline const std::array<const char*, 8> kDeviceEvents = {
+    "finish", "discard", "pause", "speed_up", "speed_down", "reset_view", "quit", "confirm"};
 
 /// \brief One term of an analogue mapping: `sign` times a named device axis.
 struct AxisTerm {
@@ -86,7 +86,6 @@ class KeyboardMapping {
 /// section and field is optional; unknown fields, unknown key / axis / button names, component
 /// names of the other frame, non-positive gains and out-of-range dead zones throw InputError
 /// naming file and field.
-InputConfig read_input_config(const std::string& file,
-                              ControlFrame frame = ControlFrame::kProbe);
+InputConfig read_input_config(const std::string& file, ControlFrame frame = ControlFrame::kProbe);
 
 }  // namespace sensei::app::live

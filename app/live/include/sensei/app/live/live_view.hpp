@@ -6,6 +6,7 @@
 /// `sensei replay --view` and `sensei replay --video`.
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -14,6 +15,7 @@
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/renderer.hpp"
 #include "sensei/engine/scene.hpp"
+#include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/tet_mesh.hpp"
 
@@ -50,10 +52,17 @@ class TaskFrameRenderer {
   TaskFrameRenderer(const engine::Scene& scene, const engine::DemonstrationTask& task,
                     const engine::SoftBodySimulation& simulation, cv::Size size);
   /// 8-bit BGR frame of `size`, laid out as `layout` says. The tip's trail is the tips of the
-  /// states rendered so far, up to `state`'s step (a state of an earlier step shortens it).
+  /// states rendered so far, up to `state`'s step (a state of an earlier step shortens it). The
+  /// target is drawn over everything (a ring and its distance from the tip) so that material
+  /// never hides it; collision planes are drawn as translucent squares sized to the task with
+  /// their outlines. The bars show each object's deformation volume (full scale the largest seen).
   cv::Mat render(const SimSnapshot& state, const engine::Camera& camera,
                  const std::vector<std::string>& hud_lines,
                  FrameLayout layout = FrameLayout::kOverview);
+  /// The same with the HUD bars given (e.g. the features being recorded).
+  cv::Mat render(const SimSnapshot& state, const engine::Camera& camera,
+                 const std::vector<std::string>& hud_lines, const std::vector<engine::HudBar>& bars,
+                 FrameLayout layout);
   /// Distance (m) from the probe tip at `pose` to the target (x, y only for planar scenes).
   double distance_to_target(const engine::Pose& pose) const;
   cv::Size size() const { return size_; }
@@ -64,6 +73,11 @@ class TaskFrameRenderer {
   // The meshes of `state` as `camera` sees them (the action view's when `action`).
   cv::Mat draw(const SimSnapshot& state, const engine::Camera& camera, engine::OffscreenRenderer& r,
                const Eigen::Vector4f& cut, bool action);
+  // The target ring and distance, and the planes' outlines, drawn over `frame`.
+  void draw_overlay(cv::Mat& frame, const SimSnapshot& state, const engine::Camera& camera,
+                    bool action) const;
+  double plane_half_size() const;
+  engine::CollisionPlane plane_square(const engine::CollisionPlane& plane) const;
   std::vector<engine::TetMesh> rest_;
   cv::Size size_;
   engine::OffscreenRenderer renderer_;
@@ -72,11 +86,17 @@ class TaskFrameRenderer {
   double full_scale_ = 0.0;
 };
 
-/// \brief A key press, controller button press or window close seen by the live window.
+/// \brief A key press or release, controller button press, lost focus or window close seen by
+/// the live window.
 struct WindowEvent {
-  enum Kind { kKey, kControllerButton, kQuit } kind = kKey;
-  int code = 0;  ///< SDL_Keycode for kKey, SDL_GameControllerButton for kControllerButton
+  enum Kind { kKey, kKeyUp, kControllerButton, kFocusLost, kQuit } kind = kKey;
+  int code = 0;      ///< SDL_Keycode for kKey / kKeyUp, SDL_GameControllerButton for buttons
+  int scancode = 0;  ///< SDL_Scancode for kKey / kKeyUp
+  std::uint32_t timestamp_ms = 0;  ///< when SDL saw it (SDL_GetTicks, ms)
 };
+
+/// Milliseconds on the clock of WindowEvent::timestamp_ms (SDL_GetTicks).
+std::uint32_t window_clock_ms();
 
 /// \brief An SDL2 window showing rendered frames; left-drag orbits the camera, the wheel zooms.
 class LiveWindow {

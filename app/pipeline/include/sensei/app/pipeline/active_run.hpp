@@ -33,7 +33,15 @@ struct ActiveOptions {
   /// Bootstrap draws for the learned values' intervals (LearnOptions::bootstrap; 0: none): the
   /// sensitivities file has an `uncertainty` block and the run folder `intervals.png`, `.svg`.
   int bootstrap = 200;
-  bool fresh = false;               ///< do not reuse demonstrations already in `out`
+  bool fresh = false;  ///< do not reuse demonstrations already in `out`
+  /// Interactive: a take that stopped short of the target counts as an answer without the
+  /// person's confirmation at its summary.
+  bool accept_short = false;
+  bool hide_names = false;         ///< interactive: the window labels objects by number, not name
+  std::string controls = "probe";  ///< interactive: "probe" or "world" (live::ControlFrame)
+  /// Questions (numbers from 1) asked again although their folder holds an answer: the other
+  /// answers are reused.
+  std::vector<int> redo;
   std::uint64_t seed = 1;           ///< tie-breaks, tasks, oracle plans and samples
   int samples = 100;                ///< noisy samples per demonstration for learning (>= 1)
   double plan_time = 600.0;         ///< oracle: RRT* seconds per task at most (> 0)

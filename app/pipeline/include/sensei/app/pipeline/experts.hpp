@@ -144,11 +144,14 @@ class OracleExpert : public Expert {
 };
 
 /// The interactive expert: opens the live window with `device` (keyboard, gamepad, spacemouse)
-/// on each task; discard records the take again, quit gives up the run. Throws InputError (flag
-/// `--expert`) at construction when there is no display.
+/// on each task, its HUD naming the question (of at most `max_questions`, 0: not shown) and the
+/// instruction; discard records the take again, and so does a take that stopped short of the
+/// target unless the person confirmed it at the summary (or `accept_short`); quit throws
+/// StoppedByPerson. Throws InputError (flag `--expert`) at construction when there is no display.
 class InteractiveExpert : public Expert {
  public:
-  InteractiveExpert(const engine::Scene& scene, std::string device, LiveOptions options);
+  InteractiveExpert(const engine::Scene& scene, std::string device, LiveOptions options,
+                    int max_questions = 0, bool accept_short = false);
   std::string name() const override { return "interactive"; }
   ExpertResult demonstrate(const engine::DemonstrationTask& task, const std::string& out,
                            const std::string& work_dir, int question) override;
@@ -157,7 +160,14 @@ class InteractiveExpert : public Expert {
   const engine::Scene& scene_;
   std::string device_;
   LiveOptions options_;
+  int max_questions_ = 0;
+  bool accept_short_ = false;
 };
+
+/// Whether a recording counts as an answer of active learning: complete and finished, and, for
+/// a person's take (any device but an input script), it reached the target, or the person
+/// confirmed it short of the target (`confirmed_short`), or `accept_short`.
+bool is_answer(const Demonstration& demo, bool accept_short);
 
 /// Throws OptionError(run, option, ...) when no display is available for the live window
 /// (DISPLAY, WAYLAND_DISPLAY and SDL_VIDEODRIVER all unset), saying how to get one or what to use
