@@ -158,7 +158,8 @@ add_subdirectory(bench)
 find_package(X11 REQUIRED)
 add_executable(x11_grab app/live/x11_grab.cpp)
 target_link_libraries(x11_grab PRIVATE X11::X11 opencv_core opencv_imgcodecs)
-sensei_test(live_tests LABEL integration SOURCES app/live/live_test.cpp app/live/input_config_test.cpp
+sensei_test(live_tests LABEL integration SOURCES app/live/live_test.cpp app/live/live_take_test.cpp
+  app/live/input_config_test.cpp app/live/probe_controls_test.cpp
   LIBS sensei::live nlohmann_json::nlohmann_json SDL2::SDL2)
 target_compile_definitions(live_tests PRIVATE X11_GRAB_BINARY="$<TARGET_FILE:x11_grab>")
 add_dependencies(live_tests sensei x11_grab)

@@ -1,7 +1,8 @@
 # Google Benchmark programs; `./run.sh bench` runs them pinned to one core and writes JSON.
 # name -> the library it measures
 foreach(entry cost=sensei::engine sim=sensei::engine render=sensei::engine_render replay=sensei::capture
-              active=sensei::learning learn=sensei::learning plan=sensei::planning)
+              active=sensei::learning learn=sensei::learning plan=sensei::planning
+              live=sensei::live)
   string(REPLACE "=" ";" parts ${entry})
   list(GET parts 0 name)
   list(GET parts 1 library)
@@ -9,3 +10,5 @@ foreach(entry cost=sensei::engine sim=sensei::engine render=sensei::engine_rende
   target_link_libraries(${name}_bench PRIVATE ${library} benchmark::benchmark)
   target_compile_definitions(${name}_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 endforeach()
+# The live loop pushes key events into SDL's queue itself.
+target_link_libraries(live_bench PRIVATE SDL2::SDL2)

@@ -23,7 +23,7 @@ int run_cli(int argc, char** argv) {
   app.require_subcommand(1);
   app.footer(
       "Exit codes: 0 ok, 1 unexpected failure, 2 bad command line, 3 bad input file, "
-      "4 the checked thing is invalid.");
+      "4 the checked thing is invalid, 5 the person quit an interactive run.");
 
   int exit_code = kExitOk;
   add_scene_command(app, exit_code);

@@ -52,6 +52,7 @@ json describe(const Demonstration& demo) {
             {"seconds", static_cast<double>(demo.steps.size()) * demo.time_step},
             {"status", demo.complete ? demo.status : "incomplete"},
             {"reached", demo.complete ? json(demo.reached) : json(nullptr)},
+            {"confirmed_short", demo.confirmed_short},
             {"sim_features", demo.sim_features},
             {"voxel_features", demo.voxel_features}};
   if (!demo.steps.empty()) {
@@ -115,8 +116,8 @@ int run_list(const ListOptions& options) {
     std::cout << json({{"dir", options.dir}, {"demonstrations", rows}}).dump(2) << "\n";
     return kExitOk;
   }
-  std::printf("%-28s %-14s %-7s %8s %-11s %s\n", "file", "task", "pair", "seconds", "status",
-              "sim features (m^3)");
+  std::printf("%-28s %-14s %-7s %8s %-11s %-11s %s\n", "file", "task", "pair", "seconds", "status",
+              "target", "sim features (m^3)");
   for (const json& row : rows) {
     const std::string name = fs::path(row["file"].get<std::string>()).filename().string();
     if (row["status"] == "unreadable") {
@@ -128,9 +129,15 @@ int run_list(const ListOptions& options) {
       pair = row["pair"][0].get<std::string>() + "," + row["pair"][1].get<std::string>();
     }
     std::map<std::string, double> features = row["sim_features"];
-    std::printf("%-28s %-14s %-7s %8.2f %-11s %s\n", name.c_str(),
+    // "short*": short of the target, confirmed as an answer by the person.
+    const std::string target = row["reached"].is_null()              ? "-"
+                               : row["reached"].get<bool>()          ? "reached"
+                               : row.value("confirmed_short", false) ? "short*"
+                                                                     : "not reached";
+    std::printf("%-28s %-14s %-7s %8.2f %-11s %-11s %s\n", name.c_str(),
                 row["task"].get<std::string>().c_str(), pair.c_str(), row["seconds"].get<double>(),
-                row["status"].get<std::string>().c_str(), feature_summary(features).c_str());
+                row["status"].get<std::string>().c_str(), target.c_str(),
+                feature_summary(features).c_str());
   }
   std::printf("%zu demonstration%s in %s\n", rows.size(), rows.size() == 1 ? "" : "s",
               options.dir.c_str());

@@ -303,15 +303,17 @@ class Live : public LiveDevice {
       auto it = config.event_keys.find(e);
       return it == config.event_keys.end() || it->second.empty() ? std::string("-") : it->second;
     };
-    std::string motion = config.frame == ControlFrame::kProbe
-                             ? "advance " + pair(2) + "  slide " + pair(0) + " " + pair(1) +
-                                   "  pivot at tip " + pair(3) + " " + pair(4) + "  roll " + pair(5)
-                             : "x " + pair(0) + "  y " + pair(1) + "  z " + pair(2) + "  turn " +
-                                   pair(3) + " " + pair(4) + " " + pair(5);
-    return {motion + "  (" + control_frame_name(config.frame) + " frame)",
-            key("finish") + " finish  " + key("discard") + " redo  " + key("pause") + " pause  " +
-                key("speed_up") + " " + key("speed_down") + " speed  " + key("reset_view") +
-                " view  " + key("quit") + " quit  mouse: orbit, wheel: zoom"};
+    const bool probe = config.frame == ControlFrame::kProbe;
+    const std::string move =
+        probe ? "keys (probe frame): " + pair(2) + " advance/retract  " + pair(0) + " " + pair(1) +
+                    " slide"
+              : "keys (world frame): " + pair(0) + " x  " + pair(1) + " y  " + pair(2) + " z";
+    const std::string turn =
+        probe ? pair(3) + " " + pair(4) + " pivot at the tip  " + pair(5) + " roll"
+              : pair(3) + " " + pair(4) + " " + pair(5) + " turn";
+    return {move, turn + "  " + key("finish") + " finish  " + key("discard") + " redo",
+            key("pause") + " pause  " + key("speed_up") + key("speed_down") + " speed  " +
+                key("reset_view") + " view  " + key("quit") + " quit  mouse: orbit, zoom"};
   }
 
   std::string key_of(const char* event) const {

@@ -16,13 +16,14 @@ std::string write(const std::string& name, const std::string& text) {
 
 TEST(InputConfig, FieldsOverrideTheDefaults) {
   const std::string file = write("config.json", R"({"format": "sensei-input-config", "version": 1,
-      "gains": {"linear": 0.02},
+      "frame": "world", "gains": {"linear": 0.02},
       "keyboard": {"axes": {"vx": ["D", "A"], "wz": ["", ""]}, "events": {"finish": "F"}},
       "gamepad": {"index": 1, "deadzone": 0.3, "axes": {"vz": "-righty"},
                   "buttons": {"pause": "x"}},
       "spacemouse": {"full_scale": 500, "axes": {"vy": ["y", "-z"]}, "buttons": {"quit": 3}}})");
   const InputConfig c = read_input_config(file);
-  const InputConfig d = InputConfig::defaults();
+  const InputConfig d = InputConfig::defaults(ControlFrame::kWorld);
+  EXPECT_EQ(c.frame, ControlFrame::kWorld);
   EXPECT_EQ(c.linear_gain, 0.02);
   EXPECT_EQ(c.angular_gain, d.angular_gain);
   EXPECT_EQ(c.keys[0][0], "D");
@@ -43,8 +44,33 @@ TEST(InputConfig, FieldsOverrideTheDefaults) {
   EXPECT_EQ(c.spacemouse_buttons.at("quit"), 3);
 }
 
+TEST(InputConfig, TheProbeFrameIsTheDefaultAndNamesItsOwnComponents) {
+  const InputConfig d = InputConfig::defaults();
+  EXPECT_EQ(d.frame, ControlFrame::kProbe);
+  EXPECT_EQ(d.keys[2][0], "Up");  // advance
+  EXPECT_EQ(d.keys[2][1], "Down");
+  EXPECT_EQ(d.event_keys.at("confirm"), "Y");
+  const std::string file = write("probe.json", R"({"format": "sensei-input-config", "version": 1,
+      "keyboard": {"axes": {"advance": ["W", "S"], "pivot_x": ["I", "K"]}}})");
+  const InputConfig c = read_input_config(file);
+  EXPECT_EQ(c.keys[2][0], "W");
+  EXPECT_EQ(c.keys[3][1], "K");
+  // A file without `frame` takes the frame it is read for.
+  const InputConfig w =
+      read_input_config(write("plain.json", R"({"format": "sensei-input-config", "version": 1})"),
+                        ControlFrame::kWorld);
+  EXPECT_EQ(w.frame, ControlFrame::kWorld);
+  EXPECT_EQ(w.keys[1][0], "Up");
+  // The mapping gives +-1 per held key, without a window.
+  const KeyboardMapping mapping(d);
+  const int up = mapping.key(2, +1), left = mapping.key(0, -1);
+  EXPECT_NE(up, 0);
+  const Deflection held = mapping.deflection([&](int k) { return k == up || k == left; });
+  EXPECT_EQ(held, (Deflection{-1, 0, 1, 0, 0, 0}));
+}
+
 TEST(InputConfig, BadConfigsAreClearErrorsNamingFileAndField) {
-  const std::string head = R"({"format": "sensei-input-config", "version": 1, )";
+  const std::string head = R"({"format": "sensei-input-config", "version": 1, "frame": "world", )";
   const std::vector<std::pair<std::string, std::string>> cases = {
       {R"({"format": "sensei-input-script", "version": 1})",
        "format: expected \"sensei-input-config\""},
@@ -69,6 +95,10 @@ TEST(InputConfig, BadConfigsAreClearErrorsNamingFileAndField) {
       {head + R"("spacemouse": {"buttons": {"finish": 99}}})",
        "spacemouse.buttons.finish: expected a button number"},
       {R"({"format": "sensei-input-config", "version": 1,)", "config"},  // syntax error
+      {R"({"format": "sensei-input-config", "version": 1, "frame": "tool"})",
+       "frame: expected \"probe\" or \"world\""},
+      {R"({"format": "sensei-input-config", "version": 1, "keyboard": {"axes": {"vx": ["D", "A"]}}})",
+       "keyboard.axes.vx: unknown command component \"vx\" of the probe frame"},
   };
   for (const auto& [text, expected] : cases) {
     const std::string file = write("config-bad.json", text);

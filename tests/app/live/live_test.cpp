@@ -30,8 +30,9 @@
 #include "sensei/app/live/live_devices.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/soft_body_simulation.hpp"
 
-#include "../cli/run_sensei.hpp"
+#include "live_fixture.hpp"
 
 namespace sensei::app::live {
 using capture::Demonstration;
@@ -40,178 +41,19 @@ using capture::read_demonstration;
 
 namespace {
 
-using sensei::testing::scratch;
-using sensei::testing::slurp;
-
-std::size_t line_count(const std::string& file) {
-  const std::string text = slurp(file);
-  return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n'));
-}
-
-// Waits (up to a minute) until the recording in `file` has `steps` step records on disk: the
-// simulation is built and stepping, so keys from now on act on it.
-bool wait_for_steps(const std::string& file, std::size_t steps) {
-  for (int i = 0; i < 1200; ++i) {
-    if (line_count(file) >= steps + 1) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(50));
-  }
-  return false;
-}
-
-bool have(const std::string& program) {
-  return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;
-}
-
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-// A child running `command` under /bin/sh with stdout and stderr to files.
-class Child {
- public:
-  explicit Child(const std::string& command) {
-    static int counter = 0;
-    base_ = scratch() + "/child" + std::to_string(++counter);
-    const std::string full = command + " >'" + base_ + ".out' 2>'" + base_ + ".err' </dev/null";
-    pid_ = ::fork();
-    if (pid_ == 0) {
-      ::setpgid(0, 0);
-      ::execl("/bin/sh", "sh", "-c", full.c_str(), static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-  }
-  ~Child() {
-    if (pid_ > 0 && !done_) {
-      ::kill(-pid_, SIGKILL);
-      ::waitpid(pid_, nullptr, 0);
-    }
-  }
-  // Waits up to `seconds`; kills the child (and its group) when it takes longer.
-  Result wait(double seconds) {
-    Result r;
-    int status = 0;
-    const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
-    while (::waitpid(pid_, &status, WNOHANG) == 0) {
-      if (std::chrono::steady_clock::now() > until) {
-        ::kill(-pid_, SIGKILL);
-        ::waitpid(pid_, &status, 0);
-        done_ = true;
-        r.err = "timed out after " + std::to_string(seconds) + " s; " + slurp(base_ + ".err");
-        return r;
-      }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
-    }
-    done_ = true;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = slurp(base_ + ".out");
-    r.err = slurp(base_ + ".err");
-    return r;
-  }
-
- private:
-  pid_t pid_ = -1;
-  bool done_ = false;
-  std::string base_;
-};
-
-Result run(const std::string& command, double seconds = 300) {
-  return Child(command).wait(seconds);
-}
-
-const std::string kSensei = std::string("'") + SENSEI_BINARY + "'";
-
-class LiveWindowTest : public ::testing::Test {
- protected:
-  // True when display `n` is taken here or by anyone sharing this network namespace (X servers
-  // also listen on the abstract socket "@/tmp/.X11-unix/X<n>", which clients try first).
-  static bool display_taken(int n) {
-    if (std::filesystem::exists("/tmp/.X" + std::to_string(n) + "-lock")) return true;
-    const int fd = ::socket(AF_UNIX, SOCK_STREAM, 0);
-    sockaddr_un address{};
-    address.sun_family = AF_UNIX;
-    const std::string name = "/tmp/.X11-unix/X" + std::to_string(n);
-    std::memcpy(address.sun_path + 1, name.data(), name.size());
-    const bool taken =
-        ::connect(fd, reinterpret_cast<const sockaddr*>(&address),
-                  static_cast<socklen_t>(offsetof(sockaddr_un, sun_path) + 1 + name.size())) == 0;
-    ::close(fd);
-    return taken;
-  }
-  // One Xvfb for the suite on a display nobody uses; it writes the number to a pipe when ready.
-  static void SetUpTestSuite() {
-    if (!have("Xvfb") || !have("xdotool")) return;
-    int number = 200 + static_cast<int>(::getpid() % 3000);
-    while (display_taken(number)) ++number;
-    int fds[2];
-    if (::pipe(fds) != 0) return;
-    xvfb_ = ::fork();
-    if (xvfb_ == 0) {
-      ::close(fds[0]);
-      ::dup2(fds[1], 1);  // Xvfb writes the display number to stdout when it is ready
-      ::close(fds[1]);
-      const int log = ::open((scratch() + "/xvfb.log").c_str(), O_WRONLY | O_CREAT, 0644);
-      ::dup2(log, 2);
-      const std::string display = ":" + std::to_string(number);
-      ::execlp("Xvfb", "Xvfb", display.c_str(), "-displayfd", "1", "-screen", "0", "1280x1024x24",
-               "-nolisten", "tcp", static_cast<char*>(nullptr));
-      ::_exit(127);
-    }
-    ::close(fds[1]);
-    pollfd p{fds[0], POLLIN, 0};
-    char text[32] = {0};
-    // Read up to the newline, and keep the pipe open: Xvfb exits when it cannot write it all.
-    std::size_t got = 0;
-    while (got < sizeof text - 1 && ::poll(&p, 1, 30000) == 1) {
-      const ssize_t n = ::read(fds[0], text + got, sizeof text - 1 - got);
-      if (n <= 0) break;
-      got += static_cast<std::size_t>(n);
-      if (std::string(text, got).find('\n') != std::string::npos) {
-        display_ = ":" + std::to_string(std::atoi(text));
-        break;
-      }
-    }
-    pipe_ = fds[0];
-  }
-  static void TearDownTestSuite() {
-    if (xvfb_ > 0) {
-      ::kill(xvfb_, SIGTERM);
-      ::waitpid(xvfb_, nullptr, 0);
-    }
-    if (pipe_ >= 0) ::close(pipe_);
-  }
-  void SetUp() override {
-    if (display_.empty()) GTEST_SKIP() << "needs Xvfb and xdotool";
-  }
-  std::string env() const { return "DISPLAY=" + display_ + " "; }
-  // Runs xdotool on the test display; true on success.
-  bool xdotool(const std::string& args) const {
-    return std::system((env() + "xdotool " + args + " >/dev/null 2>&1").c_str()) == 0;
-  }
-  // The id of the window whose title contains `title`, waiting up to a minute.
-  std::string window(const std::string& title) const {
-    const Result r =
-        run(env() + "timeout 60 xdotool search --sync --onlyvisible --name '" + title + "'", 70);
-    std::string id = r.out.substr(0, r.out.find('\n'));
-    return id;
-  }
-  static std::string display_;
-  static pid_t xvfb_;
-  static int pipe_;
-};
-int LiveWindowTest::pipe_ = -1;
-std::string LiveWindowTest::display_;
-pid_t LiveWindowTest::xvfb_ = -1;
+using namespace sensei::app::live::testing;
 
 TEST_F(LiveWindowTest, HeldKeysMoveTheProbeAndTheRecordingReplaysBitForBit) {
   const std::string demo = scratch() + "/keys.demo";
   Child record(env() + kSensei +
-               " record cube6 --task cube6-L1-M1 --input keyboard --size 480x360 --out '" + demo +
-               "'");
+               " record cube6 --task cube6-L1-M1 --input keyboard --controls world --size 480x360 "
+               "--out '" +
+               demo + "'");
   const std::string id = window("sensei record");
   ASSERT_FALSE(id.empty()) << record.wait(5).err;
   ASSERT_TRUE(xdotool("windowfocus --sync " + id));
-  ASSERT_TRUE(wait_for_steps(demo, 5));
+  ASSERT_TRUE(wait_for_steps(demo, 0));  // the header: the clock waits for the first key
+  EXPECT_EQ(line_count(demo), 1u);
   ASSERT_TRUE(xdotool("keydown Left"));
   std::this_thread::sleep_for(std::chrono::milliseconds(1200));
   ASSERT_TRUE(xdotool("keyup Left"));
@@ -225,9 +67,13 @@ TEST_F(LiveWindowTest, HeldKeysMoveTheProbeAndTheRecordingReplaysBitForBit) {
       std::system(("'" + std::string(X11_GRAB_BINARY) + "' " + display_ + " '" + shot + "' " + id)
                       .c_str()) == 0;
   ASSERT_TRUE(xdotool("key Return"));  // finish
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(xdotool("key Return"));  // keep it at the summary
   const Result r = record.wait(60);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("finished"), std::string::npos) << r.out;
+  EXPECT_NE(r.err.find("live: "), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find(" frames/s, simulation "), std::string::npos) << r.err;
 
   const Demonstration d = read_demonstration(demo);
   EXPECT_EQ(d.device, "keyboard");
@@ -290,6 +136,7 @@ TEST_F(LiveWindowTest, DiscardRecordsTheTakeAgainAndEscapeEndsItDiscarded) {
   const std::string id = window("sensei record");
   ASSERT_FALSE(id.empty()) << record.wait(5).err;
   ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+  ASSERT_TRUE(xdotool("key Up"));  // a tap: the clock starts and the probe moves one step
   ASSERT_TRUE(wait_for_steps(demo, 5));
   ASSERT_TRUE(xdotool("key BackSpace"));  // discard and redo
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
@@ -310,6 +157,7 @@ TEST_F(LiveWindowTest, PauseHoldsTheSimulationAndIsFlushedAndRecorded) {
   const std::string id = window("sensei record");
   ASSERT_FALSE(id.empty()) << record.wait(5).err;
   ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+  ASSERT_TRUE(xdotool("key Up"));
   ASSERT_TRUE(wait_for_steps(demo, 5));
   ASSERT_TRUE(xdotool("key equal"));  // speed up
   ASSERT_TRUE(xdotool("key space"));  // pause
@@ -320,6 +168,8 @@ TEST_F(LiveWindowTest, PauseHoldsTheSimulationAndIsFlushedAndRecorded) {
   ASSERT_TRUE(xdotool("key space"));          // resume
   std::this_thread::sleep_for(std::chrono::milliseconds(500));
   ASSERT_TRUE(xdotool("key Return"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(xdotool("key Return"));  // keep
   const Result r = record.wait(60);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const Demonstration d = read_demonstration(demo);
@@ -375,9 +225,12 @@ TEST_F(LiveWindowTest, GamepadSticksAndButtonsDriveTheCommand) {
       engine::read_task(std::string(SENSEI_ASSETS_DIR) + "/tasks/cube6-L1-M1.json", scene);
   LiveOptions options;
   options.size = {160, 120};
+  options.config = InputConfig::defaults(ControlFrame::kWorld);
   {
     auto device = open_live_device("gamepad", scene, task, options);
     EXPECT_EQ(device->name(), "gamepad");
+    const auto sim = capture::task_simulation(scene, task);
+    device->on_start(*sim, 120.0);
     const double dt = scene.simulation.time_step;
     SDL_JoystickSetVirtualAxis(joystick, SDL_CONTROLLER_AXIS_LEFTX, 32767);    // full right
     SDL_JoystickSetVirtualAxis(joystick, SDL_CONTROLLER_AXIS_LEFTY, 2000);     // in the dead zone

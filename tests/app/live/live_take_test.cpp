@@ -1,0 +1,235 @@
+// Takes a person makes in the live window under Xvfb, driven with X key events (xdotool) as a
+// keyboard would: a tilted generated task reached with the shaft alone, a take short of the
+// target that is no answer, an interactive active-learning run that answers, quits, resumes and
+// redoes an answer; and the HUD's last values against the recorded features.
+#include <SDL.h>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "live_fixture.hpp"
+#include "sensei/app/capture/recording.hpp"
+#include "sensei/app/live/live_devices.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/task.hpp"
+
+namespace sensei::app::live {
+namespace {
+
+using capture::Demonstration;
+using capture::read_demonstration;
+using namespace sensei::app::live::testing;
+using nlohmann::json;
+
+// Waits up to `seconds` until `file` is a JSON document with `questions` of at least `n` entries.
+bool wait_for_answers(const std::string& file, std::size_t n, double seconds = 90) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
+  while (std::chrono::steady_clock::now() < until) {
+    try {
+      if (std::filesystem::exists(file) && json::parse(slurp(file))["questions"].size() >= n)
+        return true;
+    } catch (const std::exception&) {
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+class LiveTakeTest : public LiveWindowTest {
+ protected:
+  // In the window whose title contains `title`: speed x4, hold Up (advance along the shaft) for
+  // `hold` seconds, release, then `then` (e.g. "Return" to keep at the summary).
+  void advance_in_window(const std::string& title, double hold, const std::string& then) {
+    const std::string id = window(title);
+    ASSERT_FALSE(id.empty()) << "no window " << title;
+    ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+    ASSERT_TRUE(xdotool("key equal equal"));
+    ASSERT_TRUE(xdotool("keydown Up"));
+    std::this_thread::sleep_for(std::chrono::duration<double>(hold));
+    ASSERT_TRUE(xdotool("keyup Up"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    if (!then.empty()) {
+      ASSERT_TRUE(xdotool("key " + then));
+    }
+  }
+};
+
+TEST_F(LiveTakeTest, ATiltedGeneratedTaskIsReachedWithTheShaftAloneKeptAndReplayed) {
+  const std::string task = scratch() + "/tilted.json", demo = scratch() + "/tilted.demo";
+  ASSERT_EQ(
+      run(kSensei + " tasks generate cube6 --pair L1,H1 --seed 1 --out '" + task + "'").exit_code,
+      0);
+  const engine::Scene scene =
+      engine::load_scene(std::string(SENSEI_ASSETS_DIR) + "/scenes/cube6.json");
+  const engine::DemonstrationTask t = engine::read_task(task, scene);
+  const Eigen::Vector3d axis = t.start.rotation * Eigen::Vector3d::UnitZ();
+  ASSERT_LT(axis.cwiseAbs().maxCoeff(), 0.9) << "not tilted";  // no world axis would do
+
+  Child record(env() + kSensei + " record cube6 --task '" + task +
+               "' --input keyboard --size 480x360 --out '" + demo + "'");
+  const std::string id = window("sensei record");
+  ASSERT_FALSE(id.empty()) << record.wait(5).err;
+  ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+  ASSERT_TRUE(wait_for_steps(demo, 0));
+  ASSERT_TRUE(xdotool("key equal equal"));  // 4x real time
+  ASSERT_TRUE(xdotool("keydown Up"));       // advance along the shaft: nothing else
+  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
+  const std::string contact = scratch() + "/tilted-contact.png";
+  std::system(
+      ("'" + std::string(X11_GRAB_BINARY) + "' " + display_ + " '" + contact + "' " + id).c_str());
+  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+  ASSERT_TRUE(xdotool("keyup Up"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  const std::string summary = scratch() + "/tilted-summary.png";
+  ASSERT_EQ(std::system(
+                ("'" + std::string(X11_GRAB_BINARY) + "' " + display_ + " '" + summary + "' " + id)
+                    .c_str()),
+            0);
+  ASSERT_TRUE(xdotool("key Return"));  // keep
+  const Result r = record.wait(60);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("live: "), std::string::npos) << r.err;
+
+  const Demonstration d = read_demonstration(demo);
+  ASSERT_TRUE(d.complete);
+  EXPECT_EQ(d.status, "finished");
+  EXPECT_TRUE(d.reached);
+  EXPECT_FALSE(d.confirmed_short);
+  // Every step's command moved the probe along its shaft (or not at all).
+  int moving = 0;
+  for (const auto& step : d.steps) {
+    EXPECT_EQ(step.command.angular, Eigen::Vector3d::Zero());
+    if (step.command.velocity.norm() == 0) continue;
+    ++moving;
+    EXPECT_NEAR(step.command.velocity.normalized().dot(axis), 1.0, 1e-9);
+    EXPECT_NEAR(step.command.velocity.norm(), 0.05, 1e-12);
+  }
+  EXPECT_GT(moving, 60);
+  const Result check = run(kSensei + " replay '" + demo + "' --check");
+  EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
+  EXPECT_TRUE(cv::imread(summary).cols == 480);
+}
+
+TEST_F(LiveTakeTest, ATakeShortOfTheTargetIsNoAnswerAndQuittingIsExitFive) {
+  const std::string dir = scratch() + "/short-run";
+  Child active(env() + kSensei + " active cube6 --expert interactive --out '" + dir +
+               "' --size 480x360 --samples 5 --bootstrap 0");
+  const std::string id = window("sensei record");
+  ASSERT_FALSE(id.empty()) << active.wait(5).err;
+  ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+  ASSERT_TRUE(xdotool("keydown Up"));
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  ASSERT_TRUE(xdotool("keyup Up"));
+  ASSERT_TRUE(xdotool("key Return"));  // finish, far short of the target
+  std::this_thread::sleep_for(std::chrono::milliseconds(600));
+  ASSERT_TRUE(xdotool("key Return"));  // keep it as a recording only: no answer
+  std::this_thread::sleep_for(std::chrono::milliseconds(1500));
+  ASSERT_TRUE(xdotool("key Escape"));  // quit the next take
+  const Result r = active.wait(60);
+  EXPECT_EQ(r.exit_code, 5) << r.err;
+  EXPECT_NE(r.err.find("stopped short of the target and was not confirmed"), std::string::npos)
+      << r.err;
+  EXPECT_NE(r.err.find("sensei: stopped in the live window at question 1"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("error"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/progress.json"));  // no answer was recorded
+  EXPECT_FALSE(std::filesystem::exists(dir + "/active.json"));
+}
+
+TEST_F(LiveTakeTest, AnInteractiveRunAnswersTwoQuitsResumesAndRedoesOne) {
+  const std::string dir = scratch() + "/active-run", progress = dir + "/progress.json";
+  const std::string command = env() + kSensei + " active cube6 --expert interactive --out '" + dir +
+                              "' --size 480x360 --samples 5 --bootstrap 0";
+  {
+    Child first(command);
+    advance_in_window("sensei record", 3.5, "Return");
+    ASSERT_TRUE(wait_for_answers(progress, 1)) << first.wait(1).err;
+    advance_in_window("sensei record", 3.5, "Return");
+    ASSERT_TRUE(wait_for_answers(progress, 2)) << first.wait(1).err;
+    const std::string id = window("sensei record");
+    ASSERT_FALSE(id.empty());
+    ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+    ASSERT_TRUE(xdotool("key Escape"));
+    const Result r = first.wait(60);
+    EXPECT_EQ(r.exit_code, 5) << r.err;
+    EXPECT_NE(r.err.find("stopped in the live window at question 3"), std::string::npos) << r.err;
+  }
+  const json answered = json::parse(slurp(progress))["questions"];
+  ASSERT_EQ(answered.size(), 2u);
+  for (const auto& q : answered) EXPECT_TRUE(q["reached"].get<bool>()) << q.dump();
+  {
+    Child second(command + " --redo 1");
+    advance_in_window("sensei record", 3.5, "Return");  // question 1 again
+    ASSERT_TRUE(wait_for_answers(progress, 2)) << second.wait(1).err;
+    const std::string id = window("sensei record");  // question 3: question 2 was reused
+    ASSERT_FALSE(id.empty());
+    ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+    ASSERT_TRUE(xdotool("key Escape"));
+    const Result r = second.wait(60);
+    EXPECT_EQ(r.exit_code, 5) << r.err;
+    EXPECT_NE(r.err.find("question 1: asked again (--redo)"), std::string::npos) << r.err;
+  }
+  const json again = json::parse(slurp(progress))["questions"];
+  ASSERT_EQ(again.size(), 2u);
+  EXPECT_FALSE(again[0]["reused"].get<bool>());
+  EXPECT_TRUE(again[1]["reused"].get<bool>());
+  EXPECT_EQ(again[1]["demo"], answered[1]["demo"]);
+}
+
+void push_key(SDL_Scancode code, bool down) {
+  SDL_Event e{};
+  e.type = down ? SDL_KEYDOWN : SDL_KEYUP;
+  e.key.state = down ? SDL_PRESSED : SDL_RELEASED;
+  e.key.keysym.scancode = code;
+  e.key.keysym.sym = SDL_GetKeyFromScancode(code);
+  SDL_PushEvent(&e);
+}
+
+TEST_F(LiveTakeTest, TheHudsLastValuesAreTheRecordedFeatures) {
+  ::setenv("DISPLAY", display_.c_str(), 1);
+  const engine::Scene scene =
+      engine::load_scene(std::string(SENSEI_ASSETS_DIR) + "/scenes/cube6.json");
+  const engine::DemonstrationTask task =
+      engine::read_task(std::string(SENSEI_ASSETS_DIR) + "/tasks/cube6-L1-M1.json", scene);
+  LiveOptions options;
+  options.size = {320, 240};
+  const std::string out = scratch() + "/hud.demo";
+  auto device = open_live_device("keyboard", scene, task, options);
+  std::thread person([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    push_key(SDL_SCANCODE_EQUALS, true);  // 2x
+    push_key(SDL_SCANCODE_EQUALS, false);
+    push_key(SDL_SCANCODE_UP, true);  // into the L1/M1 seam
+    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+    push_key(SDL_SCANCODE_UP, false);
+    push_key(SDL_SCANCODE_RETURN, true);  // finish
+    push_key(SDL_SCANCODE_RETURN, false);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    push_key(SDL_SCANCODE_RETURN, true);  // keep
+    push_key(SDL_SCANCODE_RETURN, false);
+  });
+  const Demonstration demo = capture::record_demonstration(scene, task, *device, out, true);
+  person.join();
+  ASSERT_TRUE(demo.complete);
+  const std::vector<double>& voxel = device->shown_voxel_features();
+  const std::vector<double>& sim = device->shown_sim_features();
+  ASSERT_EQ(voxel.size(), scene.objects.size());
+  double total = 0;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const std::string& name = scene.objects[i].name;
+    EXPECT_EQ(voxel[i], demo.voxel_features.at(name)) << name;  // bit for bit
+    EXPECT_EQ(sim[i], demo.sim_features.at(name)) << name;
+    total += voxel[i];
+  }
+  EXPECT_GT(total, 0.0) << "the take deformed nothing";
+  // And the file says the same as the take returned.
+  const Demonstration read = read_demonstration(out);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i)
+    EXPECT_EQ(voxel[i], read.voxel_features.at(scene.objects[i].name));
+  const LiveStats stats = device->stats();
+  EXPECT_GT(stats.frames, 0);
+  EXPECT_GT(stats.simulated_seconds, 0.0);
+}
+
+}  // namespace
+}  // namespace sensei::app::live
