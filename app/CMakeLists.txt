@@ -39,7 +39,7 @@ add_library(sensei::live ALIAS sensei_live)
 target_include_directories(sensei_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/live/include)
 target_link_libraries(sensei_live
   PUBLIC sensei::capture sensei::engine_render sensei::app_common
-  PRIVATE SDL2::SDL2 PkgConfig::SPNAV nlohmann_json::nlohmann_json)
+  PRIVATE sensei::planning SDL2::SDL2 PkgConfig::SPNAV nlohmann_json::nlohmann_json)
 
 # Pipeline: the main job's stages as functions a test can call: evaluation under the ground
 # truth, the experts (oracle and interactive), learning from demonstrations, the active-learning

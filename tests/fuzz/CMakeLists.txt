@@ -14,6 +14,7 @@ foreach(target demo task script scene mesh sensitivities path input_config)
 endforeach()
 # The input configuration's reader is compiled in on its own: the rest of the live library
 # (windows, the renderer) is not part of the fuzz build. It names keys through SDL2's tables.
-target_sources(input_config_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/app/live/src/input_config.cpp)
+target_sources(input_config_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/app/live/src/input_config.cpp
+  ${PROJECT_SOURCE_DIR}/app/live/src/probe_controls.cpp)
 target_include_directories(input_config_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/app/live/include)
 target_link_libraries(input_config_fuzz PRIVATE SDL2::SDL2 nlohmann_json::nlohmann_json)

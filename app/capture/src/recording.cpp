@@ -215,9 +215,11 @@ Demonstration record_demonstration(const engine::Scene& scene,
     const engine::StepReport report =
         sim.step(apply_command(sim.probe_pose(), command, dt, scene.probe_kind()));
     tracker.update(sim);
-    device.after_step(sim, report);
-    demo.steps.push_back({command, sim.probe_pose(), report.blocked});
-    write_line(step_json(k, command, sim.probe_pose(), report.blocked));
+    const std::string event = device.after_step(sim, report);
+    demo.steps.push_back({command, sim.probe_pose(), report.blocked, event});
+    json record = step_json(k, command, sim.probe_pose(), report.blocked);
+    if (!event.empty()) record["t"] = event;
+    write_line(record);
     // Flush at least every 100 ms of wall time: a kill loses no more than that. A pause event
     // flushes too (a live device holds the next step back while paused).
     if (command.pause ||
@@ -272,6 +274,7 @@ RecordedStep parse_step_record(const json& j, const std::string& file, const std
   step.command.speed_down = e & 16;
   step.command.reset_view = e & 32;
   if (j.contains("b")) step.blocked = integer_field(j, "b", file, where) != 0;
+  if (j.contains("t")) step.event = j.at("t").get<std::string>();
   step.pose.position = {p[0].get<double>(), p[1].get<double>(), p[2].get<double>()};
   step.pose.rotation = Eigen::Quaterniond(p[3].get<double>(), p[4].get<double>(),
                                           p[5].get<double>(), p[6].get<double>());
@@ -459,7 +462,7 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
   const std::vector<double> sim = run(scene, task, commands, [&](int k, const auto& simulation) {
     const engine::Pose pose = simulation.probe_pose();
     if (observer) observer(simulation);
-    replayed.push_back({commands[k], pose});
+    replayed.push_back({commands[k], pose, false, ""});
     if (result.first_divergence < 0 && !same_pose_bits(pose, demo.steps[k].pose))
       result.first_divergence = k;
   });

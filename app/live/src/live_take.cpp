@@ -18,11 +18,13 @@
 #include "live_sources.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/wall_clock.hpp"
+#include "sensei/engine/action_view.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
+#include "sensei/planning/puncture_checker.hpp"
 
 namespace sensei::app::live {
 
@@ -165,14 +167,14 @@ class Live : public LiveDevice {
         task_(task),
         options_(options),
         window_("sensei record " + task.name + " (" + spec_ + ")", options.size,
-                engine::make_camera(
-                    scene, options.camera.empty() ? engine::default_camera(scene) : options.camera,
-                    "--camera"),
+                options.camera.empty() ? engine::task_camera(scene, task.start, task.target)
+                                       : engine::make_camera(scene, options.camera, "--camera"),
                 "--input " + spec_),
         voxel_model_(scene),
         voxel_cost_(voxel_model_, engine::DeformationCost::Culling::kNone),
         path_features_(voxel_cost_),
-        sim_features_(scene.objects.size()) {
+        sim_features_(scene.objects.size()),
+        topology_(voxel_cost_) {
     for (const auto& [event, key] : options.config.event_keys)
       if (!key.empty()) event_keys_.push_back({SDL_GetScancodeFromName(key.c_str()), event});
     help_ = key_help(options.config);
@@ -190,6 +192,9 @@ class Live : public LiveDevice {
     max_seconds_ = max_seconds;
     if (!worker_) worker_ = std::make_unique<FrameWorker>(scene_, task_, sim, options_.size);
     path_features_.start(sim.probe_pose());
+    topology_record_ = topology_.reset(sim.probe_pose());
+    topology_event_.clear();
+    last_pose_ = sim.probe_pose();
     sim_features_ = engine::SimulatedFeatureTracker(scene_.objects.size());
     shown_voxel_ = path_features_.features();
     shown_sim_ = sim_features_.features();
@@ -238,12 +243,13 @@ class Live : public LiveDevice {
     return c;
   }
 
-  void after_step(const engine::SoftBodySimulation& sim,
-                  const engine::StepReport& report) override {
+  std::string after_step(const engine::SoftBodySimulation& sim,
+                         const engine::StepReport& report) override {
     path_features_.add(sim.probe_pose());
     sim_features_.update(sim);
     shown_voxel_ = path_features_.features();
     shown_sim_ = sim_features_.features();
+    const std::string event = check_topology(sim);
     stats_.step_seconds += seconds_since(step_began_);
     if (report.blocked) {
       ++blocked_steps_;
@@ -251,6 +257,7 @@ class Live : public LiveDevice {
     }
     request_frame(1.0 / 60);
     present_ready();
+    return event;
   }
 
   TakeVerdict review(const capture::Demonstration& take) override {
@@ -263,6 +270,10 @@ class Live : public LiveDevice {
                            static_cast<double>(take.steps.size()) * scene_.simulation.time_step));
     lines.push_back("recorded features (cm3): " + feature_summary(shown_voxel_) + "  (voxel)");
     lines.push_back("                          " + feature_summary(shown_sim_) + "  (sim)");
+    if (!topology_event_.empty()) {
+      lines.push_back("WARNING: " + topology_event_ + " at step " + std::to_string(topology_step_) +
+                      " (the planner's puncture and cut test)");
+    }
     if (blocked_steps_ > 0)
       lines.push_back(format("a funnel wall (collision plane) blocked the motion in %.0f steps",
                              blocked_steps_));
@@ -340,6 +351,29 @@ class Live : public LiveDevice {
     Eigen::Vector3d d = engine::probe_tip(scene_, pose) - task_.target;
     if (scene_.probe_kind() == engine::ProbeKind::kPlanar) d.z() = 0;
     return d.norm();
+  }
+
+  // The planner's puncture and cut test (seed Sec. 4.4) on the path so far, one step at a time;
+  // the first failure is the event of its step, and the HUD keeps saying it.
+  std::string check_topology(const engine::SoftBodySimulation& sim) {
+    std::string event;
+    if (topology_event_.empty()) {
+      const planning::Extension e =
+          topology_.extend(topology_record_, last_pose_, sim.probe_pose());
+      if (e.valid()) {
+        topology_record_ = e.record;
+      } else {
+        const bool rigid = e.failure == planning::TopologyFailure::kRigid;
+        const std::string what = e.object < 0 ? std::string("?")
+                                 : rigid      ? "obstacle " + std::to_string(e.object + 1)
+                                              : object_label(static_cast<std::size_t>(e.object));
+        event = std::string(planning::to_string(e.failure)) + " " + what;
+        topology_event_ = event;
+        topology_step_ = sim.steps();
+      }
+    }
+    last_pose_ = sim.probe_pose();
+    return event;
   }
 
   void reanchor(double time) {
@@ -433,6 +467,10 @@ class Live : public LiveDevice {
     if (seconds_since(blocked_at_) < 0.6) {
       lines.push_back("BLOCKED: a funnel wall (collision plane) stops this motion");
     }
+    if (!topology_event_.empty()) {
+      lines.push_back("WARNING: " + topology_event_ + " at step " + std::to_string(topology_step_) +
+                      ": the planner would refuse this path (retract, or redo the take)");
+    }
     lines.insert(lines.end(), help_.begin(), help_.end());
     return lines;
   }
@@ -492,6 +530,10 @@ class Live : public LiveDevice {
   engine::DeformationCost voxel_cost_;
   engine::PathFeatureTracker path_features_;
   engine::SimulatedFeatureTracker sim_features_;
+  planning::PunctureChecker topology_;
+  int topology_record_ = 0, topology_step_ = 0;
+  std::string topology_event_;
+  engine::Pose last_pose_;
   std::vector<double> shown_voxel_, shown_sim_;
   std::unique_ptr<FrameWorker> worker_;
   const engine::SoftBodySimulation* sim_ = nullptr;

@@ -52,10 +52,13 @@ class InputDevice {
   /// left); the default does nothing.
   virtual void on_start(const engine::SoftBodySimulation& /*simulation*/, double /*max_seconds*/) {}
   /// Called after every simulation step with the simulation and the step's report (live devices
-  /// draw the window from it and say when a collision plane blocked the motion); the default
-  /// does nothing.
-  virtual void after_step(const engine::SoftBodySimulation& /*simulation*/,
-                          const engine::StepReport& /*report*/) {}
+  /// draw the window from it and say when a collision plane blocked the motion). Returns an event
+  /// the recording marks at this step (its `t` field), e.g. "puncture L1" when the path so far
+  /// punctures an object by the planner's test; "" for none (the default).
+  virtual std::string after_step(const engine::SoftBodySimulation& /*simulation*/,
+                                 const engine::StepReport& /*report*/) {
+    return "";
+  }
   /// Called when a take has ended by itself or by a finish event (not after a discard), with the
   /// take as it will be written (steps, status, reached, both features; no end record yet).
   /// Live devices show a summary and ask; the default keeps the take.

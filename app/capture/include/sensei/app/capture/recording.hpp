@@ -28,6 +28,8 @@ struct RecordedStep {
   engine::Pose pose;
   /// A collision plane stopped the commanded motion short in this step (step field `b`).
   bool blocked = false;
+  /// What the device marked at this step (step field `t`), e.g. "puncture L1"; "" for none.
+  std::string event;
 };
 
 /// \brief A demonstration as read from its file.
