@@ -183,10 +183,7 @@ std::vector<double> OracleExpert::planning_sensitivities(int question) const {
   return s;
 }
 
-ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
-                                       const std::string& out, const std::string& work_dir,
-                                       int question) {
-  const engine::Scene& scene = cost_.model().scene();
+OraclePlan OracleExpert::plan_task(const engine::DemonstrationTask& task, int question) const {
   planning::PlanSettings plan_settings;
   plan_settings.time_limit = settings_.time_limit;
   plan_settings.max_iterations = settings_.max_iterations;
@@ -194,10 +191,12 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
   plan_settings.plateau_relative = settings_.plateau_relative;
   plan_settings.refine_iterations = settings_.refine_iterations;
   plan_settings.length_weight = settings_.length_weight;
-  const std::vector<double> s = planning_sensitivities(question);
+  OraclePlan result;
+  result.sensitivities = planning_sensitivities(question);
+  const std::vector<double>& s = result.sensitivities;
   // Independent converged plans; the cheapest under the sensitivities planned with is the answer.
-  planning::PlanResult plan;
-  json attempts = json::array();
+  planning::PlanResult& plan = result.plan;
+  json& attempts = result.attempts;
   const std::uint64_t first_seed = question_seed(settings_.seed, question);
   for (int r = 0; r < settings_.restarts; ++r) {
     plan_settings.seed =
@@ -215,7 +214,6 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
                         (plan.status != planning::PlanStatus::kSolved || attempt.cost < plan.cost);
     if (r == 0 || better) plan = std::move(attempt);
   }
-  plan_settings.seed = plan.seed;
   if (plan.status != planning::PlanStatus::kSolved) {
     throw InputError(task.name, "",
                      std::string("the oracle found no plan (") + planning::to_string(plan.status) +
@@ -223,6 +221,17 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
                          std::to_string(plan.iterations) +
                          " iterations; give it more with --plan-iterations or --plan-time");
   }
+  return result;
+}
+
+ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
+                                       const std::string& out, const std::string& work_dir,
+                                       int question) {
+  const engine::Scene& scene = cost_.model().scene();
+  const OraclePlan planned_task = plan_task(task, question);
+  const planning::PlanResult& plan = planned_task.plan;
+  const std::vector<double>& s = planned_task.sensitivities;
+  const json& attempts = planned_task.attempts;
   const std::string stem = std::filesystem::path(out).stem().string();
   const std::string plan_file = (std::filesystem::path(work_dir) / (stem + ".plan.csv")).string();
   const std::string script_file =
@@ -230,7 +239,7 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
   engine::write_file_atomically(plan_file, engine::format_path(plan.path));
   std::ostringstream description;
   description << "oracle plan of task " << task.name << " (question " << question << ", seed "
-              << plan_settings.seed << ", " << plan.iterations << " RRT* iterations)";
+              << plan.seed << ", " << plan.iterations << " RRT* iterations)";
   const json script = path_to_input_script(scene, plan.path.poses, description.str());
   engine::write_file_atomically(script_file, script.dump(2) + "\n");
 
@@ -261,7 +270,7 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
   result.details = {{"plan_file", plan_file},
                     {"input_script", script_file},
                     {"plan_status", planning::to_string(plan.status)},
-                    {"plan_seed", plan_settings.seed},
+                    {"plan_seed", plan.seed},
                     {"plan_iterations", plan.iterations},
                     {"plan_converged", plan.converged},
                     {"plan_attempts", attempts},

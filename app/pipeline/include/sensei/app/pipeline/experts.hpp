@@ -19,6 +19,7 @@
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
+#include "sensei/planning/planner.hpp"
 #include "sensei/planning/planning_model.hpp"
 
 namespace sensei::app::pipeline {
@@ -118,6 +119,16 @@ nlohmann::json path_to_input_script(const engine::Scene& scene,
                                     const std::vector<engine::Pose>& poses,
                                     const std::string& description);
 
+/// \brief The oracle's plan of one task, before it is recorded.
+struct OraclePlan {
+  /// The cheapest solved attempt (status kSolved; its `seed` is the attempt's plan seed).
+  planning::PlanResult plan;
+  /// The sensitivities planned under, scene object order (the truth when noise is 0).
+  std::vector<double> sensitivities;
+  /// Per attempt: seed, status, iterations, converged, seconds, cost (null unless solved).
+  nlohmann::json attempts = nlohmann::json::array();
+};
+
 /// The oracle. `cost` (and its model and scene) must outlive it. Throws InputError naming the
 /// scene file when an object has no ground-truth sensitivity, and std::invalid_argument on
 /// settings out of range (time_limit > 0 s, restarts >= 1, plateau_relative in [0, 1), noise >= 0;
@@ -135,6 +146,13 @@ class OracleExpert : public Expert {
                            const std::string& work_dir, int question) override;
   /// The sensitivities planned under for `question` (the truth when noise is 0).
   std::vector<double> planning_sensitivities(int question) const;
+  /// The plan demonstrate() records for `task` and `question`: settings.restarts RRT* plans
+  /// with seeds from settings.seed and `question`, the cheapest under planning_sensitivities.
+  /// Throws InputError naming the task when no attempt found a plan. Other experts (the person
+  /// model) follow this plan.
+  OraclePlan plan_task(const engine::DemonstrationTask& task, int question) const;
+  /// The scene's true cost this oracle records and measures with.
+  const engine::DeformationCost& cost() const { return cost_; }
 
  private:
   const engine::DeformationCost& cost_;  // the true scene's (recording, features)
