@@ -41,13 +41,15 @@ target_link_libraries(sensei_live
   PRIVATE SDL2::SDL2 PkgConfig::SPNAV nlohmann_json::nlohmann_json)
 
 # Pipeline: the main job's stages as functions a test can call: evaluation under the ground
-# truth, the experts (oracle and interactive), learning from demonstrations, the active-learning
-# run, the plans of the main job, comparison pictures and the preference graph.
+# truth, the experts (oracle, the person model and interactive), learning from demonstrations,
+# the active-learning run, the plans of the main job, comparison pictures and the preference
+# graph.
 add_library(sensei_pipeline
   pipeline/src/truth_evaluation.cpp
   pipeline/src/planning_values.cpp
   pipeline/src/uncertainty.cpp
   pipeline/src/experts.cpp
+  pipeline/src/person_model.cpp
   pipeline/src/learning_run.cpp
   pipeline/src/preference_picture.cpp
   pipeline/src/active_run.cpp

@@ -86,6 +86,10 @@ sensei_test(app_unit_tests LABEL unit
     app/pipeline/truth_evaluation_test.cpp app/pipeline/main_job_stages_test.cpp
     app/cli/flag_checks_test.cpp engine/test_scenes.cpp
   LIBS sensei::cli sensei::experiment)
+# The person-model expert: takes by keys in the simulation, replays, seeds (seconds).
+sensei_test(app_person_tests LABEL unit SOURCES app/pipeline/person_model_test.cpp
+  engine/test_scenes.cpp
+  LIBS sensei::pipeline)
 sensei_test(app_tests LABEL integration SOURCES app/cli/cli_test.cpp app/cli/learn_command_test.cpp
   app/cli/plan_command_test.cpp
   LIBS sensei::pipeline nlohmann_json::nlohmann_json)

@@ -37,6 +37,10 @@ std::uint64_t question_seed(std::uint64_t seed, int question) {
   return z == 0 ? 1 : z;
 }
 
+bool Expert::reuses(const Demonstration& demo) const {
+  return demo.device.rfind("person", 0) != 0;
+}
+
 void require_display(const std::string& run, const std::string& option, const std::string& what) {
   if (std::getenv("DISPLAY") || std::getenv("WAYLAND_DISPLAY") || std::getenv("SDL_VIDEODRIVER")) {
     return;

@@ -46,7 +46,7 @@ struct ExpertResult {
 class Expert {
  public:
   virtual ~Expert() = default;
-  /// "oracle" or "interactive".
+  /// "oracle", "person" or "interactive".
   virtual std::string name() const = 0;
   /// Demonstrates `task` into the file `out` (overwritten), `question` counting from 1 (seeds
   /// and window titles). `work_dir` may receive side files (the oracle's plan and input script).
@@ -54,6 +54,10 @@ class Expert {
   /// person quit).
   virtual ExpertResult demonstrate(const engine::DemonstrationTask& task, const std::string& out,
                                    const std::string& work_dir, int question) = 0;
+  /// Whether a complete recording of the same task found in a run folder (an earlier run's) may
+  /// stand for this expert's answer. The default: any recording but a person model's (their
+  /// device name starts with "person"), whose takes are not an oracle's or a live person's.
+  virtual bool reuses(const Demonstration& demo) const;
 };
 
 /// \brief The scene a planner plans in when it keeps a safety margin, as the oracle does: the
