@@ -5,6 +5,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "person_flags.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 
 namespace sensei::app::cli {
@@ -42,12 +43,16 @@ int run_active(const ActiveOptions& o) {
 
 void add_active_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<ActiveOptions>();
+  auto person = std::make_shared<PersonFlags>();
   CLI::App* active = parent.add_subcommand(
       "active",
       "Active learning: ask an expert for the demonstrations that rank the objects, "
       "then learn their sensitivities");
   active->add_option("SCENE", o->scene, "Scene file, or the name of a bundled scene")->required();
-  active->add_option("--expert", o->expert, "oracle (plans under the scene's truth) or interactive")
+  active
+      ->add_option("--expert", o->expert,
+                   "oracle (plans under the scene's truth), person (follows the oracle's plan "
+                   "with keys, a reaction delay, tremor and limited precision) or interactive")
       ->required();
   active->add_option("--out", o->out, "Run folder to write (tasks, demos, graph, results)")
       ->required();
@@ -127,7 +132,11 @@ void add_active_command(CLI::App& parent, int& exit_code) {
   active->add_option("--size", o->size, "Interactive: window size WxH")
       ->capture_default_str()
       ->check(frame_size());
-  active->callback([o, &exit_code] { exit_code = run_active(*o); });
+  add_person_flags(active, o->person, *person);
+  active->callback([o, person, &exit_code] {
+    apply_person_flags(*person, o->person, o->person_seed);
+    exit_code = run_active(*o);
+  });
 }
 
 }  // namespace sensei::app::cli

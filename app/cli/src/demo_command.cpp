@@ -3,6 +3,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "person_flags.hpp"
 #include "sensei/app/pipeline/main_job.hpp"
 
 namespace sensei::app::cli {
@@ -11,10 +12,12 @@ using pipeline::run_pipeline;
 
 void add_demo_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<PipelineOptions>();
+  auto person = std::make_shared<PersonFlags>();
   CLI::App* c = parent.add_subcommand(
       "demo",
-      "The main job with the oracle (cube6 unless SCENE is given): active learning, recovery, "
-      "a plan per demonstrated task, comparison and report (DIR/report.md, DIR/summary.json)");
+      "The main job with the oracle or the person model (cube6 unless SCENE is given): active "
+      "learning, recovery, a plan per demonstrated task, comparison and report (DIR/report.md, "
+      "DIR/summary.json)");
   c->add_option("SCENE", o->scene, "Scene file, or the name of a bundled scene")
       ->capture_default_str();
   c->add_option("--out", o->out, "Run folder (a re-run reuses its demonstrations)")
@@ -22,6 +25,11 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
   c->add_option("--seed", o->seed, "Random seed of the whole run")
       ->capture_default_str()
       ->check(whole_number(0));
+  c->add_option("--expert", o->expert,
+                "Who demonstrates: oracle (plays its plans exactly) or person (follows them with "
+                "keys, a reaction delay, tremor and limited precision)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"oracle", "person"}));
   c->add_option("--plan-iterations", o->plan_iterations,
                 "Oracle: RRT* iterations per demonstration at most")
       ->capture_default_str()
@@ -84,7 +92,11 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
                 "Side-by-side videos of the first N planned tasks (about 7 s each on cube6)")
       ->capture_default_str()
       ->check(whole_number(0));
-  c->callback([o, &exit_code] { exit_code = run_pipeline(*o); });
+  add_person_flags(c, o->person, *person);
+  c->callback([o, person, &exit_code] {
+    apply_person_flags(*person, o->person, o->person_seed);
+    exit_code = run_pipeline(*o);
+  });
 }
 
 }  // namespace sensei::app::cli

@@ -21,6 +21,7 @@
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/experts.hpp"
 #include "sensei/app/pipeline/learning_run.hpp"
+#include "sensei/app/pipeline/person_model.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
@@ -67,15 +68,15 @@ std::vector<double> features_of(const engine::Scene& scene, const Demonstration&
   return v;
 }
 
-// A demonstration from an earlier run of the same folder, when it is complete, finished and of
-// exactly this task in this scene.
+// A demonstration from an earlier run of the same folder, when it is complete, finished, of
+// exactly this task in this scene, and one `expert` may stand by (Expert::reuses).
 bool reusable(const std::string& file, const engine::Scene& scene,
-              const engine::DemonstrationTask& task, Demonstration* demo) {
+              const engine::DemonstrationTask& task, const Expert& expert, Demonstration* demo) {
   if (!fs::exists(file)) return false;
   try {
     Demonstration d = read_demonstration(file);
     if (!d.complete || d.status != "finished" || !d.checksum_matches ||
-        d.scene_hash != scene_hash(scene))
+        d.scene_hash != scene_hash(scene) || !expert.reuses(d))
       return false;
     if (json::parse(d.task_json) != json::parse(engine::format_task(task, scene))) return false;
     *demo = std::move(d);
@@ -109,10 +110,11 @@ namespace {
 
 // The options run_active_learning checks itself (InputError naming the flag).
 void check_active_options(const ActiveOptions& o) {
-  if (o.expert != "oracle" && o.expert != "interactive") {
+  if (o.expert != "oracle" && o.expert != "person" && o.expert != "interactive") {
     throw OptionError("active", "expert",
-                      "expected oracle or interactive, got \"" + o.expert + "\"");
+                      "expected oracle, person or interactive, got \"" + o.expert + "\"");
   }
+  check_person_options(o.person, "active");
   if (o.features != "voxel" && o.features != "sim") {
     throw OptionError("active", "features", "expected voxel or sim, got \"" + o.features + "\"");
   }
@@ -131,21 +133,34 @@ void check_active_options(const ActiveOptions& o) {
   }
 }
 
-// The oracle (planning under the truth) or the interactive expert (a live window).
+OracleSettings oracle_settings(const ActiveOptions& o) {
+  OracleSettings settings;
+  settings.time_limit = o.plan_time;
+  settings.max_iterations = o.plan_iterations;
+  settings.plateau_iterations = o.plan_plateau;
+  settings.restarts = o.oracle_restarts;
+  settings.refine_iterations = o.refine;
+  settings.seed = o.seed;
+  settings.noise = o.oracle_noise;
+  settings.margin = o.oracle_margin;
+  return settings;
+}
+
+PersonModelSettings person_settings(const ActiveOptions& o) {
+  PersonModelSettings settings = o.person;
+  settings.seed = o.person_seed.value_or(o.seed);
+  return settings;
+}
+
+// The oracle (planning under the truth), the person model (following the oracle's plan with
+// keys) or the interactive expert (a live window).
 std::unique_ptr<Expert> make_expert(const ActiveOptions& o, const engine::Scene& scene,
                                     const engine::DeformationCost& cost, const LiveOptions& live) {
   std::unique_ptr<Expert> expert;
   if (o.expert == "oracle") {
-    OracleSettings settings;
-    settings.time_limit = o.plan_time;
-    settings.max_iterations = o.plan_iterations;
-    settings.plateau_iterations = o.plan_plateau;
-    settings.restarts = o.oracle_restarts;
-    settings.refine_iterations = o.refine;
-    settings.seed = o.seed;
-    settings.noise = o.oracle_noise;
-    settings.margin = o.oracle_margin;
-    expert = std::make_unique<OracleExpert>(cost, settings);
+    expert = std::make_unique<OracleExpert>(cost, oracle_settings(o));
+  } else if (o.expert == "person") {
+    expert = std::make_unique<PersonModelExpert>(cost, oracle_settings(o), person_settings(o));
   } else {
     expert = std::make_unique<InteractiveExpert>(scene, o.input, live);
   }
@@ -215,7 +230,7 @@ learning::Preferred ask_once(QuestionContext& c, int q, int attempt, int a, int 
   const std::string demo_file = (demos_dir / (stem + ".demo")).string();
   t0 = Clock::now();
   ExpertResult result;
-  const bool again = !o.fresh && reusable(demo_file, scene, generated.task, &result.demo);
+  const bool again = !o.fresh && reusable(demo_file, scene, generated.task, *expert, &result.demo);
   if (again) {
     ++c.reused;
     result.demo_file = demo_file;
@@ -378,6 +393,18 @@ void fill_active_document(json& document, const ActiveOptions& o, const engine::
                           {"tie_absolute", o.absolute_tie},
                           {"tie_tries", o.tie_tries},
                           {"bootstrap", o.bootstrap}};
+  if (o.expert == "person") {
+    const PersonModelSettings p = person_settings(o);
+    document["settings"]["person"] = {{"delay", p.delay},
+                                      {"tremor", p.tremor},
+                                      {"position_tolerance", p.position_tolerance},
+                                      {"angle_tolerance", p.angle_tolerance},
+                                      {"move_limit", p.move_limit},
+                                      {"max_keys", p.max_keys},
+                                      {"give_up", p.give_up},
+                                      {"seed", p.seed},
+                                      {"device", person_device_name(p)}};
+  }
   document["software_version"] = kVersion;
 }
 

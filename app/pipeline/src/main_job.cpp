@@ -21,8 +21,8 @@ int run_pipeline(const PipelineOptions& o) {
   const fs::path active_dir = dir / "active", plans_dir = dir / "plans",
                  compare_dir = dir / "compare";
 
-  // [1/4] Active learning: Algorithms 1 and 2 with the oracle, and recovery.
-  progress("[1/4] active learning on " + o.scene + " with the oracle (" +
+  // [1/4] Active learning: Algorithms 1 and 2 with the expert, and recovery.
+  progress("[1/4] active learning on " + o.scene + " with the " + o.expert + " (" +
            std::to_string(o.plan_iterations) + " RRT* iterations per demonstration, " +
            std::to_string(o.samples) + " samples each for learning) into " + active_dir.string());
   const ActiveOptions ao = active_options(o, active_dir);

@@ -241,8 +241,11 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
   const int n = static_cast<int>(runs.size()), same_count = c.same_count;
   const double min_volume = c.min_volume;
   const fs::path& dir = c.dir;
-  r << "# sensei demo: " << scene.name << " with the oracle expert\n\n"
-    << "Seed " << o.seed << "; oracle: RRT* until " << o.plan_plateau
+  const std::string person =
+      o.expert == "person" ? person_device_name(person_of(o)) + " following the oracle's plans; "
+                           : std::string();
+  r << "# sensei demo: " << scene.name << " with the " << o.expert << " expert\n\n"
+    << "Seed " << o.seed << "; " << person << "oracle: RRT* until " << o.plan_plateau
     << " iterations improve its cost by < 1 % (at most " << o.plan_iterations
     << " iterations, best of " << o.oracle_restarts << ") per demonstration; learning " << o.samples
     << " samples per demonstration, " << (o.features == "sim" ? "simulated" : "voxel")
@@ -353,10 +356,11 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
     truth_json[names[i]] = truth[i];
     object_class[names[i]] = scene.objects[i].class_label;
   }
+  const json person = o.expert == "person" ? json(person_device_name(person_of(o))) : json(nullptr);
   return {{"format", "sensei-demo-summary"},
           {"version", 1},
           {"scene", scene.name},
-          {"expert", "oracle"},
+          {"expert", o.expert},
           {"seed", o.seed},
           {"ok", ok},
           {"problems", problems},
@@ -393,7 +397,8 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
             {"min_voxels", o.min_voxels},
             {"threads", o.threads},
             {"selector", o.selector},
-            {"bootstrap", o.bootstrap}}},
+            {"bootstrap", o.bootstrap},
+            {"person", person}}},
           {"active", (active_dir / "active.json").string()},
           {"report", (dir / "report.md").string()},
           {"report_html", (dir / "report.html").string()},
@@ -405,6 +410,9 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
 // The options run_pipeline checks itself (InputError naming the flag).
 void check_pipeline_options(const PipelineOptions& o) {
   if (o.out.empty()) throw OptionError("demo", "out", "expected a folder");
+  if (o.expert != "oracle" && o.expert != "person")
+    throw OptionError("demo", "expert", "expected oracle or person, got \"" + o.expert + "\"");
+  check_person_options(o.person, "demo");
   if (o.samples < 1) throw OptionError("demo", "samples", "expected at least 1");
   if (o.features != "voxel" && o.features != "sim")
     throw OptionError("demo", "features", "expected voxel or sim, got \"" + o.features + "\"");
@@ -420,11 +428,19 @@ void check_pipeline_options(const PipelineOptions& o) {
     throw OptionError("demo", "bootstrap", "expected 0 (no intervals) or at least 2 draws");
 }
 
-// The active stage's options: the oracle, into `active_dir`.
+PersonModelSettings person_of(const PipelineOptions& o) {
+  PersonModelSettings p = o.person;
+  p.seed = o.person_seed.value_or(o.seed);
+  return p;
+}
+
+// The active stage's options: the expert, into `active_dir`.
 ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_dir) {
   ActiveOptions ao;
   ao.scene = o.scene;
-  ao.expert = "oracle";
+  ao.expert = o.expert;
+  ao.person = o.person;
+  ao.person_seed = o.person_seed;
   ao.out = active_dir.string();
   ao.seed = o.seed;
   ao.samples = o.samples;
@@ -469,7 +485,7 @@ json seconds_table(std::ostringstream& r, const std::vector<std::pair<std::strin
   }
   seconds["total"] = total;
   r << "| total | " << format_number(total, "%.1f") << " |\n\n"
-    << "active: task generation and the oracle's demonstrations (" << format_number(s_tasks, "%.1f")
+    << "active: task generation and the expert's demonstrations (" << format_number(s_tasks, "%.1f")
     << " s and " << format_number(s_expert, "%.1f")
     << " s); setup: voxel models and the preference graph. A re-run into the same folder reuses "
        "the demonstrations in active/demos/ of the same tasks (so its active stage takes "

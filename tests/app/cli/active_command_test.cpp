@@ -142,7 +142,22 @@ TEST(ActiveCommand, InteractiveWithoutADisplayIsAClearError) {
 TEST(ActiveCommand, RejectsAnUnknownExpert) {
   const auto r = run_sensei("active cube6 --expert wizard --out '" + scratch() + "/wizard'");
   EXPECT_EQ(r.exit_code, 3) << r.err;
-  EXPECT_NE(r.err.find("oracle or interactive"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("oracle, person or interactive"), std::string::npos) << r.err;
+}
+
+TEST(ActiveCommand, BadPersonFlagsExitTwoWithOneLine) {
+  for (const char* flags :
+       {"--person-delay -1", "--person-delay nan", "--person-tremor 1", "--person-tremor -0.1",
+        "--person-precision 0.005", "--person-precision 0,0.05", "--person-precision 0.005,inf",
+        "--person-give-up 0", "--person-seed -3"}) {
+    const std::string dir = scratch() + "/bad-person";
+    const auto r =
+        run_sensei(std::string("active cube6 --expert person ") + flags + " --out '" + dir + "'");
+    EXPECT_EQ(r.exit_code, 2) << flags << "\n" << r.err;
+    EXPECT_EQ(r.err.rfind("sensei: error: ", 0), 0u) << r.err;
+    EXPECT_EQ(r.err.find('\n'), r.err.size() - 1) << "one line: " << r.err;
+    EXPECT_FALSE(fs::exists(dir)) << flags;  // nothing started
+  }
 }
 
 // Long (4-6 minutes on a loaded 2-core machine): the whole loop on cube6 with the oracle at small

@@ -133,7 +133,7 @@ TEST(Cli, OptionErrorsOfARunNameTheFlagOfTheCommand) {
            {"active cube6 --expert oracle --tie-relative 1.5 --out " + out,
             "sensei: error: --tie-relative: expected a fraction in [0, 1)\n"},
            {"active cube6 --expert wizard --out " + out,
-            "sensei: error: --expert: expected oracle or interactive, got \"wizard\"\n"},
+            "sensei: error: --expert: expected oracle, person or interactive, got \"wizard\"\n"},
            {"demo no-such-scene --out " + out,
             "sensei: error: SCENE: \"no-such-scene\": no such file"},
            {"experiment table1 --scene no-such-scene --sensitivities truth --out " + out,

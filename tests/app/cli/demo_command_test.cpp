@@ -310,8 +310,9 @@ TEST(PipelineCommand, DemoOnAHexagonalPrismOfEightObjectsAndFourClasses) {
 }
 
 TEST(PipelineCommand, BadFlagsExitTwoWithOneLineAndNoSummary) {
-  for (const char* flags :
-       {"--seed -1", "--iterations abc", "--samples 0", "--plan-margin nan", "--bogus"}) {
+  for (const char* flags : {"--seed -1", "--iterations abc", "--samples 0", "--plan-margin nan",
+                            "--bogus", "--expert wizard", "--expert person --person-tremor 2",
+                            "--expert person --person-precision 1,-1"}) {
     const std::string dir = scratch() + "/bad-demo";
     const RunResult r = run_sensei(std::string("demo ") + flags + " --out '" + dir + "'");
     EXPECT_EQ(r.exit_code, 2) << flags << "\n" << r.err;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "sensei/app/pipeline/person_model.hpp"
 #include "sensei/app/pipeline/preference_picture.hpp"
 #include "sensei/engine/scene.hpp"
 
@@ -20,7 +21,7 @@ namespace sensei::app::pipeline {
 /// \brief Everything `sensei active` takes (the CLI flags of the same names).
 struct ActiveOptions {
   std::string scene;   ///< scene file or bundled scene name
-  std::string expert;  ///< "oracle" or "interactive"
+  std::string expert;  ///< "oracle", "person" (person_model.hpp) or "interactive"
   std::string out;     ///< run folder (tasks/, demos/, preference.*, sensitivities.json)
   std::string features = "voxel";  ///< "voxel" or "sim": preferences and learning
   std::string input = "keyboard";  ///< interactive device
@@ -51,6 +52,11 @@ struct ActiveOptions {
   int tie_tries = 3;
   /// Progress lines go to stderr as "<prefix>: ..."; empty: no progress lines.
   std::string progress_prefix = "sensei active";
+  /// person: how the modelled person sees, moves and trembles (person_model.hpp); it follows
+  /// the oracle's plan (the oracle fields). Its `seed` is ignored: see person_seed.
+  PersonModelSettings person;
+  /// person: the seed of its random draws; unset: `seed`.
+  std::optional<std::uint64_t> person_seed;
 };
 
 /// Whether `sensitivities` ({name: value}) order every two objects of different ground truth as

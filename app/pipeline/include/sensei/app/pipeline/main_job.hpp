@@ -4,10 +4,14 @@
 /// expert, active learning and recovery (`run_active_learning`), an RRT* plan of every demonstrated
 /// task under the learned sensitivities, the comparison of demonstration and plan under the ground
 /// truth, and a report (`DIR/report.md`) with its summary (`DIR/summary.json`, docs/formats.md,
-/// "Demo summary").
+/// "Demo summary"). The demonstrations can come from the person model instead, which follows the
+/// oracle's plans with keys (person_model.hpp).
 
 #include <cstdint>
+#include <optional>
 #include <string>
+
+#include "sensei/app/pipeline/person_model.hpp"
 
 namespace sensei::app::pipeline {
 
@@ -43,6 +47,13 @@ struct PipelineOptions {
   std::string selector = "heuristic";
   /// Bootstrap draws for the learned values' intervals (0: none, else >= 2).
   int bootstrap = 200;
+  /// Who demonstrates: "oracle" (plays its plans as input scripts) or "person" (a person model
+  /// following the oracle's plans with keys, as `person` says).
+  std::string expert = "oracle";
+  /// person: how the modelled person sees, moves and trembles; its `seed` is ignored.
+  PersonModelSettings person;
+  /// person: the seed of its draws; unset: `seed`.
+  std::optional<std::uint64_t> person_seed;
 };
 
 /// Runs the whole pipeline and writes `options.out` (summary.json last, atomically). Returns
