@@ -271,7 +271,7 @@ class Live : public LiveDevice {
     lines.push_back("recorded features (cm3): " + feature_summary(shown_voxel_) + "  (voxel)");
     lines.push_back("                          " + feature_summary(shown_sim_) + "  (sim)");
     if (!topology_event_.empty()) {
-      lines.push_back("WARNING: " + topology_event_ + " at step " + std::to_string(topology_step_) +
+      lines.push_back("WARNING: " + topology_shown_ + " at step " + std::to_string(topology_step_) +
                       " (the planner's puncture and cut test)");
     }
     if (blocked_steps_ > 0)
@@ -364,10 +364,16 @@ class Live : public LiveDevice {
         topology_record_ = e.record;
       } else {
         const bool rigid = e.failure == planning::TopologyFailure::kRigid;
-        const std::string what = e.object < 0 ? std::string("?")
-                                 : rigid      ? "obstacle " + std::to_string(e.object + 1)
-                                              : object_label(static_cast<std::size_t>(e.object));
-        event = std::string(planning::to_string(e.failure)) + " " + what;
+        const std::string failure = planning::to_string(e.failure);
+        // The recording names the object; the HUD labels it as the window does.
+        const auto name = [&](bool label) {
+          if (e.object < 0) return std::string("?");
+          if (rigid) return "obstacle " + std::to_string(e.object + 1);
+          const auto i = static_cast<std::size_t>(e.object);
+          return label ? object_label(i) : scene_.objects[i].name;
+        };
+        event = failure + " " + name(false);
+        topology_shown_ = failure + " " + name(true);
         topology_event_ = event;
         topology_step_ = sim.steps();
       }
@@ -468,7 +474,7 @@ class Live : public LiveDevice {
       lines.push_back("BLOCKED: a funnel wall (collision plane) stops this motion");
     }
     if (!topology_event_.empty()) {
-      lines.push_back("WARNING: " + topology_event_ + " at step " + std::to_string(topology_step_) +
+      lines.push_back("WARNING: " + topology_shown_ + " at step " + std::to_string(topology_step_) +
                       ": the planner would refuse this path (retract, or redo the take)");
     }
     lines.insert(lines.end(), help_.begin(), help_.end());
@@ -532,7 +538,7 @@ class Live : public LiveDevice {
   engine::SimulatedFeatureTracker sim_features_;
   planning::PunctureChecker topology_;
   int topology_record_ = 0, topology_step_ = 0;
-  std::string topology_event_;
+  std::string topology_event_, topology_shown_;  // as recorded, as the HUD labels it
   engine::Pose last_pose_;
   std::vector<double> shown_voxel_, shown_sim_;
   std::unique_ptr<FrameWorker> worker_;

@@ -107,13 +107,15 @@ PersonModelDevice::PersonModelDevice(const engine::Scene& scene,
   stats_.waypoints = static_cast<int>(waypoints_.size()) - 1;
 }
 
-void PersonModelDevice::on_start(const engine::SoftBodySimulation& simulation) {
+void PersonModelDevice::on_start(const engine::SoftBodySimulation& simulation,
+                                 double /*max_seconds*/) {
   seen_.assign(1, simulation.probe_pose());
 }
 
-void PersonModelDevice::after_step(const engine::SoftBodySimulation& simulation,
-                                   const engine::StepReport& /*report*/) {
+std::string PersonModelDevice::after_step(const engine::SoftBodySimulation& simulation,
+                                          const engine::StepReport& /*report*/) {
   seen_.push_back(simulation.probe_pose());
+  return "";
 }
 
 double PersonModelDevice::tolerance(int component) const {

@@ -231,5 +231,54 @@ TEST_F(LiveTakeTest, TheHudsLastValuesAreTheRecordedFeatures) {
   EXPECT_GT(stats.simulated_seconds, 0.0);
 }
 
+// Straight through the middle of a face (the bundled face push, carried on): the planner's
+// puncture test fires, the HUD says so and the recording marks the step.
+TEST_F(LiveTakeTest, APunctureIsSaidAndMarkedInTheRecording) {
+  ::setenv("DISPLAY", display_.c_str(), 1);
+  const engine::Scene scene =
+      engine::load_scene(std::string(SENSEI_ASSETS_DIR) + "/scenes/cube6.json");
+  engine::DemonstrationTask task;
+  task.name = "through-L1";
+  task.scene = scene.name;
+  task.pair = {"L1", "M1"};
+  task.start = engine::pose_from_axis(Eigen::Vector3d(1.05, 0, 0), Eigen::Vector3d(-1, 0, 0));
+  task.target = engine::probe_tip(scene, task.start) + Eigen::Vector3d(-0.4, 0, 0);
+  task.tolerance = 0.02;
+  LiveOptions options;
+  options.size = {320, 240};
+  const std::string out = scratch() + "/puncture.demo";
+  auto device = open_live_device("keyboard", scene, task, options);
+  std::thread person([] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    for (int i = 0; i < 2; ++i) {  // 4x
+      push_key(SDL_SCANCODE_EQUALS, true);
+      push_key(SDL_SCANCODE_EQUALS, false);
+    }
+    push_key(SDL_SCANCODE_UP, true);  // 0.4 m along -x: through L1's 10 cm
+    std::this_thread::sleep_for(std::chrono::milliseconds(3500));
+    push_key(SDL_SCANCODE_UP, false);
+    push_key(SDL_SCANCODE_RETURN, true);  // keep (or finish, then keep)
+    push_key(SDL_SCANCODE_RETURN, false);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    push_key(SDL_SCANCODE_RETURN, true);
+    push_key(SDL_SCANCODE_RETURN, false);
+  });
+  const Demonstration demo = capture::record_demonstration(scene, task, *device, out, true);
+  person.join();
+  const Demonstration read = read_demonstration(out);
+  ASSERT_EQ(read.steps.size(), demo.steps.size());
+  int marked = -1;
+  for (std::size_t k = 0; k < read.steps.size(); ++k) {
+    EXPECT_EQ(read.steps[k].event, demo.steps[k].event) << k;
+    if (!read.steps[k].event.empty() && marked < 0) marked = static_cast<int>(k);
+  }
+  ASSERT_GE(marked, 0) << "no step marked";
+  EXPECT_EQ(read.steps[marked].event, "puncture L1");
+  // Marked once, when the tip has gone through the face (outer surface x = 0.61, 0.1 m thick).
+  for (std::size_t k = marked + 1; k < read.steps.size(); ++k) EXPECT_EQ(read.steps[k].event, "");
+  EXPECT_LT(engine::probe_tip(scene, read.steps[marked].pose).x(), 0.53);
+  EXPECT_EQ(run(kSensei + " replay '" + out + "' --check").exit_code, 0);
+}
+
 }  // namespace
 }  // namespace sensei::app::live

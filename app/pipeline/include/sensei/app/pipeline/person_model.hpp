@@ -105,9 +105,9 @@ class PersonModelDevice : public capture::InputDevice {
                     std::vector<engine::Pose> plan, PersonModelSettings settings, int question);
   std::string name() const override { return person_device_name(settings_); }
   capture::InputCommand poll(double time, double dt) override;
-  void on_start(const engine::SoftBodySimulation& simulation) override;
-  void after_step(const engine::SoftBodySimulation& simulation,
-                  const engine::StepReport& report) override;
+  void on_start(const engine::SoftBodySimulation& simulation, double max_seconds) override;
+  std::string after_step(const engine::SoftBodySimulation& simulation,
+                         const engine::StepReport& report) override;
   /// The take so far.
   const PersonTakeStats& stats() const { return stats_; }
   /// The SDL scancodes held in the last polled step (after tremor), for tests.
