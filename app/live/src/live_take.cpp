@@ -201,6 +201,8 @@ class Live : public LiveDevice {
     waiting_ = true;
     paused_ = redo_ = false;
     stats_ = LiveStats{};
+    behind_ = false;
+    last_step_at_ = Clock::now();
     pending_inputs_.clear();
     awaiting_.clear();
     blocked_steps_ = 0;
@@ -224,6 +226,8 @@ class Live : public LiveDevice {
         std::this_thread::sleep_for(std::chrono::duration<double>(std::min(due - elapsed, 0.003)));
         continue;
       }
+      // Behind real time: frames wait (5 a second) so that the simulation catches up.
+      behind_ = elapsed > due + 0.05;
       if (elapsed > due + 0.25) reanchor(time);  // fell behind: go on at real time, no rush
       break;
     }
@@ -250,7 +254,8 @@ class Live : public LiveDevice {
     shown_voxel_ = path_features_.features();
     shown_sim_ = sim_features_.features();
     const std::string event = check_topology(sim);
-    stats_.step_seconds += seconds_since(step_began_);
+    last_step_at_ = Clock::now();
+    stats_.step_seconds += std::chrono::duration<double>(last_step_at_ - step_began_).count();
     if (report.blocked) {
       ++blocked_steps_;
       blocked_at_ = Clock::now();
@@ -448,8 +453,10 @@ class Live : public LiveDevice {
     if (waiting_) {
       stats_.wall_seconds = stats_.simulated_seconds = 0.0;
     } else {
-      stats_.wall_seconds = seconds_since(take_began_) - paused_seconds_ -
-                            (paused_ ? seconds_since(pause_began_) : 0.0);
+      // From the first input to the last step (not the recorder's work after it).
+      stats_.wall_seconds =
+          std::max(0.0, std::chrono::duration<double>(last_step_at_ - take_began_).count() -
+                            paused_seconds_);
       stats_.simulated_seconds = sim_->time() - clock_start_sim_;
     }
     paused_seconds_ = 0.0;
@@ -503,6 +510,7 @@ class Live : public LiveDevice {
 
   // A new frame when the worker is free and the last one is `interval` s old.
   void request_frame(double interval) {
+    if (behind_) interval = std::max(interval, 0.2);
     if (!worker_ || !worker_->idle() || seconds_since(last_submit_) < interval) return;
     submit_frame(hud_lines());
   }
@@ -549,11 +557,12 @@ class Live : public LiveDevice {
   std::vector<std::uint32_t> pending_inputs_;            // input times not yet stepped
   std::vector<std::pair<int, std::uint32_t>> awaiting_;  // (step that shows it, input time)
   Clock::time_point anchor_wall_ = Clock::now(), last_submit_{}, step_began_{}, take_began_{},
-                    pause_began_{}, blocked_at_{};
+                    pause_began_{}, blocked_at_{}, last_step_at_{};
   double anchor_sim_ = 0.0, speed_ = 1.0, clock_start_sim_ = 0.0, paused_seconds_ = 0.0;
   double max_seconds_ = 120.0;
   int blocked_steps_ = 0;
   bool paused_ = false, redo_ = false, quit_ = false, waiting_ = true, input_seen_ = false;
+  bool behind_ = false;
 };
 
 }  // namespace
