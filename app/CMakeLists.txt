@@ -34,6 +34,7 @@ add_library(sensei_live
   live/src/live_view.cpp
   live/src/live_devices.cpp
   live/src/live_take.cpp
+  live/src/frame_worker.cpp
 )
 add_library(sensei::live ALIAS sensei_live)
 target_include_directories(sensei_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/live/include)

@@ -23,6 +23,9 @@ class Source {
   // Events the device reports itself (not through the window).
   virtual void poll_device(std::vector<std::string>& /*raised*/) {}
   virtual std::string describe() const = 0;
+  // True when motion input arrives as window events (the keyboard), false when the device is
+  // read directly (deflection() then tells whether it is moved).
+  virtual bool motion_from_events() const { return false; }
 };
 
 // The keyboard: held keys from the window's key events. A key pressed and released between two
@@ -33,6 +36,7 @@ class KeyboardSource : public Source {
   Deflection deflection() override;
   void on_event(const WindowEvent& e, std::vector<std::string>& raised) override;
   std::string describe() const override { return "keyboard"; }
+  bool motion_from_events() const override { return true; }
 
  private:
   KeyboardMapping mapping_;

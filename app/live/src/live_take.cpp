@@ -6,15 +6,13 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
-#include <exception>
-#include <future>
+#include <deque>
 #include <iostream>
-#include <mutex>
 #include <optional>
 #include <thread>
 
+#include "frame_worker.hpp"
 #include "live_sources.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/wall_clock.hpp"
@@ -47,115 +45,6 @@ std::string format(const char* pattern, double a, double b = 0, double c = 0) {
   std::snprintf(text, sizeof text, pattern, a, b, c);
   return text;
 }
-
-struct FrameJob {
-  SimSnapshot state;
-  engine::Camera camera;
-  std::vector<std::string> lines;
-  std::vector<engine::HudBar> bars;
-};
-
-struct RenderedFrame {
-  cv::Mat image;
-  int step = 0;
-};
-
-// Renders frames on a thread of its own (its own OSMesa context), one at a time: the simulation
-// hands it a snapshot when it is idle and goes on stepping; the window shows what comes back.
-class FrameWorker {
- public:
-  FrameWorker(const engine::Scene& scene, const engine::DemonstrationTask& task,
-              const engine::SoftBodySimulation& sim, cv::Size size) {
-    std::promise<void> ready;
-    std::future<void> built = ready.get_future();
-    thread_ = std::thread([&, this] {
-      try {
-        renderer_ = std::make_unique<TaskFrameRenderer>(scene, task, sim, size);
-        ready.set_value();
-      } catch (...) {
-        ready.set_exception(std::current_exception());
-        return;
-      }
-      loop();
-    });
-    try {
-      built.get();  // the rest meshes are copied before the simulation steps on
-    } catch (...) {
-      thread_.join();
-      throw;
-    }
-  }
-  ~FrameWorker() {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      stop_ = true;
-    }
-    wake_.notify_all();
-    thread_.join();
-  }
-  FrameWorker(const FrameWorker&) = delete;
-  FrameWorker& operator=(const FrameWorker&) = delete;
-
-  bool idle() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return !job_ && !busy_;
-  }
-  void submit(FrameJob job) {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      job_ = std::move(job);
-    }
-    wake_.notify_all();
-  }
-  // A finished frame, once; rethrows a rendering error.
-  std::optional<RenderedFrame> take() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    if (error_) std::rethrow_exception(error_);
-    std::optional<RenderedFrame> out = std::move(done_);
-    done_.reset();
-    return out;
-  }
-
- private:
-  void loop() {
-    for (;;) {
-      FrameJob job;
-      {
-        std::unique_lock<std::mutex> lock(mutex_);
-        wake_.wait(lock, [&] { return stop_ || job_.has_value(); });
-        if (stop_) return;
-        job = std::move(*job_);
-        job_.reset();
-        busy_ = true;
-      }
-      RenderedFrame out;
-      std::exception_ptr error;
-      try {
-        out.image = renderer_->render(job.state, job.camera, job.lines, job.bars,
-                                      FrameLayout::kOverviewWithActionInset);
-        out.step = job.state.step;
-      } catch (...) {
-        error = std::current_exception();
-      }
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (error) {
-        error_ = error;
-      } else {
-        done_ = std::move(out);
-      }
-      busy_ = false;
-    }
-  }
-
-  std::unique_ptr<TaskFrameRenderer> renderer_;
-  std::mutex mutex_;
-  std::condition_variable wake_;
-  std::optional<FrameJob> job_;
-  std::optional<RenderedFrame> done_;
-  std::exception_ptr error_;
-  bool busy_ = false, stop_ = false;
-  std::thread thread_;
-};
 
 class Live : public LiveDevice {
  public:
@@ -293,7 +182,10 @@ class Live : public LiveDevice {
                       " record it again   " + key_of("quit") + " stop");
     }
     for (;;) {
-      for (const std::string& event : raised_events()) {
+      pump_events();
+      while (!queued_events_.empty()) {
+        const std::string event = queued_events_.front();
+        queued_events_.pop_front();
         if (event == "finish") return TakeVerdict::kKeep;
         if (event == "confirm") return TakeVerdict::kKeepConfirmed;
         if (event == "discard") {
@@ -394,7 +286,11 @@ class Live : public LiveDevice {
 
   // Key and button events as device events; key presses and releases go to the source, and
   // are remembered (their time) for the latency figure.
-  std::vector<std::string> raised_events() {
+  // Reads the window's events: key presses and releases go to the source and are remembered
+  // (their time) for the latency figure; the device events they raise join the queue, which the
+  // take and the summary read one at a time, so that keys pressed in quick succession (finish,
+  // then keep) each reach their own consumer.
+  void pump_events() {
     std::vector<std::string> raised;
     for (const WindowEvent& e : window_.pump()) {
       if (e.kind == WindowEvent::kQuit) raised.push_back("quit");
@@ -409,13 +305,18 @@ class Live : public LiveDevice {
       source_->on_event(e, raised);
     }
     source_->poll_device(raised);
-    return raised;
+    queued_events_.insert(queued_events_.end(), raised.begin(), raised.end());
   }
 
   void handle_events(InputCommand& c, double time) {
     input_seen_ = false;
-    const std::vector<std::string> raised = raised_events();
-    for (const std::string& event : raised) {
+    pump_events();
+    bool any = false;
+    // Up to and including an event that ends the take; later ones wait for the summary.
+    while (!queued_events_.empty() && !(c.finish || c.discard)) {
+      const std::string event = queued_events_.front();
+      queued_events_.pop_front();
+      any = true;
       if (event == "finish") c.finish = true;
       if (event == "discard") c.discard = redo_ = true;
       if (event == "quit") c.discard = quit_ = true, redo_ = false;
@@ -424,17 +325,18 @@ class Live : public LiveDevice {
       if (event == "speed_down") c.speed_down = true, speed_ = std::max(0.125, speed_ / 2);
       if (event == "reset_view") c.reset_view = true, window_.reset_camera();
     }
-    if (waiting_ && (input_seen_ || any_deflection())) {  // the clock starts at the first input
+    if (waiting_ &&
+        (input_seen_ || any || any_deflection())) {  // the clock starts at the first input
       waiting_ = false;
       reanchor(time);
       take_began_ = Clock::now();
       clock_start_sim_ = time;
     }
-    if (!raised.empty()) last_submit_ = {};  // show the new state soon
+    if (any) last_submit_ = {};  // show the new state soon
   }
 
   bool any_deflection() {
-    if (dynamic_cast<KeyboardSource*>(source_.get())) return false;  // keys arrive as events
+    if (source_->motion_from_events()) return false;  // its keys arrived as events
     const Deflection d = source_->deflection();
     return std::any_of(d.begin(), d.end(), [](double v) { return v != 0.0; });
   }
@@ -554,6 +456,7 @@ class Live : public LiveDevice {
   std::vector<std::pair<int, std::string>> event_keys_;
   std::vector<std::string> help_;
   LiveStats stats_;
+  std::deque<std::string> queued_events_;                // raised, not yet read
   std::vector<std::uint32_t> pending_inputs_;            // input times not yet stepped
   std::vector<std::pair<int, std::uint32_t>> awaiting_;  // (step that shows it, input time)
   Clock::time_point anchor_wall_ = Clock::now(), last_submit_{}, step_began_{}, take_began_{},

@@ -35,19 +35,75 @@ bool wait_for_answers(const std::string& file, std::size_t n, double seconds = 9
   return false;
 }
 
+// The newest recording in `dir` (or `dir` itself when it is a file).
+std::string newest_recording(const std::string& dir) {
+  if (std::filesystem::is_regular_file(dir)) return dir;
+  std::string newest;
+  std::filesystem::file_time_type when{};
+  if (!std::filesystem::is_directory(dir)) return newest;
+  for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+    if (entry.path().extension() != ".demo") continue;
+    if (newest.empty() || entry.last_write_time() > when) {
+      newest = entry.path().string();
+      when = entry.last_write_time();
+    }
+  }
+  return newest;
+}
+
+// Waits (up to a minute) until the take being recorded in `where` (a recording, or the folder
+// of recordings) has stepped and then stopped stepping for a second: the take ended by itself
+// (the target) and its summary is up. Keeps working however slowly the machine runs.
+bool wait_until_the_take_ends(const std::string& where) {
+  std::size_t last = 0;
+  auto still_since = std::chrono::steady_clock::now();
+  for (int i = 0; i < 600; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    const std::string file = newest_recording(where);
+    // Only a recording still being written counts (its end record comes after the summary).
+    const bool recording = !file.empty() && slurp(file).find("{\"end\":") == std::string::npos;
+    const std::size_t lines = recording ? line_count(file) : 0;
+    if (lines != last) {
+      last = lines;
+      still_since = std::chrono::steady_clock::now();
+    } else if (lines > 3 &&
+               std::chrono::steady_clock::now() - still_since > std::chrono::milliseconds(1000)) {
+      return true;
+    }
+  }
+  return false;
+}
+
+// Waits (up to a minute) until a take is being recorded in `where` (a recording, or the folder
+// of recordings): its header is on disk and no end record yet, so the window takes keys.
+bool wait_for_a_take(const std::string& where) {
+  for (int i = 0; i < 600; ++i) {
+    const std::string file = newest_recording(where);
+    if (!file.empty() && line_count(file) >= 1 &&
+        slurp(file).find("{\"end\":") == std::string::npos)
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
 class LiveTakeTest : public LiveWindowTest {
  protected:
-  // In the window whose title contains `title`: speed x4, hold Up (advance along the shaft) for
-  // `hold` seconds, release, then `then` (e.g. "Return" to keep at the summary).
-  void advance_in_window(const std::string& title, double hold, const std::string& then) {
+  // In the window whose title contains `title`: speed x4, hold Up (advance along the shaft)
+  // until the take in `where` ends at the target, release, then press `then` (e.g. "Return" to
+  // keep at the summary).
+  void advance_in_window(const std::string& title, const std::string& where,
+                         const std::string& then) {
     const std::string id = window(title);
     ASSERT_FALSE(id.empty()) << "no window " << title;
     ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+    ASSERT_TRUE(wait_for_a_take(where));
     ASSERT_TRUE(xdotool("key equal equal"));
     ASSERT_TRUE(xdotool("keydown Up"));
-    std::this_thread::sleep_for(std::chrono::duration<double>(hold));
+    const bool ended = wait_until_the_take_ends(where);
     ASSERT_TRUE(xdotool("keyup Up"));
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    ASSERT_TRUE(ended) << "the take in " << where << " did not end";
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
     if (!then.empty()) {
       ASSERT_TRUE(xdotool("key " + then));
     }
@@ -73,13 +129,9 @@ TEST_F(LiveTakeTest, ATiltedGeneratedTaskIsReachedWithTheShaftAloneKeptAndReplay
   ASSERT_TRUE(wait_for_steps(demo, 0));
   ASSERT_TRUE(xdotool("key equal equal"));  // 4x real time
   ASSERT_TRUE(xdotool("keydown Up"));       // advance along the shaft: nothing else
-  std::this_thread::sleep_for(std::chrono::milliseconds(1000));
-  const std::string contact = scratch() + "/tilted-contact.png";
-  std::system(
-      ("'" + std::string(X11_GRAB_BINARY) + "' " + display_ + " '" + contact + "' " + id).c_str());
-  std::this_thread::sleep_for(std::chrono::milliseconds(3000));
+  const bool ended = wait_until_the_take_ends(demo);
   ASSERT_TRUE(xdotool("keyup Up"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ASSERT_TRUE(ended) << "the take did not end at the target";
   const std::string summary = scratch() + "/tilted-summary.png";
   ASSERT_EQ(std::system(
                 ("'" + std::string(X11_GRAB_BINARY) + "' " + display_ + " '" + summary + "' " + id)
@@ -117,6 +169,7 @@ TEST_F(LiveTakeTest, ATakeShortOfTheTargetIsNoAnswerAndQuittingIsExitFive) {
   const std::string id = window("sensei record");
   ASSERT_FALSE(id.empty()) << active.wait(5).err;
   ASSERT_TRUE(xdotool("windowfocus --sync " + id));
+  ASSERT_TRUE(wait_for_a_take(dir + "/demos"));
   ASSERT_TRUE(xdotool("keydown Up"));
   std::this_thread::sleep_for(std::chrono::milliseconds(600));
   ASSERT_TRUE(xdotool("keyup Up"));
@@ -142,9 +195,9 @@ TEST_F(LiveTakeTest, AnInteractiveRunAnswersTwoQuitsResumesAndRedoesOne) {
                               "' --size 480x360 --samples 5 --bootstrap 0";
   {
     Child first(command);
-    advance_in_window("sensei record", 3.5, "Return");
+    advance_in_window("sensei record", dir + "/demos", "Return");
     ASSERT_TRUE(wait_for_answers(progress, 1)) << first.wait(1).err;
-    advance_in_window("sensei record", 3.5, "Return");
+    advance_in_window("sensei record", dir + "/demos", "Return");
     ASSERT_TRUE(wait_for_answers(progress, 2)) << first.wait(1).err;
     const std::string id = window("sensei record");
     ASSERT_FALSE(id.empty());
@@ -159,7 +212,7 @@ TEST_F(LiveTakeTest, AnInteractiveRunAnswersTwoQuitsResumesAndRedoesOne) {
   for (const auto& q : answered) EXPECT_TRUE(q["reached"].get<bool>()) << q.dump();
   {
     Child second(command + " --redo 1");
-    advance_in_window("sensei record", 3.5, "Return");  // question 1 again
+    advance_in_window("sensei record", dir + "/demos", "Return");  // question 1 again
     ASSERT_TRUE(wait_for_answers(progress, 2)) << second.wait(1).err;
     const std::string id = window("sensei record");  // question 3: question 2 was reused
     ASSERT_FALSE(id.empty());
