@@ -51,35 +51,6 @@ ActionView action_view(const Scene& scene, const Pose& probe, const Eigen::Vecto
   return view;
 }
 
-Camera task_camera(const Scene& scene, const Pose& start, const Eigen::Vector3d& target,
-                   double fov_deg) {
-  const Eigen::Vector3d entry = probe_tip(scene, start);
-  Eigen::Vector3d along = target - entry;
-  if (along.norm() < 1e-9) along = start.rotation * Eigen::Vector3d::UnitZ();
-  along.normalize();
-  const Eigen::Vector3d centre = 0.5 * (entry + target);
-  const double radius = 0.5 * (target - entry).norm() + 0.15;
-  const double distance = radius / std::sin(0.5 * fov_deg * M_PI / 180.0);
-  Camera camera;
-  camera.fov_deg = fov_deg;
-  camera.target = centre;
-  if (scene.probe_kind() == ProbeKind::kPlanar) {
-    camera.eye = centre + distance * Eigen::Vector3d::UnitZ();
-    camera.up = Eigen::Vector3d(along.x(), along.y(), 0.0);
-    if (camera.up.norm() < 1e-6) camera.up = Eigen::Vector3d::UnitY();
-  } else {
-    Eigen::Vector3d up = Eigen::Vector3d::UnitZ() - along.z() * along;
-    if (up.norm() < 1e-6) up = along.unitOrthogonal();  // a vertical insertion
-    up.normalize();
-    const Eigen::Vector3d side = along.cross(up);
-    camera.eye = centre + distance * (up + 0.35 * side - 0.6 * along).normalized();
-    camera.up = std::abs(along.z()) > 0.95 ? up : Eigen::Vector3d::UnitZ();
-  }
-  camera.near_plane = std::max(1e-3, 0.02 * distance);
-  camera.far_plane = 20.0 * distance + scene.workspace.diagonal().norm();
-  return camera;
-}
-
 double displacement_full_scale(const Scene& scene) {
   if (const auto* cylinder = std::get_if<CylinderProbe>(&scene.probe))
     return 5.0 * cylinder->radius;

@@ -10,6 +10,7 @@
 
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
+#include "sensei/engine/task.hpp"
 
 namespace sensei::engine {
 namespace {
@@ -151,6 +152,36 @@ std::vector<std::string> camera_preset_names() {
 
 std::string default_camera(const Scene& scene) {
   return scene.probe_kind() == ProbeKind::kPlanar ? "top" : "iso";
+}
+
+Camera task_camera(const Scene& scene, const Pose& start, const Eigen::Vector3d& target) {
+  if (scene.probe_kind() == ProbeKind::kPlanar) return make_camera(scene, "top", "--camera");
+  const Eigen::Vector3d entry = probe_tip(scene, start);
+  Eigen::AlignedBox3d box = material_bounds(scene);
+  box.extend(entry);
+  box.extend(target);
+  const Eigen::Vector3d c = box.center();
+  const double radius = 0.5 * box.sizes().norm();
+  const Eigen::Vector3d towards = entry - c;
+  Eigen::Vector3d best(1.0, 0.85, 0.7);
+  double best_dot = -2.0;
+  for (const double x : {1.0, -1.0}) {
+    for (const double y : {0.85, -0.85}) {
+      for (const double z : {0.7, -0.7}) {  // +z first: from above on a tie
+        const Eigen::Vector3d d(x, y, z);
+        const double dot = d.normalized().dot(towards);
+        if (dot > best_dot + 1e-9) best = d, best_dot = dot;
+      }
+    }
+  }
+  Camera camera;
+  const double distance = radius / std::sin(0.5 * camera.fov_deg * M_PI / 180.0) * 1.05;
+  camera.target = c;
+  camera.eye = c + distance * best.normalized();
+  camera.up = Eigen::Vector3d::UnitZ();
+  camera.near_plane = std::max(1e-3, distance - 2 * radius);
+  camera.far_plane = distance + 4 * radius;
+  return camera;
 }
 
 Camera make_camera(const Scene& scene, const std::string& spec, const std::string& flag) {

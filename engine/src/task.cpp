@@ -21,6 +21,12 @@ Eigen::Vector3d probe_tip(const Scene& scene, const Pose& pose) {
   return {pose.position.x(), pose.position.y(), scene.workspace.center().z()};
 }
 
+double distance_to_target(const Scene& scene, const DemonstrationTask& task, const Pose& pose) {
+  Eigen::Vector3d d = probe_tip(scene, pose) - task.target;
+  if (scene.probe_kind() == ProbeKind::kPlanar) d.z() = 0;
+  return d.norm();
+}
+
 bool target_reached(const Scene& scene, const DemonstrationTask& task, const Pose& pose) {
   const Eigen::Vector3d tip = probe_tip(scene, pose);
   if (scene.probe_kind() == ProbeKind::kPlanar) {

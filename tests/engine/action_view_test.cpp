@@ -123,3 +123,28 @@ TEST_F(ActionViewTest, TheTrailIsDrawnWhereItsPointsProject) {
 
 }  // namespace
 }  // namespace sensei::engine
+
+namespace sensei::engine {
+namespace {
+
+// The live window's task camera sees the probe come in on the near side, whichever side of the
+// box that is, and keeps the entry and the target in the picture.
+TEST_F(ActionViewTest, TheTaskCameraLooksFromTheSideTheProbeEnters) {
+  for (const double side : {1.0, -1.0}) {
+    const Pose start = pose_from_axis({side * 0.9, 0.05, -0.05}, {-side, 0, 0});
+    const Eigen::Vector3d target(0.0, 0.05, -0.05);
+    const Camera camera = task_camera(scene_, start, target);
+    EXPECT_GT(side * (camera.eye.x() - camera.target.x()), 0.0) << "entering from x " << side;
+    for (const Eigen::Vector3d& p : {probe_tip(scene_, start), target}) {
+      Eigen::Vector2d pixel;
+      ASSERT_TRUE(camera.project(p, 640, 480, &pixel));
+      EXPECT_GT(pixel.x(), 0);
+      EXPECT_LT(pixel.x(), 640);
+      EXPECT_GT(pixel.y(), 0);
+      EXPECT_LT(pixel.y(), 480);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace sensei::engine

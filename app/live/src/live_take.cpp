@@ -16,7 +16,6 @@
 #include "live_sources.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/wall_clock.hpp"
-#include "sensei/engine/action_view.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
@@ -157,7 +156,7 @@ class Live : public LiveDevice {
   TakeVerdict review(const capture::Demonstration& take) override {
     end_take();
     const bool reached = take.reached;
-    const double distance = tip_distance(sim_->probe_pose());
+    const double distance = engine::distance_to_target(scene_, task_, sim_->probe_pose());
     std::vector<std::string> lines = options_.banner;
     lines.push_back(std::string("take ended: target ") + (reached ? "REACHED" : "NOT REACHED") +
                     format(" (tip %.0f mm from it), %.1f s", 1000 * distance,
@@ -204,13 +203,17 @@ class Live : public LiveDevice {
   }
 
  private:
+  // The key of `event` in `config`, or `none` when it has none.
+  static std::string event_key(const InputConfig& config, const char* event,
+                               const std::string& none) {
+    const auto it = config.event_keys.find(event);
+    return it == config.event_keys.end() || it->second.empty() ? none : it->second;
+  }
+
   static std::vector<std::string> key_help(const InputConfig& config) {
     const auto& k = config.keys;
     auto pair = [&](int i) { return k[i][0] + "/" + k[i][1]; };
-    auto key = [&](const char* e) {
-      auto it = config.event_keys.find(e);
-      return it == config.event_keys.end() || it->second.empty() ? std::string("-") : it->second;
-    };
+    auto key = [&](const char* e) { return event_key(config, e, "-"); };
     const bool probe = config.frame == ControlFrame::kProbe;
     const std::string move =
         probe ? "keys (probe frame): " + pair(2) + " advance/retract  " + pair(0) + " " + pair(1) +
@@ -225,9 +228,7 @@ class Live : public LiveDevice {
   }
 
   std::string key_of(const char* event) const {
-    const auto it = options_.config.event_keys.find(event);
-    return it == options_.config.event_keys.end() || it->second.empty() ? std::string("(none)")
-                                                                        : it->second;
+    return event_key(options_.config, event, "(none)");
   }
 
   std::string object_label(std::size_t i) const {
@@ -242,12 +243,6 @@ class Live : public LiveDevice {
     for (std::size_t i = 0; i < f.size(); ++i)
       out += (i ? "  " : "") + object_label(i) + format(" %.2f", 1e6 * f[i]);
     return out;
-  }
-
-  double tip_distance(const engine::Pose& pose) const {
-    Eigen::Vector3d d = engine::probe_tip(scene_, pose) - task_.target;
-    if (scene_.probe_kind() == engine::ProbeKind::kPlanar) d.z() = 0;
-    return d.norm();
   }
 
   // The planner's puncture and cut test (seed Sec. 4.4) on the path so far, one step at a time;
@@ -378,7 +373,8 @@ class Live : public LiveDevice {
                       format("  speed %gx", speed_) + (paused_ ? "  PAUSED" : ""));
     }
     lines.push_back(format("tip to target %.1f mm (reach within %.1f mm)",
-                           1000 * tip_distance(sim_->probe_pose()), 1000 * task_.tolerance));
+                           1000 * engine::distance_to_target(scene_, task_, sim_->probe_pose()),
+                           1000 * task_.tolerance));
     if (seconds_since(blocked_at_) < 0.6) {
       lines.push_back("BLOCKED: a funnel wall (collision plane) stops this motion");
     }

@@ -73,9 +73,7 @@ TaskFrameRenderer::TaskFrameRenderer(const engine::Scene& scene,
 }
 
 double TaskFrameRenderer::distance_to_target(const engine::Pose& pose) const {
-  Eigen::Vector3d d = engine::probe_tip(scene_, pose) - task_.target;
-  if (scene_.probe_kind() == engine::ProbeKind::kPlanar) d.z() = 0;
-  return d.norm();
+  return engine::distance_to_target(scene_, task_, pose);
 }
 
 cv::Mat TaskFrameRenderer::draw(const SimSnapshot& state, const engine::Camera& camera,

@@ -69,13 +69,6 @@ json vec(const Eigen::Vector3d& v) {
   return json::array({v.x(), v.y(), v.z()});
 }
 
-double tip_distance(const engine::Scene& scene, const engine::DemonstrationTask& task,
-                    const engine::Pose& pose) {
-  Eigen::Vector3d d = engine::probe_tip(scene, pose) - task.target;
-  if (scene.probe_kind() == engine::ProbeKind::kPlanar) d.z() = 0;
-  return d.norm();
-}
-
 // Steps whose recorded pose is not where the command would have taken the probe: the simulation
 // cut the step short at a collision plane.
 int blocked_steps(const engine::Scene& scene, const engine::DemonstrationTask& task,
@@ -254,7 +247,7 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
   result.demo = record_demonstration(scene, task, device, out, true,
                                      std::max(120.0, device.duration() + 10.0));
   const engine::Pose last = result.demo.steps.empty() ? task.start : result.demo.steps.back().pose;
-  result.distance_to_target = tip_distance(scene, task, last);
+  result.distance_to_target = engine::distance_to_target(scene, task, last);
   const int blocked = blocked_steps(scene, task, result.demo);
   if (!result.demo.reached) {
     std::ostringstream note;
@@ -343,7 +336,7 @@ ExpertResult InteractiveExpert::demonstrate(const engine::DemonstrationTask& tas
                          "; the active learning run stops here (run it again to resume)");
   }
   const engine::Pose last = result.demo.steps.empty() ? task.start : result.demo.steps.back().pose;
-  result.distance_to_target = tip_distance(scene_, task, last);
+  result.distance_to_target = engine::distance_to_target(scene_, task, last);
   if (!result.demo.reached) {
     result.notes.push_back("finished without reaching the target (tip " +
                            std::to_string(result.distance_to_target) + " m from it), " +

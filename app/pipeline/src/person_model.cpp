@@ -281,9 +281,7 @@ ExpertResult PersonModelExpert::demonstrate(const engine::DemonstrationTask& tas
   result.demo_file = out;
   result.demo = record_demonstration(scene, task, device, out, true, person_.give_up + 1.0);
   const engine::Pose last = result.demo.steps.empty() ? task.start : result.demo.steps.back().pose;
-  Eigen::Vector3d offset = engine::probe_tip(scene, last) - task.target;
-  if (scene.probe_kind() == engine::ProbeKind::kPlanar) offset.z() = 0.0;
-  result.distance_to_target = offset.norm();
+  result.distance_to_target = engine::distance_to_target(scene, task, last);
   const PersonTakeStats& st = device.stats();
   const double seconds = static_cast<double>(result.demo.steps.size()) * scene.simulation.time_step;
   if (!result.demo.reached) {

@@ -32,16 +32,6 @@ struct ActionView {
 ActionView action_view(const Scene& scene, const Pose& probe, const Eigen::Vector3d& focus,
                        double fov_deg = 40.0);
 
-/// A camera for a whole insertion, the live window's default: it looks at the middle of the
-/// segment from the probe's tip at `start` to `target` from above and beside the insertion
-/// (along the world's up direction made perpendicular to the insertion, turned a third of the
-/// way to the side and drawn back along the insertion so the entry is seen in front), with up
-/// along the world's up direction; it stands far enough that a sphere of radius half the segment
-/// plus 0.15 m fills the `fov_deg` field of view, so the entry, the seam and the target are all
-/// in view. Planar scenes: straight down, the insertion pointing up the image.
-Camera task_camera(const Scene& scene, const Pose& start, const Eigen::Vector3d& target,
-                   double fov_deg = 40.0);
-
 /// The displacement drawn at full red by displacement_meshes (m): five probe radii for the
 /// cylinder, 5 cm for the planar probe.
 double displacement_full_scale(const Scene& scene);

@@ -42,6 +42,11 @@ std::vector<std::string> camera_preset_names();
 /// m). Throws InputError naming `flag` for anything else.
 Camera make_camera(const Scene& scene, const std::string& spec,
                    const std::string& flag = "--camera");
+/// A camera for a task, the live window's default: the "iso" preset's framing of the scene's
+/// material (grown to hold the probe's tip at `start` and `target`), seen from whichever of the
+/// eight diagonal directions (+-1, +-0.85, +-0.7) points most directly from the material's centre
+/// towards that entry point, so that the probe comes in on the near side. Planar scenes: "top".
+Camera task_camera(const Scene& scene, const Pose& start, const Eigen::Vector3d& target);
 /// The default preset name of a scene.
 std::string default_camera(const Scene& scene);
 

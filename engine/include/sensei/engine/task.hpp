@@ -46,6 +46,9 @@ std::string format_task(const DemonstrationTask& task, const Scene& scene);
 /// a polygon probe (in the workspace's mid-plane).
 Eigen::Vector3d probe_tip(const Scene& scene, const Pose& pose);
 
+/// Distance (m) from the probe tip at `pose` to the task's target (for planar scenes, in x and y).
+double distance_to_target(const Scene& scene, const DemonstrationTask& task, const Pose& pose);
+
 /// True when the probe tip at `pose` is within the task's tolerance of its target (for planar
 /// scenes, measured in x and y).
 bool target_reached(const Scene& scene, const DemonstrationTask& task, const Pose& pose);
