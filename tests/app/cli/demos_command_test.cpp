@@ -162,6 +162,12 @@ TEST_F(DemosTest, ListAndShowDescribeEveryFile) {
   ASSERT_EQ(table.exit_code, 0);
   EXPECT_NE(table.out.find("cube6-L1-M1"), std::string::npos);
   EXPECT_NE(table.out.find("3 demonstrations"), std::string::npos) << table.out;
+  // The table says whether each take reached its target.
+  EXPECT_NE(table.out.find(" target "), std::string::npos) << table.out;
+  const std::size_t a_row = table.out.find("a.demo");
+  ASSERT_NE(a_row, std::string::npos);
+  const std::string a_line = table.out.substr(a_row, table.out.find('\n', a_row) - a_row);
+  EXPECT_NE(a_line.find(" reached "), std::string::npos) << a_line;
 
   const RunResult show = run_sensei("demos show " + list_dir + "/a.demo");
   ASSERT_EQ(show.exit_code, 0) << show.err;
