@@ -8,7 +8,9 @@
 // Run through `./run.sh bench` (pinned to one core) or directly on both cores, as the live window
 // runs.
 #include <SDL.h>
+
 #include <benchmark/benchmark.h>
+#include "../app/live/sdl_key_events.hpp"
 
 #include <chrono>
 #include <cstdlib>
@@ -45,14 +47,7 @@ engine::DemonstrationTask seam_task(const engine::Scene& scene) {
   return task;
 }
 
-void push_key(SDL_Scancode code, bool down) {
-  SDL_Event e{};
-  e.type = down ? SDL_KEYDOWN : SDL_KEYUP;
-  e.key.state = down ? SDL_PRESSED : SDL_RELEASED;
-  e.key.keysym.scancode = code;
-  e.key.keysym.sym = SDL_GetKeyFromScancode(code);
-  SDL_PushEvent(&e);
-}
+using sensei::testing::push_key;
 
 void BM_LiveFrame_SeamPush_960x720(benchmark::State& state) {
   const engine::Scene scene = cube6();

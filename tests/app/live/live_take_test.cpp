@@ -4,6 +4,8 @@
 // redoes an answer; and the HUD's last values against the recorded features.
 #include <SDL.h>
 
+#include "sdl_key_events.hpp"
+
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -229,14 +231,7 @@ TEST_F(LiveTakeTest, AnInteractiveRunAnswersTwoQuitsResumesAndRedoesOne) {
   EXPECT_EQ(again[1]["demo"], answered[1]["demo"]);
 }
 
-void push_key(SDL_Scancode code, bool down) {
-  SDL_Event e{};
-  e.type = down ? SDL_KEYDOWN : SDL_KEYUP;
-  e.key.state = down ? SDL_PRESSED : SDL_RELEASED;
-  e.key.keysym.scancode = code;
-  e.key.keysym.sym = SDL_GetKeyFromScancode(code);
-  SDL_PushEvent(&e);
-}
+using sensei::testing::push_key;
 
 TEST_F(LiveTakeTest, TheHudsLastValuesAreTheRecordedFeatures) {
   ::setenv("DISPLAY", display_.c_str(), 1);
