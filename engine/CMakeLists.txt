@@ -20,6 +20,8 @@ add_library(sensei_engine
   src/feature_extractor.cpp
   src/soft_body_active.cpp
   src/soft_body_contact.cpp
+  src/soft_body_face_contact.cpp
+  src/soft_body_undo.cpp
   src/soft_body_model.cpp
   src/soft_body_queries.cpp
   src/soft_body_simulation.cpp

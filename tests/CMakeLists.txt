@@ -78,7 +78,7 @@ sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp plannin
   engine/test_scenes.cpp
   LIBS sensei::planning)
 sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.cpp
-  app/capture/recording_test.cpp LIBS sensei::capture)
+  app/capture/recording_test.cpp engine/test_scenes.cpp LIBS sensei::capture)
 # The app's domain logic in-process: experiment tables, seeds and shards, the oracle's settings
 # and noise, option errors and their flags (milliseconds).
 sensei_test(app_unit_tests LABEL unit

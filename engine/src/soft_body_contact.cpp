@@ -173,7 +173,10 @@ void SoftBodySimulation::Impl::count_displaced(const Pose& pose) {
         const auto& x = body.positions;
         if (tet_contains(p, x[q[0]], x[q[1]], x[q[2]], x[q[3]])) {
           held[k] = 1;
-          if (displaced_cells[b].insert(entered[k]).second) ++held_cells[b];
+          if (displaced_cells[b].insert(entered[k]).second) {
+            ++held_cells[b];
+            added_cells.emplace_back(b, entered[k]);
+          }
           break;
         }
       }
@@ -187,7 +190,7 @@ void SoftBodySimulation::Impl::count_displaced(const Pose& pose) {
     for (std::size_t b = 0; b < bodies.size(); ++b) {
       const auto& rest = model->rest_cells[b];
       if (std::binary_search(rest.begin(), rest.end(), static_cast<std::uint32_t>(entered[k]))) {
-        displaced_cells[b].insert(entered[k]);
+        if (displaced_cells[b].insert(entered[k]).second) added_cells.emplace_back(b, entered[k]);
         break;
       }
     }
@@ -324,6 +327,8 @@ void SoftBodySimulation::Impl::resolve_body_contacts(const Pose& pose, double ma
       if (first.frozen || second.frozen || !(first.awake || second.awake)) continue;
       const Eigen::AlignedBox3d region = first.bounds.intersection(second.bounds);
       if (region.isEmpty()) continue;
+      save_body(pair.a);
+      save_body(pair.b);
       // Positions are kept current as nodes move; boxes are refreshed once all pairs are done.
       const bool moved_first =
           push_nodes_out(first, pair.side[0], second, pair.side[1], region, pose, axis);

@@ -94,6 +94,7 @@ struct SoftBodySimulation::Impl {
     // Node positions after the last step (refresh_geometry), and a cache of the tetrahedra's
     // boxes at them: current_tet_boxes recomputes those of tetrahedra whose nodes moved since.
     std::vector<Eigen::Vector3d> positions;
+    std::vector<Eigen::Vector3d> previous;  // positions before the current step (node speeds)
     mutable std::vector<Eigen::AlignedBox3d> tet_boxes;
     mutable bool all_tet_boxes_stale = true;
     mutable std::vector<char> tet_box_stale;
@@ -122,6 +123,8 @@ struct SoftBodySimulation::Impl {
     std::vector<btScalar> contact_im;
     std::vector<Eigen::Vector3d> contact_normal;
     std::vector<int> contact_kind;
+    // Boundary faces the probe may touch in this substep (collect_probe_faces).
+    std::vector<int> probe_faces;
     // Nodes the probe pushed inside the solver's iterations, with the push's direction.
     std::vector<int> pushed;
     std::vector<Eigen::Vector3d> pushed_normal;
@@ -282,6 +285,37 @@ struct SoftBodySimulation::Impl {
     }
   }
 
+  // The undo journal of the current step (soft_body_undo.cpp): what a refused step puts back.
+  // begin_undo() saves the small state (probe, step count, every body's flags, the probe's
+  // cells); save_body(b) the node state of body b before the step first changes it (called
+  // once a step may move it); cells the step adds to a body's displaced material are listed.
+  struct SavedBody {
+    bool taken = false;
+    std::vector<btVector3> x, v;
+    std::vector<btScalar> im;
+    bool update_constants = false, solver_ready = false;
+    Eigen::AlignedBox3d bounds;
+    std::vector<Eigen::Vector3d> positions;
+    bool region_limited = false, region_lists_stale = true;
+    std::vector<char> active, kicked;
+    std::vector<btScalar> own_im;
+    std::vector<double> link_c0;
+  };
+  struct SavedFlags {
+    bool awake = false, touched = false, frozen = false;
+  };
+  std::vector<SavedBody> saved_bodies;
+  std::vector<SavedFlags> saved_flags;
+  std::vector<std::pair<std::size_t, std::size_t>> added_cells;  // (body, cell) this step
+  std::vector<std::size_t> saved_probe_cells, saved_held_cells;
+  Pose saved_probe;
+  int saved_steps = 0;
+  void begin_undo();
+  void save_body(std::size_t b);
+  void undo();
+  // Every node at rest (no velocity): the material stopped.
+  void stop_material();
+
   // The model, and references into it under the names the stepping code uses.
   std::shared_ptr<const SoftBodyModel> model;
   const Scene& scene = model->scene;
@@ -328,6 +362,19 @@ struct SoftBodySimulation::Impl {
   std::string blow_up(std::size_t b) const;
   // The solver's active links and the active tetrahedra, after the active nodes changed.
   static void rebuild_active_lists(Body& body);
+
+  // Defined in soft_body_face_contact.cpp.
+  // The boundary faces of `body` with a free node near the probe's core at `pose` (the segment
+  // from its tail to its rounded end's centre), into body.probe_faces.
+  void collect_probe_faces(Body& body, const Pose& pose, const Eigen::Vector3d& axis) const;
+  // Face contact on the compact positions `x` (3 per node) with inverse masses `im`: every face
+  // of body.probe_faces closer to the probe's core than radius + margin is moved off it along the
+  // shortest way (its nodes by their barycentric share and inverse mass), and a face the core
+  // crosses is moved along its inward normal past it. Nodes moved are appended to `pushed` with
+  // the push's direction.
+  void push_faces_off_probe(Body& body, double* x, const double* im, const Pose& pose,
+                            const Eigen::Vector3d& axis, double margin, std::vector<int>& pushed,
+                            std::vector<Eigen::Vector3d>& pushed_normal) const;
 
   // Defined in soft_body_contact.cpp.
   // Copies `body`'s node positions and its bounds from Bullet's nodes (after nodes moved: with

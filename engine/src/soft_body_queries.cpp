@@ -136,6 +136,32 @@ void SimulatedFeatureTracker::update(const SoftBodySimulation& sim) {
   features_ = sim.displaced_volumes();
 }
 
+void StepWarnings::add(const StepReport& report) {
+  if (!report.problem.empty())
+    lines_.push_back("step " + std::to_string(report.step) + ": " + report.problem);
+  if (report.refused) ++refused_steps_;
+  if (report.refused && report.refused_object >= 0) {
+    const auto object = static_cast<std::size_t>(report.refused_object);
+    if (!refused_[object]) {
+      refused_[object] = 1;
+      std::ostringstream s;
+      s << "step " << report.step << ": refused: the motion would take the probe axis "
+        << report.refused_depth << " m into \"" << scene_->objects[object].name
+        << "\" (the material did not make way); the probe was held";
+      lines_.push_back(s.str());
+    }
+  }
+  if (!report.pass_through) return;
+  ++pass_through_steps_;
+  const auto object = static_cast<std::size_t>(report.axis_object);
+  if (warned_[object]) return;
+  warned_[object] = 1;
+  std::ostringstream s;
+  s << "step " << report.step << ": pass-through: the probe axis is " << report.axis_depth
+    << " m inside \"" << scene_->objects[object].name << "\" (more than the probe radius)";
+  lines_.push_back(s.str());
+}
+
 SimulatedPath simulate_path(
     const Scene& scene, const std::vector<Pose>& poses,
     const std::function<void(const SoftBodySimulation&, const Pose&)>& on_step) {
@@ -160,33 +186,22 @@ SimulatedPath simulate_path(
   const Scene& scene = sim.scene();
   const std::size_t n = scene.objects.size();
   SimulatedFeatureTracker tracker(n);
-  std::vector<bool> warned(n, false);
   const double step_length = scene.simulation.probe_speed * scene.simulation.time_step;
   const double lever = std::holds_alternative<CylinderProbe>(scene.probe)
                            ? 0.5 * std::get<CylinderProbe>(scene.probe).length
                            : probe_bounding_radius(scene.probe, 0.0);
-  const double pass_through_depth = std::holds_alternative<CylinderProbe>(scene.probe)
-                                        ? std::get<CylinderProbe>(scene.probe).radius
-                                        : 1e300;
+  StepWarnings warnings(scene);
   auto after_step = [&](const Pose& pose, const StepReport& report) {
-    if (!report.problem.empty()) {
-      out.warnings.push_back("step " + std::to_string(report.step) + ": " + report.problem);
-    }
+    warnings.add(report);
     tracker.update(sim);
     if (on_step) on_step(sim, pose);
-    int object = -1;
-    const double depth = sim.axis_depth(pose, &object);
+    const int object = report.axis_object;
+    const double depth = report.axis_depth;
     if (depth > out.max_axis_depth) {
       out.max_axis_depth = depth;
       out.deepest_object = object;
     }
-    if (object >= 0 && depth > pass_through_depth && !warned[object]) {
-      warned[object] = true;
-      std::ostringstream s;
-      s << "step " << report.step << ": pass-through: the probe axis is " << depth << " m inside \""
-        << scene.objects[object].name << "\" (more than the probe radius)";
-      out.warnings.push_back(s.str());
-    }
+    out.fastest_node = std::max(out.fastest_node, report.fastest_node);
   };
   for (std::size_t k = 1; k < poses.size(); ++k) {
     const Pose& a = poses[k - 1];
@@ -200,6 +215,9 @@ SimulatedPath simulate_path(
     }
   }
   if (poses.size() == 1) after_step(poses.front(), sim.step(poses.front()));
+  out.warnings = warnings.lines();
+  out.pass_through_steps = warnings.pass_through_steps();
+  out.refused_steps = warnings.refused_steps();
   out.features = tracker.features();
   out.held_features = sim.held_displaced_volumes();
   out.final_deformation = sim.deformation_volumes();

@@ -54,6 +54,7 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
   std::vector<Eigen::Vector3d>& pushed_normal = body.pushed_normal;
   pushed.clear();
   pushed_normal.clear();
+  collect_probe_faces(body, pose, axis);
   solve_constraints(body, [&](double* x, const double* im) {
     for (int k = 0; k < free_nodes; ++k) {
       const int n = free_node(body, k);
@@ -69,6 +70,7 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
       pushed.push_back(n);
       pushed_normal.push_back(normal);
     }
+    push_faces_off_probe(body, x, im, pose, axis, margin, pushed, pushed_normal);
   });
   // A node pushed inside the iterations moves with the probe along the push and slides across
   // it (the last push of a node decides), as at the probe after the solve.
@@ -110,6 +112,36 @@ void SoftBodySimulation::Impl::push_off_probe_and_obstacles(Body& body, const Po
       node.m_x = to_bt(x);
       const Eigen::Vector3d v = to_eigen(node.m_v);
       node.m_v = to_bt(v - v.dot(normal) * normal + probe_velocity.dot(normal) * normal);
+    }
+  }
+  // Face contact on what the node contact left (and on what another body's contact pressed in).
+  if (cylinder && body.solver_ready) {
+    collect_probe_faces(body, pose, axis);
+    if (!body.probe_faces.empty()) {
+      double* x = body.x.data();
+      double* im = body.im.data();
+      for (int f : body.probe_faces) {
+        for (int n : body.mesh.boundary_faces[f]) {
+          const btSoftBody::Node& node = soft.m_nodes[n];
+          x[3 * n] = node.m_x.x();
+          x[3 * n + 1] = node.m_x.y();
+          x[3 * n + 2] = node.m_x.z();
+          im[n] = node.m_im;
+        }
+      }
+      std::vector<int>& pushed = body.pushed;
+      std::vector<Eigen::Vector3d>& pushed_normal = body.pushed_normal;
+      pushed.clear();
+      pushed_normal.clear();
+      for (int pass = 0; pass < 2; ++pass)
+        push_faces_off_probe(body, x, im, pose, axis, margin, pushed, pushed_normal);
+      for (std::size_t c = 0; c < pushed.size(); ++c) {
+        btSoftBody::Node& node = soft.m_nodes[pushed[c]];
+        const int n = pushed[c];
+        node.m_x = btVector3(x[3 * n], x[3 * n + 1], x[3 * n + 2]);
+        const Eigen::Vector3d v = to_eigen(node.m_v), nrm = pushed_normal[c];
+        node.m_v = to_bt(v - v.dot(nrm) * nrm + probe_velocity.dot(nrm) * nrm);
+      }
     }
   }
   // Element contact: nodes alone miss a probe that fits between them, so every tetrahedron
@@ -271,7 +303,48 @@ std::string SoftBodySimulation::Impl::blow_up(std::size_t b) const {
   return {};
 }
 
+// A step is taken only if it leaves the probe's axis outside material (at most a probe radius
+// in) and every node near its body. Otherwise the motion is refused: the step is undone and taken
+// again with the probe held where it was; if the material's own motion still overruns the probe
+// (or the solve still diverges), again with the material stopped; failing that, the step is
+// undone for good (time passes, nothing moves). The last state taken satisfied both rules, so
+// every step ends in a state that does too.
 StepReport SoftBodySimulation::step(const Pose& commanded) {
+  Impl& m = *impl_;
+  const Pose from = m.probe;
+  auto acceptable = [](const StepReport& r) { return !r.pass_through && r.problem.empty(); };
+  m.begin_undo();
+  StepReport report = advance(commanded);
+  if (acceptable(report)) return report;
+  const StepReport attempted = report;
+  m.undo();
+  m.begin_undo();
+  report = advance(from);
+  if (!acceptable(report)) {
+    m.undo();
+    m.stop_material();
+    m.begin_undo();
+    report = advance(from);
+    if (!acceptable(report)) {
+      m.undo();
+      m.stop_material();
+      report = StepReport{};
+      report.step = m.steps++;
+      report.axis_depth = axis_depth(m.probe, &report.axis_object);
+    }
+  }
+  report.refused = report.blocked = true;
+  if (!attempted.problem.empty()) {
+    report.problem = attempted.problem + " (the step was undone and the probe held)";
+    report.object = attempted.object;
+  } else {
+    report.refused_depth = attempted.axis_depth;
+    report.refused_object = attempted.axis_object;
+  }
+  return report;
+}
+
+StepReport SoftBodySimulation::advance(const Pose& commanded) {
   Impl& m = *impl_;
   StepReport report;
   report.step = m.steps;
@@ -294,6 +367,7 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   Eigen::AlignedBox3d reach = m.probe_bounds(from);
   reach.extend(m.probe_bounds(probe_pose));
 
+  for (Impl::Body& body : m.bodies) body.previous = body.positions;
   // The cells the probe enters at this step are displaced material of the bodies holding them
   // before they move.
   m.count_displaced(probe_pose);
@@ -321,6 +395,7 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
     bounds.max().array() += margin;
     body.awake = body.touched || bounds.intersects(reach) || (was_awake && max_speed > 1e-10);
     body.touched = false;
+    if (was_awake || body.awake) m.save_body(b);
     if (!body.awake) {
       if (was_awake) {
         Impl::release_all(body);
@@ -362,6 +437,18 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   }
   m.probe = probe_pose;
   ++m.steps;
+  // What the step did to the material: the axis inside it, and the fastest node.
+  if (m.cylinder) {
+    report.axis_depth = axis_depth(probe_pose, &report.axis_object);
+    report.pass_through = report.axis_object >= 0 && report.axis_depth > m.radius;
+  }
+  for (const Impl::Body& body : m.bodies) {
+    if (body.previous.empty()) continue;
+    double fastest = 0;
+    for (std::size_t n = 0; n < body.positions.size(); ++n)
+      fastest = std::max(fastest, (body.positions[n] - body.previous[n]).squaredNorm());
+    report.fastest_node = std::max(report.fastest_node, std::sqrt(fastest) / dt);
+  }
   return report;
 }
 

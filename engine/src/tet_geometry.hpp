@@ -3,6 +3,9 @@
 // displaced-material feature and its axis depth (internal to the engine's sources).
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 
 namespace sensei::engine::detail {
 
@@ -78,6 +81,95 @@ inline bool tet_is_flat(const Eigen::Vector3d& x0, const Eigen::Vector3d& x1,
                         const Eigen::Vector3d& x2, const Eigen::Vector3d& x3) {
   return (x1 - x0).cross(x2 - x0).dot(x3 - x0) == 0 || (x1 - x0).cross(x3 - x0).dot(x2 - x0) == 0 ||
          (x2 - x0).cross(x3 - x0).dot(x1 - x0) == 0 || (x2 - x1).cross(x3 - x1).dot(x0 - x1) == 0;
+}
+
+// Closest points of segments p1q1 and p2q2 (Ericson, Real-Time Collision Detection, 5.1.9): the
+// parameters s (on p1q1) and t (on p2q2) in [0, 1]; returns the squared distance.
+inline double closest_points_of_segments(const Eigen::Vector3d& p1, const Eigen::Vector3d& q1,
+                                         const Eigen::Vector3d& p2, const Eigen::Vector3d& q2,
+                                         double& s, double& t) {
+  const Eigen::Vector3d d1 = q1 - p1, d2 = q2 - p2, r = p1 - p2;
+  const double a = d1.squaredNorm(), e = d2.squaredNorm(), f = d2.dot(r);
+  constexpr double kTiny = 1e-300;
+  if (a <= kTiny && e <= kTiny) {
+    s = t = 0;
+    return r.squaredNorm();
+  }
+  if (a <= kTiny) {
+    s = 0;
+    t = std::clamp(f / e, 0.0, 1.0);
+  } else {
+    const double c = d1.dot(r);
+    if (e <= kTiny) {
+      t = 0;
+      s = std::clamp(-c / a, 0.0, 1.0);
+    } else {
+      const double b = d1.dot(d2), denom = a * e - b * b;
+      s = denom > 0 ? std::clamp((b * f - c * e) / denom, 0.0, 1.0) : 0.0;
+      t = (b * s + f) / e;
+      if (t < 0) {
+        t = 0;
+        s = std::clamp(-c / a, 0.0, 1.0);
+      } else if (t > 1) {
+        t = 1;
+        s = std::clamp((b - c) / a, 0.0, 1.0);
+      }
+    }
+  }
+  return (p1 + d1 * s - (p2 + d2 * t)).squaredNorm();
+}
+
+// The closest points of segment pq and triangle abc: `on_segment`, `on_triangle` (with its
+// barycentric weights on a, b, c) and whether the segment crosses the triangle (then both points
+// are the crossing). Returns the distance (m).
+inline double segment_triangle_closest(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                                       const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                       const Eigen::Vector3d& c, Eigen::Vector3d& on_segment,
+                                       Eigen::Vector3d& on_triangle, Eigen::Vector3d& weights,
+                                       bool& crosses) {
+  crosses = false;
+  // The crossing (Moller-Trumbore on the segment).
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, dir = q - p;
+  const Eigen::Vector3d h = dir.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) > 1e-300) {
+    const double inv = 1.0 / det;
+    const Eigen::Vector3d sv = p - a;
+    const double u = inv * sv.dot(h);
+    const Eigen::Vector3d qv = sv.cross(e1);
+    const double v = inv * dir.dot(qv);
+    const double t = inv * e2.dot(qv);
+    if (u >= 0 && v >= 0 && u + v <= 1 && t >= 0 && t <= 1) {
+      crosses = true;
+      on_segment = on_triangle = p + t * dir;
+      weights = {1 - u - v, u, v};
+      return 0.0;
+    }
+  }
+  double best = 1e300;
+  auto consider_point = [&](const Eigen::Vector3d& x) {
+    Eigen::Vector3d w;
+    const Eigen::Vector3d y = closest_point_on_triangle(x, a, b, c, &w);
+    const double d2 = (x - y).squaredNorm();
+    if (d2 < best) best = d2, on_segment = x, on_triangle = y, weights = w;
+  };
+  consider_point(p);
+  consider_point(q);
+  const Eigen::Vector3d corner[3] = {a, b, c};
+  for (int k = 0; k < 3; ++k) {
+    const int next = (k + 1) % 3;
+    double s = 0, t = 0;
+    const double d2 = closest_points_of_segments(p, q, corner[k], corner[next], s, t);
+    if (d2 < best) {
+      best = d2;
+      on_segment = p + s * (q - p);
+      on_triangle = corner[k] + t * (corner[next] - corner[k]);
+      weights = Eigen::Vector3d::Zero();
+      weights[k] = 1 - t;
+      weights[next] = t;
+    }
+  }
+  return std::sqrt(best);
 }
 
 }  // namespace sensei::engine::detail

@@ -12,3 +12,8 @@ foreach(entry cost=sensei::engine sim=sensei::engine render=sensei::engine_rende
 endforeach()
 # The live loop pushes key events into SDL's queue itself.
 target_link_libraries(live_bench PRIVATE SDL2::SDL2)
+# The simulation's trust figures (refusals, pass-throughs, divergences, node speeds, refinement)
+# on scenes of the test suite's builders too.
+add_executable(physics_bench physics_bench.cpp ${PROJECT_SOURCE_DIR}/tests/engine/test_scenes.cpp)
+target_link_libraries(physics_bench PRIVATE sensei::learning benchmark::benchmark)
+target_compile_definitions(physics_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <random>
 
+#include "bench_support.hpp"
 #include "sensei/engine/feature_extractor.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/task.hpp"
@@ -24,26 +25,8 @@ const engine::VoxelModel& cube6() {
   return model;
 }
 
-// The three bundled cube6 tasks as straight pushes from the start until the tip is on the target
-// (what their input scripts do), each used `copies` times: 3 x 4 = 12 demonstrations.
 std::vector<learning::DemonstrationPath> cube6_demos(int copies, int waypoints) {
-  const engine::Scene& scene = cube6().scene();
-  const double half = 0.5 * std::get<engine::CylinderProbe>(scene.probe).length;
-  std::vector<learning::DemonstrationPath> out;
-  for (int c = 0; c < copies; ++c) {
-    for (const char* name : {"cube6-L1-M1", "cube6-M1-H1", "cube6-L1-H1"}) {
-      const engine::DemonstrationTask task =
-          engine::read_task(std::string(SENSEI_ASSETS_DIR) + "/tasks/" + name + ".json", scene);
-      const Eigen::Vector3d axis = task.start.rotation * Eigen::Vector3d::UnitZ();
-      const engine::Pose end = engine::pose_from_axis(task.target - half * axis, axis);
-      learning::DemonstrationPath d;
-      d.name = name;
-      d.waypoints = learning::resample_path({task.start, end}, waypoints, half);
-      d.planes = task.planes;
-      out.push_back(d);
-    }
-  }
-  return out;
+  return bench::cube6_demos(cube6().scene(), copies, waypoints);
 }
 
 void BM_SampleGeneration(benchmark::State& state) {
@@ -98,36 +81,6 @@ void BM_SimFeatures6(benchmark::State& state) {
 }
 BENCHMARK(BM_SimFeatures6)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
-// Spearman's rank correlation of two equally long series (ties get their average rank); NaN when
-// either is constant.
-double rank_correlation(const std::vector<double>& a, const std::vector<double>& b) {
-  auto ranks = [](const std::vector<double>& v) {
-    std::vector<std::size_t> order(v.size());
-    for (std::size_t i = 0; i < v.size(); ++i) order[i] = i;
-    std::sort(order.begin(), order.end(),
-              [&](std::size_t x, std::size_t y) { return v[x] < v[y]; });
-    std::vector<double> r(v.size());
-    for (std::size_t i = 0; i < order.size();) {
-      std::size_t j = i;
-      while (j + 1 < order.size() && v[order[j + 1]] == v[order[i]]) ++j;
-      for (std::size_t k = i; k <= j; ++k) r[order[k]] = 0.5 * (i + j);
-      i = j + 1;
-    }
-    return r;
-  };
-  const std::vector<double> ra = ranks(a), rb = ranks(b);
-  const double n = static_cast<double>(a.size());
-  double ma = 0, mb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) ma += ra[i] / n, mb += rb[i] / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    sab += (ra[i] - ma) * (rb[i] - mb);
-    saa += (ra[i] - ma) * (ra[i] - ma);
-    sbb += (rb[i] - mb) * (rb[i] - mb);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : std::nan("");
-}
-
 // 12 demonstrations x 100 samples = 1,212 paths through the simulator (the time), then the same
 // paths (same sampler seed) through the voxel model: per object, the rank correlation of the
 // simulated and the voxel feature over the 1,212 paths (counter rho_<object>).
@@ -159,7 +112,7 @@ void BM_SimFeatures1200(benchmark::State& state) {
         b.push_back(voxel.demos[k].sample_features[l].features[i]);
       }
     }
-    state.counters["rho_" + scene.objects[i].name] = rank_correlation(a, b);
+    state.counters["rho_" + scene.objects[i].name] = bench::rank_correlation(a, b);
   }
   state.counters["paths"] = static_cast<double>(sim.paths_evaluated);
 }

@@ -61,51 +61,97 @@ TEST_F(SoftBodySimulationTest, ContactKeepsTheProbeAxisOutOfTheMaterialOnAnyLatt
   }
 }
 
-TEST_F(SoftBodySimulationTest, APassThroughIsReportedWithStepAndObject) {
-  // Material pinned everywhere cannot move aside, so the probe goes through it: reported, never
-  // silent.
+TEST_F(SoftBodySimulationTest, AMotionIntoMaterialThatCannotMakeWayIsRefusedAndReported) {
+  // Material pinned everywhere cannot move aside: the probe is held at the surface instead of
+  // going through it, and the refusal is reported with step and object, never silent.
   nlohmann::json j = two_slabs();
   j["objects"][0]["fixed"] = {{{"min", {-1, -1, -1}}, {"max", {1, 1, 1}}}};
   const Scene pinned = testing::load_scene_json(j, "pinned-slab.json");
-  const SimulatedPath through = simulate_path(pinned, push(0.04));
-  ASSERT_FALSE(through.warnings.empty());
-  EXPECT_NE(through.warnings.front().find("pass-through"), std::string::npos)
-      << through.warnings.front();
-  EXPECT_NE(through.warnings.front().find("\"A\""), std::string::npos) << through.warnings.front();
-  EXPECT_EQ(through.warnings.front().rfind("step ", 0), 0u) << through.warnings.front();
-  EXPECT_GT(through.max_axis_depth, 0.01);
+  const std::vector<Pose> path = push(0.04);
+  const SimulatedPath held = simulate_path(pinned, path);
+  ASSERT_FALSE(held.warnings.empty());
+  EXPECT_NE(held.warnings.front().find("refused"), std::string::npos) << held.warnings.front();
+  EXPECT_NE(held.warnings.front().find("\"A\""), std::string::npos) << held.warnings.front();
+  EXPECT_EQ(held.warnings.front().rfind("step ", 0), 0u) << held.warnings.front();
+  EXPECT_GT(held.refused_steps, 0);
+  EXPECT_EQ(held.pass_through_steps, 0);
+  EXPECT_LE(held.max_axis_depth, 0.01);  // never more than the probe's radius inside
+  // Step by step: every refused step holds the probe where the last step left it.
+  Scene from_top = pinned;
+  from_top.start = path[0];
+  SoftBodySimulation sim(from_top);
+  int refused = 0;
+  for (int i = 1; i <= 100; ++i) {
+    const Pose before = sim.probe_pose();
+    const StepReport report = sim.step(interpolate(path[0], path[1], i / 100.0));
+    EXPECT_FALSE(report.pass_through) << i;
+    if (!report.refused) continue;
+    ++refused;
+    EXPECT_TRUE(report.blocked);
+    EXPECT_EQ(report.refused_object, 0);
+    EXPECT_GT(report.refused_depth, 0.01);
+    EXPECT_EQ(sim.probe_pose().position, before.position);
+  }
+  EXPECT_GT(refused, 0);
 }
 
-TEST_F(SoftBodySimulationTest, ABlowUpIsReportedWithStepAndObjectAndFreezesTheBody) {
+// A sideways sweep through a face (the probe 4 cm into slab A, then 12 cm sideways, its shaft
+// across the face): after every step the axis is at most the probe's radius inside material, at
+// 5 and 2.5 cm, and any motion the material could not make way for is reported as refused.
+TEST_F(SoftBodySimulationTest, ASidewaysSweepThroughAFaceNeverLeavesTheAxisInMaterial) {
+  for (const double spacing : {0.05, 0.025}) {
+    Scene scene = scene_;
+    scene.simulation.node_spacing = spacing;
+    const std::vector<Pose> in = push(0.04, -0.22);
+    Pose swept = in[1];
+    swept.position.x() += 0.12;
+    const std::vector<Pose> path = {in[0], in[1], swept};
+    int steps_with_axis_inside = 0;
+    const SimulatedPath result =
+        simulate_path(scene, path, [&](const SoftBodySimulation& sim, const Pose&) {
+          if (sim.axis_depth(sim.probe_pose()) > 0.01) ++steps_with_axis_inside;
+        });
+    EXPECT_EQ(steps_with_axis_inside, 0) << spacing;
+    EXPECT_EQ(result.pass_through_steps, 0) << spacing;
+    EXPECT_GT(result.features[0], 0.0) << spacing;
+    for (const std::string& w : result.warnings)
+      EXPECT_EQ(w.find("pass-through"), std::string::npos) << spacing << ": " << w;
+  }
+}
+
+TEST_F(SoftBodySimulationTest, ADivergingStepIsUndoneReportedAndTheBodyGoesOn) {
   // The probe lies across slab A (its axis along y spans the slab's width) and is yanked 5 m
   // sideways in one step: the material in front of it cannot slide round it, and the pinned
-  // bottom layer holds the rest, so A's nodes are carried metres from their body. That must be
-  // caught, named, and the body frozen. (Yanked upright through B instead, the material slides
-  // aside round the probe and nothing blows up: the contact inside the solver's iterations.)
+  // bottom layer holds the rest, so taken, the step would carry A's nodes metres from their
+  // body. It is undone instead: named in the report, the probe held, A as it was.
   const Pose lying = pose_from_axis({-0.16, 0.0, 0.0}, {0, 1, 0});
   scene_.start = lying;
   SoftBodySimulation sim(scene_);
   for (int i = 1; i <= 5; ++i) EXPECT_TRUE(sim.step(lying).problem.empty()) << i;
+  const auto before = sim.node_positions(0);
   Pose yanked = lying;
   yanked.position.x() += 5.0;
   const StepReport report = sim.step(yanked);
   EXPECT_EQ(report.step, 5);
   EXPECT_EQ(report.object, 0);
+  EXPECT_TRUE(report.refused);
   EXPECT_NE(report.problem.find("blow-up"), std::string::npos) << report.problem;
   EXPECT_NE(report.problem.find("\"A\""), std::string::npos) << report.problem;
-  const auto frozen = sim.node_positions(0);
-  sim.step(lying);
-  EXPECT_EQ(sim.node_positions(0), frozen);
-  EXPECT_FALSE(sim.awake(0));
+  EXPECT_NE(report.problem.find("undone"), std::string::npos) << report.problem;
+  EXPECT_EQ(sim.probe_pose().position, lying.position);
+  EXPECT_EQ(sim.steps(), 6);
+  const auto after = sim.node_positions(0);
+  for (std::size_t n = 0; n < before.size(); ++n) EXPECT_LT((after[n] - before[n]).norm(), 0.01);
+  EXPECT_TRUE(sim.step(lying).problem.empty());  // and it goes on
 }
 
-// Whatever moves a node, the solver or the contact between bodies after it, a node that ends a
-// step more than 1 m from its body's rest bounds is reported at that step. A closed box of other
-// proportions than cube6 on a 2 cm lattice, 8 solver iterations, the probe pushed 0.45 m along a
-// mitred seam: the bodies pressed together there go unstable, and before the blow-up check also
-// ran after the contact pass, nodes the contact threw metres away came back in the next step's
+// Whatever moves a node, the solver or the contact between bodies after it, no step ends with a
+// node more than 1 m from its body's rest bounds: such a step is reported and undone. A closed box
+// of other proportions than cube6 on a 2 cm lattice, 8 solver iterations, the probe pushed 0.45 m
+// along a mitred seam: the bodies pressed together there go unstable, and before the blow-up check
+// also ran after the contact pass, nodes the contact threw metres away came back in the next step's
 // solve, unreported.
-TEST(SoftBodySimulation, ANodeFarFromItsBodyAfterAnyStepIsReportedAtThatStep) {
+TEST(SoftBodySimulation, NoStepEndsWithANodeFarFromItsBody) {
   nlohmann::json j = testing::closed_box_json(
       {0.35, 0.45, 0.3}, 0.08, 0.002,
       {{"L", 0.2}, {"M", 0.4}, {"H", 0.8}, {"L", 0.2}, {"M", 0.4}, {"H", 0.8}});
@@ -145,11 +191,10 @@ TEST(SoftBodySimulation, ANodeFarFromItsBodyAfterAnyStepIsReportedAtThatStep) {
     if (warning.find("blow-up") != std::string::npos && reported < 0)
       reported = std::stoi(warning.substr(5));  // "step N: ..."
   }
-  // A node ran away in this scenario (otherwise the test shows nothing), and it was reported at
-  // the same step or before.
-  ASSERT_GE(far, 0) << "no node ran away: the scenario no longer tests the check";
-  EXPECT_GE(reported, 0);
-  EXPECT_LE(reported, far);
+  // Taken, the steps of this scenario throw nodes away (they are reported as undone blow-ups);
+  // no step ends with a node beyond the bound.
+  EXPECT_GE(reported, 0) << "no step diverged: the scenario no longer tests the check";
+  EXPECT_LT(far, 0) << "a node ended step " << far << " more than 1 m from its body";
 }
 
 TEST_F(SoftBodySimulationTest, TheProbeCannotCrossACollisionPlane) {
@@ -208,9 +253,10 @@ TEST(SoftBodySimulation, Cube6PushesKeepTheAxisOutAtDefaultSettings) {
 }
 
 // The simulated feature converges as the lattice is refined: from 5 and from 3.5 cm to 2.5 cm
-// every object's feature on both bundled pushes changes by at most 20 %, with no pass-through and
-// no blow-up at any spacing (the seam push's neighbour M1 was 85 % above at 5 cm, and the face
-// push passed through at 3.5 cm, before the probe's contact ran inside the solver's iterations).
+// every object's feature on both bundled pushes changes by at most 10 % (from 3.5 cm, 20 %), with
+// no warning at any
+// spacing (simulator version 4 moved the seam's neighbour M1 by 17 % from 5 to 2.5 cm; the
+// probe's face contact brought it within 10 %).
 TEST(SoftBodySimulation, Cube6FeaturesConvergeAsTheLatticeIsRefined) {
   const Scene scene = load_scene(testing::bundled("scenes/cube6.json"));
   for (const std::string name : {"cube6-seam-push", "cube6-face-push"}) {
@@ -228,7 +274,8 @@ TEST(SoftBodySimulation, Cube6FeaturesConvergeAsTheLatticeIsRefined) {
     for (std::size_t o = 0; o < scene.objects.size(); ++o) {
       const double finest = features.back()[o];
       for (std::size_t k = 0; k + 1 < features.size(); ++k) {
-        EXPECT_LE(std::abs(finest - features[k][o]), 0.2 * features[k][o])
+        const double allowed = k == 0 ? 0.1 : 0.2;  // from 5 cm: 10 %; from 3.5 cm: 20 %
+        EXPECT_LE(std::abs(finest - features[k][o]), allowed * features[k][o])
             << name << " " << scene.objects[o].name << " lattice " << k << ": " << features[k][o]
             << " -> " << finest;
       }

@@ -110,16 +110,19 @@ std::vector<double> voxel_features(const engine::Scene& scene,
 // Runs the simulation over `commands` from the task's start; calls `after(step, pose)`.
 template <class After>
 std::vector<double> run(const engine::Scene& scene, const engine::DemonstrationTask& task,
-                        const std::vector<InputCommand>& commands, After after) {
+                        const std::vector<InputCommand>& commands, After after,
+                        std::vector<std::string>* physics_warnings = nullptr) {
   const auto simulation = task_simulation(scene, task);
   engine::SoftBodySimulation& sim = *simulation;
   engine::SimulatedFeatureTracker tracker(scene.objects.size());
+  engine::StepWarnings warnings(scene);
   const double dt = scene.simulation.time_step;
   for (std::size_t k = 0; k < commands.size(); ++k) {
-    sim.step(apply_command(sim.probe_pose(), commands[k], dt, scene.probe_kind()));
+    warnings.add(sim.step(apply_command(sim.probe_pose(), commands[k], dt, scene.probe_kind())));
     tracker.update(sim);
     after(static_cast<int>(k), sim);
   }
+  if (physics_warnings != nullptr) *physics_warnings = warnings.lines();
   return tracker.features();
 }
 
@@ -198,6 +201,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
   const auto simulation = task_simulation(scene, task);
   engine::SoftBodySimulation& sim = *simulation;
   engine::SimulatedFeatureTracker tracker(scene.objects.size());
+  engine::StepWarnings warnings(scene);
   const double dt = scene.simulation.time_step;
   auto last_flush = std::chrono::steady_clock::now();
   demo.status = "finished";
@@ -214,6 +218,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
     }
     const engine::StepReport report =
         sim.step(apply_command(sim.probe_pose(), command, dt, scene.probe_kind()));
+    warnings.add(report);
     tracker.update(sim);
     const std::string event = device.after_step(sim, report);
     demo.steps.push_back({command, sim.probe_pose(), report.blocked, event});
@@ -233,6 +238,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
   // a second): a kill during that time must not cost the last steps (found by the kill test).
   file.flush();
   demo.sim_features = by_name(scene, tracker.features());
+  demo.physics_warnings = warnings.lines();
   demo.voxel_features = by_name(scene, voxel_features(scene, demo.steps, task.start));
   demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
   demo.max_seconds = max_seconds;
@@ -247,6 +253,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
               {"sim_features", demo.sim_features},
               {"voxel_features", demo.voxel_features}};
   if (demo.confirmed_short) end["confirmed_short"] = true;
+  if (!demo.physics_warnings.empty()) end["warnings"] = demo.physics_warnings;
   file.add(end_record_with_checksum(written, end).dump() + "\n");
   file.finish();
   demo.complete = true;
@@ -365,6 +372,15 @@ void read_end_record(const json& e, const std::string& file, const std::string& 
     demo.sim_features[name] = value.get<double>();
   for (const auto& [name, value] : e.at("voxel_features").items())
     demo.voxel_features[name] = value.get<double>();
+  if (e.contains("warnings")) {
+    if (!e.at("warnings").is_array())
+      throw InputError(file, where + ": end.warnings", "expected an array of strings");
+    for (const auto& w : e.at("warnings")) {
+      if (!w.is_string())
+        throw InputError(file, where + ": end.warnings", "expected an array of strings");
+      demo.physics_warnings.push_back(w.get<std::string>());
+    }
+  }
 }
 
 }  // namespace
@@ -459,13 +475,16 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
   for (const auto& s : demo.steps) commands.push_back(s.command);
   ReplayResult result;
   std::vector<RecordedStep> replayed;
-  const std::vector<double> sim = run(scene, task, commands, [&](int k, const auto& simulation) {
-    const engine::Pose pose = simulation.probe_pose();
-    if (observer) observer(simulation);
-    replayed.push_back({commands[k], pose, false, ""});
-    if (result.first_divergence < 0 && !same_pose_bits(pose, demo.steps[k].pose))
-      result.first_divergence = k;
-  });
+  const std::vector<double> sim = run(
+      scene, task, commands,
+      [&](int k, const auto& simulation) {
+        const engine::Pose pose = simulation.probe_pose();
+        if (observer) observer(simulation);
+        replayed.push_back({commands[k], pose, false, ""});
+        if (result.first_divergence < 0 && !same_pose_bits(pose, demo.steps[k].pose))
+          result.first_divergence = k;
+      },
+      &result.physics_warnings);
   result.steps = static_cast<int>(replayed.size());
   result.sim_features = by_name(scene, sim);
   result.voxel_features = by_name(scene, voxel_features(scene, replayed, task.start));
@@ -488,6 +507,8 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
                          (result.reached ? "" : " not"));
     }
     if (!result.features_match) problems.push_back("the end record's features differ");
+    if (result.physics_warnings != demo.physics_warnings)
+      problems.push_back("the end record's simulation warnings differ from the replay's");
     if (demo.has_checksum && !demo.checksum_matches) {
       problems.push_back(
           "the end record's checksum does not match the file: it was edited "
@@ -547,14 +568,17 @@ RepairResult repair_demonstration(const engine::Scene& scene, const std::string&
   demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
   demo.sim_features = replay.sim_features;
   demo.voxel_features = replay.voxel_features;
+  demo.physics_warnings = replay.physics_warnings;
   demo.file = out;
   Fnv1a kept;
   kept.add(bytes.substr(0, keep) + newline);
-  const json end = end_record_with_checksum(kept, {{"status", demo.status},
-                                                   {"steps", demo.steps.size()},
-                                                   {"reached", demo.reached},
-                                                   {"sim_features", demo.sim_features},
-                                                   {"voxel_features", demo.voxel_features}});
+  json unsigned_end = {{"status", demo.status},
+                       {"steps", demo.steps.size()},
+                       {"reached", demo.reached},
+                       {"sim_features", demo.sim_features},
+                       {"voxel_features", demo.voxel_features}};
+  if (!demo.physics_warnings.empty()) unsigned_end["warnings"] = demo.physics_warnings;
+  const json end = end_record_with_checksum(kept, unsigned_end);
   demo.has_checksum = true;
   engine::write_file_atomically(out, bytes.substr(0, keep) + newline + end.dump() + "\n");
   return result;

@@ -47,7 +47,8 @@ nlohmann::json summary(const Demonstration& demo) {
           {"seconds", demo.steps.size() * demo.time_step},
           {"status", demo.status},
           {"sim_features", demo.sim_features},
-          {"voxel_features", demo.voxel_features}};
+          {"voxel_features", demo.voxel_features},
+          {"warnings", demo.physics_warnings}};
 }
 
 int run_record(const RecordOptions& options) {
@@ -86,6 +87,7 @@ int run_record(const RecordOptions& options) {
     auto device = open_input_device(resolve_device(options.input));
     demo = record_demonstration(scene, task, *device, options.out, options.force);
   }
+  for (const std::string& w : demo.physics_warnings) std::cerr << "warning: " << w << "\n";
   if (options.as_json) {
     std::cout << summary(demo).dump(2) << "\n";
   } else {

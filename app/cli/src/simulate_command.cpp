@@ -128,6 +128,8 @@ int run_simulate(const SimulateOptions& options) {
                                   ? nlohmann::json(scene.objects[sim.deepest_object].name)
                                   : nlohmann::json(nullptr)},
         {"steps", sim.steps},
+        {"refused_steps", sim.refused_steps},
+        {"fastest_node", sim.fastest_node},
         {"simulated_seconds", sim.simulated_seconds},
         {"wall_seconds", wall},
         {"state_hash", hash},
@@ -141,7 +143,8 @@ int run_simulate(const SimulateOptions& options) {
          {{"sim_features", "m^3"},
           {"sim_features_held", "m^3"},
           {"voxel_features", "m^3"},
-          {"axis_depth", "m"}}}};
+          {"axis_depth", "m"},
+          {"fastest_node", "m/s"}}}};
     std::cout << out.dump(2) << "\n";
   } else {
     std::ostringstream o;
@@ -159,7 +162,8 @@ int run_simulate(const SimulateOptions& options) {
       o << line;
     }
     o << "\naxis depth (deepest point of the probe axis inside material): " << sim.max_axis_depth
-      << " m\nstate hash " << hash << "\n";
+      << " m\nfastest node: " << sim.fastest_node << " m/s\nrefused steps (the material did not "
+      << "make way; the probe was held): " << sim.refused_steps << "\nstate hash " << hash << "\n";
     if (video) {
       o << "video " << options.video << ": " << frames << " frames, " << video->codec() << "\n";
     }

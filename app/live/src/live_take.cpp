@@ -93,7 +93,9 @@ class Live : public LiveDevice {
     last_step_at_ = Clock::now();
     pending_inputs_.clear();
     awaiting_.clear();
-    blocked_steps_ = 0;
+    blocked_steps_ = refused_steps_ = 0;
+    refused_object_.clear();
+    pass_through_.clear();
     last_submit_ = {};
   }
 
@@ -144,9 +146,23 @@ class Live : public LiveDevice {
     const std::string event = check_topology(sim);
     last_step_at_ = Clock::now();
     stats_.step_seconds += std::chrono::duration<double>(last_step_at_ - step_began_).count();
-    if (report.blocked) {
+    if (report.blocked && !report.refused) {  // a collision plane (a refusal is counted below)
       ++blocked_steps_;
       blocked_at_ = Clock::now();
+    }
+    // The material did not make way: the simulation held the probe (said while it lasts, and
+    // counted for the summary).
+    if (report.refused) {
+      ++refused_steps_;
+      refused_at_ = Clock::now();
+      if (report.refused_object >= 0)
+        refused_object_ = object_label(static_cast<std::size_t>(report.refused_object));
+    }
+    // The probe's axis inside material (a take that started there): said and kept on the HUD.
+    if (report.pass_through && pass_through_.empty()) {
+      pass_through_ = format("the probe's axis went %.0f mm into ", 1000 * report.axis_depth) +
+                      object_label(static_cast<std::size_t>(report.axis_object)) + " at step " +
+                      std::to_string(report.step) + " (recorded as a warning)";
     }
     request_frame(1.0 / 60);
     present_ready();
@@ -167,6 +183,10 @@ class Live : public LiveDevice {
       lines.push_back("WARNING: " + topology_shown_ + " at step " + std::to_string(topology_step_) +
                       " (the planner's puncture and cut test)");
     }
+    if (!pass_through_.empty()) lines.push_back("WARNING: " + pass_through_);
+    if (refused_steps_ > 0)
+      lines.push_back(format("the material did not make way in %.0f steps: the probe was held",
+                             refused_steps_));
     if (blocked_steps_ > 0)
       lines.push_back(format("a funnel wall (collision plane) blocked the motion in %.0f steps",
                              blocked_steps_));
@@ -375,13 +395,17 @@ class Live : public LiveDevice {
     lines.push_back(format("tip to target %.1f mm (reach within %.1f mm)",
                            1000 * engine::distance_to_target(scene_, task_, sim_->probe_pose()),
                            1000 * task_.tolerance));
-    if (seconds_since(blocked_at_) < 0.6) {
+    if (seconds_since(refused_at_) < 0.6) {
+      lines.push_back("REFUSED: " + (refused_object_.empty() ? "the material" : refused_object_) +
+                      " cannot make way for this motion: the probe is held");
+    } else if (seconds_since(blocked_at_) < 0.6) {
       lines.push_back("BLOCKED: a funnel wall (collision plane) stops this motion");
     }
     if (!topology_event_.empty()) {
       lines.push_back("WARNING: " + topology_shown_ + " at step " + std::to_string(topology_step_) +
                       ": the planner would refuse this path (retract, or redo the take)");
     }
+    if (!pass_through_.empty()) lines.push_back("WARNING: " + pass_through_);
     lines.insert(lines.end(), help_.begin(), help_.end());
     return lines;
   }
@@ -445,6 +469,10 @@ class Live : public LiveDevice {
   planning::PunctureChecker topology_;
   int topology_record_ = 0, topology_step_ = 0;
   std::string topology_event_, topology_shown_;  // as recorded, as the HUD labels it
+  std::string pass_through_;    // the take's first pass-through, as the HUD says it; "" for none
+  std::string refused_object_;  // the object of the latest refused motion, as the HUD labels it
+  int refused_steps_ = 0;
+  Clock::time_point refused_at_{};
   engine::Pose last_pose_;
   std::vector<double> shown_voxel_, shown_sim_;
   std::unique_ptr<FrameWorker> worker_;

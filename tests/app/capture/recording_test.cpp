@@ -5,6 +5,7 @@
 #include <sstream>
 #include <string>
 
+#include "../../engine/test_scenes.hpp"
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/engine/error.hpp"
@@ -76,6 +77,53 @@ TEST(Recording, CarriesTheSimulatorVersionAndReplaysOnlyWithThatPhysics) {
                engine::InputError);
   EXPECT_THROW(read_demonstration(with_simulator_version("\"one\"", "vone.demo"), false),
                engine::InputError);
+}
+
+}  // namespace
+}  // namespace sensei::app::capture
+
+namespace sensei::app::capture {
+namespace {
+
+// A take pushing the probe into a slab pinned everywhere (it cannot make way): the simulation
+// refuses the motion, the recording's end record says so, and the replay says the same.
+TEST(Recording, WhatTheSimulationRefusedIsRecordedAndReplayed) {
+  nlohmann::json j = engine::testing::minimal_scene_json();
+  j["name"] = "pinned-slab";
+  j["objects"] = {engine::testing::box_object("A", {0, 0, 0}, {0.3, 0.3, 0.1}, 0.5),
+                  engine::testing::box_object("B", {0.5, 0, 0}, {0.3, 0.3, 0.1}, 0.5)};
+  j["objects"][0]["fixed"] = {{{"min", {-1, -1, -1}}, {"max", {1, 1, 1}}}};
+  j["start"] = {{"position", {0, 0, 0.25}}, {"axis", {0, 0, -1}}};
+  const std::string scene_file = engine::testing::write_temp_file("pinned-slab.json", j.dump());
+  const engine::Scene scene = engine::load_scene(scene_file);
+  const nlohmann::json task = {
+      {"format", "sensei-task"}, {"version", 1},
+      {"name", "into-the-slab"}, {"scene", "pinned-slab"},
+      {"pair", {"A", "B"}},      {"start", {{"position", {0, 0, 0.25}}, {"axis", {0, 0, -1}}}},
+      {"target", {0, 0, 0.0}},   {"tolerance", 0.01}};
+  const std::string task_file = engine::testing::write_temp_file("into-the-slab.json", task.dump());
+  const nlohmann::json script = {
+      {"format", "sensei-input-script"},
+      {"version", 1},
+      {"commands", {{{"duration", 1.0}, {"velocity", {0, 0, -0.1}}}, {{"event", "finish"}}}}};
+  const std::string script_file =
+      engine::testing::write_temp_file("into-the-slab-script.json", script.dump());
+  auto device = open_input_device("script:" + script_file);
+  const std::string out = ::testing::TempDir() + "/refused.demo";
+  const Demonstration recorded = record_demonstration(scene, engine::read_task(task_file, scene),
+                                                      *device, out, /*force=*/true, 2.0);
+  ASSERT_FALSE(recorded.physics_warnings.empty());
+  EXPECT_NE(recorded.physics_warnings.front().find("refused"), std::string::npos)
+      << recorded.physics_warnings.front();
+  bool held = false;
+  for (const RecordedStep& step : recorded.steps) held = held || step.blocked;
+  EXPECT_TRUE(held);  // the refused steps are marked as blocked (step field b)
+  const Demonstration read = read_demonstration(out, false);
+  EXPECT_EQ(read.physics_warnings, recorded.physics_warnings);
+  const ReplayResult replay = replay_demonstration(scene, read);
+  EXPECT_LT(replay.first_divergence, 0);
+  EXPECT_EQ(replay.physics_warnings, recorded.physics_warnings);
+  EXPECT_TRUE(replay.problems.empty()) << replay.problems.front();
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 
 #include "sdl_key_events.hpp"
 
+#include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 
@@ -281,10 +282,9 @@ TEST_F(LiveTakeTest, TheHudsLastValuesAreTheRecordedFeatures) {
 
 // Straight through the middle of a face (the bundled face push, carried on): the planner's
 // puncture test fires, the HUD says so and the recording marks the step.
-TEST_F(LiveTakeTest, APunctureIsSaidAndMarkedInTheRecording) {
-  ::setenv("DISPLAY", display_.c_str(), 1);
-  const engine::Scene scene =
-      engine::load_scene(std::string(SENSEI_ASSETS_DIR) + "/scenes/cube6.json");
+// Up held for 3.5 s at 4x: the probe 0.4 m along -x from 1.05 towards L1 (outer surface x = 0.61,
+// 10 cm thick). Returns the recording, kept at the summary.
+Demonstration push_through_l1(const engine::Scene& scene, const std::string& out) {
   engine::DemonstrationTask task;
   task.name = "through-L1";
   task.scene = scene.name;
@@ -294,7 +294,6 @@ TEST_F(LiveTakeTest, APunctureIsSaidAndMarkedInTheRecording) {
   task.tolerance = 0.02;
   LiveOptions options;
   options.size = {320, 240};
-  const std::string out = scratch() + "/puncture.demo";
   auto device = open_live_device("keyboard", scene, task, options);
   std::thread person([] {
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
@@ -302,7 +301,7 @@ TEST_F(LiveTakeTest, APunctureIsSaidAndMarkedInTheRecording) {
       push_key(SDL_SCANCODE_EQUALS, true);
       push_key(SDL_SCANCODE_EQUALS, false);
     }
-    push_key(SDL_SCANCODE_UP, true);  // 0.4 m along -x: through L1's 10 cm
+    push_key(SDL_SCANCODE_UP, true);
     std::this_thread::sleep_for(std::chrono::milliseconds(3500));
     push_key(SDL_SCANCODE_UP, false);
     push_key(SDL_SCANCODE_RETURN, true);  // keep (or finish, then keep)
@@ -313,6 +312,22 @@ TEST_F(LiveTakeTest, APunctureIsSaidAndMarkedInTheRecording) {
   });
   const Demonstration demo = capture::record_demonstration(scene, task, *device, out, true);
   person.join();
+  return demo;
+}
+
+// With L1 free to move (its pins removed), the probe pushes the face along: the simulation lets
+// it, and the planner's puncture test (on the rest shape) says the path went through L1.
+TEST_F(LiveTakeTest, APunctureIsSaidAndMarkedInTheRecording) {
+  ::setenv("DISPLAY", display_.c_str(), 1);
+  std::ifstream in(std::string(SENSEI_ASSETS_DIR) + "/scenes/cube6.json");
+  json j = json::parse(in);
+  for (auto& o : j["objects"])
+    if (o["name"] == "L1") o.erase("fixed");
+  const std::string scene_file = scratch() + "/cube6-free-l1.json";
+  std::ofstream(scene_file) << j.dump();
+  const engine::Scene scene = engine::load_scene(scene_file);
+  const std::string out = scratch() + "/puncture.demo";
+  const Demonstration demo = push_through_l1(scene, out);
   const Demonstration read = read_demonstration(out);
   ASSERT_EQ(read.steps.size(), demo.steps.size());
   int marked = -1;
@@ -325,6 +340,30 @@ TEST_F(LiveTakeTest, APunctureIsSaidAndMarkedInTheRecording) {
   // Marked once, when the tip has gone through the face (outer surface x = 0.61, 0.1 m thick).
   for (std::size_t k = marked + 1; k < read.steps.size(); ++k) EXPECT_EQ(read.steps[k].event, "");
   EXPECT_LT(engine::probe_tip(scene, read.steps[marked].pose).x(), 0.53);
+  EXPECT_EQ(run(kSensei + " replay '" + out + "' --scene '" + scene_file + "' --check").exit_code,
+            0);
+}
+
+// cube6's L1 as bundled, pinned over its outer layer: it cannot make way for a probe pushed
+// through it, so the simulation holds the probe. The refusal is in the recording (steps marked
+// b, the end record's warnings naming L1) and the replay reproduces it.
+TEST_F(LiveTakeTest, APushThroughAPinnedFaceIsRefusedAndRecordedAsSuch) {
+  ::setenv("DISPLAY", display_.c_str(), 1);
+  const engine::Scene scene =
+      engine::load_scene(std::string(SENSEI_ASSETS_DIR) + "/scenes/cube6.json");
+  const std::string out = scratch() + "/refused.demo";
+  push_through_l1(scene, out);
+  const Demonstration read = read_demonstration(out);
+  int held = 0;
+  for (const auto& step : read.steps) held += step.blocked ? 1 : 0;
+  EXPECT_GT(held, 0);
+  ASSERT_FALSE(read.physics_warnings.empty());
+  EXPECT_NE(read.physics_warnings.front().find("refused"), std::string::npos)
+      << read.physics_warnings.front();
+  EXPECT_NE(read.physics_warnings.front().find("\"L1\""), std::string::npos)
+      << read.physics_warnings.front();
+  // Held in the face: the tip never got through its 10 cm.
+  for (const auto& step : read.steps) EXPECT_GT(engine::probe_tip(scene, step.pose).x(), 0.51);
   EXPECT_EQ(run(kSensei + " replay '" + out + "' --check").exit_code, 0);
 }
 

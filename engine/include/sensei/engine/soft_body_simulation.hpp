@@ -8,7 +8,10 @@
 /// Stepping: each step moves the kinematic probe to the next pose; each of `substeps` substeps runs
 /// Bullet's position solver on every awake body, then projects the body's nodes that lie inside
 /// the probe (plus `contact_margin`) to its surface the shortest way (radially out, or ahead of the
-/// tip) and gives them the probe's velocity. Pinned nodes (the scene's `fixed` boxes) never move.
+/// tip) and gives them the probe's velocity, and pushes the boundary faces nearer than the probe's
+/// radius and margin to its core (the axis from the tail to the rounded end's centre) off it, so
+/// that a probe thinner than the lattice cannot slip between nodes. Pinned nodes (the scene's
+/// `fixed` boxes) never move.
 /// A body is awake while the probe is near it or any of its nodes still moves. Then every
 /// tetrahedron the probe's axis still runs through is moved off it (nodes alone miss a probe that
 /// fits between them). Nodes that enter a rigid obstacle are pushed back out along the obstacles'
@@ -21,6 +24,9 @@
 ///
 /// After each step, nodes of a body that lie inside another body are moved out to its
 /// surface, the correction shared with that surface's nodes by inverse mass (soft-soft contact).
+///
+/// A step that leaves the probe's axis more than a radius inside material (a pass-through) or a
+/// node running away (a blow-up) is refused: undone, and taken again with the probe held (step()).
 
 #include <cstdint>
 #include <functional>
@@ -42,7 +48,11 @@ namespace sensei::engine {
 /// between bodies, the feature the increase of the tetrahedra's volume change). Version 3: the
 /// default step is 1/60 s (version 2: 1/240 s), so a path takes a quarter of the steps.
 /// Version 4: the probe's node contact also runs inside the link solver's iterations.
-inline constexpr int kSimulatorVersion = 4;
+/// Version 5: the probe's core (its axis grown by radius and margin) pushes the bodies' boundary
+/// faces off it, inside the solver's iterations and after them; a step that would leave the axis
+/// more than a radius inside material, or that diverges, is refused (undone and taken again with
+/// the probe held, see step()).
+inline constexpr int kSimulatorVersion = 5;
 
 /// \brief What one step found wrong (empty `problem` when all is well).
 struct StepReport {
@@ -50,6 +60,20 @@ struct StepReport {
   int object = -1;       ///< object concerned, -1 when none
   std::string problem;   ///< e.g. "blow-up: node 12 is not finite"; empty when fine
   bool blocked = false;  ///< the commanded pose crossed a collision plane; the probe stopped short
+  /// The deepest point of the probe's axis inside deformed material after the step (m, 0 in free
+  /// space; SoftBodySimulation::axis_depth) and the object holding it (-1 when none). Deeper than
+  /// the probe's radius is a pass-through: the material did not make way for the probe.
+  double axis_depth = 0.0;
+  int axis_object = -1;
+  bool pass_through = false;
+  /// The fastest node in the step: its displacement over the step divided by the time step (m/s).
+  double fastest_node = 0.0;
+  /// The commanded motion was refused: taken, it would have left the probe's axis deeper than
+  /// the probe's radius inside `refused_object` (`refused_depth`, m), so the step was undone and
+  /// taken again with the probe held where it was. `blocked` is then set too.
+  bool refused = false;
+  double refused_depth = 0.0;
+  int refused_object = -1;
 };
 
 /// \brief What a simulation of one scene never changes: the scene and its simulation settings,
@@ -101,8 +125,12 @@ class SoftBodySimulation {
   /// Where the probe is now.
   const Pose& probe_pose() const;
 
-  /// Moves the probe to `pose` over one time step and advances the bodies. Detects blow-ups
-  /// (non-finite or runaway nodes), which freeze the body concerned and are reported.
+  /// Moves the probe to `pose` over one time step and advances the bodies. The probe never ends a
+  /// step with its axis more than its radius inside material, and no step ends with a runaway
+  /// node: a step that would do either is undone and taken again with the probe held where it
+  /// was (then also with the material stopped; failing both, nothing moves for the step), and
+  /// the report says so (`refused`, `blocked`; a divergence in `problem`). A pass-through left in
+  /// the report means the probe started inside material.
   StepReport step(const Pose& probe_pose);
 
   /// The rest mesh of object `i` (node order = Bullet node order).
@@ -139,6 +167,8 @@ class SoftBodySimulation {
 
  private:
   void build_state();
+  // The step to `commanded` without the refusal (the probe cut short at the collision planes).
+  StepReport advance(const Pose& commanded);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
@@ -157,6 +187,28 @@ class SimulatedFeatureTracker {
   std::vector<double> features_;
 };
 
+/// \brief What the steps of one run reported wrong, one line each ("step K: ..."): every
+/// blow-up, the first refused motion and the first pass-through of each object
+/// (StepReport::refused, StepReport::pass_through).
+class StepWarnings {
+ public:
+  explicit StepWarnings(const Scene& scene)
+      : scene_(&scene), warned_(scene.objects.size(), 0), refused_(scene.objects.size(), 0) {}
+  /// Call with every step's report.
+  void add(const StepReport& report);
+  const std::vector<std::string>& lines() const { return lines_; }
+  /// Steps whose report said pass_through, over all objects.
+  int pass_through_steps() const { return pass_through_steps_; }
+  /// Steps whose motion was refused (StepReport::refused).
+  int refused_steps() const { return refused_steps_; }
+
+ private:
+  const Scene* scene_;
+  std::vector<char> warned_, refused_;
+  std::vector<std::string> lines_;
+  int pass_through_steps_ = 0, refused_steps_ = 0;
+};
+
 /// \brief The outcome of executing a probe path in the simulation.
 struct SimulatedPath {
   std::vector<double> features;  ///< per object: the displaced material (docs/design.md), m^3
@@ -167,6 +219,9 @@ struct SimulatedPath {
   double max_axis_depth = 0.0;            ///< deepest the probe axis went inside material, m
   int deepest_object = -1;                ///< where that was
   int steps = 0;                          ///< simulation steps taken
+  int pass_through_steps = 0;             ///< steps whose report says pass_through
+  int refused_steps = 0;                  ///< steps whose motion was refused (StepReport::refused)
+  double fastest_node = 0.0;              ///< the fastest node over all steps (m/s)
   double simulated_seconds = 0.0;
   std::vector<std::string> warnings;  ///< blow-ups and pass-throughs, with step and object
   std::uint64_t state_hash = 0;       ///< of the final node positions

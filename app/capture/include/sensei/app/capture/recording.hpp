@@ -63,6 +63,9 @@ struct Demonstration {
   bool has_checksum = false;
   bool checksum_matches = true;
   std::map<std::string, double> sim_features, voxel_features;  ///< object -> value, when complete
+  /// What the simulation reported wrong during the take (end field `warnings`, absent: none):
+  /// blow-ups and the first pass-through of each object (engine::StepWarnings), one line each.
+  std::vector<std::string> physics_warnings;
 };
 
 /// True when the two poses are the same bit for bit (position and quaternion components), the
@@ -118,6 +121,7 @@ struct ReplayResult {
   /// on any.
   std::vector<std::string> problems;
   std::map<std::string, double> sim_features, voxel_features;
+  std::vector<std::string> physics_warnings;  ///< the replay's, as the recorder writes them
 };
 
 /// Called after every replayed step with the simulation (e.g. to render a video).

@@ -1,0 +1,262 @@
+// Physics a person can trust (docs/results.md, "Capture: the simulation"): over the sample paths
+// learning evaluates, and over the pushes of the lattice-refinement table, how often the
+// simulation refuses a motion (the material did not make way), how many pass-throughs and
+// divergences remain, the fastest node, the rank correlation of simulated and voxel features, and
+// how far the features move when the lattice is refined.
+//
+//   build/tests/bench/physics_bench --benchmark_out=physics.json --benchmark_out_format=json
+//
+// Sample paths: cube6's 1,212 (the bundled tasks' straight insertions, 12 demonstrations x 100
+// samples, as learn_bench's BM_SimFeatures1200), and on a closed box and a hexagonal prism of the
+// test suite's builders the samples around generated tasks (3 adjacent pairs, seed 1, 100 samples
+// each). Pushes: cube6's bundled face and seam pushes, and a seam push along a mitre of the box
+// and of the prism, at 5, 3.5, 2.5 and 2 cm lattices.
+#include <benchmark/benchmark.h>
+#include <tbb/parallel_for.h>
+
+#include <algorithm>
+#include <cmath>
+#include <ctime>
+#include <map>
+
+#include "../engine/test_scenes.hpp"
+#include "bench_support.hpp"
+#include "sensei/engine/feature_extractor.hpp"
+#include "sensei/engine/path.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/soft_body_simulation.hpp"
+#include "sensei/learning/task_generation.hpp"
+
+namespace {
+
+using namespace sensei;
+
+// Every face (wall, plate) of the test builders' enclosures pinned over its outer 2 cm in the
+// middle, as cube6's faces are.
+nlohmann::json pinned(nlohmann::json j) {
+  for (auto& o : j["objects"])
+    o["fixed"] = {{{"min", {-0.15, -0.15, -0.04}}, {"max", {0.15, 0.15, -0.02}}}};
+  return j;
+}
+
+engine::Scene closed_box() {
+  return engine::testing::load_scene_json(
+      pinned(engine::testing::closed_box_json(
+          {0.35, 0.45, 0.3}, 0.08, 0.002,
+          {{"L", 0.2}, {"M", 0.4}, {"H", 0.8}, {"L", 0.2}, {"M", 0.4}, {"H", 0.8}})),
+      "bench-box.json");
+}
+
+engine::Scene hex_prism() {
+  return engine::testing::load_scene_json(
+      pinned(engine::testing::hex_prism_json(0.4, 0.3, 0.08, 0.002,
+                                             {{"A", 0.1},
+                                              {"B", 0.3},
+                                              {"C", 0.9},
+                                              {"A", 0.1},
+                                              {"B", 0.3},
+                                              {"C", 0.9},
+                                              {"D", 2.7},
+                                              {"D", 2.7}})),
+      "bench-prism.json");
+}
+
+engine::Scene cube6() {
+  return engine::load_scene(std::string(SENSEI_ASSETS_DIR) + "/scenes/cube6.json");
+}
+
+// Straight insertions of generated tasks for the first `pairs` adjacent pairs (seed 1).
+std::vector<learning::DemonstrationPath> generated_demos(const engine::VoxelModel& model, int pairs,
+                                                         int waypoints) {
+  const learning::AdjacencyGraph graph = learning::adjacency_graph(model);
+  learning::TaskGenerator generator(model);
+  std::vector<learning::DemonstrationPath> out;
+  for (const auto& [a, b] : graph.pairs()) {
+    if (static_cast<int>(out.size()) == pairs) break;
+    const learning::GeneratedTask generated = generator.generate(a, b, 1);
+    out.push_back(bench::straight_insertion(model.scene(), generated.task, waypoints));
+  }
+  return out;
+}
+
+// The paths (demonstrations and their samples) and their voxel features.
+struct PathSet {
+  std::vector<std::vector<engine::Pose>> paths;
+  std::vector<std::vector<double>> voxel;
+};
+
+PathSet sample_paths(const engine::VoxelModel& model,
+                     const std::vector<learning::DemonstrationPath>& demos) {
+  learning::SamplerSettings settings;
+  settings.samples = 100;
+  const learning::PathSampler sampler(model.scene(), settings, &model);
+  const auto voxel = engine::make_feature_extractor("voxel", model);
+  learning::SamplingOptions options;
+  options.optimizer_rounds = 0;
+  const learning::SamplingReport report =
+      learning::sample_demonstrations(demos, sampler, *voxel, options);
+  PathSet set;
+  for (const auto& d : report.demos) {
+    set.paths.push_back(d.waypoints);
+    set.voxel.push_back(d.demo.features);
+    for (std::size_t l = 0; l < d.samples.size(); ++l) {
+      if (d.samples[l].failed || d.sample_features[l].features.empty()) continue;
+      set.paths.push_back(d.samples[l].poses);
+      set.voxel.push_back(d.sample_features[l].features);
+    }
+  }
+  return set;
+}
+
+bool mentions(const engine::SimulatedPath& p, const std::string& what) {
+  for (const auto& w : p.warnings)
+    if (w.find(what) != std::string::npos) return true;
+  return false;
+}
+
+// Every path through the simulator (in parallel, one model), then the counters.
+void run_paths(benchmark::State& state, const engine::VoxelModel& model, const PathSet& set) {
+  const auto sim_model = engine::make_soft_body_model(model.scene());
+  std::vector<engine::SimulatedPath> results(set.paths.size());
+  const std::clock_t cpu0 = std::clock();
+  for (auto _ : state) {
+    tbb::parallel_for(std::size_t{0}, set.paths.size(), [&](std::size_t k) {
+      results[k] = engine::simulate_path(sim_model, set.paths[k]);
+    });
+  }
+  const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
+  int pass_through = 0, refused = 0, diverged = 0, over = 0;
+  long refused_steps = 0;
+  double fastest = 0;
+  std::vector<double> speeds;
+  for (const auto& r : results) {
+    pass_through += r.pass_through_steps > 0;
+    refused += r.refused_steps > 0;
+    refused_steps += r.refused_steps;
+    diverged += mentions(r, "blow-up");
+    over += r.fastest_node > 1.0;
+    fastest = std::max(fastest, r.fastest_node);
+    speeds.push_back(r.fastest_node);
+  }
+  std::sort(speeds.begin(), speeds.end());
+  state.counters["paths"] = static_cast<double>(results.size());
+  state.counters["pass_through_paths"] = pass_through;
+  state.counters["refused_paths"] = refused;
+  state.counters["refused_steps"] = static_cast<double>(refused_steps);
+  state.counters["diverged_paths"] = diverged;
+  state.counters["paths_node_over_1m_s"] = over;
+  state.counters["fastest_node_m_s"] = fastest;
+  state.counters["median_fastest_node_m_s"] = speeds.empty() ? 0.0 : speeds[speeds.size() / 2];
+  state.counters["cpu_s"] = cpu;
+  const engine::Scene& scene = model.scene();
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    std::vector<double> a, b;
+    for (std::size_t k = 0; k < results.size(); ++k) {
+      a.push_back(results[k].features[o]);
+      b.push_back(set.voxel[k][o]);
+    }
+    if (*std::max_element(b.begin(), b.end()) > 0)
+      state.counters["rho_" + scene.objects[o].name] = bench::rank_correlation(a, b);
+  }
+}
+
+void BM_SamplePathsCube6(benchmark::State& state) {
+  const engine::VoxelModel model(cube6());
+  const PathSet set = sample_paths(model, bench::cube6_demos(model.scene(), 4, 20));
+  run_paths(state, model, set);
+}
+BENCHMARK(BM_SamplePathsCube6)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+void BM_SamplePathsBox(benchmark::State& state) {
+  const engine::VoxelModel model(closed_box());
+  run_paths(state, model, sample_paths(model, generated_demos(model, 3, 20)));
+}
+BENCHMARK(BM_SamplePathsBox)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+void BM_SamplePathsPrism(benchmark::State& state) {
+  const engine::VoxelModel model(hex_prism());
+  run_paths(state, model, sample_paths(model, generated_demos(model, 3, 20)));
+}
+BENCHMARK(BM_SamplePathsPrism)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
+// A push of the refinement table: the scene, the path, and the objects whose features it moves.
+struct Push {
+  engine::Scene scene;
+  std::vector<engine::Pose> poses;
+  std::vector<std::string> objects;
+};
+
+// From outside an enclosure along a mitred seam towards its inner corner `corner` (z = 0), 0.45 m,
+// 5 mm towards the first object, the tip ending at the corner (0.6 m probe).
+std::vector<engine::Pose> seam_push(const Eigen::Vector3d& corner, const Eigen::Vector3d& inward,
+                                    const Eigen::Vector3d& towards_first) {
+  const Eigen::Vector3d end_tip = corner + 0.005 * towards_first;
+  const Eigen::Vector3d start_tip = end_tip - 0.45 * inward;
+  return {engine::pose_from_axis(start_tip - 0.3 * inward, inward),
+          engine::pose_from_axis(end_tip - 0.3 * inward, inward)};
+}
+
+Push make_push(int which) {
+  if (which <= 1) {
+    const std::string name = which == 0 ? "cube6-face-push" : "cube6-seam-push";
+    const engine::ProbePath path =
+        engine::read_path(std::string(SENSEI_ASSETS_DIR) + "/paths/" + name + ".csv");
+    return {cube6(), path.poses, {"L1", "M1"}};
+  }
+  if (which == 2) {
+    const Eigen::Vector3d inward = Eigen::Vector3d(-1, -1, 0).normalized();
+    return {closed_box(),
+            seam_push({0.35, 0.45, 0}, inward, Eigen::Vector3d(1, -1, 0).normalized()),
+            {"XP", "YP"}};
+  }
+  const double c30 = std::cos(M_PI / 6), s30 = std::sin(M_PI / 6);
+  const Eigen::Vector3d corner = (0.4 / c30) * Eigen::Vector3d(c30, s30, 0);
+  return {hex_prism(),
+          seam_push(corner, -corner.normalized(), Eigen::Vector3d(s30, -c30, 0)),
+          {"wall0", "wall1"}};
+}
+
+// One push at 5, 3.5, 2.5 and 2 cm: each object's feature (x 1e-6 m^3) per lattice, its change
+// from 5 to 2.5 cm (%), the fastest node over all lattices, refused steps and warnings.
+void BM_Refinement(benchmark::State& state) {
+  const Push push = make_push(static_cast<int>(state.range(0)));
+  const double spacings[] = {0.05, 0.035, 0.025, 0.02};
+  std::map<double, engine::SimulatedPath> results;
+  for (auto _ : state) {
+    for (const double spacing : spacings) {
+      engine::Scene refined = push.scene;
+      refined.simulation.node_spacing = spacing;
+      results[spacing] = engine::simulate_path(refined, push.poses);
+    }
+  }
+  double fastest = 0, refused = 0, warnings = 0;
+  for (const double spacing : spacings) {
+    const engine::SimulatedPath& r = results[spacing];
+    const std::string cm = std::to_string(static_cast<int>(std::lround(spacing * 1000)));
+    fastest = std::max(fastest, r.fastest_node);
+    refused += r.refused_steps;
+    warnings += static_cast<double>(r.warnings.size());
+    state.counters["fastest_node_" + cm + "mm"] = r.fastest_node;
+    for (const std::string& name : push.objects) {
+      const double f = r.features[push.scene.object_index(name)];
+      state.counters[name + "_" + cm + "mm"] = 1e6 * f;
+    }
+  }
+  for (const std::string& name : push.objects) {
+    const int o = push.scene.object_index(name);
+    const double coarse = results[0.05].features[o], fine = results[0.025].features[o];
+    state.counters[name + "_change_pct"] = coarse > 0 ? 100 * (fine - coarse) / coarse : 0.0;
+  }
+  state.counters["fastest_node_m_s"] = fastest;
+  state.counters["refused_steps"] = refused;
+  state.counters["warnings"] = warnings;
+}
+BENCHMARK(BM_Refinement)
+    ->ArgName("push")  // 0 cube6 face, 1 cube6 seam, 2 box seam XP/YP, 3 prism seam wall0/wall1
+    ->DenseRange(0, 3)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+}  // namespace
+BENCHMARK_MAIN();
