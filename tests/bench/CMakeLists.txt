@@ -12,3 +12,8 @@ foreach(entry cost=sensei::engine sim=sensei::engine render=sensei::engine_rende
 endforeach()
 # The live loop pushes key events into SDL's queue itself.
 target_link_libraries(live_bench PRIVATE SDL2::SDL2)
+# Sensei's simulation beside Bullet's deformable world (btDeformableMultiBodyDynamicsWorld, in
+# BulletSoftBody), which the program drives itself, so it links Bullet as the engine does.
+add_executable(solver_bench solver_bench.cpp)
+target_link_libraries(solver_bench PRIVATE sensei::learning benchmark::benchmark PkgConfig::BULLET)
+target_compile_definitions(solver_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
