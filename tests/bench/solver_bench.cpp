@@ -8,7 +8,7 @@
 // capsule (r 1 cm, 0.6 m, apex of its rounded end on the tip, as Sensei's) at the same step poses,
 // interpolated over Bullet's steps. To keep it affordable its world holds only the objects the
 // probe's box meets (face push, sweep: L1; seam push, samples: L1 and M1, touching, VF_DD), and
-// its paths run two at a time after Sensei's (bullet_results).
+// its paths run in two processes at a time after Sensei's (bullet_results).
 //
 // ONE Bullet setting is measured: the research runs' best at keeping the axis out (0.4 x 0.4 x
 // 0.1 m slab, 243 nodes, pushed 2 s at 0.1 m/s): linear elasticity, E 50 kPa, nu 0.45, damping
@@ -43,18 +43,21 @@
 #include <BulletSoftBody/btSoftBodyRigidBodyCollisionConfiguration.h>
 #include <btBulletDynamicsCommon.h>
 #pragma GCC diagnostic pop
+#include <sys/wait.h>
 #include <time.h>
+#include <unistd.h>
 
 #include <Eigen/Geometry>
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <iterator>
 #include <map>
 #include <memory>
+#include <sstream>
 #include <string>
 #include <thread>
 #include <utility>
@@ -131,7 +134,7 @@ const std::vector<engine::TetMesh>& rest_meshes() {
 }
 
 // CPU time of the whole process (Sensei steps its bodies on TBB's threads) or of this thread
-// (Bullet's world steps on the calling thread; two paths may run at once).
+// (Bullet's world steps on the calling thread).
 double cpu_seconds(clockid_t clock) {
   timespec t;
   clock_gettime(clock, &t);
@@ -350,8 +353,8 @@ btTransform to_bt(const Pose& pose) {
 // Bullet 3.24's face contact reads stack memory it never wrote (valgrind: uninitialised values
 // created by a stack allocation in CollideSDF_RDF::DoNode, through btGjkEpaSolver2): the face
 // push blew up at its first contact or not with the size of the environment variables. Zeroing
-// the stack below before every Bullet step makes what it reads the same in every run and thread
-// (tested: identical results); it is still not a value Bullet computed.
+// the stack below before every Bullet step makes what it reads the same in every run (tested:
+// identical results); it is still not a value Bullet computed.
 [[gnu::noinline]] void scrub_stack() {
   unsigned char buffer[256 * 1024];
   std::memset(buffer, 0, sizeof buffer);
@@ -591,15 +594,43 @@ const std::map<std::string, std::size_t> kBulletRuns = {{"cube6-face-push", 1},
                                                         {"cube6-side-sweep", 1},
                                                         {"sample_paths", kBulletSamplePaths}};
 
-// Every Bullet path of kBulletRuns, each in its own world, as many at once as there are cores,
-// the costliest (steps x bodies) first, all when the first Bullet benchmark asks: after every
-// Sensei benchmark, so that they never share the cores. Results do not depend on the threads.
+// A Bullet result through a pipe: text, floating-point numbers in hexadecimal (exact).
+std::string encode(const PathResult& r) {
+  std::ostringstream s;
+  s << std::hexfloat << r.max_depth << ' ' << r.fastest << ' ' << r.cpu << ' ' << r.cpu_max << ' '
+    << r.wall << ' ' << r.steps << ' ' << r.first_through << ' ' << r.blow_up << ' ' << r.hash;
+  for (double d : r.deformation) s << ' ' << d;
+  for (int b : r.bodies) s << ' ' << b;
+  return s.str();
+}
+
+PathResult decode(const std::string& text) {
+  std::istringstream s(text);
+  std::vector<std::string> f{std::istream_iterator<std::string>(s), {}};
+  auto number = [&](std::size_t i) { return std::strtod(f.at(i).c_str(), nullptr); };
+  PathResult r;
+  r.max_depth = number(0), r.fastest = number(1), r.cpu = number(2), r.cpu_max = number(3);
+  r.wall = number(4), r.steps = std::stoi(f.at(5)), r.first_through = std::stoi(f.at(6));
+  r.blow_up = f.at(7) == "1", r.hash = std::stoull(f.at(8));
+  for (std::size_t i = 0; i < scene().objects.size(); ++i) r.deformation.push_back(number(9 + i));
+  for (std::size_t i = 9 + scene().objects.size(); i < f.size(); ++i)
+    r.bodies.push_back(std::stoi(f[i]));
+  return r;
+}
+
+// Every Bullet path of kBulletRuns, the costliest (steps x bodies) first, each in a process of its
+// own, as many at once as there are cores, all when the first Bullet benchmark asks: after every
+// Sensei benchmark, so that they never share the cores. Not threads, nor one after the other in
+// one process: Bullet keeps something from one world to the next (a two-body path gave another
+// result after the seam push in the same process than alone) and two two-body worlds on two
+// threads changed each other's results (one-body worlds did not). A fresh process each is
+// reproducible (tested: identical state hashes run after run).
 const std::map<std::string, std::vector<PathResult>>& bullet_results() {
   static const auto results = [] {
     std::vector<std::pair<std::size_t, std::pair<std::string, std::size_t>>> jobs;  // cost, job
     std::map<std::string, std::vector<PathResult>> out;
     for (const auto& [name, count] : kBulletRuns) {
-      const Scenario& s = scenario(name);  // made here, on the main thread
+      const Scenario& s = scenario(name);  // made before any fork
       out[name].resize(std::min(count, s.paths.size()));
       for (std::size_t k = 0; k < out[name].size(); ++k) {
         const auto poses = step_poses(s.paths[k]);
@@ -607,16 +638,34 @@ const std::map<std::string, std::vector<PathResult>>& bullet_results() {
       }
     }
     std::stable_sort(jobs.begin(), jobs.end(), [](auto& a, auto& b) { return a.first > b.first; });
-    std::atomic<std::size_t> next{0};
-    auto work = [&] {
-      for (std::size_t j = next++; j < jobs.size(); j = next++) {
-        const auto& [name, k] = jobs[j].second;
-        out.at(name)[k] = run_bullet(scenario(name).paths[k]);
+    std::map<pid_t, std::pair<int, std::size_t>> running;  // pid -> (pipe, job)
+    const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
+    for (std::size_t next = 0; next < jobs.size() || !running.empty();) {
+      if (next < jobs.size() && running.size() < cores) {
+        int pipe_fds[2];
+        if (pipe(pipe_fds) != 0) std::abort();
+        const pid_t pid = fork();
+        if (pid < 0) std::abort();
+        if (pid == 0) {  // the child: one path, its result to the pipe
+          const auto& [name, k] = jobs[next].second;
+          const std::string text = encode(run_bullet(scenario(name).paths[k]));
+          _exit(write(pipe_fds[1], text.data(), text.size()) == ssize_t(text.size()) ? 0 : 1);
+        }
+        close(pipe_fds[1]);
+        running[pid] = {pipe_fds[0], next++};
+        continue;
       }
-    };
-    std::vector<std::thread> pool(std::max(1u, std::thread::hardware_concurrency()));
-    for (auto& thread : pool) thread = std::thread(work);
-    for (auto& thread : pool) thread.join();
+      int status = 0;
+      const pid_t pid = wait(&status);
+      const auto [fd, job] = running.at(pid);  // the result is far below a pipe's buffer
+      std::string text;
+      char buffer[4096];
+      for (ssize_t n; (n = read(fd, buffer, sizeof buffer)) > 0;) text.append(buffer, n);
+      close(fd);
+      running.erase(pid);
+      if (!WIFEXITED(status) || WEXITSTATUS(status) != 0) std::abort();
+      out.at(jobs[job].second.first)[jobs[job].second.second] = decode(text);
+    }
     return out;
   }();
   return results;
