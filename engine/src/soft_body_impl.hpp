@@ -518,96 +518,13 @@ struct SoftBodySimulation::Impl {
     return project_planar(x, pose, margin, normal) ? Contact::kSide : Contact::kNone;
   }
 
-  // Moves every tetrahedron of `body` that the probe axis at `pose` passes through off the axis:
-  // sideways (away from the axis, towards the tetrahedron's centroid) or, for one ahead of the
-  // tip, forwards, by just enough that all its nodes clear the axis by `margin`. Pinned nodes stay.
-  // A few passes, since moving one tetrahedron moves its neighbours' shared nodes.
+  // Defined in soft_body_face_contact.cpp. Moves every tetrahedron of `body` that the probe axis at
+  // `pose` passes through off the axis: sideways (away from the axis, towards the tetrahedron's
+  // centroid) or, for one ahead of the tip, forwards, by just enough that all its nodes clear the
+  // axis by `margin`. Pinned nodes stay. A few passes, since moving one tetrahedron moves its
+  // neighbours' shared nodes.
   void push_tets_off_axis(Body& body, const Pose& pose, double margin,
-                          const Eigen::Vector3d& probe_velocity) const {
-    btSoftBody& soft = *body.soft;
-    const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
-    const Eigen::Vector3d tail = pose.position - d * half_length;
-    const Eigen::Vector3d tip = pose.position + d * half_length;
-    const Eigen::Vector3d seg = tip - tail;
-    const Eigen::AlignedBox3d axis_box(tail.cwiseMin(tip), tail.cwiseMax(tip));
-    auto at = [&](int n) { return to_eigen(soft.m_nodes[n].m_x); };
-    static constexpr int kFace[4][4] = {{1, 2, 3, 0}, {0, 3, 2, 1}, {0, 1, 3, 2}, {0, 2, 1, 3}};
-    // Candidates: tetrahedra near the axis (their box grown by the largest push a pass can make).
-    std::vector<int>& candidates = body.axis_candidates;
-    candidates.clear();
-    const double slack = 2.0 * (radius + margin);
-    auto consider = [&](int t) {
-      const auto& tet = body.mesh.tets[t];
-      Eigen::AlignedBox3d box;
-      for (int k = 0; k < 4; ++k) box.extend(at(tet[k]));
-      box.min().array() -= slack;
-      box.max().array() += slack;
-      if (box.intersects(axis_box)) candidates.push_back(t);
-    };
-    if (body.region_limited) {  // the axis lies inside the active region
-      for (int t : body.active_tets) consider(t);
-    } else {
-      for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) consider(static_cast<int>(t));
-    }
-    for (int pass = 0; pass < 3 && !candidates.empty(); ++pass) {
-      bool moved = false;
-      for (int t : candidates) {
-        const auto& tet = body.mesh.tets[t];
-        const Eigen::Vector3d x[4] = {at(tet[0]), at(tet[1]), at(tet[2]), at(tet[3])};
-        Eigen::AlignedBox3d box;
-        for (const auto& v : x) box.extend(v);
-        if (!box.intersects(axis_box)) continue;
-        // Clip the axis segment s in [0, 1] by the tetrahedron's four faces.
-        double lo = 0.0, hi = 1.0;
-        for (const auto& f : kFace) {
-          Eigen::Vector3d nrm = (x[f[1]] - x[f[0]]).cross(x[f[2]] - x[f[0]]);
-          if (nrm.dot(x[f[3]] - x[f[0]]) > 0) nrm = -nrm;  // outward, even if inverted
-          const double c0 = nrm.dot(tail - x[f[0]]), c1 = nrm.dot(seg);
-          if (std::abs(c1) < 1e-300) {
-            if (c0 > 0) hi = -1.0;
-            continue;
-          }
-          const double s_cross = -c0 / c1;
-          if (c1 > 0) {
-            hi = std::min(hi, s_cross);
-          } else {
-            lo = std::max(lo, s_cross);
-          }
-          if (lo > hi) break;
-        }
-        if (lo > hi) continue;
-        const Eigen::Vector3d centroid = 0.25 * (x[0] + x[1] + x[2] + x[3]);
-        Eigen::Vector3d push;
-        double needed;
-        const Eigen::Vector3d cap = tip - radius * d;  // the rounded end's centre
-        if ((centroid - cap).dot(d) > 0) {
-          // Ahead of the end's centre: away from it, until every node lies beyond the plane that
-          // touches the end (grown by the margin) in that direction, which the axis never
-          // crosses. Straight ahead that is forwards; off the axis, partly to the side.
-          push = centroid - cap;
-          push = push.norm() > 1e-12 ? Eigen::Vector3d(push.normalized()) : d;
-          needed = 0.0;
-          for (const auto& v : x) needed = std::max(needed, radius + margin - (v - cap).dot(push));
-        } else {
-          const Eigen::Vector3d p = tail + seg * (0.5 * (lo + hi));
-          Eigen::Vector3d radial = centroid - p - (centroid - p).dot(d) * d;
-          push = radial.norm() > 1e-12 ? Eigen::Vector3d(radial.normalized()) : d.unitOrthogonal();
-          needed = 0.0;
-          for (const auto& v : x) needed = std::max(needed, margin - (v - p).dot(push));
-        }
-        if (needed <= 0) continue;
-        for (int k = 0; k < 4; ++k) {
-          btSoftBody::Node& node = soft.m_nodes[tet[k]];
-          if (node.m_im == 0) continue;
-          node.m_x = to_bt(x[k] + needed * push);
-          const Eigen::Vector3d v = to_eigen(node.m_v);
-          node.m_v = to_bt(v - v.dot(push) * push + probe_velocity.dot(push) * push);
-        }
-        moved = true;
-      }
-      if (!moved) break;
-    }
-  }
+                          const Eigen::Vector3d& probe_velocity) const;
 
   bool project_planar(Eigen::Vector3d& x, const Pose& pose, double margin,
                       Eigen::Vector3d& normal) const {

@@ -162,20 +162,23 @@ void run_paths(benchmark::State& state, const engine::VoxelModel& model, const P
 
 void BM_SamplePathsCube6(benchmark::State& state) {
   const engine::VoxelModel model(cube6());
-  const PathSet set = sample_paths(model, bench::cube6_demos(model.scene(), 4, 20));
+  const PathSet set = sample_paths(
+      model, bench::cube6_demos(model.scene(), 4, learning::SamplerSettings{}.waypoints));
   run_paths(state, model, set);
 }
 BENCHMARK(BM_SamplePathsCube6)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 void BM_SamplePathsBox(benchmark::State& state) {
   const engine::VoxelModel model(closed_box());
-  run_paths(state, model, sample_paths(model, generated_demos(model, 3, 20)));
+  run_paths(state, model,
+            sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints)));
 }
 BENCHMARK(BM_SamplePathsBox)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 void BM_SamplePathsPrism(benchmark::State& state) {
   const engine::VoxelModel model(hex_prism());
-  run_paths(state, model, sample_paths(model, generated_demos(model, 3, 20)));
+  run_paths(state, model,
+            sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints)));
 }
 BENCHMARK(BM_SamplePathsPrism)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 

@@ -54,7 +54,8 @@ json describe(const Demonstration& demo) {
             {"reached", demo.complete ? json(demo.reached) : json(nullptr)},
             {"confirmed_short", demo.confirmed_short},
             {"sim_features", demo.sim_features},
-            {"voxel_features", demo.voxel_features}};
+            {"voxel_features", demo.voxel_features},
+            {"warnings", demo.physics_warnings}};
   if (!demo.steps.empty()) {
     const engine::Pose& last = demo.steps.back().pose;
     j["final_position"] = {last.position.x(), last.position.y(), last.position.z()};
@@ -178,6 +179,7 @@ int run_show(const ShowOptions& options) {
       std::cout << line;
     }
   }
+  for (const std::string& w : demo.physics_warnings) std::cout << "  warning   " << w << "\n";
   return kExitOk;
 }
 
