@@ -18,7 +18,8 @@ add_executable(physics_bench physics_bench.cpp ${PROJECT_SOURCE_DIR}/tests/engin
 target_link_libraries(physics_bench PRIVATE sensei::learning benchmark::benchmark)
 target_compile_definitions(physics_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 # Sensei's simulation beside Bullet's deformable world (btDeformableMultiBodyDynamicsWorld, in
-# BulletSoftBody), which the program drives itself, so it links Bullet as the engine does.
-add_executable(solver_bench solver_bench.cpp)
+# BulletSoftBody), which the program drives itself (bullet_deformable_world.cpp), so it links Bullet
+# as the engine does.
+add_executable(solver_bench solver_bench.cpp bullet_deformable_world.cpp)
 target_link_libraries(solver_bench PRIVATE sensei::learning benchmark::benchmark PkgConfig::BULLET)
 target_compile_definitions(solver_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
