@@ -182,8 +182,7 @@ void SoftBodySimulation::Impl::push_tets_off_axis(Body& body, const Pose& pose, 
         btSoftBody::Node& node = soft.m_nodes[tet[k]];
         if (node.m_im == 0) continue;
         node.m_x = to_bt(x[k] + needed * push);
-        const Eigen::Vector3d v = to_eigen(node.m_v);
-        node.m_v = to_bt(v - v.dot(push) * push + probe_velocity.dot(push) * push);
+        node.m_v = pushed_velocity(node.m_v, push, probe_velocity);
       }
       moved = true;
     }

@@ -34,6 +34,14 @@ Eigen::Vector3d to_eigen(const btVector3& v) {
   return Eigen::Vector3d(v.x(), v.y(), v.z());
 }
 
+// The velocity `v` of a node the probe pushed along `normal` (unit): its component along the
+// push becomes the probe's (`probe_velocity`), its tangential one stays (m/s).
+inline btVector3 pushed_velocity(const btVector3& v, const Eigen::Vector3d& normal,
+                                 const Eigen::Vector3d& probe_velocity) {
+  const Eigen::Vector3d u = to_eigen(v);
+  return to_bt(u - u.dot(normal) * normal + probe_velocity.dot(normal) * normal);
+}
+
 }  // namespace
 
 // What a simulation never changes (SoftBodyModel, public as an opaque type): the scene and its
@@ -94,7 +102,6 @@ struct SoftBodySimulation::Impl {
     // Node positions after the last step (refresh_geometry), and a cache of the tetrahedra's
     // boxes at them: current_tet_boxes recomputes those of tetrahedra whose nodes moved since.
     std::vector<Eigen::Vector3d> positions;
-    std::vector<Eigen::Vector3d> previous;  // positions before the current step (node speeds)
     mutable std::vector<Eigen::AlignedBox3d> tet_boxes;
     mutable bool all_tet_boxes_stale = true;
     mutable std::vector<char> tet_box_stale;

@@ -76,8 +76,7 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
   // it (the last push of a node decides), as at the probe after the solve.
   for (std::size_t c = 0; c < pushed.size(); ++c) {
     btSoftBody::Node& node = soft.m_nodes[pushed[c]];
-    const Eigen::Vector3d v = to_eigen(node.m_v), nrm = pushed_normal[c];
-    node.m_v = to_bt(v - v.dot(nrm) * nrm + probe_velocity.dot(nrm) * nrm);
+    node.m_v = pushed_velocity(node.m_v, pushed_normal[c], probe_velocity);
   }
   // The probe carries what its tip pushes; along its side, material slides freely.
   for (std::size_t c = 0; c < contact.size(); ++c) {
@@ -86,8 +85,7 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
     if (contact_kind[c] == static_cast<int>(Contact::kTip)) {
       node.m_v = node_velocity;
     } else {
-      const Eigen::Vector3d v = to_eigen(node.m_v), nrm = contact_normal[c];
-      node.m_v = to_bt(v - v.dot(nrm) * nrm + probe_velocity.dot(nrm) * nrm);
+      node.m_v = pushed_velocity(node.m_v, contact_normal[c], probe_velocity);
     }
   }
   if (!contact.empty()) update_link_constants(body, contact);
@@ -110,8 +108,7 @@ void SoftBodySimulation::Impl::push_off_probe_and_obstacles(Body& body, const Po
     const Eigen::Vector3d before = x;
     if (project(x, pose, axis, margin, normal) != Contact::kNone && x != before) {
       node.m_x = to_bt(x);
-      const Eigen::Vector3d v = to_eigen(node.m_v);
-      node.m_v = to_bt(v - v.dot(normal) * normal + probe_velocity.dot(normal) * normal);
+      node.m_v = pushed_velocity(node.m_v, normal, probe_velocity);
     }
   }
   // Face contact on what the node contact left (and on what another body's contact pressed in).
@@ -139,8 +136,7 @@ void SoftBodySimulation::Impl::push_off_probe_and_obstacles(Body& body, const Po
         btSoftBody::Node& node = soft.m_nodes[pushed[c]];
         const int n = pushed[c];
         node.m_x = btVector3(x[3 * n], x[3 * n + 1], x[3 * n + 2]);
-        const Eigen::Vector3d v = to_eigen(node.m_v), nrm = pushed_normal[c];
-        node.m_v = to_bt(v - v.dot(nrm) * nrm + probe_velocity.dot(nrm) * nrm);
+        node.m_v = pushed_velocity(node.m_v, pushed_normal[c], probe_velocity);
       }
     }
   }
@@ -367,7 +363,6 @@ StepReport SoftBodySimulation::advance(const Pose& commanded) {
   Eigen::AlignedBox3d reach = m.probe_bounds(from);
   reach.extend(m.probe_bounds(probe_pose));
 
-  for (Impl::Body& body : m.bodies) body.previous = body.positions;
   // The cells the probe enters at this step are displaced material of the bodies holding them
   // before they move.
   m.count_displaced(probe_pose);
@@ -442,11 +437,15 @@ StepReport SoftBodySimulation::advance(const Pose& commanded) {
     report.axis_depth = axis_depth(probe_pose, &report.axis_object);
     report.pass_through = report.axis_object >= 0 && report.axis_depth > m.radius;
   }
-  for (const Impl::Body& body : m.bodies) {
-    if (body.previous.empty()) continue;
+  // Only a body the undo journal saved can have moved; its saved positions are those before the
+  // step.
+  for (std::size_t b = 0; b < m.bodies.size(); ++b) {
+    const Impl::SavedBody& saved = m.saved_bodies[b];
+    if (!saved.taken) continue;
+    const std::vector<Eigen::Vector3d>& now = m.bodies[b].positions;
     double fastest = 0;
-    for (std::size_t n = 0; n < body.positions.size(); ++n)
-      fastest = std::max(fastest, (body.positions[n] - body.previous[n]).squaredNorm());
+    for (std::size_t n = 0; n < now.size(); ++n)
+      fastest = std::max(fastest, (now[n] - saved.positions[n]).squaredNorm());
     report.fastest_node = std::max(report.fastest_node, std::sqrt(fastest) / dt);
   }
   return report;
