@@ -157,6 +157,15 @@ sensei_test(app_task_tests LABEL integration SOURCES app/cli/tasks_command_test.
 add_dependencies(app_task_tests sensei)
 
 add_subdirectory(bench)
+# docs/results.md's "Solvers side by side" table from its command, solver_bench, on the face push
+# and the sideways sweep (about a minute of CPU, nearly all Bullet's), its rows read from the doc.
+sensei_test(solver_table_tests LABEL slow SOURCES bench/solver_table_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(solver_table_tests PRIVATE
+  SOLVER_BENCH_BINARY="$<TARGET_FILE:solver_bench>"
+  SENSEI_RESULTS_MD="${PROJECT_SOURCE_DIR}/docs/results.md"
+  $<$<BOOL:${SENSEI_SANITIZE}>:SENSEI_SANITIZED>)
+add_dependencies(solver_table_tests solver_bench)
 
 # The live window under Xvfb, driven by xdotool (skipped when either is missing).
 find_package(X11 REQUIRED)

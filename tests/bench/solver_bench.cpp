@@ -5,8 +5,11 @@
 // btDeformableMultiBodyDynamicsWorld on Sensei's rest tetrahedra at the same step poses, in ONE
 // setting (run_bullet; the world, its setting and the research runs behind it are described in
 // bullet_deformable_world.hpp). To keep it affordable its world holds only the objects the
-// probe's box meets (face push, sweep: L1; seam push, samples: L1 and M1, touching, VF_DD), and
-// its paths run in two processes at a time after Sensei's (bullet_results).
+// probe's box meets (face push, sweep: L1; seam push, samples: L1 and M1, touching, VF_DD), its
+// paths run in two processes at a time after Sensei's (bullet_results), and only those of the
+// BM_BulletDeformable rows --benchmark_filter selects (register_benchmarks), so that
+// --benchmark_filter='face_push|side_sweep' runs those two rows of both solvers in about a minute
+// of CPU (SolverTable.CommandReproducesResultsTable, tests/bench/solver_table_test.cpp, does).
 //
 // Counters (report(); over the benchmark's paths): max_depth_m, the deepest axis point inside
 // deformed material (distance to that body's nearest boundary face, axis sampled every r/4);
@@ -29,6 +32,7 @@
 #include <cstdlib>
 #include <iterator>
 #include <map>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -144,11 +148,21 @@ const Scenario& scenario(const std::string& name) {
   return made[name];
 }
 
-// How many paths of each scenario Bullet runs.
-const std::map<std::string, std::size_t> kBulletRuns = {{"cube6-face-push", 1},
-                                                        {"cube6-seam-push", 1},
-                                                        {"cube6-side-sweep", 1},
-                                                        {"sample_paths", kBulletSamplePaths}};
+// The table's rows: BM_Sensei/<name> and BM_BulletDeformable/<name> run `scenario`, Sensei all its
+// paths, Bullet the first bullet_paths.
+struct Row {
+  const char* name;
+  const char* scenario;
+  std::size_t bullet_paths;
+};
+const Row kRows[] = {{"face_push", "cube6-face-push", 1},
+                     {"seam_push", "cube6-seam-push", 1},
+                     {"side_sweep", "cube6-side-sweep", 1},
+                     {"sample_paths", "sample_paths", kBulletSamplePaths}};
+
+// The Bullet paths this run makes (scenario -> how many): those of the BM_BulletDeformable rows
+// its --benchmark_filter selects (register_benchmarks, before any benchmark runs).
+std::map<std::string, std::size_t> bullet_runs;
 
 // A Bullet result through a pipe: text, floating-point numbers in hexadecimal (exact).
 std::string encode(const PathResult& r) {
@@ -174,7 +188,7 @@ PathResult decode(const std::string& text) {
   return r;
 }
 
-// Every Bullet path of kBulletRuns, the costliest (steps x bodies) first, each in a process of its
+// Every Bullet path of bullet_runs, the costliest (steps x bodies) first, each in a process of its
 // own, as many at once as there are cores, all when the first Bullet benchmark asks: after every
 // Sensei benchmark, so that they never share the cores. Not threads, nor one after the other in
 // one process: Bullet keeps something from one world to the next (a two-body path gave another
@@ -185,15 +199,19 @@ const std::map<std::string, std::vector<PathResult>>& bullet_results() {
   static const auto results = [] {
     std::vector<std::pair<std::size_t, std::pair<std::string, std::size_t>>> jobs;  // cost, job
     std::map<std::string, std::vector<PathResult>> out;
-    for (const auto& [name, count] : kBulletRuns) {
+    std::string rows;  // for the log line
+    for (const auto& [name, count] : bullet_runs) {
       const Scenario& s = scenario(name);  // made before any fork
       out[name].resize(std::min(count, s.paths.size()));
+      rows += " " + name + " (" + std::to_string(out[name].size()) + ")";
       for (std::size_t k = 0; k < out[name].size(); ++k) {
         const auto poses = step_poses(s.paths[k]);
         jobs.push_back({poses.size() * reached_objects(poses).size(), {name, k}});
       }
     }
     std::stable_sort(jobs.begin(), jobs.end(), [](auto& a, auto& b) { return a.first > b.first; });
+    std::fprintf(stderr, "BM_BulletDeformable: %zu paths, one process each:%s\n", jobs.size(),
+                 rows.c_str());
     std::map<pid_t, std::pair<int, std::size_t>> running;  // pid -> (pipe, job)
     const std::size_t cores = std::max(1u, std::thread::hardware_concurrency());
     for (std::size_t next = 0; next < jobs.size() || !running.empty();) {
@@ -304,6 +322,10 @@ void BM_Sensei(benchmark::State& state, const std::string& name) {
 // Its time is that of every Bullet path for the first one to run, ~0 for the others: see the
 // counters wall_s (its paths' wall time) and cpu_ms_per_step.
 void BM_BulletDeformable(benchmark::State& state, const std::string& name) {
+  if (bullet_runs.count(name) == 0) {  // register_benchmarks did not foresee this row
+    state.SkipWithError("solver_bench: this row's Bullet paths were not run (register_benchmarks)");
+    return;
+  }
   const Scenario& s = scenario(name);
   std::vector<PathResult> results;
   for (auto _ : state) results = bullet_results().at(name);
@@ -312,20 +334,46 @@ void BM_BulletDeformable(benchmark::State& state, const std::string& name) {
   report(state, results, false);
 }
 
-#define SOLVER_BENCH(function, ...) \
-  BENCHMARK_CAPTURE(function, __VA_ARGS__)->Iterations(1)->UseRealTime()->Unit(benchmark::kSecond)
+// Whether Google Benchmark runs the benchmark named `full_name` under --benchmark_filter=`filter`,
+// by its own rule (1.7, BenchmarkFamilies::FindBenchmarks): "" or "all" select every benchmark, a
+// leading '-' negates, the rest is an extended regular expression searched in the name.
+bool filter_selects(const std::string& filter, const std::string& full_name) {
+  std::string spec = filter.empty() || filter == "all" ? "." : filter;
+  const bool negative = spec[0] == '-';
+  if (negative) spec.erase(0, 1);
+  try {
+    return std::regex_search(full_name, std::regex(spec, std::regex::extended)) != negative;
+  } catch (const std::regex_error&) {
+    return false;  // Google Benchmark refuses the filter itself
+  }
+}
 
-// Every Sensei benchmark first (bullet_results).
-SOLVER_BENCH(BM_Sensei, face_push, "cube6-face-push");
-SOLVER_BENCH(BM_Sensei, seam_push, "cube6-seam-push");
-SOLVER_BENCH(BM_Sensei, side_sweep, "cube6-side-sweep");
-SOLVER_BENCH(BM_Sensei, sample_paths, "sample_paths");
-SOLVER_BENCH(BM_BulletDeformable, face_push, "cube6-face-push");
-SOLVER_BENCH(BM_BulletDeformable, seam_push, "cube6-seam-push");
-SOLVER_BENCH(BM_BulletDeformable, side_sweep, "cube6-side-sweep");
-SOLVER_BENCH(BM_BulletDeformable, sample_paths, "sample_paths");
+// Every BM_Sensei row first, then every BM_BulletDeformable row (bullet_results), one iteration
+// each; the Bullet rows `filter` selects give bullet_runs.
+void register_benchmarks(const std::string& filter) {
+  for (const bool bullet : {false, true})
+    for (const Row& row : kRows) {
+      const std::string name =
+          std::string(bullet ? "BM_BulletDeformable/" : "BM_Sensei/") + row.name;
+      benchmark::RegisterBenchmark(name.c_str(), bullet ? BM_BulletDeformable : BM_Sensei,
+                                   std::string(row.scenario))
+          ->Iterations(1)
+          ->UseRealTime()
+          ->Unit(benchmark::kSecond);
+      // The name the filter is matched against: Iterations(1) and UseRealTime() add their parts.
+      if (bullet && filter_selects(filter, name + "/iterations:1/real_time"))
+        bullet_runs[row.scenario] = row.bullet_paths;
+    }
+}
 
 }  // namespace
 }  // namespace sensei::bench
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  benchmark::Initialize(&argc, argv);
+  if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
+  sensei::bench::register_benchmarks(benchmark::GetBenchmarkFilter());
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
