@@ -88,6 +88,7 @@ target_link_libraries(sensei_experiment PUBLIC sensei::pipeline PRIVATE TBB::tbb
 add_library(sensei_cli
   cli/src/cli.cpp
   cli/src/flag_checks.cpp
+  cli/src/output_checks.cpp
   cli/src/person_flags.cpp
   cli/src/scene_command.cpp
   cli/src/simulate_command.cpp

@@ -7,6 +7,7 @@
 
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "output_checks.hpp"
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -39,6 +40,8 @@ int run_cli(int argc, char** argv) {
   add_compare_command(app, exit_code);
   add_experiment_command(app, exit_code);
   add_demo_command(app, exit_code);
+  // Before any command's callback: no output may replace one of the command's inputs.
+  app.parse_complete_callback([&app] { refuse_outputs_over_inputs(app); });
 
   try {
     app.parse(argc, argv);
@@ -69,6 +72,12 @@ int run_cli(int argc, char** argv) {
   } catch (const std::exception& e) {
     std::cerr << "sensei: error: " << e.what() << "\n";
     return kExitFailure;
+  }
+  // What the command printed must have reached standard output (a full disk, a closed pipe).
+  const std::string problem = standard_output_problem();
+  if (!problem.empty()) {
+    std::cerr << "sensei: error: standard output: " << problem << " (the output is incomplete)\n";
+    return exit_code == kExitOk ? kExitFailure : exit_code;
   }
   return exit_code;
 }

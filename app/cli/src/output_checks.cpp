@@ -1,0 +1,81 @@
+#include "output_checks.hpp"
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <iostream>
+#include <utility>
+#include <vector>
+
+#include "sensei/engine/error.hpp"
+
+namespace sensei::app::cli {
+
+namespace fs = std::filesystem;
+
+bool is_output_flag(const std::string& flag) {
+  return flag == "--out" || flag == "--video" || flag == "--png";
+}
+
+namespace {
+
+// The name a user typed for `option`: its long flag, or its positional name.
+std::string spelled(const CLI::Option& option) {
+  const std::vector<std::string> names = option.get_lnames();
+  if (!names.empty()) return "--" + names.front();
+  return option.get_name();
+}
+
+void check_one_command(const CLI::App& command) {
+  std::vector<std::pair<std::string, std::string>> inputs, outputs;  // (flag, value)
+  for (const CLI::Option* option : command.get_options()) {
+    if (option->count() == 0) continue;
+    const std::string flag = spelled(*option);
+    for (const std::string& value : option->results()) {
+      if (value.empty()) continue;
+      (is_output_flag(flag) ? outputs : inputs).emplace_back(flag, value);
+    }
+  }
+  // Two outputs at one place: the second write would replace the first.
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    for (std::size_t j = i + 1; j < outputs.size(); ++j) {
+      std::error_code error;
+      const fs::path a = fs::weakly_canonical(outputs[i].second, error);
+      const fs::path b = fs::weakly_canonical(outputs[j].second, error);
+      if (error || a != b) continue;
+      throw engine::InputError(outputs[j].first, "",
+                               "\"" + outputs[j].second + "\" is also the output " +
+                                   outputs[i].first + " \"" + outputs[i].second +
+                                   "\"; nothing was run");
+    }
+  }
+  for (const auto& [out_flag, out] : outputs) {
+    std::error_code error;
+    if (!fs::exists(out, error)) continue;
+    for (const auto& [in_flag, in] : inputs) {
+      if (!fs::equivalent(out, in, error)) continue;
+      throw engine::InputError(out_flag, "",
+                               "\"" + out + "\" is the same file as the input " + in_flag + " \"" +
+                                   in + "\"; it would be replaced, so nothing was run");
+    }
+  }
+}
+
+}  // namespace
+
+void refuse_outputs_over_inputs(const CLI::App& command) {
+  check_one_command(command);
+  for (const CLI::App* sub : command.get_subcommands()) refuse_outputs_over_inputs(*sub);
+}
+
+std::string standard_output_problem() {
+  errno = 0;
+  std::cout.flush();
+  const bool failed = !std::cout || std::fflush(stdout) != 0 || std::ferror(stdout) != 0;
+  if (!failed) return {};
+  const int code = errno;
+  return code != 0 ? std::strerror(code) : "a write failed";
+}
+
+}  // namespace sensei::app::cli

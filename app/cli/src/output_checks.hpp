@@ -1,0 +1,27 @@
+#pragma once
+/// \file
+/// \brief Checks every command gets before it runs, on what it will write: an output (--out,
+/// --video, --png) that is one of the command's inputs is refused, so that no command replaces
+/// the file or folder it reads; and the process's standard output is checked when the command
+/// ends, so that a full disk or a closed pipe is an error, not an exit 0 with a short file.
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace sensei::app::cli {
+
+/// The flags whose values a command writes.
+bool is_output_flag(const std::string& flag);
+
+/// Throws engine::InputError naming the output flag, both spellings and the input's flag when an
+/// output of `command` (is_output_flag, any of its values) is the same file or folder as one of
+/// its other option or positional values: the same device and inode (std::filesystem::equivalent),
+/// so another spelling, a hard link or a symbolic link to the input is caught. Values that name no
+/// existing file are not inputs. Walks the subcommands `command` selected.
+void refuse_outputs_over_inputs(const CLI::App& command);
+
+/// Flushes standard output (C++ and C streams) and returns the problem when a write to it failed
+/// (for example "No space left on device"); empty when all was written.
+std::string standard_output_problem();
+
+}  // namespace sensei::app::cli
