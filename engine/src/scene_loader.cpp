@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <functional>
 #include <set>
+#include <sstream>
 
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/json_reader.hpp"
@@ -15,6 +16,68 @@ namespace {
 constexpr double kDegToRad = M_PI / 180.0;
 // Owner ids are stored in one byte per voxel: 0 is free space.
 constexpr std::size_t kMaxBodies = 254;
+// A workspace side longer than this is a unit slip (millimetres read as metres), not an anatomy.
+constexpr double kMaxWorkspaceSide = 100.0;
+
+std::string describe_box(const Eigen::AlignedBox3d& box) {
+  std::ostringstream s;
+  s.precision(4);
+  s << "[" << box.min().x() << ", " << box.min().y() << ", " << box.min().z() << "] to ["
+    << box.max().x() << ", " << box.max().y() << ", " << box.max().z() << "] m";
+  return s.str();
+}
+
+// Every object lies inside the workspace (where the probe can reach it) and every obstacle meets
+// it (walls may bound it from outside), and the probe fits it: a cylinder's length at most the
+// workspace's diagonal and its diameter at most its narrowest side; a polygon's widest extent at
+// most the narrowest side in x and y.
+void check_fits_workspace(const Scene& scene, const JsonReader& root) {
+  const Eigen::AlignedBox3d& ws = scene.workspace;
+  auto bounds_of = [&](const Shape& shape, const Pose& pose) {
+    Eigen::AlignedBox3d bounds = shape_bounds(shape, pose);
+    if (scene.probe_kind() == ProbeKind::kPlanar) {  // planar scenes are one slab: x and y only
+      bounds.min().z() = ws.min().z();
+      bounds.max().z() = ws.max().z();
+    }
+    return bounds;
+  };
+  const auto objects = root.at("objects").array(1);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const Eigen::AlignedBox3d bounds = bounds_of(scene.objects[i].shape, scene.objects[i].pose);
+    if (!ws.contains(bounds))
+      objects[i].fail("expected the object inside the workspace " + describe_box(ws) +
+                      ", but its bounding box is " + describe_box(bounds));
+  }
+  if (auto obstacles = root.maybe("obstacles")) {
+    const auto entries = obstacles->array();
+    for (std::size_t i = 0; i < scene.obstacles.size(); ++i) {
+      const Eigen::AlignedBox3d bounds =
+          bounds_of(scene.obstacles[i].shape, scene.obstacles[i].pose);
+      if (!ws.intersects(bounds))
+        entries[i].fail("expected the obstacle to meet the workspace " + describe_box(ws) +
+                        ", but its bounding box is " + describe_box(bounds));
+    }
+  }
+  const Eigen::Vector3d sides = ws.sizes();
+  const JsonReader probe = root.at("probe");
+  if (const auto* c = std::get_if<CylinderProbe>(&scene.probe)) {
+    if (c->length > sides.norm())
+      probe.at("length").fail("expected at most the workspace's diagonal " +
+                              std::to_string(sides.norm()) + " m, got " +
+                              probe.at("length").describe());
+    if (2 * c->radius > sides.minCoeff())
+      probe.at("radius").fail("expected a diameter at most the workspace's narrowest side " +
+                              std::to_string(sides.minCoeff()) + " m, got " +
+                              probe.at("radius").describe());
+  } else if (const auto* polygon = std::get_if<PolygonProbe>(&scene.probe)) {
+    Eigen::AlignedBox2d extent;
+    for (const Eigen::Vector2d& v : polygon->vertices) extent.extend(v);
+    if (extent.sizes().maxCoeff() > sides.head<2>().minCoeff())
+      probe.fail("expected the polygon within the workspace's narrowest side " +
+                 std::to_string(sides.head<2>().minCoeff()) + " m in x and y, but it spans " +
+                 std::to_string(extent.sizes().maxCoeff()) + " m");
+  }
+}
 
 bool valid_name(const std::string& name) {
   return !name.empty() && std::all_of(name.begin(), name.end(), [](char c) {
@@ -194,6 +257,10 @@ Scene load_scene(const std::string& file) {
     ws.fail("expected min < max on every axis, got " + ws.describe());
   }
   scene.workspace = Eigen::AlignedBox3d(ws_min, ws_max);
+  if ((ws_max - ws_min).maxCoeff() > kMaxWorkspaceSide) {
+    ws.fail("expected at most " + std::to_string(static_cast<int>(kMaxWorkspaceSide)) +
+            " m per side (is the scene in millimetres?), got " + ws.describe());
+  }
   scene.voxel_size = root.at("voxel_size").positive_number();
   if (auto m = root.maybe("grid_margin")) scene.grid_margin = m->number_in(0.0, 10.0);
 
@@ -249,6 +316,7 @@ Scene load_scene(const std::string& file) {
     }
   }
   scene.simulation = read_simulation_settings(root.maybe("simulation"));
+  check_fits_workspace(scene, root);
   if (scene.objects.size() + scene.obstacles.size() > kMaxBodies) {
     root.at("objects").fail("expected at most " + std::to_string(kMaxBodies) +
                             " objects and obstacles together, got " +

@@ -344,15 +344,23 @@ StepReport SoftBodySimulation::advance(const Pose& commanded) {
   Impl& m = *impl_;
   StepReport report;
   report.step = m.steps;
-  // The probe cannot cross a collision plane: a commanded pose beyond one is cut short.
-  const Pose probe_pose = constrain_motion(m.scene.probe, m.probe, commanded, m.planes);
+  // The probe's centre cannot leave the workspace (a planar probe's in x and y): a commanded
+  // position beyond it stops at its edge. Nor can the probe cross a collision plane: a commanded
+  // pose beyond one is cut short.
+  Pose target = commanded;
+  const Eigen::AlignedBox3d& workspace = m.scene.workspace;
+  for (int axis = 0; axis < (m.scene.probe_kind() == ProbeKind::kPlanar ? 2 : 3); ++axis) {
+    double& x = target.position[axis];
+    x = std::clamp(x, workspace.min()[axis], workspace.max()[axis]);
+  }
+  const Pose probe_pose = constrain_motion(m.scene.probe, m.probe, target, m.planes);
   report.blocked = probe_pose.position != commanded.position ||
                    !probe_pose.rotation.isApprox(commanded.rotation, 0.0);
   const double dt = m.settings.time_step;
   // Substeps: as configured, or more when the probe moves far in this step, so that it never
   // moves more than half its radius per substep and cannot tunnel through material.
-  const double travel = (commanded.position - m.probe.position).norm() +
-                        m.probe_reach * rotation_distance(m.probe.rotation, commanded.rotation);
+  const double travel = (target.position - m.probe.position).norm() +
+                        m.probe_reach * rotation_distance(m.probe.rotation, target.rotation);
   const double max_move = 0.5 * (m.cylinder ? m.radius : 0.1 * m.probe_reach);
   const int substeps =
       std::max(m.settings.substeps, static_cast<int>(std::ceil(travel / max_move)));

@@ -176,7 +176,34 @@ INSTANTIATE_TEST_SUITE_P(
                 [](auto& j) {
                   j["objects"][0]["fixed"] = {{{"min", {1, 0, 0}}, {"max", {0, 1, 1}}}};
                 },
-                "objects[0].fixed[0]", "min <= max"}),
+                "objects[0].fixed[0]", "min <= max"},
+        BadCase{"object_outside",
+                [](auto& j) {
+                  j["objects"][0]["pose"] = {{"position", {50, 0, 0}}};
+                },
+                "objects[0]", "but its bounding box is [49.9, -0.1, -0.1] to [50.1, 0.1, 0.1] m"},
+        BadCase{"object_across",
+                [](auto& j) {
+                  j["objects"][0]["pose"] = {{"position", {0.95, 0, 0}}};
+                },
+                "objects[0]",
+                "expected the object inside the workspace [-1, -1, -1] to [1, 1, 1] m"},
+        BadCase{"obstacle_outside",
+                [](auto& j) {
+                  j["obstacles"] = {{{"name", "wall"},
+                                     {"shape", {{"type", "box"}, {"size", {0.1, 0.1, 0.1}}}},
+                                     {"pose", {{"position", {0, 0, 9}}}}}};
+                },
+                "obstacles[0]", "expected the obstacle to meet the workspace"},
+        BadCase{"long_probe", [](auto& j) { j["probe"]["length"] = 5.0; }, "probe.length",
+                "expected at most the workspace's diagonal 3.46"},
+        BadCase{"thick_probe", [](auto& j) { j["probe"]["radius"] = 1.5; }, "probe.radius",
+                "expected a diameter at most the workspace's narrowest side 2"},
+        BadCase{"huge_workspace",
+                [](auto& j) {
+                  j["workspace"] = {{"min", {-5e5, -5e5, -5e5}}, {"max", {5e5, 5e5, 5e5}}};
+                },
+                "workspace", "expected at most 100 m per side"}),
     [](const auto& info) { return info.param.label; });
 
 TEST(SceneLoader, SyntaxErrorNamesLineAndColumn) {

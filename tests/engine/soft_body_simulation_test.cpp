@@ -409,5 +409,21 @@ TEST(SoftBodySimulation, ObjectTooSmallForTheLatticeIsAnInputError) {
   }
 }
 
+// A command far outside the workspace (50.8 m away, as a runaway script gave) stops the probe's
+// centre at the workspace's edge, reported as blocked, in a few substeps.
+TEST(SoftBodySimulation, TheProbeCannotLeaveTheWorkspace) {
+  const Scene scene = testing::load_scene_json(testing::minimal_scene_json(), "leave-ws.json");
+  SoftBodySimulation sim(scene);
+  Pose far = scene.start;
+  far.position = Eigen::Vector3d(50.8, 0.3, 0);
+  for (int k = 0; k < 3; ++k) {
+    const StepReport report = sim.step(far);
+    EXPECT_TRUE(report.blocked) << "step " << k;
+    EXPECT_TRUE(scene.workspace.contains(sim.probe_pose().position)) << sim.probe_pose().position;
+  }
+  EXPECT_DOUBLE_EQ(sim.probe_pose().position.x(), scene.workspace.max().x());
+  EXPECT_DOUBLE_EQ(sim.probe_pose().position.y(), 0.3);
+}
+
 }  // namespace
 }  // namespace sensei::engine

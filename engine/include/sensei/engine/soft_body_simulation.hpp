@@ -16,7 +16,8 @@
 /// tetrahedron the probe's axis still runs through is moved off it (nodes alone miss a probe that
 /// fits between them). Nodes that enter a rigid obstacle are pushed back out along the obstacles'
 /// SDF. The probe never crosses the task's collision planes: a commanded pose beyond one is cut
-/// short.
+/// short; nor does its centre leave the scene's workspace (a planar probe's in x and y): a
+/// commanded position beyond it stops at its edge.
 ///
 /// Bullet's prediction and position solve are re-done here with Bullet's arithmetic in Bullet's
 /// order (docs/bullet-notes.md, section 6): node states are bit-identical to stepping through
@@ -56,10 +57,11 @@ inline constexpr int kSimulatorVersion = 5;
 
 /// \brief What one step found wrong (empty `problem` when all is well).
 struct StepReport {
-  int step = 0;          ///< index of the step (0-based)
-  int object = -1;       ///< object concerned, -1 when none
-  std::string problem;   ///< e.g. "blow-up: node 12 is not finite"; empty when fine
-  bool blocked = false;  ///< the commanded pose crossed a collision plane; the probe stopped short
+  int step = 0;         ///< index of the step (0-based)
+  int object = -1;      ///< object concerned, -1 when none
+  std::string problem;  ///< e.g. "blow-up: node 12 is not finite"; empty when fine
+  /// the commanded pose crossed a collision plane or left the workspace; the probe stopped short
+  bool blocked = false;
   /// The deepest point of the probe's axis inside deformed material after the step (m, 0 in free
   /// space; SoftBodySimulation::axis_depth) and the object holding it (-1 when none). Deeper than
   /// the probe's radius is a pass-through: the material did not make way for the probe.
