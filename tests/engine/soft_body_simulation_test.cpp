@@ -126,6 +126,7 @@ TEST_F(SoftBodySimulationTest, ADivergingStepIsUndoneReportedAndTheBodyGoesOn) {
   // body. It is undone instead: named in the report, the probe held, A as it was.
   const Pose lying = pose_from_axis({-0.16, 0.0, 0.0}, {0, 1, 0});
   scene_.start = lying;
+  scene_.workspace.max().x() = 6.0;  // the yank stays inside the workspace
   SoftBodySimulation sim(scene_);
   for (int i = 1; i <= 5; ++i) EXPECT_TRUE(sim.step(lying).problem.empty()) << i;
   const auto before = sim.node_positions(0);

@@ -208,7 +208,7 @@ TEST(Inputs, HugeSpeedsAreRefusedAndLearnNeverReplacesItsInput) {
   const std::string before = slurp(good);
   const RunResult same = run("learn " + good + " --samples 5 --out " + good);
   EXPECT_EQ(same.exit_code, 3);
-  EXPECT_NE(same.err.find("also an input"), std::string::npos) << same.err;
+  EXPECT_NE(same.err.find("is the same file as the input"), std::string::npos) << same.err;
   EXPECT_EQ(slurp(good), before);
   // Flags: not-a-number and overflowing sizes are refused before any work.
   const RunResult nan =
