@@ -96,7 +96,7 @@ sensei_test(app_tests LABEL integration SOURCES app/cli/cli_test.cpp app/cli/lea
 add_dependencies(app_tests sensei)
 # Full disks (RLIMIT_FSIZE), links at outputs, deep JSON, FIFOs and devices, huge speeds.
 sensei_test(app_reliability_tests LABEL integration SOURCES app/cli/reliability_test.cpp
-  app/cli/output_checks_test.cpp
+  app/cli/output_checks_test.cpp app/cli/experiment_user_scene_test.cpp
   LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_reliability_tests sensei)
 # report.html: the conversion, and the page in headless Chromium (seconds).

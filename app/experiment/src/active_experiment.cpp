@@ -45,7 +45,7 @@ std::map<std::pair<int, int>, FixedAnswer> fixed_answers(const fs::path& active_
 // and takes every answer from one fixed demonstration set instead of asking for a new one, then
 // learns from the demonstrations it chose.
 json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
-                     const learning::AdjacencyGraph& adjacency,
+                     const std::string& scene_file, const learning::AdjacencyGraph& adjacency,
                      const std::map<std::pair<int, int>, FixedAnswer>& answers, int trial) {
   learning::CollectionOptions options;
   options.seed = trial_seed(o.seed, 0, 0, trial);
@@ -81,6 +81,7 @@ json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
   row["questions"] = questions;
   row["reached"] = reached;
   LearnOptions learn;
+  learn.scene = scene_file;  // the recordings name the scene; a file of the user's is not bundled
   learn.demos = demos;
   learn.samples = o.samples;
   learn.seed = o.seed;
@@ -196,7 +197,7 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
   int done = 0;
   for (int trial = shard.index; trial < o.trials && fixed; trial += shard.count) {
     const auto t0 = std::chrono::steady_clock::now();
-    json row = fixed_set_trial(o, scene, adjacency, answers, trial);
+    json row = fixed_set_trial(o, scene, scene_file, adjacency, answers, trial);
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     timing.push_back({{"trial", trial},

@@ -299,7 +299,9 @@ ActiveSummary summarise_active(const json& header, const json& rows) {
     s.complete += r["ranking_complete"].get<bool>() ? 1 : 0;
     s.ordered += r["ordered_like_truth"] == true ? 1 : 0;
     for (std::size_t i = 0; i < header["objects"].size(); ++i) {
-      const json& v = r["sensitivities"][header["objects"][i]["name"].get<std::string>()];
+      // A trial whose learning failed has no values (an empty object, or none at all).
+      const json v = r.value("sensitivities", json::object())
+                         .value(header["objects"][i]["name"].get<std::string>(), json(nullptr));
       if (v.is_number()) s.values[i].push_back(v.get<double>());
     }
   }
@@ -397,7 +399,9 @@ std::string active_trials_csv(const json& header, const json& rows) {
       csv << ",,";
     }
     for (const auto& o : header["objects"]) {
-      const json v = done ? r["sensitivities"][o["name"].get<std::string>()] : json(nullptr);
+      const json v = done ? r.value("sensitivities", json::object())
+                                .value(o["name"].get<std::string>(), json(nullptr))
+                          : json(nullptr);
       csv << "," << (v.is_number() ? format_number(v.get<double>()) : "");
     }
     csv << "\n";
