@@ -1,9 +1,14 @@
 #include "sensei/engine/input_file.hpp"
 
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <set>
 #include <system_error>
+#include <vector>
 
 #include "sensei/engine/error.hpp"
 
@@ -57,6 +62,85 @@ std::size_t too_deep(const std::string& text) {
   return std::string::npos;
 }
 
+// The offset of the first number outside strings that a double cannot hold (1e999), or npos.
+std::size_t overflowing_number(const std::string& text) {
+  bool in_string = false, escaped = false;
+  for (std::size_t i = 0; i < text.size(); ++i) {
+    const char c = text[i];
+    if (in_string) {
+      if (escaped) {
+        escaped = false;
+      } else if (c == '\\') {
+        escaped = true;
+      } else if (c == '"') {
+        in_string = false;
+      }
+      continue;
+    }
+    if (c == '"') {
+      in_string = true;
+    } else if (c == '-' || (c >= '0' && c <= '9')) {
+      std::size_t end = i;
+      while (end < text.size() && std::strchr("+-.eE0123456789", text[end]) != nullptr) ++end;
+      const std::string token = text.substr(i, end - i);
+      if (!std::isfinite(std::strtod(token.c_str(), nullptr))) return i;
+      i = end - 1;
+    }
+  }
+  return std::string::npos;
+}
+
+// A parser callback that refuses an object with a key twice (nlohmann keeps the last silently),
+// naming the key's path ("a.b[2].c").
+class DuplicateKeys {
+ public:
+  DuplicateKeys(const std::string& file, const std::string& where) : file_(file), where_(where) {}
+  bool operator()(int, nlohmann::json::parse_event_t event, nlohmann::json& parsed) {
+    using Event = nlohmann::json::parse_event_t;
+    if (event == Event::object_start || event == Event::array_start) {
+      element_starts();
+      frames_.push_back({event == Event::array_start, -1, {}, {}});
+    } else if (event == Event::object_end || event == Event::array_end) {
+      if (!frames_.empty()) frames_.pop_back();
+    } else if (event == Event::key) {
+      Frame& frame = frames_.back();
+      frame.key = parsed.get<std::string>();
+      if (!frame.keys.insert(frame.key).second) {
+        const std::string at = where_.empty() ? "" : where_ + " ";
+        throw InputError(file_, at + path(), "duplicate key (the object has it twice)");
+      }
+    } else if (event == Event::value) {
+      element_starts();
+    }
+    return true;
+  }
+
+ private:
+  struct Frame {
+    bool array = false;
+    int index = -1;
+    std::string key;
+    std::set<std::string> keys;
+  };
+  void element_starts() {
+    if (!frames_.empty() && frames_.back().array) ++frames_.back().index;
+  }
+  std::string path() const {
+    std::string out;
+    for (const Frame& f : frames_) {
+      if (f.array) {
+        out += "[" + std::to_string(f.index) + "]";
+      } else {
+        out += (out.empty() ? "" : ".") + f.key;
+      }
+    }
+    return out;
+  }
+  const std::string& file_;
+  const std::string& where_;
+  std::vector<Frame> frames_;
+};
+
 }  // namespace
 
 void check_input_file(const std::string& file, std::uintmax_t max_bytes) {
@@ -97,8 +181,14 @@ nlohmann::json parse_json_text(const std::string& text, const std::string& file,
     throw InputError(file, position(text, at, where),
                      "JSON nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   }
+  if (const std::size_t at = overflowing_number(text); at != std::string::npos) {
+    std::size_t end = at;
+    while (end < text.size() && end - at < 40 && std::strchr("+-.eE0123456789", text[end])) ++end;
+    throw InputError(file, position(text, at, where),
+                     "the number " + text.substr(at, end - at) + " is out of a double's range");
+  }
   try {
-    return nlohmann::json::parse(text);
+    return nlohmann::json::parse(text, DuplicateKeys(file, where));
   } catch (const nlohmann::json::parse_error& e) {
     const std::size_t end = std::min<std::size_t>(e.byte == 0 ? 0 : e.byte - 1, text.size());
     throw InputError(file, position(text, end, where),

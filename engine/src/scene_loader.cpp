@@ -200,10 +200,13 @@ DeformableObject read_object(const JsonReader& o,
   object.shape = read_shape(o.at("shape"), scene_dir);
   object.pose = read_pose(o.maybe("pose"));
   if (auto d = o.maybe("deformability")) {
-    object.deformability = d->number_in(0.0, 1.0);
-    if (object.deformability == 0.0) {
-      d->fail("expected a number in (0, 1], got 0 (use an obstacle for rigid material)");
+    // One range in every message: (0, 1]; a rigid object is an obstacle.
+    const double value = d->number();
+    if (!(value > 0.0 && value <= 1.0)) {
+      d->fail("expected a number in (0, 1], got " + d->describe() +
+              " (use an obstacle for rigid material)");
     }
+    object.deformability = value;
   }
   if (auto s = o.maybe("sensitivity")) object.sensitivity = s->positive_number();
   if (auto c = o.maybe("color")) object.color = read_color(*c);

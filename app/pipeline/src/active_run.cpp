@@ -333,6 +333,11 @@ LearnedOutcome learn_from_demonstrations(const ActiveOptions& o, const engine::S
   learn.seed = o.seed;
   learn.plan_rounds = o.plan_rounds;
   learn.bootstrap = o.bootstrap;
+  if (demo_files.empty()) {
+    learning_error = "no demonstration to learn from (the scene has no adjacent pair to ask about)";
+    progress("learning: " + learning_error);
+    return out;
+  }
   try {
     const json learned = learn_sensitivities(learn);
     engine::write_file_atomically(sens_file, learned.dump(2) + "\n");

@@ -354,4 +354,21 @@ TEST(Recordings, EditsAfterRecordingFailTheCheckAndLearnRefusesThem) {
   EXPECT_EQ(slurp(resigned), text);
 }
 
+// A scene of one object has no pair to ask about: the main job says so in words, not with the
+// placeholder of an empty list of recordings.
+TEST(Scenes, AOneObjectSceneSaysThereIsNoPairToAskAbout) {
+  nlohmann::json scene =
+      nlohmann::json::parse(slurp(sensei::testing::asset_path("scenes/cube6.json")));
+  scene["objects"] = nlohmann::json::array({scene["objects"][0]});
+  scene["name"] = "one";
+  const std::string dir = scratch() + "/one-object";
+  fs::create_directories(dir);
+  std::ofstream(dir + "/one.json") << scene.dump(2);
+  const RunResult r = run("demo " + dir + "/one.json --out " + dir + "/run");
+  EXPECT_NE(r.err.find("no demonstration to learn from (the scene has no adjacent pair"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("DEMO:"), std::string::npos) << r.err;
+}
+
 }  // namespace
