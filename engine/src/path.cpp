@@ -83,6 +83,10 @@ ProbePath read_path(const std::string& file) {
       header_seen = true;
       continue;
     }
+    if (path.poses.size() == kMaxPathPoses) {
+      throw InputError(file, where(),
+                       "more than " + std::to_string(kMaxPathPoses) + " poses (the limit)");
+    }
     const std::vector<std::string> fields = split(line);
     if (fields.size() != columns) {
       throw InputError(file, where(),

@@ -36,6 +36,23 @@ TEST(Path, PlanarRoundTrips) {
   EXPECT_NEAR(planar_angle(back.poses[1]), -3, 1e-12);
 }
 
+// A path of more poses than the limit (a 100 MB CSV ran for minutes) is refused as it is read.
+TEST(Path, MorePosesThanTheLimitAreRefused) {
+  std::string text = "# sensei-path 1\nx,y,theta\n";
+  for (std::size_t k = 0; k <= kMaxPathPoses; ++k) text += "0.5,0.5,0\n";
+  const std::string file = testing::write_temp_file("long.csv", text);
+  try {
+    read_path(file);
+    FAIL() << "accepted " << kMaxPathPoses + 1 << " poses";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("line 100003: more than 100000 poses"), std::string::npos)
+        << e.what();
+  }
+  text.resize(text.size() - std::string("0.5,0.5,0\n").size());
+  EXPECT_EQ(read_path(testing::write_temp_file("long-enough.csv", text)).poses.size(),
+            kMaxPathPoses);
+}
+
 TEST(Path, BundledPathsFitTheirScenes) {
   for (const auto& [scene, path] :
        std::vector<std::pair<std::string, std::string>>{{"cube6", "cube6-seam-push"},

@@ -95,9 +95,17 @@ int run_simulate(const SimulateOptions& options) {
   std::unique_ptr<RunVideo> video;
   if (!options.video.empty()) video = std::make_unique<RunVideo>(scene, options, path.poses);
   const auto start = std::chrono::steady_clock::now();
+  auto last_progress = start;
   const engine::SimulatedPath sim = engine::simulate_path(
       scene, path.poses, [&](const engine::SoftBodySimulation& s, const engine::Pose&) {
         if (video) video->on_step(s);
+        // A long path says it is still running, every 5 s.
+        const auto now = std::chrono::steady_clock::now();
+        if (now - last_progress < std::chrono::seconds(5)) return;
+        last_progress = now;
+        std::cerr << "sensei simulate: " << s.steps() << " steps (" << s.time()
+                  << " s of simulated time), still running\n"
+                  << std::flush;
       });
   const double wall =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

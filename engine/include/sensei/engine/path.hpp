@@ -22,8 +22,12 @@ struct ProbePath {
 /// reading) or `x,y,theta` (SE(2): m and radians); then one pose per line.
 /// Throws InputError naming the file and line for a missing or wrong version line, an unknown
 /// header, a row with the wrong number of fields, a non-number or non-finite value, a zero axis,
-/// or a path without poses.
+/// a path without poses, or one of more than kMaxPathPoses poses.
 ProbePath read_path(const std::string& file);
+
+/// The most poses a path file may hold: a planned path has hundreds, a 10-minute recording at
+/// 60 steps/s 36,000; simulating 100,000 takes about a minute.
+inline constexpr std::size_t kMaxPathPoses = 100000;
 
 /// Checks that `path` (read from `file`) fits `scene`'s probe; throws InputError otherwise.
 void check_path_fits_scene(const ProbePath& path, const std::string& file, const Scene& scene);
