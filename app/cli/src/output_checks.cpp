@@ -27,6 +27,40 @@ std::string spelled(const CLI::Option& option) {
   return option.get_name();
 }
 
+// The commands whose --out is a folder they create (with its parents); every other output is a
+// file written into a folder that must exist.
+bool writes_a_folder(const CLI::App& command) {
+  const std::string name = command.get_name();
+  const CLI::App* parent = command.get_parent();
+  return name == "demo" || name == "active" ||
+         (parent != nullptr && parent->get_name() == "experiment");
+}
+
+// Longer names fail only when the work is done: NAME_MAX is 255 bytes, and a file is written
+// under its name with ".tmp" added before it is renamed into place.
+constexpr std::size_t kMaxOutputName = 250;
+
+// What is wrong with writing `value` as `flag` of `command`; empty when nothing.
+std::string output_place_problem(const CLI::App& command, const std::string& flag,
+                                 const std::string& value) {
+  const fs::path path(value);
+  const std::string name = path.filename().string();
+  if (name.size() > kMaxOutputName) {
+    return "the name \"" + name.substr(0, 24) + "...\" is " + std::to_string(name.size()) +
+           " bytes long; at most " + std::to_string(kMaxOutputName);
+  }
+  std::error_code error;
+  if (flag == "--out" && writes_a_folder(command)) {
+    if (fs::exists(path, error) && !fs::is_directory(path, error))
+      return "\"" + value + "\" exists and is not a folder";
+    return {};
+  }
+  const fs::path folder = path.parent_path().empty() ? fs::path(".") : path.parent_path();
+  if (!fs::is_directory(folder, error))
+    return "the folder \"" + folder.string() + "\" does not exist";
+  return {};
+}
+
 void check_one_command(const CLI::App& command) {
   std::vector<std::pair<std::string, std::string>> inputs, outputs;  // (flag, value)
   for (const CLI::Option* option : command.get_options()) {
@@ -36,6 +70,10 @@ void check_one_command(const CLI::App& command) {
       if (value.empty()) continue;
       (is_output_flag(flag) ? outputs : inputs).emplace_back(flag, value);
     }
+  }
+  for (const auto& [flag, value] : outputs) {
+    const std::string problem = output_place_problem(command, flag, value);
+    if (!problem.empty()) throw engine::InputError(flag, "", problem + "; nothing was run");
   }
   // Two outputs at one place: the second write would replace the first.
   for (std::size_t i = 0; i < outputs.size(); ++i) {

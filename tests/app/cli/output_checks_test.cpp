@@ -101,6 +101,27 @@ TEST(OutputOverInput, TwoOutputsAtOnePlaceAreRefused) {
   EXPECT_FALSE(fs::exists(dir + "/t.json"));
 }
 
+// Output names and folders are checked before the work, not when it is done.
+TEST(OutputPlace, AMissingFolderALongNameOrAFileAsRunFolderIsRefusedAtOnce) {
+  const std::string dir = scratch() + "/place";
+  fs::create_directories(dir);
+  RunResult r = run("tasks generate cube6 --pair L1,M1 --out " + dir + "/missing/t.json");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("--out: the folder \"" + dir + "/missing\" does not exist"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(r.err.find("voxelising"), std::string::npos) << "the work started:\n" << r.err;
+  r = run("plan cube6 --time 1 --sensitivities truth --task cube6-L1-M1 --out " + dir + "/" +
+          std::string(251, 'p'));
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("is 251 bytes long; at most 250"), std::string::npos) << r.err;
+  std::ofstream(dir + "/a-file") << "x";
+  r = run("demo --out " + dir + "/a-file");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("exists and is not a folder"), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(dir + "/a-file"), "x");
+}
+
 // `command > target` through the shell; the exit status.
 int exit_status_writing_to(const std::string& args, const std::string& target) {
   const std::string command = "'" + std::string(SENSEI_BINARY) + "' " + args + " >" + target +
