@@ -12,21 +12,54 @@
 #include <stdexcept>
 #include <string>
 
+#include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
 
 namespace sensei::app::capture {
 
+// The process writing the recording `file` (holding its write lock), or 0 when none does (or
+// the file cannot be opened).
+inline pid_t recording_writer(const std::string& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_NOFOLLOW | O_CLOEXEC);
+  if (fd < 0) return 0;
+  struct flock lock {};
+  lock.l_type = F_WRLCK;
+  lock.l_whence = SEEK_SET;
+  const bool asked = ::fcntl(fd, F_GETLK, &lock) == 0;
+  ::close(fd);
+  return asked && lock.l_type != F_UNLCK ? lock.l_pid : 0;
+}
+
 // The recording's file: records are buffered and written by flush(), every write checked. When a
 // write fails (a full disk), the file is cut back to its last complete record, so that it holds
 // an exact prefix of the recording, and the error says how many records it keeps.
+//
+// While it is written, the file holds a POSIX write lock (fcntl F_SETLK over the whole file):
+// recording_writer() finds the process holding it, so that neither a second recorder (with
+// --force) nor `demos repair` touches a recording still being made.
 class RecordFile {
  public:
   RecordFile(const std::string& file, bool force) : file_(file) {
     engine::check_output_path(file);  // a link or a device is never written through
-    if (force) ::unlink(file.c_str());
+    if (force) {
+      if (const pid_t pid = recording_writer(file); pid > 0) {
+        throw engine::InputError(
+            file, "", "is being recorded by process " + std::to_string(pid) + "; not replaced");
+      }
+      ::unlink(file.c_str());
+    }
     fd_ = ::open(file.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_NOFOLLOW | O_CLOEXEC, 0644);
     if (fd_ < 0) {
       throw std::runtime_error(file + ": cannot open for writing: " + std::strerror(errno));
+    }
+    struct flock lock {};
+    lock.l_type = F_WRLCK;
+    lock.l_whence = SEEK_SET;  // l_start 0, l_len 0: the whole file, however long it grows
+    if (::fcntl(fd_, F_SETLK, &lock) != 0) {
+      const int error = errno;
+      ::close(fd_);
+      fd_ = -1;
+      throw std::runtime_error(file + ": cannot lock for writing: " + std::strerror(error));
     }
   }
   RecordFile(const RecordFile&) = delete;

@@ -529,6 +529,11 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
 RepairResult repair_demonstration(const engine::Scene& scene, const std::string& file,
                                   const std::string& out) {
   RepairResult result;
+  if (const pid_t pid = recording_writer(file); pid > 0) {
+    throw InputError(file, "",
+                     "is still being recorded by process " + std::to_string(pid) +
+                         " (it is not interrupted); not repaired");
+  }
   result.demo = read_demonstration(file, /*allow_truncated_tail=*/true);
   Demonstration& demo = result.demo;
   if (demo.complete) {

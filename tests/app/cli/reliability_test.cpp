@@ -1,8 +1,10 @@
 // Hostile and clumsy inputs and outputs, as a user's shell produces them: a disk that fills
 // (RLIMIT_FSIZE, set by `ulimit -f` with SIGXFSZ ignored, so writes fail with EFBIG as on a full
 // disk), symbolic links at outputs, JSON nested 100,000 deep, FIFOs and devices as inputs.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdint>
 #include <cstdio>
@@ -369,6 +371,37 @@ TEST(Scenes, AOneObjectSceneSaysThereIsNoPairToAskAbout) {
             std::string::npos)
       << r.err;
   EXPECT_EQ(r.err.find("DEMO:"), std::string::npos) << r.err;
+}
+
+// A recording still being written holds its write lock: `demos repair` (which would end it as
+// "interrupted" under the recorder) and a second recorder with --force are refused, naming the
+// writer's process; once the lock is gone, the repair goes ahead.
+TEST(Recording, AFileStillBeingRecordedIsNeitherRepairedNorReplaced) {
+  const std::string dir = scratch() + "/in-use";
+  fs::create_directories(dir);
+  const std::string demo = dir + "/take.demo";
+  ASSERT_EQ(
+      run("record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 --out " + demo).exit_code, 0);
+  std::string text = slurp(demo);
+  text.resize(text.rfind('\n', text.size() - 2) + 1);  // the end record gone: interrupted
+  std::ofstream(demo, std::ios::trunc) << text;
+  const int fd = ::open(demo.c_str(), O_WRONLY);
+  ASSERT_GE(fd, 0);
+  struct flock lock {};
+  lock.l_type = F_WRLCK;
+  lock.l_whence = SEEK_SET;
+  ASSERT_EQ(::fcntl(fd, F_SETLK, &lock), 0);
+  const std::string pid = std::to_string(::getpid());
+  RunResult r = run("demos repair " + demo);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("is still being recorded by process " + pid), std::string::npos) << r.err;
+  r = run("record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 --force --out " + demo);
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("is being recorded by process " + pid), std::string::npos) << r.err;
+  EXPECT_EQ(slurp(demo), text);
+  ::close(fd);  // the recorder is gone
+  r = run("demos repair " + demo);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
 }
 
 }  // namespace

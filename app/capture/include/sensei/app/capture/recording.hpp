@@ -103,8 +103,9 @@ struct RepairResult {
 /// complete step record byte for byte, drops a cut last record, re-runs the recovered commands in
 /// `scene` to check every pose bit for bit and compute both extractors' features, and appends an
 /// end record with status "interrupted". Writes `out` atomically (`out` may be `file`). Throws
-/// InputError for anything but an interrupted tail: no header, a corrupt record in the middle, a
-/// pose the replay does not reproduce, or another scene.
+/// InputError for anything but an interrupted tail: a recording still being written (its writer
+/// holds the file's lock; the message names its process id), no header, a corrupt record in the
+/// middle, a pose the replay does not reproduce, or another scene.
 RepairResult repair_demonstration(const engine::Scene& scene, const std::string& file,
                                   const std::string& out);
 
