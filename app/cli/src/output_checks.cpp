@@ -1,5 +1,8 @@
 #include "output_checks.hpp"
 
+#include <fcntl.h>
+#include <unistd.h>
+
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -32,7 +35,7 @@ std::string spelled(const CLI::Option& option) {
 bool writes_a_folder(const CLI::App& command) {
   const std::string name = command.get_name();
   const CLI::App* parent = command.get_parent();
-  return name == "demo" || name == "active" ||
+  return name == "demo" || name == "active" || name == "experiment" ||
          (parent != nullptr && parent->get_name() == "experiment");
 }
 
@@ -59,6 +62,53 @@ std::string output_place_problem(const CLI::App& command, const std::string& fla
   if (!fs::is_directory(folder, error))
     return "the folder \"" + folder.string() + "\" does not exist";
   return {};
+}
+
+// Run folders in use by this process: their lock files stay open (and locked) until it exits.
+std::vector<int>& held_run_folders() {
+  static std::vector<int> fds;
+  return fds;
+}
+
+// Locks the run folder `dir` (created if missing) for this process: a POSIX write lock on
+// DIR/.sensei-lock, held until exit. Throws when another process holds it, naming that process.
+void lock_run_folder(const std::string& flag, const std::string& dir) {
+  std::error_code error;
+  fs::create_directories(dir, error);
+  const std::string file = (fs::path(dir) / ".sensei-lock").string();
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
+  if (fd < 0) return;  // unwritable: the run's own writes will say so
+  struct flock lock {};
+  lock.l_type = F_WRLCK;
+  lock.l_whence = SEEK_SET;
+  if (::fcntl(fd, F_SETLK, &lock) == 0) {
+    held_run_folders().push_back(fd);
+    return;
+  }
+  struct flock holder {};
+  holder.l_type = F_WRLCK;
+  holder.l_whence = SEEK_SET;
+  const bool known = ::fcntl(fd, F_GETLK, &holder) == 0 && holder.l_type != F_UNLCK;
+  ::close(fd);
+  throw engine::InputError(
+      flag, "",
+      "the run folder \"" + dir + "\" is in use by " +
+          (known ? "process " + std::to_string(holder.l_pid) : std::string("another process")) +
+          " (another run is writing it); nothing was run");
+}
+
+void check_outputs_against_inputs(const std::vector<std::pair<std::string, std::string>>& inputs,
+                                  const std::vector<std::pair<std::string, std::string>>& outputs) {
+  for (const auto& [out_flag, out] : outputs) {
+    std::error_code error;
+    if (!fs::exists(out, error)) continue;
+    for (const auto& [in_flag, in] : inputs) {
+      if (!fs::equivalent(out, in, error)) continue;
+      throw engine::InputError(out_flag, "",
+                               "\"" + out + "\" is the same file as the input " + in_flag + " \"" +
+                                   in + "\"; it would be replaced, so nothing was run");
+    }
+  }
 }
 
 void check_one_command(const CLI::App& command) {
@@ -88,15 +138,10 @@ void check_one_command(const CLI::App& command) {
                                    "\"; nothing was run");
     }
   }
-  for (const auto& [out_flag, out] : outputs) {
-    std::error_code error;
-    if (!fs::exists(out, error)) continue;
-    for (const auto& [in_flag, in] : inputs) {
-      if (!fs::equivalent(out, in, error)) continue;
-      throw engine::InputError(out_flag, "",
-                               "\"" + out + "\" is the same file as the input " + in_flag + " \"" +
-                                   in + "\"; it would be replaced, so nothing was run");
-    }
+  check_outputs_against_inputs(inputs, outputs);
+  // The checks passed: a run folder is this run's alone from here on.
+  for (const auto& [flag, value] : outputs) {
+    if (flag == "--out" && writes_a_folder(command)) lock_run_folder(flag, value);
   }
 }
 

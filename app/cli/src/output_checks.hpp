@@ -19,8 +19,10 @@ bool is_output_flag(const std::string& flag);
 /// so another spelling, a hard link or a symbolic link to the input is caught. Values that name no
 /// existing file are not inputs. Also refuses, before any work, an output whose name is longer
 /// than 250 bytes, a file output whose folder does not exist, and a run folder (`--out` of `demo`,
-/// `active` and the experiments, created with its parents) that exists as a file. Walks the
-/// subcommands `command` selected.
+/// `active` and the experiments, created with its parents) that exists as a file. Then locks each
+/// run folder for this process (a POSIX write lock on DIR/.sensei-lock, held until it exits):
+/// another process's lock refuses the run, naming that process. Walks the subcommands `command`
+/// selected.
 void refuse_outputs_over_inputs(const CLI::App& command);
 
 /// Flushes standard output (C++ and C streams) and returns the problem when a write to it failed

@@ -1,8 +1,10 @@
 // Outputs that are inputs, and standard output that cannot be written: every command refuses to
 // replace a file or folder it reads (same device and inode, any spelling, links included), and a
 // command whose printed output did not reach standard output does not exit 0.
+#include <fcntl.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <filesystem>
@@ -17,6 +19,12 @@ namespace fs = std::filesystem;
 using sensei::testing::RunResult;
 using sensei::testing::scratch;
 using sensei::testing::slurp;
+
+std::string listing_of(const std::string& dir) {
+  std::string out;
+  for (const auto& e : fs::directory_iterator(dir)) out += e.path().filename().string() + " ";
+  return out;
+}
 
 RunResult run(const std::string& args) {
   return sensei::testing::run_sensei(args, SENSEI_BINARY, ".");
@@ -120,6 +128,28 @@ TEST(OutputPlace, AMissingFolderALongNameOrAFileAsRunFolderIsRefusedAtOnce) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("exists and is not a folder"), std::string::npos) << r.err;
   EXPECT_EQ(slurp(dir + "/a-file"), "x");
+}
+
+// Two runs into one folder: the second is refused at once, naming the process writing it.
+TEST(RunFolder, ASecondRunIntoAFolderInUseIsRefused) {
+  const std::string dir = scratch() + "/in-use-run";
+  fs::create_directories(dir);
+  const int fd = ::open((dir + "/.sensei-lock").c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  struct flock lock {};
+  lock.l_type = F_WRLCK;
+  lock.l_whence = SEEK_SET;
+  ASSERT_EQ(::fcntl(fd, F_SETLK, &lock), 0);
+  const std::string in_use = "is in use by process " + std::to_string(::getpid());
+  for (const std::string& args :
+       {"active cube6 --expert oracle --seed 2 --out " + dir, "demo --out " + dir,
+        "experiment active --trials 1 --out " + dir}) {
+    const RunResult r = run(args);
+    EXPECT_EQ(r.exit_code, 3) << args << "\n" << r.err;
+    EXPECT_NE(r.err.find(in_use), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(listing_of(dir), ".sensei-lock ");
+  ::close(fd);
 }
 
 // `command > target` through the shell; the exit status.
