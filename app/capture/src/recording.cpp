@@ -293,6 +293,21 @@ RecordedStep parse_step_record(const json& j, const std::string& file, const std
   return step;
 }
 
+// What in the header the scene does not bear out: its simulation settings, which the replay takes
+// from the scene (the task's scene is checked as the task is read). Empty when nothing.
+std::string header_problem(const engine::Scene& scene, const Demonstration& demo) {
+  if (!demo.simulation_json.empty()) {
+    const json recorded = json::parse(demo.simulation_json), now = scene.simulation.to_json();
+    for (const auto& [key, value] : now.items()) {
+      if (recorded.contains(key) && recorded.at(key) == value) continue;
+      return "the header's simulation." + key + " " +
+             (recorded.contains(key) ? recorded.at(key).dump() : std::string("(missing)")) +
+             " is not the scene's " + value.dump() + ": the header was changed, or the scene";
+    }
+  }
+  return {};
+}
+
 // What contradicts the end record's status: a take ends "finished" at a finish command, at the
 // target or at the time limit, and "discarded" only before all of them (a recording stops at
 // each). Empty when the status is consistent, or when the file does not say its time limit.
@@ -329,6 +344,7 @@ void read_header(const json& j, const std::string& file, const std::string& wher
   demo.scene_name = j.at("scene").get<std::string>();
   demo.scene_hash = j.at("scene_hash").get<std::string>();
   demo.task_json = j.at("task").dump(2) + "\n";
+  if (j.contains("simulation")) demo.simulation_json = j.at("simulation").dump();
   demo.device = j.at("device").get<std::string>();
   demo.time_step = j.at("time_step").get<double>();
   demo.software_version = j.at("software_version").get<std::string>();
@@ -523,6 +539,7 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
                        " s is not the scene's " + std::to_string(scene.simulation.time_step) +
                        " s");
   }
+  if (const std::string p = header_problem(scene, demo); !p.empty()) problems.push_back(p);
   return result;
 }
 
@@ -541,6 +558,8 @@ RepairResult repair_demonstration(const engine::Scene& scene, const std::string&
     result.recovered_steps = static_cast<int>(demo.steps.size());
     return result;
   }
+  if (const std::string p = header_problem(scene, demo); !p.empty())
+    throw InputError(file, "line 1", p + "; not repaired");
   const ReplayResult replay = replay_demonstration(scene, demo);
   if (replay.first_divergence >= 0) {
     throw InputError(file, "line " + std::to_string(replay.first_divergence + 2) + ": p",

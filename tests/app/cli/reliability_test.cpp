@@ -11,6 +11,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
@@ -402,6 +403,39 @@ TEST(Recording, AFileStillBeingRecordedIsNeitherRepairedNorReplaced) {
   ::close(fd);  // the recorder is gone
   r = run("demos repair " + demo);
   EXPECT_EQ(r.exit_code, 0) << r.err;
+}
+
+// A header edited after the recording (its simulation settings, which the replay takes from the
+// scene) is no longer trusted: `replay --check` names the field, and `demos repair` of the same
+// file without its end record refuses it instead of writing "identical, bit for bit".
+TEST(Recording, AnEditedHeaderIsNeitherCheckedNorRepairedAsTheScenes) {
+  const std::string dir = scratch() + "/edited-header";
+  fs::create_directories(dir);
+  const std::string demo = dir + "/take.demo";
+  ASSERT_EQ(
+      run("record cube6 --task cube6-L1-M1 --input script:cube6-L1-M1 --out " + demo).exit_code, 0);
+  const std::string text = slurp(demo);
+  const std::size_t first = text.find('\n');
+  for (const auto& [field, edit] :
+       std::vector<std::pair<std::string, std::function<void(nlohmann::json&)>>>{
+           {"simulation.stiffness", [](nlohmann::json& h) { h["simulation"]["stiffness"] = 0.9; }},
+           {"simulation.node_spacing",
+            [](nlohmann::json& h) { h["simulation"]["node_spacing"] = 0.04; }}}) {
+    nlohmann::json header = nlohmann::json::parse(text.substr(0, first));
+    edit(header);
+    const std::string edited = header.dump() + text.substr(first);
+    std::ofstream(demo, std::ios::trunc) << edited;
+    const RunResult check = run("replay --check " + demo);
+    EXPECT_EQ(check.exit_code, 4) << field << "\n" << check.out << check.err;
+    EXPECT_NE((check.out + check.err).find(field), std::string::npos) << check.out << check.err;
+    std::string cut = edited;
+    cut.resize(cut.rfind('\n', cut.size() - 2) + 1);
+    std::ofstream(demo, std::ios::trunc) << cut;
+    const RunResult repair = run("demos repair " + demo);
+    EXPECT_EQ(repair.exit_code, 3) << field << "\n" << repair.err;
+    EXPECT_NE(repair.err.find("not repaired"), std::string::npos) << repair.err;
+    EXPECT_EQ(slurp(demo), cut);
+  }
 }
 
 }  // namespace

@@ -39,6 +39,8 @@ struct Demonstration {
   std::string scene_name;
   std::string scene_hash;  ///< FNV-1a of the scene's JSON as loaded (16 hex digits)
   std::string task_json;   ///< the task, embedded
+  /// the header's simulation settings (SimulationSettings::to_json), compact; empty when absent
+  std::string simulation_json;
   std::string device;
   double time_step = 0.0;
   std::string software_version;
