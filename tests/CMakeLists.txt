@@ -59,6 +59,7 @@ sensei_test(engine_render_tests LABEL unit SOURCES engine/renderer_test.cpp
 sensei_test(learning_tests LABEL unit
   SOURCES
     learning/smooth_noise_test.cpp
+    learning/bootstrap_intervals_test.cpp
     learning/path_sampler_test.cpp
     learning/demonstration_samples_test.cpp
     learning/recovery_test.cpp
@@ -83,6 +84,7 @@ sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.c
 # and noise, option errors and their flags (milliseconds).
 sensei_test(app_unit_tests LABEL unit
   SOURCES app/experiment/experiment_tables_test.cpp app/pipeline/experts_test.cpp
+    app/pipeline/uncertainty_test.cpp
     app/pipeline/truth_evaluation_test.cpp app/pipeline/main_job_stages_test.cpp
     app/cli/flag_checks_test.cpp engine/test_scenes.cpp
   LIBS sensei::cli sensei::experiment)

@@ -214,14 +214,66 @@ int run_selectors(const ExperimentOptions& o) {
 
 // ---- coverage -----------------------------------------------------------------------------
 
+struct CoverageConfig {
+  int objects, demos;
+  double bound_margin;  // 0: bounds far off (1e-3 to 1e5); >= 1: around the truth
+};
+
+// One markdown row and one JSON row per interval method of `c`.
+void coverage_rows(const CoverageConfig& c, const ExperimentOptions& o,
+                   const learning::RecoverySettings& recovery, std::ostringstream& md, json& rows) {
+  learning::SyntheticSettings s;
+  s.objects = c.objects;
+  s.demos = c.demos;
+  s.candidates = 30;
+  s.bound_margin = c.bound_margin;
+  // Bounded problems check the values too, so every draw must be in the same units.
+  if (c.bound_margin > 0.0) s.volume_cap = 3.0;
+  learning::BootstrapSettings b;
+  b.draws = o.draws;
+  b.level = o.level;
+  b.seed = o.seed;
+  const std::vector<learning::IntervalMethod> methods = {learning::IntervalMethod::kBasic,
+                                                         learning::IntervalMethod::kPercentile,
+                                                         learning::IntervalMethod::kBoundAware};
+  const auto results = learning::measure_coverage(s, recovery, b, methods, o.problems, o.seed);
+  const std::string bounds = c.bound_margin > 0.0 ? "x " + fmt(c.bound_margin) : "far";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const learning::CoverageResult& r = results[m];
+    const std::string name = learning::method_name(methods[m]);
+    md << "| " << c.objects << " | " << c.demos << " | " << bounds << " | " << name << " | "
+       << r.intervals << " | " << fmt(100 * r.share(), "%.1f") << " % | "
+       << (r.value_intervals > 0
+               ? fmt(100 * r.value_share(), "%.1f") + " % of " + std::to_string(r.value_intervals)
+               : std::string("-"))
+       << " | " << fmt(r.median_width_ratio) << " |\n";
+    rows.push_back({{"objects", c.objects},
+                    {"demonstrations", c.demos},
+                    {"candidates", s.candidates},
+                    {"bound_margin", c.bound_margin},
+                    {"method", name},
+                    {"problems", r.problems},
+                    {"intervals", r.intervals},
+                    {"covered", r.covered},
+                    {"share", r.share()},
+                    {"value_intervals", r.value_intervals},
+                    {"value_covered", r.value_covered},
+                    {"value_share", r.value_share()},
+                    {"median_width_ratio", r.median_width_ratio}});
+    progress("coverage: " + std::to_string(c.objects) + " objects, " + std::to_string(c.demos) +
+             " demonstrations, bounds " + bounds + ", " + name + ": ratios " +
+             fmt(100 * r.share(), "%.1f") + " %" +
+             (r.value_intervals > 0 ? ", values " + fmt(100 * r.value_share(), "%.1f") + " %"
+                                    : std::string()));
+  }
+}
+
 int run_coverage(const ExperimentOptions& o) {
   const fs::path dir(o.out);
   fs::create_directories(dir);
-  struct Config {
-    int objects, demos, candidates;
-  };
-  const std::vector<Config> configs = {
-      {3, 50, 30}, {4, 20, 30}, {4, 50, 30}, {4, 100, 30}, {6, 50, 30}};
+  const std::vector<CoverageConfig> configs = {
+      {3, 50, 0.0}, {4, 20, 0.0}, {4, 50, 0.0},  {4, 100, 0.0}, {6, 50, 0.0},
+      {4, 20, 1.0}, {4, 50, 1.0}, {4, 100, 1.0}, {6, 50, 1.0},  {4, 50, 1.5}};
   learning::RecoverySettings recovery;
   recovery.form = learning::RecoveryForm::kLogLikelihood;
   recovery.algorithm = "LD_LBFGS";
@@ -231,42 +283,18 @@ int run_coverage(const ExperimentOptions& o) {
   std::ostringstream md;
   md << "# Coverage of the bootstrap intervals\n\nSynthetic problems with known sensitivities "
         "(learning/bootstrap_coverage.hpp): per demonstration 30 candidate paths, the expert "
-        "picking one as PIIRL's model assumes; recovered with the loglik form (LD_LBFGS, bounds "
-     << recovery.lower << " to " << recovery.upper << "), " << o.draws << " bootstrap draws each, "
-     << fmt(100 * o.level) << " % intervals of S_i / S_reference. " << o.problems
-     << " problems per row (seed " << o.seed << ").\n\n"
-     << "| objects | demonstrations | method | intervals | holding the truth | median high / low "
-        "|\n|---|---|---|---|---|---|\n";
+        "picking one as PIIRL's model assumes; recovered with the loglik form (LD_LBFGS), "
+     << o.draws << " bootstrap draws each, " << fmt(100 * o.level)
+     << " % intervals of S_i / S_reference and, on bounded problems, of S_i. Bounds \"far\": "
+     << recovery.lower << " to " << recovery.upper
+     << "; \"x m\": the least sensitive true value / m to the most sensitive one x m (x 1: both "
+        "on a bound; volumes capped at 3). Every method reads the same draws. "
+     << o.problems << " problems per configuration (seed " << o.seed << ").\n\n"
+     << "| objects | demonstrations | bounds | method | ratio intervals | holding the true ratio "
+        "| value intervals holding the true value | median high / low |\n"
+        "|---|---|---|---|---|---|---|---|\n";
   json rows = json::array();
-  for (const Config& c : configs) {
-    for (auto method : {learning::IntervalMethod::kBasic, learning::IntervalMethod::kPercentile}) {
-      learning::SyntheticSettings s;
-      s.objects = c.objects;
-      s.demos = c.demos;
-      s.candidates = c.candidates;
-      learning::BootstrapSettings b;
-      b.draws = o.draws;
-      b.level = o.level;
-      b.method = method;
-      b.seed = o.seed;
-      const learning::CoverageResult r =
-          learning::measure_coverage(s, recovery, b, o.problems, o.seed);
-      const std::string name = method == learning::IntervalMethod::kBasic ? "basic" : "percentile";
-      md << "| " << c.objects << " | " << c.demos << " | " << name << " | " << r.intervals << " | "
-         << fmt(100 * r.share(), "%.1f") << " % | " << fmt(r.median_width_ratio) << " |\n";
-      rows.push_back({{"objects", c.objects},
-                      {"demonstrations", c.demos},
-                      {"candidates", c.candidates},
-                      {"method", name},
-                      {"problems", r.problems},
-                      {"intervals", r.intervals},
-                      {"covered", r.covered},
-                      {"share", r.share()},
-                      {"median_width_ratio", r.median_width_ratio}});
-      progress("coverage: " + std::to_string(c.objects) + " objects, " + std::to_string(c.demos) +
-               " demonstrations, " + name + ": " + fmt(100 * r.share(), "%.1f") + " %");
-    }
-  }
+  for (const CoverageConfig& c : configs) coverage_rows(c, o, recovery, md, rows);
   write_json(dir / "coverage.json", {{"format", "sensei-coverage"},
                                      {"version", 1},
                                      {"seed", o.seed},

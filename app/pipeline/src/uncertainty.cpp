@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <sstream>
+#include <utility>
 
 #include "sensei/app/number_format.hpp"
 #include "sensei/app/plot.hpp"
@@ -36,6 +37,40 @@ std::string interval_text(const json& interval) {
   return "[" + number(interval[0].get<double>()) + ", " + number(interval[1].get<double>()) + "]";
 }
 
+std::string percent(double share) {
+  return format_number(100 * share, "%.3g") + " %";
+}
+
+// The value interval of `object` (an entry of `objects`) with the shares of its draws at the
+// bounds: "[0.1, 1000] (40 % at the lower bound, 30 % at the upper)".
+std::string value_text(const json& object) {
+  std::string out = interval_text(object["value"]);
+  const double lower = object["at_lower"].get<double>(), upper = object["at_upper"].get<double>();
+  if (lower > 0.0 && upper > 0.0) {
+    out += " (" + percent(lower) + " at the lower bound, " + percent(upper) + " at the upper)";
+  } else if (lower > 0.0) {
+    out += " (" + percent(lower) + " at the lower bound)";
+  } else if (upper > 0.0) {
+    out += " (" + percent(upper) + " at the upper bound)";
+  }
+  return out;
+}
+
+// "B2 < C2 (60 %), ..." for the `order_not_supported` pairs: the order `sensitivities` give and
+// the share of the draws holding it (`below`); "none" when there are none.
+std::string unsupported_text(const json& uncertainty, const json& sensitivities) {
+  const json& pairs = uncertainty["order_not_supported"];
+  if (pairs.empty()) return "none";
+  std::string out;
+  for (const auto& p : pairs) {
+    std::string a = p[0].get<std::string>(), b = p[1].get<std::string>();
+    if (sensitivities[a].get<double>() > sensitivities[b].get<double>()) std::swap(a, b);
+    if (!out.empty()) out += ", ";
+    out += a + " < " + b + " (" + percent(uncertainty["below"][a][b].get<double>()) + ")";
+  }
+  return out;
+}
+
 }  // namespace
 
 json uncertainty_json(const learning::BootstrapResult& result,
@@ -43,11 +78,10 @@ json uncertainty_json(const learning::BootstrapResult& result,
   json objects = json::object();
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const learning::ObjectSpread& o = result.objects[i];
-    objects[scene.objects[i].name] = {{"value", interval_json(o.value)},
-                                      {"ratio", interval_json(o.ratio)},
-                                      {"at_lower", o.at_lower},
-                                      {"at_upper", o.at_upper},
-                                      {"draws_with_value", o.draws_with_value}};
+    objects[scene.objects[i].name] = {
+        {"value", interval_json(o.value)}, {"ratio", interval_json(o.ratio)},
+        {"at_lower", o.at_lower},          {"at_upper", o.at_upper},
+        {"near_bound", o.near_bound},      {"draws_with_value", o.draws_with_value}};
   }
   json below = json::object();
   for (std::size_t a = 0; a < scene.objects.size(); ++a) {
@@ -64,7 +98,7 @@ json uncertainty_json(const learning::BootstrapResult& result,
       d[scene.objects[i].name] = draw[i] ? json(*draw[i]) : json(nullptr);
     draws.push_back(d);
   }
-  return {{"method", settings.method == learning::IntervalMethod::kBasic ? "basic" : "percentile"},
+  return {{"method", learning::method_name(settings.method)},
           {"level", settings.level},
           {"draws", settings.draws},
           {"seed", settings.seed},
@@ -75,6 +109,7 @@ json uncertainty_json(const learning::BootstrapResult& result,
           {"objects", objects},
           {"separated", name_pairs(result.separated, scene)},
           {"not_separated", name_pairs(result.not_separated, scene)},
+          {"order_not_supported", name_pairs(result.order_not_supported, scene)},
           {"below", below},
           {"draw_values", draws}};
 }
@@ -134,13 +169,17 @@ std::string uncertainty_text(const json& uncertainty, const json& sensitivities,
     const json& o = uncertainty["objects"][name];
     s << "  " << name << "  "
       << (sensitivities.contains(name) ? number(sensitivities[name].get<double>()) : "-") << "  "
-      << interval_text(o["value"]) << "  ratio " << interval_text(o["ratio"]) << "\n";
+      << value_text(o) << "  ratio " << interval_text(o["ratio"]) << "\n";
   }
   s << "not separated by the data:";
   if (uncertainty["not_separated"].empty()) s << " none";
   for (const auto& p : uncertainty["not_separated"])
     s << " " << p[0].get<std::string>() << "-" << p[1].get<std::string>();
   s << "\n";
+  if (uncertainty.contains("order_not_supported")) {
+    s << "order held in fewer than " << percent(uncertainty["level"].get<double>())
+      << " of the draws: " << unsupported_text(uncertainty, sensitivities) << "\n";
+  }
   return s.str();
 }
 
@@ -159,17 +198,16 @@ std::string uncertainty_markdown(const json& uncertainty, const json& sensitivit
      << " intervals on the log scale). Values are identified only up to scale, so each is also "
         "given as a ratio to the most sensitive object, "
      << reference << ".\n\n"
-     << "| object | value | interval | ratio to " << reference
-     << " | draws at the lower / upper bound |\n|---|---|---|---|---|\n";
+     << "| object | value | interval (draws at a bound) | ratio to " << reference
+     << " |\n|---|---|---|---|\n";
   for (const std::string& name : order) {
     const json& o = uncertainty["objects"][name];
     md << "| " << name << " | "
        << (sensitivities.contains(name) ? number(sensitivities[name].get<double>()) : "-") << " | "
-       << interval_text(o["value"]) << " | " << interval_text(o["ratio"]) << " | "
-       << format_number(100 * o["at_lower"].get<double>(), "%.3g") << " % / "
-       << format_number(100 * o["at_upper"].get<double>(), "%.3g") << " % |\n";
+       << value_text(o) << " | " << interval_text(o["ratio"]) << " |\n";
   }
-  md << "\nNot separated by the data (ratio intervals overlap):";
+  md << "\nNot separated by the data (ratio intervals overlap, or the order holds in fewer than "
+     << percent(uncertainty["level"].get<double>()) << " of the draws):";
   if (uncertainty["not_separated"].empty()) md << " none";
   bool first = true;
   for (const auto& p : uncertainty["not_separated"]) {
@@ -177,6 +215,11 @@ std::string uncertainty_markdown(const json& uncertainty, const json& sensitivit
     first = false;
   }
   md << ".\n\n";
+  if (uncertainty.contains("order_not_supported")) {
+    md << "Order held in fewer than " << percent(uncertainty["level"].get<double>())
+       << " of the draws (the learned order, the share of the draws holding it): "
+       << unsupported_text(uncertainty, sensitivities) << ".\n\n";
+  }
   if (!picture.empty()) md << "![ratio intervals](" << picture << ")\n\n";
   return md.str();
 }

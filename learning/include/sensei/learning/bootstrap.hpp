@@ -14,12 +14,15 @@
 /// of each value the result gives the interval of each value divided by the reference object's
 /// value in the same draw; the reference is the most sensitive object of the point estimate (the
 /// least sensitive one is often at the lower bound or near 0 in some draws, and a ratio to a value
-/// near 0 tells little: docs/results.md). Two objects whose ratio intervals overlap are "not
-/// separated by the data". Intervals are read from the (1 - level) / 2 and (1 + level) / 2
-/// quantiles of the draws (linear interpolation between order statistics) as IntervalMethod says.
+/// near 0 tells little: docs/results.md). Two objects are "separated by the data" when their
+/// ratio intervals do not overlap and the point estimate's order of the two holds in at least
+/// `level` of the draws; otherwise they are "not separated". Intervals are read from the (1 -
+/// level) / 2 and (1 + level) / 2 quantiles of the draws (linear interpolation between order
+/// statistics) as IntervalMethod says.
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <utility>
 #include <vector>
 
@@ -30,13 +33,32 @@ namespace sensei::learning {
 
 /// How an interval is read from the draws (on the log scale, where a ratio and its inverse are
 /// symmetric; t is the point estimate's log, q_lo and q_hi the draws' quantiles):
-/// - kBasic (default): [2 t - q_hi, 2 t - q_lo], the "basic" bootstrap interval, which corrects
-///   for the estimator's bias. On synthetic problems (bootstrap_coverage.hpp) its 90 % intervals
-///   held the true ratio more often than the percentile intervals did (docs/results.md).
+/// - kBasic: [2 t - q_hi, 2 t - q_lo], the "basic" bootstrap interval, which corrects for the
+///   estimator's bias. Next to a bound it reflects the draws about a point estimate sitting on
+///   the bound and the clamp then shrinks it to that point: a value at the lower bound with a
+///   third of its draws at the upper bound gets [lower, lower].
 /// - kPercentile: [q_lo, q_hi].
-/// Either is clamped to the range the draws can take: the recovery bounds for a value, [lower /
-/// upper, upper / lower] for a ratio.
-enum class IntervalMethod { kBasic, kPercentile };
+/// - kBoundAware (default): kBasic for a value whose point estimate and draws all stay off the
+///   bounds; for a value "near a bound" (its point estimate or any of its draws at a bound,
+///   kAgreement) the hull of the kBasic and kPercentile intervals, and the same for its ratio
+///   when the value or the reference's value is near a bound. An interval is a single point only
+///   when all its draws agree (kAgreement): one whose ends agree while some draws do not is
+///   widened to the nearest such draw on either side.
+///   Measured on synthetic problems whose true values lie on or near the bounds
+///   (bootstrap_coverage.hpp, docs/results.md): kBasic's 90 % intervals held the true value or
+///   ratio 50-77 % of the time there (and were a single point in 40-50 % of the draws' values),
+///   kPercentile's ratios 82-89 %, the hull's 85-93 %; inside the bounds kBasic holds 87-93 %
+///   where kPercentile holds 75-84 %, and the rule keeps kBasic's figures there.
+/// Every interval is clamped to the range the draws can take: the recovery bounds for a value,
+/// [lower / upper, upper / lower] for a ratio.
+enum class IntervalMethod { kBasic, kPercentile, kBoundAware };
+
+/// "basic", "percentile", "bound-aware".
+std::string method_name(IntervalMethod method);
+
+/// Two positive values agree when their logs differ by at most this (a relative difference of
+/// 1e-6); a value is at a bound when it agrees with it.
+inline constexpr double kAgreement = 1e-6;
 
 /// \brief Settings of bootstrap_recovery().
 struct BootstrapSettings {
@@ -44,11 +66,16 @@ struct BootstrapSettings {
   double level = 0.9;            ///< coverage of every interval, in (0, 1)
   std::uint64_t seed = 1;        ///< seed of the resampling
   bool resample_samples = true;  ///< second stage on (false: demonstrations only)
-  IntervalMethod method = IntervalMethod::kBasic;
+  IntervalMethod method = IntervalMethod::kBoundAware;
 };
 
 /// Throws std::invalid_argument naming the setting when `settings` are out of range.
 void check_settings(const BootstrapSettings& settings);
+
+/// \brief The recovery bounds the draws were recovered within (RecoverySettings::lower, upper).
+struct Bounds {
+  double lower = 0.1, upper = 1000;  ///< 0 < lower < upper
+};
 
 /// \brief A closed interval [low, high].
 struct Interval {
@@ -63,6 +90,9 @@ struct ObjectSpread {
   std::optional<Interval> value;          ///< interval of S_i (same units as the bounds)
   std::optional<Interval> ratio;          ///< interval of S_i / S_reference
   double at_lower = 0.0, at_upper = 0.0;  ///< share of its draws at the lower / upper bound
+  /// Near a bound (IntervalMethod::kBoundAware): its point estimate or any of its draws at a
+  /// bound. False for an object without a value in the point estimate or in every draw.
+  bool near_bound = false;
 };
 
 /// \brief The outcome of bootstrap_recovery().
@@ -76,8 +106,13 @@ struct BootstrapResult {
   /// Per draw, per object: the recovered value, or empty when unidentifiable in that draw.
   std::vector<std::vector<std::optional<double>>> values;
   /// Pairs (i < j) of objects with a value in the point estimate: separated when their ratio
-  /// intervals do not overlap (the reference's ratio is exactly 1).
+  /// intervals do not overlap (the reference's ratio is exactly 1) and their order holds in at
+  /// least `level` of the draws; every other pair is not separated.
   std::vector<std::pair<int, int>> separated, not_separated;
+  /// Pairs (i < j) whose order in the point estimate (S_i < S_j or S_i > S_j) holds in fewer
+  /// than `level` of the draws with both values (`below`); each is also in not_separated. Pairs
+  /// tied in the point estimate (their values agree, kAgreement) are in not_separated only.
+  std::vector<std::pair<int, int>> order_not_supported;
   /// below[i][j]: share of the draws with both values in which S_i < S_j (n x n; 0 on the
   /// diagonal and where no draw has both).
   std::vector<std::vector<double>> below;
@@ -94,6 +129,14 @@ double quantile(std::vector<double> values, double q);
 BootstrapResult bootstrap_recovery(const std::vector<FeatureSet>& sets, std::size_t object_count,
                                    const RecoverySettings& recovery,
                                    const BootstrapSettings& settings, const RecoveryResult& point);
+
+/// Everything of `result` but its draws from its draws: reads `result.values` (per draw, per
+/// object: a value within `bounds`, or empty) and fills draws, level, reference, objects, below and
+/// the pairs, with `point` (recover()'s result on the original sets, one value per object of
+/// every draw) as in bootstrap_recovery(), which calls it. Throws std::invalid_argument for bad
+/// settings or bounds, a draw of another size or a value that is not positive and finite.
+void summarize_draws(BootstrapResult& result, const RecoveryResult& point, const Bounds& bounds,
+                     const BootstrapSettings& settings);
 
 /// Values to plan with under the uncertainty: per object, S_base x the q-quantile of S_i / S_base
 /// over the draws, where the base is the least sensitive object of the point estimate (lowest
