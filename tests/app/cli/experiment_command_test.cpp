@@ -528,11 +528,16 @@ TEST(Experiment, SelectorsAndCoverageWriteTheirTablesAndPlots) {
   const RunResult c = run("experiment coverage --problems 4 --draws 20 --out '" + cov + "'");
   ASSERT_EQ(c.exit_code, 0) << c.err;
   const json k = json::parse(slurp(fs::path(cov) / "coverage.json"));
-  ASSERT_EQ(k["rows"].size(), 10u);  // five configurations, two interval methods
+  // Five configurations with far bounds and five with the extreme true values on or near the
+  // bounds, three interval methods each.
+  ASSERT_EQ(k["rows"].size(), 30u);
   for (const auto& row : k["rows"]) {
     EXPECT_EQ(row["problems"], 4);
     EXPECT_LE(row["covered"].get<int>(), row["intervals"].get<int>());
     EXPECT_EQ(row["intervals"].get<int>(), 4 * (row["objects"].get<int>() - 1));
+    const bool bounded = row["bound_margin"].get<double>() > 0.0;
+    EXPECT_EQ(row["value_intervals"].get<int>(), bounded ? 4 * row["objects"].get<int>() : 0);
+    EXPECT_LE(row["value_covered"].get<int>(), row["value_intervals"].get<int>());
   }
   EXPECT_EQ(run("experiment coverage --draws 1 --out '" + scratch() + "/c1'").exit_code, 2);
   EXPECT_EQ(run("experiment uncertainty --out '" + scratch() + "/u1'").exit_code, 3);

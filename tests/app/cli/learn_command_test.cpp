@@ -69,7 +69,7 @@ TEST(LearnCommand, Cube6DemonstrationsRankLBelowMBelowHWithIdenticalFilesForAnyT
   const auto& u = j["uncertainty"];
   EXPECT_EQ(u["draws"], 200);
   EXPECT_EQ(u["level"], 0.9);
-  EXPECT_EQ(u["method"], "basic");
+  EXPECT_EQ(u["method"], "bound-aware");
   EXPECT_EQ(u["reference"], "H1");
   EXPECT_EQ(u["draw_values"].size(), 200u);
   for (const std::string name : {"L1", "M1", "H1"}) {
@@ -83,10 +83,16 @@ TEST(LearnCommand, Cube6DemonstrationsRankLBelowMBelowHWithIdenticalFilesForAnyT
   EXPECT_DOUBLE_EQ(u["objects"]["H1"]["ratio"][0].get<double>(), 1.0);
   EXPECT_TRUE(u["objects"]["H2"]["value"].is_null());                // unidentifiable
   EXPECT_EQ(u["separated"].size() + u["not_separated"].size(), 3u);  // pairs of L1, M1, H1
-  EXPECT_NE(r1.out.find("90 % intervals (200 bootstrap draws, basic); ratio to H1"),
+  EXPECT_NE(r1.out.find("90 % intervals (200 bootstrap draws, bound-aware); ratio to H1"),
             std::string::npos)
       << r1.out;
   EXPECT_NE(r1.out.find("not separated by the data:"), std::string::npos) << r1.out;
+  EXPECT_NE(r1.out.find("order held in fewer than 90 % of the draws:"), std::string::npos)
+      << r1.out;
+  ASSERT_TRUE(u["order_not_supported"].is_array());
+  for (const std::string name : {"L1", "M1", "H1"}) {
+    EXPECT_TRUE(u["objects"][name]["near_bound"].is_boolean()) << name;
+  }
 
   // The file is what `sensei scene cost` reads.
   const RunResult cost =

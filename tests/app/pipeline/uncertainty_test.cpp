@@ -17,8 +17,8 @@ struct Case {
 };
 
 // B learned at the lower bound with 40 % of its draws there and 30 % at the upper bound (so
-// below A and C in only 40 % of them); A below C in the learned values and in only 60 % of the
-// draws; H the reference, at the upper bound.
+// below A and C in only 40 % of them, and below H in 70 %: ties count against the order); A below C
+// in the learned values and in only 60 % of the draws; H the reference, at the upper bound.
 Case ring_case() {
   Case c;
   for (const char* name : {"A", "B", "C", "H"}) {
@@ -53,7 +53,7 @@ TEST(UncertaintyReport, TheJsonGivesTheBoundSharesAndThePairsOutOfOrder) {
   EXPECT_EQ(b["value"], json::array({0.1, 1000.0}));
   EXPECT_EQ(c.uncertainty["method"], "bound-aware");
   EXPECT_EQ(c.uncertainty["order_not_supported"],
-            json::parse(R"([["A", "B"], ["A", "C"], ["B", "C"]])"));
+            json::parse(R"([["A", "B"], ["A", "C"], ["B", "C"], ["B", "H"]])"));
   bool listed = false;
   for (const auto& p : c.uncertainty["not_separated"]) listed |= p == json::array({"A", "C"});
   EXPECT_TRUE(listed);

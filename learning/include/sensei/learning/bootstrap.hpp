@@ -44,11 +44,14 @@ namespace sensei::learning {
 ///   when the value or the reference's value is near a bound. An interval is a single point only
 ///   when all its draws agree (kAgreement): one whose ends agree while some draws do not is
 ///   widened to the nearest such draw on either side.
-///   Measured on synthetic problems whose true values lie on or near the bounds
-///   (bootstrap_coverage.hpp, docs/results.md): kBasic's 90 % intervals held the true value or
-///   ratio 50-77 % of the time there (and were a single point in 40-50 % of the draws' values),
-///   kPercentile's ratios 82-89 %, the hull's 85-93 %; inside the bounds kBasic holds 87-93 %
-///   where kPercentile holds 75-84 %, and the rule keeps kBasic's figures there.
+///   Why (90 % intervals on synthetic problems, bootstrap_coverage.hpp, 200 problems per
+///   configuration, docs/results.md): with the extreme true values on the bounds kBasic held the
+///   true ratio 63-75 % of the time and the true value 66-72 %; kPercentile 83-90 % and 86-91 %;
+///   the hull 87-93 % and 86-92 %. With the bounds far off kBasic holds 87-93 % and kPercentile
+///   only 78-84 % (it does not correct the bias towards small values), and the rule 89-93 %, so
+///   the hull is taken only near a bound. Its cost there: wider intervals (median high / low 3.1
+///   against kBasic's 2.2 at 4 objects and 50 demonstrations), and at 20 demonstrations with far
+///   bounds, where some draws reach them, 4,800 against 750.
 /// Every interval is clamped to the range the draws can take: the recovery bounds for a value,
 /// [lower / upper, upper / lower] for a ratio.
 enum class IntervalMethod { kBasic, kPercentile, kBoundAware };
