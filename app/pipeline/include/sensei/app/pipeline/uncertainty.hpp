@@ -14,9 +14,10 @@
 namespace sensei::app::pipeline {
 
 /// The `uncertainty` block for `result` (objects named by `scene`): method, level, draws, seed,
-/// resampling, reference, per object its value and ratio intervals ([low, high]) and shares at the
-/// bounds, the separated and not separated pairs, the shares `below` (S_a < S_b) and every draw's
-/// values (`draw_values`, null where unidentifiable).
+/// resampling, reference, per object its value and ratio intervals ([low, high]), shares at the
+/// bounds and whether it is near one, the separated and not separated pairs, the pairs whose
+/// learned order holds in fewer than `level` of the draws (`order_not_supported`), the shares
+/// `below` (S_a < S_b) and every draw's values (`draw_values`, null where unidentifiable).
 nlohmann::json uncertainty_json(const learning::BootstrapResult& result,
                                 const learning::BootstrapSettings& settings,
                                 const engine::Scene& scene);
@@ -29,13 +30,18 @@ nlohmann::json uncertainty_json(const learning::BootstrapResult& result,
 std::vector<double> quantile_planning_sensitivities(const std::string& file,
                                                     const engine::Scene& scene, double q);
 
-/// One line per object of `order` (names) for a terminal: "name  value  [low, high]  ratio [low,
-/// high]", after a line naming the level, draws and reference, and the not separated pairs below.
+/// One line per object of `order` (names) for a terminal: "name  value  [low, high] (40 % at the
+/// lower bound, 30 % at the upper)  ratio [low, high]" (the shares only where not 0), after a line
+/// naming the level, draws and reference; below them the not separated pairs and, when the block
+/// has `order_not_supported`, those pairs with the learned order and the share of the draws
+/// holding it ("B2 < C2 (60 %)").
 std::string uncertainty_text(const nlohmann::json& uncertainty, const nlohmann::json& sensitivities,
                              const std::vector<std::string>& order);
 
 /// A Markdown section ("How sure are the values") with the table of intervals (one row per object
-/// of `order`), the pairs not separated, and `picture` (relative path, may be empty) below it.
+/// of `order`, the value interval with its shares at the bounds as in uncertainty_text()), the
+/// pairs not separated, those whose order the draws do not support, and `picture` (relative path,
+/// may be empty) below it.
 std::string uncertainty_markdown(const nlohmann::json& uncertainty,
                                  const nlohmann::json& sensitivities,
                                  const std::vector<std::string>& order, const std::string& picture);
