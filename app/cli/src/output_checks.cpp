@@ -4,6 +4,7 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdint>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -70,14 +71,32 @@ std::vector<int>& held_run_folders() {
   return fds;
 }
 
-// Locks the run folder `dir` (created if missing) for this process: a POSIX write lock on
-// DIR/.sensei-lock, held until exit. Throws when another process holds it, naming that process.
-void lock_run_folder(const std::string& flag, const std::string& dir) {
+}  // namespace
+
+std::string run_folder_lock_file(const std::string& dir) {
   std::error_code error;
-  fs::create_directories(dir, error);
-  const std::string file = (fs::path(dir) / ".sensei-lock").string();
-  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0644);
-  if (fd < 0) return;  // unwritable: the run's own writes will say so
+  const std::string path = fs::weakly_canonical(fs::absolute(dir, error), error).string();
+  std::uint64_t hash = 1469598103934665603ull;  // FNV-1a
+  for (const unsigned char c : path) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  char name[40];
+  std::snprintf(name, sizeof name, "run-%016llx.lock", static_cast<unsigned long long>(hash));
+  return (fs::temp_directory_path(error) / "sensei-locks" / name).string();
+}
+
+namespace {
+
+// Locks the run folder `dir` for this process (run_folder_lock_file), held until it exits; the
+// folder itself is not touched, so a run refused later for a bad option writes nothing. Throws
+// when another process holds the lock, naming that process.
+void lock_run_folder(const std::string& flag, const std::string& dir) {
+  const std::string file = run_folder_lock_file(dir);
+  std::error_code error;
+  fs::create_directories(fs::path(file).parent_path(), error);
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_NOFOLLOW | O_CLOEXEC, 0666);
+  if (fd < 0) return;  // no lock to be had (another user's file): the run goes on unguarded
   struct flock lock {};
   lock.l_type = F_WRLCK;
   lock.l_whence = SEEK_SET;

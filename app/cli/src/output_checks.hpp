@@ -20,10 +20,15 @@ bool is_output_flag(const std::string& flag);
 /// existing file are not inputs. Also refuses, before any work, an output whose name is longer
 /// than 250 bytes, a file output whose folder does not exist, and a run folder (`--out` of `demo`,
 /// `active` and the experiments, created with its parents) that exists as a file. Then locks each
-/// run folder for this process (a POSIX write lock on DIR/.sensei-lock, held until it exits):
-/// another process's lock refuses the run, naming that process. Walks the subcommands `command`
+/// run folder for this process (a POSIX write lock on run_folder_lock_file(DIR), held until it
+/// exits; the folder itself is not created here): another process's lock refuses the run, naming
+/// that process. Walks the subcommands `command`
 /// selected.
 void refuse_outputs_over_inputs(const CLI::App& command);
+
+/// The lock file of run folder `dir`: TMPDIR/sensei-locks/run-H.lock, H the 16 hex digits of the
+/// FNV-1a hash (64 bit) of the folder's absolute, weakly canonical path.
+std::string run_folder_lock_file(const std::string& dir);
 
 /// Flushes standard output (C++ and C streams) and returns the problem when a write to it failed
 /// (for example "No space left on device"); empty when all was written.

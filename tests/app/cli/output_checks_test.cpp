@@ -6,6 +6,8 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstdint>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -130,11 +132,28 @@ TEST(OutputPlace, AMissingFolderALongNameOrAFileAsRunFolderIsRefusedAtOnce) {
   EXPECT_EQ(slurp(dir + "/a-file"), "x");
 }
 
-// Two runs into one folder: the second is refused at once, naming the process writing it.
+// The lock file of a run folder as docs/design.md gives it: TMPDIR/sensei-locks/run-H.lock, H
+// the FNV-1a hash of the folder's absolute, weakly canonical path.
+std::string lock_file_of(const std::string& dir) {
+  const std::string path = fs::weakly_canonical(fs::absolute(dir)).string();
+  std::uint64_t hash = 1469598103934665603ull;
+  for (const unsigned char c : path) {
+    hash ^= c;
+    hash *= 1099511628211ull;
+  }
+  char name[40];
+  std::snprintf(name, sizeof name, "run-%016llx.lock", static_cast<unsigned long long>(hash));
+  fs::create_directories(fs::temp_directory_path() / "sensei-locks");
+  return (fs::temp_directory_path() / "sensei-locks" / name).string();
+}
+
+// Two runs into one folder: the second is refused at once, naming the process writing it, and
+// the folder is left as it was (a run refused for a bad option creates nothing either).
 TEST(RunFolder, ASecondRunIntoAFolderInUseIsRefused) {
   const std::string dir = scratch() + "/in-use-run";
   fs::create_directories(dir);
-  const int fd = ::open((dir + "/.sensei-lock").c_str(), O_RDWR | O_CREAT, 0644);
+  std::ofstream(dir + "/kept") << "x";
+  const int fd = ::open(lock_file_of(dir).c_str(), O_RDWR | O_CREAT, 0666);
   ASSERT_GE(fd, 0);
   struct flock lock {};
   lock.l_type = F_WRLCK;
@@ -142,13 +161,13 @@ TEST(RunFolder, ASecondRunIntoAFolderInUseIsRefused) {
   ASSERT_EQ(::fcntl(fd, F_SETLK, &lock), 0);
   const std::string in_use = "is in use by process " + std::to_string(::getpid());
   for (const std::string& args :
-       {"active cube6 --expert oracle --seed 2 --out " + dir, "demo --out " + dir,
-        "experiment active --trials 1 --out " + dir}) {
+       {"active cube6 --expert oracle --seed 2 --out " + dir, "demo --out " + dir + "/",
+        "experiment active --trials 1 --out " + scratch() + "/./in-use-run"}) {
     const RunResult r = run(args);
     EXPECT_EQ(r.exit_code, 3) << args << "\n" << r.err;
     EXPECT_NE(r.err.find(in_use), std::string::npos) << r.err;
   }
-  EXPECT_EQ(listing_of(dir), ".sensei-lock ");
+  EXPECT_EQ(listing_of(dir), "kept ");
   ::close(fd);
 }
 
