@@ -53,6 +53,7 @@ add_library(sensei_pipeline
   pipeline/src/experts.cpp
   pipeline/src/person_model.cpp
   pipeline/src/learning_run.cpp
+  pipeline/src/answers.cpp
   pipeline/src/preference_picture.cpp
   pipeline/src/active_run.cpp
   pipeline/src/comparison_views.cpp

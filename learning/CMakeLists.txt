@@ -8,6 +8,8 @@ add_library(sensei_learning
   src/path_sampler.cpp
   src/demonstration_samples.cpp
   src/recovery.cpp
+  src/recovery_answers.cpp
+  src/answer_constraints.cpp
   src/bootstrap.cpp
   src/bootstrap_coverage.cpp
 )

@@ -62,6 +62,7 @@ sensei_test(learning_tests LABEL unit
     learning/path_sampler_test.cpp
     learning/demonstration_samples_test.cpp
     learning/recovery_test.cpp
+    learning/recovery_answers_test.cpp
     learning/bootstrap_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::learning TBB::tbb)
@@ -84,6 +85,7 @@ sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.c
 sensei_test(app_unit_tests LABEL unit
   SOURCES app/experiment/experiment_tables_test.cpp app/pipeline/experts_test.cpp
     app/pipeline/truth_evaluation_test.cpp app/pipeline/main_job_stages_test.cpp
+    app/pipeline/answers_test.cpp
     app/cli/flag_checks_test.cpp engine/test_scenes.cpp
   LIBS sensei::cli sensei::experiment)
 # The person-model expert: takes by keys in the simulation, replays, seeds (seconds).

@@ -84,7 +84,8 @@ double quantile(std::vector<double> values, double q) {
 
 BootstrapResult bootstrap_recovery(const std::vector<FeatureSet>& sets, std::size_t object_count,
                                    const RecoverySettings& recovery,
-                                   const BootstrapSettings& settings, const RecoveryResult& point) {
+                                   const BootstrapSettings& settings, const RecoveryResult& point,
+                                   const std::vector<Answer>& answers) {
   check_settings(settings);
   check_settings(recovery);
   if (point.sensitivities.size() != object_count) {
@@ -100,7 +101,7 @@ BootstrapResult bootstrap_recovery(const std::vector<FeatureSet>& sets, std::siz
     std::mt19937_64 rng(
         engine::splitmix64(settings.seed ^ engine::splitmix64(static_cast<std::uint64_t>(d) + 1)));
     const std::vector<FeatureSet> draw = resample(sets, settings.resample_samples, rng);
-    out.values[d] = recover(draw, object_count, recovery).sensitivities;
+    out.values[d] = recover(draw, object_count, recovery, {}, answers).sensitivities;
   });
 
   for (std::size_t i = 0; i < object_count; ++i) {

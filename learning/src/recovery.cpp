@@ -1,5 +1,7 @@
 #include "sensei/learning/recovery.hpp"
 
+#include "recovery_answers.hpp"
+
 #include <nlopt.h>
 
 #include <algorithm>
@@ -227,6 +229,12 @@ void check_settings(const RecoverySettings& settings) {
     throw std::invalid_argument("alternative_weight must be finite and >= 0");
   }
   if (settings.max_evaluations < 1) throw std::invalid_argument("max_evaluations must be >= 1");
+  if (!(settings.answer_margin > 0.0) || !std::isfinite(settings.answer_margin)) {
+    throw std::invalid_argument("answer_margin must be finite and > 0");
+  }
+  if (!(settings.tie_tolerance > 0.0) || !std::isfinite(settings.tie_tolerance)) {
+    throw std::invalid_argument("tie_tolerance must be finite and > 0");
+  }
   const nlopt_algorithm algorithm = nlopt_algorithm_from_string(settings.algorithm.c_str());
   if (static_cast<int>(algorithm) < 0 || settings.algorithm.rfind("LD_", 0) != 0) {
     throw std::invalid_argument("unknown NLopt gradient algorithm \"" + settings.algorithm +
@@ -234,67 +242,134 @@ void check_settings(const RecoverySettings& settings) {
   }
 }
 
-RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_count,
-                       const RecoverySettings& settings,
-                       const std::vector<std::pair<int, int>>& pairs) {
-  check_settings(settings);
-  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(settings.algorithm.c_str());
-  if (!pairs.empty() && pairs.size() != sets.size()) {
-    throw std::invalid_argument("pairs: expected one per demonstration");
+const char* answer_status_name(AnswerStatus status) {
+  switch (status) {
+    case AnswerStatus::kHeld:
+      return "held";
+    case AnswerStatus::kNoValue:
+      return "no value";
+    case AnswerStatus::kContradicted:
+      return "contradicted";
   }
+  return "?";
+}
 
-  const RecoveryProblem problem = make_problem(sets, object_count);
-  RecoveryResult result;
-  result.normalisation = problem.normalisation;
-  result.notes = problem.notes;
-  result.sensitivities.assign(object_count, std::nullopt);
-  const unsigned n = static_cast<unsigned>(problem.objects.size());
-  std::vector<double> s(n, std::clamp(settings.start, settings.lower, settings.upper));
+namespace {
 
-  if (n == 0 || problem.demos.empty()) {
-    result.status = "not run";
-    result.notes.push_back("nothing to optimise: no demonstration deforms any object");
-  } else {
-    Callback callback{&problem, &settings};
-    result.start_objective = nlopt_objective(n, s.data(), nullptr, &callback);
-    callback.evaluations = 0;
-    nlopt_opt opt = nlopt_create(algorithm, n);
-    if (opt == nullptr) throw std::runtime_error("NLopt: cannot create the optimiser");
-    nlopt_set_lower_bounds1(opt, settings.lower);
-    nlopt_set_upper_bounds1(opt, settings.upper);
-    nlopt_set_min_objective(opt, nlopt_objective, &callback);
-    nlopt_set_xtol_rel(opt, settings.xtol_rel);
-    nlopt_set_ftol_rel(opt, settings.ftol_rel);
-    nlopt_set_maxeval(opt, settings.max_evaluations);
-    double f = 0.0;
-    const nlopt_result code = nlopt_optimize(opt, s.data(), &f);
-    nlopt_destroy(opt);
-    result.nlopt_code = static_cast<int>(code);
-    result.status = std::string("NLOPT_") + nlopt_result_to_string(code);
-    result.evaluations = callback.evaluations;
-    // NLopt keeps the best point it found, also on roundoff-limited stops; recompute f there and
-    // hold the bounds exactly.
-    for (double& x : s) x = std::clamp(x, settings.lower, settings.upper);
-    result.objective = nlopt_objective(n, s.data(), nullptr, &callback);
-    for (unsigned j = 0; j < n; ++j) result.sensitivities[problem.objects[j]] = s[j];
-    // Every value the same (often all on a bound, or all at the start where the objective is
-    // flat): the objective did not tell the objects apart.
-    const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
-    if (n > 1 && *hi - *lo <= 1e-6 * *hi) {
-      result.notes.push_back("every sensitivity came out equal (" + std::to_string(*lo) +
-                             "): under this form and these bounds the demonstrations do not rank "
-                             "the objects");
+// One NLopt run from `s` (updated to the point reached, clamped to the bounds), with `edges` as
+// linear inequality constraints when not empty.
+struct SolveOutcome {
+  double objective = 0.0;  // recomputed at the clamped point
+  int code = 0;
+  int evaluations = 0;
+};
+
+struct ConstraintData {
+  const std::vector<Edge>* edges;
+  double scale;  // constraints are divided by the upper bound, so they are O(1)
+};
+
+void nlopt_constraints(unsigned m, double* result, unsigned n, const double* x, double* grad,
+                       void* data) {
+  const auto* c = static_cast<const ConstraintData*>(data);
+  if (grad) std::fill(grad, grad + static_cast<std::size_t>(m) * n, 0.0);
+  for (unsigned i = 0; i < m; ++i) {
+    const Edge& e = (*c->edges)[i];
+    result[i] = (e.factor * x[e.from] - x[e.to]) / c->scale;
+    if (grad) {
+      grad[static_cast<std::size_t>(i) * n + e.from] += e.factor / c->scale;
+      grad[static_cast<std::size_t>(i) * n + e.to] -= 1.0 / c->scale;
     }
   }
-  for (std::size_t i = 0; i < object_count; ++i) {
-    if (!result.sensitivities[i]) result.unidentifiable.push_back(static_cast<int>(i));
-  }
-  result.ranking = problem.objects;
-  std::stable_sort(result.ranking.begin(), result.ranking.end(), [&](int a, int b) {
-    return *result.sensitivities[a] < *result.sensitivities[b];
-  });
+}
 
-  // Margins, one per input demonstration.
+SolveOutcome solve(const RecoveryProblem& problem, const RecoverySettings& settings,
+                   nlopt_algorithm algorithm, const std::vector<Edge>& edges,
+                   std::vector<double>& s) {
+  const unsigned n = static_cast<unsigned>(s.size());
+  Callback callback{&problem, &settings};
+  nlopt_opt opt = nlopt_create(algorithm, n);
+  if (opt == nullptr) throw std::runtime_error("NLopt: cannot create the optimiser");
+  nlopt_set_lower_bounds1(opt, settings.lower);
+  nlopt_set_upper_bounds1(opt, settings.upper);
+  nlopt_set_min_objective(opt, nlopt_objective, &callback);
+  nlopt_set_xtol_rel(opt, settings.xtol_rel);
+  nlopt_set_ftol_rel(opt, settings.ftol_rel);
+  nlopt_set_maxeval(opt, settings.max_evaluations);
+  ConstraintData data{&edges, settings.upper};
+  if (!edges.empty()) {
+    const std::vector<double> tolerances(edges.size(), 1e-12);
+    if (nlopt_add_inequality_mconstraint(opt, static_cast<unsigned>(edges.size()),
+                                         nlopt_constraints, &data,
+                                         tolerances.data()) != NLOPT_SUCCESS) {
+      nlopt_destroy(opt);
+      throw std::logic_error("NLopt: the algorithm takes no inequality constraints");
+    }
+  }
+  double f = 0.0;
+  const nlopt_result code = nlopt_optimize(opt, s.data(), &f);
+  nlopt_destroy(opt);
+  SolveOutcome out;
+  out.code = static_cast<int>(code);
+  out.evaluations = callback.evaluations;
+  // NLopt keeps the best point it found, also on roundoff-limited stops; recompute f there and
+  // hold the bounds exactly.
+  for (double& x : s) x = std::clamp(x, settings.lower, settings.upper);
+  out.objective = nlopt_objective(n, s.data(), nullptr, &callback);
+  return out;
+}
+
+bool takes_constraints(nlopt_algorithm algorithm) {
+  return algorithm == NLOPT_LD_MMA || algorithm == NLOPT_LD_CCSAQ || algorithm == NLOPT_LD_SLSQP;
+}
+
+void check_answers(const std::vector<Answer>& answers, std::size_t object_count) {
+  const int n = static_cast<int>(object_count);
+  for (std::size_t k = 0; k < answers.size(); ++k) {
+    const Answer& a = answers[k];
+    if (a.less < 0 || a.less >= n || a.more < 0 || a.more >= n || a.less == a.more) {
+      throw std::invalid_argument("answer " + std::to_string(k) +
+                                  ": expected two different objects of the " + std::to_string(n) +
+                                  " given");
+    }
+  }
+}
+
+// The constrained solve: from the repaired data-only values and from the repaired start, the
+// lower objective wins (the first on equal ones); `s` becomes the winner, repaired exactly.
+SolveOutcome solve_with_answers(const RecoveryProblem& problem, const RecoverySettings& settings,
+                                nlopt_algorithm algorithm, const std::vector<Edge>& edges,
+                                std::vector<double>& s, RecoveryResult& result) {
+  if (!takes_constraints(algorithm)) {
+    result.notes.push_back(settings.algorithm +
+                           " takes no constraints: the solve with the answers used LD_MMA");
+    algorithm = NLOPT_LD_MMA;
+  }
+  const std::vector<double> start(s.size(),
+                                  std::clamp(settings.start, settings.lower, settings.upper));
+  SolveOutcome best;
+  std::vector<double> best_s;
+  int evaluations = 0;
+  for (const auto& from : {s, start}) {
+    std::vector<double> x = repair(from, edges, settings.lower, settings.upper);
+    SolveOutcome o = solve(problem, settings, algorithm, edges, x);
+    evaluations += o.evaluations;
+    x = repair(x, edges, settings.lower, settings.upper);
+    Callback callback{&problem, &settings};
+    o.objective = nlopt_objective(static_cast<unsigned>(x.size()), x.data(), nullptr, &callback);
+    if (best_s.empty() || o.objective < best.objective) {
+      best = o;
+      best_s = std::move(x);
+    }
+  }
+  best.evaluations = evaluations;
+  s = std::move(best_s);
+  return best;
+}
+
+void fill_margins(const std::vector<FeatureSet>& sets, const RecoveryProblem& problem,
+                  RecoveryResult& result) {
+  const std::size_t object_count = result.sensitivities.size();
   std::vector<double> full(object_count, 0.0);
   for (std::size_t i = 0; i < object_count; ++i) full[i] = result.sensitivities[i].value_or(0.0);
   const double scale = problem.normalisation > 0.0 ? problem.normalisation : 1.0;
@@ -335,12 +410,16 @@ RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_c
     }
     result.margins.push_back(m);
   }
+}
 
-  // Preferences the demonstrations show between their pair.
+// Preferences the demonstrations show between their pair.
+void fill_preferences(const std::vector<FeatureSet>& sets,
+                      const std::vector<std::pair<int, int>>& pairs, RecoveryResult& result) {
+  const int object_count = static_cast<int>(result.sensitivities.size());
   for (std::size_t k = 0; k < pairs.size(); ++k) {
     const auto [a, b] = pairs[k];
-    if (a < 0 || b < 0 || a >= static_cast<int>(object_count) ||
-        b >= static_cast<int>(object_count) || sets[k].demo[a] == sets[k].demo[b]) {
+    if (a < 0 || b < 0 || a >= object_count || b >= object_count ||
+        sets[k].demo[a] == sets[k].demo[b]) {
       continue;
     }
     Preference p;
@@ -352,6 +431,76 @@ RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_c
     }
     result.preferences.push_back(p);
   }
+}
+
+}  // namespace
+
+RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_count,
+                       const RecoverySettings& settings,
+                       const std::vector<std::pair<int, int>>& pairs,
+                       const std::vector<Answer>& answers) {
+  check_settings(settings);
+  check_answers(answers, object_count);
+  const nlopt_algorithm algorithm = nlopt_algorithm_from_string(settings.algorithm.c_str());
+  if (!pairs.empty() && pairs.size() != sets.size()) {
+    throw std::invalid_argument("pairs: expected one per demonstration");
+  }
+
+  const RecoveryProblem problem = make_problem(sets, object_count);
+  RecoveryResult result;
+  result.normalisation = problem.normalisation;
+  result.notes = problem.notes;
+  result.sensitivities.assign(object_count, std::nullopt);
+  const unsigned n = static_cast<unsigned>(problem.objects.size());
+  std::vector<double> s(n, std::clamp(settings.start, settings.lower, settings.upper));
+
+  if (n == 0 || problem.demos.empty()) {
+    result.status = "not run";
+    result.notes.push_back("nothing to optimise: no demonstration deforms any object");
+    if (!answers.empty()) detail::apply_answers(answers, problem, settings, s, result);
+  } else {
+    Callback callback{&problem, &settings};
+    result.start_objective = nlopt_objective(n, s.data(), nullptr, &callback);
+    SolveOutcome outcome = solve(problem, settings, algorithm, {}, s);
+    int evaluations = outcome.evaluations;
+    if (!answers.empty()) {
+      result.data_only.assign(object_count, std::nullopt);
+      for (unsigned j = 0; j < n; ++j) result.data_only[problem.objects[j]] = s[j];
+      const std::vector<Edge> edges = detail::apply_answers(answers, problem, settings, s, result);
+      if (!satisfies(s, edges)) {
+        outcome = solve_with_answers(problem, settings, algorithm, edges, s, result);
+        evaluations += outcome.evaluations;
+      }
+    }
+    result.nlopt_code = outcome.code;
+    result.status =
+        std::string("NLOPT_") + nlopt_result_to_string(static_cast<nlopt_result>(outcome.code));
+    result.evaluations = evaluations;
+    result.objective = outcome.objective;
+    for (unsigned j = 0; j < n; ++j) result.sensitivities[problem.objects[j]] = s[j];
+    // Every value the same (often all on a bound, or all at the start where the objective is
+    // flat): the objective did not tell the objects apart.
+    const auto [lo, hi] = std::minmax_element(s.begin(), s.end());
+    if (n > 1 && *hi - *lo <= 1e-6 * *hi) {
+      result.notes.push_back("every sensitivity came out equal (" + std::to_string(*lo) +
+                             "): under this form and these bounds the demonstrations do not rank "
+                             "the objects");
+    }
+    std::vector<double> full(object_count, 0.0);
+    for (std::size_t i = 0; i < object_count; ++i) {
+      full[i] = result.sensitivities[i].value_or(0.0);
+    }
+    detail::describe_held(full, settings, result);
+  }
+  for (std::size_t i = 0; i < object_count; ++i) {
+    if (!result.sensitivities[i]) result.unidentifiable.push_back(static_cast<int>(i));
+  }
+  result.ranking = problem.objects;
+  std::stable_sort(result.ranking.begin(), result.ranking.end(), [&](int a, int b) {
+    return *result.sensitivities[a] < *result.sensitivities[b];
+  });
+  fill_margins(sets, problem, result);
+  fill_preferences(sets, pairs, result);
   return result;
 }
 

@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <iostream>
 #include <memory>
 
@@ -7,6 +8,7 @@
 #include "sensei/app/pipeline/learning_run.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/json_reader.hpp"
 #include "sensei/engine/path.hpp"
 
 namespace sensei::app::cli {
@@ -68,8 +70,28 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str();
   learn->add_option("--level", o->level, "Coverage of the intervals, in (0, 1)")
       ->capture_default_str();
+  auto answers = std::make_shared<std::string>();
+  learn->add_option("--answers", *answers,
+                    "The expert's answers as constraints of learning: an active run's active.json "
+                    "(its pairs; default: none, the seed's recovery)");
+  learn
+      ->add_option("--answer-margin", o->answer_margin,
+                   "An answered pair holds as S_less * (1 + this) <= S_more")
+      ->capture_default_str();
+  learn
+      ->add_option("--tie-tolerance", o->tie_tolerance,
+                   "A tie answer holds as the two values within a factor 1 + this")
+      ->capture_default_str();
   learn->add_flag("--quiet", o->quiet, "No progress lines on stderr");
-  learn->callback([o, &exit_code] {
+  learn->callback([o, answers, &exit_code] {
+    if (!answers->empty()) {
+      std::error_code error;
+      if (std::filesystem::equivalent(*answers, o->out, error)) {
+        throw engine::InputError("--out", "", "\"" + o->out + "\" is also --answers; not replaced");
+      }
+      o->answers =
+          pipeline::answers_of_active_run(engine::JsonReader::parse_file(*answers), *answers);
+    }
     const json document = learn_sensitivities(*o);
     engine::write_file_atomically(o->out, document.dump(2) + "\n");
     if (!o->quiet) std::cerr << "sensei learn: wrote " << o->out << "\n";
@@ -84,6 +106,12 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
         std::cout << " " << name.get<std::string>();
     }
     std::cout << "\n";
+    if (!document["contradicted_answers"].empty()) {
+      std::cout << "answers the demonstrations contradict (left out):";
+      for (const auto& label : document["contradicted_answers"])
+        std::cout << " \"" << label.get<std::string>() << "\"";
+      std::cout << "\n";
+    }
     if (document.contains("uncertainty")) {
       std::cout << pipeline::uncertainty_text(document["uncertainty"], document["sensitivities"],
                                               document["ranking"]);

@@ -85,6 +85,12 @@ json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
   learn.samples = o.samples;
   learn.seed = o.seed;
   learn.quiet = true;
+  for (std::size_t q = 0; q < questions.size(); ++q) {
+    const auto answer = named_answer(static_cast<int>(q) + 1, questions[q]["a"].get<std::string>(),
+                                     questions[q]["b"].get<std::string>(),
+                                     questions[q]["preferred"].get<std::string>());
+    if (answer) learn.answers.push_back(*answer);
+  }
   json values = json::object();
   row["learning_error"] = nullptr;
   try {
@@ -96,9 +102,11 @@ json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
     }
     const auto order = ordered_like_truth(scene, learned["sensitivities"]);
     row["ordered_like_truth"] = order ? json(*order) : json(nullptr);
+    row["contradicted_answers"] = learned["contradicted_answers"];
   } catch (const InputError& e) {
     row["learning_error"] = e.what();
     row["ordered_like_truth"] = nullptr;
+    row["contradicted_answers"] = nullptr;
   }
   row["sensitivities"] = values;
   return row;

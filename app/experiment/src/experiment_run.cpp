@@ -34,10 +34,27 @@ PlanningSensitivities read_sensitivities_given(const ExperimentOptions& o,
   return s;
 }
 
-// Learns them from the demonstrations (writing DIR/sensitivities.json) with the seed's bounds.
+// The active run's answers on the pairs of the demonstrations used (--tasks may select some).
+std::vector<NamedAnswer> active_answers(const ExperimentOptions& o, const json& active_doc,
+                                        const DemonstrationSet& set, const engine::Scene& scene) {
+  std::vector<NamedAnswer> answers;
+  const std::string file = (fs::path(o.from_active) / "active.json").string();
+  for (const auto& a : answers_of_active_run(active_doc, file)) {
+    const bool used = std::any_of(set.tasks.begin(), set.tasks.end(), [&](const auto& t) {
+      return (t.pair.first == a.less && t.pair.second == a.more) ||
+             (t.pair.first == a.more && t.pair.second == a.less);
+    });
+    if (used && scene.object_index(a.less) >= 0) answers.push_back(a);
+  }
+  return answers;
+}
+
+// Learns them from the demonstrations (writing DIR/sensitivities.json) with the seed's bounds;
+// the answers (an active run's; none for the bundled scripted demonstrations) are constraints.
 void learn_planning_sensitivities(const ExperimentOptions& o, const engine::Scene& scene,
                                   const std::vector<std::string>& demo_files, bool from_active,
-                                  double lower, double upper, double start, const fs::path& dir,
+                                  const std::vector<NamedAnswer>& answers, double lower,
+                                  double upper, double start, const fs::path& dir,
                                   PlanningSensitivities& s) {
   progress("learning sensitivities from the " + std::to_string(demo_files.size()) +
            " demonstrations (voxel features, " + std::to_string(o.samples) + " samples each)");
@@ -49,7 +66,12 @@ void learn_planning_sensitivities(const ExperimentOptions& o, const engine::Scen
   lo.upper = upper;
   lo.start = start;
   lo.plan_rounds = o.plan_rounds;
+  lo.answers = answers;
   const json learned = learn_sensitivities(lo);
+  for (const auto& label : learned["contradicted_answers"]) {
+    s.notes.push_back("the demonstrations contradict the active run's answer \"" +
+                      label.get<std::string>() + "\": left out of learning's constraints");
+  }
   write_json(dir / "sensitivities.json", learned);
   std::vector<std::optional<double>> values;
   for (const auto& obj : scene.objects) {
@@ -266,8 +288,11 @@ int run_experiment(const ExperimentOptions& o) {
   }
   const std::vector<engine::DemonstrationTask>& tasks = set.tasks;
   if (s.values.empty()) {
-    learn_planning_sensitivities(o, scene, set.files, !active_doc.is_null(), lower, upper, start,
-                                 dir, s);
+    const std::vector<NamedAnswer> answers = active_doc.is_null()
+                                                 ? std::vector<NamedAnswer>{}
+                                                 : active_answers(o, active_doc, set, scene);
+    learn_planning_sensitivities(o, scene, set.files, !active_doc.is_null(), answers, lower, upper,
+                                 start, dir, s);
   }
   const std::vector<double>& s_hat = s.values;
 

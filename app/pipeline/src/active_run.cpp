@@ -313,12 +313,27 @@ std::pair<std::string, std::string> write_preference_graph(
 struct LearnedOutcome {
   json sensitivities = nullptr, ordered = nullptr;
   json uncertainty = nullptr;  // the sensitivities file's `uncertainty` block, when learned
+  // The sensitivities file's `answers` and `contradicted_answers`, when learned.
+  json answers = nullptr, contradicted = nullptr;
   std::string learning_error;
 };
+
+// The answers of the questions asked, in order (an undecided pair gives none).
+std::vector<NamedAnswer> answers_asked(const std::vector<learning::AskedPair>& asked,
+                                       const std::vector<std::string>& names) {
+  std::vector<NamedAnswer> answers;
+  for (std::size_t q = 0; q < asked.size(); ++q) {
+    const auto answer = named_answer(static_cast<int>(q) + 1, names[asked[q].a], names[asked[q].b],
+                                     learning::preferred_name(asked[q].outcome));
+    if (answer) answers.push_back(*answer);
+  }
+  return answers;
+}
 
 LearnedOutcome learn_from_demonstrations(const ActiveOptions& o, const engine::Scene& scene,
                                          const std::string& scene_file,
                                          const std::vector<std::string>& demo_files,
+                                         const std::vector<NamedAnswer>& answers,
                                          const std::string& sens_file,
                                          const std::function<void(const std::string&)>& progress) {
   LearnedOutcome out;
@@ -333,10 +348,17 @@ LearnedOutcome learn_from_demonstrations(const ActiveOptions& o, const engine::S
   learn.seed = o.seed;
   learn.plan_rounds = o.plan_rounds;
   learn.bootstrap = o.bootstrap;
+  learn.answers = answers;
   try {
     const json learned = learn_sensitivities(learn);
     engine::write_file_atomically(sens_file, learned.dump(2) + "\n");
     sensitivities = learned["sensitivities"];
+    out.answers = learned["answers"];
+    out.contradicted = learned["contradicted_answers"];
+    for (const auto& label : out.contradicted) {
+      progress("learning: the demonstrations contradict answer \"" + label.get<std::string>() +
+               "\": left out of the constraints (sensitivities.json, \"answers\")");
+    }
     if (learned.contains("uncertainty") && !sensitivities.empty()) {
       out.uncertainty = learned["uncertainty"];
       write_uncertainty_plot(fs::path(sens_file).parent_path().string(), "intervals",
@@ -387,6 +409,8 @@ void fill_active_document(json& document, const ActiveOptions& o, const engine::
           ? json(nullptr)
           : json((fs::path(sens_file).parent_path() / "intervals.png").string());
   document["learning_error"] = learning_error.empty() ? json(nullptr) : json(learning_error);
+  document["answers"] = learned.answers;
+  document["contradicted_answers"] = learned.contradicted;
   document["questions"] = questions;
   json undecided_pairs = json::array();
   for (const auto& [a, b] : undecided) undecided_pairs.push_back({names[a], names[b]});
@@ -535,8 +559,8 @@ json run_active_learning(const ActiveOptions& o) {
   // Learning from every demonstration.
   t0 = Clock::now();
   const std::string sens_file = (dir / "sensitivities.json").string();
-  const LearnedOutcome learned =
-      learn_from_demonstrations(o, scene, scene_file, demo_files, sens_file, progress);
+  const LearnedOutcome learned = learn_from_demonstrations(
+      o, scene, scene_file, demo_files, answers_asked(collected.asked, names), sens_file, progress);
   stage_seconds["learning"] = seconds_since(t0);
   stage_seconds["total"] = seconds_since(t_start);
 

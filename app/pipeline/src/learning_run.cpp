@@ -94,6 +94,12 @@ void check_options(const LearnOptions& o) {
   if (!(o.alternative_weight >= 0.0) || !std::isfinite(o.alternative_weight)) {
     bad("alternative_weight", "expected a finite number >= 0");
   }
+  if (!(o.answer_margin > 0.0) || !std::isfinite(o.answer_margin)) {
+    bad("answer_margin", "expected a finite number > 0");
+  }
+  if (!(o.tie_tolerance > 0.0) || !std::isfinite(o.tie_tolerance)) {
+    bad("tie_tolerance", "expected a finite number > 0");
+  }
 }
 
 /// What one plan round found, for the document.
@@ -115,9 +121,11 @@ learning::RecoveryResult recover_with_plan_rounds(
     const LearnOptions& options, const engine::Scene& scene, const engine::VoxelModel& model,
     const engine::FeatureExtractor& extractor, const learning::RecoverySettings& settings,
     const std::vector<engine::DemonstrationTask>& tasks,
-    const std::vector<std::pair<int, int>>& pairs, std::vector<learning::FeatureSet>& sets,
-    std::vector<PlanRound>& rounds, const std::function<void(const std::string&)>& progress) {
-  learning::RecoveryResult result = learning::recover(sets, scene.objects.size(), settings, pairs);
+    const std::vector<std::pair<int, int>>& pairs, const std::vector<learning::Answer>& answers,
+    std::vector<learning::FeatureSet>& sets, std::vector<PlanRound>& rounds,
+    const std::function<void(const std::string&)>& progress) {
+  learning::RecoveryResult result =
+      learning::recover(sets, scene.objects.size(), settings, pairs, answers);
   if (options.plan_rounds == 0) return result;
   const engine::DeformationCost cost(model);
   const planning::PlanningModel planning_model(cost);
@@ -155,9 +163,24 @@ learning::RecoveryResult recover_with_plan_rounds(
              " cheaper than their demonstration under the values planned with");
     rounds.push_back(r);
     if (r.cheaper == 0) break;  // the values already make every demonstration (nearly) optimal
-    result = learning::recover(sets, scene.objects.size(), settings, pairs);
+    result = learning::recover(sets, scene.objects.size(), settings, pairs, answers);
   }
   return result;
+}
+
+// One line on the answers: how many hold, against the data alone, and contradicted.
+std::string answers_summary(const learning::RecoveryResult& result) {
+  int held = 0, against = 0, binding = 0;
+  for (const auto& o : result.answers) {
+    if (o.status != learning::AnswerStatus::kHeld) continue;
+    ++held;
+    against += o.data_agrees == false ? 1 : 0;
+    binding += o.binding ? 1 : 0;
+  }
+  return std::to_string(result.answers.size()) +
+         " answers as constraints: " + std::to_string(held) + " held (" + std::to_string(against) +
+         " against the demonstrations alone, " + std::to_string(binding) + " at their margin), " +
+         std::to_string(result.contradicted.size()) + " contradicted by the demonstrations";
 }
 
 // Recovery settings from the options (InputError naming the flag when they are out of range),
@@ -172,6 +195,8 @@ learning::RecoverySettings recovery_settings(const LearnOptions& options) {
   settings.l1 = options.l1;
   settings.algorithm = options.algorithm;
   settings.alternative_weight = options.alternative_weight;
+  settings.answer_margin = options.answer_margin;
+  settings.tie_tolerance = options.tie_tolerance;
   try {
     learning::check_settings(settings);
   } catch (const std::invalid_argument& e) {
@@ -312,6 +337,15 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
   }
   json noise = json::object();
   for (std::size_t d = 0; d < dofs.size(); ++d) noise[dofs[d]] = sampler.stddev()[d];
+  json contradicted = json::array();
+  for (int k : result.contradicted) contradicted.push_back(result.answers[k].label);
+  json data_only = nullptr;  // without answers: the recovery is the seed's, nothing to compare
+  if (!result.data_only.empty()) {
+    data_only = json::object();
+    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+      if (result.data_only[i]) data_only[scene.objects[i].name] = *result.data_only[i];
+    }
+  }
   return {{"format", "sensei-sensitivities"},
           {"version", engine::SensitivityTable::kFormatVersion},
           {"sensitivities", sensitivities},
@@ -328,6 +362,9 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
           {"preferences", preferences},
           {"margins", margins},
           {"notes", result.notes},
+          {"answers", answers_json(result, scene)},
+          {"contradicted_answers", contradicted},
+          {"data_only_sensitivities", data_only},
           {"demonstrations", demo_info},
           {"optimizer", {{"rounds_run", report.rounds}, {"replacements", replacements}}},
           {"sampling",
@@ -352,7 +389,9 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
             {"plan_tolerance", options.plan_tolerance},
             {"alternative_weight", options.alternative_weight},
             {"bootstrap", options.bootstrap},
-            {"level", options.level}}},
+            {"level", options.level},
+            {"answer_margin", options.answer_margin},
+            {"tie_tolerance", options.tie_tolerance}}},
           {"software_version", kVersion}};
 }
 
@@ -382,6 +421,8 @@ json learn_sensitivities(const LearnOptions& options) {
                          "scenes", ".json", "scene");
   });
   const engine::Scene scene = engine::load_scene(scene_file);
+  const std::vector<learning::Answer> answers =
+      as_option("learn", "answers", [&] { return scene_answers(options.answers, scene); });
   LearnerDemonstrations learner = learner_demonstrations(recordings, scene, options.waypoints);
   const std::vector<learning::DemonstrationPath>& demos = learner.demos;
   progress("scene " + scene.name + ", " + std::to_string(demos.size()) + " demonstrations, " +
@@ -423,13 +464,14 @@ json learn_sensitivities(const LearnOptions& options) {
   std::vector<PlanRound> rounds;
   try {
     result = recover_with_plan_rounds(options, scene, model, *extractor, settings, learner.tasks,
-                                      learner.pairs, sets, rounds, progress);
+                                      learner.pairs, answers, sets, rounds, progress);
   } catch (const std::invalid_argument& e) {
     throw OptionError("learn", "algorithm", e.what());
   }
   progress("recovered with " + result.status + " after " + std::to_string(result.evaluations) +
            " evaluations, objective " + std::to_string(result.objective));
   for (const auto& note : result.notes) progress("note: " + note);
+  if (!answers.empty()) progress(answers_summary(result));
   if (result.nlopt_code < 0) {
     progress("warning: NLopt stopped with " + result.status +
              "; the values written are the best point it reached");
@@ -444,7 +486,7 @@ json learn_sensitivities(const LearnOptions& options) {
     b.seed = options.seed;
     const auto t1 = std::chrono::steady_clock::now();
     const learning::BootstrapResult spread =
-        learning::bootstrap_recovery(sets, scene.objects.size(), settings, b, result);
+        learning::bootstrap_recovery(sets, scene.objects.size(), settings, b, result, answers);
     progress(std::to_string(b.draws) + " bootstrap draws in " +
              std::to_string(
                  std::chrono::duration<double>(std::chrono::steady_clock::now() - t1).count()) +

@@ -281,7 +281,9 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
       << format_number(s_plan[i], "%.4g") << " |\n";
   }
   for (const auto& note : notes) r << "\n- " << note.get<std::string>();
-  r << "\n\nThe preference graph (arrows from the less to the more sensitive object):\n\n"
+  r << "\n\n"
+    << answers_markdown(active, LearnOptions{}.answer_margin)
+    << "The preference graph (arrows from the less to the more sensitive object):\n\n"
     << "![preference graph](active/preference.png)\n\n";
   report_uncertainty(r, c);
   r << "## Demonstrations and plans\n\n"
@@ -374,6 +376,8 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
           {"uncertainty", c.values.uncertainty},
           {"ranking", active["ranking"]},
           {"learning_error", active["learning_error"]},
+          {"answers", active.value("answers", json(nullptr))},
+          {"contradicted_answers", active.value("contradicted_answers", json(nullptr))},
           {"notes", notes},
           {"demonstrations", n},
           {"reused_demonstrations", active["reused"]},
@@ -469,11 +473,59 @@ json pipeline_problems(const json& active, bool complete, int solved, int n) {
   if (!learning_ok) {
     problems.push_back("learning failed: " + active["learning_error"].get<std::string>());
   }
+  const auto contradicted = active.find("contradicted_answers");
+  if (contradicted != active.end() && contradicted->is_array() && !contradicted->empty()) {
+    std::string list;
+    for (const auto& label : *contradicted) list += (list.empty() ? "" : "; ") + label.dump();
+    problems.push_back("the demonstrations contradict " + std::to_string(contradicted->size()) +
+                       " of the expert's answers, left out of learning's constraints: " + list +
+                       " (see active/sensitivities.json, \"answers\")");
+  }
   if (solved < n) {
     problems.push_back(std::to_string(n - solved) + " of " + std::to_string(n) +
                        " tasks have no plan (raise --iterations or --time)");
   }
   return problems;
+}
+
+std::string answers_markdown(const json& active, double margin) {
+  const auto answers = active.find("answers");
+  if (answers == active.end() || !answers->is_array() || answers->empty()) return "";
+  int held = 0, against = 0;
+  std::ostringstream table;
+  table << "| answer | in the learned values | learned S_more / S_less | without the answers |\n"
+        << "|---|---|---|---|\n";
+  auto ratio = [](const json& x) {
+    return x.is_number() ? format_number(x.get<double>(), "%.4g") : std::string("-");
+  };
+  for (const auto& a : *answers) {
+    const std::string status = a.value("status", std::string());
+    held += status == "held" ? 1 : 0;
+    const bool data_against = a["data_agrees"].is_boolean() && !a["data_agrees"].get<bool>();
+    against += status == "held" && data_against ? 1 : 0;
+    table << "| " << a.value("label", std::string()) << " | "
+          << (status == "held" ? (a.value("binding", false) ? "held, at its margin" : "held")
+                               : "**" + status + "**")
+          << " | " << ratio(a["ratio"]) << " | " << ratio(a["data_ratio"])
+          << (data_against ? " (against the answer)" : "") << " |\n";
+  }
+  std::ostringstream r;
+  r << "The expert's " << answers->size()
+    << " answers are constraints of learning (an answered pair at least "
+    << format_number(100 * margin, "%.3g")
+    << " % apart, a tie within its tolerance; docs/design.md, \"Answers as constraints\"): " << held
+    << " hold in the learned values, " << against
+    << " of them only by the constraint (the demonstrations alone order the pair the other way). "
+    << "Contradicted by the demonstrations and left out: ";
+  const auto contradicted = active.find("contradicted_answers");
+  if (contradicted == active.end() || !contradicted->is_array() || contradicted->empty()) {
+    r << "none";
+  } else {
+    for (std::size_t k = 0; k < contradicted->size(); ++k)
+      r << (k ? "; " : "") << "**" << (*contradicted)[k].get<std::string>() << "**";
+  }
+  r << ".\n\n" << table.str() << "\n";
+  return r.str();
 }
 
 json seconds_table(std::ostringstream& r, const std::vector<std::pair<std::string, double>>& stages,

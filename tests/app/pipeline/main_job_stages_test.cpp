@@ -77,6 +77,55 @@ TEST(MainJobStages, ProblemsSayWhyARunIsNotOk) {
   EXPECT_EQ(problems[2].get<std::string>().rfind("2 of 5 tasks have no plan", 0), 0u);
 }
 
+TEST(MainJobStages, AnswersTheDemonstrationsContradictAreAProblemTheReportNames) {
+  json active = {{"learning_error", nullptr},
+                 {"contradicted_answers", {"question 8: C2 below B1"}},
+                 {"answers",
+                  {{{"label", "question 1: B1 below C2"},
+                    {"status", "held"},
+                    {"binding", true},
+                    {"data_agrees", false},
+                    {"data_ratio", 0.0001},
+                    {"ratio", 1.1}},
+                   {{"label", "question 2: B2 below C2"},
+                    {"status", "held"},
+                    {"binding", false},
+                    {"data_agrees", true},
+                    {"data_ratio", 30.0},
+                    {"ratio", 30.0}},
+                   {{"label", "question 8: C2 below B1"},
+                    {"status", "contradicted"},
+                    {"binding", false},
+                    {"data_agrees", false},
+                    {"data_ratio", 0.0001},
+                    {"ratio", nullptr}}}}};
+  const json problems = pipeline_problems(active, true, 5, 5);
+  ASSERT_EQ(problems.size(), 1u);
+  EXPECT_NE(problems[0].get<std::string>().find("contradict 1 of the expert's answers"),
+            std::string::npos)
+      << problems[0];
+  EXPECT_NE(problems[0].get<std::string>().find("\"question 8: C2 below B1\""), std::string::npos);
+  const std::string md = answers_markdown(active, 0.1);
+  EXPECT_NE(md.find("The expert's 3 answers are constraints of learning (an answered pair at "
+                    "least 10 % apart"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("2 hold in the learned values, 1 of them only by the constraint"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("left out: **question 8: C2 below B1**."), std::string::npos) << md;
+  EXPECT_NE(md.find("| question 1: B1 below C2 | held, at its margin | 1.1 | 0.0001 (against "
+                    "the answer) |"),
+            std::string::npos)
+      << md;
+  EXPECT_NE(md.find("| question 8: C2 below B1 | **contradicted** | - |"), std::string::npos) << md;
+  // No answers (learning failed, or a run of an older binary): nothing to say.
+  EXPECT_EQ(answers_markdown(json{{"answers", nullptr}}, 0.1), "");
+  active["contradicted_answers"] = json::array();
+  EXPECT_TRUE(pipeline_problems(active, true, 5, 5).empty());
+  EXPECT_NE(answers_markdown(active, 0.1).find("left out: none."), std::string::npos);
+}
+
 TEST(MainJobStages, SecondsTableAndSummaryAgree) {
   std::ostringstream r;
   const json seconds = seconds_table(r, {{"active", 12.34}, {"planning", 5.0}}, 17.5, 3.0, 9.0);

@@ -90,10 +90,14 @@ double quantile(std::vector<double> values, double q);
 
 /// Resamples `sets` (one per demonstration, `object_count` features each) as above and recovers
 /// every draw with `recovery`; `point` is recover()'s result on the original sets (for the
-/// reference and the separated pairs). Throws std::invalid_argument for bad settings or features.
+/// reference and the separated pairs). `answers` are constraints of every draw's recovery, as
+/// in recover(), so every draw orders the answered pairs as the answers do (unless the draw's
+/// demonstrations contradict one). Throws std::invalid_argument for bad settings, features or
+/// answers.
 BootstrapResult bootstrap_recovery(const std::vector<FeatureSet>& sets, std::size_t object_count,
                                    const RecoverySettings& recovery,
-                                   const BootstrapSettings& settings, const RecoveryResult& point);
+                                   const BootstrapSettings& settings, const RecoveryResult& point,
+                                   const std::vector<Answer>& answers = {});
 
 /// Values to plan with under the uncertainty: per object, S_base x the q-quantile of S_i / S_base
 /// over the draws, where the base is the least sensitive object of the point estimate (lowest

@@ -26,12 +26,27 @@
 /// to either form. It is scale-free, as Eq. 1 is. An alternative that deforms no object more than
 /// the demonstration and some less (it strictly dominates the demonstration, so no S can prefer
 /// the demonstration) or deforms nothing is left out with a note.
+///
+/// Answers (recover()'s `answers`; beyond the seed). Each answer of the expert is a constraint of
+/// the recovery, not a penalty: "a is less sensitive than b" holds as
+/// S_a * (1 + answer_margin) <= S_b, a tie as S_a / (1 + tie_tolerance) <= S_b <= S_a *
+/// (1 + tie_tolerance), exactly in the values returned (after the bounds; see
+/// learning/answer_constraints.hpp). The recovery first runs without answers (the values it gives
+/// are `data_only`); when they already meet every answer they are the result, otherwise NLopt
+/// solves again with the answers as linear inequality constraints (from the repaired data-only
+/// values and from the repaired start, the lower objective wins) and the result is repaired onto
+/// the constraints exactly. Answers that cannot all hold (a cycle of answers, or a chain longer
+/// than the bounds allow at the margin) are not chosen among silently: they are taken in the
+/// order the data-only values support them (most first) and an answer that cannot join those
+/// kept is "contradicted" by the demonstrations, left out and named in `contradicted` and a
+/// note. An answer naming an object without a value is left out with a note.
 
 #include <optional>
 #include <string>
 #include <utility>
 #include <vector>
 
+#include "sensei/learning/answer_constraints.hpp"
 #include "sensei/learning/demonstration_samples.hpp"
 
 namespace sensei::learning {
@@ -55,14 +70,23 @@ struct RecoverySettings {
   /// An NLopt gradient algorithm: LD_MMA (default), LD_LBFGS, LD_SLSQP. On cube6 demonstrations
   /// that barely deform anything, LD_SLSQP stopped after 17 evaluations far from the minimum
   /// (objective 16x the others'), so it is not the default.
+  /// With answers, NLopt's algorithms that take no constraints (LD_LBFGS, ...) are replaced by
+  /// LD_MMA for the constrained solve, with a note.
   std::string algorithm = "LD_MMA";
   double xtol_rel = 1e-10;      ///< NLopt relative tolerance on S
   double ftol_rel = 1e-14;      ///< NLopt relative tolerance on the objective
   int max_evaluations = 20000;  ///< NLopt evaluation limit
+  /// A strict answer holds as S_less * (1 + answer_margin) <= S_more (> 0; 0.1: at least 10 %
+  /// apart, well inside the bounds' 10^4 for chains of up to 96 answers).
+  double answer_margin = 0.1;
+  /// A tie answer holds as S_a / (1 + tie_tolerance) <= S_b and S_b / (1 + tie_tolerance) <= S_a
+  /// (> 0; 0.01: within 1 %).
+  double tie_tolerance = 0.01;
 };
 
 /// Throws std::invalid_argument naming the problem when `settings` are out of range (bounds,
-/// start, l1, evaluations) or name no NLopt gradient ("LD_") algorithm.
+/// start, l1, evaluations, answer margin, tie tolerance) or name no NLopt gradient ("LD_")
+/// algorithm.
 void check_settings(const RecoverySettings& settings);
 
 /// \brief The normalised, filtered problem recovery solves.
@@ -119,6 +143,29 @@ struct Preference {
   std::optional<bool> consistent;
 };
 
+/// What became of an answer: it holds in the result, it names an object without a value (left
+/// out), or it cannot hold together with the answers the data support more (left out).
+enum class AnswerStatus { kHeld, kNoValue, kContradicted };
+
+/// "held", "no value", "contradicted".
+const char* answer_status_name(AnswerStatus status);
+
+/// \brief One answer's outcome in recover().
+struct AnswerOutcome {
+  Answer answer;
+  std::string label;  ///< answer.label, or "answer k"
+  AnswerStatus status = AnswerStatus::kHeld;
+  /// The values without answers (RecoveryResult::data_only) order the two as the answer does
+  /// (S_less < S_more; a tie: within the tolerance); empty when either has no value.
+  std::optional<bool> data_agrees;
+  std::optional<double> data_ratio;  ///< S_more / S_less without answers (tie: S_b / S_a)
+  std::optional<double> ratio;       ///< S_more / S_less in the result; empty unless held
+  /// Held with no room: S_more is within 1e-9 of S_less * (1 + margin) (a tie: at its tolerance),
+  /// so the demonstrations pull the two closer than the answer allows.
+  bool binding = false;
+  std::string note;  ///< why it was left out; empty when held
+};
+
 /// \brief The outcome of recover().
 struct RecoveryResult {
   std::vector<std::optional<double>> sensitivities;  ///< per object; empty when unidentifiable
@@ -133,13 +180,21 @@ struct RecoveryResult {
   double normalisation = 0.0;
   std::vector<DemoMargin> margins;  ///< one per input demonstration
   std::vector<std::string> notes;
+  std::vector<AnswerOutcome> answers;  ///< one per answer given, in order
+  std::vector<int> contradicted;       ///< indices of the answers the demonstrations contradict
+  /// Per object, the values without the answers (what recover() returns with none); empty when
+  /// no answers were given.
+  std::vector<std::optional<double>> data_only;
 };
 
 /// Recovers sensitivities from `sets` (one per demonstration). `pairs`, when not empty, gives
 /// each demonstration's task pair (object indices, -1 when unknown) for the preferences.
-/// Throws std::invalid_argument for bad settings (bounds, unknown algorithm) or bad features.
+/// `answers` (object indices in [0, object_count), two different objects each) are constraints,
+/// see above. Throws std::invalid_argument for bad settings (bounds, unknown algorithm), bad
+/// features or a bad answer.
 RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_count,
                        const RecoverySettings& settings,
-                       const std::vector<std::pair<int, int>>& pairs = {});
+                       const std::vector<std::pair<int, int>>& pairs = {},
+                       const std::vector<Answer>& answers = {});
 
 }  // namespace sensei::learning

@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "sensei/app/pipeline/answers.hpp"
+
 namespace sensei::app::pipeline {
 
 /// \brief Everything `sensei learn` takes.
@@ -40,6 +42,12 @@ struct LearnOptions {
   int bootstrap = 200;
   double level = 0.9;  ///< the intervals' coverage, in (0, 1)
   bool quiet = false;  ///< no progress lines
+  /// The expert's answers (active learning's questions; `sensei learn --answers`): constraints of
+  /// the recovery, held exactly in the values (learning/recovery.hpp, "Answers"). Empty: the
+  /// seed's recovery, unchanged. Objects must be the scene's (OptionError "answers").
+  std::vector<NamedAnswer> answers;
+  double answer_margin = 0.1;   ///< S_less * (1 + margin) <= S_more; > 0
+  double tie_tolerance = 0.01;  ///< a tie: the two within a factor 1 + tolerance; > 0
 };
 
 /// Runs the whole learning pipeline and returns the document `sensei learn` writes (without

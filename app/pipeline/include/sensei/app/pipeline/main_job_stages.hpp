@@ -134,9 +134,15 @@ void check_pipeline_options(const PipelineOptions& o);
 PersonModelSettings person_of(const PipelineOptions& o);
 /// The active stage's options: the expert (oracle or person), into `active_dir`.
 ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_dir);
-/// Why the run is not ok (empty when it is): an incomplete ranking, failed learning, tasks
-/// without a plan.
+/// Why the run is not ok (empty when it is): an incomplete ranking, failed learning, answers the
+/// demonstrations contradict (`active["contradicted_answers"]`, so the learned values may order
+/// those pairs against the expert), tasks without a plan.
 json pipeline_problems(const json& active, bool complete, int solved, int n);
+/// report.md's paragraph and table on the expert's answers as constraints of learning, from the
+/// active run's `answers` (docs/formats.md, "Sensitivities"): per answer its status, the learned
+/// S_more / S_less and that ratio without the answers; empty when there are none (learning
+/// failed).
+std::string answers_markdown(const json& active, double margin);
 /// report.md's table of seconds per stage (and its note); returns them as the summary's
 /// "seconds" (stage -> s, and "total").
 json seconds_table(std::ostringstream& r, const std::vector<std::pair<std::string, double>>& stages,
