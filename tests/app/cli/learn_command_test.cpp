@@ -177,6 +177,72 @@ TEST(LearnCommand, NoBootstrapWritesNoUncertaintyAndPlansAtAQuantileNeedOne) {
   EXPECT_NE(bad.err.find("X9"), std::string::npos) << bad.err;
 }
 
+// An active run's answers (`--answers active.json`, its `pairs`) are constraints the values
+// meet exactly, also against the demonstrations; a cycle of answers names the one they
+// contradict.
+TEST(LearnCommand, AnswersOfAnActiveRunAreConstraintsTheValuesMeet) {
+  const std::string demos = demo("cube6-L1-M1") + " " + demo("cube6-M1-H1");
+  const std::string answers = scratch() + "/answers-active.json";
+  // Against the demonstrations (which rank L1 < M1 < H1): M1 below L1.
+  std::ofstream(answers) << R"({"format": "sensei-active", "version": 1, "pairs": [
+      {"a": "L1", "b": "M1", "preferred": "B"},
+      {"a": "M1", "b": "H1", "preferred": "A"},
+      {"a": "H1", "b": "H2", "preferred": "undecided"}]})";
+  const std::string out = scratch() + "/answered.json";
+  const RunResult r =
+      run("learn " + demos + " --samples 20 --bootstrap 5 --answers " + answers + " --out " + out);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.err.find("2 answers as constraints: 2 held (1 against the demonstrations alone"),
+            std::string::npos)
+      << r.err;
+  const auto j = nlohmann::json::parse(slurp(out));
+  const auto& s = j["sensitivities"];
+  EXPECT_LE(s["M1"].get<double>() * 1.1, s["L1"].get<double>()) << s.dump();
+  EXPECT_LE(s["M1"].get<double>() * 1.1, s["H1"].get<double>()) << s.dump();
+  ASSERT_EQ(j["answers"].size(), 2u);
+  EXPECT_EQ(j["answers"][0]["label"], "question 1: M1 below L1");
+  EXPECT_EQ(j["answers"][0]["status"], "held");
+  EXPECT_EQ(j["answers"][0]["data_agrees"], false);
+  EXPECT_EQ(j["answers"][1]["label"], "question 2: M1 below H1");
+  EXPECT_TRUE(j["contradicted_answers"].empty());
+  // Without the answers the demonstrations put L1 below M1.
+  const auto& free = j["data_only_sensitivities"];
+  EXPECT_LT(free["L1"].get<double>(), free["M1"].get<double>()) << free.dump();
+  EXPECT_EQ(j["settings"]["answer_margin"], 0.1);
+  // Every bootstrap draw meets the answers too (where a draw has both values).
+  for (const auto& draw : j["uncertainty"]["draw_values"]) {
+    if (draw["M1"].is_null() || draw["L1"].is_null()) continue;
+    EXPECT_LE(draw["M1"].get<double>() * 1.1, draw["L1"].get<double>()) << draw.dump();
+  }
+
+  // A cycle: L1 < M1 < H1 < L1. The demonstrations support H1 < L1 least: it is left out.
+  std::ofstream(answers) << R"({"pairs": [
+      {"a": "L1", "b": "M1", "preferred": "A"},
+      {"a": "M1", "b": "H1", "preferred": "A"},
+      {"a": "H1", "b": "L1", "preferred": "A"}]})";
+  const RunResult cycle =
+      run("learn " + demos + " --samples 20 --bootstrap 0 --answers " + answers + " --out " + out);
+  ASSERT_EQ(cycle.exit_code, 0) << cycle.err;
+  EXPECT_NE(cycle.out.find("answers the demonstrations contradict (left out): \"question 3: H1 "
+                           "below L1\""),
+            std::string::npos)
+      << cycle.out;
+  const auto c = nlohmann::json::parse(slurp(out));
+  EXPECT_EQ(c["contradicted_answers"], nlohmann::json({"question 3: H1 below L1"}));
+  EXPECT_EQ(c["answers"][2]["status"], "contradicted");
+  EXPECT_LE(c["sensitivities"]["L1"].get<double>() * 1.1, c["sensitivities"]["M1"].get<double>());
+
+  // An answer naming an object the scene lacks is refused under its flag.
+  std::ofstream(answers) << R"({"pairs": [{"a": "L1", "b": "X9", "preferred": "A"}]})";
+  const std::string never = scratch() + "/never-answered.json";
+  const RunResult bad = run("learn " + demos + " --answers " + answers + " --out " + never);
+  EXPECT_EQ(bad.exit_code, 3);
+  EXPECT_NE(bad.err.find("--answers"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("X9"), std::string::npos) << bad.err;
+  EXPECT_EQ(run("learn " + demos + " --answer-margin 0 --out " + never).exit_code, 3);
+  EXPECT_FALSE(std::filesystem::exists(never));
+}
+
 TEST(LearnCommand, BadOptionsAndInputsAreReportedNotCrashed) {
   const std::string d = demo("cube6-L1-M1"), out = scratch() + "/never.json";
   const RunResult form = run("learn " + d + " --form bogus --out " + out);
