@@ -137,6 +137,7 @@ json fresh_trial(const ExperimentOptions& o, const engine::Scene& scene,
     row["ranking_complete"] = d["ranking"]["complete"];
     row["ordered_like_truth"] = d["ordered_like_truth"];
     row["learning_error"] = d["learning_error"];
+    row["contradicted_answers"] = d["contradicted_answers"];
     json values = json::object();
     for (const auto& obj : scene.objects) {
       values[obj.name] = d["sensitivities"].is_object() && d["sensitivities"].contains(obj.name)

@@ -106,6 +106,21 @@ void summary_has_every_field_with_its_type() {
   for (const auto& name : s["unidentified"]) {
     EXPECT_EQ(s["planning_sensitivities"][name.get<std::string>()], 1000.0);
   }
+  // The expert's answers are constraints of learning: the values meet every one that holds,
+  // S_less * 1.1 <= S_more, and the others are named.
+  ASSERT_TRUE(s["answers"].is_array());
+  ASSERT_TRUE(s["contradicted_answers"].is_array());
+  for (const auto& a : s["answers"]) {
+    const std::string status = a["status"];
+    if (status != "held") {
+      EXPECT_TRUE(status == "no value" || status == "contradicted") << a.dump();
+      continue;
+    }
+    const double less = s["sensitivities"][a["less"].get<std::string>()];
+    const double more = s["sensitivities"][a["more"].get<std::string>()];
+    if (!a["tie"].get<bool>()) EXPECT_LE(less * 1.1, more) << a.dump();
+  }
+  EXPECT_EQ(s["ok"].get<bool>() && !s["contradicted_answers"].empty(), false);
   ASSERT_TRUE(s["demonstrations"].is_number_integer());
   ASSERT_TRUE(s["tasks"].is_array());
   ASSERT_TRUE(s["seconds"].is_object());
@@ -123,6 +138,7 @@ void summary_has_every_field_with_its_type() {
   // The report links (Markdown, relative to DIR) every picture and the preference graph.
   const std::string report = sensei::testing::slurp(dir_ + "/report.md");
   EXPECT_NE(report.find("](active/preference.png)"), std::string::npos) << report;
+  EXPECT_NE(report.find("answers are constraints of learning"), std::string::npos) << report;
   int links = 0;
   for (std::size_t at = report.find("]("); at != std::string::npos;
        at = report.find("](", at + 2)) {
