@@ -280,6 +280,23 @@ LearnerDemonstrations learner_demonstrations(const std::vector<Demonstration>& r
   return out;
 }
 
+// The labels of the answers the demonstrations contradict.
+json contradicted_labels(const learning::RecoveryResult& result) {
+  json labels = json::array();
+  for (int k : result.contradicted) labels.push_back(result.answers[k].label);
+  return labels;
+}
+
+// The values without the answers; null without answers (the recovery is the seed's).
+json data_only_json(const learning::RecoveryResult& result, const engine::Scene& scene) {
+  if (result.data_only.empty()) return nullptr;
+  json values = json::object();
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    if (result.data_only[i]) values[scene.objects[i].name] = *result.data_only[i];
+  }
+  return values;
+}
+
 // The document `sensei learn` writes (docs/formats.md, "Sensitivities").
 json learn_document(const LearnOptions& options, const engine::Scene& scene,
                     const std::vector<learning::DemonstrationPath>& demos, json demo_info,
@@ -337,15 +354,6 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
   }
   json noise = json::object();
   for (std::size_t d = 0; d < dofs.size(); ++d) noise[dofs[d]] = sampler.stddev()[d];
-  json contradicted = json::array();
-  for (int k : result.contradicted) contradicted.push_back(result.answers[k].label);
-  json data_only = nullptr;  // without answers: the recovery is the seed's, nothing to compare
-  if (!result.data_only.empty()) {
-    data_only = json::object();
-    for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-      if (result.data_only[i]) data_only[scene.objects[i].name] = *result.data_only[i];
-    }
-  }
   return {{"format", "sensei-sensitivities"},
           {"version", engine::SensitivityTable::kFormatVersion},
           {"sensitivities", sensitivities},
@@ -363,8 +371,8 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
           {"margins", margins},
           {"notes", result.notes},
           {"answers", answers_json(result, scene)},
-          {"contradicted_answers", contradicted},
-          {"data_only_sensitivities", data_only},
+          {"contradicted_answers", contradicted_labels(result)},
+          {"data_only_sensitivities", data_only_json(result, scene)},
           {"demonstrations", demo_info},
           {"optimizer", {{"rounds_run", report.rounds}, {"replacements", replacements}}},
           {"sampling",
