@@ -35,9 +35,11 @@ std::string position(const std::string& text, std::size_t offset, const std::str
   return where.empty() ? at : where + " " + at;
 }
 
-// The offset of the first bracket that opens a value nested deeper than kMaxJsonDepth, or npos.
-std::size_t too_deep(const std::string& text) {
-  int depth = 0;
+// Calls `at(i)` for every byte i of `text` outside JSON strings, in order, until it returns an
+// offset other than npos, which is returned (npos when none does). `at` may return i's own
+// offset, or skip ahead by setting `i` (passed by reference) to the last byte it consumed.
+template <class At>
+std::size_t scan_outside_strings(const std::string& text, At&& at) {
   bool in_string = false, escaped = false;
   for (std::size_t i = 0; i < text.size(); ++i) {
     const char c = text[i];
@@ -49,45 +51,38 @@ std::size_t too_deep(const std::string& text) {
       } else if (c == '"') {
         in_string = false;
       }
-      continue;
-    }
-    if (c == '"') {
+    } else if (c == '"') {
       in_string = true;
-    } else if (c == '[' || c == '{') {
-      if (++depth > kMaxJsonDepth) return i;
-    } else if (c == ']' || c == '}') {
-      --depth;
+    } else if (const std::size_t found = at(i); found != std::string::npos) {
+      return found;
     }
   }
   return std::string::npos;
 }
 
+// The offset of the first bracket that opens a value nested deeper than kMaxJsonDepth, or npos.
+std::size_t too_deep(const std::string& text) {
+  int depth = 0;
+  return scan_outside_strings(text, [&](std::size_t& i) {
+    const char c = text[i];
+    if ((c == '[' || c == '{') && ++depth > kMaxJsonDepth) return i;
+    if (c == ']' || c == '}') --depth;
+    return std::string::npos;
+  });
+}
+
 // The offset of the first number outside strings that a double cannot hold (1e999), or npos.
 std::size_t overflowing_number(const std::string& text) {
-  bool in_string = false, escaped = false;
-  for (std::size_t i = 0; i < text.size(); ++i) {
+  return scan_outside_strings(text, [&](std::size_t& i) {
     const char c = text[i];
-    if (in_string) {
-      if (escaped) {
-        escaped = false;
-      } else if (c == '\\') {
-        escaped = true;
-      } else if (c == '"') {
-        in_string = false;
-      }
-      continue;
-    }
-    if (c == '"') {
-      in_string = true;
-    } else if (c == '-' || (c >= '0' && c <= '9')) {
-      std::size_t end = i;
-      while (end < text.size() && std::strchr("+-.eE0123456789", text[end]) != nullptr) ++end;
-      const std::string token = text.substr(i, end - i);
-      if (!std::isfinite(std::strtod(token.c_str(), nullptr))) return i;
-      i = end - 1;
-    }
-  }
-  return std::string::npos;
+    if (c != '-' && !(c >= '0' && c <= '9')) return std::string::npos;
+    std::size_t end = i;
+    while (end < text.size() && std::strchr("+-.eE0123456789", text[end]) != nullptr) ++end;
+    const std::string token = text.substr(i, end - i);
+    if (!std::isfinite(std::strtod(token.c_str(), nullptr))) return i;
+    i = end - 1;
+    return std::string::npos;
+  });
 }
 
 // A parser callback that refuses an object with a key twice (nlohmann keeps the last silently),
