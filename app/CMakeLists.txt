@@ -18,6 +18,7 @@ target_link_libraries(sensei_app_common PUBLIC sensei::engine sensei::engine_ren
 # CLI nor SDL2 or libspnav.
 add_library(sensei_capture
   capture/src/recording.cpp
+  capture/src/recording_checks.cpp
   capture/src/input_device.cpp
 )
 add_library(sensei::capture ALIAS sensei_capture)

@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 
 #include "record_file.hpp"
+#include "recording_checks.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
@@ -291,40 +292,6 @@ RecordedStep parse_step_record(const json& j, const std::string& file, const std
       step.pose.position.cwiseAbs().maxCoeff() > kMaxPoseCoordinate)
     throw InputError(file, where + ": p", "expected a finite pose within 1 km of the origin");
   return step;
-}
-
-// What in the header the scene does not bear out: its simulation settings, which the replay takes
-// from the scene (the task's scene is checked as the task is read). Empty when nothing.
-std::string header_problem(const engine::Scene& scene, const Demonstration& demo) {
-  if (!demo.simulation_json.empty()) {
-    const json recorded = json::parse(demo.simulation_json), now = scene.simulation.to_json();
-    for (const auto& [key, value] : now.items()) {
-      if (recorded.contains(key) && recorded.at(key) == value) continue;
-      return "the header's simulation." + key + " " +
-             (recorded.contains(key) ? recorded.at(key).dump() : std::string("(missing)")) +
-             " is not the scene's " + value.dump() + ": the header was changed, or the scene";
-    }
-  }
-  return {};
-}
-
-// What contradicts the end record's status: a take ends "finished" at a finish command, at the
-// target or at the time limit, and "discarded" only before all of them (a recording stops at
-// each). Empty when the status is consistent, or when the file does not say its time limit.
-std::string status_problem(const Demonstration& demo, bool reached, double time_step) {
-  const bool finish_command = !demo.steps.empty() && demo.steps.back().command.finish;
-  const bool time_limit = demo.max_seconds > 0.0 &&
-                          static_cast<double>(demo.steps.size()) * time_step >= demo.max_seconds;
-  const bool stopped = finish_command || reached || time_limit;
-  if (demo.status == "finished" && !stopped && demo.max_seconds > 0.0) {
-    return "the end record says \"finished\", but the take stops short of the target, without "
-           "a finish command, before its time limit: it was discarded";
-  }
-  if (demo.status == "discarded" && stopped) {
-    return "the end record says \"discarded\", but the take stopped by itself (finish "
-           "command, target or time limit)";
-  }
-  return "";
 }
 
 // The header record's fields into `demo` (`where`: "line N"); throws InputError for a wrong

@@ -1,0 +1,22 @@
+#pragma once
+// Private to the capture library: what a recording's header and end record claim that the
+// recording or its scene does not bear out (recording.cpp's replay and repair).
+
+#include <string>
+
+#include "sensei/app/capture/recording.hpp"
+#include "sensei/engine/scene.hpp"
+
+namespace sensei::app::capture {
+
+/// What in `demo`'s header `scene` does not bear out: its simulation settings, which the replay
+/// takes from the scene (the task's scene is checked as the task is read). Empty when nothing.
+std::string header_problem(const engine::Scene& scene, const Demonstration& demo);
+
+/// What contradicts `demo`'s end-record status, given whether its last pose `reached` the target
+/// and the step of `time_step` s: a take ends "finished" at a finish command, at the target or at
+/// the time limit, and "discarded" only before all of them (a recording stops at each). Empty when
+/// the status is consistent, or when the file does not say its time limit.
+std::string status_problem(const Demonstration& demo, bool reached, double time_step);
+
+}  // namespace sensei::app::capture
