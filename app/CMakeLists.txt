@@ -55,6 +55,8 @@ add_library(sensei_pipeline
   pipeline/src/person_model.cpp
   pipeline/src/learning_run.cpp
   pipeline/src/answers.cpp
+  pipeline/src/verdict.cpp
+  pipeline/src/main_job_report.cpp
   pipeline/src/preference_picture.cpp
   pipeline/src/active_run.cpp
   pipeline/src/comparison_views.cpp

@@ -87,7 +87,7 @@ sensei_test(app_unit_tests LABEL unit
   SOURCES app/experiment/experiment_tables_test.cpp app/pipeline/experts_test.cpp
     app/pipeline/uncertainty_test.cpp
     app/pipeline/truth_evaluation_test.cpp app/pipeline/main_job_stages_test.cpp
-    app/pipeline/answers_test.cpp
+    app/pipeline/answers_test.cpp app/pipeline/verdict_test.cpp
     app/cli/flag_checks_test.cpp engine/test_scenes.cpp
   LIBS sensei::cli sensei::experiment)
 # The person-model expert: takes by keys in the simulation, replays, seeds (seconds).

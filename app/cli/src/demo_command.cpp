@@ -68,7 +68,8 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
       ->check(whole_number(0));
   c->add_option("--plan-rounds", o->plan_rounds,
                 "Learning: plan every demonstrated task with the learned values and learn again "
-                "with the plans as alternatives, up to N times (0: off; sensei learn)")
+                "with the plans as alternatives, up to N times (0: the seed's Eq. 1 alone; "
+                "sensei learn)")
       ->capture_default_str()
       ->check(whole_number(0));
   c->add_option("--threads", o->threads, "Plans at once (0: one per core); the same plans on any")
@@ -78,6 +79,14 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
                 "A class counts as deformed above this many voxel volumes")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  c->add_option("--behaviour-volume-factor", o->behaviour_volume_factor,
+                "Strict behaviour rule: each deformed object's volume in the plan within this "
+                "factor of the demonstration's")
+      ->capture_default_str();
+  c->add_option("--behaviour-cost-factor", o->behaviour_cost_factor,
+                "Strict behaviour rule: the plan's true cost at most this times the "
+                "demonstration's")
+      ->capture_default_str();
   c->add_option("--size", o->size, "Size WxH of each half of the comparison pictures")
       ->capture_default_str()
       ->check(frame_size());

@@ -18,6 +18,10 @@ using pipeline::LearnOptions;
 
 void add_learn_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<LearnOptions>();
+  // The best measured method is the command's default: 5 plan rounds on top of Eq. 1
+  // (docs/results.md, "Learning on cube6"); --plan-rounds 0 is the seed's Eq. 1 alone. The
+  // library's LearnOptions keep 0, the seed's method, for the experiments that reproduce it.
+  o->plan_rounds = 5;
   CLI::App* learn = parent.add_subcommand(
       "learn", "Recover object sensitivities from demonstrations (seed Eq. 1 or PIIRL)");
   learn->add_option("DEMO", o->demos, "Demonstration files (sensei-demo), all of one scene")
@@ -49,9 +53,11 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
   learn->add_option("--l1", o->l1, "L1 weight (loglik form only)")->capture_default_str();
   learn->add_option("--algorithm", o->algorithm, "NLopt gradient algorithm")->capture_default_str();
   learn
-      ->add_option("--plan-rounds", o->plan_rounds,
-                   "Plan every demonstrated task with the learned values and learn again with the "
-                   "plans as alternatives the expert did not take, up to N times (0: off)")
+      ->add_option(
+          "--plan-rounds", o->plan_rounds,
+          "Plan every demonstrated task with the learned values and learn again with the "
+          "plans as alternatives the expert did not take, up to N times (0: the seed's Eq. 1 "
+          "alone)")
       ->capture_default_str();
   learn->add_option("--plan-iterations", o->plan_iterations, "RRT* iterations per plan of a round")
       ->capture_default_str();

@@ -61,8 +61,14 @@ int run_pipeline(const PipelineOptions& o) {
   const double voxel_volume = scene.voxel_size * scene.voxel_size * scene.voxel_size;
   const double min_volume = o.min_voxels * voxel_volume;
   const int n = static_cast<int>(runs.size());
-  const int same_count =
-      compare_tasks(runs, scene, cost, truth, min_volume, compare_dir, view, o.videos);
+  const ComparisonSettings comparison{
+      {min_volume, o.behaviour_volume_factor, o.behaviour_cost_factor},
+      compare_dir,
+      view,
+      o.videos};
+  const int same_count = compare_tasks(runs, scene, cost, truth, comparison);
+  int strict_count = 0;
+  for (const auto& t : runs) strict_count += t.solved && t.strict.ok ? 1 : 0;
   const double comparison_seconds = seconds_since(t0);
 
   // [4/4] The report and the summary.
@@ -72,14 +78,16 @@ int run_pipeline(const PipelineOptions& o) {
   const bool complete = active["ranking"]["complete"].get<bool>();
   int solved = 0;
   for (const auto& t : runs) solved += t.solved ? 1 : 0;
-  const json problems = pipeline_problems(active, complete, solved, n);
+  json problems = pipeline_problems(active, complete, solved, n);
+  for (const auto& p : truth_problems(scene, truth, active, values, runs)) problems.push_back(p);
   const bool ok = problems.empty();
 
   const json tasks = task_entries(runs, scene, truth, labels);
 
   const PipelineOutcome outcome{
-      o,    scene,    active, values,   truth,      names,      labels,
-      runs, problems, ok,     complete, same_count, min_volume, margin_model.margin(),
+      o,        scene,      active,       values,          truth,
+      names,    labels,     runs,         problems,        ok,
+      complete, same_count, strict_count, comparison.rule, margin_model.margin(),
       dir};
   std::ostringstream r;
   report_results(r, outcome);

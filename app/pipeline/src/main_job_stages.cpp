@@ -5,6 +5,7 @@
 
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
+#include "sensei/app/pipeline/verdict.hpp"
 #include "sensei/engine/json_reader.hpp"
 
 namespace sensei::app::pipeline {
@@ -146,7 +147,11 @@ void plan_tasks(std::vector<TaskRun>& runs, const PipelineOptions& o,
 // returns how many keep the demonstrated behaviour.
 int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
                   const engine::DeformationCost& cost, const std::vector<double>& truth,
-                  double min_volume, const fs::path& compare_dir, cv::Size view, int videos) {
+                  const ComparisonSettings& settings) {
+  const double min_volume = settings.rule.min_volume;
+  const fs::path& compare_dir = settings.dir;
+  const cv::Size view = settings.view;
+  int videos = settings.videos;
   const int n = static_cast<int>(runs.size());
   fs::create_directories(compare_dir);
   int same_count = 0;
@@ -160,6 +165,7 @@ int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
     t.plan_eval = evaluate_under_truth(cost, t.plan.path.poses, truth);
     t.plan_rank = deformed_class_rank(scene, truth, t.plan_eval, min_volume);
     t.same = same_behaviour(scene, truth, t.demo_eval, t.plan_eval, min_volume);
+    t.strict = strict_behaviour(scene, t.demo_eval, t.plan_eval, settings.rule);
     same_count += t.same ? 1 : 0;
     t.picture_file = (compare_dir / (t.id + ".png")).string();
     write_png(t.picture_file, comparison_picture(cost, t.task, t.demo_poses, t.plan.path.poses,
@@ -173,7 +179,8 @@ int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
     progress("[3/4] " + t.id + ": demonstration deforms " +
              class_rank_label(scene, truth, t.demo_rank) + ", plan " +
              class_rank_label(scene, truth, t.plan_rank) + " -> " +
-             (t.same ? "same behaviour" : "NOT the same behaviour"));
+             (t.same ? "same class or cheaper" : "NOT the same class or cheaper") +
+             "; strict rule: " + (t.strict.ok ? "same behaviour" : t.strict.problem));
   }
   return same_count;
 }
@@ -205,126 +212,17 @@ json task_entries(const std::vector<TaskRun>& runs, const engine::Scene& scene,
          {"demonstrated_class", class_rank_label(scene, truth, t.demo_rank)},
          {"planned_class",
           t.solved ? json(class_rank_label(scene, truth, t.plan_rank)) : json(nullptr)},
-         {"same_behaviour", t.same}});
+         {"same_behaviour", t.same},
+         {"strict_behaviour", t.solved ? json{{"ok", t.strict.ok},
+                                              {"same_objects", t.strict.same_objects},
+                                              {"volume_factor", t.strict.volume_factor},
+                                              {"cost_ratio", std::isfinite(t.strict.cost_ratio)
+                                                                 ? json(t.strict.cost_ratio)
+                                                                 : json("infinity")},
+                                              {"problem", t.strict.problem}}
+                                       : json(nullptr)}});
   }
   return tasks;
-}
-
-// report.md up to its table of seconds per stage.
-namespace {
-
-// The report's "How sure are the values" section, when learning drew bootstrap intervals.
-void report_uncertainty(std::ostringstream& r, const PipelineOutcome& c) {
-  if (c.values.uncertainty.is_null()) return;
-  json sensitivities = json::object();
-  for (std::size_t i = 0; i < c.names.size(); ++i)
-    if (c.values.learned[i]) sensitivities[c.names[i]] = *c.values.learned[i];
-  r << uncertainty_markdown(c.values.uncertainty, sensitivities, c.names, "active/intervals.png");
-}
-
-}  // namespace
-
-void report_results(std::ostringstream& r, const PipelineOutcome& c) {
-  const PipelineOptions& o = c.o;
-  const engine::Scene& scene = c.scene;
-  const json& active = c.active;
-  const std::vector<double>& truth = c.truth;
-  const std::vector<std::string>& names = c.names;
-  const std::vector<std::string>& labels = c.labels;
-  const std::vector<TaskRun>& runs = c.runs;
-  const json& problems = c.problems;
-  const auto& learned = c.values.learned;
-  const auto& s_plan = c.values.s_plan;
-  const json& notes = c.values.notes;
-  const double fill = c.values.fill;
-  const bool ok = c.ok, complete = c.complete;
-  const int n = static_cast<int>(runs.size()), same_count = c.same_count;
-  const double min_volume = c.min_volume;
-  const fs::path& dir = c.dir;
-  const std::string person =
-      o.expert == "person" ? person_device_name(person_of(o)) + " following the oracle's plans; "
-                           : std::string();
-  r << "# sensei demo: " << scene.name << " with the " << o.expert << " expert\n\n"
-    << "Seed " << o.seed << "; " << person << "oracle: RRT* until " << o.plan_plateau
-    << " iterations improve its cost by < 1 % (at most " << o.plan_iterations
-    << " iterations, best of " << o.oracle_restarts << ") per demonstration; learning " << o.samples
-    << " samples per demonstration, " << (o.features == "sim" ? "simulated" : "voxel")
-    << " features (--features " << o.features << "); plans " << o.iterations
-    << " RRT* iterations per task under the learned sensitivities, planned "
-    << (c.margin > 0 ? "with the probe " + format_number(1000 * c.margin, "%.4g") +
-                           " mm thicker (--plan-margin; evaluated with the true probe). "
-                     : std::string("with the true probe. "))
-    << "Result: **" << (ok ? "ok" : "NOT ok") << "**";
-  for (const auto& p : problems) r << "; " << p.get<std::string>();
-  r << ".\n\n## Sensitivities\n\n"
-    << n << " demonstrations; ranking " << (complete ? "complete" : "**incomplete**")
-    << ", least sensitive first:";
-  for (const auto& level : active["ranking"]["levels"]) {
-    r << " {";
-    for (std::size_t k = 0; k < level.size(); ++k)
-      r << (k ? ", " : "") << level[k].get<std::string>();
-    r << "}";
-  }
-  r << ". Learned values order the objects like the ground truth: "
-    << (active["ordered_like_truth"].is_boolean()
-            ? (active["ordered_like_truth"].get<bool>() ? "yes" : "**no**")
-            : "unknown")
-    << " (sensitivities are identified up to scale, within the learner's bounds "
-    << format_number(LearnOptions{}.lower, "%.4g") << " to " << format_number(fill, "%.4g")
-    << ").\n\n"
-    << "| object | class | ground truth S | learned S | planned with |\n"
-    << "|---|---|---|---|---|\n";
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    r << "| " << names[i] << " | " << scene.objects[i].class_label << " | "
-      << format_number(truth[i], "%.4g") << " | "
-      << (learned[i] ? format_number(*learned[i], "%.4g") : std::string("not identified")) << " | "
-      << format_number(s_plan[i], "%.4g") << " |\n";
-  }
-  for (const auto& note : notes) r << "\n- " << note.get<std::string>();
-  r << "\n\n"
-    << answers_markdown(active, LearnOptions{}.answer_margin)
-    << "The preference graph (arrows from the less to the more sensitive object):\n\n"
-    << "![preference graph](active/preference.png)\n\n";
-  report_uncertainty(r, c);
-  r << "## Demonstrations and plans\n\n"
-    << "Costs are per class under the ground truth (S x m^3, the voxel deformation cost). "
-    << "Same behaviour: the plan deforms the class the demonstration deforms or a cheaper one "
-    << "(a class counts as deformed when its objects displace more than "
-    << format_number(o.min_voxels, "%.4g") << " voxel volumes, "
-    << format_number(min_volume, "%.4g") << " m^3). " << same_count << " of " << n
-    << " tasks keep the demonstrated behaviour.\n\n| task | pair |";
-  for (const auto& l : labels) r << " demo " << l << " |";
-  for (const auto& l : labels) r << " plan " << l << " |";
-  r << " deformed (demo / plan) | same behaviour | picture |\n|---|---|";
-  for (std::size_t k = 0; k < 2 * labels.size(); ++k) r << "---|";
-  r << "---|---|---|\n";
-  for (const auto& t : runs) {
-    r << "| " << t.id << " | " << t.a << " / " << t.b << " |";
-    for (double c : t.demo_eval.class_cost) r << " " << format_number(c, "%.4g") << " |";
-    for (std::size_t k = 0; k < labels.size(); ++k) {
-      r << " "
-        << (t.solved ? format_number(t.plan_eval.class_cost[k], "%.4g") : std::string("no plan"))
-        << " |";
-    }
-    r << " " << class_rank_label(scene, truth, t.demo_rank) << " / "
-      << (t.solved ? class_rank_label(scene, truth, t.plan_rank) : std::string("-")) << " | "
-      << (t.same ? "yes" : "**no**") << " | "
-      << (t.solved ? "[png](" + relative(t.picture_file, dir) + ")" : std::string("-")) << " |\n";
-  }
-  r << "\nDemonstrations: `active/demos/<task>.demo`; tasks: `active/tasks/<task>.json`; plans: "
-       "`plans/<task>.csv` (sensei-path); the active-learning run: `active/active.json`.\n\n"
-    << "## Demonstration against plan\n\n"
-    << "Each picture: the demonstration (left) and the plan (right), their costs per class "
-       "below.\n\n";
-  for (const auto& t : runs) {
-    if (t.solved) r << "![" << t.id << "](" << relative(t.picture_file, dir) << ")\n\n";
-    if (!t.video_file.empty()) {
-      const std::string video = relative(t.video_file, dir);
-      r << "Video, the demonstration replayed (left) and the plan simulated (right): [" << video
-        << "](" << video << ")\n\n";
-    }
-  }
-  r << "## Seconds per stage\n\n| stage | seconds |\n|---|---|\n";
 }
 
 // summary.json (docs/formats.md, "Main job").
@@ -344,7 +242,14 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
   const json& problems = c.problems;
   const bool ok = c.ok;
   const int same_count = c.same_count;
-  const double min_volume = c.min_volume;
+  const double min_volume = c.rule.min_volume;
+  json ratios = json::array();
+  for (const auto& x : class_ratios(scene, truth, learned)) {
+    ratios.push_back({{"lower", x.lower},
+                      {"higher", x.higher},
+                      {"truth", x.truth},
+                      {"learned", x.learned ? json(*x.learned) : json(nullptr)}});
+  }
   json sensitivities = json::object(), planning_s = json::object(), truth_json = json::object(),
        object_class = json::object();
   json unidentified = json::array();
@@ -381,7 +286,9 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
           {"notes", notes},
           {"demonstrations", n},
           {"reused_demonstrations", active["reused"]},
+          {"class_ratios", ratios},
           {"same_behaviour_count", same_count},
+          {"strict_behaviour_count", c.strict_count},
           {"min_volume_m3", min_volume},
           {"tasks", tasks},
           {"seconds", seconds},
@@ -399,6 +306,8 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
             {"plan_margin_m", c.margin},
             {"time", o.time},
             {"min_voxels", o.min_voxels},
+            {"behaviour_volume_factor", o.behaviour_volume_factor},
+            {"behaviour_cost_factor", o.behaviour_cost_factor},
             {"threads", o.threads},
             {"selector", o.selector},
             {"bootstrap", o.bootstrap},
@@ -428,6 +337,10 @@ void check_pipeline_options(const PipelineOptions& o) {
   if (!std::isfinite(o.plan_margin))
     throw OptionError("demo", "plan_margin", "expected a number of metres");
   if (!(o.min_voxels >= 0)) throw OptionError("demo", "min_voxels", "expected a number >= 0");
+  if (!(o.behaviour_volume_factor >= 1) || !std::isfinite(o.behaviour_volume_factor))
+    throw OptionError("demo", "behaviour_volume_factor", "expected a number >= 1");
+  if (!(o.behaviour_cost_factor > 0) || !std::isfinite(o.behaviour_cost_factor))
+    throw OptionError("demo", "behaviour_cost_factor", "expected a number > 0");
   if (o.bootstrap < 0 || o.bootstrap == 1)
     throw OptionError("demo", "bootstrap", "expected 0 (no intervals) or at least 2 draws");
 }
@@ -488,83 +401,36 @@ json pipeline_problems(const json& active, bool complete, int solved, int n) {
   return problems;
 }
 
-std::string answers_markdown(const json& active, double margin) {
-  const auto answers = active.find("answers");
-  if (answers == active.end() || !answers->is_array() || answers->empty()) return "";
-  int held = 0, against = 0;
-  std::ostringstream table;
-  table << "| answer | in the learned values | learned S_more / S_less | without the answers |\n"
-        << "|---|---|---|---|\n";
-  auto ratio = [](const json& x) {
-    return x.is_number() ? format_number(x.get<double>(), "%.4g") : std::string("-");
+json truth_problems(const engine::Scene& scene, const std::vector<double>& truth,
+                    const json& active, const LearnedValues& values,
+                    const std::vector<TaskRun>& runs) {
+  json problems = json::array();
+  auto joined = [](const std::vector<std::string>& lines) {
+    std::string out;
+    for (const auto& line : lines) out += (out.empty() ? "" : "; ") + line;
+    return out;
   };
-  for (const auto& a : *answers) {
-    const std::string status = a.value("status", std::string());
-    held += status == "held" ? 1 : 0;
-    const bool data_against = a["data_agrees"].is_boolean() && !a["data_agrees"].get<bool>();
-    against += status == "held" && data_against ? 1 : 0;
-    table << "| " << a.value("label", std::string()) << " | "
-          << (status == "held" ? (a.value("binding", false) ? "held, at its margin" : "held")
-                               : "**" + status + "**")
-          << " | " << ratio(a["ratio"]) << " | " << ratio(a["data_ratio"])
-          << (data_against ? " (against the answer)" : "") << " |\n";
+  const auto against = answers_against_truth(scene, truth, answers_of_active_run(active, "active"));
+  if (!against.empty()) {
+    problems.push_back(
+        std::to_string(against.size()) +
+        " of the expert's answers disagree with the ground truth: " + joined(against));
   }
-  std::ostringstream r;
-  r << "The expert's " << answers->size()
-    << " answers are constraints of learning (an answered pair at least "
-    << format_number(100 * margin, "%.3g")
-    << " % apart, a tie within its tolerance; docs/design.md, \"Answers as constraints\"): " << held
-    << " hold in the learned values, " << against
-    << " of them only by the constraint (the demonstrations alone order the pair the other way). "
-    << "Contradicted by the demonstrations and left out: ";
-  const auto contradicted = active.find("contradicted_answers");
-  if (contradicted == active.end() || !contradicted->is_array() || contradicted->empty()) {
-    r << "none";
-  } else {
-    for (std::size_t k = 0; k < contradicted->size(); ++k)
-      r << (k ? "; " : "") << "**" << (*contradicted)[k].get<std::string>() << "**";
+  if (active.contains("sensitivities_file")) {
+    const auto order = order_against_truth(scene, truth, values.learned);
+    if (!order.empty())
+      problems.push_back("the learned values do not order the objects like the ground truth: " +
+                         joined(order));
   }
-  r << ".\n\n" << table.str() << "\n";
-  return r.str();
-}
-
-json seconds_table(std::ostringstream& r, const std::vector<std::pair<std::string, double>>& stages,
-                   double total, double s_tasks, double s_expert) {
-  json seconds = json::object();
-  for (const auto& [stage, s] : stages) {
-    seconds[stage] = s;
-    r << "| " << stage << " | " << format_number(s, "%.1f") << " |\n";
+  std::vector<std::string> behaviour;
+  for (const auto& t : runs)
+    if (t.solved && !t.strict.ok) behaviour.push_back(t.id + ": " + t.strict.problem);
+  if (!behaviour.empty()) {
+    problems.push_back(
+        std::to_string(behaviour.size()) + " of " + std::to_string(runs.size()) +
+        " plans do not keep their demonstration's behaviour (strict rule): " + joined(behaviour));
   }
-  seconds["total"] = total;
-  r << "| total | " << format_number(total, "%.1f") << " |\n\n"
-    << "active: task generation and the expert's demonstrations (" << format_number(s_tasks, "%.1f")
-    << " s and " << format_number(s_expert, "%.1f")
-    << " s); setup: voxel models and the preference graph. A re-run into the same folder reuses "
-       "the demonstrations in active/demos/ of the same tasks (so its active stage takes "
-       "seconds). Written by sensei "
-    << kVersion << ".\n";
-  return seconds;
-}
-
-void print_outcome(const PipelineOutcome& c, int solved, double total) {
-  const engine::Scene& scene = c.scene;
-  const std::vector<std::string>& names = c.names;
-  const auto& learned = c.values.learned;
-  const int n = static_cast<int>(c.runs.size()), same_count = c.same_count;
-  const bool complete = c.complete;
-  const fs::path& dir = c.dir;
-  std::ostringstream s;
-  s << "sensei demo on " << scene.name << ": " << n << " demonstrations, ranking "
-    << (complete ? "complete" : "incomplete") << "; learned:";
-  for (std::size_t i = 0; i < names.size(); ++i) {
-    s << " " << names[i] << "="
-      << (learned[i] ? format_number(*learned[i], "%.4g") : std::string("?"));
-  }
-  s << "\n"
-    << solved << " of " << n << " tasks planned, " << same_count << " of " << n
-    << " with the demonstrated behaviour; " << format_number(total, "%.0f") << " s\nreport "
-    << (dir / "report.md").string() << ", summary " << (dir / "summary.json").string() << "\n";
-  std::cout << s.str();
+  return problems;
 }
 
 }  // namespace sensei::app::pipeline

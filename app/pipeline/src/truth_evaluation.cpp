@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <nlohmann/json.hpp>
 
@@ -121,6 +122,79 @@ bool same_behaviour(const engine::Scene& scene, const std::vector<double>& truth
                     const TruthEvaluation& demo, const TruthEvaluation& plan, double min_volume) {
   return deformed_class_rank(scene, truth, plan, min_volume) <=
          deformed_class_rank(scene, truth, demo, min_volume);
+}
+
+BehaviourMatch strict_behaviour(const engine::Scene& scene, const TruthEvaluation& demo,
+                                const TruthEvaluation& plan, const BehaviourRule& rule) {
+  BehaviourMatch m;
+  m.same_objects = true;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const double vd = demo.volumes[i], vp = plan.volumes[i];
+    const bool in_demo = vd > rule.min_volume, in_plan = vp > rule.min_volume;
+    if (in_demo != in_plan) {
+      if (m.same_objects)
+        m.problem = "the plan " + std::string(in_plan ? "deforms " : "leaves ") +
+                    scene.objects[i].name + (in_plan ? ", the demonstration does not" : " alone");
+      m.same_objects = false;
+    } else if (in_demo) {
+      m.volume_factor = std::max(m.volume_factor, std::max(vp / vd, vd / vp));
+    }
+  }
+  if (demo.total > 0.0)
+    m.cost_ratio = plan.total / demo.total;
+  else if (plan.total > 0.0)
+    m.cost_ratio = std::numeric_limits<double>::infinity();
+  char buffer[160];
+  if (m.problem.empty() && m.volume_factor > rule.volume_factor) {
+    std::snprintf(buffer, sizeof buffer, "an object's volume differs %.3gx (at most %.3gx)",
+                  m.volume_factor, rule.volume_factor);
+    m.problem = buffer;
+  }
+  if (m.problem.empty() && m.cost_ratio > rule.cost_factor) {
+    std::snprintf(buffer, sizeof buffer, "the plan costs %.3gx its demonstration (at most %.3gx)",
+                  m.cost_ratio, rule.cost_factor);
+    m.problem = buffer;
+  }
+  m.ok = m.problem.empty();
+  return m;
+}
+
+std::vector<ClassRatio> class_ratios(const engine::Scene& scene, const std::vector<double>& truth,
+                                     const std::vector<std::optional<double>>& learned) {
+  const auto labels = scene.class_labels();
+  const std::size_t k_count = labels.size();
+  std::vector<double> log_truth(k_count, 0.0), log_learned(k_count, 0.0);
+  std::vector<int> count(k_count, 0);
+  std::vector<bool> complete(k_count, true);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    const auto k = static_cast<std::size_t>(
+        std::find(labels.begin(), labels.end(), scene.objects[i].class_label) - labels.begin());
+    log_truth[k] += std::log(truth[i]);
+    ++count[k];
+    if (learned[i] && *learned[i] > 0.0)
+      log_learned[k] += std::log(*learned[i]);
+    else
+      complete[k] = false;
+  }
+  std::vector<std::size_t> order(k_count);
+  for (std::size_t k = 0; k < k_count; ++k) {
+    order[k] = k;
+    log_truth[k] /= count[k];
+    log_learned[k] /= count[k];
+  }
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return log_truth[a] < log_truth[b]; });
+  std::vector<ClassRatio> out;
+  for (std::size_t x = 0; x < k_count; ++x) {
+    for (std::size_t y = x + 1; y < k_count; ++y) {
+      const std::size_t lo = order[x], hi = order[y];
+      if (!(log_truth[lo] < log_truth[hi])) continue;
+      ClassRatio r{labels[lo], labels[hi], std::exp(log_truth[hi] - log_truth[lo]), std::nullopt};
+      if (complete[lo] && complete[hi]) r.learned = std::exp(log_learned[hi] - log_learned[lo]);
+      out.push_back(r);
+    }
+  }
+  return out;
 }
 
 std::vector<engine::Pose> demonstration_poses(const Demonstration& demo,

@@ -52,6 +52,10 @@ void read_scene(const std::string& file) {
 const std::string kArgs =
     "demo --seed 2 --plan-iterations 1000 --plan-plateau 100 --samples 4 --iterations 300 "
     "--size 160x120";
+// The plan rounds of learning (the default method, 5 rounds of 1,000 RRT* iterations per task)
+// on cube6, one round only; the seed's Eq. 1 alone on the prism.
+const std::string kCube6Rounds = " --plan-rounds 1";
+const std::string kPrismRounds = " --plan-rounds 0";
 
 // ctest runs every TEST in its own process, so the one run and all its checks are one TEST; the
 // checks are functions (ASSERT_NO_FATAL_FAILURE) that see the run through these.
@@ -72,14 +76,37 @@ void exit_code_agrees_with_the_summary() {
   const json& s = summary_;
   ASSERT_TRUE(s["ok"].is_boolean());
   EXPECT_EQ(result_.exit_code, s["ok"].get<bool>() ? 0 : 4) << result_.err;
-  const bool expected_ok =
-      s["ranking"]["complete"].get<bool>() && s["learning_error"].is_null() && [&] {
-        for (const auto& t : s["tasks"])
-          if (t["plan"].is_null()) return false;
-        return true;
-      }();
+  // ok: a complete ranking, learning, a plan of every task, and, with the truth known, every
+  // answer, the learned values' order and every plan's behaviour (strict rule) agree with it.
+  int strict = 0;
+  for (const auto& t : s["tasks"]) {
+    if (t["plan"].is_null()) continue;
+    ASSERT_TRUE(t["strict_behaviour"].is_object()) << t;
+    strict += t["strict_behaviour"]["ok"].get<bool>() ? 1 : 0;
+  }
+  EXPECT_EQ(s["strict_behaviour_count"], strict);
+  const bool answers_agree = [&] {
+    for (const auto& a : s["answers"]) {
+      const double less = truth_[a["less"]], more = truth_[a["more"]];
+      if (a["tie"].get<bool>() ? less != more : !(less < more)) return false;
+    }
+    return true;
+  }();
+  const bool expected_ok = s["ranking"]["complete"].get<bool>() && s["learning_error"].is_null() &&
+                           answers_agree && s["ordered_like_truth"] == true &&
+                           strict == static_cast<int>(s["tasks"].size());
   EXPECT_EQ(s["ok"].get<bool>(), expected_ok) << s["problems"].dump();
   EXPECT_EQ(s["problems"].empty(), expected_ok);
+  // The report's first line is the verdict, and says what disagrees.
+  const std::string report = sensei::testing::slurp(dir_ + "/report.md");
+  const std::string first = report.substr(0, report.find('\n'));
+  const std::string title = "# sensei demo on " + s["scene"].get<std::string>() + ": ";
+  if (expected_ok) {
+    EXPECT_EQ(first, title + "ok");
+  } else {
+    EXPECT_EQ(first.rfind(title + "NOT ok: " + s["problems"][0].get<std::string>(), 0), 0u)
+        << first;
+  }
   // Progress per stage on stderr.
   for (const char* stage : {"[1/4]", "[2/4]", "[3/4]", "[4/4]"}) {
     EXPECT_NE(result_.err.find(std::string("sensei demo: ") + stage), std::string::npos) << stage;
@@ -291,7 +318,8 @@ void run_demo_and_check(const std::string& scene_file, const std::string& scene_
 }
 
 TEST(PipelineCommand, DemoOnSmallBudgetsWritesAConsistentSummaryAndEveryFileItNames) {
-  run_demo_and_check(sensei::testing::asset_path("scenes/cube6.json"), "", "demo");
+  run_demo_and_check(sensei::testing::asset_path("scenes/cube6.json"), kCube6Rounds, "demo");
+  EXPECT_EQ(summary_["settings"]["plan_rounds"], 1);
 }
 
 TEST(PipelineCommand, DemoOnAHexagonalPrismOfEightObjectsAndFourClasses) {
@@ -308,7 +336,7 @@ TEST(PipelineCommand, DemoOnAHexagonalPrismOfEightObjectsAndFourClasses) {
                                                                         {"fat", 0.3}});
   const std::string file =
       sensei::engine::testing::write_temp_file("hex-prism.json", scene.dump(1));
-  ASSERT_NO_FATAL_FAILURE(run_demo_and_check(file, "'" + file + "'", "hex-demo"));
+  ASSERT_NO_FATAL_FAILURE(run_demo_and_check(file, "'" + file + "'" + kPrismRounds, "hex-demo"));
   EXPECT_EQ(summary_["scene"], "hex-prism");
   EXPECT_TRUE(summary_["ranking"]["complete"].get<bool>()) << summary_["ranking"];
   // The oracle's answers (on these small budgets, before its plans converge) mostly agree with

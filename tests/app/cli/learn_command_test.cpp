@@ -37,10 +37,12 @@ std::string demo(const std::string& task) {
 TEST(LearnCommand, Cube6DemonstrationsRankLBelowMBelowHWithIdenticalFilesForAnyThreadCount) {
   const std::string demos = demo("cube6-L1-M1") + " " + demo("cube6-M1-H1");
   const std::string one = scratch() + "/one.json", two = scratch() + "/two.json";
-  const RunResult r1 = run("learn " + demos + " --samples 20 --threads 1 --out " + one);
+  const RunResult r1 =
+      run("learn " + demos + " --samples 20 --plan-rounds 0 --threads 1 --out " + one);
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   EXPECT_NE(r1.err.find("sensei learn: "), std::string::npos);  // progress on stderr
-  const RunResult r2 = run("learn " + demos + " --samples 20 --threads 2 --out " + two);
+  const RunResult r2 =
+      run("learn " + demos + " --samples 20 --plan-rounds 0 --threads 2 --out " + two);
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   EXPECT_EQ(slurp(one), slurp(two));
 
@@ -102,7 +104,9 @@ TEST(LearnCommand, Cube6DemonstrationsRankLBelowMBelowHWithIdenticalFilesForAnyT
 
   // Another seed draws other samples.
   const std::string other = scratch() + "/other.json";
-  ASSERT_EQ(run("learn " + demos + " --samples 20 --seed 9 --quiet --out " + other).exit_code, 0);
+  ASSERT_EQ(run("learn " + demos + " --samples 20 --plan-rounds 0 --seed 9 --quiet --out " + other)
+                .exit_code,
+            0);
   EXPECT_NE(slurp(other), slurp(one));
 }
 
@@ -134,6 +138,17 @@ TEST(LearnCommand, PlanRoundsAddEachTasksPlanAsAnAlternativeWithIdenticalFilesFo
   EXPECT_LT(s["L1"].get<double>(), s["M1"].get<double>());
   EXPECT_LT(s["M1"].get<double>(), s["H1"].get<double>());
 
+  // Without --plan-rounds the command runs the best measured method: 5 rounds (they stop early
+  // once no plan is cheaper than its demonstration).
+  const std::string by_default = scratch() + "/rounds-default.json";
+  ASSERT_EQ(
+      run("learn " + demos + " --samples 20 --plan-iterations 100 --quiet --out " + by_default)
+          .exit_code,
+      0);
+  const auto d = nlohmann::json::parse(slurp(by_default));
+  EXPECT_EQ(d["settings"]["plan_rounds"], 5);
+  EXPECT_GE(d["plan_rounds"].size(), 1u);
+
   const std::string never = scratch() + "/rounds-never.json";
   EXPECT_EQ(run("learn " + demos + " --plan-rounds -1 --out " + never).exit_code, 3);
   const RunResult tolerance = run("learn " + demos + " --plan-tolerance 1 --out " + never);
@@ -146,7 +161,8 @@ TEST(LearnCommand, PlanRoundsAddEachTasksPlanAsAnAlternativeWithIdenticalFilesFo
 TEST(LearnCommand, NoBootstrapWritesNoUncertaintyAndPlansAtAQuantileNeedOne) {
   const std::string demos = demo("cube6-L1-M1") + " " + demo("cube6-M1-H1");
   const std::string none = scratch() + "/none.json";
-  const RunResult r = run("learn " + demos + " --samples 20 --bootstrap 0 --quiet --out " + none);
+  const RunResult r =
+      run("learn " + demos + " --samples 20 --plan-rounds 0 --bootstrap 0 --quiet --out " + none);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(nlohmann::json::parse(slurp(none)).contains("uncertainty"));
   EXPECT_EQ(r.out.find("intervals"), std::string::npos) << r.out;
@@ -196,7 +212,8 @@ TEST(LearnCommand, AnswersOfAnActiveRunAreConstraintsTheValuesMeet) {
       {"a": "H1", "b": "H2", "preferred": "undecided"}]})";
   const std::string out = scratch() + "/answered.json";
   const RunResult r =
-      run("learn " + demos + " --samples 20 --bootstrap 5 --answers " + answers + " --out " + out);
+      run("learn " + demos + " --samples 20 --plan-rounds 0 --bootstrap 5 --answers " + answers +
+          " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("2 answers as constraints: 2 held (1 against the demonstrations alone"),
             std::string::npos)
@@ -227,7 +244,8 @@ TEST(LearnCommand, AnswersOfAnActiveRunAreConstraintsTheValuesMeet) {
       {"a": "M1", "b": "H1", "preferred": "A"},
       {"a": "H1", "b": "L1", "preferred": "A"}]})";
   const RunResult cycle =
-      run("learn " + demos + " --samples 20 --bootstrap 0 --answers " + answers + " --out " + out);
+      run("learn " + demos + " --samples 20 --plan-rounds 0 --bootstrap 0 --answers " + answers +
+          " --out " + out);
   ASSERT_EQ(cycle.exit_code, 0) << cycle.err;
   EXPECT_NE(cycle.out.find("answers the demonstrations contradict (left out): \"question 3: H1 "
                            "below L1\""),

@@ -1,6 +1,9 @@
 // The class ranks and the same-behaviour rule on cube6's classes.
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "../../engine/test_scenes.hpp"
@@ -55,6 +58,103 @@ TEST(SameBehaviour, APlanMayDeformTheDemonstratedClassOrACheaperOneButNotAPricie
   EXPECT_FALSE(sensei::app::pipeline::same_behaviour(s, truth, lm, h));
   // A sliver below the tolerance does not count as deforming H.
   EXPECT_TRUE(sensei::app::pipeline::same_behaviour(s, truth, l, h, 2e-7));
+}
+
+}  // namespace
+
+namespace {
+
+using sensei::app::pipeline::BehaviourRule;
+using sensei::app::pipeline::strict_behaviour;
+
+// `e` with its total cost under cube6's truth.
+TruthEvaluation priced(TruthEvaluation e) {
+  const auto truth = sensei::app::pipeline::truth_sensitivities(cube6());
+  e.total = 0.0;
+  for (std::size_t i = 0; i < truth.size(); ++i) e.total += truth[i] * e.volumes[i];
+  return e;
+}
+
+TEST(StrictBehaviour, TheSameObjectsBySimilarAmountsAtASimilarCost) {
+  const BehaviourRule rule{1e-8, 2.0, 1.5};
+  const TruthEvaluation demo = priced(deforming({"L1", "M2"}, 1e-6));
+  const auto same = strict_behaviour(cube6(), demo, demo, rule);
+  EXPECT_TRUE(same.ok) << same.problem;
+  EXPECT_DOUBLE_EQ(same.cost_ratio, 1.0);
+  EXPECT_DOUBLE_EQ(same.volume_factor, 1.0);
+
+  // Another object deformed, though cheaper under the lenient rule's classes.
+  TruthEvaluation extra = demo;
+  extra.volumes[cube6().object_index("L2")] = 1e-6;
+  const auto more = strict_behaviour(cube6(), demo, priced(extra), rule);
+  EXPECT_FALSE(more.ok);
+  EXPECT_FALSE(more.same_objects);
+  EXPECT_NE(more.problem.find("L2"), std::string::npos) << more.problem;
+
+  // An object left alone.
+  const auto fewer = strict_behaviour(cube6(), demo, priced(deforming({"L1"}, 1e-6)), rule);
+  EXPECT_FALSE(fewer.ok);
+  EXPECT_NE(fewer.problem.find("M2"), std::string::npos) << fewer.problem;
+
+  // The same objects, one 3x the demonstration's volume: beyond the volume factor.
+  TruthEvaluation thrice = demo;
+  thrice.volumes[cube6().object_index("L1")] = 3e-6;
+  const auto far = strict_behaviour(cube6(), demo, priced(thrice), rule);
+  EXPECT_TRUE(far.same_objects);
+  EXPECT_NEAR(far.volume_factor, 3.0, 1e-12);
+  EXPECT_FALSE(far.ok);
+
+  // Within the volume factor, but dearer than the cost factor allows: M2 1.9x and L1 1.9x.
+  TruthEvaluation dearer = demo;
+  for (const char* n : {"L1", "M2"}) dearer.volumes[cube6().object_index(n)] = 1.9e-6;
+  const auto cost = strict_behaviour(cube6(), demo, priced(dearer), rule);
+  EXPECT_TRUE(cost.same_objects);
+  EXPECT_NEAR(cost.cost_ratio, 1.9, 1e-9);
+  EXPECT_FALSE(cost.ok);
+  EXPECT_TRUE(strict_behaviour(cube6(), demo, priced(dearer), {1e-8, 2.0, 2.0}).ok);
+
+  // A sliver under min_volume does not count as deforming.
+  TruthEvaluation sliver = demo;
+  sliver.volumes[cube6().object_index("H1")] = 5e-9;
+  EXPECT_TRUE(strict_behaviour(cube6(), demo, priced(sliver), rule).same_objects);
+}
+
+TEST(StrictBehaviour, ADemonstrationThatDeformsNothingAdmitsOnlyAPlanThatDeformsNothing) {
+  const BehaviourRule rule{1e-8, 2.0, 1.5};
+  const TruthEvaluation none = priced(deforming({}, 0.0));
+  EXPECT_TRUE(strict_behaviour(cube6(), none, none, rule).ok);
+  const auto pushed = strict_behaviour(cube6(), none, priced(deforming({"L1"}, 1e-6)), rule);
+  EXPECT_FALSE(pushed.ok);
+  EXPECT_TRUE(std::isinf(pushed.cost_ratio));
+}
+
+TEST(ClassRatios, TheLearnedRatioOfEveryPairOfClassesBesideTheTruths) {
+  const auto truth = sensei::app::pipeline::truth_sensitivities(cube6());
+  std::vector<std::optional<double>> learned(truth.size());
+  // Learned: L 1 and 4 (geometric mean 2), M 8, H 800.
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    const std::string& label = cube6().objects[i].class_label;
+    learned[i] = label == "L"   ? (cube6().objects[i].name == "L1" ? 1.0 : 4.0)
+                 : label == "M" ? 8.0
+                                : 800.0;
+  }
+  const auto ratios = sensei::app::pipeline::class_ratios(cube6(), truth, learned);
+  ASSERT_EQ(ratios.size(), 3u);
+  EXPECT_EQ(ratios[0].lower, "L");
+  EXPECT_EQ(ratios[0].higher, "M");
+  EXPECT_NEAR(ratios[0].truth, 2.0, 1e-12);
+  ASSERT_TRUE(ratios[0].learned);
+  EXPECT_NEAR(*ratios[0].learned, 4.0, 1e-12);
+  EXPECT_EQ(ratios[1].higher, "H");  // then H / L
+  EXPECT_NEAR(ratios[1].truth, 4.0, 1e-12);
+  EXPECT_NEAR(*ratios[1].learned, 400.0, 1e-9);
+  EXPECT_EQ(ratios[2].lower, "M");
+  EXPECT_NEAR(*ratios[2].learned, 100.0, 1e-9);
+  // A class with an object without a value has no learned ratio.
+  learned[cube6().object_index("M1")].reset();
+  const auto partial = sensei::app::pipeline::class_ratios(cube6(), truth, learned);
+  EXPECT_FALSE(partial[0].learned);
+  EXPECT_TRUE(partial[1].learned);
 }
 
 }  // namespace

@@ -34,11 +34,18 @@ struct PipelineOptions {
   /// default: the true probe). The plans are always evaluated with the true probe.
   double plan_margin = 0.0;
   unsigned refine = 0;  ///< plans and the oracle: refinement moves after RRT* (0: off)
-  int plan_rounds = 0;  ///< learning: plan rounds (LearnOptions::plan_rounds, >= 0)
+  /// Learning: plan rounds (LearnOptions::plan_rounds, >= 0). 5 by default, the best measured
+  /// method on cube6 (docs/results.md); 0 is the seed's Eq. 1 alone.
+  int plan_rounds = 5;
   int threads = 0;      ///< plans at once (0: one per core); the plans are the same
   /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
   /// many voxel volumes (scene voxel_size^3) in total.
   double min_voxels = 0.5;
+  /// The strict behaviour rule (BehaviourRule): each deformed object's volume in the plan within
+  /// this factor of the demonstration's (>= 1)...
+  double behaviour_volume_factor = 2.0;
+  /// ...and the plan's true cost at most this times the demonstration's (> 0).
+  double behaviour_cost_factor = 1.5;
   std::string size = "480x360";  ///< each half of the comparison pictures, WxH pixels
   /// Side-by-side videos (demonstration replayed, plan simulated) of the first this many planned
   /// tasks (>= 0), about 7 s each on cube6.
@@ -57,9 +64,10 @@ struct PipelineOptions {
 };
 
 /// Runs the whole pipeline and writes `options.out` (summary.json last, atomically). Returns
-/// kExitOk when the ranking is complete, learning succeeded and every task has a plan;
-/// kExitInvalidResult otherwise (the summary is still written and says why). Throws InputError
-/// for bad option values.
+/// kExitOk when the ranking is complete, learning succeeded, every task has a plan, and the
+/// expert's answers, the learned values' order and every plan's behaviour (strict rule) agree
+/// with the ground truth; kExitInvalidResult otherwise (the summary is still written and says
+/// why: `problems`). Throws InputError for bad option values.
 int run_pipeline(const PipelineOptions& options);
 
 }  // namespace sensei::app::pipeline

@@ -29,6 +29,7 @@
 #include "sensei/app/pipeline/experts.hpp"
 #include "sensei/app/pipeline/learning_run.hpp"
 #include "sensei/app/pipeline/main_job.hpp"
+#include "sensei/app/pipeline/truth_evaluation.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/app/wall_clock.hpp"
@@ -64,7 +65,8 @@ struct TaskRun {
   double plan_seconds = 0.0;
   TruthEvaluation demo_eval, plan_eval;
   int demo_rank = 0, plan_rank = 0;
-  bool same = false;
+  bool same = false;      // the lenient rule (same_behaviour)
+  BehaviourMatch strict;  // the strict rule (strict_behaviour)
 };
 
 /// The learned values, and those the plans use: an object learning could not identify is planned
@@ -90,9 +92,19 @@ struct PipelineOutcome {
   const std::vector<TaskRun>& runs;
   const json& problems;
   bool ok = false, complete = false;
-  int same_count = 0;
-  double min_volume = 0.0, margin = 0.0;
+  int same_count = 0;    // plans keeping the behaviour by the lenient rule
+  int strict_count = 0;  // by the strict rule
+  BehaviourRule rule;    // the strict rule, with the min_volume the lenient one uses too
+  double margin = 0.0;
   fs::path dir;
+};
+
+/// \brief How stage [3/4] compares each demonstration with its plan.
+struct ComparisonSettings {
+  BehaviourRule rule;  ///< the strict rule; its min_volume is also the lenient rule's
+  fs::path dir;        ///< the pictures and videos are written here
+  cv::Size view;       ///< each half of a picture, pixels
+  int videos = 0;      ///< side-by-side videos of the first this many planned tasks
 };
 
 /// One "sensei demo: ..." progress line on stderr.
@@ -115,11 +127,12 @@ void plan_tasks(std::vector<TaskRun>& runs, const PipelineOptions& o,
                 const planning::PlanningModel& plan_model, const std::vector<double>& s_plan,
                 const engine::Scene& scene, const std::string& s_origin, const fs::path& plans_dir);
 /// [3/4] Demonstration and plan of every task under the ground truth, with a picture of each and a
-/// side-by-side video of the first `videos` planned tasks; returns how many keep the demonstrated
-/// behaviour.
+/// side-by-side video of the first `settings.videos` planned tasks: each run's `same` (lenient
+/// rule) and `strict` (strict rule). Returns how many keep the demonstrated behaviour by the
+/// lenient rule.
 int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
                   const engine::DeformationCost& cost, const std::vector<double>& truth,
-                  double min_volume, const fs::path& compare_dir, cv::Size view, int videos);
+                  const ComparisonSettings& settings);
 /// The summary's per-task entries.
 json task_entries(const std::vector<TaskRun>& runs, const engine::Scene& scene,
                   const std::vector<double>& truth, const std::vector<std::string>& labels);
@@ -138,6 +151,12 @@ ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_di
 /// demonstrations contradict (`active["contradicted_answers"]`, so the learned values may order
 /// those pairs against the expert), tasks without a plan.
 json pipeline_problems(const json& active, bool complete, int solved, int n);
+/// What the results contradict in the ground truth `truth` (the verdict's other half): answers of
+/// the expert the truth contradicts, learned values ordered against it, plans that do not keep
+/// their demonstration's behaviour by the strict rule. One line each; empty when none.
+json truth_problems(const engine::Scene& scene, const std::vector<double>& truth,
+                    const json& active, const LearnedValues& values,
+                    const std::vector<TaskRun>& runs);
 /// report.md's paragraph and table on the expert's answers as constraints of learning, from the
 /// active run's `answers` (docs/formats.md, "Sensitivities"): per answer its status, the learned
 /// S_more / S_less and that ratio without the answers; empty when there are none (learning

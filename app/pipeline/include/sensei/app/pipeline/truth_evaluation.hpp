@@ -4,6 +4,7 @@
 /// Table 1 and Fig. 6): per-object and per-class deformation cost, the class ranks and the
 /// same-behaviour rule, and a demonstration's task and poses.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,45 @@ std::string class_rank_label(const engine::Scene& scene, const std::vector<doubl
 bool same_behaviour(const engine::Scene& scene, const std::vector<double>& truth,
                     const TruthEvaluation& demo, const TruthEvaluation& plan,
                     double min_volume = 0.0);
+
+/// \brief The strict behaviour rule (seed Sec. 5.1: the plan "reproduces the demonstrated
+/// behaviour"): the plan deforms the same objects as the demonstration, each by a similar amount,
+/// at a similar true cost.
+struct BehaviourRule {
+  double min_volume = 0.0;     ///< an object counts as deformed above this volume (m^3)
+  double volume_factor = 2.0;  ///< each deformed object's volumes within this factor (>= 1)
+  double cost_factor = 1.5;    ///< the plan's true cost at most this times the demonstration's
+};
+
+/// \brief How a plan compares with its demonstration under the strict rule.
+struct BehaviourMatch {
+  bool same_objects = false;  ///< the plan deforms exactly the objects the demonstration deforms
+  /// The largest max(V_plan / V_demo, V_demo / V_plan) over the objects both deform (1 when none).
+  double volume_factor = 1.0;
+  /// The plan's true cost over the demonstration's: 1 when both are 0, infinity when only the
+  /// demonstration's is.
+  double cost_ratio = 1.0;
+  bool ok = false;      ///< same objects, volumes and cost within the rule's factors
+  std::string problem;  ///< the first condition that fails, e.g. "the plan deforms L1 too"; ""
+};
+
+/// The strict rule on a demonstration `demo` and its plan `plan` (both evaluated under the
+/// truth), objects named as in `scene`.
+BehaviourMatch strict_behaviour(const engine::Scene& scene, const TruthEvaluation& demo,
+                                const TruthEvaluation& plan, const BehaviourRule& rule);
+
+/// \brief The learned ratio of two classes beside the truth's.
+struct ClassRatio {
+  std::string lower, higher;  ///< class labels, `lower` less sensitive under the truth
+  double truth = 0.0;         ///< S_higher / S_lower under the truth (geometric class means)
+  /// The same ratio of the learned values; empty when a class has an object without one.
+  std::optional<double> learned;
+};
+
+/// Every pair of classes of different ground truth, least sensitive pairs first: the ratio of the
+/// geometric means of their objects' values, under `truth` and `learned` (object order).
+std::vector<ClassRatio> class_ratios(const engine::Scene& scene, const std::vector<double>& truth,
+                                     const std::vector<std::optional<double>>& learned);
 
 /// The demonstration's probe poses: the task's start, then the pose after every step.
 std::vector<engine::Pose> demonstration_poses(const Demonstration& demo,
