@@ -79,6 +79,10 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
                 "A class counts as deformed above this many voxel volumes")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  c->add_option("--behaviour-min-share", o->behaviour_min_share,
+                "Strict behaviour rule: a path deforms an object when it displaces at least this "
+                "share of the path's volume there (and more than --min-voxels)")
+      ->capture_default_str();
   c->add_option("--behaviour-volume-factor", o->behaviour_volume_factor,
                 "Strict behaviour rule: each deformed object's volume in the plan within this "
                 "factor of the demonstration's")

@@ -5,6 +5,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "sensei/app/number_format.hpp"
 #include "sensei/app/pipeline/learning_run.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/engine/error.hpp"
@@ -112,6 +113,17 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
         std::cout << " " << name.get<std::string>();
     }
     std::cout << "\n";
+    if (document["class_ratios"].is_array() && !document["class_ratios"].empty()) {
+      std::cout << "class ratios, learned (ground truth):";
+      for (const auto& x : document["class_ratios"]) {
+        std::cout << " " << x["higher"].get<std::string>() << "/" << x["lower"].get<std::string>()
+                  << " "
+                  << (x["learned"].is_number() ? format_number(x["learned"].get<double>(), "%.3g")
+                                               : std::string("-"))
+                  << " (" << format_number(x["truth"].get<double>(), "%.3g") << ")";
+      }
+      std::cout << "\n";
+    }
     if (!document["contradicted_answers"].empty()) {
       std::cout << "answers the demonstrations contradict (left out):";
       for (const auto& label : document["contradicted_answers"])

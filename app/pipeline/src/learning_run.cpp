@@ -14,6 +14,7 @@
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
 #include "sensei/app/option_error.hpp"
+#include "sensei/app/pipeline/truth_evaluation.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -297,6 +298,29 @@ json data_only_json(const learning::RecoveryResult& result, const engine::Scene&
   return values;
 }
 
+// Per pair of classes the learned ratio beside the truth's (class_ratios), when the scene gives
+// every object a ground truth; null otherwise.
+json class_ratios_json(const engine::Scene& scene, const json& sensitivities) {
+  const auto gt = engine::ground_truth_sensitivities(scene);
+  std::vector<double> truth;
+  std::vector<std::optional<double>> learned;
+  for (std::size_t i = 0; i < gt.size(); ++i) {
+    if (!gt[i]) return nullptr;
+    truth.push_back(*gt[i]);
+    const auto at = sensitivities.find(scene.objects[i].name);
+    learned.push_back(at != sensitivities.end() ? std::optional<double>(at->get<double>())
+                                                : std::nullopt);
+  }
+  json out = json::array();
+  for (const auto& x : class_ratios(scene, truth, learned)) {
+    out.push_back({{"lower", x.lower},
+                   {"higher", x.higher},
+                   {"truth", x.truth},
+                   {"learned", x.learned ? json(*x.learned) : json(nullptr)}});
+  }
+  return out;
+}
+
 // The document `sensei learn` writes (docs/formats.md, "Sensitivities").
 json learn_document(const LearnOptions& options, const engine::Scene& scene,
                     const std::vector<learning::DemonstrationPath>& demos, json demo_info,
@@ -354,6 +378,7 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
   }
   json noise = json::object();
   for (std::size_t d = 0; d < dofs.size(); ++d) noise[dofs[d]] = sampler.stddev()[d];
+  const json ratios = class_ratios_json(scene, sensitivities);
   return {{"format", "sensei-sensitivities"},
           {"version", engine::SensitivityTable::kFormatVersion},
           {"sensitivities", sensitivities},
@@ -381,6 +406,7 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
             {"paths_evaluated", report.paths_evaluated}}},
           {"warnings", report.warnings},
           {"plan_rounds", plan_rounds},
+          {"class_ratios", ratios},
           {"settings",
            {{"features", options.features},
             {"form", options.form},

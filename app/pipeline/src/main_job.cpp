@@ -62,7 +62,7 @@ int run_pipeline(const PipelineOptions& o) {
   const double min_volume = o.min_voxels * voxel_volume;
   const int n = static_cast<int>(runs.size());
   const ComparisonSettings comparison{
-      {min_volume, o.behaviour_volume_factor, o.behaviour_cost_factor},
+      {min_volume, o.behaviour_min_share, o.behaviour_volume_factor, o.behaviour_cost_factor},
       compare_dir,
       view,
       o.videos};

@@ -123,11 +123,15 @@ void report_tasks(std::ostringstream& r, const PipelineOutcome& c) {
        "demonstration cost: "
     << cost_ratio_summary(c.runs) << ". An object or a class counts as deformed when it displaces "
     << "more than " << format_number(c.o.min_voxels, "%.4g") << " voxel volumes ("
-    << format_number(rule.min_volume, "%.4g") << " m^3). **Strict rule** (the seed's \"same "
-    << "behaviour\"): the plan deforms exactly the objects the demonstration deforms, each "
-    << "object's volume within " << format_number(rule.volume_factor, "%.3g")
-    << "x of the demonstration's, and costs at most " << format_number(rule.cost_factor, "%.3g")
-    << "x the demonstration under the truth: " << c.strict_count << " of " << c.runs.size()
+    << format_number(rule.min_volume, "%.4g") << " m^3). **Strict rule** (the seed's Sec. 5.1: "
+    << "\"deforming the same objects with similar amounts of deformation\", or a path superior "
+    << "to the demonstration): the plan deforms the objects the demonstration deforms (an object "
+    << "counts when it takes at least " << format_number(100 * rule.min_share, "%.3g")
+    << " % of the path's displaced volume), each object's volume within "
+    << format_number(rule.volume_factor, "%.3g") << "x of the demonstration's, and costs at most "
+    << format_number(rule.cost_factor, "%.3g")
+    << "x the demonstration under the truth, or it costs less than the demonstration: "
+    << c.strict_count << " of " << c.runs.size()
     << " tasks. Lenient rule: the plan deforms the class the demonstration deforms or a cheaper "
        "one: "
     << c.same_count << " of " << c.runs.size() << ".\n\n| task | pair |";

@@ -215,6 +215,7 @@ json task_entries(const std::vector<TaskRun>& runs, const engine::Scene& scene,
          {"same_behaviour", t.same},
          {"strict_behaviour", t.solved ? json{{"ok", t.strict.ok},
                                               {"same_objects", t.strict.same_objects},
+                                              {"superior", t.strict.superior},
                                               {"volume_factor", t.strict.volume_factor},
                                               {"cost_ratio", std::isfinite(t.strict.cost_ratio)
                                                                  ? json(t.strict.cost_ratio)
@@ -306,6 +307,7 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
             {"plan_margin_m", c.margin},
             {"time", o.time},
             {"min_voxels", o.min_voxels},
+            {"behaviour_min_share", o.behaviour_min_share},
             {"behaviour_volume_factor", o.behaviour_volume_factor},
             {"behaviour_cost_factor", o.behaviour_cost_factor},
             {"threads", o.threads},
@@ -337,6 +339,8 @@ void check_pipeline_options(const PipelineOptions& o) {
   if (!std::isfinite(o.plan_margin))
     throw OptionError("demo", "plan_margin", "expected a number of metres");
   if (!(o.min_voxels >= 0)) throw OptionError("demo", "min_voxels", "expected a number >= 0");
+  if (!(o.behaviour_min_share >= 0 && o.behaviour_min_share < 1))
+    throw OptionError("demo", "behaviour_min_share", "expected a share in [0, 1)");
   if (!(o.behaviour_volume_factor >= 1) || !std::isfinite(o.behaviour_volume_factor))
     throw OptionError("demo", "behaviour_volume_factor", "expected a number >= 1");
   if (!(o.behaviour_cost_factor > 0) || !std::isfinite(o.behaviour_cost_factor))

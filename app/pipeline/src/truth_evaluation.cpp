@@ -128,13 +128,25 @@ BehaviourMatch strict_behaviour(const engine::Scene& scene, const TruthEvaluatio
                                 const TruthEvaluation& plan, const BehaviourRule& rule) {
   BehaviourMatch m;
   m.same_objects = true;
+  double total_demo = 0.0, total_plan = 0.0;
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    total_demo += demo.volumes[i];
+    total_plan += plan.volumes[i];
+  }
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const double vd = demo.volumes[i], vp = plan.volumes[i];
-    const bool in_demo = vd > rule.min_volume, in_plan = vp > rule.min_volume;
+    const bool in_demo = vd > rule.min_volume && vd >= rule.min_share * total_demo;
+    const bool in_plan = vp > rule.min_volume && vp >= rule.min_share * total_plan;
     if (in_demo != in_plan) {
-      if (m.same_objects)
-        m.problem = "the plan " + std::string(in_plan ? "deforms " : "leaves ") +
-                    scene.objects[i].name + (in_plan ? ", the demonstration does not" : " alone");
+      if (m.same_objects) {
+        const double share = in_plan ? vp / total_plan : vd / total_demo;
+        char buffer[200];
+        std::snprintf(buffer, sizeof buffer, "the %s deforms %s (%.0f %% of its volume), the %s %s",
+                      in_plan ? "plan" : "demonstration", scene.objects[i].name.c_str(),
+                      100.0 * share, in_plan ? "demonstration" : "plan",
+                      (in_plan ? vd : vp) > rule.min_volume ? "only grazes it" : "does not");
+        m.problem = buffer;
+      }
       m.same_objects = false;
     } else if (in_demo) {
       m.volume_factor = std::max(m.volume_factor, std::max(vp / vd, vd / vp));
@@ -144,6 +156,12 @@ BehaviourMatch strict_behaviour(const engine::Scene& scene, const TruthEvaluatio
     m.cost_ratio = plan.total / demo.total;
   else if (plan.total > 0.0)
     m.cost_ratio = std::numeric_limits<double>::infinity();
+  m.superior = m.cost_ratio < 1.0;
+  if (m.superior) {
+    m.ok = true;
+    m.problem.clear();
+    return m;
+  }
   char buffer[160];
   if (m.problem.empty() && m.volume_factor > rule.volume_factor) {
     std::snprintf(buffer, sizeof buffer, "an object's volume differs %.3gx (at most %.3gx)",

@@ -60,6 +60,15 @@ TEST(LearnCommand, Cube6DemonstrationsRankLBelowMBelowHWithIdenticalFilesForAnyT
   EXPECT_EQ(j["unidentifiable"], nlohmann::json({"L2", "M2", "H2"}));
   EXPECT_FALSE(s.contains("H2"));
   EXPECT_EQ(j["ranking"], nlohmann::json({"L1", "M1", "H1"}));
+  // cube6 knows its truth: the ratio of every pair of classes, learned beside it (no learned
+  // ratio here: every class has an object without a value).
+  ASSERT_EQ(j["class_ratios"].size(), 3u) << j["class_ratios"];
+  EXPECT_EQ(j["class_ratios"][0]["lower"], "L");
+  EXPECT_EQ(j["class_ratios"][0]["higher"], "M");
+  EXPECT_NEAR(j["class_ratios"][0]["truth"].get<double>(), 2.0, 1e-12);
+  EXPECT_TRUE(j["class_ratios"][0]["learned"].is_null());
+  EXPECT_NE(r1.out.find("class ratios, learned (ground truth): M/L - (2)"), std::string::npos)
+      << r1.out;
   EXPECT_EQ(j["margins"].size(), 2u);
   EXPECT_EQ(j["settings"]["samples"], 20);
   EXPECT_EQ(j["settings"]["features"], "voxel");

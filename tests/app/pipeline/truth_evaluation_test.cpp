@@ -76,7 +76,7 @@ TruthEvaluation priced(TruthEvaluation e) {
 }
 
 TEST(StrictBehaviour, TheSameObjectsBySimilarAmountsAtASimilarCost) {
-  const BehaviourRule rule{1e-8, 2.0, 1.5};
+  const BehaviourRule rule{1e-8, 0.1, 2.0, 1.5};
   const TruthEvaluation demo = priced(deforming({"L1", "M2"}, 1e-6));
   const auto same = strict_behaviour(cube6(), demo, demo, rule);
   EXPECT_TRUE(same.ok) << same.problem;
@@ -89,12 +89,14 @@ TEST(StrictBehaviour, TheSameObjectsBySimilarAmountsAtASimilarCost) {
   const auto more = strict_behaviour(cube6(), demo, priced(extra), rule);
   EXPECT_FALSE(more.ok);
   EXPECT_FALSE(more.same_objects);
-  EXPECT_NE(more.problem.find("L2"), std::string::npos) << more.problem;
+  EXPECT_EQ(more.problem, "the plan deforms L2 (33 % of its volume), the demonstration does not");
 
   // An object left alone.
-  const auto fewer = strict_behaviour(cube6(), demo, priced(deforming({"L1"}, 1e-6)), rule);
+  TruthEvaluation fewer_plan = deforming({"L1"}, 4e-6);
+  fewer_plan.volumes[cube6().object_index("M2")] = 1e-9;
+  const auto fewer = strict_behaviour(cube6(), demo, priced(fewer_plan), rule);
   EXPECT_FALSE(fewer.ok);
-  EXPECT_NE(fewer.problem.find("M2"), std::string::npos) << fewer.problem;
+  EXPECT_EQ(fewer.problem, "the demonstration deforms M2 (50 % of its volume), the plan does not");
 
   // The same objects, one 3x the demonstration's volume: beyond the volume factor.
   TruthEvaluation thrice = demo;
@@ -111,16 +113,33 @@ TEST(StrictBehaviour, TheSameObjectsBySimilarAmountsAtASimilarCost) {
   EXPECT_TRUE(cost.same_objects);
   EXPECT_NEAR(cost.cost_ratio, 1.9, 1e-9);
   EXPECT_FALSE(cost.ok);
-  EXPECT_TRUE(strict_behaviour(cube6(), demo, priced(dearer), {1e-8, 2.0, 2.0}).ok);
+  EXPECT_TRUE(strict_behaviour(cube6(), demo, priced(dearer), {1e-8, 0.1, 2.0, 2.0}).ok);
 
-  // A sliver under min_volume does not count as deforming.
+  // A sliver under min_volume does not count as deforming, nor a graze under a tenth of the
+  // path's volume; a tenth does.
   TruthEvaluation sliver = demo;
   sliver.volumes[cube6().object_index("H1")] = 5e-9;
   EXPECT_TRUE(strict_behaviour(cube6(), demo, priced(sliver), rule).same_objects);
+  TruthEvaluation graze = demo;
+  graze.volumes[cube6().object_index("H1")] = 0.2e-6;  // 9 % of 2.2e-6
+  EXPECT_TRUE(strict_behaviour(cube6(), priced(graze), demo, rule).same_objects);
+  graze.volumes[cube6().object_index("H1")] = 0.25e-6;  // 11 %
+  TruthEvaluation around = demo;  // leaves H1, pushes M2 further: dearer than the demonstration
+  around.volumes[cube6().object_index("M2")] = 1.6e-6;
+  const auto left = strict_behaviour(cube6(), priced(graze), priced(around), rule);
+  EXPECT_FALSE(left.superior);
+  EXPECT_FALSE(left.same_objects);
+  EXPECT_EQ(left.problem, "the demonstration deforms H1 (11 % of its volume), the plan does not");
+
+  // A plan cheaper than its demonstration under the truth is superior, whatever it deforms.
+  const auto cheaper = strict_behaviour(cube6(), priced(graze), demo, rule);
+  EXPECT_TRUE(cheaper.superior);
+  EXPECT_TRUE(cheaper.ok);
+  EXPECT_EQ(cheaper.problem, "");
 }
 
 TEST(StrictBehaviour, ADemonstrationThatDeformsNothingAdmitsOnlyAPlanThatDeformsNothing) {
-  const BehaviourRule rule{1e-8, 2.0, 1.5};
+  const BehaviourRule rule{1e-8, 0.1, 2.0, 1.5};
   const TruthEvaluation none = priced(deforming({}, 0.0));
   EXPECT_TRUE(strict_behaviour(cube6(), none, none, rule).ok);
   const auto pushed = strict_behaviour(cube6(), none, priced(deforming({"L1"}, 1e-6)), rule);

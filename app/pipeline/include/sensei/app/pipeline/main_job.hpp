@@ -37,11 +37,14 @@ struct PipelineOptions {
   /// Learning: plan rounds (LearnOptions::plan_rounds, >= 0). 5 by default, the best measured
   /// method on cube6 (docs/results.md); 0 is the seed's Eq. 1 alone.
   int plan_rounds = 5;
-  int threads = 0;      ///< plans at once (0: one per core); the plans are the same
+  int threads = 0;  ///< plans at once (0: one per core); the plans are the same
   /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
   /// many voxel volumes (scene voxel_size^3) in total.
   double min_voxels = 0.5;
-  /// The strict behaviour rule (BehaviourRule): each deformed object's volume in the plan within
+  /// The strict behaviour rule (BehaviourRule): a path deforms an object when it displaces more
+  /// than min_voxels voxel volumes of it and at least this share of the path's volume, in [0, 1);
+  double behaviour_min_share = 0.1;
+  /// each deformed object's volume in the plan within
   /// this factor of the demonstration's (>= 1)...
   double behaviour_volume_factor = 2.0;
   /// ...and the plan's true cost at most this times the demonstration's (> 0).

@@ -75,11 +75,17 @@ bool same_behaviour(const engine::Scene& scene, const std::vector<double>& truth
                     const TruthEvaluation& demo, const TruthEvaluation& plan,
                     double min_volume = 0.0);
 
-/// \brief The strict behaviour rule (seed Sec. 5.1: the plan "reproduces the demonstrated
-/// behaviour"): the plan deforms the same objects as the demonstration, each by a similar amount,
-/// at a similar true cost.
+/// \brief The strict behaviour rule, in the seed's words (Sec. 5.1): plans "imitate the behavior
+/// of the demonstrations by deforming the same objects with similar amounts of deformation",
+/// except where "the planner found a path superior to the original demonstration". A path deforms
+/// an object when it displaces more than `min_volume` of it and at least `min_share` of the path's
+/// displaced volume (so a graze along a face is not a choice of object). The plan keeps the
+/// behaviour when it deforms the same objects, each object's volume within `volume_factor` of the
+/// demonstration's, and costs at most `cost_factor` times the demonstration under the truth; or
+/// when it costs less than the demonstration (a superior path).
 struct BehaviourRule {
-  double min_volume = 0.0;     ///< an object counts as deformed above this volume (m^3)
+  double min_volume = 0.0;     ///< an object counts as deformed above this volume (m^3)...
+  double min_share = 0.1;      ///< ...and above this share of the path's volume, in [0, 1)
   double volume_factor = 2.0;  ///< each deformed object's volumes within this factor (>= 1)
   double cost_factor = 1.5;    ///< the plan's true cost at most this times the demonstration's
 };
@@ -92,8 +98,11 @@ struct BehaviourMatch {
   /// The plan's true cost over the demonstration's: 1 when both are 0, infinity when only the
   /// demonstration's is.
   double cost_ratio = 1.0;
-  bool ok = false;      ///< same objects, volumes and cost within the rule's factors
-  std::string problem;  ///< the first condition that fails, e.g. "the plan deforms L1 too"; ""
+  bool superior = false;  ///< the plan costs less than the demonstration under the truth
+  bool ok = false;        ///< superior, or same objects, volumes and cost within the factors
+  /// The first condition that fails, e.g. "the plan deforms L1, the demonstration does not";
+  /// empty when ok.
+  std::string problem;
 };
 
 /// The strict rule on a demonstration `demo` and its plan `plan` (both evaluated under the
