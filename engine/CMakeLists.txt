@@ -5,6 +5,7 @@ add_library(sensei_engine
   src/input_file.cpp
   src/geometry.cpp
   src/mesh.cpp
+  src/mesh_checks.cpp
   src/scene.cpp
   src/scene_loader.cpp
   src/voxel_grid.cpp

@@ -44,9 +44,14 @@ void check_fits_workspace(const Scene& scene, const JsonReader& root) {
   const auto objects = root.at("objects").array(1);
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     const Eigen::AlignedBox3d bounds = bounds_of(scene.objects[i].shape, scene.objects[i].pose);
-    if (!ws.contains(bounds))
-      objects[i].fail("expected the object inside the workspace " + describe_box(ws) +
-                      ", but its bounding box is " + describe_box(bounds));
+    if (ws.contains(bounds)) continue;
+    std::string hint;
+    if (const auto* mesh = std::get_if<MeshShape>(&scene.objects[i].shape)) {
+      hint = " (its mesh's coordinates are read in shape.unit \"" + mesh->unit +
+             "\" times shape.scale)";
+    }
+    objects[i].fail("expected the object inside the workspace " + describe_box(ws) +
+                    ", but its bounding box is " + describe_box(bounds) + hint);
   }
   if (auto obstacles = root.maybe("obstacles")) {
     const auto entries = obstacles->array();
@@ -102,6 +107,43 @@ std::vector<Eigen::Vector2d> read_polygon(const JsonReader& r) {
   return vertices;
 }
 
+// A mesh shape: the file's coordinates in `unit` (default metres) times `scale`.
+MeshShape read_mesh_shape(const JsonReader& r, const std::filesystem::path& scene_dir) {
+  r.check_keys({"type", "file", "unit", "scale"});
+  const auto file_reader = r.at("file");
+  std::filesystem::path file = file_reader.string();
+  if (file.is_relative()) file = scene_dir / file;
+  MeshShape shape;
+  if (auto s = r.maybe("scale")) {
+    shape.scale = s->vector3();
+    if ((shape.scale.array() <= 0).any())
+      s->fail("expected 3 positive numbers, got " + s->describe());
+  }
+  double metres = 1.0;
+  if (auto u = r.maybe("unit")) {
+    shape.unit = u->string();
+    const auto per_unit = metres_per_unit(shape.unit);
+    if (!per_unit) {
+      std::string names;
+      for (const auto& n : mesh_units()) names += (names.empty() ? "\"" : ", \"") + n + "\"";
+      u->fail("expected one of " + names + ", got " + u->describe());
+    }
+    metres = *per_unit;
+  }
+  if (!std::filesystem::exists(file)) {
+    file_reader.fail("mesh file not found: " + file.string());
+  }
+  try {
+    MeshFileFacts facts;
+    shape.mesh = load_mesh(file.string(), metres * shape.scale, &facts);
+    shape.declared_unit = facts.declared_unit;
+  } catch (const InputError& e) {
+    file_reader.fail(e.what());
+  }
+  shape.file = file.string();
+  return shape;
+}
+
 Shape read_shape(const JsonReader& r, const std::filesystem::path& scene_dir) {
   const std::string type = r.at("type").string();
   if (type == "box") {
@@ -112,25 +154,7 @@ Shape read_shape(const JsonReader& r, const std::filesystem::path& scene_dir) {
       size_reader.fail("expected 3 positive numbers, got " + size_reader.describe());
     return BoxShape{size};
   }
-  if (type == "mesh") {
-    r.check_keys({"type", "file", "scale"});
-    const auto file_reader = r.at("file");
-    std::filesystem::path file = file_reader.string();
-    if (file.is_relative()) file = scene_dir / file;
-    Eigen::Vector3d scale = Eigen::Vector3d::Ones();
-    if (auto s = r.maybe("scale")) {
-      scale = s->vector3();
-      if ((scale.array() <= 0).any()) s->fail("expected 3 positive numbers, got " + s->describe());
-    }
-    if (!std::filesystem::exists(file)) {
-      file_reader.fail("mesh file not found: " + file.string());
-    }
-    try {
-      return MeshShape{file.string(), load_mesh(file.string(), scale)};
-    } catch (const InputError& e) {
-      file_reader.fail(e.what());
-    }
-  }
+  if (type == "mesh") return read_mesh_shape(r, scene_dir);
   if (type == "extruded_polygon") {
     r.check_keys({"type", "vertices", "height"});
     return ExtrudedPolygonShape{read_polygon(r.at("vertices")), r.at("height").positive_number()};
@@ -212,8 +236,16 @@ DeformableObject read_object(const JsonReader& o,
   if (auto c = o.maybe("color")) object.color = read_color(*c);
   if (auto f = o.maybe("fixed")) {
     for (const auto& region : f->array()) {
-      region.check_keys({"min", "max"});
+      region.check_keys({"min", "max", "frame"});
       FixedRegion fr{region.at("min").vector3(), region.at("max").vector3()};
+      if (auto frame = region.maybe("frame")) {
+        const std::string name = frame->string();
+        if (name == "world") {
+          fr.frame = RegionFrame::kWorld;
+        } else if (name != "object") {
+          frame->fail("expected \"object\" or \"world\", got " + frame->describe());
+        }
+      }
       if ((fr.min.array() > fr.max.array()).any()) {
         region.fail("expected min <= max on every axis, got " + region.describe());
       }

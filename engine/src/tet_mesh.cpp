@@ -61,8 +61,9 @@ TetMesh tetrahedralize(const Shape& shape, const Pose& pose, double spacing,
       mesh.nodes.push_back(pose.apply(l));
       bool pinned = false;
       for (const auto& f : fixed) {
+        const Eigen::Vector3d& q = f.frame == RegionFrame::kWorld ? mesh.nodes.back() : l;
         pinned =
-            pinned || ((l.array() >= f.min.array()).all() && (l.array() <= f.max.array()).all());
+            pinned || ((q.array() >= f.min.array()).all() && (q.array() <= f.max.array()).all());
       }
       mesh.fixed.push_back(pinned ? 1 : 0);
     }

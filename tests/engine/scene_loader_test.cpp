@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
-
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -181,6 +181,19 @@ INSTANTIATE_TEST_SUITE_P(
                   j["objects"][0]["fixed"] = {{{"min", {1, 0, 0}}, {"max", {0, 1, 1}}}};
                 },
                 "objects[0].fixed[0]", "min <= max"},
+        BadCase{"mesh_unit",
+                [](auto& j) {
+                  j["objects"][0]["shape"] = {
+                      {"type", "mesh"}, {"file", "no-such-mesh.obj"}, {"unit", "inch"}};
+                },
+                "objects[0].shape.unit",
+                "expected one of \"m\", \"cm\", \"mm\", \"um\", got \"inch\""},
+        BadCase{"fixed_frame",
+                [](auto& j) {
+                  j["objects"][0]["fixed"] = {
+                      {{"min", {0, 0, 0}}, {"max", {1, 1, 1}}, {"frame", "mesh"}}};
+                },
+                "objects[0].fixed[0].frame", "expected \"object\" or \"world\", got \"mesh\""},
         BadCase{"object_outside",
                 [](auto& j) {
                   j["objects"][0]["pose"] = {{"position", {50, 0, 0}}};
@@ -209,6 +222,102 @@ INSTANTIATE_TEST_SUITE_P(
                 },
                 "workspace", "expected at most 100 m per side"}),
     [](const auto& info) { return info.param.label; });
+
+// A cube of edge `edge` (file units) centred on the origin, as OBJ.
+std::string cube_obj(double edge) {
+  std::ostringstream s;
+  for (int i = 0; i < 8; ++i) {
+    s << "v " << (i & 1 ? 0.5 : -0.5) * edge << " " << (i & 2 ? 0.5 : -0.5) * edge << " "
+      << (i & 4 ? 0.5 : -0.5) * edge << "\n";
+  }
+  // Two triangles per face, outward: -z, +z, -y, +y, -x, +x (1-based corner indices).
+  s << "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\n"
+       "f 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n";
+  return s.str();
+}
+
+// The minimal scene with object A replaced by the mesh `file` in `unit` (absent: none given).
+nlohmann::json mesh_scene(const std::string& file, const std::string& unit) {
+  nlohmann::json j = minimal_scene_json();
+  j["objects"][0]["shape"] = {{"type", "mesh"}, {"file", file}, {"scale", {1, 2, 1}}};
+  if (!unit.empty()) j["objects"][0]["shape"]["unit"] = unit;
+  return j;
+}
+
+TEST(SceneLoader, MeshUnitScalesTheFileOnTopOfScale) {
+  for (const std::string name : {"unit-cube.obj", "unit-cube.off"}) {
+    const std::string obj = cube_obj(0.5);
+    std::string text = obj;
+    if (name == "unit-cube.off") {  // the same cube as OFF, 0-based
+      std::ostringstream off;
+      off << "OFF\n8 12 0\n";
+      std::istringstream lines(obj);
+      std::vector<std::string> faces;
+      for (std::string line; std::getline(lines, line);) {
+        std::istringstream w(line.substr(2));
+        if (line[0] == 'v') {
+          off << line.substr(2) << "\n";
+        } else {
+          int a, b, c;
+          w >> a >> b >> c;
+          faces.push_back("3 " + std::to_string(a - 1) + " " + std::to_string(b - 1) + " " +
+                          std::to_string(c - 1));
+        }
+      }
+      for (const auto& f : faces) off << f << "\n";
+      text = off.str();
+    }
+    const std::string file = write_temp_file(name, text);
+    auto bounds = [&](const std::string& unit) {
+      const Scene scene = load_scene_json(mesh_scene(file, unit), "unit-" + unit + ".json");
+      const auto& mesh = std::get<MeshShape>(scene.objects[0].shape);
+      EXPECT_EQ(mesh.unit, unit.empty() ? "m" : unit);
+      EXPECT_EQ(mesh.scale, Eigen::Vector3d(1, 2, 1));
+      EXPECT_FALSE(mesh.declared_unit.has_value());
+      return shape_bounds(scene.objects[0].shape, scene.objects[0].pose);
+    };
+    const Eigen::AlignedBox3d m = bounds(""), metres = bounds("m"), mm = bounds("mm"),
+                              cm = bounds("cm");
+    EXPECT_NEAR((m.sizes() - Eigen::Vector3d(0.5, 1.0, 0.5)).norm(), 0, 1e-12) << name;
+    EXPECT_NEAR((metres.sizes() - m.sizes()).norm(), 0, 1e-15) << name;
+    EXPECT_NEAR((mm.sizes() * 1000 - m.sizes()).norm(), 0, 1e-12) << name;
+    EXPECT_NEAR((cm.sizes() * 100 - m.sizes()).norm(), 0, 1e-12) << name;
+  }
+}
+
+TEST(SceneLoader, AMillimetreMeshReadAsMetresIsOutsideTheWorkspaceNamingItsBox) {
+  const std::string file = write_temp_file("organ-mm.obj", cube_obj(150.0));  // 15 cm, in mm
+  EXPECT_NO_THROW(load_scene_json(mesh_scene(file, "mm"), "organ-mm.json"));
+  const std::string scene = write_temp_file("organ-m.json", mesh_scene(file, "").dump());
+  try {
+    load_scene(scene);
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(scene + ": objects[0]: expected the object inside the workspace "
+                                   "[-1, -1, -1] to [1, 1, 1] m, but its bounding box is "
+                                   "[-75, -150, -75] to [75, 150, 75] m"),
+              std::string::npos)
+        << message;
+    EXPECT_NE(message.find("shape.unit \"m\""), std::string::npos) << message;
+  }
+}
+
+TEST(SceneLoader, MalformedMeshHeaderNamesTheSceneFieldAndTheHeader) {
+  const std::string file = write_temp_file("bad-header.off", "OFF\n3500000000000 1 0\n0 0 0\n");
+  nlohmann::json j = mesh_scene(file, "mm");
+  const std::string scene = write_temp_file("bad-header.json", j.dump());
+  try {
+    load_scene(scene);
+    FAIL();
+  } catch (const InputError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(scene + ": objects[0].shape.file: " + file +
+                           ": OFF header vertex count: declares 3500000000000 vertices"),
+              std::string::npos)
+        << message;
+  }
+}
 
 TEST(SceneLoader, SyntaxErrorNamesLineAndColumn) {
   const std::string file =

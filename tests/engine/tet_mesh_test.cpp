@@ -1,6 +1,8 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <map>
+#include <sstream>
 
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/tet_mesh.hpp"
@@ -85,6 +87,37 @@ TEST(TetMesh, RotatedPolygonMeshesWithinTheShape) {
   EXPECT_NEAR(mesh.volume(), shape_volume(l_shape), 1e-9);  // the L is made of 5 cm squares
   expect_closed_outward_surface(mesh);
   for (auto f : mesh.fixed) EXPECT_EQ(f, 0);
+}
+
+// A fixed region given in world coordinates pins the nodes of the equivalent region in the
+// object's (scaled mesh) frame: a 20 cm cube mesh in millimetres, turned 90 degrees about z and
+// moved, pinned on its local +x side (local x > 0.07 m, world y > 0.17 m).
+TEST(TetMesh, WorldFrameFixedRegionPinsTheSameNodesAsTheObjectFrameOne) {
+  std::ostringstream obj;
+  for (int i = 0; i < 8; ++i) {
+    obj << "v " << (i & 1 ? 100 : -100) << " " << (i & 2 ? 100 : -100) << " "
+        << (i & 4 ? 100 : -100) << "\n";
+  }
+  obj << "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\n"
+         "f 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n";
+  const std::string file = testing::write_temp_file("pinned-cube-mm.obj", obj.str());
+  auto pinned = [&](const nlohmann::json& region, const std::string& name) {
+    nlohmann::json j = testing::minimal_scene_json();
+    j["objects"][0]["shape"] = {{"type", "mesh"}, {"file", file}, {"unit", "mm"}};
+    j["objects"][0]["pose"] = {{"position", {0.3, 0.1, 0.05}}, {"rpy_deg", {0, 0, 90}}};
+    j["objects"][0]["fixed"] = {region};
+    const Scene scene = testing::load_scene_json(j, name);
+    const auto& o = scene.objects[0];
+    return tetrahedralize(o.shape, o.pose, 0.05, o.fixed).fixed;
+  };
+  const auto object = pinned({{"min", {0.07, -1, -1}}, {"max", {1, 1, 1}}}, "pin-object.json");
+  const auto world =
+      pinned({{"min", {-1, 0.17, -1}}, {"max", {1, 1, 1}}, {"frame", "world"}}, "pin-world.json");
+  EXPECT_EQ(object, world);
+  EXPECT_EQ(std::count(object.begin(), object.end(), 1), 25);  // the 5 x 5 nodes at local x = 0.1
+  // The same numbers in the object's frame pin other nodes: the frame matters.
+  const auto misread = pinned({{"min", {-1, 0.17, -1}}, {"max", {1, 1, 1}}}, "pin-misread.json");
+  EXPECT_EQ(std::count(misread.begin(), misread.end(), 1), 0);
 }
 
 }  // namespace

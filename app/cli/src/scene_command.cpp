@@ -45,6 +45,42 @@ json probe_json(const engine::Scene& scene) {
   return {{"type", "polygon"}, {"vertices", vertices}, {"dof", 3}};
 }
 
+json bounds_json(const Eigen::AlignedBox3d& box) {
+  return {{"min", vec_json(box.min())}, {"max", vec_json(box.max())}};
+}
+
+// A mesh shape's file, unit, scale, triangle count and the unit its file states (null: none).
+json mesh_json(const engine::MeshShape& m) {
+  return {{"file", m.file},
+          {"unit", m.unit},
+          {"scale", vec_json(m.scale)},
+          {"triangles", m.mesh.triangles.size()},
+          {"vertices", m.mesh.vertices.size()},
+          {"file_declared_unit_m", m.declared_unit ? json(*m.declared_unit) : json(nullptr)}};
+}
+
+// One line per mesh body: name, file, unit, scale, triangles and world bounding box.
+std::string mesh_lines(const engine::Scene& scene) {
+  std::ostringstream s;
+  auto line = [&](const std::string& name, const engine::Shape& shape, const engine::Pose& pose) {
+    const auto* m = std::get_if<engine::MeshShape>(&shape);
+    if (m == nullptr) return;
+    const Eigen::AlignedBox3d box = engine::shape_bounds(shape, pose);
+    s << "  " << name << "  " << m->file << "  unit " << m->unit << ", scale " << vec_text(m->scale)
+      << ", " << m->mesh.triangles.size() << " triangles, bounds " << vec_text(box.min()) << " .. "
+      << vec_text(box.max()) << " m";
+    if (m->declared_unit) {
+      s << " (the file states " << format_number(*m->declared_unit, "%.6g")
+        << " m per unit, not applied)";
+    }
+    s << "\n";
+  };
+  for (const auto& o : scene.objects) line(o.name, o.shape, o.pose);
+  for (const auto& o : scene.obstacles) line(o.name, o.shape, o.pose);
+  const std::string lines = s.str();
+  return lines.empty() ? "" : "\nmeshes\n" + lines;
+}
+
 struct InfoOptions {
   std::string scene;
   bool as_json = false;
@@ -66,14 +102,21 @@ void run_info(const InfoOptions& options) {
                        {"sensitivity", o.sensitivity ? json(*o.sensitivity) : json(nullptr)},
                        {"voxels", voxels.cells.size()},
                        {"volume", voxels.volume()},
-                       {"analytic_volume", engine::shape_volume(o.shape)}});
+                       {"analytic_volume", engine::shape_volume(o.shape)},
+                       {"bounds", bounds_json(engine::shape_bounds(o.shape, o.pose))}});
+    if (const auto* m = std::get_if<engine::MeshShape>(&o.shape))
+      objects.back()["mesh"] = mesh_json(*m);
   }
   json obstacles = json::array();
   for (std::size_t j = 0; j < scene.obstacles.size(); ++j) {
     const auto& voxels = model.obstacle_voxels(static_cast<int>(j));
-    obstacles.push_back({{"name", scene.obstacles[j].name},
+    const auto& o = scene.obstacles[j];
+    obstacles.push_back({{"name", o.name},
                          {"voxels", voxels.cells.size()},
-                         {"volume", voxels.volume()}});
+                         {"volume", voxels.volume()},
+                         {"bounds", bounds_json(engine::shape_bounds(o.shape, o.pose))}});
+    if (const auto* m = std::get_if<engine::MeshShape>(&o.shape))
+      obstacles.back()["mesh"] = mesh_json(*m);
   }
   json adjacency = json::array(), gaps = json::array();
   for (const auto& pair : model.adjacency()) {
@@ -138,6 +181,7 @@ void run_info(const InfoOptions& options) {
                   engine::shape_volume(scene.obstacles[j].shape));
     s << line;
   }
+  s << mesh_lines(scene);
   s << "\nadjacency  " << model.adjacency().size() << " pairs within " << scene.adjacency_gap
     << " m:\n";
   for (const auto& pair : model.adjacency()) {
@@ -275,7 +319,9 @@ void add_scene_command(CLI::App& parent, int& exit_code) {
 
   auto info_options = std::make_shared<InfoOptions>();
   CLI::App* info = scene->add_subcommand(
-      "info", "Objects, voxel counts and volumes, adjacency pairs, bounds and resolution");
+      "info",
+      "Objects, voxel counts and volumes, meshes (file, unit, scale, triangles, bounds), adjacency "
+      "pairs, bounds and resolution");
   info->add_option("SCENE", info_options->scene, "Scene file, or the name of a bundled scene")
       ->required();
   info->add_flag("--json", info_options->as_json, "Print JSON instead of a table");

@@ -68,6 +68,49 @@ TEST(Cli, SceneInfoOnPlanar5AndFromAFilePath) {
   EXPECT_NE(text.out.find("adjacency"), std::string::npos);
 }
 
+// A scene whose object is a 15 cm cube mesh in millimetres, stretched 2x in y and moved.
+TEST(Cli, SceneInfoListsEachMeshFileUnitScaleTrianglesAndBounds) {
+  std::ostringstream obj;
+  for (int i = 0; i < 8; ++i) {
+    obj << "v " << (i & 1 ? 75 : -75) << " " << (i & 2 ? 75 : -75) << " " << (i & 4 ? 75 : -75)
+        << "\n";
+  }
+  obj << "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\n"
+         "f 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n";
+  std::ofstream(scratch() + "/organ.obj") << obj.str();
+  const std::string scene = scratch() + "/mesh-scene.json";
+  std::ofstream(scene) << R"({"format": "sensei-scene", "version": 1, "name": "meshes",
+      "workspace": {"min": [-1, -1, -1], "max": [1, 1, 1]}, "voxel_size": 0.02,
+      "probe": {"type": "cylinder", "radius": 0.01, "length": 0.3},
+      "start": {"position": [0.5, 0, 0], "axis": [-1, 0, 0]},
+      "objects": [{"name": "organ", "sensitivity": 1,
+                   "shape": {"type": "mesh", "file": "organ.obj", "unit": "mm", "scale": [1, 2, 1]},
+                   "pose": {"position": [0, 0.1, 0]}}]})";
+  const RunResult r = run("scene info " + scene + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& organ = j["objects"][0];
+  EXPECT_EQ(organ["mesh"]["file"], scratch() + "/organ.obj");
+  EXPECT_EQ(organ["mesh"]["unit"], "mm");
+  EXPECT_EQ(organ["mesh"]["scale"], nlohmann::json({1.0, 2.0, 1.0}));
+  EXPECT_EQ(organ["mesh"]["triangles"], 12);
+  EXPECT_TRUE(organ["mesh"]["file_declared_unit_m"].is_null());
+  const std::vector<double> min = organ["bounds"]["min"], max = organ["bounds"]["max"];
+  EXPECT_NEAR(min[0], -0.075, 1e-12);
+  EXPECT_NEAR(min[1], 0.1 - 0.15, 1e-12);
+  EXPECT_NEAR(max[1], 0.1 + 0.15, 1e-12);
+  EXPECT_NEAR(max[2], 0.075, 1e-12);
+  EXPECT_TRUE(organ.contains("voxels"));  // the existing fields stay
+
+  const RunResult text = run("scene info " + scene);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("organ  " + scratch() +
+                          "/organ.obj  unit mm, scale [1, 2, 1], 12 triangles, bounds "
+                          "[-0.075, -0.05, -0.075] .. [0.075, 0.25, 0.075] m"),
+            std::string::npos)
+      << text.out;
+}
+
 TEST(Cli, SceneCostJsonHasFeaturesAndCost) {
   const RunResult r = run("scene cost cube6 --path cube6-face-push --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -22,10 +22,14 @@ struct BoxShape {
   Eigen::Vector3d size;
 };
 
-/// A closed triangle mesh in its own frame (already scaled); `file` is where it was loaded from.
+/// A closed triangle mesh in its own frame, already in metres: the file's coordinates times the
+/// metres per `unit` times `scale` (per axis).
 struct MeshShape {
-  std::string file;
+  std::string file;  ///< where it was loaded from
   TriangleMesh mesh;
+  std::string unit = "m";                           ///< the unit of the file's coordinates
+  Eigen::Vector3d scale = Eigen::Vector3d::Ones();  ///< per-axis factor on top of the unit
+  std::optional<double> declared_unit;  ///< metres per unit the file states (ignored), if any
 };
 
 /// A simple polygon in the local xy-plane extruded along local z over [-height/2, height/2].
@@ -52,10 +56,17 @@ struct FrustumShape {
 
 using Shape = std::variant<BoxShape, MeshShape, ExtrudedPolygonShape, FrustumShape>;
 
-/// An object-local box of material that the simulator pins in place.
+/// The frame a fixed region's box is given in.
+enum class RegionFrame {
+  kObject,  ///< the shape's own frame (after a mesh's unit and scale, before the object's pose)
+  kWorld,   ///< the world: an axis-aligned box in scene coordinates
+};
+
+/// A box of material that the simulator pins in place (m, inclusive).
 struct FixedRegion {
   Eigen::Vector3d min;
   Eigen::Vector3d max;
+  RegionFrame frame = RegionFrame::kObject;
 };
 
 /// \brief A deformable object (seed Sec. 3): one deformability D and, when known, one

@@ -29,10 +29,11 @@ struct TetMesh {
 
 /// Tetrahedralises `shape` placed at `pose`. The lattice spans the shape's local bounding box with
 /// round(extent / spacing) cubes per axis (at least 1), so a box is meshed exactly; `spacing` > 0
-/// is the target edge (m). Nodes whose local position lies in one of `fixed` (object-local boxes,
-/// inclusive) are marked fixed. An empty mesh means the shape holds no lattice cube centre.
-/// A frustum's lattice is squeezed onto it (x, y scaled with the cross-section at each height), so
-/// its slanted faces are exact and every cube is kept.
+/// is the target edge (m). Nodes whose position lies in one of `fixed` (inclusive boxes, each in
+/// its frame: the shape's local one, or the world's after `pose`) are marked fixed. An empty mesh
+/// means the shape holds no lattice cube centre. A frustum's lattice is squeezed onto it (x, y
+/// scaled with the cross-section at each height), so its slanted faces are exact and every cube is
+/// kept.
 TetMesh tetrahedralize(const Shape& shape, const Pose& pose, double spacing,
                        const std::vector<FixedRegion>& fixed);
 
