@@ -101,6 +101,7 @@ TEST(TetMesh, WorldFrameFixedRegionPinsTheSameNodesAsTheObjectFrameOne) {
   obj << "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\n"
          "f 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n";
   const std::string file = testing::write_temp_file("pinned-cube-mm.obj", obj.str());
+  Pose pose;
   auto pinned = [&](const nlohmann::json& region, const std::string& name) {
     nlohmann::json j = testing::minimal_scene_json();
     j["objects"][0]["shape"] = {{"type", "mesh"}, {"file", file}, {"unit", "mm"}};
@@ -108,16 +109,23 @@ TEST(TetMesh, WorldFrameFixedRegionPinsTheSameNodesAsTheObjectFrameOne) {
     j["objects"][0]["fixed"] = {region};
     const Scene scene = testing::load_scene_json(j, name);
     const auto& o = scene.objects[0];
-    return tetrahedralize(o.shape, o.pose, 0.05, o.fixed).fixed;
+    pose = o.pose;
+    return tetrahedralize(o.shape, o.pose, 0.05, o.fixed);
   };
-  const auto object = pinned({{"min", {0.07, -1, -1}}, {"max", {1, 1, 1}}}, "pin-object.json");
-  const auto world =
+  const TetMesh object = pinned({{"min", {0.07, -1, -1}}, {"max", {1, 1, 1}}}, "pin-object.json");
+  const TetMesh world =
       pinned({{"min", {-1, 0.17, -1}}, {"max", {1, 1, 1}}, {"frame", "world"}}, "pin-world.json");
-  EXPECT_EQ(object, world);
-  EXPECT_EQ(std::count(object.begin(), object.end(), 1), 25);  // the 5 x 5 nodes at local x = 0.1
+  EXPECT_EQ(object.fixed, world.fixed);
+  std::size_t count = 0;
+  for (std::size_t n = 0; n < object.nodes.size(); ++n) {
+    const bool on_side = pose.inverse_apply(object.nodes[n]).x() > 0.07;  // the nodes at x = 0.1
+    EXPECT_EQ(object.fixed[n] == 1, on_side) << n;
+    count += object.fixed[n];
+  }
+  EXPECT_GT(count, 0u);
   // The same numbers in the object's frame pin other nodes: the frame matters.
-  const auto misread = pinned({{"min", {-1, 0.17, -1}}, {"max", {1, 1, 1}}}, "pin-misread.json");
-  EXPECT_EQ(std::count(misread.begin(), misread.end(), 1), 0);
+  const TetMesh misread = pinned({{"min", {-1, 0.17, -1}}, {"max", {1, 1, 1}}}, "pin-misread.json");
+  EXPECT_EQ(std::count(misread.fixed.begin(), misread.fixed.end(), 1), 0);
 }
 
 }  // namespace
