@@ -3,13 +3,16 @@
 #include <algorithm>
 #include <cctype>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <sstream>
 #include <vector>
 
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/input_file.hpp"
 
 namespace sensei::engine::detail {
 namespace {
@@ -230,6 +233,28 @@ void check_collada(const std::string& file, std::uintmax_t size, std::uint64_t m
   }
 }
 
+// glTF: buffers in other files are read whole by assimp, so each must be a regular file within
+// the mesh limit too (data: URIs are inside the file, whose size is already bounded).
+void check_gltf(const std::string& file) {
+  std::ifstream in(file, std::ios::binary);
+  const nlohmann::json document = nlohmann::json::parse(in, nullptr, false);
+  if (!document.is_object() || !document.contains("buffers") || !document["buffers"].is_array())
+    return;  // assimp reports what is wrong
+  const std::filesystem::path folder = std::filesystem::path(file).parent_path();
+  const auto& buffers = document["buffers"];
+  for (std::size_t i = 0; i < buffers.size(); ++i) {
+    if (!buffers[i].is_object() || !buffers[i].contains("uri") || !buffers[i]["uri"].is_string())
+      continue;
+    const std::string uri = buffers[i]["uri"];
+    if (uri.rfind("data:", 0) == 0) continue;
+    try {
+      check_input_file((folder / uri).string(), kMaxMeshFileBytes);
+    } catch (const InputError& e) {
+      throw InputError(file, "buffers[" + std::to_string(i) + "].uri", e.what());
+    }
+  }
+}
+
 }  // namespace
 
 void check_declared_counts(const std::string& file, const std::string& format, std::uintmax_t size,
@@ -238,6 +263,7 @@ void check_declared_counts(const std::string& file, const std::string& format, s
   if (format == "ply") check_ply(file, size, max_count);
   if (format == "stl") check_stl(file, size, max_count);
   if (format == "dae") check_collada(file, size, max_count);
+  if (format == "gltf") check_gltf(file);
 }
 
 }  // namespace sensei::engine::detail

@@ -12,9 +12,11 @@ namespace sensei::engine::detail {
 inline constexpr std::uint64_t kMaxDeclaredCount = 1ull << 28;
 
 /// Throws InputError naming `file` and the header field (e.g. "header: element vertex") when the
-/// header of a file in `format` ("off", "ply", "stl", "dae"; others have no declared counts)
-/// declares more elements than its `size` bytes can hold, a count above `max_count`, or cannot be
-/// read. Reads at most the header (OFF, PLY, STL) or streams the file once (Collada).
+/// header of a file in `format` ("off", "ply", "stl", "dae"; OBJ, glTF and GLB have no declared
+/// counts that assimp trusts) declares more elements than its `size` bytes can hold, a count
+/// above `max_count`, or cannot be read; and when a glTF file's external buffer (`buffers[i].uri`)
+/// is not a regular file within kMaxMeshFileBytes. Reads at most the header (OFF, PLY, STL) or
+/// the file once (Collada, glTF).
 void check_declared_counts(const std::string& file, const std::string& format, std::uintmax_t size,
                            std::uint64_t max_count);
 

@@ -186,6 +186,20 @@ TEST(Mesh, RefusesAFormatWithoutHeaderChecksListingTheReadOnes) {
   EXPECT_NEAR(load_mesh(upper, Eigen::Vector3d::Ones()).signed_volume(), 0.008, 1e-9);
 }
 
+TEST(Mesh, GltfBuffersInOtherFilesAreCheckedLikeTheMeshFile) {
+  const std::string file = testing::write_temp_file(
+      "missing-buffer.gltf",
+      R"({"asset": {"version": "2.0"}, "buffers": [{"byteLength": 36, "uri": "nowhere.bin"}]})");
+  try {
+    load_mesh(file, Eigen::Vector3d::Ones());
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file + ": buffers[0].uri: "), std::string::npos)
+        << e.what();
+    EXPECT_NE(std::string(e.what()).find("nowhere.bin"), std::string::npos) << e.what();
+  }
+}
+
 TEST(Mesh, TriangleCountIsCappedAfterImport) {
   const std::string file = testing::write_temp_file("capped.obj", sphere_obj(0.1, 12, 24));
   EXPECT_NO_THROW(load_mesh(file, Eigen::Vector3d::Ones(), nullptr, 12 * 24 * 2));
