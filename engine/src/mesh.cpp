@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cctype>
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <utility>
@@ -139,7 +141,10 @@ TriangleMesh load_mesh(const std::string& file, const Eigen::Vector3d& scale,
   if (format == "dae") {
     // assimp puts the Collada unit on the root node alone (the visual scene, which has no
     // transform of its own): read it and leave it out.
-    declared_unit = scene->mRootNode->mTransformation.a1;
+    // assimp keeps it as a float: report the decimal the file most likely wrote (7 digits).
+    char digits[32];
+    std::snprintf(digits, sizeof digits, "%.7g", scene->mRootNode->mTransformation.a1);
+    declared_unit = std::strtod(digits, nullptr);
     if (!(*declared_unit > 0.0)) {
       throw InputError(file, "<unit meter>",
                        "expected a positive number, got " + std::to_string(*declared_unit));

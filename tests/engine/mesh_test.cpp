@@ -160,7 +160,7 @@ TEST(Mesh, ColladaUnitAndUpAxisAreNotAppliedButReported) {
   const TriangleMesh mesh = load_mesh(file, Eigen::Vector3d::Ones(), &facts);
   EXPECT_EQ(facts.format, "dae");
   ASSERT_TRUE(facts.declared_unit.has_value());
-  EXPECT_NEAR(*facts.declared_unit, 0.01, 1e-8);  // assimp keeps it as a float
+  EXPECT_DOUBLE_EQ(*facts.declared_unit, 0.01);
   const Eigen::AlignedBox3d box = bounds_of(mesh);
   // As written: edge 0.5, the node's translation of 2 in x kept, axes unturned.
   EXPECT_NEAR((box.min() - Eigen::Vector3d(1.75, -0.25, -0.25)).norm(), 0, 1e-6);
