@@ -111,8 +111,8 @@ std::size_t instanced_faces(const aiScene& scene, const aiNode& node) {
 
 }  // namespace
 
-TriangleMesh load_mesh(const std::string& file, const Eigen::Vector3d& scale,
-                       MeshFileFacts* facts, std::size_t max_triangles) {
+TriangleMesh load_mesh(const std::string& file, const Eigen::Vector3d& scale, MeshFileFacts* facts,
+                       std::size_t max_triangles) {
   check_input_file(file, kMaxMeshFileBytes);  // a FIFO would block assimp for ever
   const std::string format = file_format(file);
   detail::check_declared_counts(file, format, std::filesystem::file_size(file),
@@ -130,8 +130,7 @@ TriangleMesh load_mesh(const std::string& file, const Eigen::Vector3d& scale,
   if (scene == nullptr || scene->mRootNode == nullptr) {
     throw InputError(file, "", std::string("cannot load mesh: ") + importer.GetErrorString());
   }
-  if (const std::size_t faces = instanced_faces(*scene, *scene->mRootNode);
-      faces > max_triangles) {
+  if (const std::size_t faces = instanced_faces(*scene, *scene->mRootNode); faces > max_triangles) {
     throw InputError(file, "",
                      "holds " + std::to_string(faces) + " faces, expected at most " +
                          std::to_string(max_triangles) + " triangles (decimate the mesh)");
