@@ -111,6 +111,28 @@ TEST(Cli, SceneInfoListsEachMeshFileUnitScaleTrianglesAndBounds) {
       << text.out;
 }
 
+// A 309-byte OFF whose header claims 3.5e12 vertices: refused from its header, within 2 GiB of
+// address space, in one line naming the mesh file and the header field.
+TEST(Cli, SceneInfoRefusesAMeshHeaderDeclaringMoreThanTheFileHolds) {
+  std::string off = "OFF\n3500000000000 3500000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  off.resize(309, ' ');
+  std::ofstream(scratch() + "/huge-header.off") << off;
+  const std::string scene = scratch() + "/huge-header.json";
+  std::ofstream(scene) << R"({"format": "sensei-scene", "version": 1, "name": "huge",
+      "workspace": {"min": [-1, -1, -1], "max": [1, 1, 1]}, "voxel_size": 0.02,
+      "probe": {"type": "cylinder", "radius": 0.01, "length": 0.3},
+      "start": {"position": [0.5, 0, 0], "axis": [-1, 0, 0]},
+      "objects": [{"name": "organ", "shape": {"type": "mesh", "file": "huge-header.off"}}]})";
+  const RunResult r = run("scene info " + scene, SENSEI_BINARY, ".", "ulimit -v 2097152 &&");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find(scene + ": objects[0].shape.file: " + scratch() +
+                       "/huge-header.off: OFF header vertex count: declares 3500000000000 "
+                       "vertices"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 TEST(Cli, SceneCostJsonHasFeaturesAndCost) {
   const RunResult r = run("scene cost cube6 --path cube6-face-push --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
