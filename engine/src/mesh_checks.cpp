@@ -169,10 +169,12 @@ void check_ply(const std::string& file, std::uintmax_t size, std::uint64_t max_c
   }
 }
 
-// Binary STL: a 32-bit triangle count at byte 80 (assimp checks it against the file's size).
+// Binary STL: a 32-bit triangle count at byte 80, taken as binary (before any "solid" text test)
+// exactly when 84 + 50 * count is the file's size, as assimp decides; otherwise ASCII, without
+// counts. The count then always fits the size; only the cap can refuse it.
 void check_stl(const std::string& file, std::uintmax_t size, std::uint64_t max_count) {
   const std::string head = read_prefix(file, 84);
-  if (head.size() < 84 || head.compare(0, 5, "solid") == 0) return;  // ASCII: no counts
+  if (head.size() < 84) return;
   std::uint32_t count = 0;
   std::memcpy(&count, head.data() + 80, sizeof count);  // little-endian, as x86
   if (84 + 50ull * count == size) {
