@@ -80,13 +80,13 @@ TEST_P(MeshFormats, LoadClosedWithTheSameVolume) {
   EXPECT_NEAR(mesh.signed_volume(), reference.signed_volume(), 1e-6);
 }
 
-INSTANTIATE_TEST_SUITE_P(Formats, MeshFormats,
-                         ::testing::Values(std::make_pair("stl", "stl"),
-                                           std::make_pair("stlb", "stlb.stl"),
-                                           std::make_pair("ply", "ply"),
-                                           std::make_pair("gltf2", "gltf"),
-                                           std::make_pair("glb2", "glb")),
-                         [](const auto& info) { return info.param.first; });
+INSTANTIATE_TEST_SUITE_P(
+    Formats, MeshFormats,
+    ::testing::Values(std::make_pair("stl", "stl"), std::make_pair("stlb", "stlb.stl"),
+                      std::make_pair("ply", "ply"), std::make_pair("plyb", "plyb.ply"),
+                      std::make_pair("collada", "dae"), std::make_pair("gltf2", "gltf"),
+                      std::make_pair("glb2", "glb")),
+    [](const auto& info) { return info.param.first; });
 
 TEST(Mesh, RejectsAnOpenSurfaceNamingTheFile) {
   const std::string file = testing::write_temp_file(
