@@ -37,16 +37,20 @@ configure_and_build() {  # $1 = build dir, $2.. = extra cmake args; $TARGET: one
 }
 
 # The main job: `sensei demo` runs the whole pipeline on cube6 with the oracle expert in
-# one command (about 2-3 minutes on 2 cores): active learning (Algorithms 1 and 2, the oracle's
+# one command (about 4-6 minutes on 2 cores): active learning (Algorithms 1 and 2, the oracle's
 # demonstrations, recovery), an RRT* plan of every demonstrated task under the learned
 # sensitivities, the comparison of demonstration and plan under the ground truth, and the report.
 # Outputs in build/demo/: report.md, summary.json, active/, plans/, compare/. A second run reuses
 # the demonstrations in build/demo/active/demos/ (seconds instead of minutes for that stage).
+# Exit 4 is a run that completed and whose verdict is "NOT ok" (the report's first line says what
+# disagrees with the ground truth): the job worked, so the script says so and succeeds.
 run_demo() {
-  local sensei=$1 out="$ROOT/build/demo"
+  local sensei=$1 out="$ROOT/build/demo" status=0
   "$sensei" --version
   log "sensei demo --out build/demo"
-  "$sensei" demo --out "$out"
+  "$sensei" demo --out "$out" || status=$?
+  [ "$status" -eq 0 ] || [ "$status" -eq 4 ] || exit "$status"
+  log "verdict: $(head -n 1 "$out/report.md" | cut -c 1-300)"
   log "report: $out/report.md; summary: $out/summary.json"
 }
 

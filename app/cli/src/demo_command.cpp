@@ -79,13 +79,13 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
                 "A class counts as deformed above this many voxel volumes")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  c->add_option("--behaviour-min-share", o->behaviour_min_share,
-                "Strict behaviour rule: a path deforms an object when it displaces at least this "
-                "share of the path's volume there (and more than --min-voxels)")
+  c->add_option("--behaviour-share-distance", o->behaviour_share_distance,
+                "Strict behaviour rule: the paths' shares of their displaced volume per object at "
+                "most this total variation distance apart, in [0, 1)")
       ->capture_default_str();
   c->add_option("--behaviour-volume-factor", o->behaviour_volume_factor,
-                "Strict behaviour rule: each deformed object's volume in the plan within this "
-                "factor of the demonstration's")
+                "Strict behaviour rule: the plan's total displaced volume within this factor of "
+                "the demonstration's")
       ->capture_default_str();
   c->add_option("--behaviour-cost-factor", o->behaviour_cost_factor,
                 "Strict behaviour rule: the plan's true cost at most this times the "

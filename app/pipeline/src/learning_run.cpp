@@ -300,7 +300,7 @@ json data_only_json(const learning::RecoveryResult& result, const engine::Scene&
 
 // Per pair of classes the learned ratio beside the truth's (class_ratios), when the scene gives
 // every object a ground truth; null otherwise.
-json class_ratios_json(const engine::Scene& scene, const json& sensitivities) {
+json class_ratios_by_name(const engine::Scene& scene, const json& sensitivities) {
   const auto gt = engine::ground_truth_sensitivities(scene);
   std::vector<double> truth;
   std::vector<std::optional<double>> learned;
@@ -311,14 +311,7 @@ json class_ratios_json(const engine::Scene& scene, const json& sensitivities) {
     learned.push_back(at != sensitivities.end() ? std::optional<double>(at->get<double>())
                                                 : std::nullopt);
   }
-  json out = json::array();
-  for (const auto& x : class_ratios(scene, truth, learned)) {
-    out.push_back({{"lower", x.lower},
-                   {"higher", x.higher},
-                   {"truth", x.truth},
-                   {"learned", x.learned ? json(*x.learned) : json(nullptr)}});
-  }
-  return out;
+  return class_ratios_json(scene, truth, learned);
 }
 
 // The document `sensei learn` writes (docs/formats.md, "Sensitivities").
@@ -378,7 +371,7 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
   }
   json noise = json::object();
   for (std::size_t d = 0; d < dofs.size(); ++d) noise[dofs[d]] = sampler.stddev()[d];
-  const json ratios = class_ratios_json(scene, sensitivities);
+  const json ratios = class_ratios_by_name(scene, sensitivities);
   return {{"format", "sensei-sensitivities"},
           {"version", engine::SensitivityTable::kFormatVersion},
           {"sensitivities", sensitivities},

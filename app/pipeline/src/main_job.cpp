@@ -62,7 +62,8 @@ int run_pipeline(const PipelineOptions& o) {
   const double min_volume = o.min_voxels * voxel_volume;
   const int n = static_cast<int>(runs.size());
   const ComparisonSettings comparison{
-      {min_volume, o.behaviour_min_share, o.behaviour_volume_factor, o.behaviour_cost_factor},
+      {o.behaviour_share_distance, o.behaviour_volume_factor, o.behaviour_cost_factor},
+      min_volume,
       compare_dir,
       view,
       o.videos};
@@ -84,11 +85,23 @@ int run_pipeline(const PipelineOptions& o) {
 
   const json tasks = task_entries(runs, scene, truth, labels);
 
-  const PipelineOutcome outcome{
-      o,        scene,      active,       values,          truth,
-      names,    labels,     runs,         problems,        ok,
-      complete, same_count, strict_count, comparison.rule, margin_model.margin(),
-      dir};
+  const PipelineOutcome outcome{o,
+                                scene,
+                                active,
+                                values,
+                                truth,
+                                names,
+                                labels,
+                                runs,
+                                problems,
+                                ok,
+                                complete,
+                                same_count,
+                                strict_count,
+                                comparison.rule,
+                                min_volume,
+                                margin_model.margin(),
+                                dir};
   std::ostringstream r;
   report_results(r, outcome);
   const double report_seconds = seconds_since(t0);

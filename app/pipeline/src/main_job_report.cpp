@@ -121,20 +121,20 @@ void report_tasks(std::ostringstream& r, const PipelineOutcome& c) {
   r << "## Demonstrations and plans\n\n"
     << "Costs are per class under the ground truth (S x m^3, the voxel deformation cost); plan / "
        "demonstration cost: "
-    << cost_ratio_summary(c.runs) << ". An object or a class counts as deformed when it displaces "
-    << "more than " << format_number(c.o.min_voxels, "%.4g") << " voxel volumes ("
-    << format_number(rule.min_volume, "%.4g") << " m^3). **Strict rule** (the seed's Sec. 5.1: "
-    << "\"deforming the same objects with similar amounts of deformation\", or a path superior "
-    << "to the demonstration): the plan deforms the objects the demonstration deforms (an object "
-    << "counts when it takes at least " << format_number(100 * rule.min_share, "%.3g")
-    << " % of the path's displaced volume), each object's volume within "
-    << format_number(rule.volume_factor, "%.3g") << "x of the demonstration's, and costs at most "
-    << format_number(rule.cost_factor, "%.3g")
-    << "x the demonstration under the truth, or it costs less than the demonstration: "
+    << cost_ratio_summary(c.runs) << ". **Strict rule** (the seed's Sec. 5.1: \"deforming the "
+    << "same objects with similar amounts of deformation\", or a path superior to the "
+    << "demonstration): the two paths split their displaced volume among the objects alike (the "
+    << "total variation distance of the shares at most "
+    << format_number(rule.share_distance, "%.3g") << "), the plan displaces within "
+    << format_number(rule.volume_factor, "%.3g")
+    << "x the demonstration's volume and costs at most " << format_number(rule.cost_factor, "%.3g")
+    << "x the demonstration under the truth; or it costs less than the demonstration: "
     << c.strict_count << " of " << c.runs.size()
     << " tasks. Lenient rule: the plan deforms the class the demonstration deforms or a cheaper "
-       "one: "
-    << c.same_count << " of " << c.runs.size() << ".\n\n| task | pair |";
+       "one (a class counts as deformed when its objects displace more than "
+    << format_number(c.o.min_voxels, "%.4g") << " voxel volumes, "
+    << format_number(c.min_volume, "%.4g") << " m^3): " << c.same_count << " of " << c.runs.size()
+    << ".\n\n| task | pair |";
   for (const auto& l : labels) r << " demo " << l << " |";
   for (const auto& l : labels) r << " plan " << l << " |";
   r << " plan / demo | strict rule | deformed (demo / plan) | lenient rule | picture |\n|---|---|";

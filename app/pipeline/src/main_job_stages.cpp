@@ -148,7 +148,7 @@ void plan_tasks(std::vector<TaskRun>& runs, const PipelineOptions& o,
 int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
                   const engine::DeformationCost& cost, const std::vector<double>& truth,
                   const ComparisonSettings& settings) {
-  const double min_volume = settings.rule.min_volume;
+  const double min_volume = settings.min_volume;
   const fs::path& compare_dir = settings.dir;
   const cv::Size view = settings.view;
   int videos = settings.videos;
@@ -185,6 +185,26 @@ int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
   return same_count;
 }
 
+namespace {
+
+// A number, or "infinity".
+json finite_or_infinity(double x) {
+  return std::isfinite(x) ? json(x) : json("infinity");
+}
+
+// A task's strict_behaviour entry (docs/formats.md, "Demo summary").
+json strict_json(const BehaviourMatch& m) {
+  return {{"ok", m.ok},
+          {"superior", m.superior},
+          {"share_distance", m.share_distance},
+          {"most_changed", m.most_changed},
+          {"volume_ratio", finite_or_infinity(m.volume_ratio)},
+          {"cost_ratio", finite_or_infinity(m.cost_ratio)},
+          {"problem", m.problem}};
+}
+
+}  // namespace
+
 // The summary's per-task entries.
 json task_entries(const std::vector<TaskRun>& runs, const engine::Scene& scene,
                   const std::vector<double>& truth, const std::vector<std::string>& labels) {
@@ -213,15 +233,7 @@ json task_entries(const std::vector<TaskRun>& runs, const engine::Scene& scene,
          {"planned_class",
           t.solved ? json(class_rank_label(scene, truth, t.plan_rank)) : json(nullptr)},
          {"same_behaviour", t.same},
-         {"strict_behaviour", t.solved ? json{{"ok", t.strict.ok},
-                                              {"same_objects", t.strict.same_objects},
-                                              {"superior", t.strict.superior},
-                                              {"volume_factor", t.strict.volume_factor},
-                                              {"cost_ratio", std::isfinite(t.strict.cost_ratio)
-                                                                 ? json(t.strict.cost_ratio)
-                                                                 : json("infinity")},
-                                              {"problem", t.strict.problem}}
-                                       : json(nullptr)}});
+         {"strict_behaviour", t.solved ? strict_json(t.strict) : json(nullptr)}});
   }
   return tasks;
 }
@@ -243,14 +255,8 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
   const json& problems = c.problems;
   const bool ok = c.ok;
   const int same_count = c.same_count;
-  const double min_volume = c.rule.min_volume;
-  json ratios = json::array();
-  for (const auto& x : class_ratios(scene, truth, learned)) {
-    ratios.push_back({{"lower", x.lower},
-                      {"higher", x.higher},
-                      {"truth", x.truth},
-                      {"learned", x.learned ? json(*x.learned) : json(nullptr)}});
-  }
+  const double min_volume = c.min_volume;
+  const json ratios = class_ratios_json(scene, truth, learned);
   json sensitivities = json::object(), planning_s = json::object(), truth_json = json::object(),
        object_class = json::object();
   json unidentified = json::array();
@@ -307,7 +313,7 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
             {"plan_margin_m", c.margin},
             {"time", o.time},
             {"min_voxels", o.min_voxels},
-            {"behaviour_min_share", o.behaviour_min_share},
+            {"behaviour_share_distance", o.behaviour_share_distance},
             {"behaviour_volume_factor", o.behaviour_volume_factor},
             {"behaviour_cost_factor", o.behaviour_cost_factor},
             {"threads", o.threads},
@@ -339,8 +345,8 @@ void check_pipeline_options(const PipelineOptions& o) {
   if (!std::isfinite(o.plan_margin))
     throw OptionError("demo", "plan_margin", "expected a number of metres");
   if (!(o.min_voxels >= 0)) throw OptionError("demo", "min_voxels", "expected a number >= 0");
-  if (!(o.behaviour_min_share >= 0 && o.behaviour_min_share < 1))
-    throw OptionError("demo", "behaviour_min_share", "expected a share in [0, 1)");
+  if (!(o.behaviour_share_distance >= 0 && o.behaviour_share_distance < 1))
+    throw OptionError("demo", "behaviour_share_distance", "expected a distance in [0, 1)");
   if (!(o.behaviour_volume_factor >= 1) || !std::isfinite(o.behaviour_volume_factor))
     throw OptionError("demo", "behaviour_volume_factor", "expected a number >= 1");
   if (!(o.behaviour_cost_factor > 0) || !std::isfinite(o.behaviour_cost_factor))

@@ -124,55 +124,60 @@ bool same_behaviour(const engine::Scene& scene, const std::vector<double>& truth
          deformed_class_rank(scene, truth, demo, min_volume);
 }
 
+namespace {
+
+// a / b: 1 when both are 0, infinity when only b is.
+double ratio_of(double a, double b) {
+  if (b > 0.0) return a / b;
+  return a > 0.0 ? std::numeric_limits<double>::infinity() : 1.0;
+}
+
+}  // namespace
+
 BehaviourMatch strict_behaviour(const engine::Scene& scene, const TruthEvaluation& demo,
                                 const TruthEvaluation& plan, const BehaviourRule& rule) {
   BehaviourMatch m;
-  m.same_objects = true;
   double total_demo = 0.0, total_plan = 0.0;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     total_demo += demo.volumes[i];
     total_plan += plan.volumes[i];
   }
+  double largest = 0.0;
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    const double vd = demo.volumes[i], vp = plan.volumes[i];
-    const bool in_demo = vd > rule.min_volume && vd >= rule.min_share * total_demo;
-    const bool in_plan = vp > rule.min_volume && vp >= rule.min_share * total_plan;
-    if (in_demo != in_plan) {
-      if (m.same_objects) {
-        const double share = in_plan ? vp / total_plan : vd / total_demo;
-        char buffer[200];
-        std::snprintf(buffer, sizeof buffer, "the %s deforms %s (%.0f %% of its volume), the %s %s",
-                      in_plan ? "plan" : "demonstration", scene.objects[i].name.c_str(),
-                      100.0 * share, in_plan ? "demonstration" : "plan",
-                      (in_plan ? vd : vp) > rule.min_volume ? "only grazes it" : "does not");
-        m.problem = buffer;
-      }
-      m.same_objects = false;
-    } else if (in_demo) {
-      m.volume_factor = std::max(m.volume_factor, std::max(vp / vd, vd / vp));
+    const double d = total_demo > 0.0 ? demo.volumes[i] / total_demo : 0.0;
+    const double p = total_plan > 0.0 ? plan.volumes[i] / total_plan : 0.0;
+    m.share_distance += 0.5 * std::abs(p - d);
+    if (std::abs(p - d) > largest) {
+      largest = std::abs(p - d);
+      m.most_changed = scene.objects[i].name;
+      m.demo_share = d;
+      m.plan_share = p;
     }
   }
-  if (demo.total > 0.0)
-    m.cost_ratio = plan.total / demo.total;
-  else if (plan.total > 0.0)
-    m.cost_ratio = std::numeric_limits<double>::infinity();
+  if ((total_demo > 0.0) != (total_plan > 0.0)) m.share_distance = 1.0;
+  m.volume_ratio = ratio_of(total_plan, total_demo);
+  m.cost_ratio = ratio_of(plan.total, demo.total);
   m.superior = m.cost_ratio < 1.0;
-  if (m.superior) {
-    m.ok = true;
-    m.problem.clear();
-    return m;
-  }
-  char buffer[160];
-  if (m.problem.empty() && m.volume_factor > rule.volume_factor) {
-    std::snprintf(buffer, sizeof buffer, "an object's volume differs %.3gx (at most %.3gx)",
-                  m.volume_factor, rule.volume_factor);
+  char buffer[240];
+  if (m.share_distance > rule.share_distance) {
+    std::snprintf(
+        buffer, sizeof buffer,
+        "the plan deforms other objects: shares differ by %.2f (at most %.2f), %s %.0f %% "
+        "of the demonstration's volume, %.0f %% of the plan's",
+        m.share_distance, rule.share_distance, m.most_changed.c_str(), 100.0 * m.demo_share,
+        100.0 * m.plan_share);
     m.problem = buffer;
-  }
-  if (m.problem.empty() && m.cost_ratio > rule.cost_factor) {
+  } else if (m.volume_ratio > rule.volume_factor || m.volume_ratio * rule.volume_factor < 1.0) {
+    std::snprintf(buffer, sizeof buffer,
+                  "the plan displaces %.3gx the demonstration's volume (within %.3gx either way)",
+                  m.volume_ratio, rule.volume_factor);
+    m.problem = buffer;
+  } else if (m.cost_ratio > rule.cost_factor) {
     std::snprintf(buffer, sizeof buffer, "the plan costs %.3gx its demonstration (at most %.3gx)",
                   m.cost_ratio, rule.cost_factor);
     m.problem = buffer;
   }
+  if (m.superior) m.problem.clear();
   m.ok = m.problem.empty();
   return m;
 }
@@ -211,6 +216,18 @@ std::vector<ClassRatio> class_ratios(const engine::Scene& scene, const std::vect
       if (complete[lo] && complete[hi]) r.learned = std::exp(log_learned[hi] - log_learned[lo]);
       out.push_back(r);
     }
+  }
+  return out;
+}
+
+json class_ratios_json(const engine::Scene& scene, const std::vector<double>& truth,
+                       const std::vector<std::optional<double>>& learned) {
+  json out = json::array();
+  for (const auto& x : class_ratios(scene, truth, learned)) {
+    out.push_back({{"lower", x.lower},
+                   {"higher", x.higher},
+                   {"truth", x.truth},
+                   {"learned", x.learned ? json(*x.learned) : json(nullptr)}});
   }
   return out;
 }

@@ -76,74 +76,71 @@ TruthEvaluation priced(TruthEvaluation e) {
 }
 
 TEST(StrictBehaviour, TheSameObjectsBySimilarAmountsAtASimilarCost) {
-  const BehaviourRule rule{1e-8, 0.1, 2.0, 1.5};
+  const BehaviourRule rule{0.1, 2.0, 1.5};
   const TruthEvaluation demo = priced(deforming({"L1", "M2"}, 1e-6));
   const auto same = strict_behaviour(cube6(), demo, demo, rule);
   EXPECT_TRUE(same.ok) << same.problem;
+  EXPECT_FALSE(same.superior);
   EXPECT_DOUBLE_EQ(same.cost_ratio, 1.0);
-  EXPECT_DOUBLE_EQ(same.volume_factor, 1.0);
+  EXPECT_DOUBLE_EQ(same.volume_ratio, 1.0);
+  EXPECT_DOUBLE_EQ(same.share_distance, 0.0);
 
-  // Another object deformed, though cheaper under the lenient rule's classes.
+  // Another object takes a third of the plan's volume: the shares move by 1/3.
   TruthEvaluation extra = demo;
   extra.volumes[cube6().object_index("L2")] = 1e-6;
   const auto more = strict_behaviour(cube6(), demo, priced(extra), rule);
   EXPECT_FALSE(more.ok);
-  EXPECT_FALSE(more.same_objects);
-  EXPECT_EQ(more.problem, "the plan deforms L2 (33 % of its volume), the demonstration does not");
+  EXPECT_NEAR(more.share_distance, 1.0 / 3.0, 1e-12);
+  EXPECT_EQ(more.most_changed, "L2");
+  EXPECT_EQ(more.problem,
+            "the plan deforms other objects: shares differ by 0.33 (at most 0.10), L2 0 % of the "
+            "demonstration's volume, 33 % of the plan's");
 
-  // An object left alone.
-  TruthEvaluation fewer_plan = deforming({"L1"}, 4e-6);
-  fewer_plan.volumes[cube6().object_index("M2")] = 1e-9;
-  const auto fewer = strict_behaviour(cube6(), demo, priced(fewer_plan), rule);
-  EXPECT_FALSE(fewer.ok);
-  EXPECT_EQ(fewer.problem, "the demonstration deforms M2 (50 % of its volume), the plan does not");
+  // A graze of another object (a twentieth of the volume) is the same behaviour.
+  TruthEvaluation graze = demo;
+  graze.volumes[cube6().object_index("H1")] = 0.105e-6;
+  const auto grazed = strict_behaviour(cube6(), demo, priced(graze), rule);
+  EXPECT_TRUE(grazed.ok) << grazed.problem;
+  EXPECT_NEAR(grazed.share_distance, 0.105 / 2.105, 1e-12);
 
-  // The same objects, one 3x the demonstration's volume: beyond the volume factor.
-  TruthEvaluation thrice = demo;
-  thrice.volumes[cube6().object_index("L1")] = 3e-6;
-  const auto far = strict_behaviour(cube6(), demo, priced(thrice), rule);
-  EXPECT_TRUE(far.same_objects);
-  EXPECT_NEAR(far.volume_factor, 3.0, 1e-12);
+  // The same split at three times the volume: beyond the volume factor.
+  const auto far = strict_behaviour(cube6(), demo, priced(deforming({"L1", "M2"}, 3e-6)), rule);
+  EXPECT_DOUBLE_EQ(far.share_distance, 0.0);
+  EXPECT_NEAR(far.volume_ratio, 3.0, 1e-12);
   EXPECT_FALSE(far.ok);
+  EXPECT_EQ(far.problem, "the plan displaces 3x the demonstration's volume (within 2x either way)");
 
-  // Within the volume factor, but dearer than the cost factor allows: M2 1.9x and L1 1.9x.
-  TruthEvaluation dearer = demo;
-  for (const char* n : {"L1", "M2"}) dearer.volumes[cube6().object_index(n)] = 1.9e-6;
-  const auto cost = strict_behaviour(cube6(), demo, priced(dearer), rule);
-  EXPECT_TRUE(cost.same_objects);
+  // The same split at 1.9x: within the volume factor, but dearer than the cost factor allows.
+  const auto cost = strict_behaviour(cube6(), demo, priced(deforming({"L1", "M2"}, 1.9e-6)), rule);
   EXPECT_NEAR(cost.cost_ratio, 1.9, 1e-9);
   EXPECT_FALSE(cost.ok);
-  EXPECT_TRUE(strict_behaviour(cube6(), demo, priced(dearer), {1e-8, 0.1, 2.0, 2.0}).ok);
+  EXPECT_EQ(cost.problem, "the plan costs 1.9x its demonstration (at most 1.5x)");
+  EXPECT_TRUE(
+      strict_behaviour(cube6(), demo, priced(deforming({"L1", "M2"}, 1.9e-6)), {0.1, 2.0, 2.0}).ok);
+}
 
-  // A sliver under min_volume does not count as deforming, nor a graze under a tenth of the
-  // path's volume; a tenth does.
-  TruthEvaluation sliver = demo;
-  sliver.volumes[cube6().object_index("H1")] = 5e-9;
-  EXPECT_TRUE(strict_behaviour(cube6(), demo, priced(sliver), rule).same_objects);
-  TruthEvaluation graze = demo;
-  graze.volumes[cube6().object_index("H1")] = 0.2e-6;  // 9 % of 2.2e-6
-  EXPECT_TRUE(strict_behaviour(cube6(), priced(graze), demo, rule).same_objects);
-  graze.volumes[cube6().object_index("H1")] = 0.25e-6;  // 11 %
-  TruthEvaluation around = demo;  // leaves H1, pushes M2 further: dearer than the demonstration
-  around.volumes[cube6().object_index("M2")] = 1.6e-6;
-  const auto left = strict_behaviour(cube6(), priced(graze), priced(around), rule);
-  EXPECT_FALSE(left.superior);
-  EXPECT_FALSE(left.same_objects);
-  EXPECT_EQ(left.problem, "the demonstration deforms H1 (11 % of its volume), the plan does not");
-
-  // A plan cheaper than its demonstration under the truth is superior, whatever it deforms.
-  const auto cheaper = strict_behaviour(cube6(), priced(graze), demo, rule);
-  EXPECT_TRUE(cheaper.superior);
-  EXPECT_TRUE(cheaper.ok);
-  EXPECT_EQ(cheaper.problem, "");
+TEST(StrictBehaviour, APlanCheaperThanItsDemonstrationIsSuperiorWhateverItDeforms) {
+  const BehaviourRule rule{0.1, 2.0, 1.5};
+  // The demonstration pushes H1 and M2 alike; the plan only L1 and L2: cheaper under the truth.
+  const TruthEvaluation demo = priced(deforming({"H1", "M2"}, 1e-6));
+  const auto m = strict_behaviour(cube6(), demo, priced(deforming({"L1", "L2"}, 1e-6)), rule);
+  EXPECT_DOUBLE_EQ(m.share_distance, 1.0);
+  EXPECT_TRUE(m.superior);
+  EXPECT_TRUE(m.ok);
+  EXPECT_EQ(m.problem, "");
+  // The other way round it is neither.
+  const auto back = strict_behaviour(cube6(), priced(deforming({"L1", "L2"}, 1e-6)), demo, rule);
+  EXPECT_FALSE(back.superior);
+  EXPECT_FALSE(back.ok);
 }
 
 TEST(StrictBehaviour, ADemonstrationThatDeformsNothingAdmitsOnlyAPlanThatDeformsNothing) {
-  const BehaviourRule rule{1e-8, 0.1, 2.0, 1.5};
+  const BehaviourRule rule{0.1, 2.0, 1.5};
   const TruthEvaluation none = priced(deforming({}, 0.0));
   EXPECT_TRUE(strict_behaviour(cube6(), none, none, rule).ok);
   const auto pushed = strict_behaviour(cube6(), none, priced(deforming({"L1"}, 1e-6)), rule);
   EXPECT_FALSE(pushed.ok);
+  EXPECT_DOUBLE_EQ(pushed.share_distance, 1.0);
   EXPECT_TRUE(std::isinf(pushed.cost_ratio));
 }
 

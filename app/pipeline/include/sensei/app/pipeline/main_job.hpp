@@ -41,11 +41,10 @@ struct PipelineOptions {
   /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
   /// many voxel volumes (scene voxel_size^3) in total.
   double min_voxels = 0.5;
-  /// The strict behaviour rule (BehaviourRule): a path deforms an object when it displaces more
-  /// than min_voxels voxel volumes of it and at least this share of the path's volume, in [0, 1);
-  double behaviour_min_share = 0.1;
-  /// each deformed object's volume in the plan within
-  /// this factor of the demonstration's (>= 1)...
+  /// The strict behaviour rule (BehaviourRule): the paths' shares of their volume per object at
+  /// most this total variation distance apart, in [0, 1)...
+  double behaviour_share_distance = 0.1;
+  /// ...the plan's total displaced volume within this factor of the demonstration's (>= 1)...
   double behaviour_volume_factor = 2.0;
   /// ...and the plan's true cost at most this times the demonstration's (> 0).
   double behaviour_cost_factor = 1.5;

@@ -92,19 +92,20 @@ struct PipelineOutcome {
   const std::vector<TaskRun>& runs;
   const json& problems;
   bool ok = false, complete = false;
-  int same_count = 0;    // plans keeping the behaviour by the lenient rule
-  int strict_count = 0;  // by the strict rule
-  BehaviourRule rule;    // the strict rule, with the min_volume the lenient one uses too
-  double margin = 0.0;
+  int same_count = 0;                     // plans keeping the behaviour by the lenient rule
+  int strict_count = 0;                   // by the strict rule
+  BehaviourRule rule;                     // the strict rule
+  double min_volume = 0.0, margin = 0.0;  // min_volume: the lenient rule's (m^3)
   fs::path dir;
 };
 
 /// \brief How stage [3/4] compares each demonstration with its plan.
 struct ComparisonSettings {
-  BehaviourRule rule;  ///< the strict rule; its min_volume is also the lenient rule's
-  fs::path dir;        ///< the pictures and videos are written here
-  cv::Size view;       ///< each half of a picture, pixels
-  int videos = 0;      ///< side-by-side videos of the first this many planned tasks
+  BehaviourRule rule;       ///< the strict rule
+  double min_volume = 0.0;  ///< the lenient rule: a class is deformed above this volume (m^3)
+  fs::path dir;             ///< the pictures and videos are written here
+  cv::Size view;            ///< each half of a picture, pixels
+  int videos = 0;           ///< side-by-side videos of the first this many planned tasks
 };
 
 /// One "sensei demo: ..." progress line on stderr.

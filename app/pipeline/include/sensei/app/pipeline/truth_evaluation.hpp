@@ -4,6 +4,7 @@
 /// Table 1 and Fig. 6): per-object and per-class deformation cost, the class ranks and the
 /// same-behaviour rule, and a demonstration's task and poses.
 
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -77,31 +78,38 @@ bool same_behaviour(const engine::Scene& scene, const std::vector<double>& truth
 
 /// \brief The strict behaviour rule, in the seed's words (Sec. 5.1): plans "imitate the behavior
 /// of the demonstrations by deforming the same objects with similar amounts of deformation",
-/// except where "the planner found a path superior to the original demonstration". A path deforms
-/// an object when it displaces more than `min_volume` of it and at least `min_share` of the path's
-/// displaced volume (so a graze along a face is not a choice of object). The plan keeps the
-/// behaviour when it deforms the same objects, each object's volume within `volume_factor` of the
-/// demonstration's, and costs at most `cost_factor` times the demonstration under the truth; or
-/// when it costs less than the demonstration (a superior path).
+/// except where "the planner found a path superior to the original demonstration".
+///
+/// "The same objects": each path's shares of its displaced volume per object (V_i / sum V) are
+/// compared by their total variation distance, half the sum of |share_plan,i - share_demo,i|, in
+/// [0, 1]: 0 when the two split their volume alike, 0.25 when a quarter of the volume moved to
+/// other objects, 1 when they share no object. "Similar amounts": the plan's total displaced volume
+/// within `volume_factor` of the demonstration's, either way. The plan keeps the behaviour when
+/// both hold and it costs at most `cost_factor` times the demonstration under the truth, or when
+/// it costs less than the demonstration (superior).
 struct BehaviourRule {
-  double min_volume = 0.0;     ///< an object counts as deformed above this volume (m^3)...
-  double min_share = 0.1;      ///< ...and above this share of the path's volume, in [0, 1)
-  double volume_factor = 2.0;  ///< each deformed object's volumes within this factor (>= 1)
-  double cost_factor = 1.5;    ///< the plan's true cost at most this times the demonstration's
+  double share_distance = 0.1;  ///< the largest distance of the shares, in [0, 1)
+  double volume_factor = 2.0;   ///< total volumes within this factor (>= 1)
+  double cost_factor = 1.5;     ///< the plan's true cost at most this times the demonstration's
 };
 
 /// \brief How a plan compares with its demonstration under the strict rule.
 struct BehaviourMatch {
-  bool same_objects = false;  ///< the plan deforms exactly the objects the demonstration deforms
-  /// The largest max(V_plan / V_demo, V_demo / V_plan) over the objects both deform (1 when none).
-  double volume_factor = 1.0;
+  /// The shares' total variation distance (BehaviourRule), 0 when neither path displaces
+  /// anything, 1 when only one does.
+  double share_distance = 0.0;
+  std::string most_changed;  ///< the object whose share changed most ("" when none did)
+  double demo_share = 0.0, plan_share = 0.0;  ///< that object's shares in the two paths
+  /// The plan's total displaced volume over the demonstration's: 1 when both are 0, infinity when
+  /// only the demonstration's is.
+  double volume_ratio = 1.0;
   /// The plan's true cost over the demonstration's: 1 when both are 0, infinity when only the
   /// demonstration's is.
   double cost_ratio = 1.0;
   bool superior = false;  ///< the plan costs less than the demonstration under the truth
-  bool ok = false;        ///< superior, or same objects, volumes and cost within the factors
-  /// The first condition that fails, e.g. "the plan deforms L1, the demonstration does not";
-  /// empty when ok.
+  bool ok = false;        ///< superior, or shares, volume and cost within the rule
+  /// The first condition that fails, e.g. "the shares differ by 0.26 (at most 0.1): H2 26 % in
+  /// the demonstration, 0 % in the plan"; empty when ok.
   std::string problem;
 };
 
@@ -122,6 +130,11 @@ struct ClassRatio {
 /// geometric means of their objects' values, under `truth` and `learned` (object order).
 std::vector<ClassRatio> class_ratios(const engine::Scene& scene, const std::vector<double>& truth,
                                      const std::vector<std::optional<double>>& learned);
+
+/// class_ratios() as the summaries write them (docs/formats.md, `class_ratios`): per pair
+/// `lower`, `higher`, `truth` and `learned` (null when the ratio has no learned value).
+nlohmann::json class_ratios_json(const engine::Scene& scene, const std::vector<double>& truth,
+                                 const std::vector<std::optional<double>>& learned);
 
 /// The demonstration's probe poses: the task's start, then the pose after every step.
 std::vector<engine::Pose> demonstration_poses(const Demonstration& demo,
