@@ -113,3 +113,7 @@ target_link_libraries(sensei_cli PUBLIC sensei::experiment sensei::pipeline CLI1
 add_executable(sensei cli/src/main.cpp)
 target_link_libraries(sensei PRIVATE sensei_cli)
 install(TARGETS sensei RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# The organ-scene generator (assets/scenes/organs*.json and their meshes).
+add_executable(sensei_organ_scene tools/organ_scene.cpp)
+target_link_libraries(sensei_organ_scene PRIVATE sensei::learning sensei::app_common CLI11::CLI11)

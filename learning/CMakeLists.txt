@@ -5,6 +5,7 @@ add_library(sensei_learning
   src/information_selector.cpp
   src/selector_comparison.cpp
   src/task_generation.cpp
+  src/organ_scene.cpp
   src/path_sampler.cpp
   src/demonstration_samples.cpp
   src/recovery.cpp

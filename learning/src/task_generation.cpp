@@ -79,6 +79,25 @@ Eigen::Vector3d sdf_gradient(const engine::Grid3<float>& sdf, const Eigen::Vecto
 
 }  // namespace
 
+const char* target_rule_name(TargetRule rule) {
+  switch (rule) {
+    case TargetRule::kCavity:
+      return "cavity";
+    case TargetRule::kFree:
+      return "free";
+    case TargetRule::kAuto:
+      break;
+  }
+  return "auto";
+}
+
+std::optional<TargetRule> target_rule_from_name(const std::string& name) {
+  for (TargetRule rule : {TargetRule::kAuto, TargetRule::kCavity, TargetRule::kFree}) {
+    if (name == target_rule_name(rule)) return rule;
+  }
+  return std::nullopt;
+}
+
 AdjacencyGraph adjacency_graph(const engine::VoxelModel& model) {
   std::vector<std::pair<int, int>> pairs;
   for (const auto& p : model.adjacency()) pairs.emplace_back(p.a, p.b);
@@ -338,6 +357,11 @@ TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSett
     problem = "balance: expected a fraction in [0, 1]";
   } else if (!(s.lean_shift_radii >= 0) || !(s.lean_symmetry >= 1)) {
     problem = "lean: expected a shift >= 0 probe radii and a symmetry >= 1";
+  } else if (!(s.free_range_min > 0 && s.free_range_max >= s.free_range_min) ||
+             !(s.free_clearance >= 0) || !(s.free_clearance_radii >= 0)) {
+    problem = "free rule: expected 0 < range min <= range max and clearances >= 0";
+  } else if (s.target_region && s.target_region->isEmpty()) {
+    problem = "target region: expected min <= max";
   }
   if (!problem.empty()) throw InputError(scene_file(scene), "task generation settings", problem);
 }
@@ -427,6 +451,83 @@ std::optional<GeneratedTask> TaskGenerator::candidate(int o1, int o2, const Eige
   return out;
 }
 
+TaskGenerator::Limits TaskGenerator::free_limits(int o1, int o2) const {
+  const auto& s = settings_;
+  if (!s.free_scaled) return {s.range_min, s.range_max, s.clearance};
+  const double res = model_.grid().resolution();
+  auto size_of = [&](int o) {
+    const engine::CellBox& box = model_.object_voxels(o).box;
+    return box.empty() ? 0.0 : box.sizes().cast<double>().mean() * res;
+  };
+  const double size = std::min(size_of(o1), size_of(o2));
+  const double radius = cylinder_of(model_.scene()).radius;
+  Limits limits;
+  limits.range_min = std::max(s.free_range_min * size, res);
+  limits.range_max = std::max(s.free_range_max * size, limits.range_min);
+  limits.clearance =
+      std::min(s.clearance, std::max(s.free_clearance * size, s.free_clearance_radii * radius));
+  return limits;
+}
+
+std::optional<GeneratedTask> TaskGenerator::draw(int o1, int o2,
+                                                 const std::vector<std::size_t>& seam,
+                                                 TargetRule rule, std::uint64_t seed,
+                                                 std::map<std::string, int>& rejected) {
+  const auto& grid = model_.grid();
+  const auto& env = model_.environment_sdf();
+  const auto& s = settings_;
+  const Limits limits = rule == TargetRule::kFree ? free_limits(o1, o2)
+                                                  : Limits{s.range_min, s.range_max, s.clearance};
+  std::mt19937_64 rng(seed);
+  for (int attempt = 1; attempt <= s.max_tries; ++attempt) {
+    // 2. A target at a distance in T_range from a random edge point.
+    const Eigen::Vector3d edge = grid.centre(grid.coordinates(seam[rng() % seam.size()]));
+    Eigen::Vector3d target, axis;
+    if (s.target_region) {
+      // Uniform in the region, kept at a distance in T_range.
+      const Eigen::Vector3d lo = s.target_region->min(), hi = s.target_region->max();
+      for (int k = 0; k < 3; ++k) target[k] = lo[k] + engine::uniform01(rng) * (hi[k] - lo[k]);
+      const double distance = (target - edge).norm();
+      if (!(distance >= limits.range_min && distance <= limits.range_max)) {
+        ++rejected["target region out of T_range of the edge point"];
+        continue;
+      }
+      axis = (target - edge) / distance;
+    } else {
+      Eigen::Vector3d dir(standard_normal(rng), standard_normal(rng), standard_normal(rng));
+      if (dir.norm() < 1e-9) continue;
+      dir.normalize();
+      const double distance =
+          limits.range_min + engine::uniform01(rng) * (limits.range_max - limits.range_min);
+      target = edge + dir * distance;
+      axis = dir;
+    }
+    const Eigen::Vector3i cell = grid.cell_of(target);
+    if (!grid.in_bounds(cell)) {
+      ++rejected["target outside the grid"];
+      continue;
+    }
+    if (env.at(cell) < limits.clearance) {
+      ++rejected["target closer than T_clearance to material"];
+      continue;
+    }
+    if (rule == TargetRule::kCavity && !inside_.inside(cell)) {
+      ++rejected["target not inside"];
+      continue;
+    }
+    std::optional<GeneratedTask> out = candidate(o1, o2, edge, axis, target, rejected);
+    if (!out) continue;
+    out->tries = attempt;
+    out->edge_candidates = static_cast<int>(seam.size());
+    out->rule = rule;
+    out->range_min = limits.range_min;
+    out->range_max = limits.range_max;
+    out->clearance = limits.clearance;
+    return out;
+  }
+  return std::nullopt;
+}
+
 GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
   const engine::Scene& scene = model_.scene();
   cylinder_of(scene);  // throws for a polygon probe
@@ -439,53 +540,28 @@ GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
     return InputError(scene_file(scene), "objects " + pair_name,
                       "cannot generate a demonstration task: " + problem);
   };
-  const auto& grid = model_.grid();
-  const auto& env = model_.environment_sdf();
 
   // 1. The seam.
   const std::vector<std::size_t> seam = seam_cells(model_, o1, o2);
   if (seam.empty()) throw fail("the objects share no seam (they are not adjacent)");
 
-  const auto& s = settings_;
-  std::mt19937_64 rng(seed);
-  std::map<std::string, int> rejected;
-
-  for (int attempt = 1; attempt <= s.max_tries; ++attempt) {
-    // 2. A target at a distance in T_range from a random edge point.
-    const Eigen::Vector3d edge = grid.centre(grid.coordinates(seam[rng() % seam.size()]));
-    Eigen::Vector3d dir(standard_normal(rng), standard_normal(rng), standard_normal(rng));
-    if (dir.norm() < 1e-9) continue;
-    dir.normalize();
-    const double distance = s.range_min + engine::uniform01(rng) * (s.range_max - s.range_min);
-    const Eigen::Vector3d target = edge + dir * distance;
-    const Eigen::Vector3i cell = grid.cell_of(target);
-    if (!grid.in_bounds(cell)) {
-      ++rejected["target outside the grid"];
-      continue;
-    }
-    if (env.at(cell) < s.clearance) {
-      ++rejected["target closer than T_clearance to material"];
-      continue;
-    }
-    if (!inside_.inside(cell)) {
-      ++rejected["target not inside"];
-      continue;
-    }
-
-    std::optional<GeneratedTask> out = candidate(o1, o2, edge, dir, target, rejected);
-    if (!out) continue;
-    out->tries = attempt;
-    out->edge_candidates = static_cast<int>(seam.size());
-    return *out;
-  }
+  std::vector<TargetRule> rules;
+  if (settings_.target_rule != TargetRule::kFree) rules.push_back(TargetRule::kCavity);
+  if (settings_.target_rule != TargetRule::kCavity) rules.push_back(TargetRule::kFree);
   std::ostringstream why;
-  why << "no target passed in " << s.max_tries << " tries (";
-  bool first = true;
-  for (const auto& [reason, count] : rejected) {
-    why << (first ? "" : "; ") << reason << ": " << count;
-    first = false;
+  why << "no target passed in " << settings_.max_tries << " tries";
+  for (TargetRule rule : rules) {
+    std::map<std::string, int> rejected;
+    std::optional<GeneratedTask> out = draw(o1, o2, seam, rule, seed, rejected);
+    if (out) return std::move(*out);
+    why << (rules.size() > 1 ? std::string(" ") + target_rule_name(rule) + " rule" : "") << " (";
+    bool first = true;
+    for (const auto& [reason, count] : rejected) {
+      why << (first ? "" : "; ") << reason << ": " << count;
+      first = false;
+    }
+    why << ")";
   }
-  why << ")";
   throw fail(why.str());
 }
 

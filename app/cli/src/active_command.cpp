@@ -29,6 +29,10 @@ int run_active(const ActiveOptions& o) {
     s << "}";
   }
   s << "\n";
+  for (const auto& u : d["untestable"]) {
+    s << "untestable (no task): " << u["a"].get<std::string>() << ", " << u["b"].get<std::string>()
+      << ": " << u["reason"].get<std::string>() << "\n";
+  }
   if (d["sensitivities"].is_object()) {
     s << "sensitivities:";
     for (const auto& [n, v] : d["sensitivities"].items()) s << " " << n << "=" << v.get<double>();
@@ -112,6 +116,14 @@ void add_active_command(CLI::App& parent, int& exit_code) {
                    "Oracle: plan as if the cylinder probe were this much thicker (m; < 0: one "
                    "voxel; 0: the true probe). Recordings always use the true probe")
       ->capture_default_str();
+  active
+      ->add_option_function<std::string>(
+          "--target-rule",
+          [o](const std::string& rule) {
+            o->tasks.target_rule = *learning::target_rule_from_name(rule);
+          },
+          "Where task targets lie: auto (default), cavity or free (as for tasks generate)")
+      ->check(CLI::IsMember({"auto", "cavity", "free"}));
   active
       ->add_option("--tie-tries", o->tie_tries,
                    "Tasks tried per pair while its demonstrations tie; all tied: undecided")

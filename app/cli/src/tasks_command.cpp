@@ -1,5 +1,6 @@
 #include "commands.hpp"
 
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <iostream>
@@ -27,6 +28,7 @@ using engine::InputError;
 
 struct GenerateOptions {
   std::string scene, pair, out, png, range, camera, size = "640x480";
+  std::string target_rule = "auto", target_region;
   std::uint64_t seed = 1;
   double clearance = -1;  // < 0: the default
   learning::TaskGenerationSettings defaults;
@@ -81,6 +83,29 @@ void parse_range(const std::string& text, learning::TaskGenerationSettings& sett
   if (!(settings.range_min > 0 && settings.range_max >= settings.range_min)) {
     throw InputError("--range", "", "expected 0 < MIN <= MAX, got \"" + text + "\"");
   }
+}
+
+// "XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX" (m), min <= max.
+Eigen::AlignedBox3d parse_region(const std::string& text) {
+  const auto parts = split_comma(text);
+  double v[6];
+  try {
+    if (parts.size() != 6) throw std::invalid_argument("count");
+    for (int k = 0; k < 6; ++k) {
+      std::size_t used = 0;
+      v[k] = std::stod(parts[k], &used);
+      if (used != parts[k].size() || !std::isfinite(v[k])) throw std::invalid_argument("tail");
+    }
+  } catch (const std::exception&) {
+    throw InputError("--target-region", "",
+                     "expected XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX in metres, got \"" + text + "\"");
+  }
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(v[0], v[1], v[2]),
+                                Eigen::Vector3d(v[3], v[4], v[5]));
+  if (box.isEmpty()) {
+    throw InputError("--target-region", "", "expected each min <= its max, got \"" + text + "\"");
+  }
+  return box;
 }
 
 nlohmann::json vec_json(const Eigen::Vector3d& v) {
@@ -161,6 +186,10 @@ int run_generate(const GenerateOptions& options) {
   learning::TaskGenerationSettings settings;
   if (!options.range.empty()) parse_range(options.range, settings);
   if (options.clearance >= 0) settings.clearance = options.clearance;
+  // A range or clearance given applies to both rules: the free rule no longer scales them.
+  if (!options.range.empty() || options.clearance >= 0) settings.free_scaled = false;
+  settings.target_rule = *learning::target_rule_from_name(options.target_rule);
+  if (!options.target_region.empty()) settings.target_region = parse_region(options.target_region);
   settings.balance = options.balance;
   settings.lean_shift_radii = options.lean_shift;
   settings.lean_symmetry = options.lean_symmetry;
@@ -193,6 +222,9 @@ int run_generate(const GenerateOptions& options) {
                           {"direction", vec_json(generated.direction)},
                           {"planes", task.planes.size()},
                           {"tries", generated.tries},
+                          {"rule", learning::target_rule_name(generated.rule)},
+                          {"range", {generated.range_min, generated.range_max}},
+                          {"clearance", generated.clearance},
                           {"straight_insertion_features", features},
                           {"lean_features", lean_json(scene, generated)},
                           {"demonstrable", check.ok()},
@@ -202,7 +234,9 @@ int run_generate(const GenerateOptions& options) {
   } else {
     std::ostringstream s;
     s << "wrote " << options.out << ": task " << task.name << " (seed " << options.seed << ", "
-      << generated.tries << " tries)\n";
+      << generated.tries << " tries, " << learning::target_rule_name(generated.rule)
+      << " rule: target " << generated.range_min << "-" << generated.range_max
+      << " m from the edge point, " << generated.clearance << " m from material)\n";
     s << "  target " << vec_json(task.target).dump() << " m, edge point "
       << vec_json(generated.edge_point).dump() << " m, " << task.planes.size()
       << " collision planes\n";
@@ -257,6 +291,15 @@ void add_tasks_command(CLI::App& parent, int& exit_code) {
                    "Lean check: the two leans' total volumes agree within this factor (>= 1)")
       ->check(CLI::Range(1.0, 1e9))
       ->capture_default_str();
+  generate
+      ->add_option("--target-rule", options->target_rule,
+                   "Where targets lie: cavity (inside an enclosed cavity, Algorithm 2), free (free "
+                   "space behind the seam, range and clearance scaled to the pair unless --range "
+                   "or --clearance is given) or auto (cavity, then free when it finds nothing)")
+      ->check(CLI::IsMember({"auto", "cavity", "free"}))
+      ->capture_default_str();
+  generate->add_option("--target-region", options->target_region,
+                       "Targets only in this box XMIN,YMIN,ZMIN,XMAX,YMAX,ZMAX (m)");
   generate->add_option("--camera", options->camera, "Camera preset or free camera for --png");
   generate->add_option("--size", options->size, "Frame size WxH for --png (default 640x480)")
       ->check(frame_size());

@@ -52,6 +52,13 @@ using nlohmann::json;
 // Task draws per try before a pair is given up (each draw is Algorithm 2 with its own seed).
 constexpr int kTaskDraws = 3;
 
+// Algorithm 2 found no task for a pair in kTaskDraws draws: the pair is untestable, the run goes
+// on (what() is the generator's reason).
+class NoTaskError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 std::string two_digits(int k) {
   char b[16];
   std::snprintf(b, sizeof b, "%02d", k);
@@ -223,7 +230,7 @@ learning::Preferred ask_once(QuestionContext& c, int q, int attempt, int a, int 
       generated = generator.generate(a, b, task_seed);
       break;
     } catch (const InputError& e) {
-      if (draw == kTaskDraws) throw;
+      if (draw == kTaskDraws) throw NoTaskError(e.what());
       progress(ask + ": " + e.what() + "; drawing again");
       task_seed = question_seed(task_seed, 1000 + draw);
     }
@@ -350,7 +357,9 @@ LearnedOutcome learn_from_demonstrations(const ActiveOptions& o, const engine::S
   learn.bootstrap = o.bootstrap;
   learn.answers = answers;
   if (demo_files.empty()) {
-    learning_error = "no demonstration to learn from (the scene has no adjacent pair to ask about)";
+    learning_error =
+        "no demonstration to learn from (the scene has no adjacent pair to ask about, or no pair "
+        "got a task: see \"untestable\")";
     progress("learning: " + learning_error);
     return out;
   }
@@ -454,10 +463,43 @@ void fill_active_document(json& document, const ActiveOptions& o, const engine::
 
 }  // namespace
 
+// A pair Algorithm 2 found no task for: recorded, not ranked by the demonstrations.
+struct UntestablePair {
+  int a = 0, b = 0;
+  std::string reason;
+};
+
+// Asks question q (pair a, b) on up to tie_tries tasks while they tie. A pair whose first task
+// cannot be generated is untestable (appended to `untestable`, returns kUndecided); one whose
+// later tasks cannot be generated keeps its ties (undecided).
+learning::Preferred ask_pair(QuestionContext& context, int q, const learning::AskedPair& asked,
+                             std::vector<UntestablePair>& untestable) {
+  const ActiveOptions& o = context.o;
+  const auto& names = context.names;
+  const int a = asked.a, b = asked.b;
+  learning::Preferred preferred = learning::Preferred::kTie;
+  for (int attempt = 1; attempt <= o.tie_tries && preferred == learning::Preferred::kTie;
+       ++attempt) {
+    try {
+      preferred = ask_once(context, q, attempt, a, b, asked.reason);
+    } catch (const NoTaskError& e) {
+      context.progress("question " + std::to_string(q) + ": no task for " + names[a] + ", " +
+                       names[b] + " (" + e.what() + ")" +
+                       (attempt == 1 ? "; the pair is untestable, the run goes on"
+                                     : "; the pair keeps its ties"));
+      if (attempt == 1) untestable.push_back({a, b, e.what()});
+      return learning::Preferred::kUndecided;
+    }
+  }
+  return preferred;
+}
+
 // Algorithm 1's questions until the collector has none left; each pair that tied on every one of
-// its tie_tries tasks is returned (undecided, not ranked by this pair).
+// its tie_tries tasks is returned (undecided, not ranked by this pair), each pair without a task
+// goes to `untestable` (undecided too).
 std::vector<std::pair<int, int>> ask_questions(learning::DemonstrationCollector& collector,
-                                               QuestionContext& context) {
+                                               QuestionContext& context,
+                                               std::vector<UntestablePair>& untestable) {
   const ActiveOptions& o = context.o;
   const std::vector<std::string>& names = context.names;
   const auto& progress = context.progress;
@@ -468,21 +510,31 @@ std::vector<std::pair<int, int>> ask_questions(learning::DemonstrationCollector&
     const int a = asked->a, b = asked->b;
     // A tie tells nothing about the pair: ask again on a new task (its own seed), up to
     // tie_tries tasks; when every one ties, the pair stays undecided (unranked).
-    learning::Preferred preferred = learning::Preferred::kTie;
-    for (int attempt = 1; attempt <= o.tie_tries && preferred == learning::Preferred::kTie;
-         ++attempt) {
-      preferred = ask_once(context, q, attempt, a, b, asked->reason);
-    }
+    const std::size_t untestable_before = untestable.size();
+    learning::Preferred preferred = ask_pair(context, q, *asked, untestable);
     if (preferred == learning::Preferred::kTie) {
       preferred = learning::Preferred::kUndecided;
       undecided.emplace_back(a, b);
       progress("question " + std::to_string(q) + ": " + std::to_string(o.tie_tries) +
                " tasks all tied: " + names[a] + " and " + names[b] +
                " stay undecided (not ranked by this pair)");
+    } else if (preferred == learning::Preferred::kUndecided &&
+               untestable.size() == untestable_before) {
+      undecided.emplace_back(a, b);
     }
     collector.record(preferred);
   }
   return undecided;
+}
+
+// active.json's "untestable": [{a, b, reason}].
+json untestable_json(const std::vector<UntestablePair>& untestable,
+                     const std::vector<std::string>& names) {
+  json out = json::array();
+  for (const auto& u : untestable) {
+    out.push_back({{"a", names[u.a]}, {"b", names[u.b]}, {"reason", u.reason}});
+  }
+  return out;
 }
 
 json run_active_learning(const ActiveOptions& o) {
@@ -525,7 +577,7 @@ json run_active_learning(const ActiveOptions& o) {
   auto t0 = Clock::now();
   const engine::VoxelModel model(scene);
   const engine::DeformationCost cost(model);
-  learning::TaskGenerator generator(model);
+  learning::TaskGenerator generator(model, o.tasks);
   const learning::AdjacencyGraph adjacency = learning::adjacency_graph(model);
   std::map<std::string, double> stage_seconds = {
       {"model", seconds_since(t0)}, {"tasks", 0.0}, {"expert", 0.0}, {"learning", 0.0}};
@@ -549,7 +601,8 @@ json run_active_learning(const ActiveOptions& o) {
   QuestionContext context{o,          scene,      names,     generator, *expert,
                           thresholds, tasks_dir,  demos_dir, progress,  stage_seconds,
                           questions,  demo_files, reused};
-  const std::vector<std::pair<int, int>> undecided = ask_questions(collector, context);
+  std::vector<UntestablePair> untestable;
+  const std::vector<std::pair<int, int>> undecided = ask_questions(collector, context, untestable);
   if (reused > 0)
     progress("reused " + std::to_string(reused) + " demonstrations of an earlier run");
 
@@ -571,11 +624,25 @@ json run_active_learning(const ActiveOptions& o) {
 
   fill_active_document(document, o, scene, expert->name(), learned, sens_file, questions, undecided,
                        names, reused, {dot_file, png_file}, stage_seconds);
+  document["untestable"] = untestable_json(untestable, names);
   // Keys in a fixed, readable order is not needed: nlohmann sorts them.
   engine::write_file_atomically((dir / "active.json").string(), document.dump(2) + "\n");
   progress("wrote " + (dir / "active.json").string());
 
   return document;
+}
+
+std::string untestable_text(const json& active) {
+  if (!active.is_object() || !active.contains("untestable") || active["untestable"].empty())
+    return "";
+  std::string text = " Untestable (no task, not ranked):";
+  bool first = true;
+  for (const auto& u : active["untestable"]) {
+    text += (first ? " " : "; ") + u["a"].get<std::string>() + "-" + u["b"].get<std::string>() +
+            " (" + u["reason"].get<std::string>() + ")";
+    first = false;
+  }
+  return text + ".";
 }
 
 }  // namespace sensei::app::pipeline

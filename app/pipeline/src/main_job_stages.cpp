@@ -265,7 +265,7 @@ void report_results(std::ostringstream& r, const PipelineOutcome& c) {
       r << (k ? ", " : "") << level[k].get<std::string>();
     r << "}";
   }
-  r << ". Learned values order the objects like the ground truth: "
+  r << "." << untestable_text(active) << " Learned values order the objects like the ground truth: "
     << (active["ordered_like_truth"].is_boolean()
             ? (active["ordered_like_truth"].get<bool>() ? "yes" : "**no**")
             : "unknown")

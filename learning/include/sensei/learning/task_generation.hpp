@@ -9,6 +9,7 @@
 /// per-object SDFs (the medial surface between O1 and O2). Cylinder-probe (5DoF) scenes only.
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 #include <cstdint>
 #include <map>
 #include <optional>
@@ -48,6 +49,24 @@ class InsideMap {
 /// The scene's adjacency graph A (VoxelModel::adjacency()) for Algorithm 1.
 AdjacencyGraph adjacency_graph(const engine::VoxelModel& model);
 
+/// \brief Where Algorithm 2 looks for targets.
+enum class TargetRule {
+  /// Cavity first; when no target passes within max_tries, the free rule with the same seed. On a
+  /// scene whose pairs all get cavity targets (cube6) this is exactly the cavity rule.
+  kAuto,
+  /// Algorithm 2 as written: the target is inside (InsideMap), T_clearance from material.
+  kCavity,
+  /// No enclosed cavity (e.g. organs side by side): the target lies in free space behind the
+  /// seam as seen from the start (the insertion runs start -> seam -> target), need not be
+  /// inside, and by default its range and clearance scale with the pair's size (free_* below).
+  kFree,
+};
+
+/// "auto", "cavity", "free".
+const char* target_rule_name(TargetRule rule);
+/// The rule named `name`; nothing for another name.
+std::optional<TargetRule> target_rule_from_name(const std::string& name);
+
 /// \brief Settings of Algorithm 2. Lengths in metres, angles in degrees.
 struct TaskGenerationSettings {
   double range_min = 0.15;          ///< T_range: the target lies this far from the edge point...
@@ -77,6 +96,20 @@ struct TaskGenerationSettings {
   /// axis that runs along one face and across the other).
   double lean_shift_radii = 1.5;
   double lean_symmetry = 1.25;  ///< >= 1: largest over smallest total volume of the two leans
+
+  TargetRule target_rule = TargetRule::kAuto;
+  /// Targets must lie in this box (m) when set (both rules); they are then drawn uniformly in the
+  /// box and kept when their distance from the edge point is in T_range.
+  std::optional<Eigen::AlignedBox3d> target_region;
+  /// Free rule, scaled to the pair: s = the smaller object's size (the mean edge of its voxel
+  /// bounding box, m). T_range = [free_range_min, free_range_max] * s and T_clearance =
+  /// free_clearance * s, at least free_clearance_radii probe radii and at most `clearance`.
+  /// When false the free rule uses range_min, range_max and clearance as given.
+  bool free_scaled = true;
+  double free_range_min = 0.4;        ///< fraction of s
+  double free_range_max = 1.0;        ///< fraction of s, >= free_range_min
+  double free_clearance = 0.2;        ///< fraction of s
+  double free_clearance_radii = 4.0;  ///< least T_clearance in probe radii
 };
 
 /// \brief A generated task and how it was found.
@@ -89,6 +122,8 @@ struct GeneratedTask {
   /// V_i (m^3, scene object order) of the straight insertion shifted towards the first and the
   /// second object of the pair (empty when the lean check is off).
   engine::Features lean_first, lean_second;
+  TargetRule rule = TargetRule::kCavity;  ///< the rule that found the target (cavity or free)
+  double range_min = 0, range_max = 0, clearance = 0;  ///< T_range and T_clearance used (m)
 };
 
 /// \brief Whether a task is demonstrable: the straight insertion from its start pose along the
@@ -160,9 +195,18 @@ class TaskGenerator {
   /// 4. The task is returned as its own file reads back (format_task then task_from_json, to a
   ///    fixed point), so a recording of it replays bit for bit; candidates without a fixed point
   ///    are drawn again.
+  /// With the free rule step 2 drops "inside" and uses the pair's scaled range and clearance;
+  /// with a target region targets are drawn in the region. kAuto runs the cavity rule and, when
+  /// it finds nothing, the free rule from the same seed.
   /// Throws InputError naming the scene file and both objects when they have no seam (not
-  /// adjacent) or no target passed within max_tries (with the count of each rejection).
+  /// adjacent) or no target passed within max_tries (with the count of each rejection, per rule).
   GeneratedTask generate(int o1, int o2, std::uint64_t seed);
+
+  /// T_range and T_clearance (m) the free rule uses for objects o1, o2.
+  struct Limits {
+    double range_min = 0, range_max = 0, clearance = 0;
+  };
+  Limits free_limits(int o1, int o2) const;
 
   const TaskGenerationSettings& settings() const { return settings_; }
 
@@ -172,6 +216,10 @@ class TaskGenerator {
   std::optional<GeneratedTask> candidate(int o1, int o2, const Eigen::Vector3d& edge,
                                          const Eigen::Vector3d& axis, const Eigen::Vector3d& target,
                                          std::map<std::string, int>& rejected);
+  // Step 2 and the candidates under one rule: a task, or nothing with the rejections counted.
+  std::optional<GeneratedTask> draw(int o1, int o2, const std::vector<std::size_t>& seam,
+                                    TargetRule rule, std::uint64_t seed,
+                                    std::map<std::string, int>& rejected);
 
   const engine::VoxelModel& model_;
   TaskGenerationSettings settings_;

@@ -15,6 +15,7 @@
 #include "sensei/app/pipeline/person_model.hpp"
 #include "sensei/app/pipeline/preference_picture.hpp"
 #include "sensei/engine/scene.hpp"
+#include "sensei/learning/task_generation.hpp"
 
 namespace sensei::app::pipeline {
 
@@ -58,6 +59,10 @@ struct ActiveOptions {
   /// Tasks tried per pair while demonstrations tie (>= 1); a pair whose every try ties stays
   /// undecided (learning::Preferred::kUndecided), so the ranking says it is not known.
   int tie_tries = 3;
+  /// Algorithm 2's settings for every task (the target rule, ranges, checks). A pair without a
+  /// task in three draws is recorded in active.json's "untestable" with the generator's reason
+  /// and left undecided; the run goes on.
+  learning::TaskGenerationSettings tasks;
   /// Progress lines go to stderr as "<prefix>: ..."; empty: no progress lines.
   std::string progress_prefix = "sensei active";
   /// person: how the modelled person sees, moves and trembles (person_model.hpp); it follows
@@ -75,7 +80,12 @@ std::optional<bool> ordered_like_truth(const engine::Scene& scene,
 /// Runs active learning as `sensei active` does and writes the run folder, `active.json` last.
 /// Returns the active.json document (docs/formats.md, "Active learning run"): its "ranking"
 /// says whether the ranking is complete and "learning_error" is null when learning succeeded.
-/// Throws InputError for bad options, scenes or an expert that cannot demonstrate a task.
+/// Throws InputError for bad options, scenes or an expert that cannot demonstrate a task; a pair
+/// without a task does not stop the run (active.json, "untestable").
 nlohmann::json run_active_learning(const ActiveOptions& options);
+
+/// The untestable pairs of an active.json document as report text: "" when there are none, else
+/// " Untestable (no task, not ranked): A-B (reason); ...". Reads "untestable" if present.
+std::string untestable_text(const nlohmann::json& active);
 
 }  // namespace sensei::app::pipeline
