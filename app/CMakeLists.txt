@@ -57,6 +57,7 @@ add_library(sensei_pipeline
   pipeline/src/answers.cpp
   pipeline/src/preference_picture.cpp
   pipeline/src/active_run.cpp
+  pipeline/src/untestable.cpp
   pipeline/src/comparison_views.cpp
   pipeline/src/main_job_stages.cpp
   pipeline/src/main_job.cpp

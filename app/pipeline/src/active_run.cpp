@@ -24,6 +24,7 @@
 #include "sensei/app/pipeline/learning_run.hpp"
 #include "sensei/app/pipeline/person_model.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
+#include "sensei/app/pipeline/untestable.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/app/wall_clock.hpp"
@@ -463,12 +464,6 @@ void fill_active_document(json& document, const ActiveOptions& o, const engine::
 
 }  // namespace
 
-// A pair Algorithm 2 found no task for: recorded, not ranked by the demonstrations.
-struct UntestablePair {
-  int a = 0, b = 0;
-  std::string reason;
-};
-
 // Asks question q (pair a, b) on up to tie_tries tasks while they tie. A pair whose first task
 // cannot be generated is untestable (appended to `untestable`, returns kUndecided); one whose
 // later tasks cannot be generated keeps its ties (undecided).
@@ -525,16 +520,6 @@ std::vector<std::pair<int, int>> ask_questions(learning::DemonstrationCollector&
     collector.record(preferred);
   }
   return undecided;
-}
-
-// active.json's "untestable": [{a, b, reason}].
-json untestable_json(const std::vector<UntestablePair>& untestable,
-                     const std::vector<std::string>& names) {
-  json out = json::array();
-  for (const auto& u : untestable) {
-    out.push_back({{"a", names[u.a]}, {"b", names[u.b]}, {"reason", u.reason}});
-  }
-  return out;
 }
 
 json run_active_learning(const ActiveOptions& o) {
@@ -630,19 +615,6 @@ json run_active_learning(const ActiveOptions& o) {
   progress("wrote " + (dir / "active.json").string());
 
   return document;
-}
-
-std::string untestable_text(const json& active) {
-  if (!active.is_object() || !active.contains("untestable") || active["untestable"].empty())
-    return "";
-  std::string text = " Untestable (no task, not ranked):";
-  bool first = true;
-  for (const auto& u : active["untestable"]) {
-    text += (first ? " " : "; ") + u["a"].get<std::string>() + "-" + u["b"].get<std::string>() +
-            " (" + u["reason"].get<std::string>() + ")";
-    first = false;
-  }
-  return text + ".";
 }
 
 }  // namespace sensei::app::pipeline

@@ -5,6 +5,7 @@
 
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
+#include "sensei/app/pipeline/untestable.hpp"
 #include "sensei/engine/json_reader.hpp"
 
 namespace sensei::app::pipeline {

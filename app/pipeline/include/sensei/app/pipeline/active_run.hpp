@@ -84,8 +84,4 @@ std::optional<bool> ordered_like_truth(const engine::Scene& scene,
 /// without a task does not stop the run (active.json, "untestable").
 nlohmann::json run_active_learning(const ActiveOptions& options);
 
-/// The untestable pairs of an active.json document as report text: "" when there are none, else
-/// " Untestable (no task, not ranked): A-B (reason); ...". Reads "untestable" if present.
-std::string untestable_text(const nlohmann::json& active);
-
 }  // namespace sensei::app::pipeline
