@@ -73,6 +73,7 @@ sensei_test(learning_active_tests LABEL unit
     learning/preference_graph_test.cpp
     learning/information_selector_test.cpp
     learning/task_generation_test.cpp
+    learning/organ_task_generation_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::learning)
 sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp planning/incremental_topology_test.cpp
@@ -118,6 +119,11 @@ add_dependencies(app_experiment_tests sensei)
 sensei_test(app_pipeline_tests LABEL slow SOURCES app/cli/demo_command_test.cpp engine/test_scenes.cpp
   LIBS sensei::engine nlohmann_json::nlohmann_json)
 add_dependencies(app_pipeline_tests sensei)
+# `sensei demo` on a scene where one adjacent pair gets no task: recorded untestable, the run
+# and its report complete (tens of seconds).
+sensei_test(app_untestable_tests LABEL integration SOURCES app/cli/demo_untestable_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+add_dependencies(app_untestable_tests sensei)
 # Forks recorders and SIGKILLs them: its own process, so no thread pool exists at fork time.
 sensei_test(app_kill_tests LABEL integration SOURCES app/capture/kill_test.cpp LIBS sensei::capture)
 

@@ -197,6 +197,22 @@ TEST_F(Cube6, SameSeedSameTaskOtherSeedOtherTask) {
   EXPECT_NE(engine::format_task(generator_->generate(l1, h1, 6).task, *scene_), first);
 }
 
+TEST_F(Cube6, TheAutoRuleIsTheCavityRuleBitForBit) {
+  TaskGenerationSettings cavity;
+  cavity.target_rule = TargetRule::kCavity;
+  TaskGenerator generator(*model_, cavity);
+  for (const auto& [a, b] :
+       std::vector<std::pair<std::string, std::string>>{{"L1", "M1"}, {"H2", "M2"}}) {
+    SCOPED_TRACE(a + "-" + b);
+    const GeneratedTask automatic = generator_->generate(index(a), index(b), 4);
+    const GeneratedTask explicit_cavity = generator.generate(index(a), index(b), 4);
+    EXPECT_EQ(automatic.rule, TargetRule::kCavity);
+    EXPECT_EQ(automatic.tries, explicit_cavity.tries);
+    EXPECT_EQ(engine::format_task(automatic.task, *scene_),
+              engine::format_task(explicit_cavity.task, *scene_));
+  }
+}
+
 TEST_F(Cube6, OppositeFacesHaveNoSeam) {
   try {
     generator_->generate(index("L1"), index("L2"), 1);

@@ -1,0 +1,205 @@
+// Organ scenes (learning/organ_scene.hpp) and Algorithm 2's free target rule: the generator is
+// deterministic and writes closed meshes that touch their neighbours only; on such a scene (no
+// enclosed cavity) the cavity rule finds nothing, the free rule (and auto) finds a demonstrable,
+// balanced task whose leans agree for every adjacent pair; a target region confines the targets;
+// cube6 keeps its tasks bit for bit.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <memory>
+
+#include "../engine/test_scenes.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "sensei/learning/organ_scene.hpp"
+#include "sensei/learning/task_generation.hpp"
+
+namespace sensei::learning {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Small organs, 1 cm voxels: voxelising and the SDFs take well under a second.
+OrganSceneSettings small_organs(const std::string& name, OrganLayout layout, int organs) {
+  OrganSceneSettings s;
+  s.name = name;
+  s.seed = 7;
+  s.organs = organs;
+  s.layout = layout;
+  s.size_min = 0.22;
+  s.size_max = 0.28;
+  s.subdivisions = 3;
+  s.voxel_size = 0.01;
+  s.probe_length = 0.3;
+  return s;
+}
+
+// Writes the scene and its meshes under the test's temporary folder and loads it.
+engine::Scene write_and_load(const OrganScene& organs) {
+  const fs::path dir = fs::path(engine::testing::temp_dir()) / organs.settings.name;
+  fs::create_directories(dir / "meshes");
+  for (const auto& organ : organs.organs) {
+    std::ofstream(dir / "meshes" / organ_mesh_file(organs, organ)) << organ_obj(organ);
+  }
+  const fs::path file = dir / (organs.settings.name + ".json");
+  std::ofstream(file) << organ_scene_json(organs, "meshes").dump(2);
+  return engine::load_scene(file.string());
+}
+
+TEST(OrganScene, SameSettingsSameMeshesOtherSeedOtherMeshes) {
+  const OrganSceneSettings s = small_organs("organs-seed", OrganLayout::kRing, 4);
+  const OrganScene a = generate_organ_scene(s), b = generate_organ_scene(s);
+  OrganSceneSettings other = s;
+  other.seed = 8;
+  const OrganScene c = generate_organ_scene(other);
+  ASSERT_EQ(a.organs.size(), 4u);
+  for (std::size_t i = 0; i < a.organs.size(); ++i) {
+    EXPECT_EQ(organ_obj(a.organs[i]), organ_obj(b.organs[i]));
+    EXPECT_NE(organ_obj(a.organs[i]), organ_obj(c.organs[i]));
+  }
+  EXPECT_EQ(organ_scene_json(a, "m").dump(), organ_scene_json(b, "m").dump());
+  EXPECT_THROW(generate_organ_scene([] {
+                 OrganSceneSettings bad;
+                 bad.organs = 2;
+                 return bad;
+               }()),
+               std::invalid_argument);
+}
+
+TEST(OrganScene, MeshesAreClosedAndOnlyNeighboursTouch) {
+  const OrganScene organs =
+      generate_organ_scene(small_organs("organs-ring", OrganLayout::kRing, 5));
+  for (const auto& organ : organs.organs) {
+    std::map<std::pair<int, int>, int> edges;
+    for (const auto& t : organ.triangles) {
+      for (int k = 0; k < 3; ++k) ++edges[{t[k], t[(k + 1) % 3]}];
+    }
+    for (const auto& [edge, count] : edges) {
+      ASSERT_EQ(count, 1) << organ.name;  // each directed edge once: closed, consistently wound
+      ASSERT_EQ(edges.count({edge.second, edge.first}), 1u) << organ.name;
+    }
+  }
+  EXPECT_EQ(organs.contacts.size(), 5u);
+  const engine::Scene scene = write_and_load(organs);  // the loader checks closedness
+  const engine::VoxelModel model(scene);               // voxelisation refuses overlaps
+  std::vector<std::pair<int, int>> adjacent;
+  for (const auto& p : model.adjacency()) adjacent.emplace_back(p.a, p.b);
+  std::sort(adjacent.begin(), adjacent.end());
+  std::vector<std::pair<int, int>> contacts = organs.contacts;
+  std::sort(contacts.begin(), contacts.end());
+  EXPECT_EQ(adjacent, contacts);
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    EXPECT_EQ(scene.objects[i].class_label, organs.organs[i].class_label);
+  }
+}
+
+class OrganArc : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    scene_ = std::make_unique<engine::Scene>(
+        write_and_load(generate_organ_scene(small_organs("organs-arc", OrganLayout::kArc, 4))));
+    model_ = std::make_unique<engine::VoxelModel>(*scene_);
+  }
+  static void TearDownTestSuite() {
+    model_.reset();
+    scene_.reset();
+  }
+  static std::unique_ptr<engine::Scene> scene_;
+  static std::unique_ptr<engine::VoxelModel> model_;
+};
+std::unique_ptr<engine::Scene> OrganArc::scene_;
+std::unique_ptr<engine::VoxelModel> OrganArc::model_;
+
+TEST_F(OrganArc, TheCavityRuleFindsNothingWithoutAnEnclosedCavity) {
+  ASSERT_FALSE(model_->adjacency().empty());
+  TaskGenerationSettings settings;
+  settings.target_rule = TargetRule::kCavity;
+  settings.max_tries = 2000;
+  TaskGenerator generator(*model_, settings);
+  const auto& pair = model_->adjacency().front();
+  try {
+    generator.generate(pair.a, pair.b, 1);
+    FAIL() << "expected InputError";
+  } catch (const engine::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("not inside"), std::string::npos) << e.what();
+  }
+}
+
+TEST_F(OrganArc, TheFreeRuleGetsABalancedLeaningTaskForEveryAdjacentPair) {
+  for (TargetRule rule : {TargetRule::kFree, TargetRule::kAuto}) {
+    TaskGenerationSettings settings;
+    settings.target_rule = rule;
+    TaskGenerator generator(*model_, settings);
+    InsideMap inside(model_->environment_sdf());
+    for (const auto& pair : model_->adjacency()) {
+      SCOPED_TRACE(std::string(target_rule_name(rule)) + " " + scene_->objects[pair.a].name + "-" +
+                   scene_->objects[pair.b].name);
+      const GeneratedTask g = generator.generate(pair.a, pair.b, 5);
+      EXPECT_EQ(g.rule, TargetRule::kFree);
+      const TaskCheck check = check_task(*model_, g.task);
+      ASSERT_TRUE(check.ok()) << check.problem;
+      const double va = check.features[pair.a], vb = check.features[pair.b];
+      EXPECT_GE(std::min(va, vb), settings.balance * std::max(va, vb));
+      EXPECT_GT(std::min(va, vb), 0.0);
+      // Leaning into either organ costs mostly that organ, at about equal totals: an oracle
+      // planning under the truth leans into the less sensitive one.
+      ASSERT_FALSE(g.lean_first.empty());
+      EXPECT_TRUE(
+          leans_agree({g.lean_first, g.lean_second}, pair.a, pair.b, settings.lean_symmetry));
+      // The target: free, clear by the scaled clearance, within the scaled range, not inside.
+      const TaskGenerator::Limits limits = generator.free_limits(pair.a, pair.b);
+      EXPECT_DOUBLE_EQ(g.clearance, limits.clearance);
+      EXPECT_LT(limits.clearance, settings.clearance);  // scaled below the cavity rule's
+      EXPECT_GE(limits.clearance, 4 * 0.01 - 1e-12);    // at least four probe radii
+      const auto& grid = model_->grid();
+      EXPECT_GE(model_->environment_sdf().at(grid.cell_of(g.task.target)), limits.clearance);
+      const double distance = (g.task.target - g.edge_point).norm();
+      EXPECT_GE(distance, limits.range_min - 1e-9);
+      EXPECT_LE(distance, limits.range_max + 1e-9);
+      EXPECT_FALSE(inside.inside(g.task.target));
+    }
+  }
+}
+
+TEST_F(OrganArc, ATargetRegionHoldsEveryTargetAndOneOutOfRangeGivesNone) {
+  const auto& pair = model_->adjacency().front();
+  TaskGenerationSettings settings;
+  settings.target_rule = TargetRule::kFree;
+  const GeneratedTask free = TaskGenerator(*model_, settings).generate(pair.a, pair.b, 5);
+  // A box around the free rule's target: every target drawn lies in it.
+  Eigen::AlignedBox3d region(free.task.target - Eigen::Vector3d::Constant(0.03),
+                             free.task.target + Eigen::Vector3d::Constant(0.03));
+  settings.target_region = region;
+  TaskGenerator in_region(*model_, settings);
+  for (std::uint64_t seed : {1, 2, 3}) {
+    const GeneratedTask g = in_region.generate(pair.a, pair.b, seed);
+    EXPECT_TRUE(region.contains(g.task.target));
+    EXPECT_TRUE(check_task(*model_, g.task).ok());
+  }
+  // A region far from the seam: no target, and the error says why.
+  settings.target_region =
+      Eigen::AlignedBox3d(Eigen::Vector3d::Constant(5.0), Eigen::Vector3d::Constant(5.1));
+  settings.max_tries = 200;
+  try {
+    TaskGenerator(*model_, settings).generate(pair.a, pair.b, 1);
+    FAIL() << "expected InputError";
+  } catch (const engine::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("target region out of T_range"), std::string::npos)
+        << e.what();
+  }
+  settings.target_region = Eigen::AlignedBox3d(Eigen::Vector3d::Ones(), Eigen::Vector3d::Zero());
+  EXPECT_THROW(TaskGenerator(*model_, settings), engine::InputError);  // min > max
+}
+
+TEST(TargetRules, NamesRoundTrip) {
+  for (TargetRule rule : {TargetRule::kAuto, TargetRule::kCavity, TargetRule::kFree}) {
+    EXPECT_EQ(target_rule_from_name(target_rule_name(rule)), rule);
+  }
+  EXPECT_FALSE(target_rule_from_name("inside").has_value());
+}
+
+}  // namespace
+}  // namespace sensei::learning
