@@ -138,25 +138,37 @@ OrganScene generate_organ_scene(const OrganSceneSettings& settings) {
     }
     b.bumpiness = settings.bumpiness;
   }
-  // Centres: consecutive organs a fraction `overlap` of their tangential radii apart.
+  // Orientations: each organ's local x axis along the layout's radius, jittered.
+  std::vector<Eigen::Vector3d> jitter(n);  // yaw, pitch, roll (rad)
+  for (auto& j : jitter) {
+    j = Eigen::Vector3d(uniform(rng, -15, 15), uniform(rng, -8, 8), uniform(rng, -8, 8)) * kPi /
+        180;
+  }
+  // Centres: consecutive organs a fraction `overlap` of their radii along the line between them
+  // apart (a few rounds: the radii depend on the placement).
   const int links = ring ? n : n - 1;
+  const double span = ring ? 2 * kPi : 240.0 * kPi / 180.0;
   std::vector<double> chords(links);
   for (int i = 0; i < links; ++i) {
     chords[i] = settings.overlap * (blobs[i].axes.y() + blobs[(i + 1) % n].axes.y());
   }
-  const double span = ring ? 2 * kPi : 240.0 * kPi / 180.0;
-  const double radius = layout_radius(chords, span);
-  double angle = ring ? 0.0 : -span / 2;
-  for (int i = 0; i < n; ++i) {
-    Blob& b = blobs[i];
-    b.centre = Eigen::Vector3d(radius * std::cos(angle), radius * std::sin(angle), 0);
-    const double yaw = angle + uniform(rng, -15, 15) * kPi / 180;
-    const double pitch = uniform(rng, -8, 8) * kPi / 180, roll = uniform(rng, -8, 8) * kPi / 180;
-    b.rotation = (Eigen::AngleAxisd(yaw, Eigen::Vector3d::UnitZ()) *
-                  Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                  Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                     .toRotationMatrix();
-    if (i < links) angle += 2 * std::asin(std::min(1.0, chords[i] / (2 * radius)));
+  for (int round = 0; round < 8; ++round) {
+    const double radius = layout_radius(chords, span);
+    double angle = ring ? 0.0 : -span / 2;
+    for (int i = 0; i < n; ++i) {
+      Blob& b = blobs[i];
+      b.centre = Eigen::Vector3d(radius * std::cos(angle), radius * std::sin(angle), 0);
+      b.rotation = (Eigen::AngleAxisd(angle + jitter[i].x(), Eigen::Vector3d::UnitZ()) *
+                    Eigen::AngleAxisd(jitter[i].y(), Eigen::Vector3d::UnitY()) *
+                    Eigen::AngleAxisd(jitter[i].z(), Eigen::Vector3d::UnitX()))
+                       .toRotationMatrix();
+      if (i < links) angle += 2 * std::asin(std::min(1.0, chords[i] / (2 * radius)));
+    }
+    for (int i = 0; i < links; ++i) {
+      const Blob &a = blobs[i], &b = blobs[(i + 1) % n];
+      const Eigen::Vector3d u = (b.centre - a.centre).normalized();
+      chords[i] = settings.overlap * (a.radius(u) + b.radius(-u));
+    }
   }
 
   OrganScene scene;
