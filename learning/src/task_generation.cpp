@@ -554,7 +554,9 @@ GeneratedTask TaskGenerator::generate(int o1, int o2, std::uint64_t seed) {
     std::map<std::string, int> rejected;
     std::optional<GeneratedTask> out = draw(o1, o2, seam, rule, seed, rejected);
     if (out) return std::move(*out);
-    why << (rules.size() > 1 ? std::string(" ") + target_rule_name(rule) + " rule" : "") << " (";
+    if (rules.size() > 1)
+      why << (rule == rules.front() ? ": " : "; ") << target_rule_name(rule) << " rule";
+    why << " (";
     bool first = true;
     for (const auto& [reason, count] : rejected) {
       why << (first ? "" : "; ") << reason << ": " << count;
