@@ -6,6 +6,7 @@ add_library(sensei_learning
   src/selector_comparison.cpp
   src/task_generation.cpp
   src/organ_scene.cpp
+  src/free_channel.cpp
   src/path_sampler.cpp
   src/demonstration_samples.cpp
   src/recovery.cpp

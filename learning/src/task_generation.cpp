@@ -358,8 +358,11 @@ TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSett
   } else if (!(s.lean_shift_radii >= 0) || !(s.lean_symmetry >= 1)) {
     problem = "lean: expected a shift >= 0 probe radii and a symmetry >= 1";
   } else if (!(s.free_range_min > 0 && s.free_range_max >= s.free_range_min) ||
-             !(s.free_clearance >= 0) || !(s.free_clearance_radii >= 0)) {
-    problem = "free rule: expected 0 < range min <= range max and clearances >= 0";
+             !(s.free_clearance >= 0) || !(s.free_clearance_radii >= 0) ||
+             !(s.free_channel_fraction >= 0 && s.free_channel_fraction <= 1)) {
+    problem =
+        "free rule: expected 0 < range min <= range max, clearances >= 0, channel fraction in "
+        "[0, 1]";
   } else if (s.target_region && s.target_region->isEmpty()) {
     problem = "target region: expected min <= max";
   }
@@ -515,8 +518,23 @@ std::optional<GeneratedTask> TaskGenerator::draw(int o1, int o2,
       ++rejected["target not inside"];
       continue;
     }
+    if (rule == TargetRule::kCavity) {
+      if (reachable_.empty()) {
+        reachable_ = probe_reachable(env, cylinder_of(model_.scene()).radius);
+      }
+      if (reachable_[grid.index(cell)]) {
+        ++rejected["target inside but open to the outside (a probe reaches it)"];
+        continue;
+      }
+    }
     std::optional<GeneratedTask> out = candidate(o1, o2, edge, axis, target, rejected);
     if (!out) continue;
+    if (rule == TargetRule::kFree && !free_channel_closed(model_, *out, s)) {
+      ++rejected
+          ["a straight insertion along the funnel's edge displaces little of the pair (free "
+           "channel)"];
+      continue;
+    }
     out->tries = attempt;
     out->edge_candidates = static_cast<int>(seam.size());
     out->rule = rule;

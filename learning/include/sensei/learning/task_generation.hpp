@@ -110,6 +110,11 @@ struct TaskGenerationSettings {
   double free_range_max = 1.0;        ///< fraction of s, >= free_range_min
   double free_clearance = 0.2;        ///< fraction of s
   double free_clearance_radii = 4.0;  ///< least T_clearance in probe radii
+  /// Free rule: straight insertions to the target along the funnel's edges (shifted by the
+  /// half-width less a probe radius, tilted by the half-angle) must each displace at least this
+  /// fraction of the straight insertion's pair volume (0: no check). Without an enclosure, a
+  /// free channel beside a rounded contact would let the expert touch neither object.
+  double free_channel_fraction = 0.25;
 };
 
 /// \brief A generated task and how it was found.
@@ -169,6 +174,22 @@ std::optional<Leans> lean_insertions(const engine::VoxelModel& model,
 /// agree within a factor `symmetry` (>= 1).
 bool leans_agree(const Leans& leans, int o1, int o2, double symmetry);
 
+/// The cells (one byte each, 1: reached) a probe axis reaches from the grid's border through
+/// cells whose SDF (`sdf`, m) is at least `radius` (m), face to face. The cavity rule's targets
+/// must be unreached as well as inside: a hollow whose only ways out are narrower than the probe
+/// (cube6's 2 mm seams) is enclosed, a plateau of the SDF open to the outside (the hole of a ring
+/// of organs) is not.
+std::vector<std::uint8_t> probe_reachable(const engine::Grid3<float>& sdf, double radius);
+
+/// The free rule's channel check: straight insertions to the task's target along its funnel's
+/// edges (the straight insertion shifted parallel by funnel_half_width less the probe radius, and
+/// tilted about the target by funnel_half_angle_deg, each in 2 * funnel_sides directions around
+/// `generated.direction`) each displace at least free_channel_fraction of the straight
+/// insertion's volume of the pair (insertions through a rigid obstacle are not counted). True
+/// when the check is off (fraction 0) or the probe is not a cylinder.
+bool free_channel_closed(const engine::VoxelModel& model, const GeneratedTask& generated,
+                         const TaskGenerationSettings& settings);
+
 /// \brief Algorithm 2 (GENERATEDEMONSTRATIONTASK) on one voxel model. Holds the inside map, so
 /// reuse one generator for several tasks of a scene. Not thread-safe.
 class TaskGenerator {
@@ -184,9 +205,10 @@ class TaskGenerator {
   ///    one cell): the seam.
   /// 2. P_target: random points at a distance in [range_min, range_max] from P_edge (uniform
   ///    direction and distance) until one is in the grid, has environment SDF >= clearance and is
-  ///    inside (InsideMap), the task built on it passes check_task(), and its straight insertion
-  ///    displaces both objects within `balance` of each other, and shifted sideways towards either
-  ///    object it displaces mostly that one, at totals within `lean_symmetry` of each other.
+  ///    inside (InsideMap) and enclosed (not probe_reachable from the grid's border), the task
+  ///    built on it passes check_task(), and its straight insertion displaces both objects within
+  ///    `balance` of each other, and shifted sideways towards either object it displaces mostly
+  ///    that one, at totals within `lean_symmetry` of each other.
   /// 3. The insertion axis runs from P_edge to P_target; the start tip lies on it outside the
   ///    material, the start pose's axis along it. Collision planes: `funnel_sides` side planes
   ///    around the axis (half-width funnel_half_width at the target, opening by
@@ -195,7 +217,8 @@ class TaskGenerator {
   /// 4. The task is returned as its own file reads back (format_task then task_from_json, to a
   ///    fixed point), so a recording of it replays bit for bit; candidates without a fixed point
   ///    are drawn again.
-  /// With the free rule step 2 drops "inside" and uses the pair's scaled range and clearance;
+  /// With the free rule step 2 drops "inside" and uses the pair's scaled range and clearance,
+  /// and the task must pass free_channel_closed();
   /// with a target region targets are drawn in the region. kAuto runs the cavity rule and, when
   /// it finds nothing, the free rule from the same seed.
   /// Throws InputError naming the scene file and both objects when they have no seam (not
@@ -224,6 +247,7 @@ class TaskGenerator {
   const engine::VoxelModel& model_;
   TaskGenerationSettings settings_;
   InsideMap inside_;
+  std::vector<std::uint8_t> reachable_;  // probe_reachable(), computed at the first cavity target
 };
 
 }  // namespace sensei::learning

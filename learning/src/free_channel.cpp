@@ -1,0 +1,89 @@
+#include "sensei/learning/task_generation.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <vector>
+
+#include "sensei/engine/deformation_cost.hpp"
+
+namespace sensei::learning {
+
+using engine::Pose;
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+}  // namespace
+
+bool free_channel_closed(const engine::VoxelModel& model, const GeneratedTask& generated,
+                         const TaskGenerationSettings& s) {
+  if (s.free_channel_fraction <= 0) return true;
+  const engine::Scene& scene = model.scene();
+  const auto* cylinder = std::get_if<engine::CylinderProbe>(&scene.probe);
+  if (!cylinder) return true;
+  const auto& probe = *cylinder;
+  const auto& task = generated.task;
+  const int o1 = scene.object_index(task.pair.first), o2 = scene.object_index(task.pair.second);
+  const engine::DeformationCost cost(model);
+  const Eigen::Vector3d axis = generated.direction;
+  Pose end = task.start;  // the straight insertion's end: the start's orientation, tip on target
+  end.position += task.target - engine::probe_tip(scene, task.start);
+  const auto straight = cost.path({task.start, end});
+  const double need = s.free_channel_fraction * (straight.features[o1] + straight.features[o2]);
+  const double depth = (task.target - engine::probe_tip(scene, task.start)).norm();
+  const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
+  const double tilt = s.funnel_half_angle_deg * kPi / 180.0;
+  const int directions = 2 * s.funnel_sides;
+  for (int k = 0; k < directions; ++k) {
+    const double angle = 2 * kPi * k / directions;
+    const Eigen::Vector3d e = std::cos(angle) * u + std::sin(angle) * v;
+    const Eigen::Vector3d shift = e * std::max(0.0, s.funnel_half_width - probe.radius);
+    const Eigen::Vector3d tilted = (std::cos(tilt) * axis + std::sin(tilt) * e).normalized();
+    const Pose tilted_end =
+        engine::pose_from_axis(task.target - tilted * (probe.length / 2), tilted);
+    Pose tilted_start = tilted_end;
+    tilted_start.position -= tilted * depth;
+    Pose a = task.start, b = end;
+    a.position += shift;
+    b.position += shift;
+    for (const auto& r : {cost.path({a, b}), cost.path({tilted_start, tilted_end})}) {
+      if (r.valid && r.features[o1] + r.features[o2] < need) return false;
+    }
+  }
+  return true;
+}
+
+std::vector<std::uint8_t> probe_reachable(const engine::Grid3<float>& sdf, double radius) {
+  const auto& g = sdf.geometry();
+  const Eigen::Vector3i d = g.dims();
+  std::vector<std::uint8_t> reached(g.cell_count(), 0);
+  std::vector<std::size_t> stack;
+  auto visit = [&](int x, int y, int z) {
+    if (x < 0 || y < 0 || z < 0 || x >= d.x() || y >= d.y() || z >= d.z()) return;
+    const std::size_t i = g.index(x, y, z);
+    if (reached[i] || !(sdf[i] >= radius)) return;
+    reached[i] = 1;
+    stack.push_back(i);
+  };
+  for (int z = 0; z < d.z(); ++z) {
+    for (int y = 0; y < d.y(); ++y) {
+      for (int x = 0; x < d.x(); ++x) {
+        const bool border =
+            x == 0 || y == 0 || z == 0 || x == d.x() - 1 || y == d.y() - 1 || z == d.z() - 1;
+        if (border) visit(x, y, z);
+      }
+    }
+  }
+  while (!stack.empty()) {
+    const Eigen::Vector3i c = g.coordinates(stack.back());
+    stack.pop_back();
+    visit(c.x() - 1, c.y(), c.z());
+    visit(c.x() + 1, c.y(), c.z());
+    visit(c.x(), c.y() - 1, c.z());
+    visit(c.x(), c.y() + 1, c.z());
+    visit(c.x(), c.y(), c.z() - 1);
+    visit(c.x(), c.y(), c.z() + 1);
+  }
+  return reached;
+}
+
+}  // namespace sensei::learning
