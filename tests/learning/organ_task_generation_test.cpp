@@ -94,6 +94,10 @@ TEST(OrganScene, MeshesAreClosedAndOnlyNeighboursTouch) {
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
     EXPECT_EQ(scene.objects[i].class_label, organs.organs[i].class_label);
   }
+  // The ring's hole is open above and below: a probe reaches its centre, so it is no cavity.
+  const auto& grid = model.grid();
+  EXPECT_TRUE(probe_reachable(model.environment_sdf(),
+                              0.01)[grid.index(grid.cell_of(Eigen::Vector3d::Zero()))]);
 }
 
 class OrganArc : public ::testing::Test {

@@ -197,6 +197,16 @@ TEST_F(Cube6, SameSeedSameTaskOtherSeedOtherTask) {
   EXPECT_NE(engine::format_task(generator_->generate(l1, h1, 6).task, *scene_), first);
 }
 
+TEST_F(Cube6, TheHollowIsEnclosedAgainstTheProbeTheOutsideIsNot) {
+  const auto& sdf = model_->environment_sdf();
+  const auto& grid = model_->grid();
+  const std::vector<std::uint8_t> reached = probe_reachable(sdf, 0.01);
+  EXPECT_FALSE(reached[grid.index(grid.cell_of(Eigen::Vector3d(0, 0, 0)))]);
+  EXPECT_FALSE(reached[grid.index(grid.cell_of(Eigen::Vector3d(0.3, -0.35, 0.4)))]);
+  EXPECT_TRUE(reached[grid.index(grid.cell_of(Eigen::Vector3d(0.63, 0.63, 0.63)))]);  // outside
+  EXPECT_TRUE(reached[grid.index(grid.cell_of(Eigen::Vector3d(0.0, 0.0, 0.65)))]);
+}
+
 TEST_F(Cube6, TheAutoRuleIsTheCavityRuleBitForBit) {
   TaskGenerationSettings cavity;
   cavity.target_rule = TargetRule::kCavity;
