@@ -4,6 +4,7 @@
 
 #include "sensei/app/pipeline/main_job_stages.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
+#include "sensei/app/pipeline/untestable.hpp"
 
 namespace sensei::app::pipeline {
 
@@ -77,7 +78,7 @@ void report_sensitivities(std::ostringstream& r, const PipelineOutcome& c) {
       r << (k ? ", " : "") << level[k].get<std::string>();
     r << "}";
   }
-  r << ". Learned values order the objects like the ground truth: "
+  r << "." << untestable_text(active) << " Learned values order the objects like the ground truth: "
     << (active["ordered_like_truth"].is_boolean()
             ? (active["ordered_like_truth"].get<bool>() ? "yes" : "**no**")
             : "unknown")
