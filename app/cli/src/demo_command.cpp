@@ -79,6 +79,9 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
                 "A class counts as deformed above this many voxel volumes")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
+  c->add_option("--target-rule", o->target_rule,
+                "Where task targets lie: auto (default), cavity or free (as for tasks generate)")
+      ->check(CLI::IsMember({"auto", "cavity", "free"}));
   c->add_option("--behaviour-share-distance", o->behaviour_share_distance,
                 "Strict behaviour rule: the paths' shares of their displaced volume per object at "
                 "most this total variation distance apart, in [0, 1)")

@@ -317,6 +317,7 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
             {"behaviour_volume_factor", o.behaviour_volume_factor},
             {"behaviour_cost_factor", o.behaviour_cost_factor},
             {"threads", o.threads},
+            {"target_rule", o.target_rule},
             {"selector", o.selector},
             {"bootstrap", o.bootstrap},
             {"person", person}}},
@@ -380,6 +381,12 @@ ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_di
   ao.plan_rounds = o.plan_rounds;
   ao.selector = o.selector;
   ao.bootstrap = o.bootstrap;
+  const auto rule = learning::target_rule_from_name(o.target_rule);
+  if (!rule) {
+    throw OptionError("demo", "target_rule",
+                      "expected auto, cavity or free, got \"" + o.target_rule + "\"");
+  }
+  ao.tasks.target_rule = *rule;
   ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";
   return ao;
 }

@@ -52,6 +52,9 @@ struct PipelineOptions {
   /// Side-by-side videos (demonstration replayed, plan simulated) of the first this many planned
   /// tasks (>= 0), about 7 s each on cube6.
   int videos = 2;
+  /// Where task targets lie: "auto" (a cavity behind the seam where the scene has one, else free
+  /// space behind it), "cavity" or "free" (learning::TargetRule; as `tasks generate`).
+  std::string target_rule = "auto";
   /// Active learning's question selector: "heuristic" (Algorithm 1) or "information".
   std::string selector = "heuristic";
   /// Bootstrap draws for the learned values' intervals (0: none, else >= 2).
