@@ -57,6 +57,8 @@ add_library(sensei_pipeline
   pipeline/src/answers.cpp
   pipeline/src/preference_picture.cpp
   pipeline/src/active_run.cpp
+  pipeline/src/run_record.cpp
+  pipeline/src/run_settings.cpp
   pipeline/src/comparison_views.cpp
   pipeline/src/main_job_stages.cpp
   pipeline/src/main_job.cpp

@@ -87,7 +87,7 @@ sensei_test(app_unit_tests LABEL unit
   SOURCES app/experiment/experiment_tables_test.cpp app/pipeline/experts_test.cpp
     app/pipeline/uncertainty_test.cpp
     app/pipeline/truth_evaluation_test.cpp app/pipeline/main_job_stages_test.cpp
-    app/pipeline/answers_test.cpp
+    app/pipeline/answers_test.cpp app/pipeline/run_record_test.cpp
     app/cli/flag_checks_test.cpp engine/test_scenes.cpp
   LIBS sensei::cli sensei::experiment)
 # The person-model expert: takes by keys in the simulation, replays, seeds (seconds).
@@ -95,7 +95,7 @@ sensei_test(app_person_tests LABEL unit SOURCES app/pipeline/person_model_test.c
   engine/test_scenes.cpp
   LIBS sensei::pipeline)
 sensei_test(app_tests LABEL integration SOURCES app/cli/cli_test.cpp app/cli/learn_command_test.cpp
-  app/cli/plan_command_test.cpp
+  app/cli/plan_command_test.cpp app/cli/run_folder_test.cpp
   LIBS sensei::pipeline nlohmann_json::nlohmann_json)
 add_dependencies(app_tests sensei)
 # Full disks (RLIMIT_FSIZE), links at outputs, deep JSON, FIFOs and devices, huge speeds.
@@ -106,7 +106,8 @@ add_dependencies(app_reliability_tests sensei)
 # report.html: the conversion, and the page in headless Chromium (seconds).
 sensei_test(app_report_tests LABEL integration SOURCES app/common/html_report_test.cpp
   LIBS sensei::app_common nlohmann_json::nlohmann_json)
-sensei_test(app_demos_tests LABEL integration SOURCES app/cli/demos_command_test.cpp LIBS nlohmann_json::nlohmann_json)
+sensei_test(app_demos_tests LABEL integration SOURCES app/cli/demos_command_test.cpp
+  app/cli/demos_header_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_demos_tests sensei)
 # Active learning with the experts; ActiveCommandLong.* runs `sensei active` on cube6 (minutes).
 sensei_test(app_active_tests LABEL slow SOURCES app/cli/active_command_test.cpp LIBS sensei::pipeline nlohmann_json::nlohmann_json)

@@ -507,6 +507,9 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
                        " s");
   }
   if (const std::string p = header_problem(scene, demo); !p.empty()) problems.push_back(p);
+  if (const std::string p = task_header_problem(demo, task); !p.empty()) problems.push_back(p);
+  if (const std::string p = duration_problem(demo, scene.simulation.time_step); !p.empty())
+    problems.push_back(p);
   return result;
 }
 
@@ -527,6 +530,14 @@ RepairResult repair_demonstration(const engine::Scene& scene, const std::string&
   }
   if (const std::string p = header_problem(scene, demo); !p.empty())
     throw InputError(file, "line 1", p + "; not repaired");
+  if (const std::string p = duration_problem(demo, scene.simulation.time_step); !p.empty())
+    throw InputError(file, "line 1: max_seconds", p + "; not repaired");
+  if (demo.scene_name == scene.name && demo.scene_hash == scene_hash(scene)) {
+    const engine::DemonstrationTask header_task =
+        engine::task_from_json(json::parse(demo.task_json), file + ": task", scene);
+    if (const std::string p = task_header_problem(demo, header_task); !p.empty())
+      throw InputError(file, "line 1: task", p + "; not repaired");
+  }
   const ReplayResult replay = replay_demonstration(scene, demo);
   if (replay.first_divergence >= 0) {
     throw InputError(file, "line " + std::to_string(replay.first_divergence + 2) + ": p",

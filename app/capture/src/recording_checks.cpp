@@ -1,5 +1,8 @@
 #include "recording_checks.hpp"
 
+#include <cmath>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 namespace sensei::app::capture {
@@ -17,6 +20,55 @@ std::string header_problem(const engine::Scene& scene, const Demonstration& demo
     }
   }
   return {};
+}
+
+std::string task_header_problem(const Demonstration& demo, const engine::DemonstrationTask& task) {
+  if (const std::string p = engine::target_problem(task); !p.empty())
+    return "the header's task.target: " + p + ": the header was changed, or the task";
+  namespace fs = std::filesystem;
+  const fs::path file(demo.file);
+  if (file.parent_path().filename() != "demos") return {};
+  const fs::path task_file =
+      file.parent_path().parent_path() / "tasks" / (file.stem().string() + ".json");
+  std::error_code error;
+  if (!fs::is_regular_file(task_file, error)) return {};
+  json run_task;
+  try {
+    std::ifstream in(task_file, std::ios::binary);
+    run_task = json::parse(in);
+  } catch (const std::exception&) {
+    return "the run folder's task " + task_file.string() +
+           " is not readable JSON, so the header's task cannot be checked against it";
+  }
+  const json header = json::parse(demo.task_json);
+  if (header == run_task) return {};
+  std::string field = "(its fields)";
+  if (run_task.is_object() && header.is_object()) {
+    for (const auto& [key, value] : run_task.items()) {
+      if (!header.contains(key) || header.at(key) != value) {
+        field = key;
+        break;
+      }
+    }
+    for (const auto& [key, value] : header.items())
+      if (field == "(its fields)" && !run_task.contains(key)) field = key;
+  }
+  return "the header's task." + field + " is not that of the run folder's task " +
+         task_file.string() + " (" +
+         (run_task.contains(field) ? run_task.at(field).dump() : std::string("absent")) +
+         "): the header was changed, or the task file";
+}
+
+std::string duration_problem(const Demonstration& demo, double time_step) {
+  if (!(demo.max_seconds > 0.0) || !(time_step > 0.0)) return {};
+  // The recorder's loop: step k is taken while k * time_step < max_seconds.
+  long allowed = static_cast<long>(std::ceil(demo.max_seconds / time_step));
+  while (allowed > 0 && static_cast<double>(allowed - 1) * time_step >= demo.max_seconds) --allowed;
+  while (static_cast<double>(allowed) * time_step < demo.max_seconds) ++allowed;
+  if (static_cast<long>(demo.steps.size()) <= allowed) return {};
+  return "the header's max_seconds " + json(demo.max_seconds).dump() + " allows at most " +
+         std::to_string(allowed) + " steps of " + json(time_step).dump() +
+         " s, and the file holds " + std::to_string(demo.steps.size()) + ": the header was changed";
 }
 
 std::string status_problem(const Demonstration& demo, bool reached, double time_step) {

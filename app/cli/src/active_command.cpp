@@ -125,6 +125,9 @@ void add_active_command(CLI::App& parent, int& exit_code) {
                    "A tie when both features are at most this (m^3)")
       ->capture_default_str();
   active->add_flag("--fresh", o->fresh, "Do not reuse demonstrations found in the run folder");
+  active->add_flag("--reuse-recordings", o->reuse_recordings,
+                   "Reuse the run folder's recordings although its run.json says they were made "
+                   "with other settings (the new run.json lists the differences)");
   active->add_option("--input", o->input, "Interactive: keyboard, gamepad or spacemouse")
       ->capture_default_str();
   active->add_option("--input-config", o->input_config, "Interactive: input config file");

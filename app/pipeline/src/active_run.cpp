@@ -23,6 +23,7 @@
 #include "sensei/app/pipeline/experts.hpp"
 #include "sensei/app/pipeline/learning_run.hpp"
 #include "sensei/app/pipeline/person_model.hpp"
+#include "sensei/app/pipeline/run_settings.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
@@ -511,6 +512,9 @@ json run_active_learning(const ActiveOptions& o) {
   const fs::path dir(o.out);
   const fs::path tasks_dir = dir / "tasks", demos_dir = dir / "demos";
   const bool existed = fs::exists(demos_dir) && !fs::is_empty(demos_dir);
+  // Before any work: a re-run whose recordings were made with other settings is refused.
+  std::optional<RunRecord> record;
+  if (o.run_record) record.emplace(active_run_start(o, scene_file, scene));
   fs::create_directories(tasks_dir);
   fs::create_directories(demos_dir);
   const std::string prefix = o.progress_prefix;
@@ -574,6 +578,7 @@ json run_active_learning(const ActiveOptions& o) {
   // Keys in a fixed, readable order is not needed: nlohmann sorts them.
   engine::write_file_atomically((dir / "active.json").string(), document.dump(2) + "\n");
   progress("wrote " + (dir / "active.json").string());
+  if (record) record->finish(reused_files(questions), progress);
 
   return document;
 }

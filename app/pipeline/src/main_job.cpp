@@ -3,6 +3,7 @@
 #include "sensei/app/html_report.hpp"
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/main_job_stages.hpp"
+#include "sensei/app/pipeline/run_settings.hpp"
 
 namespace sensei::app::pipeline {
 
@@ -12,20 +13,23 @@ int run_pipeline(const PipelineOptions& o) {
   const cv::Size view = as_option("demo", "size", [&] { return parse_frame_size(o.size, "size"); });
 
   // A bad scene fails before anything is written.
-  const engine::Scene scene = engine::load_scene(as_option(
-      "demo", "scene", [&] { return resolve_asset(o.scene, "scenes", ".json", "scene"); }));
+  const std::string scene_file = as_option(
+      "demo", "scene", [&] { return resolve_asset(o.scene, "scenes", ".json", "scene"); });
+  const engine::Scene scene = engine::load_scene(scene_file);
   const fs::path dir(o.out);
-  fs::create_directories(dir);
-  // A summary of an earlier run must not outlive a failed one.
-  fs::remove(dir / "summary.json");
   const fs::path active_dir = dir / "active", plans_dir = dir / "plans",
                  compare_dir = dir / "compare";
+  const ActiveOptions ao = active_options(o, active_dir);
+  // Recordings made with other settings are refused before anything is written (run.json).
+  check_run_record(active_run_start(ao, scene_file, scene));
+  RunRecord record(demo_run_start(o, ao, scene_file, scene));
+  // A summary of an earlier run must not outlive a failed one.
+  fs::remove(dir / "summary.json");
 
   // [1/4] Active learning: Algorithms 1 and 2 with the expert, and recovery.
   progress("[1/4] active learning on " + o.scene + " with the " + o.expert + " (" +
            std::to_string(o.plan_iterations) + " RRT* iterations per demonstration, " +
            std::to_string(o.samples) + " samples each for learning) into " + active_dir.string());
-  const ActiveOptions ao = active_options(o, active_dir);
   auto t0 = Clock::now();
   const json active = run_active_learning(ao);
   const double active_wall = seconds_since(t0);
@@ -96,6 +100,7 @@ int run_pipeline(const PipelineOptions& o) {
   const json summary = summary_json(outcome, tasks, seconds, active_dir);
   engine::write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
 
+  record.finish({}, progress);
   print_outcome(outcome, solved, total);
   for (const auto& p : problems) progress("error: " + p.get<std::string>());
   return ok ? kExitOk : kExitInvalidResult;

@@ -457,6 +457,7 @@ ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_di
   ao.plan_rounds = o.plan_rounds;
   ao.selector = o.selector;
   ao.bootstrap = o.bootstrap;
+  ao.reuse_recordings = o.reuse_recordings;
   ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";
   return ao;
 }

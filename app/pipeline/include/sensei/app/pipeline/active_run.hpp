@@ -35,6 +35,13 @@ struct ActiveOptions {
   /// sensitivities file has an `uncertainty` block and the run folder `intervals.png`, `.svg`.
   int bootstrap = 200;
   bool fresh = false;  ///< do not reuse demonstrations already in `out`
+  /// Reuse the recordings in `out` although its run record (run_record.hpp) says they were made
+  /// with other settings, or has none; the new record lists the differences.
+  bool reuse_recordings = false;
+  /// Keep the run record `out`/run.json: refuse a re-run whose recordings were made with other
+  /// settings, and remove at the end the earlier run's outputs this run did not write. Off when
+  /// a caller keeps its own record of the folder.
+  bool run_record = true;
   /// Interactive: a take that stopped short of the target counts as an answer without the
   /// person's confirmation at its summary.
   bool accept_short = false;

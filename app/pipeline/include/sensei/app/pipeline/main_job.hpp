@@ -54,6 +54,9 @@ struct PipelineOptions {
   PersonModelSettings person;
   /// person: the seed of its draws; unset: `seed`.
   std::optional<std::uint64_t> person_seed;
+  /// Reuse the recordings of `out`/active although its run record says they were made with
+  /// other settings (ActiveOptions::reuse_recordings).
+  bool reuse_recordings = false;
 };
 
 /// Runs the whole pipeline and writes `options.out` (summary.json last, atomically). Returns
