@@ -36,24 +36,7 @@ bool target_reached(const Scene& scene, const DemonstrationTask& task, const Pos
 }
 
 DemonstrationTask read_task(const std::string& file, const Scene& scene) {
-  DemonstrationTask task = task_from_json(JsonReader::parse_file(file), file, scene);
-  if (const std::string problem = target_problem(task); !problem.empty())
-    throw InputError(file, "target", problem);
-  return task;
-}
-
-std::string target_problem(const DemonstrationTask& task) {
-  for (std::size_t k = 0; k < task.planes.size(); ++k) {
-    const CollisionPlane& plane = task.planes[k];
-    const double outside = -(task.target - plane.point).dot(plane.normal);
-    if (outside > task.tolerance) {
-      return "the target lies " + std::to_string(outside) +
-             " m on the forbidden side of collision_planes[" + std::to_string(k) +
-             "], more than the tolerance " + std::to_string(task.tolerance) +
-             " m: no tip kept to the planes can reach it";
-    }
-  }
-  return {};
+  return task_from_json(JsonReader::parse_file(file), file, scene);
 }
 
 DemonstrationTask task_from_json(const nlohmann::json& document, const std::string& file,

@@ -169,6 +169,9 @@ Demonstration record_demonstration(const engine::Scene& scene,
   // may differ in the last digit.
   const engine::DemonstrationTask task =
       engine::task_from_json(json::parse(demo.task_json), out + ": task", scene);
+  if (const std::string problem = target_problem(task); !problem.empty())
+    throw InputError(given_task.source_file.empty() ? out : given_task.source_file, "target",
+                     problem);
   demo.device = device.name();
   demo.time_step = scene.simulation.time_step;
   demo.software_version = kVersion;

@@ -22,8 +22,22 @@ std::string header_problem(const engine::Scene& scene, const Demonstration& demo
   return {};
 }
 
+std::string target_problem(const engine::DemonstrationTask& task) {
+  for (std::size_t k = 0; k < task.planes.size(); ++k) {
+    const engine::CollisionPlane& plane = task.planes[k];
+    const double outside = -(task.target - plane.point).dot(plane.normal);
+    if (outside > task.tolerance) {
+      return "the target lies " + json(outside).dump() +
+             " m on the forbidden side of collision_planes[" + std::to_string(k) +
+             "], more than the tolerance " + json(task.tolerance).dump() +
+             " m: no tip kept to the planes can reach it";
+    }
+  }
+  return {};
+}
+
 std::string task_header_problem(const Demonstration& demo, const engine::DemonstrationTask& task) {
-  if (const std::string p = engine::target_problem(task); !p.empty())
+  if (const std::string p = target_problem(task); !p.empty())
     return "the header's task.target: " + p + ": the header was changed, or the task";
   namespace fs = std::filesystem;
   const fs::path file(demo.file);

@@ -14,8 +14,13 @@ namespace sensei::app::capture {
 /// takes from the scene (the task's scene is checked as the task is read). Empty when nothing.
 std::string header_problem(const engine::Scene& scene, const Demonstration& demo);
 
+/// What makes a task's target unreachable, in one sentence naming the plane: it lies on the
+/// forbidden side of collision plane K by more than the tolerance, so no tip kept to the planes
+/// comes within the tolerance of it. Empty when none. record_demonstration refuses such a task.
+std::string target_problem(const engine::DemonstrationTask& task);
+
 /// What in the header's task (`task`, as read from it) the task rules or its run folder do not
-/// bear out: a target no tip kept to the planes can reach (engine::target_problem), and, for a
+/// bear out: a target no tip kept to the planes can reach (target_problem), and, for a
 /// recording DIR/demos/STEM.demo of a run folder holding DIR/tasks/STEM.json (the task the run
 /// generated for it), the first field that differs from that task. Empty when nothing.
 std::string task_header_problem(const Demonstration& demo, const engine::DemonstrationTask& task);

@@ -92,6 +92,7 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
                 "Side-by-side videos of the first N planned tasks (about 7 s each on cube6)")
       ->capture_default_str()
       ->check(whole_number(0));
+  c->add_flag("--fresh", o->fresh, "Record every demonstration again (reuse none of DIR/active's)");
   c->add_flag("--reuse-recordings", o->reuse_recordings,
               "Reuse DIR/active's recordings although its run.json says they were made with "
               "other settings (the new run.json lists the differences)");

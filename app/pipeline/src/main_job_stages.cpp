@@ -458,6 +458,7 @@ ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_di
   ao.selector = o.selector;
   ao.bootstrap = o.bootstrap;
   ao.reuse_recordings = o.reuse_recordings;
+  ao.fresh = o.fresh;
   ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";
   return ao;
 }

@@ -55,9 +55,16 @@ bool holds_recordings(const fs::path& folder) {
   return false;
 }
 
+// The folder as a base for relative paths: "D/", "D/." and "D" alike.
+fs::path base_of(const fs::path& dir) {
+  fs::path base = dir.lexically_normal();
+  if (!base.has_filename() && base.has_parent_path()) base = base.parent_path();
+  return base;
+}
+
 // A path relative to the run folder (lexically), or empty when it lies outside.
 std::string relative_to(const fs::path& dir, const std::string& file) {
-  const fs::path rel = fs::path(file).lexically_normal().lexically_relative(dir.lexically_normal());
+  const fs::path rel = fs::path(file).lexically_normal().lexically_relative(base_of(dir));
   const std::string s = rel.string();
   if (s.empty() || s == "." || s.rfind("..", 0) == 0) return {};
   return s;
@@ -220,7 +227,8 @@ std::vector<std::string> RunRecord::finish(
   for (auto it = fs::recursive_directory_iterator(
            dir, fs::directory_options::skip_permission_denied, error);
        !error && it != fs::recursive_directory_iterator(); it.increment(error)) {
-    const std::string rel = it->path().lexically_relative(dir).string();
+    const std::string rel = relative_to(dir, it->path().string());
+    if (rel.empty()) continue;
     if (it->is_directory(error)) {
       if (std::find(start_.owned_elsewhere.begin(), start_.owned_elsewhere.end(), rel) !=
           start_.owned_elsewhere.end())

@@ -82,7 +82,7 @@ TEST_F(DemoHeaderTest, AnUneditedHeaderPassesEveryCheck) {
 }
 
 // The target moved out of the funnel (z 0.5, the planes keep |z| <= 0.1) is a task no tip can
-// reach: refused as a task file would be (`record --task`), by `replay --check` (exit 4) and by
+// reach: refused by `record --task` (exit 3), by `replay --check` (exit 4) and by
 // `demos repair` (exit 3), each naming the file and task.target.
 TEST_F(DemoHeaderTest, ATargetOutsideTheCollisionPlanesIsRefused) {
   const auto move_target = [](json& h) { h["task"]["target"] = {0.366079, 0.361079, 0.5}; };

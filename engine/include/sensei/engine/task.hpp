@@ -32,18 +32,10 @@ struct DemonstrationTask {
 /// Reads a task file (JSON, `"format": "sensei-task"`, `"version": 1`) for `scene`. Throws
 /// InputError naming file and field when it is malformed, names another scene or objects the scene
 /// lacks, has a zero normal or axis, a non-positive tolerance, a target outside the workspace, or a
-/// start pose on the wrong side of a collision plane, or a target no tip kept to the planes can
-/// reach (target_problem).
+/// start pose on the wrong side of a collision plane.
 DemonstrationTask read_task(const std::string& file, const Scene& scene);
 
-/// What makes the task's target unreachable, in one sentence naming the plane: it lies on the
-/// forbidden side of collision plane K by more than the tolerance, so no tip kept to the planes
-/// comes within the tolerance of it. Empty when none. read_task refuses such a task (field
-/// `target`); a recording's embedded task gets the same check on replay and repair.
-std::string target_problem(const DemonstrationTask& task);
-
-/// The same from an already parsed document; `origin` names it in messages. Does not check
-/// target_problem (recordings report it as a problem of their header).
+/// The same from an already parsed document; `origin` names it in messages.
 DemonstrationTask task_from_json(const nlohmann::json& document, const std::string& origin,
                                  const Scene& scene);
 

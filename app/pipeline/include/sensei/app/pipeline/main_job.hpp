@@ -57,6 +57,7 @@ struct PipelineOptions {
   /// Reuse the recordings of `out`/active although its run record says they were made with
   /// other settings (ActiveOptions::reuse_recordings).
   bool reuse_recordings = false;
+  bool fresh = false;  ///< record every demonstration again (ActiveOptions::fresh)
 };
 
 /// Runs the whole pipeline and writes `options.out` (summary.json last, atomically). Returns
