@@ -404,6 +404,11 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
                          "data after the end record (remove it; the recording "
                          "itself is complete)");
       }
+      // A first line cut is no recording's tail: there is no header, so nothing to repair.
+      if (cut && i == 0 && !allow_truncated_tail) {
+        throw InputError(file, where,
+                         "not a sensei-demo recording: no JSON header (" + e.problem() + ")");
+      }
       if (cut && allow_truncated_tail) break;
       if (cut) {
         throw InputError(

@@ -166,13 +166,16 @@ TEST_F(DemoHeaderTest, InARunFolderTheHeaderTaskMustBeTheRunsTask) {
 // `demos show` of a file that is no recording says what is wrong and does not send the user to
 // `demos repair`, which cannot make it one.
 TEST_F(DemoHeaderTest, ShowOfANonRecordingDoesNotSuggestRepair) {
-  for (const std::string& bytes : {std::string("{}\n"), std::string("hello\n"),
-                                   std::string("{\"format\":\"sensei-task\"}\n")}) {
+  // Without a last newline, a one-line file looked like a recording cut by a kill.
+  for (const std::string& bytes :
+       {std::string("{}\n"), std::string("hello"), std::string("\x89PNG\r"),
+        std::string("{\"format\":\"sensei-task\""), std::string("{\"format\":\"sensei-task\"}")}) {
     const std::string file = write("not-a-demo.demo", bytes);
     const RunResult r = run_sensei("demos show " + file);
-    EXPECT_EQ(r.exit_code, 3) << bytes;
+    EXPECT_EQ(r.exit_code, 3) << bytes << r.err;
     EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
     EXPECT_EQ(r.err.find("repair"), std::string::npos) << r.err;
+    EXPECT_EQ(run_sensei("demos repair " + file).exit_code, 3);
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   }
 }
