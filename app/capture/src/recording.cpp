@@ -407,7 +407,9 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
       // A first line cut is no recording's tail: there is no header, so nothing to repair.
       if (cut && i == 0 && !allow_truncated_tail) {
         throw InputError(file, where,
-                         "not a sensei-demo recording: no JSON header (" + e.problem() + ")");
+                         "no complete sensei-demo header (" + e.problem() +
+                             "): not a recording, or one cut off in its header, from which "
+                             "nothing can be recovered");
       }
       if (cut && allow_truncated_tail) break;
       if (cut) {
