@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "run_sensei.hpp"
 #include "sensei/app/assets.hpp"
@@ -50,8 +51,9 @@ TEST(RunFolder, ActiveWithOtherOracleSettingsIsRefusedBeforeAnyWork) {
   const RunResult r = run_sensei("active cube6 --expert oracle --oracle-noise 2.0 --out " + o.out);
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
-  for (const std::string part : {"sensei: error: " + o.out + "/run.json: ", "oracle_noise 0.0",
-                                 "this run has 2.0 (--oracle-noise)", "--reuse-recordings"})
+  for (const std::string& part :
+       std::vector<std::string>{"sensei: error: " + o.out + "/run.json: ", "oracle_noise 0.0",
+                                "this run has 2.0 (--oracle-noise)", "--reuse-recordings"})
     EXPECT_NE(r.err.find(part), std::string::npos) << part << " in " << r.err;
   EXPECT_EQ(listing(o.out), before);  // nothing written, no tasks/ created
 

@@ -13,6 +13,7 @@
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "sensei/app/pipeline/run_settings.hpp"
 #include "sensei/engine/error.hpp"
@@ -86,8 +87,9 @@ TEST(RunRecord, AReRunWithOtherOracleSettingsIsRefusedNamingSettingValuesAndFlag
   const std::string line = refusal(oracle_start(dir, 2.0, 100));
   ASSERT_FALSE(line.empty());
   EXPECT_EQ(line.find('\n'), std::string::npos) << line;
-  for (const std::string part : {dir + "/run.json", "oracle_noise", "0.0", "2.0", "--oracle-noise",
-                                 "--reuse-recordings", "--fresh"})
+  for (const std::string& part :
+       std::vector<std::string>{dir + "/run.json", "oracle_noise", "0.0", "2.0", "--oracle-noise",
+                                "--reuse-recordings", "--fresh"})
     EXPECT_NE(line.find(part), std::string::npos) << part << " in " << line;
   // The folder is untouched by a refusal.
   EXPECT_EQ(json::parse(read(fs::path(dir) / "run.json")), record);
