@@ -79,7 +79,9 @@ struct ActiveOptions {
 std::optional<bool> ordered_like_truth(const engine::Scene& scene,
                                        const nlohmann::json& sensitivities);
 
-/// Runs active learning as `sensei active` does and writes the run folder, `active.json` last.
+/// Runs active learning as `sensei active` does and writes the run folder, `active.json` and then
+/// the completed run record (`run.json`, run_record.hpp) last. Throws InputError before any work
+/// when the folder's recordings were made with other settings (check_run_record).
 /// Returns the active.json document (docs/formats.md, "Active learning run"): its "ranking"
 /// says whether the ranking is complete and "learning_error" is null when learning succeeded.
 /// Throws InputError for bad options, scenes or an expert that cannot demonstrate a task.

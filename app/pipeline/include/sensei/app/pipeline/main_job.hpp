@@ -60,7 +60,8 @@ struct PipelineOptions {
   bool fresh = false;  ///< record every demonstration again (ActiveOptions::fresh)
 };
 
-/// Runs the whole pipeline and writes `options.out` (summary.json last, atomically). Returns
+/// Runs the whole pipeline and writes `options.out` (summary.json, then the completed run record
+/// run.json, atomically; run_record.hpp). Returns
 /// kExitOk when the ranking is complete, learning succeeded and every task has a plan;
 /// kExitInvalidResult otherwise (the summary is still written and says why). Throws InputError
 /// for bad option values.
