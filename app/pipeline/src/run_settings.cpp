@@ -74,6 +74,9 @@ RunStart demo_run_start(const PipelineOptions& o, const ActiveOptions& active,
   add(start.result, "min_voxels", o.min_voxels);
   add(start.result, "size", o.size);
   add(start.result, "videos", o.videos);
+  add(start.result, "behaviour_min_share", o.behaviour_min_share);
+  add(start.result, "behaviour_volume_factor", o.behaviour_volume_factor);
+  add(start.result, "behaviour_cost_factor", o.behaviour_cost_factor);
   return start;
 }
 

@@ -68,6 +68,71 @@ TEST(Cli, SceneInfoOnPlanar5AndFromAFilePath) {
   EXPECT_NE(text.out.find("adjacency"), std::string::npos);
 }
 
+// A scene whose object is a 15 cm cube mesh in millimetres, stretched 2x in y and moved.
+TEST(Cli, SceneInfoListsEachMeshFileUnitScaleTrianglesAndBounds) {
+  std::ostringstream obj;
+  for (int i = 0; i < 8; ++i) {
+    obj << "v " << (i & 1 ? 75 : -75) << " " << (i & 2 ? 75 : -75) << " " << (i & 4 ? 75 : -75)
+        << "\n";
+  }
+  obj << "f 1 3 4\nf 1 4 2\nf 5 6 8\nf 5 8 7\nf 1 2 6\nf 1 6 5\n"
+         "f 3 7 8\nf 3 8 4\nf 1 5 7\nf 1 7 3\nf 2 4 8\nf 2 8 6\n";
+  std::ofstream(scratch() + "/organ.obj") << obj.str();
+  const std::string scene = scratch() + "/mesh-scene.json";
+  std::ofstream(scene) << R"({"format": "sensei-scene", "version": 1, "name": "meshes",
+      "workspace": {"min": [-1, -1, -1], "max": [1, 1, 1]}, "voxel_size": 0.02,
+      "probe": {"type": "cylinder", "radius": 0.01, "length": 0.3},
+      "start": {"position": [0.5, 0, 0], "axis": [-1, 0, 0]},
+      "objects": [{"name": "organ", "sensitivity": 1,
+                   "shape": {"type": "mesh", "file": "organ.obj", "unit": "mm", "scale": [1, 2, 1]},
+                   "pose": {"position": [0, 0.1, 0]}}]})";
+  const RunResult r = run("scene info " + scene + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  const auto& organ = j["objects"][0];
+  EXPECT_EQ(organ["mesh"]["file"], scratch() + "/organ.obj");
+  EXPECT_EQ(organ["mesh"]["unit"], "mm");
+  EXPECT_EQ(organ["mesh"]["scale"], nlohmann::json({1.0, 2.0, 1.0}));
+  EXPECT_EQ(organ["mesh"]["triangles"], 12);
+  EXPECT_TRUE(organ["mesh"]["file_declared_unit_m"].is_null());
+  const std::vector<double> min = organ["bounds"]["min"], max = organ["bounds"]["max"];
+  EXPECT_NEAR(min[0], -0.075, 1e-12);
+  EXPECT_NEAR(min[1], 0.1 - 0.15, 1e-12);
+  EXPECT_NEAR(max[1], 0.1 + 0.15, 1e-12);
+  EXPECT_NEAR(max[2], 0.075, 1e-12);
+  EXPECT_TRUE(organ.contains("voxels"));  // the existing fields stay
+
+  const RunResult text = run("scene info " + scene);
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("organ  " + scratch() +
+                          "/organ.obj  unit mm, scale [1, 2, 1], 12 triangles, bounds "
+                          "[-0.075, -0.05, -0.075] .. [0.075, 0.25, 0.075] m"),
+            std::string::npos)
+      << text.out;
+}
+
+// A 309-byte OFF whose header claims 3.5e12 vertices: refused from its header, within 2 GiB of
+// address space, in one line naming the mesh file and the header field.
+TEST(Cli, SceneInfoRefusesAMeshHeaderDeclaringMoreThanTheFileHolds) {
+  std::string off = "OFF\n3500000000000 3500000000000 0\n0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
+  off.resize(309, ' ');
+  std::ofstream(scratch() + "/huge-header.off") << off;
+  const std::string scene = scratch() + "/huge-header.json";
+  std::ofstream(scene) << R"({"format": "sensei-scene", "version": 1, "name": "huge",
+      "workspace": {"min": [-1, -1, -1], "max": [1, 1, 1]}, "voxel_size": 0.02,
+      "probe": {"type": "cylinder", "radius": 0.01, "length": 0.3},
+      "start": {"position": [0.5, 0, 0], "axis": [-1, 0, 0]},
+      "objects": [{"name": "organ", "shape": {"type": "mesh", "file": "huge-header.off"}}]})";
+  const RunResult r = run("scene info " + scene, SENSEI_BINARY, ".", "ulimit -v 2097152 &&");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find(scene + ": objects[0].shape.file: " + scratch() +
+                       "/huge-header.off: OFF header vertex count: declares 3500000000000 "
+                       "vertices"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+}
+
 TEST(Cli, SceneCostJsonHasFeaturesAndCost) {
   const RunResult r = run("scene cost cube6 --path cube6-face-push --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;

@@ -4,6 +4,7 @@
 /// Table 1 and Fig. 6): per-object and per-class deformation cost, the class ranks and the
 /// same-behaviour rule, and a demonstration's task and poses.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,54 @@ std::string class_rank_label(const engine::Scene& scene, const std::vector<doubl
 bool same_behaviour(const engine::Scene& scene, const std::vector<double>& truth,
                     const TruthEvaluation& demo, const TruthEvaluation& plan,
                     double min_volume = 0.0);
+
+/// \brief The strict behaviour rule, in the seed's words (Sec. 5.1): plans "imitate the behavior
+/// of the demonstrations by deforming the same objects with similar amounts of deformation",
+/// except where "the planner found a path superior to the original demonstration". A path deforms
+/// an object when it displaces more than `min_volume` of it and at least `min_share` of the path's
+/// displaced volume (so a graze along a face is not a choice of object). The plan keeps the
+/// behaviour when it deforms the same objects, each object's volume within `volume_factor` of the
+/// demonstration's, and costs at most `cost_factor` times the demonstration under the truth; or
+/// when it costs less than the demonstration (a superior path).
+struct BehaviourRule {
+  double min_volume = 0.0;     ///< an object counts as deformed above this volume (m^3)...
+  double min_share = 0.1;      ///< ...and above this share of the path's volume, in [0, 1)
+  double volume_factor = 2.0;  ///< each deformed object's volumes within this factor (>= 1)
+  double cost_factor = 1.5;    ///< the plan's true cost at most this times the demonstration's
+};
+
+/// \brief How a plan compares with its demonstration under the strict rule.
+struct BehaviourMatch {
+  bool same_objects = false;  ///< the plan deforms exactly the objects the demonstration deforms
+  /// The largest max(V_plan / V_demo, V_demo / V_plan) over the objects both deform (1 when none).
+  double volume_factor = 1.0;
+  /// The plan's true cost over the demonstration's: 1 when both are 0, infinity when only the
+  /// demonstration's is.
+  double cost_ratio = 1.0;
+  bool superior = false;  ///< the plan costs less than the demonstration under the truth
+  bool ok = false;        ///< superior, or same objects, volumes and cost within the factors
+  /// The first condition that fails, e.g. "the plan deforms L1, the demonstration does not";
+  /// empty when ok.
+  std::string problem;
+};
+
+/// The strict rule on a demonstration `demo` and its plan `plan` (both evaluated under the
+/// truth), objects named as in `scene`.
+BehaviourMatch strict_behaviour(const engine::Scene& scene, const TruthEvaluation& demo,
+                                const TruthEvaluation& plan, const BehaviourRule& rule);
+
+/// \brief The learned ratio of two classes beside the truth's.
+struct ClassRatio {
+  std::string lower, higher;  ///< class labels, `lower` less sensitive under the truth
+  double truth = 0.0;         ///< S_higher / S_lower under the truth (geometric class means)
+  /// The same ratio of the learned values; empty when a class has an object without one.
+  std::optional<double> learned;
+};
+
+/// Every pair of classes of different ground truth, least sensitive pairs first: the ratio of the
+/// geometric means of their objects' values, under `truth` and `learned` (object order).
+std::vector<ClassRatio> class_ratios(const engine::Scene& scene, const std::vector<double>& truth,
+                                     const std::vector<std::optional<double>>& learned);
 
 /// The demonstration's probe poses: the task's start, then the pose after every step.
 std::vector<engine::Pose> demonstration_poses(const Demonstration& demo,
