@@ -169,6 +169,9 @@ Demonstration record_demonstration(const engine::Scene& scene,
   // may differ in the last digit.
   const engine::DemonstrationTask task =
       engine::task_from_json(json::parse(demo.task_json), out + ": task", scene);
+  if (const std::string problem = target_problem(task); !problem.empty())
+    throw InputError(given_task.source_file.empty() ? out : given_task.source_file, "target",
+                     problem);
   demo.device = device.name();
   demo.time_step = scene.simulation.time_step;
   demo.software_version = kVersion;
@@ -401,6 +404,13 @@ Demonstration read_demonstration(const std::string& file, bool allow_truncated_t
                          "data after the end record (remove it; the recording "
                          "itself is complete)");
       }
+      // A first line cut is no recording's tail: there is no header, so nothing to repair.
+      if (cut && i == 0 && !allow_truncated_tail) {
+        throw InputError(file, where,
+                         "no complete sensei-demo header (" + e.problem() +
+                             "): not a recording, or one cut off in its header, from which "
+                             "nothing can be recovered");
+      }
       if (cut && allow_truncated_tail) break;
       if (cut) {
         throw InputError(
@@ -507,6 +517,9 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
                        " s");
   }
   if (const std::string p = header_problem(scene, demo); !p.empty()) problems.push_back(p);
+  if (const std::string p = task_header_problem(demo, task); !p.empty()) problems.push_back(p);
+  if (const std::string p = duration_problem(demo, scene.simulation.time_step); !p.empty())
+    problems.push_back(p);
   return result;
 }
 
@@ -527,6 +540,14 @@ RepairResult repair_demonstration(const engine::Scene& scene, const std::string&
   }
   if (const std::string p = header_problem(scene, demo); !p.empty())
     throw InputError(file, "line 1", p + "; not repaired");
+  if (const std::string p = duration_problem(demo, scene.simulation.time_step); !p.empty())
+    throw InputError(file, "line 1: max_seconds", p + "; not repaired");
+  if (demo.scene_name == scene.name && demo.scene_hash == scene_hash(scene)) {
+    const engine::DemonstrationTask header_task =
+        engine::task_from_json(json::parse(demo.task_json), file + ": task", scene);
+    if (const std::string p = task_header_problem(demo, header_task); !p.empty())
+      throw InputError(file, "line 1: task", p + "; not repaired");
+  }
   const ReplayResult replay = replay_demonstration(scene, demo);
   if (replay.first_divergence >= 0) {
     throw InputError(file, "line " + std::to_string(replay.first_divergence + 2) + ": p",

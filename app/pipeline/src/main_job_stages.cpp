@@ -387,6 +387,8 @@ ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_di
                       "expected auto, cavity or free, got \"" + o.target_rule + "\"");
   }
   ao.tasks.target_rule = *rule;
+  ao.reuse_recordings = o.reuse_recordings;
+  ao.fresh = o.fresh;
   ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";
   return ao;
 }

@@ -36,6 +36,13 @@ struct ActiveOptions {
   /// sensitivities file has an `uncertainty` block and the run folder `intervals.png`, `.svg`.
   int bootstrap = 200;
   bool fresh = false;  ///< do not reuse demonstrations already in `out`
+  /// Reuse the recordings in `out` although its run record (run_record.hpp) says they were made
+  /// with other settings, or has none; the new record lists the differences.
+  bool reuse_recordings = false;
+  /// Keep the run record `out`/run.json: refuse a re-run whose recordings were made with other
+  /// settings, and remove at the end the earlier run's outputs this run did not write. Off when
+  /// a caller keeps its own record of the folder.
+  bool run_record = true;
   /// Interactive: a take that stopped short of the target counts as an answer without the
   /// person's confirmation at its summary.
   bool accept_short = false;
@@ -77,7 +84,9 @@ struct ActiveOptions {
 std::optional<bool> ordered_like_truth(const engine::Scene& scene,
                                        const nlohmann::json& sensitivities);
 
-/// Runs active learning as `sensei active` does and writes the run folder, `active.json` last.
+/// Runs active learning as `sensei active` does and writes the run folder, `active.json` and then
+/// the completed run record (`run.json`, run_record.hpp) last. Throws InputError before any work
+/// when the folder's recordings were made with other settings (check_run_record).
 /// Returns the active.json document (docs/formats.md, "Active learning run"): its "ranking"
 /// says whether the ranking is complete and "learning_error" is null when learning succeeded.
 /// Throws InputError for bad options, scenes or an expert that cannot demonstrate a task; a pair

@@ -66,13 +66,18 @@ struct PipelineOptions {
   PersonModelSettings person;
   /// person: the seed of its draws; unset: `seed`.
   std::optional<std::uint64_t> person_seed;
+  /// Reuse the recordings of `out`/active although its run record says they were made with
+  /// other settings (ActiveOptions::reuse_recordings).
+  bool reuse_recordings = false;
+  bool fresh = false;  ///< record every demonstration again (ActiveOptions::fresh)
 };
 
-/// Runs the whole pipeline and writes `options.out` (summary.json last, atomically). Returns
-/// kExitOk when the ranking is complete, learning succeeded, every task has a plan, and the
-/// expert's answers, the learned values' order and every plan's behaviour (strict rule) agree
-/// with the ground truth; kExitInvalidResult otherwise (the summary is still written and says
-/// why: `problems`). Throws InputError for bad option values.
+/// Runs the whole pipeline and writes `options.out` (summary.json, then the completed run record
+/// run.json, atomically; run_record.hpp). Returns kExitOk when the ranking is complete, learning
+/// succeeded, every task has a plan, and the expert's answers, the learned values' order and
+/// every plan's behaviour (strict rule) agree with the ground truth; kExitInvalidResult otherwise
+/// (the summary is still written and says why: `problems`). Throws InputError for bad option
+/// values.
 int run_pipeline(const PipelineOptions& options);
 
 }  // namespace sensei::app::pipeline
