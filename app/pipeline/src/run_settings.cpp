@@ -57,6 +57,7 @@ RunStart active_run_start(const ActiveOptions& o, const std::string& scene_file,
   add(res, "tie_relative", o.relative_tie);
   add(res, "tie_absolute", o.absolute_tie);
   add(res, "tie_tries", o.tie_tries);
+  add(res, "target_rule", learning::target_rule_name(o.tasks.target_rule));
   if (o.expert == "interactive") add(res, "accept_short", o.accept_short);
   return start;
 }
@@ -74,7 +75,7 @@ RunStart demo_run_start(const PipelineOptions& o, const ActiveOptions& active,
   add(start.result, "min_voxels", o.min_voxels);
   add(start.result, "size", o.size);
   add(start.result, "videos", o.videos);
-  add(start.result, "behaviour_min_share", o.behaviour_min_share);
+  add(start.result, "behaviour_share_distance", o.behaviour_share_distance);
   add(start.result, "behaviour_volume_factor", o.behaviour_volume_factor);
   add(start.result, "behaviour_cost_factor", o.behaviour_cost_factor);
   return start;
