@@ -76,7 +76,8 @@ sensei_test(learning_active_tests LABEL unit
     engine/test_scenes.cpp
   LIBS sensei::learning)
 sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp planning/incremental_topology_test.cpp
-  planning/planner_test.cpp planning/path_refinement_test.cpp planning/planner_benchmark_test.cpp
+  planning/planner_test.cpp planning/planner_registry_test.cpp planning/path_refinement_test.cpp
+  planning/planner_benchmark_test.cpp
   engine/test_scenes.cpp
   LIBS sensei::planning)
 sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.cpp

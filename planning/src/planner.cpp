@@ -10,7 +10,6 @@
 #include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
 #include <ompl/geometric/planners/informedtrees/BITstar.h>
-#include <ompl/geometric/planners/rrt/RRTstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -28,6 +27,7 @@
 
 #include "lazy_rrtstar.hpp"
 #include "planner_ompl.hpp"
+#include "planners/planner_entry.hpp"
 #include "sensei/engine/collision_planes.hpp"
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/planning/path_refinement.hpp"
@@ -49,26 +49,6 @@ const char* to_string(PlanStatus status) {
       return "recheck_failed";
   }
   return "?";
-}
-
-const char* to_string(PlannerKind kind) {
-  switch (kind) {
-    case PlannerKind::kRRTstar:
-      return "rrtstar";
-    case PlannerKind::kInformedRRTstar:
-      return "informed-rrtstar";
-    case PlannerKind::kBITstar:
-      return "bitstar";
-  }
-  return "?";
-}
-
-std::optional<PlannerKind> parse_planner_kind(const std::string& name) {
-  for (PlannerKind k :
-       {PlannerKind::kRRTstar, PlannerKind::kInformedRRTstar, PlannerKind::kBITstar}) {
-    if (name == to_string(k)) return k;
-  }
-  return std::nullopt;
 }
 
 using namespace detail;  // NOLINT: the OMPL glue of this file
@@ -116,9 +96,18 @@ ob::StateSpacePtr make_space(Context& ctx, const engine::DeformationCost& cost,
 // Rechecks RRT*'s `solution` as a whole; when a rewire left it unchecked somewhere, falls back to
 // the chain of records that reached the same goal state (checked edge by edge). Then refines the
 // path (settings.refine_iterations) and fills `result`: status, path, features, costs, length.
-void finish_path(const PlanningModel& model, const Context& ctx, PunctureChecker& checker,
-                 const og::PathGeometric& solution, const std::vector<double>& sensitivities,
-                 const PlanSettings& settings, PlanResult& result) {
+// What a query plans with: the model, one S per scene object and the settings.
+struct QueryInputs {
+  const PlanningModel& model;
+  const std::vector<double>& sensitivities;
+  const PlanSettings& settings;
+};
+
+void finish_path(const QueryInputs& in, const Context& ctx, PunctureChecker& checker,
+                 const og::PathGeometric& solution, PlanResult& result) {
+  const PlanningModel& model = in.model;
+  const std::vector<double>& sensitivities = in.sensitivities;
+  const PlanSettings& settings = in.settings;
   const engine::DeformationCost& cost = *ctx.cost;
   const engine::Scene& scene = *ctx.scene;
   const engine::DemonstrationTask& task = *ctx.task;
@@ -175,12 +164,6 @@ void finish_path(const PlanningModel& model, const Context& ctx, PunctureChecker
   if (have_truth) result.true_cost = engine::weighted_cost(e.features, s_true);
 }
 
-// The running planner as the stop condition sees it.
-struct PlannerProgress {
-  std::function<double()> best_cost;     // the objective of the best path so far (inf: none)
-  std::function<unsigned()> iterations;  // iterations so far
-};
-
 // Stops at the time limit, the iteration cap or the plateau rule (setting result.converged), and
 // records the best-cost trace; prints progress about once a second when asked.
 ob::PlannerTerminationCondition stop_condition(const PlannerProgress& planner,
@@ -232,7 +215,7 @@ ob::ProblemDefinitionPtr make_problem(const ob::SpaceInformationPtr& si, const C
                                       const PlanSettings& settings, double range) {
   auto pdef = std::make_shared<ob::ProblemDefinition>(si);
   pdef->addStartState(start);
-  const bool batch = settings.planner == PlannerKind::kBITstar;
+  const bool batch = planner_info(settings.planner).batch;
   pdef->setGoal(
       batch ? std::make_shared<TipGoal>(si, ctx, settings.seed * 4 + 2, settings.goal_samples)
             : std::make_shared<TipGoal>(si, ctx, settings.seed * 4 + 2));
@@ -240,37 +223,6 @@ ob::ProblemDefinitionPtr make_problem(const ob::SpaceInformationPtr& si, const C
       si, ctx, sensitivities, settings.length_weight,
       batch ? std::numeric_limits<double>::infinity() : range * (1.0 + 1e-9), batch));
   return pdef;
-}
-
-// The planner of settings.planner, set up but for its problem.
-struct QueryPlanner {
-  ob::PlannerPtr planner;
-  std::shared_ptr<LazyRRTstar> rrt;  // null for BIT*
-  PlannerProgress progress;
-};
-QueryPlanner make_planner(const ob::SpaceInformationPtr& si, const PlanSettings& settings,
-                          double range) {
-  QueryPlanner q;
-  if (settings.planner == PlannerKind::kBITstar) {
-    auto bit = std::make_shared<og::BITstar>(si, "kBITstar");  // k-nearest BIT*
-    bit->setSamplesPerBatch(settings.batch_samples);
-    // OMPL 1.5.2's BIT* can prune the start and goal of a direct start-to-goal solution and then
-    // dereference them when publishing it (fixed upstream in OMPL 1.7): no graph pruning.
-    bit->setPruning(false);
-    const og::BITstar* b = bit.get();
-    q.progress = {[b] { return b->bestCost().value(); }, [b] { return b->numIterations(); }};
-    q.planner = bit;
-    return q;
-  }
-  q.rrt = std::make_shared<LazyRRTstar>(si, settings.seed * 4 + 3, settings.lazy_edge_costs,
-                                        settings.planner == PlannerKind::kInformedRRTstar);
-  q.rrt->setGoalBias(settings.goal_bias);
-  q.rrt->setRewireFactor(settings.rewire_factor);
-  q.rrt->setRange(range);
-  const LazyRRTstar* r = q.rrt.get();
-  q.progress = {[r] { return r->bestCost().value(); }, [r] { return r->numIterations(); }};
-  q.planner = q.rrt;
-  return q;
 }
 
 // The planner's and checker's counters of a finished query.
@@ -286,14 +238,34 @@ void record_counters(const QueryPlanner& query, const ob::SpaceInformationPtr& s
   result.edges_checked = checker.extensions();
   result.edges_rejected = checker.rejected();
   result.sweeps = sweeps.misses();
-  if (query.rrt) {
-    result.edge_costs = query.rrt->costed();
-    result.edge_costs_skipped = query.rrt->skipped();
-    result.informed_rejections = query.rrt->informed_rejections();
-  }
+  if (query.counters) query.counters(result);
 }
 
 }  // namespace
+
+namespace detail {
+// BIT*: OMPL's batch-informed trees (k-nearest), pruning off.
+void register_planner_bitstar(PlannerRegistry& registry) {
+  PlannerEntry e;
+  e.info.name = "bitstar";
+  e.info.help = "OMPL's BIT*: batches of samples searched in order of heuristic cost";
+  e.info.benchmark_name = "sensei_BITstar";
+  e.info.batch = true;
+  e.make = [](const PlannerBuild& b) {
+    auto bit = std::make_shared<og::BITstar>(b.si, "kBITstar");  // k-nearest BIT*
+    bit->setSamplesPerBatch(b.settings.batch_samples);
+    // OMPL 1.5.2's BIT* can prune the start and goal of a direct start-to-goal solution and then
+    // dereference them when publishing it (fixed upstream in OMPL 1.7): no graph pruning.
+    bit->setPruning(false);
+    const og::BITstar* p = bit.get();
+    QueryPlanner q;
+    q.progress = {[p] { return p->bestCost().value(); }, [p] { return p->numIterations(); }};
+    q.planner = bit;
+    return q;
+  };
+  registry.add(std::move(e));
+}
+}  // namespace detail
 
 PlanResult plan(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
                 const std::vector<double>& sensitivities, const PlanSettings& settings) {
@@ -319,6 +291,7 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
   if (settings.batch_samples == 0 || settings.goal_samples == 0) {
     throw std::invalid_argument("plan: batch_samples and goal_samples must be > 0");
   }
+  const PlannerEntry& entry = planner_entry(settings.planner);  // throws on an unknown name
 
   // OMPL's global seed only takes effect before its first RNG; every RNG this query uses is also
   // seeded locally from settings.seed, so results do not depend on earlier queries.
@@ -363,7 +336,7 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
   const double range =
       settings.range > 0.0 ? settings.range : 0.05 * scene.workspace.diagonal().norm();
   auto pdef = make_problem(si, ctx, start, sensitivities, settings, range);
-  const QueryPlanner query = make_planner(si, settings, range);
+  const QueryPlanner query = entry.make(PlannerBuild{si, settings, range});
   const ob::PlannerPtr& planner = query.planner;
   const PlannerProgress& progress = query.progress;
   planner->setProblemDefinition(pdef);
@@ -383,7 +356,7 @@ PlanResult plan(const PlanningModel& model, const engine::DemonstrationTask& tas
   // Recheck the tree's path as a whole (the record chain as a fallback), refine, evaluate.
   auto solution = std::static_pointer_cast<og::PathGeometric>(pdef->getSolutionPath());
   result.planner_cost = progress.best_cost();
-  finish_path(model, ctx, checker, *solution, sensitivities, settings, result);
+  finish_path(QueryInputs{model, sensitivities, settings}, ctx, checker, *solution, result);
   return result;
 }
 

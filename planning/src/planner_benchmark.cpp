@@ -96,7 +96,7 @@ void write_ompl_benchmark_log(std::ostream& out, const BenchmarkLogInfo& info,
     const PlanSettings& s = planners[p].settings;
     out << planners[p].name << "\n";
     out << "8 common properties\n";
-    out << "planner = " << to_string(s.planner) << "\n";
+    out << "planner = " << s.planner << "\n";
     out << "corridor_fraction = " << real(s.corridor_fraction) << "\n";
     out << "rewire_factor = " << real(s.rewire_factor) << "\n";
     out << "range = " << real(s.range) << "\n";

@@ -5,10 +5,12 @@
 #include <cmath>
 
 #include <memory>
+#include <string>
 
 #include "../engine/test_scenes.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/sensitivities.hpp"
+#include "sensei/planning/planner_registry.hpp"
 #include "sensei/planning/puncture_checker.hpp"
 
 namespace sensei::planning {
@@ -293,29 +295,20 @@ TEST(Planner, Cube6WithTrueValuesLeansIntoTheCheaperFace) {
   }
 }
 
-TEST(PlannerKind, NamesRoundTrip) {
-  for (PlannerKind k :
-       {PlannerKind::kRRTstar, PlannerKind::kInformedRRTstar, PlannerKind::kBITstar}) {
-    EXPECT_EQ(parse_planner_kind(to_string(k)), k);
-  }
-  EXPECT_FALSE(parse_planner_kind("RRTstar").has_value());
-  EXPECT_FALSE(parse_planner_kind("").has_value());
-}
-
 // Informed RRT* and BIT* run under the same objective and checks: their plans are valid as a
 // whole, lean into the cheaper wall, and repeat bit for bit with an iteration budget.
 TEST(Planner, InformedRRTstarAndBITstarPlanValidRepeatablePaths) {
   TwoWalls& w = two_walls();
-  for (PlannerKind kind : {PlannerKind::kInformedRRTstar, PlannerKind::kBITstar}) {
-    PlanSettings s = quick(1, kind == PlannerKind::kBITstar ? 200 : 600);
+  for (const std::string kind : {"informed-rrtstar", "bitstar"}) {
+    PlanSettings s = quick(1, kind == "bitstar" ? 200 : 600);
     s.planner = kind;
     const PlanResult a = plan(*w.cost, w.task, {1.0, 10.0}, s);
-    ASSERT_EQ(a.status, PlanStatus::kSolved) << to_string(kind) << ": " << a.failure;
+    ASSERT_EQ(a.status, PlanStatus::kSolved) << kind << ": " << a.failure;
     expect_rechecks(w, a);
-    EXPECT_LT(a.features[1], 0.5 * a.features[0]) << to_string(kind);
+    EXPECT_LT(a.features[1], 0.5 * a.features[0]) << kind;
     const PlanResult b = plan(*w.cost, w.task, {1.0, 10.0}, s);
-    EXPECT_EQ(a.cost, b.cost) << to_string(kind);
-    ASSERT_EQ(a.path.poses.size(), b.path.poses.size()) << to_string(kind);
+    EXPECT_EQ(a.cost, b.cost) << kind;
+    ASSERT_EQ(a.path.poses.size(), b.path.poses.size()) << kind;
     for (std::size_t i = 0; i < a.path.poses.size(); ++i) {
       EXPECT_EQ(a.path.poses[i].position, b.path.poses[i].position);
     }
@@ -328,7 +321,7 @@ TEST(Planner, InformedSamplingStartsOnceAPathExists) {
   TwoWalls& w = two_walls();
   PlanSettings s = quick(2, 600);
   const PlanResult plain = plan(*w.cost, w.task, {1.0, 10.0}, s);
-  s.planner = PlannerKind::kInformedRRTstar;
+  s.planner = "informed-rrtstar";
   const PlanResult informed = plan(*w.cost, w.task, {1.0, 10.0}, s);
   ASSERT_EQ(plain.status, PlanStatus::kSolved) << plain.failure;
   ASSERT_EQ(informed.status, PlanStatus::kSolved) << informed.failure;
@@ -339,13 +332,36 @@ TEST(Planner, InformedSamplingStartsOnceAPathExists) {
   EXPECT_GT(informed.informed_rejections, 0);
 }
 
+// Every registered planner builds and runs under the same checks; an unknown name is refused
+// before any planning, naming the registered ones.
+TEST(Planner, EveryRegisteredPlannerBuildsAndRuns) {
+  TwoWalls& w = two_walls();
+  for (const PlannerInfo& p : registered_planners()) {
+    PlanSettings s = quick(3, 150);
+    s.planner = p.name;
+    const PlanResult r = plan(*w.cost, w.task, {1.0, 10.0}, s);
+    EXPECT_NE(r.status, PlanStatus::kInvalidStart) << p.name;
+    EXPECT_GT(r.iterations, 0u) << p.name;
+    EXPECT_GT(r.tree_nodes, 0u) << p.name;
+    if (r.status == PlanStatus::kSolved) expect_rechecks(w, r);
+  }
+  PlanSettings s = quick(1);
+  s.planner = "no-such-planner";
+  try {
+    plan(*w.cost, w.task, {1.0, 10.0}, s);
+    FAIL() << "no exception";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find(planner_name_list()), std::string::npos) << e.what();
+  }
+}
+
 TEST(Planner, RejectsBadPlannerSettings) {
   TwoWalls& w = two_walls();
   PlanSettings s = quick(1);
   s.corridor_fraction = 1.5;
   EXPECT_THROW(plan(*w.cost, w.task, {1.0, 1.0}, s), std::invalid_argument);
   s = quick(1);
-  s.planner = PlannerKind::kBITstar;
+  s.planner = "bitstar";
   s.goal_samples = 0;
   EXPECT_THROW(plan(*w.cost, w.task, {1.0, 1.0}, s), std::invalid_argument);
 }

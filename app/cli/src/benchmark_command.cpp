@@ -25,6 +25,7 @@
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/planning/planner_benchmark.hpp"
+#include "sensei/planning/planner_registry.hpp"
 
 namespace sensei::app::cli {
 using pipeline::planning_sensitivities;
@@ -41,7 +42,7 @@ struct BenchmarkOptions {
   unsigned iterations = 0;
   unsigned seeds = 3;
   std::uint32_t first_seed = 1;
-  std::vector<std::string> planners = {"rrtstar"};
+  std::vector<std::string> planners = {planning::PlanSettings().planner};
   std::vector<double> rewire_factors = {planning::PlanSettings().rewire_factor};
   std::vector<unsigned> refine = {0};
   std::string out;
@@ -50,19 +51,17 @@ struct BenchmarkOptions {
 std::vector<planning::PlannerConfig> configurations(const BenchmarkOptions& o) {
   std::vector<planning::PlannerConfig> out;
   for (const std::string& name : o.planners) {
-    const planning::PlannerKind kind = *planning::parse_planner_kind(name);  // checked by CLI11
-    // BIT* has no RRT* neighbour factor: one configuration per refinement.
+    const planning::PlannerInfo& info = planning::planner_info(name);  // checked by CLI11
+    // A planner without RRT*'s neighbour factor: one configuration per refinement.
     const std::vector<double> factors =
-        kind == planning::PlannerKind::kBITstar ? std::vector<double>{0.0} : o.rewire_factors;
+        info.rewire_factor ? o.rewire_factors : std::vector<double>{0.0};
     for (double s : factors) {
       for (unsigned r : o.refine) {
         planning::PlannerConfig c;
-        c.name = kind == planning::PlannerKind::kBITstar ? "sensei_BITstar"
-                 : kind == planning::PlannerKind::kInformedRRTstar
-                     ? "sensei_InformedRRTstar_s" + format_number(s, "%g")
-                     : "sensei_RRTstar_s" + format_number(s, "%g");
+        c.name = info.benchmark_name;
+        if (info.rewire_factor) c.name += "_s" + format_number(s, "%g");
         if (r > 0) c.name += "_refine" + std::to_string(r);
-        c.settings.planner = kind;
+        c.settings.planner = info.name;
         c.settings.time_limit = o.time;
         c.settings.max_iterations = o.iterations;
         if (s > 0.0) c.settings.rewire_factor = s;
@@ -283,9 +282,9 @@ void add_benchmark_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str()
       ->check(whole_number(0));
   c->add_option("--planners", o->planners,
-                "Planners to compare (comma-separated): rrtstar, informed-rrtstar, bitstar")
+                "Planners to compare (comma-separated): " + planning::planner_name_list())
       ->delimiter(',')
-      ->check(CLI::IsMember({"rrtstar", "informed-rrtstar", "bitstar"}))
+      ->check(CLI::IsMember(planning::planner_names()))
       ->capture_default_str();
   c->add_option("--rewire-factors", o->rewire_factors,
                 "RRT* rewire factors to compare (comma-separated; OMPL's default 1.1)")

@@ -24,6 +24,7 @@
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/planning/planner.hpp"
+#include "sensei/planning/planner_registry.hpp"
 
 namespace sensei::app::cli {
 using pipeline::planning_sensitivities;
@@ -40,7 +41,7 @@ struct PlanOptions {
   double length_weight = planning::PlanSettings{}.length_weight;
   double range = 0.0;
   double rewire_factor = planning::PlanSettings().rewire_factor;
-  std::string planner = "rrtstar";
+  std::string planner = planning::PlanSettings().planner;
   unsigned batch_samples = planning::PlanSettings().batch_samples;
   double corridor_fraction = planning::PlanSettings().corridor_fraction;
   unsigned refine = 0;
@@ -156,7 +157,7 @@ int run_plan(const PlanOptions& options) {
   settings.length_weight = options.length_weight;
   settings.range = options.range;
   settings.rewire_factor = options.rewire_factor;
-  settings.planner = *planning::parse_planner_kind(options.planner);  // checked by CLI11
+  settings.planner = options.planner;  // checked by CLI11
   settings.corridor_fraction = options.corridor_fraction;
   settings.batch_samples = options.batch_samples;
   settings.refine_iterations = options.refine;
@@ -235,6 +236,15 @@ int run_plan(const PlanOptions& options) {
   return solved ? kExitOk : kExitInvalidResult;
 }
 
+// The --planner help: every registered planner with its line of help (planner_registry.hpp).
+std::string planner_help() {
+  std::string out = "OMPL planner (default " + planning::PlanSettings().planner + "):";
+  for (const planning::PlannerInfo& p : planning::registered_planners()) {
+    out += (&p == &planning::registered_planners().front() ? " " : "; ") + p.name + ", " + p.help;
+  }
+  return out;
+}
+
 }  // namespace
 
 void add_plan_command(CLI::App& parent, int& exit_code) {
@@ -263,9 +273,8 @@ void add_plan_command(CLI::App& parent, int& exit_code) {
   plan->add_option("--range", options->range,
                    "RRT* maximum edge length (default 5% of the workspace diagonal)")
       ->check(CLI::NonNegativeNumber);
-  plan->add_option("--planner", options->planner,
-                   "OMPL planner: rrtstar (the seed's, default), informed-rrtstar or bitstar")
-      ->check(CLI::IsMember({"rrtstar", "informed-rrtstar", "bitstar"}));
+  plan->add_option("--planner", options->planner, planner_help())
+      ->check(CLI::IsMember(planning::planner_names()));
   plan->add_option("--batch-samples", options->batch_samples,
                    "BIT*: samples per batch (default 100)")
       ->check(CLI::Range(1u, 1000000u));

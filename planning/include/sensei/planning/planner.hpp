@@ -24,21 +24,13 @@
 
 namespace sensei::planning {
 
-/// \brief Which OMPL planner runs the query. All share the objective, the validity, puncture and
-/// cut checks, the samplers and the recheck of the returned path.
-enum class PlannerKind {
-  kRRTstar,          ///< RRT* (the seed's), with lazy edge costs (the default)
-  kInformedRRTstar,  ///< the same RRT* with informed (rejection) sampling once a path exists
-  kBITstar,          ///< OMPL's BIT*: batches of samples searched in order of heuristic cost
-};
-/// "rrtstar", "informed-rrtstar", "bitstar".
-const char* to_string(PlannerKind kind);
-/// The kind named by `name` (as to_string writes it), or nullopt.
-std::optional<PlannerKind> parse_planner_kind(const std::string& name);
-
 /// \brief Knobs of one planning query.
 struct PlanSettings {
-  PlannerKind planner = PlannerKind::kRRTstar;
+  /// Which OMPL planner runs the query, by its registered name (planner_registry.hpp:
+  /// "rrtstar", the seed's, by default). All share the objective, the validity, puncture and cut
+  /// checks, the samplers and the recheck of the returned path. plan() throws
+  /// std::invalid_argument on an unknown name.
+  std::string planner = "rrtstar";
   double time_limit = 10.0;  ///< wall-clock seconds of RRT* (> 0)
   /// Stop after this many RRT* iterations as well (0: no limit). With a limit and a generous
   /// time, a plan depends only on its inputs and seed, not on the machine's load.
