@@ -74,6 +74,7 @@ target_link_libraries(sensei_pipeline
 # planar environment), shards and their merge, and the tables, plots and outputs of a run.
 add_library(sensei_experiment
   experiment/src/experiment_run.cpp
+  experiment/src/experiment_registry.cpp
   experiment/src/experiment_support.cpp
   experiment/src/experiment_tables.cpp
   experiment/src/experiment_plots.cpp

@@ -9,6 +9,7 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "sensei/app/experiment/experiment.hpp"
+#include "sensei/app/experiment/experiment_registry.hpp"
 
 namespace sensei::app::cli {
 
@@ -20,13 +21,9 @@ namespace {
 
 // Checks the options every experiment but `active` shares (CLI::ValidationError naming the flag).
 void check_experiment_flags(const ExperimentOptions& o) {
-  static const std::vector<std::string> names = {
-      "table1", "planar", "active", "generalize", "selectors", "coverage", "uncertainty"};
-  if (std::find(names.begin(), names.end(), o.name) == names.end()) {
-    throw CLI::ValidationError("NAME",
-                               "expected table1, planar, active, generalize, selectors, coverage, "
-                               "uncertainty or merge, got \"" +
-                                   o.name + "\"");
+  if (!experiment::find_experiment(o.name)) {
+    throw CLI::ValidationError("NAME", "expected " + experiment::experiment_name_list() +
+                                           " or merge, got \"" + o.name + "\"");
   }
   if (o.environments < 1) throw CLI::ValidationError("--environments", "expected at least 1");
   if (o.problems < 1) throw CLI::ValidationError("--problems", "expected at least 1");
@@ -64,15 +61,23 @@ void check_experiment_flags(const ExperimentOptions& o) {
   }
 }
 
+// "name: help" per registered experiment, one a line.
+std::string experiment_help() {
+  std::string out = "The experiment:";
+  for (const experiment::ExperimentEntry& x : experiment::registered_experiments()) {
+    out += "\n  " + x.name + ": " + x.help;
+  }
+  return out;
+}
+
 }  // namespace
 
 void add_experiment_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<ExperimentOptions>();
-  CLI::App* e = parent.add_subcommand(
-      "experiment", "The seed's experiments (table1, active, generalize, planar) and merge");
-  e->add_option("NAME", o->name,
-                "table1, active, generalize, planar; beyond the seed: selectors, coverage, "
-                "uncertainty");
+  CLI::App* e =
+      parent.add_subcommand("experiment", "The seed's experiments and those beyond it (" +
+                                              experiment::experiment_name_list() + ") and merge");
+  e->add_option("NAME", o->name, experiment_help());
   e->add_option("--trials", o->trials, "Planning trials per task and budget")
       ->capture_default_str();
   CLI::Option* time_option =

@@ -1,5 +1,9 @@
 #include "sensei/app/experiment/experiment.hpp"
 
+#include <stdexcept>
+
+#include "sensei/app/experiment/experiment_registry.hpp"
+
 namespace sensei::app::experiment {
 
 namespace {
@@ -109,22 +113,9 @@ std::vector<PlanVariant> plan_variants(const ExperimentOptions& o, const engine:
   return variants;
 }
 
-// What one table1 or planar plan needs besides its variant, task and trial.
-struct TrialContext {
-  const ExperimentOptions& o;
-  const engine::Scene& scene;
-  const std::vector<double>& truth;
-  const DemonstrationSet& set;
-  const engine::DeformationCost& cost;
-  const planning::PlanningModel& planning_model;
-  const std::vector<TruthEvaluation>& demo_evals;
-  const std::vector<PlanVariant>& variants;
-  const fs::path& dir;
-};
-
 // Plans variant v of task k in `trial`, writes the plan (and trial 0's pictures and videos), and
 // appends its row and timing.
-void run_one_plan(const TrialContext& c, std::size_t v, std::size_t k, int trial, json& rows,
+void run_one_plan(const PlanningRun& c, std::size_t v, std::size_t k, int trial, json& rows,
                   json& timing) {
   const ExperimentOptions& o = c.o;
   const engine::Scene& scene = c.scene;
@@ -243,10 +234,16 @@ std::vector<TruthEvaluation> add_demonstrations(json& header, const engine::Scen
 }  // namespace
 
 int run_experiment(const ExperimentOptions& o) {
+  const ExperimentEntry* entry = find_experiment(o.name);
+  if (!entry) {
+    throw std::invalid_argument("unknown experiment '" + o.name +
+                                "' (known: " + experiment_name_list() + ")");
+  }
+  return entry->run(o);
+}
+
+int run_planning_experiment(const ExperimentOptions& o) {
   const Shard shard = parse_shard(o.shard);
-  if (o.name == "active") return run_active_experiment(o, shard);
-  if (o.name == "selectors" || o.name == "coverage" || o.name == "uncertainty")
-    return run_uncertainty_experiment(o);
   // cube6 (planar: planar5) unless --scene names another.
   const std::string scene_name =
       !o.scene.empty() ? o.scene : (o.name == "planar" ? "planar5" : "cube6");
@@ -315,14 +312,11 @@ int run_experiment(const ExperimentOptions& o) {
   const std::vector<TruthEvaluation> demo_evals =
       add_demonstrations(header, scene, cost, set, truth);
 
-  if (o.name == "generalize") {
-    return run_generalize(o, shard, scene, truth, set, cost, margin_model.planning(), demo_evals,
-                          variants, header, t_start);
-  }
+  const PlanningRun context{o,          scene,    truth, set, cost, margin_model.planning(),
+                            demo_evals, variants, dir};
+  if (o.name == "generalize") return run_generalize(context, shard, header, t_start);
 
   // Trials.
-  const TrialContext context{o,          scene,    truth, set, cost, margin_model.planning(),
-                             demo_evals, variants, dir};
   json rows = json::array(), timing = json::array();
   int done = 0;
   const int mine = (o.trials - shard.index + shard.count - 1) / shard.count;

@@ -113,13 +113,17 @@ json vec_json(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
 }
 
-int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine::Scene& scene,
-                   const std::vector<double>& truth, const DemonstrationSet& set,
-                   const engine::DeformationCost& cost, const planning::PlanningModel& plan_model,
-                   const std::vector<TruthEvaluation>& demo_evals,
-                   const std::vector<PlanVariant>& variants, json header,
+int run_generalize(const PlanningRun& run, const Shard& shard, json header,
                    std::chrono::steady_clock::time_point t_start) {
-  const fs::path dir(o.out);
+  const ExperimentOptions& o = run.o;
+  const engine::Scene& scene = run.scene;
+  const std::vector<double>& truth = run.truth;
+  const DemonstrationSet& set = run.set;
+  const engine::DeformationCost& cost = run.cost;
+  const planning::PlanningModel& plan_model = run.planning_model;
+  const std::vector<TruthEvaluation>& demo_evals = run.demo_evals;
+  const std::vector<PlanVariant>& variants = run.variants;
+  const fs::path& dir = run.dir;
   const double offset = o.offset;
   struct ScenarioSpec {
     std::string id, label;

@@ -134,6 +134,64 @@ void add_scene_families(std::vector<FamilyRuns>& families, int environments, std
   }
 }
 
+// ---- coverage -----------------------------------------------------------------------------
+
+struct CoverageConfig {
+  int objects, demos;
+  double bound_margin;  // 0: bounds far off (1e-3 to 1e5); >= 1: around the truth
+};
+
+// One markdown row and one JSON row per interval method of `c`.
+void coverage_rows(const CoverageConfig& c, const ExperimentOptions& o,
+                   const learning::RecoverySettings& recovery, std::ostringstream& md, json& rows) {
+  learning::SyntheticSettings s;
+  s.objects = c.objects;
+  s.demos = c.demos;
+  s.candidates = 30;
+  s.bound_margin = c.bound_margin;
+  // Bounded problems check the values too, so every draw must be in the same units.
+  if (c.bound_margin > 0.0) s.volume_cap = 3.0;
+  learning::BootstrapSettings b;
+  b.draws = o.draws;
+  b.level = o.level;
+  b.seed = o.seed;
+  const std::vector<learning::IntervalMethod> methods = {learning::IntervalMethod::kBasic,
+                                                         learning::IntervalMethod::kPercentile,
+                                                         learning::IntervalMethod::kBoundAware};
+  const auto results = learning::measure_coverage(s, recovery, b, methods, o.problems, o.seed);
+  const std::string bounds = c.bound_margin > 0.0 ? "x " + fmt(c.bound_margin) : "far";
+  for (std::size_t m = 0; m < methods.size(); ++m) {
+    const learning::CoverageResult& r = results[m];
+    const std::string name = learning::method_name(methods[m]);
+    md << "| " << c.objects << " | " << c.demos << " | " << bounds << " | " << name << " | "
+       << r.intervals << " | " << fmt(100 * r.share(), "%.1f") << " % | "
+       << (r.value_intervals > 0
+               ? fmt(100 * r.value_share(), "%.1f") + " % of " + std::to_string(r.value_intervals)
+               : std::string("-"))
+       << " | " << fmt(r.median_width_ratio) << " |\n";
+    rows.push_back({{"objects", c.objects},
+                    {"demonstrations", c.demos},
+                    {"candidates", s.candidates},
+                    {"bound_margin", c.bound_margin},
+                    {"method", name},
+                    {"problems", r.problems},
+                    {"intervals", r.intervals},
+                    {"covered", r.covered},
+                    {"share", r.share()},
+                    {"value_intervals", r.value_intervals},
+                    {"value_covered", r.value_covered},
+                    {"value_share", r.value_share()},
+                    {"median_width_ratio", r.median_width_ratio}});
+    progress("coverage: " + std::to_string(c.objects) + " objects, " + std::to_string(c.demos) +
+             " demonstrations, bounds " + bounds + ", " + name + ": ratios " +
+             fmt(100 * r.share(), "%.1f") + " %" +
+             (r.value_intervals > 0 ? ", values " + fmt(100 * r.value_share(), "%.1f") + " %"
+                                    : std::string()));
+  }
+}
+
+}  // namespace
+
 int run_selectors(const ExperimentOptions& o) {
   const auto t_start = std::chrono::steady_clock::now();
   const fs::path dir(o.out);
@@ -212,62 +270,6 @@ int run_selectors(const ExperimentOptions& o) {
   return kExitOk;
 }
 
-// ---- coverage -----------------------------------------------------------------------------
-
-struct CoverageConfig {
-  int objects, demos;
-  double bound_margin;  // 0: bounds far off (1e-3 to 1e5); >= 1: around the truth
-};
-
-// One markdown row and one JSON row per interval method of `c`.
-void coverage_rows(const CoverageConfig& c, const ExperimentOptions& o,
-                   const learning::RecoverySettings& recovery, std::ostringstream& md, json& rows) {
-  learning::SyntheticSettings s;
-  s.objects = c.objects;
-  s.demos = c.demos;
-  s.candidates = 30;
-  s.bound_margin = c.bound_margin;
-  // Bounded problems check the values too, so every draw must be in the same units.
-  if (c.bound_margin > 0.0) s.volume_cap = 3.0;
-  learning::BootstrapSettings b;
-  b.draws = o.draws;
-  b.level = o.level;
-  b.seed = o.seed;
-  const std::vector<learning::IntervalMethod> methods = {learning::IntervalMethod::kBasic,
-                                                         learning::IntervalMethod::kPercentile,
-                                                         learning::IntervalMethod::kBoundAware};
-  const auto results = learning::measure_coverage(s, recovery, b, methods, o.problems, o.seed);
-  const std::string bounds = c.bound_margin > 0.0 ? "x " + fmt(c.bound_margin) : "far";
-  for (std::size_t m = 0; m < methods.size(); ++m) {
-    const learning::CoverageResult& r = results[m];
-    const std::string name = learning::method_name(methods[m]);
-    md << "| " << c.objects << " | " << c.demos << " | " << bounds << " | " << name << " | "
-       << r.intervals << " | " << fmt(100 * r.share(), "%.1f") << " % | "
-       << (r.value_intervals > 0
-               ? fmt(100 * r.value_share(), "%.1f") + " % of " + std::to_string(r.value_intervals)
-               : std::string("-"))
-       << " | " << fmt(r.median_width_ratio) << " |\n";
-    rows.push_back({{"objects", c.objects},
-                    {"demonstrations", c.demos},
-                    {"candidates", s.candidates},
-                    {"bound_margin", c.bound_margin},
-                    {"method", name},
-                    {"problems", r.problems},
-                    {"intervals", r.intervals},
-                    {"covered", r.covered},
-                    {"share", r.share()},
-                    {"value_intervals", r.value_intervals},
-                    {"value_covered", r.value_covered},
-                    {"value_share", r.value_share()},
-                    {"median_width_ratio", r.median_width_ratio}});
-    progress("coverage: " + std::to_string(c.objects) + " objects, " + std::to_string(c.demos) +
-             " demonstrations, bounds " + bounds + ", " + name + ": ratios " +
-             fmt(100 * r.share(), "%.1f") + " %" +
-             (r.value_intervals > 0 ? ", values " + fmt(100 * r.value_share(), "%.1f") + " %"
-                                    : std::string()));
-  }
-}
-
 int run_coverage(const ExperimentOptions& o) {
   const fs::path dir(o.out);
   fs::create_directories(dir);
@@ -305,14 +307,6 @@ int run_coverage(const ExperimentOptions& o) {
   write_report(dir, md.str(), "sensei experiment coverage");
   progress("coverage: wrote " + (dir / "report.md").string());
   return kExitOk;
-}
-
-}  // namespace
-
-int run_uncertainty_experiment(const ExperimentOptions& o) {
-  if (o.name == "selectors") return run_selectors(o);
-  if (o.name == "coverage") return run_coverage(o);
-  return run_plans_across_draws(o);
 }
 
 }  // namespace sensei::app::experiment

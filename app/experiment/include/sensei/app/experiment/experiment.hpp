@@ -92,12 +92,17 @@ struct ExperimentOptions {
   double quantile = 0.95;              // uncertainty: the cautious plan's quantile
 };
 
-/// Runs the experiment `options.name` (table1, planar, active or generalize) into `options.out`,
+/// Runs the registered experiment `options.name` (experiment_registry.hpp) into `options.out`,
 /// or the part of it that `options.shard` names, and writes its tables, plots and report
 /// (docs/formats.md, "Experiment directory"). The options are those `sensei experiment` has
 /// checked (experiment_command.cpp). Returns kExitOk, or kExitInvalidResult when a table could not
-/// be filled; throws InputError for bad scenes, tasks or sensitivities.
+/// be filled; throws InputError for bad scenes, tasks or sensitivities, std::invalid_argument
+/// for an unregistered name.
 int run_experiment(const ExperimentOptions& options);
+/// table1, generalize and planar: the demonstrations, the sensitivities to plan with, the voxel
+/// model and the plans of every variant (experiment_run.cpp; generalize goes on in
+/// run_generalize).
+int run_planning_experiment(const ExperimentOptions& options);
 
 struct Shard {
   int index = 0, count = 1;
@@ -301,18 +306,29 @@ int finish_run(const fs::path& dir, const json& header, const json& rows, const 
 /// Throws std::invalid_argument when `dirs` is empty, InputError for a directory that is not a
 /// shard of the same run.
 int merge_directories(const std::vector<std::string>& dirs, const std::string& out);
-/// `experiment generalize` after the shared set-up of run_experiment (generalize_experiment.cpp).
-int run_generalize(const ExperimentOptions& o, const Shard& shard, const engine::Scene& scene,
-                   const std::vector<double>& truth, const DemonstrationSet& set,
-                   const engine::DeformationCost& cost, const planning::PlanningModel& plan_model,
-                   const std::vector<TruthEvaluation>& demo_evals,
-                   const std::vector<PlanVariant>& variants, json header,
+/// \brief The set-up run_planning_experiment makes and every plan of table1, planar and
+/// generalize shares (references into its locals).
+struct PlanningRun {
+  const ExperimentOptions& o;
+  const engine::Scene& scene;
+  const std::vector<double>& truth;  ///< one S per scene object
+  const DemonstrationSet& set;
+  const engine::DeformationCost& cost;             ///< under the true probe (evaluations)
+  const planning::PlanningModel& planning_model;   ///< under the plans' probe margin
+  const std::vector<TruthEvaluation>& demo_evals;  ///< per task, of its demonstration
+  const std::vector<PlanVariant>& variants;
+  const fs::path& dir;  ///< the run's output directory
+};
+/// `experiment generalize` after the shared set-up of run_planning_experiment
+/// (generalize_experiment.cpp).
+int run_generalize(const PlanningRun& run, const Shard& shard, json header,
                    std::chrono::steady_clock::time_point t_start);
 /// `experiment active` (active_experiment.cpp).
 int run_active_experiment(const ExperimentOptions& o, const Shard& shard);
-/// `experiment selectors`, `coverage` or `uncertainty` (uncertainty_experiments.cpp; beyond the
+/// `experiment selectors` and `experiment coverage` (uncertainty_experiments.cpp; beyond the
 /// seed): no shards, their own outputs (docs/formats.md, "Experiment directory").
-int run_uncertainty_experiment(const ExperimentOptions& o);
+int run_selectors(const ExperimentOptions& o);
+int run_coverage(const ExperimentOptions& o);
 /// `experiment uncertainty` (uncertainty_plans.cpp).
 int run_plans_across_draws(const ExperimentOptions& o);
 
