@@ -73,7 +73,8 @@ const PlannerInfo* find_planner(const std::string& name) {
 }
 
 const PlannerInfo& planner_info(const std::string& name) {
-  return detail::planner_entry(name).info;
+  if (const PlannerInfo* p = find_planner(name)) return *p;
+  return detail::planner_entry(name).info;  // throws, naming the registered planners
 }
 
 }  // namespace sensei::planning
