@@ -590,6 +590,22 @@ TEST(Experiment, PlanarTable2WithLearnedSensitivities) {
   EXPECT_EQ(learned["plan_rounds"][0]["plans"], 1);
 }
 
+// The experiment names come from one registry: the help lists each with its line, and an unknown
+// name is refused with the list of them (and merge).
+TEST(Experiment, HelpAndTheNameCheckListEveryRegisteredExperiment) {
+  const RunResult help = run("experiment --help");
+  ASSERT_EQ(help.exit_code, 0) << help.err;
+  const RunResult bad = run("experiment nosuch --out '" + scratch() + "/nosuch'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_FALSE(fs::exists(fs::path(scratch()) / "nosuch"));
+  for (const std::string name :
+       {"table1", "active", "generalize", "planar", "selectors", "coverage", "uncertainty"}) {
+    EXPECT_NE(help.out.find("  " + name + ": "), std::string::npos) << name << "\n" << help.out;
+    EXPECT_NE(bad.err.find(name), std::string::npos) << name << "\n" << bad.err;
+  }
+  EXPECT_NE(bad.err.find("or merge, got \"nosuch\""), std::string::npos) << bad.err;
+}
+
 TEST(Experiment, BadArgumentsExitWithUsageOrInputCodes) {
   EXPECT_EQ(run("experiment generalize --offset 0 --out '" + scratch() + "/g'").exit_code, 2);
   EXPECT_EQ(run("experiment table1 --plan-margin nan --out '" + scratch() + "/g'").exit_code, 2);
