@@ -11,6 +11,7 @@
 #include <string>
 
 #include "sensei/engine/path.hpp"
+#include "sensei/planning/planner_registry.hpp"
 
 #include "run_sensei.hpp"
 
@@ -73,6 +74,30 @@ TEST(PlanCommand, BadArgumentsAndFiles) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("O2"), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(plan));
+}
+
+// --planner's choices and help come from the planner registry: every registered planner is
+// offered with its help line, and an unknown one is refused (exit 2) before anything is written.
+TEST(PlanCommand, PlannerChoicesAndHelpComeFromTheRegistry) {
+  const RunResult help = run("plan --help");
+  ASSERT_EQ(help.exit_code, 0) << help.err;
+  for (const sensei::planning::PlannerInfo& p : sensei::planning::registered_planners()) {
+    EXPECT_NE(help.out.find(p.name + ", " + p.help), std::string::npos) << p.name << help.out;
+  }
+  const std::string plan = scratch() + "/unknown-planner.csv";
+  const RunResult r =
+      run("plan planar5 --task planar5-O1-O2 --sensitivities truth --time 1 "
+          "--planner no-such-planner --out '" +
+          plan + "'");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find(sensei::planning::planner_names().back()), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(plan));
+  const RunResult b =
+      run("benchmark planar5 --tasks planar5-O1-O2 --time 1 --planners "
+          "rrtstar,no-such-planner --out '" +
+          scratch() + "/b-unknown'");
+  EXPECT_EQ(b.exit_code, 2);
+  EXPECT_FALSE(std::filesystem::exists(scratch() + "/b-unknown"));
 }
 
 TEST(BenchmarkCommand, WritesAnOmplLogAPictureAndASummaryPerTask) {
