@@ -55,11 +55,19 @@ std::vector<NamedAnswer> active_answers(const ExperimentOptions& o, const json& 
 
 // Learns them from the demonstrations (writing DIR/sensitivities.json) with the seed's bounds;
 // the answers (an active run's; none for the bundled scripted demonstrations) are constraints.
+struct LearningInputs {
+  const std::vector<std::string>& demo_files;
+  bool from_active;  // the demonstrations are an active run's
+  const std::vector<NamedAnswer>& answers;
+  double lower, upper, start;  // the seed's bounds and starting value of S
+};
 void learn_planning_sensitivities(const ExperimentOptions& o, const engine::Scene& scene,
-                                  const std::vector<std::string>& demo_files, bool from_active,
-                                  const std::vector<NamedAnswer>& answers, double lower,
-                                  double upper, double start, const fs::path& dir,
+                                  const LearningInputs& in, const fs::path& dir,
                                   PlanningSensitivities& s) {
+  const std::vector<std::string>& demo_files = in.demo_files;
+  const bool from_active = in.from_active;
+  const std::vector<NamedAnswer>& answers = in.answers;
+  const double lower = in.lower, upper = in.upper, start = in.start;
   progress("learning sensitivities from the " + std::to_string(demo_files.size()) +
            " demonstrations (voxel features, " + std::to_string(o.samples) + " samples each)");
   LearnOptions lo;
@@ -288,8 +296,9 @@ int run_planning_experiment(const ExperimentOptions& o) {
     const std::vector<NamedAnswer> answers = active_doc.is_null()
                                                  ? std::vector<NamedAnswer>{}
                                                  : active_answers(o, active_doc, set, scene);
-    learn_planning_sensitivities(o, scene, set.files, !active_doc.is_null(), answers, lower, upper,
-                                 start, dir, s);
+    learn_planning_sensitivities(
+        o, scene, LearningInputs{set.files, !active_doc.is_null(), answers, lower, upper, start},
+        dir, s);
   }
   const std::vector<double>& s_hat = s.values;
 
