@@ -35,6 +35,7 @@ add_library(sensei_planning
   src/planner_registry.cpp
   src/planners/rrtstar.cpp
   src/planners/informed_rrtstar.cpp
+  src/planners/bitstar.cpp
   ${CMAKE_CURRENT_BINARY_DIR}/planner_list.cpp
 )
 add_library(sensei::planning ALIAS sensei_planning)

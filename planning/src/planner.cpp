@@ -9,7 +9,6 @@
 #include <ompl/base/spaces/SE2StateSpace.h>
 #include <ompl/base/spaces/SE3StateSpace.h>
 #include <ompl/geometric/PathGeometric.h>
-#include <ompl/geometric/planners/informedtrees/BITstar.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
@@ -242,30 +241,6 @@ void record_counters(const QueryPlanner& query, const ob::SpaceInformationPtr& s
 }
 
 }  // namespace
-
-namespace detail {
-// BIT*: OMPL's batch-informed trees (k-nearest), pruning off.
-void register_planner_bitstar(PlannerRegistry& registry) {
-  PlannerEntry e;
-  e.info.name = "bitstar";
-  e.info.help = "OMPL's BIT*: batches of samples searched in order of heuristic cost";
-  e.info.benchmark_name = "sensei_BITstar";
-  e.info.batch = true;
-  e.make = [](const PlannerBuild& b) {
-    auto bit = std::make_shared<og::BITstar>(b.si, "kBITstar");  // k-nearest BIT*
-    bit->setSamplesPerBatch(b.settings.batch_samples);
-    // OMPL 1.5.2's BIT* can prune the start and goal of a direct start-to-goal solution and then
-    // dereference them when publishing it (fixed upstream in OMPL 1.7): no graph pruning.
-    bit->setPruning(false);
-    const og::BITstar* p = bit.get();
-    QueryPlanner q;
-    q.progress = {[p] { return p->bestCost().value(); }, [p] { return p->numIterations(); }};
-    q.planner = bit;
-    return q;
-  };
-  registry.add(std::move(e));
-}
-}  // namespace detail
 
 PlanResult plan(const engine::DeformationCost& cost, const engine::DemonstrationTask& task,
                 const std::vector<double>& sensitivities, const PlanSettings& settings) {
