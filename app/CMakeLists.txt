@@ -59,6 +59,7 @@ add_library(sensei_pipeline
   pipeline/src/main_job_report.cpp
   pipeline/src/preference_picture.cpp
   pipeline/src/active_run.cpp
+  pipeline/src/active_setup.cpp
   pipeline/src/untestable.cpp
   pipeline/src/run_record.cpp
   pipeline/src/run_settings.cpp

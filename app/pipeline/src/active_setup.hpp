@@ -1,0 +1,29 @@
+#pragma once
+// Private to the pipeline library: the checks of the active run's options and its expert
+// (active_run.cpp).
+
+#include <memory>
+
+#include "sensei/app/pipeline/active_run.hpp"
+#include "sensei/app/pipeline/experts.hpp"
+#include "sensei/engine/deformation_cost.hpp"
+
+namespace sensei::app::pipeline {
+
+/// The options run_active_learning checks itself: throws OptionError naming the flag.
+void check_active_options(const ActiveOptions& o);
+
+/// The oracle's settings of `o` (its RRT* budgets, seed, noise and margin).
+OracleSettings oracle_settings(const ActiveOptions& o);
+
+/// The person model's settings of `o`, with its seed (person_seed, else seed).
+PersonModelSettings person_settings(const ActiveOptions& o);
+
+/// The expert of `o`: the oracle (planning under the truth), the person model (following the
+/// oracle's plan with keys) or the interactive expert (a live window asking at most
+/// `max_questions`).
+std::unique_ptr<Expert> make_expert(const ActiveOptions& o, const engine::Scene& scene,
+                                    const engine::DeformationCost& cost, const LiveOptions& live,
+                                    int max_questions);
+
+}  // namespace sensei::app::pipeline
