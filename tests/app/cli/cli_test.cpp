@@ -221,7 +221,17 @@ TEST(Cli, BadInputFileIsExitThreeNamingFileAndField) {
 
   const RunResult missing = run("scene info no-such-scene");
   EXPECT_EQ(missing.exit_code, 3);
-  EXPECT_NE(missing.err.find("bundled: cube6, planar5"), std::string::npos) << missing.err;
+  // The message lists every bundled scene, in name order.
+  std::vector<std::string> bundled;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(std::string(SENSEI_ASSETS_DIR) + "/scenes")) {
+    if (entry.path().extension() == ".json") bundled.push_back(entry.path().stem().string());
+  }
+  std::sort(bundled.begin(), bundled.end());
+  std::string list;
+  for (const auto& name : bundled) list += (list.empty() ? "" : ", ") + name;
+  EXPECT_GE(bundled.size(), 2u);
+  EXPECT_NE(missing.err.find("(bundled: " + list + ")"), std::string::npos) << missing.err;
 
   const RunResult wrong_kind = run("scene cost cube6 --path planar5-upper");
   EXPECT_EQ(wrong_kind.exit_code, 3);
