@@ -162,7 +162,8 @@ if(SENSEI_CLANGXX)
               -rss_limit_mb=2048 -artifact_prefix=${fuzz_dir}/artifacts/${target}-
               ${fuzz_dir}/corpus/${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
     set_tests_properties(fuzz_${target} PROPERTIES FIXTURES_REQUIRED fuzzers TIMEOUT 120
-      LABELS fuzz ENVIRONMENT "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1")
+      LABELS fuzz ENVIRONMENT
+      "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endforeach()
 else()
   message(STATUS "clang++ not found: the libFuzzer tests are not run")
