@@ -79,6 +79,7 @@ target_link_libraries(sensei_pipeline
 add_library(sensei_experiment
   experiment/src/experiment_run.cpp
   experiment/src/experiment_registry.cpp
+  experiment/src/experiment_record.cpp
   experiment/src/experiment_support.cpp
   experiment/src/experiment_tables.cpp
   experiment/src/experiment_plots.cpp

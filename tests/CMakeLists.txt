@@ -86,7 +86,8 @@ sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.c
 # The app's domain logic in-process: experiment tables, seeds and shards, the oracle's settings
 # and noise, option errors and their flags (milliseconds).
 sensei_test(app_unit_tests LABEL unit
-  SOURCES app/experiment/experiment_tables_test.cpp app/pipeline/experts_test.cpp
+  SOURCES app/experiment/experiment_tables_test.cpp app/experiment/experiment_record_test.cpp
+    app/pipeline/experts_test.cpp
     app/pipeline/uncertainty_test.cpp
     app/pipeline/truth_evaluation_test.cpp app/pipeline/main_job_stages_test.cpp
     app/pipeline/answers_test.cpp app/pipeline/verdict_test.cpp

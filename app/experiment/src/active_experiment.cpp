@@ -2,7 +2,7 @@
 /// \brief `sensei experiment active` (seed Sec. 5.2): trials of Algorithm 1, fresh or from a fixed
 /// set.
 
-#include "sensei/app/experiment/experiment.hpp"
+#include "experiment_internal.hpp"
 
 namespace sensei::app::experiment {
 

@@ -1,11 +1,12 @@
 /// \file
 /// \brief `sensei experiment`: writing a directory's outputs, and merging shards.
 
-#include "sensei/app/experiment/experiment.hpp"
+#include "experiment_internal.hpp"
 
 #include <algorithm>
 #include <stdexcept>
 
+#include "sensei/app/experiment/experiment_record.hpp"
 #include "sensei/app/html_report.hpp"
 
 namespace sensei::app::experiment {
@@ -247,12 +248,45 @@ int finish_run(const fs::path& dir, const json& header, const json& rows, const 
 }
 
 // Sort key of a row: variant order, task order, trial.
+namespace {
+
+// Copies a shard's plans, demonstrations, pictures, (active) trial run folders and
+// sensitivities into `out`.
+void copy_shard_files(const fs::path& d, const fs::path& out) {
+  for (const char* sub : {"plans", "demos", "compare", "trials"}) {
+    const fs::path from = d / sub;
+    if (!fs::is_directory(from)) continue;
+    fs::create_directories(out / sub);
+    for (const auto& e : fs::recursive_directory_iterator(from)) {
+      const fs::path to = out / sub / fs::relative(e.path(), from);
+      if (e.is_directory()) {
+        fs::create_directories(to);
+        continue;
+      }
+      if (fs::exists(to) && fs::equivalent(e.path(), to)) continue;
+      fs::create_directories(to.parent_path());
+      fs::copy_file(e.path(), to, fs::copy_options::overwrite_existing);
+    }
+  }
+  if (fs::exists(d / "sensitivities.json")) {
+    fs::create_directories(out);
+    if (!fs::exists(out / "sensitivities.json") ||
+        !fs::equivalent(d / "sensitivities.json", out / "sensitivities.json")) {
+      fs::copy_file(d / "sensitivities.json", out / "sensitivities.json",
+                    fs::copy_options::overwrite_existing);
+    }
+  }
+}
+
+}  // namespace
+
 int merge_directories(const std::vector<std::string>& dirs, const std::string& out) {
   if (dirs.empty()) throw std::invalid_argument("experiment merge: no shard directories given");
   json header;
   std::set<int> shards;
   int count = 0;
   std::vector<json> rows, timing;
+  // Every shard is read and checked before anything is written.
   for (const auto& d : dirs) {
     json h = read_json_file(fs::path(d) / "experiment.json", "sensei-experiment");
     const json t = read_json_file(fs::path(d) / "trials.json", "sensei-trials");
@@ -273,31 +307,6 @@ int merge_directories(const std::vector<std::string>& dirs, const std::string& o
     }
     for (const auto& r : t["trials"]) rows.push_back(r);
     for (const auto& r : tm["trials"]) timing.push_back(r);
-    // Plans, demonstrations, pictures and (active) the trials' run folders.
-    for (const char* sub : {"plans", "demos", "compare", "trials"}) {
-      const fs::path from = fs::path(d) / sub;
-      if (!fs::is_directory(from)) continue;
-      fs::create_directories(fs::path(out) / sub);
-      for (const auto& e : fs::recursive_directory_iterator(from)) {
-        const fs::path to = fs::path(out) / sub / fs::relative(e.path(), from);
-        if (e.is_directory()) {
-          fs::create_directories(to);
-          continue;
-        }
-        if (fs::exists(to) && fs::equivalent(e.path(), to)) continue;
-        fs::create_directories(to.parent_path());
-        fs::copy_file(e.path(), to, fs::copy_options::overwrite_existing);
-      }
-    }
-    if (fs::exists(fs::path(d) / "sensitivities.json")) {
-      fs::create_directories(out);
-      if (!fs::exists(fs::path(out) / "sensitivities.json") ||
-          !fs::equivalent(fs::path(d) / "sensitivities.json",
-                          fs::path(out) / "sensitivities.json")) {
-        fs::copy_file(fs::path(d) / "sensitivities.json", fs::path(out) / "sensitivities.json",
-                      fs::copy_options::overwrite_existing);
-      }
-    }
   }
   if (static_cast<int>(shards.size()) != count) {
     std::string missing;
@@ -307,10 +316,13 @@ int merge_directories(const std::vector<std::string>& dirs, const std::string& o
     throw InputError(dirs.front(), "shard",
                      "shards missing of " + std::to_string(count) + ": " + missing);
   }
+  pipeline::RunRecord record(merge_run_start(dirs, out));
+  for (const auto& d : dirs) copy_shard_files(d, out);
   sort_rows(header, rows);
   sort_rows(header, timing);
   header["shard"] = {{"index", 0}, {"count", 1}};
   write_outputs(out, header, json(rows), json(timing));
+  record.finish({}, progress);
   progress("merged " + std::to_string(dirs.size()) + " shards (" + std::to_string(rows.size()) +
            " rows) into " + out);
   return kExitOk;

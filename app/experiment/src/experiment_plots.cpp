@@ -3,7 +3,7 @@
 
 #include <plplot/plstream.h>
 
-#include "sensei/app/experiment/experiment.hpp"
+#include "experiment_internal.hpp"
 
 namespace sensei::app::experiment {
 namespace {

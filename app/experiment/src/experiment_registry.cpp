@@ -1,6 +1,6 @@
 #include "sensei/app/experiment/experiment_registry.hpp"
 
-#include "sensei/app/experiment/experiment.hpp"
+#include "experiment_internal.hpp"
 
 namespace sensei::app::experiment {
 

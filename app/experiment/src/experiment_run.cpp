@@ -1,7 +1,8 @@
-#include "sensei/app/experiment/experiment.hpp"
+#include "experiment_internal.hpp"
 
 #include <stdexcept>
 
+#include "sensei/app/experiment/experiment_record.hpp"
 #include "sensei/app/experiment/experiment_registry.hpp"
 
 namespace sensei::app::experiment {
@@ -247,7 +248,12 @@ int run_experiment(const ExperimentOptions& o) {
     throw std::invalid_argument("unknown experiment '" + o.name +
                                 "' (known: " + experiment_name_list() + ")");
   }
-  return entry->run(o);
+  // The run record: written before the work, completed (removing the earlier run's outputs
+  // this one did not write) only when the experiment ran to its end.
+  pipeline::RunRecord record(experiment_run_start(o));
+  const int code = entry->run(o);
+  record.finish({}, progress);
+  return code;
 }
 
 int run_planning_experiment(const ExperimentOptions& o) {

@@ -1,7 +1,7 @@
 /// \file
 /// \brief `sensei experiment`: shards, seeds, number formats, demonstration sets.
 
-#include "sensei/app/experiment/experiment.hpp"
+#include "experiment_internal.hpp"
 
 #include <stdexcept>
 #include "sensei/engine/seeding.hpp"

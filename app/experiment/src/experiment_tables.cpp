@@ -1,7 +1,9 @@
 /// \file
 /// \brief `sensei experiment`: tables (CSV, JSON, Markdown) from a run's header and rows.
 
-#include "sensei/app/experiment/experiment.hpp"
+#include "sensei/app/experiment/experiment_tables.hpp"
+
+#include "experiment_internal.hpp"
 
 #include <stdexcept>
 

@@ -1,7 +1,7 @@
 /// \file
 /// \brief `sensei experiment generalize`: offset targets and a blocking obstacle (seed Fig. 6).
 
-#include "sensei/app/experiment/experiment.hpp"
+#include "experiment_internal.hpp"
 
 namespace sensei::app::experiment {
 

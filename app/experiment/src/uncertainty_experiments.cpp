@@ -6,7 +6,7 @@
 #include <plplot/plstream.h>
 #include <tbb/parallel_for.h>
 
-#include "sensei/app/experiment/experiment.hpp"
+#include "experiment_internal.hpp"
 #include "sensei/app/html_report.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/engine/voxel_model.hpp"

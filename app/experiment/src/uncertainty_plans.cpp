@@ -5,7 +5,7 @@
 
 #include <tbb/parallel_for.h>
 
-#include "sensei/app/experiment/experiment.hpp"
+#include "experiment_internal.hpp"
 #include "sensei/app/html_report.hpp"
 #include "sensei/app/pipeline/planning_values.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"

@@ -104,6 +104,18 @@ std::vector<Difference> differences(const json& old_settings, const RunStart& st
 // The field and problem check_run_record throws, or an empty problem.
 std::pair<std::string, std::string> reuse_problem(const RunStart& start) {
   const fs::path dir(start.dir);
+  if (!start.fresh) {
+    // Another command's folder: this run's end would remove the outputs it does not write.
+    std::string unreadable;
+    const json earlier = read_record(run_record_file(start.dir), &unreadable);
+    const std::string before =
+        earlier.is_null() ? start.command : earlier.value("command", std::string());
+    if (before != start.command) {
+      return {"command", "the run folder \"" + start.dir + "\" holds the outputs of `sensei " +
+                             before + "`, and this run is `sensei " + start.command +
+                             "`, whose end would remove them; give another --out"};
+    }
+  }
   if (start.fresh || start.reuse_recordings || start.recordings.empty() ||
       !holds_recordings(dir / start.recordings))
     return {};
@@ -194,21 +206,24 @@ RunRecord::RunRecord(const RunStart& start) : start_(start) {
   }
   // Kernel file times lag the clock by up to a scheduler tick: 100 ms of slack.
   started_ = fs::file_time_type::clock::now() - std::chrono::milliseconds(100);
-  document_ = {{"format", kFormat},
-               {"version", kRecordVersion},
-               {"command", start.command},
-               {"complete", false},
-               {"scene", start.scene_name},
-               {"scene_file", fs::absolute(start.scene_file).lexically_normal().string()},
-               {"scene_hash", start.scene_hash},
-               {"seed", start.seed},
-               {"recording_settings", settings_object(start.recording)},
-               {"result_settings", settings_object(start.result)},
-               {"reuse_recordings", start.reuse_recordings},
-               {"reused_despite", reused_despite},
-               {"earlier_outputs", earlier_},
-               {"outputs", json::array()},
-               {"software_version", sensei::app::kVersion}};
+  document_ = {
+      {"format", kFormat},
+      {"version", kRecordVersion},
+      {"command", start.command},
+      {"complete", false},
+      {"scene", start.scene_name},
+      {"scene_file", start.scene_file.empty()
+                         ? json(nullptr)
+                         : json(fs::absolute(start.scene_file).lexically_normal().string())},
+      {"scene_hash", start.scene_hash},
+      {"seed", start.seed},
+      {"recording_settings", settings_object(start.recording)},
+      {"result_settings", settings_object(start.result)},
+      {"reuse_recordings", start.reuse_recordings},
+      {"reused_despite", reused_despite},
+      {"earlier_outputs", earlier_},
+      {"outputs", json::array()},
+      {"software_version", sensei::app::kVersion}};
   fs::create_directories(dir);
   engine::write_file_atomically(run_record_file(start.dir), document_.dump(2) + "\n");
 }
@@ -254,7 +269,16 @@ std::vector<std::string> RunRecord::finish(
       live.push_back(f);
       continue;
     }
-    if (fs::remove(file, error)) removed.push_back(f);
+    if (!fs::remove(file, error)) continue;
+    removed.push_back(f);
+    // Folders the removal left empty (an earlier run's trial or task folder) go too, up to the
+    // run folder itself.
+    const fs::path base = fs::absolute(dir).lexically_normal();
+    for (fs::path parent = fs::absolute(file).lexically_normal().parent_path();
+         parent != base && parent.has_relative_path() && fs::is_empty(parent, error) && !error;
+         parent = parent.parent_path()) {
+      if (!fs::remove(parent, error)) break;
+    }
   }
   if (!removed.empty())
     progress("removed " + std::to_string(removed.size()) +

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "sensei/app/experiment/experiment.hpp"
+#include "sensei/app/experiment/experiment_tables.hpp"
 
 namespace sensei::app::experiment {
 namespace {

@@ -186,6 +186,36 @@ TEST(RunRecord, AReRunRemovesTheEarlierRunsOutputsItDidNotWriteAgain) {
                                             "demos/02-A-B.plan.csv", "demos/03-A-B.demo"}));
 }
 
+TEST(RunRecord, AnotherCommandsFolderIsRefusedUnlessFresh) {
+  const std::string dir = fresh_dir("other-command");
+  RunRecord first(oracle_start(dir, 0.0, 100));
+  write(fs::path(dir) / "tasks/01-A-B.json", "{}\n");
+  first.finish({}, quiet);
+  RunStart demo = oracle_start(dir, 0.0, 100);
+  demo.command = "demo";
+  const std::string line = refusal(demo);
+  EXPECT_EQ(line.find('\n'), std::string::npos) << line;
+  for (const std::string& part : {dir + "/run.json", std::string("`sensei active`"),
+                                  std::string("`sensei demo`"), std::string("another --out")})
+    EXPECT_NE(line.find(part), std::string::npos) << part << " in " << line;
+  EXPECT_TRUE(fs::exists(fs::path(dir) / "tasks/01-A-B.json"));
+  demo.fresh = true;
+  EXPECT_EQ(refusal(demo), "");
+}
+
+TEST(RunRecord, RemovedOutputsTakeTheFoldersTheyLeaveEmpty) {
+  const fs::path dir = fresh_dir("empty-folders");
+  RunRecord first(oracle_start(dir.string(), 0.0, 100));
+  write(dir / "trials/3/plans/p.csv", "x\n");
+  write(dir / "trials/keep.csv", "x\n");
+  first.finish({}, quiet);
+  RunRecord second(oracle_start(dir.string(), 0.0, 100));
+  write(dir / "trials/keep.csv", "y\n");
+  EXPECT_EQ(second.finish({}, quiet), std::vector<std::string>{"trials/3/plans/p.csv"});
+  EXPECT_FALSE(fs::exists(dir / "trials/3"));
+  EXPECT_TRUE(fs::exists(dir / "trials/keep.csv"));
+}
+
 TEST(RunRecord, ReusedFilesAreEachReusedRecordingWithItsCompanions) {
   const fs::path dir = fresh_dir("reused");
   for (const char* f :

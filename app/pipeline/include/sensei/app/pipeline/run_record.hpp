@@ -27,7 +27,7 @@ struct RunSetting {
 
 /// \brief What a run says about itself when it starts.
 struct RunStart {
-  std::string command;     ///< "active" or "demo"
+  std::string command;     ///< "active", "demo", "experiment NAME" or "experiment merge"
   std::string dir;         ///< the run folder (created when missing)
   std::string scene_file;  ///< the scene file as resolved
   std::string scene_name, scene_hash;
@@ -47,7 +47,10 @@ struct RunStart {
   bool reuse_recordings = false;  ///< --reuse-recordings: reuse them whatever the settings
 };
 
-/// Refuses this run when it would reuse recordings of `start.dir` made with other settings:
+/// Refuses this run when `start.dir` holds another command's run (its record's "command",
+/// e.g. "demo" against "active"; field "command"), whose outputs this run's end would remove,
+/// unless `fresh`. Refuses it too when it would reuse recordings of `start.dir` made with other
+/// settings:
 /// throws InputError naming DIR/run.json, the setting, its old and new values, its flag and
 /// --reuse-recordings, the flag that allows it. Nothing is refused without recordings, with equal
 /// settings, `fresh` or `reuse_recordings`. A folder with recordings but no readable run record
