@@ -1,6 +1,6 @@
-// Physics a person can trust (docs/results.md, "Capture: the simulation"): over the sample paths
-// learning evaluates, and over the pushes of the lattice-refinement table, how often the
-// simulation refuses a motion (the material did not make way), how many pass-throughs and
+// Physics a person can trust (docs/results.md, "Soft-body simulation (simulator version 5)"): over
+// the sample paths learning evaluates, and over the pushes of the lattice-refinement table, how
+// often the simulation refuses a motion (the material did not make way), how many pass-throughs and
 // divergences remain, the fastest node, the rank correlation of simulated and voxel features, and
 // how far the features move when the lattice is refined.
 //

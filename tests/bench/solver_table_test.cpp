@@ -1,4 +1,4 @@
-// docs/results.md's "Solvers side by side" table (Simulator version 5) from its own command,
+// docs/results.md's "Solvers side by side" table ("Soft-body simulation") from its own command,
 // build/tests/bench/solver_bench, on the rows CI can afford: the face push and the sideways sweep
 // (`--benchmark_filter='face_push|side_sweep'`, both solvers, about a minute of CPU, nearly all of
 // it Bullet's). The seam push (382 Bullet steps at ~0.48 s, 3 minutes of CPU) and the sample paths

@@ -20,8 +20,9 @@ using pipeline::LearnOptions;
 void add_learn_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<LearnOptions>();
   // The best measured method is the command's default: 5 plan rounds on top of Eq. 1
-  // (docs/results.md, "Learning on cube6"); --plan-rounds 0 is the seed's Eq. 1 alone. The
-  // library's LearnOptions keep 0, the seed's method, for the experiments that reproduce it.
+  // (docs/results.md, "Plan rounds, class ratios, the strict behaviour rule and the verdict");
+  // --plan-rounds 0 is the seed's Eq. 1 alone. The library's LearnOptions keep 0, the seed's
+  // method, for the experiments that reproduce it.
   o->plan_rounds = 5;
   CLI::App* learn = parent.add_subcommand(
       "learn", "Recover object sensitivities from demonstrations (seed Eq. 1 or PIIRL)");
