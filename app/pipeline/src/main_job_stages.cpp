@@ -3,12 +3,50 @@
 
 #include "sensei/app/pipeline/main_job_stages.hpp"
 
+#include <tbb/parallel_for.h>
+#include <tbb/partitioner.h>
+#include <tbb/task_arena.h>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <mutex>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <sstream>
+
+#include "sensei/app/assets.hpp"
+#include "sensei/app/capture/recording.hpp"
+#include "sensei/app/exit_code.hpp"
+#include "sensei/app/number_format.hpp"
+#include "sensei/app/pipeline/active_run.hpp"
+#include "sensei/app/pipeline/comparison_views.hpp"
+#include "sensei/app/pipeline/experts.hpp"
+#include "sensei/app/pipeline/learning_run.hpp"
+#include "sensei/app/pipeline/truth_evaluation.hpp"
+#include "sensei/app/render_options.hpp"
+#include "sensei/app/version.hpp"
+#include "sensei/app/wall_clock.hpp"
+#include "sensei/engine/deformation_cost.hpp"
+#include "sensei/engine/error.hpp"
+#include "sensei/engine/path.hpp"
+#include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/sensitivities.hpp"
+#include "sensei/engine/task.hpp"
+#include "sensei/engine/voxel_model.hpp"
+#include "sensei/planning/planner.hpp"
+
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/app/pipeline/verdict.hpp"
 #include "sensei/engine/json_reader.hpp"
 
 namespace sensei::app::pipeline {
+
+using engine::InputError;
 using capture::read_demonstration;
 
 void progress(const std::string& line) {
