@@ -115,13 +115,22 @@ json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
 
 // One trial that asks the oracle anew: `sensei active` into DIR/trials/TRIAL with the trial's
 // seed; its row (status, counts, values, answers), and its stage seconds in `seconds`.
-json fresh_trial(const ExperimentOptions& o, const engine::Scene& scene,
-                 const std::string& scene_file, const fs::path& dir, int trial, unsigned iterations,
-                 double plan_time, json& seconds) {
+struct FreshTrials {
+  const ExperimentOptions& o;
+  const engine::Scene& scene;
+  const std::string& scene_file;
+  const fs::path& dir;  // the experiment's folder
+  unsigned iterations;  // the oracle's RRT* iterations per demonstration
+  double plan_time;     // and seconds
+};
+json fresh_trial(const FreshTrials& run, int trial, json& seconds) {
+  const ExperimentOptions& o = run.o;
+  const unsigned iterations = run.iterations;
+  const double plan_time = run.plan_time;
   ActiveOptions ao;
-  ao.scene = scene_file;
+  ao.scene = run.scene_file;
   ao.expert = "oracle";
-  ao.out = (dir / "trials" / std::to_string(trial)).string();
+  ao.out = (run.dir / "trials" / std::to_string(trial)).string();
   ao.conservative = o.conservative;
   ao.fresh = true;
   ao.seed = trial_seed(o.seed, 0, 0, trial);
@@ -140,7 +149,7 @@ json fresh_trial(const ExperimentOptions& o, const engine::Scene& scene,
     row["learning_error"] = d["learning_error"];
     row["contradicted_answers"] = d["contradicted_answers"];
     json values = json::object();
-    for (const auto& obj : scene.objects) {
+    for (const auto& obj : run.scene.objects) {
       values[obj.name] = d["sensitivities"].is_object() && d["sensitivities"].contains(obj.name)
                              ? d["sensitivities"][obj.name]
                              : json(nullptr);
@@ -222,7 +231,7 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
   for (int trial = shard.index; trial < o.trials && !fixed; trial += shard.count) {
     const auto t0 = std::chrono::steady_clock::now();
     json seconds = json::object();
-    json row = fresh_trial(o, scene, scene_file, dir, trial, iterations, plan_time, seconds);
+    json row = fresh_trial({o, scene, scene_file, dir, iterations, plan_time}, trial, seconds);
     seconds["total"] = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     rows.push_back(row);
     timing.push_back({{"trial", trial}, {"seconds", seconds}});

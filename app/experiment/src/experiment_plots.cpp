@@ -38,13 +38,25 @@ void outline(plstream& pls, double x0, double x1, double y0, double y1) {
   pls.line(5, x, y);
 }
 
-// Groups of stacked per-class bars (`bars[group][bar][class]`), the groups named below the axis
-// (vertical when `vertical_names`), the bars "D", "1", "2", ... and a class and variant legend.
-void stacked_bars(plstream& pls, const std::string& title,
-                  const std::vector<std::vector<std::vector<double>>>& bars,
-                  const std::vector<std::string>& group_names, bool vertical_names,
-                  const std::vector<std::string>& labels, const json& colors,
-                  const std::vector<Variant>& variants) {
+// Groups of stacked per-class bars, the groups named below the axis, the bars "D", "1", "2", ...
+// and a class and variant legend.
+struct StackedBars {
+  std::string title;
+  std::vector<std::vector<std::vector<double>>> bars;  // [group][bar][class], S x m^3
+  std::vector<std::string> group_names;
+  bool vertical_names = false;      // the group names written upwards
+  std::vector<std::string> labels;  // the classes, in the bars' order
+  json colors;                      // class label -> colour
+  std::vector<Variant> variants;    // the bars after "D", in order
+};
+void stacked_bars(plstream& pls, const StackedBars& chart) {
+  const std::string& title = chart.title;
+  const auto& bars = chart.bars;
+  const std::vector<std::string>& group_names = chart.group_names;
+  const bool vertical_names = chart.vertical_names;
+  const std::vector<std::string>& labels = chart.labels;
+  const json& colors = chart.colors;
+  const std::vector<Variant>& variants = chart.variants;
   Palette palette(pls);
   double full = 1e-12;
   std::size_t per_group = 1;
@@ -137,9 +149,8 @@ Plot class_bar_plot(const json& header, const json& rows) {
   const std::string title = "cost under the ground truth per class: D demonstration, then " +
                             std::to_string(variants.size()) + " planned mean(s)";
   const int width = std::max(760, 110 + 30 * static_cast<int>(bars.size() * (variants.size() + 2)));
-  return {"class_costs", width, 460, [=](plstream& pls) {
-            stacked_bars(pls, title, bars, names, false, labels, colors, variants);
-          }};
+  const StackedBars chart{title, bars, names, false, labels, colors, variants};
+  return {"class_costs", width, 460, [chart](plstream& pls) { stacked_bars(pls, chart); }};
 }
 
 Plot cost_time_plot(const json& timing) {
@@ -284,10 +295,14 @@ Plot generalize_bar_plot(const json& header, const json& rows) {
   }
   const json colors = header["class_colors"];
   const int width = std::max(760, 110 + 22 * static_cast<int>(bars.size() * (variants.size() + 2)));
-  return {"class_costs", width, 520, [=](plstream& pls) {
-            stacked_bars(pls, "cost under the ground truth per class, per task and scenario", bars,
-                         names, true, labels, colors, variants);
-          }};
+  const StackedBars chart{"cost under the ground truth per class, per task and scenario",
+                          bars,
+                          names,
+                          true,
+                          labels,
+                          colors,
+                          variants};
+  return {"class_costs", width, 520, [chart](plstream& pls) { stacked_bars(pls, chart); }};
 }
 
 }  // namespace sensei::app::experiment

@@ -185,11 +185,12 @@ void run_one_plan(const PlanningRun& c, std::size_t v, std::size_t k, int trial,
   progress(with_plan_time(line, r));
 }
 
-// The header of experiment.json (docs/formats.md, "Experiment directory") before its variants and
-// demonstrations.
-json experiment_header(const ExperimentOptions& o, const Shard& shard, const engine::Scene& scene,
+// The header of experiment.json (docs/formats.md, "Experiment directory") before its variants,
+// demonstrations and the plans' probe margin.
+json experiment_header(const ExperimentOptions& o, const engine::Scene& scene,
                        const std::vector<double>& truth, const std::vector<std::string>& task_names,
-                       const PlanningSensitivities& s, const json& active_doc, double margin) {
+                       const PlanningSensitivities& s, const json& active_doc) {
+  const Shard shard = parse_shard(o.shard);
   json header;
   header["format"] = "sensei-experiment";
   header["version"] = kFormatVersion;
@@ -197,7 +198,6 @@ json experiment_header(const ExperimentOptions& o, const Shard& shard, const eng
   header["scene"] = scene.name;
   header["settings"] = {{"trials", o.trials}, {"time_s", o.time},    {"iterations", o.iterations},
                         {"seed", o.seed},     {"tasks", task_names}, {"samples", o.samples}};
-  header["settings"]["plan_margin_m"] = margin;
   header["settings"]["plan_rounds"] = o.plan_rounds;
   header["settings"]["refine"] = o.refine;
   header["shard"] = {{"index", shard.index}, {"count", shard.count}};
@@ -315,8 +315,8 @@ int run_planning_experiment(const ExperimentOptions& o) {
   // evaluated with the true probe, as the demonstrations are.
   const MarginPlanningModel margin_model(cost, o.plan_margin, "experiment", "plan_margin");
 
-  json header =
-      experiment_header(o, shard, scene, truth, task_names, s, active_doc, margin_model.margin());
+  json header = experiment_header(o, scene, truth, task_names, s, active_doc);
+  header["settings"]["plan_margin_m"] = margin_model.margin();
 
   const std::vector<PlanVariant> variants = plan_variants(o, scene, s_hat);
   header["variants"] = json::array();

@@ -45,15 +45,29 @@ struct PlannedValues {
   std::vector<double> s;
 };
 
-// The plans' behaviour per task and variant (`rank`, `same`: index task x variants + variant;
-// -1: no plan) as report.md, report.html and uncertainty.json in `dir`; returns (draw plans that
-// changed behaviour, draw plans).
-std::pair<int, int> write_plans_across_draws(
-    const ExperimentOptions& o, const fs::path& dir, const engine::Scene& scene,
-    const std::vector<double>& truth, const DemonstrationSet& set,
-    const std::vector<PlannedValues>& variants, std::size_t draws, unsigned iterations,
-    const std::vector<int>& rank, const std::vector<char>& same,
-    const std::vector<int>& demo_rank) {
+// Every task planned under every variant: the plans' behaviour, indexed task x variants +
+// variant.
+struct DrawPlans {
+  std::vector<PlannedValues> variants;  // the learned values, the quantile, then the draws
+  std::size_t draws = 0;                // how many of the variants are bootstrap draws
+  unsigned iterations = 0;              // RRT* iterations per plan
+  std::vector<int> rank;                // the most sensitive class a plan deforms; -1: no plan
+  std::vector<char> same;               // the plan keeps its demonstration's behaviour
+  std::vector<int> demo_rank;           // per task: the demonstration's class rank
+};
+
+// The plans' behaviour per task and variant as report.md, report.html and uncertainty.json in
+// options.out; returns (draw plans that changed behaviour, draw plans).
+std::pair<int, int> write_plans_across_draws(const ExperimentOptions& o, const engine::Scene& scene,
+                                             const std::vector<double>& truth,
+                                             const DemonstrationSet& set, const DrawPlans& plans) {
+  const fs::path dir(o.out);
+  const std::vector<PlannedValues>& variants = plans.variants;
+  const std::size_t draws = plans.draws;
+  const unsigned iterations = plans.iterations;
+  const std::vector<int>& rank = plans.rank;
+  const std::vector<char>& same = plans.same;
+  const std::vector<int>& demo_rank = plans.demo_rank;
   const std::size_t tasks = set.tasks.size(), per = variants.size();
   std::ostringstream md;
   md << "# Plans across the bootstrap draws\n\nThe tasks of the active run `" << o.from_active
@@ -185,8 +199,10 @@ int run_plans_across_draws(const ExperimentOptions& o) {
     same[job] = same_behaviour(scene, truth, demos[k], e, min_volume);
   });
 
-  const auto [changed_total, draw_plans] = write_plans_across_draws(
-      o, dir, scene, truth, set, variants, draws.size(), iterations, rank, same, demo_rank);
+  const auto [changed_total, draw_plans] =
+      write_plans_across_draws(o, scene, truth, set,
+                               DrawPlans{variants, draws.size(), iterations, std::move(rank),
+                                         std::move(same), std::move(demo_rank)});
   progress("uncertainty: " + std::to_string(changed_total) + " of " + std::to_string(draw_plans) +
            " draw plans changed behaviour; " +
            format_number(
