@@ -106,13 +106,13 @@ int run_compare(const CompareOptions& options) {
 
   const cv::Size view = parse_frame_size(options.size, "--size");
   if (!options.png.empty()) {
-    write_png(options.png,
-              comparison_picture(cost, task, demo_poses, plan.poses, d, p, options.camera, view));
+    write_png(options.png, comparison_picture({cost, task}, {demo_poses, d}, {plan.poses, p},
+                                              {options.camera, view}));
   }
   int frames = 0;
   if (!options.video.empty()) {
-    frames = write_comparison_video(options.video, cost, task, demo, plan.poses, truth,
-                                    options.camera, view);
+    frames = write_comparison_video(options.video, {cost, task}, demo, plan.poses, truth,
+                                    {options.camera, view});
   }
 
   json sim = json::object();

@@ -165,15 +165,15 @@ void run_one_plan(const PlanningRun& c, std::size_t v, std::size_t k, int trial,
     if (trial == 0 && o.pictures) {
       fs::create_directories(dir / "compare");
       write_png((dir / "compare" / (variants[v].id + "-" + tasks[k].name + ".png")).string(),
-                comparison_picture(cost, tasks[k], demo_poses[k], r.path.poses, demo_evals[k], e,
-                                   "", cv::Size(400, 300)));
+                comparison_picture({cost, tasks[k]}, {demo_poses[k], demo_evals[k]},
+                                   {r.path.poses, e}, {"", cv::Size(400, 300)}));
     }
     if (trial == 0 && o.videos) {
       fs::create_directories(dir / "compare");
       progress("rendering the side-by-side video of " + tasks[k].name);
       write_comparison_video(
-          (dir / "compare" / (variants[v].id + "-" + tasks[k].name + ".mp4")).string(), cost,
-          tasks[k], demos[k], r.path.poses, truth, "", cv::Size(400, 300));
+          (dir / "compare" / (variants[v].id + "-" + tasks[k].name + ".mp4")).string(),
+          {cost, tasks[k]}, demos[k], r.path.poses, truth, {"", cv::Size(400, 300)});
     }
   }
   json entry = plan_timing(r);

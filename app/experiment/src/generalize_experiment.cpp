@@ -279,16 +279,16 @@ void plan_scenario(const PlanningRun& run, const json& header, const ScenarioPla
     if (trial == 0 && o.pictures) {
       fs::create_directories(dir / "compare");
       write_png((dir / "compare" / (stem + ".png")).string(),
-                comparison_picture(p.cost, p.task, set.poses[k], r.path.poses, run.demo_evals[k], e,
-                                   "", cv::Size(400, 300)));
+                comparison_picture({p.cost, p.task}, {set.poses[k], run.demo_evals[k]},
+                                   {r.path.poses, e}, {"", cv::Size(400, 300)}));
     }
     // Videos replay the recording in the scene: with the obstacle in place the recorded
     // commands would run into it, so the obstacle scenario has pictures only.
     if (trial == 0 && o.videos && s.axis >= 0) {
       fs::create_directories(dir / "compare");
       progress("rendering the side-by-side video of " + task.name + " " + s.id);
-      write_comparison_video((dir / "compare" / (stem + ".mp4")).string(), p.cost, p.task,
-                             set.demos[k], r.path.poses, truth, "", cv::Size(400, 300));
+      write_comparison_video((dir / "compare" / (stem + ".mp4")).string(), {p.cost, p.task},
+                             set.demos[k], r.path.poses, truth, {"", cv::Size(400, 300)});
     }
   }
   json entry = plan_timing(r);

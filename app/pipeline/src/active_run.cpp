@@ -266,6 +266,7 @@ struct LearnedOutcome {
   // The sensitivities file's `answers` and `contradicted_answers`, when learned.
   json answers = nullptr, contradicted = nullptr;
   std::string learning_error;
+  std::string file;  // the sensitivities file: DIR/sensitivities.json
 };
 
 // The answers of the questions asked, in order (an undecided pair gives none).
@@ -284,9 +285,10 @@ LearnedOutcome learn_from_demonstrations(const ActiveOptions& o, const engine::S
                                          const std::string& scene_file,
                                          const std::vector<std::string>& demo_files,
                                          const std::vector<NamedAnswer>& answers,
-                                         const std::string& sens_file,
                                          const std::function<void(const std::string&)>& progress) {
   LearnedOutcome out;
+  out.file = (fs::path(o.out) / "sensitivities.json").string();
+  const std::string& sens_file = out.file;
   json& sensitivities = out.sensitivities;
   json& ordered = out.ordered;
   std::string& learning_error = out.learning_error;
@@ -336,14 +338,28 @@ LearnedOutcome learn_from_demonstrations(const ActiveOptions& o, const engine::S
   return out;
 }
 
+// What the question loop left for active.json besides the collection.
+struct AskedRun {
+  std::string expert_name;
+  const json& questions;
+  const std::vector<std::pair<int, int>>& undecided;  // pairs of object indices
+  const std::vector<std::string>& names;              // the objects', scene order
+  int reused;                                         // demonstrations of an earlier run
+  std::pair<std::string, std::string> graph_files;    // the preference graph: .dot, .png
+  const std::map<std::string, double>& stage_seconds;
+};
+
 // active.json's fields besides the collection (docs/formats.md, "Active learning run").
 void fill_active_document(json& document, const ActiveOptions& o, const engine::Scene& scene,
-                          const std::string& expert_name, const LearnedOutcome& learned,
-                          const std::string& sens_file, const json& questions,
-                          const std::vector<std::pair<int, int>>& undecided,
-                          const std::vector<std::string>& names, int reused,
-                          const std::pair<std::string, std::string>& graph_files,
-                          const std::map<std::string, double>& stage_seconds) {
+                          const LearnedOutcome& learned, const AskedRun& run) {
+  const std::string& sens_file = learned.file;
+  const std::string& expert_name = run.expert_name;
+  const json& questions = run.questions;
+  const std::vector<std::pair<int, int>>& undecided = run.undecided;
+  const std::vector<std::string>& names = run.names;
+  const int reused = run.reused;
+  const std::pair<std::string, std::string>& graph_files = run.graph_files;
+  const std::map<std::string, double>& stage_seconds = run.stage_seconds;
   const json& sensitivities = learned.sensitivities;
   const json& ordered = learned.ordered;
   const std::string& learning_error = learned.learning_error;
@@ -464,9 +480,11 @@ std::vector<std::pair<int, int>> ask_questions(learning::DemonstrationCollector&
   return undecided;
 }
 
-json run_active_learning(const ActiveOptions& o) {
-  const auto t_start = Clock::now();
-  check_active_options(o);
+namespace {
+
+// The live window's options of an interactive run (empty for the other experts); throws
+// OptionError without a display or with a bad --controls, --input-config or --size.
+LiveOptions live_options(const ActiveOptions& o) {
   LiveOptions live;
   if (o.expert == "interactive") {
     require_display("active", "expert", "the interactive expert");
@@ -481,6 +499,15 @@ json run_active_learning(const ActiveOptions& o) {
     live.features = o.features;
     live.hide_names = o.hide_names;
   }
+  return live;
+}
+
+}  // namespace
+
+json run_active_learning(const ActiveOptions& o) {
+  const auto t_start = Clock::now();
+  check_active_options(o);
+  const LiveOptions live = live_options(o);
   const std::string scene_file = as_option(
       "active", "scene", [&] { return resolve_asset(o.scene, "scenes", ".json", "scene"); });
   const engine::Scene scene = engine::load_scene(scene_file);
@@ -546,14 +573,19 @@ json run_active_learning(const ActiveOptions& o) {
 
   // Learning from every demonstration.
   t0 = Clock::now();
-  const std::string sens_file = (dir / "sensitivities.json").string();
   const LearnedOutcome learned = learn_from_demonstrations(
-      o, scene, scene_file, demo_files, answers_asked(collected.asked, names), sens_file, progress);
+      o, scene, scene_file, demo_files, answers_asked(collected.asked, names), progress);
   stage_seconds["learning"] = seconds_since(t0);
   stage_seconds["total"] = seconds_since(t_start);
 
-  fill_active_document(document, o, scene, expert->name(), learned, sens_file, questions, undecided,
-                       names, reused, {dot_file, png_file}, stage_seconds);
+  fill_active_document(document, o, scene, learned,
+                       AskedRun{expert->name(),
+                                questions,
+                                undecided,
+                                names,
+                                reused,
+                                {dot_file, png_file},
+                                stage_seconds});
   document["untestable"] = untestable_json(untestable, names);
   // Keys in a fixed, readable order is not needed: nlohmann sorts them.
   engine::write_file_atomically((dir / "active.json").string(), document.dump(2) + "\n");

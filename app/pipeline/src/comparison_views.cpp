@@ -121,12 +121,16 @@ std::vector<Eigen::Vector3d> tips_of(const engine::Scene& scene,
 
 }  // namespace
 
-cv::Mat comparison_picture(const engine::DeformationCost& cost,
-                           const engine::DemonstrationTask& task,
-                           const std::vector<engine::Pose>& demo,
-                           const std::vector<engine::Pose>& plan, const TruthEvaluation& demo_eval,
-                           const TruthEvaluation& plan_eval, const std::string& camera_spec,
-                           cv::Size view) {
+cv::Mat comparison_picture(const ComparisonScene& where, const EvaluatedPath& demo_path,
+                           const EvaluatedPath& plan_path, const ComparisonLook& look) {
+  const engine::DeformationCost& cost = where.cost;
+  const engine::DemonstrationTask& task = where.task;
+  const std::vector<engine::Pose>& demo = demo_path.poses;
+  const std::vector<engine::Pose>& plan = plan_path.poses;
+  const TruthEvaluation& demo_eval = demo_path.evaluation;
+  const TruthEvaluation& plan_eval = plan_path.evaluation;
+  const std::string& camera_spec = look.camera;
+  const cv::Size view = look.view;
   const engine::Scene& scene = cost.model().scene();
   const DisplacedCells cells[2] = {displaced_cells(cost, demo), displaced_cells(cost, plan)};
   const std::vector<engine::Pose>* paths[2] = {&demo, &plan};
@@ -300,10 +304,13 @@ class HalfVideo {
 
 }  // namespace
 
-int write_comparison_video(const std::string& file, const engine::DeformationCost& cost,
-                           const engine::DemonstrationTask& task, const Demonstration& demo,
-                           const std::vector<engine::Pose>& plan, const std::vector<double>& truth,
-                           const std::string& camera_spec, cv::Size view) {
+int write_comparison_video(const std::string& file, const ComparisonScene& where,
+                           const Demonstration& demo, const std::vector<engine::Pose>& plan,
+                           const std::vector<double>& truth, const ComparisonLook& look) {
+  const engine::DeformationCost& cost = where.cost;
+  const engine::DemonstrationTask& task = where.task;
+  const std::string& camera_spec = look.camera;
+  const cv::Size view = look.view;
   const engine::Scene& scene = cost.model().scene();
   const engine::Camera camera =
       engine::make_camera(scene, camera_spec.empty() ? engine::default_camera(scene) : camera_spec);

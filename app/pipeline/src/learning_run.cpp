@@ -101,6 +101,13 @@ void check_options(const LearnOptions& o) {
   if (!(o.tie_tolerance > 0.0) || !std::isfinite(o.tie_tolerance)) {
     bad("tie_tolerance", "expected a finite number > 0");
   }
+  for (const auto& demo : o.demos) {
+    std::error_code error;
+    if (std::filesystem::equivalent(demo, o.out, error)) {
+      throw OptionError("learn", "out",
+                        "\"" + o.out + "\" is also an input demonstration; not replaced");
+    }
+  }
 }
 
 /// What one plan round found, for the document.
@@ -116,15 +123,33 @@ double weighted(const std::vector<double>& s, const std::vector<double>& v) {
   return c;
 }
 
+/// What recovery works from besides the feature sets.
+struct RecoveryInputs {
+  const LearnOptions& options;
+  const engine::Scene& scene;
+  const engine::VoxelModel& model;
+  const engine::FeatureExtractor& extractor;  // the plans' features, as the samples'
+  const learning::RecoverySettings& settings;
+  const std::vector<engine::DemonstrationTask>& tasks;  // per demonstration
+  const std::vector<std::pair<int, int>>& pairs;        // per demonstration: its pair's objects
+  const std::vector<learning::Answer>& answers;
+  const std::function<void(const std::string&)>& progress;
+};
+
 /// Recovery with plan rounds (LearnOptions::plan_rounds): `sets` gains the plans as
 /// alternatives; returns the final recovery and fills `rounds`.
-learning::RecoveryResult recover_with_plan_rounds(
-    const LearnOptions& options, const engine::Scene& scene, const engine::VoxelModel& model,
-    const engine::FeatureExtractor& extractor, const learning::RecoverySettings& settings,
-    const std::vector<engine::DemonstrationTask>& tasks,
-    const std::vector<std::pair<int, int>>& pairs, const std::vector<learning::Answer>& answers,
-    std::vector<learning::FeatureSet>& sets, std::vector<PlanRound>& rounds,
-    const std::function<void(const std::string&)>& progress) {
+learning::RecoveryResult recover_with_plan_rounds(const RecoveryInputs& in,
+                                                  std::vector<learning::FeatureSet>& sets,
+                                                  std::vector<PlanRound>& rounds) {
+  const LearnOptions& options = in.options;
+  const engine::Scene& scene = in.scene;
+  const engine::VoxelModel& model = in.model;
+  const engine::FeatureExtractor& extractor = in.extractor;
+  const learning::RecoverySettings& settings = in.settings;
+  const std::vector<engine::DemonstrationTask>& tasks = in.tasks;
+  const std::vector<std::pair<int, int>>& pairs = in.pairs;
+  const std::vector<learning::Answer>& answers = in.answers;
+  const std::function<void(const std::string&)>& progress = in.progress;
   learning::RecoveryResult result =
       learning::recover(sets, scene.objects.size(), settings, pairs, answers);
   if (options.plan_rounds == 0) return result;
@@ -314,20 +339,22 @@ json class_ratios_by_name(const engine::Scene& scene, const json& sensitivities)
   return class_ratios_json(scene, truth, learned);
 }
 
-// The document `sensei learn` writes (docs/formats.md, "Sensitivities").
-json learn_document(const LearnOptions& options, const engine::Scene& scene,
-                    const std::vector<learning::DemonstrationPath>& demos, json demo_info,
-                    const learning::SamplingReport& report, const learning::RecoveryResult& result,
-                    const std::vector<PlanRound>& rounds, const learning::PathSampler& sampler) {
-  const std::string hash = scene_hash(scene);
-  const auto dofs = learning::SamplerSettings::dof_names(scene.probe_kind());
-  json sensitivities = json::object();
-  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    if (result.sensitivities[i]) sensitivities[scene.objects[i].name] = *result.sensitivities[i];
-  }
+// What one `sensei learn` run made, for its document.
+struct LearnedRun {
+  const std::vector<learning::DemonstrationPath>& demos;
+  json demo_info;  // per demonstration: its file, task and checks
+  const learning::SamplingReport& report;
+  const learning::RecoveryResult& result;
+  const std::vector<PlanRound>& rounds;
+  const learning::PathSampler& sampler;
+};
+
+// The document's `margins` and `preferences`: per demonstration how it compares with its
+// samples and alternatives, and which object it deformed rather than which.
+std::pair<json, json> margins_and_preferences(const engine::Scene& scene, const LearnedRun& run) {
   json margins = json::array();
-  for (const auto& m : result.margins) {
-    margins.push_back({{"demo", demos[m.demo].name},
+  for (const auto& m : run.result.margins) {
+    margins.push_back({{"demo", run.demos[m.demo].name},
                        {"used", m.used},
                        {"note", m.note},
                        {"samples", m.samples},
@@ -340,43 +367,86 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
                        {"min_alternative_ratio", m.min_alternative_ratio}});
   }
   json preferences = json::array();
-  for (const auto& p : result.preferences) {
-    preferences.push_back({{"demo", demos[p.demo].name},
+  for (const auto& p : run.result.preferences) {
+    preferences.push_back({{"demo", run.demos[p.demo].name},
                            {"deformed", scene.objects[p.deformed].name},
                            {"avoided", scene.objects[p.avoided].name},
                            {"consistent", p.consistent ? json(*p.consistent) : json(nullptr)}});
   }
+  return {margins, preferences};
+}
+
+// The document's `optimizer.replacements` and `plan_rounds`.
+std::pair<json, json> replacements_and_rounds(const engine::Scene& scene, const LearnedRun& run) {
   json replacements = json::array();
-  for (const auto& r : report.replacements) {
+  for (const auto& r : run.report.replacements) {
     replacements.push_back({{"round", r.round},
-                            {"demo", demos[r.demo].name},
+                            {"demo", run.demos[r.demo].name},
                             {"sample", r.sample},
                             {"before", by_name(scene, r.before)},
                             {"after", by_name(scene, r.after)}});
   }
-  for (std::size_t k = 0; k < demos.size(); ++k) {
-    demo_info[k]["features"] = by_name(scene, report.demos[k].demo.features);
-    demo_info[k]["redraws"] = report.demos[k].redraws;
-    demo_info[k]["failed_samples"] = report.demos[k].failed;
-  }
   json plan_rounds = json::array();
-  for (const auto& r : rounds) {
+  for (const auto& r : run.rounds) {
     json ratios = json::object();
-    for (std::size_t k = 0; k < demos.size(); ++k) ratios[demos[k].name] = r.plan_over_demo[k];
+    for (std::size_t k = 0; k < run.demos.size(); ++k)
+      ratios[run.demos[k].name] = r.plan_over_demo[k];
     plan_rounds.push_back({{"planned_with", by_name(scene, r.sensitivities)},
                            {"plans", r.plans},
                            {"solved", r.solved},
                            {"cheaper", r.cheaper},
                            {"plan_over_demonstration", ratios}});
   }
+  return {replacements, plan_rounds};
+}
+
+// The document's `settings`: every option that changes the result, and the sampler's noise.
+json learn_settings_json(const LearnOptions& options, const engine::Scene& scene,
+                         const learning::PathSampler& sampler) {
+  const auto dofs = learning::SamplerSettings::dof_names(scene.probe_kind());
   json noise = json::object();
   for (std::size_t d = 0; d < dofs.size(); ++d) noise[dofs[d]] = sampler.stddev()[d];
-  const json ratios = class_ratios_by_name(scene, sensitivities);
+  return {{"features", options.features},
+          {"form", options.form},
+          {"samples", options.samples},
+          {"waypoints", options.waypoints},
+          {"noise", noise},
+          {"seed", options.seed},
+          {"rounds", options.rounds},
+          {"start", options.start},
+          {"l1", options.l1},
+          {"algorithm", options.algorithm},
+          {"plan_rounds", options.plan_rounds},
+          {"plan_iterations", options.plan_iterations},
+          {"plan_tolerance", options.plan_tolerance},
+          {"alternative_weight", options.alternative_weight},
+          {"bootstrap", options.bootstrap},
+          {"level", options.level},
+          {"answer_margin", options.answer_margin},
+          {"tie_tolerance", options.tie_tolerance}};
+}
+
+// The document `sensei learn` writes (docs/formats.md, "Sensitivities").
+json learn_document(const LearnOptions& options, const engine::Scene& scene, LearnedRun run) {
+  const learning::RecoveryResult& result = run.result;
+  const learning::SamplingReport& report = run.report;
+  json sensitivities = json::object();
+  for (std::size_t i = 0; i < scene.objects.size(); ++i) {
+    if (result.sensitivities[i]) sensitivities[scene.objects[i].name] = *result.sensitivities[i];
+  }
+  const auto [margins, preferences] = margins_and_preferences(scene, run);
+  const auto [replacements, plan_rounds] = replacements_and_rounds(scene, run);
+  json& demo_info = run.demo_info;
+  for (std::size_t k = 0; k < run.demos.size(); ++k) {
+    demo_info[k]["features"] = by_name(scene, report.demos[k].demo.features);
+    demo_info[k]["redraws"] = report.demos[k].redraws;
+    demo_info[k]["failed_samples"] = report.demos[k].failed;
+  }
   return {{"format", "sensei-sensitivities"},
           {"version", engine::SensitivityTable::kFormatVersion},
           {"sensitivities", sensitivities},
           {"scene", scene.name},
-          {"scene_hash", hash},
+          {"scene_hash", scene_hash(scene)},
           {"bounds", {{"lower", options.lower}, {"upper", options.upper}}},
           {"objective", result.objective},
           {"start_objective", result.start_objective},
@@ -399,26 +469,8 @@ json learn_document(const LearnOptions& options, const engine::Scene& scene,
             {"paths_evaluated", report.paths_evaluated}}},
           {"warnings", report.warnings},
           {"plan_rounds", plan_rounds},
-          {"class_ratios", ratios},
-          {"settings",
-           {{"features", options.features},
-            {"form", options.form},
-            {"samples", options.samples},
-            {"waypoints", options.waypoints},
-            {"noise", noise},
-            {"seed", options.seed},
-            {"rounds", options.rounds},
-            {"start", options.start},
-            {"l1", options.l1},
-            {"algorithm", options.algorithm},
-            {"plan_rounds", options.plan_rounds},
-            {"plan_iterations", options.plan_iterations},
-            {"plan_tolerance", options.plan_tolerance},
-            {"alternative_weight", options.alternative_weight},
-            {"bootstrap", options.bootstrap},
-            {"level", options.level},
-            {"answer_margin", options.answer_margin},
-            {"tie_tolerance", options.tie_tolerance}}},
+          {"class_ratios", class_ratios_by_name(scene, sensitivities)},
+          {"settings", learn_settings_json(options, scene, run.sampler)},
           {"software_version", kVersion}};
 }
 
@@ -435,13 +487,6 @@ json learn_sensitivities(const LearnOptions& options) {
     threads.emplace(tbb::global_control::max_allowed_parallelism, options.threads);
   }
 
-  for (const auto& demo : options.demos) {
-    std::error_code error;
-    if (std::filesystem::equivalent(demo, options.out, error)) {
-      throw OptionError("learn", "out",
-                        "\"" + options.out + "\" is also an input demonstration; not replaced");
-    }
-  }
   const std::vector<Demonstration> recordings = read_recordings(options.demos);
   const std::string scene_file = as_option("learn", "scene", [&] {
     return resolve_asset(options.scene.empty() ? recordings.front().scene_name : options.scene,
@@ -490,8 +535,11 @@ json learn_sensitivities(const LearnOptions& options) {
   std::vector<learning::FeatureSet> sets = learning::feature_sets(report);
   std::vector<PlanRound> rounds;
   try {
-    result = recover_with_plan_rounds(options, scene, model, *extractor, settings, learner.tasks,
-                                      learner.pairs, answers, sets, rounds, progress);
+    const std::function<void(const std::string&)> report_line = progress;
+    result =
+        recover_with_plan_rounds(RecoveryInputs{options, scene, model, *extractor, settings,
+                                                learner.tasks, learner.pairs, answers, report_line},
+                                 sets, rounds);
   } catch (const std::invalid_argument& e) {
     throw OptionError("learn", "algorithm", e.what());
   }
@@ -504,8 +552,9 @@ json learn_sensitivities(const LearnOptions& options) {
              "; the values written are the best point it reached");
   }
 
-  json document = learn_document(options, scene, demos, std::move(learner.demo_info), report,
-                                 result, rounds, sampler);
+  json document = learn_document(
+      options, scene,
+      LearnedRun{demos, std::move(learner.demo_info), report, result, rounds, sampler});
   if (options.bootstrap > 0) {
     learning::BootstrapSettings b;
     b.draws = options.bootstrap;

@@ -44,6 +44,56 @@
 
 namespace sensei::app::pipeline {
 
+namespace {
+
+// How stage [3/4] compares: the strict rule of the options, the lenient rule's volume
+// (--min-voxels voxels), pictures of `view` pixels and videos into `compare_dir`.
+ComparisonSettings comparison_settings(const PipelineOptions& o, const engine::Scene& scene,
+                                       const fs::path& compare_dir, cv::Size view) {
+  const double voxel_volume = scene.voxel_size * scene.voxel_size * scene.voxel_size;
+  return {{o.behaviour_share_distance, o.behaviour_volume_factor, o.behaviour_cost_factor},
+          o.min_voxels * voxel_volume,
+          compare_dir,
+          view,
+          o.videos};
+}
+
+std::vector<std::string> object_names(const engine::Scene& scene) {
+  std::vector<std::string> names;
+  for (const auto& ob : scene.objects) names.push_back(ob.name);
+  return names;
+}
+
+// Why the run is not ok (pipeline_problems), then what contradicts the truth (truth_problems).
+json all_problems(const json& active, const engine::Scene& scene, const std::vector<double>& truth,
+                  const LearnedValues& values, const std::vector<TaskRun>& runs) {
+  int solved = 0;
+  for (const auto& t : runs) solved += t.solved ? 1 : 0;
+  json problems = pipeline_problems(active, active["ranking"]["complete"].get<bool>(), solved,
+                                    static_cast<int>(runs.size()));
+  for (const auto& p : truth_problems(scene, truth, active, values, runs)) problems.push_back(p);
+  return problems;
+}
+
+// Seconds per stage for report.md and summary.json.
+struct StageTimes {
+  std::vector<std::pair<std::string, double>> stages;
+  double total, tasks, expert;  // the whole run; of the active stage: tasks, the expert
+};
+
+// [4/4] report.md (`r`, then its table of seconds per stage), report.html and summary.json.
+void write_report_files(const PipelineOutcome& outcome, std::ostringstream& r, const json& tasks,
+                        const StageTimes& times) {
+  const fs::path& dir = outcome.dir;
+  const json seconds = seconds_table(r, times.stages, times.total, times.tasks, times.expert);
+  engine::write_file_atomically((dir / "report.md").string(), r.str());
+  write_html_report(dir.string(), "sensei demo: " + outcome.scene.name);
+  const json summary = summary_json(outcome, tasks, seconds, dir / "active");
+  engine::write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+}
+
+}  // namespace
+
 int run_pipeline(const PipelineOptions& o) {
   const auto t_start = Clock::now();
   check_pipeline_options(o);
@@ -77,37 +127,24 @@ int run_pipeline(const PipelineOptions& o) {
   t0 = Clock::now();
   const std::vector<double> truth = truth_sensitivities(scene);
   const auto labels = scene.class_labels();
-  std::vector<std::string> names;
-  for (const auto& ob : scene.objects) names.push_back(ob.name);
-
+  const std::vector<std::string> names = object_names(scene);
   const LearnedValues values = learned_values(active, scene, names);
-  const auto& s_plan = values.s_plan;
-
   std::vector<TaskRun> runs = task_runs(active, scene);
   const engine::VoxelModel model(scene);
   const engine::DeformationCost cost(model);
   // Planned with the true probe unless --plan-margin asks for a thicker one; always evaluated
   // with the true probe.
   const MarginPlanningModel margin_model(cost, o.plan_margin, "demo", "plan_margin");
-  const planning::PlanningModel& plan_model = margin_model.planning();
   const double setup_seconds = active_wall - s_tasks - s_expert - s_learning + seconds_since(t0);
 
   // [2/4] A plan of every demonstrated task under the learned sensitivities.
   t0 = Clock::now();
-  plan_tasks(runs, o, plan_model, s_plan, scene, values.s_origin, plans_dir);
+  plan_tasks(runs, o, margin_model.planning(), values, scene, plans_dir);
   const double planning_seconds = seconds_since(t0);
 
   // [3/4] Demonstration and plan under the ground truth, side by side.
   t0 = Clock::now();
-  const double voxel_volume = scene.voxel_size * scene.voxel_size * scene.voxel_size;
-  const double min_volume = o.min_voxels * voxel_volume;
-  const int n = static_cast<int>(runs.size());
-  const ComparisonSettings comparison{
-      {o.behaviour_share_distance, o.behaviour_volume_factor, o.behaviour_cost_factor},
-      min_volume,
-      compare_dir,
-      view,
-      o.videos};
+  const ComparisonSettings comparison = comparison_settings(o, scene, compare_dir, view);
   const int same_count = compare_tasks(runs, scene, cost, truth, comparison);
   int strict_count = 0;
   for (const auto& t : runs) strict_count += t.solved && t.strict.ok ? 1 : 0;
@@ -120,10 +157,8 @@ int run_pipeline(const PipelineOptions& o) {
   const bool complete = active["ranking"]["complete"].get<bool>();
   int solved = 0;
   for (const auto& t : runs) solved += t.solved ? 1 : 0;
-  json problems = pipeline_problems(active, complete, solved, n);
-  for (const auto& p : truth_problems(scene, truth, active, values, runs)) problems.push_back(p);
+  const json problems = all_problems(active, scene, truth, values, runs);
   const bool ok = problems.empty();
-
   const json tasks = task_entries(runs, scene, truth, labels);
 
   const PipelineOutcome outcome{o,
@@ -140,7 +175,7 @@ int run_pipeline(const PipelineOptions& o) {
                                 same_count,
                                 strict_count,
                                 comparison.rule,
-                                min_volume,
+                                comparison.min_volume,
                                 margin_model.margin(),
                                 dir};
   std::ostringstream r;
@@ -151,12 +186,7 @@ int run_pipeline(const PipelineOptions& o) {
       {"active", s_tasks + s_expert},     {"learning", s_learning},
       {"setup", setup_seconds},           {"planning", planning_seconds},
       {"comparison", comparison_seconds}, {"report", report_seconds}};
-  const json seconds = seconds_table(r, stages, total, s_tasks, s_expert);
-  engine::write_file_atomically((dir / "report.md").string(), r.str());
-  write_html_report(dir.string(), "sensei demo: " + scene.name);
-
-  const json summary = summary_json(outcome, tasks, seconds, active_dir);
-  engine::write_file_atomically((dir / "summary.json").string(), summary.dump(2) + "\n");
+  write_report_files(outcome, r, tasks, {stages, total, s_tasks, s_expert});
 
   record.finish({}, progress);
   print_outcome(outcome, solved, total);

@@ -46,8 +46,8 @@
 
 namespace sensei::app::pipeline {
 
-using engine::InputError;
 using capture::read_demonstration;
+using engine::InputError;
 
 void progress(const std::string& line) {
   std::cerr << kPrefix << ": " << line << "\n" << std::flush;
@@ -136,9 +136,10 @@ std::vector<TaskRun> task_runs(const json& active, const engine::Scene& scene) {
 // each has its own seed and iteration cap, so they are the same in any order and on any number of
 // threads.
 void plan_tasks(std::vector<TaskRun>& runs, const PipelineOptions& o,
-                const planning::PlanningModel& plan_model, const std::vector<double>& s_plan,
-                const engine::Scene& scene, const std::string& s_origin,
-                const fs::path& plans_dir) {
+                const planning::PlanningModel& plan_model, const LearnedValues& values,
+                const engine::Scene& scene, const fs::path& plans_dir) {
+  const std::vector<double>& s_plan = values.s_plan;
+  const std::string& s_origin = values.s_origin;
   const int n = static_cast<int>(runs.size());
   fs::create_directories(plans_dir);
   std::mutex progress_mutex;
@@ -206,13 +207,13 @@ int compare_tasks(std::vector<TaskRun>& runs, const engine::Scene& scene,
     t.strict = strict_behaviour(scene, t.demo_eval, t.plan_eval, settings.rule);
     same_count += t.same ? 1 : 0;
     t.picture_file = (compare_dir / (t.id + ".png")).string();
-    write_png(t.picture_file, comparison_picture(cost, t.task, t.demo_poses, t.plan.path.poses,
-                                                 t.demo_eval, t.plan_eval, "", view));
+    write_png(t.picture_file, comparison_picture({cost, t.task}, {t.demo_poses, t.demo_eval},
+                                                 {t.plan.path.poses, t.plan_eval}, {"", view}));
     if (videos-- > 0) {
       progress("[3/4] " + t.id + ": rendering the side-by-side video...");
       t.video_file = (compare_dir / (t.id + ".mp4")).string();
-      write_comparison_video(t.video_file, cost, t.task, t.demo, t.plan.path.poses, truth, "",
-                             view);
+      write_comparison_video(t.video_file, {cost, t.task}, t.demo, t.plan.path.poses, truth,
+                             {"", view});
     }
     progress("[3/4] " + t.id + ": demonstration deforms " +
              class_rank_label(scene, truth, t.demo_rank) + ", plan " +

@@ -100,12 +100,13 @@ LearnedValues learned_values(const json& active, const engine::Scene& scene,
                              const std::vector<std::string>& names);
 /// The active run's questions, each with its demonstration read back.
 std::vector<TaskRun> task_runs(const json& active, const engine::Scene& scene);
-/// [2/4] A plan of every task under `s_plan`, written to `plans_dir`. The plans are independent:
+/// [2/4] A plan of every task under `values.s_plan`, written to `plans_dir` (its header names
+/// `values.s_origin`). The plans are independent:
 /// each has its own seed and iteration cap, so they are the same in any order and on any number of
 /// threads.
 void plan_tasks(std::vector<TaskRun>& runs, const PipelineOptions& o,
-                const planning::PlanningModel& plan_model, const std::vector<double>& s_plan,
-                const engine::Scene& scene, const std::string& s_origin, const fs::path& plans_dir);
+                const planning::PlanningModel& plan_model, const LearnedValues& values,
+                const engine::Scene& scene, const fs::path& plans_dir);
 /// [3/4] Demonstration and plan of every task under the ground truth, with a picture of each and a
 /// side-by-side video of the first `settings.videos` planned tasks: each run's `same` (lenient
 /// rule) and `strict` (strict rule). Returns how many keep the demonstrated behaviour by the
