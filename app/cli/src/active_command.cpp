@@ -45,6 +45,82 @@ int run_active(const ActiveOptions& o) {
 
 }  // namespace
 
+namespace {
+
+// The oracle's options: its RRT* budget, refinement, noise and margin.
+void add_oracle_options(CLI::App* active, ActiveOptions& o) {
+  active->add_option("--plan-time", o.plan_time, "Oracle: RRT* seconds per task at most")
+      ->capture_default_str()
+      ->check(positive_seconds());
+  active
+      ->add_option("--plan-iterations", o.plan_iterations,
+                   "Oracle: RRT* iterations per plan at most (0: time only)")
+      ->capture_default_str();
+  active
+      ->add_option("--plan-plateau", o.plan_plateau,
+                   "Oracle: stop a plan once this many iterations improved its cost by < 1 % "
+                   "(0: run to --plan-iterations)")
+      ->capture_default_str();
+  active
+      ->add_option("--oracle-restarts", o.oracle_restarts,
+                   "Oracle: independent plans per task; the cheapest is demonstrated")
+      ->capture_default_str()
+      ->check(positive_number());
+  active
+      ->add_option("--refine", o.refine,
+                   "Oracle: local moves refining each plan after RRT* (0: off)")
+      ->capture_default_str();
+  active
+      ->add_option("--oracle-noise", o.oracle_noise,
+                   "Oracle: log-normal noise on the truth it plans under (imperfect expert)")
+      ->capture_default_str()
+      ->check(nonnegative_number());
+  active
+      ->add_option("--oracle-margin", o.oracle_margin,
+                   "Oracle: plan as if the cylinder probe were this much thicker (m; < 0: one "
+                   "voxel; 0: the true probe). Recordings always use the true probe")
+      ->capture_default_str();
+}
+
+// When two demonstrations of a pair tie, and how often a pair is asked again.
+void add_tie_options(CLI::App* active, ActiveOptions& o) {
+  active
+      ->add_option("--tie-tries", o.tie_tries,
+                   "Tasks tried per pair while its demonstrations tie; all tied: undecided")
+      ->capture_default_str();
+  active
+      ->add_option("--tie-relative", o.relative_tie,
+                   "A tie when the two objects' features differ by at most this fraction")
+      ->capture_default_str();
+  active
+      ->add_option("--tie-absolute", o.absolute_tie,
+                   "A tie when both features are at most this (m^3)")
+      ->capture_default_str();
+}
+
+// The interactive expert's window, input device and controls.
+void add_interactive_options(CLI::App* active, ActiveOptions& o) {
+  active->add_option("--input", o.input, "Interactive: keyboard, gamepad or spacemouse")
+      ->capture_default_str();
+  active->add_option("--input-config", o.input_config, "Interactive: input config file");
+  active
+      ->add_option("--controls", o.controls,
+                   "Interactive: keys move the probe in its own frame (probe: advance along the "
+                   "shaft, slide, pivot about the tip) or along the world's axes (world)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"probe", "world"}));
+  active->add_flag("--accept-short", o.accept_short,
+                   "Interactive: a take short of the target is an answer without confirming it");
+  active->add_flag("--hide-names", o.hide_names,
+                   "Interactive: the window labels objects by number (names may reveal classes)");
+  active->add_option("--camera", o.camera, "Interactive: camera preset");
+  active->add_option("--size", o.size, "Interactive: window size WxH")
+      ->capture_default_str()
+      ->check(frame_size());
+}
+
+}  // namespace
+
 void add_active_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<ActiveOptions>();
   auto person = std::make_shared<PersonFlags>();
@@ -79,43 +155,13 @@ void add_active_command(CLI::App& parent, int& exit_code) {
   active
       ->add_option("--features", o->features, "Features for preferences and learning: voxel or sim")
       ->capture_default_str();
-  active->add_option("--plan-time", o->plan_time, "Oracle: RRT* seconds per task at most")
-      ->capture_default_str()
-      ->check(positive_seconds());
-  active
-      ->add_option("--plan-iterations", o->plan_iterations,
-                   "Oracle: RRT* iterations per plan at most (0: time only)")
-      ->capture_default_str();
-  active
-      ->add_option("--plan-plateau", o->plan_plateau,
-                   "Oracle: stop a plan once this many iterations improved its cost by < 1 % "
-                   "(0: run to --plan-iterations)")
-      ->capture_default_str();
-  active
-      ->add_option("--oracle-restarts", o->oracle_restarts,
-                   "Oracle: independent plans per task; the cheapest is demonstrated")
-      ->capture_default_str()
-      ->check(positive_number());
-  active
-      ->add_option("--refine", o->refine,
-                   "Oracle: local moves refining each plan after RRT* (0: off)")
-      ->capture_default_str();
+  add_oracle_options(active, *o);
   active
       ->add_option("--plan-rounds", o->plan_rounds,
                    "Learning: plan every demonstrated task with the learned values and learn again "
                    "with the plans as alternatives, up to N times (0: off; sensei learn)")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  active
-      ->add_option("--oracle-noise", o->oracle_noise,
-                   "Oracle: log-normal noise on the truth it plans under (imperfect expert)")
-      ->capture_default_str()
-      ->check(nonnegative_number());
-  active
-      ->add_option("--oracle-margin", o->oracle_margin,
-                   "Oracle: plan as if the cylinder probe were this much thicker (m; < 0: one "
-                   "voxel; 0: the true probe). Recordings always use the true probe")
-      ->capture_default_str();
   active
       ->add_option_function<std::string>(
           "--target-rule",
@@ -124,43 +170,16 @@ void add_active_command(CLI::App& parent, int& exit_code) {
           },
           "Where task targets lie: auto (default), cavity or free (as for tasks generate)")
       ->check(CLI::IsMember({"auto", "cavity", "free"}));
-  active
-      ->add_option("--tie-tries", o->tie_tries,
-                   "Tasks tried per pair while its demonstrations tie; all tied: undecided")
-      ->capture_default_str();
-  active
-      ->add_option("--tie-relative", o->relative_tie,
-                   "A tie when the two objects' features differ by at most this fraction")
-      ->capture_default_str();
-  active
-      ->add_option("--tie-absolute", o->absolute_tie,
-                   "A tie when both features are at most this (m^3)")
-      ->capture_default_str();
+  add_tie_options(active, *o);
   active->add_flag("--fresh", o->fresh, "Do not reuse demonstrations found in the run folder");
   active->add_flag("--reuse-recordings", o->reuse_recordings,
                    "Reuse the run folder's recordings although its run.json says they were made "
                    "with other settings (the new run.json lists the differences)");
-  active->add_option("--input", o->input, "Interactive: keyboard, gamepad or spacemouse")
-      ->capture_default_str();
-  active->add_option("--input-config", o->input_config, "Interactive: input config file");
-  active
-      ->add_option("--controls", o->controls,
-                   "Interactive: keys move the probe in its own frame (probe: advance along the "
-                   "shaft, slide, pivot about the tip) or along the world's axes (world)")
-      ->capture_default_str()
-      ->check(CLI::IsMember({"probe", "world"}));
-  active->add_flag("--accept-short", o->accept_short,
-                   "Interactive: a take short of the target is an answer without confirming it");
-  active->add_flag("--hide-names", o->hide_names,
-                   "Interactive: the window labels objects by number (names may reveal classes)");
+  add_interactive_options(active, *o);
   active
       ->add_option("--redo", o->redo,
                    "Ask question N again instead of reusing its answer (repeatable)")
       ->check(CLI::PositiveNumber);
-  active->add_option("--camera", o->camera, "Interactive: camera preset");
-  active->add_option("--size", o->size, "Interactive: window size WxH")
-      ->capture_default_str()
-      ->check(frame_size());
   add_person_flags(active, o->person, *person);
   active->callback([o, person, &exit_code] {
     apply_person_flags(*person, o->person, o->person_seed);

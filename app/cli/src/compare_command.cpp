@@ -49,10 +49,12 @@ json evaluation_json(const engine::Scene& scene, const TruthEvaluation& e) {
   return {{"valid", e.valid}, {"objects", objects}, {"classes", classes}, {"total", e.total}};
 }
 
-// The comparison as a table on stdout: per object and class the cost of each, the totals and E.
+// The comparison as a table on stdout: per object and class the cost of each, the totals and
+// E = C_S(demo) - C_S(plan).
 void print_comparison(const engine::Scene& scene, const engine::DemonstrationTask& task,
-                      const TruthEvaluation& d, const TruthEvaluation& p, double error,
+                      const TruthEvaluation& d, const TruthEvaluation& p,
                       const CompareOptions& options, int frames) {
+  const double error = d.total - p.total;
   std::ostringstream o;
   char line[160];
   o << "compare " << task.name << " on " << scene.name
@@ -152,7 +154,7 @@ int run_compare(const CompareOptions& options) {
                       {"software_version", kVersion}};
     std::cout << out.dump(2) << "\n";
   } else {
-    print_comparison(scene, task, d, p, error, options, frames);
+    print_comparison(scene, task, d, p, options, frames);
   }
   return d.valid && p.valid ? kExitOk : kExitInvalidResult;
 }

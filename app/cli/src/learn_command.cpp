@@ -17,6 +17,75 @@ using nlohmann::json;
 using pipeline::learn_sensitivities;
 using pipeline::LearnOptions;
 
+namespace {
+
+// The sample paths around each demonstration and the demonstration optimizer.
+void add_sampling_options(CLI::App* learn, LearnOptions& o) {
+  learn->add_option("--waypoints", o.waypoints, "Waypoints per path")->capture_default_str();
+  learn
+      ->add_option("--noise", o.noise,
+                   "Per-DOF noise stddev, comma separated: x,y,z,rx,ry (m, rad; planar: x,y,theta)")
+      ->delimiter(',');
+  learn->add_option("--rounds", o.rounds, "Demonstration optimizer rounds (0: off)")
+      ->capture_default_str();
+}
+
+// The recovery's bounds, start and optimizer (seed Eq. 1).
+void add_recovery_options(CLI::App* learn, LearnOptions& o) {
+  learn->add_option("--lower", o.lower, "Lower bound of every sensitivity")->capture_default_str();
+  learn->add_option("--upper", o.upper, "Upper bound of every sensitivity")->capture_default_str();
+  learn->add_option("--start", o.start, "Initial sensitivity of every object")
+      ->capture_default_str();
+  learn->add_option("--l1", o.l1, "L1 weight (loglik form only)")->capture_default_str();
+  learn->add_option("--algorithm", o.algorithm, "NLopt gradient algorithm")->capture_default_str();
+}
+
+// Plan rounds: the learned values' plans as alternatives of each demonstration.
+void add_plan_round_options(CLI::App* learn, LearnOptions& o) {
+  learn
+      ->add_option(
+          "--plan-rounds", o.plan_rounds,
+          "Plan every demonstrated task with the learned values and learn again with the "
+          "plans as alternatives the expert did not take, up to N times (0: the seed's Eq. 1 "
+          "alone)")
+      ->capture_default_str();
+  learn->add_option("--plan-iterations", o.plan_iterations, "RRT* iterations per plan of a round")
+      ->capture_default_str();
+  learn
+      ->add_option("--plan-tolerance", o.plan_tolerance,
+                   "Stop the rounds once no plan is cheaper than its demonstration by more than "
+                   "this fraction")
+      ->capture_default_str();
+  learn
+      ->add_option("--alternative-weight", o.alternative_weight,
+                   "Weight of the penalty on demonstrations dearer than an alternative")
+      ->capture_default_str();
+}
+
+// Bootstrap intervals of the learned values.
+void add_interval_options(CLI::App* learn, LearnOptions& o) {
+  learn
+      ->add_option("--bootstrap", o.bootstrap,
+                   "Bootstrap draws for each value's interval (0: none, else at least 2)")
+      ->capture_default_str();
+  learn->add_option("--level", o.level, "Coverage of the intervals, in (0, 1)")
+      ->capture_default_str();
+}
+
+// How the expert's answers constrain the values.
+void add_answer_options(CLI::App* learn, LearnOptions& o) {
+  learn
+      ->add_option("--answer-margin", o.answer_margin,
+                   "An answered pair holds as S_less * (1 + this) <= S_more")
+      ->capture_default_str();
+  learn
+      ->add_option("--tie-tolerance", o.tie_tolerance,
+                   "A tie answer holds as the two values within a factor 1 + this")
+      ->capture_default_str();
+}
+
+}  // namespace
+
 void add_learn_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<LearnOptions>();
   // The best measured method is the command's default: 5 plan rounds on top of Eq. 1
@@ -41,55 +110,15 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
       ->check(whole_number(0));
   learn->add_option("--threads", o->threads, "Worker threads (0: all cores)")
       ->capture_default_str();
-  learn->add_option("--waypoints", o->waypoints, "Waypoints per path")->capture_default_str();
-  learn
-      ->add_option("--noise", o->noise,
-                   "Per-DOF noise stddev, comma separated: x,y,z,rx,ry (m, rad; planar: x,y,theta)")
-      ->delimiter(',');
-  learn->add_option("--rounds", o->rounds, "Demonstration optimizer rounds (0: off)")
-      ->capture_default_str();
-  learn->add_option("--lower", o->lower, "Lower bound of every sensitivity")->capture_default_str();
-  learn->add_option("--upper", o->upper, "Upper bound of every sensitivity")->capture_default_str();
-  learn->add_option("--start", o->start, "Initial sensitivity of every object")
-      ->capture_default_str();
-  learn->add_option("--l1", o->l1, "L1 weight (loglik form only)")->capture_default_str();
-  learn->add_option("--algorithm", o->algorithm, "NLopt gradient algorithm")->capture_default_str();
-  learn
-      ->add_option(
-          "--plan-rounds", o->plan_rounds,
-          "Plan every demonstrated task with the learned values and learn again with the "
-          "plans as alternatives the expert did not take, up to N times (0: the seed's Eq. 1 "
-          "alone)")
-      ->capture_default_str();
-  learn->add_option("--plan-iterations", o->plan_iterations, "RRT* iterations per plan of a round")
-      ->capture_default_str();
-  learn
-      ->add_option("--plan-tolerance", o->plan_tolerance,
-                   "Stop the rounds once no plan is cheaper than its demonstration by more than "
-                   "this fraction")
-      ->capture_default_str();
-  learn
-      ->add_option("--alternative-weight", o->alternative_weight,
-                   "Weight of the penalty on demonstrations dearer than an alternative")
-      ->capture_default_str();
-  learn
-      ->add_option("--bootstrap", o->bootstrap,
-                   "Bootstrap draws for each value's interval (0: none, else at least 2)")
-      ->capture_default_str();
-  learn->add_option("--level", o->level, "Coverage of the intervals, in (0, 1)")
-      ->capture_default_str();
+  add_sampling_options(learn, *o);
+  add_recovery_options(learn, *o);
+  add_plan_round_options(learn, *o);
+  add_interval_options(learn, *o);
   auto answers = std::make_shared<std::string>();
   learn->add_option("--answers", *answers,
                     "The expert's answers as constraints of learning: an active run's active.json "
                     "(its pairs; default: none, the seed's recovery)");
-  learn
-      ->add_option("--answer-margin", o->answer_margin,
-                   "An answered pair holds as S_less * (1 + this) <= S_more")
-      ->capture_default_str();
-  learn
-      ->add_option("--tie-tolerance", o->tie_tolerance,
-                   "A tie answer holds as the two values within a factor 1 + this")
-      ->capture_default_str();
+  add_answer_options(learn, *o);
   learn->add_flag("--quiet", o->quiet, "No progress lines on stderr");
   learn->callback([o, answers, &exit_code] {
     if (!answers->empty()) {

@@ -86,10 +86,9 @@ struct InfoOptions {
   bool as_json = false;
 };
 
-void run_info(const InfoOptions& options) {
-  const std::string file = resolve_asset(options.scene, "scenes", ".json", "SCENE");
-  const engine::Scene scene = engine::load_scene(file);
-  const engine::VoxelModel model(scene);
+// `scene info --json` (docs/formats.md, "Command output (JSON)").
+json info_json(const std::string& file, const engine::Scene& scene,
+               const engine::VoxelModel& model) {
   const auto& grid = model.grid();
 
   json objects = json::array();
@@ -124,29 +123,29 @@ void run_info(const InfoOptions& options) {
     gaps.push_back(pair.gap);
   }
 
-  if (options.as_json) {
-    const json out = {
-        {"scene", scene.name},
-        {"file", file},
-        {"format_version", engine::Scene::kFormatVersion},
-        {"probe", probe_json(scene)},
-        {"bounds",
-         {{"min", vec_json(scene.workspace.min())}, {"max", vec_json(scene.workspace.max())}}},
-        {"resolution", scene.voxel_size},
-        {"grid",
-         {{"origin", vec_json(grid.origin())},
-          {"dims", {grid.dims().x(), grid.dims().y(), grid.dims().z()}},
-          {"cells", grid.cell_count()}}},
-        {"adjacency_gap", scene.adjacency_gap},
-        {"objects", objects},
-        {"obstacles", obstacles},
-        {"adjacency", adjacency},
-        {"adjacency_distances", gaps},
-        {"units", {{"length", "m"}, {"volume", "m^3"}}}};
-    std::cout << out.dump(2) << "\n";
-    return;
-  }
+  return {{"scene", scene.name},
+          {"file", file},
+          {"format_version", engine::Scene::kFormatVersion},
+          {"probe", probe_json(scene)},
+          {"bounds",
+           {{"min", vec_json(scene.workspace.min())}, {"max", vec_json(scene.workspace.max())}}},
+          {"resolution", scene.voxel_size},
+          {"grid",
+           {{"origin", vec_json(grid.origin())},
+            {"dims", {grid.dims().x(), grid.dims().y(), grid.dims().z()}},
+            {"cells", grid.cell_count()}}},
+          {"adjacency_gap", scene.adjacency_gap},
+          {"objects", objects},
+          {"obstacles", obstacles},
+          {"adjacency", adjacency},
+          {"adjacency_distances", gaps},
+          {"units", {{"length", "m"}, {"volume", "m^3"}}}};
+}
 
+// `scene info`'s text: the probe, workspace, grid, objects, meshes and adjacent pairs.
+std::string info_text(const std::string& file, const engine::Scene& scene,
+                      const engine::VoxelModel& model) {
+  const auto& grid = model.grid();
   std::ostringstream s;
   s << "scene " << scene.name << "  (" << file << ")\n";
   if (!scene.description.empty()) s << "  " << scene.description << "\n";
@@ -188,7 +187,18 @@ void run_info(const InfoOptions& options) {
     s << "  " << scene.objects[pair.a].name << " - " << scene.objects[pair.b].name << "  (gap "
       << format_number(pair.gap, "%.4f") << " m)\n";
   }
-  std::cout << s.str();
+  return s.str();
+}
+
+void run_info(const InfoOptions& options) {
+  const std::string file = resolve_asset(options.scene, "scenes", ".json", "SCENE");
+  const engine::Scene scene = engine::load_scene(file);
+  const engine::VoxelModel model(scene);
+  if (options.as_json) {
+    std::cout << info_json(file, scene, model).dump(2) << "\n";
+  } else {
+    std::cout << info_text(file, scene, model);
+  }
 }
 
 struct CostOptions {
