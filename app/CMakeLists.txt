@@ -19,6 +19,7 @@ target_link_libraries(sensei_app_common PUBLIC sensei::engine sensei::engine_ren
 add_library(sensei_capture
   capture/src/recording.cpp
   capture/src/recording_checks.cpp
+  capture/src/recording_repair.cpp
   capture/src/input_device.cpp
 )
 add_library(sensei::capture ALIAS sensei_capture)

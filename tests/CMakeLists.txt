@@ -21,7 +21,8 @@ function(sensei_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
-  target_compile_definitions(${name} PRIVATE ${SENSEI_TEST_DATA_DEFS})
+  target_compile_definitions(${name} PRIVATE ${SENSEI_TEST_DATA_DEFS}
+    $<$<BOOL:${SENSEI_SANITIZE}>:SENSEI_SANITIZED>)
   # LSAN_OPTIONS matters only in `./run.sh test asan`: it names system libraries' process-lifetime
   # allocations (tests/lsan.supp), nothing of Sensei's.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60

@@ -197,44 +197,55 @@ void SoftBodySimulation::Impl::count_displaced(const Pose& pose) {
   }
 }
 
-bool SoftBodySimulation::Impl::push_nodes_out(Body& from,
-                                              const SoftBodyModel::ContactSide& from_side,
-                                              Body& into,
-                                              const SoftBodyModel::ContactSide& into_side,
-                                              const Eigen::AlignedBox3d& region, const Pose& pose,
-                                              const Eigen::Vector3d& axis) {
-  std::vector<int> nodes;
-  Eigen::AlignedBox3d node_box;
+SoftBodySimulation::Impl::ContactCandidates SoftBodySimulation::Impl::contact_candidates(
+    const ContactParty& from_party, const ContactParty& into_party,
+    const Eigen::AlignedBox3d& region) const {
+  const Body& from = from_party.body;
+  const Body& into = into_party.body;
+  ContactCandidates c;
   // Held nodes (pinned, or outside the active region) do not move into anything.
-  for (int n : from_side.nodes) {
+  for (int n : from_party.side.nodes) {
     if (!region.contains(from.positions[n]) || from.soft->m_nodes[n].m_im == 0) continue;
-    nodes.push_back(n);
-    node_box.extend(from.positions[n]);
+    c.nodes.push_back(n);
+    c.node_box.extend(from.positions[n]);
   }
-  if (nodes.empty()) return false;
-  std::vector<int> tets;
-  std::vector<Eigen::AlignedBox3d> tet_boxes;
+  if (c.nodes.empty()) return c;
   const std::vector<Eigen::AlignedBox3d>& boxes = current_tet_boxes(into);
-  for (int t : into_side.tets) {
+  for (int t : into_party.side.tets) {
     const auto& q = into.mesh.tets[t];
     const auto& x = into.positions;
-    if (!boxes[t].intersects(node_box) || tet_is_flat(x[q[0]], x[q[1]], x[q[2]], x[q[3]])) continue;
-    tets.push_back(t);
-    tet_boxes.push_back(boxes[t]);
+    if (!boxes[t].intersects(c.node_box) || tet_is_flat(x[q[0]], x[q[1]], x[q[2]], x[q[3]]))
+      continue;
+    c.tets.push_back(t);
+    c.tet_boxes.push_back(boxes[t]);
   }
-  if (tets.empty()) return false;
-  const TetBuckets buckets(node_box, settings.node_spacing, tets, tet_boxes);
+  if (c.tets.empty()) return c;
   // A node inside is at most about a lattice spacing deep: its nearest surface point lies on a
   // boundary face within that reach.
-  Eigen::AlignedBox3d reach = node_box;
+  Eigen::AlignedBox3d reach = c.node_box;
   reach.min().array() -= settings.node_spacing;
   reach.max().array() += settings.node_spacing;
-  std::vector<int> faces;
-  for (int f : into_side.faces) {
+  for (int f : into_party.side.faces) {
     Eigen::AlignedBox3d box;
     for (int k = 0; k < 3; ++k) box.extend(into.positions[into.mesh.boundary_faces[f][k]]);
-    if (box.intersects(reach)) faces.push_back(f);
+    if (box.intersects(reach)) c.faces.push_back(f);
   }
+  return c;
+}
+
+bool SoftBodySimulation::Impl::push_nodes_out(const ContactParty& from_party,
+                                              const ContactParty& into_party,
+                                              const Eigen::AlignedBox3d& region, const Pose& pose,
+                                              const Eigen::Vector3d& axis) {
+  Body& from = from_party.body;
+  Body& into = into_party.body;
+  const ContactCandidates c = contact_candidates(from_party, into_party, region);
+  if (c.nodes.empty() || c.tets.empty()) return false;
+  const std::vector<int>& nodes = c.nodes;
+  const std::vector<int>& tets = c.tets;
+  const std::vector<Eigen::AlignedBox3d>& tet_boxes = c.tet_boxes;
+  const std::vector<int>& faces = c.faces;
+  const TetBuckets buckets(c.node_box, settings.node_spacing, tets, tet_boxes);
   btSoftBody& fs = *from.soft;
   btSoftBody& is = *into.soft;
   // Nodes contact moves take part in the next step's active region.
@@ -331,9 +342,9 @@ void SoftBodySimulation::Impl::resolve_body_contacts(const Pose& pose, double ma
       save_body(pair.b);
       // Positions are kept current as nodes move; boxes are refreshed once all pairs are done.
       const bool moved_first =
-          push_nodes_out(first, pair.side[0], second, pair.side[1], region, pose, axis);
+          push_nodes_out({first, pair.side[0]}, {second, pair.side[1]}, region, pose, axis);
       const bool moved_second =
-          push_nodes_out(second, pair.side[1], first, pair.side[0], region, pose, axis);
+          push_nodes_out({second, pair.side[1]}, {first, pair.side[0]}, region, pose, axis);
       if (moved_first || moved_second) moved[pair.a] = moved[pair.b] = 1, any = true;
     }
     if (!any) break;

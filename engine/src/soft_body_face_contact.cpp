@@ -8,6 +8,7 @@
 namespace sensei::engine {
 
 using detail::segment_triangle_closest;
+using detail::SegmentTriangleClosest;
 
 void SoftBodySimulation::Impl::collect_probe_faces(Body& body, const Pose& pose,
                                                    const Eigen::Vector3d& axis) const {
@@ -48,9 +49,11 @@ void SoftBodySimulation::Impl::collect_probe_faces(Body& body, const Pose& pose,
   }
 }
 
-void SoftBodySimulation::Impl::push_faces_off_probe(
-    Body& body, double* x, const double* im, const Pose& pose, const Eigen::Vector3d& axis,
-    double margin, std::vector<int>& pushed, std::vector<Eigen::Vector3d>& pushed_normal) const {
+void SoftBodySimulation::Impl::push_faces_off_probe(Body& body, double* x, const double* im,
+                                                    const Pose& pose, const Eigen::Vector3d& axis,
+                                                    double margin) const {
+  std::vector<int>& pushed = body.pushed;
+  std::vector<Eigen::Vector3d>& pushed_normal = body.pushed_normal;
   const Eigen::Vector3d tail = pose.position - half_length * axis;
   const Eigen::Vector3d cap = pose.position + (half_length - radius) * axis;
   const double outer = radius + margin;
@@ -61,10 +64,12 @@ void SoftBodySimulation::Impl::push_faces_off_probe(
   for (int f : body.probe_faces) {
     const auto& tri = body.mesh.boundary_faces[f];
     const Eigen::Vector3d a = at(tri[0]), b = at(tri[1]), c = at(tri[2]);
-    Eigen::Vector3d on_core, on_face, w;
-    bool crosses = false;
-    const double distance =
-        segment_triangle_closest(tail, cap, a, b, c, on_core, on_face, w, crosses);
+    const SegmentTriangleClosest closest = segment_triangle_closest(tail, cap, a, b, c);
+    const Eigen::Vector3d& on_core = closest.on_segment;
+    const Eigen::Vector3d& on_face = closest.on_triangle;
+    const Eigen::Vector3d& w = closest.weights;
+    const bool crosses = closest.crosses;
+    const double distance = closest.distance;
     if (!crosses && distance >= outer) continue;
     Eigen::Vector3d n = (b - a).cross(c - a);
     const double area2 = n.norm();

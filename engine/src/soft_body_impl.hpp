@@ -377,11 +377,10 @@ struct SoftBodySimulation::Impl {
   // Face contact on the compact positions `x` (3 per node) with inverse masses `im`: every face
   // of body.probe_faces closer to the probe's core than radius + margin is moved off it along the
   // shortest way (its nodes by their barycentric share and inverse mass), and a face the core
-  // crosses is moved along its inward normal past it. Nodes moved are appended to `pushed` with
-  // the push's direction.
+  // crosses is moved along its inward normal past it. Nodes moved are appended to body.pushed
+  // with the push's direction in body.pushed_normal.
   void push_faces_off_probe(Body& body, double* x, const double* im, const Pose& pose,
-                            const Eigen::Vector3d& axis, double margin, std::vector<int>& pushed,
-                            std::vector<Eigen::Vector3d>& pushed_normal) const;
+                            const Eigen::Vector3d& axis, double margin) const;
 
   // Defined in soft_body_contact.cpp.
   // Copies `body`'s node positions and its bounds from Bullet's nodes (after nodes moved: with
@@ -403,10 +402,39 @@ struct SoftBodySimulation::Impl {
   static constexpr int kContactRounds = 4;
   void resolve_body_contacts(const Pose& pose, double margin,
                              const Eigen::Vector3d& probe_velocity);
-  // Nodes of `from` (among from_side's) inside `into` (among into_side's tetrahedra and faces)
+  // One body of a contact pair and its side of the pair's contact.
+  struct ContactParty {
+    Body& body;
+    const SoftBodyModel::ContactSide& side;
+  };
+  // What `from`'s nodes may touch of `into` within `region`: from's free nodes there (and their
+  // box), into's tetrahedra whose boxes meet it (not flat) and its boundary faces within a lattice
+  // spacing of it. Empty tets or faces when there are no nodes or no tetrahedra.
+  struct ContactCandidates {
+    std::vector<int> nodes;
+    Eigen::AlignedBox3d node_box;
+    std::vector<int> tets;
+    std::vector<Eigen::AlignedBox3d> tet_boxes;
+    std::vector<int> faces;
+  };
+  ContactCandidates contact_candidates(const ContactParty& from, const ContactParty& into,
+                                       const Eigen::AlignedBox3d& region) const;
+  // One body's share of a step: the probe from `from` to `to` in `substeps` substeps of `h`
+  // seconds, `reach` the box of its two poses.
+  struct BodyStep {
+    const Pose& from;
+    const Pose& to;
+    const Eigen::AlignedBox3d& reach;
+    int substeps;
+    double h, margin;
+    const Eigen::Vector3d& probe_velocity;
+  };
+  // Steps body `b` (awake when the probe is near or it still moves; asleep, it does not move);
+  // returns its blow-up problem, empty when none (defined in soft_body_simulation.cpp).
+  std::string step_body(std::size_t b, const BodyStep& step);
+  // Nodes of `from` (among its side's) inside `into` (among its side's tetrahedra and faces)
   // within `region`, the probe at `pose` (axis its z); returns whether any node moved.
-  bool push_nodes_out(Body& from, const SoftBodyModel::ContactSide& from_side, Body& into,
-                      const SoftBodyModel::ContactSide& into_side,
+  bool push_nodes_out(const ContactParty& from, const ContactParty& into,
                       const Eigen::AlignedBox3d& region, const Pose& pose,
                       const Eigen::Vector3d& axis);
 

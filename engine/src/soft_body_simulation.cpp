@@ -70,7 +70,7 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
       pushed.push_back(n);
       pushed_normal.push_back(normal);
     }
-    push_faces_off_probe(body, x, im, pose, axis, margin, pushed, pushed_normal);
+    push_faces_off_probe(body, x, im, pose, axis, margin);
   });
   // A node pushed inside the iterations moves with the probe along the push and slides across
   // it (the last push of a node decides), as at the probe after the solve.
@@ -130,8 +130,7 @@ void SoftBodySimulation::Impl::push_off_probe_and_obstacles(Body& body, const Po
       std::vector<Eigen::Vector3d>& pushed_normal = body.pushed_normal;
       pushed.clear();
       pushed_normal.clear();
-      for (int pass = 0; pass < 2; ++pass)
-        push_faces_off_probe(body, x, im, pose, axis, margin, pushed, pushed_normal);
+      for (int pass = 0; pass < 2; ++pass) push_faces_off_probe(body, x, im, pose, axis, margin);
       for (std::size_t c = 0; c < pushed.size(); ++c) {
         btSoftBody::Node& node = soft.m_nodes[pushed[c]];
         const int n = pushed[c];
@@ -340,6 +339,53 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   return report;
 }
 
+std::string SoftBodySimulation::Impl::step_body(std::size_t b, const BodyStep& step) {
+  const Pose& from = step.from;
+  const Pose& probe_pose = step.to;
+  const Eigen::AlignedBox3d& reach = step.reach;
+  const int substeps = step.substeps;
+  const double h = step.h, margin = step.margin;
+  const Eigen::Vector3d& probe_velocity = step.probe_velocity;
+  Body& body = bodies[b];
+  if (body.frozen) {
+    body.awake = false;
+    return {};
+  }
+  btSoftBody& soft = *body.soft;
+  // Awake when the probe is near, or while the body still moves. A sleeping body's nodes do
+  // not move and have zero velocity, so only an awake one needs its speeds read.
+  Eigen::AlignedBox3d bounds = body.bounds;
+  double max_speed = 0;
+  const bool was_awake = body.awake;
+  if (was_awake) {
+    for (int n = 0; n < soft.m_nodes.size(); ++n)
+      max_speed = std::max(max_speed, static_cast<double>(soft.m_nodes[n].m_v.length2()));
+  }
+  bounds.min().array() -= margin;
+  bounds.max().array() += margin;
+  body.awake = body.touched || bounds.intersects(reach) || (was_awake && max_speed > 1e-10);
+  body.touched = false;
+  if (was_awake || body.awake) save_body(b);
+  if (!body.awake) {
+    if (was_awake) {
+      release_all(body);
+      for (int n = 0; n < soft.m_nodes.size(); ++n) soft.m_nodes[n].m_v.setZero();
+    }
+    return {};
+  }
+  if (settings.active_radius > 0) select_active(body, from, probe_pose);
+  for (int s = 1; s <= substeps; ++s) {
+    const Pose pose =
+        s == substeps ? probe_pose : interpolate(from, probe_pose, double(s) / substeps);
+    const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
+    substep(body, pose, axis, h, margin, probe_velocity);
+    // No integrateMotion: it only updates node and face normals, which nothing here reads
+    // (no Bullet collision, aerodynamics, pressure or volume force).
+  }
+  refresh_geometry(body);
+  return blow_up(b);
+}
+
 StepReport SoftBodySimulation::advance(const Pose& commanded) {
   Impl& m = *impl_;
   StepReport report;
@@ -378,47 +424,9 @@ StepReport SoftBodySimulation::advance(const Pose& commanded) {
   // each body's arithmetic is the same whatever the thread count, and problems are reported in
   // body order.
   std::vector<std::string> problems(m.bodies.size());
-  auto step_body = [&](std::size_t b) {
-    Impl::Body& body = m.bodies[b];
-    if (body.frozen) {
-      body.awake = false;
-      return;
-    }
-    btSoftBody& soft = *body.soft;
-    // Awake when the probe is near, or while the body still moves. A sleeping body's nodes do
-    // not move and have zero velocity, so only an awake one needs its speeds read.
-    Eigen::AlignedBox3d bounds = body.bounds;
-    double max_speed = 0;
-    const bool was_awake = body.awake;
-    if (was_awake) {
-      for (int n = 0; n < soft.m_nodes.size(); ++n)
-        max_speed = std::max(max_speed, static_cast<double>(soft.m_nodes[n].m_v.length2()));
-    }
-    bounds.min().array() -= margin;
-    bounds.max().array() += margin;
-    body.awake = body.touched || bounds.intersects(reach) || (was_awake && max_speed > 1e-10);
-    body.touched = false;
-    if (was_awake || body.awake) m.save_body(b);
-    if (!body.awake) {
-      if (was_awake) {
-        Impl::release_all(body);
-        for (int n = 0; n < soft.m_nodes.size(); ++n) soft.m_nodes[n].m_v.setZero();
-      }
-      return;
-    }
-    if (m.settings.active_radius > 0) m.select_active(body, from, probe_pose);
-    for (int s = 1; s <= substeps; ++s) {
-      const Pose pose =
-          s == substeps ? probe_pose : interpolate(from, probe_pose, double(s) / substeps);
-      const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
-      m.substep(body, pose, axis, h, margin, probe_velocity);
-      // No integrateMotion: it only updates node and face normals, which nothing here reads
-      // (no Bullet collision, aerodynamics, pressure or volume force).
-    }
-    Impl::refresh_geometry(body);
-    problems[b] = m.blow_up(b);
-  };
-  tbb::parallel_for(std::size_t{0}, m.bodies.size(), step_body);
+  const Impl::BodyStep body_step{from, probe_pose, reach, substeps, h, margin, probe_velocity};
+  tbb::parallel_for(std::size_t{0}, m.bodies.size(),
+                    [&](std::size_t b) { problems[b] = m.step_body(b, body_step); });
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
     if (problems[b].empty()) continue;
     report.problem = problems[b];

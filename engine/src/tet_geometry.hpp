@@ -119,14 +119,26 @@ inline double closest_points_of_segments(const Eigen::Vector3d& p1, const Eigen:
   return (p1 + d1 * s - (p2 + d2 * t)).squaredNorm();
 }
 
-// The closest points of segment pq and triangle abc: `on_segment`, `on_triangle` (with its
-// barycentric weights on a, b, c) and whether the segment crosses the triangle (then both points
-// are the crossing). Returns the distance (m).
-inline double segment_triangle_closest(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
-                                       const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                       const Eigen::Vector3d& c, Eigen::Vector3d& on_segment,
-                                       Eigen::Vector3d& on_triangle, Eigen::Vector3d& weights,
-                                       bool& crosses) {
+// The closest points of a segment and a triangle.
+struct SegmentTriangleClosest {
+  double distance = 0;          // between the two points (m)
+  Eigen::Vector3d on_segment;   // the segment's closest point
+  Eigen::Vector3d on_triangle;  // the triangle's
+  Eigen::Vector3d weights;      // on_triangle's barycentric weights on a, b, c
+  bool crosses = false;         // the segment crosses the triangle (both points the crossing)
+};
+
+// The closest points of segment pq and triangle abc.
+inline SegmentTriangleClosest segment_triangle_closest(const Eigen::Vector3d& p,
+                                                       const Eigen::Vector3d& q,
+                                                       const Eigen::Vector3d& a,
+                                                       const Eigen::Vector3d& b,
+                                                       const Eigen::Vector3d& c) {
+  SegmentTriangleClosest r;
+  Eigen::Vector3d& on_segment = r.on_segment;
+  Eigen::Vector3d& on_triangle = r.on_triangle;
+  Eigen::Vector3d& weights = r.weights;
+  bool& crosses = r.crosses;
   crosses = false;
   // The crossing (Moller-Trumbore on the segment).
   const Eigen::Vector3d e1 = b - a, e2 = c - a, dir = q - p;
@@ -143,7 +155,8 @@ inline double segment_triangle_closest(const Eigen::Vector3d& p, const Eigen::Ve
       crosses = true;
       on_segment = on_triangle = p + t * dir;
       weights = {1 - u - v, u, v};
-      return 0.0;
+      r.distance = 0.0;
+      return r;
     }
   }
   double best = 1e300;
@@ -169,7 +182,8 @@ inline double segment_triangle_closest(const Eigen::Vector3d& p, const Eigen::Ve
       weights[next] = t;
     }
   }
-  return std::sqrt(best);
+  r.distance = std::sqrt(best);
+  return r;
 }
 
 }  // namespace sensei::engine::detail

@@ -89,8 +89,16 @@ struct PushOutcome {
   double deepest = 0.0;          ///< deepest node of either inside the other (m)
   double neighbour_moved = 0.0;  ///< farthest a node of `neighbour` moved from rest (m)
 };
-PushOutcome push(const Scene& scene, int pushed, int neighbour, const Pose& from, const Pose& to,
-                 int steps, int hold, int every) {
+// The probe from `from` to `to` in `steps` steps, then held `hold` steps, checked every
+// `every` steps.
+struct PushMotion {
+  Pose from, to;
+  int steps, hold, every;
+};
+PushOutcome push(const Scene& scene, int pushed, int neighbour, const PushMotion& motion) {
+  const Pose& from = motion.from;
+  const Pose& to = motion.to;
+  const int steps = motion.steps, hold = motion.hold, every = motion.every;
   Scene started = scene;
   started.start = from;
   SoftBodySimulation sim(started);
@@ -112,8 +120,8 @@ TEST(SoftBodyContact, FacesPressedTogetherAtAClosedSeamStayOutOfEachOther) {
   const Scene scene = testing::load_scene_json(pinned_box(), "pinned-box.json");
   const double half = 0.3;  // the probe's half length
   const PushOutcome r = push(scene, scene.object_index("YP"), scene.object_index("XP"),
-                             pose_from_axis({0.35, 0.45 + half, 0}, {0, -1, 0}),
-                             pose_from_axis({0.35, 0.36 + half, 0}, {0, -1, 0}), 240, 60, 10);
+                             {pose_from_axis({0.35, 0.45 + half, 0}, {0, -1, 0}),
+                              pose_from_axis({0.35, 0.36 + half, 0}, {0, -1, 0}), 240, 60, 10});
   EXPECT_LE(r.deepest, scene.simulation.contact_margin);
   EXPECT_GT(r.neighbour_moved, 1e-3) << "YP never pressed on XP: the test shows no contact";
 }
@@ -123,8 +131,8 @@ TEST(SoftBodyContact, ASlabPushedIntoItsNeighbourPushesItInsteadOfPassingIntoIt)
   const double half = 0.5 * std::get<CylinderProbe>(scene.probe).length;
   // The probe's tip goes from 2 cm before A's outer face (x = -0.041) to 2.6 cm into A.
   const PushOutcome r = push(scene, scene.object_index("A"), scene.object_index("B"),
-                             pose_from_axis({-0.061 - half, 0, 0}, {1, 0, 0}),
-                             pose_from_axis({-0.015 - half, 0, 0}, {1, 0, 0}), 120, 30, 5);
+                             {pose_from_axis({-0.061 - half, 0, 0}, {1, 0, 0}),
+                              pose_from_axis({-0.015 - half, 0, 0}, {1, 0, 0}), 120, 30, 5});
   EXPECT_LE(r.deepest, scene.simulation.contact_margin);
   EXPECT_GT(r.neighbour_moved, 1e-3) << "A never pressed on B: the test shows no contact";
 }

@@ -17,6 +17,7 @@
 
 #include "record_file.hpp"
 #include "recording_checks.hpp"
+#include "recording_internal.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
@@ -25,6 +26,9 @@
 #include "sensei/engine/soft_body_simulation.hpp"
 
 namespace sensei::app::capture {
+using detail::end_record_with_checksum;
+using detail::voxel_features;
+
 namespace {
 
 // Physical bounds on a command: beyond them the probe would cross the workspace in a step and the
@@ -46,15 +50,6 @@ std::string command_problem(const InputCommand& c) {
 
 using engine::InputError;
 using nlohmann::json;
-
-// The end record with its checksum: FNV-1a over every byte before the end record, then over the
-// end record as written without the checksum. An edit anywhere in the file changes it.
-json end_record_with_checksum(Fnv1a preceding, const json& end) {
-  preceding.add(json{{"end", end}}.dump());
-  json with = end;
-  with["checksum"] = preceding.hex();
-  return {{"end", with}};
-}
 
 int flags_of(const InputCommand& c) {
   return (c.finish ? 1 : 0) | (c.discard ? 2 : 0) | (c.pause ? 4 : 0) | (c.speed_up ? 8 : 0) |
@@ -97,17 +92,6 @@ std::map<std::string, double> by_name(const engine::Scene& scene, const std::vec
   return out;
 }
 
-std::vector<double> voxel_features(const engine::Scene& scene,
-                                   const std::vector<RecordedStep>& steps,
-                                   const engine::Pose& start) {
-  std::vector<engine::Pose> poses = {start};
-  for (const auto& s : steps) poses.push_back(s.pose);
-  const engine::VoxelModel model(scene);
-  return engine::DeformationCost(model, engine::DeformationCost::Culling::kNone)
-      .path(poses)
-      .features;
-}
-
 // Runs the simulation over `commands` from the task's start; calls `after(step, pose)`.
 template <class After>
 std::vector<double> run(const engine::Scene& scene, const engine::DemonstrationTask& task,
@@ -128,6 +112,30 @@ std::vector<double> run(const engine::Scene& scene, const engine::DemonstrationT
 }
 
 }  // namespace
+
+namespace detail {
+
+// The end record with its checksum: FNV-1a over every byte before the end record, then over the
+// end record as written without the checksum. An edit anywhere in the file changes it.
+json end_record_with_checksum(Fnv1a preceding, const json& end) {
+  preceding.add(json{{"end", end}}.dump());
+  json with = end;
+  with["checksum"] = preceding.hex();
+  return {{"end", with}};
+}
+
+std::vector<double> voxel_features(const engine::Scene& scene,
+                                   const std::vector<RecordedStep>& steps,
+                                   const engine::Pose& start) {
+  std::vector<engine::Pose> poses = {start};
+  for (const auto& s : steps) poses.push_back(s.pose);
+  const engine::VoxelModel model(scene);
+  return engine::DeformationCost(model, engine::DeformationCost::Culling::kNone)
+      .path(poses)
+      .features;
+}
+
+}  // namespace detail
 
 std::unique_ptr<engine::SoftBodySimulation> task_simulation(const engine::Scene& scene,
                                                             const engine::DemonstrationTask& task) {
@@ -153,17 +161,54 @@ std::string scene_hash(const engine::Scene& scene) {
   return hash.hex();
 }
 
+namespace {
+
+// A new recording's header fields: scene, its hash, the task as the file holds it, the device,
+// the step, the versions and the date (UTC, now).
+Demonstration new_demonstration(const engine::Scene& scene, const engine::DemonstrationTask& task,
+                                const std::string& device, const std::string& out) {
+  Demonstration demo;
+  demo.file = out;
+  demo.scene_name = scene.name;
+  demo.scene_hash = scene_hash(scene);
+  demo.task_json = engine::format_task(task, scene);
+  demo.device = device;
+  demo.time_step = scene.simulation.time_step;
+  demo.software_version = kVersion;
+  demo.simulator_version = engine::kSimulatorVersion;
+  char date[32];
+  const std::time_t now = std::time(nullptr);
+  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
+  demo.date = date;
+  return demo;
+}
+
+// The file's first line (docs/formats.md, "Demonstration recording").
+json header_record(const Demonstration& demo, const engine::Scene& scene, double max_seconds) {
+  return {{"format", "sensei-demo"},
+          {"version", Demonstration::kFormatVersion},
+          {"scene", demo.scene_name},
+          {"scene_hash", demo.scene_hash},
+          {"task", json::parse(demo.task_json)},
+          {"device", demo.device},
+          {"seed", 0},
+          {"time_step", demo.time_step},
+          {"max_seconds", max_seconds},
+          {"simulation", scene.simulation.to_json()},
+          {"simulator_version", demo.simulator_version},
+          {"software_version", demo.software_version},
+          {"date", demo.date}};
+}
+
+}  // namespace
+
 Demonstration record_demonstration(const engine::Scene& scene,
                                    const engine::DemonstrationTask& given_task, InputDevice& device,
                                    const std::string& out, bool force, double max_seconds) {
   if (std::filesystem::exists(out) && !force) {
     throw InputError(out, "", "a demonstration already exists here (pass --force to overwrite it)");
   }
-  Demonstration demo;
-  demo.file = out;
-  demo.scene_name = scene.name;
-  demo.scene_hash = scene_hash(scene);
-  demo.task_json = engine::format_task(given_task, scene);
+  Demonstration demo = new_demonstration(scene, given_task, device.name(), out);
   // Simulate the task exactly as a replay will read it back from the file: reading normalises
   // axes and normals, which can change their last bits, so the task given and the task written
   // may differ in the last digit.
@@ -172,34 +217,13 @@ Demonstration record_demonstration(const engine::Scene& scene,
   if (const std::string problem = target_problem(task); !problem.empty())
     throw InputError(given_task.source_file.empty() ? out : given_task.source_file, "target",
                      problem);
-  demo.device = device.name();
-  demo.time_step = scene.simulation.time_step;
-  demo.software_version = kVersion;
-  demo.simulator_version = engine::kSimulatorVersion;
-  char date[32];
-  const std::time_t now = std::time(nullptr);
-  std::strftime(date, sizeof date, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&now));
-  demo.date = date;
-
   RecordFile file(out, force);
   Fnv1a written;  // every byte before the end record, for its checksum
   auto write_line = [&](const json& j) {
     file.add(j.dump() + "\n");
     written.add(j.dump() + "\n");
   };
-  write_line({{"format", "sensei-demo"},
-              {"version", Demonstration::kFormatVersion},
-              {"scene", demo.scene_name},
-              {"scene_hash", demo.scene_hash},
-              {"task", json::parse(demo.task_json)},
-              {"device", demo.device},
-              {"seed", 0},
-              {"time_step", demo.time_step},
-              {"max_seconds", max_seconds},
-              {"simulation", scene.simulation.to_json()},
-              {"simulator_version", demo.simulator_version},
-              {"software_version", demo.software_version},
-              {"date", demo.date}});
+  write_line(header_record(demo, scene, max_seconds));
   file.flush();
 
   const auto simulation = task_simulation(scene, task);
@@ -520,79 +544,6 @@ ReplayResult replay_demonstration(const engine::Scene& scene, const Demonstratio
   if (const std::string p = task_header_problem(demo, task); !p.empty()) problems.push_back(p);
   if (const std::string p = duration_problem(demo, scene.simulation.time_step); !p.empty())
     problems.push_back(p);
-  return result;
-}
-
-RepairResult repair_demonstration(const engine::Scene& scene, const std::string& file,
-                                  const std::string& out) {
-  RepairResult result;
-  if (const pid_t pid = recording_writer(file); pid > 0) {
-    throw InputError(file, "",
-                     "is still being recorded by process " + std::to_string(pid) +
-                         " (it is not interrupted); not repaired");
-  }
-  result.demo = read_demonstration(file, /*allow_truncated_tail=*/true);
-  Demonstration& demo = result.demo;
-  if (demo.complete) {
-    result.was_complete = true;
-    result.recovered_steps = static_cast<int>(demo.steps.size());
-    return result;
-  }
-  if (const std::string p = header_problem(scene, demo); !p.empty())
-    throw InputError(file, "line 1", p + "; not repaired");
-  if (const std::string p = duration_problem(demo, scene.simulation.time_step); !p.empty())
-    throw InputError(file, "line 1: max_seconds", p + "; not repaired");
-  if (demo.scene_name == scene.name && demo.scene_hash == scene_hash(scene)) {
-    const engine::DemonstrationTask header_task =
-        engine::task_from_json(json::parse(demo.task_json), file + ": task", scene);
-    if (const std::string p = task_header_problem(demo, header_task); !p.empty())
-      throw InputError(file, "line 1: task", p + "; not repaired");
-  }
-  const ReplayResult replay = replay_demonstration(scene, demo);
-  if (replay.first_divergence >= 0) {
-    throw InputError(file, "line " + std::to_string(replay.first_divergence + 2) + ": p",
-                     "the replay does not reproduce this pose: the recording is corrupt, not "
-                     "just interrupted");
-  }
-  // Keep the header and the complete step records byte for byte.
-  std::ifstream in(file, std::ios::binary);
-  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  std::size_t keep = 0;
-  std::string newline;  // a last record cut exactly before its newline is whole: it gets one
-  for (std::size_t line = 0; line < demo.steps.size() + 1; ++line) {
-    keep = bytes.find('\n', keep);
-    if (keep == std::string::npos && line == demo.steps.size()) {
-      keep = bytes.size();
-      newline = "\n";
-      break;
-    }
-    if (keep == std::string::npos) {
-      throw InputError(file, "line " + std::to_string(line + 1), "record without its newline");
-    }
-    ++keep;
-  }
-  result.dropped_bytes = bytes.size() - keep;
-  result.recovered_steps = static_cast<int>(demo.steps.size());
-  const engine::DemonstrationTask task =
-      engine::task_from_json(json::parse(demo.task_json), file + ": task", scene);
-  demo.complete = true;
-  demo.status = "interrupted";
-  demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
-  demo.sim_features = replay.sim_features;
-  demo.voxel_features = replay.voxel_features;
-  demo.physics_warnings = replay.physics_warnings;
-  demo.file = out;
-  Fnv1a kept;
-  kept.add(bytes.substr(0, keep) + newline);
-  json unsigned_end = {{"status", demo.status},
-                       {"steps", demo.steps.size()},
-                       {"reached", demo.reached},
-                       {"sim_features", demo.sim_features},
-                       {"voxel_features", demo.voxel_features}};
-  if (!demo.physics_warnings.empty()) unsigned_end["warnings"] = demo.physics_warnings;
-  const json end = end_record_with_checksum(kept, unsigned_end);
-  demo.has_checksum = true;
-  engine::write_file_atomically(out, bytes.substr(0, keep) + newline + end.dump() + "\n");
   return result;
 }
 

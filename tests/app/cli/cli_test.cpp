@@ -123,7 +123,14 @@ TEST(Cli, SceneInfoRefusesAMeshHeaderDeclaringMoreThanTheFileHolds) {
       "probe": {"type": "cylinder", "radius": 0.01, "length": 0.3},
       "start": {"position": [0.5, 0, 0], "axis": [-1, 0, 0]},
       "objects": [{"name": "organ", "shape": {"type": "mesh", "file": "huge-header.off"}}]})";
-  const RunResult r = run("scene info " + scene, SENSEI_BINARY, ".", "ulimit -v 2097152 &&");
+#ifdef SENSEI_SANITIZED
+  // AddressSanitizer reserves terabytes of shadow address space before main, which an
+  // address-space limit forbids: its own resident-memory limit bounds the run instead.
+  const std::string bound = "ASAN_OPTIONS=hard_rss_limit_mb=2048";
+#else
+  const std::string bound = "ulimit -v 2097152 &&";
+#endif
+  const RunResult r = run("scene info " + scene, SENSEI_BINARY, ".", bound);
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find(scene + ": objects[0].shape.file: " + scratch() +
                        "/huge-header.off: OFF header vertex count: declares 3500000000000 "

@@ -26,12 +26,14 @@ fs::path fresh_dir(const std::string& name) {
   return d;
 }
 
-// The seed's planar experiment (Table 2) on planar5 at a tiny budget: seconds.
+// The seed's planar experiment (Table 2) on planar5 at a tiny budget, capped by iterations so
+// that every plan is solved however slow the build: seconds.
 ExperimentOptions planar(const fs::path& out, int trials, const std::string& shard = "0/1") {
   ExperimentOptions o;
   o.name = "planar";
   o.trials = trials;
-  o.time = 0.05;
+  o.time = 600;
+  o.iterations = 300;
   o.samples = 5;
   o.pictures = false;
   o.shard = shard;

@@ -84,9 +84,17 @@ std::vector<Pose> cube6_plan(const engine::DemonstrationTask& task) {
   return {task.start, pose_with_tip(mid, leaned, length), pose_with_tip(task.target, axis, length)};
 }
 
-Demonstration record(const engine::Scene& scene, const engine::DemonstrationTask& task,
-                     const std::vector<Pose>& plan, const PersonModelSettings& settings,
-                     const std::string& name, int question = 1, PersonTakeStats* stats = nullptr) {
+// What the person model follows: the task and the oracle's plan in a scene.
+struct Take {
+  const engine::Scene& scene;
+  const engine::DemonstrationTask& task;
+  const std::vector<Pose>& plan;
+};
+Demonstration record(const Take& take, const PersonModelSettings& settings, const std::string& name,
+                     int question = 1, PersonTakeStats* stats = nullptr) {
+  const engine::Scene& scene = take.scene;
+  const engine::DemonstrationTask& task = take.task;
+  const std::vector<Pose>& plan = take.plan;
   PersonModelDevice device(scene, task, plan, settings, question);
   const std::string out = ::testing::TempDir() + "/" + name;
   Demonstration demo =
@@ -139,7 +147,7 @@ TEST(PersonModel, ReachesABundledCube6TargetByKeysAndReplaysBitForBit) {
       engine::read_task(engine::testing::bundled("tasks/cube6-L1-M1.json"), scene);
   PersonTakeStats stats;
   const Demonstration demo =
-      record(scene, task, cube6_plan(task), PersonModelSettings{}, "cube6.demo", 1, &stats);
+      record({scene, task, cube6_plan(task)}, PersonModelSettings{}, "cube6.demo", 1, &stats);
   EXPECT_TRUE(demo.reached);
   EXPECT_EQ(demo.status, "finished");
   EXPECT_FALSE(stats.gave_up);
@@ -156,8 +164,8 @@ TEST(PersonModel, ReachesABundledCube6TargetByKeysAndReplaysBitForBit) {
 TEST(PersonModel, SteersATiltedShaftLevelAndReachesTheTarget) {
   const engine::DemonstrationTask task = tilted_task();
   PersonTakeStats stats;
-  const Demonstration demo =
-      record(box_scene(), task, tilted_plan(task), PersonModelSettings{}, "tilted.demo", 1, &stats);
+  const Demonstration demo = record({box_scene(), task, tilted_plan(task)}, PersonModelSettings{},
+                                    "tilted.demo", 1, &stats);
   ASSERT_TRUE(demo.reached) << "gave up: " << stats.gave_up << ", " << stats.waypoints_done
                             << " of " << stats.waypoints << " waypoints";
   expect_only_key_deflections(box_scene(), task, demo);
@@ -175,14 +183,14 @@ TEST(PersonModel, TheSameSeedGivesTheSameTakeAndAnotherSeedAnother) {
   PersonModelSettings settings;
   settings.tremor = 0.05;
   settings.seed = 7;
-  const Demonstration a = record(box_scene(), task, tilted_plan(task), settings, "seed7a.demo");
-  const Demonstration b = record(box_scene(), task, tilted_plan(task), settings, "seed7b.demo");
+  const Demonstration a = record({box_scene(), task, tilted_plan(task)}, settings, "seed7a.demo");
+  const Demonstration b = record({box_scene(), task, tilted_plan(task)}, settings, "seed7b.demo");
   EXPECT_TRUE(same_recording(a, b));
   settings.seed = 8;
-  const Demonstration c = record(box_scene(), task, tilted_plan(task), settings, "seed8.demo");
+  const Demonstration c = record({box_scene(), task, tilted_plan(task)}, settings, "seed8.demo");
   EXPECT_FALSE(same_recording(a, c));
   settings.seed = 7;  // another question draws otherwise too
-  const Demonstration d = record(box_scene(), task, tilted_plan(task), settings, "q2.demo", 2);
+  const Demonstration d = record({box_scene(), task, tilted_plan(task)}, settings, "q2.demo", 2);
   EXPECT_FALSE(same_recording(a, d));
 }
 
@@ -195,9 +203,9 @@ TEST(PersonModel, AReactionDelayAndTremorMakeTheTakeLongerThanAPromptSteadyOne) 
   slow.delay = 0.5;
   slow.tremor = 0.1;
   PersonTakeStats stats;
-  const Demonstration a = record(box_scene(), task, tilted_plan(task), prompt, "prompt.demo");
+  const Demonstration a = record({box_scene(), task, tilted_plan(task)}, prompt, "prompt.demo");
   const Demonstration b =
-      record(box_scene(), task, tilted_plan(task), slow, "slow.demo", 1, &stats);
+      record({box_scene(), task, tilted_plan(task)}, slow, "slow.demo", 1, &stats);
   EXPECT_TRUE(a.reached);
   EXPECT_TRUE(b.reached);
   EXPECT_LT(a.steps.size(), b.steps.size());
@@ -210,7 +218,7 @@ TEST(PersonModel, GivesUpAtItsTimeLimitWithAFinish) {
   settings.give_up = 0.5;  // far too short to get there
   PersonTakeStats stats;
   const Demonstration demo =
-      record(box_scene(), task, tilted_plan(task), settings, "give-up.demo", 1, &stats);
+      record({box_scene(), task, tilted_plan(task)}, settings, "give-up.demo", 1, &stats);
   EXPECT_FALSE(demo.reached);
   EXPECT_TRUE(stats.gave_up);
   EXPECT_EQ(demo.status, "finished");
@@ -226,7 +234,7 @@ TEST(PersonModel, DrivesAPlanarProbeToo) {
   const Eigen::Vector3d mid = 0.5 * (task.start.position + task.target);
   const std::vector<Pose> plan = {task.start, engine::planar_pose(mid.x(), mid.y(), theta),
                                   engine::planar_pose(task.target.x(), task.target.y(), theta)};
-  const Demonstration demo = record(scene, task, plan, PersonModelSettings{}, "planar.demo");
+  const Demonstration demo = record({scene, task, plan}, PersonModelSettings{}, "planar.demo");
   EXPECT_TRUE(demo.reached);
   expect_only_key_deflections(scene, task, demo);
 }

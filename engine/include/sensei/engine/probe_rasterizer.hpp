@@ -97,6 +97,26 @@ class ProbeRasterizer {
   double bounding_radius() const { return bounding_radius_; }
 
  private:
+  // The cylinder at a pose in grid terms: its axis `d` and centre `p`, r^2, the grid's
+  // resolution and strides, the row axis a0 (and a1, a2), and the row equations' constants.
+  struct CylinderFrame {
+    Eigen::Vector3d d, p, disc;
+    double r2, res, inv_res;
+    std::size_t strides[3];
+    int a0, a1, a2;
+    double d0, a_coef, inv_a, inv_d0, base, n0;
+    bool parallel;
+  };
+  CylinderFrame cylinder_frame(const Pose& pose, int row_axis) const;
+  // A stretch of the axis, t from its centre (m): [t0, t1), or [t0, t1] when `closed`.
+  struct AxisStretch {
+    double t0, t1;
+    bool closed;
+  };
+  template <class VisitRow>
+  void rasterize_stretch(const CylinderFrame& frame, const AxisStretch& stretch,
+                         const Clearance* clearance, bool skip_clear_rows,
+                         VisitRow& visit_row) const;
   template <class VisitRow>
   void rasterize_cylinder(const Pose& pose, const Clearance* clearance, int row_axis,
                           bool skip_clear_rows, VisitRow& visit_row) const;
@@ -148,19 +168,21 @@ bool ProbeRasterizer::rasterize_rows(const Pose& pose, const Clearance* clearanc
   return true;
 }
 
-// row_axis < 0: the grid axis most aligned with the probe.
-template <class VisitRow>
-void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clearance, int row_axis,
-                                         bool skip_clear_rows, VisitRow& visit_row) const {
-  const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
-  const Eigen::Vector3d& p = pose.position;
-  const double r2 = radius_ * radius_;
-  const double res = grid_.resolution();
-  const double inv_res = 1.0 / res;
+// The cylinder at `pose` in grid terms (row_axis < 0: rows along the grid axis most aligned with
+// the probe).
+inline ProbeRasterizer::CylinderFrame ProbeRasterizer::cylinder_frame(const Pose& pose,
+                                                                      int row_axis) const {
+  CylinderFrame f;
+  const Eigen::Vector3d& d = f.d = pose.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d& p = f.p = pose.position;
+  f.r2 = radius_ * radius_;
+  f.res = grid_.resolution();
+  f.inv_res = 1.0 / f.res;
   const Eigen::Vector3d& origin = grid_.origin();
   const Eigen::Vector3i& dims = grid_.dims();
-  const std::size_t strides[3] = {1, static_cast<std::size_t>(dims.x()),
-                                  static_cast<std::size_t>(dims.x()) * dims.y()};
+  f.strides[0] = 1;
+  f.strides[1] = static_cast<std::size_t>(dims.x());
+  f.strides[2] = static_cast<std::size_t>(dims.x()) * dims.y();
   // Rows run along the grid axis most aligned with the probe (a0), so they are few and long,
   // unless the caller names the axis.
   int a0 = row_axis;
@@ -170,97 +192,128 @@ void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clea
       if (std::abs(d[a]) > std::abs(d[a0])) a0 = a;
     }
   }
-  const int a1 = (a0 + 1) % 3, a2 = (a0 + 2) % 3;
-  const double d0 = d[a0];  // |d0| >= 1/sqrt(3) for the automatic axis, >= 0.1 when named
-  const double a_coef = 1.0 - d0 * d0;
-  const bool parallel = a_coef < 1e-12;  // rows parallel to the axis: radial test is per row
-  const double inv_a = parallel ? 0.0 : 1.0 / a_coef;
-  const double inv_d0 = 1.0 / d0;
-  const double base = (p[a0] - origin[a0]) * inv_res - 0.5;  // fractional cell index of u = 0
-  const double n0 = dims[a0];
+  f.a0 = a0;
+  f.a1 = (a0 + 1) % 3;
+  f.a2 = (a0 + 2) % 3;
+  f.d0 = d[a0];  // |d0| >= 1/sqrt(3) for the automatic axis, >= 0.1 when named
+  f.a_coef = 1.0 - f.d0 * f.d0;
+  f.parallel = f.a_coef < 1e-12;  // rows parallel to the axis: radial test is per row
+  f.inv_a = f.parallel ? 0.0 : 1.0 / f.a_coef;
+  f.inv_d0 = 1.0 / f.d0;
+  f.base = (p[a0] - origin[a0]) * f.inv_res - 0.5;  // fractional cell index of u = 0
+  f.n0 = dims[a0];
   // Per-axis half-extent of a disc of the cylinder: r * sqrt(1 - d_a^2).
-  const Eigen::Vector3d disc = (radius_ * (1.0 - d.array().square()).max(0.0).sqrt()).matrix();
+  f.disc = (radius_ * (1.0 - d.array().square()).max(0.0).sqrt()).matrix();
+  return f;
+}
+
+// Rasterises the stretch [t0, t1) of the axis ([t0, t1] when `closed`).
+template <class VisitRow>
+void ProbeRasterizer::rasterize_stretch(const CylinderFrame& f, const AxisStretch& stretch,
+                                        const Clearance* clearance, bool skip_clear_rows,
+                                        VisitRow& visit_row) const {
+  const double t0 = stretch.t0, t1 = stretch.t1;
+  const bool closed = stretch.closed;
+  const Eigen::Vector3d& d = f.d;
+  const Eigen::Vector3d& p = f.p;
+  const double r2 = f.r2, res = f.res, inv_res = f.inv_res;
+  const Eigen::Vector3d& origin = grid_.origin();
+  const std::size_t* strides = f.strides;
+  const int a0 = f.a0, a1 = f.a1, a2 = f.a2;
+  const double d0 = f.d0, a_coef = f.a_coef, inv_a = f.inv_a, inv_d0 = f.inv_d0;
+  const bool parallel = f.parallel;
+  const double base = f.base, n0 = f.n0;
+  const Eigen::Vector3d& disc = f.disc;
+  // Exact membership of a cell centre: axial t in the stretch and radial distance <= r.
+  auto inside = [&](const Eigen::Vector3d& centre) {
+    const Eigen::Vector3d w = centre - p;
+    const double t = w.dot(d);
+    if (t < t0 || (closed ? t > t1 : t >= t1)) return false;
+    return w.squaredNorm() - t * t <= r2;
+  };
+  const Eigen::Vector3d e0 = p + d * t0, e1 = p + d * t1;
+  const CellBox cells =
+      CellBox::covering(grid_, Eigen::AlignedBox3d(e0.cwiseMin(e1) - disc, e0.cwiseMax(e1) + disc));
+  if (cells.empty()) return;
+  for (int k = cells.min[a2]; k <= cells.max[a2]; ++k) {
+    const double bz = origin[a2] + (k + 0.5) * res - p[a2];
+    for (int j = cells.min[a1]; j <= cells.max[a1]; ++j) {
+      const double by = origin[a1] + (j + 0.5) * res - p[a1];
+      const double bd = by * d[a1] + bz * d[a2];
+      const double c_coef = by * by + bz * bz - bd * bd - r2;
+      // Row range (as u along a0 from p) from the radial quadratic A u^2 + 2 B' u + C <= 0,
+      // then the axial range t = u d0 + bd in [t0, t1].
+      double u_lo, u_hi;
+      {
+        double v0 = (t0 - bd) * inv_d0, v1 = (t1 - bd) * inv_d0;
+        if (v0 > v1) std::swap(v0, v1);
+        u_lo = v0;
+        u_hi = v1;
+      }
+      if (parallel) {
+        if (c_coef > 0) continue;
+      } else {
+        const double half_b = -d0 * bd;
+        const double disc2 = half_b * half_b - a_coef * c_coef;
+        if (disc2 < 0) continue;
+        const double root = std::sqrt(disc2);
+        u_lo = std::max(u_lo, (-half_b - root) * inv_a);
+        u_hi = std::min(u_hi, (-half_b + root) * inv_a);
+      }
+      if (u_lo > u_hi) continue;
+      // Cells whose centres lie in [u_lo, u_hi]; an end within rounding of a cell centre is
+      // settled with the exact membership test.
+      const double f_lo = base + std::max(-2.0 * n0, u_lo * inv_res);
+      const double f_hi = base + std::min(2.0 * n0, u_hi * inv_res);
+      int i0 = static_cast<int>(std::ceil(f_lo));
+      int i1 = static_cast<int>(std::floor(f_hi));
+      auto centre_of = [&](int i) {
+        Eigen::Vector3d c;
+        c[a0] = origin[a0] + (i + 0.5) * res;
+        c[a1] = by + p[a1];
+        c[a2] = bz + p[a2];
+        return c;
+      };
+      // Near a cell centre when within 1e-7 cell of an integer. floor(f + 0.5) is the nearest
+      // integer but at halves, where both roundings are 0.5 away: the same answer as
+      // nearbyint, which saves and restores the floating-point environment on every call.
+      auto near_integer = [](double f) { return std::abs(f - std::floor(f + 0.5)) < 1e-7; };
+      if (near_integer(f_lo)) {
+        if (i0 - 1 >= cells.min[a0] && inside(centre_of(i0 - 1))) --i0;
+        if (!inside(centre_of(i0))) ++i0;
+      }
+      if (near_integer(f_hi)) {
+        if (i1 + 1 <= cells.max[a0] && inside(centre_of(i1 + 1))) ++i1;
+        if (i1 >= i0 && !inside(centre_of(i1))) --i1;
+      }
+      i0 = std::max(i0, cells.min[a0]);
+      i1 = std::min(i1, cells.max[a0]);
+      if (i0 > i1) continue;
+      const std::size_t row = j * strides[a1] + k * strides[a2];
+      const std::size_t step = strides[a0];
+      // Skip a row whose middle cell's clearance covers the whole row.
+      if (skip_clear_rows && clearance != nullptr &&
+          clearance->free_radius_in_cell(row + static_cast<std::size_t>((i0 + i1) / 2) * step) >
+              0.5 * (i1 - i0 + 1) * res) {
+        continue;
+      }
+      visit_row(row, step, j, k, i0, i1);
+    }
+  }
+}
+
+// row_axis < 0: the grid axis most aligned with the probe.
+template <class VisitRow>
+void ProbeRasterizer::rasterize_cylinder(const Pose& pose, const Clearance* clearance, int row_axis,
+                                         bool skip_clear_rows, VisitRow& visit_row) const {
+  const CylinderFrame frame = cylinder_frame(pose, row_axis);
+  const Eigen::Vector3d& d = frame.d;
+  const Eigen::Vector3d& p = frame.p;
+  const double r2 = frame.r2;
   const double seg_len = length_ / segments_;
   const double t_end = 0.5 * length_;
-
-  // Rasterises the stretch [t0, t1) of the axis ([t0, t1] when `closed`).
   auto stretch = [&](double t0, double t1, bool closed) {
-    // Exact membership of a cell centre: axial t in the stretch and radial distance <= r.
-    auto inside = [&](const Eigen::Vector3d& centre) {
-      const Eigen::Vector3d w = centre - p;
-      const double t = w.dot(d);
-      if (t < t0 || (closed ? t > t1 : t >= t1)) return false;
-      return w.squaredNorm() - t * t <= r2;
-    };
-    const Eigen::Vector3d e0 = p + d * t0, e1 = p + d * t1;
-    const CellBox cells = CellBox::covering(
-        grid_, Eigen::AlignedBox3d(e0.cwiseMin(e1) - disc, e0.cwiseMax(e1) + disc));
-    if (cells.empty()) return;
-    for (int k = cells.min[a2]; k <= cells.max[a2]; ++k) {
-      const double bz = origin[a2] + (k + 0.5) * res - p[a2];
-      for (int j = cells.min[a1]; j <= cells.max[a1]; ++j) {
-        const double by = origin[a1] + (j + 0.5) * res - p[a1];
-        const double bd = by * d[a1] + bz * d[a2];
-        const double c_coef = by * by + bz * bz - bd * bd - r2;
-        // Row range (as u along a0 from p) from the radial quadratic A u^2 + 2 B' u + C <= 0,
-        // then the axial range t = u d0 + bd in [t0, t1].
-        double u_lo, u_hi;
-        {
-          double v0 = (t0 - bd) * inv_d0, v1 = (t1 - bd) * inv_d0;
-          if (v0 > v1) std::swap(v0, v1);
-          u_lo = v0;
-          u_hi = v1;
-        }
-        if (parallel) {
-          if (c_coef > 0) continue;
-        } else {
-          const double half_b = -d0 * bd;
-          const double disc2 = half_b * half_b - a_coef * c_coef;
-          if (disc2 < 0) continue;
-          const double root = std::sqrt(disc2);
-          u_lo = std::max(u_lo, (-half_b - root) * inv_a);
-          u_hi = std::min(u_hi, (-half_b + root) * inv_a);
-        }
-        if (u_lo > u_hi) continue;
-        // Cells whose centres lie in [u_lo, u_hi]; an end within rounding of a cell centre is
-        // settled with the exact membership test.
-        const double f_lo = base + std::max(-2.0 * n0, u_lo * inv_res);
-        const double f_hi = base + std::min(2.0 * n0, u_hi * inv_res);
-        int i0 = static_cast<int>(std::ceil(f_lo));
-        int i1 = static_cast<int>(std::floor(f_hi));
-        auto centre_of = [&](int i) {
-          Eigen::Vector3d c;
-          c[a0] = origin[a0] + (i + 0.5) * res;
-          c[a1] = by + p[a1];
-          c[a2] = bz + p[a2];
-          return c;
-        };
-        // Near a cell centre when within 1e-7 cell of an integer. floor(f + 0.5) is the nearest
-        // integer but at halves, where both roundings are 0.5 away: the same answer as
-        // nearbyint, which saves and restores the floating-point environment on every call.
-        auto near_integer = [](double f) { return std::abs(f - std::floor(f + 0.5)) < 1e-7; };
-        if (near_integer(f_lo)) {
-          if (i0 - 1 >= cells.min[a0] && inside(centre_of(i0 - 1))) --i0;
-          if (!inside(centre_of(i0))) ++i0;
-        }
-        if (near_integer(f_hi)) {
-          if (i1 + 1 <= cells.max[a0] && inside(centre_of(i1 + 1))) ++i1;
-          if (i1 >= i0 && !inside(centre_of(i1))) --i1;
-        }
-        i0 = std::max(i0, cells.min[a0]);
-        i1 = std::min(i1, cells.max[a0]);
-        if (i0 > i1) continue;
-        const std::size_t row = j * strides[a1] + k * strides[a2];
-        const std::size_t step = strides[a0];
-        // Skip a row whose middle cell's clearance covers the whole row.
-        if (skip_clear_rows && clearance != nullptr &&
-            clearance->free_radius_in_cell(row + static_cast<std::size_t>((i0 + i1) / 2) * step) >
-                0.5 * (i1 - i0 + 1) * res) {
-          continue;
-        }
-        visit_row(row, step, j, k, i0, i1);
-      }
-    }
+    rasterize_stretch(frame, AxisStretch{t0, t1, closed}, clearance, skip_clear_rows, visit_row);
   };
 
   // Walk the axis in pieces of at most seg_len. Where the clearance proves a ball around a piece
