@@ -118,7 +118,8 @@ add_dependencies(app_demos_tests sensei)
 sensei_test(app_active_tests LABEL slow SOURCES app/cli/active_command_test.cpp LIBS sensei::pipeline nlohmann_json::nlohmann_json)
 add_dependencies(app_active_tests sensei)
 # `sensei experiment` and `sensei compare`: runs the binary on short budgets.
-sensei_test(app_experiment_tests LABEL slow SOURCES app/cli/experiment_command_test.cpp LIBS nlohmann_json::nlohmann_json)
+sensei_test(app_experiment_tests LABEL slow SOURCES app/cli/experiment_command_test.cpp
+  app/cli/experiment_other_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_experiment_tests sensei)
 # `sensei demo`: one run of the whole pipeline on small budgets.
 sensei_test(app_pipeline_tests LABEL slow SOURCES app/cli/demo_command_test.cpp engine/test_scenes.cpp
