@@ -37,7 +37,7 @@ configure_and_build() {  # $1 = build dir, $2.. = extra cmake args; $TARGET: one
 }
 
 # The main job: `sensei demo` runs the whole pipeline on cube6 with the oracle expert in
-# one command (about 4-6 minutes on 2 cores): active learning (Algorithms 1 and 2, the oracle's
+# one command (about 5 minutes of CPU with the default plan rounds): active learning (Algorithms 1 and 2, the oracle's
 # demonstrations, recovery), an RRT* plan of every demonstrated task under the learned
 # sensitivities, the comparison of demonstration and plan under the ground truth, and the report.
 # Outputs in build/demo/: report.md, summary.json, active/, plans/, compare/. A second run reuses
