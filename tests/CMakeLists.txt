@@ -15,7 +15,7 @@ set(SENSEI_TEST_DATA_DEFS
 # (runs the `sensei` binary or a window, seconds each), slow (whole pipelines and experiments,
 # minutes). The fuzzers below are labelled fuzz.
 function(sensei_test name)
-  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "LABEL" "SOURCES;LIBS;PROPERTIES" ${ARGN})
   if(NOT ARG_LABEL)
     message(FATAL_ERROR "sensei_test(${name}): LABEL unit, integration or slow is required")
   endif()
@@ -27,7 +27,8 @@ function(sensei_test name)
   # allocations (tests/lsan.supp), nothing of Sensei's.
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60
     PROPERTIES LABELS ${ARG_LABEL}
-               ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
+               ENVIRONMENT "LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp"
+               ${ARG_PROPERTIES})
 endfunction()
 
 sensei_test(engine_tests LABEL unit
@@ -120,6 +121,18 @@ add_dependencies(app_active_tests sensei)
 # `sensei experiment` and `sensei compare`: runs the binary on short budgets.
 sensei_test(app_experiment_tests LABEL slow SOURCES app/cli/experiment_command_test.cpp
   app/cli/experiment_other_test.cpp LIBS nlohmann_json::nlohmann_json)
+# `experiment active`: two fixture tests make the run (whole, and as two shards merged) in the
+# build tree, and each check of it is a test of its own (FIXTURES_REQUIRED waits for both).
+set(active_fixture_dir ${CMAKE_CURRENT_BINARY_DIR}/fixtures/active-experiment)
+sensei_test(app_experiment_active_setup LABEL slow
+  SOURCES app/cli/experiment_active_setup_test.cpp
+  PROPERTIES FIXTURES_SETUP active_experiment)
+sensei_test(app_experiment_active_tests LABEL slow SOURCES app/cli/experiment_active_test.cpp
+  LIBS nlohmann_json::nlohmann_json PROPERTIES FIXTURES_REQUIRED active_experiment)
+foreach(t app_experiment_active_setup app_experiment_active_tests)
+  target_compile_definitions(${t} PRIVATE SENSEI_ACTIVE_FIXTURE="${active_fixture_dir}")
+  add_dependencies(${t} sensei)
+endforeach()
 add_dependencies(app_experiment_tests sensei)
 # `sensei demo`: one run of the whole pipeline on small budgets.
 sensei_test(app_pipeline_tests LABEL slow SOURCES app/cli/demo_command_test.cpp engine/test_scenes.cpp
