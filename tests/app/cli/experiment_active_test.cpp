@@ -22,17 +22,11 @@ using nlohmann::json;
 
 using sensei::testing::check_evaluation;
 using sensei::testing::objects_of;
+using sensei::testing::run;
 using sensei::testing::run_whole_and_two_shards;
 using sensei::testing::RunResult;
 using sensei::testing::scratch;
-
-std::string slurp(const fs::path& file) {
-  return sensei::testing::slurp(file.string());
-}
-
-RunResult run(const std::string& args) {
-  return sensei::testing::run_sensei(args);
-}
+using sensei::testing::slurp;
 
 // The fixture's runs (experiment_active_setup_test.cpp), and this process's own outputs.
 const std::string all_ = std::string(SENSEI_ACTIVE_FIXTURE) + "/act-all";

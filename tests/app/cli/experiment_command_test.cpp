@@ -24,17 +24,11 @@ using nlohmann::json;
 
 using sensei::testing::check_evaluation;
 using sensei::testing::objects_of;
+using sensei::testing::run;
 using sensei::testing::run_whole_and_two_shards;
 using sensei::testing::RunResult;
 using sensei::testing::scratch;
-
-std::string slurp(const fs::path& file) {
-  return sensei::testing::slurp(file.string());
-}
-
-RunResult run(const std::string& args) {
-  return sensei::testing::run_sensei(args);
-}
+using sensei::testing::slurp;
 
 // Short, iteration-capped planning: the plans depend only on their seeds.
 const std::string kTable1 =

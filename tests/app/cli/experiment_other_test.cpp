@@ -15,16 +15,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
+using sensei::testing::run;
 using sensei::testing::RunResult;
 using sensei::testing::scratch;
-
-std::string slurp(const fs::path& file) {
-  return sensei::testing::slurp(file.string());
-}
-
-RunResult run(const std::string& args) {
-  return sensei::testing::run_sensei(args);
-}
+using sensei::testing::slurp;
 
 TEST(Experiment, SelectorsAndCoverageWriteTheirTablesAndPlots) {
   const std::string sel = scratch() + "/sel";

@@ -49,6 +49,11 @@ inline RunResult run_sensei(const std::string& args, const std::string& binary =
   return r;
 }
 
+/// run_sensei with the built binary from here: the tests' usual call.
+inline RunResult run(const std::string& args) {
+  return run_sensei(args);
+}
+
 inline std::string asset_path(const std::string& relative) {
   return std::string(SENSEI_ASSETS_DIR) + "/" + relative;
 }
