@@ -41,6 +41,21 @@ inline bool wait_for_steps(const std::string& file, std::size_t steps) {
   return false;
 }
 
+// Holds on until at least `min_wall` has passed and the recording in `file` has `steps` more
+// step records than when called (up to a minute more): a key held for this long was seen held
+// by the simulation however slowly the machine runs (a sanitized build under load draws a
+// frame in over a second).
+inline bool hold_for(const std::string& file, std::chrono::milliseconds min_wall,
+                     std::size_t steps) {
+  const std::size_t from = line_count(file);
+  std::this_thread::sleep_for(min_wall);
+  for (int i = 0; i < 1200; ++i) {
+    if (line_count(file) >= from + steps) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  }
+  return false;
+}
+
 inline bool have(const std::string& program) {
   return std::system(("command -v " + program + " >/dev/null 2>&1").c_str()) == 0;
 }

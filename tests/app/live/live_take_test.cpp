@@ -244,12 +244,14 @@ TEST_F(LiveTakeTest, TheHudsLastValuesAreTheRecordedFeatures) {
   options.size = {320, 240};
   const std::string out = scratch() + "/hud.demo";
   auto device = open_live_device("keyboard", scene, task, options);
-  std::thread person([] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Up is held for 2.5 s and for 150 recorded steps (1/60 s each), so a slow machine (a
+  // sanitized build under load) still sees it held and draws frames meanwhile.
+  std::thread person([&out] {
+    wait_for_steps(out, 0);  // the header: the take is open
     push_key(SDL_SCANCODE_EQUALS, true);  // 2x
     push_key(SDL_SCANCODE_EQUALS, false);
     push_key(SDL_SCANCODE_UP, true);  // into the L1/M1 seam
-    std::this_thread::sleep_for(std::chrono::milliseconds(2500));
+    hold_for(out, std::chrono::milliseconds(2500), 150);
     push_key(SDL_SCANCODE_UP, false);
     push_key(SDL_SCANCODE_RETURN, true);  // finish
     push_key(SDL_SCANCODE_RETURN, false);

@@ -54,12 +54,14 @@ TEST_F(LiveWindowTest, HeldKeysMoveTheProbeAndTheRecordingReplaysBitForBit) {
   ASSERT_TRUE(xdotool("windowfocus --sync " + id));
   ASSERT_TRUE(wait_for_steps(demo, 0));  // the header: the clock waits for the first key
   EXPECT_EQ(line_count(demo), 1u);
+  // Each key is held for a wall time and for a number of recorded steps (1/60 s each), so a
+  // slow machine still sees it held for long enough.
   ASSERT_TRUE(xdotool("keydown Left"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(1200));
+  EXPECT_TRUE(hold_for(demo, std::chrono::milliseconds(1200), 60));
   ASSERT_TRUE(xdotool("keyup Left"));
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  EXPECT_TRUE(hold_for(demo, std::chrono::milliseconds(300), 5));
   ASSERT_TRUE(xdotool("keydown Next"));  // Page Down: -z
-  std::this_thread::sleep_for(std::chrono::milliseconds(800));
+  EXPECT_TRUE(hold_for(demo, std::chrono::milliseconds(800), 30));
   ASSERT_TRUE(xdotool("keyup Next"));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   const std::string shot = scratch() + "/live.png";
