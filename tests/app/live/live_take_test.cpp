@@ -247,7 +247,7 @@ TEST_F(LiveTakeTest, TheHudsLastValuesAreTheRecordedFeatures) {
   // Up is held for 2.5 s and for 150 recorded steps (1/60 s each), so a slow machine (a
   // sanitized build under load) still sees it held and draws frames meanwhile.
   std::thread person([&out] {
-    wait_for_steps(out, 0);  // the header: the take is open
+    wait_for_steps(out, 0);               // the header: the take is open
     push_key(SDL_SCANCODE_EQUALS, true);  // 2x
     push_key(SDL_SCANCODE_EQUALS, false);
     push_key(SDL_SCANCODE_UP, true);  // into the L1/M1 seam
