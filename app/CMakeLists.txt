@@ -2,15 +2,21 @@
 configure_file(common/version.hpp.in ${CMAKE_CURRENT_BINARY_DIR}/generated/sensei/app/version.hpp @ONLY)
 
 # Helpers every app library shares: exit codes, the wall clock of stage timings, number
-# formatting, the bundled assets, frame sizes and atomic PNG writes.
-add_library(sensei_app_common common/src/assets.cpp common/src/html_report.cpp
-  common/src/plot.cpp common/src/render_options.cpp)
+# formatting (headers only) and the bundled assets. Needs the engine only.
+add_library(sensei_app_common common/src/assets.cpp)
 add_library(sensei::app_common ALIAS sensei_app_common)
 target_include_directories(sensei_app_common PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/common/include)
 target_compile_definitions(sensei_app_common PRIVATE
   SENSEI_SOURCE_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets"
   SENSEI_INSTALL_ASSETS_RELATIVE="${SENSEI_INSTALL_ASSETS_DIR}")
-target_link_libraries(sensei_app_common PUBLIC sensei::engine sensei::engine_render
+target_link_libraries(sensei_app_common PUBLIC sensei::engine)
+
+# Pictures and pages every app part that draws shares (headers beside app_common's): frame
+# sizes and atomic PNG writes, PLplot plots, report.md to report.html.
+add_library(sensei_app_pictures common/src/html_report.cpp common/src/plot.cpp
+  common/src/render_options.cpp)
+add_library(sensei::app_pictures ALIAS sensei_app_pictures)
+target_link_libraries(sensei_app_pictures PUBLIC sensei::app_common sensei::engine_render
   PRIVATE PkgConfig::CMARK PkgConfig::PLPLOT)
 
 # Capture: the demonstration file format (write, read, repair, replay) and the scripted input
@@ -27,6 +33,27 @@ target_include_directories(sensei_capture
   PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/capture/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
 target_link_libraries(sensei_capture PUBLIC sensei::engine PRIVATE nlohmann_json::nlohmann_json)
 
+# Method: Sensei's method between the learning and planning libraries and the commands, with no
+# pictures, reports or window: the Expert interface and the oracle, the recording-usability
+# rule, the learning run (Eq. 1 and the plan rounds, answers as constraints, intervals), the
+# evaluation against the ground truth and the verdict's checks.
+add_library(sensei_method
+  method/src/truth_evaluation.cpp
+  method/src/planning_values.cpp
+  method/src/uncertainty.cpp
+  method/src/experts.cpp
+  method/src/recording_use.cpp
+  method/src/learning_run.cpp
+  method/src/answers.cpp
+  method/src/verdict.cpp
+  method/src/untestable.cpp
+)
+add_library(sensei::method ALIAS sensei_method)
+target_include_directories(sensei_method PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/method/include)
+target_link_libraries(sensei_method
+  PUBLIC sensei::app_common sensei::capture sensei::engine sensei::learning sensei::planning
+         nlohmann_json::nlohmann_json)
+
 # Live: the window (SDL2), the keyboard, game controllers and 3D mice (libspnav, through
 # spacenavd), their input configuration, and the replay viewer. The only app part that links
 # SDL2 and libspnav.
@@ -37,31 +64,24 @@ add_library(sensei_live
   live/src/live_devices.cpp
   live/src/live_take.cpp
   live/src/frame_worker.cpp
+  live/src/live_expert.cpp
 )
 add_library(sensei::live ALIAS sensei_live)
 target_include_directories(sensei_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/live/include)
 target_link_libraries(sensei_live
-  PUBLIC sensei::capture sensei::engine_render sensei::app_common
+  PUBLIC sensei::capture sensei::engine_render sensei::app_pictures sensei::method
   PRIVATE sensei::planning SDL2::SDL2 PkgConfig::SPNAV nlohmann_json::nlohmann_json)
 
-# Pipeline: the main job's stages as functions a test can call: evaluation under the ground
-# truth, the experts (oracle, the person model and interactive), learning from demonstrations,
-# the active-learning run, the plans of the main job, comparison pictures and the preference
-# graph.
+# Pipeline: the runs of the commands on top of the method: the person-model expert (it presses
+# the live keyboard's keys), the active-learning run with its preference graph, the main job's
+# stages, reports and comparison pictures, the values' report and picture, and run folders.
 add_library(sensei_pipeline
-  pipeline/src/truth_evaluation.cpp
-  pipeline/src/planning_values.cpp
-  pipeline/src/uncertainty.cpp
-  pipeline/src/experts.cpp
   pipeline/src/person_model.cpp
-  pipeline/src/learning_run.cpp
-  pipeline/src/answers.cpp
-  pipeline/src/verdict.cpp
+  pipeline/src/uncertainty_report.cpp
   pipeline/src/main_job_report.cpp
   pipeline/src/preference_picture.cpp
   pipeline/src/active_run.cpp
   pipeline/src/active_setup.cpp
-  pipeline/src/untestable.cpp
   pipeline/src/run_record.cpp
   pipeline/src/run_settings.cpp
   pipeline/src/comparison_views.cpp
@@ -71,8 +91,8 @@ add_library(sensei_pipeline
 add_library(sensei::pipeline ALIAS sensei_pipeline)
 target_include_directories(sensei_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/include)
 target_link_libraries(sensei_pipeline
-  PUBLIC sensei::app_common sensei::capture sensei::live sensei::engine sensei::engine_render
-         sensei::learning sensei::planning nlohmann_json::nlohmann_json
+  PUBLIC sensei::method sensei::app_pictures sensei::capture sensei::live sensei::engine
+         sensei::engine_render sensei::learning sensei::planning nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb PkgConfig::GVC PkgConfig::PLPLOT)
 
 # Experiments: the seed's experiments (Table 1, generalisation, active learning over trials, the

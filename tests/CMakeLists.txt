@@ -85,14 +85,20 @@ sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp plannin
   LIBS sensei::planning)
 sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.cpp
   app/capture/recording_test.cpp engine/test_scenes.cpp LIBS sensei::capture)
-# The app's domain logic in-process: experiment tables, seeds and shards, the oracle's settings
-# and noise, option errors and their flags (milliseconds).
+# The method library on hand-built inputs: the oracle's settings and noise, the values'
+# uncertainty block, the evaluation against the truth, answers, the recording-usability rule.
+# Links no window, picture or report library.
+sensei_test(method_tests LABEL unit
+  SOURCES app/method/experts_test.cpp app/method/uncertainty_test.cpp
+    app/method/truth_evaluation_test.cpp app/method/answers_test.cpp
+    app/method/recording_use_test.cpp engine/test_scenes.cpp
+  LIBS sensei::method)
+# The app's domain logic in-process: experiment tables, seeds and shards, option errors and
+# their flags (milliseconds).
 sensei_test(app_unit_tests LABEL unit
   SOURCES app/experiment/experiment_tables_test.cpp app/experiment/experiment_record_test.cpp
-    app/pipeline/experts_test.cpp
-    app/pipeline/uncertainty_test.cpp
-    app/pipeline/truth_evaluation_test.cpp app/pipeline/main_job_stages_test.cpp
-    app/pipeline/answers_test.cpp app/pipeline/verdict_test.cpp
+    app/pipeline/main_job_stages_test.cpp app/pipeline/verdict_test.cpp
+    app/pipeline/uncertainty_report_test.cpp
     app/pipeline/run_record_test.cpp
     app/cli/flag_checks_test.cpp engine/test_scenes.cpp
   LIBS sensei::cli sensei::experiment)
@@ -111,7 +117,7 @@ sensei_test(app_reliability_tests LABEL integration SOURCES app/cli/reliability_
 add_dependencies(app_reliability_tests sensei)
 # report.html: the conversion, and the page in headless Chromium (seconds).
 sensei_test(app_report_tests LABEL integration SOURCES app/common/html_report_test.cpp
-  LIBS sensei::app_common nlohmann_json::nlohmann_json)
+  LIBS sensei::app_pictures nlohmann_json::nlohmann_json)
 sensei_test(app_demos_tests LABEL integration SOURCES app/cli/demos_command_test.cpp
   app/cli/demos_header_test.cpp LIBS nlohmann_json::nlohmann_json)
 add_dependencies(app_demos_tests sensei)

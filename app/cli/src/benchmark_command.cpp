@@ -17,8 +17,8 @@
 #include "cli.hpp"
 #include "flag_checks.hpp"
 #include "sensei/app/assets.hpp"
+#include "sensei/app/method/planning_values.hpp"
 #include "sensei/app/number_format.hpp"
-#include "sensei/app/pipeline/planning_values.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -28,7 +28,7 @@
 #include "sensei/planning/planner_registry.hpp"
 
 namespace sensei::app::cli {
-using pipeline::planning_sensitivities;
+using method::planning_sensitivities;
 namespace {
 
 namespace fs = std::filesystem;

@@ -25,10 +25,15 @@
 #include "sensei/engine/voxel_model.hpp"
 
 namespace sensei::app::cli {
-using namespace pipeline;  // evaluation under the ground truth, comparison views
+using namespace pipeline;  // comparison views
 using capture::Demonstration;
 using capture::read_demonstration;
 using capture::scene_hash;
+using method::demonstration_poses;
+using method::demonstration_task;
+using method::evaluate_under_truth;
+using method::truth_sensitivities;
+using method::TruthEvaluation;
 
 using nlohmann::json;
 

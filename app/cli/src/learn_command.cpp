@@ -5,17 +5,18 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "sensei/app/method/learning_run.hpp"
+#include "sensei/app/method/uncertainty.hpp"
 #include "sensei/app/number_format.hpp"
-#include "sensei/app/pipeline/learning_run.hpp"
-#include "sensei/app/pipeline/uncertainty.hpp"
+#include "sensei/app/pipeline/uncertainty_report.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/json_reader.hpp"
 #include "sensei/engine/path.hpp"
 
 namespace sensei::app::cli {
+using method::learn_sensitivities;
+using method::LearnOptions;
 using nlohmann::json;
-using pipeline::learn_sensitivities;
-using pipeline::LearnOptions;
 
 namespace {
 
@@ -127,7 +128,7 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
         throw engine::InputError("--out", "", "\"" + o->out + "\" is also --answers; not replaced");
       }
       o->answers =
-          pipeline::answers_of_active_run(engine::JsonReader::parse_file(*answers), *answers);
+          method::answers_of_active_run(engine::JsonReader::parse_file(*answers), *answers);
     }
     const json document = learn_sensitivities(*o);
     engine::write_file_atomically(o->out, document.dump(2) + "\n");

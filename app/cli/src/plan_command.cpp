@@ -1,4 +1,4 @@
-#include "sensei/app/pipeline/planning_values.hpp"
+#include "sensei/app/method/planning_values.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -11,9 +11,9 @@
 #include "cli.hpp"
 #include "flag_checks.hpp"
 #include "sensei/app/assets.hpp"
+#include "sensei/app/method/planning_values.hpp"
+#include "sensei/app/method/uncertainty.hpp"
 #include "sensei/app/number_format.hpp"
-#include "sensei/app/pipeline/planning_values.hpp"
-#include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
@@ -27,7 +27,7 @@
 #include "sensei/planning/planner_registry.hpp"
 
 namespace sensei::app::cli {
-using pipeline::planning_sensitivities;
+using method::planning_sensitivities;
 namespace {
 
 struct PlanOptions {
@@ -133,7 +133,7 @@ std::string format_plan(const planning::PlanResult& r, const engine::Scene& scen
 std::vector<double> plan_sensitivities(const PlanOptions& options, const engine::Scene& scene) {
   if (!options.quantile) return planning_sensitivities(options.sensitivities, scene);
   const std::vector<double> s =
-      pipeline::quantile_planning_sensitivities(options.sensitivities, scene, *options.quantile);
+      method::quantile_planning_sensitivities(options.sensitivities, scene, *options.quantile);
   std::fprintf(stderr, "plan: at quantile %g of the bootstrap draws:", *options.quantile);
   for (std::size_t i = 0; i < s.size(); ++i)
     std::fprintf(stderr, " %s=%.4g", scene.objects[i].name.c_str(), s[i]);

@@ -24,12 +24,12 @@
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
+#include "sensei/app/method/experts.hpp"
+#include "sensei/app/method/learning_run.hpp"
 #include "sensei/app/number_format.hpp"
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/comparison_views.hpp"
-#include "sensei/app/pipeline/experts.hpp"
-#include "sensei/app/pipeline/learning_run.hpp"
 #include "sensei/app/plot.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
@@ -54,24 +54,24 @@ namespace sensei::app::experiment {
 // The experiments are built on the main job's stages: learning, the experts, the active run and
 // the evaluation under the ground truth.
 using capture::Demonstration;
+using method::answers_of_active_run;
+using method::class_rank_label;
+using method::deformed_class_rank;
+using method::demonstration_poses;
+using method::demonstration_task;
+using method::evaluate_under_truth;
+using method::learn_sensitivities;
+using method::LearnOptions;
+using method::MarginPlanningModel;
+using method::named_answer;
+using method::NamedAnswer;
+using method::same_behaviour;
+using method::truth_sensitivities;
+using method::TruthEvaluation;
 using pipeline::ActiveOptions;
-using pipeline::answers_of_active_run;
-using pipeline::class_rank_label;
 using pipeline::comparison_picture;
-using pipeline::deformed_class_rank;
-using pipeline::demonstration_poses;
-using pipeline::demonstration_task;
-using pipeline::evaluate_under_truth;
-using pipeline::learn_sensitivities;
-using pipeline::LearnOptions;
-using pipeline::MarginPlanningModel;
-using pipeline::named_answer;
-using pipeline::NamedAnswer;
 using pipeline::ordered_like_truth;
 using pipeline::run_active_learning;
-using pipeline::same_behaviour;
-using pipeline::truth_sensitivities;
-using pipeline::TruthEvaluation;
 using pipeline::write_comparison_video;
 
 namespace fs = std::filesystem;

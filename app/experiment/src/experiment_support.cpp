@@ -4,6 +4,7 @@
 #include "experiment_internal.hpp"
 
 #include <stdexcept>
+#include "sensei/app/method/recording_use.hpp"
 #include "sensei/engine/seeding.hpp"
 
 namespace sensei::app::experiment {
@@ -187,21 +188,7 @@ DemonstrationSet active_demonstrations(const fs::path& active_dir, const json& d
       throw InputError(task_file.string(), "", "missing (active.json names it)");
     }
     Demonstration demo = read_demonstration(demo_file.string());
-    if (!demo.complete || demo.status != "finished") {
-      throw InputError(
-          demo_file.string(), "",
-          "incomplete demonstration (" +
-              (demo.complete ? "status " + demo.status : std::string("no end record")) +
-              "): the active run did not finish it");
-    }
-    if (!demo.checksum_matches) {
-      throw InputError(demo_file.string(), "end.checksum",
-                       "does not match the file: it was edited after it was recorded");
-    }
-    if (demo.scene_hash != scene_hash(scene)) {
-      throw InputError(demo_file.string(), "scene_hash",
-                       "recorded in another scene than the bundled " + scene.name);
-    }
+    method::require_usable_recording(demo, &scene, " (active.json names it)");
     engine::DemonstrationTask task = demonstration_task(demo, scene);
     const engine::DemonstrationTask from_file = engine::read_task(task_file.string(), scene);
     if (json::parse(engine::format_task(from_file, scene)) != json::parse(demo.task_json)) {

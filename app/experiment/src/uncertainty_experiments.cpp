@@ -8,7 +8,7 @@
 
 #include "experiment_internal.hpp"
 #include "sensei/app/html_report.hpp"
-#include "sensei/app/pipeline/uncertainty.hpp"
+#include "sensei/app/method/uncertainty.hpp"
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/learning/bootstrap_coverage.hpp"
 #include "sensei/learning/selector_comparison.hpp"

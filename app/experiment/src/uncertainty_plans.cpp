@@ -7,8 +7,8 @@
 
 #include "experiment_internal.hpp"
 #include "sensei/app/html_report.hpp"
-#include "sensei/app/pipeline/planning_values.hpp"
-#include "sensei/app/pipeline/uncertainty.hpp"
+#include "sensei/app/method/planning_values.hpp"
+#include "sensei/app/method/uncertainty.hpp"
 #include "sensei/planning/planner.hpp"
 #include "sensei/planning/planning_model.hpp"
 
@@ -157,9 +157,9 @@ int run_plans_across_draws(const ExperimentOptions& o) {
   const bool cube = scene.probe_kind() == engine::ProbeKind::kFiveDof;
   const double fill = cube ? 1000.0 : 200.0;  // the learner's upper bound (Sec. 5.1, 5.3)
   std::vector<PlannedValues> variants = {
-      {"learned", pipeline::planning_sensitivities(s_file, scene)},
+      {"learned", method::planning_sensitivities(s_file, scene)},
       {"quantile " + format_number(o.quantile, "%.3g"),
-       pipeline::quantile_planning_sensitivities(s_file, scene, o.quantile)}};
+       method::quantile_planning_sensitivities(s_file, scene, o.quantile)}};
   const auto draws = planned_draws(s_file, scene, o.planned_draws, fill);
   for (std::size_t d = 0; d < draws.size(); ++d)
     variants.push_back({"draw " + std::to_string(d), draws[d]});

@@ -20,14 +20,16 @@
 #include "sensei/app/assets.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
-#include "sensei/app/live/input_config.hpp"
+#include "sensei/app/live/live_expert.hpp"
+#include "sensei/app/method/experts.hpp"
+#include "sensei/app/method/learning_run.hpp"
+#include "sensei/app/method/recording_use.hpp"
+#include "sensei/app/method/uncertainty.hpp"
+#include "sensei/app/method/untestable.hpp"
 #include "sensei/app/option_error.hpp"
-#include "sensei/app/pipeline/experts.hpp"
-#include "sensei/app/pipeline/learning_run.hpp"
 #include "sensei/app/pipeline/person_model.hpp"
 #include "sensei/app/pipeline/run_settings.hpp"
-#include "sensei/app/pipeline/uncertainty.hpp"
-#include "sensei/app/pipeline/untestable.hpp"
+#include "sensei/app/pipeline/uncertainty_report.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/app/wall_clock.hpp"
@@ -45,7 +47,17 @@ namespace sensei::app::pipeline {
 using capture::Demonstration;
 using capture::read_demonstration;
 using capture::scene_hash;
-using live::read_input_config;
+using live::LiveOptions;
+using method::Expert;
+using method::ExpertResult;
+using method::is_answer;
+using method::learn_sensitivities;
+using method::LearnOptions;
+using method::named_answer;
+using method::NamedAnswer;
+using method::question_seed;
+using method::untestable_json;
+using method::UntestablePair;
 
 namespace {
 
@@ -89,8 +101,7 @@ bool reusable(const std::string& file, const engine::Scene& scene,
   if (!fs::exists(file)) return false;
   try {
     Demonstration d = read_demonstration(file);
-    if (!is_answer(d, accept_short) || !d.checksum_matches || d.scene_hash != scene_hash(scene) ||
-        !expert.reuses(d))
+    if (method::recording_problem(d, &scene) || !is_answer(d, accept_short) || !expert.reuses(d))
       return false;
     if (json::parse(d.task_json) != json::parse(engine::format_task(task, scene))) return false;
     *demo = std::move(d);
@@ -479,30 +490,6 @@ std::vector<std::pair<int, int>> ask_questions(learning::DemonstrationCollector&
   }
   return undecided;
 }
-
-namespace {
-
-// The live window's options of an interactive run (empty for the other experts); throws
-// OptionError without a display or with a bad --controls, --input-config or --size.
-LiveOptions live_options(const ActiveOptions& o) {
-  LiveOptions live;
-  if (o.expert == "interactive") {
-    require_display("active", "expert", "the interactive expert");
-    live::ControlFrame frame = live::ControlFrame::kProbe;
-    if (!live::parse_control_frame(o.controls, frame))
-      throw OptionError("active", "controls",
-                        "expected probe or world, got \"" + o.controls + "\"");
-    live.config = o.input_config.empty() ? live::InputConfig::defaults(frame)
-                                         : read_input_config(o.input_config, frame);
-    live.camera = o.camera;
-    live.size = as_option("active", "size", [&] { return parse_frame_size(o.size, "size"); });
-    live.features = o.features;
-    live.hide_names = o.hide_names;
-  }
-  return live;
-}
-
-}  // namespace
 
 json run_active_learning(const ActiveOptions& o) {
   const auto t_start = Clock::now();

@@ -1,9 +1,17 @@
 #include "active_setup.hpp"
 
+#include "sensei/app/live/input_config.hpp"
+#include "sensei/app/live/live_expert.hpp"
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/person_model.hpp"
+#include "sensei/app/render_options.hpp"
 
 namespace sensei::app::pipeline {
+using live::LiveOptions;
+using live::read_input_config;
+using method::Expert;
+using method::OracleExpert;
+using method::OracleSettings;
 
 PersonModelSettings person_settings(const ActiveOptions& o) {
   PersonModelSettings settings = o.person;
@@ -60,10 +68,30 @@ std::unique_ptr<Expert> make_expert(const ActiveOptions& o, const engine::Scene&
   } else if (o.expert == "person") {
     expert = std::make_unique<PersonModelExpert>(cost, oracle_settings(o), person_settings(o));
   } else {
-    expert =
-        std::make_unique<InteractiveExpert>(scene, o.input, live, max_questions, o.accept_short);
+    expert = std::make_unique<live::InteractiveExpert>(scene, o.input, live, max_questions,
+                                                       o.accept_short);
   }
   return expert;
+}
+
+// The live window's options of an interactive run (empty for the other experts); throws
+// OptionError without a display or with a bad --controls, --input-config or --size.
+LiveOptions live_options(const ActiveOptions& o) {
+  LiveOptions live;
+  if (o.expert == "interactive") {
+    live::require_display("active", "expert", "the interactive expert");
+    live::ControlFrame frame = live::ControlFrame::kProbe;
+    if (!live::parse_control_frame(o.controls, frame))
+      throw OptionError("active", "controls",
+                        "expected probe or world, got \"" + o.controls + "\"");
+    live.config = o.input_config.empty() ? live::InputConfig::defaults(frame)
+                                         : read_input_config(o.input_config, frame);
+    live.camera = o.camera;
+    live.size = as_option("active", "size", [&] { return parse_frame_size(o.size, "size"); });
+    live.features = o.features;
+    live.hide_names = o.hide_names;
+  }
+  return live;
 }
 
 }  // namespace sensei::app::pipeline

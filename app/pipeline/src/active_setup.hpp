@@ -4,8 +4,9 @@
 
 #include <memory>
 
+#include "sensei/app/live/live_devices.hpp"
+#include "sensei/app/method/experts.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
-#include "sensei/app/pipeline/experts.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 
 namespace sensei::app::pipeline {
@@ -14,7 +15,7 @@ namespace sensei::app::pipeline {
 void check_active_options(const ActiveOptions& o);
 
 /// The oracle's settings of `o` (its RRT* budgets, seed, noise and margin).
-OracleSettings oracle_settings(const ActiveOptions& o);
+method::OracleSettings oracle_settings(const ActiveOptions& o);
 
 /// The person model's settings of `o`, with its seed (person_seed, else seed).
 PersonModelSettings person_settings(const ActiveOptions& o);
@@ -22,8 +23,12 @@ PersonModelSettings person_settings(const ActiveOptions& o);
 /// The expert of `o`: the oracle (planning under the truth), the person model (following the
 /// oracle's plan with keys) or the interactive expert (a live window asking at most
 /// `max_questions`).
-std::unique_ptr<Expert> make_expert(const ActiveOptions& o, const engine::Scene& scene,
-                                    const engine::DeformationCost& cost, const LiveOptions& live,
-                                    int max_questions);
+std::unique_ptr<method::Expert> make_expert(const ActiveOptions& o, const engine::Scene& scene,
+                                            const engine::DeformationCost& cost,
+                                            const live::LiveOptions& live, int max_questions);
+
+/// The live window's options of an interactive run (empty for the other experts); throws
+/// OptionError without a display or with a bad --controls, --input-config or --size.
+live::LiveOptions live_options(const ActiveOptions& o);
 
 }  // namespace sensei::app::pipeline

@@ -16,7 +16,12 @@
 #include "sensei/engine/soft_body_simulation.hpp"
 
 namespace sensei::app::pipeline {
+using capture::Demonstration;
 using capture::task_simulation;
+using method::append_displaced_cells;
+using method::displaced_cells;
+using method::DisplacedCells;
+using method::TruthEvaluation;
 
 namespace {
 

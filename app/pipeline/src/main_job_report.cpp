@@ -22,12 +22,12 @@
 #include "sensei/app/assets.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
+#include "sensei/app/method/experts.hpp"
+#include "sensei/app/method/learning_run.hpp"
+#include "sensei/app/method/truth_evaluation.hpp"
 #include "sensei/app/number_format.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/comparison_views.hpp"
-#include "sensei/app/pipeline/experts.hpp"
-#include "sensei/app/pipeline/learning_run.hpp"
-#include "sensei/app/pipeline/truth_evaluation.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/app/wall_clock.hpp"
@@ -40,10 +40,16 @@
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/planning/planner.hpp"
 
-#include "sensei/app/pipeline/uncertainty.hpp"
-#include "sensei/app/pipeline/untestable.hpp"
+#include "sensei/app/method/uncertainty.hpp"
+#include "sensei/app/method/untestable.hpp"
+#include "sensei/app/pipeline/uncertainty_report.hpp"
 
 namespace sensei::app::pipeline {
+using method::BehaviourRule;
+using method::class_rank_label;
+using method::class_ratios;
+using method::LearnOptions;
+using method::untestable_text;
 
 // report.md up to its table of seconds per stage.
 namespace {

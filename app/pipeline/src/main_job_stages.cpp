@@ -21,12 +21,12 @@
 #include "sensei/app/assets.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
+#include "sensei/app/method/experts.hpp"
+#include "sensei/app/method/learning_run.hpp"
+#include "sensei/app/method/truth_evaluation.hpp"
 #include "sensei/app/number_format.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/comparison_views.hpp"
-#include "sensei/app/pipeline/experts.hpp"
-#include "sensei/app/pipeline/learning_run.hpp"
-#include "sensei/app/pipeline/truth_evaluation.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/app/wall_clock.hpp"
@@ -39,12 +39,26 @@
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/planning/planner.hpp"
 
+#include "sensei/app/method/uncertainty.hpp"
+#include "sensei/app/method/verdict.hpp"
 #include "sensei/app/option_error.hpp"
-#include "sensei/app/pipeline/uncertainty.hpp"
-#include "sensei/app/pipeline/verdict.hpp"
 #include "sensei/engine/json_reader.hpp"
 
 namespace sensei::app::pipeline {
+using method::answers_against_truth;
+using method::answers_of_active_run;
+using method::BehaviourMatch;
+using method::class_rank_label;
+using method::class_ratios_json;
+using method::deformed_class_rank;
+using method::demonstration_poses;
+using method::demonstration_task;
+using method::evaluate_under_truth;
+using method::LearnOptions;
+using method::order_against_truth;
+using method::question_seed;
+using method::same_behaviour;
+using method::strict_behaviour;
 
 using capture::read_demonstration;
 using engine::InputError;

@@ -14,6 +14,11 @@
 
 namespace sensei::app::pipeline {
 using capture::InputCommand;
+using capture::record_demonstration;
+using method::ExpertResult;
+using method::OraclePlan;
+using method::OracleSettings;
+using method::question_seed;
 using nlohmann::json;
 
 namespace {

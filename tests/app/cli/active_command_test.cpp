@@ -14,8 +14,8 @@
 
 #include "run_sensei.hpp"
 #include "sensei/app/capture/input_device.hpp"
+#include "sensei/app/method/experts.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
-#include "sensei/app/pipeline/experts.hpp"
 #include "sensei/app/pipeline/preference_picture.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/learning/preference_graph.hpp"
@@ -50,7 +50,7 @@ TEST(OracleScript, PlaysThePlanThroughEveryWaypointToItsEnd) {
       sensei::engine::pose_from_axis({0.7, 0.72, 0.05}, {-1, -1.1, 0.2}),
       sensei::engine::pose_from_axis({0.7, 0.72, 0.05}, {-1, -1.0, 0.5}),  // turn in place
       sensei::engine::pose_from_axis({0.5, 0.5, 0.1}, {-1, -1.0, 0.5})};
-  const json script = sensei::app::pipeline::path_to_input_script(scene, poses, "test");
+  const json script = sensei::app::method::path_to_input_script(scene, poses, "test");
   ASSERT_EQ(script["commands"].size(), 4u);  // three segments and the finish event
   EXPECT_EQ(script["commands"].back()["event"], "finish");
   const std::string file = scratch() + "/oracle-script.json";

@@ -28,12 +28,12 @@
 #include "sensei/app/assets.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
+#include "sensei/app/method/experts.hpp"
+#include "sensei/app/method/learning_run.hpp"
+#include "sensei/app/method/truth_evaluation.hpp"
 #include "sensei/app/number_format.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/comparison_views.hpp"
-#include "sensei/app/pipeline/experts.hpp"
-#include "sensei/app/pipeline/learning_run.hpp"
-#include "sensei/app/pipeline/truth_evaluation.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/app/wall_clock.hpp"
@@ -47,6 +47,7 @@
 #include "sensei/planning/planner.hpp"
 
 namespace sensei::app::pipeline {
+using method::LearnOptions;
 namespace {
 
 // The option a check refuses, or "" when it passes.

@@ -20,6 +20,10 @@
 #include "sensei/engine/voxel_model.hpp"
 
 namespace sensei::app::pipeline {
+using method::ExpertResult;
+using method::OracleExpert;
+using method::OraclePlan;
+using method::OracleSettings;
 namespace {
 
 using capture::Demonstration;

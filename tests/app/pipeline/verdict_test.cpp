@@ -26,12 +26,12 @@
 #include "sensei/app/assets.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
+#include "sensei/app/method/experts.hpp"
+#include "sensei/app/method/learning_run.hpp"
+#include "sensei/app/method/truth_evaluation.hpp"
 #include "sensei/app/number_format.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/comparison_views.hpp"
-#include "sensei/app/pipeline/experts.hpp"
-#include "sensei/app/pipeline/learning_run.hpp"
-#include "sensei/app/pipeline/truth_evaluation.hpp"
 #include "sensei/app/render_options.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/app/wall_clock.hpp"
@@ -44,11 +44,11 @@
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/planning/planner.hpp"
 
-#include "sensei/app/pipeline/verdict.hpp"
+#include "sensei/app/method/verdict.hpp"
 
 namespace {
 
-using sensei::app::pipeline::NamedAnswer;
+using sensei::app::method::NamedAnswer;
 
 // A scene of eight objects A1, A2 ... D1, D2 with the truth 0.1, 0.3, 0.9, 2.7 per class.
 sensei::engine::Scene ring() {
@@ -72,29 +72,29 @@ TEST(Verdict, AnswersTheTruthContradictsAreNamedWithTheTruth) {
                                             {"C2", "B1", false, "question 2: C2 below B1"},
                                             {"A1", "A2", true, "question 3: A1 ties A2"},
                                             {"C1", "D1", true, "question 4: C1 ties D1"}};
-  const auto against = sensei::app::pipeline::answers_against_truth(ring(), kTruth, answers);
+  const auto against = sensei::app::method::answers_against_truth(ring(), kTruth, answers);
   ASSERT_EQ(against.size(), 2u);
   EXPECT_EQ(against[0], "question 2: C2 below B1 (truth 0.9 and 0.3)");
   EXPECT_EQ(against[1], "question 4: C1 ties D1 (truth 0.9 and 2.7)");
-  EXPECT_TRUE(sensei::app::pipeline::answers_against_truth(ring(), kTruth, {answers[0]}).empty());
+  EXPECT_TRUE(sensei::app::method::answers_against_truth(ring(), kTruth, {answers[0]}).empty());
 }
 
 TEST(Verdict, EveryObjectOfALowerClassMustBeLearnedStrictlyBelowEveryObjectOfAHigherOne) {
   std::vector<std::optional<double>> learned = {0.1, 0.1, 0.5, 0.6, 2.0, 2.0, 9.0, 9.0};
-  EXPECT_TRUE(sensei::app::pipeline::order_against_truth(ring(), kTruth, learned).empty());
+  EXPECT_TRUE(sensei::app::method::order_against_truth(ring(), kTruth, learned).empty());
   // Equal values within a class are fine; equal across classes are not (strictly below).
   learned[4] = 0.6;  // C1 = B2
-  auto order = sensei::app::pipeline::order_against_truth(ring(), kTruth, learned);
+  auto order = sensei::app::method::order_against_truth(ring(), kTruth, learned);
   ASSERT_EQ(order.size(), 1u);
   EXPECT_EQ(order[0], "C1 0.6 not above B2 0.6 (truth 0.9 > 0.3)");
   // The report in the words: C2 at the lower bound, B2 at the upper.
   learned = {0.1, 0.1, 3.38, 1000.0, 61.5, 0.1, 1000.0, 1000.0};
-  order = sensei::app::pipeline::order_against_truth(ring(), kTruth, learned, 3);
+  order = sensei::app::method::order_against_truth(ring(), kTruth, learned, 3);
   ASSERT_EQ(order.size(), 4u);
   EXPECT_EQ(order.back().rfind("... and ", 0), 0u) << order.back();
   // Not identified is a disagreement too.
   learned = {0.1, 0.1, 0.5, 0.6, 2.0, 2.0, 9.0, std::nullopt};
-  order = sensei::app::pipeline::order_against_truth(ring(), kTruth, learned);
+  order = sensei::app::method::order_against_truth(ring(), kTruth, learned);
   ASSERT_EQ(order.size(), 1u);
   EXPECT_EQ(order[0], "D2 not identified");
 }

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "sensei/app/pipeline/truth_evaluation.hpp"
+#include "sensei/app/method/truth_evaluation.hpp"
 
 namespace sensei::app::pipeline {
 
@@ -19,7 +19,7 @@ struct ComparisonScene {
 /// \brief One path of a comparison picture and its evaluation under the ground truth.
 struct EvaluatedPath {
   const std::vector<engine::Pose>& poses;
-  const TruthEvaluation& evaluation;
+  const method::TruthEvaluation& evaluation;
 };
 
 /// \brief How a comparison looks: `camera` a preset or free camera (empty: the scene's default,
@@ -48,7 +48,8 @@ cv::Mat comparison_picture(const ComparisonScene& where, const EvaluatedPath& de
 /// (the cost's voxel model), its tip's path, and the other half's whole path thin; costs under
 /// `truth` (one S per scene object). Returns the frames written.
 int write_comparison_video(const std::string& file, const ComparisonScene& where,
-                           const Demonstration& demo, const std::vector<engine::Pose>& plan,
-                           const std::vector<double>& truth, const ComparisonLook& look);
+                           const capture::Demonstration& demo,
+                           const std::vector<engine::Pose>& plan, const std::vector<double>& truth,
+                           const ComparisonLook& look);
 
 }  // namespace sensei::app::pipeline

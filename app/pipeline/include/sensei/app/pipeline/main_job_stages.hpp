@@ -15,9 +15,9 @@
 #include <vector>
 
 #include "sensei/app/capture/recording.hpp"
+#include "sensei/app/method/truth_evaluation.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/main_job.hpp"
-#include "sensei/app/pipeline/truth_evaluation.hpp"
 #include "sensei/engine/path.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/planning/planner.hpp"
@@ -42,10 +42,10 @@ struct TaskRun {
   bool solved = false;
   std::string plan_file, picture_file, video_file;  // video_file empty: no video
   double plan_seconds = 0.0;
-  TruthEvaluation demo_eval, plan_eval;
+  method::TruthEvaluation demo_eval, plan_eval;
   int demo_rank = 0, plan_rank = 0;
-  bool same = false;      // the lenient rule (same_behaviour)
-  BehaviourMatch strict;  // the strict rule (strict_behaviour)
+  bool same = false;              // the lenient rule (same_behaviour)
+  method::BehaviourMatch strict;  // the strict rule (strict_behaviour)
 };
 
 /// The learned values, and those the plans use: an object learning could not identify is planned
@@ -73,18 +73,18 @@ struct PipelineOutcome {
   bool ok = false, complete = false;
   int same_count = 0;                     // plans keeping the behaviour by the lenient rule
   int strict_count = 0;                   // by the strict rule
-  BehaviourRule rule;                     // the strict rule
+  method::BehaviourRule rule;             // the strict rule
   double min_volume = 0.0, margin = 0.0;  // min_volume: the lenient rule's (m^3)
   fs::path dir;
 };
 
 /// \brief How stage [3/4] compares each demonstration with its plan.
 struct ComparisonSettings {
-  BehaviourRule rule;       ///< the strict rule
-  double min_volume = 0.0;  ///< the lenient rule: a class is deformed above this volume (m^3)
-  fs::path dir;             ///< the pictures and videos are written here
-  cv::Size view;            ///< each half of a picture, pixels
-  int videos = 0;           ///< side-by-side videos of the first this many planned tasks
+  method::BehaviourRule rule;  ///< the strict rule
+  double min_volume = 0.0;     ///< the lenient rule: a class is deformed above this volume (m^3)
+  fs::path dir;                ///< the pictures and videos are written here
+  cv::Size view;               ///< each half of a picture, pixels
+  int videos = 0;              ///< side-by-side videos of the first this many planned tasks
 };
 
 /// One "sensei demo: ..." progress line on stderr.

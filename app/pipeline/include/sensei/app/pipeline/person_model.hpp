@@ -50,7 +50,7 @@
 
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/live/input_config.hpp"
-#include "sensei/app/pipeline/experts.hpp"
+#include "sensei/app/method/experts.hpp"
 #include "sensei/engine/geometry.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
@@ -151,20 +151,20 @@ class PersonModelDevice : public capture::InputDevice {
 /// plan_task, the same seeds), writes the plan to `work_dir/<stem>.plan.csv`, and records a
 /// PersonModelDevice following it. A take that does not reach the target is kept (the answer is
 /// read from what was recorded) with a note saying how far the tip ended from the target.
-class PersonModelExpert : public Expert {
+class PersonModelExpert : public method::Expert {
  public:
   /// `cost` (and its model and scene) must outlive it. Throws as OracleExpert does, and
   /// std::invalid_argument for person settings out of range.
-  PersonModelExpert(const engine::DeformationCost& cost, OracleSettings oracle,
+  PersonModelExpert(const engine::DeformationCost& cost, method::OracleSettings oracle,
                     PersonModelSettings person);
   std::string name() const override { return "person"; }
-  ExpertResult demonstrate(const engine::DemonstrationTask& task, const std::string& out,
-                           const std::string& work_dir, int question) override;
+  method::ExpertResult demonstrate(const engine::DemonstrationTask& task, const std::string& out,
+                                   const std::string& work_dir, int question) override;
   /// Reuses only takes of a person with the same settings (the recorded device name).
   bool reuses(const capture::Demonstration& demo) const override;
 
  private:
-  OracleExpert oracle_;
+  method::OracleExpert oracle_;
   PersonModelSettings person_;
 };
 

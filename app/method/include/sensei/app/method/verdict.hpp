@@ -7,10 +7,10 @@
 #include <string>
 #include <vector>
 
-#include "sensei/app/pipeline/answers.hpp"
+#include "sensei/app/method/answers.hpp"
 #include "sensei/engine/scene.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 
 /// The answers that the ground truth `truth` (object order of `scene`) contradicts: an answer
 /// "a below b" when S_a >= S_b, a tie when the two differ by more than `tie_tolerance` relative
@@ -30,4 +30,4 @@ std::vector<std::string> order_against_truth(const engine::Scene& scene,
                                              const std::vector<std::optional<double>>& learned,
                                              std::size_t limit = 5);
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

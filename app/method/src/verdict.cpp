@@ -1,11 +1,11 @@
-#include "sensei/app/pipeline/verdict.hpp"
+#include "sensei/app/method/verdict.hpp"
 
 #include <algorithm>
 #include <cmath>
 
 #include "sensei/app/number_format.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 
 std::vector<std::string> answers_against_truth(const engine::Scene& scene,
                                                const std::vector<double>& truth,
@@ -56,4 +56,4 @@ std::vector<std::string> order_against_truth(const engine::Scene& scene,
   return out;
 }
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

@@ -1,4 +1,5 @@
-#include "sensei/app/pipeline/learning_run.hpp"
+#include "sensei/app/method/learning_run.hpp"
+#include "sensei/app/method/recording_use.hpp"
 
 #include <tbb/global_control.h>
 #include <tbb/parallel_for.h>
@@ -13,9 +14,9 @@
 #include "sensei/app/assets.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
+#include "sensei/app/method/truth_evaluation.hpp"
+#include "sensei/app/method/uncertainty.hpp"
 #include "sensei/app/option_error.hpp"
-#include "sensei/app/pipeline/truth_evaluation.hpp"
-#include "sensei/app/pipeline/uncertainty.hpp"
 #include "sensei/app/version.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/feature_extractor.hpp"
@@ -31,7 +32,7 @@
 #include "sensei/planning/planner.hpp"
 #include "sensei/planning/planning_model.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 using capture::Demonstration;
 using capture::read_demonstration;
 using capture::scene_hash;
@@ -245,15 +246,7 @@ std::vector<Demonstration> read_recordings(const std::vector<std::string>& files
   std::vector<Demonstration> recordings;
   for (const auto& file : files) {
     Demonstration d = read_demonstration(file);
-    if (!d.complete) throw InputError(file, "", "incomplete recording (no end record)");
-    if (d.status != "finished") {
-      throw InputError(file, "end.status", "expected \"finished\", got \"" + d.status + "\"");
-    }
-    if (!d.checksum_matches) {
-      throw InputError(file, "end.checksum",
-                       "does not match the file: it was edited after it was recorded (`sensei "
-                       "replay --check` says what no longer holds)");
-    }
+    require_usable_recording(d);
     if (!recordings.empty() && d.scene_name != recordings.front().scene_name) {
       throw InputError(file, "scene",
                        "expected \"" + recordings.front().scene_name + "\" like " +
@@ -572,4 +565,4 @@ json learn_sensitivities(const LearnOptions& options) {
   return document;
 }
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

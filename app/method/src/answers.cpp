@@ -1,10 +1,10 @@
-#include "sensei/app/pipeline/answers.hpp"
+#include "sensei/app/method/answers.hpp"
 
 #include <stdexcept>
 
 #include "sensei/engine/error.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 namespace {
 
 using nlohmann::json;
@@ -85,4 +85,4 @@ json answers_json(const learning::RecoveryResult& result, const engine::Scene& s
   return out;
 }
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

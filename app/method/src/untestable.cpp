@@ -1,6 +1,6 @@
-#include "sensei/app/pipeline/untestable.hpp"
+#include "sensei/app/method/untestable.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 
 nlohmann::json untestable_json(const std::vector<UntestablePair>& untestable,
                                const std::vector<std::string>& names) {
@@ -25,4 +25,4 @@ std::string untestable_text(const nlohmann::json& active) {
   return text + ".";
 }
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

@@ -9,9 +9,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "sensei/app/pipeline/answers.hpp"
+#include "sensei/app/method/answers.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 
 /// \brief Everything `sensei learn` takes.
 struct LearnOptions {
@@ -50,9 +50,9 @@ struct LearnOptions {
   double tie_tolerance = 0.01;  ///< a tie: the two within a factor 1 + tolerance; > 0
 };
 
-/// Runs the whole learning pipeline and returns the document `sensei learn` writes (without
+/// Runs the whole learning run and returns the document `sensei learn` writes (without
 /// writing it). Progress lines go to stderr unless `options.quiet`. Throws InputError for bad
 /// demonstrations or option values.
 nlohmann::json learn_sensitivities(const LearnOptions& options);
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

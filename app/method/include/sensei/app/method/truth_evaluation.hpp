@@ -15,7 +15,7 @@
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 using capture::Demonstration;
 
 /// The scene's ground-truth sensitivities in object order; throws InputError naming the scene
@@ -143,4 +143,4 @@ std::vector<engine::Pose> demonstration_poses(const Demonstration& demo,
 /// The task a demonstration embeds, parsed against `scene`.
 engine::DemonstrationTask demonstration_task(const Demonstration& demo, const engine::Scene& scene);
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

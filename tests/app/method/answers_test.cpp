@@ -1,6 +1,6 @@
-// The expert's answers by name (app/pipeline/answers.hpp): read from an active run, turned into
+// The expert's answers by name (app/method/answers.hpp): read from an active run, turned into
 // the learner's constraints, written back with their outcomes (in-process, milliseconds).
-#include "sensei/app/pipeline/answers.hpp"
+#include "sensei/app/method/answers.hpp"
 
 #include <gtest/gtest.h>
 
@@ -8,7 +8,7 @@
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 namespace {
 
 using nlohmann::json;
@@ -87,4 +87,4 @@ TEST(Answers, SceneAnswersNameTheSceneObjectsAndOutcomesComeBackByName) {
 }
 
 }  // namespace
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

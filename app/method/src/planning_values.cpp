@@ -1,11 +1,11 @@
-#include "sensei/app/pipeline/planning_values.hpp"
+#include "sensei/app/method/planning_values.hpp"
 
 #include <optional>
 
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/sensitivities.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 
 std::vector<double> planning_sensitivities(const std::string& argument,
                                            const engine::Scene& scene) {
@@ -28,4 +28,4 @@ std::vector<double> planning_sensitivities(const std::string& argument,
   return out;
 }
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

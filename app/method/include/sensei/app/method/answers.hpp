@@ -14,7 +14,7 @@
 #include "sensei/engine/scene.hpp"
 #include "sensei/learning/recovery.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 
 /// \brief One answer of the expert by object names (learning::Answer): `less` is less sensitive
 /// than `more`, or the two are equally sensitive (`tie`).
@@ -47,4 +47,4 @@ std::vector<learning::Answer> scene_answers(const std::vector<NamedAnswer>& answ
 /// `data_ratio` (S_more / S_less without answers), `ratio` (in the result), `binding`, `note`.
 nlohmann::json answers_json(const learning::RecoveryResult& result, const engine::Scene& scene);
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

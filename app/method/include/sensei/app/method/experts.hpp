@@ -5,7 +5,8 @@
 /// expert that knows the scene's ground-truth sensitivities: it plans under them (RRT*,
 /// planning/planner.hpp) and plays the plan as an input script through the same
 /// record_demonstration as a person's, so its recordings replay with `sensei replay --check`.
-/// `interactive` asks a person in the live window (keyboard, gamepad or 3D mouse).
+/// The person model (pipeline/person_model.hpp) follows the oracle's plan with keys; the
+/// interactive expert (live/live_expert.hpp) asks a person in the live window.
 
 #include <cstdint>
 #include <memory>
@@ -14,7 +15,6 @@
 #include <vector>
 
 #include "sensei/app/capture/recording.hpp"
-#include "sensei/app/live/live_devices.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
@@ -22,11 +22,10 @@
 #include "sensei/planning/planner.hpp"
 #include "sensei/planning/planning_model.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 using capture::Demonstration;
 using capture::record_demonstration;
 using capture::ScriptDevice;
-using live::LiveOptions;
 
 /// \brief What an expert delivered for one task.
 struct ExpertResult {
@@ -165,38 +164,12 @@ class OracleExpert : public Expert {
   MarginPlanningModel planning_;  // the scene planned in (with the margin)
 };
 
-/// The interactive expert: opens the live window with `device` (keyboard, gamepad, spacemouse)
-/// on each task, its HUD naming the question (of at most `max_questions`, 0: not shown) and the
-/// instruction; discard records the take again, and so does a take that stopped short of the
-/// target unless the person confirmed it at the summary (or `accept_short`); quit throws
-/// StoppedByPerson. Throws InputError (flag `--expert`) at construction when there is no display.
-class InteractiveExpert : public Expert {
- public:
-  InteractiveExpert(const engine::Scene& scene, std::string device, LiveOptions options,
-                    int max_questions = 0, bool accept_short = false);
-  std::string name() const override { return "interactive"; }
-  ExpertResult demonstrate(const engine::DemonstrationTask& task, const std::string& out,
-                           const std::string& work_dir, int question) override;
-
- private:
-  const engine::Scene& scene_;
-  std::string device_;
-  LiveOptions options_;
-  int max_questions_ = 0;
-  bool accept_short_ = false;
-};
-
 /// Whether a recording counts as an answer of active learning: complete and finished, and, for
 /// a person's take (any device but an input script), it reached the target, or the person
 /// confirmed it short of the target (`confirmed_short`), or `accept_short`.
 bool is_answer(const Demonstration& demo, bool accept_short);
 
-/// Throws OptionError(run, option, ...) when no display is available for the live window
-/// (DISPLAY, WAYLAND_DISPLAY and SDL_VIDEODRIVER all unset), saying how to get one or what to use
-/// instead; `option` is the option that asked for the window.
-void require_display(const std::string& run, const std::string& option, const std::string& what);
-
 /// A per-question seed from a run seed: splitmix64 of seed and question (never 0).
 std::uint64_t question_seed(std::uint64_t seed, int question);
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

@@ -8,7 +8,7 @@
 #include <string>
 #include <vector>
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 
 /// \brief A pair (scene object indices) Algorithm 2 found no task for, and why.
 struct UntestablePair {
@@ -25,4 +25,4 @@ nlohmann::json untestable_json(const std::vector<UntestablePair>& untestable,
 /// "untestable" field), else " Untestable (no task, not ranked): A-B (reason); C-D (reason).".
 std::string untestable_text(const nlohmann::json& active);
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

@@ -1,4 +1,4 @@
-#include "sensei/app/pipeline/truth_evaluation.hpp"
+#include "sensei/app/method/truth_evaluation.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/sensitivities.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 using nlohmann::json;
 
 std::vector<double> truth_sensitivities(const engine::Scene& scene) {
@@ -250,4 +250,4 @@ engine::DemonstrationTask demonstration_task(const Demonstration& demo,
   return engine::task_from_json(document, demo.file + ": task", scene);
 }
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method

@@ -7,12 +7,12 @@
 #include <vector>
 
 #include "../../engine/test_scenes.hpp"
-#include "sensei/app/pipeline/truth_evaluation.hpp"
+#include "sensei/app/method/truth_evaluation.hpp"
 #include "sensei/engine/scene_loader.hpp"
 
 namespace {
 
-using sensei::app::pipeline::TruthEvaluation;
+using sensei::app::method::TruthEvaluation;
 
 const sensei::engine::Scene& cube6() {
   static const sensei::engine::Scene scene =
@@ -29,47 +29,47 @@ TruthEvaluation deforming(const std::vector<std::string>& names, double volume) 
 }
 
 TEST(ClassRanks, OrderCube6ClassesByTheirTrueSensitivity) {
-  const auto truth = sensei::app::pipeline::truth_sensitivities(cube6());
+  const auto truth = sensei::app::method::truth_sensitivities(cube6());
   const auto labels = cube6().class_labels();
-  const auto ranks = sensei::app::pipeline::class_ranks(cube6(), truth);
+  const auto ranks = sensei::app::method::class_ranks(cube6(), truth);
   ASSERT_EQ(ranks.size(), labels.size());
   for (std::size_t k = 0; k < labels.size(); ++k) {
     const int expected = labels[k] == "L" ? 1 : labels[k] == "M" ? 2 : 3;
     EXPECT_EQ(ranks[k], expected) << labels[k];
   }
-  EXPECT_EQ(sensei::app::pipeline::class_rank_label(cube6(), truth, 0), "none");
-  EXPECT_EQ(sensei::app::pipeline::class_rank_label(cube6(), truth, 2), "M");
+  EXPECT_EQ(sensei::app::method::class_rank_label(cube6(), truth, 0), "none");
+  EXPECT_EQ(sensei::app::method::class_rank_label(cube6(), truth, 2), "M");
 }
 
 TEST(SameBehaviour, APlanMayDeformTheDemonstratedClassOrACheaperOneButNotAPricierOne) {
-  const auto truth = sensei::app::pipeline::truth_sensitivities(cube6());
+  const auto truth = sensei::app::method::truth_sensitivities(cube6());
   const auto& s = cube6();
   const TruthEvaluation none = deforming({}, 0.0), l = deforming({"L1"}, 1e-6),
                         m = deforming({"M2"}, 1e-6), h = deforming({"H1"}, 1e-7),
                         lm = deforming({"L2", "M1"}, 1e-6);
-  EXPECT_EQ(sensei::app::pipeline::deformed_class_rank(s, truth, none), 0);
-  EXPECT_EQ(sensei::app::pipeline::deformed_class_rank(s, truth, lm), 2);
-  EXPECT_EQ(sensei::app::pipeline::deformed_class_rank(s, truth, h), 3);
-  EXPECT_TRUE(sensei::app::pipeline::same_behaviour(s, truth, m, m));
-  EXPECT_TRUE(sensei::app::pipeline::same_behaviour(s, truth, m, l));
-  EXPECT_TRUE(sensei::app::pipeline::same_behaviour(s, truth, l, none));
-  EXPECT_FALSE(sensei::app::pipeline::same_behaviour(s, truth, l, m));
-  EXPECT_FALSE(sensei::app::pipeline::same_behaviour(s, truth, none, l));
-  EXPECT_FALSE(sensei::app::pipeline::same_behaviour(s, truth, lm, h));
+  EXPECT_EQ(sensei::app::method::deformed_class_rank(s, truth, none), 0);
+  EXPECT_EQ(sensei::app::method::deformed_class_rank(s, truth, lm), 2);
+  EXPECT_EQ(sensei::app::method::deformed_class_rank(s, truth, h), 3);
+  EXPECT_TRUE(sensei::app::method::same_behaviour(s, truth, m, m));
+  EXPECT_TRUE(sensei::app::method::same_behaviour(s, truth, m, l));
+  EXPECT_TRUE(sensei::app::method::same_behaviour(s, truth, l, none));
+  EXPECT_FALSE(sensei::app::method::same_behaviour(s, truth, l, m));
+  EXPECT_FALSE(sensei::app::method::same_behaviour(s, truth, none, l));
+  EXPECT_FALSE(sensei::app::method::same_behaviour(s, truth, lm, h));
   // A sliver below the tolerance does not count as deforming H.
-  EXPECT_TRUE(sensei::app::pipeline::same_behaviour(s, truth, l, h, 2e-7));
+  EXPECT_TRUE(sensei::app::method::same_behaviour(s, truth, l, h, 2e-7));
 }
 
 }  // namespace
 
 namespace {
 
-using sensei::app::pipeline::BehaviourRule;
-using sensei::app::pipeline::strict_behaviour;
+using sensei::app::method::BehaviourRule;
+using sensei::app::method::strict_behaviour;
 
 // `e` with its total cost under cube6's truth.
 TruthEvaluation priced(TruthEvaluation e) {
-  const auto truth = sensei::app::pipeline::truth_sensitivities(cube6());
+  const auto truth = sensei::app::method::truth_sensitivities(cube6());
   e.total = 0.0;
   for (std::size_t i = 0; i < truth.size(); ++i) e.total += truth[i] * e.volumes[i];
   return e;
@@ -145,7 +145,7 @@ TEST(StrictBehaviour, ADemonstrationThatDeformsNothingAdmitsOnlyAPlanThatDeforms
 }
 
 TEST(ClassRatios, TheLearnedRatioOfEveryPairOfClassesBesideTheTruths) {
-  const auto truth = sensei::app::pipeline::truth_sensitivities(cube6());
+  const auto truth = sensei::app::method::truth_sensitivities(cube6());
   std::vector<std::optional<double>> learned(truth.size());
   // Learned: L 1 and 4 (geometric mean 2), M 8, H 800.
   for (std::size_t i = 0; i < truth.size(); ++i) {
@@ -154,7 +154,7 @@ TEST(ClassRatios, TheLearnedRatioOfEveryPairOfClassesBesideTheTruths) {
                  : label == "M" ? 8.0
                                 : 800.0;
   }
-  const auto ratios = sensei::app::pipeline::class_ratios(cube6(), truth, learned);
+  const auto ratios = sensei::app::method::class_ratios(cube6(), truth, learned);
   ASSERT_EQ(ratios.size(), 3u);
   EXPECT_EQ(ratios[0].lower, "L");
   EXPECT_EQ(ratios[0].higher, "M");
@@ -168,7 +168,7 @@ TEST(ClassRatios, TheLearnedRatioOfEveryPairOfClassesBesideTheTruths) {
   EXPECT_NEAR(*ratios[2].learned, 100.0, 1e-9);
   // A class with an object without a value has no learned ratio.
   learned[cube6().object_index("M1")].reset();
-  const auto partial = sensei::app::pipeline::class_ratios(cube6(), truth, learned);
+  const auto partial = sensei::app::method::class_ratios(cube6(), truth, learned);
   EXPECT_FALSE(partial[0].learned);
   EXPECT_TRUE(partial[1].learned);
 }

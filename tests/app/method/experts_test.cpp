@@ -7,12 +7,12 @@
 #include <vector>
 
 #include "../../engine/test_scenes.hpp"
+#include "sensei/app/method/experts.hpp"
 #include "sensei/app/option_error.hpp"
-#include "sensei/app/pipeline/experts.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/voxel_model.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::method {
 namespace {
 
 using engine::testing::box_object;
@@ -116,4 +116,4 @@ TEST(OptionError, AsOptionNamesTheOptionOfAHelperError) {
 }
 
 }  // namespace
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::method
