@@ -146,6 +146,27 @@ std::unique_ptr<engine::SoftBodySimulation> task_simulation(const engine::Scene&
   return sim;
 }
 
+const char* take_status_name(TakeStatus status) {
+  switch (status) {
+    case TakeStatus::kFinished:
+      return "finished";
+    case TakeStatus::kDiscarded:
+      return "discarded";
+    case TakeStatus::kInterrupted:
+      return "interrupted";
+    case TakeStatus::kNone:
+      break;
+  }
+  return "";
+}
+
+std::optional<TakeStatus> parse_take_status(const std::string& name) {
+  for (const TakeStatus s :
+       {TakeStatus::kFinished, TakeStatus::kDiscarded, TakeStatus::kInterrupted})
+    if (name == take_status_name(s)) return s;
+  return std::nullopt;
+}
+
 bool same_pose_bits(const engine::Pose& a, const engine::Pose& b) {
   const double x[7] = {a.position.x(), a.position.y(), a.position.z(), a.rotation.w(),
                        a.rotation.x(), a.rotation.y(), a.rotation.z()};
@@ -232,7 +253,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
   engine::StepWarnings warnings(scene);
   const double dt = scene.simulation.time_step;
   auto last_flush = std::chrono::steady_clock::now();
-  demo.status = "finished";
+  demo.status = TakeStatus::kFinished;
   device.on_start(sim, max_seconds);
   for (int k = 0; k * dt < max_seconds; ++k) {
     const InputCommand command = device.poll(k * dt, dt);
@@ -241,7 +262,7 @@ Demonstration record_demonstration(const engine::Scene& scene,
       throw InputError(device.name(), "step " + std::to_string(k), problem);
     }
     if (command.discard) {
-      demo.status = "discarded";
+      demo.status = TakeStatus::kDiscarded;
       break;
     }
     const engine::StepReport report =
@@ -270,12 +291,12 @@ Demonstration record_demonstration(const engine::Scene& scene,
   demo.voxel_features = by_name(scene, voxel_features(scene, demo.steps, task.start));
   demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
   demo.max_seconds = max_seconds;
-  if (demo.status == "finished") {
+  if (demo.status == TakeStatus::kFinished) {
     const TakeVerdict verdict = device.review(demo);
-    if (verdict == TakeVerdict::kRedo) demo.status = "discarded";
+    if (verdict == TakeVerdict::kRedo) demo.status = TakeStatus::kDiscarded;
     demo.confirmed_short = verdict == TakeVerdict::kKeepConfirmed && !demo.reached;
   }
-  json end = {{"status", demo.status},
+  json end = {{"status", take_status_name(demo.status)},
               {"steps", demo.steps.size()},
               {"reached", demo.reached},
               {"sim_features", demo.sim_features},
@@ -370,11 +391,12 @@ void read_end_record(const json& e, const std::string& file, const std::string& 
     demo.checksum_matches =
         e.at("checksum") == end_record_with_checksum(preceding, unsigned_end)["end"]["checksum"];
   }
-  demo.status = e.at("status").get<std::string>();
-  if (demo.status != "finished" && demo.status != "discarded" && demo.status != "interrupted") {
+  const std::optional<TakeStatus> status = parse_take_status(e.at("status").get<std::string>());
+  if (!status) {
     throw InputError(file, where + ": end.status",
                      "expected \"finished\", \"discarded\" or \"interrupted\"");
   }
+  demo.status = *status;
   demo.reached = e.at("reached").get<bool>();
   if (e.contains("confirmed_short")) demo.confirmed_short = e.at("confirmed_short").get<bool>();
   demo.end_steps = integer_field(e, "steps", file, where + ": end");

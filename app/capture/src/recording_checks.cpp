@@ -90,11 +90,11 @@ std::string status_problem(const Demonstration& demo, bool reached, double time_
   const bool time_limit = demo.max_seconds > 0.0 &&
                           static_cast<double>(demo.steps.size()) * time_step >= demo.max_seconds;
   const bool stopped = finish_command || reached || time_limit;
-  if (demo.status == "finished" && !stopped && demo.max_seconds > 0.0) {
+  if (demo.status == TakeStatus::kFinished && !stopped && demo.max_seconds > 0.0) {
     return "the end record says \"finished\", but the take stops short of the target, without "
            "a finish command, before its time limit: it was discarded";
   }
-  if (demo.status == "discarded" && stopped) {
+  if (demo.status == TakeStatus::kDiscarded && stopped) {
     return "the end record says \"discarded\", but the take stopped by itself (finish "
            "command, target or time limit)";
   }

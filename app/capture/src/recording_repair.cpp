@@ -75,7 +75,7 @@ RepairResult repair_demonstration(const engine::Scene& scene, const std::string&
   const engine::DemonstrationTask task =
       engine::task_from_json(json::parse(demo.task_json), file + ": task", scene);
   demo.complete = true;
-  demo.status = "interrupted";
+  demo.status = TakeStatus::kInterrupted;
   demo.reached = !demo.steps.empty() && engine::target_reached(scene, task, demo.steps.back().pose);
   demo.sim_features = replay.sim_features;
   demo.voxel_features = replay.voxel_features;
@@ -83,7 +83,7 @@ RepairResult repair_demonstration(const engine::Scene& scene, const std::string&
   demo.file = out;
   Fnv1a kept;
   kept.add(bytes.substr(0, keep) + newline);
-  json unsigned_end = {{"status", demo.status},
+  json unsigned_end = {{"status", take_status_name(demo.status)},
                        {"steps", demo.steps.size()},
                        {"reached", demo.reached},
                        {"sim_features", demo.sim_features},

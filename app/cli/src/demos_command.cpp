@@ -50,7 +50,7 @@ json describe(const Demonstration& demo) {
             {"time_step", demo.time_step},
             {"steps", demo.steps.size()},
             {"seconds", static_cast<double>(demo.steps.size()) * demo.time_step},
-            {"status", demo.complete ? demo.status : "incomplete"},
+            {"status", demo.complete ? capture::take_status_name(demo.status) : "incomplete"},
             {"reached", demo.complete ? json(demo.reached) : json(nullptr)},
             {"confirmed_short", demo.confirmed_short},
             {"sim_features", demo.sim_features},
@@ -203,7 +203,7 @@ int run_repair(const RepairOptions& options) {
     std::cout << j.dump(2) << "\n";
   } else if (r.was_complete) {
     std::cout << options.demo << " is complete (" << r.recovered_steps << " steps, status "
-              << r.demo.status << "): nothing to repair\n";
+              << capture::take_status_name(r.demo.status) << "): nothing to repair\n";
   } else {
     std::cout << "repaired " << options.demo << " -> " << out << ": " << r.recovered_steps
               << " steps (" << r.recovered_steps * r.demo.time_step << " s) recovered, "

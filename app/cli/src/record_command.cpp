@@ -45,7 +45,7 @@ nlohmann::json summary(const Demonstration& demo) {
           {"device", demo.device},
           {"steps", demo.steps.size()},
           {"seconds", demo.steps.size() * demo.time_step},
-          {"status", demo.status},
+          {"status", capture::take_status_name(demo.status)},
           {"sim_features", demo.sim_features},
           {"voxel_features", demo.voxel_features},
           {"warnings", demo.physics_warnings}};
@@ -69,10 +69,10 @@ int run_record(const RecordOptions& options) {
     // Discard (and redo) records the take again into the same file.
     for (int take = 1;; ++take) {
       demo = record_demonstration(scene, task, *device, options.out, options.force || take > 1);
-      if (demo.status != "discarded" || !device->redo_requested()) break;
+      if (demo.status != capture::TakeStatus::kDiscarded || !device->redo_requested()) break;
       std::cerr << "take " << take << " discarded; recording again into " << options.out << "\n";
     }
-    if (demo.status == "finished" && !demo.reached) {
+    if (demo.status == capture::TakeStatus::kFinished && !demo.reached) {
       std::cerr << "note: the take stopped short of the target"
                 << (demo.confirmed_short ? " (confirmed as an answer)"
                                          : "; active learning would not take it as an answer")
@@ -92,7 +92,8 @@ int run_record(const RecordOptions& options) {
     std::cout << summary(demo).dump(2) << "\n";
   } else {
     std::cout << "recorded " << demo.file << ": task " << task.name << ", " << demo.steps.size()
-              << " steps (" << demo.steps.size() * demo.time_step << " s), " << demo.status << "\n";
+              << " steps (" << demo.steps.size() * demo.time_step << " s), "
+              << capture::take_status_name(demo.status) << "\n";
   }
   return kExitOk;
 }

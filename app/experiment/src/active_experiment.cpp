@@ -74,7 +74,7 @@ json fixed_set_trial(const ExperimentOptions& o, const engine::Scene& scene,
                          {"preferred", learning::preferred_name(outcome)}});
   }
   const learning::Ranking ranking = collector.ranking();
-  row["status"] = missing.empty() ? "finished" : "failed";
+  row["status"] = missing.empty() ? kTrialFinished : kTrialFailed;
   if (!missing.empty()) row["error"] = "the fixed set has no demonstration of " + missing;
   row["demonstrations"] = questions.size();
   row["ranking_complete"] = missing.empty() && ranking.complete;
@@ -142,7 +142,7 @@ json fresh_trial(const FreshTrials& run, int trial, json& seconds) {
   json row = {{"trial", trial}, {"seed", ao.seed}, {"run", "trials/" + std::to_string(trial)}};
   try {
     const json d = run_active_learning(ao);
-    row["status"] = "finished";
+    row["status"] = kTrialFinished;
     row["demonstrations"] = d["questions"].size();
     row["ranking_complete"] = d["ranking"]["complete"];
     row["ordered_like_truth"] = d["ordered_like_truth"];
@@ -166,7 +166,7 @@ json fresh_trial(const FreshTrials& run, int trial, json& seconds) {
     seconds = d["seconds"];
   } catch (const InputError& e) {
     // The oracle could not demonstrate a task (e.g. no plan within the budget).
-    row["status"] = "failed";
+    row["status"] = kTrialFailed;
     row["error"] = e.what();
     progress("trial " + std::to_string(trial) + " failed: " + e.what());
   }
@@ -237,7 +237,7 @@ int run_active_experiment(const ExperimentOptions& o, const Shard& shard) {
     timing.push_back({{"trial", trial}, {"seconds", seconds}});
     ++done;
     progress("trial " + std::to_string(trial) + ": " +
-             (row["status"] == "finished"
+             (row["status"] == kTrialFinished
                   ? std::to_string(row["demonstrations"].get<int>()) + " demonstrations, ranking " +
                         (row["ranking_complete"].get<bool>() ? "complete" : "incomplete")
                   : std::string("failed")) +

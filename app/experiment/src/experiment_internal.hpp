@@ -51,6 +51,11 @@ class plstream;  // PLplot's C++ stream (experiment_plots.cpp)
 
 namespace sensei::app::experiment {
 
+/// A trial row's `status` in the active experiment's trials file (docs/formats.md): the trial
+/// ran to its end, or it failed (its `error` says why).
+inline constexpr const char* kTrialFinished = "finished";
+inline constexpr const char* kTrialFailed = "failed";
+
 // The experiments are built on the main job's stages: learning, the experts, the active run and
 // the evaluation under the ground truth.
 using capture::Demonstration;

@@ -293,7 +293,7 @@ ActiveSummary summarise_active(const json& header, const json& rows) {
   s.values.resize(header["objects"].size());
   for (const auto& r : rows) {
     ++s.trials;
-    if (r["status"] != "finished") continue;
+    if (r["status"] != kTrialFinished) continue;
     ++s.finished;
     const int n = r["demonstrations"];
     s.counts.push_back(n);
@@ -390,7 +390,7 @@ std::string active_trials_csv(const json& header, const json& rows) {
   for (const auto& o : header["objects"]) csv << ",S_" << o["name"].get<std::string>();
   csv << "\n";
   for (const auto& r : rows) {
-    const bool done = r["status"] == "finished";
+    const bool done = r["status"] == kTrialFinished;
     csv << r["trial"].get<int>() << "," << r["seed"].get<std::uint64_t>() << ","
         << r["status"].get<std::string>() << ",";
     if (done) {

@@ -62,20 +62,22 @@ ExpertResult InteractiveExpert::demonstrate(const engine::DemonstrationTask& tas
                             " (its take is not an answer yet); the answers before it are kept: "
                             "run the same command again to go on");
     }
-    if (result.demo.status == "discarded" && device->redo_requested()) {
+    if (result.demo.status == capture::TakeStatus::kDiscarded && device->redo_requested()) {
       std::cerr << "take " << take << " discarded; recording again into " << out << "\n";
       continue;
     }
-    if (result.demo.status == "finished" && !is_answer(result.demo, accept_short_)) {
+    if (result.demo.status == capture::TakeStatus::kFinished &&
+        !is_answer(result.demo, accept_short_)) {
       std::cerr << "take " << take << " stopped short of the target and was not confirmed as an "
                 << "answer; recording again into " << out << "\n";
       continue;
     }
     break;
   }
-  if (result.demo.status != "finished") {
+  if (result.demo.status != capture::TakeStatus::kFinished) {
     throw InputError(out, "end.status",
-                     "the demonstration of task " + task.name + " was " + result.demo.status +
+                     "the demonstration of task " + task.name + " was " +
+                         capture::take_status_name(result.demo.status) +
                          "; the active learning run stops here (run it again to resume)");
   }
   const engine::Pose last = result.demo.steps.empty() ? task.start : result.demo.steps.back().pose;

@@ -271,7 +271,7 @@ ExpertResult OracleExpert::demonstrate(const engine::DemonstrationTask& task,
 
 bool is_answer(const Demonstration& demo, bool accept_short) {
   const bool scripted = demo.device.rfind("script:", 0) == 0;
-  return demo.complete && demo.status == "finished" &&
+  return demo.complete && demo.status == capture::TakeStatus::kFinished &&
          (demo.reached || demo.confirmed_short || accept_short || scripted);
 }
 

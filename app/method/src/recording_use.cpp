@@ -7,8 +7,9 @@ namespace sensei::app::method {
 std::optional<RecordingProblem> recording_problem(const capture::Demonstration& demo,
                                                   const engine::Scene* scene) {
   if (!demo.complete) return RecordingProblem{"", "incomplete recording (no end record)"};
-  if (demo.status != "finished") {
-    return RecordingProblem{"end.status", "expected \"finished\", got \"" + demo.status + "\""};
+  if (demo.status != capture::TakeStatus::kFinished) {
+    return RecordingProblem{"end.status", std::string("expected \"finished\", got \"") +
+                                              capture::take_status_name(demo.status) + "\""};
   }
   if (!demo.checksum_matches) {
     return RecordingProblem{"end.checksum",

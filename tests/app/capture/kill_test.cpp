@@ -143,7 +143,7 @@ TEST(KillTest, SigkillLosesAtMostTheLast100msAndRepairRecoversTheRest) {
     // The repaired file is a valid, complete demonstration that replays bit for bit.
     const Demonstration demo = read_demonstration(kill.file);
     EXPECT_TRUE(demo.complete);
-    EXPECT_EQ(demo.status, "interrupted");
+    EXPECT_EQ(demo.status, capture::TakeStatus::kInterrupted);
     EXPECT_EQ(static_cast<int>(demo.steps.size()), kept);
     const ReplayResult replay = replay_demonstration(scene, demo);
     EXPECT_EQ(replay.first_divergence, -1);

@@ -50,6 +50,18 @@ std::string with_simulator_version(const std::string& value, const std::string& 
   return file;
 }
 
+TEST(Recording, TakeStatusesReadAsTheFileSpellsThemAndNothingElse) {
+  for (const TakeStatus status :
+       {TakeStatus::kFinished, TakeStatus::kDiscarded, TakeStatus::kInterrupted}) {
+    EXPECT_EQ(parse_take_status(take_status_name(status)), status);
+  }
+  EXPECT_STREQ(take_status_name(TakeStatus::kFinished), "finished");
+  EXPECT_STREQ(take_status_name(TakeStatus::kNone), "");
+  EXPECT_FALSE(parse_take_status(""));
+  EXPECT_FALSE(parse_take_status("Finished"));
+  EXPECT_FALSE(parse_take_status("incomplete"));
+}
+
 TEST(Recording, CarriesTheSimulatorVersionAndReplaysOnlyWithThatPhysics) {
   const engine::Scene scene = engine::load_scene(assets("scenes/planar5.json"));
   const Demonstration demo = read_demonstration(recorded_file(), false);

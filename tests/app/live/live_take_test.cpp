@@ -147,7 +147,7 @@ TEST_F(LiveTakeTest, ATiltedGeneratedTaskIsReachedWithTheShaftAloneKeptAndReplay
 
   const Demonstration d = read_demonstration(demo);
   ASSERT_TRUE(d.complete);
-  EXPECT_EQ(d.status, "finished");
+  EXPECT_EQ(d.status, capture::TakeStatus::kFinished);
   EXPECT_TRUE(d.reached);
   EXPECT_FALSE(d.confirmed_short);
   // Every step's command moved the probe along its shaft (or not at all).

@@ -80,7 +80,7 @@ TEST_F(LiveWindowTest, HeldKeysMoveTheProbeAndTheRecordingReplaysBitForBit) {
   const Demonstration d = read_demonstration(demo);
   EXPECT_EQ(d.device, "keyboard");
   ASSERT_TRUE(d.complete);
-  EXPECT_EQ(d.status, "finished");
+  EXPECT_EQ(d.status, capture::TakeStatus::kFinished);
   ASSERT_GT(d.steps.size(), 10u);
   EXPECT_TRUE(d.steps.back().command.finish);
   // Left (-x) first, then Page Down (-z), never together, nothing else.
@@ -148,7 +148,7 @@ TEST_F(LiveWindowTest, DiscardRecordsTheTakeAgainAndEscapeEndsItDiscarded) {
   EXPECT_NE(r.err.find("take 1 discarded; recording again"), std::string::npos) << r.err;
   const Demonstration d = read_demonstration(demo);
   EXPECT_TRUE(d.complete);
-  EXPECT_EQ(d.status, "discarded");
+  EXPECT_EQ(d.status, capture::TakeStatus::kDiscarded);
 }
 
 TEST_F(LiveWindowTest, PauseHoldsTheSimulationAndIsFlushedAndRecorded) {

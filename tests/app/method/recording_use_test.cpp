@@ -19,7 +19,7 @@ Demonstration usable(const engine::Scene& scene) {
   Demonstration d;
   d.file = "take.demo";
   d.complete = true;
-  d.status = "finished";
+  d.status = capture::TakeStatus::kFinished;
   d.checksum_matches = true;
   d.scene_hash = capture::scene_hash(scene);
   return d;
@@ -41,7 +41,7 @@ TEST(RecordingUse, EachBrokenRuleNamesItsField) {
   EXPECT_NE(recording_problem(cut)->problem.find("no end record"), std::string::npos);
 
   Demonstration discarded = usable(scene);
-  discarded.status = "discarded";
+  discarded.status = capture::TakeStatus::kDiscarded;
   ASSERT_TRUE(recording_problem(discarded));
   EXPECT_EQ(recording_problem(discarded)->field, "end.status");
   EXPECT_NE(recording_problem(discarded)->problem.find("\"discarded\""), std::string::npos);
@@ -61,7 +61,7 @@ TEST(RecordingUse, EachBrokenRuleNamesItsField) {
 TEST(RecordingUse, TheFirstBrokenRuleWinsAndTheErrorNamesTheFile) {
   const engine::Scene scene = load_scene_json(minimal_scene_json());
   Demonstration d = usable(scene);
-  d.status = "interrupted";
+  d.status = capture::TakeStatus::kInterrupted;
   d.checksum_matches = false;
   EXPECT_EQ(recording_problem(d, &scene)->field, "end.status");
   try {

@@ -153,7 +153,7 @@ TEST(PersonModel, ReachesABundledCube6TargetByKeysAndReplaysBitForBit) {
   const Demonstration demo =
       record({scene, task, cube6_plan(task)}, PersonModelSettings{}, "cube6.demo", 1, &stats);
   EXPECT_TRUE(demo.reached);
-  EXPECT_EQ(demo.status, "finished");
+  EXPECT_EQ(demo.status, capture::TakeStatus::kFinished);
   EXPECT_FALSE(stats.gave_up);
   EXPECT_GT(stats.moves, 3);
   EXPECT_GT(demo.voxel_features.at("L1") + demo.voxel_features.at("M1"), 0.0);
@@ -225,7 +225,7 @@ TEST(PersonModel, GivesUpAtItsTimeLimitWithAFinish) {
       record({box_scene(), task, tilted_plan(task)}, settings, "give-up.demo", 1, &stats);
   EXPECT_FALSE(demo.reached);
   EXPECT_TRUE(stats.gave_up);
-  EXPECT_EQ(demo.status, "finished");
+  EXPECT_EQ(demo.status, capture::TakeStatus::kFinished);
   EXPECT_TRUE(demo.steps.back().command.finish);
   EXPECT_EQ(demo.steps.size(), 31u);  // 30 steps of keys, then the finish step
 }

@@ -32,6 +32,20 @@ struct RecordedStep {
   std::string event;
 };
 
+/// \brief How a take ended (the end record's `status`).
+enum class TakeStatus {
+  kNone,         ///< no end record yet (an incomplete recording): "" in files and messages
+  kFinished,     ///< "finished": a finish command, the target or the time limit
+  kDiscarded,    ///< "discarded": the person threw the take away
+  kInterrupted,  ///< "interrupted": cut off, and repaired by `sensei demos repair`
+};
+
+/// The status as the file spells it: "finished", "discarded", "interrupted"; "" for kNone.
+const char* take_status_name(TakeStatus status);
+
+/// The status a file's `name` spells; nothing for any other text (and for "").
+std::optional<TakeStatus> parse_take_status(const std::string& name);
+
 /// \brief A demonstration as read from its file.
 struct Demonstration {
   static constexpr int kFormatVersion = 1;
@@ -49,9 +63,9 @@ struct Demonstration {
   int simulator_version = 1;
   std::string date;
   std::vector<RecordedStep> steps;
-  bool complete = false;  ///< has its end record
-  std::string status;     ///< "finished", "discarded" or "interrupted" (repaired) when complete
-  bool reached = false;   ///< the end record says the tip reached the target
+  bool complete = false;                  ///< has its end record
+  TakeStatus status = TakeStatus::kNone;  ///< how it ended; kNone when not complete
+  bool reached = false;                   ///< the end record says the tip reached the target
   /// The person kept a take that stopped short of the target and confirmed it as an answer
   /// (end field `confirmed_short`; absent: false). Active learning takes a take as an answer
   /// only when it reached the target or carries this confirmation.
