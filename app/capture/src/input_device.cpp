@@ -73,14 +73,9 @@ std::unique_ptr<InputDevice> open_input_device(const std::string& spec) {
     if (file.empty()) throw InputError("--input", "", "expected script:FILE, got \"script:\"");
     return std::make_unique<ScriptDevice>(file);
   }
-  if (spec == "keyboard" || spec == "gamepad" || spec == "spacemouse") {
-    throw InputError(
-        "--input", "",
-        "the " + spec + " device drives the live window: open it with open_live_device");
-  }
   throw InputError("--input", "",
                    "unknown input device \"" + spec +
-                       "\" (expected script:FILE, keyboard, gamepad or spacemouse)");
+                       "\" (expected script:FILE; the live devices open with open_live_device)");
 }
 
 engine::Pose apply_command(const engine::Pose& pose, const InputCommand& command, double dt,

@@ -6,6 +6,7 @@
 #include "commands.hpp"
 #include "flag_checks.hpp"
 #include "person_flags.hpp"
+#include "sensei/app/live/live_devices.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 
 namespace sensei::app::cli {
@@ -100,7 +101,7 @@ void add_tie_options(CLI::App* active, ActiveOptions& o) {
 
 // The interactive expert's window, input device and controls.
 void add_interactive_options(CLI::App* active, ActiveOptions& o) {
-  active->add_option("--input", o.input, "Interactive: keyboard, gamepad or spacemouse")
+  active->add_option("--input", o.input, "Interactive: " + live::live_device_names())
       ->capture_default_str();
   active->add_option("--input-config", o.input_config, "Interactive: input config file");
   active

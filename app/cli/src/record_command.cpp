@@ -35,7 +35,12 @@ struct RecordOptions {
 
 // "script:NAME" may name a bundled input script.
 std::string resolve_device(const std::string& spec) {
-  if (spec.rfind("script:", 0) != 0) return spec;
+  if (spec.rfind("script:", 0) != 0) {
+    throw engine::InputError(
+        "--input", "",
+        "unknown input device \"" + spec +
+            "\" (expected script:FILE or a live device: " + live::live_device_names() + ")");
+  }
   return "script:" + resolve_asset(spec.substr(7), "inputs", ".json", "--input");
 }
 
@@ -82,7 +87,7 @@ int run_record(const RecordOptions& options) {
     if (!options.input_config.empty()) {
       throw engine::InputError(
           "--input-config", "",
-          "only the live devices (keyboard, gamepad, spacemouse) read an input config");
+          "only the live devices (" + live::live_device_names(", ") + ") read an input config");
     }
     auto device = open_input_device(resolve_device(options.input));
     demo = record_demonstration(scene, task, *device, options.out, options.force);
@@ -111,7 +116,8 @@ void add_record_command(CLI::App& parent, int& exit_code) {
   record
       ->add_option("--input", record_options->input,
                    "Input device: script:FILE (or script:NAME of a bundled script), or a live "
-                   "device in a window: keyboard, gamepad, spacemouse")
+                   "device in a window: " +
+                       live::live_device_names(", "))
       ->required();
   record->add_option("--input-config", record_options->input_config,
                      "Gains and mappings of the live devices (sensei-input-config JSON)");

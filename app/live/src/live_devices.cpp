@@ -8,6 +8,8 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <functional>
+#include <vector>
 
 #include "live_sources.hpp"
 #include "sensei/engine/error.hpp"
@@ -180,23 +182,65 @@ std::unique_ptr<Source> make_spacemouse_source(const InputConfig& config) {
 
 }  // namespace detail
 
+namespace {
+
+// \brief A live device's entry: what commands list and how its source is opened.
+struct LiveDeviceEntry {
+  LiveDeviceInfo info;
+  std::function<std::unique_ptr<detail::Source>(const InputConfig&)> open;
+};
+
+// The live devices in the order commands list them (the first is the default).
+const std::vector<LiveDeviceEntry>& entries() {
+  static const std::vector<LiveDeviceEntry> table = {
+      {{"keyboard", "the keyboard, in the live window (the default)"},
+       [](const InputConfig& c) { return std::make_unique<detail::KeyboardSource>(c); }},
+      {{"gamepad", "a game controller (SDL2), in the live window"},
+       [](const InputConfig& c) { return detail::make_gamepad_source(c); }},
+      {{"spacemouse", "a 3D mouse (libspnav, through spacenavd), in the live window"},
+       [](const InputConfig& c) { return detail::make_spacemouse_source(c); }},
+  };
+  return table;
+}
+
+const LiveDeviceEntry* find_entry(const std::string& spec) {
+  for (const LiveDeviceEntry& e : entries())
+    if (e.info.name == spec) return &e;
+  return nullptr;
+}
+
+}  // namespace
+
+std::vector<LiveDeviceInfo> live_devices() {
+  std::vector<LiveDeviceInfo> out;
+  for (const LiveDeviceEntry& e : entries()) out.push_back(e.info);
+  return out;
+}
+
+std::string live_device_names(const std::string& last_separator) {
+  std::string out;
+  const auto& all = entries();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (i > 0) out += i + 1 == all.size() ? last_separator : ", ";
+    out += all[i].info.name;
+  }
+  return out;
+}
+
 bool is_live_device(const std::string& spec) {
-  return spec == "keyboard" || spec == "gamepad" || spec == "spacemouse";
+  return find_entry(spec) != nullptr;
 }
 
 std::unique_ptr<LiveDevice> open_live_device(const std::string& spec, const engine::Scene& scene,
                                              const engine::DemonstrationTask& task,
                                              const LiveOptions& options) {
-  std::unique_ptr<detail::Source> source;
-  if (spec == "keyboard") {
-    source = std::make_unique<detail::KeyboardSource>(options.config);
-  } else if (spec == "gamepad") {
-    source = detail::make_gamepad_source(options.config);
-  } else if (spec == "spacemouse") {
-    source = detail::make_spacemouse_source(options.config);
-  } else {
-    throw engine::InputError("--input", "", "\"" + spec + "\" is not a live device");
+  const LiveDeviceEntry* entry = find_entry(spec);
+  if (entry == nullptr) {
+    throw engine::InputError(
+        "--input", "",
+        "\"" + spec + "\" is not a live device (live devices: " + live_device_names(", ") + ")");
   }
+  std::unique_ptr<detail::Source> source = entry->open(options.config);
   return detail::make_live_device(spec, std::move(source), scene, task, options);
 }
 

@@ -301,6 +301,17 @@ TEST(Cli, SimulateRendersAVideoOfTheRun) {
   EXPECT_GT(slurp(mp4).size(), 1000u);
 }
 
+TEST(Cli, AnUnknownInputDeviceIsRefusedWithTheDevicesOfTheRegistry) {
+  const std::string out = scratch() + "/joystick.demo";
+  const RunResult r = run("record planar5 --task planar5-O1-O2 --input joystick --out " + out);
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("unknown input device \"joystick\""), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("keyboard, gamepad or spacemouse"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::ifstream(out).good());
+  const RunResult help = run("record --help");
+  EXPECT_NE(help.out.find("keyboard, gamepad, spacemouse"), std::string::npos) << help.out;
+}
+
 TEST(Cli, RecordThenReplayCheckIsBitIdentical) {
   const std::string a = scratch() + "/a.demo", b = scratch() + "/b.demo";
   const std::string record =

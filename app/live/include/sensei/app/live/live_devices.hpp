@@ -77,7 +77,20 @@ class LiveDevice : public InputDevice {
   virtual const std::vector<double>& shown_sim_features() const = 0;
 };
 
-/// True for "keyboard", "gamepad" and "spacemouse".
+/// \brief A live input device as commands list it (`--input NAME`).
+struct LiveDeviceInfo {
+  std::string name;  ///< e.g. "keyboard"
+  std::string help;  ///< one line for a command's help
+};
+
+/// Every live device, in the order commands list them: keyboard (the default), gamepad,
+/// spacemouse. Commands take their `--input` choices and help from this list.
+std::vector<LiveDeviceInfo> live_devices();
+
+/// The devices' names joined by ", ", the last two by `last_separator` (e.g. " or ").
+std::string live_device_names(const std::string& last_separator = " or ");
+
+/// True for a name of live_devices().
 bool is_live_device(const std::string& spec);
 
 /// Opens the device named by `spec` for `task` in `scene` (both must outlive the device), then
