@@ -50,8 +50,30 @@ PathFeatures SimulatedFeatureExtractor::extract(const std::vector<Pose>& poses) 
   return out;
 }
 
+const std::vector<FeatureExtractorInfo>& feature_extractors() {
+  static const std::vector<FeatureExtractorInfo> table = {
+      {"voxel", "the voxel model's displaced volume (the planner's deformation cost)"},
+      {"sim", "the soft-body simulation's displaced material (the seed's choice, slower)"},
+  };
+  return table;
+}
+
 std::vector<std::string> feature_extractor_names() {
-  return {"voxel", "sim"};
+  std::vector<std::string> names;
+  for (const auto& e : feature_extractors()) names.push_back(e.name);
+  return names;
+}
+
+bool is_feature_extractor(const std::string& name) {
+  for (const auto& e : feature_extractors())
+    if (e.name == name) return true;
+  return false;
+}
+
+std::string unknown_feature_extractor(const std::string& name) {
+  std::string known;
+  for (const auto& n : feature_extractor_names()) known += (known.empty() ? "" : ", ") + n;
+  return "unknown feature extractor \"" + name + "\" (this build has: " + known + ")";
 }
 
 std::unique_ptr<FeatureExtractor> make_feature_extractor(const std::string& name,
@@ -59,10 +81,7 @@ std::unique_ptr<FeatureExtractor> make_feature_extractor(const std::string& name
                                                          const std::string& flag) {
   if (name == "voxel") return std::make_unique<VoxelFeatureExtractor>(model);
   if (name == "sim") return std::make_unique<SimulatedFeatureExtractor>(model.scene());
-  std::string known;
-  for (const auto& n : feature_extractor_names()) known += (known.empty() ? "" : ", ") + n;
-  throw InputError(flag, "",
-                   "unknown feature extractor \"" + name + "\" (this build has: " + known + ")");
+  throw InputError(flag, "", unknown_feature_extractor(name));
 }
 
 }  // namespace sensei::engine

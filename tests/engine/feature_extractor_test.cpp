@@ -32,5 +32,19 @@ TEST(FeatureExtractor, UnknownNameIsAnInputError) {
   }
 }
 
+TEST(FeatureExtractor, EveryRegisteredNameMakesAnExtractorOfThatName) {
+  const VoxelModel model(testing::load_scene_json(testing::minimal_scene_json()));
+  ASSERT_FALSE(feature_extractors().empty());
+  EXPECT_EQ(feature_extractors().front().name, "voxel");  // the default comes first
+  for (const FeatureExtractorInfo& info : feature_extractors()) {
+    EXPECT_TRUE(is_feature_extractor(info.name));
+    EXPECT_FALSE(info.help.empty()) << info.name;
+    EXPECT_EQ(make_feature_extractor(info.name, model)->name(), info.name);
+  }
+  EXPECT_FALSE(is_feature_extractor("Voxel"));
+  EXPECT_EQ(unknown_feature_extractor("x"),
+            "unknown feature extractor \"x\" (this build has: voxel, sim)");
+}
+
 }  // namespace
 }  // namespace sensei::engine

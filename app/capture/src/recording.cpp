@@ -167,6 +167,13 @@ std::optional<TakeStatus> parse_take_status(const std::string& name) {
   return std::nullopt;
 }
 
+const std::map<std::string, double>& recorded_features(const Demonstration& demo,
+                                                       const std::string& extractor) {
+  if (extractor == "voxel") return demo.voxel_features;
+  if (extractor == "sim") return demo.sim_features;
+  throw InputError(demo.file, "end", "a recording holds no \"" + extractor + "\" features");
+}
+
 bool same_pose_bits(const engine::Pose& a, const engine::Pose& b) {
   const double x[7] = {a.position.x(), a.position.y(), a.position.z(), a.rotation.w(),
                        a.rotation.x(), a.rotation.y(), a.rotation.z()};

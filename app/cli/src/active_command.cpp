@@ -154,7 +154,8 @@ void add_active_command(CLI::App& parent, int& exit_code) {
   active->add_option("--samples", o->samples, "Noisy samples per demonstration for learning")
       ->capture_default_str();
   active
-      ->add_option("--features", o->features, "Features for preferences and learning: voxel or sim")
+      ->add_option("--features", o->features,
+                   "Features for preferences and learning: " + feature_extractor_choices())
       ->capture_default_str();
   add_oracle_options(active, *o);
   active

@@ -106,8 +106,7 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str()
       ->check(whole_number(1));
   c->add_option("--features", o->features,
-                "Features of the preferences and of learning: voxel (the deformation model) or "
-                "sim (the soft-body simulation; minutes per hundred paths)")
+                "Features of the preferences and of learning: " + feature_extractor_choices())
       ->capture_default_str();
   add_plan_options(c, *o);
   c->add_option("--plan-rounds", o->plan_rounds,

@@ -9,6 +9,7 @@
 
 #include "sensei/app/render_options.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/feature_extractor.hpp"
 
 namespace sensei::app::cli {
 
@@ -87,6 +88,16 @@ std::string flag_for_option(const CLI::App* command, const std::string& option) 
     }
   }
   return candidates.front();
+}
+
+std::string feature_extractor_choices() {
+  const auto& all = engine::feature_extractors();
+  std::string out;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (i > 0) out += i + 1 == all.size() ? " or " : ", ";
+    out += all[i].name + " (" + all[i].help + ")";
+  }
+  return out;
 }
 
 }  // namespace sensei::app::cli

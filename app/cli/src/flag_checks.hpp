@@ -30,4 +30,8 @@ CLI::Validator frame_size();
 /// the "--" form.
 std::string flag_for_option(const CLI::App* command, const std::string& option);
 
+/// The `--features` choices for a command's help, from the extractor registry
+/// (engine/feature_extractor.hpp): "voxel (the voxel model's ...) or sim (...)".
+std::string feature_extractor_choices();
+
 }  // namespace sensei::app::cli

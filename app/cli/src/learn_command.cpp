@@ -102,7 +102,7 @@ void add_learn_command(CLI::App& parent, int& exit_code) {
   learn->add_option("--scene", o->scene, "Scene (default: the one the demonstrations name)");
   learn->add_option("--samples", o->samples, "Noisy samples per demonstration")
       ->capture_default_str();
-  learn->add_option("--features", o->features, "Feature extractor: voxel or sim")
+  learn->add_option("--features", o->features, "Feature extractor: " + feature_extractor_choices())
       ->capture_default_str();
   learn->add_option("--form", o->form, "Objective: ratio (seed Eq. 1) or loglik (PIIRL)")
       ->capture_default_str();

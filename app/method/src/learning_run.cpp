@@ -229,14 +229,8 @@ learning::RecoverySettings recovery_settings(const LearnOptions& options) {
   } catch (const std::invalid_argument& e) {
     throw OptionError("learn", "algorithm", e.what());
   }
-  const auto extractors = engine::feature_extractor_names();
-  if (std::find(extractors.begin(), extractors.end(), options.features) == extractors.end()) {
-    std::string known;
-    for (const auto& n : extractors) known += (known.empty() ? "" : ", ") + n;
-    throw OptionError(
-        "learn", "features",
-        "unknown feature extractor \"" + options.features + "\" (this build has: " + known + ")");
-  }
+  if (!engine::is_feature_extractor(options.features))
+    throw OptionError("learn", "features", engine::unknown_feature_extractor(options.features));
   return settings;
 }
 

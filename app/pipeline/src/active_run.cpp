@@ -83,7 +83,7 @@ std::string two_digits(int k) {
 
 std::vector<double> features_of(const engine::Scene& scene, const Demonstration& demo,
                                 const std::string& kind) {
-  const auto& by_name = kind == "sim" ? demo.sim_features : demo.voxel_features;
+  const auto& by_name = capture::recorded_features(demo, kind);
   std::vector<double> v;
   for (const auto& o : scene.objects) {
     const auto it = by_name.find(o.name);

@@ -5,6 +5,7 @@
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/pipeline/person_model.hpp"
 #include "sensei/app/render_options.hpp"
+#include "sensei/engine/feature_extractor.hpp"
 
 namespace sensei::app::pipeline {
 using live::LiveOptions;
@@ -26,8 +27,8 @@ void check_active_options(const ActiveOptions& o) {
                       "expected oracle, person or interactive, got \"" + o.expert + "\"");
   }
   check_person_options(o.person, "active");
-  if (o.features != "voxel" && o.features != "sim") {
-    throw OptionError("active", "features", "expected voxel or sim, got \"" + o.features + "\"");
+  if (!engine::is_feature_extractor(o.features)) {
+    throw OptionError("active", "features", engine::unknown_feature_extractor(o.features));
   }
   if (o.samples < 1) throw OptionError("active", "samples", "expected at least 1");
   if (!(o.relative_tie >= 0 && o.relative_tie < 1)) {

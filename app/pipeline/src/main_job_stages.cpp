@@ -32,6 +32,7 @@
 #include "sensei/app/wall_clock.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/feature_extractor.hpp"
 #include "sensei/engine/path.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/sensitivities.hpp"
@@ -389,8 +390,8 @@ void check_pipeline_options(const PipelineOptions& o) {
     throw OptionError("demo", "expert", "expected oracle or person, got \"" + o.expert + "\"");
   check_person_options(o.person, "demo");
   if (o.samples < 1) throw OptionError("demo", "samples", "expected at least 1");
-  if (o.features != "voxel" && o.features != "sim")
-    throw OptionError("demo", "features", "expected voxel or sim, got \"" + o.features + "\"");
+  if (!engine::is_feature_extractor(o.features))
+    throw OptionError("demo", "features", engine::unknown_feature_extractor(o.features));
   if (o.plan_iterations < 1) throw OptionError("demo", "plan_iterations", "expected at least 1");
   if (o.iterations < 1) throw OptionError("demo", "iterations", "expected at least 1");
   if (!(o.plan_time > 0)) throw OptionError("demo", "plan_time", "expected seconds > 0");

@@ -66,8 +66,25 @@ class SimulatedFeatureExtractor : public FeatureExtractor {
   mutable std::vector<std::unique_ptr<SoftBodySimulation>> idle_;  // states not in use
 };
 
-/// The extractor names this build provides.
+/// \brief A feature extractor as commands list it (`--features NAME`).
+struct FeatureExtractorInfo {
+  std::string name;  ///< e.g. "voxel"; a recording stores each extractor's features by its name
+  std::string help;  ///< one line for a command's help
+};
+
+/// Every extractor this build provides, in the order commands list them ("voxel", the default,
+/// then "sim"). Commands and option checks take their choices from this list.
+const std::vector<FeatureExtractorInfo>& feature_extractors();
+
+/// The extractor names this build provides, in feature_extractors() order.
 std::vector<std::string> feature_extractor_names();
+
+/// True when `name` is one of feature_extractors().
+bool is_feature_extractor(const std::string& name);
+
+/// "unknown feature extractor \"x\" (this build has: voxel, sim)": the problem an option check
+/// reports for a name that is not an extractor.
+std::string unknown_feature_extractor(const std::string& name);
 
 /// The extractor called `name` for `model`'s scene. Throws InputError (naming `flag`, the option
 /// the name came from) for an unknown name.

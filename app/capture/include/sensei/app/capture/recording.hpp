@@ -84,6 +84,12 @@ struct Demonstration {
   std::vector<std::string> physics_warnings;
 };
 
+/// The features `demo` recorded with the extractor called `extractor` (object -> m^3):
+/// voxel_features for "voxel", sim_features for "sim". Throws InputError naming the recording
+/// for an extractor a recording does not store.
+const std::map<std::string, double>& recorded_features(const Demonstration& demo,
+                                                       const std::string& extractor);
+
 /// True when the two poses are the same bit for bit (position and quaternion components), the
 /// comparison `replay --check` makes.
 bool same_pose_bits(const engine::Pose& a, const engine::Pose& b);
