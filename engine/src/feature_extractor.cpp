@@ -52,8 +52,8 @@ PathFeatures SimulatedFeatureExtractor::extract(const std::vector<Pose>& poses) 
 
 const std::vector<FeatureExtractorInfo>& feature_extractors() {
   static const std::vector<FeatureExtractorInfo> table = {
-      {"voxel", "the voxel model's displaced volume (the planner's deformation cost)"},
-      {"sim", "the soft-body simulation's displaced material (the seed's choice, slower)"},
+      {"voxel", "the voxel model's displaced volume, the planner's deformation cost"},
+      {"sim", "the soft-body simulation's displaced material, the seed's choice, slower"},
   };
   return table;
 }
