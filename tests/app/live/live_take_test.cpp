@@ -24,6 +24,10 @@ using capture::read_demonstration;
 using namespace sensei::app::live::testing;
 using nlohmann::json;
 
+// Seconds a quit run gets to exit (it saves its answers first); a sanitized build under load
+// took over a minute.
+constexpr double kExitWait = 300;
+
 // Waits up to `seconds` until `file` is a JSON document with `questions` of at least `n` entries.
 bool wait_for_answers(const std::string& file, std::size_t n, double seconds = 90) {
   const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(seconds);
@@ -206,7 +210,7 @@ TEST_F(LiveTakeTest, AnInteractiveRunAnswersTwoQuitsResumesAndRedoesOne) {
     ASSERT_FALSE(id.empty());
     ASSERT_TRUE(xdotool("windowfocus --sync " + id));
     ASSERT_TRUE(xdotool("key Escape"));
-    const Result r = first.wait(60);
+    const Result r = first.wait(kExitWait);
     EXPECT_EQ(r.exit_code, 5) << r.err;
     EXPECT_NE(r.err.find("stopped in the live window at question 3"), std::string::npos) << r.err;
   }
@@ -221,7 +225,7 @@ TEST_F(LiveTakeTest, AnInteractiveRunAnswersTwoQuitsResumesAndRedoesOne) {
     ASSERT_FALSE(id.empty());
     ASSERT_TRUE(xdotool("windowfocus --sync " + id));
     ASSERT_TRUE(xdotool("key Escape"));
-    const Result r = second.wait(60);
+    const Result r = second.wait(kExitWait);
     EXPECT_EQ(r.exit_code, 5) << r.err;
     EXPECT_NE(r.err.find("question 1: asked again (--redo)"), std::string::npos) << r.err;
   }
@@ -297,14 +301,16 @@ Demonstration push_through_l1(const engine::Scene& scene, const std::string& out
   LiveOptions options;
   options.size = {320, 240};
   auto device = open_live_device("keyboard", scene, task, options);
-  std::thread person([] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // Up is held for 3.5 s and for 210 recorded steps (or until the take ends), so a slow machine
+  // still pushes the probe the whole way.
+  std::thread person([&out] {
+    wait_for_steps(out, 0);        // the header: the take is open
     for (int i = 0; i < 2; ++i) {  // 4x
       push_key(SDL_SCANCODE_EQUALS, true);
       push_key(SDL_SCANCODE_EQUALS, false);
     }
     push_key(SDL_SCANCODE_UP, true);
-    std::this_thread::sleep_for(std::chrono::milliseconds(3500));
+    hold_for(out, std::chrono::milliseconds(3500), 210);
     push_key(SDL_SCANCODE_UP, false);
     push_key(SDL_SCANCODE_RETURN, true);  // keep (or finish, then keep)
     push_key(SDL_SCANCODE_RETURN, false);
