@@ -42,7 +42,7 @@ inline bool wait_for_steps(const std::string& file, std::size_t steps) {
 }
 
 // Holds on until at least `min_wall` has passed and the recording in `file` has `steps` more
-// step records than when called, or has had no new step for 3 s (the take ended), up to a
+// step records than when called, or has had no new step for 10 s (the take ended), up to a
 // minute more: a key held for this long was seen held by the simulation however slowly the
 // machine runs (a sanitized build under load draws a frame in over a second).
 inline bool hold_for(const std::string& file, std::chrono::milliseconds min_wall,
@@ -56,7 +56,8 @@ inline bool hold_for(const std::string& file, std::chrono::milliseconds min_wall
     if (now >= from + steps) return true;
     still = now == last ? still + 1 : 0;
     last = now;
-    if (still >= 60) return true;  // no step for 3 s: the take ended (its target, its summary)
+    // No step for 10 s after steps were seen: the take ended (its target, its summary).
+    if (still >= 200 && now > from) return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(50));
   }
   return false;
