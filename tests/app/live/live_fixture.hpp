@@ -42,16 +42,17 @@ inline bool wait_for_steps(const std::string& file, std::size_t steps) {
 }
 
 // Holds on until at least `min_wall` has passed and the recording in `file` has `steps` more
-// step records than when called, or has had no new step for 10 s (the take ended), up to a
-// minute more: a key held for this long was seen held by the simulation however slowly the
-// machine runs (a sanitized build under load draws a frame in over a second).
+// step records than when called, or has had no new step for 10 s (the take ended), up to five
+// minutes more: a key held for this long was seen held by the simulation however slowly the
+// machine runs (a sanitized build under load draws a frame in over a second and simulates
+// contact at a fifth of real time).
 inline bool hold_for(const std::string& file, std::chrono::milliseconds min_wall,
                      std::size_t steps) {
   const std::size_t from = line_count(file);
   std::this_thread::sleep_for(min_wall);
   std::size_t last = line_count(file);
   int still = 0;  // polls (50 ms each) without a new step
-  for (int i = 0; i < 1200; ++i) {
+  for (int i = 0; i < 6000; ++i) {
     const std::size_t now = line_count(file);
     if (now >= from + steps) return true;
     still = now == last ? still + 1 : 0;

@@ -6,6 +6,7 @@
 
 #include "sdl_key_events.hpp"
 
+#include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -88,6 +89,22 @@ bool wait_for_a_take(const std::string& where) {
     const std::string file = newest_recording(where);
     if (!file.empty() && line_count(file) >= 1 &&
         slurp(file).find("{\"end\":") == std::string::npos)
+      return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  return false;
+}
+
+// Waits (up to five minutes) until question `question`'s take is being recorded in the run's
+// folder of recordings `demos` (its recording "NN-....demo" has a header and no end record): keys
+// from now on reach that take, not the summary of the one before or the run between takes.
+bool wait_for_the_take_of_question(const std::string& demos, int question) {
+  char prefix[8];
+  std::snprintf(prefix, sizeof prefix, "%02d-", question);
+  for (int i = 0; i < 3000; ++i) {
+    const std::string file = newest_recording(demos);
+    if (std::filesystem::path(file).filename().string().rfind(prefix, 0) == 0 &&
+        line_count(file) >= 1 && slurp(file).find("{\"end\":") == std::string::npos)
       return true;
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
@@ -206,6 +223,7 @@ TEST_F(LiveTakeTest, AnInteractiveRunAnswersTwoQuitsResumesAndRedoesOne) {
     ASSERT_TRUE(wait_for_answers(progress, 1)) << first.wait(1).err;
     advance_in_window("sensei record", dir + "/demos", "Return");
     ASSERT_TRUE(wait_for_answers(progress, 2)) << first.wait(1).err;
+    ASSERT_TRUE(wait_for_the_take_of_question(dir + "/demos", 3)) << first.wait(1).err;
     const std::string id = window("sensei record");
     ASSERT_FALSE(id.empty());
     ASSERT_TRUE(xdotool("windowfocus --sync " + id));
@@ -220,8 +238,10 @@ TEST_F(LiveTakeTest, AnInteractiveRunAnswersTwoQuitsResumesAndRedoesOne) {
   {
     Child second(command + " --redo 1");
     advance_in_window("sensei record", dir + "/demos", "Return");  // question 1 again
+    // Question 2 is reused from the first run; question 3 is asked.
+    ASSERT_TRUE(wait_for_the_take_of_question(dir + "/demos", 3)) << second.wait(1).err;
     ASSERT_TRUE(wait_for_answers(progress, 2)) << second.wait(1).err;
-    const std::string id = window("sensei record");  // question 3: question 2 was reused
+    const std::string id = window("sensei record");
     ASSERT_FALSE(id.empty());
     ASSERT_TRUE(xdotool("windowfocus --sync " + id));
     ASSERT_TRUE(xdotool("key Escape"));
@@ -301,8 +321,9 @@ Demonstration push_through_l1(const engine::Scene& scene, const std::string& out
   LiveOptions options;
   options.size = {320, 240};
   auto device = open_live_device("keyboard", scene, task, options);
-  // Up is held for 3.5 s and for 210 recorded steps (or until the take ends), so a slow machine
-  // still pushes the probe the whole way.
+  // Up is held for 3.5 s and for 840 recorded steps (or until the take ends): 3.5 s at 4x is
+  // 14 s of simulated time, 840 steps of 1/60 s at 0.05 m/s, 0.7 m of commanded travel, so a
+  // machine that cannot keep 4x (a sanitized build) still pushes the probe the whole way.
   std::thread person([&out] {
     wait_for_steps(out, 0);        // the header: the take is open
     for (int i = 0; i < 2; ++i) {  // 4x
@@ -310,7 +331,7 @@ Demonstration push_through_l1(const engine::Scene& scene, const std::string& out
       push_key(SDL_SCANCODE_EQUALS, false);
     }
     push_key(SDL_SCANCODE_UP, true);
-    hold_for(out, std::chrono::milliseconds(3500), 210);
+    hold_for(out, std::chrono::milliseconds(3500), 840);
     push_key(SDL_SCANCODE_UP, false);
     push_key(SDL_SCANCODE_RETURN, true);  // keep (or finish, then keep)
     push_key(SDL_SCANCODE_RETURN, false);
