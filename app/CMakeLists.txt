@@ -36,7 +36,7 @@ target_link_libraries(sensei_capture PUBLIC sensei::engine PRIVATE nlohmann_json
 # Method: Sensei's method between the learning and planning libraries and the commands, with no
 # pictures, reports or window: the Expert interface and the oracle, the recording-usability
 # rule, the learning run (Eq. 1 and the plan rounds, answers as constraints, intervals), the
-# evaluation against the ground truth and the verdict's checks.
+# evaluation against the ground truth, the verdict's checks and the person model's settings.
 add_library(sensei_method
   method/src/truth_evaluation.cpp
   method/src/planning_values.cpp
@@ -47,6 +47,7 @@ add_library(sensei_method
   method/src/answers.cpp
   method/src/verdict.cpp
   method/src/untestable.cpp
+  method/src/person_settings.cpp
 )
 add_library(sensei::method ALIAS sensei_method)
 target_include_directories(sensei_method PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/method/include)
@@ -55,8 +56,10 @@ target_link_libraries(sensei_method
          nlohmann_json::nlohmann_json)
 
 # Live: the window (SDL2), the keyboard, game controllers and 3D mice (libspnav, through
-# spacenavd), their input configuration, and the replay viewer. The only app part that links
-# SDL2 and libspnav.
+# spacenavd), their input configuration, the replay viewer, and the experts that use them: the
+# interactive expert and the person model (a headless person pressing the live keyboard's keys).
+# The only app part that links SDL2 and libspnav; the commands (cli) link it, the experiments
+# and the pipeline do not.
 add_library(sensei_live
   live/src/input_config.cpp
   live/src/probe_controls.cpp
@@ -65,6 +68,7 @@ add_library(sensei_live
   live/src/live_take.cpp
   live/src/frame_worker.cpp
   live/src/live_expert.cpp
+  live/src/person_model.cpp
 )
 add_library(sensei::live ALIAS sensei_live)
 target_include_directories(sensei_live PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/live/include)
@@ -72,11 +76,11 @@ target_link_libraries(sensei_live
   PUBLIC sensei::capture sensei::engine_render sensei::app_pictures sensei::method
   PRIVATE sensei::planning SDL2::SDL2 PkgConfig::SPNAV nlohmann_json::nlohmann_json)
 
-# Pipeline: the runs of the commands on top of the method: the person-model expert (it presses
-# the live keyboard's keys), the active-learning run with its preference graph, the main job's
-# stages, reports and comparison pictures, the values' report and picture, and run folders.
+# Pipeline: the runs of the commands on top of the method: the active-learning run with its
+# preference graph (its expert made by a factory: the oracle here, the live window's experts in
+# the cli), the main job's stages, reports and comparison pictures, the values' report and
+# picture, and run folders.
 add_library(sensei_pipeline
-  pipeline/src/person_model.cpp
   pipeline/src/uncertainty_report.cpp
   pipeline/src/main_job_report.cpp
   pipeline/src/preference_picture.cpp
@@ -91,7 +95,7 @@ add_library(sensei_pipeline
 add_library(sensei::pipeline ALIAS sensei_pipeline)
 target_include_directories(sensei_pipeline PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/pipeline/include)
 target_link_libraries(sensei_pipeline
-  PUBLIC sensei::method sensei::app_pictures sensei::capture sensei::live sensei::engine
+  PUBLIC sensei::method sensei::app_pictures sensei::capture sensei::engine
          sensei::engine_render sensei::learning sensei::planning nlohmann_json::nlohmann_json
   PRIVATE TBB::tbb PkgConfig::GVC PkgConfig::PLPLOT)
 
@@ -121,6 +125,7 @@ add_library(sensei_cli
   cli/src/flag_checks.cpp
   cli/src/output_checks.cpp
   cli/src/person_flags.cpp
+  cli/src/live_experts.cpp
   cli/src/scene_command.cpp
   cli/src/simulate_command.cpp
   cli/src/record_command.cpp
@@ -137,7 +142,7 @@ add_library(sensei_cli
 )
 add_library(sensei::cli ALIAS sensei_cli)
 target_include_directories(sensei_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/src)
-target_link_libraries(sensei_cli PUBLIC sensei::experiment sensei::pipeline CLI11::CLI11)
+target_link_libraries(sensei_cli PUBLIC sensei::experiment sensei::pipeline sensei::live CLI11::CLI11)
 
 add_executable(sensei cli/src/main.cpp)
 target_link_libraries(sensei PRIVATE sensei_cli)

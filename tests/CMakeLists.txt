@@ -99,13 +99,21 @@ sensei_test(app_unit_tests LABEL unit
   SOURCES app/experiment/experiment_tables_test.cpp app/experiment/experiment_record_test.cpp
     app/pipeline/main_job_stages_test.cpp app/pipeline/verdict_test.cpp
     app/pipeline/uncertainty_report_test.cpp
-    app/pipeline/run_record_test.cpp
-    app/cli/flag_checks_test.cpp engine/test_scenes.cpp
-  LIBS sensei::cli sensei::experiment)
+    app/pipeline/run_record_test.cpp app/pipeline/expert_factory_test.cpp engine/test_scenes.cpp
+  LIBS sensei::experiment)
+# The pipeline and the experiments do not link the live window: the program of their unit tests
+# has no SDL2 or libspnav among its libraries.
+add_test(NAME Layering.ThePipelineAndTheExperimentsLinkNoWindowLibrary
+  COMMAND sh -c "! ldd '$<TARGET_FILE:app_unit_tests>' | grep -E 'libSDL2|libspnav'")
+set_tests_properties(Layering.ThePipelineAndTheExperimentsLinkNoWindowLibrary PROPERTIES LABELS unit)
+# The commands' own logic: flag checks, and the experts of `sensei active` and `sensei demo`.
+sensei_test(cli_unit_tests LABEL unit
+  SOURCES app/cli/flag_checks_test.cpp app/cli/live_experts_test.cpp engine/test_scenes.cpp
+  LIBS sensei::cli)
 # The person-model expert: takes by keys in the simulation, replays, seeds (seconds).
-sensei_test(app_person_tests LABEL unit SOURCES app/pipeline/person_model_test.cpp
+sensei_test(app_person_tests LABEL unit SOURCES app/live/person_model_test.cpp
   engine/test_scenes.cpp
-  LIBS sensei::pipeline)
+  LIBS sensei::live)
 sensei_test(app_tests LABEL integration SOURCES app/cli/cli_test.cpp app/cli/learn_command_test.cpp
   app/cli/plan_command_test.cpp app/cli/run_folder_test.cpp
   LIBS sensei::pipeline nlohmann_json::nlohmann_json)
@@ -127,15 +135,19 @@ add_dependencies(app_active_tests sensei)
 # `sensei experiment` and `sensei compare`: runs the binary on short budgets.
 sensei_test(app_experiment_tests LABEL slow SOURCES app/cli/experiment_command_test.cpp
   app/cli/experiment_other_test.cpp LIBS nlohmann_json::nlohmann_json)
-# `experiment active`: two fixture tests make the run (whole, and as two shards merged) in the
-# build tree, and each check of it is a test of its own (FIXTURES_REQUIRED waits for both).
+# `experiment active`: three fixture tests make the run in the build tree (whole, shard 0/2 and
+# shard 1/2, side by side), a fourth merges the shards once all three are done, and each check
+# of the runs is a test of its own (FIXTURES_REQUIRED waits for the merge, which waits for all).
 set(active_fixture_dir ${CMAKE_CURRENT_BINARY_DIR}/fixtures/active-experiment)
 sensei_test(app_experiment_active_setup LABEL slow
   SOURCES app/cli/experiment_active_setup_test.cpp
-  PROPERTIES FIXTURES_SETUP active_experiment)
+  PROPERTIES FIXTURES_SETUP active_experiment_runs)
+sensei_test(app_experiment_active_merge LABEL integration
+  SOURCES app/cli/experiment_active_merge_test.cpp
+  PROPERTIES FIXTURES_REQUIRED active_experiment_runs FIXTURES_SETUP active_experiment)
 sensei_test(app_experiment_active_tests LABEL slow SOURCES app/cli/experiment_active_test.cpp
   LIBS nlohmann_json::nlohmann_json PROPERTIES FIXTURES_REQUIRED active_experiment)
-foreach(t app_experiment_active_setup app_experiment_active_tests)
+foreach(t app_experiment_active_setup app_experiment_active_merge app_experiment_active_tests)
   target_compile_definitions(${t} PRIVATE SENSEI_ACTIVE_FIXTURE="${active_fixture_dir}")
   add_dependencies(${t} sensei)
 endforeach()

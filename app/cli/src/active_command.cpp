@@ -5,6 +5,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "live_experts.hpp"
 #include "person_flags.hpp"
 #include "sensei/app/live/live_devices.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
@@ -124,6 +125,7 @@ void add_interactive_options(CLI::App* active, ActiveOptions& o) {
 
 void add_active_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<ActiveOptions>();
+  o->experts = &live_expert_factory();
   auto person = std::make_shared<PersonFlags>();
   CLI::App* active = parent.add_subcommand(
       "active",

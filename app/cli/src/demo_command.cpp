@@ -3,6 +3,7 @@
 #include "cli.hpp"
 #include "commands.hpp"
 #include "flag_checks.hpp"
+#include "live_experts.hpp"
 #include "person_flags.hpp"
 #include "sensei/app/pipeline/main_job.hpp"
 
@@ -83,6 +84,7 @@ void add_comparison_options(CLI::App* c, PipelineOptions& o) {
 
 void add_demo_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<PipelineOptions>();
+  o->experts = &live_expert_factory();
   auto person = std::make_shared<PersonFlags>();
   CLI::App* c = parent.add_subcommand(
       "demo",

@@ -48,7 +48,7 @@ CLI::Validator precision_pair() {
 
 }  // namespace
 
-void add_person_flags(CLI::App* c, pipeline::PersonModelSettings& settings, PersonFlags& flags) {
+void add_person_flags(CLI::App* c, method::PersonModelSettings& settings, PersonFlags& flags) {
   c->add_option("--person-delay", settings.delay,
                 "Person: reaction delay in s; it acts on the probe it saw this long ago")
       ->capture_default_str()
@@ -69,7 +69,7 @@ void add_person_flags(CLI::App* c, pipeline::PersonModelSettings& settings, Pers
           ->check(whole_number(0));
 }
 
-void apply_person_flags(const PersonFlags& flags, pipeline::PersonModelSettings& settings,
+void apply_person_flags(const PersonFlags& flags, method::PersonModelSettings& settings,
                         std::optional<std::uint64_t>& seed) {
   if (!flags.precision.empty()) {
     parse_precision(flags.precision, settings.position_tolerance, settings.angle_tolerance);

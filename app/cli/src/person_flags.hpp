@@ -2,7 +2,7 @@
 /// \file
 /// \brief The person model's flags, shared by `sensei active` and `sensei demo`:
 /// --person-delay, --person-tremor, --person-precision, --person-give-up and --person-seed
-/// (pipeline/person_model.hpp). Values out of range exit 2 with one line, before any work.
+/// (live/person_model.hpp). Values out of range exit 2 with one line, before any work.
 
 #include <CLI/CLI.hpp>
 #include <cstdint>
@@ -10,7 +10,7 @@
 #include <optional>
 #include <string>
 
-#include "sensei/app/pipeline/person_model.hpp"
+#include "sensei/app/method/person_settings.hpp"
 
 namespace sensei::app::cli {
 
@@ -23,11 +23,10 @@ struct PersonFlags {
 
 /// Adds the person flags to `command`, writing delay, tremor and give-up into `settings` at
 /// once; call apply_person_flags in the command's callback for the rest.
-void add_person_flags(CLI::App* command, pipeline::PersonModelSettings& settings,
-                      PersonFlags& flags);
+void add_person_flags(CLI::App* command, method::PersonModelSettings& settings, PersonFlags& flags);
 
 /// Copies --person-precision into `settings` and --person-seed, when given, into `seed`.
-void apply_person_flags(const PersonFlags& flags, pipeline::PersonModelSettings& settings,
+void apply_person_flags(const PersonFlags& flags, method::PersonModelSettings& settings,
                         std::optional<std::uint64_t>& seed);
 
 }  // namespace sensei::app::cli

@@ -20,14 +20,13 @@
 #include "sensei/app/assets.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/exit_code.hpp"
-#include "sensei/app/live/live_expert.hpp"
 #include "sensei/app/method/experts.hpp"
 #include "sensei/app/method/learning_run.hpp"
 #include "sensei/app/method/recording_use.hpp"
 #include "sensei/app/method/uncertainty.hpp"
 #include "sensei/app/method/untestable.hpp"
 #include "sensei/app/option_error.hpp"
-#include "sensei/app/pipeline/person_model.hpp"
+#include "sensei/app/pipeline/preference_picture.hpp"
 #include "sensei/app/pipeline/run_settings.hpp"
 #include "sensei/app/pipeline/uncertainty_report.hpp"
 #include "sensei/app/render_options.hpp"
@@ -47,7 +46,6 @@ namespace sensei::app::pipeline {
 using capture::Demonstration;
 using capture::read_demonstration;
 using capture::scene_hash;
-using live::LiveOptions;
 using method::Expert;
 using method::ExpertResult;
 using method::is_answer;
@@ -417,7 +415,7 @@ void fill_active_document(json& document, const ActiveOptions& o, const engine::
                           {"tie_tries", o.tie_tries},
                           {"bootstrap", o.bootstrap}};
   if (o.expert == "person") {
-    const PersonModelSettings p = person_settings(o);
+    const method::PersonModelSettings p = person_settings(o);
     document["settings"]["person"] = {{"delay", p.delay},
                                       {"tremor", p.tremor},
                                       {"position_tolerance", p.position_tolerance},
@@ -426,7 +424,7 @@ void fill_active_document(json& document, const ActiveOptions& o, const engine::
                                       {"max_keys", p.max_keys},
                                       {"give_up", p.give_up},
                                       {"seed", p.seed},
-                                      {"device", person_device_name(p)}};
+                                      {"device", method::person_device_name(p)}};
   }
   document["software_version"] = kVersion;
 }
@@ -494,7 +492,8 @@ std::vector<std::pair<int, int>> ask_questions(learning::DemonstrationCollector&
 json run_active_learning(const ActiveOptions& o) {
   const auto t_start = Clock::now();
   check_active_options(o);
-  const LiveOptions live = live_options(o);
+  const ExpertFactory& experts = o.experts ? *o.experts : oracle_expert_factory();
+  experts.check(o);
   const std::string scene_file = as_option(
       "active", "scene", [&] { return resolve_asset(o.scene, "scenes", ".json", "scene"); });
   const engine::Scene scene = engine::load_scene(scene_file);
@@ -528,7 +527,7 @@ json run_active_learning(const ActiveOptions& o) {
 
   // Each question asks a distinct adjacent pair: there are at most as many as pairs.
   const std::unique_ptr<Expert> expert =
-      make_expert(o, scene, cost, live, static_cast<int>(adjacency.pairs().size()));
+      experts.make(o, scene, cost, static_cast<int>(adjacency.pairs().size()));
 
   learning::CollectionOptions collection;
   collection.conservative = o.conservative;

@@ -1,21 +1,17 @@
 #include "active_setup.hpp"
 
-#include "sensei/app/live/input_config.hpp"
-#include "sensei/app/live/live_expert.hpp"
+#include <memory>
+
 #include "sensei/app/option_error.hpp"
-#include "sensei/app/pipeline/person_model.hpp"
-#include "sensei/app/render_options.hpp"
 #include "sensei/engine/feature_extractor.hpp"
 
 namespace sensei::app::pipeline {
-using live::LiveOptions;
-using live::read_input_config;
 using method::Expert;
 using method::OracleExpert;
 using method::OracleSettings;
 
-PersonModelSettings person_settings(const ActiveOptions& o) {
-  PersonModelSettings settings = o.person;
+method::PersonModelSettings person_settings(const ActiveOptions& o) {
+  method::PersonModelSettings settings = o.person;
   settings.seed = o.person_seed.value_or(o.seed);
   return settings;
 }
@@ -26,7 +22,7 @@ void check_active_options(const ActiveOptions& o) {
     throw OptionError("active", "expert",
                       "expected oracle, person or interactive, got \"" + o.expert + "\"");
   }
-  check_person_options(o.person, "active");
+  method::check_person_options(o.person, "active");
   if (!engine::is_feature_extractor(o.features)) {
     throw OptionError("active", "features", engine::unknown_feature_extractor(o.features));
   }
@@ -58,41 +54,33 @@ OracleSettings oracle_settings(const ActiveOptions& o) {
   return settings;
 }
 
-// The oracle (planning under the truth), the person model (following the oracle's plan with
-// keys) or the interactive expert (a live window).
-std::unique_ptr<Expert> make_expert(const ActiveOptions& o, const engine::Scene& scene,
-                                    const engine::DeformationCost& cost, const LiveOptions& live,
-                                    int max_questions) {
-  std::unique_ptr<Expert> expert;
-  if (o.expert == "oracle") {
-    expert = std::make_unique<OracleExpert>(cost, oracle_settings(o));
-  } else if (o.expert == "person") {
-    expert = std::make_unique<PersonModelExpert>(cost, oracle_settings(o), person_settings(o));
-  } else {
-    expert = std::make_unique<live::InteractiveExpert>(scene, o.input, live, max_questions,
-                                                       o.accept_short);
-  }
-  return expert;
-}
+namespace {
 
-// The live window's options of an interactive run (empty for the other experts); throws
-// OptionError without a display or with a bad --controls, --input-config or --size.
-LiveOptions live_options(const ActiveOptions& o) {
-  LiveOptions live;
-  if (o.expert == "interactive") {
-    live::require_display("active", "expert", "the interactive expert");
-    live::ControlFrame frame = live::ControlFrame::kProbe;
-    if (!live::parse_control_frame(o.controls, frame))
-      throw OptionError("active", "controls",
-                        "expected probe or world, got \"" + o.controls + "\"");
-    live.config = o.input_config.empty() ? live::InputConfig::defaults(frame)
-                                         : read_input_config(o.input_config, frame);
-    live.camera = o.camera;
-    live.size = as_option("active", "size", [&] { return parse_frame_size(o.size, "size"); });
-    live.features = o.features;
-    live.hide_names = o.hide_names;
+// The oracle alone: the experts of the live window (the person model, the interactive expert)
+// come from a factory that links the window's library.
+class OracleExpertFactory : public ExpertFactory {
+ public:
+  void check(const ActiveOptions& o) const override {
+    if (o.expert != "oracle") {
+      throw OptionError("active", "expert",
+                        "the " + o.expert +
+                            " expert needs the live window's library, which this program does "
+                            "not link: it offers the oracle alone");
+    }
   }
-  return live;
+  std::unique_ptr<Expert> make(const ActiveOptions& o, const engine::Scene& /*scene*/,
+                               const engine::DeformationCost& cost,
+                               int /*max_questions*/) const override {
+    check(o);
+    return std::make_unique<OracleExpert>(cost, oracle_settings(o));
+  }
+};
+
+}  // namespace
+
+const ExpertFactory& oracle_expert_factory() {
+  static const OracleExpertFactory factory;
+  return factory;
 }
 
 }  // namespace sensei::app::pipeline

@@ -66,9 +66,9 @@ void report_uncertainty(std::ostringstream& r, const PipelineOutcome& c) {
 // The title, whose line is the verdict, the settings, and every problem.
 void report_verdict(std::ostringstream& r, const PipelineOutcome& c) {
   const PipelineOptions& o = c.o;
-  const std::string person =
-      o.expert == "person" ? person_device_name(person_of(o)) + " following the oracle's plans; "
-                           : std::string();
+  const std::string person = o.expert == "person" ? method::person_device_name(person_of(o)) +
+                                                        " following the oracle's plans; "
+                                                  : std::string();
   r << "# sensei demo on " << c.scene.name << ": "
     << (c.ok ? std::string("ok")
              : "NOT ok: " + c.problems.front().get<std::string>() +

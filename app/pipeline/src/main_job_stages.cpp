@@ -324,7 +324,8 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
     truth_json[names[i]] = truth[i];
     object_class[names[i]] = scene.objects[i].class_label;
   }
-  const json person = o.expert == "person" ? json(person_device_name(person_of(o))) : json(nullptr);
+  const json person =
+      o.expert == "person" ? json(method::person_device_name(person_of(o))) : json(nullptr);
   return {{"format", "sensei-demo-summary"},
           {"version", 1},
           {"scene", scene.name},
@@ -388,7 +389,7 @@ void check_pipeline_options(const PipelineOptions& o) {
   if (o.out.empty()) throw OptionError("demo", "out", "expected a folder");
   if (o.expert != "oracle" && o.expert != "person")
     throw OptionError("demo", "expert", "expected oracle or person, got \"" + o.expert + "\"");
-  check_person_options(o.person, "demo");
+  method::check_person_options(o.person, "demo");
   if (o.samples < 1) throw OptionError("demo", "samples", "expected at least 1");
   if (!engine::is_feature_extractor(o.features))
     throw OptionError("demo", "features", engine::unknown_feature_extractor(o.features));
@@ -410,8 +411,8 @@ void check_pipeline_options(const PipelineOptions& o) {
     throw OptionError("demo", "bootstrap", "expected 0 (no intervals) or at least 2 draws");
 }
 
-PersonModelSettings person_of(const PipelineOptions& o) {
-  PersonModelSettings p = o.person;
+method::PersonModelSettings person_of(const PipelineOptions& o) {
+  method::PersonModelSettings p = o.person;
   p.seed = o.person_seed.value_or(o.seed);
   return p;
 }
@@ -421,6 +422,7 @@ ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_di
   ActiveOptions ao;
   ao.scene = o.scene;
   ao.expert = o.expert;
+  ao.experts = o.experts;
   ao.person = o.person;
   ao.person_seed = o.person_seed;
   ao.out = active_dir.string();

@@ -1,7 +1,7 @@
 #include "sensei/app/pipeline/run_settings.hpp"
 
 #include "sensei/app/capture/recording.hpp"
-#include "sensei/app/pipeline/person_model.hpp"
+#include "sensei/app/method/person_settings.hpp"
 
 namespace sensei::app::pipeline {
 
@@ -41,10 +41,10 @@ RunStart active_run_start(const ActiveOptions& o, const std::string& scene_file,
     add(rec, "oracle_margin", o.oracle_margin);
   }
   if (o.expert == "person") {
-    PersonModelSettings person = o.person;
+    method::PersonModelSettings person = o.person;
     person.seed = o.person_seed.value_or(o.seed);
     // The device name holds every setting of the person model and its seed.
-    rec.push_back({"person", person_device_name(person),
+    rec.push_back({"person", method::person_device_name(person),
                    "--person-delay, --person-tremor, --person-precision, --person-give-up or "
                    "--person-seed"});
   }

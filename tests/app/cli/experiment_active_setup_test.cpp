@@ -1,6 +1,7 @@
-// The ctest fixture of experiment_active_test.cpp: `experiment active` with 2 short trials into
-// SENSEI_ACTIVE_FIXTURE/act-all, and as shards 0/2 and 1/2 merged into .../act-merged. Two
-// tests, so that ctest runs them side by side; the checks wait for both (FIXTURES_SETUP).
+// The ctest fixture of experiment_active_test.cpp, first part: `experiment active` with 2 short
+// trials into SENSEI_ACTIVE_FIXTURE/act-all, and as shards 0/2 and 1/2 into .../act-all-s0 and
+// .../act-all-s1. Three tests, so that ctest runs them side by side (a shard is one trial, the
+// whole run two); experiment_active_merge_test.cpp merges the shards once both are done.
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -24,18 +25,20 @@ TEST(ActiveExperimentFixture, TheWholeRun) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
 }
 
-TEST(ActiveExperimentFixture, TwoShardsMerged) {
-  for (const char* d : {"/act-all-s0", "/act-all-s1", "/act-merged"}) fs::remove_all(kFixture + d);
+void run_shard(int index) {
+  const std::string k = std::to_string(index), out = kFixture + "/act-all-s" + k;
+  fs::remove_all(out);
   fs::create_directories(kFixture);
-  for (int i = 0; i < 2; ++i) {
-    const std::string k = std::to_string(i);
-    const RunResult r =
-        run_sensei(kActive + " --shard " + k + "/2 --out '" + kFixture + "/act-all-s" + k + "'");
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-  }
-  const RunResult m = run_sensei("experiment merge '" + kFixture + "/act-all-s0' '" + kFixture +
-                                 "/act-all-s1' --out '" + kFixture + "/act-merged'");
-  ASSERT_EQ(m.exit_code, 0) << m.err;
+  const RunResult r = run_sensei(kActive + " --shard " + k + "/2 --out '" + out + "'");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+}
+
+TEST(ActiveExperimentFixture, ShardZeroOfTwo) {
+  run_shard(0);
+}
+
+TEST(ActiveExperimentFixture, ShardOneOfTwo) {
+  run_shard(1);
 }
 
 }  // namespace

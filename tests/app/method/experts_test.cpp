@@ -6,30 +6,16 @@
 #include <stdexcept>
 #include <vector>
 
-#include "../../engine/test_scenes.hpp"
 #include "sensei/app/method/experts.hpp"
 #include "sensei/app/option_error.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/voxel_model.hpp"
+#include "two_boxes.hpp"
 
 namespace sensei::app::method {
 namespace {
 
-using engine::testing::box_object;
-
-// Two boxes of known sensitivities, 2 cm voxels (small and quick to build).
-const engine::DeformationCost& two_box_cost() {
-  static const engine::Scene scene = [] {
-    nlohmann::json s = engine::testing::minimal_scene_json();
-    s["voxel_size"] = 0.02;
-    s["objects"] = {box_object("A", {-0.3, 0, 0}, {0.2, 0.2, 0.2}, 2.0),
-                    box_object("B", {0.3, 0, 0}, {0.2, 0.2, 0.2}, 50.0)};
-    return engine::testing::load_scene_json(s, "two_boxes.json");
-  }();
-  static const engine::VoxelModel model(scene);
-  static const engine::DeformationCost cost(model);
-  return cost;
-}
+using sensei::app::testing::two_box_cost;
 
 TEST(OracleExpert, PlansUnderTheExactTruthWithoutNoise) {
   const OracleExpert oracle(two_box_cost(), OracleSettings{});

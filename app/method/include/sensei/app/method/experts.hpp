@@ -5,7 +5,7 @@
 /// expert that knows the scene's ground-truth sensitivities: it plans under them (RRT*,
 /// planning/planner.hpp) and plays the plan as an input script through the same
 /// record_demonstration as a person's, so its recordings replay with `sensei replay --check`.
-/// The person model (pipeline/person_model.hpp) follows the oracle's plan with keys; the
+/// The person model (live/person_model.hpp) follows the oracle's plan with keys; the
 /// interactive expert (live/live_expert.hpp) asks a person in the live window.
 
 #include <cstdint>

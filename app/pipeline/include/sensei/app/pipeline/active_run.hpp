@@ -6,24 +6,57 @@
 /// (`docs/formats.md`, "Active learning run").
 
 #include <cstdint>
+#include <memory>
 #include <nlohmann/json.hpp>
-#include <opencv2/core.hpp>
 #include <optional>
 #include <string>
 #include <vector>
 
-#include "sensei/app/pipeline/person_model.hpp"
-#include "sensei/app/pipeline/preference_picture.hpp"
+#include "sensei/app/method/experts.hpp"
+#include "sensei/app/method/person_settings.hpp"
+#include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/learning/task_generation.hpp"
 
 namespace sensei::app::pipeline {
 
+struct ActiveOptions;
+
+/// \brief Makes a run's expert from its options. The oracle needs nothing beyond this library;
+/// the person model and the interactive expert live with the live window (live/person_model.hpp,
+/// live/live_expert.hpp), so a program that offers them passes a factory that knows them (the
+/// `sensei` CLI does). Without one a run offers the oracle alone, and the experiments, which
+/// use the oracle only, never link the window's library.
+class ExpertFactory {
+ public:
+  virtual ~ExpertFactory() = default;
+  /// Checks the options of the expert `o.expert` before any work (for the interactive expert: a
+  /// display, the input configuration, the window size); throws OptionError naming the flag,
+  /// also for an expert this factory does not make.
+  virtual void check(const ActiveOptions& o) const = 0;
+  /// The expert of `o` for `scene`, planning under `cost` (both must outlive it), asking at most
+  /// `max_questions` questions. Throws as `check` does.
+  virtual std::unique_ptr<method::Expert> make(const ActiveOptions& o, const engine::Scene& scene,
+                                               const engine::DeformationCost& cost,
+                                               int max_questions) const = 0;
+};
+
+/// The factory of the oracle alone: the default of ActiveOptions::experts.
+const ExpertFactory& oracle_expert_factory();
+
+/// The oracle's settings of `o` (its RRT* budgets, seed, noise and margin).
+method::OracleSettings oracle_settings(const ActiveOptions& o);
+
+/// The person model's settings of `o`, with its seed (person_seed, else seed).
+method::PersonModelSettings person_settings(const ActiveOptions& o);
+
 /// \brief Everything `sensei active` takes (the CLI flags of the same names).
 struct ActiveOptions {
   std::string scene;   ///< scene file or bundled scene name
-  std::string expert;  ///< "oracle", "person" (person_model.hpp) or "interactive"
-  std::string out;     ///< run folder (tasks/, demos/, preference.*, sensitivities.json)
+  std::string expert;  ///< "oracle", "person" (live/person_model.hpp) or "interactive"
+  /// Who makes the expert (not owned; outlives the run); null: oracle_expert_factory().
+  const ExpertFactory* experts = nullptr;
+  std::string out;  ///< run folder (tasks/, demos/, preference.*, sensitivities.json)
   std::string features = "voxel";  ///< "voxel" or "sim": preferences and learning
   std::string input = "keyboard";  ///< interactive device
   std::string input_config, camera;
@@ -72,9 +105,9 @@ struct ActiveOptions {
   learning::TaskGenerationSettings tasks;
   /// Progress lines go to stderr as "<prefix>: ..."; empty: no progress lines.
   std::string progress_prefix = "sensei active";
-  /// person: how the modelled person sees, moves and trembles (person_model.hpp); it follows
-  /// the oracle's plan (the oracle fields). Its `seed` is ignored: see person_seed.
-  PersonModelSettings person;
+  /// person: how the modelled person sees, moves and trembles (live/person_model.hpp); it
+  /// follows the oracle's plan (the oracle fields). Its `seed` is ignored: see person_seed.
+  method::PersonModelSettings person;
   /// person: the seed of its random draws; unset: `seed`.
   std::optional<std::uint64_t> person_seed;
 };

@@ -5,13 +5,14 @@
 /// task under the learned sensitivities, the comparison of demonstration and plan under the ground
 /// truth, and a report (`DIR/report.md`) with its summary (`DIR/summary.json`, docs/formats.md,
 /// "Demo summary"). The demonstrations can come from the person model instead, which follows the
-/// oracle's plans with keys (person_model.hpp).
+/// oracle's plans with keys (live/person_model.hpp).
 
 #include <cstdint>
 #include <optional>
 #include <string>
 
-#include "sensei/app/pipeline/person_model.hpp"
+#include "sensei/app/method/person_settings.hpp"
+#include "sensei/app/pipeline/active_run.hpp"
 
 namespace sensei::app::pipeline {
 
@@ -62,8 +63,11 @@ struct PipelineOptions {
   /// Who demonstrates: "oracle" (plays its plans as input scripts) or "person" (a person model
   /// following the oracle's plans with keys, as `person` says).
   std::string expert = "oracle";
+  /// Who makes the expert (not owned; outlives the run; ActiveOptions::experts); null: the
+  /// oracle alone.
+  const ExpertFactory* experts = nullptr;
   /// person: how the modelled person sees, moves and trembles; its `seed` is ignored.
-  PersonModelSettings person;
+  method::PersonModelSettings person;
   /// person: the seed of its draws; unset: `seed`.
   std::optional<std::uint64_t> person_seed;
   /// Reuse the recordings of `out`/active although its run record says they were made with

@@ -125,7 +125,7 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
 /// The options run_pipeline checks itself (InputError naming the flag).
 void check_pipeline_options(const PipelineOptions& o);
 /// The person model's settings of `o`, with its seed (person_seed, else seed).
-PersonModelSettings person_of(const PipelineOptions& o);
+method::PersonModelSettings person_of(const PipelineOptions& o);
 /// The active stage's options: the expert (oracle or person), into `active_dir`.
 ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_dir);
 /// Why the run is not ok (empty when it is): an incomplete ranking, failed learning, answers the

@@ -11,19 +11,20 @@
 #include "../../engine/test_scenes.hpp"
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/live/input_config.hpp"
+#include "sensei/app/live/person_model.hpp"
 #include "sensei/app/live/probe_controls.hpp"
 #include "sensei/app/option_error.hpp"
-#include "sensei/app/pipeline/person_model.hpp"
 #include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
 
-namespace sensei::app::pipeline {
+namespace sensei::app::live {
 using method::ExpertResult;
 using method::OracleExpert;
 using method::OraclePlan;
 using method::OracleSettings;
+using method::PersonModelSettings;
 namespace {
 
 using capture::Demonstration;
@@ -303,4 +304,4 @@ TEST(PersonModelExpert, FollowsTheOraclesPlanAndReusesOnlyItsOwnTakes) {
 }
 
 }  // namespace
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::live

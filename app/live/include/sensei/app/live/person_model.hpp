@@ -51,35 +51,12 @@
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/app/live/input_config.hpp"
 #include "sensei/app/method/experts.hpp"
+#include "sensei/app/method/person_settings.hpp"
 #include "sensei/engine/geometry.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/task.hpp"
 
-namespace sensei::app::pipeline {
-
-/// \brief How the modelled person sees, moves and trembles (the file comment gives the model).
-struct PersonModelSettings {
-  double delay = 0.25;                ///< reaction delay (s, >= 0, finite)
-  double tremor = 0.02;               ///< probability per step of one flipped key, in [0, 1)
-  double position_tolerance = 0.005;  ///< m (> 0): smaller tip offsets are not corrected
-  double angle_tolerance = 0.05;      ///< rad (> 0): smaller shaft or heading turns are not
-  double move_limit = 0.5;            ///< the longest single key press of a move (s, > 0)
-  int max_keys = 2;                   ///< motion keys held at once on purpose (1 to 6)
-  double give_up = 120.0;             ///< s of simulated time after which the person finishes
-  std::uint64_t seed = 1;             ///< with the question number, seeds every random draw
-};
-
-/// Throws std::invalid_argument naming the first setting out of range (the ranges above).
-void check_person_settings(const PersonModelSettings& settings);
-/// The same for a run's options: throws OptionError(run, option, ...) naming the option of the
-/// commands' flags (person_delay, person_tremor, person_precision, person_give_up; move_limit
-/// and max_keys have no flag and are reported as person_move_limit, person_max_keys).
-void check_person_options(const PersonModelSettings& settings, const std::string& run);
-
-/// The device name a person-model take is recorded under: "person(delay=..., tremor=...,
-/// precision=... m/... rad, seed=...)"; equal names mean equal settings (move_limit, max_keys
-/// and give_up included).
-std::string person_device_name(const PersonModelSettings& settings);
+namespace sensei::app::live {
 
 /// \brief What a take did, for run summaries.
 struct PersonTakeStats {
@@ -102,8 +79,9 @@ class PersonModelDevice : public capture::InputDevice {
   /// (at least two). `scene` and `task` must outlive the device. Throws std::invalid_argument
   /// for settings out of range or a plan of fewer than two poses.
   PersonModelDevice(const engine::Scene& scene, const engine::DemonstrationTask& task,
-                    std::vector<engine::Pose> plan, PersonModelSettings settings, int question);
-  std::string name() const override { return person_device_name(settings_); }
+                    std::vector<engine::Pose> plan, method::PersonModelSettings settings,
+                    int question);
+  std::string name() const override { return method::person_device_name(settings_); }
   capture::InputCommand poll(double time, double dt) override;
   void on_start(const engine::SoftBodySimulation& simulation, double max_seconds) override;
   std::string after_step(const engine::SoftBodySimulation& simulation,
@@ -131,7 +109,7 @@ class PersonModelDevice : public capture::InputDevice {
 
   const engine::Scene& scene_;
   const engine::DemonstrationTask& task_;
-  PersonModelSettings settings_;
+  method::PersonModelSettings settings_;
   live::InputConfig config_;
   live::KeyboardMapping mapping_;
   bool planar_ = false;
@@ -156,7 +134,7 @@ class PersonModelExpert : public method::Expert {
   /// `cost` (and its model and scene) must outlive it. Throws as OracleExpert does, and
   /// std::invalid_argument for person settings out of range.
   PersonModelExpert(const engine::DeformationCost& cost, method::OracleSettings oracle,
-                    PersonModelSettings person);
+                    method::PersonModelSettings person);
   std::string name() const override { return "person"; }
   method::ExpertResult demonstrate(const engine::DemonstrationTask& task, const std::string& out,
                                    const std::string& work_dir, int question) override;
@@ -165,7 +143,7 @@ class PersonModelExpert : public method::Expert {
 
  private:
   method::OracleExpert oracle_;
-  PersonModelSettings person_;
+  method::PersonModelSettings person_;
 };
 
-}  // namespace sensei::app::pipeline
+}  // namespace sensei::app::live
