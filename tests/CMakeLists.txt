@@ -66,6 +66,7 @@ sensei_test(learning_tests LABEL unit
     learning/demonstration_samples_test.cpp
     learning/recovery_test.cpp
     learning/recovery_answers_test.cpp
+    learning/rank_prior_test.cpp
     learning/bootstrap_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::learning TBB::tbb)

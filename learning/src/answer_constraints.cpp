@@ -120,4 +120,31 @@ std::vector<double> repair(const std::vector<double>& x, const std::vector<Edge>
   return y;
 }
 
+std::vector<int> answer_ranks(const std::vector<Edge>& edges, int n) {
+  std::vector<int> rank(static_cast<std::size_t>(n), -1);
+  std::vector<const Edge*> strict;
+  for (const auto& e : edges) {
+    if (e.from < 0 || e.from >= n || e.to < 0 || e.to >= n) {
+      throw std::invalid_argument("answer_ranks: an edge names a variable outside [0, n)");
+    }
+    if (e.factor <= 1.0) continue;
+    strict.push_back(&e);
+    rank[e.from] = std::max(rank[e.from], 0);
+    rank[e.to] = std::max(rank[e.to], 0);
+  }
+  // Longest-path relaxation: in a graph without cycles every rank settles within n passes.
+  bool changed = true;
+  for (int pass = 0; pass <= n && changed; ++pass) {
+    changed = false;
+    for (const Edge* e : strict) {
+      if (rank[e->from] + 1 > rank[e->to]) {
+        rank[e->to] = rank[e->from] + 1;
+        changed = true;
+      }
+    }
+  }
+  if (changed) throw std::invalid_argument("answer_ranks: the strict edges form a cycle");
+  return rank;
+}
+
 }  // namespace sensei::learning

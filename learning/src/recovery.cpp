@@ -51,8 +51,9 @@ double nlopt_objective(unsigned n, const double* x, double* grad, void* data) {
                        : loglik_objective(*c->problem, s, c->settings->l1, grad ? &g : nullptr);
   const double penalty =
       alternative_penalty(*c->problem, s, c->settings->alternative_weight, grad ? &g : nullptr);
+  const double prior = rank_penalty(*c->problem, s, c->settings->rank_weight, grad ? &g : nullptr);
   if (grad) std::copy(g.begin(), g.end(), grad);
-  return f + penalty;
+  return f + penalty + prior;
 }
 
 }  // namespace
@@ -218,6 +219,25 @@ double alternative_penalty(const RecoveryProblem& problem, const std::vector<dou
   return f;
 }
 
+double rank_penalty(const RecoveryProblem& problem, const std::vector<double>& s, double weight,
+                    std::vector<double>* gradient) {
+  if (weight == 0.0 || problem.rank_groups.empty()) return 0.0;
+  const double n = static_cast<double>(s.size());
+  double f = 0.0;
+  for (const auto& group : problem.rank_groups) {
+    double mean = 0.0;
+    for (int i : group) mean += std::log(s[i]);
+    mean /= static_cast<double>(group.size());
+    for (int i : group) {
+      const double d = std::log(s[i]) - mean;
+      f += d * d;
+      // The group mean's own derivative cancels: its deviations sum to 0.
+      if (gradient) (*gradient)[i] += 2.0 * weight * d / (n * s[i]);
+    }
+  }
+  return weight * f / n;
+}
+
 void check_settings(const RecoverySettings& settings) {
   if (!(settings.lower > 0.0) || !(settings.upper > settings.lower) ||
       !std::isfinite(settings.upper)) {
@@ -227,6 +247,9 @@ void check_settings(const RecoverySettings& settings) {
   if (!(settings.l1 >= 0.0)) throw std::invalid_argument("l1 must be >= 0");
   if (!(settings.alternative_weight >= 0.0) || !std::isfinite(settings.alternative_weight)) {
     throw std::invalid_argument("alternative_weight must be finite and >= 0");
+  }
+  if (!(settings.rank_weight >= 0.0) || !std::isfinite(settings.rank_weight)) {
+    throw std::invalid_argument("rank_weight must be finite and >= 0");
   }
   if (settings.max_evaluations < 1) throw std::invalid_argument("max_evaluations must be >= 1");
   if (!(settings.answer_margin > 0.0) || !std::isfinite(settings.answer_margin)) {
@@ -367,6 +390,22 @@ SolveOutcome solve_with_answers(const RecoveryProblem& problem, const RecoverySe
   return best;
 }
 
+// Variables of equal rank under `edges` (answer_ranks), two or more per group, ascending rank.
+std::vector<std::vector<int>> rank_groups(const std::vector<Edge>& edges, unsigned n) {
+  const std::vector<int> rank = answer_ranks(edges, static_cast<int>(n));
+  std::vector<std::vector<int>> by_rank;
+  for (unsigned i = 0; i < n; ++i) {
+    if (rank[i] < 0) continue;
+    if (by_rank.size() <= static_cast<std::size_t>(rank[i])) by_rank.resize(rank[i] + 1);
+    by_rank[rank[i]].push_back(static_cast<int>(i));
+  }
+  std::vector<std::vector<int>> groups;
+  for (auto& g : by_rank) {
+    if (g.size() >= 2) groups.push_back(std::move(g));
+  }
+  return groups;
+}
+
 void fill_margins(const std::vector<FeatureSet>& sets, const RecoveryProblem& problem,
                   RecoveryResult& result) {
   const std::size_t object_count = result.sensitivities.size();
@@ -446,7 +485,7 @@ RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_c
     throw std::invalid_argument("pairs: expected one per demonstration");
   }
 
-  const RecoveryProblem problem = make_problem(sets, object_count);
+  RecoveryProblem problem = make_problem(sets, object_count);
   RecoveryResult result;
   result.normalisation = problem.normalisation;
   result.notes = problem.notes;
@@ -467,7 +506,8 @@ RecoveryResult recover(const std::vector<FeatureSet>& sets, std::size_t object_c
       result.data_only.assign(object_count, std::nullopt);
       for (unsigned j = 0; j < n; ++j) result.data_only[problem.objects[j]] = s[j];
       const std::vector<Edge> edges = detail::apply_answers(answers, problem, settings, s, result);
-      if (!satisfies(s, edges)) {
+      if (settings.rank_weight > 0.0) problem.rank_groups = rank_groups(edges, n);
+      if (!satisfies(s, edges) || !problem.rank_groups.empty()) {
         outcome = solve_with_answers(problem, settings, algorithm, edges, s, result);
         evaluations += outcome.evaluations;
       }

@@ -167,6 +167,12 @@ void add_active_command(CLI::App& parent, int& exit_code) {
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
   active
+      ->add_option("--rank-prior", o->rank_weight,
+                   "Learning: weight of the prior that pulls objects of equal rank in the "
+                   "answers' graph together on a log scale (0: off; sensei learn)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  active
       ->add_option_function<std::string>(
           "--target-rule",
           [o](const std::string& rule) {

@@ -117,6 +117,12 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
                 "sensei learn)")
       ->capture_default_str()
       ->check(whole_number(0));
+  c->add_option("--rank-prior", o->rank_weight,
+                "Learning: weight of the prior that pulls objects of equal rank in the answers' "
+                "graph together on a log scale (0: off; with --plan-rounds 0, the seed's Eq. 1 "
+                "alone; sensei learn)")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
   add_comparison_options(c, *o);
   c->add_option("--target-rule", o->target_rule,
                 "Where task targets lie: auto (default), cavity or free (as for tasks generate)")

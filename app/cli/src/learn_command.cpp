@@ -83,17 +83,24 @@ void add_answer_options(CLI::App* learn, LearnOptions& o) {
       ->add_option("--tie-tolerance", o.tie_tolerance,
                    "A tie answer holds as the two values within a factor 1 + this")
       ->capture_default_str();
+  learn
+      ->add_option("--rank-prior", o.rank_weight,
+                   "Weight of the prior that pulls objects of equal rank in the answers' graph "
+                   "together (0: off)")
+      ->capture_default_str();
 }
 
 }  // namespace
 
 void add_learn_command(CLI::App& parent, int& exit_code) {
   auto o = std::make_shared<LearnOptions>();
-  // The best measured method is the command's default: 5 plan rounds on top of Eq. 1
+  // The best measured method is the command's default: 5 plan rounds on top of Eq. 1 and, with
+  // --answers, the rank prior at weight 0.1
   // (docs/results.md, "Plan rounds, class ratios, the strict behaviour rule and the verdict");
-  // --plan-rounds 0 is the seed's Eq. 1 alone. The library's LearnOptions keep 0, the seed's
-  // method, for the experiments that reproduce it.
+  // --plan-rounds 0 --rank-prior 0 is the seed's Eq. 1 alone. The library's LearnOptions keep 0,
+  // the seed's method, for the experiments that reproduce it.
   o->plan_rounds = 5;
+  o->rank_weight = 0.1;
   CLI::App* learn = parent.add_subcommand(
       "learn", "Recover object sensitivities from demonstrations (seed Eq. 1 or PIIRL)");
   learn->add_option("DEMO", o->demos, "Demonstration files (sensei-demo), all of one scene")

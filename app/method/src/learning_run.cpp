@@ -96,6 +96,9 @@ void check_options(const LearnOptions& o) {
   if (!(o.alternative_weight >= 0.0) || !std::isfinite(o.alternative_weight)) {
     bad("alternative_weight", "expected a finite number >= 0");
   }
+  if (!(o.rank_weight >= 0.0) || !std::isfinite(o.rank_weight)) {
+    bad("rank_weight", "expected a finite number >= 0");
+  }
   if (!(o.answer_margin > 0.0) || !std::isfinite(o.answer_margin)) {
     bad("answer_margin", "expected a finite number > 0");
   }
@@ -222,6 +225,7 @@ learning::RecoverySettings recovery_settings(const LearnOptions& options) {
   settings.l1 = options.l1;
   settings.algorithm = options.algorithm;
   settings.alternative_weight = options.alternative_weight;
+  settings.rank_weight = options.rank_weight;
   settings.answer_margin = options.answer_margin;
   settings.tie_tolerance = options.tie_tolerance;
   try {
@@ -407,6 +411,7 @@ json learn_settings_json(const LearnOptions& options, const engine::Scene& scene
           {"plan_iterations", options.plan_iterations},
           {"plan_tolerance", options.plan_tolerance},
           {"alternative_weight", options.alternative_weight},
+          {"rank_weight", options.rank_weight},
           {"bootstrap", options.bootstrap},
           {"level", options.level},
           {"answer_margin", options.answer_margin},

@@ -308,6 +308,7 @@ LearnedOutcome learn_from_demonstrations(const ActiveOptions& o, const engine::S
   learn.features = o.features;
   learn.seed = o.seed;
   learn.plan_rounds = o.plan_rounds;
+  learn.rank_weight = o.rank_weight;
   learn.bootstrap = o.bootstrap;
   learn.answers = answers;
   if (demo_files.empty()) {
@@ -408,6 +409,7 @@ void fill_active_document(json& document, const ActiveOptions& o, const engine::
                           {"oracle_restarts", o.oracle_restarts},
                           {"refine", o.refine},
                           {"plan_rounds", o.plan_rounds},
+                          {"rank_weight", o.rank_weight},
                           {"oracle_noise", o.oracle_noise},
                           {"oracle_margin", o.oracle_margin},
                           {"tie_relative", o.relative_tie},

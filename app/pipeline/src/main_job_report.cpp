@@ -81,7 +81,8 @@ void report_verdict(std::ostringstream& r, const PipelineOutcome& c) {
     << o.plan_iterations << " iterations, best of " << o.oracle_restarts
     << ") per demonstration; learning " << o.samples << " samples per demonstration, "
     << (o.features == "sim" ? "simulated" : "voxel") << " features (--features " << o.features
-    << "), " << o.plan_rounds << " plan rounds (--plan-rounds); plans " << o.iterations
+    << "), " << o.plan_rounds << " plan rounds (--plan-rounds), rank prior "
+    << format_number(o.rank_weight, "%.4g") << " (--rank-prior); plans " << o.iterations
     << " RRT* iterations per task under the learned sensitivities, planned "
     << (c.margin > 0 ? "with the probe " + format_number(1000 * c.margin, "%.4g") +
                            " mm thicker (--plan-margin; evaluated with the true probe).\n\n"

@@ -360,6 +360,7 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
             {"oracle_restarts", o.oracle_restarts},
             {"refine", o.refine},
             {"plan_rounds", o.plan_rounds},
+            {"rank_weight", o.rank_weight},
             {"scene", o.scene},
             {"plan_time", o.plan_time},
             {"samples", o.samples},
@@ -435,6 +436,7 @@ ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_di
   ao.oracle_restarts = o.oracle_restarts;
   ao.refine = o.refine;
   ao.plan_rounds = o.plan_rounds;
+  ao.rank_weight = o.rank_weight;
   ao.selector = o.selector;
   ao.bootstrap = o.bootstrap;
   const auto rule = learning::target_rule_from_name(o.target_rule);

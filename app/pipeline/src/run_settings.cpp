@@ -52,6 +52,7 @@ RunStart active_run_start(const ActiveOptions& o, const std::string& scene_file,
   add(res, "features", o.features);
   add(res, "samples", o.samples);
   add(res, "plan_rounds", o.plan_rounds);
+  add(res, "rank_weight", o.rank_weight);
   add(res, "selector", o.conservative ? "conservative" : o.selector);
   add(res, "bootstrap", o.bootstrap);
   add(res, "tie_relative", o.relative_tie);

@@ -68,6 +68,13 @@ std::vector<Infeasibility> select_answers(const std::vector<std::vector<Edge>>& 
                                           const std::vector<double>& support, int n, double lower,
                                           double upper);
 
+/// The rank of each of the `n` variables in the graph of the strict edges (factor > 1): the number
+/// of edges on the longest chain of them that ends at the variable (the seed's depth, Sec. 4.2:
+/// a chain A < B < C ranks A 0, B 1, C 2), or -1 for a variable no strict edge touches. Tie edges
+/// (factor <= 1) are left out. Throws std::invalid_argument when an edge names a variable outside
+/// [0, n) or the strict edges form a cycle (they are then infeasible, see feasibility()).
+std::vector<int> answer_ranks(const std::vector<Edge>& edges, int n);
+
 /// True when `s` meets every edge exactly (factor * s[from] <= s[to] in floating point).
 bool satisfies(const std::vector<double>& s, const std::vector<Edge>& edges);
 

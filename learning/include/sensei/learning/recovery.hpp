@@ -27,6 +27,19 @@
 /// the demonstration and some less (it strictly dominates the demonstration, so no S can prefer
 /// the demonstration) or deforms nothing is left out with a note.
 ///
+/// Rank prior (RecoverySettings::rank_weight; beyond the seed, off by default, only with answers).
+/// The answers relate only the pairs the expert was asked about: two chains of answers that meet
+/// only at their ends (A1 < B1 < C1 and A2 < B2 < C2, with C1 > A2 and C2 > A1) leave B1 and C2
+/// unrelated, and Eq. 1, the alternatives and the answers are all scale-free, so each chain's level
+/// can float against the other's. The seed ranks objects by their depth in the answers' graph
+/// (Sec. 4.2: the longest chain of answers ending at an object; answer_ranks()); the prior pulls
+/// objects of equal rank together on a log scale, adding
+///   rank_weight * (1/n) * sum_r sum_{i of rank r} (ln S_i - mean_{j of rank r} ln S_j)^2
+/// over the n identifiable objects (a rank held by one object adds nothing). It is scale-free
+/// and never moves a value against an answer (the answers stay exact constraints); with it, the
+/// constrained solve runs even when the data-only values already meet every answer, and
+/// `data_only` stays the values without answers and prior.
+///
 /// Answers (recover()'s `answers`; beyond the seed). Each answer of the expert is a constraint of
 /// the recovery, not a penalty: "a is less sensitive than b" holds as
 /// S_a * (1 + answer_margin) <= S_b, a tie as S_a / (1 + tie_tolerance) <= S_b <= S_a *
@@ -67,6 +80,10 @@ struct RecoverySettings {
   /// than an alternative costs 0.01, about one demonstration's term of the ratio form with 100
   /// samples.
   double alternative_weight = 1.0;
+  /// Weight of the rank prior, >= 0 (see above; 0: off). At 0.1, a class whose two objects
+  /// differ by a factor 10 costs 0.1 * 2 * 1.15^2 / n (0.033 for n = 8), about the whole ratio
+  /// objective of eight demonstrations with 100 samples each.
+  double rank_weight = 0.0;
   /// An NLopt gradient algorithm: LD_MMA (default), LD_LBFGS, LD_SLSQP. On cube6 demonstrations
   /// that barely deform anything, LD_SLSQP stopped after 17 evaluations far from the minimum
   /// (objective 16x the others'), so it is not the default.
@@ -99,6 +116,9 @@ struct RecoveryProblem {
   /// per kept demo: its usable alternatives V_ka over `objects`
   std::vector<std::vector<std::vector<double>>> alternatives;
   std::vector<std::string> notes;  ///< why demonstrations were dropped, etc.
+  /// Groups of variables (indices into `objects`) of equal rank under the answers kept, two or
+  /// more each, that the rank prior pulls together; empty from make_problem().
+  std::vector<std::vector<int>> rank_groups;
 };
 
 /// Normalises and filters `sets` (features for `object_count` objects each).
@@ -116,6 +136,12 @@ double loglik_objective(const RecoveryProblem& problem, const std::vector<double
 /// (which must then hold one value per problem object).
 double alternative_penalty(const RecoveryProblem& problem, const std::vector<double>& s,
                            double weight, std::vector<double>* gradient);
+
+/// The rank prior at `s` (one value > 0 per problem object) over `problem.rank_groups` with
+/// `weight`; adds its gradient to `gradient` when non-null (which must then hold one value per
+/// object). 0 without groups or with weight 0.
+double rank_penalty(const RecoveryProblem& problem, const std::vector<double>& s, double weight,
+                    std::vector<double>* gradient);
 
 /// \brief Per demonstration, under the recovered S and normalised features.
 struct DemoMargin {

@@ -46,6 +46,9 @@ struct LearnOptions {
   /// the recovery, held exactly in the values (learning/recovery.hpp, "Answers"). Empty: the
   /// seed's recovery, unchanged. Objects must be the scene's (OptionError "answers").
   std::vector<NamedAnswer> answers;
+  /// Weight of the rank prior (learning/recovery.hpp; >= 0, 0: off; with answers only): objects
+  /// of equal rank in the answers' graph pulled together on a log scale.
+  double rank_weight = 0.0;
   double answer_margin = 0.1;   ///< S_less * (1 + margin) <= S_more; > 0
   double tie_tolerance = 0.01;  ///< a tie: the two within a factor 1 + tolerance; > 0
 };

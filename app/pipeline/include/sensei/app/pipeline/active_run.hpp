@@ -92,6 +92,7 @@ struct ActiveOptions {
   int oracle_restarts = 1;          ///< oracle: independent plans per task, the cheapest wins
   unsigned refine = 0;              ///< oracle: refinement moves after each RRT* plan (0: off)
   int plan_rounds = 0;              ///< learning: plan rounds (LearnOptions::plan_rounds, >= 0)
+  double rank_weight = 0.0;         ///< learning: the rank prior (LearnOptions::rank_weight, >= 0)
   double oracle_noise = 0.0;        ///< oracle: log-normal noise on the truth it plans under
   double oracle_margin = 0.0;       ///< oracle: probe margin in m (< 0: one voxel; 0: none)
   double relative_tie = 0.1;        ///< tie when the features differ by at most this fraction

@@ -38,6 +38,9 @@ struct PipelineOptions {
   /// Learning: plan rounds (LearnOptions::plan_rounds, >= 0). 5 by default, the best measured
   /// method on cube6 (docs/results.md); 0 is the seed's Eq. 1 alone.
   int plan_rounds = 5;
+  /// Learning: the rank prior's weight (LearnOptions::rank_weight, >= 0; 0: off). 0.1 by default
+  /// with the plan rounds, the best measured method (docs/results.md).
+  double rank_weight = 0.1;
   int threads = 0;  ///< plans at once (0: one per core); the plans are the same
   /// A class counts as deformed (same_behaviour) when its objects' displaced volume exceeds this
   /// many voxel volumes (scene voxel_size^3) in total.
