@@ -14,6 +14,7 @@ add_library(sensei_engine
   src/voxel_model.cpp
   src/probe_rasterizer.cpp
   src/deformation_cost.cpp
+  src/name_list.cpp
   src/path.cpp
   src/sensitivities.cpp
   src/simulation_settings.cpp

@@ -51,6 +51,7 @@ sensei_test(engine_tests LABEL unit
     engine/task_test.cpp
     engine/json_reader_test.cpp
     engine/seeding_test.cpp
+    engine/name_list_test.cpp
     engine/test_scenes.cpp
   LIBS sensei::engine assimp::assimp)
 # Offscreen rendering, scene views and video: the only engine part that links OpenCV.
@@ -181,23 +182,26 @@ if(SENSEI_SANITIZE)
 endif()
 
 # libFuzzer targets, one per reader (recording, task, input script, scene, mesh, sensitivities,
-# path, input configuration): when clang is installed, the
-# `fuzz_build` test builds the instrumented configuration in <build>/fuzz, then each target runs
-# for a bounded time from a fixed seed, starting from the corpus in tests/fuzz/corpus/.
+# path, input configuration): when clang is installed, the `fuzzers` target (part of the default
+# build, so `cmake --build` makes it beside everything else) builds the instrumented
+# configuration in <build>/fuzz, incrementally; then each fuzz_* test runs one target for a
+# bounded time from a fixed seed, starting from the corpus in tests/fuzz/corpus/.
 find_program(SENSEI_CLANGXX NAMES clang++-14 clang++)
 if(SENSEI_CLANGXX)
   set(fuzz_dir ${PROJECT_BINARY_DIR}/fuzz)
-  add_test(NAME fuzz_build
-    COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DFUZZ_DIR=${fuzz_dir}
-            -DCLANGXX=${SENSEI_CLANGXX} -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/build_fuzzers.cmake)
-  set_tests_properties(fuzz_build PROPERTIES FIXTURES_SETUP fuzzers TIMEOUT 1800 LABELS fuzz)
+  # The nested build runs its own jobs: the outer make's job-server flags are not passed on.
+  add_custom_target(fuzzers ALL
+    COMMAND ${CMAKE_COMMAND} -E env --unset=MAKEFLAGS --unset=MFLAGS --unset=MAKELEVEL
+            ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DFUZZ_DIR=${fuzz_dir}
+            -DCLANGXX=${SENSEI_CLANGXX} -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/build_fuzzers.cmake
+    COMMENT "Building the libFuzzer targets in ${fuzz_dir}"
+    VERBATIM)
   foreach(target demo task script scene mesh sensitivities path input_config)
     add_test(NAME fuzz_${target}
       COMMAND ${fuzz_dir}/tests/fuzz/${target}_fuzz -seed=1 -max_total_time=20 -timeout=10
               -rss_limit_mb=2048 -artifact_prefix=${fuzz_dir}/artifacts/${target}-
               ${fuzz_dir}/corpus/${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
-    set_tests_properties(fuzz_${target} PROPERTIES FIXTURES_REQUIRED fuzzers TIMEOUT 120
-      LABELS fuzz ENVIRONMENT
+    set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT 120 LABELS fuzz ENVIRONMENT
       "UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1;LSAN_OPTIONS=suppressions=${CMAKE_CURRENT_SOURCE_DIR}/lsan.supp")
   endforeach()
 else()

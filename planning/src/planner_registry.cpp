@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "planners/planner_entry.hpp"
+#include "sensei/engine/name_list.hpp"
 
 namespace sensei::planning {
 namespace detail {
@@ -57,12 +58,7 @@ std::vector<std::string> planner_names() {
 }
 
 std::string planner_name_list() {
-  std::string out;
-  for (const PlannerInfo& p : registered_planners()) {
-    if (!out.empty()) out += ", ";
-    out += p.name;
-  }
-  return out;
+  return engine::join_names(planner_names());
 }
 
 const PlannerInfo* find_planner(const std::string& name) {

@@ -1,4 +1,4 @@
-# cmake -P script run by the `fuzz_build` test: configures and builds the clang + libFuzzer
+# cmake -P script run by the `fuzzers` build target (tests/CMakeLists.txt): configures and builds the clang + libFuzzer
 # configuration of this source tree in FUZZ_DIR (incremental on later runs).
 foreach(var SOURCE_DIR FUZZ_DIR CLANGXX)
   if(NOT DEFINED ${var})

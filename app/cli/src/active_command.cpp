@@ -132,11 +132,7 @@ void add_active_command(CLI::App& parent, int& exit_code) {
       "Active learning: ask an expert for the demonstrations that rank the objects, "
       "then learn their sensitivities");
   active->add_option("SCENE", o->scene, "Scene file, or the name of a bundled scene")->required();
-  active
-      ->add_option("--expert", o->expert,
-                   "oracle (plans under the scene's truth), person (follows the oracle's plan "
-                   "with keys, a reaction delay, tremor and limited precision) or interactive")
-      ->required();
+  active->add_option("--expert", o->expert, "Who answers: " + expert_choices(true))->required();
   active->add_option("--out", o->out, "Run folder to write (tasks, demos, graph, results)")
       ->required();
   active->add_flag("--conservative", o->conservative, "Ask every adjacent pair once");

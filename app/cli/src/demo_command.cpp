@@ -98,11 +98,9 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
   c->add_option("--seed", o->seed, "Random seed of the whole run")
       ->capture_default_str()
       ->check(whole_number(0));
-  c->add_option("--expert", o->expert,
-                "Who demonstrates: oracle (plays its plans exactly) or person (follows them with "
-                "keys, a reaction delay, tremor and limited precision)")
+  c->add_option("--expert", o->expert, "Who demonstrates: " + expert_choices(false))
       ->capture_default_str()
-      ->check(CLI::IsMember({"oracle", "person"}));
+      ->check(CLI::IsMember(expert_names(false)));
   add_oracle_options(c, *o);
   c->add_option("--samples", o->samples, "Learning: noisy samples per demonstration")
       ->capture_default_str()

@@ -10,6 +10,7 @@
 #include "sensei/app/render_options.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/feature_extractor.hpp"
+#include "sensei/engine/name_list.hpp"
 
 namespace sensei::app::cli {
 
@@ -91,13 +92,10 @@ std::string flag_for_option(const CLI::App* command, const std::string& option) 
 }
 
 std::string feature_extractor_choices() {
-  const auto& all = engine::feature_extractors();
-  std::string out;
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    if (i > 0) out += i + 1 == all.size() ? " or " : ", ";
-    out += all[i].name + " (" + all[i].help + ")";
-  }
-  return out;
+  std::vector<std::string> choices;
+  for (const auto& e : engine::feature_extractors())
+    choices.push_back(e.name + " (" + e.help + ")");
+  return engine::join_names(choices, " or ");
 }
 
 }  // namespace sensei::app::cli

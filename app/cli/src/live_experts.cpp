@@ -8,6 +8,7 @@
 #include "sensei/app/live/person_model.hpp"
 #include "sensei/app/option_error.hpp"
 #include "sensei/app/render_options.hpp"
+#include "sensei/engine/name_list.hpp"
 
 namespace sensei::app::cli {
 namespace {
@@ -33,18 +34,22 @@ live::LiveOptions live_options(const ActiveOptions& o) {
 
 class LiveExpertFactory : public pipeline::ExpertFactory {
  public:
+  std::vector<Entry> experts() const override {
+    std::vector<Entry> all = pipeline::oracle_expert_factory().experts();
+    all.push_back({"person",
+                   "follows the oracle's plan with the live keyboard's keys, a reaction delay, "
+                   "tremor and limited precision"});
+    all.push_back({"interactive", "you, in the live window", true});
+    return all;
+  }
   void check(const ActiveOptions& o) const override {
-    if (o.expert == "interactive") {
-      live_options(o);
-    } else if (o.expert != "oracle" && o.expert != "person") {
-      throw OptionError("active", "expert",
-                        "expected oracle, person or interactive, got \"" + o.expert + "\"");
-    }
+    pipeline::check_expert_name(*this, o);
+    if (o.expert == "interactive") live_options(o);
   }
   std::unique_ptr<method::Expert> make(const ActiveOptions& o, const engine::Scene& scene,
                                        const engine::DeformationCost& cost,
                                        int max_questions) const override {
-    check(o);
+    pipeline::check_expert_name(*this, o);
     if (o.expert == "person") {
       return std::make_unique<live::PersonModelExpert>(cost, pipeline::oracle_settings(o),
                                                        pipeline::person_settings(o));
@@ -62,6 +67,22 @@ class LiveExpertFactory : public pipeline::ExpertFactory {
 const pipeline::ExpertFactory& live_expert_factory() {
   static const LiveExpertFactory factory;
   return factory;
+}
+
+std::vector<std::string> expert_names(bool with_window) {
+  std::vector<std::string> names;
+  for (const auto& e : live_expert_factory().experts()) {
+    if (with_window || !e.needs_window) names.push_back(e.name);
+  }
+  return names;
+}
+
+std::string expert_choices(bool with_window) {
+  std::vector<std::string> choices;
+  for (const auto& e : live_expert_factory().experts()) {
+    if (with_window || !e.needs_window) choices.push_back(e.name + " (" + e.help + ")");
+  }
+  return engine::join_names(choices, " or ");
 }
 
 }  // namespace sensei::app::cli

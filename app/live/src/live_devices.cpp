@@ -13,6 +13,7 @@
 
 #include "live_sources.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/name_list.hpp"
 
 namespace sensei::app::live {
 namespace detail {
@@ -218,13 +219,9 @@ std::vector<LiveDeviceInfo> live_devices() {
 }
 
 std::string live_device_names(const std::string& last_separator) {
-  std::string out;
-  const auto& all = entries();
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    if (i > 0) out += i + 1 == all.size() ? last_separator : ", ";
-    out += all[i].info.name;
-  }
-  return out;
+  std::vector<std::string> names;
+  for (const LiveDeviceEntry& e : entries()) names.push_back(e.info.name);
+  return engine::join_names(names, last_separator);
 }
 
 bool is_live_device(const std::string& spec) {

@@ -4,6 +4,7 @@
 
 #include "sensei/app/option_error.hpp"
 #include "sensei/engine/feature_extractor.hpp"
+#include "sensei/engine/name_list.hpp"
 
 namespace sensei::app::pipeline {
 using method::Expert;
@@ -18,10 +19,6 @@ method::PersonModelSettings person_settings(const ActiveOptions& o) {
 
 // The options run_active_learning checks itself (InputError naming the flag).
 void check_active_options(const ActiveOptions& o) {
-  if (o.expert != "oracle" && o.expert != "person" && o.expert != "interactive") {
-    throw OptionError("active", "expert",
-                      "expected oracle, person or interactive, got \"" + o.expert + "\"");
-  }
   method::check_person_options(o.person, "active");
   if (!engine::is_feature_extractor(o.features)) {
     throw OptionError("active", "features", engine::unknown_feature_extractor(o.features));
@@ -60,13 +57,13 @@ namespace {
 // come from a factory that links the window's library.
 class OracleExpertFactory : public ExpertFactory {
  public:
+  std::vector<Entry> experts() const override {
+    return {{"oracle", "plans under the scene's truth and plays its plan exactly"}};
+  }
   void check(const ActiveOptions& o) const override {
-    if (o.expert != "oracle") {
-      throw OptionError("active", "expert",
-                        "the " + o.expert +
-                            " expert needs the live window's library, which this program does "
-                            "not link: it offers the oracle alone");
-    }
+    check_expert_name(*this, o,
+                      "this program does not link the live window's library, which makes the "
+                      "other experts: it offers the oracle alone");
   }
   std::unique_ptr<Expert> make(const ActiveOptions& o, const engine::Scene& /*scene*/,
                                const engine::DeformationCost& cost,
@@ -77,6 +74,18 @@ class OracleExpertFactory : public ExpertFactory {
 };
 
 }  // namespace
+
+void check_expert_name(const ExpertFactory& factory, const ActiveOptions& o,
+                       const std::string& why) {
+  std::vector<std::string> names;
+  for (const auto& e : factory.experts()) {
+    if (e.name == o.expert) return;
+    names.push_back(e.name);
+  }
+  throw OptionError("active", "expert",
+                    "expected " + engine::join_names(names, " or ") + ", got \"" + o.expert + "\"" +
+                        (why.empty() ? "" : " (" + why + ")"));
+}
 
 const ExpertFactory& oracle_expert_factory() {
   static const OracleExpertFactory factory;

@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "../method/two_boxes.hpp"
 #include "../pipeline/expert_options.hpp"
@@ -39,6 +40,16 @@ TEST(LiveExperts, TheCommandsFactoryMakesThePersonModelAndChecksTheInteractiveEx
   const std::string error = option_error_of(factory, options_of("interactive"));
   EXPECT_NE(error.find("expert"), std::string::npos) << error;
   EXPECT_NE(error.find("display"), std::string::npos) << error;
+}
+
+TEST(LiveExperts, TheCommandsChoicesComeFromTheFactory) {
+  EXPECT_EQ(expert_names(true), (std::vector<std::string>{"oracle", "person", "interactive"}));
+  // sensei demo runs headless: no expert that needs the live window.
+  EXPECT_EQ(expert_names(false), (std::vector<std::string>{"oracle", "person"}));
+  const std::string help = expert_choices(true);
+  EXPECT_EQ(help.rfind("oracle (", 0), 0u) << help;
+  EXPECT_NE(help.find(" or interactive ("), std::string::npos) << help;
+  EXPECT_EQ(expert_choices(false).find("interactive"), std::string::npos);
 }
 
 }  // namespace

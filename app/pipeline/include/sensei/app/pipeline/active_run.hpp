@@ -29,10 +29,18 @@ struct ActiveOptions;
 /// use the oracle only, never link the window's library.
 class ExpertFactory {
  public:
+  /// \brief One expert a factory makes: its --expert name and a line of help.
+  struct Entry {
+    std::string name, help;
+    bool needs_window = false;  ///< the expert works in the live window (a person at the keys)
+  };
   virtual ~ExpertFactory() = default;
+  /// The experts this factory makes, in the order help lists them (the commands' --expert
+  /// choices and help come from here).
+  virtual std::vector<Entry> experts() const = 0;
   /// Checks the options of the expert `o.expert` before any work (for the interactive expert: a
   /// display, the input configuration, the window size); throws OptionError naming the flag,
-  /// also for an expert this factory does not make.
+  /// also for an expert this factory does not make (listing those it does).
   virtual void check(const ActiveOptions& o) const = 0;
   /// The expert of `o` for `scene`, planning under `cost` (both must outlive it), asking at most
   /// `max_questions` questions. Throws as `check` does.
@@ -43,6 +51,11 @@ class ExpertFactory {
 
 /// The factory of the oracle alone: the default of ActiveOptions::experts.
 const ExpertFactory& oracle_expert_factory();
+
+/// Throws OptionError("active", "expert", ...) listing `factory`'s experts when it makes none
+/// named `o.expert`; `why` (may be empty) is added to the message.
+void check_expert_name(const ExpertFactory& factory, const ActiveOptions& o,
+                       const std::string& why = "");
 
 /// The oracle's settings of `o` (its RRT* budgets, seed, noise and margin).
 method::OracleSettings oracle_settings(const ActiveOptions& o);
