@@ -32,56 +32,60 @@ live::LiveOptions live_options(const ActiveOptions& o) {
   return live;
 }
 
-class LiveExpertFactory : public pipeline::ExpertFactory {
- public:
-  std::vector<Entry> experts() const override {
-    std::vector<Entry> all = pipeline::oracle_expert_factory().experts();
-    all.push_back({"person",
-                   "follows the oracle's plan with the live keyboard's keys, a reaction delay, "
-                   "tremor and limited precision"});
-    all.push_back({"interactive", "you, in the live window", true});
-    return all;
+pipeline::ExpertFactory::Entry person_entry() {
+  pipeline::ExpertFactory::Entry e;
+  e.name = "person";
+  e.help =
+      "follows the oracle's plan with the live keyboard's keys, a reaction delay, tremor and "
+      "limited precision";
+  e.make = [](const ActiveOptions& o, const engine::Scene& /*scene*/,
+              const engine::DeformationCost& cost, int /*max_questions*/) {
+    return std::unique_ptr<method::Expert>(std::make_unique<live::PersonModelExpert>(
+        cost, pipeline::oracle_settings(o), pipeline::person_settings(o)));
+  };
+  return e;
+}
+
+pipeline::ExpertFactory::Entry interactive_entry() {
+  pipeline::ExpertFactory::Entry e;
+  e.name = "interactive";
+  e.help = "you, in the live window";
+  e.needs_window = true;
+  e.check = [](const ActiveOptions& o) { live_options(o); };
+  e.make = [](const ActiveOptions& o, const engine::Scene& scene,
+              const engine::DeformationCost& /*cost*/, int max_questions) {
+    return std::unique_ptr<method::Expert>(std::make_unique<live::InteractiveExpert>(
+        scene, o.input, live_options(o), max_questions, o.accept_short));
+  };
+  return e;
+}
+
+// The experts of live_expert_factory(), without those that need the window unless asked.
+std::vector<pipeline::ExpertFactory::Entry> offered(bool with_window) {
+  std::vector<pipeline::ExpertFactory::Entry> out;
+  for (const auto& e : live_expert_factory().experts()) {
+    if (with_window || !e.needs_window) out.push_back(e);
   }
-  void check(const ActiveOptions& o) const override {
-    pipeline::check_expert_name(*this, o);
-    if (o.expert == "interactive") live_options(o);
-  }
-  std::unique_ptr<method::Expert> make(const ActiveOptions& o, const engine::Scene& scene,
-                                       const engine::DeformationCost& cost,
-                                       int max_questions) const override {
-    pipeline::check_expert_name(*this, o);
-    if (o.expert == "person") {
-      return std::make_unique<live::PersonModelExpert>(cost, pipeline::oracle_settings(o),
-                                                       pipeline::person_settings(o));
-    }
-    if (o.expert == "interactive") {
-      return std::make_unique<live::InteractiveExpert>(scene, o.input, live_options(o),
-                                                       max_questions, o.accept_short);
-    }
-    return pipeline::oracle_expert_factory().make(o, scene, cost, max_questions);
-  }
-};
+  return out;
+}
 
 }  // namespace
 
 const pipeline::ExpertFactory& live_expert_factory() {
-  static const LiveExpertFactory factory;
+  static const pipeline::ExpertFactory factory(
+      {pipeline::oracle_expert_entry(), person_entry(), interactive_entry()});
   return factory;
 }
 
 std::vector<std::string> expert_names(bool with_window) {
   std::vector<std::string> names;
-  for (const auto& e : live_expert_factory().experts()) {
-    if (with_window || !e.needs_window) names.push_back(e.name);
-  }
+  for (const auto& e : offered(with_window)) names.push_back(e.name);
   return names;
 }
 
 std::string expert_choices(bool with_window) {
   std::vector<std::string> choices;
-  for (const auto& e : live_expert_factory().experts()) {
-    if (with_window || !e.needs_window) choices.push_back(e.name + " (" + e.help + ")");
-  }
+  for (const auto& e : offered(with_window)) choices.push_back(e.name + " (" + e.help + ")");
   return engine::join_names(choices, " or ");
 }
 

@@ -51,44 +51,48 @@ OracleSettings oracle_settings(const ActiveOptions& o) {
   return settings;
 }
 
-namespace {
+ExpertFactory::ExpertFactory(std::vector<Entry> entries, std::string refusal)
+    : entries_(std::move(entries)), refusal_(std::move(refusal)) {}
 
-// The oracle alone: the experts of the live window (the person model, the interactive expert)
-// come from a factory that links the window's library.
-class OracleExpertFactory : public ExpertFactory {
- public:
-  std::vector<Entry> experts() const override {
-    return {{"oracle", "plans under the scene's truth and plays its plan exactly"}};
-  }
-  void check(const ActiveOptions& o) const override {
-    check_expert_name(*this, o,
-                      "this program does not link the live window's library, which makes the "
-                      "other experts: it offers the oracle alone");
-  }
-  std::unique_ptr<Expert> make(const ActiveOptions& o, const engine::Scene& /*scene*/,
-                               const engine::DeformationCost& cost,
-                               int /*max_questions*/) const override {
-    check(o);
-    return std::make_unique<OracleExpert>(cost, oracle_settings(o));
-  }
-};
-
-}  // namespace
-
-void check_expert_name(const ExpertFactory& factory, const ActiveOptions& o,
-                       const std::string& why) {
+const ExpertFactory::Entry& ExpertFactory::entry_of(const ActiveOptions& o) const {
   std::vector<std::string> names;
-  for (const auto& e : factory.experts()) {
-    if (e.name == o.expert) return;
+  for (const Entry& e : entries_) {
+    if (e.name == o.expert) return e;
     names.push_back(e.name);
   }
   throw OptionError("active", "expert",
                     "expected " + engine::join_names(names, " or ") + ", got \"" + o.expert + "\"" +
-                        (why.empty() ? "" : " (" + why + ")"));
+                        (refusal_.empty() ? "" : " (" + refusal_ + ")"));
 }
 
+void ExpertFactory::check(const ActiveOptions& o) const {
+  const Entry& e = entry_of(o);
+  if (e.check) e.check(o);
+}
+
+std::unique_ptr<Expert> ExpertFactory::make(const ActiveOptions& o, const engine::Scene& scene,
+                                            const engine::DeformationCost& cost,
+                                            int max_questions) const {
+  return entry_of(o).make(o, scene, cost, max_questions);
+}
+
+ExpertFactory::Entry oracle_expert_entry() {
+  ExpertFactory::Entry e;
+  e.name = "oracle";
+  e.help = "plans under the scene's truth and plays its plan exactly";
+  e.make = [](const ActiveOptions& o, const engine::Scene& /*scene*/,
+              const engine::DeformationCost& cost, int /*max_questions*/) {
+    return std::unique_ptr<Expert>(std::make_unique<OracleExpert>(cost, oracle_settings(o)));
+  };
+  return e;
+}
+
+// The oracle alone: the experts of the live window (the person model, the interactive expert)
+// come from a factory that links the window's library.
 const ExpertFactory& oracle_expert_factory() {
-  static const OracleExpertFactory factory;
+  static const ExpertFactory factory({oracle_expert_entry()},
+                                     "this program does not link the live window's library, "
+                                     "which makes the other experts: it offers the oracle alone");
   return factory;
 }
 

@@ -6,6 +6,7 @@
 /// (`docs/formats.md`, "Active learning run").
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
@@ -29,33 +30,46 @@ struct ActiveOptions;
 /// use the oracle only, never link the window's library.
 class ExpertFactory {
  public:
-  /// \brief One expert a factory makes: its --expert name and a line of help.
+  /// \brief One expert: its --expert name, a line of help, and how it is checked and made.
   struct Entry {
     std::string name, help;
     bool needs_window = false;  ///< the expert works in the live window (a person at the keys)
+    /// Checks the expert's own options before any work (empty: nothing beyond the run's
+    /// options); throws OptionError naming the flag.
+    std::function<void(const ActiveOptions&)> check;
+    /// The expert of the options for the scene, planning under the cost (both outlive it),
+    /// asking at most the given number of questions. Throws as `check` does.
+    std::function<std::unique_ptr<method::Expert>(const ActiveOptions&, const engine::Scene&,
+                                                  const engine::DeformationCost&, int)>
+        make;
   };
-  virtual ~ExpertFactory() = default;
+  /// A factory of `entries` (unique names, each with `make`). `refusal` (may be empty) is added
+  /// to the error for an expert not among them (why the program offers no other).
+  explicit ExpertFactory(std::vector<Entry> entries, std::string refusal = "");
   /// The experts this factory makes, in the order help lists them (the commands' --expert
   /// choices and help come from here).
-  virtual std::vector<Entry> experts() const = 0;
+  const std::vector<Entry>& experts() const { return entries_; }
   /// Checks the options of the expert `o.expert` before any work (for the interactive expert: a
   /// display, the input configuration, the window size); throws OptionError naming the flag,
   /// also for an expert this factory does not make (listing those it does).
-  virtual void check(const ActiveOptions& o) const = 0;
-  /// The expert of `o` for `scene`, planning under `cost` (both must outlive it), asking at most
-  /// `max_questions` questions. Throws as `check` does.
-  virtual std::unique_ptr<method::Expert> make(const ActiveOptions& o, const engine::Scene& scene,
-                                               const engine::DeformationCost& cost,
-                                               int max_questions) const = 0;
+  void check(const ActiveOptions& o) const;
+  /// The expert of `o` (Entry::make). Throws OptionError for an expert this factory does not
+  /// make, or as its `make` does.
+  std::unique_ptr<method::Expert> make(const ActiveOptions& o, const engine::Scene& scene,
+                                       const engine::DeformationCost& cost,
+                                       int max_questions) const;
+
+ private:
+  const Entry& entry_of(const ActiveOptions& o) const;  // throws OptionError naming --expert
+  std::vector<Entry> entries_;
+  std::string refusal_;
 };
+
+/// The oracle's entry, for factories that offer more experts beside it.
+ExpertFactory::Entry oracle_expert_entry();
 
 /// The factory of the oracle alone: the default of ActiveOptions::experts.
 const ExpertFactory& oracle_expert_factory();
-
-/// Throws OptionError("active", "expert", ...) listing `factory`'s experts when it makes none
-/// named `o.expert`; `why` (may be empty) is added to the message.
-void check_expert_name(const ExpertFactory& factory, const ActiveOptions& o,
-                       const std::string& why = "");
 
 /// The oracle's settings of `o` (its RRT* budgets, seed, noise and margin).
 method::OracleSettings oracle_settings(const ActiveOptions& o);
