@@ -54,8 +54,10 @@ const std::string kArgs =
     "--size 160x120";
 // The plan rounds of learning (the default method, 5 rounds of 1,000 RRT* iterations per task)
 // on cube6, one round only; the seed's Eq. 1 alone on the prism.
+// The prism's intervals from 50 bootstrap draws (200, the default, on cube6), which keeps that
+// test under 2 minutes on 2 idle cores (the rank prior's constrained solve runs in every draw).
 const std::string kCube6Rounds = " --plan-rounds 1";
-const std::string kPrismRounds = " --plan-rounds 0";
+const std::string kPrismRounds = " --plan-rounds 0 --bootstrap 50";
 
 // ctest runs every TEST in its own process, so the one run and all its checks are one TEST; the
 // checks are functions (ASSERT_NO_FATAL_FAILURE) that see the run through these.
@@ -179,8 +181,8 @@ void summary_has_every_field_with_its_type() {
     videos += t.contains("video") && !t["video"].is_null() ? 1 : 0;
   }
   // The table links each picture, the section below it shows it (and the first two tasks'
-  // videos, --videos 2 by default), the preference graph, and the values' intervals (the
-  // learner's 200 bootstrap draws by default).
+  // videos, --videos 2 by default), the preference graph, and the values' intervals (from the
+  // run's bootstrap draws).
   EXPECT_EQ(videos, std::min(2, pictures));
   const int intervals = s["uncertainty"].is_null() ? 0 : 1;
   EXPECT_EQ(intervals, s["sensitivities"].empty() ? 0 : 1);
@@ -188,7 +190,7 @@ void summary_has_every_field_with_its_type() {
   if (intervals == 1) {
     EXPECT_NE(report.find("](active/intervals.png)"), std::string::npos) << report;
     EXPECT_NE(report.find("## How sure are the values"), std::string::npos);
-    EXPECT_EQ(s["uncertainty"]["draws"], 200);
+    EXPECT_EQ(s["uncertainty"]["draws"], s["settings"]["bootstrap"]);
     EXPECT_FALSE(s["uncertainty"].contains("draw_values"));  // those stay in the file
   }
   EXPECT_TRUE(fs::exists(dir_ + "/active/preference.png"));
@@ -320,6 +322,7 @@ void run_demo_and_check(const std::string& scene_file, const std::string& scene_
 TEST(PipelineCommand, DemoOnSmallBudgetsWritesAConsistentSummaryAndEveryFileItNames) {
   run_demo_and_check(sensei::testing::asset_path("scenes/cube6.json"), kCube6Rounds, "demo");
   EXPECT_EQ(summary_["settings"]["plan_rounds"], 1);
+  EXPECT_EQ(summary_["settings"]["bootstrap"], 200);  // the default
 }
 
 TEST(PipelineCommand, DemoOnAHexagonalPrismOfEightObjectsAndFourClasses) {
