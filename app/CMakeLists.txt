@@ -34,7 +34,8 @@ target_include_directories(sensei_capture
 target_link_libraries(sensei_capture PUBLIC sensei::engine PRIVATE nlohmann_json::nlohmann_json)
 
 # Method: Sensei's method between the learning and planning libraries and the commands, with no
-# pictures, reports or window: the Expert interface and the oracle, the recording-usability
+# pictures, reports or window: the Expert interface and the oracle, the question loop of active
+# learning (Algorithm 1 with Algorithm 2's tasks), the recording-usability
 # rule, the learning run (Eq. 1 and the plan rounds, answers as constraints, intervals), the
 # evaluation against the ground truth, the verdict's checks and the person model's settings.
 add_library(sensei_method
@@ -48,6 +49,7 @@ add_library(sensei_method
   method/src/verdict.cpp
   method/src/untestable.cpp
   method/src/person_settings.cpp
+  method/src/question_loop.cpp
 )
 add_library(sensei::method ALIAS sensei_method)
 target_include_directories(sensei_method PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/method/include)

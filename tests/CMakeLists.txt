@@ -88,12 +88,13 @@ sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp plannin
 sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.cpp
   app/capture/recording_test.cpp engine/test_scenes.cpp LIBS sensei::capture)
 # The method library on hand-built inputs: the oracle's settings and noise, the values'
-# uncertainty block, the evaluation against the truth, answers, the recording-usability rule.
+# uncertainty block, the evaluation against the truth, answers, the recording-usability rule,
+# the question loop.
 # Links no window, picture or report library.
 sensei_test(method_tests LABEL unit
   SOURCES app/method/experts_test.cpp app/method/uncertainty_test.cpp
     app/method/truth_evaluation_test.cpp app/method/answers_test.cpp
-    app/method/recording_use_test.cpp engine/test_scenes.cpp
+    app/method/recording_use_test.cpp app/method/question_loop_test.cpp engine/test_scenes.cpp
   LIBS sensei::method)
 # The app's domain logic in-process: experiment tables, seeds and shards, option errors and
 # their flags (milliseconds).

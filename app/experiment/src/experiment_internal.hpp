@@ -69,13 +69,13 @@ using method::learn_sensitivities;
 using method::LearnOptions;
 using method::MarginPlanningModel;
 using method::named_answer;
+using method::ordered_like_truth;
 using method::NamedAnswer;
 using method::same_behaviour;
 using method::truth_sensitivities;
 using method::TruthEvaluation;
 using pipeline::ActiveOptions;
 using pipeline::comparison_picture;
-using pipeline::ordered_like_truth;
 using pipeline::run_active_learning;
 using pipeline::write_comparison_video;
 

@@ -250,4 +250,23 @@ engine::DemonstrationTask demonstration_task(const Demonstration& demo,
   return engine::task_from_json(document, demo.file + ": task", scene);
 }
 
+std::optional<bool> ordered_like_truth(const engine::Scene& scene,
+                                       const nlohmann::json& sensitivities) {
+  const auto truth = engine::ground_truth_sensitivities(scene);
+  bool ok = true;
+  for (std::size_t i = 0; i < truth.size(); ++i) {
+    for (std::size_t j = 0; j < truth.size(); ++j) {
+      if (!truth[i] || !truth[j]) return std::nullopt;
+      if (!(*truth[i] < *truth[j])) continue;
+      const std::string& a = scene.objects[i].name;
+      const std::string& b = scene.objects[j].name;
+      if (!sensitivities.is_object() || !sensitivities.contains(a) || !sensitivities.contains(b) ||
+          !(sensitivities[a].get<double>() < sensitivities[b].get<double>())) {
+        ok = false;
+      }
+    }
+  }
+  return ok;
+}
+
 }  // namespace sensei::app::method

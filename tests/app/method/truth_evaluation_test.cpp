@@ -41,6 +41,22 @@ TEST(ClassRanks, OrderCube6ClassesByTheirTrueSensitivity) {
   EXPECT_EQ(sensei::app::method::class_rank_label(cube6(), truth, 2), "M");
 }
 
+TEST(OrderedLikeTruth, EveryTwoObjectsOfDifferentTruthInTheTruthsOrder) {
+  // cube6: L1, L2 0.1 < M1, M2 < H1, H2 in the truth; equal truths may come out in any order.
+  nlohmann::json values = {{"L1", 1.0}, {"L2", 0.5}, {"M1", 3.0},
+                           {"M2", 2.0}, {"H1", 9.0}, {"H2", 10.0}};
+  EXPECT_EQ(sensei::app::method::ordered_like_truth(cube6(), values), std::optional<bool>(true));
+  values["M2"] = 0.9;  // below L1
+  EXPECT_EQ(sensei::app::method::ordered_like_truth(cube6(), values), std::optional<bool>(false));
+  values.erase("H2");  // a missing value counts as wrong
+  values["M2"] = 2.0;
+  EXPECT_EQ(sensei::app::method::ordered_like_truth(cube6(), values), std::optional<bool>(false));
+  nlohmann::json scene = sensei::engine::testing::minimal_scene_json();
+  scene["objects"][0].erase("sensitivity");
+  const auto unknown = sensei::engine::testing::load_scene_json(scene, "no_truth.json");
+  EXPECT_EQ(sensei::app::method::ordered_like_truth(unknown, {{"A", 1.0}}), std::nullopt);
+}
+
 TEST(SameBehaviour, APlanMayDeformTheDemonstratedClassOrACheaperOneButNotAPricierOne) {
   const auto truth = sensei::app::method::truth_sensitivities(cube6());
   const auto& s = cube6();

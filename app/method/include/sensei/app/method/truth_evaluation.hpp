@@ -22,6 +22,11 @@ using capture::Demonstration;
 /// file when an object has none (costs "under the ground truth" need every one).
 std::vector<double> truth_sensitivities(const engine::Scene& scene);
 
+/// Whether `sensitivities` ({name: value}) order every two objects of different ground truth as
+/// the truth does (a missing value counts as wrong); nothing when an object has no truth.
+std::optional<bool> ordered_like_truth(const engine::Scene& scene,
+                                       const nlohmann::json& sensitivities);
+
 /// \brief The deformable voxel cells a path displaces (what its features count).
 struct DisplacedCells {
   std::vector<Eigen::Vector3d> centres;  ///< cell centres (m), in the order first displaced

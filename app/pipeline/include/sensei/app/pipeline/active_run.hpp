@@ -140,11 +140,6 @@ struct ActiveOptions {
   std::optional<std::uint64_t> person_seed;
 };
 
-/// Whether `sensitivities` ({name: value}) order every two objects of different ground truth as
-/// the truth does (a missing value counts as wrong); nothing when an object has no truth.
-std::optional<bool> ordered_like_truth(const engine::Scene& scene,
-                                       const nlohmann::json& sensitivities);
-
 /// Runs active learning as `sensei active` does and writes the run folder, `active.json` and then
 /// the completed run record (`run.json`, run_record.hpp) last. Throws InputError before any work
 /// when the folder's recordings were made with other settings (check_run_record).
