@@ -13,8 +13,30 @@ endif()
 option(SENSEI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SENSEI_BUILD_TESTS "Build the test suite and benchmarks" ON)
 option(SENSEI_FUZZ "Build the libFuzzer targets (clang only; everything instrumented)" OFF)
+option(SENSEI_PRECOMPILED_HEADERS
+       "Precompile the headers most files include, once per target (a faster build)" ON)
+
+# The headers most of Sensei's files include (the standard library's, Eigen's, nlohmann-json's),
+# plus `ARGN` (a target's own heavy ones: Bullet, OMPL, GoogleTest, CLI11), precompiled once per
+# target: parsing them took 2-5 s of every file's compile. Off in the sanitizer and fuzz builds,
+# which so also check that every file includes what it uses.
+function(sensei_precompile target)
+  if(SENSEI_PRECOMPILED_HEADERS AND NOT SENSEI_FUZZ AND NOT SENSEI_SANITIZE)
+    target_precompile_headers(${target} PRIVATE
+      <algorithm> <cmath> <cstdint> <filesystem> <fstream> <functional> <map> <memory>
+      <optional> <sstream> <stdexcept> <string> <utility> <vector>
+      <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> ${ARGN})
+  endif()
+endfunction()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
+# GNU gold links the test programs and benchmarks about five times faster than the default
+# linker (the `sensei` binary: 0.2 s of CPU against 1.2 s).
+include(CheckLinkerFlag)
+check_linker_flag(CXX -fuse-ld=gold SENSEI_HAS_GOLD)
+if(SENSEI_HAS_GOLD AND NOT SENSEI_SANITIZE AND NOT SENSEI_FUZZ)
+  add_link_options(-fuse-ld=gold)
+endif()
 if(SENSEI_FUZZ)
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer)
   add_link_options(-fsanitize=address,undefined)
@@ -83,6 +105,14 @@ add_subdirectory(planning)
 add_subdirectory(app)
 
 install(DIRECTORY assets/ DESTINATION "${SENSEI_INSTALL_ASSETS_DIR}")
+
+foreach(_target sensei_engine sensei_engine_render sensei_learning sensei_capture sensei_method
+                sensei_app_pictures sensei_live sensei_pipeline sensei_experiment)
+  sensei_precompile(${_target})
+endforeach()
+sensei_precompile(sensei_planning <ompl/base/SpaceInformation.h> <ompl/base/ProblemDefinition.h>
+                  <ompl/geometric/planners/rrt/RRTstar.h>)
+sensei_precompile(sensei_cli <CLI/CLI.hpp>)
 
 if(SENSEI_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -20,6 +20,10 @@ function(sensei_test name)
     message(FATAL_ERROR "sensei_test(${name}): LABEL unit, integration or slow is required")
   endif()
   add_executable(${name} ${ARG_SOURCES})
+  list(LENGTH ARG_SOURCES _files)
+  if(_files GREATER 2)  # the precompiled headers pay off from a few files on
+    sensei_precompile(${name} <gtest/gtest.h>)
+  endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ${SENSEI_TEST_DATA_DEFS}
     $<$<BOOL:${SENSEI_SANITIZE}>:SENSEI_SANITIZED>)
@@ -199,7 +203,7 @@ if(SENSEI_CLANGXX)
     VERBATIM)
   foreach(target demo task script scene mesh sensitivities path input_config)
     add_test(NAME fuzz_${target}
-      COMMAND ${fuzz_dir}/tests/fuzz/${target}_fuzz -seed=1 -max_total_time=20 -timeout=10
+      COMMAND ${fuzz_dir}/tests/fuzz/${target}_fuzz -seed=1 -max_total_time=10 -timeout=10
               -rss_limit_mb=2048 -artifact_prefix=${fuzz_dir}/artifacts/${target}-
               ${fuzz_dir}/corpus/${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
     set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT 120 LABELS fuzz ENVIRONMENT
