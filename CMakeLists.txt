@@ -16,16 +16,15 @@ option(SENSEI_FUZZ "Build the libFuzzer targets (clang only; everything instrume
 option(SENSEI_PRECOMPILED_HEADERS
        "Precompile the headers most files include, once per target (a faster build)" ON)
 
-# The headers most of Sensei's files include (the standard library's, Eigen's, nlohmann-json's),
-# plus `ARGN` (a target's own heavy ones: Bullet, OMPL, GoogleTest, CLI11), precompiled once per
-# target: parsing them took 2-5 s of every file's compile. Off in the sanitizer and fuzz builds,
-# which so also check that every file includes what it uses.
+# The headers most of Sensei's files include (cmake/precompiled.hpp: the standard library's, and
+# Eigen's and nlohmann-json's where the target sees them), plus `ARGN` (a target's own heavy ones:
+# OMPL, GoogleTest, CLI11), precompiled once per target: parsing them took 2-5 s of nearly every
+# file's compile. Off in the sanitizer and fuzz builds, which so also check that every file
+# includes what it uses.
 function(sensei_precompile target)
   if(SENSEI_PRECOMPILED_HEADERS AND NOT SENSEI_FUZZ AND NOT SENSEI_SANITIZE)
     target_precompile_headers(${target} PRIVATE
-      <algorithm> <cmath> <cstdint> <filesystem> <fstream> <functional> <map> <memory>
-      <optional> <sstream> <stdexcept> <string> <utility> <vector>
-      <Eigen/Core> <Eigen/Geometry> <nlohmann/json.hpp> ${ARGN})
+      "${PROJECT_SOURCE_DIR}/cmake/precompiled.hpp" ${ARGN})
   endif()
 endfunction()
 
