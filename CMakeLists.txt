@@ -13,20 +13,6 @@ endif()
 option(SENSEI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SENSEI_BUILD_TESTS "Build the test suite and benchmarks" ON)
 option(SENSEI_FUZZ "Build the libFuzzer targets (clang only; everything instrumented)" OFF)
-option(SENSEI_PRECOMPILED_HEADERS
-       "Precompile the headers most files include, once per target (a faster build)" ON)
-
-# The headers most of Sensei's files include (cmake/precompiled.hpp: the standard library's, and
-# Eigen's and nlohmann-json's where the target sees them), plus `ARGN` (a target's own heavy ones:
-# OMPL, GoogleTest, CLI11), precompiled once per target: parsing them took 2-5 s of nearly every
-# file's compile. Off in the sanitizer and fuzz builds, which so also check that every file
-# includes what it uses.
-function(sensei_precompile target)
-  if(SENSEI_PRECOMPILED_HEADERS AND NOT SENSEI_FUZZ AND NOT SENSEI_SANITIZE)
-    target_precompile_headers(${target} PRIVATE
-      "${PROJECT_SOURCE_DIR}/cmake/precompiled.hpp" ${ARGN})
-  endif()
-endfunction()
 
 add_compile_options(-Wall -Wextra -Wpedantic)
 # GNU gold links the test programs and benchmarks about five times faster than the default
@@ -104,14 +90,6 @@ add_subdirectory(planning)
 add_subdirectory(app)
 
 install(DIRECTORY assets/ DESTINATION "${SENSEI_INSTALL_ASSETS_DIR}")
-
-foreach(_target sensei_engine sensei_engine_render sensei_learning sensei_capture sensei_method
-                sensei_app_pictures sensei_live sensei_pipeline sensei_experiment)
-  sensei_precompile(${_target})
-endforeach()
-sensei_precompile(sensei_planning <ompl/base/SpaceInformation.h> <ompl/base/ProblemDefinition.h>
-                  <ompl/geometric/planners/rrt/RRTstar.h>)
-sensei_precompile(sensei_cli <CLI/CLI.hpp>)
 
 if(SENSEI_FUZZ)
   add_subdirectory(tests/fuzz)

@@ -20,10 +20,6 @@ function(sensei_test name)
     message(FATAL_ERROR "sensei_test(${name}): LABEL unit, integration or slow is required")
   endif()
   add_executable(${name} ${ARG_SOURCES})
-  list(LENGTH ARG_SOURCES _files)
-  if(_files GREATER 2)  # the precompiled headers pay off from a few files on
-    sensei_precompile(${name} <gtest/gtest.h>)
-  endif()
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ${SENSEI_TEST_DATA_DEFS}
     $<$<BOOL:${SENSEI_SANITIZE}>:SENSEI_SANITIZED>)
