@@ -26,6 +26,21 @@ CLI::Validator whole_number(long minimum) {
       "INT>=" + std::to_string(minimum));
 }
 
+CLI::Validator seed64() {
+  return CLI::Validator(
+      [](std::string& text) -> std::string {
+        const std::string most = "18446744073709551615";  // 2^64 - 1
+        const std::size_t digits = text.find_first_not_of('0');
+        const std::string value = digits == std::string::npos ? "0" : text.substr(digits);
+        if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos ||
+            value.size() > most.size() || (value.size() == most.size() && value > most)) {
+          return "expected a whole number from 0 to 2^64 - 1, got \"" + text + "\"";
+        }
+        return "";
+      },
+      "UINT64");
+}
+
 namespace {
 
 // A finite number (the whole text, as strtod reads it) for which `ok` holds; otherwise

@@ -11,6 +11,9 @@ namespace sensei::app::cli {
 
 /// Digits only, at most 18 of them, with a value >= `minimum` ("INT>=minimum").
 CLI::Validator whole_number(long minimum);
+/// A 64-bit seed: digits only, at most 2^64 - 1 ("UINT64"), e.g. a task seed an active run
+/// recorded in active.json.
+CLI::Validator seed64();
 /// A finite number of seconds > 0.
 CLI::Validator positive_seconds();
 /// A finite number (metres; negative allowed).

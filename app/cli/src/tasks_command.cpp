@@ -263,8 +263,11 @@ void add_tasks_command(CLI::App& parent, int& exit_code) {
       ->required();
   generate->add_option("--pair", options->pair, "The two objects A,B the task compares")
       ->required();
-  generate->add_option("--seed", options->seed, "Seed of the random choices (default 1)")
-      ->check(whole_number(0));
+  generate
+      ->add_option(
+          "--seed", options->seed,
+          "Seed of the random choices (default 1; an active run's task_seed gives its task)")
+      ->check(seed64());
   generate->add_option("--out", options->out, "Task file to write (sensei-task v1)")->required();
   generate->add_option("--png", options->png, "Also render the task to this PNG");
   generate->add_option("--range", options->range,

@@ -30,5 +30,15 @@ TEST(FlagForOption, NamesTheFlagOrPositionalOfTheCommandThatRan) {
   EXPECT_EQ(flag_for_option(nullptr, "absolute_tie"), "--tie-absolute");
 }
 
+TEST(Seed64, TakesEverySixtyFourBitSeedAndNothingElse) {
+  auto check = [](std::string text) { return seed64()(text); };
+  EXPECT_EQ(check("0"), "");
+  EXPECT_EQ(check("13178381060996042321"), "");  // a task seed an active run recorded
+  EXPECT_EQ(check("18446744073709551615"), "");  // 2^64 - 1
+  EXPECT_EQ(check("0018446744073709551615"), "");
+  for (const char* bad : {"18446744073709551616", "99999999999999999999", "-1", "1e3", "", "+5"})
+    EXPECT_NE(check(bad), "") << bad;
+}
+
 }  // namespace
 }  // namespace sensei::app::cli
