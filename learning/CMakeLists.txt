@@ -7,6 +7,7 @@ add_library(sensei_learning
   src/task_generation.cpp
   src/organ_scene.cpp
   src/free_channel.cpp
+  src/lean_payoff.cpp
   src/path_sampler.cpp
   src/demonstration_samples.cpp
   src/recovery.cpp

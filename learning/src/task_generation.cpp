@@ -7,6 +7,7 @@
 #include <optional>
 #include <random>
 #include <sstream>
+#include <utility>
 
 #include "sensei/engine/collision_planes.hpp"
 #include "sensei/engine/deformation_cost.hpp"
@@ -336,8 +337,12 @@ std::vector<CollisionPlane> funnel_planes(const TaskGenerationSettings& settings
 // ---------------------------------------------------------------------------------------------
 // TaskGenerator
 
-TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSettings settings)
-    : model_(model), settings_(settings), inside_(model.environment_sdf()) {
+TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSettings settings,
+                             InsertionFilter filter)
+    : model_(model),
+      settings_(settings),
+      filter_(std::move(filter)),
+      inside_(model.environment_sdf()) {
   const engine::Scene& scene = model.scene();
   cylinder_of(scene);
   const auto& s = settings_;
@@ -357,6 +362,9 @@ TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSett
     problem = "balance: expected a fraction in [0, 1]";
   } else if (!(s.lean_shift_radii >= 0) || !(s.lean_symmetry >= 1)) {
     problem = "lean: expected a shift >= 0 probe radii and a symmetry >= 1";
+  } else if (!(s.lean_ratio >= 0) || !std::isfinite(s.lean_ratio)) {
+    problem = "lean_ratio: expected a finite ratio >= 0 (0: no check)";
+
   } else if (!(s.free_range_min > 0 && s.free_range_max >= s.free_range_min) ||
              !(s.free_clearance >= 0) || !(s.free_clearance_radii >= 0) ||
              !(s.free_channel_fraction >= 0 && s.free_channel_fraction <= 1)) {
@@ -534,6 +542,18 @@ std::optional<GeneratedTask> TaskGenerator::draw(int o1, int o2,
           ["a straight insertion along the funnel's edge displaces little of the pair (free "
            "channel)"];
       continue;
+    }
+    if (s.lean_ratio > 0) {
+      const CheapestInsertions cheapest =
+          cheapest_insertions(model_, *out, s, s.lean_ratio, filter_);
+      if (!lean_pays_off(cheapest, o1, o2)) {
+        ++rejected
+            ["the cheapest insertion deforms the same object more whichever is the less "
+             "sensitive (lean payoff)"];
+        continue;
+      }
+      out->cheapest_first = cheapest.first;
+      out->cheapest_second = cheapest.second;
     }
     out->tries = attempt;
     out->edge_candidates = static_cast<int>(seam.size());

@@ -203,4 +203,12 @@ std::size_t PunctureChecker::record_bytes() const {
   return bytes;
 }
 
+std::function<bool(const engine::Pose& start, const engine::Pose& end)> straight_motion_check(
+    const engine::DeformationCost& cost) {
+  auto checker = std::make_shared<PunctureChecker>(cost);
+  return [checker](const engine::Pose& start, const engine::Pose& end) {
+    return checker->check_path({start, end}, false).valid();
+  };
+}
+
 }  // namespace sensei::planning

@@ -69,7 +69,11 @@ engine::Scene cube6() {
 std::vector<learning::DemonstrationPath> generated_demos(const engine::VoxelModel& model, int pairs,
                                                          int waypoints) {
   const learning::AdjacencyGraph graph = learning::adjacency_graph(model);
-  learning::TaskGenerator generator(model);
+  // The tasks the physics figures of docs/results.md were measured on: without the lean payoff
+  // check, which asks which motions a planner may take and so belongs to the pipeline.
+  learning::TaskGenerationSettings settings;
+  settings.lean_ratio = 0;
+  learning::TaskGenerator generator(model, settings);
   std::vector<learning::DemonstrationPath> out;
   for (const auto& [a, b] : graph.pairs()) {
     if (static_cast<int>(out.size()) == pairs) break;

@@ -1,7 +1,8 @@
 // Organ scenes (learning/organ_scene.hpp) and Algorithm 2's free target rule: the generator is
 // deterministic and writes closed meshes that touch their neighbours only; on such a scene (no
 // enclosed cavity) the cavity rule finds nothing, the free rule (and auto) finds a demonstrable,
-// balanced task whose leans agree for every adjacent pair; a target region confines the targets;
+// balanced task whose leans agree for every adjacent pair; the lean payoff refuses tasks whose
+// cheapest insertion deforms one organ more either way; a target region confines the targets;
 // cube6 keeps its tasks bit for bit.
 
 #include <gtest/gtest.h>
@@ -166,6 +167,71 @@ TEST_F(OrganArc, TheFreeRuleGetsABalancedLeaningTaskForEveryAdjacentPair) {
       EXPECT_FALSE(inside.inside(g.task.target));
     }
   }
+}
+
+TEST_F(OrganArc, TheLeanPayoffRefusesTasksWhoseCheapestInsertionDeformsOneOrganEitherWay) {
+  // Without the payoff check: find a task (a seed and a pair) whose cheapest insertion deforms
+  // the same organ more whichever organ is taken as the less sensitive at ratio 2; at rounded
+  // contacts a tilt towards the patch's rim displaces less of both, so such tasks exist.
+  TaskGenerationSettings without;
+  without.target_rule = TargetRule::kFree;
+  without.lean_ratio = 0;
+  TaskGenerationSettings with = without;
+  with.lean_ratio = 2;
+  TaskGenerator unchecked(*model_, without), checked(*model_, with);
+  int refused = 0, kept = 0;
+  for (const auto& pair : model_->adjacency()) {
+    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+      SCOPED_TRACE(scene_->objects[pair.a].name + "-" + scene_->objects[pair.b].name + " seed " +
+                   std::to_string(seed));
+      const GeneratedTask plain = unchecked.generate(pair.a, pair.b, seed);
+      EXPECT_TRUE(plain.cheapest_first.empty());  // the check was off
+      const CheapestInsertions c = cheapest_insertions(*model_, plain, without, 2.0);
+      EXPECT_GT(c.evaluated, 1);
+      const GeneratedTask g = checked.generate(pair.a, pair.b, seed);
+      // The checked generator's task always pays off, and is the unchecked one exactly when
+      // that one does: the check only refuses.
+      ASSERT_FALSE(g.cheapest_first.empty());
+      EXPECT_TRUE(lean_pays_off(cheapest_insertions(*model_, g, with, 2.0), pair.a, pair.b));
+      if (lean_pays_off(c, pair.a, pair.b)) {
+        ++kept;
+        EXPECT_EQ(g.tries, plain.tries);
+        EXPECT_EQ(g.task.target, plain.task.target);
+      } else {
+        ++refused;
+        EXPECT_GT(g.tries, plain.tries);
+      }
+    }
+  }
+  EXPECT_GT(refused, 0) << "no task of this scene without the check failed it";
+  EXPECT_GT(kept, 0);
+}
+
+TEST_F(OrganArc, TheLeanPayoffWeighsOnlyInsertionsTheFilterLetsThrough) {
+  const auto& pair = model_->adjacency().front();
+  TaskGenerationSettings settings;
+  settings.target_rule = TargetRule::kFree;
+  settings.max_tries = 3000;
+  int asked = 0;
+  const InsertionFilter none = [&asked](const engine::Pose&, const engine::Pose&) {
+    ++asked;
+    return false;
+  };
+  // No insertion a planner may take: nothing to weigh, no task, and the error says why.
+  try {
+    TaskGenerator(*model_, settings, none).generate(pair.a, pair.b, 1);
+    FAIL() << "expected InputError";
+  } catch (const engine::InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("lean payoff"), std::string::npos) << e.what();
+  }
+  EXPECT_GT(asked, 0);
+  // A filter that lets everything through is no filter: the same task.
+  const InsertionFilter all = [](const engine::Pose&, const engine::Pose&) { return true; };
+  settings.max_tries = 20000;
+  const GeneratedTask a = TaskGenerator(*model_, settings, all).generate(pair.a, pair.b, 2);
+  const GeneratedTask b = TaskGenerator(*model_, settings).generate(pair.a, pair.b, 2);
+  EXPECT_EQ(a.tries, b.tries);
+  EXPECT_EQ(a.task.target, b.task.target);
 }
 
 TEST_F(OrganArc, ATargetRegionHoldsEveryTargetAndOneOutOfRangeGivesNone) {

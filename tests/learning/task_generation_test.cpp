@@ -223,6 +223,25 @@ TEST_F(Cube6, TheAutoRuleIsTheCavityRuleBitForBit) {
   }
 }
 
+TEST_F(Cube6, TheLeanPayoffKeepsEveryTaskOfTheMitredSeams) {
+  // On cube6's flat mitred seams the cheapest insertion leans into whichever face is taken as
+  // the less sensitive, so the payoff check refuses none of its tasks: the same bytes without it.
+  TaskGenerationSettings without;
+  without.lean_ratio = 0;
+  TaskGenerator unchecked(*model_, without);
+  for (const auto& [a, b] :
+       std::vector<std::pair<std::string, std::string>>{{"L1", "M1"}, {"M2", "H1"}}) {
+    SCOPED_TRACE(a + "-" + b);
+    const GeneratedTask checked = generator_->generate(index(a), index(b), 3);
+    const GeneratedTask plain = unchecked.generate(index(a), index(b), 3);
+    EXPECT_EQ(checked.tries, plain.tries);
+    EXPECT_EQ(engine::format_task(checked.task, *scene_), engine::format_task(plain.task, *scene_));
+    ASSERT_FALSE(checked.cheapest_first.empty());
+    EXPECT_GE(checked.cheapest_first[index(a)], 2 * checked.cheapest_first[index(b)]);
+    EXPECT_GE(checked.cheapest_second[index(b)], 2 * checked.cheapest_second[index(a)]);
+  }
+}
+
 TEST_F(Cube6, OppositeFacesHaveNoSeam) {
   try {
     generator_->generate(index("L1"), index("L2"), 1);

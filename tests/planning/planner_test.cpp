@@ -101,6 +101,19 @@ TEST(PunctureChecker, PushThroughAWallIsAPunctureThroughTheSeamIsNot) {
   EXPECT_FALSE(checker.check_path({start, through}, true).valid());
 }
 
+TEST(PunctureChecker, TheStraightMotionCheckRefusesATunnelAndTakesAGroove) {
+  TwoWalls& w = two_walls();
+  const auto may_take = straight_motion_check(*w.cost);
+  const engine::Pose start = engine::pose_from_axis({0.35, -0.15, 0}, {-1, 0, 0});
+  const engine::Pose through = engine::pose_from_axis({0.0, -0.15, 0}, {-1, 0, 0});
+  const engine::Pose s0 = engine::pose_from_axis({0.35, -0.003, 0}, {-1, 0, 0});
+  const engine::Pose s1 = engine::pose_from_axis({0.0, -0.003, 0}, {-1, 0, 0});
+  EXPECT_FALSE(may_take(start, through));  // a tunnel through A
+  EXPECT_TRUE(may_take(s0, s1));           // a groove along the seam
+  EXPECT_FALSE(may_take(start, through));  // each call starts from the untouched walls
+  EXPECT_TRUE(may_take(start, engine::pose_from_axis({0.17, -0.15, 0}, {-1, 0, 0})));  // bore
+}
+
 TEST(PunctureChecker, CuttingAWallInTwoIsACut) {
   TwoWalls& w = two_walls();
   PunctureChecker checker(*w.cost);

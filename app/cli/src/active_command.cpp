@@ -176,6 +176,12 @@ void add_active_command(CLI::App& parent, int& exit_code) {
           },
           "Where task targets lie: auto (default), cavity or free (as for tasks generate)")
       ->check(CLI::IsMember({"auto", "cavity", "free"}));
+  active
+      ->add_option("--lean-ratio", o->tasks.lean_ratio,
+                   "Tasks: the least sensitivity ratio a task must tell apart (0: no check; as "
+                   "for tasks generate)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e9));
   add_tie_options(active, *o);
   active->add_flag("--fresh", o->fresh, "Do not reuse demonstrations found in the run folder");
   active->add_flag("--reuse-recordings", o->reuse_recordings,

@@ -125,6 +125,11 @@ void add_demo_command(CLI::App& parent, int& exit_code) {
   c->add_option("--target-rule", o->target_rule,
                 "Where task targets lie: auto (default), cavity or free (as for tasks generate)")
       ->check(CLI::IsMember({"auto", "cavity", "free"}));
+  c->add_option("--lean-ratio", o->lean_ratio,
+                "Tasks: the least sensitivity ratio a task must tell apart (0: no check; as for "
+                "tasks generate)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 1e9));
   c->add_option("--selector", o->selector,
                 "Active learning: heuristic (Algorithm 1) or information (expected information)")
       ->capture_default_str()

@@ -20,6 +20,7 @@
 #include "sensei/engine/task.hpp"
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/learning/task_generation.hpp"
+#include "sensei/planning/puncture_checker.hpp"
 
 namespace sensei::app::cli {
 namespace {
@@ -33,7 +34,7 @@ struct GenerateOptions {
   double clearance = -1;  // < 0: the default
   learning::TaskGenerationSettings defaults;
   double balance = defaults.balance, lean_shift = defaults.lean_shift_radii,
-         lean_symmetry = defaults.lean_symmetry;
+         lean_symmetry = defaults.lean_symmetry, lean_ratio = defaults.lean_ratio;
   bool as_json = false;
 };
 
@@ -168,15 +169,19 @@ void render_task(const GenerateOptions& options, const engine::Scene& scene,
   write_png(options.png, frame);
 }
 
-// V_i of the straight insertion leaning into either object ({first, second}; null: no check).
-nlohmann::json lean_json(const engine::Scene& scene, const learning::GeneratedTask& generated) {
-  if (generated.lean_first.empty()) return nullptr;
+// V_i of two insertions keyed by the pair's objects ({first: {...}, second: {...}}; null when
+// the check that made them was off): the leans into either object, or the cheapest insertion
+// with either the less sensitive.
+nlohmann::json pair_features_json(const engine::Scene& scene, const engine::DemonstrationTask& task,
+                                  const engine::Features& first_features,
+                                  const engine::Features& second_features) {
+  if (first_features.empty()) return nullptr;
   nlohmann::json first = nlohmann::json::object(), second = nlohmann::json::object();
   for (std::size_t i = 0; i < scene.objects.size(); ++i) {
-    first[scene.objects[i].name] = generated.lean_first[i];
-    second[scene.objects[i].name] = generated.lean_second[i];
+    first[scene.objects[i].name] = first_features[i];
+    second[scene.objects[i].name] = second_features[i];
   }
-  return {{generated.task.pair.first, first}, {generated.task.pair.second, second}};
+  return {{task.pair.first, first}, {task.pair.second, second}};
 }
 
 int run_generate(const GenerateOptions& options) {
@@ -193,11 +198,14 @@ int run_generate(const GenerateOptions& options) {
   settings.balance = options.balance;
   settings.lean_shift_radii = options.lean_shift;
   settings.lean_symmetry = options.lean_symmetry;
+  settings.lean_ratio = options.lean_ratio;
   if (!options.png.empty()) parse_frame_size(options.size, "--size");  // fail before the work
 
   std::cerr << "voxelising " << scene.name << " and computing its distance fields...\n";
   const engine::VoxelModel model(scene);
-  learning::TaskGenerator generator(model, settings);
+  const engine::DeformationCost cost(model);
+  // As in an active run: the lean payoff weighs only insertions the planner may take.
+  learning::TaskGenerator generator(model, settings, planning::straight_motion_check(cost));
   std::cerr << "generating a task for " << scene.objects[o1].name << ", " << scene.objects[o2].name
             << " (seed " << options.seed << ")...\n";
   const learning::GeneratedTask generated = generator.generate(o1, o2, options.seed);
@@ -212,23 +220,28 @@ int run_generate(const GenerateOptions& options) {
     features[scene.objects[i].name] = check.features[i];
   }
   if (options.as_json) {
-    nlohmann::json out = {{"task", options.out},
-                          {"name", task.name},
-                          {"scene", scene.name},
-                          {"pair", {task.pair.first, task.pair.second}},
-                          {"seed", options.seed},
-                          {"target", vec_json(task.target)},
-                          {"edge_point", vec_json(generated.edge_point)},
-                          {"direction", vec_json(generated.direction)},
-                          {"planes", task.planes.size()},
-                          {"tries", generated.tries},
-                          {"rule", learning::target_rule_name(generated.rule)},
-                          {"range", {generated.range_min, generated.range_max}},
-                          {"clearance", generated.clearance},
-                          {"straight_insertion_features", features},
-                          {"lean_features", lean_json(scene, generated)},
-                          {"demonstrable", check.ok()},
-                          {"units", {{"length", "m"}, {"features", "m^3"}}}};
+    nlohmann::json out = {
+        {"task", options.out},
+        {"name", task.name},
+        {"scene", scene.name},
+        {"pair", {task.pair.first, task.pair.second}},
+        {"seed", options.seed},
+        {"target", vec_json(task.target)},
+        {"edge_point", vec_json(generated.edge_point)},
+        {"direction", vec_json(generated.direction)},
+        {"planes", task.planes.size()},
+        {"tries", generated.tries},
+        {"rule", learning::target_rule_name(generated.rule)},
+        {"range", {generated.range_min, generated.range_max}},
+        {"clearance", generated.clearance},
+        {"straight_insertion_features", features},
+        {"lean_features",
+         pair_features_json(scene, task, generated.lean_first, generated.lean_second)},
+        {"lean_ratio", settings.lean_ratio},
+        {"cheapest_features",
+         pair_features_json(scene, task, generated.cheapest_first, generated.cheapest_second)},
+        {"demonstrable", check.ok()},
+        {"units", {{"length", "m"}, {"features", "m^3"}}}};
     if (!options.png.empty()) out["png"] = options.png;
     std::cout << out.dump(2) << "\n";
   } else {
@@ -293,6 +306,13 @@ void add_tasks_command(CLI::App& parent, int& exit_code) {
       ->add_option("--lean-symmetry", options->lean_symmetry,
                    "Lean check: the two leans' total volumes agree within this factor (>= 1)")
       ->check(CLI::Range(1.0, 1e9))
+      ->capture_default_str();
+  generate
+      ->add_option("--lean-ratio", options->lean_ratio,
+                   "Lean payoff: with either object taken as the less sensitive (1 against this "
+                   "ratio), the funnel's cheapest straight insertion displaces at least twice as "
+                   "much of it (0: no check)")
+      ->check(CLI::Range(0.0, 1e9))
       ->capture_default_str();
   generate
       ->add_option("--target-rule", options->target_rule,

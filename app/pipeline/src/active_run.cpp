@@ -35,6 +35,7 @@
 #include "sensei/engine/voxel_model.hpp"
 #include "sensei/learning/preference_graph.hpp"
 #include "sensei/learning/task_generation.hpp"
+#include "sensei/planning/puncture_checker.hpp"
 
 namespace sensei::app::pipeline {
 using capture::scene_hash;
@@ -264,7 +265,8 @@ json run_active_learning(const ActiveOptions& o) {
   auto t0 = Clock::now();
   const engine::VoxelModel model(scene);
   const engine::DeformationCost cost(model);
-  learning::TaskGenerator generator(model, o.tasks);
+  // The lean payoff check weighs only straight insertions the planner may take (no puncture).
+  learning::TaskGenerator generator(model, o.tasks, planning::straight_motion_check(cost));
   const learning::AdjacencyGraph adjacency = learning::adjacency_graph(model);
   std::map<std::string, double> stage_seconds = {
       {"model", seconds_since(t0)}, {"tasks", 0.0}, {"expert", 0.0}, {"learning", 0.0}};

@@ -374,6 +374,7 @@ json summary_json(const PipelineOutcome& c, const json& tasks, const json& secon
             {"behaviour_cost_factor", o.behaviour_cost_factor},
             {"threads", o.threads},
             {"target_rule", o.target_rule},
+            {"lean_ratio", o.lean_ratio},
             {"selector", o.selector},
             {"bootstrap", o.bootstrap},
             {"person", person}}},
@@ -445,6 +446,7 @@ ActiveOptions active_options(const PipelineOptions& o, const fs::path& active_di
                       "expected auto, cavity or free, got \"" + o.target_rule + "\"");
   }
   ao.tasks.target_rule = *rule;
+  ao.tasks.lean_ratio = o.lean_ratio;
   ao.reuse_recordings = o.reuse_recordings;
   ao.fresh = o.fresh;
   ao.progress_prefix = std::string(kPrefix) + ": [1/4] active";

@@ -59,6 +59,7 @@ RunStart active_run_start(const ActiveOptions& o, const std::string& scene_file,
   add(res, "tie_absolute", o.absolute_tie);
   add(res, "tie_tries", o.tie_tries);
   add(res, "target_rule", learning::target_rule_name(o.tasks.target_rule));
+  add(res, "lean_ratio", o.tasks.lean_ratio);
   if (o.expert == "interactive") add(res, "accept_short", o.accept_short);
   return start;
 }

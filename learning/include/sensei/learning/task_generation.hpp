@@ -11,6 +11,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -96,6 +97,14 @@ struct TaskGenerationSettings {
   /// axis that runs along one face and across the other).
   double lean_shift_radii = 1.5;
   double lean_symmetry = 1.25;  ///< >= 1: largest over smallest total volume of the two leans
+  /// Lean payoff (0: no check): the least ratio of two objects' sensitivities a task must tell
+  /// apart. With either object of the pair taken as the less sensitive (sensitivity 1, the other
+  /// lean_ratio), the cheapest of the funnel's straight insertions (cheapest_insertions()) must
+  /// displace at least twice as much of it as of the other. Otherwise the best path under the
+  /// truth deforms whichever object the contact's shape gives it (at a rounded contact a path
+  /// tilted towards the patch's rim displaces less of both), and the expert's answer says nothing
+  /// about the two sensitivities.
+  double lean_ratio = 2.0;
 
   TargetRule target_rule = TargetRule::kAuto;
   /// Targets must lie in this box (m) when set (both rules); they are then drawn uniformly in the
@@ -127,6 +136,9 @@ struct GeneratedTask {
   /// V_i (m^3, scene object order) of the straight insertion shifted towards the first and the
   /// second object of the pair (empty when the lean check is off).
   engine::Features lean_first, lean_second;
+  /// V_i (m^3) of the cheapest straight insertion of the funnel with the first, and with the
+  /// second, object of the pair the less sensitive (empty when the lean payoff check is off).
+  engine::Features cheapest_first, cheapest_second;
   TargetRule rule = TargetRule::kCavity;  ///< the rule that found the target (cavity or free)
   double range_min = 0, range_max = 0, clearance = 0;  ///< T_range and T_clearance used (m)
 };
@@ -174,6 +186,38 @@ std::optional<Leans> lean_insertions(const engine::VoxelModel& model,
 /// agree within a factor `symmetry` (>= 1).
 bool leans_agree(const Leans& leans, int o1, int o2, double symmetry);
 
+/// \brief The cheapest straight insertions of a task for each object of its pair taken as the
+/// less sensitive.
+struct CheapestInsertions {
+  engine::Features first;   ///< V_i (m^3): the first object at sensitivity 1, the second at `ratio`
+  engine::Features second;  ///< V_i (m^3): the second object at 1, the first at `ratio`
+  int evaluated = 0;  ///< insertions that respect the planes, miss rigid obstacles, pass the filter
+};
+
+/// Whether a planner may take the straight motion of the probe from `start` to `end` of a task,
+/// beyond the planes and rigid obstacles task generation checks itself (for example planning's
+/// puncture and cut checks: planning::straight_motion_check). Empty: every such motion may be
+/// taken.
+using InsertionFilter = std::function<bool(const engine::Pose& start, const engine::Pose& end)>;
+
+/// The insertions a planner can take through the funnel of `generated`, each a straight line
+/// ending with the tip near the target, at the straight insertion's depth: parallel to the
+/// straight insertion with its ends shifted on a square lattice of quarter probe radii, up to
+/// 1.5 radii each way (and at most the task's tolerance), and tilted about the target by half and
+/// all of funnel_half_angle_deg towards 4 * funnel_sides directions around the axis. Those that
+/// respect the task's planes, miss every rigid obstacle and pass `filter` are weighed twice: the
+/// pair's first object at sensitivity 1 and the second at `ratio` (> 0), then the other way round
+/// (every other object at 1); the cheapest of each is returned (empty features when none passed).
+/// Cylinder probes only (throws InputError otherwise).
+CheapestInsertions cheapest_insertions(const engine::VoxelModel& model,
+                                       const GeneratedTask& generated,
+                                       const TaskGenerationSettings& settings, double ratio,
+                                       const InsertionFilter& filter = {});
+
+/// Whether each of the two cheapest insertions displaces at least twice as much of the object
+/// taken as the less sensitive as of the other (o1, o2: the pair's first and second objects).
+bool lean_pays_off(const CheapestInsertions& cheapest, int o1, int o2);
+
 /// The cells (one byte each, 1: reached) a probe axis reaches from the grid's border through
 /// cells whose SDF (`sdf`, m) is at least `radius` (m), face to face. The cavity rule's targets
 /// must be unreached as well as inside: a hollow whose only ways out are narrower than the probe
@@ -194,9 +238,11 @@ bool free_channel_closed(const engine::VoxelModel& model, const GeneratedTask& g
 /// reuse one generator for several tasks of a scene. Not thread-safe.
 class TaskGenerator {
  public:
-  /// \param model must outlive the generator. Throws InputError naming the scene file when the
-  /// scene's probe is not a cylinder or a setting is out of range.
-  TaskGenerator(const engine::VoxelModel& model, TaskGenerationSettings settings = {});
+  /// \param model must outlive the generator. \param filter decides which straight insertions a
+  /// planner may take for the lean payoff check (empty: all). Throws InputError naming the scene
+  /// file when the scene's probe is not a cylinder or a setting is out of range.
+  TaskGenerator(const engine::VoxelModel& model, TaskGenerationSettings settings = {},
+                InsertionFilter filter = {});
 
   /// A task for objects o1 != o2 (indices), drawn with `seed` (the same seed gives the same task):
   /// 1. P_edge: a random cell of the medial surface between o1 and o2 (both object SDFs >= -half
@@ -208,7 +254,8 @@ class TaskGenerator {
   ///    inside (InsideMap) and enclosed (not probe_reachable from the grid's border), the task
   ///    built on it passes check_task(), and its straight insertion displaces both objects within
   ///    `balance` of each other, and shifted sideways towards either object it displaces mostly
-  ///    that one, at totals within `lean_symmetry` of each other.
+  ///    that one, at totals within `lean_symmetry` of each other, and the cheapest insertions of
+  ///    the funnel pass lean_pays_off() for `lean_ratio`.
   /// 3. The insertion axis runs from P_edge to P_target; the start tip lies on it outside the
   ///    material, the start pose's axis along it. Collision planes: `funnel_sides` side planes
   ///    around the axis (half-width funnel_half_width at the target, opening by
@@ -246,6 +293,7 @@ class TaskGenerator {
 
   const engine::VoxelModel& model_;
   TaskGenerationSettings settings_;
+  InsertionFilter filter_;
   InsideMap inside_;
   std::vector<std::uint8_t> reachable_;  // probe_reachable(), computed at the first cavity target
 };

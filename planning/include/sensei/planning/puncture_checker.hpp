@@ -11,6 +11,7 @@
 /// edge's cells (local tests; exact recount of an object only when they are inconclusive).
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -103,5 +104,13 @@ class PunctureChecker {
   std::vector<std::vector<std::uint32_t>> buckets_;  // per-object scratch
   long extensions_ = 0, rejected_ = 0;
 };
+
+/// A check of straight motions from the start configuration, for the lean payoff check of task
+/// generation (learning::InsertionFilter): true when the motion from `start` to `end` hits no
+/// rigid cell and punctures, cuts or hollows no object (PunctureChecker::check_path without the
+/// recount), i.e. when a planner may take it. Holds its own checker on `cost`, which must outlive
+/// the returned function; not thread-safe.
+std::function<bool(const engine::Pose& start, const engine::Pose& end)> straight_motion_check(
+    const engine::DeformationCost& cost);
 
 }  // namespace sensei::planning

@@ -59,6 +59,9 @@ struct PipelineOptions {
   /// Where task targets lie: "auto" (a cavity behind the seam where the scene has one, else free
   /// space behind it), "cavity" or "free" (learning::TargetRule; as `tasks generate`).
   std::string target_rule = "auto";
+  /// Tasks' lean payoff: the least sensitivity ratio a task must tell apart (0: no check;
+  /// learning::TaskGenerationSettings::lean_ratio, as `tasks generate --lean-ratio`).
+  double lean_ratio = learning::TaskGenerationSettings{}.lean_ratio;
   /// Active learning's question selector: "heuristic" (Algorithm 1) or "information".
   std::string selector = "heuristic";
   /// Bootstrap draws for the learned values' intervals (0: none, else >= 2).
