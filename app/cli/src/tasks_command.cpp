@@ -255,6 +255,15 @@ int run_generate(const GenerateOptions& options) {
       << " collision planes\n";
     s << "  straight insertion deforms " << task.pair.first << " " << check.features[o1] << " m^3, "
       << task.pair.second << " " << check.features[o2] << " m^3, no other object\n";
+    if (!generated.cheapest_first.empty()) {
+      const auto& a = generated.cheapest_first;
+      const auto& b = generated.cheapest_second;
+      s << "  lean payoff (ratio " << settings.lean_ratio << "): the cheapest insertion with "
+        << task.pair.first << " the less sensitive deforms " << task.pair.first << " " << a[o1]
+        << ", " << task.pair.second << " " << a[o2] << " m^3; with " << task.pair.second
+        << " the less sensitive, " << task.pair.first << " " << b[o1] << ", " << task.pair.second
+        << " " << b[o2] << " m^3\n";
+    }
     if (!options.png.empty()) s << "wrote " << options.png << "\n";
     std::cout << s.str();
   }
