@@ -1,6 +1,6 @@
-// The lean checks of Algorithm 2's tasks: whether the cheapest straight insertions of a task's
-// funnel (the payoff check), and plans of the task (the plan check), deform the object taken as
-// the less sensitive more, whichever of the pair it is.
+// The lean payoff check of Algorithm 2's tasks: whether the cheapest straight insertions a
+// planner may take through a task's funnel deform the object taken as the less sensitive more,
+// whichever of the pair it is.
 #include <algorithm>
 #include <cmath>
 #include <limits>
