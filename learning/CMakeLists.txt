@@ -5,6 +5,7 @@ add_library(sensei_learning
   src/information_selector.cpp
   src/selector_comparison.cpp
   src/task_generation.cpp
+  src/inside_map.cpp
   src/organ_scene.cpp
   src/free_channel.cpp
   src/lean_payoff.cpp
