@@ -315,7 +315,6 @@ TaskGenerator::TaskGenerator(const engine::VoxelModel& model, TaskGenerationSett
     problem = "lean: expected a shift >= 0 probe radii and a symmetry >= 1";
   } else if (!(s.lean_ratio >= 0) || !std::isfinite(s.lean_ratio)) {
     problem = "lean_ratio: expected a finite ratio >= 0 (0: no check)";
-
   } else if (!(s.free_range_min > 0 && s.free_range_max >= s.free_range_min) ||
              !(s.free_clearance >= 0) || !(s.free_clearance_radii >= 0) ||
              !(s.free_channel_fraction >= 0 && s.free_channel_fraction <= 1)) {

@@ -69,8 +69,8 @@ engine::Scene cube6() {
 std::vector<learning::DemonstrationPath> generated_demos(const engine::VoxelModel& model, int pairs,
                                                          int waypoints) {
   const learning::AdjacencyGraph graph = learning::adjacency_graph(model);
-  // The tasks the physics figures of docs/results.md were measured on: without the lean payoff
-  // check, which asks which motions a planner may take and so belongs to the pipeline.
+  // The tasks the physics figures of docs/results.md were measured on, drawn before the lean
+  // payoff check existed: with it, some draws would be refused and the sample paths would differ.
   learning::TaskGenerationSettings settings;
   settings.lean_ratio = 0;
   learning::TaskGenerator generator(model, settings);
