@@ -2,7 +2,11 @@
 
 #include <cmath>
 #include <cstdint>
+#include <functional>
+#include <variant>
 #include <vector>
+
+#include "sensei/engine/collision_planes.hpp"
 
 #include "sensei/engine/deformation_cost.hpp"
 
@@ -13,6 +17,50 @@ using engine::Pose;
 namespace {
 constexpr double kPi = 3.14159265358979323846;
 }  // namespace
+
+bool insertion_respects_planes(const engine::Scene& scene, const engine::DemonstrationTask& task,
+                               const Pose& start, const Pose& end) {
+  constexpr int kSteps = 64;  // poses checked along the insertion
+  for (int i = 0; i <= kSteps; ++i) {
+    const Pose pose = engine::interpolate(start, end, static_cast<double>(i) / kSteps);
+    if (!engine::probe_respects_planes(scene.probe, pose, task.planes)) return false;
+  }
+  return true;
+}
+
+void for_each_funnel_insertion(const engine::Scene& scene, const engine::DemonstrationTask& task,
+                               const Eigen::Vector3d& axis, const TaskGenerationSettings& s,
+                               const std::function<bool(const Pose&, const Pose&)>& visit) {
+  const auto* probe = std::get_if<engine::CylinderProbe>(&scene.probe);
+  if (!probe) return;
+  const double depth = (task.target - engine::probe_tip(scene, task.start)).norm();
+  const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
+  const double step = 0.5 * probe->radius;
+  const int steps = static_cast<int>(std::floor(task.tolerance / step));
+  const double half_angle = s.funnel_half_angle_deg * kPi / 180.0;
+  const int directions = 4 * s.funnel_sides;
+  constexpr int kTilts = 4;  // tilts in quarters of the half-angle
+  for (int i = -steps; i <= steps; ++i) {
+    for (int j = -steps; j <= steps; ++j) {
+      const Eigen::Vector3d offset = (i * u + j * v) * step;
+      if (offset.norm() > task.tolerance) continue;
+      for (int t = 0; t <= kTilts; ++t) {
+        const double tilt = half_angle * t / kTilts;
+        for (int k = 0; k < (t == 0 ? 1 : directions); ++k) {
+          const double angle = 2 * kPi * k / directions;
+          const Eigen::Vector3d e = std::cos(angle) * u + std::sin(angle) * v;
+          const Eigen::Vector3d tilted = (std::cos(tilt) * axis + std::sin(tilt) * e).normalized();
+          const Pose end =
+              engine::pose_from_axis(task.target + offset - tilted * (probe->length / 2), tilted);
+          Pose start = end;
+          start.position -= tilted * depth;
+          if (!insertion_respects_planes(scene, task, start, end)) continue;
+          if (!visit(start, end)) return;
+        }
+      }
+    }
+  }
+}
 
 bool free_channel_closed(const engine::VoxelModel& model, const GeneratedTask& generated,
                          const TaskGenerationSettings& s) {
@@ -49,7 +97,16 @@ bool free_channel_closed(const engine::VoxelModel& model, const GeneratedTask& g
       if (r.valid && r.features[o1] + r.features[o2] < need) return false;
     }
   }
-  return true;
+  // Every straight insertion of the funnel that ends within the tolerance: a path need not end
+  // on the target, and with the tip off it a tilted insertion can pass beside a rounded contact
+  // that the insertions about the target all cross.
+  bool closed = true;
+  for_each_funnel_insertion(scene, task, axis, s, [&](const Pose& from, const Pose& to) {
+    const auto r = cost.path({from, to});
+    if (r.valid && r.features[o1] + r.features[o2] < need) closed = false;
+    return closed;
+  });
+  return closed;
 }
 
 std::vector<std::uint8_t> probe_reachable(const engine::Grid3<float>& sdf, double radius) {

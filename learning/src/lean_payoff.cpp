@@ -20,17 +20,7 @@ using engine::Pose;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr int kShiftSteps = 6;        // parallel shifts up to 6 quarter radii each way
-constexpr int kPlaneCheckSteps = 64;  // poses per insertion checked against the planes
-
-bool respects_planes(const engine::Scene& scene, const engine::DemonstrationTask& task,
-                     const Pose& start, const Pose& end) {
-  for (int i = 0; i <= kPlaneCheckSteps; ++i) {
-    const Pose pose = engine::interpolate(start, end, static_cast<double>(i) / kPlaneCheckSteps);
-    if (!engine::probe_respects_planes(scene.probe, pose, task.planes)) return false;
-  }
-  return true;
-}
+constexpr int kShiftSteps = 6;  // parallel shifts up to 6 quarter radii each way
 
 }  // namespace
 
@@ -53,7 +43,7 @@ CheapestInsertions cheapest_insertions(const engine::VoxelModel& model,
   CheapestInsertions out;
   double best_first = std::numeric_limits<double>::infinity(), best_second = best_first;
   auto weigh = [&](const Pose& start, const Pose& end) {
-    if (!respects_planes(scene, task, start, end)) return;
+    if (!insertion_respects_planes(scene, task, start, end)) return;
     const engine::CostEvaluation r = cost.path({start, end});
     if (!r.valid || (filter && !filter(start, end))) return;
     ++out.evaluated;

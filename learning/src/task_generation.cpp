@@ -488,9 +488,7 @@ std::optional<GeneratedTask> TaskGenerator::draw(int o1, int o2,
     std::optional<GeneratedTask> out = candidate(o1, o2, edge, axis, target, rejected);
     if (!out) continue;
     if (rule == TargetRule::kFree && !free_channel_closed(model_, *out, s)) {
-      ++rejected
-          ["a straight insertion along the funnel's edge displaces little of the pair (free "
-           "channel)"];
+      ++rejected["a straight insertion of the funnel displaces little of the pair (free channel)"];
       continue;
     }
     if (s.lean_ratio > 0) {

@@ -1,16 +1,21 @@
 // Organ scenes (learning/organ_scene.hpp) and Algorithm 2's free target rule: the generator is
 // deterministic and writes closed meshes that touch their neighbours only; on such a scene (no
 // enclosed cavity) the cavity rule finds nothing, the free rule (and auto) finds a demonstrable,
-// balanced task whose leans agree for every adjacent pair; the lean payoff refuses tasks whose
+// balanced task whose leans agree for every touching pair and none for a pair a probe fits
+// between (a free channel); the funnel's insertions end within the tolerance inside the planes;
+// the lean payoff refuses tasks whose
 // cheapest insertion deforms one organ more either way; a target region confines the targets;
 // cube6 keeps its tasks bit for bit.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <memory>
+#include <variant>
 
 #include "../engine/test_scenes.hpp"
 #include "sensei/engine/error.hpp"
@@ -112,6 +117,12 @@ class OrganArc : public ::testing::Test {
     model_.reset();
     scene_.reset();
   }
+  // Whether a probe fits between the pair: their voxels lie a probe diameter apart or more (the
+  // arc's two end organs), so a path between them displaces next to nothing and no task can
+  // make the expert choose.
+  static bool probe_fits_between(const engine::AdjacentPair& pair) {
+    return pair.gap >= 2 * std::get<engine::CylinderProbe>(scene_->probe).radius - 1e-9;
+  }
   static std::unique_ptr<engine::Scene> scene_;
   static std::unique_ptr<engine::VoxelModel> model_;
 };
@@ -133,7 +144,8 @@ TEST_F(OrganArc, TheCavityRuleFindsNothingWithoutAnEnclosedCavity) {
   }
 }
 
-TEST_F(OrganArc, TheFreeRuleGetsABalancedLeaningTaskForEveryAdjacentPair) {
+TEST_F(OrganArc, TheFreeRuleGetsABalancedLeaningTaskForEveryTouchingPairAndNoneAcrossAFreeChannel) {
+  int free_channels = 0;
   for (TargetRule rule : {TargetRule::kFree, TargetRule::kAuto}) {
     TaskGenerationSettings settings;
     settings.target_rule = rule;
@@ -142,6 +154,20 @@ TEST_F(OrganArc, TheFreeRuleGetsABalancedLeaningTaskForEveryAdjacentPair) {
     for (const auto& pair : model_->adjacency()) {
       SCOPED_TRACE(std::string(target_rule_name(rule)) + " " + scene_->objects[pair.a].name + "-" +
                    scene_->objects[pair.b].name);
+      if (probe_fits_between(pair)) {
+        // Every target's funnel holds a straight insertion that ends within the tolerance and
+        // displaces under a quarter of the straight insertion's volume. (The task this pair got
+        // before insertions off the target were weighed: RRT* under the truth, seeds 1-4, reached
+        // it displacing 0-5 cm^3 against the straight insertion's 10.)
+        try {
+          generator.generate(pair.a, pair.b, 5);
+          ADD_FAILURE() << "expected no task";
+        } catch (const engine::InputError& e) {
+          EXPECT_NE(std::string(e.what()).find("(free channel)"), std::string::npos) << e.what();
+        }
+        ++free_channels;
+        continue;
+      }
       const GeneratedTask g = generator.generate(pair.a, pair.b, 5);
       EXPECT_EQ(g.rule, TargetRule::kFree);
       const TaskCheck check = check_task(*model_, g.task);
@@ -167,12 +193,53 @@ TEST_F(OrganArc, TheFreeRuleGetsABalancedLeaningTaskForEveryAdjacentPair) {
       EXPECT_FALSE(inside.inside(g.task.target));
     }
   }
+  EXPECT_EQ(free_channels, 2) << "the arc's two end organs, once per rule";
+}
+
+TEST_F(OrganArc, TheFunnelsInsertionsEndWithinTheToleranceInsideThePlanesAndMayStopEarly) {
+  TaskGenerationSettings settings;
+  settings.target_rule = TargetRule::kFree;
+  TaskGenerator generator(*model_, settings);
+  const auto& pair = model_->adjacency().front();
+  ASSERT_FALSE(probe_fits_between(pair));
+  const GeneratedTask g = generator.generate(pair.a, pair.b, 5);
+  const double half_angle = settings.funnel_half_angle_deg * 3.14159265358979323846 / 180.0;
+  int visited = 0, tilted = 0, off_target = 0;
+  bool straight = false;
+  for_each_funnel_insertion(
+      *scene_, g.task, g.direction, settings, [&](const engine::Pose& a, const engine::Pose& b) {
+        ++visited;
+        EXPECT_TRUE(insertion_respects_planes(*scene_, g.task, a, b));
+        const Eigen::Vector3d tip = engine::probe_tip(*scene_, b);
+        const double miss = (tip - g.task.target).norm();
+        EXPECT_LE(miss, g.task.tolerance + 1e-9);
+        const Eigen::Vector3d axis = b.rotation * Eigen::Vector3d::UnitZ();
+        const double tilt = std::acos(std::clamp(axis.dot(g.direction), -1.0, 1.0));
+        EXPECT_LE(tilt, half_angle + 1e-9);
+        EXPECT_NEAR((b.position - a.position).norm(),
+                    (g.task.target - engine::probe_tip(*scene_, g.task.start)).norm(), 1e-9);
+        if (tilt > 1e-6) ++tilted;
+        if (miss > 1e-6) ++off_target;
+        if (tilt < 1e-9 && miss < 1e-9) straight = true;
+        return true;
+      });
+  EXPECT_TRUE(straight) << "the task's own straight insertion is one of them";
+  EXPECT_GT(tilted, 0);
+  EXPECT_GT(off_target, 0);
+  int until_stopped = 0;
+  for_each_funnel_insertion(
+      *scene_, g.task, g.direction, settings,
+      [&](const engine::Pose&, const engine::Pose&) { return ++until_stopped < 3; });
+  EXPECT_EQ(until_stopped, 3);
+  ASSERT_GT(visited, 3);
 }
 
 TEST_F(OrganArc, TheLeanPayoffRefusesTasksWhoseCheapestInsertionDeformsOneOrganEitherWay) {
   // Without the payoff check: find a task (a seed and a pair) whose cheapest insertion deforms
   // the same organ more whichever organ is taken as the less sensitive at ratio 2; at rounded
-  // contacts a tilt towards the patch's rim displaces less of both, so such tasks exist.
+  // contacts a tilt towards the patch's rim displaces less of both, so such tasks exist (on this
+  // scene, once the free channel check has refused the tasks a path could pass nearly free, one
+  // of the 36 of seeds 1-12: H1-L2 at seed 11).
   TaskGenerationSettings without;
   without.target_rule = TargetRule::kFree;
   without.lean_ratio = 0;
@@ -181,7 +248,8 @@ TEST_F(OrganArc, TheLeanPayoffRefusesTasksWhoseCheapestInsertionDeformsOneOrganE
   TaskGenerator unchecked(*model_, without), checked(*model_, with);
   int refused = 0, kept = 0;
   for (const auto& pair : model_->adjacency()) {
-    for (std::uint64_t seed = 1; seed <= 4; ++seed) {
+    if (probe_fits_between(pair)) continue;  // no task either way
+    for (std::uint64_t seed = 9; seed <= 12; ++seed) {
       SCOPED_TRACE(scene_->objects[pair.a].name + "-" + scene_->objects[pair.b].name + " seed " +
                    std::to_string(seed));
       const GeneratedTask plain = unchecked.generate(pair.a, pair.b, seed);
@@ -211,7 +279,6 @@ TEST_F(OrganArc, TheLeanPayoffWeighsOnlyInsertionsTheFilterLetsThrough) {
   const auto& pair = model_->adjacency().front();
   TaskGenerationSettings settings;
   settings.target_rule = TargetRule::kFree;
-  settings.max_tries = 3000;
   int asked = 0;
   const InsertionFilter none = [&asked](const engine::Pose&, const engine::Pose&) {
     ++asked;
@@ -227,7 +294,6 @@ TEST_F(OrganArc, TheLeanPayoffWeighsOnlyInsertionsTheFilterLetsThrough) {
   EXPECT_GT(asked, 0);
   // A filter that lets everything through is no filter: the same task.
   const InsertionFilter all = [](const engine::Pose&, const engine::Pose&) { return true; };
-  settings.max_tries = 20000;
   const GeneratedTask a = TaskGenerator(*model_, settings, all).generate(pair.a, pair.b, 2);
   const GeneratedTask b = TaskGenerator(*model_, settings).generate(pair.a, pair.b, 2);
   EXPECT_EQ(a.tries, b.tries);

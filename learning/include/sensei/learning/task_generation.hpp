@@ -119,10 +119,12 @@ struct TaskGenerationSettings {
   double free_range_max = 1.0;        ///< fraction of s, >= free_range_min
   double free_clearance = 0.2;        ///< fraction of s
   double free_clearance_radii = 4.0;  ///< least T_clearance in probe radii
-  /// Free rule: straight insertions to the target along the funnel's edges (shifted by the
-  /// half-width less a probe radius, tilted by the half-angle) must each displace at least this
-  /// fraction of the straight insertion's pair volume (0: no check). Without an enclosure, a
-  /// free channel beside a rounded contact would let the expert touch neither object.
+  /// Free rule: straight insertions along the funnel's edges (shifted by the half-width less a
+  /// probe radius, tilted by the half-angle about the target) and every straight insertion of the
+  /// funnel that ends within the tolerance (for_each_funnel_insertion) must each displace at
+  /// least this fraction of the straight insertion's pair volume (0: no check). Without an
+  /// enclosure, a free channel beside a rounded contact would let the expert touch neither
+  /// object.
   double free_channel_fraction = 0.25;
 };
 
@@ -225,12 +227,30 @@ bool lean_pays_off(const CheapestInsertions& cheapest, int o1, int o2);
 /// of organs) is not.
 std::vector<std::uint8_t> probe_reachable(const engine::Grid3<float>& sdf, double radius);
 
+/// True when the probe keeps to `task`'s planes at every one of 65 evenly spaced poses of the
+/// motion from `start` to `end` (engine::interpolate).
+bool insertion_respects_planes(const engine::Scene& scene, const engine::DemonstrationTask& task,
+                               const engine::Pose& start, const engine::Pose& end);
+
+/// Calls `visit(start, end)` for each straight insertion of `task`'s funnel that ends within its
+/// tolerance, until `visit` returns false: the tip on a square lattice of half probe radii
+/// (perpendicular to `axis`, unit) within the tolerance of the target, the probe's axis tilted
+/// from `axis` by 0, 1/4, 1/2, 3/4 and all of funnel_half_angle_deg (the tilts in
+/// 4 * funnel_sides directions), inserted along its own axis over the distance from the start
+/// pose's tip to the target; only insertions that keep to the planes throughout
+/// (insertion_respects_planes). Nothing for a probe that is not a cylinder.
+void for_each_funnel_insertion(
+    const engine::Scene& scene, const engine::DemonstrationTask& task, const Eigen::Vector3d& axis,
+    const TaskGenerationSettings& settings,
+    const std::function<bool(const engine::Pose& start, const engine::Pose& end)>& visit);
+
 /// The free rule's channel check: straight insertions to the task's target along its funnel's
 /// edges (the straight insertion shifted parallel by funnel_half_width less the probe radius, and
 /// tilted about the target by funnel_half_angle_deg, each in 2 * funnel_sides directions around
-/// `generated.direction`) each displace at least free_channel_fraction of the straight
-/// insertion's volume of the pair (insertions through a rigid obstacle are not counted). True
-/// when the check is off (fraction 0) or the probe is not a cylinder.
+/// `generated.direction`), and every straight insertion of the funnel that ends within the
+/// task's tolerance (for_each_funnel_insertion), each displace at least free_channel_fraction of
+/// the straight insertion's volume of the pair (insertions through a rigid obstacle are not
+/// counted). True when the check is off (fraction 0) or the probe is not a cylinder.
 bool free_channel_closed(const engine::VoxelModel& model, const GeneratedTask& generated,
                          const TaskGenerationSettings& settings);
 
