@@ -1,11 +1,11 @@
 // Organ scenes (learning/organ_scene.hpp) and Algorithm 2's free target rule: the generator is
-// deterministic and writes closed meshes that touch their neighbours only; on such a scene (no
-// enclosed cavity) the cavity rule finds nothing, the free rule (and auto) finds a demonstrable,
-// balanced task whose leans agree for every touching pair and none for a pair a probe fits
-// between (a free channel); the funnel's insertions end within the tolerance inside the planes;
-// the lean payoff refuses tasks whose
-// cheapest insertion deforms one organ more either way; a target region confines the targets;
-// cube6 keeps its tasks bit for bit.
+// deterministic and writes closed meshes that touch their neighbours only, and the bundled organ
+// scenes are its output; on such a scene (no enclosed cavity) the cavity rule finds nothing, the
+// free rule (and auto) finds a demonstrable, balanced task whose leans agree for every touching
+// pair and none for a pair a probe fits between (a free channel); the funnel's insertions end
+// within the tolerance inside the planes; on organs6 a target with a channel beside the contact
+// is drawn again; the lean payoff refuses tasks whose cheapest insertion deforms one organ more
+// either way; a target region confines the targets; cube6 keeps its tasks bit for bit.
 
 #include <gtest/gtest.h>
 
@@ -13,13 +13,16 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <memory>
 #include <variant>
 
 #include "../engine/test_scenes.hpp"
+#include "sensei/engine/deformation_cost.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
+#include "sensei/engine/task.hpp"
 #include "sensei/learning/organ_scene.hpp"
 #include "sensei/learning/task_generation.hpp"
 
@@ -27,6 +30,7 @@ namespace sensei::learning {
 namespace {
 
 namespace fs = std::filesystem;
+using engine::Pose;
 
 // Small organs, 1 cm voxels: voxelising and the SDFs take well under a second.
 OrganSceneSettings small_organs(const std::string& name, OrganLayout layout, int organs) {
@@ -104,6 +108,72 @@ TEST(OrganScene, MeshesAreClosedAndOnlyNeighboursTouch) {
   const auto& grid = model.grid();
   EXPECT_TRUE(probe_reachable(model.environment_sdf(),
                               0.01)[grid.index(grid.cell_of(Eigen::Vector3d::Zero()))]);
+}
+
+std::string read_text(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+TEST(OrganScene, TheBundledOrganScenesAreTheGeneratorsOutputByteForByte) {
+  // build/app/sensei_organ_scene --assets assets, and --name organs8arc --seed 5 --organs 8
+  // --layout arc: the bundled files are what the generator writes.
+  OrganSceneSettings ring;
+  OrganSceneSettings arc;
+  arc.name = "organs8arc";
+  arc.seed = 5;
+  arc.organs = 8;
+  arc.layout = OrganLayout::kArc;
+  const fs::path assets = SENSEI_ASSETS_DIR;
+  for (const OrganSceneSettings& settings : {ring, arc}) {
+    SCOPED_TRACE(settings.name);
+    const OrganScene organs = generate_organ_scene(settings);
+    EXPECT_EQ(read_text(assets / "scenes" / (settings.name + ".json")),
+              organ_scene_json(organs, "../meshes").dump(2) + "\n");
+    for (const auto& organ : organs.organs) {
+      EXPECT_EQ(read_text(assets / "meshes" / organ_mesh_file(organs, organ)), organ_obj(organ))
+          << organ.name;
+    }
+  }
+}
+
+TEST(Organs6, ATargetWhoseGoalAPathReachesBesideTheContactIsDrawnAgain) {
+  // The bundled organs6, M1-L1, the seed its first demo run drew. With the channel check off
+  // the first target the other checks pass is the one whose goal RRT* under the truth reached
+  // displacing nothing (tip 1.8 cm off the target, axis 13.6 degrees off): an insertion that
+  // ends off the target passes beside the rounded contact, though none about the target does.
+  const engine::Scene scene =
+      engine::load_scene(std::string(SENSEI_ASSETS_DIR) + "/scenes/organs6.json");
+  const engine::VoxelModel model(scene);
+  const int m1 = scene.object_index("M1"), l1 = scene.object_index("L1");
+  constexpr std::uint64_t kSeed = 4377375503872933018ull;
+  TaskGenerationSettings unchecked;
+  unchecked.free_channel_fraction = 0;
+  unchecked.lean_ratio = 0;
+  const GeneratedTask first = TaskGenerator(model, unchecked).generate(m1, l1, kSeed);
+  const TaskGenerationSettings defaults;
+  EXPECT_FALSE(free_channel_closed(model, first, defaults));
+  const engine::DeformationCost cost(model);
+  Pose straight_end = first.task.start;
+  straight_end.position += first.task.target - engine::probe_tip(scene, first.task.start);
+  const engine::Features straight = cost.path({first.task.start, straight_end}).features;
+  const double need = defaults.free_channel_fraction * (straight[m1] + straight[l1]);
+  int open_on_target = 0, open_off_target = 0;
+  for_each_funnel_insertion(
+      scene, first.task, first.direction, defaults, [&](const Pose& a, const Pose& b) {
+        const auto r = cost.path({a, b});
+        if (!r.valid || r.features[m1] + r.features[l1] >= need) return true;
+        const double miss = (engine::probe_tip(scene, b) - first.task.target).norm();
+        ++(miss > 1e-6 ? open_off_target : open_on_target);
+        return true;
+      });
+  EXPECT_EQ(open_on_target, 0);
+  EXPECT_GT(open_off_target, 0);
+  // The checked generator draws on and keeps a target with no such channel.
+  const GeneratedTask kept = TaskGenerator(model, defaults).generate(m1, l1, kSeed);
+  EXPECT_GT(kept.tries, first.tries);
+  EXPECT_NE(kept.task.target, first.task.target);
+  EXPECT_TRUE(free_channel_closed(model, kept, defaults));
 }
 
 class OrganArc : public ::testing::Test {
