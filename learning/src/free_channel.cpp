@@ -1,3 +1,5 @@
+// The free rule's channel check of Algorithm 2's tasks (straight insertions of the funnel that
+// would pass beside the contact), and the probe reachability that tells a cavity from the outside.
 #include "sensei/learning/task_generation.hpp"
 
 #include <cmath>
@@ -7,7 +9,6 @@
 #include <vector>
 
 #include "sensei/engine/collision_planes.hpp"
-
 #include "sensei/engine/deformation_cost.hpp"
 
 namespace sensei::learning {
