@@ -83,6 +83,15 @@ pkg_check_modules(PLPLOT REQUIRED IMPORTED_TARGET plplot-c++)
 # cmark-gfm: report.md as report.html.
 pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
 
+# Unity builds (CMake's UNITY_BUILD): each library and program compiles as a few large
+# translation units, so shared headers and templates are compiled once per batch, not per file:
+# the `sensei` target from scratch took 240 s of CPU against 650 s file by file on this project's
+# 2-core machine. The tests and fuzzers are built file by file (their helpers share names across
+# files). -DCMAKE_UNITY_BUILD=OFF builds everything file by file.
+if(NOT DEFINED CMAKE_UNITY_BUILD)
+  set(CMAKE_UNITY_BUILD ON)
+endif()
+
 # Modules, in dependency order: engine <- planning, learning <- app.
 add_subdirectory(engine)
 add_subdirectory(learning)
@@ -91,6 +100,7 @@ add_subdirectory(app)
 
 install(DIRECTORY assets/ DESTINATION "${SENSEI_INSTALL_ASSETS_DIR}")
 
+set(CMAKE_UNITY_BUILD OFF)
 if(SENSEI_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -46,6 +46,9 @@ add_library(sensei_engine_render
   src/scene_view.cpp
 )
 add_library(sensei::engine_render ALIAS sensei_engine_render)
+# Compiled on its own: the renderer's Impl holds a type of its file's anonymous namespace, which
+# GCC flags (-Wsubobject-linkage) once the file is included into a unity batch.
+set_source_files_properties(src/renderer.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(sensei_engine_render
   PUBLIC sensei::engine opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
   PRIVATE ${CMAKE_DL_LIBS})

@@ -15,10 +15,6 @@ namespace sensei::learning {
 
 using engine::Pose;
 
-namespace {
-constexpr double kPi = 3.14159265358979323846;
-}  // namespace
-
 bool insertion_respects_planes(const engine::Scene& scene, const engine::DemonstrationTask& task,
                                const Pose& start, const Pose& end) {
   constexpr int kSteps = 64;  // poses checked along the insertion
@@ -38,7 +34,7 @@ void for_each_funnel_insertion(const engine::Scene& scene, const engine::Demonst
   const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
   const double step = 0.5 * probe->radius;
   const int steps = static_cast<int>(std::floor(task.tolerance / step));
-  const double half_angle = s.funnel_half_angle_deg * kPi / 180.0;
+  const double half_angle = s.funnel_half_angle_deg * M_PI / 180.0;
   const int directions = 4 * s.funnel_sides;
   constexpr int kTilts = 4;  // tilts in quarters of the half-angle
   for (int i = -steps; i <= steps; ++i) {
@@ -48,7 +44,7 @@ void for_each_funnel_insertion(const engine::Scene& scene, const engine::Demonst
       for (int t = 0; t <= kTilts; ++t) {
         const double tilt = half_angle * t / kTilts;
         for (int k = 0; k < (t == 0 ? 1 : directions); ++k) {
-          const double angle = 2 * kPi * k / directions;
+          const double angle = 2 * M_PI * k / directions;
           const Eigen::Vector3d e = std::cos(angle) * u + std::sin(angle) * v;
           const Eigen::Vector3d tilted = (std::cos(tilt) * axis + std::sin(tilt) * e).normalized();
           const Pose end =
@@ -80,10 +76,10 @@ bool free_channel_closed(const engine::VoxelModel& model, const GeneratedTask& g
   const double need = s.free_channel_fraction * (straight.features[o1] + straight.features[o2]);
   const double depth = (task.target - engine::probe_tip(scene, task.start)).norm();
   const Eigen::Vector3d u = axis.unitOrthogonal(), v = axis.cross(u);
-  const double tilt = s.funnel_half_angle_deg * kPi / 180.0;
+  const double tilt = s.funnel_half_angle_deg * M_PI / 180.0;
   const int directions = 2 * s.funnel_sides;
   for (int k = 0; k < directions; ++k) {
-    const double angle = 2 * kPi * k / directions;
+    const double angle = 2 * M_PI * k / directions;
     const Eigen::Vector3d e = std::cos(angle) * u + std::sin(angle) * v;
     const Eigen::Vector3d shift = e * std::max(0.0, s.funnel_half_width - probe.radius);
     const Eigen::Vector3d tilted = (std::cos(tilt) * axis + std::sin(tilt) * e).normalized();

@@ -19,7 +19,6 @@ using engine::Pose;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kShiftSteps = 6;  // parallel shifts up to 6 quarter radii each way
 
 }  // namespace
@@ -72,10 +71,10 @@ CheapestInsertions cheapest_insertions(const engine::VoxelModel& model,
     }
   }
   // Tilted about the target by half and all of the funnel's half-angle.
-  const double half_angle = s.funnel_half_angle_deg * kPi / 180.0;
+  const double half_angle = s.funnel_half_angle_deg * M_PI / 180.0;
   const int directions = 4 * s.funnel_sides;
   for (int k = 0; k < directions; ++k) {
-    const double angle = 2 * kPi * k / directions;
+    const double angle = 2 * M_PI * k / directions;
     const Eigen::Vector3d e = std::cos(angle) * u + std::sin(angle) * v;
     for (double share : {0.5, 1.0}) {
       const double tilt = share * half_angle;

@@ -14,8 +14,6 @@
 namespace sensei::learning {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // A unit icosphere: vertices on the unit sphere, faces wound counter-clockwise seen from outside.
 void icosphere(int subdivisions, std::vector<Eigen::Vector3d>& vertices,
                std::vector<Eigen::Vector3i>& faces) {
@@ -133,7 +131,7 @@ OrganScene generate_organ_scene(const OrganSceneSettings& settings) {
       Eigen::Vector3d w(uniform(rng, -1, 1), uniform(rng, -1, 1), uniform(rng, -1, 1));
       if (w.norm() < 1e-6) w = Eigen::Vector3d::UnitX();
       b.wave[k] = w.normalized() * uniform(rng, 1.5, 3.0);
-      b.phase[k] = uniform(rng, 0, 2 * kPi);
+      b.phase[k] = uniform(rng, 0, 2 * M_PI);
       b.weight[k] = uniform(rng, 0.5, 1.0);
     }
     b.bumpiness = settings.bumpiness;
@@ -141,13 +139,13 @@ OrganScene generate_organ_scene(const OrganSceneSettings& settings) {
   // Orientations: each organ's local x axis along the layout's radius, jittered.
   std::vector<Eigen::Vector3d> jitter(n);  // yaw, pitch, roll (rad)
   for (auto& j : jitter) {
-    j = Eigen::Vector3d(uniform(rng, -15, 15), uniform(rng, -8, 8), uniform(rng, -8, 8)) * kPi /
+    j = Eigen::Vector3d(uniform(rng, -15, 15), uniform(rng, -8, 8), uniform(rng, -8, 8)) * M_PI /
         180;
   }
   // Centres: consecutive organs a fraction `overlap` of their radii along the line between them
   // apart (a few rounds: the radii depend on the placement).
   const int links = ring ? n : n - 1;
-  const double span = ring ? 2 * kPi : 240.0 * kPi / 180.0;
+  const double span = ring ? 2 * M_PI : 240.0 * M_PI / 180.0;
   std::vector<double> chords(links);
   for (int i = 0; i < links; ++i) {
     chords[i] = settings.overlap * (blobs[i].axes.y() + blobs[(i + 1) % n].axes.y());

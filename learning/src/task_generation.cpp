@@ -24,8 +24,6 @@ using engine::Pose;
 namespace {
 
 constexpr double kHalfDiagonal = 0.8660254037844386;  // sqrt(3) / 2
-constexpr double kPi = 3.14159265358979323846;
-
 std::string scene_file(const engine::Scene& scene) {
   return scene.source_file.empty() ? scene.name : scene.source_file;
 }
@@ -263,7 +261,7 @@ std::vector<CollisionPlane> funnel_planes(const TaskGenerationSettings& settings
                                           const Eigen::Vector3d& target,
                                           const Eigen::Vector3d& axis,
                                           const Eigen::Vector3d& tail) {
-  const double tan_angle = std::tan(settings.funnel_half_angle_deg * kPi / 180.0);
+  const double tan_angle = std::tan(settings.funnel_half_angle_deg * M_PI / 180.0);
   const Eigen::Vector3d least =
       std::abs(axis.x()) <= std::min(std::abs(axis.y()), std::abs(axis.z()))
           ? Eigen::Vector3d::UnitX()
@@ -273,7 +271,7 @@ std::vector<CollisionPlane> funnel_planes(const TaskGenerationSettings& settings
   const Eigen::Vector3d v = axis.cross(u);
   std::vector<CollisionPlane> planes;
   for (int k = 0; k < settings.funnel_sides; ++k) {
-    const double angle = 2 * kPi * k / settings.funnel_sides;
+    const double angle = 2 * M_PI * k / settings.funnel_sides;
     const Eigen::Vector3d e = std::cos(angle) * u + std::sin(angle) * v;
     planes.push_back(
         {target + settings.funnel_half_width * e, -(e + tan_angle * axis).normalized()});
