@@ -24,6 +24,7 @@ using engine::Pose;
 namespace {
 
 constexpr double kHalfDiagonal = 0.8660254037844386;  // sqrt(3) / 2
+
 std::string scene_file(const engine::Scene& scene) {
   return scene.source_file.empty() ? scene.name : scene.source_file;
 }
