@@ -11,6 +11,12 @@ set(SENSEI_TEST_DATA_DEFS
   SENSEI_BUILD_DIR="${PROJECT_BINARY_DIR}"
   SENSEI_CMAKE_COMMAND="${CMAKE_COMMAND}")
 
+# The small scenes and temporary files every test program shares, compiled once.
+add_library(sensei_test_scenes STATIC engine/test_scenes.cpp)
+target_link_libraries(sensei_test_scenes PUBLIC sensei::engine nlohmann_json::nlohmann_json)
+target_include_directories(sensei_test_scenes PUBLIC engine)
+target_compile_definitions(sensei_test_scenes PRIVATE ${SENSEI_TEST_DATA_DEFS})
+
 # LABEL: unit (libraries called in-process; `ctest -L unit` is the quick answer), integration
 # (runs the `sensei` binary or a window, seconds each), slow (whole pipelines and experiments,
 # minutes). The fuzzers below are labelled fuzz.
@@ -20,7 +26,9 @@ function(sensei_test name)
     message(FATAL_ERROR "sensei_test(${name}): LABEL unit, integration or slow is required")
   endif()
   add_executable(${name} ${ARG_SOURCES})
-  target_link_libraries(${name} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main)
+  set_target_properties(${name} PROPERTIES UNITY_BUILD ON)
+  target_link_libraries(${name} PRIVATE ${ARG_LIBS} sensei_test_scenes GTest::gtest
+    GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ${SENSEI_TEST_DATA_DEFS}
     $<$<BOOL:${SENSEI_SANITIZE}>:SENSEI_SANITIZED>)
   # LSAN_OPTIONS matters only in `./run.sh test asan`: it names system libraries' process-lifetime
@@ -52,11 +60,11 @@ sensei_test(engine_tests LABEL unit
     engine/json_reader_test.cpp
     engine/seeding_test.cpp
     engine/name_list_test.cpp
-    engine/test_scenes.cpp
+   
   LIBS sensei::engine assimp::assimp)
 # Offscreen rendering, scene views and video: the only engine part that links OpenCV.
 sensei_test(engine_render_tests LABEL unit SOURCES engine/renderer_test.cpp
-  engine/action_view_test.cpp engine/test_scenes.cpp
+  engine/action_view_test.cpp
   LIBS sensei::engine_render)
 
 sensei_test(learning_tests LABEL unit
@@ -69,7 +77,7 @@ sensei_test(learning_tests LABEL unit
     learning/recovery_answers_test.cpp
     learning/rank_prior_test.cpp
     learning/bootstrap_test.cpp
-    engine/test_scenes.cpp
+   
   LIBS sensei::learning TBB::tbb)
 # Active learning: Algorithm 1 and Algorithm 2.
 sensei_test(learning_active_tests LABEL unit
@@ -78,15 +86,15 @@ sensei_test(learning_active_tests LABEL unit
     learning/information_selector_test.cpp
     learning/task_generation_test.cpp
     learning/organ_task_generation_test.cpp
-    engine/test_scenes.cpp
+   
   LIBS sensei::learning)
 sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp planning/incremental_topology_test.cpp
   planning/planner_test.cpp planning/planner_registry_test.cpp planning/path_refinement_test.cpp
   planning/planner_benchmark_test.cpp
-  engine/test_scenes.cpp
+ 
   LIBS sensei::planning)
 sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.cpp
-  app/capture/recording_test.cpp engine/test_scenes.cpp LIBS sensei::capture)
+  app/capture/recording_test.cpp LIBS sensei::capture)
 # The method library on hand-built inputs: the oracle's settings and noise, the values'
 # uncertainty block, the evaluation against the truth, answers, the recording-usability rule,
 # the question loop.
@@ -94,7 +102,7 @@ sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.c
 sensei_test(method_tests LABEL unit
   SOURCES app/method/experts_test.cpp app/method/uncertainty_test.cpp
     app/method/truth_evaluation_test.cpp app/method/answers_test.cpp
-    app/method/recording_use_test.cpp app/method/question_loop_test.cpp engine/test_scenes.cpp
+    app/method/recording_use_test.cpp app/method/question_loop_test.cpp
   LIBS sensei::method)
 # The app's domain logic in-process: experiment tables, seeds and shards, option errors and
 # their flags (milliseconds).
@@ -102,7 +110,7 @@ sensei_test(app_unit_tests LABEL unit
   SOURCES app/experiment/experiment_tables_test.cpp app/experiment/experiment_record_test.cpp
     app/pipeline/main_job_stages_test.cpp app/pipeline/verdict_test.cpp
     app/pipeline/uncertainty_report_test.cpp
-    app/pipeline/run_record_test.cpp app/pipeline/expert_factory_test.cpp engine/test_scenes.cpp
+    app/pipeline/run_record_test.cpp app/pipeline/expert_factory_test.cpp
   LIBS sensei::experiment)
 # The pipeline and the experiments do not link the live window: the program of their unit tests
 # has no SDL2 or libspnav among its libraries.
@@ -111,11 +119,11 @@ add_test(NAME Layering.ThePipelineAndTheExperimentsLinkNoWindowLibrary
 set_tests_properties(Layering.ThePipelineAndTheExperimentsLinkNoWindowLibrary PROPERTIES LABELS unit)
 # The commands' own logic: flag checks, and the experts of `sensei active` and `sensei demo`.
 sensei_test(cli_unit_tests LABEL unit
-  SOURCES app/cli/flag_checks_test.cpp app/cli/live_experts_test.cpp engine/test_scenes.cpp
+  SOURCES app/cli/flag_checks_test.cpp app/cli/live_experts_test.cpp
   LIBS sensei::cli)
 # The person-model expert: takes by keys in the simulation, replays, seeds (seconds).
 sensei_test(app_person_tests LABEL unit SOURCES app/live/person_model_test.cpp
-  engine/test_scenes.cpp
+ 
   LIBS sensei::live)
 sensei_test(app_tests LABEL integration SOURCES app/cli/cli_test.cpp app/cli/learn_command_test.cpp
   app/cli/plan_command_test.cpp app/cli/run_folder_test.cpp
@@ -156,7 +164,7 @@ foreach(t app_experiment_active_setup app_experiment_active_merge app_experiment
 endforeach()
 add_dependencies(app_experiment_tests sensei)
 # `sensei demo`: one run of the whole pipeline on small budgets.
-sensei_test(app_pipeline_tests LABEL slow SOURCES app/cli/demo_command_test.cpp engine/test_scenes.cpp
+sensei_test(app_pipeline_tests LABEL slow SOURCES app/cli/demo_command_test.cpp
   LIBS sensei::engine nlohmann_json::nlohmann_json)
 add_dependencies(app_pipeline_tests sensei)
 # `sensei demo` on a scene where one adjacent pair gets no task: recorded untestable, the run
@@ -186,7 +194,9 @@ endif()
 # path, input configuration): when clang is installed, the `fuzzers` target (part of the default
 # build, so `cmake --build` makes it beside everything else) builds the instrumented
 # configuration in <build>/fuzz, incrementally; then each fuzz_* test runs one target for a
-# bounded time from a fixed seed, starting from the corpus in tests/fuzz/corpus/.
+# fixed number of inputs from a fixed seed, starting from the corpus in tests/fuzz/corpus/ (a few
+# seconds each; the mesh reader loads through assimp at about 20 inputs a second, so it gets
+# fewer). A longer campaign: run a target by hand with -max_total_time=SECONDS.
 find_program(SENSEI_CLANGXX NAMES clang++-14 clang++)
 if(SENSEI_CLANGXX)
   set(fuzz_dir ${PROJECT_BINARY_DIR}/fuzz)
@@ -197,9 +207,13 @@ if(SENSEI_CLANGXX)
             -DCLANGXX=${SENSEI_CLANGXX} -P ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/build_fuzzers.cmake
     COMMENT "Building the libFuzzer targets in ${fuzz_dir}"
     VERBATIM)
-  foreach(target demo task script scene mesh sensitivities path input_config)
+  foreach(entry demo=3000 task=3000 script=3000 scene=3000 mesh=150 sensitivities=3000 path=3000
+                input_config=3000)
+    string(REPLACE "=" ";" parts ${entry})
+    list(GET parts 0 target)
+    list(GET parts 1 runs)
     add_test(NAME fuzz_${target}
-      COMMAND ${fuzz_dir}/tests/fuzz/${target}_fuzz -seed=1 -max_total_time=10 -timeout=10
+      COMMAND ${fuzz_dir}/tests/fuzz/${target}_fuzz -seed=1 -runs=${runs} -timeout=10
               -rss_limit_mb=2048 -artifact_prefix=${fuzz_dir}/artifacts/${target}-
               ${fuzz_dir}/corpus/${target} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/corpus/${target})
     set_tests_properties(fuzz_${target} PROPERTIES TIMEOUT 120 LABELS fuzz ENVIRONMENT

@@ -14,8 +14,8 @@ endforeach()
 target_link_libraries(live_bench PRIVATE SDL2::SDL2)
 # The simulation's trust figures (refusals, pass-throughs, divergences, node speeds, refinement)
 # on scenes of the test suite's builders too.
-add_executable(physics_bench physics_bench.cpp ${PROJECT_SOURCE_DIR}/tests/engine/test_scenes.cpp)
-target_link_libraries(physics_bench PRIVATE sensei::learning benchmark::benchmark)
+add_executable(physics_bench physics_bench.cpp)
+target_link_libraries(physics_bench PRIVATE sensei::learning sensei_test_scenes benchmark::benchmark)
 target_compile_definitions(physics_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 # Sensei's simulation beside Bullet's deformable world (btDeformableMultiBodyDynamicsWorld, in
 # BulletSoftBody), which the program drives itself (bullet_deformable_world.cpp), so it links Bullet

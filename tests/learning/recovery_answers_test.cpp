@@ -16,9 +16,9 @@ namespace {
 
 // Demonstrations optimal under `truth`: per pair, 61 random trade-offs between deforming one
 // object or the other; the cheapest under `truth` is the demonstration, the rest its samples.
-std::vector<FeatureSet> optimal_demos(const std::vector<double>& truth,
-                                      const std::vector<std::pair<int, int>>& pairs,
-                                      std::uint64_t seed) {
+std::vector<FeatureSet> optimal_answer_demos(const std::vector<double>& truth,
+                                             const std::vector<std::pair<int, int>>& pairs,
+                                             std::uint64_t seed) {
   std::mt19937_64 rng(seed);
   std::uniform_real_distribution<double> u(0.0, 1.0);
   std::vector<FeatureSet> sets;
@@ -111,7 +111,7 @@ TEST(RecoveryAnswers, AnAnswerTheDataContradictHoldsOnlyWithTheConstraint) {
 TEST(RecoveryAnswers, AnswersTheDataAlreadyMeetChangeNothing) {
   const std::vector<double> truth = {0.2, 0.4, 0.8, 1.6};
   const std::vector<std::pair<int, int>> pairs = {{0, 1}, {1, 2}, {2, 3}, {0, 2}, {1, 3}};
-  const auto sets = optimal_demos(truth, pairs, 4);
+  const auto sets = optimal_answer_demos(truth, pairs, 4);
   const RecoveryResult free = recover(sets, 4, RecoverySettings{}, pairs);
   ASSERT_EQ(free.ranking, (std::vector<int>{0, 1, 2, 3}));
   const std::vector<Answer> answers = {{0, 1, false, ""}, {1, 3, false, ""}};
@@ -140,7 +140,7 @@ TEST(RecoveryAnswers, ARecoveryNeverOrdersTwoObjectsAgainstAnAnswer) {
     std::mt19937_64 rng(seed);
     std::vector<double> truth(5);
     for (double& t : truth) t = std::exp(std::uniform_real_distribution<double>(-2, 2)(rng));
-    const auto sets = optimal_demos(truth, pairs, seed);
+    const auto sets = optimal_answer_demos(truth, pairs, seed);
     // Answers from random levels of the objects (equal levels: a tie), so they never contradict
     // each other, on random pairs.
     std::vector<int> level(5);
@@ -211,7 +211,7 @@ TEST(RecoveryAnswers, ACycleOfAnswersNamesTheAnswerTheDemonstrationsContradict) 
   // The demonstrations follow 0 < 1 < 2; the answers say 0 < 1, 1 < 2 and 2 < 0.
   const std::vector<double> truth = {0.2, 0.8, 3.2};
   const std::vector<std::pair<int, int>> pairs = {{0, 1}, {1, 2}, {0, 2}};
-  const auto sets = optimal_demos(truth, pairs, 5);
+  const auto sets = optimal_answer_demos(truth, pairs, 5);
   const std::vector<Answer> answers = {{0, 1, false, "question 1: A below B"},
                                        {1, 2, false, "question 2: B below C"},
                                        {2, 0, false, "question 3: C below A"}};
@@ -243,7 +243,7 @@ TEST(RecoveryAnswers, AnswersBeyondTheBoundsAreReportedByName) {
   // allow 10^4: one answer cannot hold, the one the data support least.
   const std::vector<double> truth = {0.1, 0.2, 0.4, 0.8, 1.6};
   const std::vector<std::pair<int, int>> pairs = {{0, 1}, {1, 2}, {2, 3}, {3, 4}};
-  const auto sets = optimal_demos(truth, pairs, 6);
+  const auto sets = optimal_answer_demos(truth, pairs, 6);
   RecoverySettings settings;
   settings.answer_margin = 10.0;
   std::vector<Answer> answers;

@@ -2,6 +2,7 @@
 
 #include <fstream>
 
+#include "../../engine/test_scenes.hpp"
 #include "sensei/app/capture/input_device.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
@@ -9,10 +10,6 @@
 
 namespace sensei::app::capture {
 namespace {
-
-std::string assets(const std::string& relative) {
-  return std::string(SENSEI_ASSETS_DIR) + "/" + relative;
-}
 
 std::string write(const std::string& name, const std::string& text) {
   const std::string file = ::testing::TempDir() + "/" + name;
@@ -23,10 +20,12 @@ std::string write(const std::string& name, const std::string& text) {
 TEST(ScriptDevice, EveryBundledTaskIsDemonstratedByItsScript) {
   for (const std::string name : {"cube6-L1-M1", "cube6-L1-H1", "cube6-M1-H1", "planar5-O1-O2"}) {
     const std::string scene_name = name.substr(0, name.find('-'));
-    const engine::Scene scene = engine::load_scene(assets("scenes/" + scene_name + ".json"));
+    const engine::Scene scene =
+        engine::load_scene(engine::testing::bundled("scenes/" + scene_name + ".json"));
     const engine::DemonstrationTask task =
-        engine::read_task(assets("tasks/" + name + ".json"), scene);
-    auto device = open_input_device("script:" + assets("inputs/" + name + ".json"));
+        engine::read_task(engine::testing::bundled("tasks/" + name + ".json"), scene);
+    auto device =
+        open_input_device("script:" + engine::testing::bundled("inputs/" + name + ".json"));
     engine::Pose pose = task.start;
     const double dt = scene.simulation.time_step;
     bool finished = false;

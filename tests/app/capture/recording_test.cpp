@@ -16,17 +16,14 @@
 namespace sensei::app::capture {
 namespace {
 
-std::string assets(const std::string& relative) {
-  return std::string(SENSEI_ASSETS_DIR) + "/" + relative;
-}
-
 // A short recording of the bundled planar5 script (a tenth of a simulated second).
 const std::string& recorded_file() {
   static const std::string file = [] {
-    const engine::Scene scene = engine::load_scene(assets("scenes/planar5.json"));
+    const engine::Scene scene = engine::load_scene(engine::testing::bundled("scenes/planar5.json"));
     const engine::DemonstrationTask task =
-        engine::read_task(assets("tasks/planar5-O1-O2.json"), scene);
-    auto device = open_input_device("script:" + assets("inputs/planar5-O1-O2.json"));
+        engine::read_task(engine::testing::bundled("tasks/planar5-O1-O2.json"), scene);
+    auto device =
+        open_input_device("script:" + engine::testing::bundled("inputs/planar5-O1-O2.json"));
     const std::string out = ::testing::TempDir() + "/simulator-version.demo";
     record_demonstration(scene, task, *device, out, /*force=*/true, /*max_seconds=*/0.1);
     return out;
@@ -63,7 +60,7 @@ TEST(Recording, TakeStatusesReadAsTheFileSpellsThemAndNothingElse) {
 }
 
 TEST(Recording, CarriesTheSimulatorVersionAndReplaysOnlyWithThatPhysics) {
-  const engine::Scene scene = engine::load_scene(assets("scenes/planar5.json"));
+  const engine::Scene scene = engine::load_scene(engine::testing::bundled("scenes/planar5.json"));
   const Demonstration demo = read_demonstration(recorded_file(), false);
   EXPECT_EQ(demo.simulator_version, engine::kSimulatorVersion);
   EXPECT_GE(demo.steps.size(), 5u);  // 0.1 s of script at 60 steps/s

@@ -16,36 +16,33 @@
 
 namespace {
 
+using sensei::testing::run_sensei;
+
 using sensei::testing::RunResult;
 using sensei::testing::scratch;
 using sensei::testing::slurp;
-
-RunResult run(const std::string& args, const std::string& binary = SENSEI_BINARY,
-              const std::string& cwd = ".", const std::string& env = "") {
-  return sensei::testing::run_sensei(args, binary, cwd, env);
-}
 
 std::string assets(const std::string& relative) {
   return sensei::testing::asset_path(relative);
 }
 
 TEST(Cli, VersionAndHelp) {
-  const RunResult v = run("--version");
+  const RunResult v = run_sensei("--version");
   EXPECT_EQ(v.exit_code, 0);
   EXPECT_NE(v.out.find("sensei 0."), std::string::npos) << v.out;
-  const RunResult h = run("--help");
+  const RunResult h = run_sensei("--help");
   EXPECT_EQ(h.exit_code, 0);
   EXPECT_NE(h.out.find("scene"), std::string::npos);
   EXPECT_NE(h.out.find("Exit codes"), std::string::npos);
   for (const std::string sub : {"scene --help", "scene info --help", "scene cost --help"}) {
-    const RunResult s = run(sub);
+    const RunResult s = run_sensei(sub);
     EXPECT_EQ(s.exit_code, 0) << sub;
     EXPECT_NE(s.out.find("Usage"), std::string::npos) << sub << ": " << s.out;
   }
 }
 
 TEST(Cli, SceneInfoJsonOnCube6) {
-  const RunResult r = run("scene info cube6 --json");
+  const RunResult r = run_sensei("scene info cube6 --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   ASSERT_EQ(j["objects"].size(), 6u);
@@ -58,12 +55,12 @@ TEST(Cli, SceneInfoJsonOnCube6) {
 }
 
 TEST(Cli, SceneInfoOnPlanar5AndFromAFilePath) {
-  const RunResult r = run("scene info " + assets("scenes/planar5.json") + " --json");
+  const RunResult r = run_sensei("scene info " + assets("scenes/planar5.json") + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GE(j["objects"].size(), 5u);
   EXPECT_EQ(j["probe"]["type"], "polygon");
-  const RunResult text = run("scene info planar5");
+  const RunResult text = run_sensei("scene info planar5");
   EXPECT_EQ(text.exit_code, 0);
   EXPECT_NE(text.out.find("adjacency"), std::string::npos);
 }
@@ -86,7 +83,7 @@ TEST(Cli, SceneInfoListsEachMeshFileUnitScaleTrianglesAndBounds) {
       "objects": [{"name": "organ", "sensitivity": 1,
                    "shape": {"type": "mesh", "file": "organ.obj", "unit": "mm", "scale": [1, 2, 1]},
                    "pose": {"position": [0, 0.1, 0]}}]})";
-  const RunResult r = run("scene info " + scene + " --json");
+  const RunResult r = run_sensei("scene info " + scene + " --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   const auto& organ = j["objects"][0];
@@ -102,7 +99,7 @@ TEST(Cli, SceneInfoListsEachMeshFileUnitScaleTrianglesAndBounds) {
   EXPECT_NEAR(max[2], 0.075, 1e-12);
   EXPECT_TRUE(organ.contains("voxels"));  // the existing fields stay
 
-  const RunResult text = run("scene info " + scene);
+  const RunResult text = run_sensei("scene info " + scene);
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("organ  " + scratch() +
                           "/organ.obj  unit mm, scale [1, 2, 1], 12 triangles, bounds "
@@ -130,7 +127,7 @@ TEST(Cli, SceneInfoRefusesAMeshHeaderDeclaringMoreThanTheFileHolds) {
 #else
   const std::string bound = "ulimit -v 2097152 &&";
 #endif
-  const RunResult r = run("scene info " + scene, SENSEI_BINARY, ".", bound);
+  const RunResult r = run_sensei("scene info " + scene, SENSEI_BINARY, ".", bound);
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find(scene + ": objects[0].shape.file: " + scratch() +
                        "/huge-header.off: OFF header vertex count: declares 3500000000000 "
@@ -141,7 +138,7 @@ TEST(Cli, SceneInfoRefusesAMeshHeaderDeclaringMoreThanTheFileHolds) {
 }
 
 TEST(Cli, SceneCostJsonHasFeaturesAndCost) {
-  const RunResult r = run("scene cost cube6 --path cube6-face-push --json");
+  const RunResult r = run_sensei("scene cost cube6 --path cube6-face-push --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_TRUE(j["valid"].get<bool>());
@@ -157,7 +154,7 @@ TEST(Cli, PlanarPassagesCostAsDesigned) {
   std::ofstream(uniform) << R"({"format": "sensei-sensitivities", "version": 1, "sensitivities":
       {"O1": 1, "O2": 1, "O3": 1, "O4": 1, "O5": 1}})";
   auto cost = [&](const std::string& path, const std::string& extra) {
-    const RunResult r = run("scene cost planar5 --path " + path + " --json " + extra);
+    const RunResult r = run_sensei("scene cost planar5 --path " + path + " --json " + extra);
     EXPECT_EQ(r.exit_code, 0) << r.err;
     return nlohmann::json::parse(r.out)["cost"].get<double>();
   };
@@ -169,7 +166,7 @@ TEST(Cli, PlanarPassagesCostAsDesigned) {
 TEST(Cli, BadCommandLineIsExitTwoWithOneLine) {
   for (const std::string args :
        {"", "scene", "scene info", "scene info cube6 --bogus", "nonsense", "scene cost cube6"}) {
-    const RunResult r = run(args);
+    const RunResult r = run_sensei(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_EQ(r.err.find("sensei: error: "), 0u) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
@@ -187,7 +184,7 @@ TEST(Cli, NegativeSeedsAndNanNumbersAreRefusedByEveryCommand) {
            "demo --out d --seed -1", "experiment table1 --out e --seed -1",
            "tasks generate cube6 --pair L1,M1 --out t.json --seed -1",
            "active --out a --oracle-noise nan", "active --out a --plan-time nan"}) {
-    const RunResult r = run(args);
+    const RunResult r = run_sensei(args);
     EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
     EXPECT_EQ(r.err.find("sensei: error: --"), 0u) << args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << args << ": " << r.err;
@@ -210,7 +207,7 @@ TEST(Cli, OptionErrorsOfARunNameTheFlagOfTheCommand) {
             "sensei: error: SCENE: \"no-such-scene\": no such file"},
            {"experiment table1 --scene no-such-scene --sensitivities truth --out " + out,
             "sensei: error: --scene: \"no-such-scene\": no such file"}}) {
-    const RunResult r = run(c.args);
+    const RunResult r = run_sensei(c.args);
     EXPECT_EQ(r.exit_code, 3) << c.args << ": " << r.err;
     EXPECT_EQ(r.err.rfind(c.message, 0), 0u) << c.args << ": " << r.err;
     EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << c.args << ": " << r.err;
@@ -221,12 +218,12 @@ TEST(Cli, OptionErrorsOfARunNameTheFlagOfTheCommand) {
 TEST(Cli, BadInputFileIsExitThreeNamingFileAndField) {
   const std::string bad = scratch() + "/bad-scene.json";
   std::ofstream(bad) << R"({"format": "sensei-scene", "version": 1, "name": "x"})";
-  const RunResult r = run("scene info " + bad);
+  const RunResult r = run_sensei("scene info " + bad);
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find(bad + ": workspace: missing required field"), std::string::npos) << r.err;
   EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1);
 
-  const RunResult missing = run("scene info no-such-scene");
+  const RunResult missing = run_sensei("scene info no-such-scene");
   EXPECT_EQ(missing.exit_code, 3);
   // The message lists every bundled scene, in name order.
   std::vector<std::string> bundled;
@@ -240,7 +237,7 @@ TEST(Cli, BadInputFileIsExitThreeNamingFileAndField) {
   EXPECT_GE(bundled.size(), 2u);
   EXPECT_NE(missing.err.find("(bundled: " + list + ")"), std::string::npos) << missing.err;
 
-  const RunResult wrong_kind = run("scene cost cube6 --path planar5-upper");
+  const RunResult wrong_kind = run_sensei("scene cost cube6 --path planar5-upper");
   EXPECT_EQ(wrong_kind.exit_code, 3);
   EXPECT_NE(wrong_kind.err.find("planar5-upper.csv: header"), std::string::npos) << wrong_kind.err;
 }
@@ -248,7 +245,7 @@ TEST(Cli, BadInputFileIsExitThreeNamingFileAndField) {
 TEST(Cli, PathThroughARigidObstacleIsExitFour) {
   const std::string path = scratch() + "/into-divider.csv";
   std::ofstream(path) << "# sensei-path 1\nx,y,theta\n0.2,0.4,0\n0.6,0.45,0\n";
-  const RunResult r = run("scene cost planar5 --path " + path + " --json");
+  const RunResult r = run_sensei("scene cost planar5 --path " + path + " --json");
   EXPECT_EQ(r.exit_code, 4) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_FALSE(j["valid"].get<bool>());
@@ -256,8 +253,8 @@ TEST(Cli, PathThroughARigidObstacleIsExitFour) {
 }
 
 TEST(Cli, SimulateIsBitIdenticalAcrossProcessesAndReportsBothExtractors) {
-  const RunResult a = run("simulate cube6 --path cube6-face-push --json");
-  const RunResult b = run("simulate cube6 --path cube6-face-push --json");
+  const RunResult a = run_sensei("simulate cube6 --path cube6-face-push --json");
+  const RunResult b = run_sensei("simulate cube6 --path cube6-face-push --json");
   ASSERT_EQ(a.exit_code, 0) << a.err;
   ASSERT_EQ(b.exit_code, 0) << b.err;
   const auto ja = nlohmann::json::parse(a.out), jb = nlohmann::json::parse(b.out);
@@ -273,17 +270,17 @@ TEST(Cli, SimulateIsBitIdenticalAcrossProcessesAndReportsBothExtractors) {
 
 TEST(Cli, SceneRenderWritesAPngWithoutADisplay) {
   const std::string png = scratch() + "/cube6.png";
-  const RunResult r = run("scene render cube6 --out " + png + " --size 320x240", SENSEI_BINARY, ".",
-                          "env -u DISPLAY");
+  const RunResult r = run_sensei("scene render cube6 --out " + png + " --size 320x240",
+                                 SENSEI_BINARY, ".", "env -u DISPLAY");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const std::string bytes = slurp(png);
   ASSERT_GT(bytes.size(), 1000u);
   EXPECT_EQ(bytes.substr(1, 3), "PNG");
-  const RunResult bad = run("scene render cube6 --out " + png + " --camera nowhere");
+  const RunResult bad = run_sensei("scene render cube6 --out " + png + " --camera nowhere");
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_NE(bad.err.find("--camera"), std::string::npos) << bad.err;
-  const RunResult no_gl = run("scene render cube6 --out " + scratch() + "/never.png", SENSEI_BINARY,
-                              ".", "SENSEI_OSMESA_LIBRARY=/nonexistent.so");
+  const RunResult no_gl = run_sensei("scene render cube6 --out " + scratch() + "/never.png",
+                                     SENSEI_BINARY, ".", "SENSEI_OSMESA_LIBRARY=/nonexistent.so");
   EXPECT_EQ(no_gl.exit_code, 1);
   EXPECT_NE(no_gl.err.find("libosmesa6"), std::string::npos) << no_gl.err;
   EXPECT_EQ(std::count(no_gl.err.begin(), no_gl.err.end(), '\n'), 1);
@@ -293,7 +290,7 @@ TEST(Cli, SceneRenderWritesAPngWithoutADisplay) {
 TEST(Cli, SimulateRendersAVideoOfTheRun) {
   const std::string mp4 = scratch() + "/push.mp4";
   const RunResult r =
-      run("simulate cube6 --path cube6-face-push --json --size 160x120 --video " + mp4);
+      run_sensei("simulate cube6 --path cube6-face-push --json --size 160x120 --video " + mp4);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_GT(j["video_frames"].get<int>(), 10);  // 109 steps at 60 Hz (1.8 s), 30 frames/s
@@ -303,12 +300,13 @@ TEST(Cli, SimulateRendersAVideoOfTheRun) {
 
 TEST(Cli, AnUnknownInputDeviceIsRefusedWithTheDevicesOfTheRegistry) {
   const std::string out = scratch() + "/joystick.demo";
-  const RunResult r = run("record planar5 --task planar5-O1-O2 --input joystick --out " + out);
+  const RunResult r =
+      run_sensei("record planar5 --task planar5-O1-O2 --input joystick --out " + out);
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("unknown input device \"joystick\""), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("keyboard, gamepad or spacemouse"), std::string::npos) << r.err;
   EXPECT_FALSE(std::ifstream(out).good());
-  const RunResult help = run("record --help");
+  const RunResult help = run_sensei("record --help");
   EXPECT_NE(help.out.find("keyboard, gamepad, spacemouse"), std::string::npos) << help.out;
 }
 
@@ -316,12 +314,12 @@ TEST(Cli, RecordThenReplayCheckIsBitIdentical) {
   const std::string a = scratch() + "/a.demo", b = scratch() + "/b.demo";
   const std::string record =
       "record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out ";
-  const RunResult ra = run(record + a);
+  const RunResult ra = run_sensei(record + a);
   ASSERT_EQ(ra.exit_code, 0) << ra.err;
-  const RunResult again = run(record + a);  // never overwrites without --force
+  const RunResult again = run_sensei(record + a);  // never overwrites without --force
   EXPECT_EQ(again.exit_code, 3);
   EXPECT_NE(again.err.find("--force"), std::string::npos) << again.err;
-  const RunResult rb = run(record + b + " --force");
+  const RunResult rb = run_sensei(record + b + " --force");
   ASSERT_EQ(rb.exit_code, 0) << rb.err;
   // Two recordings of the same script are byte-identical apart from the date (and the end
   // record's checksum, which covers the date).
@@ -336,7 +334,7 @@ TEST(Cli, RecordThenReplayCheckIsBitIdentical) {
   };
   EXPECT_EQ(without_date(slurp(a)), without_date(slurp(b)));
 
-  const RunResult check = run("replay " + a + " --check --json");
+  const RunResult check = run_sensei("replay " + a + " --check --json");
   ASSERT_EQ(check.exit_code, 0) << check.err;
   const auto j = nlohmann::json::parse(check.out);
   EXPECT_TRUE(j["identical"].get<bool>());
@@ -348,9 +346,10 @@ TEST(Cli, RecordThenReplayCheckIsBitIdentical) {
 
 TEST(Cli, TamperedTruncatedAndForeignRecordingsAreCaught) {
   const std::string good = scratch() + "/good.demo";
-  ASSERT_EQ(run("record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out " + good)
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_sensei("record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out " + good)
+          .exit_code,
+      0);
   std::string text = slurp(good);
   // A changed pose in step 5: --check names that step.
   {
@@ -368,7 +367,7 @@ TEST(Cli, TamperedTruncatedAndForeignRecordingsAreCaught) {
     }
     const std::string file = scratch() + "/tampered.demo";
     std::ofstream(file) << out;
-    const RunResult r = run("replay " + file + " --check");
+    const RunResult r = run_sensei("replay " + file + " --check");
     EXPECT_EQ(r.exit_code, 4) << r.err;
     EXPECT_NE(r.err.find("step 5"), std::string::npos) << r.err;
   }
@@ -376,7 +375,7 @@ TEST(Cli, TamperedTruncatedAndForeignRecordingsAreCaught) {
   {
     const std::string file = scratch() + "/cut.demo";
     std::ofstream(file) << text.substr(0, text.size() / 2);
-    const RunResult r = run("replay " + file);
+    const RunResult r = run_sensei("replay " + file);
     EXPECT_EQ(r.exit_code, 3);
     EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
   }
@@ -386,13 +385,13 @@ TEST(Cli, TamperedTruncatedAndForeignRecordingsAreCaught) {
     std::string v9 = text;
     v9.replace(v9.find("\"version\":1"), 11, "\"version\":9");
     std::ofstream(file) << v9;
-    const RunResult r = run("replay " + file);
+    const RunResult r = run_sensei("replay " + file);
     EXPECT_EQ(r.exit_code, 3);
     EXPECT_NE(r.err.find("version"), std::string::npos) << r.err;
   }
   // Replayed against another scene.
   {
-    const RunResult r = run("replay " + good + " --scene cube6");
+    const RunResult r = run_sensei("replay " + good + " --scene cube6");
     EXPECT_EQ(r.exit_code, 3);
     EXPECT_NE(r.err.find("recorded in scene \"planar5\""), std::string::npos) << r.err;
   }
@@ -404,7 +403,7 @@ TEST(Cli, InstalledBinaryFindsItsAssetsFromAnyDirectory) {
                               SENSEI_BUILD_DIR + "' --prefix '" + prefix + "' >/dev/null";
   ASSERT_EQ(std::system(install.c_str()), 0);
   const RunResult r =
-      run("scene info cube6 --json", prefix + "/bin/sensei", "/", "env -u SENSEI_ASSETS");
+      run_sensei("scene info cube6 --json", prefix + "/bin/sensei", "/", "env -u SENSEI_ASSETS");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["file"].get<std::string>().rfind(prefix, 0), 0u) << j["file"];  // the installed copy

@@ -13,16 +13,14 @@
 
 namespace {
 
+using sensei::testing::run;
+
 namespace fs = std::filesystem;
 using nlohmann::json;
 using sensei::testing::asset_path;
 using sensei::testing::RunResult;
 using sensei::testing::scratch;
 using sensei::testing::slurp;
-
-RunResult run(const std::string& args) {
-  return sensei::testing::run_sensei(args, SENSEI_BINARY, ".");
-}
 
 // cube6 renamed "mycube" in `dir`, with its three bundled tasks recorded by their scripts into
 // an active run folder `dir`/active whose questions cover every adjacent pair with those three

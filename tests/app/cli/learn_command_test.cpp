@@ -14,21 +14,18 @@
 
 namespace {
 
+using sensei::testing::run_sensei;
+
 using sensei::testing::RunResult;
 using sensei::testing::scratch;
 using sensei::testing::slurp;
-
-RunResult run(const std::string& args, const std::string& binary = SENSEI_BINARY,
-              const std::string& cwd = ".", const std::string& env = "") {
-  return sensei::testing::run_sensei(args, binary, cwd, env);
-}
 
 // Records the bundled scripted demonstration of `task` once per test process.
 std::string demo(const std::string& task) {
   const std::string file = scratch() + "/" + task + ".demo";
   if (!std::filesystem::exists(file)) {
     const RunResult r =
-        run("record cube6 --task " + task + " --input script:" + task + " --out " + file);
+        run_sensei("record cube6 --task " + task + " --input script:" + task + " --out " + file);
     EXPECT_EQ(r.exit_code, 0) << r.err;
   }
   return file;
@@ -38,11 +35,11 @@ TEST(LearnCommand, Cube6DemonstrationsRankLBelowMBelowHWithIdenticalFilesForAnyT
   const std::string demos = demo("cube6-L1-M1") + " " + demo("cube6-M1-H1");
   const std::string one = scratch() + "/one.json", two = scratch() + "/two.json";
   const RunResult r1 =
-      run("learn " + demos + " --samples 20 --plan-rounds 0 --threads 1 --out " + one);
+      run_sensei("learn " + demos + " --samples 20 --plan-rounds 0 --threads 1 --out " + one);
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   EXPECT_NE(r1.err.find("sensei learn: "), std::string::npos);  // progress on stderr
   const RunResult r2 =
-      run("learn " + demos + " --samples 20 --plan-rounds 0 --threads 2 --out " + two);
+      run_sensei("learn " + demos + " --samples 20 --plan-rounds 0 --threads 2 --out " + two);
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   EXPECT_EQ(slurp(one), slurp(two));
 
@@ -107,15 +104,16 @@ TEST(LearnCommand, Cube6DemonstrationsRankLBelowMBelowHWithIdenticalFilesForAnyT
 
   // The file is what `sensei scene cost` reads.
   const RunResult cost =
-      run("scene cost cube6 --path cube6-seam-push --json --sensitivities " + one);
+      run_sensei("scene cost cube6 --path cube6-seam-push --json --sensitivities " + one);
   ASSERT_EQ(cost.exit_code, 0) << cost.err;
   EXPECT_EQ(nlohmann::json::parse(cost.out)["sensitivities"]["M1"], s["M1"]);
 
   // Another seed draws other samples.
   const std::string other = scratch() + "/other.json";
-  ASSERT_EQ(run("learn " + demos + " --samples 20 --plan-rounds 0 --seed 9 --quiet --out " + other)
-                .exit_code,
-            0);
+  ASSERT_EQ(
+      run_sensei("learn " + demos + " --samples 20 --plan-rounds 0 --seed 9 --quiet --out " + other)
+          .exit_code,
+      0);
   EXPECT_NE(slurp(other), slurp(one));
 }
 
@@ -124,10 +122,11 @@ TEST(LearnCommand, PlanRoundsAddEachTasksPlanAsAnAlternativeWithIdenticalFilesFo
   const std::string one = scratch() + "/rounds1.json", two = scratch() + "/rounds2.json";
   const std::string flags =
       " --samples 20 --plan-rounds 2 --plan-iterations 150 --plan-tolerance 0";
-  const RunResult r1 = run("learn " + demos + flags + " --threads 1 --out " + one);
+  const RunResult r1 = run_sensei("learn " + demos + flags + " --threads 1 --out " + one);
   ASSERT_EQ(r1.exit_code, 0) << r1.err;
   EXPECT_NE(r1.err.find("plan round 1: "), std::string::npos) << r1.err;
-  ASSERT_EQ(run("learn " + demos + flags + " --threads 2 --quiet --out " + two).exit_code, 0);
+  ASSERT_EQ(run_sensei("learn " + demos + flags + " --threads 2 --quiet --out " + two).exit_code,
+            0);
   EXPECT_EQ(slurp(one), slurp(two));
 
   const auto j = nlohmann::json::parse(slurp(one));
@@ -150,34 +149,34 @@ TEST(LearnCommand, PlanRoundsAddEachTasksPlanAsAnAlternativeWithIdenticalFilesFo
   // Without --plan-rounds the command runs the best measured method: 5 rounds (they stop early
   // once no plan is cheaper than its demonstration).
   const std::string by_default = scratch() + "/rounds-default.json";
-  ASSERT_EQ(
-      run("learn " + demos + " --samples 20 --plan-iterations 100 --quiet --out " + by_default)
-          .exit_code,
-      0);
+  ASSERT_EQ(run_sensei("learn " + demos + " --samples 20 --plan-iterations 100 --quiet --out " +
+                       by_default)
+                .exit_code,
+            0);
   const auto d = nlohmann::json::parse(slurp(by_default));
   EXPECT_EQ(d["settings"]["plan_rounds"], 5);
   EXPECT_GE(d["plan_rounds"].size(), 1u);
 
   const std::string never = scratch() + "/rounds-never.json";
-  EXPECT_EQ(run("learn " + demos + " --plan-rounds -1 --out " + never).exit_code, 3);
-  const RunResult tolerance = run("learn " + demos + " --plan-tolerance 1 --out " + never);
+  EXPECT_EQ(run_sensei("learn " + demos + " --plan-rounds -1 --out " + never).exit_code, 3);
+  const RunResult tolerance = run_sensei("learn " + demos + " --plan-tolerance 1 --out " + never);
   EXPECT_EQ(tolerance.exit_code, 3);
   EXPECT_NE(tolerance.err.find("--plan-tolerance"), std::string::npos) << tolerance.err;
-  EXPECT_EQ(run("learn " + demos + " --alternative-weight -2 --out " + never).exit_code, 3);
+  EXPECT_EQ(run_sensei("learn " + demos + " --alternative-weight -2 --out " + never).exit_code, 3);
   EXPECT_FALSE(std::filesystem::exists(never));
 }
 
 TEST(LearnCommand, NoBootstrapWritesNoUncertaintyAndPlansAtAQuantileNeedOne) {
   const std::string demos = demo("cube6-L1-M1") + " " + demo("cube6-M1-H1");
   const std::string none = scratch() + "/none.json";
-  const RunResult r =
-      run("learn " + demos + " --samples 20 --plan-rounds 0 --bootstrap 0 --quiet --out " + none);
+  const RunResult r = run_sensei(
+      "learn " + demos + " --samples 20 --plan-rounds 0 --bootstrap 0 --quiet --out " + none);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_FALSE(nlohmann::json::parse(slurp(none)).contains("uncertainty"));
   EXPECT_EQ(r.out.find("intervals"), std::string::npos) << r.out;
   const std::string plan = scratch() + "/q.csv";
-  const RunResult refused = run("plan cube6 --task cube6-L1-M1 --sensitivities " + none +
-                                " --quantile 0.95 --time 5 --iterations 50 --out " + plan);
+  const RunResult refused = run_sensei("plan cube6 --task cube6-L1-M1 --sensitivities " + none +
+                                       " --quantile 0.95 --time 5 --iterations 50 --out " + plan);
   EXPECT_EQ(refused.exit_code, 3);
   EXPECT_NE(refused.err.find("uncertainty"), std::string::npos) << refused.err;
   EXPECT_FALSE(std::filesystem::exists(plan));
@@ -190,8 +189,8 @@ TEST(LearnCommand, NoBootstrapWritesNoUncertaintyAndPlansAtAQuantileNeedOne) {
       {"L1": 1, "L2": 2, "M1": 4, "M2": 4, "H1": 8, "H2": 8},
       {"L1": 2, "L2": 2, "M1": 4, "M2": 8, "H1": 16, "H2": 8},
       {"L1": 1, "L2": 1, "M1": 2, "M2": 2, "H1": 4, "H2": 4}]}})";
-  const RunResult planned = run("plan cube6 --task cube6-L1-M1 --sensitivities " + drawn +
-                                " --quantile 0.5 --time 5 --iterations 50 --out " + plan);
+  const RunResult planned = run_sensei("plan cube6 --task cube6-L1-M1 --sensitivities " + drawn +
+                                       " --quantile 0.5 --time 5 --iterations 50 --out " + plan);
   ASSERT_EQ(planned.exit_code, 0) << planned.err;
   EXPECT_NE(planned.err.find("at quantile 0.5 of the bootstrap draws: L1=1 L2=1 M1=2 M2=4 H1=8 "
                              "H2=4"),
@@ -202,8 +201,8 @@ TEST(LearnCommand, NoBootstrapWritesNoUncertaintyAndPlansAtAQuantileNeedOne) {
   const std::string foreign = scratch() + "/foreign.json";
   std::ofstream(foreign) << R"({"format": "sensei-sensitivities", "version": 1,
     "sensitivities": {"L1": 1}, "uncertainty": {"draw_values": [{"L1": 1}, {"X9": 2}]}})";
-  const RunResult bad = run("plan cube6 --task cube6-L1-M1 --sensitivities " + foreign +
-                            " --quantile 0.5 --time 5 --iterations 50 --out " + plan + "2");
+  const RunResult bad = run_sensei("plan cube6 --task cube6-L1-M1 --sensitivities " + foreign +
+                                   " --quantile 0.5 --time 5 --iterations 50 --out " + plan + "2");
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_NE(bad.err.find("X9"), std::string::npos) << bad.err;
 }
@@ -221,8 +220,8 @@ TEST(LearnCommand, AnswersOfAnActiveRunAreConstraintsTheValuesMeet) {
       {"a": "H1", "b": "H2", "preferred": "undecided"}]})";
   const std::string out = scratch() + "/answered.json";
   const RunResult r =
-      run("learn " + demos + " --samples 20 --plan-rounds 0 --bootstrap 5 --answers " + answers +
-          " --out " + out);
+      run_sensei("learn " + demos + " --samples 20 --plan-rounds 0 --bootstrap 5 --answers " +
+                 answers + " --out " + out);
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("2 answers as constraints: 2 held (1 against the demonstrations alone"),
             std::string::npos)
@@ -253,8 +252,8 @@ TEST(LearnCommand, AnswersOfAnActiveRunAreConstraintsTheValuesMeet) {
       {"a": "M1", "b": "H1", "preferred": "A"},
       {"a": "H1", "b": "L1", "preferred": "A"}]})";
   const RunResult cycle =
-      run("learn " + demos + " --samples 20 --plan-rounds 0 --bootstrap 0 --answers " + answers +
-          " --out " + out);
+      run_sensei("learn " + demos + " --samples 20 --plan-rounds 0 --bootstrap 0 --answers " +
+                 answers + " --out " + out);
   ASSERT_EQ(cycle.exit_code, 0) << cycle.err;
   EXPECT_NE(cycle.out.find("answers the demonstrations contradict (left out): \"question 3: H1 "
                            "below L1\""),
@@ -268,36 +267,37 @@ TEST(LearnCommand, AnswersOfAnActiveRunAreConstraintsTheValuesMeet) {
   // An answer naming an object the scene lacks is refused under its flag.
   std::ofstream(answers) << R"({"pairs": [{"a": "L1", "b": "X9", "preferred": "A"}]})";
   const std::string never = scratch() + "/never-answered.json";
-  const RunResult bad = run("learn " + demos + " --answers " + answers + " --out " + never);
+  const RunResult bad = run_sensei("learn " + demos + " --answers " + answers + " --out " + never);
   EXPECT_EQ(bad.exit_code, 3);
   EXPECT_NE(bad.err.find("--answers"), std::string::npos) << bad.err;
   EXPECT_NE(bad.err.find("X9"), std::string::npos) << bad.err;
-  EXPECT_EQ(run("learn " + demos + " --answer-margin 0 --out " + never).exit_code, 3);
+  EXPECT_EQ(run_sensei("learn " + demos + " --answer-margin 0 --out " + never).exit_code, 3);
   EXPECT_FALSE(std::filesystem::exists(never));
 }
 
 TEST(LearnCommand, BadOptionsAndInputsAreReportedNotCrashed) {
   const std::string d = demo("cube6-L1-M1"), out = scratch() + "/never.json";
-  const RunResult form = run("learn " + d + " --form bogus --out " + out);
+  const RunResult form = run_sensei("learn " + d + " --form bogus --out " + out);
   EXPECT_EQ(form.exit_code, 3);
   EXPECT_NE(form.err.find("--form"), std::string::npos) << form.err;
-  EXPECT_EQ(run("learn " + d + " --features nope --out " + out).exit_code, 3);
-  EXPECT_EQ(run("learn " + d + " --noise 0.1,0.1 --out " + out).exit_code, 3);
-  EXPECT_EQ(run("learn " + d + " --algorithm LN_COBYLA --out " + out).exit_code, 3);
-  EXPECT_EQ(run("learn " + d).exit_code, 2);  // --out missing
-  const RunResult one_draw = run("learn " + d + " --bootstrap 1 --out " + out);
+  EXPECT_EQ(run_sensei("learn " + d + " --features nope --out " + out).exit_code, 3);
+  EXPECT_EQ(run_sensei("learn " + d + " --noise 0.1,0.1 --out " + out).exit_code, 3);
+  EXPECT_EQ(run_sensei("learn " + d + " --algorithm LN_COBYLA --out " + out).exit_code, 3);
+  EXPECT_EQ(run_sensei("learn " + d).exit_code, 2);  // --out missing
+  const RunResult one_draw = run_sensei("learn " + d + " --bootstrap 1 --out " + out);
   EXPECT_EQ(one_draw.exit_code, 3);
   EXPECT_NE(one_draw.err.find("--bootstrap"), std::string::npos) << one_draw.err;
-  EXPECT_EQ(run("learn " + d + " --level 1 --out " + out).exit_code, 3);
-  const RunResult not_demo =
-      run("learn " + std::string(SENSEI_ASSETS_DIR) + "/tasks/cube6-L1-M1.json --out " + out);
+  EXPECT_EQ(run_sensei("learn " + d + " --level 1 --out " + out).exit_code, 3);
+  const RunResult not_demo = run_sensei("learn " + std::string(SENSEI_ASSETS_DIR) +
+                                        "/tasks/cube6-L1-M1.json --out " + out);
   EXPECT_EQ(not_demo.exit_code, 3);
   // Demonstrations of two scenes cannot be learned from together.
   const std::string planar = scratch() + "/planar.demo";
-  ASSERT_EQ(run("record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out " + planar)
-                .exit_code,
-            0);
-  const RunResult mixed = run("learn " + d + " " + planar + " --out " + out);
+  ASSERT_EQ(
+      run_sensei("record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out " + planar)
+          .exit_code,
+      0);
+  const RunResult mixed = run_sensei("learn " + d + " " + planar + " --out " + out);
   EXPECT_EQ(mixed.exit_code, 3);
   EXPECT_NE(mixed.err.find("planar5"), std::string::npos) << mixed.err;
   EXPECT_FALSE(std::filesystem::exists(out));

@@ -17,6 +17,8 @@
 
 namespace {
 
+using sensei::testing::run;
+
 namespace fs = std::filesystem;
 using sensei::testing::RunResult;
 using sensei::testing::scratch;
@@ -26,10 +28,6 @@ std::string listing_of(const std::string& dir) {
   std::string out;
   for (const auto& e : fs::directory_iterator(dir)) out += e.path().filename().string() + " ";
   return out;
-}
-
-RunResult run(const std::string& args) {
-  return sensei::testing::run_sensei(args, SENSEI_BINARY, ".");
 }
 
 // A fresh folder with a file `name` holding `content`; returns the file's path.

@@ -17,13 +17,11 @@
 
 namespace {
 
+using sensei::testing::run;
+
 using sensei::testing::RunResult;
 using sensei::testing::scratch;
 using sensei::testing::slurp;
-
-RunResult run(const std::string& args) {
-  return sensei::testing::run_sensei(args);
-}
 
 TEST(PlanCommand, PlanarPlanWritesAReadablePathWithTheReportedFeatures) {
   const std::string plan = scratch() + "/p5.csv";
