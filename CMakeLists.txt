@@ -86,8 +86,9 @@ pkg_check_modules(CMARK REQUIRED IMPORTED_TARGET libcmark-gfm)
 # Unity builds (CMake's UNITY_BUILD): each library and program compiles as a few large
 # translation units, so shared headers and templates are compiled once per batch, not per file:
 # the `sensei` target from scratch took 240 s of CPU against 650 s file by file on this project's
-# 2-core machine. The tests and fuzzers are built file by file (their helpers share names across
-# files). -DCMAKE_UNITY_BUILD=OFF builds everything file by file.
+# 2-core machine; the test programs 364 s against 627 s. A file's own helpers (in its anonymous
+# namespace) therefore need names no other file of the same program uses.
+# -DCMAKE_UNITY_BUILD=OFF builds everything file by file.
 if(NOT DEFINED CMAKE_UNITY_BUILD)
   set(CMAKE_UNITY_BUILD ON)
 endif()
@@ -100,7 +101,6 @@ add_subdirectory(app)
 
 install(DIRECTORY assets/ DESTINATION "${SENSEI_INSTALL_ASSETS_DIR}")
 
-set(CMAKE_UNITY_BUILD OFF)
 if(SENSEI_FUZZ)
   add_subdirectory(tests/fuzz)
 endif()

@@ -26,7 +26,6 @@ function(sensei_test name)
     message(FATAL_ERROR "sensei_test(${name}): LABEL unit, integration or slow is required")
   endif()
   add_executable(${name} ${ARG_SOURCES})
-  set_target_properties(${name} PROPERTIES UNITY_BUILD ON)
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} sensei_test_scenes GTest::gtest
     GTest::gtest_main)
   target_compile_definitions(${name} PRIVATE ${SENSEI_TEST_DATA_DEFS}

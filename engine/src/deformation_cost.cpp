@@ -36,9 +36,7 @@ void DisplacedVoxels::clear() {
 
 DeformationCost::DeformationCost(const VoxelModel& model, Culling culling)
     : model_(model),
-      clearance_(culling == Culling::kEnvironmentSdf ? Clearance(model.environment_sdf())
-                                                     : Clearance()),
-      cull_(culling == Culling::kEnvironmentSdf),
+      clearance_(culling == Culling::kEnvironmentSdf ? &model.environment_clearance() : nullptr),
       rasterizer_(model.scene().probe, model.grid()) {}
 
 namespace {
@@ -67,7 +65,7 @@ auto material_visitor(const std::uint8_t* owners, std::uint8_t first_rigid, bool
 template <class Count>
 bool DeformationCost::accumulate(const Pose& pose, int& rigid_obstacle, Count&& count) const {
   bool valid = true;
-  rasterizer_.rasterize(pose, cull_ ? &clearance_ : nullptr,
+  rasterizer_.rasterize(pose, clearance_,
                         material_visitor(model_.owners().values().data(),
                                          static_cast<std::uint8_t>(model_.object_count() + 1),
                                          valid, rigid_obstacle, count));
@@ -171,7 +169,7 @@ CostEvaluation DeformationCost::motion(const Pose& a, const Pose& b,
     span.lo = std::min(span.lo, i0);
     span.hi = std::max(span.hi, i1);
   };
-  const Clearance* clearance = cull_ ? &clearance_ : nullptr;
+  const Clearance* clearance = clearance_;
   for (int i = 1; i <= steps && out.valid; ++i) {
     const Pose pose = i == steps ? b : interpolate(a, b, static_cast<double>(i) / steps);
     if (axis >= 0 && rasterizer_.rasterize_rows(pose, clearance, axis, visit_row)) continue;
@@ -182,7 +180,11 @@ CostEvaluation DeformationCost::motion(const Pose& a, const Pose& b,
 }
 
 CostEvaluation DeformationCost::path(const std::vector<Pose>& poses) const {
-  PathFeatureTracker tracker(*this);
+  thread_local std::unique_ptr<DisplacedVoxels> scratch;
+  if (!scratch || scratch->dims() != model_.grid().dims()) {
+    scratch = std::make_unique<DisplacedVoxels>(model_.grid());
+  }
+  PathFeatureTracker tracker(*this, *scratch);
   if (poses.empty()) {
     CostEvaluation empty;
     empty.features.assign(model_.object_count(), 0.0);
@@ -195,7 +197,12 @@ CostEvaluation DeformationCost::path(const std::vector<Pose>& poses) const {
 }
 
 PathFeatureTracker::PathFeatureTracker(const DeformationCost& cost)
-    : cost_(cost), displaced_(cost.model().grid()) {
+    : cost_(cost), own_(std::make_unique<DisplacedVoxels>(cost.model().grid())), displaced_(*own_) {
+  total_.features.assign(cost.model().object_count(), 0.0);
+}
+
+PathFeatureTracker::PathFeatureTracker(const DeformationCost& cost, DisplacedVoxels& scratch)
+    : cost_(cost), displaced_(scratch) {
   total_.features.assign(cost.model().object_count(), 0.0);
 }
 

@@ -133,6 +133,12 @@ const Grid3<float>& VoxelModel::environment_sdf() const {
   return environment_sdf_;
 }
 
+const Clearance& VoxelModel::environment_clearance() const {
+  std::call_once(environment_clearance_once_,
+                 [this] { environment_clearance_ = Clearance(environment_sdf()); });
+  return environment_clearance_;
+}
+
 const Grid3<float>& VoxelModel::object_sdf(int i) const {
   std::lock_guard<std::mutex> lock(object_sdf_mutex_);
   if (!object_sdfs_[i]) {

@@ -350,7 +350,9 @@ TEST(Planner, InformedSamplingStartsOnceAPathExists) {
 TEST(Planner, EveryRegisteredPlannerBuildsAndRuns) {
   TwoWalls& w = two_walls();
   for (const PlannerInfo& p : registered_planners()) {
-    PlanSettings s = quick(3, 150);
+    // Seed 1: a second for BIT* here (its 150 edges cost 0.1-39 s across seeds 1-6, by how long
+    // the edges its batches join are).
+    PlanSettings s = quick(1, 150);
     s.planner = p.name;
     const PlanResult r = plan(*w.cost, w.task, {1.0, 10.0}, s);
     EXPECT_NE(r.status, PlanStatus::kInvalidStart) << p.name;

@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <utility>
 #include <vector>
 
@@ -62,7 +63,10 @@ class DisplacedVoxels {
   bool contains(std::size_t cell) const { return (bits_[cell >> 6] >> (cell & 63)) & 1; }
   /// Displaced cells in the order they were first displaced.
   const std::vector<std::uint32_t>& cells() const { return order_; }
+  /// Unmarks every cell (time proportional to the marked cells, not to the grid).
   void clear();
+  /// The grid's cells per axis.
+  const Eigen::Vector3i& dims() const { return dims_; }
 
  private:
   Eigen::Vector3i dims_;
@@ -76,8 +80,9 @@ class DisplacedVoxels {
 /// model. Thread-safe for concurrent const use (each thread brings its own DisplacedVoxels).
 class DeformationCost {
  public:
-  /// How free space is skipped. kEnvironmentSdf builds the model's environment SDF once (about a
-  /// second on an 18.8 M-cell grid) and pays off over many evaluations (planning, sampling);
+  /// How free space is skipped. kEnvironmentSdf uses the model's environment SDF and clearance,
+  /// which the model builds on first use (about a second on an 18.8 M-cell grid) and shares
+  /// between all its DeformationCosts; it pays off over many evaluations (planning, sampling);
   /// kNone rasterises every probe cell and suits a single path (a replay's features). Both give
   /// identical results.
   enum class Culling { kEnvironmentSdf, kNone };
@@ -102,7 +107,9 @@ class DeformationCost {
   CostEvaluation motion(const Pose& a, const Pose& b, DisplacedVoxels& displaced) const;
 
   /// Path cost: displace(poses[0]), then motion() along each segment, one displaced set for the
-  /// whole path. An empty path costs nothing.
+  /// whole path. An empty path costs nothing. The displaced set is one per thread, kept between
+  /// calls on grids of the same dimensions (allocating and zeroing it for each call dominated the
+  /// checks that weigh hundreds of short insertions).
   CostEvaluation path(const std::vector<Pose>& poses) const;
 
   /// Number of interpolation steps (>= 1) motion() takes from `a` to `b`.
@@ -118,8 +125,7 @@ class DeformationCost {
   Features to_features(const CellCounts& counts) const;
 
   const VoxelModel& model_;
-  Clearance clearance_;  // from the model's environment SDF, for culling (kEnvironmentSdf)
-  bool cull_ = true;
+  const Clearance* clearance_;  // the model's, for culling (kEnvironmentSdf); null for kNone
   ProbeRasterizer rasterizer_;
 };
 
@@ -130,6 +136,9 @@ class PathFeatureTracker {
  public:
   /// `cost` must outlive the tracker.
   explicit PathFeatureTracker(const DeformationCost& cost);
+  /// The same, marking cells in `scratch` (of the cost's grid; must outlive the tracker) instead of
+  /// a displaced set of its own.
+  PathFeatureTracker(const DeformationCost& cost, DisplacedVoxels& scratch);
   /// Starts a new path at `pose` (forgets the previous one).
   void start(const Pose& pose);
   /// Extends the path to `pose` (start() must have been called). After the first rigid overlap
@@ -143,7 +152,8 @@ class PathFeatureTracker {
  private:
   void accumulate(const CostEvaluation& part);
   const DeformationCost& cost_;
-  DisplacedVoxels displaced_;
+  std::unique_ptr<DisplacedVoxels> own_;  // when no scratch set was given
+  DisplacedVoxels& displaced_;
   CostEvaluation total_;
   Pose last_;
   bool started_ = false;

@@ -11,6 +11,7 @@
 #include <optional>
 #include <vector>
 
+#include "sensei/engine/probe_rasterizer.hpp"
 #include "sensei/engine/scene.hpp"
 #include "sensei/engine/voxel_grid.hpp"
 
@@ -85,6 +86,10 @@ class VoxelModel {
   /// SDF (m, positive in free space) of all material, deformable and rigid. See
   /// signed_distance_field() for the exact definition. Computed on first use, then cached.
   const Grid3<float>& environment_sdf() const;
+  /// The environment SDF as the probe rasteriser's culling bounds (Clearance: one byte a cell
+  /// and a coarse 8^3-block level); computed on first use from environment_sdf(), then cached,
+  /// so every DeformationCost of this model shares one. Thread-safe.
+  const Clearance& environment_clearance() const;
   /// SDF (m) of deformable object `i` alone; computed on first use, then cached.
   const Grid3<float>& object_sdf(int i) const;
 
@@ -101,6 +106,8 @@ class VoxelModel {
   std::vector<BodyVoxels> bodies_;  // objects, then obstacles
   mutable std::once_flag environment_sdf_once_;
   mutable Grid3<float> environment_sdf_;
+  mutable std::once_flag environment_clearance_once_;
+  mutable Clearance environment_clearance_;
   mutable std::once_flag adjacency_once_;
   mutable std::vector<AdjacentPair> adjacency_;
   mutable std::mutex object_sdf_mutex_;
