@@ -46,11 +46,11 @@ void read_scene(const std::string& file) {
   });
 }
 
-// Small budgets (a few minutes on the 2-core machine). On the closed cube the oracle needs a few
-// hundred RRT* iterations to find a first plan through a seam, so it may run to 1,000 but stops
-// 100 iterations after its cost stops improving.
+// Small budgets (about a minute on the 2-core machine). On the closed cube RRT* needs a few
+// hundred iterations to find a first plan through a seam, so a plan may run to 500 but stops 100
+// iterations after its cost stops improving; the checks are of consistency, not of quality.
 const std::string kArgs =
-    "demo --seed 2 --plan-iterations 1000 --plan-plateau 100 --samples 4 --iterations 300 "
+    "demo --seed 2 --plan-iterations 500 --plan-plateau 100 --samples 4 --iterations 300 "
     "--size 160x120";
 // The plan rounds of learning (the default method, 5 rounds of 1,000 RRT* iterations per task)
 // on cube6, one round only; the seed's Eq. 1 alone on the prism.

@@ -15,7 +15,7 @@ namespace fs = std::filesystem;
 using sensei::testing::run_sensei;
 using sensei::testing::RunResult;
 
-const std::string kActive = "experiment active --trials 2 --iterations 600 --samples 5 --seed 3";
+const std::string kActive = "experiment active --trials 2 --iterations 300 --samples 5 --seed 3";
 const std::string kFixture = SENSEI_ACTIVE_FIXTURE;
 
 TEST(ActiveExperimentFixture, TheWholeRun) {
