@@ -114,6 +114,36 @@ TEST_F(DeformationCostTest, CullingChangesNoResult) {
   EXPECT_FALSE(unculled.configuration(in_wall).valid);
 }
 
+// path() reuses one displaced set per thread: paths on another model of the same grid, on a model
+// of another grid in between, and the same path again all cost what a tracker with a set of its
+// own gives.
+TEST_F(DeformationCostTest, PathsOnOtherModelsInBetweenChangeNoResult) {
+  nlohmann::json shorter = two_slab_json();  // the same grid, B half as tall
+  shorter["objects"][1]["shape"]["size"] = {0.1, 0.4, 0.2};
+  const VoxelModel same_grid(testing::load_scene_json(shorter, "two-slab-shorter.json"));
+  ASSERT_EQ(same_grid.grid().dims(), model_.grid().dims());
+  nlohmann::json coarse = two_slab_json();
+  coarse["voxel_size"] = 0.02;
+  const VoxelModel other_grid(testing::load_scene_json(coarse, "two-slab-coarse.json"));
+  ASSERT_NE(other_grid.grid().dims(), model_.grid().dims());
+  const DeformationCost same_cost(same_grid), other_cost(other_grid);
+  auto tracked = [](const DeformationCost& cost, const std::vector<Pose>& path) {
+    PathFeatureTracker tracker(cost);
+    tracker.start(path.front());
+    for (std::size_t k = 1; k < path.size(); ++k) tracker.add(path[k]);
+    return tracker.features();
+  };
+  const std::vector<Pose> a = push_along_z(-0.05, 0.0, 5), b = push_along_z(0.04, -0.05, 3);
+  for (int round = 0; round < 2; ++round) {
+    for (const auto* path : {&a, &b}) {
+      EXPECT_EQ(cost_.path(*path).features, tracked(cost_, *path));
+      EXPECT_EQ(same_cost.path(*path).features, tracked(same_cost, *path));
+      EXPECT_EQ(other_cost.path(*path).features, tracked(other_cost, *path));
+    }
+  }
+  EXPECT_NE(cost_.path(b).features, same_cost.path(b).features);  // B differs between the two
+}
+
 // motion() visits each step's cells only where they extend the row spans already visited; the
 // cells it displaces must be exactly those of displacing every step's pose in turn.
 TEST_F(DeformationCostTest, AMotionDisplacesExactlyTheCellsOfItsSteps) {
