@@ -169,11 +169,10 @@ CostEvaluation DeformationCost::motion(const Pose& a, const Pose& b,
     span.lo = std::min(span.lo, i0);
     span.hi = std::max(span.hi, i1);
   };
-  const Clearance* clearance = clearance_;
   for (int i = 1; i <= steps && out.valid; ++i) {
     const Pose pose = i == steps ? b : interpolate(a, b, static_cast<double>(i) / steps);
-    if (axis >= 0 && rasterizer_.rasterize_rows(pose, clearance, axis, visit_row)) continue;
-    rasterizer_.rasterize(pose, clearance, visit_cell);
+    if (axis >= 0 && rasterizer_.rasterize_rows(pose, clearance_, axis, visit_row)) continue;
+    rasterizer_.rasterize(pose, clearance_, visit_cell);
   }
   out.features = to_features(counts);
   return out;
