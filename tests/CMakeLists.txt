@@ -59,7 +59,6 @@ sensei_test(engine_tests LABEL unit
     engine/json_reader_test.cpp
     engine/seeding_test.cpp
     engine/name_list_test.cpp
-   
   LIBS sensei::engine assimp::assimp)
 # Offscreen rendering, scene views and video: the only engine part that links OpenCV.
 sensei_test(engine_render_tests LABEL unit SOURCES engine/renderer_test.cpp
@@ -76,7 +75,6 @@ sensei_test(learning_tests LABEL unit
     learning/recovery_answers_test.cpp
     learning/rank_prior_test.cpp
     learning/bootstrap_test.cpp
-   
   LIBS sensei::learning TBB::tbb)
 # Active learning: Algorithm 1 and Algorithm 2.
 sensei_test(learning_active_tests LABEL unit
@@ -85,12 +83,10 @@ sensei_test(learning_active_tests LABEL unit
     learning/information_selector_test.cpp
     learning/task_generation_test.cpp
     learning/organ_task_generation_test.cpp
-   
   LIBS sensei::learning)
 sensei_test(planning_tests LABEL unit SOURCES planning/topology_test.cpp planning/incremental_topology_test.cpp
   planning/planner_test.cpp planning/planner_registry_test.cpp planning/path_refinement_test.cpp
   planning/planner_benchmark_test.cpp
- 
   LIBS sensei::planning)
 sensei_test(app_capture_tests LABEL unit SOURCES app/capture/input_device_test.cpp
   app/capture/recording_test.cpp LIBS sensei::capture)
@@ -122,7 +118,6 @@ sensei_test(cli_unit_tests LABEL unit
   LIBS sensei::cli)
 # The person-model expert: takes by keys in the simulation, replays, seeds (seconds).
 sensei_test(app_person_tests LABEL unit SOURCES app/live/person_model_test.cpp
- 
   LIBS sensei::live)
 sensei_test(app_tests LABEL integration SOURCES app/cli/cli_test.cpp app/cli/learn_command_test.cpp
   app/cli/plan_command_test.cpp app/cli/run_folder_test.cpp

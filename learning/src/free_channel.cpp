@@ -70,8 +70,7 @@ bool free_channel_closed(const engine::VoxelModel& model, const GeneratedTask& g
   const int o1 = scene.object_index(task.pair.first), o2 = scene.object_index(task.pair.second);
   const engine::DeformationCost cost(model);
   const Eigen::Vector3d axis = generated.direction;
-  Pose end = task.start;  // the straight insertion's end: the start's orientation, tip on target
-  end.position += task.target - engine::probe_tip(scene, task.start);
+  const Pose end = insertion_end(scene, task.start, task.target);
   const auto straight = cost.path({task.start, end});
   const double need = s.free_channel_fraction * (straight.features[o1] + straight.features[o2]);
   const double depth = (task.target - engine::probe_tip(scene, task.start)).norm();

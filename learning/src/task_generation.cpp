@@ -39,14 +39,6 @@ const engine::CylinderProbe& cylinder_of(const engine::Scene& scene) {
   return *c;
 }
 
-// The pose with the orientation of `start` whose tip is at `target`: the end of the straight
-// insertion.
-Pose insertion_end(const engine::Scene& scene, const Pose& start, const Eigen::Vector3d& target) {
-  Pose end = start;
-  end.position += target - engine::probe_tip(scene, start);
-  return end;
-}
-
 // The task as a reader of its file gets it: format_task and task_from_json, repeated until the
 // text no longer changes (reading normalises axes and normals, which can move their last bits).
 // Only such a task reads back bit for bit, so that a recording of it (which embeds the task as
@@ -78,6 +70,12 @@ Eigen::Vector3d sdf_gradient(const engine::Grid3<float>& sdf, const Eigen::Vecto
 }
 
 }  // namespace
+
+Pose insertion_end(const engine::Scene& scene, const Pose& start, const Eigen::Vector3d& target) {
+  Pose end = start;
+  end.position += target - engine::probe_tip(scene, start);
+  return end;
+}
 
 const char* target_rule_name(TargetRule rule) {
   switch (rule) {

@@ -154,9 +154,9 @@ TEST(Organs6, ATargetWhoseGoalAPathReachesBesideTheContactIsDrawnAgain) {
   const TaskGenerationSettings defaults;
   EXPECT_FALSE(free_channel_closed(model, first, defaults));
   const engine::DeformationCost cost(model);
-  Pose straight_end = first.task.start;
-  straight_end.position += first.task.target - engine::probe_tip(scene, first.task.start);
-  const engine::Features straight = cost.path({first.task.start, straight_end}).features;
+  const engine::Features straight =
+      cost.path({first.task.start, insertion_end(scene, first.task.start, first.task.target)})
+          .features;
   const double need = defaults.free_channel_fraction * (straight[m1] + straight[l1]);
   int open_on_target = 0, open_off_target = 0;
   for_each_funnel_insertion(

@@ -227,6 +227,11 @@ bool lean_pays_off(const CheapestInsertions& cheapest, int o1, int o2);
 /// of organs) is not.
 std::vector<std::uint8_t> probe_reachable(const engine::Grid3<float>& sdf, double radius);
 
+/// The end of the straight insertion from `start`: the start's orientation, the probe's tip at
+/// `target` (m).
+engine::Pose insertion_end(const engine::Scene& scene, const engine::Pose& start,
+                           const Eigen::Vector3d& target);
+
 /// True when the probe keeps to `task`'s planes at every one of 65 evenly spaced poses of the
 /// motion from `start` to `end` (engine::interpolate).
 bool insertion_respects_planes(const engine::Scene& scene, const engine::DemonstrationTask& task,
