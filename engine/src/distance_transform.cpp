@@ -3,6 +3,7 @@
 #include <tbb/blocked_range.h>
 #include <tbb/parallel_for.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -39,60 +40,113 @@ void transform_line(const double* f, double* d, int n, int* v, double* z) {
   }
 }
 
-// Applies the 1D transform along `axis` to every line of `values` in place.
+// Applies the 1D transform along `axis` (1 or 2: y or z) to every line of `values` in place.
+// Lines along y and z are strided in memory, so they are read and written kTile x-neighbours at
+// a time (a cache line of floats per step along the line), then transformed one by one.
 void transform_axis(std::vector<float>& values, const Eigen::Vector3i& dims, int axis) {
+  constexpr int kTile = 16;
   const int n = dims[axis];
-  const int a1 = (axis + 1) % 3, a2 = (axis + 2) % 3;
-  const std::size_t stride[3] = {1, static_cast<std::size_t>(dims.x()),
-                                 static_cast<std::size_t>(dims.x()) * dims.y()};
-  const std::size_t lines = static_cast<std::size_t>(dims[a1]) * dims[a2];
-  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, lines, 64),
+  const int nx = dims.x();
+  const int other = axis == 1 ? 2 : 1;
+  const std::size_t stride[3] = {1, static_cast<std::size_t>(nx),
+                                 static_cast<std::size_t>(nx) * dims.y()};
+  const std::size_t tiles_x = static_cast<std::size_t>((nx + kTile - 1) / kTile);
+  const std::size_t tiles = tiles_x * static_cast<std::size_t>(dims[other]);
+  tbb::parallel_for(tbb::blocked_range<std::size_t>(0, tiles, 4),
                     [&](const tbb::blocked_range<std::size_t>& range) {
+                      std::vector<float> tile(static_cast<std::size_t>(n) * kTile);
                       std::vector<double> f(n), d(n), z(n + 1);
                       std::vector<int> v(n);
-                      for (std::size_t line = range.begin(); line != range.end(); ++line) {
-                        const std::size_t i1 = line % dims[a1], i2 = line / dims[a1];
-                        const std::size_t base = i1 * stride[a1] + i2 * stride[a2];
-                        for (int q = 0; q < n; ++q) f[q] = values[base + q * stride[axis]];
-                        transform_line(f.data(), d.data(), n, v.data(), z.data());
-                        for (int q = 0; q < n; ++q)
-                          values[base + q * stride[axis]] = static_cast<float>(d[q]);
+                      for (std::size_t t = range.begin(); t != range.end(); ++t) {
+                        const int x0 = static_cast<int>(t % tiles_x) * kTile;
+                        const int width = std::min(kTile, nx - x0);
+                        const std::size_t base = x0 + (t / tiles_x) * stride[other];
+                        for (int q = 0; q < n; ++q) {
+                          const float* from = values.data() + base + q * stride[axis];
+                          float* to = tile.data() + static_cast<std::size_t>(q) * kTile;
+                          for (int k = 0; k < width; ++k) to[k] = from[k];
+                        }
+                        for (int k = 0; k < width; ++k) {
+                          for (int q = 0; q < n; ++q) f[q] = tile[q * kTile + k];
+                          transform_line(f.data(), d.data(), n, v.data(), z.data());
+                          for (int q = 0; q < n; ++q)
+                            tile[q * kTile + k] = static_cast<float>(d[q]);
+                        }
+                        for (int q = 0; q < n; ++q) {
+                          const float* from = tile.data() + static_cast<std::size_t>(q) * kTile;
+                          float* to = values.data() + base + q * stride[axis];
+                          for (int k = 0; k < width; ++k) to[k] = from[k];
+                        }
                       }
                     });
 }
 
-}  // namespace
+// The transform along x of binary seeds, the first of the three passes: on a 0 / infinity
+// input the lower envelope is the distance to the nearest seed of the line, found by one scan
+// each way (the same integers as the envelope). Lines are appended in memory order, so the
+// output is written once, without zero-filling it first.
+std::vector<float> transform_seed_rows(const Eigen::Vector3i& dims,
+                                       const std::vector<std::uint8_t>& seeds, bool zero_seeds) {
+  const int n = dims.x();
+  std::vector<float> values;
+  if (n <= 0) return values;
+  values.reserve(seeds.size());
+  std::vector<int> ahead(static_cast<std::size_t>(n));
+  std::vector<float> line(static_cast<std::size_t>(n));
+  constexpr int kNone = std::numeric_limits<int>::max();
+  for (std::size_t base = 0; base < seeds.size(); base += static_cast<std::size_t>(n)) {
+    const std::uint8_t* row = seeds.data() + base;
+    int next = kNone;  // distance to the nearest seed at or after q
+    for (int q = n - 1; q >= 0; --q) {
+      next = (row[q] != 0) != zero_seeds ? 0 : (next == kNone ? kNone : next + 1);
+      ahead[q] = next;
+    }
+    int previous = kNone;  // distance to the nearest seed at or before q
+    for (int q = 0; q < n; ++q) {
+      previous = (row[q] != 0) != zero_seeds ? 0 : (previous == kNone ? kNone : previous + 1);
+      const int d = std::min(previous, ahead[q]);
+      line[q] = d == kNone ? kNoSeedDistance : static_cast<float>(double(d) * d);
+    }
+    values.insert(values.end(), line.begin(), line.end());
+  }
+  return values;
+}
 
-std::vector<float> squared_distance_transform(const Eigen::Vector3i& dims,
-                                              const std::vector<std::uint8_t>& seeds) {
+// The squared transform of the cells with seeds[i] != 0, or with seeds[i] == 0 (`zero_seeds`).
+std::vector<float> squared_transform(const Eigen::Vector3i& dims,
+                                     const std::vector<std::uint8_t>& seeds, bool zero_seeds) {
   // Squared distances are integers below 2^24 for any grid that fits in memory, so float storage
-  // is exact; each line is transformed in double.
-  std::vector<float> values(seeds.size());
-  for (std::size_t i = 0; i < seeds.size(); ++i) values[i] = seeds[i] ? 0.0f : kNoSeedDistance;
-  for (int axis = 0; axis < 3; ++axis) transform_axis(values, dims, axis);
+  // is exact; each line of the later passes is transformed in double.
+  std::vector<float> values = transform_seed_rows(dims, seeds, zero_seeds);
+  for (int axis = 1; axis < 3; ++axis) transform_axis(values, dims, axis);
   for (float& v : values) {
     if (v >= 0.5f * kNoSeedDistance) v = kNoSeedDistance;
   }
   return values;
 }
 
+}  // namespace
+
+std::vector<float> squared_distance_transform(const Eigen::Vector3i& dims,
+                                              const std::vector<std::uint8_t>& seeds) {
+  return squared_transform(dims, seeds, false);
+}
+
 Grid3<float> signed_distance_field(const GridGeometry& geometry,
                                    const std::vector<std::uint8_t>& filled) {
-  std::vector<std::uint8_t> free_cells(filled.size());
-  for (std::size_t i = 0; i < filled.size(); ++i) free_cells[i] = filled[i] ? 0 : 1;
-  const std::vector<float> to_filled = squared_distance_transform(geometry.dims(), filled);
-  const std::vector<float> to_free = squared_distance_transform(geometry.dims(), free_cells);
-  Grid3<float> sdf(geometry, 0.0f);
+  // The field is written over the distances to filled cells, which then become its storage.
+  std::vector<float> field = squared_transform(geometry.dims(), filled, false);
+  const std::vector<float> to_free = squared_transform(geometry.dims(), filled, true);
   const float r = static_cast<float>(geometry.resolution());
   const float inf = std::numeric_limits<float>::infinity();
   for (std::size_t i = 0; i < filled.size(); ++i) {
     if (filled[i]) {
-      sdf[i] = to_free[i] >= kNoSeedDistance ? -inf : -(std::sqrt(to_free[i]) - 0.5f) * r;
+      field[i] = to_free[i] >= kNoSeedDistance ? -inf : -(std::sqrt(to_free[i]) - 0.5f) * r;
     } else {
-      sdf[i] = to_filled[i] >= kNoSeedDistance ? inf : (std::sqrt(to_filled[i]) - 0.5f) * r;
+      field[i] = field[i] >= kNoSeedDistance ? inf : (std::sqrt(field[i]) - 0.5f) * r;
     }
   }
-  return sdf;
+  return Grid3<float>(geometry, std::move(field));
 }
 
 }  // namespace sensei::engine

@@ -4,9 +4,12 @@
 #include <cmath>
 #include <limits>
 
+#include "sensei/engine/distance_transform.hpp"
+
 namespace sensei::engine {
 
-Clearance::Clearance(const Grid3<float>& sdf) : fine_(sdf.geometry()) {
+Clearance::Clearance(const GridGeometry& grid, const std::vector<float>& squared_cells)
+    : fine_(grid) {
   const double res = fine_.resolution();
   const std::size_t n = fine_.cell_count();
   cells_.resize(n);
@@ -14,18 +17,23 @@ Clearance::Clearance(const Grid3<float>& sdf) : fine_(sdf.geometry()) {
   block_dims_ = (dims.array() + kBlock - 1) / kBlock;
   blocks_.assign(static_cast<std::size_t>(block_dims_.prod()),
                  std::numeric_limits<float>::infinity());
+  constexpr float kNone = 0.5f * kNoSeedDistance;
   for (int z = 0; z < dims.z(); ++z) {
     for (int y = 0; y < dims.y(); ++y) {
       for (int x = 0; x < dims.x(); ++x) {
         const std::size_t c = fine_.index(x, y, z);
-        // sdf + res/2 is the distance from this centre to the nearest filled centre (0 if filled).
-        const double to_filled = std::max(0.0, static_cast<double>(sdf[c]) + 0.5 * res);
-        cells_[c] = static_cast<std::uint8_t>(std::min(255.0, std::floor(4.0 * to_filled / res)));
+        // The distance (in cells) from this centre to the nearest filled centre; sqrt is
+        // correctly rounded and 4 * sqrt(integer) is a multiple of 1/4 only at perfect squares,
+        // where it is exact, so the floor never rounds a bound up.
+        const float squared = squared_cells[c];
+        const double cells_away =
+            squared >= kNone ? std::numeric_limits<double>::infinity() : std::sqrt(double(squared));
+        cells_[c] = static_cast<std::uint8_t>(std::min(255.0, std::floor(4.0 * cells_away)));
         float& block =
             blocks_[x / kBlock +
                     block_dims_.x() *
                         (y / kBlock + static_cast<std::size_t>(block_dims_.y()) * (z / kBlock))];
-        block = std::min(block, static_cast<float>(to_filled));
+        block = std::min(block, static_cast<float>(cells_away * res));
       }
     }
   }

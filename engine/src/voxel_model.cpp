@@ -134,8 +134,12 @@ const Grid3<float>& VoxelModel::environment_sdf() const {
 }
 
 const Clearance& VoxelModel::environment_clearance() const {
-  std::call_once(environment_clearance_once_,
-                 [this] { environment_clearance_ = Clearance(environment_sdf()); });
+  std::call_once(environment_clearance_once_, [this] {
+    // Only the distances to material are needed, not the SDF's inside: one transform, no SDF.
+    std::vector<std::uint8_t> filled(owners_.values().size());
+    for (std::size_t c = 0; c < filled.size(); ++c) filled[c] = owners_[c] != 0;
+    environment_clearance_ = Clearance(grid(), squared_distance_transform(grid().dims(), filled));
+  });
   return environment_clearance_;
 }
 

@@ -37,11 +37,49 @@ long euler_change_on_removal(const bool (&around)[3][3][3]) {
   return -1 + edges - squares + cubes;
 }
 
+namespace {
+
+// A maximal stretch [x0, x1] of one grid row (fixed y, z) whose cells are all occupied or all
+// empty, and its element in the union-find over stretches.
+struct Run {
+  int x0, x1;
+  std::size_t id;
+};
+
+// The runs of every row, one list for the occupied stretches and one for the empty ones; row r
+// (r = y + ny * z) holds runs [first[r], first[r + 1]) of its list, ascending in x.
+struct RowRuns {
+  std::vector<Run> runs;
+  std::vector<std::size_t> first;
+};
+
+// Unites every run of row `a` with every run of row `b` whose x-range overlaps it once each is
+// grown by `grow` cells at its upper end (0: sharing a face column, 6-connectivity; 1: also edge
+// and corner neighbours, 26-connectivity). Both lists ascend and do not overlap, so one merge-like
+// pass finds every overlapping pair.
+void unite_rows(const RowRuns& rows, std::size_t a, std::size_t b, int grow, DisjointSets& sets) {
+  std::size_t i = rows.first[a], j = rows.first[b];
+  const std::size_t i_end = rows.first[a + 1], j_end = rows.first[b + 1];
+  while (i < i_end && j < j_end) {
+    const Run& p = rows.runs[i];
+    const Run& q = rows.runs[j];
+    if (p.x0 <= q.x1 + grow && q.x0 <= p.x1 + grow) sets.unite(p.id, q.id);
+    if (p.x1 < q.x1) {
+      ++i;
+    } else {
+      ++j;
+    }
+  }
+}
+
+}  // namespace
+
 TopologyCounts count_topology(const Eigen::Vector3i& dims,
                               const std::vector<std::uint8_t>& occupied) {
   assert(occupied.size() == static_cast<std::size_t>(dims.prod()));
   const int nx = dims.x(), ny = dims.y(), nz = dims.z();
-  const std::size_t n = occupied.size();
+  TopologyCounts out;
+  if (occupied.empty()) return out;
   auto index = [&](int x, int y, int z) {
     return x + static_cast<std::size_t>(nx) * (y + static_cast<std::size_t>(ny) * z);
   };
@@ -50,67 +88,81 @@ TopologyCounts count_topology(const Eigen::Vector3i& dims,
     return occupied[index(x, y, z)] != 0;
   };
 
-  TopologyCounts out;
-  // Euler characteristic: each cell, edge, square and cube counted once from its lowest corner.
+  // Every row cut into runs of equal occupancy. Union-find elements: the runs, and one more for
+  // the outside (everything beyond the grid), which every empty run on the grid border joins.
+  const std::size_t row_count = static_cast<std::size_t>(ny) * nz;
+  RowRuns full, empty;
+  full.first.reserve(row_count + 1);
+  empty.first.reserve(row_count + 1);
+  std::size_t ids = 0;
   for (int z = 0; z < nz; ++z) {
     for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x) {
-        if (!cell(x, y, z)) continue;
-        const bool px = cell(x + 1, y, z), py = cell(x, y + 1, z), pz = cell(x, y, z + 1);
-        const bool pxy = cell(x + 1, y + 1, z), pxz = cell(x + 1, y, z + 1);
-        const bool pyz = cell(x, y + 1, z + 1), pxyz = cell(x + 1, y + 1, z + 1);
-        out.euler += 1;
-        out.euler -= px + py + pz;
-        out.euler += (px && py && pxy) + (px && pz && pxz) + (py && pz && pyz);
-        out.euler -= px && py && pz && pxy && pxz && pyz && pxyz;
+      full.first.push_back(full.runs.size());
+      empty.first.push_back(empty.runs.size());
+      const std::uint8_t* row = occupied.data() + index(0, y, z);
+      for (int x = 0; x < nx;) {
+        const bool on = row[x] != 0;
+        int end = x;
+        while (end + 1 < nx && (row[end + 1] != 0) == on) ++end;
+        (on ? full : empty).runs.push_back({x, end, ids++});
+        x = end + 1;
       }
     }
   }
-  // 6-connected components of the object.
-  DisjointSets cells(n + 1);  // n: the outside, for the complement below
+  full.first.push_back(full.runs.size());
+  empty.first.push_back(empty.runs.size());
+  const std::size_t outside = ids;
+  DisjointSets sets(ids + 1);
+
+  // Euler characteristic: each cell, edge, square and cube counted once from its lowest corner,
+  // visiting the occupied runs' cells only.
   for (int z = 0; z < nz; ++z) {
     for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x) {
-        if (!cell(x, y, z)) continue;
-        const std::size_t c = index(x, y, z);
-        if (cell(x + 1, y, z)) cells.unite(c, index(x + 1, y, z));
-        if (cell(x, y + 1, z)) cells.unite(c, index(x, y + 1, z));
-        if (cell(x, y, z + 1)) cells.unite(c, index(x, y, z + 1));
-      }
-    }
-  }
-  // 26-connected components of the complement; cells on the grid border reach the outside.
-  for (int z = 0; z < nz; ++z) {
-    for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x) {
-        if (cell(x, y, z)) continue;
-        const std::size_t c = index(x, y, z);
-        if (x == 0 || y == 0 || z == 0 || x == nx - 1 || y == ny - 1 || z == nz - 1) {
-          cells.unite(c, n);
-        }
-        // Half of the 26 neighbours (those after c in index order); the rest unite from theirs.
-        for (int dz = 0; dz <= 1; ++dz) {
-          for (int dy = -1; dy <= 1; ++dy) {
-            for (int dx = -1; dx <= 1; ++dx) {
-              if (dz == 0 && (dy < 0 || (dy == 0 && dx <= 0))) continue;
-              const int qx = x + dx, qy = y + dy, qz = z + dz;
-              if (qx < 0 || qy < 0 || qx >= nx || qy >= ny || qz >= nz) continue;
-              if (!cell(qx, qy, qz)) cells.unite(c, index(qx, qy, qz));
-            }
-          }
+      const std::size_t r = static_cast<std::size_t>(y) + static_cast<std::size_t>(ny) * z;
+      for (std::size_t k = full.first[r]; k < full.first[r + 1]; ++k) {
+        for (int x = full.runs[k].x0; x <= full.runs[k].x1; ++x) {
+          const bool px = cell(x + 1, y, z), py = cell(x, y + 1, z), pz = cell(x, y, z + 1);
+          const bool pxy = cell(x + 1, y + 1, z), pxz = cell(x + 1, y, z + 1);
+          const bool pyz = cell(x, y + 1, z + 1), pxyz = cell(x + 1, y + 1, z + 1);
+          out.euler += 1;
+          out.euler -= px + py + pz;
+          out.euler += (px && py && pxy) + (px && pz && pxz) + (py && pz && pyz);
+          out.euler -= px && py && pz && pxy && pxz && pyz && pxyz;
         }
       }
     }
   }
-  const std::size_t outside = cells.find(n);
-  for (std::size_t c = 0; c < n; ++c) {
-    if (cells.find(c) != c) continue;
-    if (occupied[c]) {
-      ++out.components;
-    } else if (c != outside) {
-      ++out.voids;
+  // 6-connected components of the object: a run touches the runs of the rows above it in y and
+  // in z that share an x column. 26-connected components of the complement: a run touches the
+  // runs of the 8 rows around its own (the 4 after it in row order here, the others from theirs)
+  // that share a column or meet it diagonally.
+  auto row_of = [&](int y, int z) {
+    return static_cast<std::size_t>(y) + static_cast<std::size_t>(ny) * z;
+  };
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      const std::size_t r = row_of(y, z);
+      if (y + 1 < ny) unite_rows(full, r, row_of(y + 1, z), 0, sets);
+      if (z + 1 < nz) unite_rows(full, r, row_of(y, z + 1), 0, sets);
+      const bool border_row = y == 0 || z == 0 || y == ny - 1 || z == nz - 1;
+      for (std::size_t k = empty.first[r]; k < empty.first[r + 1]; ++k) {
+        const Run& run = empty.runs[k];
+        if (border_row || run.x0 == 0 || run.x1 == nx - 1) sets.unite(run.id, outside);
+      }
+      if (y + 1 < ny) unite_rows(empty, r, row_of(y + 1, z), 1, sets);
+      if (z + 1 >= nz) continue;
+      for (int dy = -1; dy <= 1; ++dy) {
+        if (y + dy >= 0 && y + dy < ny) unite_rows(empty, r, row_of(y + dy, z + 1), 1, sets);
+      }
     }
   }
+  const std::size_t outside_root = sets.find(outside);
+  for (const Run& run : full.runs) out.components += sets.find(run.id) == run.id;
+  for (const Run& run : empty.runs) {
+    const std::size_t root = sets.find(run.id);
+    out.voids += root == run.id && root != outside_root;
+  }
+  // The outside's own element may be a root that no run names; it is not a void either way.
   out.holes = static_cast<int>(out.components + out.voids - out.euler);
   return out;
 }

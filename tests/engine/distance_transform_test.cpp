@@ -12,21 +12,23 @@ namespace {
 TEST(DistanceTransform, MatchesBruteForceOnRandomSeeds) {
   const Eigen::Vector3i dims(13, 9, 7);
   std::mt19937 rng(7);
-  std::vector<std::uint8_t> seeds(dims.prod(), 0);
-  for (auto& s : seeds) s = (rng() % 23) == 0;
-  const auto d2 = squared_distance_transform(dims, seeds);
-  for (int z = 0; z < dims.z(); ++z) {
-    for (int y = 0; y < dims.y(); ++y) {
-      for (int x = 0; x < dims.x(); ++x) {
-        double best = kNoSeedDistance;
-        for (int c = 0; c < dims.prod(); ++c) {
-          if (!seeds[c]) continue;
-          const int cx = c % dims.x(), cy = (c / dims.x()) % dims.y(),
-                    cz = c / (dims.x() * dims.y());
-          best = std::min<double>(best,
-                                  (cx - x) * (cx - x) + (cy - y) * (cy - y) + (cz - z) * (cz - z));
+  for (int one_in : {23, 3}) {  // sparse (most rows without a seed) and dense
+    std::vector<std::uint8_t> seeds(dims.prod(), 0);
+    for (auto& s : seeds) s = (rng() % one_in) == 0;
+    const auto d2 = squared_distance_transform(dims, seeds);
+    for (int z = 0; z < dims.z(); ++z) {
+      for (int y = 0; y < dims.y(); ++y) {
+        for (int x = 0; x < dims.x(); ++x) {
+          double best = kNoSeedDistance;
+          for (int c = 0; c < dims.prod(); ++c) {
+            if (!seeds[c]) continue;
+            const int cx = c % dims.x(), cy = (c / dims.x()) % dims.y(),
+                      cz = c / (dims.x() * dims.y());
+            best = std::min<double>(
+                best, (cx - x) * (cx - x) + (cy - y) * (cy - y) + (cz - z) * (cz - z));
+          }
+          ASSERT_EQ(d2[x + dims.x() * (y + dims.y() * z)], best) << x << "," << y << "," << z;
         }
-        ASSERT_EQ(d2[x + dims.x() * (y + dims.y() * z)], best) << x << "," << y << "," << z;
       }
     }
   }

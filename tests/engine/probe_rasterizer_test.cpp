@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <random>
 
 #include "sensei/engine/distance_transform.hpp"
@@ -75,7 +76,7 @@ TEST(ProbeRasterizer, CullingNeverDropsAFilledCell) {
       if ((kGrid.centre(kGrid.coordinates(c)) - centre).norm() < 0.025) filled[c] = 1;
     }
   }
-  const Clearance clearance(signed_distance_field(kGrid, filled));
+  const Clearance clearance(kGrid, squared_distance_transform(kGrid.dims(), filled));
   const ProbeRasterizer rasterizer(CylinderProbe{0.015, 0.35}, kGrid);
   std::size_t culled_total = 0, full_total = 0;
   for (int trial = 0; trial < 60; ++trial) {
@@ -94,6 +95,36 @@ TEST(ProbeRasterizer, CullingNeverDropsAFilledCell) {
     ASSERT_EQ(with, without) << "trial " << trial;
   }
   EXPECT_LT(culled_total, full_total);  // culling did skip something
+}
+
+// The clearance's radius about any point holds no filled cell centre (it is a lower bound on the
+// distance to the nearest one), at both levels, and is not vacuous away from material.
+TEST(ProbeRasterizer, ClearanceIsALowerBoundOnTheDistanceToMaterial) {
+  std::mt19937 rng(9);
+  std::vector<std::uint8_t> filled(kGrid.cell_count(), 0);
+  std::uniform_int_distribution<std::size_t> pick(0, kGrid.cell_count() - 1);
+  std::vector<Eigen::Vector3d> centres;
+  for (int seed = 0; seed < 40; ++seed) {
+    const std::size_t c = pick(rng);
+    filled[c] = 1;
+    centres.push_back(kGrid.centre(kGrid.coordinates(c)));
+  }
+  const Clearance clearance(kGrid, squared_distance_transform(kGrid.dims(), filled));
+  const Eigen::AlignedBox3d box = kGrid.bounds();
+  std::uniform_real_distribution<double> u(0.0, 1.0);
+  int useful = 0;
+  for (int trial = 0; trial < 3000; ++trial) {
+    const Eigen::Vector3d p =
+        box.min() + (box.sizes().array() * Eigen::Array3d(u(rng), u(rng), u(rng))).matrix();
+    double nearest = std::numeric_limits<double>::infinity();
+    for (const auto& c : centres) nearest = std::min(nearest, (c - p).norm());
+    for (double wanted : {0.0, 0.01, 1.0}) {  // coarse level only, then the fine one too
+      const double r = clearance.free_radius(p, wanted);
+      ASSERT_LE(r, nearest) << "trial " << trial << " wanted " << wanted;
+      useful += wanted == 1.0 && r > 0.5 * nearest;
+    }
+  }
+  EXPECT_GT(useful, 1500);
 }
 
 TEST(ProbeRasterizer, PolygonVisitsTheCellsInsideOnEveryLayer) {

@@ -134,6 +134,97 @@ TEST(Topology, EdgeAndCornerContactsMakeNoHole) {
   EXPECT_EQ(t.components, 1);
 }
 
+// The counts cell by cell, as the seed's definitions read (flood fills, no runs): the reference
+// the run-based count_topology() must match.
+TopologyCounts reference_count(const Eigen::Vector3i& dims, const std::vector<std::uint8_t>& occ) {
+  const int nx = dims.x(), ny = dims.y(), nz = dims.z();
+  auto inside = [&](int x, int y, int z) {
+    return x >= 0 && y >= 0 && z >= 0 && x < nx && y < ny && z < nz;
+  };
+  auto at = [&](int x, int y, int z) {
+    return inside(x, y, z) && occ[x + nx * (y + ny * static_cast<std::size_t>(z))] != 0;
+  };
+  TopologyCounts out;
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        if (!at(x, y, z)) continue;
+        const bool px = at(x + 1, y, z), py = at(x, y + 1, z), pz = at(x, y, z + 1);
+        out.euler += 1 - px - py - pz;
+        out.euler += (px && py && at(x + 1, y + 1, z)) + (px && pz && at(x + 1, y, z + 1)) +
+                     (py && pz && at(x, y + 1, z + 1));
+        out.euler -= px && py && pz && at(x + 1, y + 1, z) && at(x + 1, y, z + 1) &&
+                     at(x, y + 1, z + 1) && at(x + 1, y + 1, z + 1);
+      }
+  // Flood fills: the object's 6-components, then the complement's 26-components from a padded
+  // border (the outside), the rest of the complement's components being voids.
+  std::vector<int> seen(occ.size(), 0);
+  auto flood = [&](int x0, int y0, int z0, bool object) {
+    std::vector<Eigen::Vector3i> stack{{x0, y0, z0}};
+    seen[x0 + nx * (y0 + ny * static_cast<std::size_t>(z0))] = 1;
+    bool reaches_outside = false;
+    while (!stack.empty()) {
+      const Eigen::Vector3i c = stack.back();
+      stack.pop_back();
+      for (int dz = -1; dz <= 1; ++dz)
+        for (int dy = -1; dy <= 1; ++dy)
+          for (int dx = -1; dx <= 1; ++dx) {
+            if (object && std::abs(dx) + std::abs(dy) + std::abs(dz) != 1) continue;
+            const int x = c.x() + dx, y = c.y() + dy, z = c.z() + dz;
+            if (!inside(x, y, z)) {
+              reaches_outside = true;
+              continue;
+            }
+            const std::size_t i = x + nx * (y + ny * static_cast<std::size_t>(z));
+            if (seen[i] || (occ[i] != 0) != object) continue;
+            seen[i] = 1;
+            stack.push_back({x, y, z});
+          }
+    }
+    return reaches_outside;
+  };
+  for (int z = 0; z < nz; ++z)
+    for (int y = 0; y < ny; ++y)
+      for (int x = 0; x < nx; ++x) {
+        const std::size_t i = x + nx * (y + ny * static_cast<std::size_t>(z));
+        if (seen[i]) continue;
+        if (occ[i] != 0) {
+          flood(x, y, z, true);
+          ++out.components;
+        } else if (!flood(x, y, z, false)) {
+          ++out.voids;
+        }
+      }
+  out.holes = static_cast<int>(out.components + out.voids - out.euler);
+  return out;
+}
+
+// Random grids of several shapes and densities, with shells, tunnels, cavities and edge contacts
+// among them: every count equals the cell-by-cell reference's.
+TEST(Topology, RunBasedCountsEqualTheCellByCellReference) {
+  std::mt19937 rng(11);
+  const Eigen::Vector3i shapes[] = {{1, 1, 1}, {7, 1, 1},   {1, 6, 5},  {5, 5, 5},
+                                    {9, 4, 6}, {12, 12, 3}, {3, 11, 10}};
+  int with_voids = 0, with_holes = 0;
+  for (const Eigen::Vector3i& dims : shapes) {
+    for (int density = 1; density <= 9; ++density) {
+      for (int trial = 0; trial < 12; ++trial) {
+        std::vector<std::uint8_t> occ(static_cast<std::size_t>(dims.prod()));
+        for (auto& v : occ) v = static_cast<int>(rng() % 10) < density ? 1 : 0;
+        const TopologyCounts want = reference_count(dims, occ), got = count_topology(dims, occ);
+        ASSERT_EQ(got.euler, want.euler) << dims.transpose() << " density " << density;
+        ASSERT_EQ(got.components, want.components) << dims.transpose() << " density " << density;
+        ASSERT_EQ(got.voids, want.voids) << dims.transpose() << " density " << density;
+        ASSERT_EQ(got.holes, want.holes) << dims.transpose() << " density " << density;
+        with_voids += want.voids > 0;
+        with_holes += want.holes > 0;
+      }
+    }
+  }
+  EXPECT_GT(with_voids, 20);  // the grids exercise every count
+  EXPECT_GT(with_holes, 20);
+}
+
 // Removing one cell changes chi by what euler_change_on_removal says, on random 3^3 patterns.
 TEST(Topology, EulerChangeOnRemovalMatchesTheRecount) {
   std::mt19937 rng(7);

@@ -16,13 +16,16 @@ namespace sensei::engine {
 
 /// \brief Lower bounds on the distance from any point to the nearest filled cell centre, kept
 /// small so that culling stays in cache: one byte per cell (quarter cells, saturating at 255) and
-/// a coarse float grid of 8^3-cell blocks (each block's minimum). Built from an SDF of
-/// signed_distance_field().
+/// a coarse float grid of 8^3-cell blocks (each block's minimum). Built from the squared distance
+/// transform of the filled cells (squared_distance_transform()).
 class Clearance {
  public:
   static constexpr int kBlock = 8;
   Clearance() = default;
-  explicit Clearance(const Grid3<float>& sdf);
+  /// \param grid the cells; \param squared_cells per cell (x fastest), the squared distance in
+  /// cells from its centre to the nearest filled cell's centre: 0 in filled cells,
+  /// kNoSeedDistance (1e20) or more where nothing is filled.
+  Clearance(const GridGeometry& grid, const std::vector<float>& squared_cells);
 
   /// A radius (m) about `p` that provably holds no filled cell centre; 0 near or in material.
   /// Uses the coarse level, and the fine one only when the coarse bound is below `wanted` (m).

@@ -3,8 +3,10 @@
 /// \brief Regular voxel grids: geometry (where cells are) and dense values over them.
 
 #include <Eigen/Geometry>
+#include <cassert>
 #include <cmath>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 namespace sensei::engine {
@@ -62,6 +64,11 @@ class Grid3 {
   Grid3() = default;
   Grid3(const GridGeometry& geometry, T fill)
       : geometry_(geometry), values_(geometry.cell_count(), fill) {}
+  /// Takes `values` (one per cell, x fastest; geometry.cell_count() of them) as its storage.
+  Grid3(const GridGeometry& geometry, std::vector<T>&& values)
+      : geometry_(geometry), values_(std::move(values)) {
+    assert(values_.size() == geometry_.cell_count());
+  }
 
   const GridGeometry& geometry() const { return geometry_; }
   const std::vector<T>& values() const { return values_; }

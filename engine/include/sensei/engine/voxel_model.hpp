@@ -86,9 +86,10 @@ class VoxelModel {
   /// SDF (m, positive in free space) of all material, deformable and rigid. See
   /// signed_distance_field() for the exact definition. Computed on first use, then cached.
   const Grid3<float>& environment_sdf() const;
-  /// The environment SDF as the probe rasteriser's culling bounds (Clearance: one byte a cell
-  /// and a coarse 8^3-block level); computed on first use from environment_sdf(), then cached,
-  /// so every DeformationCost of this model shares one. Thread-safe.
+  /// The distances to all material as the probe rasteriser's culling bounds (Clearance: one byte
+  /// a cell and a coarse 8^3-block level); computed on first use from the squared distance
+  /// transform of the material cells (not from environment_sdf(), whose inside it does not need),
+  /// then cached, so every DeformationCost of this model shares one. Thread-safe.
   const Clearance& environment_clearance() const;
   /// SDF (m) of deformable object `i` alone; computed on first use, then cached.
   const Grid3<float>& object_sdf(int i) const;
