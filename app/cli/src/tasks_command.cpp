@@ -109,7 +109,7 @@ Eigen::AlignedBox3d parse_region(const std::string& text) {
   return box;
 }
 
-nlohmann::json vec_json(const Eigen::Vector3d& v) {
+nlohmann::json point_json(const Eigen::Vector3d& v) {
   return {v.x(), v.y(), v.z()};
 }
 
@@ -226,9 +226,9 @@ int run_generate(const GenerateOptions& options) {
         {"scene", scene.name},
         {"pair", {task.pair.first, task.pair.second}},
         {"seed", options.seed},
-        {"target", vec_json(task.target)},
-        {"edge_point", vec_json(generated.edge_point)},
-        {"direction", vec_json(generated.direction)},
+        {"target", point_json(task.target)},
+        {"edge_point", point_json(generated.edge_point)},
+        {"direction", point_json(generated.direction)},
         {"planes", task.planes.size()},
         {"tries", generated.tries},
         {"rule", learning::target_rule_name(generated.rule)},
@@ -250,8 +250,8 @@ int run_generate(const GenerateOptions& options) {
       << generated.tries << " tries, " << learning::target_rule_name(generated.rule)
       << " rule: target " << generated.range_min << "-" << generated.range_max
       << " m from the edge point, " << generated.clearance << " m from material)\n";
-    s << "  target " << vec_json(task.target).dump() << " m, edge point "
-      << vec_json(generated.edge_point).dump() << " m, " << task.planes.size()
+    s << "  target " << point_json(task.target).dump() << " m, edge point "
+      << point_json(generated.edge_point).dump() << " m, " << task.planes.size()
       << " collision planes\n";
     s << "  straight insertion deforms " << task.pair.first << " " << check.features[o1] << " m^3, "
       << task.pair.second << " " << check.features[o2] << " m^3, no other object\n";
