@@ -125,20 +125,18 @@ std::optional<double> VoxelModel::sensitivity_at(std::size_t cell) const {
 }
 
 const Grid3<float>& VoxelModel::environment_sdf() const {
-  std::call_once(environment_sdf_once_, [this] {
-    std::vector<std::uint8_t> filled(owners_.values().size());
-    for (std::size_t c = 0; c < filled.size(); ++c) filled[c] = owners_[c] != 0;
-    environment_sdf_ = signed_distance_field(grid(), filled);
-  });
+  // Every owner id but 0 (background) is material, so the owners grid is the filled mask.
+  std::call_once(environment_sdf_once_,
+                 [this] { environment_sdf_ = signed_distance_field(grid(), owners_.values()); });
   return environment_sdf_;
 }
 
 const Clearance& VoxelModel::environment_clearance() const {
   std::call_once(environment_clearance_once_, [this] {
-    // Only the distances to material are needed, not the SDF's inside: one transform, no SDF.
-    std::vector<std::uint8_t> filled(owners_.values().size());
-    for (std::size_t c = 0; c < filled.size(); ++c) filled[c] = owners_[c] != 0;
-    environment_clearance_ = Clearance(grid(), squared_distance_transform(grid().dims(), filled));
+    // Only the distances to material are needed, not the SDF's inside: one transform of the
+    // owners grid (every id but 0 is material), no SDF.
+    environment_clearance_ =
+        Clearance(grid(), squared_distance_transform(grid().dims(), owners_.values()));
   });
   return environment_clearance_;
 }
