@@ -47,6 +47,7 @@ void transform_axis(std::vector<float>& values, const Eigen::Vector3i& dims, int
   constexpr int kTile = 16;
   const int n = dims[axis];
   const int nx = dims.x();
+  if (n <= 0 || nx <= 0) return;  // no lines
   const int other = axis == 1 ? 2 : 1;
   const std::size_t stride[3] = {1, static_cast<std::size_t>(nx),
                                  static_cast<std::size_t>(nx) * dims.y()};
