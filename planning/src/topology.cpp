@@ -114,11 +114,14 @@ TopologyCounts count_topology(const Eigen::Vector3i& dims,
   const std::size_t outside = ids;
   DisjointSets sets(ids + 1);
 
+  auto row_of = [&](int y, int z) {
+    return static_cast<std::size_t>(y) + static_cast<std::size_t>(ny) * z;
+  };
   // Euler characteristic: each cell, edge, square and cube counted once from its lowest corner,
   // visiting the occupied runs' cells only.
   for (int z = 0; z < nz; ++z) {
     for (int y = 0; y < ny; ++y) {
-      const std::size_t r = static_cast<std::size_t>(y) + static_cast<std::size_t>(ny) * z;
+      const std::size_t r = row_of(y, z);
       for (std::size_t k = full.first[r]; k < full.first[r + 1]; ++k) {
         for (int x = full.runs[k].x0; x <= full.runs[k].x1; ++x) {
           const bool px = cell(x + 1, y, z), py = cell(x, y + 1, z), pz = cell(x, y, z + 1);
@@ -136,9 +139,6 @@ TopologyCounts count_topology(const Eigen::Vector3i& dims,
   // in z that share an x column. 26-connected components of the complement: a run touches the
   // runs of the 8 rows around its own (the 4 after it in row order here, the others from theirs)
   // that share a column or meet it diagonally.
-  auto row_of = [&](int y, int z) {
-    return static_cast<std::size_t>(y) + static_cast<std::size_t>(ny) * z;
-  };
   for (int z = 0; z < nz; ++z) {
     for (int y = 0; y < ny; ++y) {
       const std::size_t r = row_of(y, z);

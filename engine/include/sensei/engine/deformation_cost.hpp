@@ -80,9 +80,10 @@ class DisplacedVoxels {
 /// model. Thread-safe for concurrent const use (each thread brings its own DisplacedVoxels).
 class DeformationCost {
  public:
-  /// How free space is skipped. kEnvironmentSdf uses the model's environment SDF and clearance,
-  /// which the model builds on first use (about a second on an 18.8 M-cell grid) and shares
-  /// between all its DeformationCosts; it pays off over many evaluations (planning, sampling);
+  /// How free space is skipped. kEnvironmentSdf uses the model's environment clearance (bounds
+  /// from one distance transform of its material), which the model builds on first use (a few
+  /// tenths of a second of CPU on cube6's 18.8 M cells) and shares between all its
+  /// DeformationCosts; it pays off over many evaluations (planning, sampling);
   /// kNone rasterises every probe cell and suits a single path (a replay's features). Both give
   /// identical results.
   enum class Culling { kEnvironmentSdf, kNone };
