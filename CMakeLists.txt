@@ -39,6 +39,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(assimp REQUIRED)
 find_package(TBB REQUIRED)
+find_package(PNG REQUIRED)  # PNG::PNG: the pictures (engine/src/png.cpp)
 find_package(CLI11 REQUIRED)
 # Bullet: its CMake config lists a library Debian does not ship and gives relative paths, so use
 # pkg-config, double precision (the define and the libraries must match).

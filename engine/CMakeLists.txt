@@ -39,16 +39,33 @@ target_link_libraries(sensei_engine
 # sensei::engine_render — offscreen rendering (OSMesa), scene views, PNG and MP4 output. Its own
 # target so that only what draws links OpenCV: learning and planning do not. OSMesa is loaded at
 # run time (dlopen) so that a missing library is a clear error, not a binary that will not start;
-# its headers are not needed.
+# its headers are not needed. PNG goes through libpng directly, MP4 through the video module
+# below, loaded on first use: OpenCV's image and video modules bring about 240 shared libraries
+# (FFmpeg, GStreamer, GDAL), whose loading cost every process 0.15 s of CPU at start.
 add_library(sensei_engine_render
   src/action_view.cpp
+  src/png.cpp
   src/renderer.cpp
   src/scene_view.cpp
+  src/video_recorder.cpp
 )
 add_library(sensei::engine_render ALIAS sensei_engine_render)
 # Compiled on its own: the renderer's Impl holds a type of its file's anonymous namespace, which
 # GCC flags (-Wsubobject-linkage) once the file is included into a unity batch.
 set_source_files_properties(src/renderer.cpp PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 target_link_libraries(sensei_engine_render
-  PUBLIC sensei::engine opencv_core opencv_imgproc opencv_imgcodecs opencv_videoio
-  PRIVATE ${CMAKE_DL_LIBS})
+  PUBLIC sensei::engine opencv_core opencv_imgproc
+  PRIVATE PNG::PNG ${CMAKE_DL_LIBS})
+
+# libsensei_video.so: OpenCV's VideoWriter and VideoCapture behind the small interface of
+# src/video_module.hpp, which the engine loads with dlopen when a video is first written or read.
+# Found beside an installed binary (<prefix>/<libdir>/sensei/), else where this build wrote it.
+add_library(sensei_video MODULE src/video_module.cpp)
+target_link_libraries(sensei_video PRIVATE opencv_core opencv_videoio)
+set_target_properties(sensei_video PROPERTIES CXX_VISIBILITY_PRESET hidden)
+add_dependencies(sensei_engine_render sensei_video)
+set(SENSEI_VIDEO_MODULE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/sensei")
+target_compile_definitions(sensei_engine_render PRIVATE
+  SENSEI_BUILD_VIDEO_MODULE="$<TARGET_FILE:sensei_video>"
+  SENSEI_INSTALL_VIDEO_MODULE_RELATIVE="${SENSEI_VIDEO_MODULE_INSTALL_DIR}/$<TARGET_FILE_NAME:sensei_video>")
+install(TARGETS sensei_video LIBRARY DESTINATION "${SENSEI_VIDEO_MODULE_INSTALL_DIR}")

@@ -63,7 +63,7 @@ sensei_test(engine_tests LABEL unit
 # Offscreen rendering, scene views and video: the only engine part that links OpenCV.
 sensei_test(engine_render_tests LABEL unit SOURCES engine/renderer_test.cpp
   engine/action_view_test.cpp
-  LIBS sensei::engine_render)
+  LIBS sensei::engine_render opencv_imgcodecs)
 
 sensei_test(learning_tests LABEL unit
   SOURCES

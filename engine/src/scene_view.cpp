@@ -4,7 +4,6 @@
 #include <cstdio>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
-#include <opencv2/videoio.hpp>
 #include <sstream>
 #include <stdexcept>
 
@@ -264,87 +263,6 @@ void draw_hud(cv::Mat& frame, const std::vector<std::string>& lines,
         frame, cv::Rect(x0, y + 4, static_cast<int>(bar_width * fraction), line_height - 8),
         cv::Scalar(255 * bar.color.z(), 255 * bar.color.y(), 255 * bar.color.x()), cv::FILLED);
   }
-}
-
-const char* codec_name(VideoCodec codec) {
-  return codec == VideoCodec::kH264 ? "H.264" : "MPEG-4 Part 2 (mp4v)";
-}
-
-namespace {
-
-int fourcc_of(VideoCodec codec) {
-  return codec == VideoCodec::kH264 ? cv::VideoWriter::fourcc('a', 'v', 'c', '1')
-                                    : cv::VideoWriter::fourcc('m', 'p', '4', 'v');
-}
-
-}  // namespace
-
-VideoRecorder::VideoRecorder(const std::string& file, double fps, cv::Size size,
-                             VideoCodec preferred)
-    : file_(file), size_(size), codec_(preferred) {
-  check_output_path(file);
-  // OpenCV writes by name: into a private folder beside the file, moved into place by finish().
-  temporary_ = private_folder_beside(file) + "/video.mp4";
-  // H.264 in 4:2:0 needs even sizes.
-  const cv::Size even(size.width & ~1, size.height & ~1);
-  if (preferred == VideoCodec::kH264 &&
-      writer_.open(temporary_, cv::CAP_FFMPEG, fourcc_of(VideoCodec::kH264), fps, even)) {
-    size_ = even;
-    return;
-  }
-  if (preferred == VideoCodec::kH264) {
-    note_ = file +
-            ": no H.264 encoder in OpenCV's FFmpeg, written as MPEG-4 Part 2 (mp4v), "
-            "which browsers do not play";
-    std::remove(temporary_.c_str());
-  }
-  codec_ = VideoCodec::kMpeg4Part2;
-  size_ = size;
-  if (!writer_.open(temporary_, fourcc_of(codec_), fps, size)) {
-    std::error_code ignored;
-    std::filesystem::remove_all(std::filesystem::path(temporary_).parent_path(), ignored);
-    throw std::runtime_error(file + ": cannot open the video for writing (OpenCV, " +
-                             std::string(codec_name(codec_)) + ")");
-  }
-}
-
-VideoRecorder::~VideoRecorder() {
-  if (!finished_) {
-    writer_.release();
-    std::error_code ignored;
-    std::filesystem::remove_all(std::filesystem::path(temporary_).parent_path(), ignored);
-  }
-}
-
-void VideoRecorder::write(const cv::Mat& frame) {
-  if (frame.cols == size_.width && frame.rows == size_.height) {
-    writer_.write(frame);
-  } else {
-    writer_.write(frame(cv::Rect(0, 0, size_.width, size_.height)));  // an odd size, cut to even
-  }
-  ++frames_;
-}
-
-int VideoRecorder::finish() {
-  writer_.release();
-  finished_ = true;  // from here on, move_into_place cleans up
-  // OpenCV reports no write errors: a full disk leaves an MP4 without its index. Count the frames
-  // it decodes to before it replaces anything.
-  int decoded = 0;
-  {
-    cv::VideoCapture check(temporary_);
-    cv::Mat frame;
-    while (check.isOpened() && check.read(frame)) ++decoded;
-  }
-  if (decoded < frames_) {
-    std::error_code ignored;
-    std::filesystem::remove_all(std::filesystem::path(temporary_).parent_path(), ignored);
-    throw std::runtime_error(file_ + ": the video was not written completely (" +
-                             std::to_string(decoded) + " of " + std::to_string(frames_) +
-                             " frames decode; is the disk full?)");
-  }
-  move_into_place(temporary_, file_);
-  return frames_;
 }
 
 }  // namespace sensei::engine

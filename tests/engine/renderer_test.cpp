@@ -3,11 +3,13 @@
 #include <cstdlib>
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/png.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/scene_view.hpp"
+#include "sensei/engine/video_recorder.hpp"
 #include "test_scenes.hpp"
 
 namespace sensei::engine {
@@ -77,14 +79,42 @@ TEST_F(RendererTest, ProbeAndTargetAreWhereTheirPosesSay) {
 }
 
 TEST_F(RendererTest, SameSceneAndCameraGiveIdenticalPngs) {
-  std::vector<unsigned char> a, b;
+  std::string a;
   {
     OffscreenRenderer renderer(320, 240);
-    cv::imencode(".png", renderer.render(scene_meshes(scene_), make_camera(scene_, "front")), a);
+    a = encode_png(renderer.render(scene_meshes(scene_), make_camera(scene_, "front")));
   }
   OffscreenRenderer other(320, 240);
-  cv::imencode(".png", other.render(scene_meshes(scene_), make_camera(scene_, "front")), b);
-  EXPECT_EQ(a, b);
+  EXPECT_EQ(a, encode_png(other.render(scene_meshes(scene_), make_camera(scene_, "front"))));
+}
+
+// Sensei's pictures keep the bytes OpenCV's encoder gave them, and read back as written.
+TEST_F(RendererTest, PngsAreOpenCvsBytesAndReadBackAsWritten) {
+  OffscreenRenderer renderer(321, 239);  // odd sizes: rows not a multiple of 4 bytes
+  const cv::Mat frame = renderer.render(scene_meshes(scene_), make_camera(scene_, "iso"));
+  cv::Mat noise(37, 53, CV_8UC4), grey;
+  cv::randu(noise, 0, 256);
+  cv::cvtColor(frame, grey, cv::COLOR_BGR2GRAY);
+  for (const cv::Mat& image : {frame, noise, grey, cv::Mat(frame, cv::Rect(10, 20, 100, 50))}) {
+    std::vector<unsigned char> expected;
+    ASSERT_TRUE(cv::imencode(".png", image, expected));
+    EXPECT_EQ(encode_png(image), std::string(expected.begin(), expected.end()))
+        << image.cols << "x" << image.rows << "x" << image.channels();
+  }
+  const std::string file = testing::temp_dir() + "/frame.png";
+  std::ofstream(file, std::ios::binary) << encode_png(frame);
+  const cv::Mat back = read_png(file);
+  ASSERT_EQ(back.type(), CV_8UC3);
+  EXPECT_EQ(cv::norm(frame, back, cv::NORM_INF), 0.0);
+  EXPECT_THROW(encode_png(cv::Mat()), std::invalid_argument);
+  EXPECT_THROW(encode_png(cv::Mat(4, 4, CV_32FC3)), std::invalid_argument);
+  std::ofstream(file, std::ios::binary) << "not a PNG";
+  try {
+    read_png(file);
+    ADD_FAILURE() << "read a non-PNG";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(file), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(RendererTest, TranslucentPlanesAndHudChangeTheFrame) {
@@ -103,14 +133,9 @@ TEST_F(RendererTest, TranslucentPlanesAndHudChangeTheFrame) {
 
 // The fourcc a decoder reports for `file`, e.g. "avc1"; empty when it does not open.
 std::string decoded_fourcc(const std::string& file, int* frames) {
-  cv::VideoCapture capture(file);
-  if (!capture.isOpened()) return "";
-  *frames = 0;
-  cv::Mat frame;
-  while (capture.read(frame)) ++*frames;
-  const int code = static_cast<int>(capture.get(cv::CAP_PROP_FOURCC));
-  return {static_cast<char>(code & 255), static_cast<char>((code >> 8) & 255),
-          static_cast<char>((code >> 16) & 255), static_cast<char>((code >> 24) & 255)};
+  const VideoFileInfo info = read_video_info(file);
+  *frames = info.frames;
+  return info.opened ? info.fourcc : "";
 }
 
 TEST_F(RendererTest, AnMp4OfNFramesDecodesToNFramesOfH264) {

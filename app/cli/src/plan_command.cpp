@@ -23,6 +23,7 @@
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/sensitivities.hpp"
 #include "sensei/engine/task.hpp"
+#include "sensei/engine/video_recorder.hpp"
 #include "sensei/planning/planner.hpp"
 #include "sensei/planning/planner_registry.hpp"
 

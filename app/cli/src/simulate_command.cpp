@@ -19,6 +19,7 @@
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
+#include "sensei/engine/video_recorder.hpp"
 
 namespace sensei::app::cli {
 namespace {

@@ -1,12 +1,11 @@
 #include "sensei/app/render_options.hpp"
 
 #include <cstdio>
-#include <opencv2/imgcodecs.hpp>
 #include <stdexcept>
-#include <vector>
 
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/path.hpp"
+#include "sensei/engine/png.hpp"
 
 namespace sensei::app {
 
@@ -29,9 +28,13 @@ cv::Size parse_frame_size(const std::string& text, const std::string& flag) {
 }
 
 void write_png(const std::string& file, const cv::Mat& image) {
-  std::vector<unsigned char> bytes;
-  if (!cv::imencode(".png", image, bytes)) throw std::runtime_error(file + ": PNG encoding failed");
-  engine::write_file_atomically(file, std::string(bytes.begin(), bytes.end()));
+  std::string bytes;
+  try {
+    bytes = engine::encode_png(image);
+  } catch (const std::exception& e) {
+    throw std::runtime_error(file + ": PNG encoding failed (" + e.what() + ")");
+  }
+  engine::write_file_atomically(file, bytes);
 }
 
 void print_video_note(const engine::VideoRecorder& recorder) {

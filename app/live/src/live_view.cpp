@@ -16,6 +16,7 @@
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
+#include "sensei/engine/video_recorder.hpp"
 
 namespace sensei::app::live {
 using capture::same_pose_bits;

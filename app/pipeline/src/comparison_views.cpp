@@ -14,6 +14,7 @@
 #include "sensei/engine/renderer.hpp"
 #include "sensei/engine/scene_view.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
+#include "sensei/engine/video_recorder.hpp"
 
 namespace sensei::app::pipeline {
 using capture::Demonstration;

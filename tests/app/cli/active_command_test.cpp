@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <regex>
 
@@ -17,6 +16,7 @@
 #include "sensei/app/method/experts.hpp"
 #include "sensei/app/pipeline/active_run.hpp"
 #include "sensei/app/pipeline/preference_picture.hpp"
+#include "sensei/engine/png.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/learning/preference_graph.hpp"
 
@@ -109,7 +109,7 @@ TEST(PreferencePicture, GraphvizDrawsEveryObjectAndNoTwoEdgeLabelsOverlap) {
   // AddressSanitizer a fresh Graphviz context per drawing read freed font data the second time.
   sensei::app::pipeline::render_dot(dot, png, svg);
   sensei::app::pipeline::render_dot(dot, png, svg);
-  const cv::Mat image = cv::imread(png);
+  const cv::Mat image = sensei::engine::read_png(png);
   ASSERT_FALSE(image.empty());
   EXPECT_GT(image.cols, 100);
   std::ifstream in(svg);

@@ -397,7 +397,7 @@ TEST(Cli, TamperedTruncatedAndForeignRecordingsAreCaught) {
   }
 }
 
-TEST(Cli, InstalledBinaryFindsItsAssetsFromAnyDirectory) {
+TEST(Cli, InstalledBinaryFindsItsAssetsAndVideoModuleFromAnyDirectory) {
   const std::string prefix = scratch() + "/prefix";
   const std::string install = std::string("'") + SENSEI_CMAKE_COMMAND + "' --install '" +
                               SENSEI_BUILD_DIR + "' --prefix '" + prefix + "' >/dev/null";
@@ -407,6 +407,25 @@ TEST(Cli, InstalledBinaryFindsItsAssetsFromAnyDirectory) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["file"].get<std::string>().rfind(prefix, 0), 0u) << j["file"];  // the installed copy
+  // Videos: the installed binary loads the installed video module (the loader names each file it
+  // loads under LD_DEBUG=files), and only when it writes one.
+  const std::string demo = scratch() + "/installed.demo", mp4 = scratch() + "/installed.mp4";
+  const std::string env = "env -u SENSEI_ASSETS LD_DEBUG=files";
+  const RunResult record = run_sensei(
+      "record planar5 --task planar5-O1-O2 --input script:planar5-O1-O2 --out '" + demo + "'",
+      prefix + "/bin/sensei", "/", env);
+  ASSERT_EQ(record.exit_code, 0) << record.err;
+  EXPECT_EQ(record.err.find("libsensei_video"), std::string::npos);
+  EXPECT_EQ(record.err.find("libopencv_videoio"), std::string::npos);
+  const RunResult video = run_sensei("replay '" + demo + "' --size 64x48 --video '" + mp4 + "'",
+                                     prefix + "/bin/sensei", "/", env);
+  ASSERT_EQ(video.exit_code, 0) << video.err;
+  EXPECT_TRUE(std::filesystem::is_regular_file(mp4));
+  const std::size_t module = video.err.find("libsensei_video.so");
+  ASSERT_NE(module, std::string::npos);
+  const std::size_t line = video.err.rfind('\n', module) + 1;
+  EXPECT_NE(video.err.substr(line, module - line).find("file=" + prefix + "/"), std::string::npos)
+      << video.err.substr(line, module - line + 20);
 }
 
 }  // namespace

@@ -8,14 +8,15 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 #include <regex>
 #include <string>
 
 #include "browser_check.hpp"
 #include "sensei/app/html_report.hpp"
 #include "sensei/app/render_options.hpp"
+#include "sensei/engine/png.hpp"
 #include "sensei/engine/scene_view.hpp"
+#include "sensei/engine/video_recorder.hpp"
 
 namespace sensei::app {
 namespace {
@@ -89,7 +90,7 @@ TEST(HtmlReport, HeadlessChromiumLoadsEveryPictureAndPlaysEveryVideo) {
   // And a screenshot of the page itself, as a user sees it.
   const fs::path shot = dir / "screenshot.png";
   testing::chromium_screenshot(dir / "report.html", shot, 1000, 800);
-  const cv::Mat image = cv::imread(shot.string());
+  const cv::Mat image = sensei::engine::read_png(shot.string());
   ASSERT_FALSE(image.empty()) << "no screenshot";
   EXPECT_EQ(image.cols, 1000);
 }

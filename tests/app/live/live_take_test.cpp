@@ -5,11 +5,11 @@
 #include <SDL.h>
 
 #include "sdl_key_events.hpp"
+#include "sensei/engine/png.hpp"
 
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
 
 #include "live_fixture.hpp"
 #include "sensei/app/capture/recording.hpp"
@@ -183,7 +183,7 @@ TEST_F(LiveTakeTest, ATiltedGeneratedTaskIsReachedWithTheShaftAloneKeptAndReplay
   EXPECT_GT(moving, 60);
   const Result check = run(kSensei + " replay '" + demo + "' --check");
   EXPECT_EQ(check.exit_code, 0) << check.out << check.err;
-  EXPECT_TRUE(cv::imread(summary).cols == 480);
+  EXPECT_TRUE(sensei::engine::read_png(summary).cols == 480);
 }
 
 TEST_F(LiveTakeTest, ATakeShortOfTheTargetIsNoAnswerAndQuittingIsExitFive) {

@@ -18,8 +18,6 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/videoio.hpp>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -29,8 +27,10 @@
 #include "sensei/app/capture/recording.hpp"
 #include "sensei/app/live/live_devices.hpp"
 #include "sensei/engine/error.hpp"
+#include "sensei/engine/png.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/soft_body_simulation.hpp"
+#include "sensei/engine/video_recorder.hpp"
 
 #include "live_fixture.hpp"
 
@@ -122,7 +122,7 @@ TEST_F(LiveWindowTest, HeldKeysMoveTheProbeAndTheRecordingReplaysBitForBit) {
 
   // The window showed rendered frames (not a blank surface).
   ASSERT_TRUE(grabbed);
-  const cv::Mat image = cv::imread(shot);
+  const cv::Mat image = sensei::engine::read_png(shot);
   ASSERT_FALSE(image.empty());
   EXPECT_EQ(image.cols, 480);
   cv::Scalar mean, deviation;
@@ -320,12 +320,10 @@ TEST(ReplayVideo, WritesAValidMp4AndNeverAHalfWrittenOne) {
   EXPECT_TRUE(j["identical"].get<bool>());
   const int frames = j["video_frames"].get<int>();
   EXPECT_GT(frames, 10);
-  cv::VideoCapture capture(mp4);
-  ASSERT_TRUE(capture.isOpened());
-  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_COUNT)), frames);
-  EXPECT_EQ(static_cast<int>(capture.get(cv::CAP_PROP_FRAME_WIDTH)), 320);
-  cv::Mat first;
-  EXPECT_TRUE(capture.read(first));
+  const sensei::engine::VideoFileInfo video = sensei::engine::read_video_info(mp4);
+  ASSERT_TRUE(video.opened);
+  EXPECT_EQ(video.frames, frames);
+  EXPECT_EQ(video.width, 320);
   EXPECT_FALSE(std::filesystem::exists(mp4 + ".partial.mp4"));
 
   // A replay that fails (recorded in another scene) leaves no video and no temporary file.

@@ -1,10 +1,9 @@
 #pragma once
 /// \file
 /// \brief What a rendered frame shows: scene bodies (rest or deformed), the probe, the target, the
-/// collision planes, camera presets, a HUD overlay (text lines and bars) and MP4 writing.
+/// collision planes, camera presets and a HUD overlay (text lines and bars).
 
 #include <opencv2/core.hpp>
-#include <opencv2/videoio.hpp>
 #include <string>
 #include <vector>
 
@@ -61,47 +60,5 @@ struct HudBar {
 /// Draws text lines (top left, on a translucent panel) and bars (bottom left) onto `frame` (BGR).
 void draw_hud(cv::Mat& frame, const std::vector<std::string>& lines,
               const std::vector<HudBar>& bars);
-
-/// \brief Writes frames to an MP4 file (OpenCV VideoWriter, H.264 by default): into a temporary
-/// file that finish() renames, so an interrupted run leaves no half-written video.
-/// The encoder of an MP4 written by VideoRecorder.
-enum class VideoCodec {
-  kH264,        ///< H.264 (fourcc avc1, FFmpeg's libx264): plays in browsers and common players
-  kMpeg4Part2,  ///< MPEG-4 Part 2 (fourcc mp4v, OpenCV's own): the fallback, few players take it
-};
-
-/// "H.264" or "MPEG-4 Part 2 (mp4v)".
-const char* codec_name(VideoCodec codec);
-
-class VideoRecorder {
- public:
-  /// Opens `file` (written into a private folder beside it and moved into place by finish(), never
-  /// through a symbolic link: check_output_path) with the `preferred`
-  /// codec, or with MPEG-4 Part 2 when OpenCV's FFmpeg has no H.264 encoder (then note() says so).
-  /// H.264 frames need even sizes: an odd width or height is written one pixel smaller.
-  /// Throws std::runtime_error when no codec can write the file.
-  VideoRecorder(const std::string& file, double fps, cv::Size size,
-                VideoCodec preferred = VideoCodec::kH264);
-  ~VideoRecorder();
-  /// Appends a BGR frame of the size given to the constructor.
-  void write(const cv::Mat& frame);
-  /// Closes the video, checks that it decodes to every frame written (OpenCV reports no write
-  /// errors, so a full disk shows only there) and moves it into place; returns the number of
-  /// frames written. Throws std::runtime_error, leaving nothing behind, when it does not.
-  int finish();
-  /// The codec the file is being written with.
-  VideoCodec codec() const { return codec_; }
-  /// One line when the preferred codec was unavailable and another was used; empty otherwise.
-  const std::string& note() const { return note_; }
-
- private:
-  std::string file_, temporary_;
-  cv::VideoWriter writer_;
-  cv::Size size_;
-  VideoCodec codec_ = VideoCodec::kH264;
-  std::string note_;
-  int frames_ = 0;
-  bool finished_ = false;
-};
 
 }  // namespace sensei::engine

@@ -5,7 +5,7 @@
 #include <opencv2/core.hpp>
 #include <string>
 
-#include "sensei/engine/scene_view.hpp"
+#include "sensei/engine/video_recorder.hpp"
 
 namespace sensei::app {
 
