@@ -20,18 +20,26 @@ target_link_libraries(sensei_app_pictures PUBLIC sensei::app_common sensei::engi
   PRIVATE PkgConfig::CMARK PkgConfig::PLPLOT)
 
 # Capture: the demonstration file format (write, read, repair, replay) and the scripted input
-# device. Needs the engine only, so readers of .demo files (the fuzzers, tests) need neither the
-# CLI nor SDL2 or libspnav.
+# device, in two libraries. sensei::capture_files reads recordings and input scripts and needs the
+# scene model only (the fuzz build compiles just it); sensei::capture adds recording, repair and
+# replay, which run the simulation. Neither needs the CLI, SDL2 or libspnav.
+add_library(sensei_capture_files
+  capture/src/recording_reader.cpp
+  capture/src/input_device.cpp
+)
+add_library(sensei::capture_files ALIAS sensei_capture_files)
+target_include_directories(sensei_capture_files
+  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/capture/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
+target_link_libraries(sensei_capture_files
+  PUBLIC sensei::engine_model PRIVATE nlohmann_json::nlohmann_json)
 add_library(sensei_capture
   capture/src/recording.cpp
   capture/src/recording_checks.cpp
   capture/src/recording_repair.cpp
-  capture/src/input_device.cpp
 )
 add_library(sensei::capture ALIAS sensei_capture)
-target_include_directories(sensei_capture
-  PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/capture/include ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(sensei_capture PUBLIC sensei::engine PRIVATE nlohmann_json::nlohmann_json)
+target_link_libraries(sensei_capture
+  PUBLIC sensei::capture_files sensei::engine PRIVATE nlohmann_json::nlohmann_json)
 
 # Method: Sensei's method between the learning and planning libraries and the commands, with no
 # pictures, reports or window: the Expert interface and the oracle, the question loop of active

@@ -1,5 +1,8 @@
-# sensei::engine — scene model, voxels and SDF, deformation cost. Knows no planner, learner or screen.
-add_library(sensei_engine
+# sensei::engine_model — the scene model and Sensei's file formats: scenes and their meshes,
+# tasks and collision planes, paths, sensitivities, simulation settings, JSON reading and the
+# errors that name a file and field. What reads a file needs only this (the fuzz build compiles
+# just it and the capture's readers).
+add_library(sensei_engine_model
   src/error.cpp
   src/json_reader.cpp
   src/input_file.cpp
@@ -8,16 +11,28 @@ add_library(sensei_engine
   src/mesh_checks.cpp
   src/scene.cpp
   src/scene_loader.cpp
+  src/name_list.cpp
+  src/path.cpp
+  src/sensitivities.cpp
+  src/simulation_settings.cpp
+  src/collision_planes.cpp
+  src/task.cpp
+)
+add_library(sensei::engine_model ALIAS sensei_engine_model)
+target_include_directories(sensei_engine_model PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+target_link_libraries(sensei_engine_model
+  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
+  PRIVATE assimp::assimp)
+
+# sensei::engine — the model above with voxels and SDF, the deformation cost, the features and
+# the Bullet soft-body simulation. Knows no planner, learner or screen.
+add_library(sensei_engine
   src/voxel_grid.cpp
   src/distance_transform.cpp
   src/voxelizer.cpp
   src/voxel_model.cpp
   src/probe_rasterizer.cpp
   src/deformation_cost.cpp
-  src/name_list.cpp
-  src/path.cpp
-  src/sensitivities.cpp
-  src/simulation_settings.cpp
   src/tet_mesh.cpp
   src/feature_extractor.cpp
   src/soft_body_active.cpp
@@ -27,14 +42,11 @@ add_library(sensei_engine
   src/soft_body_model.cpp
   src/soft_body_queries.cpp
   src/soft_body_simulation.cpp
-  src/collision_planes.cpp
-  src/task.cpp
 )
 add_library(sensei::engine ALIAS sensei_engine)
-target_include_directories(sensei_engine PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(sensei_engine
-  PUBLIC Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE assimp::assimp TBB::tbb PkgConfig::BULLET)
+  PUBLIC sensei::engine_model
+  PRIVATE TBB::tbb PkgConfig::BULLET)
 
 # sensei::engine_render — offscreen rendering (OSMesa), scene views, PNG and MP4 output. Its own
 # target so that only what draws links OpenCV: learning and planning do not. OSMesa is loaded at

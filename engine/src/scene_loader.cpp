@@ -13,7 +13,6 @@
 namespace sensei::engine {
 namespace {
 
-constexpr double kDegToRad = M_PI / 180.0;
 // Owner ids are stored in one byte per voxel: 0 is free space.
 constexpr std::size_t kMaxBodies = 254;
 // A workspace side longer than this is a unit slip (millimetres read as metres), not an anatomy.
@@ -179,7 +178,8 @@ Pose read_pose(const std::optional<JsonReader>& r) {
   if (!r) return pose;
   r->check_keys({"position", "rpy_deg"});
   if (auto p = r->maybe("position")) pose.position = p->vector3();
-  if (auto a = r->maybe("rpy_deg")) pose.rotation = rotation_from_rpy(a->vector3() * kDegToRad);
+  if (auto a = r->maybe("rpy_deg"))
+    pose.rotation = rotation_from_rpy(a->vector3() * kRadiansPerDegree);
   return pose;
 }
 
@@ -267,7 +267,8 @@ Pose read_probe_pose(const JsonReader& reader, ProbeKind kind) {
   }
   reader.check_keys({"position", "theta_deg"});
   const Eigen::Vector2d p = reader.at("position").vector2();
-  const double theta = reader.has("theta_deg") ? reader.at("theta_deg").number() * kDegToRad : 0.0;
+  const double theta =
+      reader.has("theta_deg") ? reader.at("theta_deg").number() * kRadiansPerDegree : 0.0;
   return planar_pose(p.x(), p.y(), theta);
 }
 

@@ -8,12 +8,6 @@
 #include "sensei/engine/scene_loader.hpp"
 
 namespace sensei::engine {
-namespace {
-
-constexpr double kDegToRad = M_PI / 180.0;
-
-}  // namespace
-
 Eigen::Vector3d probe_tip(const Scene& scene, const Pose& pose) {
   if (const auto* c = std::get_if<CylinderProbe>(&scene.probe)) {
     return pose.apply(Eigen::Vector3d(0, 0, 0.5 * c->length));
@@ -105,7 +99,7 @@ std::string format_task(const DemonstrationTask& task, const Scene& scene) {
                       {"tolerance", task.tolerance}};
   if (scene.probe_kind() == ProbeKind::kPlanar) {
     j["start"] = {{"position", {task.start.position.x(), task.start.position.y()}},
-                  {"theta_deg", planar_angle(task.start) / kDegToRad}};
+                  {"theta_deg", planar_angle(task.start) / kRadiansPerDegree}};
     j["target"] = {task.target.x(), task.target.y()};
   } else {
     const Eigen::Vector3d a = task.start.rotation * Eigen::Vector3d::UnitZ();

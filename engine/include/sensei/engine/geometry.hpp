@@ -4,8 +4,12 @@
 /// name says `_deg`.
 
 #include <Eigen/Geometry>
+#include <cmath>
 
 namespace sensei::engine {
+
+/// Radians per degree (the files give angles in degrees: rpy_deg, theta_deg).
+constexpr double kRadiansPerDegree = M_PI / 180.0;
 
 /// \brief A rigid pose: `world = rotation * local + position`.
 struct Pose {
