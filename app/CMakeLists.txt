@@ -155,6 +155,7 @@ target_include_directories(sensei_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/cli/src
 target_link_libraries(sensei_cli PUBLIC sensei::experiment sensei::pipeline sensei::live CLI11::CLI11)
 
 add_executable(sensei cli/src/main.cpp)
+target_link_libraries(sensei PRIVATE sensei::large_page_allocation)
 target_link_libraries(sensei PRIVATE sensei_cli)
 install(TARGETS sensei RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

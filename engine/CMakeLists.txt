@@ -48,6 +48,17 @@ target_link_libraries(sensei_engine
   PUBLIC sensei::engine_model
   PRIVATE TBB::tbb PkgConfig::BULLET)
 
+# The global operator new that marks blocks of 2 MiB or more for transparent huge pages
+# (src/large_page_allocation.cpp): an object library, so that each program (the `sensei` binary,
+# the test programs, the benchmarks) links the replacement itself. Not in the sanitizer builds,
+# whose runtime replaces operator new to check every new against its delete.
+if(SENSEI_SANITIZE OR SENSEI_FUZZ)
+  add_library(sensei_large_page_allocation INTERFACE)
+else()
+  add_library(sensei_large_page_allocation OBJECT src/large_page_allocation.cpp)
+endif()
+add_library(sensei::large_page_allocation ALIAS sensei_large_page_allocation)
+
 # sensei::engine_render — offscreen rendering (OSMesa), scene views, PNG and MP4 output. Its own
 # target so that only what draws links OpenCV: learning and planning do not. OSMesa is loaded at
 # run time (dlopen) so that a missing library is a clear error, not a binary that will not start;

@@ -27,7 +27,7 @@ function(sensei_test name)
   endif()
   add_executable(${name} ${ARG_SOURCES})
   target_link_libraries(${name} PRIVATE ${ARG_LIBS} sensei_test_scenes GTest::gtest
-    GTest::gtest_main)
+    GTest::gtest_main sensei::large_page_allocation)
   target_compile_definitions(${name} PRIVATE ${SENSEI_TEST_DATA_DEFS}
     $<$<BOOL:${SENSEI_SANITIZE}>:SENSEI_SANITIZED>)
   # LSAN_OPTIONS matters only in `./run.sh test asan`: it names system libraries' process-lifetime

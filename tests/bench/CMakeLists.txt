@@ -7,7 +7,8 @@ foreach(entry cost=sensei::engine sim=sensei::engine render=sensei::engine_rende
   list(GET parts 0 name)
   list(GET parts 1 library)
   add_executable(${name}_bench ${name}_bench.cpp)
-  target_link_libraries(${name}_bench PRIVATE ${library} benchmark::benchmark)
+  target_link_libraries(${name}_bench PRIVATE ${library} benchmark::benchmark
+    sensei::large_page_allocation)
   target_compile_definitions(${name}_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 endforeach()
 # The live loop pushes key events into SDL's queue itself.
@@ -15,11 +16,13 @@ target_link_libraries(live_bench PRIVATE SDL2::SDL2)
 # The simulation's trust figures (refusals, pass-throughs, divergences, node speeds, refinement)
 # on scenes of the test suite's builders too.
 add_executable(physics_bench physics_bench.cpp)
-target_link_libraries(physics_bench PRIVATE sensei::learning sensei_test_scenes benchmark::benchmark)
+target_link_libraries(physics_bench PRIVATE sensei::learning sensei_test_scenes benchmark::benchmark
+  sensei::large_page_allocation)
 target_compile_definitions(physics_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
 # Sensei's simulation beside Bullet's deformable world (btDeformableMultiBodyDynamicsWorld, in
 # BulletSoftBody), which the program drives itself (bullet_deformable_world.cpp), so it links Bullet
 # as the engine does.
 add_executable(solver_bench solver_bench.cpp bullet_deformable_world.cpp)
-target_link_libraries(solver_bench PRIVATE sensei::learning benchmark::benchmark PkgConfig::BULLET)
+target_link_libraries(solver_bench PRIVATE sensei::learning benchmark::benchmark PkgConfig::BULLET
+  sensei::large_page_allocation)
 target_compile_definitions(solver_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
