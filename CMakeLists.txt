@@ -12,6 +12,9 @@ endif()
 
 option(SENSEI_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(SENSEI_BUILD_TESTS "Build the test suite and benchmarks" ON)
+# `./run.sh test` turns this off: no test runs those programs (solver_bench, which one does, is
+# built with the tests either way); `./run.sh bench` and `./run.sh build` turn it on.
+option(SENSEI_BUILD_BENCHMARKS "With the tests, build the benchmark programs of tests/bench" ON)
 option(SENSEI_FUZZ "Build the libFuzzer targets (clang only; everything instrumented)" OFF)
 
 add_compile_options(-Wall -Wextra -Wpedantic)

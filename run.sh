@@ -2,7 +2,8 @@
 # Sensei's one entry point for set-up, build, demo, tests and benchmarks.
 #
 #   ./run.sh demo          install missing Debian packages, build Release, run the main job
-#   ./run.sh test          same set-up, then the whole test suite through ctest
+#   ./run.sh test          same set-up, then the whole test suite through ctest (of the
+#                          benchmark programs only solver_bench, which a test runs, is built)
 #   ./run.sh test asan     the same suite built with AddressSanitizer + UBSan (build-asan/)
 #   ./run.sh bench         build Release, run the benchmarks, write JSON to build/bench/
 #   ./run.sh build         set-up and build only
@@ -59,7 +60,7 @@ shift || true
 case "$cmd" in
   build)
     install_packages
-    configure_and_build build
+    configure_and_build build -DSENSEI_BUILD_BENCHMARKS=ON
     ;;
   demo)
     install_packages
@@ -69,17 +70,18 @@ case "$cmd" in
   test)
     install_packages
     if [ "${1:-}" = asan ]; then
-      configure_and_build build-asan -DSENSEI_SANITIZE=ON
+      configure_and_build build-asan -DSENSEI_SANITIZE=ON -DSENSEI_BUILD_BENCHMARKS=OFF
       cd build-asan
     else
-      configure_and_build build
+      # The test programs and solver_bench (a test runs it), not the other benchmarks.
+      configure_and_build build -DSENSEI_BUILD_BENCHMARKS=OFF
       cd build
     fi
     ctest --output-on-failure --parallel "$JOBS"
     ;;
   bench)
     install_packages
-    configure_and_build build
+    configure_and_build build -DSENSEI_BUILD_BENCHMARKS=ON
     mkdir -p build/bench
     for b in build/tests/bench/*_bench; do
       name=$(basename "$b")

@@ -1,4 +1,6 @@
 # Google Benchmark programs; `./run.sh bench` runs them pinned to one core and writes JSON.
+# Only solver_bench when SENSEI_BUILD_BENCHMARKS is off (a test runs it; `./run.sh test`).
+if(SENSEI_BUILD_BENCHMARKS)
 # name -> the library it measures
 foreach(entry cost=sensei::engine sim=sensei::engine render=sensei::engine_render replay=sensei::capture
               active=sensei::learning learn=sensei::learning plan=sensei::planning
@@ -19,6 +21,7 @@ add_executable(physics_bench physics_bench.cpp)
 target_link_libraries(physics_bench PRIVATE sensei::learning sensei_test_scenes benchmark::benchmark
   sensei::large_page_allocation)
 target_compile_definitions(physics_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+endif()
 # Sensei's simulation beside Bullet's deformable world (btDeformableMultiBodyDynamicsWorld, in
 # BulletSoftBody), which the program drives itself (bullet_deformable_world.cpp), so it links Bullet
 # as the engine does.
