@@ -147,9 +147,8 @@ void summary_has_every_field_with_its_type() {
     }
     const double less = s["sensitivities"][a["less"].get<std::string>()];
     const double more = s["sensitivities"][a["more"].get<std::string>()];
-    if (!a["tie"].get<bool>()) {
-      EXPECT_LE(less * 1.1, more) << a.dump();
-    }
+    if (a["tie"].get<bool>()) continue;
+    EXPECT_LE(less * 1.1, more) << a.dump();
   }
   EXPECT_EQ(s["ok"].get<bool>() && !s["contradicted_answers"].empty(), false);
   ASSERT_TRUE(s["demonstrations"].is_number_integer());
