@@ -1,14 +1,10 @@
 #include "sensei/engine/scene_view.hpp"
 
 #include <cmath>
-#include <cstdio>
-#include <filesystem>
 #include <opencv2/imgproc.hpp>
-#include <sstream>
 #include <stdexcept>
 
 #include "sensei/engine/error.hpp"
-#include "sensei/engine/path.hpp"
 #include "sensei/engine/task.hpp"
 
 namespace sensei::engine {
