@@ -141,12 +141,24 @@ const Clearance& VoxelModel::environment_clearance() const {
   return environment_clearance_;
 }
 
+int VoxelModel::object_sdf_margin() const {
+  const double res = grid().resolution();
+  return static_cast<int>(std::ceil(std::max(scene_.adjacency_gap, res) / res)) + 3;
+}
+
 const Grid3<float>& VoxelModel::object_sdf(int i) const {
   std::lock_guard<std::mutex> lock(object_sdf_mutex_);
   if (!object_sdfs_[i]) {
-    std::vector<std::uint8_t> filled(owners_.values().size(), 0);
-    for (std::uint32_t c : bodies_[i].cells) filled[c] = 1;
-    object_sdfs_[i] = std::make_unique<Grid3<float>>(signed_distance_field(grid(), filled));
+    const GridGeometry& g = grid();
+    const BodyVoxels& body = bodies_[i];
+    // An object without cells: the whole grid (no cell has a nearest object cell).
+    const CellBox box = body.cells.empty() ? CellBox{Eigen::Vector3i::Zero(), g.dims().array() - 1}
+                                           : body.box.grown(object_sdf_margin(), g);
+    const GridGeometry local(g.origin() + box.min.cast<double>() * g.resolution(), g.resolution(),
+                             box.sizes());
+    std::vector<std::uint8_t> filled(static_cast<std::size_t>(local.cell_count()), 0);
+    for (std::uint32_t c : body.cells) filled[local.index(g.coordinates(c) - box.min)] = 1;
+    object_sdfs_[i] = std::make_unique<Grid3<float>>(signed_distance_field(local, filled));
   }
   return *object_sdfs_[i];
 }

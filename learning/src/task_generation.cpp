@@ -225,16 +225,23 @@ std::vector<std::size_t> seam_cells(const engine::VoxelModel& model, int o1, int
   const int grow = static_cast<int>(std::ceil(std::max(scene.adjacency_gap, res) / res)) + 2;
   const engine::CellBox b1 = model.object_voxels(o1).box.grown(grow, grid);
   const engine::CellBox b2 = model.object_voxels(o2).box.grown(grow, grid);
+  // Each object's SDF covers its own box grown by the model's margin (more than `grow`), on a
+  // grid of its own: `first1` / `first2` are its first cell in the scene grid's coordinates.
+  const Eigen::Vector3i first1 = grid.cell_of(d1.geometry().centre(Eigen::Vector3i::Zero()));
+  const Eigen::Vector3i first2 = grid.cell_of(d2.geometry().centre(Eigen::Vector3i::Zero()));
   engine::CellBox box;
-  box.min = b1.min.cwiseMax(b2.min);
-  box.max = b1.max.cwiseMin(b2.max);
+  box.min = b1.min.cwiseMax(b2.min).cwiseMax(first1).cwiseMax(first2);
+  box.max = b1.max.cwiseMin(b2.max)
+                .cwiseMin(first1 + d1.geometry().dims() - Eigen::Vector3i::Ones())
+                .cwiseMin(first2 + d2.geometry().dims() - Eigen::Vector3i::Ones());
   std::vector<std::pair<std::size_t, float>> medial;
   if (!box.empty()) {
     for (int z = box.min.z(); z <= box.max.z(); ++z) {
       for (int y = box.min.y(); y <= box.max.y(); ++y) {
         for (int x = box.min.x(); x <= box.max.x(); ++x) {
-          const std::size_t i = grid.index(x, y, z);
-          const float a = d1[i], b = d2[i];
+          const Eigen::Vector3i c(x, y, z);
+          const std::size_t i = grid.index(c);
+          const float a = d1.at(c - first1), b = d2.at(c - first2);
           // Free cells, and cells of the pair's own material within half a cell of its surface:
           // a seam narrower than a cell (a 2 mm slot between 5 mm voxels) holds no free centre.
           const bool near_both = a >= -0.5 * res && b >= -0.5 * res;

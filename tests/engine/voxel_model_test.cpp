@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <cstring>
+
 #include <cmath>
 #include <set>
 
 #include "sensei/engine/deformation_cost.hpp"
+#include "sensei/engine/distance_transform.hpp"
 #include "sensei/engine/error.hpp"
 #include "sensei/engine/scene_loader.hpp"
 #include "sensei/engine/voxel_model.hpp"
@@ -164,10 +167,44 @@ TEST(VoxelModel, CellsKnowTheirOwnerDeformabilityAndSensitivity) {
   EXPECT_EQ(model.material_of_owner(model.owners()[free_cell]), Material::kFree);
   EXPECT_DOUBLE_EQ(model.deformability_at(free_cell), 1.0);
   EXPECT_DOUBLE_EQ(*model.sensitivity_at(free_cell), 0.0);
-  // Object SDF: negative inside the object, positive at the wall.
-  EXPECT_LT(model.object_sdf(0)[inside], 0);
-  EXPECT_GT(model.object_sdf(0)[wall], 0.25);
+  // Object SDF: negative inside the object, positive beside it (on its own grid; the wall is
+  // beyond its margin).
+  const Grid3<float>& object = model.object_sdf(0);
+  EXPECT_LT(object.at(object.geometry().cell_of({0.005, 0.005, 0.005})), 0);
+  const Eigen::Vector3d beside =
+      g.centre(model.object_voxels(0).box.max + Eigen::Vector3i(2, 0, 0));  // two cells out
+  EXPECT_GT(object.at(object.geometry().cell_of(beside)), 0.5 * g.resolution());
+  EXPECT_FALSE(object.geometry().in_bounds(object.geometry().cell_of({0.405, 0.005, 0.005})));
   EXPECT_LT(model.environment_sdf()[wall], 0);
+}
+
+// Each object's SDF on its own grid (its box grown by the margin) equals, cell for cell and bit
+// for bit, the SDF of the object computed over the whole scene grid (cube6's slabs, organs6's
+// meshes).
+TEST(VoxelModel, AnObjectsSdfOnItsOwnGridIsTheWholeGridsFieldThere) {
+  for (const char* name : {"cube6.json", "organs6.json"}) {
+    SCOPED_TRACE(name);
+    const VoxelModel model(load_scene(testing::bundled(std::string("scenes/") + name)));
+    const GridGeometry& g = model.grid();
+    for (int i : {0, static_cast<int>(model.object_count()) - 1}) {
+      std::vector<std::uint8_t> filled(g.cell_count(), 0);
+      for (std::uint32_t c : model.object_voxels(i).cells) filled[c] = 1;
+      const Grid3<float> whole = signed_distance_field(g, filled);
+      const Grid3<float>& own = model.object_sdf(i);
+      const GridGeometry& local = own.geometry();
+      const Eigen::Vector3i first = g.cell_of(local.centre(Eigen::Vector3i::Zero()));
+      const CellBox expected = model.object_voxels(i).box.grown(model.object_sdf_margin(), g);
+      EXPECT_EQ(first, expected.min);
+      EXPECT_EQ(local.dims(), expected.sizes());
+      EXPECT_LT(local.cell_count(), g.cell_count() / 2);
+      std::size_t differ = 0;
+      for (std::size_t k = 0; k < local.cell_count(); ++k) {
+        const float a = own[k], b = whole.at(local.coordinates(k) + first);
+        differ += std::memcmp(&a, &b, sizeof a) != 0;
+      }
+      EXPECT_EQ(differ, 0u) << "of " << local.cell_count() << " cells";
+    }
+  }
 }
 
 TEST(VoxelModel, OverlappingBodiesAreRejectedByName) {

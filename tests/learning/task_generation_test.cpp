@@ -66,8 +66,10 @@ TEST_F(Cube6, GeneratedTasksAreInsideClearReachableAndFunnelled) {
     EXPECT_EQ(task.pair.second, b);
     EXPECT_GT(g.edge_candidates, 0);
     // The edge point lies on the seam: about as far from both objects, and close to both.
-    const std::size_t edge_cell = grid.index(grid.cell_of(g.edge_point));
-    const double e1 = model_->object_sdf(o1)[edge_cell], e2 = model_->object_sdf(o2)[edge_cell];
+    const auto& sdf1 = model_->object_sdf(o1);
+    const auto& sdf2 = model_->object_sdf(o2);
+    const double e1 = sdf1.at(sdf1.geometry().cell_of(g.edge_point)),
+                 e2 = sdf2.at(sdf2.geometry().cell_of(g.edge_point));
     EXPECT_LE(std::abs(e1 - e2), grid.resolution() + 1e-9);
     EXPECT_LT(std::max(e1, e2), scene_->adjacency_gap);
     // Target: T_range from the edge point, inside, at least T_clearance from every object.

@@ -91,8 +91,16 @@ class VoxelModel {
   /// transform of the material cells (not from environment_sdf(), whose inside it does not need),
   /// then cached, so every DeformationCost of this model shares one. Thread-safe.
   const Clearance& environment_clearance() const;
-  /// SDF (m) of deformable object `i` alone; computed on first use, then cached.
+  /// SDF (m, negative inside) of deformable object `i` alone, on the cells of its box grown by
+  /// object_sdf_margin() cells (clipped to the grid): a grid of its own, cells aligned with
+  /// grid()'s, whose geometry() says where it lies. On those cells it equals the SDF over the
+  /// whole grid bit for bit (every cell of the object and a layer of cells around it are inside,
+  /// so no nearest cell lies outside). Computed on first use, then cached. Thread-safe.
   const Grid3<float>& object_sdf(int i) const;
+  /// The cells object_sdf() reaches beyond its object's box: the scene's adjacency gap in cells
+  /// (at least one) plus 3, so that a point within the adjacency gap of two objects lies in both
+  /// fields with a neighbour cell on every side.
+  int object_sdf_margin() const;
 
   /// Adjacent object pairs, sorted by (a, b); computed on first use (local distance transforms
   /// around each object, a fraction of a second on cube6), then cached. Thread-safe.
