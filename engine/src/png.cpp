@@ -4,8 +4,6 @@
 #include <zlib.h>
 
 #include <csetjmp>
-#include <cstdio>
-#include <memory>
 #include <stdexcept>
 #include <vector>
 
