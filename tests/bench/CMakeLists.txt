@@ -21,6 +21,9 @@ add_executable(physics_bench physics_bench.cpp)
 target_link_libraries(physics_bench PRIVATE sensei::learning sensei_test_scenes benchmark::benchmark
   sensei::large_page_allocation)
 target_compile_definitions(physics_bench PRIVATE SENSEI_ASSETS_DIR="${PROJECT_SOURCE_DIR}/assets")
+# Not a benchmark: a push traced step by step, where its fast nodes come from.
+add_executable(physics_trace physics_trace.cpp)
+target_link_libraries(physics_trace PRIVATE sensei::engine sensei::large_page_allocation)
 endif()
 # Sensei's simulation beside Bullet's deformable world (btDeformableMultiBodyDynamicsWorld, in
 # BulletSoftBody), which the program drives itself (bullet_deformable_world.cpp), so it links Bullet
