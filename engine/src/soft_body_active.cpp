@@ -16,13 +16,13 @@ void SoftBodySimulation::Impl::select_active(Body& body, const Pose& from, const
   }
   if (body.kicked.empty()) body.kicked.assign(nodes, 0);
   const double r = settings.active_radius;
-  // Within r of the probe's axis (a polygon probe: of its bounding circle, in the plane).
-  auto near = [&](const Pose& pose, const Eigen::Vector3d& x) {
+  // Within r of the probe's axis (a polygon probe: of its bounding circle, in the plane), the
+  // axis direction `d` of `pose`.
+  auto near = [&](const Pose& pose, const Eigen::Vector3d& d, const Eigen::Vector3d& x) {
     if (!cylinder) {
-      const Eigen::Vector2d d = (x - pose.position).head<2>();
-      return d.squaredNorm() <= (r + probe_reach) * (r + probe_reach);
+      const Eigen::Vector2d planar = (x - pose.position).head<2>();
+      return planar.squaredNorm() <= (r + probe_reach) * (r + probe_reach);
     }
-    const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
     const Eigen::Vector3d w = x - pose.position;
     const double t = std::clamp(w.dot(d), -half_length, half_length);
     return (w - t * d).squaredNorm() <= r * r;
@@ -37,13 +37,15 @@ void SoftBodySimulation::Impl::select_active(Body& body, const Pose& from, const
         ab.squaredNorm() > 0 ? std::clamp((x - a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
     return (x - a - s * ab).norm() <= r + probe_reach;
   };
+  const Eigen::Vector3d from_axis = from.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d to_axis = to.rotation * Eigen::Vector3d::UnitZ();
   std::vector<int> changed;
   for (int n = 0; n < nodes; ++n) {
     if (body.own_im[n] == 0) continue;  // pinned
     btSoftBody::Node& node = soft.m_nodes[n];
     const Eigen::Vector3d x = to_eigen(node.m_x);
-    const bool on = body.kicked[n] || node.m_v.length2() > 1e-10 || near(from, x) || near(to, x) ||
-                    (long_move && swept(x));
+    const bool on = body.kicked[n] || node.m_v.length2() > 1e-10 || near(from, from_axis, x) ||
+                    near(to, to_axis, x) || (long_move && swept(x));
     if (on == static_cast<bool>(body.active[n])) continue;
     body.active[n] = on;
     node.m_im = on ? body.own_im[n] : 0;
@@ -89,6 +91,12 @@ void SoftBodySimulation::Impl::rebuild_active_lists(Body& body) {
     const auto& q = body.mesh.tets[t];
     if (body.active[q[0]] || body.active[q[1]] || body.active[q[2]] || body.active[q[3]])
       body.active_tets.push_back(static_cast<int>(t));
+  }
+  body.active_faces.clear();
+  for (std::size_t f = 0; f < body.mesh.boundary_faces.size(); ++f) {
+    const auto& tri = body.mesh.boundary_faces[f];
+    if (body.active[tri[0]] || body.active[tri[1]] || body.active[tri[2]])
+      body.active_faces.push_back(static_cast<int>(f));
   }
   body.region_lists_stale = false;
 }

@@ -112,6 +112,49 @@ class TetBuckets {
   std::vector<int> start_, items_;
 };
 
+// The search boxes (detail::triangle_search_box) of boundary faces `faces` of `mesh` at
+// `positions`.
+std::vector<Eigen::AlignedBox3d> search_boxes(const TetMesh& mesh,
+                                              const std::vector<Eigen::Vector3d>& positions,
+                                              const std::vector<int>& faces) {
+  std::vector<Eigen::AlignedBox3d> boxes;
+  boxes.reserve(faces.size());
+  for (int f : faces) {
+    const auto& tri = mesh.boundary_faces[f];
+    boxes.push_back(
+        detail::triangle_search_box(positions[tri[0]], positions[tri[1]], positions[tri[2]]));
+  }
+  return boxes;
+}
+
+// The first of `faces` (in their order) nearest to p, its nearest point with that point's
+// barycentric weights, and the squared distance; face -1 when `faces` is empty. A face whose
+// search box (`boxes`, one per face) lies no nearer than the nearest so far is not looked at: it
+// could not be chosen.
+struct NearestFace {
+  int face = -1;
+  double squared_distance = 1e300;
+  Eigen::Vector3d point = Eigen::Vector3d::Zero(), weights = Eigen::Vector3d::Zero();
+};
+NearestFace nearest_face(const Eigen::Vector3d& p, const TetMesh& mesh,
+                         const std::vector<Eigen::Vector3d>& positions,
+                         const std::vector<int>& faces,
+                         const std::vector<Eigen::AlignedBox3d>& boxes) {
+  NearestFace nearest;
+  for (std::size_t k = 0; k < faces.size(); ++k) {
+    if (boxes[k].squaredExteriorDistance(p) >= nearest.squared_distance) continue;
+    const auto& tri = mesh.boundary_faces[faces[k]];
+    Eigen::Vector3d w;
+    const Eigen::Vector3d q =
+        closest_point_on_triangle(p, positions[tri[0]], positions[tri[1]], positions[tri[2]], &w);
+    const double squared = (q - p).squaredNorm();
+    if (squared < nearest.squared_distance) {
+      nearest = {faces[k], squared, q, w};
+    }
+  }
+  return nearest;
+}
+
 }  // namespace
 
 std::vector<std::size_t> SoftBodySimulation::Impl::grown_probe_cells(const Pose& pose) const {
@@ -212,25 +255,28 @@ SoftBodySimulation::Impl::ContactCandidates SoftBodySimulation::Impl::contact_ca
   if (c.nodes.empty()) return c;
   const std::vector<Eigen::AlignedBox3d>& boxes = current_tet_boxes(into);
   for (int t : into_party.side.tets) {
-    const auto& q = into.mesh.tets[t];
-    const auto& x = into.positions;
-    if (!boxes[t].intersects(c.node_box) || tet_is_flat(x[q[0]], x[q[1]], x[q[2]], x[q[3]]))
-      continue;
+    if (!boxes[t].intersects(c.node_box)) continue;
     c.tets.push_back(t);
     c.tet_boxes.push_back(boxes[t]);
   }
-  if (c.tets.empty()) return c;
+  return c;
+}
+
+std::vector<int> SoftBodySimulation::Impl::contact_faces(
+    const ContactParty& into_party, const Eigen::AlignedBox3d& node_box) const {
+  const Body& into = into_party.body;
   // A node inside is at most about a lattice spacing deep: its nearest surface point lies on a
   // boundary face within that reach.
-  Eigen::AlignedBox3d reach = c.node_box;
+  Eigen::AlignedBox3d reach = node_box;
   reach.min().array() -= settings.node_spacing;
   reach.max().array() += settings.node_spacing;
+  std::vector<int> faces;
   for (int f : into_party.side.faces) {
     Eigen::AlignedBox3d box;
     for (int k = 0; k < 3; ++k) box.extend(into.positions[into.mesh.boundary_faces[f][k]]);
-    if (box.intersects(reach)) c.faces.push_back(f);
+    if (box.intersects(reach)) faces.push_back(f);
   }
-  return c;
+  return faces;
 }
 
 bool SoftBodySimulation::Impl::push_nodes_out(const ContactParty& from_party,
@@ -244,8 +290,23 @@ bool SoftBodySimulation::Impl::push_nodes_out(const ContactParty& from_party,
   const std::vector<int>& nodes = c.nodes;
   const std::vector<int>& tets = c.tets;
   const std::vector<Eigen::AlignedBox3d>& tet_boxes = c.tet_boxes;
-  const std::vector<int>& faces = c.faces;
   const TetBuckets buckets(c.node_box, settings.node_spacing, tets, tet_boxes);
+  // Work done only once some node lies in a candidate's box, from the positions before this
+  // call's first push: whether each candidate is flat (a flat tetrahedron holds nothing), and the
+  // faces a node inside may be pushed to (contact_faces).
+  std::vector<signed char> flat(tets.size(), -1);  // -1: not known yet
+  auto is_flat = [&](std::size_t k) {
+    if (flat[k] < 0) {
+      const auto& q = into.mesh.tets[tets[k]];
+      const auto& x = into.positions;
+      flat[k] = tet_is_flat(x[q[0]], x[q[1]], x[q[2]], x[q[3]]) ? 1 : 0;
+    }
+    return flat[k] == 1;
+  };
+  bool before_first_push = true, faces_known = false;
+  std::vector<int> faces;
+  // Their search boxes (nearest_face), again after each push (the face's nodes moved).
+  std::vector<Eigen::AlignedBox3d> face_boxes;
   btSoftBody& fs = *from.soft;
   btSoftBody& is = *into.soft;
   // Nodes contact moves take part in the next step's active region.
@@ -259,25 +320,20 @@ bool SoftBodySimulation::Impl::push_nodes_out(const ContactParty& from_party,
     const bool inside = buckets.any_near(p, [&](int k) {
       const auto& q = into.mesh.tets[tets[k]];
       const auto& x = into.positions;
-      return tet_boxes[k].contains(p) && tet_contains(p, x[q[0]], x[q[1]], x[q[2]], x[q[3]]);
+      return tet_boxes[k].contains(p) && !is_flat(static_cast<std::size_t>(k)) &&
+             tet_contains(p, x[q[0]], x[q[1]], x[q[2]], x[q[3]]);
     });
     if (!inside) continue;
-    double best = 1e300;
-    int face = -1;
-    Eigen::Vector3d target = Eigen::Vector3d::Zero(), weights = Eigen::Vector3d::Zero();
-    for (int f : faces) {
-      const auto& tri = into.mesh.boundary_faces[f];
-      Eigen::Vector3d w;
-      const Eigen::Vector3d q = closest_point_on_triangle(
-          p, into.positions[tri[0]], into.positions[tri[1]], into.positions[tri[2]], &w);
-      const double dist = (q - p).squaredNorm();
-      if (dist < best) {
-        best = dist;
-        face = f;
-        target = q;
-        weights = w;
-      }
+    if (!faces_known) {
+      faces = contact_faces(into_party, c.node_box);
+      faces_known = true;
     }
+    if (face_boxes.empty()) face_boxes = search_boxes(into.mesh, into.positions, faces);
+    const NearestFace nearest = nearest_face(p, into.mesh, into.positions, faces, face_boxes);
+    const int face = nearest.face;
+    const double best = nearest.squared_distance;
+    const Eigen::Vector3d& target = nearest.point;
+    const Eigen::Vector3d& weights = nearest.weights;
     // Shallower than half the contact margin: left alone, so that rounding-level touches at a
     // seam do not wake a neighbour for nothing.
     if (face < 0 || best <= 0.25 * settings.contact_margin * settings.contact_margin) continue;
@@ -301,6 +357,10 @@ bool SoftBodySimulation::Impl::push_nodes_out(const ContactParty& from_party,
     }
     if (!(w > 0)) continue;
     const Eigen::Vector3d normal = delta.normalized();  // out of `into`
+    if (before_first_push) {
+      for (std::size_t k = 0; k < tets.size(); ++k) is_flat(k);
+      before_first_push = false;
+    }
     btSoftBody::Node& node = fs.m_nodes[n];
     mark_kicked(from, n);
     from.positions[n] = p + (im_p / w) * delta;
@@ -316,6 +376,7 @@ bool SoftBodySimulation::Impl::push_nodes_out(const ContactParty& from_party,
       const Eigen::Vector3d vf = to_eigen(fn.m_v);
       fn.m_v = to_bt(vf - std::max(0.0, vf.dot(normal)) * normal);
     }
+    face_boxes.clear();
     moved = true;
   }
   return moved;

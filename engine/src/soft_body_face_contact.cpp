@@ -26,7 +26,12 @@ void SoftBodySimulation::Impl::collect_probe_faces(Body& body, const Pose& pose,
   const Eigen::Vector3d segment = cap - tail;
   const double length2 = segment.squaredNorm();
   const auto& faces = body.mesh.boundary_faces;
-  for (std::size_t f = 0; f < faces.size(); ++f) {
+  // With an active region, a face without a moving node has no free node (held nodes have
+  // inverse mass 0): only the active faces can pass the test below.
+  const bool only_active = body.region_limited && !body.region_lists_stale;
+  const std::size_t count = only_active ? body.active_faces.size() : faces.size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::size_t f = only_active ? static_cast<std::size_t>(body.active_faces[k]) : k;
     const auto& tri = faces[f];
     const btSoftBody::Node& n0 = soft.m_nodes[tri[0]];
     const btSoftBody::Node& n1 = soft.m_nodes[tri[1]];
@@ -61,9 +66,19 @@ void SoftBodySimulation::Impl::push_faces_off_probe(Body& body, double* x, const
   // the face's plane: deeper, the face is not the one the probe came through.
   const double deepest_fixable = 2 * radius;
   auto at = [&](int n) { return Eigen::Vector3d(x[3 * n], x[3 * n + 1], x[3 * n + 2]); };
+  const Eigen::Vector3d core = cap - tail;
+  const double core_length2 = core.squaredNorm();
   for (int f : body.probe_faces) {
     const auto& tri = body.mesh.boundary_faces[f];
     const Eigen::Vector3d a = at(tri[0]), b = at(tri[1]), c = at(tri[2]);
+    // A face whose bounding sphere lies more than `outer` (and 1 um against rounding) from the core
+    // neither crosses it nor comes within `outer`: left as the test below would leave it.
+    const Eigen::Vector3d centre = (a + b + c) / 3.0;
+    const double bound = std::sqrt(std::max(
+        {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
+    const double s =
+        core_length2 > 0 ? std::clamp((centre - tail).dot(core) / core_length2, 0.0, 1.0) : 0.0;
+    if ((centre - tail - s * core).norm() > bound + outer + 1e-6) continue;
     const SegmentTriangleClosest closest = segment_triangle_closest(tail, cap, a, b, c);
     const Eigen::Vector3d& on_core = closest.on_segment;
     const Eigen::Vector3d& on_face = closest.on_triangle;

@@ -116,6 +116,7 @@ struct SoftBodySimulation::Impl {
     std::vector<int> active_nodes;     // the moving nodes, ascending
     std::vector<int> active_links;     // solver link indices with a moving end, in solver order
     std::vector<int> active_tets;      // tetrahedra with a moving node
+    std::vector<int> active_faces;     // boundary faces with a moving node, ascending
     std::vector<int> axis_candidates;  // scratch for push_tets_off_axis
     // The link solver's compact copy of Bullet's links (filled after Bullet's first
     // predictMotion has set the rest lengths): end nodes, c0 = (im_a + im_b) / kLST, c1 = rest
@@ -408,17 +409,18 @@ struct SoftBodySimulation::Impl {
     const SoftBodyModel::ContactSide& side;
   };
   // What `from`'s nodes may touch of `into` within `region`: from's free nodes there (and their
-  // box), into's tetrahedra whose boxes meet it (not flat) and its boundary faces within a lattice
-  // spacing of it. Empty tets or faces when there are no nodes or no tetrahedra.
+  // box); into's tetrahedra whose boxes meet it, flat ones too (none when there are no nodes).
   struct ContactCandidates {
     std::vector<int> nodes;
     Eigen::AlignedBox3d node_box;
     std::vector<int> tets;
     std::vector<Eigen::AlignedBox3d> tet_boxes;
-    std::vector<int> faces;
   };
   ContactCandidates contact_candidates(const ContactParty& from, const ContactParty& into,
                                        const Eigen::AlignedBox3d& region) const;
+  // into's boundary faces (of its side) within a spacing of `node_box`: nodes' nearest surface.
+  std::vector<int> contact_faces(const ContactParty& into,
+                                 const Eigen::AlignedBox3d& node_box) const;
   // One body's share of a step: the probe from `from` to `to` in `substeps` substeps of `h`
   // seconds, `reach` the box of its two poses.
   struct BodyStep {

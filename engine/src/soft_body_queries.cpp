@@ -73,6 +73,11 @@ double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
       boxes.push_back(tb);
     }
     if (candidates.empty()) continue;
+    // The boundary faces' boxes, once a sample lies inside: the nearest-face search skips a face
+    // whose box lies no nearer than the nearest face so far (the same minimum). It starts from
+    // the face nearest to the previous inside sample.
+    std::vector<Eigen::AlignedBox3d> face_boxes;
+    std::size_t previous_nearest = 0;
     for (int s = 0; s < samples; ++s) {
       const Eigen::Vector3d p = a + (b - a) * (double(s) / (samples - 1));
       bool inside = false;
@@ -85,9 +90,25 @@ double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
         }
       }
       if (!inside) continue;
+      const auto& faces = body.mesh.boundary_faces;
+      if (face_boxes.empty()) {
+        face_boxes.reserve(faces.size());
+        for (const auto& f : faces)
+          face_boxes.push_back(detail::triangle_search_box(x[f[0]], x[f[1]], x[f[2]]));
+      }
       double depth = 1e300;
-      for (const auto& f : body.mesh.boundary_faces) {
-        depth = std::min(depth, point_triangle_distance(p, x[f[0]], x[f[1]], x[f[2]]));
+      if (!faces.empty()) {
+        const auto& first = faces[previous_nearest];
+        depth = point_triangle_distance(p, x[first[0]], x[first[1]], x[first[2]]);
+      }
+      for (std::size_t k = 0; k < faces.size(); ++k) {
+        if (face_boxes[k].squaredExteriorDistance(p) >= depth * depth) continue;
+        const auto& f = faces[k];
+        const double distance = point_triangle_distance(p, x[f[0]], x[f[1]], x[f[2]]);
+        if (distance < depth) {
+          depth = distance;
+          previous_nearest = k;
+        }
       }
       if (depth > deepest) {
         deepest = depth;

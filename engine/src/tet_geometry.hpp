@@ -63,6 +63,19 @@ inline double point_triangle_distance(const Eigen::Vector3d& p, const Eigen::Vec
   return (p - closest_point_on_triangle(p, a, b, c)).norm();
 }
 
+// The box of triangle abc grown by 1 nm: it holds the point closest_point_on_triangle computes
+// (rounding included), so the squared distance from p to the box never exceeds the squared distance
+// that function's point gives (a bound that lets a nearest-face search skip faces, same result).
+inline Eigen::AlignedBox3d triangle_search_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                               const Eigen::Vector3d& c) {
+  Eigen::AlignedBox3d box(a);
+  box.extend(b);
+  box.extend(c);
+  box.min().array() -= 1e-9;
+  box.max().array() += 1e-9;
+  return box;
+}
+
 // Whether p lies in tetrahedron abcd (either orientation; points on a face count as inside).
 inline bool tet_contains(const Eigen::Vector3d& p, const Eigen::Vector3d& a,
                          const Eigen::Vector3d& b, const Eigen::Vector3d& c,

@@ -16,6 +16,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <cstdio>
 #include <ctime>
 #include <map>
 
@@ -118,6 +120,28 @@ bool mentions(const engine::SimulatedPath& p, const std::string& what) {
   return false;
 }
 
+// FNV-1a over the bits of every path's features, fastest node, refused steps, deepest axis point
+// and final state hash, and its warnings, in path order: equal digests mean the simulator gave
+// every path the same results.
+std::string digest(const std::vector<engine::SimulatedPath>& results) {
+  std::uint64_t hash = 1469598103934665603ull;
+  auto add = [&](const void* data, std::size_t size) {
+    const auto* bytes = static_cast<const unsigned char*>(data);
+    for (std::size_t i = 0; i < size; ++i) hash = (hash ^ bytes[i]) * 1099511628211ull;
+  };
+  for (const auto& r : results) {
+    add(r.features.data(), r.features.size() * sizeof(double));
+    add(&r.fastest_node, sizeof r.fastest_node);
+    add(&r.refused_steps, sizeof r.refused_steps);
+    add(&r.max_axis_depth, sizeof r.max_axis_depth);
+    add(&r.state_hash, sizeof r.state_hash);
+    for (const auto& w : r.warnings) add(w.data(), w.size());
+  }
+  char text[17];
+  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
+  return text;
+}
+
 // Every path through the simulator (in parallel, one model), then the counters.
 void run_paths(benchmark::State& state, const engine::VoxelModel& model, const PathSet& set) {
   const auto sim_model = engine::make_soft_body_model(model.scene());
@@ -143,6 +167,7 @@ void run_paths(benchmark::State& state, const engine::VoxelModel& model, const P
     speeds.push_back(r.fastest_node);
   }
   std::sort(speeds.begin(), speeds.end());
+  state.SetLabel("digest " + digest(results));
   state.counters["paths"] = static_cast<double>(results.size());
   state.counters["pass_through_paths"] = pass_through;
   state.counters["refused_paths"] = refused;
