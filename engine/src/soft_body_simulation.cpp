@@ -201,9 +201,8 @@ void SoftBodySimulation::reset() {
 }
 
 // Back to the fresh state in place: every node at its rest position with no velocity or force
-// and its own inverse mass (as btSoftBody's constructor sets it), the links' constants from those
-// masses, the probe at `start`. Bullet's rest lengths, set at the first step from the rest
-// positions, stay as they are.
+// and its own inverse mass (as btSoftBody's constructor sets it), the links' rest lengths and
+// constants to be set at the body's first prediction again, the probe at `start`.
 void SoftBodySimulation::reset(const Pose& start) {
   Impl& m = *impl_;
   m.start = start;
@@ -221,12 +220,13 @@ void SoftBodySimulation::reset(const Pose& start) {
       node.m_f.setZero();
       node.m_im = rest.masses[n] > 0 ? 1 / rest.masses[n] : 0;
     }
-    if (body.solver_ready) {
-      for (std::size_t l = 0; l < body.link_a.size(); ++l) {
-        body.link_c0[l] = (soft.m_nodes[body.link_a[l]].m_im + soft.m_nodes[body.link_b[l]].m_im) /
-                          body.link_klst[l];
-      }
-    }
+    // As in a fresh state, the body's first prediction sets the links' rest lengths and constants
+    // from the nodes as they are then (Bullet's updateConstants), and the solver is set up again
+    // from them: a body moved by another's contact before its first step has other rest lengths
+    // than one stepped from rest, so keeping the last path's would make a path's result depend on
+    // the paths simulated before it.
+    soft.m_bUpdateRtCst = true;
+    body.solver_ready = false;
     body.awake = body.touched = body.frozen = false;
     body.region_limited = false;
     body.region_lists_stale = true;

@@ -12,6 +12,7 @@
 // each). Pushes: cube6's bundled face and seam pushes, and a seam push along a mitre of the box
 // and of the prism, at 5, 3.5, 2.5 and 2 cm lattices.
 #include <benchmark/benchmark.h>
+#include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
 
 #include <algorithm>
@@ -20,6 +21,7 @@
 #include <cstdio>
 #include <ctime>
 #include <map>
+#include <memory>
 
 #include "../engine/test_scenes.hpp"
 #include "bench_support.hpp"
@@ -142,14 +144,21 @@ std::string digest(const std::vector<engine::SimulatedPath>& results) {
   return text;
 }
 
-// Every path through the simulator (in parallel, one model), then the counters.
+// Every path through the simulator (in parallel, one model), then the counters. As the
+// simulated features of learning do (engine::make_feature_extractor("sim")), each thread builds
+// one simulation and resets it for each of its paths (bit for bit a fresh one).
 void run_paths(benchmark::State& state, const engine::VoxelModel& model, const PathSet& set) {
   const auto sim_model = engine::make_soft_body_model(model.scene());
   std::vector<engine::SimulatedPath> results(set.paths.size());
+  tbb::enumerable_thread_specific<std::unique_ptr<engine::SoftBodySimulation>> simulations;
   const std::clock_t cpu0 = std::clock();
   for (auto _ : state) {
     tbb::parallel_for(std::size_t{0}, set.paths.size(), [&](std::size_t k) {
-      results[k] = engine::simulate_path(sim_model, set.paths[k]);
+      if (set.paths[k].empty()) return;
+      std::unique_ptr<engine::SoftBodySimulation>& simulation = simulations.local();
+      if (!simulation)
+        simulation = std::make_unique<engine::SoftBodySimulation>(sim_model, set.paths[k].front());
+      results[k] = engine::simulate_path(*simulation, set.paths[k]);
     });
   }
   const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;

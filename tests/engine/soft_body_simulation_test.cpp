@@ -366,6 +366,47 @@ TEST_F(SoftBodySimulationTest, AReusedSimulationGivesEachPathAsAFreshOne) {
   }
 }
 
+// The same on a closed box, where the contact between bodies moves a face's nodes before that
+// face is first stepped: a body's links take their rest lengths at its first step, so a reset that
+// kept the last path's would give each path the result of the paths before it (296 of the box's
+// 303 sample paths, before reset set them again).
+TEST(SoftBodySimulation, AReusedSimulationGivesEachPathAsAFreshOneOnAClosedBox) {
+  nlohmann::json j = testing::closed_box_json(
+      {0.35, 0.45, 0.3}, 0.08, 0.002,
+      {{"L", 0.2}, {"M", 0.4}, {"H", 0.8}, {"L", 0.2}, {"M", 0.4}, {"H", 0.8}});
+  for (auto& o : j["objects"])
+    o["fixed"] = {{{"min", {-0.15, -0.15, -0.04}}, {"max", {0.15, 0.15, -0.02}}}};
+  const Scene scene = testing::load_scene_json(j, "box-reuse.json");
+  const auto model = make_soft_body_model(scene);
+  // Along the XP/YP mitre, 5 mm towards XP, the tip ending at the inner corner; and the same 2 cm
+  // towards XP.
+  const Eigen::Vector3d d = Eigen::Vector3d(-1, -1, 0).normalized();
+  auto seam = [&](double shift) {
+    const Eigen::Vector3d offset(shift, -shift, 0);
+    return std::vector<Pose>{
+        pose_from_axis(Eigen::Vector3d(0.883830086, 0.976830086, 0) + offset, d),
+        pose_from_axis(Eigen::Vector3d(0.565632034, 0.658632034, 0) + offset, d)};
+  };
+  // Into XP from outside, 4 cm deep, at several distances from the XP/YP seam: the probe never
+  // comes near YP's box, but XP's material pressed towards the seam moves YP's nodes.
+  auto face = [&](double y) {
+    const Eigen::Vector3d in(-1, 0, 0);
+    return std::vector<Pose>{pose_from_axis(Eigen::Vector3d(0.80, y, 0), in),
+                             pose_from_axis(Eigen::Vector3d(0.69, y, 0), in)};
+  };
+  const std::vector<std::vector<Pose>> paths = {seam(0.0),  face(0.40), seam(0.014),
+                                                face(0.42), face(0.40), seam(0.0)};
+  SoftBodySimulation reused(model);
+  for (const auto& path : paths) {
+    const SimulatedPath fresh = simulate_path(model, path);
+    const SimulatedPath again = simulate_path(reused, path);
+    EXPECT_EQ(again.state_hash, fresh.state_hash);
+    EXPECT_EQ(again.features, fresh.features);
+    EXPECT_EQ(again.refused_steps, fresh.refused_steps);
+    EXPECT_GT(fresh.features[scene.object_index("XP")], 0.0);
+  }
+}
+
 TEST_F(SoftBodySimulationTest, PinnedNodesNeverMoveAndFarBodiesSleep) {
   const auto path = push(0.04);
   scene_.start = path[0];
