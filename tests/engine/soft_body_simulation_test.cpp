@@ -146,6 +146,17 @@ TEST_F(SoftBodySimulationTest, ADivergingStepIsUndoneReportedAndTheBodyGoesOn) {
   EXPECT_TRUE(sim.step(lying).problem.empty());  // and it goes on
 }
 
+// A closed box of other proportions than cube6 (0.7 x 0.9 x 0.6 m inside, 8 cm walls, 2 mm seams,
+// classes L M H twice), every wall pinned over its outer 2 cm in the middle, as cube6's faces are.
+nlohmann::json pinned_closed_box_json() {
+  nlohmann::json j = testing::closed_box_json(
+      {0.35, 0.45, 0.3}, 0.08, 0.002,
+      {{"L", 0.2}, {"M", 0.4}, {"H", 0.8}, {"L", 0.2}, {"M", 0.4}, {"H", 0.8}});
+  for (auto& o : j["objects"])
+    o["fixed"] = {{{"min", {-0.15, -0.15, -0.04}}, {"max", {0.15, 0.15, -0.02}}}};
+  return j;
+}
+
 // Whatever moves a node, the solver or the contact between bodies after it, no step ends with a
 // node more than 1 m from its body's rest bounds: such a step is reported and undone. A closed box
 // of other proportions than cube6 on a 2 cm lattice, 8 solver iterations, the probe pushed 0.45 m
@@ -153,11 +164,7 @@ TEST_F(SoftBodySimulationTest, ADivergingStepIsUndoneReportedAndTheBodyGoesOn) {
 // also ran after the contact pass, nodes the contact threw metres away came back in the next step's
 // solve, unreported.
 TEST(SoftBodySimulation, NoStepEndsWithANodeFarFromItsBody) {
-  nlohmann::json j = testing::closed_box_json(
-      {0.35, 0.45, 0.3}, 0.08, 0.002,
-      {{"L", 0.2}, {"M", 0.4}, {"H", 0.8}, {"L", 0.2}, {"M", 0.4}, {"H", 0.8}});
-  for (auto& o : j["objects"])
-    o["fixed"] = {{{"min", {-0.15, -0.15, -0.04}}, {"max", {0.15, 0.15, -0.02}}}};
+  nlohmann::json j = pinned_closed_box_json();
   j["simulation"] = {{"node_spacing", 0.02}, {"solver_iterations", 8}};
   Scene scene = testing::load_scene_json(j, "box-seam-sim.json");
   // Along the XP/YP mitre (x - y = -0.1), 5 mm towards XP, the tip (0.3 m ahead of the pose)
@@ -349,18 +356,27 @@ TEST_F(SoftBodySimulationTest, SharedModelsAndResetsStepBitIdenticallyToAFreshSi
 
 // One simulation reused path after path (reset to each path's start) gives every path's result
 // bit for bit, whatever ran in it before.
+// Simulates `path` on a fresh simulation of `model` and on `reused`, expects the same results bit
+// for bit, and returns the fresh one.
+SimulatedPath expect_same_as_fresh(const std::shared_ptr<const SoftBodyModel>& model,
+                                   SoftBodySimulation& reused, const std::vector<Pose>& path) {
+  const SimulatedPath fresh = simulate_path(model, path);
+  const SimulatedPath again = simulate_path(reused, path);
+  EXPECT_EQ(again.state_hash, fresh.state_hash);
+  EXPECT_EQ(again.features, fresh.features);
+  EXPECT_EQ(again.held_features, fresh.held_features);
+  EXPECT_EQ(again.steps, fresh.steps);
+  EXPECT_EQ(again.refused_steps, fresh.refused_steps);
+  return fresh;
+}
+
 TEST_F(SoftBodySimulationTest, AReusedSimulationGivesEachPathAsAFreshOne) {
   const auto model = make_soft_body_model(scene_);
   const std::vector<std::vector<Pose>> paths = {push(0.04), push(0.02, 0.16), push(0.03, -0.1)};
   SoftBodySimulation reused(model);
   for (int round = 0; round < 2; ++round) {
     for (const auto& path : paths) {
-      const SimulatedPath fresh = simulate_path(model, path);
-      const SimulatedPath again = simulate_path(reused, path);
-      EXPECT_EQ(again.state_hash, fresh.state_hash);
-      EXPECT_EQ(again.features, fresh.features);
-      EXPECT_EQ(again.held_features, fresh.held_features);
-      EXPECT_EQ(again.steps, fresh.steps);
+      const SimulatedPath fresh = expect_same_as_fresh(model, reused, path);
       EXPECT_GT(fresh.features[0] + fresh.features[1], 0.0);
     }
   }
@@ -371,11 +387,7 @@ TEST_F(SoftBodySimulationTest, AReusedSimulationGivesEachPathAsAFreshOne) {
 // kept the last path's would give each path the result of the paths before it (296 of the box's
 // 303 sample paths, before reset set them again).
 TEST(SoftBodySimulation, AReusedSimulationGivesEachPathAsAFreshOneOnAClosedBox) {
-  nlohmann::json j = testing::closed_box_json(
-      {0.35, 0.45, 0.3}, 0.08, 0.002,
-      {{"L", 0.2}, {"M", 0.4}, {"H", 0.8}, {"L", 0.2}, {"M", 0.4}, {"H", 0.8}});
-  for (auto& o : j["objects"])
-    o["fixed"] = {{{"min", {-0.15, -0.15, -0.04}}, {"max", {0.15, 0.15, -0.02}}}};
+  nlohmann::json j = pinned_closed_box_json();
   const Scene scene = testing::load_scene_json(j, "box-reuse.json");
   const auto model = make_soft_body_model(scene);
   // Along the XP/YP mitre, 5 mm towards XP, the tip ending at the inner corner; and the same 2 cm
@@ -398,11 +410,7 @@ TEST(SoftBodySimulation, AReusedSimulationGivesEachPathAsAFreshOneOnAClosedBox) 
                                                 face(0.42), face(0.40), seam(0.0)};
   SoftBodySimulation reused(model);
   for (const auto& path : paths) {
-    const SimulatedPath fresh = simulate_path(model, path);
-    const SimulatedPath again = simulate_path(reused, path);
-    EXPECT_EQ(again.state_hash, fresh.state_hash);
-    EXPECT_EQ(again.features, fresh.features);
-    EXPECT_EQ(again.refused_steps, fresh.refused_steps);
+    const SimulatedPath fresh = expect_same_as_fresh(model, reused, path);
     EXPECT_GT(fresh.features[scene.object_index("XP")], 0.0);
   }
 }
