@@ -42,6 +42,7 @@ add_library(sensei_engine
   src/soft_body_model.cpp
   src/soft_body_queries.cpp
   src/soft_body_simulation.cpp
+  src/soft_body_solver.cpp
 )
 add_library(sensei::engine ALIAS sensei_engine)
 target_link_libraries(sensei_engine

@@ -78,9 +78,16 @@ void SoftBodySimulation::Impl::release_all(Body& body) {
 
 void SoftBodySimulation::Impl::rebuild_active_lists(Body& body) {
   body.active_nodes.clear();
+  body.held_bounds.setEmpty();
   for (std::size_t n = 0; n < body.active.size(); ++n) {
-    if (body.active[n] && body.own_im[n] != 0) body.active_nodes.push_back(static_cast<int>(n));
+    if (body.active[n] && body.own_im[n] != 0) {
+      body.active_nodes.push_back(static_cast<int>(n));
+    } else {
+      body.held_bounds.extend(to_eigen(body.soft->m_nodes[static_cast<int>(n)].m_x));
+    }
   }
+  // Nodes that stop moving now may have moved since the solver's last copy of them.
+  body.compact_synced = false;
   body.active_links.clear();
   for (std::size_t l = 0; l < body.link_a.size(); ++l) {
     if (body.active[body.link_a[l]] || body.active[body.link_b[l]])

@@ -13,11 +13,19 @@ using detail::tet_is_flat;
 
 void SoftBodySimulation::Impl::refresh_geometry(Body& body) {
   const btSoftBody& soft = *body.soft;
-  body.positions.resize(soft.m_nodes.size());
-  body.bounds.setEmpty();
-  for (int n = 0; n < soft.m_nodes.size(); ++n) {
-    body.positions[n] = to_eigen(soft.m_nodes[n].m_x);
-    body.bounds.extend(body.positions[n]);
+  if (restricted(body)) {  // held nodes have not moved since the active lists were rebuilt
+    body.bounds = body.held_bounds;
+    for (int n : body.active_nodes) {
+      body.positions[n] = to_eigen(soft.m_nodes[n].m_x);
+      body.bounds.extend(body.positions[n]);
+    }
+  } else {
+    body.positions.resize(soft.m_nodes.size());
+    body.bounds.setEmpty();
+    for (int n = 0; n < soft.m_nodes.size(); ++n) {
+      body.positions[n] = to_eigen(soft.m_nodes[n].m_x);
+      body.bounds.extend(body.positions[n]);
+    }
   }
   if (body.all_tet_boxes_stale) return;
   if (!body.region_limited || body.region_lists_stale) {
@@ -99,9 +107,15 @@ class TetBuckets {
   }
 
  private:
+  // Clamped to the grid before the conversion, where truncation is floor (and no value
+  // overflows an int).
   Eigen::Vector3i cell_of(const Eigen::Vector3d& p) const {
-    const Eigen::Vector3i c = ((p - origin_) / cell_).array().floor().cast<int>();
-    return c.cwiseMax(0).cwiseMin(dims_ - Eigen::Vector3i::Ones());
+    Eigen::Vector3i c;
+    for (int k = 0; k < 3; ++k) {
+      const double u = (p[k] - origin_[k]) / cell_;
+      c[k] = u > 0 ? (u < dims_[k] - 1 ? static_cast<int>(u) : dims_[k] - 1) : 0;  // NaN: 0
+    }
+    return c;
   }
   std::size_t index(int x, int y, int z) const {
     return static_cast<std::size_t>(x) + static_cast<std::size_t>(dims_.x()) * (y + dims_.y() * z);
@@ -390,6 +404,9 @@ void SoftBodySimulation::Impl::resolve_body_contacts(const Pose& pose, double ma
   reach.max().array() += margin;
   // Pushing one body's nodes out moves the other's faces, and the probe's contact, run again on
   // what moved, can press material back in: rounds until nothing moves, at most kContactRounds.
+  // After the first round, a pair neither of whose bodies moved in the round before is left
+  // out: it was looked at then with the same positions and found nothing to push.
+  std::vector<char> moved_before(bodies.size(), 1);
   for (int round = 0; round < kContactRounds; ++round) {
     std::vector<char> moved(bodies.size(), 0);
     bool any = false;
@@ -397,6 +414,7 @@ void SoftBodySimulation::Impl::resolve_body_contacts(const Pose& pose, double ma
       Body& first = bodies[pair.a];
       Body& second = bodies[pair.b];
       if (first.frozen || second.frozen || !(first.awake || second.awake)) continue;
+      if (!moved_before[pair.a] && !moved_before[pair.b]) continue;
       const Eigen::AlignedBox3d region = first.bounds.intersection(second.bounds);
       if (region.isEmpty()) continue;
       save_body(pair.a);
@@ -419,6 +437,7 @@ void SoftBodySimulation::Impl::resolve_body_contacts(const Pose& pose, double ma
       }
       body.touched = true;
     }
+    moved_before = std::move(moved);
   }
 }
 

@@ -138,13 +138,25 @@ void SoftBodySimulation::Impl::push_tets_off_axis(Body& body, const Pose& pose, 
   std::vector<int>& candidates = body.axis_candidates;
   candidates.clear();
   const double slack = 2.0 * (radius + margin);
+  // Per node, on which side of the axis box it lies per axis, grown by the slack (bit 2i: below
+  // on axis i, bit 2i + 1: above): a tetrahedron's grown box misses the axis box exactly when
+  // all four of its nodes lie on one side on some axis (rounding is monotonic, so the box of
+  // the grown coordinates is the grown box). Each node is read once instead of once per
+  // tetrahedron.
+  std::vector<unsigned char>& side = body.axis_side;
+  side.resize(soft.m_nodes.size());
+  for (int n = 0; n < soft.m_nodes.size(); ++n) {
+    const btVector3& x = soft.m_nodes[n].m_x;
+    unsigned char code = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (axis_box.min()[i] > x[i] + slack) code |= 1 << (2 * i);
+      if (x[i] - slack > axis_box.max()[i]) code |= 2 << (2 * i);
+    }
+    side[n] = code;
+  }
   auto consider = [&](int t) {
     const auto& tet = body.mesh.tets[t];
-    Eigen::AlignedBox3d box;
-    for (int k = 0; k < 4; ++k) box.extend(at(tet[k]));
-    box.min().array() -= slack;
-    box.max().array() += slack;
-    if (box.intersects(axis_box)) candidates.push_back(t);
+    if ((side[tet[0]] & side[tet[1]] & side[tet[2]] & side[tet[3]]) == 0) candidates.push_back(t);
   };
   if (body.region_limited) {  // the axis lies inside the active region
     for (int t : body.active_tets) consider(t);

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <functional>
 #include <optional>
 #include <sstream>
 #include <unordered_set>
@@ -113,11 +114,12 @@ struct SoftBodySimulation::Impl {
     bool region_lists_stale = true;
     std::vector<char> active, kicked;
     std::vector<btScalar> own_im;
-    std::vector<int> active_nodes;     // the moving nodes, ascending
-    std::vector<int> active_links;     // solver link indices with a moving end, in solver order
-    std::vector<int> active_tets;      // tetrahedra with a moving node
-    std::vector<int> active_faces;     // boundary faces with a moving node, ascending
-    std::vector<int> axis_candidates;  // scratch for push_tets_off_axis
+    std::vector<int> active_nodes;         // the moving nodes, ascending
+    std::vector<int> active_links;         // solver link indices with a moving end, in solver order
+    std::vector<int> active_tets;          // tetrahedra with a moving node
+    std::vector<int> active_faces;         // boundary faces with a moving node, ascending
+    std::vector<int> axis_candidates;      // scratch for push_tets_off_axis
+    std::vector<unsigned char> axis_side;  // scratch for push_tets_off_axis
     // The link solver's compact copy of Bullet's links (filled after Bullet's first
     // predictMotion has set the rest lengths): end nodes, c0 = (im_a + im_b) / kLST, c1 = rest
     // length squared, and per node the links that end on it (CSR).
@@ -126,6 +128,12 @@ struct SoftBodySimulation::Impl {
     std::vector<double> link_c0, link_c1, link_klst;
     std::vector<int> node_link_start, node_links;
     std::vector<double> x, im;  // scratch: node positions (3 per node) and inverse masses
+    // Whether x and im hold every node (the held ones too) as it is: after a copy of all nodes,
+    // until the active lists change. Then the solver copies in only the moving nodes.
+    bool compact_synced = false;
+    // The box of the held and pinned nodes (which do not move), set when the active lists are
+    // rebuilt: refresh_geometry then reads only the moving nodes.
+    Eigen::AlignedBox3d held_bounds;
     // Scratch for the contact of one substep.
     std::vector<int> contact;
     std::vector<btScalar> contact_im;
@@ -138,160 +146,32 @@ struct SoftBodySimulation::Impl {
     std::vector<Eigen::Vector3d> pushed_normal;
   };
 
+  // The link solver (soft_body_solver.cpp). With an active region whose lists are current
+  // (`restricted` below), the loops over nodes run over the moving nodes only: a held node has
+  // inverse mass 0, no velocity and no force, so Bullet's arithmetic leaves it as it is, and
+  // nothing else moves it while it is held. The results are bit for bit those of every node.
+  static bool restricted(const Body& body) {
+    return body.region_limited && !body.region_lists_stale;
+  }
   // Bullet's btSoftBody::predictMotion (3.24) without what Sensei's manual stepping never reads:
   // bounds, node DBVT, clusters, pose, aerodynamics (kLF = kDG = 0: no force). The arithmetic on
   // m_q, m_v and m_x is Bullet's, in Bullet's order, so node states are bit-identical. The first
-  // call goes to Bullet itself, which also sets the runtime constants (rest lengths, c0).
-  static void predict_motion(btSoftBody& soft, btScalar dt) {
-    if (soft.m_bUpdateRtCst) {
-      soft.predictMotion(dt);
-      return;
-    }
-    btSoftBody::SolverState& sst = soft.m_sst;
-    sst.sdt = dt * soft.m_cfg.timescale;
-    sst.isdt = 1 / sst.sdt;
-    sst.velmrg = sst.sdt * 3;
-    sst.radmrg = soft.getCollisionShape()->getMargin();
-    sst.updmrg = sst.radmrg * (btScalar)0.25;
-    const btVector3 gravity_dv = soft.m_worldInfo->m_gravity * sst.sdt;
-    const btScalar clamp_dv = soft.m_worldInfo->m_maxDisplacement / sst.sdt;
-    for (int i = 0, ni = soft.m_nodes.size(); i < ni; ++i) {
-      btSoftBody::Node& n = soft.m_nodes[i];
-      if (n.m_im > 0) n.m_v += gravity_dv;  // addVelocity
-      n.m_q = n.m_x;
-      btVector3 dv = n.m_f * n.m_im * sst.sdt;
-      for (int c = 0; c < 3; ++c) {
-        if (dv[c] > clamp_dv) dv[c] = clamp_dv;
-        if (dv[c] < -clamp_dv) dv[c] = -clamp_dv;
-      }
-      n.m_v += dv;
-      n.m_x += n.m_v * sst.sdt;
-      n.m_f = btVector3(0, 0, 0);
-    }
-  }
-
-  static void prepare_solver(Body& body) {
-    btSoftBody& soft = *body.soft;
-    const int links = soft.m_links.size(), nodes = soft.m_nodes.size();
-    const btSoftBody::Node* base = &soft.m_nodes[0];
-    body.link_a.resize(links);
-    body.link_b.resize(links);
-    body.link_c0.resize(links);
-    body.link_c1.resize(links);
-    body.link_klst.resize(links);
-    body.node_link_start.assign(nodes + 1, 0);
-    // Gauss-Seidel order without the waiting: a link's wave is one more than the latest wave of
-    // an earlier link sharing a node with it. Links of one wave share no node, so solving wave
-    // after wave (Bullet's order within a wave) gives every node the same updates in the same
-    // order, reading the same values: bit-identical, but independent links follow each other
-    // instead of chains that wait on the previous link's division.
-    std::vector<int> wave(links), node_wave(nodes, 0);
-    int waves = 0;
-    for (int l = 0; l < links; ++l) {
-      const int a = static_cast<int>(soft.m_links[l].m_n[0] - base);
-      const int b = static_cast<int>(soft.m_links[l].m_n[1] - base);
-      wave[l] = std::max(node_wave[a], node_wave[b]) + 1;
-      node_wave[a] = node_wave[b] = wave[l];
-      waves = std::max(waves, wave[l]);
-    }
-    std::vector<int> wave_start(waves + 2, 0);
-    for (int l = 0; l < links; ++l) ++wave_start[wave[l] + 1];
-    for (int w = 0; w <= waves; ++w) wave_start[w + 1] += wave_start[w];
-    std::vector<int> order(links);
-    for (int l = 0; l < links; ++l) order[wave_start[wave[l]]++] = l;  // stable within a wave
-    for (int k = 0; k < links; ++k) {
-      const btSoftBody::Link& link = soft.m_links[order[k]];
-      const int l = k;
-      body.link_a[l] = static_cast<int>(link.m_n[0] - base);
-      body.link_b[l] = static_cast<int>(link.m_n[1] - base);
-      body.link_c0[l] = link.m_c0;
-      body.link_c1[l] = link.m_c1;
-      body.link_klst[l] = link.m_material->m_kLST;
-      ++body.node_link_start[body.link_a[l] + 1];
-      ++body.node_link_start[body.link_b[l] + 1];
-    }
-    for (int n = 0; n < nodes; ++n) body.node_link_start[n + 1] += body.node_link_start[n];
-    body.node_links.resize(body.node_link_start[nodes]);
-    std::vector<int> fill(body.node_link_start.begin(), body.node_link_start.end() - 1);
-    for (int l = 0; l < links; ++l) {
-      body.node_links[fill[body.link_a[l]]++] = l;
-      body.node_links[fill[body.link_b[l]]++] = l;
-    }
-    body.x.resize(3 * static_cast<std::size_t>(nodes));
-    body.im.resize(nodes);
-    body.solver_ready = true;
-  }
-
+  // call goes to Bullet itself, which also sets the runtime constants (rest lengths, c0). A held
+  // node's m_q is left as it was: only the solve reads it, for the moving nodes.
+  static void predict_motion(Body& body, btScalar dt);
+  // The compact copy of the links (solver order: waves of links that share no node) once
+  // Bullet's first prediction has set their rest lengths and constants.
+  static void prepare_solver(Body& body);
   // updateLinkConstants for the links ending on `nodes` only (the others' c0 cannot change).
-  static void update_link_constants(Body& body, const std::vector<int>& nodes) {
-    const btSoftBody& soft = *body.soft;
-    for (int n : nodes) {
-      for (int k = body.node_link_start[n]; k < body.node_link_start[n + 1]; ++k) {
-        const int l = body.node_links[k];
-        body.link_c0[l] = (soft.m_nodes[body.link_a[l]].m_im + soft.m_nodes[body.link_b[l]].m_im) /
-                          body.link_klst[l];
-      }
-    }
-  }
-
+  static void update_link_constants(Body& body, const std::vector<int>& nodes);
   // Bullet's btSoftBody::solveConstraints (3.24) for a body with links only (no clusters,
   // anchors, contacts, velocity or drift iterations): piterations x PSolve_Links, then
   // v = (x - q) / dt * (1 - kDP). Same arithmetic in the same order, on compact arrays; after
   // each iteration's sweep, `contact(x, im)` projects what it must out of the probe on the
   // compact positions x (3 per node) with inverse masses im (position-based contact, as a
   // constraint of the iterations: the links and the probe settle together within the substep).
-  template <class Contact>
-  static void solve_constraints(Body& body, Contact&& contact) {
-    btSoftBody& soft = *body.soft;
-    const int nodes = soft.m_nodes.size(), links = static_cast<int>(body.link_a.size());
-    double* x = body.x.data();
-    double* im = body.im.data();
-    for (int i = 0; i < nodes; ++i) {
-      const btSoftBody::Node& n = soft.m_nodes[i];
-      x[3 * i] = n.m_x.x();
-      x[3 * i + 1] = n.m_x.y();
-      x[3 * i + 2] = n.m_x.z();
-      im[i] = n.m_im;
-    }
-    const int* la = body.link_a.data();
-    const int* lb = body.link_b.data();
-    const double* c0 = body.link_c0.data();
-    const double* c1 = body.link_c1.data();
-    const btScalar kst = 1;
-    // With an active region, only the links with a moving end (the others, between held nodes,
-    // have c0 = 0 and would be skipped anyway), in the same order.
-    const int* only = body.region_limited ? body.active_links.data() : nullptr;
-    const int count = body.region_limited ? static_cast<int>(body.active_links.size()) : links;
-    for (int iteration = 0; iteration < soft.m_cfg.piterations; ++iteration) {
-      for (int k = 0; k < count; ++k) {
-        const int l = only != nullptr ? only[k] : k;
-        if (!(c0[l] > 0)) continue;
-        double* a = x + 3 * la[l];
-        double* b = x + 3 * lb[l];
-        const double dx = b[0] - a[0], dy = b[1] - a[1], dz = b[2] - a[2];
-        const double len = dx * dx + dy * dy + dz * dz;
-        if (c1[l] + len > SIMD_EPSILON) {
-          const double k = ((c1[l] - len) / (c0[l] * (c1[l] + len))) * kst;
-          const double ka = k * im[la[l]];
-          a[0] -= dx * ka;
-          a[1] -= dy * ka;
-          a[2] -= dz * ka;
-          const double kb = k * im[lb[l]];
-          b[0] += dx * kb;
-          b[1] += dy * kb;
-          b[2] += dz * kb;
-        }
-      }
-      contact(x, im);
-    }
-    const btScalar vc = soft.m_sst.isdt * (1 - soft.m_cfg.kDP);
-    for (int i = 0; i < nodes; ++i) {
-      btSoftBody::Node& n = soft.m_nodes[i];
-      n.m_x = btVector3(x[3 * i], x[3 * i + 1], x[3 * i + 2]);
-      n.m_v = (n.m_x - n.m_q) * vc;
-      n.m_f = btVector3(0, 0, 0);
-    }
-  }
+  static void solve_constraints(Body& body,
+                                const std::function<void(double* x, const double* im)>& contact);
 
   // The undo journal of the current step (soft_body_undo.cpp): what a refused step puts back.
   // begin_undo() saves the small state (probe, step count, every body's flags, the probe's
@@ -351,12 +231,11 @@ struct SoftBodySimulation::Impl {
   // The nodes a substep's contact looks at, ascending: with an active region its moving nodes
   // (the held ones have inverse mass 0 and are skipped anyway), else all.
   static int free_node_count(const Body& body) {
-    return body.region_limited && !body.region_lists_stale
-               ? static_cast<int>(body.active_nodes.size())
-               : body.soft->m_nodes.size();
+    return restricted(body) ? static_cast<int>(body.active_nodes.size())
+                            : body.soft->m_nodes.size();
   }
   static int free_node(const Body& body, int k) {
-    return body.region_limited && !body.region_lists_stale ? body.active_nodes[k] : k;
+    return restricted(body) ? body.active_nodes[k] : k;
   }
 
   // Defined in soft_body_active.cpp.

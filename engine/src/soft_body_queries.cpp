@@ -6,6 +6,34 @@
 #include "soft_body_impl.hpp"
 
 namespace sensei::engine {
+namespace {
+
+// The samples s = first..last of p(s) = a + (b - a) * (s / (samples - 1)) that may lie in `box`
+// (first > last: none). The exact interval of the segment's parameter in the box, widened by
+// 1e-9 of the segment against rounding; whether a sample lies in the box is still tested.
+std::pair<int, int> samples_in_box(const Eigen::Vector3d& a, const Eigen::Vector3d& b, int samples,
+                                   const Eigen::AlignedBox3d& box) {
+  double lo = 0, hi = 1;
+  for (int i = 0; i < 3; ++i) {
+    const double d = b[i] - a[i];
+    if (d == 0) {  // the samples' coordinate is a's
+      if (a[i] < box.min()[i] || a[i] > box.max()[i]) return {1, 0};
+      continue;
+    }
+    double t0 = (box.min()[i] - a[i]) / d, t1 = (box.max()[i] - a[i]) / d;
+    if (t0 > t1) std::swap(t0, t1);
+    lo = std::max(lo, t0);  // a NaN bound leaves the interval as it is
+    hi = std::min(hi, t1);
+  }
+  lo -= 1e-9;
+  hi += 1e-9;
+  if (!(lo <= hi)) return {1, 0};
+  const double last = samples - 1;
+  return {static_cast<int>(std::floor(std::max(0.0, lo) * last)),
+          static_cast<int>(std::ceil(std::min(1.0, hi) * last))};
+}
+
+}  // namespace
 
 double SoftBodySimulation::deformation_volume(int i) const {
   const auto& body = impl_->bodies[i];
@@ -78,18 +106,21 @@ double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
     // the face nearest to the previous inside sample.
     std::vector<Eigen::AlignedBox3d> face_boxes;
     std::size_t previous_nearest = 0;
-    for (int s = 0; s < samples; ++s) {
-      const Eigen::Vector3d p = a + (b - a) * (double(s) / (samples - 1));
-      bool inside = false;
-      for (std::size_t c = 0; c < candidates.size(); ++c) {
-        if (!boxes[c].contains(p)) continue;
-        const auto& q = body.mesh.tets[candidates[c]];
-        if (tet_contains(p, x[q[0]], x[q[1]], x[q[2]], x[q[3]])) {
-          inside = true;
-          break;
-        }
+    // Which samples lie in material: each candidate tests only the samples its box may hold.
+    std::vector<Eigen::Vector3d> points(samples);
+    for (int s = 0; s < samples; ++s) points[s] = a + (b - a) * (double(s) / (samples - 1));
+    std::vector<char> inside(samples, 0);
+    for (std::size_t c = 0; c < candidates.size(); ++c) {
+      const auto [first, last] = samples_in_box(a, b, samples, boxes[c]);
+      const auto& q = body.mesh.tets[candidates[c]];
+      for (int s = first; s <= last; ++s) {
+        if (inside[s] || !boxes[c].contains(points[s])) continue;
+        if (tet_contains(points[s], x[q[0]], x[q[1]], x[q[2]], x[q[3]])) inside[s] = 1;
       }
-      if (!inside) continue;
+    }
+    for (int s = 0; s < samples; ++s) {
+      if (!inside[s]) continue;
+      const Eigen::Vector3d& p = points[s];
       const auto& faces = body.mesh.boundary_faces;
       if (face_boxes.empty()) {
         face_boxes.reserve(faces.size());

@@ -17,7 +17,7 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
   std::vector<Eigen::Vector3d>& contact_normal = body.contact_normal;
   std::vector<int>& contact_kind = body.contact_kind;
   Eigen::Vector3d normal;
-  predict_motion(soft, static_cast<btScalar>(h));
+  predict_motion(body, static_cast<btScalar>(h));
   if (!body.solver_ready) prepare_solver(body);
   if (body.region_limited && body.region_lists_stale) rebuild_active_lists(body);
   // Contact before the solve: nodes in contact go to the probe's surface and are held there
@@ -227,6 +227,7 @@ void SoftBodySimulation::reset(const Pose& start) {
     // the paths simulated before it.
     soft.m_bUpdateRtCst = true;
     body.solver_ready = false;
+    body.compact_synced = false;
     body.awake = body.touched = body.frozen = false;
     body.region_limited = false;
     body.region_lists_stale = true;
@@ -287,7 +288,10 @@ std::string SoftBodySimulation::Impl::blow_up(std::size_t b) const {
   Eigen::AlignedBox3d allowed = bodies[b].rest_bounds;
   allowed.min().array() -= 1.0;
   allowed.max().array() += 1.0;
-  for (int n = 0; n < soft.m_nodes.size(); ++n) {
+  // A held node has not moved since it was last checked.
+  const int count = free_node_count(bodies[b]);
+  for (int k = 0; k < count; ++k) {
+    const int n = free_node(bodies[b], k);
     const Eigen::Vector3d x = to_eigen(soft.m_nodes[n].m_x);
     const Eigen::Vector3d v = to_eigen(soft.m_nodes[n].m_v);
     const bool finite = x.allFinite() && v.allFinite();
@@ -357,9 +361,10 @@ std::string SoftBodySimulation::Impl::step_body(std::size_t b, const BodyStep& s
   Eigen::AlignedBox3d bounds = body.bounds;
   double max_speed = 0;
   const bool was_awake = body.awake;
-  if (was_awake) {
-    for (int n = 0; n < soft.m_nodes.size(); ++n)
-      max_speed = std::max(max_speed, static_cast<double>(soft.m_nodes[n].m_v.length2()));
+  if (was_awake) {  // held and pinned nodes have no velocity
+    for (int k = 0, count = free_node_count(body); k < count; ++k)
+      max_speed =
+          std::max(max_speed, static_cast<double>(soft.m_nodes[free_node(body, k)].m_v.length2()));
   }
   bounds.min().array() -= margin;
   bounds.max().array() += margin;
