@@ -147,6 +147,7 @@ SamplingReport sample_demonstrations(const std::vector<DemonstrationPath>& demos
     for (const auto& w : d.demo.warnings) {
       report.warnings.push_back("demonstration " + std::to_string(k) + ": " + w);
     }
+    report.paths_with_warnings += d.demo.warnings.empty() ? 0 : 1;
     for (int l = 0; l < samples; ++l) {
       if (d.samples[l].failed) {
         ++d.failed;
@@ -156,10 +157,19 @@ SamplingReport sample_demonstrations(const std::vector<DemonstrationPath>& demos
         report.warnings.push_back("demonstration " + std::to_string(k) + " sample " +
                                   std::to_string(l) + ": " + w);
       }
+      report.paths_with_warnings += d.sample_features[l].warnings.empty() ? 0 : 1;
     }
     report.failed += d.failed;
   }
   return report;
+}
+
+std::string warnings_summary(const SamplingReport& report) {
+  if (report.warnings.empty()) return {};
+  std::size_t paths = 0;  // of the final round: each demonstration and its samples not given up
+  for (const SampledDemonstration& d : report.demos) paths += 1 + d.samples.size() - d.failed;
+  return std::to_string(report.paths_with_warnings) + " of " + std::to_string(paths) +
+         " paths have simulation warnings (the first: " + report.warnings.front() + ")";
 }
 
 std::vector<FeatureSet> feature_sets(const SamplingReport& report) {

@@ -129,5 +129,55 @@ TEST(SampleDemonstrations, TheResultDoesNotDependOnTheThreadCount) {
   }
 }
 
+// Warns (twice) on every path that strays more than 2 cm to y > 0 somewhere.
+class WarningExtractor : public SidewaysExtractor {
+ public:
+  engine::PathFeatures extract(const std::vector<Pose>& poses) const override {
+    engine::PathFeatures f = SidewaysExtractor::extract(poses);
+    for (const auto& p : poses) {
+      if (p.position.y() <= 0.02) continue;
+      f.warnings = {"step 1: refused: too far up", "step 2: refused: still too far up"};
+      break;
+    }
+    return f;
+  }
+};
+
+TEST(SampleDemonstrations, TheWarningsSummaryCountsPathsNotWarningsAndQuotesTheFirst) {
+  const engine::Scene scene = t::load_scene_json(t::minimal_scene_json());
+  SamplerSettings settings;
+  settings.samples = 20;
+  settings.waypoints = 10;
+  settings.stddev = {0.0, 0.02, 0.0, 0.0, 0.0};
+  const PathSampler sampler(scene, settings);
+  const WarningExtractor extractor;
+  std::vector<DemonstrationPath> demos(2);
+  demos[0].waypoints = push(0.05);  // warns, and some of its samples
+  demos[1].waypoints = push(-0.05);
+  SamplingOptions options;
+  options.optimizer_rounds = 0;
+  const SamplingReport report = sample_demonstrations(demos, sampler, extractor, options);
+  int warned = 0;
+  for (const auto& d : report.demos) {
+    warned += d.demo.warnings.empty() ? 0 : 1;
+    for (std::size_t l = 0; l < d.samples.size(); ++l)
+      warned += d.samples[l].failed || d.sample_features[l].warnings.empty() ? 0 : 1;
+  }
+  ASSERT_GT(warned, 1);
+  EXPECT_LT(warned, 42);
+  EXPECT_EQ(report.paths_with_warnings, warned);
+  EXPECT_EQ(report.warnings.size(), 2u * warned);
+  std::size_t paths = 0;
+  for (const auto& d : report.demos) paths += 1 + d.samples.size() - d.failed;
+  EXPECT_EQ(warnings_summary(report),
+            std::to_string(warned) + " of " + std::to_string(paths) +
+                " paths have simulation warnings (the first: demonstration 0: step 1: refused: "
+                "too far up)");
+
+  const SamplingReport quiet = sample_demonstrations(demos, sampler, SidewaysExtractor(), options);
+  EXPECT_EQ(quiet.paths_with_warnings, 0);
+  EXPECT_EQ(warnings_summary(quiet), "");
+}
+
 }  // namespace
 }  // namespace sensei::learning

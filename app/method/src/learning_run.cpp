@@ -521,6 +521,10 @@ json learn_sensitivities(const LearnOptions& options) {
            std::to_string(seconds) + " s; " + std::to_string(report.redraws) + " redraws, " +
            std::to_string(report.failed) + " samples given up, " +
            std::to_string(report.replacements.size()) + " demonstrations replaced");
+  // Not progress: said with --quiet too, as `sensei record` says its take's warnings.
+  if (const std::string summary = learning::warnings_summary(report); !summary.empty())
+    std::cerr << "sensei learn: warning: " << summary << "; all of them in " << options.out
+              << "'s \"warnings\"\n";
 
   // Recovery.
   learning::RecoveryResult result;

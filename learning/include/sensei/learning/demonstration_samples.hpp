@@ -83,7 +83,15 @@ struct SamplingReport {
   int failed = 0;                           ///< samples given up (final round)
   long paths_evaluated = 0;                 ///< feature evaluations made
   std::vector<std::string> warnings;        ///< extractor warnings, "demo k sample l: ..."
+  /// Demonstrations and samples (of the final round) with at least one warning.
+  int paths_with_warnings = 0;
 };
+
+/// One line for a person about `report.warnings`: how many of the final round's paths (each
+/// demonstration and its samples not given up) had a warning, and the first warning, e.g. "3 of 63
+/// paths have simulation warnings (the first: demonstration 0 sample 12: step 228: refused: ...)";
+/// empty when there is none.
+std::string warnings_summary(const SamplingReport& report);
 
 /// Draws `sampler.settings().samples` samples around each demonstration, evaluates the features
 /// of every demonstration and sample with `extractor` (in parallel), and runs the demonstration
