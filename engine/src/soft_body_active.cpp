@@ -94,11 +94,17 @@ void SoftBodySimulation::Impl::rebuild_active_lists(Body& body) {
       body.active_links.push_back(static_cast<int>(l));
   }
   body.active_tets.clear();
+  std::vector<char> in_active_tet(body.active.size(), 0);
   for (std::size_t t = 0; t < body.mesh.tets.size(); ++t) {
     const auto& q = body.mesh.tets[t];
-    if (body.active[q[0]] || body.active[q[1]] || body.active[q[2]] || body.active[q[3]])
+    if (body.active[q[0]] || body.active[q[1]] || body.active[q[2]] || body.active[q[3]]) {
       body.active_tets.push_back(static_cast<int>(t));
+      for (int n : q) in_active_tet[n] = 1;
+    }
   }
+  body.active_tet_nodes.clear();
+  for (std::size_t n = 0; n < in_active_tet.size(); ++n)
+    if (in_active_tet[n]) body.active_tet_nodes.push_back(static_cast<int>(n));
   body.active_faces.clear();
   for (std::size_t f = 0; f < body.mesh.boundary_faces.size(); ++f) {
     const auto& tri = body.mesh.boundary_faces[f];

@@ -145,7 +145,12 @@ void SoftBodySimulation::Impl::push_tets_off_axis(Body& body, const Pose& pose, 
   // tetrahedron.
   std::vector<unsigned char>& side = body.axis_side;
   side.resize(soft.m_nodes.size());
-  for (int n = 0; n < soft.m_nodes.size(); ++n) {
+  // With an active region only its tetrahedra are looked at: only their nodes are needed.
+  const bool only_active = body.region_limited;
+  const int count =
+      only_active ? static_cast<int>(body.active_tet_nodes.size()) : soft.m_nodes.size();
+  for (int k = 0; k < count; ++k) {
+    const int n = only_active ? body.active_tet_nodes[k] : k;
     const btVector3& x = soft.m_nodes[n].m_x;
     unsigned char code = 0;
     for (int i = 0; i < 3; ++i) {

@@ -117,6 +117,7 @@ struct SoftBodySimulation::Impl {
     std::vector<int> active_nodes;         // the moving nodes, ascending
     std::vector<int> active_links;         // solver link indices with a moving end, in solver order
     std::vector<int> active_tets;          // tetrahedra with a moving node
+    std::vector<int> active_tet_nodes;     // the nodes of those tetrahedra, ascending
     std::vector<int> active_faces;         // boundary faces with a moving node, ascending
     std::vector<int> axis_candidates;      // scratch for push_tets_off_axis
     std::vector<unsigned char> axis_side;  // scratch for push_tets_off_axis
