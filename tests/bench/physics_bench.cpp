@@ -220,6 +220,23 @@ void BM_SamplePathsPrism(benchmark::State& state) {
 }
 BENCHMARK(BM_SamplePathsPrism)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
+// The closed box's sample paths (the same paths as BM_SamplePathsBox: the voxel model and the
+// tasks do not depend on the lattice) on a finer simulation lattice, spacing in mm.
+void BM_BoxSamplesOnFinerLattice(benchmark::State& state) {
+  engine::Scene scene = closed_box();
+  scene.simulation.node_spacing = 1e-3 * static_cast<double>(state.range(0));
+  const engine::VoxelModel model(scene);
+  run_paths(state, model,
+            sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints)));
+}
+BENCHMARK(BM_BoxSamplesOnFinerLattice)
+    ->ArgName("spacing_mm")
+    ->Arg(35)
+    ->Arg(25)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
 // A push of the refinement table: the scene, the path, and the objects whose features it moves.
 struct Push {
   engine::Scene scene;
