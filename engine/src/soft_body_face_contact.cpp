@@ -123,6 +123,32 @@ void SoftBodySimulation::Impl::push_faces_off_probe(Body& body, double* x, const
   }
 }
 
+namespace {
+
+// Per node of `soft` (those of `only`, or all), on which side of `axis_box` grown by `slack` it
+// lies per axis, into `side` (bit 2i: below on axis i, bit 2i + 1: above): a tetrahedron's grown
+// box misses the axis box exactly when all four of its nodes lie on one side on some axis
+// (rounding is monotonic, so the box of the grown coordinates is the grown box). Each node is
+// read once instead of once per tetrahedron.
+void mark_axis_sides(const btSoftBody& soft, const std::vector<int>* only,
+                     const Eigen::AlignedBox3d& axis_box, double slack,
+                     std::vector<unsigned char>& side) {
+  side.resize(soft.m_nodes.size());
+  const int count = only != nullptr ? static_cast<int>(only->size()) : soft.m_nodes.size();
+  for (int k = 0; k < count; ++k) {
+    const int n = only != nullptr ? (*only)[k] : k;
+    const btVector3& x = soft.m_nodes[n].m_x;
+    unsigned char code = 0;
+    for (int i = 0; i < 3; ++i) {
+      if (axis_box.min()[i] > x[i] + slack) code |= 1 << (2 * i);
+      if (x[i] - slack > axis_box.max()[i]) code |= 2 << (2 * i);
+    }
+    side[n] = code;
+  }
+}
+
+}  // namespace
+
 // Element contact (docs/design.md, "Deformable simulation", contact 4).
 void SoftBodySimulation::Impl::push_tets_off_axis(Body& body, const Pose& pose, double margin,
                                                   const Eigen::Vector3d& probe_velocity) const {
@@ -138,27 +164,11 @@ void SoftBodySimulation::Impl::push_tets_off_axis(Body& body, const Pose& pose, 
   std::vector<int>& candidates = body.axis_candidates;
   candidates.clear();
   const double slack = 2.0 * (radius + margin);
-  // Per node, on which side of the axis box it lies per axis, grown by the slack (bit 2i: below
-  // on axis i, bit 2i + 1: above): a tetrahedron's grown box misses the axis box exactly when
-  // all four of its nodes lie on one side on some axis (rounding is monotonic, so the box of
-  // the grown coordinates is the grown box). Each node is read once instead of once per
-  // tetrahedron.
+  // Per node, on which side of the axis box grown by the slack it lies; with an active region
+  // only its tetrahedra are looked at, so only their nodes are needed.
   std::vector<unsigned char>& side = body.axis_side;
-  side.resize(soft.m_nodes.size());
-  // With an active region only its tetrahedra are looked at: only their nodes are needed.
-  const bool only_active = body.region_limited;
-  const int count =
-      only_active ? static_cast<int>(body.active_tet_nodes.size()) : soft.m_nodes.size();
-  for (int k = 0; k < count; ++k) {
-    const int n = only_active ? body.active_tet_nodes[k] : k;
-    const btVector3& x = soft.m_nodes[n].m_x;
-    unsigned char code = 0;
-    for (int i = 0; i < 3; ++i) {
-      if (axis_box.min()[i] > x[i] + slack) code |= 1 << (2 * i);
-      if (x[i] - slack > axis_box.max()[i]) code |= 2 << (2 * i);
-    }
-    side[n] = code;
-  }
+  mark_axis_sides(soft, body.region_limited ? &body.active_tet_nodes : nullptr, axis_box, slack,
+                  side);
   auto consider = [&](int t) {
     const auto& tet = body.mesh.tets[t];
     if ((side[tet[0]] & side[tet[1]] & side[tet[2]] & side[tet[3]]) == 0) candidates.push_back(t);

@@ -40,6 +40,15 @@ std::vector<Pose> push(double bump) {
   return out;
 }
 
+// `samples` samples of 10 waypoints per path, with 2 cm of noise across the push (y) only.
+SamplerSettings sideways_noise(int samples) {
+  SamplerSettings settings;
+  settings.samples = samples;
+  settings.waypoints = 10;
+  settings.stddev = {0.0, 0.02, 0.0, 0.0, 0.0};
+  return settings;
+}
+
 TEST(Dominance, StrictMeansNoneLargerAndOneSmaller) {
   EXPECT_TRUE(strictly_dominates({1, 2}, {1, 3}));
   EXPECT_FALSE(strictly_dominates({1, 3}, {1, 3}));
@@ -51,11 +60,7 @@ TEST(Dominance, StrictMeansNoneLargerAndOneSmaller) {
 
 TEST(DemonstrationOptimizer, ReplacesADominatedDemonstrationAndNeverMakesOneWorse) {
   const engine::Scene scene = t::load_scene_json(t::minimal_scene_json());
-  SamplerSettings settings;
-  settings.samples = 30;
-  settings.waypoints = 10;
-  settings.stddev = {0.0, 0.02, 0.0, 0.0, 0.0};
-  const PathSampler sampler(scene, settings);
+  const PathSampler sampler(scene, sideways_noise(30));
   const SidewaysExtractor extractor;
   // Demo 0 bulges 5 cm to y > 0 (noise of 2 cm finds paths that bulge less: they dominate it);
   // demo 1 is straight (y = 0: nothing can dominate zero features).
@@ -145,11 +150,7 @@ class WarningExtractor : public SidewaysExtractor {
 
 TEST(SampleDemonstrations, TheWarningsSummaryCountsPathsNotWarningsAndQuotesTheFirst) {
   const engine::Scene scene = t::load_scene_json(t::minimal_scene_json());
-  SamplerSettings settings;
-  settings.samples = 20;
-  settings.waypoints = 10;
-  settings.stddev = {0.0, 0.02, 0.0, 0.0, 0.0};
-  const PathSampler sampler(scene, settings);
+  const PathSampler sampler(scene, sideways_noise(20));
   const WarningExtractor extractor;
   std::vector<DemonstrationPath> demos(2);
   demos[0].waypoints = push(0.05);  // warns, and some of its samples
