@@ -10,6 +10,26 @@ namespace sensei::engine {
 using detail::segment_triangle_closest;
 using detail::SegmentTriangleClosest;
 
+namespace {
+
+// The bounding sphere of triangle abc (centred on its centroid) and how far that centre lies from
+// the segment from `tail` along `segment` (m): the face comes no nearer to the segment than
+// `centre_distance - radius`.
+struct FaceSphere {
+  double centre_distance = 0, radius = 0;
+};
+FaceSphere face_sphere(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c,
+                       const Eigen::Vector3d& tail, const Eigen::Vector3d& segment) {
+  const Eigen::Vector3d centre = (a + b + c) / 3.0;
+  const double length2 = segment.squaredNorm();
+  const double s = length2 > 0 ? std::clamp((centre - tail).dot(segment) / length2, 0.0, 1.0) : 0.0;
+  return {(centre - tail - s * segment).norm(),
+          std::sqrt(std::max({(a - centre).squaredNorm(), (b - centre).squaredNorm(),
+                              (c - centre).squaredNorm()}))};
+}
+
+}  // namespace
+
 void SoftBodySimulation::Impl::collect_probe_faces(Body& body, const Pose& pose,
                                                    const Eigen::Vector3d& axis) const {
   body.probe_faces.clear();
@@ -24,11 +44,10 @@ void SoftBodySimulation::Impl::collect_probe_faces(Body& body, const Pose& pose,
   core.min().array() -= reach;
   core.max().array() += reach;
   const Eigen::Vector3d segment = cap - tail;
-  const double length2 = segment.squaredNorm();
   const auto& faces = body.mesh.boundary_faces;
   // With an active region, a face without a moving node has no free node (held nodes have
   // inverse mass 0): only the active faces can pass the test below.
-  const bool only_active = body.region_limited && !body.region_lists_stale;
+  const bool only_active = restricted(body);
   const std::size_t count = only_active ? body.active_faces.size() : faces.size();
   for (std::size_t k = 0; k < count; ++k) {
     const std::size_t f = only_active ? static_cast<std::size_t>(body.active_faces[k]) : k;
@@ -44,12 +63,8 @@ void SoftBodySimulation::Impl::collect_probe_faces(Body& body, const Pose& pose,
     if (!box.intersects(core)) continue;
     // The face's bounding sphere against the core segment: a long probe's box holds far more
     // than its neighbourhood.
-    const Eigen::Vector3d centre = (a + b + c) / 3.0;
-    const double bound = std::sqrt(std::max(
-        {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
-    const double s =
-        length2 > 0 ? std::clamp((centre - tail).dot(segment) / length2, 0.0, 1.0) : 0.0;
-    if ((centre - tail - s * segment).norm() <= reach + bound)
+    const FaceSphere sphere = face_sphere(a, b, c, tail, segment);
+    if (sphere.centre_distance <= reach + sphere.radius)
       body.probe_faces.push_back(static_cast<int>(f));
   }
 }
@@ -67,18 +82,13 @@ void SoftBodySimulation::Impl::push_faces_off_probe(Body& body, double* x, const
   const double deepest_fixable = 2 * radius;
   auto at = [&](int n) { return Eigen::Vector3d(x[3 * n], x[3 * n + 1], x[3 * n + 2]); };
   const Eigen::Vector3d core = cap - tail;
-  const double core_length2 = core.squaredNorm();
   for (int f : body.probe_faces) {
     const auto& tri = body.mesh.boundary_faces[f];
     const Eigen::Vector3d a = at(tri[0]), b = at(tri[1]), c = at(tri[2]);
     // A face whose bounding sphere lies more than `outer` (and 1 um against rounding) from the core
     // neither crosses it nor comes within `outer`: left as the test below would leave it.
-    const Eigen::Vector3d centre = (a + b + c) / 3.0;
-    const double bound = std::sqrt(std::max(
-        {(a - centre).squaredNorm(), (b - centre).squaredNorm(), (c - centre).squaredNorm()}));
-    const double s =
-        core_length2 > 0 ? std::clamp((centre - tail).dot(core) / core_length2, 0.0, 1.0) : 0.0;
-    if ((centre - tail - s * core).norm() > bound + outer + 1e-6) continue;
+    const FaceSphere sphere = face_sphere(a, b, c, tail, core);
+    if (sphere.centre_distance > sphere.radius + outer + 1e-6) continue;
     const SegmentTriangleClosest closest = segment_triangle_closest(tail, cap, a, b, c);
     const Eigen::Vector3d& on_core = closest.on_segment;
     const Eigen::Vector3d& on_face = closest.on_triangle;
