@@ -10,7 +10,9 @@
 // samples, as learn_bench's BM_SimFeatures1200), and on a closed box and a hexagonal prism of the
 // test suite's builders the samples around generated tasks (3 adjacent pairs, seed 1, 100 samples
 // each). Pushes: cube6's bundled face and seam pushes, and a seam push along a mitre of the box
-// and of the prism, at 5, 3.5, 2.5 and 2 cm lattices.
+// and of the prism, at 5, 3.5, 2.5 and 2 cm lattices. Beside them: the box's paths on finer
+// lattices, with quasi-static steps, and shifted by 1e-12 m (how much a path's outcome depends
+// on rounding); the pushes at 2.5, 1.5 and 1.25 cm with quasi-static steps.
 #include <benchmark/benchmark.h>
 #include <tbb/enumerable_thread_specific.h>
 #include <tbb/parallel_for.h>
@@ -147,20 +149,26 @@ std::string digest(const std::vector<engine::SimulatedPath>& results) {
 // Every path through the simulator (in parallel, one model), then the counters. As the
 // simulated features of learning do (engine::make_feature_extractor("sim")), each thread builds
 // one simulation and resets it for each of its paths (bit for bit a fresh one).
+std::vector<engine::SimulatedPath> simulate_all(
+    const std::shared_ptr<const engine::SoftBodyModel>& sim_model,
+    const std::vector<std::vector<engine::Pose>>& paths) {
+  std::vector<engine::SimulatedPath> results(paths.size());
+  tbb::enumerable_thread_specific<std::unique_ptr<engine::SoftBodySimulation>> simulations;
+  tbb::parallel_for(std::size_t{0}, paths.size(), [&](std::size_t k) {
+    if (paths[k].empty()) return;
+    std::unique_ptr<engine::SoftBodySimulation>& simulation = simulations.local();
+    if (!simulation)
+      simulation = std::make_unique<engine::SoftBodySimulation>(sim_model, paths[k].front());
+    results[k] = engine::simulate_path(*simulation, paths[k]);
+  });
+  return results;
+}
+
 void run_paths(benchmark::State& state, const engine::VoxelModel& model, const PathSet& set) {
   const auto sim_model = engine::make_soft_body_model(model.scene());
-  std::vector<engine::SimulatedPath> results(set.paths.size());
-  tbb::enumerable_thread_specific<std::unique_ptr<engine::SoftBodySimulation>> simulations;
+  std::vector<engine::SimulatedPath> results;
   const std::clock_t cpu0 = std::clock();
-  for (auto _ : state) {
-    tbb::parallel_for(std::size_t{0}, set.paths.size(), [&](std::size_t k) {
-      if (set.paths[k].empty()) return;
-      std::unique_ptr<engine::SoftBodySimulation>& simulation = simulations.local();
-      if (!simulation)
-        simulation = std::make_unique<engine::SoftBodySimulation>(sim_model, set.paths[k].front());
-      results[k] = engine::simulate_path(*simulation, set.paths[k]);
-    });
-  }
+  for (auto _ : state) results = simulate_all(sim_model, set.paths);
   const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   int pass_through = 0, refused = 0, diverged = 0, over = 0;
   long refused_steps = 0;
@@ -237,6 +245,87 @@ BENCHMARK(BM_BoxSamplesOnFinerLattice)
     ->Iterations(1)
     ->UseRealTime();
 
+// Every 10th of the same paths (31) on a lattice of range(0) x 0.1 mm with quasi-static steps
+// (damping 1: no velocity is carried from one substep to the next).
+void BM_BoxSamplesQuasiStatic(benchmark::State& state) {
+  engine::Scene scene = closed_box();
+  scene.simulation.node_spacing = 1e-4 * static_cast<double>(state.range(0));
+  scene.simulation.damping = 1.0;
+  const engine::VoxelModel model(scene);
+  const PathSet all =
+      sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints));
+  PathSet every_tenth;
+  for (std::size_t k = 0; k < all.paths.size(); k += 10) {
+    every_tenth.paths.push_back(all.paths[k]);
+    every_tenth.voxel.push_back(all.voxel[k]);
+  }
+  run_paths(state, model, every_tenth);
+}
+BENCHMARK(BM_BoxSamplesQuasiStatic)
+    ->ArgName("spacing_0.1mm")
+    ->Arg(250)
+    ->Arg(125)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+// How much a path's outcome depends on rounding: the box's 303 paths as given and with every
+// pose's position moved by 1e-12 m along (1, 1, 1). Counters: the paths whose results differ at
+// all, the paths that have a refused step (an undone divergence) in one run and not the other,
+// both runs' counts, and over the object features above 1e-6 m^3 in either run the relative
+// change (median, 90th percentile, largest) and how many change by more than 10 %.
+void BM_SamplePathsBoxShifted(benchmark::State& state) {
+  const engine::VoxelModel model(closed_box());
+  const PathSet set =
+      sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints));
+  std::vector<std::vector<engine::Pose>> shifted = set.paths;
+  for (auto& path : shifted)
+    for (auto& pose : path) pose.position += 1e-12 * Eigen::Vector3d(1, 1, 1);
+  const auto sim_model = engine::make_soft_body_model(model.scene());
+  std::vector<engine::SimulatedPath> given, moved;
+  for (auto _ : state) {
+    given = simulate_all(sim_model, set.paths);
+    moved = simulate_all(sim_model, shifted);
+  }
+  int differing = 0, refused_flips = 0, diverged_flips = 0, refused[2] = {0, 0},
+      diverged[2] = {0, 0}, over_10pct = 0;
+  std::vector<double> changes;
+  for (std::size_t k = 0; k < given.size(); ++k) {
+    const engine::SimulatedPath& a = given[k];
+    const engine::SimulatedPath& b = moved[k];
+    differing += a.state_hash != b.state_hash || a.features != b.features;
+    refused_flips += (a.refused_steps > 0) != (b.refused_steps > 0);
+    diverged_flips += mentions(a, "blow-up") != mentions(b, "blow-up");
+    refused[0] += a.refused_steps > 0;
+    refused[1] += b.refused_steps > 0;
+    diverged[0] += mentions(a, "blow-up");
+    diverged[1] += mentions(b, "blow-up");
+    for (std::size_t o = 0; o < a.features.size(); ++o) {
+      const double larger = std::max(a.features[o], b.features[o]);
+      if (!(larger > 1e-6)) continue;
+      changes.push_back(std::abs(a.features[o] - b.features[o]) / larger);
+      over_10pct += changes.back() > 0.1;
+    }
+  }
+  std::sort(changes.begin(), changes.end());
+  state.counters["paths"] = static_cast<double>(given.size());
+  state.counters["paths_differing"] = differing;
+  state.counters["refused_flag_flips"] = refused_flips;
+  state.counters["diverged_flag_flips"] = diverged_flips;
+  state.counters["refused_paths_given"] = refused[0];
+  state.counters["refused_paths_shifted"] = refused[1];
+  state.counters["diverged_paths_given"] = diverged[0];
+  state.counters["diverged_paths_shifted"] = diverged[1];
+  state.counters["features_compared"] = static_cast<double>(changes.size());
+  state.counters["features_over_10pct"] = over_10pct;
+  if (!changes.empty()) {
+    state.counters["feature_change_median"] = changes[changes.size() / 2];
+    state.counters["feature_change_p90"] = changes[changes.size() * 9 / 10];
+    state.counters["feature_change_max"] = changes.back();
+  }
+}
+BENCHMARK(BM_SamplePathsBoxShifted)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
+
 // A push of the refinement table: the scene, the path, and the objects whose features it moves.
 struct Push {
   engine::Scene scene;
@@ -274,27 +363,30 @@ Push make_push(int which) {
           {"wall0", "wall1"}};
 }
 
-// One push at 5, 3.5, 2.5 and 2 cm: each object's feature (x 1e-6 m^3) per lattice, its change
-// from 5 to 2.5 cm (%), the fastest node over all lattices, refused steps and warnings.
-void BM_Refinement(benchmark::State& state) {
+// One push on each lattice of `spacings` (m, coarsest first; damping `damping`, negative: the
+// scene's): each object's feature (x 1e-6 m^3) per lattice, its change from the first to the
+// third lattice (%), the fastest node over all lattices, refused steps and warnings.
+void refine(benchmark::State& state, const std::vector<double>& spacings, double damping) {
   const Push push = make_push(static_cast<int>(state.range(0)));
-  const double spacings[] = {0.05, 0.035, 0.025, 0.02};
   std::map<double, engine::SimulatedPath> results;
   for (auto _ : state) {
     for (const double spacing : spacings) {
       engine::Scene refined = push.scene;
       refined.simulation.node_spacing = spacing;
+      if (damping >= 0) refined.simulation.damping = damping;
       results[spacing] = engine::simulate_path(refined, push.poses);
     }
   }
   double fastest = 0, refused = 0, warnings = 0;
   for (const double spacing : spacings) {
     const engine::SimulatedPath& r = results[spacing];
-    const std::string cm = std::to_string(static_cast<int>(std::lround(spacing * 1000)));
+    char cm[16];  // mm, with a decimal only where the spacing has one (12.5)
+    const double mm = spacing * 1000;
+    std::snprintf(cm, sizeof cm, std::abs(mm - std::round(mm)) < 1e-9 ? "%.0f" : "%.1f", mm);
     fastest = std::max(fastest, r.fastest_node);
     refused += r.refused_steps;
     warnings += static_cast<double>(r.warnings.size());
-    state.counters["fastest_node_" + cm + "mm"] = r.fastest_node;
+    state.counters[std::string("fastest_node_") + cm + "mm"] = r.fastest_node;
     for (const std::string& name : push.objects) {
       const double f = r.features[push.scene.object_index(name)];
       state.counters[name + "_" + cm + "mm"] = 1e6 * f;
@@ -302,15 +394,32 @@ void BM_Refinement(benchmark::State& state) {
   }
   for (const std::string& name : push.objects) {
     const int o = push.scene.object_index(name);
-    const double coarse = results[0.05].features[o], fine = results[0.025].features[o];
+    const double coarse = results[spacings[0]].features[o], fine = results[spacings[2]].features[o];
     state.counters[name + "_change_pct"] = coarse > 0 ? 100 * (fine - coarse) / coarse : 0.0;
   }
   state.counters["fastest_node_m_s"] = fastest;
   state.counters["refused_steps"] = refused;
   state.counters["warnings"] = warnings;
 }
+
+// One push at 5, 3.5, 2.5 and 2 cm: the change is from 5 to 2.5 cm.
+void BM_Refinement(benchmark::State& state) {
+  refine(state, {0.05, 0.035, 0.025, 0.02}, -1);
+}
 BENCHMARK(BM_Refinement)
     ->ArgName("push")  // 0 cube6 face, 1 cube6 seam, 2 box seam XP/YP, 3 prism seam wall0/wall1
+    ->DenseRange(0, 3)
+    ->Unit(benchmark::kSecond)
+    ->Iterations(1)
+    ->UseRealTime();
+
+// The same pushes at 2.5, 1.5 and 1.25 cm (a lattice about the probe's radius) with quasi-static
+// steps (damping 1); the change is from 2.5 to 1.25 cm.
+void BM_RefinementQuasiStatic(benchmark::State& state) {
+  refine(state, {0.025, 0.015, 0.0125}, 1.0);
+}
+BENCHMARK(BM_RefinementQuasiStatic)
+    ->ArgName("push")
     ->DenseRange(0, 3)
     ->Unit(benchmark::kSecond)
     ->Iterations(1)

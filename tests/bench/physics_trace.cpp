@@ -3,7 +3,8 @@
 // bound, that node (object, index, rest position) and its motion in the probe's frame (along the
 // axis from the tip, m; off the axis, m), and every 20 steps how many nodes lie on the probe's
 // shaft (within its radius and margin, plus 0.5 mm, of the axis behind the tip) and the farthest
-// any node has moved from its rest position.
+// any node has moved from its rest position; after the summary line, the path's warnings (one
+// "warning:" line each).
 //
 //   build/tests/bench/physics_trace SCENE.json PATH.csv [SPACING_M [BOUND_M_S]]
 //
@@ -109,6 +110,7 @@ int run(int argc, char** argv) {
   for (std::size_t o = 0; o < objects; ++o)
     std::printf(" %s %.3f", scene.objects[o].name.c_str(), 1e6 * result.features[o]);
   std::printf("\n");
+  for (const auto& w : result.warnings) std::printf("warning: %s\n", w.c_str());
   return 0;
 }
 
