@@ -118,6 +118,12 @@ PathSet sample_paths(const engine::VoxelModel& model,
   return set;
 }
 
+// The sample paths around generated tasks of the first 3 adjacent pairs (the box's and the
+// prism's sets).
+PathSet generated_sample_paths(const engine::VoxelModel& model) {
+  return sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints));
+}
+
 bool mentions(const engine::SimulatedPath& p, const std::string& what) {
   for (const auto& w : p.warnings)
     if (w.find(what) != std::string::npos) return true;
@@ -216,15 +222,13 @@ BENCHMARK(BM_SamplePathsCube6)->Unit(benchmark::kSecond)->Iterations(1)->UseReal
 
 void BM_SamplePathsBox(benchmark::State& state) {
   const engine::VoxelModel model(closed_box());
-  run_paths(state, model,
-            sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints)));
+  run_paths(state, model, generated_sample_paths(model));
 }
 BENCHMARK(BM_SamplePathsBox)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
 void BM_SamplePathsPrism(benchmark::State& state) {
   const engine::VoxelModel model(hex_prism());
-  run_paths(state, model,
-            sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints)));
+  run_paths(state, model, generated_sample_paths(model));
 }
 BENCHMARK(BM_SamplePathsPrism)->Unit(benchmark::kSecond)->Iterations(1)->UseRealTime();
 
@@ -234,8 +238,7 @@ void BM_BoxSamplesOnFinerLattice(benchmark::State& state) {
   engine::Scene scene = closed_box();
   scene.simulation.node_spacing = 1e-3 * static_cast<double>(state.range(0));
   const engine::VoxelModel model(scene);
-  run_paths(state, model,
-            sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints)));
+  run_paths(state, model, generated_sample_paths(model));
 }
 BENCHMARK(BM_BoxSamplesOnFinerLattice)
     ->ArgName("spacing_mm")
@@ -252,8 +255,7 @@ void BM_BoxSamplesQuasiStatic(benchmark::State& state) {
   scene.simulation.node_spacing = 1e-4 * static_cast<double>(state.range(0));
   scene.simulation.damping = 1.0;
   const engine::VoxelModel model(scene);
-  const PathSet all =
-      sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints));
+  const PathSet all = generated_sample_paths(model);
   PathSet every_tenth;
   for (std::size_t k = 0; k < all.paths.size(); k += 10) {
     every_tenth.paths.push_back(all.paths[k]);
@@ -276,8 +278,7 @@ BENCHMARK(BM_BoxSamplesQuasiStatic)
 // change (median, 90th percentile, largest) and how many change by more than 10 %.
 void BM_SamplePathsBoxShifted(benchmark::State& state) {
   const engine::VoxelModel model(closed_box());
-  const PathSet set =
-      sample_paths(model, generated_demos(model, 3, learning::SamplerSettings{}.waypoints));
+  const PathSet set = generated_sample_paths(model);
   std::vector<std::vector<engine::Pose>> shifted = set.paths;
   for (auto& path : shifted)
     for (auto& pose : path) pose.position += 1e-12 * Eigen::Vector3d(1, 1, 1);
