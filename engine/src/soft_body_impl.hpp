@@ -55,6 +55,10 @@ struct SoftBodyModel {
     std::vector<btScalar> masses;  // lumped, per node; 0 for pinned nodes
     Eigen::AlignedBox3d rest_bounds;
     std::vector<std::pair<int, int>> edges;  // the unique edges of the tets: Bullet's links
+    // Its fixed surface: the boundary faces all of whose nodes are pinned (they never move), and
+    // their box.
+    std::vector<int> fixed_faces;
+    Eigen::AlignedBox3d fixed_bounds;
   };
   Scene scene;
   SimulationSettings settings;
@@ -171,8 +175,12 @@ struct SoftBodySimulation::Impl {
   // each iteration's sweep, `contact(x, im)` projects what it must out of the probe on the
   // compact positions x (3 per node) with inverse masses im (position-based contact, as a
   // constraint of the iterations: the links and the probe settle together within the substep).
+  // With `finer` > 1 (a step retaken with `finer` times its substeps), the links' stiffness and
+  // the damping per substep are those whose `finer`-fold application equals one of the step's
+  // own substeps: k' = 1 - (1 - k)^(1 / finer) (Mueller et al., position-based dynamics, 3.3).
   static void solve_constraints(Body& body,
-                                const std::function<void(double* x, const double* im)>& contact);
+                                const std::function<void(double* x, const double* im)>& contact,
+                                int finer = 1);
 
   // The undo journal of the current step (soft_body_undo.cpp): what a refused step puts back.
   // begin_undo() saves the small state (probe, step count, every body's flags, the probe's
@@ -308,6 +316,7 @@ struct SoftBodySimulation::Impl {
     const Pose& to;
     const Eigen::AlignedBox3d& reach;
     int substeps;
+    int finer;  // the factor by which the substeps were multiplied (1: the step's own)
     double h, margin;
     const Eigen::Vector3d& probe_velocity;
   };
@@ -472,9 +481,12 @@ struct SoftBodySimulation::Impl {
   // soft_body_simulation.cpp, as is substep).
   void push_off_probe_and_obstacles(Body& body, const Pose& pose, const Eigen::Vector3d& axis,
                                     double margin, const Eigen::Vector3d& probe_velocity);
+  // The first object whose fixed surface (SoftBodyModel::Body::fixed_faces) the probe's axis,
+  // from its tail to its tip, crosses at `pose`; -1 when none (defined in soft_body_queries.cpp).
+  int fixed_surface_crossed(const Pose& pose) const;
   // One substep of an awake body.
   void substep(Body& body, const Pose& pose, const Eigen::Vector3d& axis, double h, double margin,
-               const Eigen::Vector3d& probe_velocity);
+               const Eigen::Vector3d& probe_velocity, int finer);
 };
 
 }  // namespace sensei::engine

@@ -157,6 +157,12 @@ std::shared_ptr<const SoftBodyModel> make_soft_body_model(const Scene& scene) {
     }
     std::sort(body.edges.begin(), body.edges.end());
     body.edges.erase(std::unique(body.edges.begin(), body.edges.end()), body.edges.end());
+    for (std::size_t f = 0; f < mesh.boundary_faces.size(); ++f) {
+      const auto& tri = mesh.boundary_faces[f];
+      if (!mesh.fixed[tri[0]] || !mesh.fixed[tri[1]] || !mesh.fixed[tri[2]]) continue;
+      body.fixed_faces.push_back(static_cast<int>(f));
+      for (int n : tri) body.fixed_bounds.extend(mesh.nodes[n]);
+    }
     m.bodies.push_back(std::move(body));
   }
   add_contact_pairs(m);

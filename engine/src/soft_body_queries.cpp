@@ -55,6 +55,26 @@ std::vector<double> SoftBodySimulation::deformation_volumes() const {
   return out;
 }
 
+int SoftBodySimulation::Impl::fixed_surface_crossed(const Pose& pose) const {
+  if (!cylinder) return -1;
+  const Eigen::Vector3d d = pose.rotation * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d tail = pose.position - half_length * d;
+  const Eigen::Vector3d tip = pose.position + half_length * d;
+  Eigen::AlignedBox3d axis_box(tail);
+  axis_box.extend(tip);
+  for (std::size_t b = 0; b < model->bodies.size(); ++b) {
+    const SoftBodyModel::Body& body = model->bodies[b];
+    if (body.fixed_faces.empty() || !body.fixed_bounds.intersects(axis_box)) continue;
+    const std::vector<Eigen::Vector3d>& x = body.mesh.nodes;  // fixed nodes never move
+    for (int f : body.fixed_faces) {
+      const auto& tri = body.mesh.boundary_faces[f];
+      if (detail::segment_crosses_triangle(tail, tip, x[tri[0]], x[tri[1]], x[tri[2]]))
+        return static_cast<int>(b);
+    }
+  }
+  return -1;
+}
+
 double SoftBodySimulation::axis_depth(const Pose& pose, int* object) const {
   const Impl& m = *impl_;
   if (object != nullptr) *object = -1;
@@ -192,14 +212,22 @@ void StepWarnings::add(const StepReport& report) {
   if (!report.problem.empty())
     lines_.push_back("step " + std::to_string(report.step) + ": " + report.problem);
   if (report.refused) ++refused_steps_;
+  if (report.finer_substeps > 1) ++finer_steps_;
   if (report.refused && report.refused_object >= 0) {
     const auto object = static_cast<std::size_t>(report.refused_object);
     if (!refused_[object]) {
       refused_[object] = 1;
       std::ostringstream s;
-      s << "step " << report.step << ": refused: the motion would take the probe axis "
-        << report.refused_depth << " m into \"" << scene_->objects[object].name
-        << "\" (the material did not make way); the probe was held";
+      if (report.refused_through_fixed) {
+        s << "step " << report.step
+          << ": refused: the motion would take the probe through the fixed surface of \""
+          << scene_->objects[object].name
+          << "\" (pinned material cannot make way); the probe was held";
+      } else {
+        s << "step " << report.step << ": refused: the motion would take the probe axis "
+          << report.refused_depth << " m into \"" << scene_->objects[object].name
+          << "\" (the material did not make way); the probe was held";
+      }
       lines_.push_back(s.str());
     }
   }
@@ -270,6 +298,7 @@ SimulatedPath simulate_path(
   out.warnings = warnings.lines();
   out.pass_through_steps = warnings.pass_through_steps();
   out.refused_steps = warnings.refused_steps();
+  out.finer_steps = warnings.finer_steps();
   out.features = tracker.features();
   out.held_features = sim.held_displaced_volumes();
   out.final_deformation = sim.deformation_volumes();

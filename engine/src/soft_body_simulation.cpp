@@ -9,7 +9,7 @@ namespace sensei::engine {
 // contact before and after the constraint solve, element contact and rigid obstacles.
 void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen::Vector3d& axis,
                                        double h, double margin,
-                                       const Eigen::Vector3d& probe_velocity) {
+                                       const Eigen::Vector3d& probe_velocity, int finer) {
   btSoftBody& soft = *body.soft;
   const btVector3 node_velocity = to_bt(probe_velocity);
   std::vector<int>& contact = body.contact;             // nodes held by the probe during the solve
@@ -55,23 +55,26 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
   pushed.clear();
   pushed_normal.clear();
   collect_probe_faces(body, pose, axis);
-  solve_constraints(body, [&](double* x, const double* im) {
-    for (int k = 0; k < free_nodes; ++k) {
-      const int n = free_node(body, k);
-      if (im[n] == 0) continue;  // pinned, held by the probe, or outside the active region
-      double* p = x + 3 * n;
-      Eigen::Vector3d position(p[0], p[1], p[2]);
-      const Eigen::Vector3d before = position;
-      if (project(position, pose, axis, margin, normal) == Contact::kNone || position == before)
-        continue;
-      p[0] = position.x();
-      p[1] = position.y();
-      p[2] = position.z();
-      pushed.push_back(n);
-      pushed_normal.push_back(normal);
-    }
-    push_faces_off_probe(body, x, im, pose, axis, margin);
-  });
+  solve_constraints(
+      body,
+      [&](double* x, const double* im) {
+        for (int k = 0; k < free_nodes; ++k) {
+          const int n = free_node(body, k);
+          if (im[n] == 0) continue;  // pinned, held by the probe, or outside the active region
+          double* p = x + 3 * n;
+          Eigen::Vector3d position(p[0], p[1], p[2]);
+          const Eigen::Vector3d before = position;
+          if (project(position, pose, axis, margin, normal) == Contact::kNone || position == before)
+            continue;
+          p[0] = position.x();
+          p[1] = position.y();
+          p[2] = position.z();
+          pushed.push_back(n);
+          pushed_normal.push_back(normal);
+        }
+        push_faces_off_probe(body, x, im, pose, axis, margin);
+      },
+      finer);
   // A node pushed inside the iterations moves with the probe along the push and slides across
   // it (the last push of a node decides), as at the probe after the solve.
   for (std::size_t c = 0; c < pushed.size(); ++c) {
@@ -303,19 +306,32 @@ std::string SoftBodySimulation::Impl::blow_up(std::size_t b) const {
 }
 
 // A step is taken only if it leaves the probe's axis outside material (at most a probe radius
-// in) and every node near its body. Otherwise the motion is refused: the step is undone and taken
-// again with the probe held where it was; if the material's own motion still overruns the probe
+// in) and every node near its body. Otherwise it is undone and taken again with more substeps
+// (kFinerSubstepFactors: the probe moves less between contact projections, so the material has
+// more chances to make way, and a solve that diverged at the coarse substeps may not); failing
+// those, the motion is refused: the step is undone and taken again with the probe held where it
+// was; if the material's own motion still overruns the probe
 // (or the solve still diverges), again with the material stopped; failing that, the step is
 // undone for good (time passes, nothing moves). The last state taken satisfied both rules, so
 // every step ends in a state that does too.
 StepReport SoftBodySimulation::step(const Pose& commanded) {
   Impl& m = *impl_;
   const Pose from = m.probe;
-  auto acceptable = [](const StepReport& r) { return !r.pass_through && r.problem.empty(); };
+  auto acceptable = [](const StepReport& r) {
+    return !r.pass_through && r.through_fixed < 0 && r.problem.empty();
+  };
   m.begin_undo();
   StepReport report = advance(commanded);
   if (acceptable(report)) return report;
   const StepReport attempted = report;
+  for (const int factor : kFinerSubstepFactors) {
+    m.undo();
+    m.begin_undo();
+    report = advance(commanded, factor);
+    if (!acceptable(report)) continue;
+    report.finer_substeps = factor;
+    return report;
+  }
   m.undo();
   m.begin_undo();
   report = advance(from);
@@ -336,6 +352,9 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   if (!attempted.problem.empty()) {
     report.problem = attempted.problem + " (the step was undone and the probe held)";
     report.object = attempted.object;
+  } else if (attempted.through_fixed >= 0 && !attempted.pass_through) {
+    report.refused_through_fixed = true;
+    report.refused_object = attempted.through_fixed;
   } else {
     report.refused_depth = attempted.axis_depth;
     report.refused_object = attempted.axis_object;
@@ -349,6 +368,7 @@ std::string SoftBodySimulation::Impl::step_body(std::size_t b, const BodyStep& s
   const Eigen::AlignedBox3d& reach = step.reach;
   const int substeps = step.substeps;
   const double h = step.h, margin = step.margin;
+  const int finer = step.finer;
   const Eigen::Vector3d& probe_velocity = step.probe_velocity;
   Body& body = bodies[b];
   if (body.frozen) {
@@ -383,7 +403,7 @@ std::string SoftBodySimulation::Impl::step_body(std::size_t b, const BodyStep& s
     const Pose pose =
         s == substeps ? probe_pose : interpolate(from, probe_pose, double(s) / substeps);
     const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
-    substep(body, pose, axis, h, margin, probe_velocity);
+    substep(body, pose, axis, h, margin, probe_velocity, finer);
     // No integrateMotion: it only updates node and face normals, which nothing here reads
     // (no Bullet collision, aerodynamics, pressure or volume force).
   }
@@ -391,7 +411,7 @@ std::string SoftBodySimulation::Impl::step_body(std::size_t b, const BodyStep& s
   return blow_up(b);
 }
 
-StepReport SoftBodySimulation::advance(const Pose& commanded) {
+StepReport SoftBodySimulation::advance(const Pose& commanded, int finer) {
   Impl& m = *impl_;
   StepReport report;
   report.step = m.steps;
@@ -414,7 +434,7 @@ StepReport SoftBodySimulation::advance(const Pose& commanded) {
                         m.probe_reach * rotation_distance(m.probe.rotation, target.rotation);
   const double max_move = 0.5 * (m.cylinder ? m.radius : 0.1 * m.probe_reach);
   const int substeps =
-      std::max(m.settings.substeps, static_cast<int>(std::ceil(travel / max_move)));
+      finer * std::max(m.settings.substeps, static_cast<int>(std::ceil(travel / max_move)));
   const double h = dt / substeps;
   const Pose from = m.probe;
   const Eigen::Vector3d probe_velocity = (probe_pose.position - from.position) / dt;
@@ -429,7 +449,8 @@ StepReport SoftBodySimulation::advance(const Pose& commanded) {
   // each body's arithmetic is the same whatever the thread count, and problems are reported in
   // body order.
   std::vector<std::string> problems(m.bodies.size());
-  const Impl::BodyStep body_step{from, probe_pose, reach, substeps, h, margin, probe_velocity};
+  const Impl::BodyStep body_step{from,  probe_pose, reach,  substeps,
+                                 finer, h,          margin, probe_velocity};
   tbb::parallel_for(std::size_t{0}, m.bodies.size(),
                     [&](std::size_t b) { problems[b] = m.step_body(b, body_step); });
   for (std::size_t b = 0; b < m.bodies.size(); ++b) {
@@ -457,6 +478,7 @@ StepReport SoftBodySimulation::advance(const Pose& commanded) {
   if (m.cylinder) {
     report.axis_depth = axis_depth(probe_pose, &report.axis_object);
     report.pass_through = report.axis_object >= 0 && report.axis_depth > m.radius;
+    report.through_fixed = m.fixed_surface_crossed(probe_pose);
   }
   // Only a body the undo journal saved can have moved; its saved positions are those before the
   // step.

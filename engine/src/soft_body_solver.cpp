@@ -102,7 +102,7 @@ void SoftBodySimulation::Impl::update_link_constants(Body& body, const std::vect
 }
 
 void SoftBodySimulation::Impl::solve_constraints(
-    Body& body, const std::function<void(double* x, const double* im)>& contact) {
+    Body& body, const std::function<void(double* x, const double* im)>& contact, int finer) {
   btSoftBody& soft = *body.soft;
   const int nodes = soft.m_nodes.size(), links = static_cast<int>(body.link_a.size());
   double* x = body.x.data();
@@ -123,7 +123,10 @@ void SoftBodySimulation::Impl::solve_constraints(
   const int* lb = body.link_b.data();
   const double* c0 = body.link_c0.data();
   const double* c1 = body.link_c1.data();
-  const btScalar kst = 1;
+  // A body's links share one material (its stiffness times its deformability).
+  auto per_substep = [finer](double k) { return 1 - std::pow(1 - k, 1.0 / finer); };
+  const btScalar kst =
+      finer > 1 && links > 0 ? per_substep(body.link_klst[0]) / body.link_klst[0] : 1;
   // With an active region, only the links with a moving end (the others, between held nodes,
   // have c0 = 0 and would be skipped anyway), in the same order.
   const int* only = body.region_limited ? body.active_links.data() : nullptr;
@@ -150,7 +153,8 @@ void SoftBodySimulation::Impl::solve_constraints(
     }
     contact(x, im);
   }
-  const btScalar vc = soft.m_sst.isdt * (1 - soft.m_cfg.kDP);
+  const btScalar vc =
+      soft.m_sst.isdt * (finer > 1 ? 1 - per_substep(soft.m_cfg.kDP) : 1 - soft.m_cfg.kDP);
   // A held node's x is its m_x and its m_q is not current: it keeps its zero velocity.
   const bool write_moving = restricted(body);
   const int written = write_moving ? static_cast<int>(body.active_nodes.size()) : nodes;

@@ -199,4 +199,24 @@ inline SegmentTriangleClosest segment_triangle_closest(const Eigen::Vector3d& p,
   return r;
 }
 
+// Whether segment pq passes through triangle abc, its edges and corners included (Moeller and
+// Trumbore's ray-triangle test restricted to the segment); a segment in the triangle's plane
+// does not.
+inline bool segment_crosses_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                                     const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                     const Eigen::Vector3d& c) {
+  const Eigen::Vector3d d = q - p, e1 = b - a, e2 = c - a;
+  const Eigen::Vector3d h = d.cross(e2);
+  const double det = e1.dot(h);
+  if (std::abs(det) < 1e-300) return false;
+  const Eigen::Vector3d s = p - a;
+  const double u = s.dot(h) / det;
+  if (u < 0 || u > 1) return false;
+  const Eigen::Vector3d k = s.cross(e1);
+  const double v = d.dot(k) / det;
+  if (v < 0 || u + v > 1) return false;
+  const double t = e2.dot(k) / det;
+  return t >= 0 && t <= 1;
+}
+
 }  // namespace sensei::engine::detail

@@ -1,4 +1,4 @@
-// Physics a person can trust (docs/results.md, "Soft-body simulation (simulator version 5)"): over
+// Physics a person can trust (docs/results.md, "Soft-body simulation (simulator version 6)"): over
 // the sample paths learning evaluates, and over the pushes of the lattice-refinement table, how
 // often the simulation refuses a motion (the material did not make way), how many pass-throughs and
 // divergences remain, the fastest node, the rank correlation of simulated and voxel features, and
@@ -177,13 +177,14 @@ void run_paths(benchmark::State& state, const engine::VoxelModel& model, const P
   for (auto _ : state) results = simulate_all(sim_model, set.paths);
   const double cpu = static_cast<double>(std::clock() - cpu0) / CLOCKS_PER_SEC;
   int pass_through = 0, refused = 0, diverged = 0, over = 0;
-  long refused_steps = 0;
+  long refused_steps = 0, finer_steps = 0;
   double fastest = 0;
   std::vector<double> speeds;
   for (const auto& r : results) {
     pass_through += r.pass_through_steps > 0;
     refused += r.refused_steps > 0;
     refused_steps += r.refused_steps;
+    finer_steps += r.finer_steps;
     diverged += mentions(r, "blow-up");
     over += r.fastest_node > 1.0;
     fastest = std::max(fastest, r.fastest_node);
@@ -195,6 +196,7 @@ void run_paths(benchmark::State& state, const engine::VoxelModel& model, const P
   state.counters["pass_through_paths"] = pass_through;
   state.counters["refused_paths"] = refused;
   state.counters["refused_steps"] = static_cast<double>(refused_steps);
+  state.counters["finer_steps"] = static_cast<double>(finer_steps);
   state.counters["diverged_paths"] = diverged;
   state.counters["paths_node_over_1m_s"] = over;
   state.counters["fastest_node_m_s"] = fastest;

@@ -89,7 +89,8 @@ TEST_F(SoftBodySimulationTest, AMotionIntoMaterialThatCannotMakeWayIsRefusedAndR
     ++refused;
     EXPECT_TRUE(report.blocked);
     EXPECT_EQ(report.refused_object, 0);
-    EXPECT_GT(report.refused_depth, 0.01);
+    // The probe would cross the fixed surface (every node pinned), or go deeper than its radius.
+    EXPECT_TRUE(report.refused_through_fixed || report.refused_depth > 0.01) << i;
     EXPECT_EQ(sim.probe_pose().position, before.position);
   }
   EXPECT_GT(refused, 0);
@@ -162,7 +163,8 @@ nlohmann::json pinned_closed_box_json() {
 // of other proportions than cube6 on a 2 cm lattice, 8 solver iterations, the probe pushed 0.45 m
 // along a mitred seam: the bodies pressed together there go unstable, and before the blow-up check
 // also ran after the contact pass, nodes the contact threw metres away came back in the next step's
-// solve, unreported.
+// solve, unreported. At their own substeps three steps fail (version 5 reported undone blow-ups
+// there); retaken with more substeps (simulator version 6) they pass.
 TEST(SoftBodySimulation, NoStepEndsWithANodeFarFromItsBody) {
   nlohmann::json j = pinned_closed_box_json();
   j["simulation"] = {{"node_spacing", 0.02}, {"solver_iterations", 8}};
@@ -199,9 +201,16 @@ TEST(SoftBodySimulation, NoStepEndsWithANodeFarFromItsBody) {
     if (warning.find("blow-up") != std::string::npos && reported < 0)
       reported = std::stoi(warning.substr(5));  // "step N: ..."
   }
-  // Taken, the steps of this scenario throw nodes away (they are reported as undone blow-ups);
-  // no step ends with a node beyond the bound.
-  EXPECT_GE(reported, 0) << "no step diverged: the scenario no longer tests the check";
+  // Taken at their own substeps, steps of this scenario throw nodes away: they are retaken with
+  // more substeps (or, if that diverges too, reported as undone blow-ups); no step ends with a
+  // node beyond the bound.
+  EXPECT_TRUE(reported >= 0 || result.finer_steps > 0)
+      << "no step diverged: the scenario no longer tests the check";
+  // Since simulator version 6 those steps are retaken with more substeps and pass: the probe
+  // goes as commanded, nothing is refused, nothing reported.
+  EXPECT_GT(result.finer_steps, 0);
+  EXPECT_EQ(result.refused_steps, 0);
+  EXPECT_EQ(reported, -1);
   EXPECT_LT(far, 0) << "a node ended step " << far << " more than 1 m from its body";
 }
 

@@ -52,8 +52,14 @@ namespace sensei::engine {
 /// Version 5: the probe's core (its axis grown by radius and margin) pushes the bodies' boundary
 /// faces off it, inside the solver's iterations and after them; a step that would leave the axis
 /// more than a radius inside material, or that diverges, is refused (undone and taken again with
-/// the probe held, see step()).
-inline constexpr int kSimulatorVersion = 5;
+/// the probe held, see step()). Version 6: before a step is refused, it is taken again with 4,
+/// 16 and then 64 times the substeps (the links' and the damping's per-substep coefficients
+/// scaled so that the material is the same over the step), and kept if one of them passes.
+inline constexpr int kSimulatorVersion = 6;
+
+/// The factors by which a step that would be refused is retaken with more substeps, in order,
+/// before the probe is held (SoftBodySimulation::step).
+inline constexpr int kFinerSubstepFactors[] = {4, 16, 64};
 
 /// \brief What one step found wrong (empty `problem` when all is well).
 struct StepReport {
@@ -76,6 +82,15 @@ struct StepReport {
   bool refused = false;
   double refused_depth = 0.0;
   int refused_object = -1;
+  /// The probe's axis (tail to tip) crosses the fixed surface of `through_fixed` (the boundary
+  /// faces all of whose nodes are pinned: they cannot make way), -1 when none. A step that would
+  /// end so is refused like a pass-through, `refused_object` naming the object.
+  int through_fixed = -1;
+  bool refused_through_fixed = false;
+  /// 1 when the step was taken at its own substeps; otherwise the factor of
+  /// kFinerSubstepFactors by which it was retaken with more substeps (it would have been refused,
+  /// or diverged, at its own; with these it passed). Not a warning: the step went as commanded.
+  int finer_substeps = 1;
 };
 
 /// \brief What a simulation of one scene never changes: the scene and its simulation settings,
@@ -129,10 +144,11 @@ class SoftBodySimulation {
 
   /// Moves the probe to `pose` over one time step and advances the bodies. The probe never ends a
   /// step with its axis more than its radius inside material, and no step ends with a runaway
-  /// node: a step that would do either is undone and taken again with the probe held where it
-  /// was (then also with the material stopped; failing both, nothing moves for the step), and
-  /// the report says so (`refused`, `blocked`; a divergence in `problem`). A pass-through left in
-  /// the report means the probe started inside material.
+  /// node: a step that would do either is undone and taken again with more substeps (the factors
+  /// of kFinerSubstepFactors, `finer_substeps` in the report); if none passes, with the probe
+  /// held where it was (then also with the material stopped; failing both, nothing moves for the
+  /// step), and the report says so (`refused`, `blocked`; a divergence in `problem`). A
+  /// pass-through left in the report means the probe started inside material.
   StepReport step(const Pose& probe_pose);
 
   /// The rest mesh of object `i` (node order = Bullet node order).
@@ -169,8 +185,9 @@ class SoftBodySimulation {
 
  private:
   void build_state();
-  // The step to `commanded` without the refusal (the probe cut short at the collision planes).
-  StepReport advance(const Pose& commanded);
+  // The step to `commanded` without the refusal (the probe cut short at the collision planes),
+  // with `finer` times its substeps (the material's per-substep coefficients scaled to match).
+  StepReport advance(const Pose& commanded, int finer = 1);
   struct Impl;
   std::unique_ptr<Impl> impl_;
 };
@@ -203,12 +220,14 @@ class StepWarnings {
   int pass_through_steps() const { return pass_through_steps_; }
   /// Steps whose motion was refused (StepReport::refused).
   int refused_steps() const { return refused_steps_; }
+  /// Steps retaken with more substeps (StepReport::finer_substeps > 1): not warnings.
+  int finer_steps() const { return finer_steps_; }
 
  private:
   const Scene* scene_;
   std::vector<char> warned_, refused_;
   std::vector<std::string> lines_;
-  int pass_through_steps_ = 0, refused_steps_ = 0;
+  int pass_through_steps_ = 0, refused_steps_ = 0, finer_steps_ = 0;
 };
 
 /// \brief The outcome of executing a probe path in the simulation.
@@ -223,6 +242,7 @@ struct SimulatedPath {
   int steps = 0;                          ///< simulation steps taken
   int pass_through_steps = 0;             ///< steps whose report says pass_through
   int refused_steps = 0;                  ///< steps whose motion was refused (StepReport::refused)
+  int finer_steps = 0;  ///< steps retaken with more substeps (StepReport::finer_substeps > 1)
   double fastest_node = 0.0;              ///< the fastest node over all steps (m/s)
   double simulated_seconds = 0.0;
   std::vector<std::string> warnings;  ///< blow-ups and pass-throughs, with step and object
