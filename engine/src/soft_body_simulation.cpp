@@ -324,7 +324,10 @@ StepReport SoftBodySimulation::step(const Pose& commanded) {
   StepReport report = advance(commanded);
   if (acceptable(report)) return report;
   const StepReport attempted = report;
+  // A fixed surface never moves and the probe ends every retake at the same pose: a step through
+  // one is refused at once.
   for (const int factor : kFinerSubstepFactors) {
+    if (attempted.through_fixed >= 0) break;
     m.undo();
     m.begin_undo();
     report = advance(commanded, factor);
