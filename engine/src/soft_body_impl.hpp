@@ -484,9 +484,9 @@ struct SoftBodySimulation::Impl {
   // The first object whose fixed surface (SoftBodyModel::Body::fixed_faces) the probe's axis,
   // from its tail to its tip, crosses at `pose`; -1 when none (defined in soft_body_queries.cpp).
   int fixed_surface_crossed(const Pose& pose) const;
-  // One substep of an awake body.
-  void substep(Body& body, const Pose& pose, const Eigen::Vector3d& axis, double h, double margin,
-               const Eigen::Vector3d& probe_velocity, int finer);
+  // One substep of an awake body at `pose` (axis its z), with the step's substep length, margin,
+  // probe velocity and retake factor.
+  void substep(Body& body, const Pose& pose, const Eigen::Vector3d& axis, const BodyStep& step);
 };
 
 }  // namespace sensei::engine

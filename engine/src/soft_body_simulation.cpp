@@ -8,8 +8,9 @@ namespace sensei::engine {
 // One substep of an awake body with the probe at `pose` (axis its z): Bullet's prediction, probe
 // contact before and after the constraint solve, element contact and rigid obstacles.
 void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen::Vector3d& axis,
-                                       double h, double margin,
-                                       const Eigen::Vector3d& probe_velocity, int finer) {
+                                       const BodyStep& step) {
+  const double h = step.h, margin = step.margin;
+  const Eigen::Vector3d& probe_velocity = step.probe_velocity;
   btSoftBody& soft = *body.soft;
   const btVector3 node_velocity = to_bt(probe_velocity);
   std::vector<int>& contact = body.contact;             // nodes held by the probe during the solve
@@ -74,7 +75,7 @@ void SoftBodySimulation::Impl::substep(Body& body, const Pose& pose, const Eigen
         }
         push_faces_off_probe(body, x, im, pose, axis, margin);
       },
-      finer);
+      step.finer);
   // A node pushed inside the iterations moves with the probe along the push and slides across
   // it (the last push of a node decides), as at the probe after the solve.
   for (std::size_t c = 0; c < pushed.size(); ++c) {
@@ -370,9 +371,7 @@ std::string SoftBodySimulation::Impl::step_body(std::size_t b, const BodyStep& s
   const Pose& probe_pose = step.to;
   const Eigen::AlignedBox3d& reach = step.reach;
   const int substeps = step.substeps;
-  const double h = step.h, margin = step.margin;
-  const int finer = step.finer;
-  const Eigen::Vector3d& probe_velocity = step.probe_velocity;
+  const double margin = step.margin;
   Body& body = bodies[b];
   if (body.frozen) {
     body.awake = false;
@@ -406,7 +405,7 @@ std::string SoftBodySimulation::Impl::step_body(std::size_t b, const BodyStep& s
     const Pose pose =
         s == substeps ? probe_pose : interpolate(from, probe_pose, double(s) / substeps);
     const Eigen::Vector3d axis = pose.rotation * Eigen::Vector3d::UnitZ();
-    substep(body, pose, axis, h, margin, probe_velocity, finer);
+    substep(body, pose, axis, step);
     // No integrateMotion: it only updates node and face normals, which nothing here reads
     // (no Bullet collision, aerodynamics, pressure or volume force).
   }
