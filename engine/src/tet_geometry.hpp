@@ -132,6 +132,33 @@ inline double closest_points_of_segments(const Eigen::Vector3d& p1, const Eigen:
   return (p1 + d1 * s - (p2 + d2 * t)).squaredNorm();
 }
 
+// Where segment pq crosses triangle abc, its edges and corners included (Moeller and Trumbore's
+// ray-triangle test restricted to the segment): true with the crossing's segment parameter t and
+// barycentric u, v (on b and c); a segment in the triangle's plane does not cross.
+inline bool segment_triangle_crossing(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                                      const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                      const Eigen::Vector3d& c, double& t, double& u, double& v) {
+  const Eigen::Vector3d e1 = b - a, e2 = c - a, dir = q - p;
+  const Eigen::Vector3d h = dir.cross(e2);
+  const double det = e1.dot(h);
+  if (!(std::abs(det) > 1e-300)) return false;
+  const double inv = 1.0 / det;
+  const Eigen::Vector3d sv = p - a;
+  u = inv * sv.dot(h);
+  const Eigen::Vector3d qv = sv.cross(e1);
+  v = inv * dir.dot(qv);
+  t = inv * e2.dot(qv);
+  return u >= 0 && v >= 0 && u + v <= 1 && t >= 0 && t <= 1;
+}
+
+// Whether segment pq passes through triangle abc (segment_triangle_crossing).
+inline bool segment_crosses_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
+                                     const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                                     const Eigen::Vector3d& c) {
+  double t, u, v;
+  return segment_triangle_crossing(p, q, a, b, c, t, u, v);
+}
+
 // The closest points of a segment and a triangle.
 struct SegmentTriangleClosest {
   double distance = 0;          // between the two points (m)
@@ -153,24 +180,13 @@ inline SegmentTriangleClosest segment_triangle_closest(const Eigen::Vector3d& p,
   Eigen::Vector3d& weights = r.weights;
   bool& crosses = r.crosses;
   crosses = false;
-  // The crossing (Moller-Trumbore on the segment).
-  const Eigen::Vector3d e1 = b - a, e2 = c - a, dir = q - p;
-  const Eigen::Vector3d h = dir.cross(e2);
-  const double det = e1.dot(h);
-  if (std::abs(det) > 1e-300) {
-    const double inv = 1.0 / det;
-    const Eigen::Vector3d sv = p - a;
-    const double u = inv * sv.dot(h);
-    const Eigen::Vector3d qv = sv.cross(e1);
-    const double v = inv * dir.dot(qv);
-    const double t = inv * e2.dot(qv);
-    if (u >= 0 && v >= 0 && u + v <= 1 && t >= 0 && t <= 1) {
-      crosses = true;
-      on_segment = on_triangle = p + t * dir;
-      weights = {1 - u - v, u, v};
-      r.distance = 0.0;
-      return r;
-    }
+  double t, u, v;
+  if (segment_triangle_crossing(p, q, a, b, c, t, u, v)) {
+    crosses = true;
+    on_segment = on_triangle = p + t * (q - p);
+    weights = {1 - u - v, u, v};
+    r.distance = 0.0;
+    return r;
   }
   double best = 1e300;
   auto consider_point = [&](const Eigen::Vector3d& x) {
@@ -197,26 +213,6 @@ inline SegmentTriangleClosest segment_triangle_closest(const Eigen::Vector3d& p,
   }
   r.distance = std::sqrt(best);
   return r;
-}
-
-// Whether segment pq passes through triangle abc, its edges and corners included (Moeller and
-// Trumbore's ray-triangle test restricted to the segment); a segment in the triangle's plane
-// does not.
-inline bool segment_crosses_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
-                                     const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                     const Eigen::Vector3d& c) {
-  const Eigen::Vector3d d = q - p, e1 = b - a, e2 = c - a;
-  const Eigen::Vector3d h = d.cross(e2);
-  const double det = e1.dot(h);
-  if (std::abs(det) < 1e-300) return false;
-  const Eigen::Vector3d s = p - a;
-  const double u = s.dot(h) / det;
-  if (u < 0 || u > 1) return false;
-  const Eigen::Vector3d k = s.cross(e1);
-  const double v = d.dot(k) / det;
-  if (v < 0 || u + v > 1) return false;
-  const double t = e2.dot(k) / det;
-  return t >= 0 && t <= 1;
 }
 
 }  // namespace sensei::engine::detail
