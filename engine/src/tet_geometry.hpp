@@ -133,30 +133,37 @@ inline double closest_points_of_segments(const Eigen::Vector3d& p1, const Eigen:
 }
 
 // Where segment pq crosses triangle abc, its edges and corners included (Moeller and Trumbore's
-// ray-triangle test restricted to the segment): true with the crossing's segment parameter t and
-// barycentric u, v (on b and c); a segment in the triangle's plane does not cross.
-inline bool segment_triangle_crossing(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
-                                      const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                      const Eigen::Vector3d& c, double& t, double& u, double& v) {
+// ray-triangle test restricted to the segment): `crosses`, and then the crossing's segment
+// parameter t and barycentric u, v (on b and c); a segment in the triangle's plane does not cross.
+struct SegmentTriangleCrossing {
+  bool crosses = false;
+  double t = 0, u = 0, v = 0;
+};
+inline SegmentTriangleCrossing segment_triangle_crossing(const Eigen::Vector3d& p,
+                                                         const Eigen::Vector3d& q,
+                                                         const Eigen::Vector3d& a,
+                                                         const Eigen::Vector3d& b,
+                                                         const Eigen::Vector3d& c) {
+  SegmentTriangleCrossing r;
   const Eigen::Vector3d e1 = b - a, e2 = c - a, dir = q - p;
   const Eigen::Vector3d h = dir.cross(e2);
   const double det = e1.dot(h);
-  if (!(std::abs(det) > 1e-300)) return false;
+  if (!(std::abs(det) > 1e-300)) return r;
   const double inv = 1.0 / det;
   const Eigen::Vector3d sv = p - a;
-  u = inv * sv.dot(h);
+  r.u = inv * sv.dot(h);
   const Eigen::Vector3d qv = sv.cross(e1);
-  v = inv * dir.dot(qv);
-  t = inv * e2.dot(qv);
-  return u >= 0 && v >= 0 && u + v <= 1 && t >= 0 && t <= 1;
+  r.v = inv * dir.dot(qv);
+  r.t = inv * e2.dot(qv);
+  r.crosses = r.u >= 0 && r.v >= 0 && r.u + r.v <= 1 && r.t >= 0 && r.t <= 1;
+  return r;
 }
 
 // Whether segment pq passes through triangle abc (segment_triangle_crossing).
 inline bool segment_crosses_triangle(const Eigen::Vector3d& p, const Eigen::Vector3d& q,
                                      const Eigen::Vector3d& a, const Eigen::Vector3d& b,
                                      const Eigen::Vector3d& c) {
-  double t, u, v;
-  return segment_triangle_crossing(p, q, a, b, c, t, u, v);
+  return segment_triangle_crossing(p, q, a, b, c).crosses;
 }
 
 // The closest points of a segment and a triangle.
@@ -180,11 +187,11 @@ inline SegmentTriangleClosest segment_triangle_closest(const Eigen::Vector3d& p,
   Eigen::Vector3d& weights = r.weights;
   bool& crosses = r.crosses;
   crosses = false;
-  double t, u, v;
-  if (segment_triangle_crossing(p, q, a, b, c, t, u, v)) {
+  const SegmentTriangleCrossing x = segment_triangle_crossing(p, q, a, b, c);
+  if (x.crosses) {
     crosses = true;
-    on_segment = on_triangle = p + t * (q - p);
-    weights = {1 - u - v, u, v};
+    on_segment = on_triangle = p + x.t * (q - p);
+    weights = {1 - x.u - x.v, x.u, x.v};
     r.distance = 0.0;
     return r;
   }
